@@ -1,0 +1,7 @@
+file(GLOB ROTKIT_EXAMPLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
+foreach(src ${ROTKIT_EXAMPLE_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE rotkit_static rotkit_warnings)
+  target_compile_definitions(${name} PRIVATE ROT_EXAMPLE_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+endforeach()

@@ -1,0 +1,52 @@
+# Check test suites: every tests/test_*.c is one suite, one executable, one
+# ctest entry. Check is found through pkg-config when it is there, otherwise
+# by its header and library (tests/run.sh installs it where it is missing).
+find_package(PkgConfig QUIET)
+if(PKG_CONFIG_FOUND)
+  pkg_check_modules(CHECK IMPORTED_TARGET check)
+endif()
+if(TARGET PkgConfig::CHECK)
+  set(ROTKIT_CHECK_LIBS PkgConfig::CHECK)
+else()
+  find_path(CHECK_INCLUDE_DIR check.h REQUIRED)
+  find_library(CHECK_LIBRARY NAMES check_pic check REQUIRED)
+  find_library(SUBUNIT_LIBRARY subunit)
+  find_library(RT_LIBRARY rt)
+  set(ROTKIT_CHECK_LIBS ${CHECK_LIBRARY})
+  foreach(l SUBUNIT_LIBRARY RT_LIBRARY)
+    if(${l})
+      list(APPEND ROTKIT_CHECK_LIBS ${${l}})
+    endif()
+  endforeach()
+  include_directories(${CHECK_INCLUDE_DIR})
+endif()
+
+find_package(Threads REQUIRED)
+set(ROTKIT_TEST_DATA ${PROJECT_SOURCE_DIR}/tests/data)
+set(ROTKIT_EXAMPLE_DATA ${PROJECT_SOURCE_DIR}/examples/data)
+
+file(GLOB ROTKIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
+foreach(src ${ROTKIT_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    ROT_TEST_DATA="${ROTKIT_TEST_DATA}" ROT_EXAMPLE_DATA="${ROTKIT_EXAMPLE_DATA}")
+  target_link_libraries(${name} PRIVATE rotkit_static rotkit_warnings ${ROTKIT_CHECK_LIBS} Threads::Threads)
+  add_test(NAME ${name} COMMAND ${name})
+  # CK_FORK=no keeps ASan/valgrind reports in one process.
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "CK_FORK=no" TIMEOUT 600)
+endforeach()
+
+# The shared library loaded from Python through ctypes (plain data, no numpy).
+find_program(ROTKIT_PYTHON3 NAMES python3)
+if(ROTKIT_PYTHON3 AND NOT ROTKIT_SANITIZE)
+  add_test(NAME ffi_ctypes_smoke
+    COMMAND ${ROTKIT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/ffi_smoke.py $<TARGET_FILE:rotkit>)
+endif()
+
+# Extra test scripts registered by other parts of the project.
+file(GLOB ROTKIT_TEST_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+foreach(f ${ROTKIT_TEST_CMAKE})
+  include(${f})
+endforeach()
