@@ -18,6 +18,8 @@
 #include <string.h>
 
 #define ROT_PI 3.14159265358979323846
+/* ROT_NAN is a float expression; this spares -Wdouble-promotion everywhere. */
+#define ROT_NAN (ROT_NAN)
 
 /* ---- Finite checks ---------------------------------------------------- */
 
@@ -90,7 +92,7 @@ static inline double rot_i_norm3(rot_vec3 v)
         return sqrt(s);
     double m = fmax(fabs(v.x), fmax(fabs(v.y), fabs(v.z)));
     if (m == 0.0 || !isfinite(m))
-        return m == 0.0 ? 0.0 : (isnan(v.x + v.y + v.z) ? (double)NAN : (double)INFINITY);
+        return m == 0.0 ? 0.0 : (isnan(v.x + v.y + v.z) ? ROT_NAN : (double)INFINITY);
     double a = v.x / m, b = v.y / m, c = v.z / m;
     return m * sqrt(a * a + b * b + c * c);
 }
@@ -193,7 +195,7 @@ static inline rot_quat rot_i_quat_exp(rot_vec3 v)
     double half = 0.5 * theta;
     double k = 0.5 * rot_i_sinc(half); /* sin(theta/2)/theta */
     if (!isfinite(theta)) {
-        return rot_i_quat(NAN, NAN, NAN, NAN);
+        return rot_i_quat(ROT_NAN, ROT_NAN, ROT_NAN, ROT_NAN);
     }
     return rot_i_quat(v.x * k, v.y * k, v.z * k, cos(half));
 }
@@ -209,7 +211,7 @@ static inline rot_vec3 rot_i_quat_log(rot_quat q)
         if (!rot_i_quat_rescale(&q)) {
             if (rot_i_isfinite_quat(&q))
                 return rot_i_vec3(0.0, 0.0, 0.0);
-            return rot_i_vec3(NAN, NAN, NAN);
+            return rot_i_vec3(ROT_NAN, ROT_NAN, ROT_NAN);
         }
     }
     if (q.w < 0.0)

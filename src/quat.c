@@ -86,7 +86,7 @@ double rot_quat_norm(const rot_quat *q)
     rot_quat p = *q;
     double m = fmax(fmax(fabs(p.x), fabs(p.y)), fmax(fabs(p.z), fabs(p.w)));
     if (!rot_i_isfinite_quat(&p))
-        return isnan(p.x + p.y + p.z + p.w) ? (double)NAN : (double)INFINITY;
+        return isnan(p.x + p.y + p.z + p.w) ? ROT_NAN : (double)INFINITY;
     if (m == 0.0)
         return 0.0;
     int e;
@@ -110,7 +110,7 @@ void rot_quat_rotate(const rot_quat *q, const rot_vec3 *v, rot_vec3 *out)
 {
     rot_quat u;
     if (!rot_i_quat_normalize(*q, &u)) {
-        *out = rot_i_vec3(NAN, NAN, NAN);
+        *out = rot_i_vec3(ROT_NAN, ROT_NAN, ROT_NAN);
         return;
     }
     /* v' = v + 2w (u x v) + 2 u x (u x v), u = vec q: 15 mul + 15 add. */
@@ -175,7 +175,7 @@ void rot_quat_to_mat3(const rot_quat *q, rot_mat3 *out)
     if (!rot_i_quat_normalize(*q, &u)) {
         for (int i = 0; i < 3; i++)
             for (int j = 0; j < 3; j++)
-                out->m[i][j] = NAN;
+                out->m[i][j] = ROT_NAN;
         return;
     }
     *out = rot_i_mat3_from_quat_unit(u);
@@ -241,7 +241,7 @@ double rot_quat_distance(const rot_quat *a, const rot_quat *b)
 {
     rot_quat ua, ub;
     if (!rot_i_quat_normalize(*a, &ua) || !rot_i_quat_normalize(*b, &ub))
-        return NAN;
+        return ROT_NAN;
     rot_quat d = rot_i_qmul(rot_i_qconj(ua), ub);
     return 2.0 * atan2(rot_i_norm3(rot_i_qvec(d)), fabs(d.w));
 }
