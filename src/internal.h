@@ -19,7 +19,7 @@
 
 #define ROT_PI 3.14159265358979323846
 /* ROT_NAN is a float expression; this spares -Wdouble-promotion everywhere. */
-#define ROT_NAN (ROT_NAN)
+#define ROT_NAN ((double)NAN)
 
 /* ---- Finite checks ---------------------------------------------------- */
 
