@@ -31,7 +31,11 @@
 #ifndef ROTKIT_H
 #define ROTKIT_H
 
+/* ROT_NO_INCLUDES: leave out system headers (for cdef-style preprocessing,
+ * where size_t is predeclared). */
+#ifndef ROT_NO_INCLUDES
 #include <stddef.h>
+#endif
 
 /* ROT_API marks exported symbols. The library builds with hidden
  * visibility; define ROT_API to nothing before including this header to
