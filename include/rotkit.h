@@ -109,6 +109,20 @@ ROT_API const char *rot_strerror(rot_status status);
  * Core: quaternions
  * ===================================================================== */
 
+/* Accuracy. tests/test_accuracy.c checks, over 10^5 random cases each
+ * (angles log-uniform in [1e-12, pi], uniform in [0, pi], near pi, and past
+ * the series thresholds), against an extended-precision reference, that the
+ * error never exceeds these bounds. Vector/quaternion outputs: max component
+ * error in ulps of the output's Euclidean norm; matrices: in ulps of 1.
+ *   rot_quat_mul 2.5   rot_quat_normalize 2   rot_quat_rotate 5
+ *   rot_quat_from_rotvec 2   rot_quat_to_rotvec 3
+ *   rot_quat_to_mat3 2.5   rot_quat_from_mat3 2.5   rot_so3_log 5
+ *   rot_so3_coef_a 2   rot_so3_coef_b 4   rot_so3_coef_c 3   rot_so3_coef_d 3
+ *   rot_so3_jacobian_left/right 3   their inverses 2
+ *   rot_quat_distance: absolute error at most 4 DBL_EPSILON radians (a^* b
+ *   is formed in double, so tiny distances are absolute- not relative-
+ *   accurate). */
+
 /* Tolerance of rot_quat_from_mat3 and rot_so3_log: a matrix M is accepted
  * as a rotation when every entry of M^T M - I is at most this in absolute
  * value and det M > 0. Matrices from estimators that drift further must be
@@ -328,6 +342,86 @@ ROT_API rot_status rot_quat_to_euler(const rot_quat *q, rot_euler_seq seq,
 /* ==== SECTION: averaging and smoothing (src/mean.c, src/smooth.c) ==== */
 
 /* ==== SECTION: SE(3) (src/se3.c, src/pose_curve.c) ==== */
+
+/* Rigid motions (SE(3)). A pose T = (q, t) maps body coordinates to world
+ * coordinates: x' = R(q) x + t. As a 4x4 homogeneous matrix (row-major,
+ * acting on column vectors (x, 1)) it is [R t; 0 0 0 1]. q must be a unit
+ * quaternion (functions that rotate vectors normalise it, as
+ * rot_quat_rotate does); q and -q are the same pose. */
+typedef struct rot_pose { rot_quat q; rot_vec3 t; } rot_pose;
+
+/* A 4x4 matrix, row-major: m[row][col], acting on column vectors. */
+typedef struct rot_mat4 { double m[4][4]; } rot_mat4;
+
+/* A twist xi = (rho, phi) in se(3), translational part first as in Barfoot
+ * (2017, eq. 7.14) and Sophus: its hat is [[phi]x rho; 0 0 0 0]. phi is a
+ * rotation vector (radians), rho has the unit of the translations. */
+typedef struct rot_twist { rot_vec3 rho; rot_vec3 phi; } rot_twist;
+
+/* out = (identity quaternion, 0). */
+ROT_API void rot_pose_identity(rot_pose *out);
+
+/* Composition out = a b: applies b first, then a, like the matrix product
+ * T_a T_b: q = q_a q_b (Hamilton product, exact), t = R(q_a) t_b + t_a.
+ * out may alias a or b. */
+ROT_API void rot_pose_compose(const rot_pose *a, const rot_pose *b, rot_pose *out);
+
+/* Inverse out = T^-1 = (q^*, -R(q)^T t), so that T^-1 T = identity. out may
+ * alias p. */
+ROT_API void rot_pose_inverse(const rot_pose *p, rot_pose *out);
+
+/* out = R(q) x + t (a point; for a direction use rot_quat_rotate). out may
+ * alias x. */
+ROT_API void rot_pose_apply(const rot_pose *p, const rot_vec3 *x, rot_vec3 *out);
+
+/* The homogeneous matrix [R(q) t; 0 0 0 1] of p (q normalised first). */
+ROT_API void rot_pose_to_mat4(const rot_pose *p, rot_mat4 *out);
+
+/* The pose of a rigid homogeneous matrix: the last row must be exactly
+ * 0 0 0 1 and the upper-left 3x3 block a rotation within ROT_MAT3_TOLERANCE
+ * (as rot_quat_from_mat3, whose w >= 0 quaternion is returned); a matrix
+ * with scale, shear, reflection or projective part is refused (project the
+ * block with rot_mat3_nearest_rotation first if it has merely drifted).
+ * Errors: ROT_EINVAL for NULL; ROT_EDOM for a NaN/Inf entry, a last row
+ * other than 0 0 0 1, or a block that is not a rotation. */
+ROT_API rot_status rot_pose_from_mat4(const rot_mat4 *m, rot_pose *out);
+
+/* SE(3) exponential (Barfoot 2017, eqs. 7.83-7.86; Sola et al. 2018,
+ * eqs. 172-174): exp(xi) = (Exp(phi), V(phi) rho) with
+ * V(phi) = J_l(phi) = I + (1 - cos t)/t^2 [phi]x + (t - sin t)/t^3 [phi]x^2,
+ * t = |phi| (the left Jacobian of SO(3), see rot_so3_jacobian_left). Exact
+ * at phi = 0 (V = I, so t = rho bit for bit) and accurate for tiny phi
+ * (series coefficients, no cancellation); any finite phi (angles past pi
+ * wrap around in the rotation; V stays the exact integral of the motion).
+ * Errors: ROT_EINVAL for NULL; ROT_EDOM for a NaN/Inf component. */
+ROT_API rot_status rot_se3_exp(const rot_twist *xi, rot_pose *out);
+
+/* SE(3) logarithm, the inverse of rot_se3_exp on |phi| <= pi:
+ * phi = Log(q) (|phi| in [0, pi], see rot_quat_to_rotvec), rho = J_l^-1(phi) t
+ * with J_l^-1(phi) = I - [phi]x/2 + (1 - (t/2) cot(t/2))/t^2 [phi]x^2
+ * (Barfoot 2017, eq. 7.95). J_l is well conditioned on the whole range
+ * (singular values between 2/pi and 1), so the result is accurate at 0,
+ * tiny angles, near pi and at pi. At exactly pi both phi and -phi are
+ * logarithms; the one of rot_quat_to_rotvec is chosen and rho matches it, so
+ * exp(log T) = T either way. A pure translation (q = +-identity) gives
+ * phi = 0 and rho = t exactly. q need not be unit (it is normalised).
+ * Errors: ROT_EINVAL for NULL; ROT_EDOM for a zero or non-finite q or a
+ * non-finite t. */
+ROT_API rot_status rot_se3_log(const rot_pose *p, rot_twist *out);
+
+/* Screw (geodesic) interpolation on SE(3): out = a exp(s log(a^-1 b)), the
+ * constant-twist motion from a (s = 0) to b (s = 1), invariant under a change
+ * of the world and of the body frame (Park and Ravani 1997; Sola et al.
+ * 2018, eq. 68). The relative rotation takes the shorter way (|phi| <= pi;
+ * at exactly pi the tie-break of rot_se3_log). s outside [0, 1] continues
+ * the same screw. s = 0 gives a exactly and s = 1 gives b exactly (its
+ * quaternion possibly negated to the hemisphere of the path). Note that a
+ * free rigid body does NOT move like this unless its centre of mass lies
+ * on the screw axis: for physical motion use the decoupled pose curve.
+ * Errors: ROT_EINVAL for NULL; ROT_EDOM for a non-finite s or a zero or
+ * non-finite a or b. */
+ROT_API rot_status rot_pose_interpolate_screw(const rot_pose *a, const rot_pose *b,
+                                              double s, rot_pose *out);
 
 #ifdef __cplusplus
 }

@@ -108,15 +108,17 @@ rot_status rot_quat_normalize(const rot_quat *q, rot_quat *out)
 
 void rot_quat_rotate(const rot_quat *q, const rot_vec3 *v, rot_vec3 *out)
 {
-    rot_quat u;
-    if (!rot_i_quat_normalize(*q, &u)) {
+    rot_quat u = *q;
+    double s = rot_i_qdot(u, u);
+    if (!(s > 1e-290 && s < 1e290) && !rot_i_quat_rescale(&u)) {
         *out = rot_i_vec3(ROT_NAN, ROT_NAN, ROT_NAN);
         return;
     }
-    /* v' = v + 2w (u x v) + 2 u x (u x v), u = vec q: 15 mul + 15 add. */
-    rot_vec3 uv = rot_i_qvec(u);
-    rot_vec3 t = rot_i_scale(rot_i_cross(uv, *v), 2.0);
-    *out = rot_i_add(rot_i_add(*v, rot_i_scale(t, u.w)), rot_i_cross(uv, t));
+    /* Through the matrix: it is both more accurate (see
+     * rot_i_mat3_from_quat_unit) than v + 2w (u x v) + 2 u x (u x v) on a
+     * normalised u, and needs no square root. */
+    rot_mat3 r = rot_i_mat3_from_quat_unit(u);
+    *out = rot_i_mat3_apply(&r, *v);
 }
 
 void rot_quat_from_rotvec(const rot_vec3 *v, rot_quat *out)
@@ -171,8 +173,9 @@ rot_status rot_quat_to_axis_angle(const rot_quat *q, rot_vec3 *axis, double *ang
 
 void rot_quat_to_mat3(const rot_quat *q, rot_mat3 *out)
 {
-    rot_quat u;
-    if (!rot_i_quat_normalize(*q, &u)) {
+    rot_quat u = *q;
+    double s = rot_i_qdot(u, u);
+    if (!(s > 1e-290 && s < 1e290) && !rot_i_quat_rescale(&u)) {
         for (int i = 0; i < 3; i++)
             for (int j = 0; j < 3; j++)
                 out->m[i][j] = ROT_NAN;
