@@ -12,6 +12,13 @@
 
 #define SVD_MAX_SWEEPS 30
 
+/* Columns shorter than this (after scaling the largest entry to [0.5, 1))
+ * count as zero: their squares would underflow and the rotation angle
+ * overflow. Such a column changes A by under 1e-150 relative, far below
+ * rounding, so singular values below 1e-150 s1 are only absolutely
+ * accurate (and reported as they are). */
+#define SVD_TINY 1e-150
+
 /* Column c of m as a vector. */
 static rot_vec3 column(const rot_mat3 *m, int c)
 {
@@ -64,15 +71,17 @@ rot_status rot_mat3_svd(const rot_mat3 *a, rot_mat3 *u, rot_vec3 *s, rot_mat3 *v
         converged = 1;
         for (int p = 0; p < 2; p++) {
             for (int q = p + 1; q < 3; q++) {
-                double alpha = rot_i_dot3(col[p], col[p]);
-                double beta = rot_i_dot3(col[q], col[q]);
+                double na = rot_i_norm3(col[p]), nb = rot_i_norm3(col[q]);
+                if (na < SVD_TINY || nb < SVD_TINY)
+                    continue;
                 double gamma = rot_i_dot3(col[p], col[q]);
-                if (gamma == 0.0 || fabs(gamma) <= DBL_EPSILON * sqrt(alpha * beta))
+                if (fabs(gamma) <= DBL_EPSILON * na * nb)
                     continue;
                 converged = 0;
                 /* Rotation that zeroes the (p, q) entry of A^T A
-                 * (Golub and Van Loan, Algorithm 8.5.1). */
-                double zeta = (beta - alpha) / (2.0 * gamma);
+                 * (Golub and Van Loan, Algorithm 8.5.1); |zeta| is at most
+                 * about 1/(eps SVD_TINY), so it cannot overflow. */
+                double zeta = (nb - na) * (nb + na) / (2.0 * gamma);
                 double t = copysign(1.0, zeta) / (fabs(zeta) + hypot(1.0, zeta));
                 double c = 1.0 / hypot(1.0, t), sn = c * t;
                 rot_vec3 ap = col[p], aq = col[q], vp = vc[p], vq = vc[q];
@@ -103,7 +112,7 @@ rot_status rot_mat3_svd(const rot_mat3 *a, rot_mat3 *u, rot_vec3 *s, rot_mat3 *v
     int rank = 0;
     for (int k = 0; k < 3; k++) {
         double sk = sig[idx[k]];
-        if (sk > 0.0 && sk > 1e-300) {
+        if (sk >= SVD_TINY) {
             uc[k] = rot_i_scale(col[idx[k]], 1.0 / sk);
             rank++;
         } else {

@@ -1,0 +1,32 @@
+#!/bin/sh
+# Build the libFuzzer harnesses with clang and run each for a bounded number
+# of executions (default 10^6; FUZZ_RUNS overrides, FUZZ_TIME caps seconds).
+# Any crash, sanitizer report or harness assertion fails the script. The
+# committed seed corpus in tests/fuzz/corpus/<harness>/ is copied, so runs
+# never grow it; crashing inputs land in fuzz-out/ (commit them to
+# tests/fuzz/regress/<harness>/ once fixed: the suite replays them).
+set -eu
+cd "$(dirname "$0")/.."
+RUNS=${FUZZ_RUNS:-1000000}
+TIME=${FUZZ_TIME:-600}
+BUILD=${FUZZ_BUILD:-build-fuzz}
+CC=${CC_FUZZ:-clang} cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Debug -DROTKIT_FUZZ=ON \
+    -DROTKIT_BUILD_TESTS=OFF -DROTKIT_BUILD_EXAMPLES=OFF -DROTKIT_BUILD_BENCH=OFF >/dev/null
+cmake --build "$BUILD" -j2
+mkdir -p fuzz-out
+status=0
+for f in "$BUILD"/tests/fuzz/fuzz_*; do
+    [ -x "$f" ] || continue
+    name=$(basename "$f")
+    work=$(mktemp -d)
+    [ -d "tests/fuzz/corpus/$name" ] && cp -r "tests/fuzz/corpus/$name/." "$work/"
+    echo "== $name: up to $RUNS runs / ${TIME}s"
+    if ! "$f" -runs="$RUNS" -max_total_time="$TIME" -artifact_prefix="fuzz-out/$name-" \
+            -print_final_stats=1 "$work" > "fuzz-out/$name.log" 2>&1; then
+        echo "FAIL: $name (see fuzz-out/$name.log)"; tail -n 30 "fuzz-out/$name.log"; status=1
+    else
+        grep -E "stat::number_of_executed_units|Done" "fuzz-out/$name.log" | tail -n 2
+    fi
+    rm -rf "$work"
+done
+exit $status
