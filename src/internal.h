@@ -188,15 +188,16 @@ static inline double rot_i_atanc(double r)
     return atan(r) / r;
 }
 
-/* Exp: unit quaternion of the rotation vector v. */
+/* Exp: unit quaternion of the rotation vector v. The half angle is
+ * computed directly (from v/2 when v is huge), so every finite v works,
+ * even one whose length |v| would overflow. */
 static inline rot_quat rot_i_quat_exp(rot_vec3 v)
 {
-    double theta = rot_i_norm3(v);
-    double half = 0.5 * theta;
-    double k = 0.5 * rot_i_sinc(half); /* sin(theta/2)/theta */
-    if (!isfinite(theta)) {
+    double big = fmax(fabs(v.x), fmax(fabs(v.y), fabs(v.z)));
+    double half = big > 1e300 ? rot_i_norm3(rot_i_scale(v, 0.5)) : 0.5 * rot_i_norm3(v);
+    if (!isfinite(half))
         return rot_i_quat(ROT_NAN, ROT_NAN, ROT_NAN, ROT_NAN);
-    }
+    double k = 0.5 * rot_i_sinc(half); /* sin(theta/2)/theta */
     return rot_i_quat(v.x * k, v.y * k, v.z * k, cos(half));
 }
 
@@ -302,5 +303,30 @@ int rot_i_mat3_is_rotation(const rot_mat3 *m);
 
 /* Right Jacobian of SO(3) applied to / built for phi (see rotkit.h). */
 rot_mat3 rot_i_jacobian(rot_vec3 phi, double sign_b);
+
+/* q / |q| as rot_i_quat_normalize, faster for nearly unit q (the common
+ * case in averaging loops): with |q|^2 = 1 + e and |e| <= 2^-20,
+ * 1/sqrt(1 + e) = 1 - e/2 + 3e^2/8 - ..., the omitted terms below
+ * (5/16)|e|^3 < 3e-19, far under half an ulp. Otherwise the exact path.
+ * Returns 0 for zero or non-finite q (out untouched). */
+static inline int rot_i_quat_normalize_near_unit(rot_quat q, rot_quat *out)
+{
+    double e = rot_i_qdot(q, q) - 1.0;
+    if (fabs(e) <= 0x1p-20) {
+        double inv = 1.0 - e * (0.5 - 0.375 * e);
+        *out = rot_i_quat(q.x * inv, q.y * inv, q.z * inv, q.w * inv);
+        return 1;
+    }
+    return rot_i_quat_normalize(q, out);
+}
+
+/* ---- Averaging cores (src/mean.c), shared with src/smooth.c ------------
+ * No argument checks: samples finite and non-zero, weights (NULL = all 1)
+ * finite, >= 0, with sum W > 0. Same rules and statuses as rot_mean_ex. */
+rot_status rot_i_mean_quat(const rot_quat *q, const double *w, size_t n, rot_quat *out);
+rot_status rot_i_mean_svd(const rot_quat *q, const double *w, size_t n, rot_quat *out);
+rot_status rot_i_mean_karcher(const rot_quat *q, const double *w, size_t n, double wsum,
+                              rot_quat start, double tol, int max_iter, rot_quat *out,
+                              rot_mean_info *info);
 
 #endif /* ROTKIT_INTERNAL_H */

@@ -68,8 +68,11 @@ rot_status rot_quat_inverse(const rot_quat *q, rot_quat *out)
     (void)frexp(m, &e);
     p = rot_i_quat(ldexp(p.x, -e), ldexp(p.y, -e), ldexp(p.z, -e), ldexp(p.w, -e));
     s = rot_i_qdot(p, p);
-    *out = rot_i_quat(ldexp(-p.x / s, -e), ldexp(-p.y / s, -e),
-                      ldexp(-p.z / s, -e), ldexp(p.w / s, -e));
+    rot_quat r = rot_i_quat(ldexp(-p.x / s, -e), ldexp(-p.y / s, -e),
+                            ldexp(-p.z / s, -e), ldexp(p.w / s, -e));
+    if (!rot_i_isfinite_quat(&r))
+        return ROT_ERANGE; /* |q| < 1/DBL_MAX: q^-1 is not representable */
+    *out = r;
     return ROT_OK;
 }
 
@@ -143,9 +146,10 @@ rot_status rot_quat_from_axis_angle(const rot_vec3 *axis, double angle, rot_quat
     double s = sin(0.5 * angle) / n;
     /* Divide component-wise first when n is huge or tiny, so s*axis cannot
      * overflow or lose everything to underflow. */
-    rot_vec3 u = (n > 1e-150 && n < 1e150) ? rot_i_scale(*axis, s)
-                                           : rot_i_scale(rot_i_scale(*axis, 1.0 / n),
-                                                         sin(0.5 * angle));
+    rot_vec3 u = (n > 1e-150 && n < 1e150)
+                     ? rot_i_scale(*axis, s)
+                     : rot_i_scale(rot_i_vec3(axis->x / n, axis->y / n, axis->z / n),
+                                   sin(0.5 * angle)); /* 1/n overflows for subnormal n */
     *out = rot_i_quat(u.x, u.y, u.z, cos(0.5 * angle));
     return ROT_OK;
 }

@@ -100,7 +100,9 @@ double rot_so3_coef_c(double t)
             s = s * t2 + coef_c_series[k];
         return s;
     }
-    return (t - sin(t)) / (t * t * t);
+    if (t < 1e100)
+        return (t - sin(t)) / (t * t * t);
+    return (1.0 - sin(t) / t) / t / t; /* t^3 would overflow past 5.6e102 */
 }
 
 /* (1 - (t/2) cot(t/2))/t^2 = sum_{k>=1} |B_2k| t^(2k-2) / (2k)! (Bernoulli
@@ -129,7 +131,9 @@ double rot_so3_coef_d(double t)
         return s;
     }
     double h = 0.5 * t;
-    return (1.0 - h * cos(h) / sin(h)) / (t * t);
+    if (t < 1e150)
+        return (1.0 - h * cos(h) / sin(h)) / (t * t);
+    return (1.0 - h * cos(h) / sin(h)) / t / t; /* t^2 would overflow */
 }
 
 /* ---- Jacobians --------------------------------------------------------- */

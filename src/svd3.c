@@ -75,7 +75,11 @@ rot_status rot_mat3_svd(const rot_mat3 *a, rot_mat3 *u, rot_vec3 *s, rot_mat3 *v
                 if (na < SVD_TINY || nb < SVD_TINY)
                     continue;
                 double gamma = rot_i_dot3(col[p], col[q]);
-                if (fabs(gamma) <= DBL_EPSILON * na * nb)
+                /* The rounding error of a 3-term dot product is up to about
+                 * 1.5 eps na nb, so a test against eps na nb can stay
+                 * unmet forever (e.g. for [[-1,-1,1],[-2,0,1],[0,1,-2]]
+                 * the rotations turn into no-ops or 2-cycles): 2 eps. */
+                if (fabs(gamma) <= 2.0 * DBL_EPSILON * na * nb)
                     continue;
                 converged = 0;
                 /* Rotation that zeroes the (p, q) entry of A^T A

@@ -13,13 +13,15 @@
 
 #define T_PI 3.14159265358979323846
 
-/* Distance in units in the last place between two finite doubles. */
+/* Distance in units in the last place between two finite doubles: the
+ * difference of their positions on the ordered integer line of doubles
+ * (exact, computed in 64-bit integers; INFINITY for non-finite input). */
 static inline double t_ulps(double a, double b)
 {
     if (a == b)
         return 0.0;
     if (!isfinite(a) || !isfinite(b))
-        return INFINITY;
+        return (double)INFINITY;
     int64_t ia, ib;
     memcpy(&ia, &a, 8);
     memcpy(&ib, &b, 8);
@@ -27,8 +29,8 @@ static inline double t_ulps(double a, double b)
         ia = INT64_MIN - ia;
     if (ib < 0)
         ib = INT64_MIN - ib;
-    double d = (double)ia - (double)ib;
-    return fabs(d);
+    uint64_t d = ia > ib ? (uint64_t)ia - (uint64_t)ib : (uint64_t)ib - (uint64_t)ia;
+    return (double)d;
 }
 
 /* Relative error |a - b| / max(|b|, floor). */

@@ -1,0 +1,74 @@
+/* fuzz_curve.c -- curve creation plus evaluation with arbitrary kinds,
+ * options, times, keys and evaluation times. No crash or sanitizer report;
+ * a curve that was created evaluates without error inside its domain, to a
+ * unit quaternion, and to finite rates when the knot spacing is sane. */
+#include "fuzz_input.h"
+#include "rotkit.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+#define MAXN 48
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    fz f = {data, size};
+    int kind = fz_byte(&f) % 6; /* 5 is a bad kind */
+    size_t n = fz_byte(&f) % MAXN;
+    rot_curve_options opt;
+    rot_curve_options_init(&opt);
+    uint8_t o = fz_byte(&f);
+    opt.end = (rot_curve_end)(o % 4); /* 3 is invalid */
+    opt.tangent = (rot_curve_tangent)((o >> 2) % 2);
+    opt.extrapolate = (rot_curve_extrapolate)((o >> 3) % 3);
+    double times[MAXN];
+    rot_quat keys[MAXN];
+    double t = 0;
+    for (size_t i = 0; i < n; i++) {
+        /* mostly increasing times, sometimes raw */
+        double d = fz_value(&f);
+        t = (fz_byte(&f) & 1) ? t + fabs(d) + 1e-3 : d;
+        times[i] = t;
+        keys[i].x = fz_value(&f);
+        keys[i].y = fz_value(&f);
+        keys[i].z = fz_value(&f);
+        keys[i].w = fz_value(&f);
+    }
+    rot_curve *c = (rot_curve *)&f; /* sentinel: must stay untouched on error */
+    rot_status st = rot_curve_create_ex((rot_curve_kind)kind, times, keys, n, &opt, &c);
+    if (st != ROT_OK) {
+        FZ_REQUIRE(c == (rot_curve *)&f);
+        return 0;
+    }
+    double t0, t1;
+    rot_curve_domain(c, &t0, &t1);
+    double hmin = INFINITY;
+    for (size_t i = 1; i < n; i++)
+        hmin = fmin(hmin, times[i] - times[i - 1]);
+    int sane = n < 2 || (hmin > 1e-6 * fmax(1.0, fabs(t1 - t0)) && fabs(t0) < 1e12 && fabs(t1) < 1e12);
+    double ts[16];
+    for (int k = 0; k < 16; k++) {
+        double u = (double)fz_byte(&f) / 255.0;
+        ts[k] = t0 + (t1 - t0) * u;
+        if (!isfinite(ts[k]))
+            ts[k] = t0;
+        rot_quat q;
+        rot_vec3 w, a;
+        st = rot_curve_eval(c, ts[k], &q, &w, &a);
+        FZ_REQUIRE(st == ROT_OK);
+        FZ_REQUIRE(fz_finite(&q.x, 4));
+        FZ_REQUIRE(fabs(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w - 1) < 1e-12);
+        if (sane)
+            FZ_REQUIRE(fz_finite(&w.x, 3) && fz_finite(&a.x, 3));
+    }
+    rot_quat qs[16];
+    rot_vec3 ws[16];
+    st = rot_curve_eval_n(c, ts, 16, qs, ws, NULL);
+    FZ_REQUIRE(st == ROT_OK);
+    for (int k = 0; k < 16; k++)
+        FZ_REQUIRE(fz_finite(&qs[k].x, 4));
+    /* arbitrary times: errors allowed, crashes not */
+    rot_quat q;
+    (void)rot_curve_eval(c, fz_double(&f), &q, NULL, NULL);
+    rot_curve_free(c);
+    return 0;
+}
