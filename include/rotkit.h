@@ -140,9 +140,11 @@ ROT_API void rot_quat_mul(const rot_quat *a, const rot_quat *b, rot_quat *out);
 /* Conjugate out = (-x, -y, -z, w); for a unit quaternion, its inverse. */
 ROT_API void rot_quat_conj(const rot_quat *q, rot_quat *out);
 
-/* Inverse out = q^* / |q|^2 (exact for any non-zero q; no overflow or
- * underflow for |q| in [1e-150, 1e150], normalised first outside it).
- * Errors: ROT_EINVAL for NULL, ROT_EDOM if q is zero or not finite. */
+/* Inverse out = q^* / |q|^2 for any non-zero finite q, to a few ulps and
+ * without intermediate overflow or underflow (q is rescaled by a power of
+ * two outside |q| in [1e-150, 1e150]).
+ * Errors: ROT_EINVAL for NULL, ROT_EDOM if q is zero or not finite,
+ * ROT_ERANGE if |q| < 1/DBL_MAX (about 5.6e-309), where q^-1 overflows. */
 ROT_API rot_status rot_quat_inverse(const rot_quat *q, rot_quat *out);
 
 /* Four-dimensional dot product a.b (cosine of half the relative angle for
@@ -171,8 +173,8 @@ ROT_API void rot_quat_from_rotvec(const rot_vec3 *v, rot_quat *out);
  * [0, pi], direction sign(w) vec q. Works for any non-zero finite q (unit or
  * not, at any scale); q and -q give the same phi except at exactly pi, where
  * both phi and -phi are correct and the result follows the sign of vec q.
- * The identity (and a zero or non-finite q, which is not a rotation) give
- * phi = 0 for the identity and a non-finite phi for non-finite q. */
+ * The identity gives phi = 0 exactly. A zero q (not a rotation) also gives
+ * phi = 0; a non-finite q gives a non-finite phi. */
 ROT_API void rot_quat_to_rotvec(const rot_quat *q, rot_vec3 *out);
 
 /* The rotation by angle (radians, any finite value) about axis (any
@@ -339,7 +341,538 @@ ROT_API rot_status rot_quat_to_euler(const rot_quat *q, rot_euler_seq seq,
 
 /* ==== SECTION: interpolation and curves (src/slerp.c, src/curve.c) ==== */
 
+/* ---- SLERP ------------------------------------------------------------ */
+
+/* Spherical linear interpolation (Shoemake 1985):
+ *   SLERP(a, b, t) = a (a^-1 b)^t = a exp(t log(a^* b)),
+ * along the SHORTEST path: b is replaced by -b when a.b < 0 (q and -q are
+ * the same rotation). t is any finite real: t outside [0, 1] extrapolates
+ * on the same geodesic at the same angular rate.
+ * Computed as w_a a + w_b b with Omega = 2 atan2(|b - a|, |b + a|) (half the
+ * rotation angle between a and b, in [0, pi/2]) and the weights as sinc
+ * ratios w_a = (1-t) sinc((1-t) Omega) / sinc(Omega),
+ * w_b = t sinc(t Omega) / sinc(Omega): no switch to lerp/nlerp for close
+ * inputs, so the result is accurate to a few ulps for every angle, and the
+ * angular velocity is constant in t.
+ * Edges: t = 0 gives a, t = 1 gives b or -b (bit-exact for unit inputs);
+ * a = b gives a for every t; at exactly 180 degrees (a.b == 0 exactly) both
+ * directions are equally short and the tie is broken by NOT flipping b (the
+ * path goes from a towards +b). Inputs are normalised first (an input with
+ * | |q|^2 - 1 | <= 8 eps is used as given, so unit inputs keep exact
+ * endpoints); the output is unit to a few ulps. A zero or non-finite input,
+ * or a non-finite t, gives a NaN output. out may alias a or b. */
+ROT_API void rot_slerp(const rot_quat *a, const rot_quat *b, double t, rot_quat *out);
+
+/* As rot_slerp but WITHOUT the shortest-path flip: interpolates along the
+ * great arc from a to b as given (the rotation path is longer than pi when
+ * a.b < 0), for callers who manage their own signs. Omega is in [0, pi].
+ * At exactly antipodal inputs (b == -a, the same rotation reached by a full
+ * turn) the arc is not unique; the tie-break turns about the x axis of the
+ * body (out = a exp(t * 2 pi e_x)), finite and unit. */
+ROT_API void rot_slerp_no_flip(const rot_quat *a, const rot_quat *b, double t,
+                               rot_quat *out);
+
+/* Matrix form: out = R1 exp(t log(R1^T R2)), shortest path, any finite t;
+ * computed through the quaternions of R1, R2 (Shepperd, w >= 0) and
+ * rot_slerp, so at an angle of exactly pi the tie-break is rot_slerp's on
+ * those quaternions. out may alias r1 or r2.
+ * Errors: ROT_EINVAL for NULL; ROT_EDOM if t is not finite or a matrix is
+ * not a rotation within ROT_MAT3_TOLERANCE (see rot_quat_from_mat3). */
+ROT_API rot_status rot_slerp_mat3(const rot_mat3 *r1, const rot_mat3 *r2, double t,
+                                  rot_mat3 *out);
+
+/* Batch form: out[i] = rot_slerp(&a[i], &b[i], t[i]) for i < n. out may
+ * alias a or b (element by element). n = 0 is a no-op (NULLs allowed).
+ * Errors: ROT_EINVAL for a NULL array with n > 0, or an n whose byte count
+ * overflows size_t (nothing is read or written then). Non-finite values are
+ * not an error: they give NaN elements as in rot_slerp. */
+ROT_API rot_status rot_slerp_n(const rot_quat *a, const rot_quat *b, const double *t,
+                               size_t n, rot_quat *out);
+
+/* ---- Curves through key rotations ----------------------------------------
+ *
+ * A curve passes through keys q_0 .. q_{n-1} at strictly increasing times
+ * t_0 < ... < t_{n-1}. Segment i (1 <= i <= n-1) covers [t_{i-1}, t_i] with
+ * local parameter tau = (t - t_{i-1}) / h_i, h_i = t_i - t_{i-1}. The curve
+ * is evaluated together with its body angular velocity omega (dR/dt =
+ * R [omega]x, rad per time unit) and its derivative alpha = d omega / dt.
+ * Keys may come with any signs: q and -q are the same key (keys are sign
+ * aligned internally so that consecutive ones have a non-negative dot
+ * product; returned quaternions are continuous in t, and equal each key up
+ * to sign). phi_i = log(q_{i-1}^* q_i) (rotation vector, |phi_i| <= pi) is
+ * the step of segment i.
+ * Memory: at most 112 bytes per key plus a fixed header of < 128 bytes. */
+
+typedef struct rot_curve rot_curve;
+
+typedef enum rot_curve_kind {  /* values 0..4 in this order */
+    ROT_CURVE_SLERP,            /* piecewise slerp: C0 */
+    ROT_CURVE_BEZIER,           /* Shoemake 1985 cubic Bezier, De Casteljau with slerp, C1 control points */
+    ROT_CURVE_SQUAD,            /* Shoemake 1987 squad, C1 */
+    ROT_CURVE_SPLINE,           /* Park-Ravani cubic, globally solved natural C2 spline (default choice) */
+    ROT_CURVE_SPLINE_RECURSIVE  /* Park-Ravani's own recursion, b0 = c0 = 0 */
+} rot_curve_kind;
+
+/* End conditions (rot_curve_options.end).
+ *   NATURAL  SPLINE: alpha = 0 at t_0 and t_{n-1} (the default).
+ *            BEZIER/SQUAD: end tangents omega_0 = (3 phi_1/h_1 - omega_1)/2
+ *            and omega_{n-1} = (3 phi_{n-1}/h_{n-1} - omega_{n-2})/2 (the
+ *            Euclidean natural-end rule for a cubic Hermite segment).
+ *   CLAMPED  omega(t_0) = omega_start and omega(t_{n-1}) = omega_end (body
+ *            rates); SPLINE, BEZIER and SQUAD.
+ *   PERIODIC closed loop: keys[n-1] must be the same rotation as keys[0]
+ *            (within ROT_CURVE_PERIODIC_TOLERANCE rad, else ROT_EDOM) and
+ *            n >= 3 (else ROT_EINVAL); omega (and for SPLINE alpha) match
+ *            at t_0 and t_{n-1}, tangents wrap around.
+ * SLERP and SPLINE_RECURSIVE ignore the end condition (SPLINE_RECURSIVE
+ * always starts at rest: b_0 = c_0 = 0, as in the paper). */
+typedef enum rot_curve_end {
+    ROT_CURVE_END_NATURAL = 0,
+    ROT_CURVE_END_CLAMPED = 1,
+    ROT_CURVE_END_PERIODIC = 2
+} rot_curve_end;
+
+#define ROT_CURVE_PERIODIC_TOLERANCE 1e-9
+
+/* Tangent rule of BEZIER and SQUAD at interior keys (body rate omega_k).
+ *   CATMULL_ROM  the non-uniform Catmull-Rom tangent (default)
+ *                omega_k = (h_{k+1} phi_k / h_k + h_k phi_{k+1} / h_{k+1})
+ *                          / (h_k + h_{k+1}),
+ *                used with time-corrected control points on both sides, so
+ *                the curves are C1 in t for any knot spacing.
+ *   SHOEMAKE     Shoemake's original uniform rules, which ignore the
+ *                times: tangent (phi_k + phi_{k+1})/2 per segment in tau
+ *                units (for squad this is exactly Shoemake's s_k = q_k exp(
+ *                -(log(q_k^-1 q_{k+1}) + log(q_k^-1 q_{k-1}))/4); for Bezier
+ *                it is the rotation-vector form of his bisect(double(q_{k-1},
+ *                q_k), q_{k+1}) construction with the control points at one
+ *                third). C1 in t only for uniform knot spacing (kept for
+ *                compatibility with other libraries). */
+typedef enum rot_curve_tangent {
+    ROT_CURVE_TANGENT_CATMULL_ROM = 0,
+    ROT_CURVE_TANGENT_SHOEMAKE = 1
+} rot_curve_tangent;
+
+/* Evaluation outside [t_0, t_{n-1}].
+ *   CLAMP   (default) the end key is held: q = q_0 for t < t_0, q_{n-1} for
+ *           t > t_{n-1}, and omega = alpha = 0 there.
+ *   EXTEND  the end segment's formula is continued (tau < 0 or > 1): the
+ *           SLERP kind keeps its constant rate, the cubic kinds their
+ *           polynomial, so the curve is as smooth as inside at t_0, t_{n-1}.
+ *           Up to ROT_CURVE_EXTEND_MAX end-segment lengths beyond the
+ *           domain; further out evaluation returns ROT_ERANGE (a cubic
+ *           continued that far is meaningless and would overflow).
+ *   ERROR   rot_curve_eval returns ROT_EDOM (outputs untouched).
+ * A curve of one key is constant (q_0, omega = alpha = 0) under CLAMP and
+ * EXTEND; under ERROR every t other than t_0 is refused. */
+typedef enum rot_curve_extrapolate {
+    ROT_CURVE_EXTRAPOLATE_CLAMP = 0,
+    ROT_CURVE_EXTRAPOLATE_EXTEND = 1,
+    ROT_CURVE_EXTRAPOLATE_ERROR = 2
+} rot_curve_extrapolate;
+
+#define ROT_CURVE_EXTEND_MAX 1e6
+
+/* Smallest accepted knot spacing h_i (absolute, in time units): below it
+ * 1/h^2 (in the accelerations) approaches overflow, so such times are
+ * refused with ROT_ERANGE. */
+#define ROT_CURVE_MIN_SPACING 1e-150
+
+#define ROT_CURVE_OPTIONS_VERSION 1
+
+typedef struct rot_curve_options {
+    int version;                       /* ROT_CURVE_OPTIONS_VERSION (set by init) */
+    rot_curve_end end;                 /* ROT_CURVE_END_NATURAL */
+    rot_vec3 omega_start, omega_end;   /* for CLAMPED; zero */
+    rot_curve_tangent tangent;         /* ROT_CURVE_TANGENT_CATMULL_ROM */
+    rot_curve_extrapolate extrapolate; /* ROT_CURVE_EXTRAPOLATE_CLAMP */
+} rot_curve_options;
+
+/* Fill *opt with the defaults above (no-op for NULL). */
+ROT_API void rot_curve_options_init(rot_curve_options *opt);
+
+/* SPLINE_RECURSIVE refuses (ROT_ERANGE) when a segment's coefficients grow
+ * past this bound: max(|a_i|, |b_i|, |c_i|) > ROT_CURVE_RECURSIVE_GROWTH *
+ * max_j |phi_j| (coefficients in the segment parameter tau, so they compare
+ * with the steps). Errors of the recursion grow about 2 + sqrt(3) = 3.73
+ * times per knot, so this allows roughly five to eight keys. */
+#define ROT_CURVE_RECURSIVE_GROWTH 1e3
+
+/* Build a curve of the given kind through n keys at the given times, with
+ * the default options (rot_curve_create_ex with opt = NULL).
+ *   SLERP             R(t) = R_{i-1} exp(tau [phi_i]x): C0, omega constant on
+ *                     each segment, alpha = 0.
+ *   BEZIER            Shoemake (1985) cubic Bezier through De Casteljau's
+ *                     construction with slerp on control points q_{i-1},
+ *                     q_{i-1} exp(h_i omega_{i-1}/3), q_i exp(-h_i omega_i/3),
+ *                     q_i (tangents omega_k: rot_curve_tangent): C1.
+ *   SQUAD             Shoemake (1987): slerp(slerp(q_{i-1}, q_i, tau),
+ *                     slerp(s_{i-1}^+, s_i^-, tau), 2 tau (1 - tau)) with
+ *                     s_k^+ = q_k exp((h_{k+1} omega_k - phi_{k+1})/2),
+ *                     s_k^- = q_k exp((phi_k - h_k omega_k)/2) (equal for
+ *                     uniform knots, giving Shoemake's s_k): C1.
+ *   SPLINE            Park and Ravani (1997): R(t) = R_{i-1} exp([a_i tau^3 +
+ *                     b_i tau^2 + c_i tau]x), the coefficients from the knot
+ *                     rates omega_k solving the whole C2 boundary-value
+ *                     problem (continuity of omega and alpha through the right
+ *                     Jacobian and its derivative) by Newton's method with a
+ *                     3x3 block-tridiagonal (Thomas) solve per step, from the
+ *                     linearised solution, to machine precision. C2. Keys on
+ *                     one fixed axis give exactly the scalar cubic spline of
+ *                     the angle.
+ *   SPLINE_RECURSIVE  Park and Ravani's forward recursion (b_1 = c_1 = 0 on
+ *                     the first segment, then c_{i+1}, b_{i+1} from omega and
+ *                     alpha at the end of segment i, a = phi - b - c): C2 but
+ *                     unstable (see ROT_CURVE_RECURSIVE_GROWTH); for a few
+ *                     keys only, to reproduce the paper.
+ * n = 1 gives a constant curve. times and keys are copied.
+ * Keys need not be unit (any non-zero finite scale; they are normalised).
+ * Errors: ROT_EINVAL for NULL pointers, n = 0, an n whose storage overflows
+ * size_t (checked before the arrays are read), a bad kind or options (bad
+ * version or enum, PERIODIC with n < 3); ROT_EDOM for non-finite or not
+ * strictly increasing times (-0.0 and 0.0 are equal), a spacing that
+ * overflows, a zero or non-finite key, non-finite clamped rates, or
+ * PERIODIC keys that do not close; ROT_ERANGE for a spacing below
+ * ROT_CURVE_MIN_SPACING, for rates or coefficients that overflow (a step
+ * over a spacing too small to represent its rate), and (SPLINE_RECURSIVE)
+ * for growth past ROT_CURVE_RECURSIVE_GROWTH; ROT_ENOCONV if Newton's
+ * method does not converge (SPLINE; not observed in tests with steps up to
+ * 0.999 pi and spacing ratios of 1000, which need the homotopy fallback of
+ * the solver); ROT_ENOMEM. *out is written only on success. */
+ROT_API rot_status rot_curve_create(rot_curve_kind kind, const double *times,
+                                    const rot_quat *keys, size_t n, rot_curve **out);
+
+/* As rot_curve_create, with options (NULL = defaults). */
+ROT_API rot_status rot_curve_create_ex(rot_curve_kind kind, const double *times,
+                                       const rot_quat *keys, size_t n,
+                                       const rot_curve_options *opt, rot_curve **out);
+
+/* Evaluate at time t: the rotation q (unit), and if not NULL the body
+ * angular velocity omega and acceleration alpha (per time unit). At a knot
+ * the segment to the right is used (the last knot belongs to the last
+ * segment); the kinds are continuous there as stated. Outside
+ * [t_0, t_{n-1}]: see rot_curve_extrapolate. Does not allocate.
+ * Errors: ROT_EINVAL for a NULL curve or q; ROT_EDOM for a non-finite t, or
+ * t outside the domain under ROT_CURVE_EXTRAPOLATE_ERROR; ROT_ERANGE for t
+ * beyond ROT_CURVE_EXTEND_MAX end-segment lengths under EXTEND. Outputs are
+ * written only on success. */
+ROT_API rot_status rot_curve_eval(const rot_curve *curve, double t, rot_quat *q,
+                                  rot_vec3 *omega, rot_vec3 *alpha);
+
+/* Evaluate at n times t[0..n-1] into q[0..n-1] (and omega[], alpha[] when
+ * not NULL). Increasing runs of times walk the segments (no search per
+ * sample); a time before its predecessor restarts with a binary search. Does
+ * not allocate. n = 0 is a no-op.
+ * Errors: ROT_EINVAL for NULL curve, t or q with n > 0, or an n whose byte
+ * count overflows size_t; ROT_EDOM / ROT_ERANGE for a t[i] that
+ * rot_curve_eval would refuse: all times are checked first and nothing is
+ * written on error. */
+ROT_API rot_status rot_curve_eval_n(const rot_curve *curve, const double *t, size_t n,
+                                    rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha);
+
+/* Release a curve. NULL is a no-op. */
+ROT_API void rot_curve_free(rot_curve *curve); /* NULL is a no-op */
+
+/* The kind, the number of keys, and the time domain [t_0, t_{n-1}] of a
+ * curve (t0, t1 may be NULL). Return 0 / do nothing for a NULL curve. */
+ROT_API rot_curve_kind rot_curve_get_kind(const rot_curve *curve);
+ROT_API size_t rot_curve_key_count(const rot_curve *curve);
+ROT_API void rot_curve_domain(const rot_curve *curve, double *t0, double *t1);
+
+/* Bytes of memory the curve holds (header plus per-key storage); 0 for
+ * NULL. */
+ROT_API size_t rot_curve_memory(const rot_curve *curve);
+
 /* ==== SECTION: averaging and smoothing (src/mean.c, src/smooth.c) ==== */
+
+/* ---- Averaging ----------------------------------------------------------
+ *
+ * Common rules of rot_mean / rot_mean_ex:
+ *   - q[0..n-1] are rotations; each is normalised before use (so the
+ *     4-decimal quaternions of recorded data are fine), q and -q are the
+ *     same sample. A zero or non-finite q[k] is refused (ROT_EDOM), even
+ *     when its weight is 0.
+ *   - weights NULL means equal weights. Otherwise every weight must be
+ *     finite and >= 0 and at least one > 0 (else ROT_EDOM); only the ratios
+ *     matter (the weights are divided by their sum). A sample of weight 0
+ *     takes no part in the mean or in the degeneracy rules below.
+ *   - n = 0, a NULL q or out, or a bad method: ROT_EINVAL.
+ *   - One sample (or one sample of non-zero weight) returns that sample,
+ *     normalised, for every method (with w >= 0).
+ *   - The result does not depend on the order of the samples (up to the
+ *     rounding of the sums, a few ulps) nor on the sign of any q[k].
+ *   - The result is written with w >= 0. On error out is untouched, except
+ *     ROT_ENOCONV (see rot_mean_ex).
+ *
+ * Degenerate input. Where the method's answer is not unique the functions
+ * return ROT_EDEGENERATE instead of an arbitrary rotation. The rule for each
+ * method, with tol = ROT_MEAN_DEGENERATE_TOL:
+ *   QUAT    Markley's matrix M = sum w_k q_k q_k^T (eigenvalues l1 >= l2 >=
+ *           ...) has l1 - l2 <= tol * l1 (the eigenvector is not unique:
+ *           e.g. {I, Rx(pi)}, three rotations 120 degrees apart about one
+ *           axis), or a sample's sign is ambiguous, |q_k . e| <= tol with e
+ *           the top eigenvector (a sample a half turn from the mean), or the
+ *           aligned sum vanishes. (Only evaluated when the one-pass test
+ *           below does not already prove the alignment unique.)
+ *   SVD     with S = sum w_k R(q_k) = U diag(s1, s2, s3) V^T and
+ *           d = det(U) det(V): s2 + d s3 <= tol * s1 (the Procrustes
+ *           maximiser of tr(R^T S) is not unique; e.g. {I, Rx(pi)} gives
+ *           S = diag(2, 0, 0)).
+ *   KARCHER the QUAT start is degenerate (when no initial estimate is
+ *           given), or at the converged estimate some sample lies at a
+ *           geodesic distance >= pi/2 - tol: uniqueness of the geodesic L2
+ *           mean is only guaranteed for data inside a ball of radius pi/2
+ *           (Afsari 2011; Hartley, Trumpf, Dai, Li 2013, Sec. 5), and
+ *           outside it two rotations pi apart or three 120 degrees apart
+ *           have several minimisers.
+ *   MEDIAN  the start (Markley's eigenvector) is degenerate as for QUAT; or
+ *           the samples within pi/2 - tol of the estimate carry at most half
+ *           of the total weight; or the estimate is not a sample and the
+ *           cost is flat along some direction (the data lie on one geodesic
+ *           through it with balanced weights, e.g. two samples of equal
+ *           weight: every point between them is a median). The L1 median may
+ *           have up to half of the weight anywhere else (outliers), which is
+ *           what it is for.
+ */
+
+/* Values 0..2 are fixed (the same order as rot_smooth_method). */
+typedef enum rot_mean_method {
+    ROT_MEAN_KARCHER = 0, /* geodesic L2 (maximum-likelihood, Karcher/Frechet)
+                             mean: argmin_R sum w_k d_geo(R, R_k)^2 */
+    ROT_MEAN_QUAT = 1,    /* sign-aligned weighted quaternion average,
+                             renormalised (signs from Markley's eigenvector
+                             where a one-pass test cannot prove them) */
+    ROT_MEAN_SVD = 2,     /* weighted sum of rotation matrices projected to
+                             SO(3) by SVD (the chordal L2 mean) */
+    ROT_MEAN_MEDIAN = 3   /* geodesic L1 median: argmin_R sum w_k d_geo(R, R_k),
+                             Weiszfeld iteration on SO(3) */
+} rot_mean_method;
+
+/* Tolerance of the degeneracy rules above (dimensionless for QUAT and SVD,
+ * radians for KARCHER and MEDIAN). */
+#define ROT_MEAN_DEGENERATE_TOL 1e-9
+
+/* Options of rot_mean_ex; fill with rot_mean_options_init, then change. */
+typedef struct rot_mean_options {
+    size_t size;            /* sizeof(rot_mean_options), set by _init */
+    double tolerance;       /* radians, > 0: stop when the update step
+                               |delta| <= tolerance (default 1e-14) */
+    int max_iterations;     /* >= 1: cap on the iterations of KARCHER and
+                               MEDIAN (default 1000) */
+    const rot_quat *initial;/* start of KARCHER / MEDIAN (normalised; any
+                               sign), or NULL for the default start: the QUAT
+                               mean for KARCHER, Markley's eigenvector for
+                               MEDIAN (default NULL) */
+} rot_mean_options;
+
+/* What an iterative mean did. */
+typedef struct rot_mean_info {
+    int iterations;     /* update steps taken (0 for QUAT and SVD) */
+    double final_step;  /* radians: |delta| of the last step (0 for QUAT and
+                           SVD, and when MEDIAN stopped exactly on a sample) */
+} rot_mean_info;
+
+/* Default options: tolerance 1e-14 rad, max_iterations 1000, initial NULL.
+ * A NULL opt is ignored. */
+ROT_API void rot_mean_options_init(rot_mean_options *opt);
+
+/* The weighted mean of n rotations by `method`, with the default options.
+ * Same as rot_mean_ex(method, q, weights, n, NULL, out, NULL); see the
+ * common rules above and rot_mean_ex for the methods. */
+ROT_API rot_status rot_mean(rot_mean_method method, const rot_quat *q,
+                            const double *weights, size_t n, rot_quat *out);
+
+/* The weighted mean of n rotations. opt may be NULL (defaults); info may be
+ * NULL.
+ *
+ * QUAT: out = normalise(sum w_k s_k q_k) with s_k = sign(q_k . e), e the
+ *   unit quaternion maximising sum w_k (q_k . e)^2 (Markley, Cheng,
+ *   Crassidis, Oshman 2007, eq. 13). Gramkow (2001) shows this is a
+ *   second-order approximation of the Karcher mean. Fast path: when every
+ *   sample lies within a rotation of pi/2 of the first sample of non-zero
+ *   weight r (|q_k . r| > cos(pi/4)), the data are pairwise less than pi
+ *   apart and the signs sign(q_k . r) are those of e (Perron-Frobenius), so
+ *   one pass suffices; otherwise M is accumulated in a second pass, its
+ *   eigenvector found by Jacobi rotations, and a third pass sums.
+ * SVD: S = sum w_k R(q_k); out = U diag(1, 1, det(U)det(V)) V^T (the
+ *   nearest rotation to S; the chordal L2 mean: it maximises
+ *   sum w_k tr(R^T R_k) and is the same rotation as Markley's eigenvector e).
+ * KARCHER: Riemannian gradient iteration (Manton 2004; Hartley et al. 2013,
+ *   Alg. 1) m <- m Exp(delta), delta = sum w_k Log(m^* q_k) / sum w_k,
+ *   from opt->initial or the QUAT mean. Stopping rule (KARCHER and
+ *   MEDIAN): with rho = |delta| / |delta_prev| the observed contraction,
+ *   converged when |delta| <= tolerance and the distance still to go,
+ *   about |delta| rho / (1 - rho), is <= tolerance too; also when |delta|
+ *   <= 1e-12 no longer decreases (the rounding floor of the sums, reached
+ *   only for very large n).
+ * MEDIAN: Weiszfeld iteration on SO(3) (Hartley, Aftab, Trumpf 2011, Alg. 1)
+ *   delta = sum (w_k/t_k) v_k / sum (w_k/t_k), v_k = Log(m^* q_k),
+ *   t_k = |v_k|, from opt->initial or Markley's eigenvector. Where the
+ *   estimate sits on samples (t_k <= 1e-15) those samples are left out of
+ *   the sums and the step is the modified one of Vardi and Zhang (2000):
+ *   if |r| <= W with r = sum_{others} w_k v_k / t_k and W their weight, the
+ *   sample is the median and is returned exactly (normalised input);
+ *   otherwise delta is scaled by (1 - W/|r|). When the estimate comes
+ *   within max(1e-6 rad, 2 |delta|) of a sample it is moved onto that
+ *   sample to test this (not twice in a row, at most 16 times per call), so
+ *   a median that is a data point is found exactly and quickly (plain
+ *   Weiszfeld approaches it only sublinearly).
+ *
+ * Errors: ROT_EINVAL (NULL q or out, n = 0, bad method, opt->size not
+ * sizeof(rot_mean_options), tolerance not > 0 or not finite,
+ * max_iterations < 1); ROT_EDOM (bad weights or samples, non-unit-able
+ * opt->initial); ROT_EDEGENERATE (see the rules above; out untouched);
+ * ROT_ENOCONV: max_iterations steps did not reach the tolerance; the last
+ * estimate (the best one available) IS written to out and info is filled.
+ * info is filled on success, ROT_ENOCONV and ROT_EDEGENERATE of the
+ * iterative methods, and left untouched on argument errors. */
+ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
+                               const double *weights, size_t n,
+                               const rot_mean_options *opt, rot_quat *out,
+                               rot_mean_info *info);
+
+/* ---- Windowed smoothing -------------------------------------------------
+ *
+ * out[k] is the `method` mean of the window in[k - h .. k + h], h = width/2,
+ * with kernel weights weights[0 .. width-1] (weights[h] on in[k]):
+ *   out[k] = mean_j { in[k + j - h] : weight weights[j] }.
+ * Near the ends the window is truncated to the samples that exist and the
+ * weights of the remaining samples are renormalised (divided by their sum):
+ * out[0] uses in[0 .. h] with weights[h .. 2h]. A width larger than n is
+ * fine (every window is truncated). The output has n samples.
+ *
+ * QUAT: each sample of the window is aligned to the window's centre sample
+ *   in[k] (sign of the dot product; not chained to its neighbour), the
+ *   aligned quaternions are convolved with the weights and renormalised.
+ * SVD: the rotation matrices are convolved and projected:
+ *   out[k] = U diag(1, 1, det(U) det(V)) V^T of the weighted sum.
+ * KARCHER: the geodesic L2 mean of the window (rot_mean_ex ROT_MEAN_KARCHER
+ *   with opt's tolerance and iteration cap, started from the window's QUAT
+ *   mean).
+ *
+ * Window rule: a window spans too much rotation for a chordal mean when a
+ * sample of non-zero weight lies at a geodesic distance >= pi/2 - tol
+ * (tol = ROT_MEAN_DEGENERATE_TOL) from the window's result, or the method's
+ * own degeneracy rule (see rot_mean) fires. Then ROT_EDEGENERATE is
+ * returned and info->index names the output sample k of that window (a box
+ * of 21 over a spin of 0.3 rad per sample fails at k = 1: the truncated
+ * window of k = 0 spans 3 rad, its ends 1.5 rad from its mean, that of
+ * k = 1 spans 3.3 rad; full windows span 6 rad). Within the rule
+ * every sample is less than pi/2 from the result, so the QUAT alignment is
+ * unambiguous and out[k] equals rot_mean of the window.
+ *
+ * Cost: O(n width) (times the iteration count for KARCHER), no allocation.
+ */
+
+/* Values 0..2 in this order (same as the first three of rot_mean_method). */
+typedef enum rot_smooth_method {
+    ROT_SMOOTH_QUAT = 0,
+    ROT_SMOOTH_SVD = 1,
+    ROT_SMOOTH_KARCHER = 2
+} rot_smooth_method;
+
+/* Options of rot_smooth_ex / rot_smoother_create (KARCHER only so far). */
+typedef struct rot_smooth_options {
+    size_t size;          /* sizeof(rot_smooth_options), set by _init */
+    double tolerance;     /* radians, > 0, KARCHER step tolerance (1e-14) */
+    int max_iterations;   /* >= 1, KARCHER iteration cap per window (1000) */
+} rot_smooth_options;
+
+/* Where and why a smoothing call failed. */
+typedef struct rot_smooth_info {
+    size_t index;         /* on ROT_EDEGENERATE / ROT_ENOCONV / per-window
+                             ROT_EDOM: the output sample whose window failed;
+                             n on success */
+    int max_iterations;   /* KARCHER: the most iterations a window needed
+                             (0 for QUAT and SVD) */
+} rot_smooth_info;
+
+/* Defaults: tolerance 1e-14, max_iterations 1000. A NULL opt is ignored. */
+ROT_API void rot_smooth_options_init(rot_smooth_options *opt);
+
+/* Smooth n rotations with a sliding window (see the rules above), default
+ * options. Same as rot_smooth_ex(method, in, n, weights, width, NULL, out,
+ * NULL). */
+ROT_API rot_status rot_smooth(rot_smooth_method method, const rot_quat *in, size_t n,
+                              const double *weights, size_t width, rot_quat *out);
+
+/* Smooth n rotations. weights: width kernel weights (NULL: a box), finite,
+ * >= 0, not all zero; width odd and >= 1. in must not be zero or
+ * non-finite anywhere. out must not overlap in (checked). opt, info may be
+ * NULL.
+ * Errors, with nothing written: ROT_EINVAL (NULL in or out, n = 0, width
+ * even or 0, bad method, overlapping in/out, bad opt); ROT_EDOM (bad
+ * weights, a zero or non-finite sample).
+ * Errors found at a window, with out[0 .. info->index - 1] written and the
+ * rest untouched: ROT_EDOM (the truncated kernel has zero weight at that
+ * window, e.g. weights {1, 0, 0} at k = 0), ROT_EDEGENERATE (window rule),
+ * ROT_ENOCONV (KARCHER did not converge; out[index] is NOT written). */
+ROT_API rot_status rot_smooth_ex(rot_smooth_method method, const rot_quat *in, size_t n,
+                                 const double *weights, size_t width,
+                                 const rot_smooth_options *opt, rot_quat *out,
+                                 rot_smooth_info *info);
+
+/* Kernel helpers: fill weights[0 .. width-1] (width odd >= 1), normalised to
+ * sum 1, symmetric about weights[width/2].
+ *   box:      all 1/width.
+ *   binomial: C(width-1, j) / 2^(width-1) (the (width-1)-fold convolution of
+ *             {1/2, 1/2}; variance (width-1)/4 samples^2), computed outward
+ *             from the centre so no width overflows (far tails may
+ *             underflow to 0).
+ *   gaussian: exp(-(j - h)^2 / (2 sigma^2)) / sum, sigma in samples, finite
+ *             and > 0.
+ * Errors: ROT_EINVAL (NULL, width even or 0); ROT_EDOM (bad sigma). */
+ROT_API rot_status rot_smooth_kernel_box(size_t width, double *weights);
+ROT_API rot_status rot_smooth_kernel_binomial(size_t width, double *weights);
+ROT_API rot_status rot_smooth_kernel_gaussian(size_t width, double sigma, double *weights);
+
+/* ---- Streaming smoother -------------------------------------------------
+ * A sliding-window smoother for real-time use: push samples one at a time;
+ * the output for sample j comes out when sample j + h has been pushed
+ * (fixed lag h = width/2 samples); rot_smoother_flush emits the last
+ * min(h, pushed) outputs. The outputs are bit-for-bit those of rot_smooth_ex
+ * on the whole sequence (same method, kernel, options). O(width) memory,
+ * allocated once in _create; push and flush never allocate. */
+typedef struct rot_smoother rot_smoother;
+
+/* Create a smoother. weights: width kernel weights copied (NULL: a box);
+ * width odd >= 1; opt may be NULL.
+ * Errors: ROT_EINVAL (NULL out, bad width, method or opt), ROT_EDOM (bad
+ * weights), ROT_ENOMEM. *out is set only on success. */
+ROT_API rot_status rot_smoother_create(rot_smooth_method method, const double *weights,
+                                       size_t width, const rot_smooth_options *opt,
+                                       rot_smoother **out);
+
+/* Free a smoother (NULL is fine). */
+ROT_API void rot_smoother_free(rot_smoother *s);
+
+/* Push the next sample q. If an output became ready (from the (h+1)-th push
+ * on) it is written to *out and *n_out = 1, else *n_out = 0. Outputs come
+ * in order: the j-th output written since create/flush is sample j.
+ * info (may be NULL) gets index = the output sample concerned on a window
+ * error.
+ * Errors: ROT_EINVAL (NULL s, q, out or n_out); ROT_EDOM (zero or
+ * non-finite q: the sample is NOT taken, nothing changes); window errors as
+ * rot_smooth_ex (ROT_EDOM zero-weight window, ROT_EDEGENERATE,
+ * ROT_ENOCONV): the sample IS taken, that output is skipped (*n_out = 0)
+ * and the next push continues with the following output. */
+ROT_API rot_status rot_smoother_push(rot_smoother *s, const rot_quat *q, rot_quat *out,
+                                     size_t *n_out, rot_smooth_info *info);
+
+/* End the sequence: write the remaining min(h, pushed) outputs to
+ * out[0 .. *n_out - 1] (room for width/2 quaternions needed) and reset the
+ * smoother for a new sequence. On a window error the outputs before the
+ * failing one are written, *n_out counts them, info->index names the
+ * failing sample, and the smoother is reset all the same.
+ * Errors: ROT_EINVAL (NULL s, n_out, or out when outputs are pending);
+ * window errors as rot_smoother_push. */
+ROT_API rot_status rot_smoother_flush(rot_smoother *s, rot_quat *out, size_t *n_out,
+                                      rot_smooth_info *info);
+
+/* Forget all pushed samples (start a new sequence without flushing). NULL
+ * is fine. */
+ROT_API void rot_smoother_reset(rot_smoother *s);
+
 
 /* ==== SECTION: SE(3) (src/se3.c, src/pose_curve.c) ==== */
 
@@ -422,6 +955,175 @@ ROT_API rot_status rot_se3_log(const rot_pose *p, rot_twist *out);
  * non-finite a or b. */
 ROT_API rot_status rot_pose_interpolate_screw(const rot_pose *a, const rot_pose *b,
                                               double s, rot_pose *out);
+
+/* ---- Pose curves ----------------------------------------------------------
+ *
+ * A pose curve passes through key poses T_0 .. T_{n-1} at strictly
+ * increasing times t_0 < ... < t_{n-1}, with the segment, knot and
+ * extrapolation conventions of rot_curve (segment i covers [t_i, t_{i+1}];
+ * at a knot the segment to the right is used; outside the domain the
+ * rotation options' extrapolate policy holds for the whole pose: CLAMP holds
+ * the end pose with zero velocities, EXTEND continues the end segment,
+ * ERROR refuses). Two modes, chosen by name, because they are different
+ * motions:
+ *
+ *   ROT_POSE_DECOUPLED (the default): the rotation follows a rot_curve of
+ *     the chosen kind through the key rotations, and the world position
+ *     p = t + R(q) c of a body point c (given in body coordinates; the
+ *     origin by default; set it to the centre of mass) follows its own
+ *     curve through the key positions:
+ *       SLERP             linear: p constant-velocity on each segment;
+ *       BEZIER, SQUAD     the C1 cubic Hermite spline with the rotation's
+ *                         tangent rule: non-uniform Catmull-Rom slopes
+ *                         m_k = (h_k s_{k-1} + h_{k-1} s_k) / (h_{k-1} + h_k)
+ *                         (h_k = t_{k+1} - t_k, s_k = (p_{k+1} - p_k)/h_k),
+ *                         or for ROT_CURVE_TANGENT_SHOEMAKE the uniform rule
+ *                         (p_{k+1} - p_{k-1})/2 per unit of the segment
+ *                         parameter; ends as the rotation's end condition
+ *                         (natural: m_0 = (3 s_0 - m_1)/2, clamped,
+ *                         periodic). (Shoemake's Bezier and squad in
+ *                         Euclidean space are exactly this cubic.)
+ *       SPLINE            the C2 cubic spline (de Boor 2001, eq. IV.10),
+ *                         natural (p'' = 0 at the ends), clamped or periodic
+ *                         as the rotation's end condition;
+ *       SPLINE_RECURSIVE  the natural C2 cubic spline (the translation
+ *                         analogue of Park-Ravani's recursion is unstable
+ *                         and is not used).
+ *     The pose is then (q, p - R(q) c). This is the motion of a free rigid
+ *     body: with no external force its centre of mass moves on a straight
+ *     line at constant speed while it rotates about it, and decoupled SLERP
+ *     interpolation with c = the centre of mass reproduces such a motion
+ *     exactly when the body rotates about a fixed axis at a constant rate.
+ *
+ *   ROT_POSE_SCREW: piecewise geodesic (screw) motion on SE(3), T(t) =
+ *     T_i exp(tau log(T_i^-1 T_{i+1})), tau = (t - t_i)/h_i (see
+ *     rot_pose_interpolate_screw): frame-invariant, C0 at the knots, only
+ *     with kind ROT_CURVE_SLERP. It moves every body point on a helix about
+ *     the segment's screw axis, so a free body's centre of mass does NOT
+ *     follow its straight line (unless it lies on the axis). The body point
+ *     and the end conditions are ignored (the motion does not depend on
+ *     them).
+ *
+ * Rates returned by the evaluators: omega is the body angular velocity of
+ * the rotation (dR/dt = R [omega]x, as rot_curve), velocity is dt/dt, the
+ * world-frame velocity of the pose's translation (the body origin). The
+ * velocity of the body point c is velocity + R(q) (omega x c). */
+
+typedef struct rot_pose_curve rot_pose_curve;
+
+typedef enum rot_pose_mode {
+    ROT_POSE_DECOUPLED = 0, /* rotation curve + body-point position curve */
+    ROT_POSE_SCREW = 1      /* piecewise SE(3) geodesic (SLERP kind only) */
+} rot_pose_mode;
+
+#define ROT_POSE_CURVE_OPTIONS_VERSION 1
+
+typedef struct rot_pose_curve_options {
+    int version;                 /* ROT_POSE_CURVE_OPTIONS_VERSION (init) */
+    rot_pose_mode mode;          /* ROT_POSE_DECOUPLED */
+    rot_vec3 body_point;         /* c in body coordinates (DECOUPLED): the
+                                    origin */
+    rot_curve_options rotation;  /* the rotation curve's options (end
+                                    condition, tangent rule, extrapolation),
+                                    also used by the translation:
+                                    rot_curve_options_init defaults */
+    rot_vec3 velocity_start,     /* for ROT_CURVE_END_CLAMPED: dt/dt of the */
+             velocity_end;       /* pose at t_0 and t_{n-1} (world frame;
+                                    rotation.omega_start/_end give omega);
+                                    zero */
+} rot_pose_curve_options;
+
+/* Fill *opt with the defaults above (no-op for NULL). */
+ROT_API void rot_pose_curve_options_init(rot_pose_curve_options *opt);
+
+/* Build a DECOUPLED pose curve of the given kind with default options
+ * (rot_pose_curve_create_ex with opt = NULL). */
+ROT_API rot_status rot_pose_curve_create(rot_curve_kind kind, const double *times,
+                                         const rot_pose *keys, size_t n,
+                                         rot_pose_curve **out);
+
+/* Build a pose curve through n key poses (copied; quaternions normalised,
+ * any sign) at the given times. n = 1 gives a constant curve. opt NULL =
+ * defaults.
+ * Errors: ROT_EINVAL for NULL pointers, n = 0, a bad kind, bad options (bad
+ * version or enum value, SCREW with a kind other than SLERP, PERIODIC with
+ * n < 3); ROT_EDOM for non-finite or not strictly increasing times, a zero
+ * or non-finite key quaternion, a non-finite translation, body point or
+ * clamped velocity, or PERIODIC keys whose rotations (see rot_curve) or
+ * body-point positions (|p_{n-1} - p_0| > ROT_CURVE_PERIODIC_TOLERANCE *
+ * max(1, max |p_k|)) do not close; and every error of rot_curve_create_ex
+ * (ROT_ERANGE for SPLINE_RECURSIVE growth, ROT_ENOCONV); ROT_ENOMEM. *out
+ * is written only on success. */
+ROT_API rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
+                                            const rot_pose *keys, size_t n,
+                                            const rot_pose_curve_options *opt,
+                                            rot_pose_curve **out);
+
+/* Evaluate at time t: the pose (unit quaternion, continuous in t), and if
+ * not NULL the translation velocity dt/dt and the body angular velocity
+ * omega (per time unit; see above). Does not allocate.
+ * Errors: ROT_EINVAL for a NULL curve or pose; ROT_EDOM for a non-finite t
+ * or, under ROT_CURVE_EXTRAPOLATE_ERROR, t outside [t_0, t_{n-1}]. Outputs
+ * are written only on success. */
+ROT_API rot_status rot_pose_curve_eval(const rot_pose_curve *curve, double t, rot_pose *pose,
+                                       rot_vec3 *velocity, rot_vec3 *omega);
+
+/* Evaluate at n times into pose[0..n-1] (and velocity[], omega[] when not
+ * NULL). Increasing runs of times walk the segments; no allocation. n = 0
+ * is a no-op.
+ * Errors: ROT_EINVAL for NULL curve, t or pose with n > 0; ROT_EDOM as
+ * rot_pose_curve_eval for any t[i]: all times are checked first and
+ * nothing is written on error. */
+ROT_API rot_status rot_pose_curve_eval_n(const rot_pose_curve *curve, const double *t,
+                                         size_t n, rot_pose *pose, rot_vec3 *velocity,
+                                         rot_vec3 *omega);
+
+/* Release a pose curve. NULL is a no-op. */
+ROT_API void rot_pose_curve_free(rot_pose_curve *curve);
+
+/* The mode, the number of keys and the domain [t_0, t_{n-1}] (t0, t1 may be
+ * NULL) of a curve; DECOUPLED / 0 / nothing for a NULL curve. */
+ROT_API rot_pose_mode rot_pose_curve_get_mode(const rot_pose_curve *curve);
+ROT_API size_t rot_pose_curve_key_count(const rot_pose_curve *curve);
+ROT_API void rot_pose_curve_domain(const rot_pose_curve *curve, double *t0, double *t1);
+
+/* ---- Pose smoothing and averaging (decoupled) ---------------------------- */
+
+/* Smooth n poses with a sliding window: the rotations by rot_smooth_ex
+ * (method, weights, width, opt: every rule of rot_smooth applies, including
+ * the truncated and renormalised windows at the ends), and the world
+ * positions p_k = t_k + R(q_k) c of the body point c (body coordinates;
+ * NULL = the origin) by the same kernel with the same truncation:
+ *   p'_k = sum_j w_j p_{k+j-h} / sum_j w_j (j over the samples that exist),
+ * then out[k] = (q'_k, p'_k - R(q'_k) c). out may alias in (the whole input
+ * is read before anything is written). Allocates O(n) working memory once.
+ * Errors (nothing written to out in every case): ROT_EINVAL (NULL in or
+ * out, n = 0, width even or 0, bad method or opt); ROT_EDOM (bad weights,
+ * a zero or non-finite quaternion, a non-finite translation or body point,
+ * a window whose truncated kernel has zero weight); ROT_EDEGENERATE and
+ * ROT_ENOCONV from the rotation smoother (info->index names the sample, as
+ * rot_smooth_ex); ROT_ENOMEM. info may be NULL. */
+ROT_API rot_status rot_pose_smooth(rot_smooth_method method, const rot_pose *in, size_t n,
+                                   const double *weights, size_t width,
+                                   const rot_vec3 *body_point,
+                                   const rot_smooth_options *opt, rot_pose *out,
+                                   rot_smooth_info *info);
+
+/* The weighted mean of n poses, decoupled: q' = rot_mean_ex(method, q_k,
+ * weights, opt) (every rule of rot_mean applies: weights NULL = equal,
+ * degeneracy, q vs -q) and the weighted mean of the body-point positions
+ * p' = sum w_k (t_k + R(q_k) c) / sum w_k; out = (q', p' - R(q') c). c is
+ * in body coordinates (NULL = the origin). Allocates n quaternions.
+ * Errors (out untouched): ROT_EINVAL (NULL poses or out, n = 0, bad method
+ * or opt); ROT_EDOM (bad weights, a zero or non-finite quaternion, a
+ * non-finite translation or body point); ROT_EDEGENERATE (the rotation mean
+ * is not unique); ROT_ENOMEM. ROT_ENOCONV (KARCHER / MEDIAN did not
+ * converge): out IS written with the last estimate, as rot_mean_ex. info
+ * may be NULL (see rot_mean_ex). */
+ROT_API rot_status rot_pose_mean(rot_mean_method method, const rot_pose *poses,
+                                 const double *weights, size_t n,
+                                 const rot_vec3 *body_point, const rot_mean_options *opt,
+                                 rot_pose *out, rot_mean_info *info);
 
 #ifdef __cplusplus
 }

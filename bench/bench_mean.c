@@ -1,0 +1,113 @@
+/* bench_mean.c -- rot_mean per rotation at n = 10^3 .. 10^7 (quick: 10^3,
+ * 10^4). Baseline: a plain sum of the four components over the same array
+ * (what reading the memory costs). KARCHER and MEDIAN are also reported
+ * per rotation per iteration (the iteration count from rot_mean_info).
+ * Targets of issue 4: QUAT <= 5 ns per rotation at 10^6; KARCHER <= 40 ns
+ * per rotation per iteration. */
+#include "bench.h"
+#include "rotkit.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+typedef struct mean_data {
+    rot_quat *q;
+    size_t n;
+    rot_mean_method method;
+    int iterations; /* of the last call */
+} mean_data;
+
+static void b_plain_sum(void *a, size_t it)
+{
+    mean_data *d = a;
+    for (size_t r = 0; r < it; r++) {
+        double sx = 0, sy = 0, sz = 0, sw = 0;
+        for (size_t k = 0; k < d->n; k++) {
+            sx += d->q[k].x;
+            sy += d->q[k].y;
+            sz += d->q[k].z;
+            sw += d->q[k].w;
+        }
+        bench_sink(sx + sy + sz + sw);
+    }
+}
+
+static void b_mean(void *a, size_t it)
+{
+    mean_data *d = a;
+    for (size_t r = 0; r < it; r++) {
+        rot_quat o = {0, 0, 0, 1};
+        rot_mean_info info = {0, 0.0};
+        if (rot_mean_ex(d->method, d->q, NULL, d->n, NULL, &o, &info) == ROT_OK)
+            bench_sink(o.w);
+        d->iterations = info.iterations;
+    }
+}
+
+void bench_mean(bench_ctx *ctx);
+void bench_mean(bench_ctx *ctx)
+{
+    size_t nmax = ctx->quick ? 10000 : 10000000;
+    rot_quat *q = malloc(nmax * sizeof *q);
+    if (!q)
+        return;
+    /* A cluster of 0.3 rad about a random centre, signs mixed (the data of
+     * an orientation estimate from many noisy measurements). */
+    uint64_t st = 7;
+    rot_vec3 cv = {1.0, -0.5, 0.3};
+    rot_quat c;
+    rot_quat_from_rotvec(&cv, &c);
+    for (size_t k = 0; k < nmax; k++) {
+        rot_vec3 v = {0.3 * (bench_uniform(&st) - 0.5), 0.3 * (bench_uniform(&st) - 0.5),
+                      0.3 * (bench_uniform(&st) - 0.5)};
+        rot_quat d;
+        rot_quat_from_rotvec(&v, &d);
+        rot_quat_mul(&c, &d, &q[k]);
+        if (bench_uniform(&st) < 0.5) {
+            q[k].x = -q[k].x;
+            q[k].y = -q[k].y;
+            q[k].z = -q[k].z;
+            q[k].w = -q[k].w;
+        }
+    }
+    const char *g = "mean";
+    static const struct { rot_mean_method m; const char *name; } methods[] = {
+        {ROT_MEAN_QUAT, "QUAT"}, {ROT_MEAN_SVD, "SVD"}, {ROT_MEAN_KARCHER, "KARCHER"},
+        {ROT_MEAN_MEDIAN, "MEDIAN"}};
+    for (size_t n = 1000; n <= nmax; n *= 10) {
+        mean_data d = {q, n, ROT_MEAN_QUAT, 0};
+        char name[96], base_name[64], note[160];
+        double base = bench_time(ctx, b_plain_sum, &d, (double)n);
+        snprintf(base_name, sizeof base_name, "plain sum n=%zu", n);
+        snprintf(name, sizeof name, "plain sum of x,y,z,w, n=%zu", n);
+        bench_report(g, name, base, NULL, 0, "baseline: per rotation, same array");
+        for (size_t mi = 0; mi < sizeof methods / sizeof methods[0]; mi++) {
+            /* MEDIAN at 10^7 would take long; its per-iteration cost is
+             * already clear from the smaller sizes. */
+            if (methods[mi].m == ROT_MEAN_MEDIAN && n > 1000000)
+                continue;
+            d.method = methods[mi].m;
+            double ns = bench_time(ctx, b_mean, &d, (double)n);
+            snprintf(name, sizeof name, "rot_mean %s n=%zu", methods[mi].name, n);
+            note[0] = 0;
+            if (d.method == ROT_MEAN_QUAT && n == 1000000)
+                snprintf(note, sizeof note, "target <= 5 ns: %.2f of target", ns / 5.0);
+            bench_report(g, name, ns, base_name, base, note[0] ? note : NULL);
+            if (d.method == ROT_MEAN_KARCHER || d.method == ROT_MEAN_MEDIAN) {
+                int it = d.iterations > 0 ? d.iterations : 1;
+                /* KARCHER's time includes the QUAT start (one more pass). */
+                double per = ns / (double)it;
+                snprintf(name, sizeof name, "rot_mean %s n=%zu per iteration", methods[mi].name,
+                         n);
+                if (d.method == ROT_MEAN_KARCHER)
+                    snprintf(note, sizeof note, "%d iterations; target <= 40 ns: %.2f of target",
+                             it, per / 40.0);
+                else
+                    snprintf(note, sizeof note, "%d iterations", it);
+                bench_report(g, name, per, base_name, base, note);
+            }
+        }
+    }
+    free(q);
+}

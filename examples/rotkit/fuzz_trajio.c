@@ -1,0 +1,78 @@
+/* fuzz_trajio.c -- libFuzzer harness for the trajectory readers and writers
+ * of the rotkit command (trajio.c). The first byte picks the format and the
+ * mode; the rest is the file. Every parsed sample must be finite with a
+ * unit quaternion and a strictly increasing time, and writing it in every
+ * output format (echoing and converting the timestamp text) must not fail.
+ *
+ * Build (clang), from the top of the repository:
+ *   clang -g -O1 -fsanitize=fuzzer,address,undefined -Iinclude
+ *     -Iexamples/rotkit examples/rotkit/fuzz_trajio.c examples/rotkit/trajio.c
+ *     src/[a-z]*.c -lm -o fuzz_trajio
+ * and run with -close_fd_mask=2 (the readers' messages go to stderr). Or
+ * hook it into tests/fuzz/ with ROTKIT_FUZZ_EXTRA_fuzz_trajio set to
+ * examples/rotkit/trajio.c. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "trajio.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    if (size < 1)
+        return 0;
+    traj_format fmt = (traj_format)(data[0] % 3);
+    int times_only = (data[0] / 3) % 2;
+    FILE *in = fmemopen((void *)(data + 1), size - 1 ? size - 1 : 1, "r");
+    FILE *out = fopen("/dev/null", "w");
+    if (!in || !out)
+        abort();
+    if (size == 1) { /* fmemopen needs a non-empty buffer: read nothing */
+        fclose(in);
+        in = fmemopen((void *)"", 1, "r");
+        if (!in)
+            abort();
+        fgetc(in);
+    }
+    traj_reader r;
+    memset(&r, 0, sizeof r);
+    r.f = in;
+    r.name = "<fuzz>";
+    r.prog = "fuzz";
+    r.fmt = fmt;
+    r.times_only = times_only;
+    traj_origin origin = {0};
+    traj_writer w[3];
+    for (int k = 0; k < 3; k++)
+        traj_writer_init(&w[k], out, fmt, (traj_format)k, k == 1, k == 2 ? 6 : 0, &origin);
+    traj_sample s;
+    double prev = -HUGE_VAL;
+    int got;
+    while ((got = traj_reader_next(&r, &s)) == 1) {
+        double t = traj_time_rel(&origin, fmt, &s);
+        if (!isfinite(t) || !isfinite(s.t_s))
+            abort();
+        if (!(t >= prev) && fmt != TRAJ_EUROC)
+            abort();
+        prev = t;
+        if (!times_only) {
+            double n2 = s.q.x * s.q.x + s.q.y * s.q.y + s.q.z * s.q.z + s.q.w * s.q.w;
+            if (!(fabs(n2 - 1.0) < 1e-12) || !isfinite(s.p.x + s.p.y + s.p.z))
+                abort();
+        }
+        rot_vec3 om = {1, 2, 3};
+        for (int k = 0; k < 3; k++) {
+            traj_write_sample(&w[k], s.tok, s.toklen, t, &s.q, &s.p, &om);
+            traj_write_sample(&w[k], NULL, 0, t * 0.5, &s.q, &s.p, &om);
+        }
+    }
+    free(r.buf);
+    fclose(in);
+    fclose(out);
+    return 0;
+}

@@ -1,0 +1,737 @@
+/* trajio.c -- trajectory readers and writers (see trajio.h). */
+#include "trajio.h"
+
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+int traj_format_parse(const char *s, traj_format *out)
+{
+    if (strcmp(s, "tum") == 0)
+        *out = TRAJ_TUM;
+    else if (strcmp(s, "euroc") == 0)
+        *out = TRAJ_EUROC;
+    else if (strcmp(s, "csv") == 0)
+        *out = TRAJ_CSV;
+    else
+        return -1;
+    return 0;
+}
+
+const char *traj_format_name(traj_format f)
+{
+    switch (f) {
+    case TRAJ_TUM: return "tum";
+    case TRAJ_EUROC: return "euroc";
+    case TRAJ_CSV: return "csv";
+    }
+    return "?";
+}
+
+int traj_format_is_ns(traj_format f) { return f == TRAJ_EUROC; }
+
+/* ---- exact decimal conversions ---------------------------------------- */
+
+/* Decimal text [+-]digits[.digits][(e|E)[+-]digits] to integer nanoseconds,
+ * rounded half to even. Returns 0, or -1 if the text is not of that form or
+ * the value does not fit in a long long. */
+static int sec_text_to_ns(const char *s, size_t len, long long *out)
+{
+    size_t i = 0;
+    int neg = 0;
+    if (i < len && (s[i] == '+' || s[i] == '-'))
+        neg = s[i++] == '-';
+    char dig[64];
+    size_t nd = 0;
+    long exp10 = 0;
+    int any = 0, dot = 0;
+    for (; i < len; i++) {
+        char c = s[i];
+        if (c >= '0' && c <= '9') {
+            any = 1;
+            if (nd == 0 && c == '0') {
+                if (dot)
+                    exp10--;
+                continue;
+            }
+            if (nd >= sizeof dig)
+                return -1;
+            dig[nd++] = c;
+            if (dot)
+                exp10--;
+        } else if (c == '.' && !dot) {
+            dot = 1;
+        } else {
+            break;
+        }
+    }
+    if (!any)
+        return -1;
+    if (i < len) {
+        if (s[i] != 'e' && s[i] != 'E')
+            return -1;
+        i++;
+        int eneg = 0;
+        if (i < len && (s[i] == '+' || s[i] == '-'))
+            eneg = s[i++] == '-';
+        long e = 0;
+        int edig = 0;
+        for (; i < len && s[i] >= '0' && s[i] <= '9'; i++, edig = 1) {
+            if (e > 100000)
+                return -1;
+            e = e * 10 + (s[i] - '0');
+        }
+        if (!edig || i != len)
+            return -1;
+        exp10 += eneg ? -e : e;
+    }
+    /* value = dig * 10^exp10 seconds = dig * 10^(exp10 + 9) ns */
+    long shift = exp10 + 9;
+    long keep_l = (long)nd + (shift < 0 ? shift : 0);
+    if (keep_l < 0) { /* below 0.1 ns: rounds to 0 */
+        *out = 0;
+        return 0;
+    }
+    size_t keep = (size_t)keep_l;
+    long long v = 0;
+    for (size_t k = 0; k < keep; k++) {
+        int d = dig[k] - '0';
+        if (v > (LLONG_MAX - d) / 10)
+            return -1;
+        v = v * 10 + d;
+    }
+    if (shift > 0) {
+        for (long k = 0; k < shift; k++) {
+            if (v > LLONG_MAX / 10)
+                return -1;
+            v *= 10;
+        }
+    } else if (keep < nd) { /* round half to even on the dropped digits */
+        int first = dig[keep] - '0';
+        int rest = 0;
+        for (size_t k = keep + 1; k < nd; k++)
+            rest |= dig[k] != '0';
+        if (first > 5 || (first == 5 && (rest || (v & 1)))) {
+            if (v == LLONG_MAX)
+                return -1;
+            v++;
+        }
+    }
+    *out = neg ? -v : v;
+    return 0;
+}
+
+/* Integer nanoseconds as exact decimal seconds, trailing zeros dropped. */
+static void ns_to_sec_text(long long ns, char *buf, size_t size)
+{
+    unsigned long long u = ns < 0 ? 0ull - (unsigned long long)ns : (unsigned long long)ns;
+    unsigned long long ip = u / 1000000000ull, fp = u % 1000000000ull;
+    if (fp == 0) {
+        snprintf(buf, size, "%s%llu", ns < 0 ? "-" : "", ip);
+        return;
+    }
+    char frac[16];
+    snprintf(frac, sizeof frac, "%09llu", fp);
+    size_t l = strlen(frac);
+    while (l > 1 && frac[l - 1] == '0')
+        frac[--l] = '\0';
+    snprintf(buf, size, "%s%llu.%s", ns < 0 ? "-" : "", ip, frac);
+}
+
+/* Significant digits in a %g rendering. */
+static int sig_digits(const char *s)
+{
+    int n = 0, started = 0;
+    for (; *s && *s != 'e' && *s != 'E'; s++) {
+        if (*s >= '1' && *s <= '9')
+            started = 1;
+        if (started && *s >= '0' && *s <= '9')
+            n++;
+    }
+    return n;
+}
+
+void traj_format_double(char *buf, size_t size, double x)
+{
+    /* %.16g first: when it reads back and has fewer than 16 significant
+     * digits (%g drops trailing zeros) it is the shortest already; with 16,
+     * %.15g may still do; otherwise 17 digits always read back. */
+    snprintf(buf, size, "%.16g", x);
+    if (strtod(buf, NULL) == x) {
+        if (sig_digits(buf) < 16)
+            return;
+        char tmp[40];
+        snprintf(tmp, sizeof tmp, "%.15g", x);
+        if (strtod(tmp, NULL) == x && strlen(tmp) < size)
+            memcpy(buf, tmp, strlen(tmp) + 1);
+        return;
+    }
+    snprintf(buf, size, "%.17g", x);
+}
+
+/* ---- reader ------------------------------------------------------------ */
+
+static void rerr(const traj_reader *r, const char *fmt, ...)
+{
+    va_list ap;
+    fprintf(stderr, "%s: %s:%lu: ", r->prog, r->name, r->line);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+}
+
+int traj_reader_open(traj_reader *r, const char *prog, const char *path,
+                     traj_format fmt, int times_only)
+{
+    memset(r, 0, sizeof *r);
+    r->prog = prog;
+    r->fmt = fmt;
+    r->times_only = times_only;
+    if (strcmp(path, "-") == 0) {
+        r->f = stdin;
+        r->name = "<stdin>";
+    } else {
+        r->f = fopen(path, "r");
+        r->name = path;
+        if (!r->f) {
+            fprintf(stderr, "%s: cannot open %s: %s\n", prog, path, strerror(errno));
+            return -1;
+        }
+        r->close_f = 1;
+    }
+    return 0;
+}
+
+void traj_reader_close(traj_reader *r)
+{
+    if (r->close_f && r->f)
+        fclose(r->f);
+    r->f = NULL;
+    free(r->buf);
+    r->buf = NULL;
+}
+
+/* Reads one line into r->buf without its end-of-line. 1 = line, 0 = EOF,
+ * -1 = error. */
+static int read_line(traj_reader *r, size_t *len)
+{
+    if (!r->buf) {
+        r->cap = 256;
+        r->buf = malloc(r->cap);
+        if (!r->buf) {
+            fprintf(stderr, "%s: out of memory\n", r->prog);
+            return -1;
+        }
+    }
+    size_t n = 0;
+    for (;;) {
+        if (!fgets(r->buf + n, (int)(r->cap - n > INT_MAX ? INT_MAX : r->cap - n), r->f)) {
+            if (ferror(r->f)) {
+                fprintf(stderr, "%s: %s: read error: %s\n", r->prog, r->name, strerror(errno));
+                return -1;
+            }
+            if (n == 0)
+                return 0;
+            break;
+        }
+        n += strlen(r->buf + n);
+        if (n > 0 && r->buf[n - 1] == '\n')
+            break;
+        if (n + 1 < r->cap) /* EOF without a newline */
+            continue;
+        if (r->cap > ((size_t)1 << 24)) {
+            r->line++;
+            rerr(r, "line longer than 16 MiB");
+            return -1;
+        }
+        char *nb = realloc(r->buf, r->cap * 2);
+        if (!nb) {
+            fprintf(stderr, "%s: out of memory\n", r->prog);
+            return -1;
+        }
+        r->buf = nb;
+        r->cap *= 2;
+    }
+    while (n > 0 && (r->buf[n - 1] == '\n' || r->buf[n - 1] == '\r'))
+        r->buf[--n] = '\0';
+    r->line++;
+    if (r->line == 1 && n >= 3 && memcmp(r->buf, "\xEF\xBB\xBF", 3) == 0) {
+        /* a UTF-8 byte order mark (written by some editors) */
+        memmove(r->buf, r->buf + 3, n - 2);
+        n -= 3;
+    }
+    *len = n;
+    return 1;
+}
+
+typedef struct field { const char *s; size_t len; } field;
+
+#define MAX_FIELDS 32
+
+static int is_ws(char c) { return c == ' ' || c == '\t' || c == '\v' || c == '\f'; }
+
+/* Splits on whitespace (sep == 0) or on sep with surrounding whitespace
+ * trimmed. Returns the number of fields (at most MAX_FIELDS + 1 to signal
+ * "too many"). */
+static size_t split(const char *s, size_t len, char sep, field *f)
+{
+    size_t n = 0, i = 0;
+    if (sep == 0) {
+        while (i < len) {
+            while (i < len && is_ws(s[i]))
+                i++;
+            if (i >= len)
+                break;
+            size_t b = i;
+            while (i < len && !is_ws(s[i]))
+                i++;
+            if (n < MAX_FIELDS)
+                f[n] = (field){s + b, i - b};
+            if (++n > MAX_FIELDS)
+                return n;
+        }
+        return n;
+    }
+    for (;;) {
+        size_t b = i;
+        while (i < len && s[i] != sep)
+            i++;
+        size_t e = i;
+        while (b < e && is_ws(s[b]))
+            b++;
+        while (e > b && is_ws(s[e - 1]))
+            e--;
+        if (n < MAX_FIELDS)
+            f[n] = (field){s + b, e - b};
+        if (++n > MAX_FIELDS)
+            return n;
+        if (i >= len)
+            break;
+        i++; /* skip sep */
+    }
+    return n;
+}
+
+/* 0: ok; -1: not a number; -2: NaN or Inf. */
+static int parse_double(const field *f, double *out)
+{
+    char tmp[80];
+    if (f->len == 0 || f->len >= sizeof tmp)
+        return -1;
+    memcpy(tmp, f->s, f->len);
+    tmp[f->len] = '\0';
+    char *end;
+    double x = strtod(tmp, &end);
+    if (end != tmp + f->len)
+        return -1;
+    if (!isfinite(x))
+        return -2;
+    *out = x;
+    return 0;
+}
+
+static int parse_ns(const field *f, long long *out)
+{
+    size_t i = 0;
+    int neg = 0;
+    if (f->len > 0 && (f->s[0] == '+' || f->s[0] == '-')) {
+        neg = f->s[0] == '-';
+        i = 1;
+    }
+    if (i >= f->len)
+        return -1;
+    long long v = 0;
+    for (; i < f->len; i++) {
+        char c = f->s[i];
+        if (c < '0' || c > '9')
+            return -1;
+        if (v > (LLONG_MAX - (c - '0')) / 10)
+            return -1;
+        v = v * 10 + (c - '0');
+    }
+    *out = neg ? -v : v;
+    return 0;
+}
+
+static int numeric_field(const field *f)
+{
+    double x;
+    return parse_double(f, &x) != -1;
+}
+
+static int check_number(traj_reader *r, const field *f, const char *what, double *out)
+{
+    int e = parse_double(f, out);
+    if (e == -1) {
+        rerr(r, "%s is not a number: '%.*s'", what, (int)(f->len > 40 ? 40 : f->len), f->s);
+        return -1;
+    }
+    if (e == -2) {
+        rerr(r, "%s is NaN or infinite: '%.*s'", what, (int)f->len, f->s);
+        return -1;
+    }
+    return 0;
+}
+
+int traj_reader_next(traj_reader *r, traj_sample *s)
+{
+    field f[MAX_FIELDS];
+    for (;;) {
+        size_t len;
+        int got = read_line(r, &len);
+        if (got <= 0)
+            return got;
+        const char *b = r->buf;
+        size_t i = 0;
+        while (i < len && is_ws(b[i]))
+            i++;
+        if (i == len || b[i] == '#')
+            continue;
+        char sep = 0;
+        if (r->times_only) {
+            /* first field up to whitespace or a comma */
+            size_t e = i;
+            while (e < len && !is_ws(b[e]) && b[e] != ',')
+                e++;
+            f[0] = (field){b + i, e - i};
+        } else {
+            sep = r->fmt == TRAJ_TUM ? 0 : ',';
+        }
+        size_t nf = r->times_only ? 1 : split(b, len, sep, f);
+        /* A CSV header (or a header of a --at file): a first data line whose
+         * first field is not a number. */
+        if (!r->seen_data && (r->fmt == TRAJ_CSV || r->times_only) && nf > 0 &&
+            !numeric_field(&f[0])) {
+            r->seen_data = 1;
+            continue;
+        }
+        r->seen_data = 1;
+        memset(s, 0, sizeof *s);
+        s->line = r->line;
+        if (!r->times_only) {
+            size_t need = r->fmt == TRAJ_CSV ? 5 : 8;
+            const char *layout = r->fmt == TRAJ_TUM   ? "timestamp tx ty tz qx qy qz qw"
+                                 : r->fmt == TRAJ_CSV ? "t,qx,qy,qz,qw"
+                                                      : "timestamp_ns,p_x,p_y,p_z,q_w,q_x,q_y,q_z,...";
+            int bad = r->fmt == TRAJ_EUROC ? nf < need : nf != need;
+            if (bad) {
+                const char *hint = "";
+                if (r->fmt == TRAJ_TUM && memchr(b, ',', len))
+                    hint = " (comma-separated: try --format euroc or --format csv)";
+                if (nf > MAX_FIELDS)
+                    rerr(r, "expected %zu fields (%s), found more than %d%s", need, layout,
+                         MAX_FIELDS, hint);
+                else
+                    rerr(r, "expected %s%zu fields (%s), found %zu%s",
+                         r->fmt == TRAJ_EUROC ? "at least " : "", need, layout, nf, hint);
+                return -1;
+            }
+        }
+        /* timestamp */
+        s->tok = f[0].s;
+        s->toklen = f[0].len;
+        if (r->fmt == TRAJ_EUROC) {
+            if (parse_ns(&f[0], &s->t_ns) != 0) {
+                rerr(r, "timestamp is not an integer number of nanoseconds: '%.*s'",
+                     (int)(f[0].len > 40 ? 40 : f[0].len), f[0].s);
+                return -1;
+            }
+            s->t_s = (double)s->t_ns * 1e-9;
+        } else if (check_number(r, &f[0], "timestamp", &s->t_s) != 0) {
+            return -1;
+        }
+        if (r->have_prev) {
+            int dup = r->fmt == TRAJ_EUROC ? s->t_ns == r->prev_ns : s->t_s == r->prev_s;
+            int back = r->fmt == TRAJ_EUROC ? s->t_ns < r->prev_ns : s->t_s < r->prev_s;
+            if (dup) {
+                rerr(r, "duplicate timestamp %.*s (also on line %lu)", (int)f[0].len, f[0].s,
+                     r->prev_line);
+                return -1;
+            }
+            if (back) {
+                rerr(r, "timestamps not increasing: %.*s comes after a later one (line %lu)",
+                     (int)f[0].len, f[0].s, r->prev_line);
+                return -1;
+            }
+        }
+        r->have_prev = 1;
+        r->prev_s = s->t_s;
+        r->prev_ns = s->t_ns;
+        r->prev_line = r->line;
+        if (r->times_only)
+            return 1;
+        double v[7];
+        static const char *const names_tum[7] = {"tx", "ty", "tz", "qx", "qy", "qz", "qw"};
+        static const char *const names_euroc[7] = {"p_x", "p_y", "p_z", "q_w",
+                                                   "q_x", "q_y", "q_z"};
+        static const char *const names_csv[4] = {"qx", "qy", "qz", "qw"};
+        size_t nv = r->fmt == TRAJ_CSV ? 4 : 7;
+        for (size_t k = 0; k < nv; k++) {
+            const char *nm = r->fmt == TRAJ_TUM     ? names_tum[k]
+                             : r->fmt == TRAJ_EUROC ? names_euroc[k]
+                                                    : names_csv[k];
+            if (check_number(r, &f[k + 1], nm, &v[k]) != 0)
+                return -1;
+        }
+        rot_quat q;
+        if (r->fmt == TRAJ_TUM) {
+            s->p = (rot_vec3){v[0], v[1], v[2]};
+            q = (rot_quat){v[3], v[4], v[5], v[6]};
+        } else if (r->fmt == TRAJ_EUROC) {
+            s->p = (rot_vec3){v[0], v[1], v[2]};
+            q = (rot_quat){v[4], v[5], v[6], v[3]};
+        } else {
+            q = (rot_quat){v[0], v[1], v[2], v[3]};
+        }
+        if (rot_quat_normalize(&q, &s->q) != ROT_OK) {
+            rerr(r, "zero quaternion (not a rotation)");
+            return -1;
+        }
+        return 1;
+    }
+}
+
+double traj_time_rel(traj_origin *o, traj_format fmt, const traj_sample *s)
+{
+    if (!o->set) {
+        o->set = 1;
+        if (traj_format_is_ns(fmt)) {
+            o->ns = s->t_ns;
+            o->s = s->t_s;
+        } else {
+            o->s = s->t_s;
+            if (sec_text_to_ns(s->tok, s->toklen, &o->ns) != 0)
+                o->ns = llround(s->t_s * 1e9);
+        }
+    }
+    if (traj_format_is_ns(fmt))
+        return (double)(s->t_ns - o->ns) * 1e-9;
+    return s->t_s - o->s;
+}
+
+/* ---- in-memory trajectory ---------------------------------------------- */
+
+static int traj_grow(traj *t, unsigned flags)
+{
+    size_t cap = t->cap ? t->cap * 2 : 1024;
+    double *nt = realloc(t->t, cap * sizeof *nt);
+    if (!nt)
+        return -1;
+    t->t = nt;
+    if (!(flags & TRAJ_TIMES_ONLY)) {
+        rot_pose *np = realloc(t->pose, cap * sizeof *np);
+        if (!np)
+            return -1;
+        t->pose = np;
+    }
+    if (flags & TRAJ_KEEP_TOKENS) {
+        size_t *no = realloc(t->tok_off, cap * sizeof *no);
+        if (!no)
+            return -1;
+        t->tok_off = no;
+    }
+    t->cap = cap;
+    return 0;
+}
+
+int traj_read(const char *prog, const char *path, traj_format fmt, unsigned flags,
+              traj_origin *origin, traj *out)
+{
+    traj t;
+    memset(&t, 0, sizeof t);
+    t.fmt = fmt;
+    traj_reader r;
+    if (traj_reader_open(&r, prog, path, fmt, (flags & TRAJ_TIMES_ONLY) != 0) != 0)
+        return -1;
+    int rc = 0;
+    traj_sample s;
+    int got;
+    while ((got = traj_reader_next(&r, &s)) == 1) {
+        if (t.n == t.cap && traj_grow(&t, flags) != 0) {
+            rc = -2;
+            break;
+        }
+        t.t[t.n] = traj_time_rel(origin, fmt, &s);
+        if (!(flags & TRAJ_TIMES_ONLY)) {
+            t.pose[t.n].q = s.q;
+            t.pose[t.n].t = s.p;
+        }
+        if (flags & TRAJ_KEEP_TOKENS) {
+            if (t.tok_len + s.toklen + 1 > t.tok_cap) {
+                size_t nc = t.tok_cap ? t.tok_cap * 2 : 16384;
+                while (nc < t.tok_len + s.toklen + 1)
+                    nc *= 2;
+                char *nb = realloc(t.tok, nc);
+                if (!nb) {
+                    rc = -2;
+                    break;
+                }
+                t.tok = nb;
+                t.tok_cap = nc;
+            }
+            t.tok_off[t.n] = t.tok_len;
+            memcpy(t.tok + t.tok_len, s.tok, s.toklen);
+            t.tok_len += s.toklen;
+            t.tok[t.tok_len++] = '\0';
+        }
+        t.n++;
+    }
+    if (rc == -2)
+        fprintf(stderr, "%s: %s: out of memory after %zu samples\n", prog, r.name, t.n);
+    else if (got < 0)
+        rc = -1;
+    else if (t.n == 0) {
+        fprintf(stderr, "%s: %s: no samples\n", prog, r.name);
+        rc = -1;
+    }
+    traj_reader_close(&r);
+    if (rc != 0) {
+        traj_free(&t);
+        return rc;
+    }
+    /* shrink to fit (a failed shrink keeps the larger block) */
+    double *nt = realloc(t.t, t.n * sizeof *nt);
+    if (nt)
+        t.t = nt;
+    if (t.pose) {
+        rot_pose *np = realloc(t.pose, t.n * sizeof *np);
+        if (np)
+            t.pose = np;
+    }
+    if (t.tok_off) {
+        size_t *no = realloc(t.tok_off, t.n * sizeof *no);
+        if (no)
+            t.tok_off = no;
+        char *nb = realloc(t.tok, t.tok_len);
+        if (nb)
+            t.tok = nb;
+    }
+    t.cap = t.n;
+    *out = t;
+    return 0;
+}
+
+void traj_free(traj *t)
+{
+    free(t->t);
+    free(t->pose);
+    free(t->tok);
+    free(t->tok_off);
+    memset(t, 0, sizeof *t);
+}
+
+const char *traj_token(const traj *t, size_t i)
+{
+    return t->tok ? t->tok + t->tok_off[i] : NULL;
+}
+
+/* ---- writer ------------------------------------------------------------ */
+
+void traj_writer_init(traj_writer *w, FILE *f, traj_format in_fmt, traj_format out_fmt,
+                      int omega, int precision, const traj_origin *origin)
+{
+    w->f = f;
+    w->in_fmt = in_fmt;
+    w->out_fmt = out_fmt;
+    w->omega = omega;
+    w->precision = precision;
+    w->origin = origin;
+}
+
+void traj_write_header(traj_writer *w)
+{
+    switch (w->out_fmt) {
+    case TRAJ_TUM:
+        fputs(w->omega ? "# timestamp tx ty tz qx qy qz qw wx wy wz\n"
+                       : "# timestamp tx ty tz qx qy qz qw\n",
+              w->f);
+        break;
+    case TRAJ_EUROC:
+        fputs("#timestamp [ns],p_x [m],p_y [m],p_z [m],q_w [],q_x [],q_y [],q_z []", w->f);
+        if (w->omega)
+            fputs(",w_x [rad s^-1],w_y [rad s^-1],w_z [rad s^-1]", w->f);
+        fputc('\n', w->f);
+        break;
+    case TRAJ_CSV:
+        fputs(w->omega ? "t,qx,qy,qz,qw,wx,wy,wz\n" : "t,qx,qy,qz,qw\n", w->f);
+        break;
+    }
+}
+
+static void fmt_num(const traj_writer *w, char *buf, size_t size, double x)
+{
+    if (x == 0.0)
+        x = 0.0; /* no "-0" */
+    if (w->precision > 0)
+        snprintf(buf, size, "%.*g", w->precision, x);
+    else
+        traj_format_double(buf, size, x);
+}
+
+static void fmt_time(const traj_writer *w, char *buf, size_t size, const char *tok,
+                     size_t toklen, double t_rel)
+{
+    int in_ns = traj_format_is_ns(w->in_fmt), out_ns = traj_format_is_ns(w->out_fmt);
+    if (tok) {
+        if (in_ns == out_ns) {
+            snprintf(buf, size, "%.*s", (int)toklen, tok);
+        } else if (in_ns) {
+            long long ns = strtoll(tok, NULL, 10);
+            ns_to_sec_text(ns, buf, size);
+        } else {
+            long long ns;
+            if (sec_text_to_ns(tok, toklen, &ns) != 0)
+                ns = llround(strtod(tok, NULL) * 1e9);
+            snprintf(buf, size, "%lld", ns);
+        }
+        return;
+    }
+    if (in_ns || out_ns) {
+        long long ns = w->origin->ns + llround(t_rel * 1e9);
+        if (out_ns)
+            snprintf(buf, size, "%lld", ns);
+        else
+            ns_to_sec_text(ns, buf, size);
+        return;
+    }
+    traj_format_double(buf, size, w->origin->s + t_rel);
+}
+
+void traj_write_sample(traj_writer *w, const char *tok, size_t toklen, double t_rel,
+                       const rot_quat *q, const rot_vec3 *p, const rot_vec3 *omega)
+{
+    char ts[64], n[10][32];
+    fmt_time(w, ts, sizeof ts, tok, toklen, t_rel);
+    rot_vec3 zero = {0, 0, 0};
+    if (!p)
+        p = &zero;
+    int k = 0;
+    if (w->out_fmt != TRAJ_CSV) {
+        fmt_num(w, n[k++], sizeof n[0], p->x);
+        fmt_num(w, n[k++], sizeof n[0], p->y);
+        fmt_num(w, n[k++], sizeof n[0], p->z);
+    }
+    if (w->out_fmt == TRAJ_EUROC)
+        fmt_num(w, n[k++], sizeof n[0], q->w);
+    fmt_num(w, n[k++], sizeof n[0], q->x);
+    fmt_num(w, n[k++], sizeof n[0], q->y);
+    fmt_num(w, n[k++], sizeof n[0], q->z);
+    if (w->out_fmt != TRAJ_EUROC)
+        fmt_num(w, n[k++], sizeof n[0], q->w);
+    if (w->omega && omega) {
+        fmt_num(w, n[k++], sizeof n[0], omega->x);
+        fmt_num(w, n[k++], sizeof n[0], omega->y);
+        fmt_num(w, n[k++], sizeof n[0], omega->z);
+    }
+    char sep = w->out_fmt == TRAJ_TUM ? ' ' : ',';
+    fputs(ts, w->f);
+    for (int i = 0; i < k; i++) {
+        fputc(sep, w->f);
+        fputs(n[i], w->f);
+    }
+    fputc('\n', w->f);
+}

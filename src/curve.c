@@ -1,0 +1,1342 @@
+/*
+ * curve.c -- curves through key rotations: piecewise slerp, Shoemake's
+ * Bezier (1985) and squad (1987) with time-corrected tangents, and the
+ * Park-Ravani cubic (1997), globally solved (C2) or by the paper's own
+ * forward recursion.
+ *
+ * References:
+ *   K. Shoemake, "Animating rotation with quaternion curves", SIGGRAPH 1985.
+ *   K. Shoemake, "Quaternion calculus and fast animation", SIGGRAPH course
+ *     notes 1987 (squad).
+ *   F. C. Park, B. Ravani, "Smooth invariant interpolation of rotations",
+ *     ACM Trans. Graphics 16(3), 1997 (segments R_{i-1} exp([a t^3 + b t^2 +
+ *     c t]x), velocity and acceleration continuity through dexp).
+ *   Non-uniform Catmull-Rom tangents: the derivation in the documentation of
+ *     the `splines` Python package (M. Geier), "Catmull-Rom, non-uniform".
+ *
+ * Notation. Segment i (1 <= i <= n-1) joins key i-1 to key i; h_i =
+ * t_i - t_{i-1}, tau = (t - t_{i-1})/h_i, phi_i = log(q_{i-1}^* q_i). Body
+ * angular velocity omega = 2 vec(q^* dq/dt), acceleration alpha =
+ * d omega/dt = 2 vec(q^* d^2q/dt^2) (the product dq^* dq is real).
+ *
+ * Storage: one allocation; per key the time (8 bytes), the sign-aligned key
+ * (32) and the segment data that starts there (slerp: phi, 24; Bezier/squad:
+ * two quaternions, 64; spline: a, b, c, 72): at most 112 bytes per key.
+ */
+#include "internal.h"
+
+struct rot_curve {
+    rot_curve_kind kind;
+    rot_curve_extrapolate extrapolate;
+    size_t n;       /* keys */
+    size_t stride;  /* doubles of segment data per segment */
+    size_t bytes;   /* total allocation */
+    double *t;      /* n times */
+    rot_quat *q;    /* n keys, unit, consecutive dots >= 0 */
+    double *seg;    /* (n-1) * stride: segment i at seg + (i-1)*stride */
+};
+
+/* ======================================================================
+ * SO(3) coefficient functions with the derivatives the acceleration needs
+ * ==================================================================== */
+
+/* beta = (1 - cos th)/th^2, gamma = (th - sin th)/th^3 (rot_so3_coef_b/_c),
+ * and their derivatives divided by th:
+ *   dbeta  = beta'(th)/th  = (sinc(th) - 2 beta)/th^2,
+ *   dgamma = gamma'(th)/th = (beta - 3 gamma)/th^2.
+ * Both closed forms cancel like 1/th^2 near 0; below th = 2 we sum the
+ * Taylor series sum_j (-1)^(j+1) 2(j+1) th^(2j) / (2j+4)! (resp. (2j+5)!),
+ * whose 14 terms leave a truncation error under 1e-22 relative at th = 2;
+ * at and above 2 the closed forms lose at most a few ulps (the numerators
+ * are then >= 0.2 in size relative to their terms). Coefficients from
+ * mpmath (40 digits). */
+static const double dbeta_series[14] = {
+    -8.3333333333333333333e-02, 5.5555555555555555556e-03, -1.4880952380952380952e-04,
+    2.2045855379188712522e-06,  -2.0876756987868098979e-08, 1.3764894717275669657e-10,
+    -6.6912682653423394164e-13, 2.4990731149737962340e-15, -7.3985717219618967453e-18,
+    1.7793582784901146573e-20,  -3.5458226564114603679e-23, 5.9510310317395139042e-26,
+    -8.5277120163815785664e-29, 1.0555965360684535803e-31,
+};
+static const double dgamma_series[14] = {
+    -1.6666666666666666667e-02, 7.9365079365079365079e-04, -1.6534391534391534392e-05,
+    2.0041686708353375020e-07,  -1.6059043836821614599e-09, 9.1765964781837797711e-12,
+    -3.9360401560837290685e-14, 1.3153016394598927547e-16, -3.5231293914104270216e-19,
+    7.7363403412613680754e-22,  -1.4183290625645841472e-24, 2.2040855673109310756e-27,
+    -2.9405903504764064022e-30, 3.4051501163498502590e-33,
+};
+
+typedef struct so3_coefs {
+    double beta, gamma, dbeta, dgamma;
+} so3_coefs;
+
+static so3_coefs so3_coefs_at(double th, int derivs)
+{
+    so3_coefs c;
+    c.beta = rot_so3_coef_b(th);
+    c.gamma = rot_so3_coef_c(th);
+    c.dbeta = c.dgamma = 0.0;
+    if (!derivs)
+        return c;
+    if (th < 2.0) {
+        double t2 = th * th, sb = 0.0, sg = 0.0;
+        for (int k = 13; k >= 0; k--) {
+            sb = sb * t2 + dbeta_series[k];
+            sg = sg * t2 + dgamma_series[k];
+        }
+        c.dbeta = sb;
+        c.dgamma = sg;
+    } else {
+        double t2 = th * th;
+        c.dbeta = (rot_i_sinc(th) - 2.0 * c.beta) / t2;
+        c.dgamma = (c.beta - 3.0 * c.gamma) / t2;
+    }
+    return c;
+}
+
+/* J_r(phi) x = x - beta phi x x + gamma phi x (phi x x). */
+static inline rot_vec3 jr_apply(rot_vec3 phi, const so3_coefs *c, rot_vec3 x)
+{
+    rot_vec3 px = rot_i_cross(phi, x);
+    rot_vec3 ppx = rot_i_cross(phi, px);
+    return rot_i_vec3(x.x - c->beta * px.x + c->gamma * ppx.x,
+                      x.y - c->beta * px.y + c->gamma * ppx.y,
+                      x.z - c->beta * px.z + c->gamma * ppx.z);
+}
+
+/* Q_phi(v) = (d/ds J_r(phi + s v))|_{s=0} v, the quadratic term of the
+ * acceleration: with dJ_r[x] = -dbeta (phi.x)[phi]x - beta [x]x +
+ * dgamma (phi.x)[phi]x^2 + gamma ([x]x[phi]x + [phi]x[x]x),
+ *   Q(v) = (phi.v) (-dbeta phi x v + dgamma phi x (phi x v))
+ *          + gamma v x (phi x v). */
+static inline rot_vec3 jr_dir_quad(rot_vec3 phi, const so3_coefs *c, rot_vec3 v)
+{
+    rot_vec3 pv = rot_i_cross(phi, v);
+    rot_vec3 ppv = rot_i_cross(phi, pv);
+    rot_vec3 vpv = rot_i_cross(v, pv);
+    double d = rot_i_dot3(phi, v);
+    return rot_i_vec3(d * (-c->dbeta * pv.x + c->dgamma * ppv.x) + c->gamma * vpv.x,
+                      d * (-c->dbeta * pv.y + c->dgamma * ppv.y) + c->gamma * vpv.y,
+                      d * (-c->dbeta * pv.z + c->dgamma * ppv.z) + c->gamma * vpv.z);
+}
+
+/* ======================================================================
+ * Matrices 3x3 (small helpers for the block solver)
+ * ==================================================================== */
+
+typedef struct m3 { double a[9]; } m3;
+
+static inline m3 m3_zero(void)
+{
+    m3 m;
+    memset(&m, 0, sizeof m);
+    return m;
+}
+
+static inline m3 m3_mul(const m3 *x, const m3 *y)
+{
+    m3 r;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            r.a[3 * i + j] = x->a[3 * i] * y->a[j] + x->a[3 * i + 1] * y->a[3 + j] +
+                             x->a[3 * i + 2] * y->a[6 + j];
+    return r;
+}
+
+static inline rot_vec3 m3_apply(const m3 *x, rot_vec3 v)
+{
+    return rot_i_vec3(x->a[0] * v.x + x->a[1] * v.y + x->a[2] * v.z,
+                      x->a[3] * v.x + x->a[4] * v.y + x->a[5] * v.z,
+                      x->a[6] * v.x + x->a[7] * v.y + x->a[8] * v.z);
+}
+
+static inline m3 m3_axpy(double s, const m3 *x, const m3 *y) /* s x + y */
+{
+    m3 r;
+    for (int i = 0; i < 9; i++)
+        r.a[i] = s * x->a[i] + y->a[i];
+    return r;
+}
+
+/* Inverse by the adjugate; returns 0 if singular or not finite. */
+static int m3_inverse(const m3 *x, m3 *out)
+{
+    const double *a = x->a;
+    double c00 = a[4] * a[8] - a[5] * a[7];
+    double c01 = a[5] * a[6] - a[3] * a[8];
+    double c02 = a[3] * a[7] - a[4] * a[6];
+    double det = a[0] * c00 + a[1] * c01 + a[2] * c02;
+    if (!(fabs(det) > 0.0) || !isfinite(det))
+        return 0;
+    double id = 1.0 / det;
+    out->a[0] = c00 * id;
+    out->a[1] = (a[2] * a[7] - a[1] * a[8]) * id;
+    out->a[2] = (a[1] * a[5] - a[2] * a[4]) * id;
+    out->a[3] = c01 * id;
+    out->a[4] = (a[0] * a[8] - a[2] * a[6]) * id;
+    out->a[5] = (a[2] * a[3] - a[0] * a[5]) * id;
+    out->a[6] = c02 * id;
+    out->a[7] = (a[1] * a[6] - a[0] * a[7]) * id;
+    out->a[8] = (a[0] * a[4] - a[1] * a[3]) * id;
+    return 1;
+}
+
+/* ======================================================================
+ * The globally solved Park-Ravani spline
+ *
+ * Unknowns: the body rates omega_k at the knots. On segment i, with
+ * v_i = h_i J_r(phi_i)^-1 omega_i (rate at the end in tau units) and
+ * c_i = h_i omega_{i-1}, the cubic through both keys with those end rates
+ * (Park-Ravani's velocity conditions) is
+ *   a_i = v_i + c_i - 2 phi_i,  b_i = 3 phi_i - 2 c_i - v_i,
+ * and its accelerations at the ends are (using J_r(phi) phi = phi)
+ *   alpha(t_{i-1}+) = 2 b_i / h_i^2
+ *                   = 6 phi_i/h_i^2 - (4 omega_{i-1} + 2 J_r^-1 omega_i)/h_i,
+ *   alpha(t_i-)     = (J_r (6 a_i + 2 b_i) + Q_i(v_i)) / h_i^2
+ *                   = (2 J_r omega_{i-1} + 4 omega_i)/h_i - 6 phi_i/h_i^2
+ *                     + Q_i(v_i)/h_i^2.
+ * Row k of the system is F_k = alpha(t_k-) - alpha(t_k+) = 0 (natural ends:
+ * the missing side is 0, so alpha = 0 there), block tridiagonal in omega:
+ *   (2/h_k) J_k w_{k-1} + 4 (1/h_k + 1/h_{k+1}) w_k + (2/h_{k+1}) J_{k+1}^-1
+ *   w_{k+1} + Q_k(h_k J_k^-1 w_k)/h_k^2 = 6 phi_k/h_k^2 + 6 phi_{k+1}/h_{k+1}^2,
+ * the exact analogue of the scalar spline's slope equations (Q vanishes
+ * when all steps share one axis). The linear part is strictly diagonally
+ * dominant (|J_r| <= 1, |J_r^-1| <= pi/2 for |phi| <= pi, against 4/h), so
+ * the block Thomas sweep needs no pivoting. Q is quadratic, so Newton's
+ * method from omega = 0 (whose first step is the linearised solve)
+ * converges quadratically; its Jacobian adds
+ * (1/h_k) M_k(v_k) J_k^-1 to the diagonal block, M(v) d = dJ_r[d] v +
+ * dJ_r[v] d.
+ * ==================================================================== */
+
+typedef struct seg_geom {
+    rot_vec3 phi;
+    double h;
+    so3_coefs c; /* at |phi| */
+    double d;    /* rot_so3_coef_d(|phi|): J_r^-1 = I + [phi]/2 + d [phi]^2 */
+    m3 A;        /* (2/h) J_r(phi): coefficient of w_{k-1} in row k */
+    m3 Ci;       /* (2/h) J_r^-1(phi): coefficient of w_k in row k-1 */
+    m3 Ji;       /* J_r^-1(phi) */
+} seg_geom;
+
+static inline rot_vec3 jri_apply(const seg_geom *g, rot_vec3 x)
+{
+    return m3_apply(&g->Ji, x);
+}
+
+/* I + s1 [p]x + s2 [p]x^2. */
+static m3 m3_series(rot_vec3 p, double s1, double s2)
+{
+    double xx = p.x * p.x, yy = p.y * p.y, zz = p.z * p.z;
+    m3 j;
+    j.a[0] = 1.0 - s2 * (yy + zz);
+    j.a[4] = 1.0 - s2 * (xx + zz);
+    j.a[8] = 1.0 - s2 * (xx + yy);
+    j.a[1] = s2 * p.x * p.y - s1 * p.z;
+    j.a[3] = s2 * p.x * p.y + s1 * p.z;
+    j.a[2] = s2 * p.x * p.z + s1 * p.y;
+    j.a[6] = s2 * p.x * p.z - s1 * p.y;
+    j.a[5] = s2 * p.y * p.z - s1 * p.x;
+    j.a[7] = s2 * p.y * p.z + s1 * p.x;
+    return j;
+}
+
+/* M(v), the derivative of Q(v) (M(v) d = dJ_r[d] v + dJ_r[v] d):
+ *   M = u phi^T + (phi.v)(-dbeta [phi]x + dgamma [phi]x^2)
+ *       + gamma ([v]x [phi]x - [phi x v]x),
+ * u = -dbeta phi x v + dgamma phi x (phi x v). With [v]x[phi]x =
+ * phi v^T - (v.phi) I and [phi]x^2 = phi phi^T - |phi|^2 I, every term is a
+ * rank-one or skew matrix, built entry by entry. */
+static m3 jr_dir_quad_jacobian(const seg_geom *g, rot_vec3 v)
+{
+    rot_vec3 p = g->phi;
+    const so3_coefs *c = &g->c;
+    rot_vec3 pv = rot_i_cross(p, v);
+    rot_vec3 ppv = rot_i_cross(p, pv);
+    rot_vec3 u = rot_i_add(rot_i_scale(pv, -c->dbeta), rot_i_scale(ppv, c->dgamma));
+    double pd = rot_i_dot3(p, v);
+    double sk = -pd * c->dbeta;              /* coefficient of [phi]x */
+    double pp = pd * c->dgamma;              /* coefficient of phi phi^T */
+    double diag = -pp * rot_i_dot3(p, p) - c->gamma * pd;
+    double uu[3] = {u.x, u.y, u.z}, ph[3] = {p.x, p.y, p.z}, vv[3] = {v.x, v.y, v.z};
+    m3 m;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            m.a[3 * i + j] = uu[i] * ph[j] + pp * ph[i] * ph[j] + c->gamma * ph[i] * vv[j];
+    /* skew part: sk [phi]x - gamma [phi x v]x */
+    rot_vec3 sv = rot_i_sub(rot_i_scale(p, sk), rot_i_scale(pv, c->gamma));
+    m.a[1] -= sv.z; m.a[3] += sv.z;
+    m.a[2] += sv.y; m.a[6] -= sv.y;
+    m.a[5] -= sv.x; m.a[7] += sv.x;
+    m.a[0] += diag; m.a[4] += diag; m.a[8] += diag;
+    return m;
+}
+
+typedef struct spline_sys {
+    size_t n;              /* keys */
+    size_t rows;           /* unknown knot rates: n, or n-1 when periodic */
+    rot_curve_end end;
+    rot_vec3 w_start, w_end;
+    const seg_geom *g;     /* g[i] for segment i = 1..n-1 (g[0] unused) */
+    double lambda;         /* weight of the quadratic term (homotopy), 1 at the end */
+} spline_sys;
+
+/* Row k's neighbours: the segment ending at knot k (lseg, 0 if none), the
+ * one starting there (rseg, 0 if none), and the unknowns they couple to
+ * (cyclic for PERIODIC). clamped: row k is w_k = given. */
+typedef struct row_info {
+    size_t lseg, rseg, kl, kr;
+    int clamped;
+} row_info;
+
+static inline row_info spline_row_info(const spline_sys *s, size_t k)
+{
+    size_t n = s->n, rows = s->rows;
+    row_info r;
+    r.clamped = s->end == ROT_CURVE_END_CLAMPED && (k == 0 || k == n - 1);
+    if (s->end == ROT_CURVE_END_PERIODIC) {
+        r.lseg = k == 0 ? n - 1 : k;
+        r.rseg = k + 1;
+        r.kl = k == 0 ? rows - 1 : k - 1;
+        r.kr = k + 1 == rows ? 0 : k + 1;
+    } else {
+        r.lseg = k;
+        r.rseg = k + 1 <= n - 1 ? k + 1 : 0;
+        r.kl = k > 0 ? k - 1 : 0;
+        r.kr = k + 1;
+    }
+    return r;
+}
+
+/* Residual F_k of row k at the rates w (and, if B is not NULL, the
+ * diagonal Jacobian block B_k; the off-diagonal blocks are constant:
+ * A_k = g[lseg].A, C_k = g[rseg].Ci). */
+static rot_vec3 spline_row(const spline_sys *s, size_t k, const rot_vec3 *w, m3 *B)
+{
+    row_info r = spline_row_info(s, k);
+    if (r.clamped) {
+        if (B) {
+            memset(B, 0, sizeof *B);
+            B->a[0] = B->a[4] = B->a[8] = 1.0;
+        }
+        return rot_i_sub(w[k], k == 0 ? s->w_start : s->w_end);
+    }
+    rot_vec3 f = rot_i_vec3(0.0, 0.0, 0.0);
+    double diag = 0.0;
+    if (B)
+        memset(B, 0, sizeof *B);
+    if (r.lseg) {
+        const seg_geom *g = &s->g[r.lseg];
+        double ih = 1.0 / g->h;
+        rot_vec3 v = rot_i_scale(jri_apply(g, w[k]), g->h);
+        /* (2/h) J w_{k-1} + (4/h) w_k + (lambda Q(v) - 6 phi)/h^2 */
+        f = rot_i_add(m3_apply(&g->A, w[r.kl]), rot_i_scale(w[k], 4.0 * ih));
+        f = rot_i_add(f, rot_i_scale(rot_i_sub(rot_i_scale(jr_dir_quad(g->phi, &g->c, v), s->lambda),
+                                               rot_i_scale(g->phi, 6.0)), ih * ih));
+        if (B && s->lambda != 0.0) {
+            m3 M = jr_dir_quad_jacobian(g, v);
+            m3 MJi = m3_mul(&M, &g->Ji);
+            *B = m3_axpy(ih * s->lambda, &MJi, B);
+        }
+        diag += 4.0 * ih;
+    }
+    if (r.rseg) {
+        const seg_geom *g = &s->g[r.rseg];
+        double ih = 1.0 / g->h;
+        /* (4/h) w_k + (2/h) J^-1 w_{k+1} - 6 phi/h^2 */
+        f = rot_i_add(f, rot_i_scale(w[k], 4.0 * ih));
+        f = rot_i_add(f, m3_apply(&g->Ci, w[r.kr]));
+        f = rot_i_sub(f, rot_i_scale(g->phi, 6.0 * ih * ih));
+        diag += 4.0 * ih;
+    }
+    if (B) {
+        B->a[0] += diag;
+        B->a[4] += diag;
+        B->a[8] += diag;
+    }
+    return f;
+}
+
+static inline const m3 *row_A(const spline_sys *s, const row_info *r)
+{
+    return (!r->clamped && r->lseg) ? &s->g[r->lseg].A : NULL;
+}
+
+static inline const m3 *row_C(const spline_sys *s, const row_info *r)
+{
+    return (!r->clamped && r->rseg) ? &s->g[r->rseg].Ci : NULL;
+}
+
+static inline double vec_maxabs(rot_vec3 d)
+{
+    double a = fabs(d.x), b = fabs(d.y), c = fabs(d.z);
+    double m = a > b ? a : b;
+    return m > c ? m : c; /* a NaN propagates through the isfinite check of the caller */
+}
+
+/* One step for the non-periodic system: solve J dw = -F by the block
+ * Thomas sweep (S_k = B_k - A_k G_{k-1}, G_k = S_k^-1 C_k, y_k = S_k^-1
+ * (r_k - A_k y_{k-1})), then w += dw; *step = max |dw|. With refactor the
+ * Jacobian is evaluated at w and its factors (S_k^-1, G_k) are stored in
+ * work; without, the stored factors are reused (a simplified Newton step:
+ * only the residual is new). work: 21 doubles per row. Returns 0 on a
+ * singular block or a non-finite step. */
+static int spline_step_chain(const spline_sys *s, rot_vec3 *w, double *work, int refactor,
+                             double *step)
+{
+    size_t rows = s->rows;
+    m3 *G = (m3 *)(void *)work;
+    m3 *Si = G + rows;
+    rot_vec3 *y = (rot_vec3 *)(void *)(work + 18 * rows);
+    for (size_t k = 0; k < rows; k++) {
+        row_info ri = spline_row_info(s, k);
+        const m3 *A = k > 0 ? row_A(s, &ri) : NULL, *C = row_C(s, &ri);
+        m3 B;
+        rot_vec3 r = rot_i_scale(spline_row(s, k, w, refactor ? &B : NULL), -1.0);
+        if (A)
+            r = rot_i_sub(r, m3_apply(A, y[k - 1]));
+        if (refactor) {
+            if (A) {
+                m3 AG = m3_mul(A, &G[k - 1]);
+                B = m3_axpy(-1.0, &AG, &B);
+            }
+            if (!m3_inverse(&B, &Si[k]))
+                return 0;
+            G[k] = C ? m3_mul(&Si[k], C) : m3_zero();
+        }
+        y[k] = m3_apply(&Si[k], r);
+    }
+    double mx = 0.0;
+    rot_vec3 next = rot_i_vec3(0.0, 0.0, 0.0);
+    for (size_t k = rows; k-- > 0;) {
+        rot_vec3 d = y[k];
+        if (k + 1 < rows)
+            d = rot_i_sub(d, m3_apply(&G[k], next));
+        next = d;
+        w[k] = rot_i_add(w[k], d);
+        double m = vec_maxabs(d);
+        mx = (m > mx || m != m) ? m : mx;
+    }
+    *step = mx;
+    return isfinite(mx);
+}
+
+/* One full Newton step for the cyclic (periodic) system. Unknown 0 is the
+ * border: rows 1..N-1 form a block-tridiagonal chain whose couplings to
+ * w_0 (A_1 and C_{N-1}) move to the right-hand side, so the chain gives
+ * dw_k = y_k + Z_k dw_0; row 0 then is a 3x3 system for dw_0. work: 21
+ * doubles per row. */
+static int spline_step_cyclic(const spline_sys *s, rot_vec3 *w, double *work, double *step)
+{
+    size_t N = s->rows;
+    m3 *G = (m3 *)(void *)work;
+    m3 *Z = G + N;
+    rot_vec3 *y = (rot_vec3 *)(void *)(work + 18 * N);
+    m3 B0;
+    rot_vec3 F0 = spline_row(s, 0, w, &B0);
+    row_info r0 = spline_row_info(s, 0);
+    const m3 *A0 = row_A(s, &r0), *C0 = row_C(s, &r0);
+    for (size_t k = 1; k < N; k++) {
+        row_info ri = spline_row_info(s, k);
+        const m3 *A = row_A(s, &ri), *C = row_C(s, &ri);
+        m3 B, Si;
+        rot_vec3 r = rot_i_scale(spline_row(s, k, w, &B), -1.0);
+        m3 E = m3_zero(); /* coefficient of dw_0 on the right-hand side */
+        if (k == 1)
+            E = m3_axpy(-1.0, A, &E);
+        if (k == N - 1)
+            E = m3_axpy(-1.0, C, &E);
+        if (k > 1) {
+            m3 AG = m3_mul(A, &G[k - 1]);
+            B = m3_axpy(-1.0, &AG, &B);
+            r = rot_i_sub(r, m3_apply(A, y[k - 1]));
+            m3 AZ = m3_mul(A, &Z[k - 1]);
+            E = m3_axpy(-1.0, &AZ, &E);
+        }
+        if (!m3_inverse(&B, &Si))
+            return 0;
+        G[k] = (k + 1 < N) ? m3_mul(&Si, C) : m3_zero();
+        y[k] = m3_apply(&Si, r);
+        Z[k] = m3_mul(&Si, &E);
+    }
+    /* Back substitution of y and Z (both columns of the chain's solution). */
+    for (size_t k = N - 1; k >= 1; k--) {
+        if (k + 1 < N) {
+            y[k] = rot_i_sub(y[k], m3_apply(&G[k], y[k + 1]));
+            m3 GZ = m3_mul(&G[k], &Z[k + 1]);
+            Z[k] = m3_axpy(-1.0, &GZ, &Z[k]);
+        }
+        if (k == 1)
+            break;
+    }
+    /* Row 0: A0 dw_{N-1} + B0 dw_0 + C0 dw_1 = -F0. */
+    m3 AZ = m3_mul(A0, &Z[N - 1]), CZ = m3_mul(C0, &Z[1]), S, Si;
+    S = m3_axpy(1.0, &AZ, &B0);
+    S = m3_axpy(1.0, &CZ, &S);
+    rot_vec3 r0v = rot_i_sub(rot_i_scale(F0, -1.0),
+                             rot_i_add(m3_apply(A0, y[N - 1]), m3_apply(C0, y[1])));
+    if (!m3_inverse(&S, &Si))
+        return 0;
+    rot_vec3 d0 = m3_apply(&Si, r0v);
+    double mx = vec_maxabs(d0);
+    w[0] = rot_i_add(w[0], d0);
+    for (size_t k = 1; k < N; k++) {
+        rot_vec3 d = rot_i_add(y[k], m3_apply(&Z[k], d0));
+        w[k] = rot_i_add(w[k], d);
+        mx = fmax(mx, vec_maxabs(d));
+    }
+    *step = mx;
+    return isfinite(mx);
+}
+
+#define SPLINE_MAX_NEWTON 40
+
+/* Newton's method from the current w at the current lambda. The
+ * non-periodic system reuses its last factorisation while that keeps
+ * shrinking the step by at least 4x (Shamanskii's simplified Newton: after
+ * two full steps the frozen Jacobian is already accurate to ~1e-3, and a
+ * reuse costs a residual and two triangular sweeps instead of a
+ * refactorisation), and refactors otherwise. tol: relative step that counts
+ * as converged (4 eps for the final solve); a step that stops shrinking
+ * once below 1e-10 relative is at rounding level and also ends the
+ * iteration. Returns 1 when converged. */
+static int spline_newton(const spline_sys *s, rot_vec3 *w, double *work, double tol)
+{
+    double prev = (double)INFINITY;
+    int periodic = s->end == ROT_CURVE_END_PERIODIC, full = 0, refactor = 1;
+    for (int it = 0; it < SPLINE_MAX_NEWTON; it++) {
+        double step;
+        int ok = periodic ? spline_step_cyclic(s, w, work, &step)
+                          : spline_step_chain(s, w, work, refactor, &step);
+        if (!ok)
+            return 0;
+        if (refactor)
+            full++;
+        double scale = 0.0;
+        for (size_t k = 0; k < s->rows; k++) {
+            double m = vec_maxabs(w[k]);
+            scale = m > scale ? m : scale;
+        }
+        if (step <= tol * scale || (step <= 1e-10 * scale && step >= 0.5 * prev))
+            return 1;
+        /* Converging by a factor rho = step/prev < 0.01 per step: the error
+         * left is about rho * step; below a quarter of the tolerance the next
+         * step would only confirm it. */
+        double rho = step / prev;
+        if (rho < 0.01 && rho * step <= 0.25 * tol * scale)
+            return 1;
+        /* keep the factors after two full steps while they work */
+        refactor = full < 2 || step > 0.25 * prev;
+        prev = step;
+    }
+    return 0;
+}
+
+/* Solve for the knot rates w[0..n-1] (n >= 2). Newton from w = 0: the first
+ * step is the linearised solve. For extreme data (steps near pi next to
+ * knot spacing jumps of 100 or more, where one segment turns by hundreds of
+ * radians and the quadratic term dominates) plain Newton can wander; then
+ * the quadratic term is switched on gradually (homotopy lambda: 0 -> 1,
+ * step halved on failure), each stage solved by Newton from the previous
+ * one. save: 3 n doubles. */
+static rot_status spline_solve(spline_sys *s, rot_vec3 *w, double *work, rot_vec3 *save)
+{
+    size_t n = s->n;
+    for (size_t k = 0; k < n; k++)
+        w[k] = rot_i_vec3(0.0, 0.0, 0.0);
+    s->lambda = 1.0;
+    int ok = spline_newton(s, w, work, 4.0 * DBL_EPSILON);
+    if (!ok) {
+        for (size_t k = 0; k < n; k++)
+            w[k] = rot_i_vec3(0.0, 0.0, 0.0);
+        s->lambda = 0.0;
+        if (!spline_newton(s, w, work, 1e-12))
+            return ROT_ENOCONV;
+        double lam = 0.0, dl = 0.125;
+        while (lam < 1.0) {
+            double next = fmin(1.0, lam + dl);
+            memcpy(save, w, s->rows * sizeof *w);
+            s->lambda = next;
+            if (spline_newton(s, w, work, 1e-9)) {
+                lam = next;
+                dl = fmin(2.0 * dl, 0.5);
+            } else {
+                memcpy(w, save, s->rows * sizeof *w);
+                dl *= 0.25;
+                if (dl < 1e-6)
+                    return ROT_ENOCONV;
+            }
+        }
+        s->lambda = 1.0;
+        ok = spline_newton(s, w, work, 4.0 * DBL_EPSILON);
+    }
+    if (!ok)
+        return ROT_ENOCONV;
+    if (s->end == ROT_CURVE_END_PERIODIC)
+        w[n - 1] = w[0];
+    return ROT_OK;
+}
+
+/* ======================================================================
+ * Quaternion jets: value and first two derivatives, for the analytic
+ * omega and alpha of the De Casteljau (Bezier) and squad constructions.
+ * slerp(A, B, u) = A exp(u log(A^* B)) is written through smooth functions
+ * of squared norms only, so nothing is singular when A = B:
+ *   D = A^* B = (v, w), x = |v|^2, log D = L v with L = atan2(|v|, w)/|v|
+ *     = G(x/w^2)/w for w > 0 (G(y) = atan(sqrt y)/sqrt y),
+ *   exp(u L v) = (u S(z) L v, C(z)), z = u^2 L^2 x,
+ *     S(z) = sin(sqrt z)/sqrt z, C(z) = cos(sqrt z).
+ * ==================================================================== */
+
+typedef struct jet { double v, d, dd; } jet;
+typedef struct qjet { rot_quat v, d, dd; } qjet;
+
+static jet j_make(double v, double d, double dd)
+{
+    jet r = {v, d, dd};
+    return r;
+}
+
+static jet j_mul(jet a, jet b)
+{
+    return j_make(a.v * b.v, a.d * b.v + a.v * b.d, a.dd * b.v + 2.0 * a.d * b.d + a.v * b.dd);
+}
+
+static jet j_div(jet a, jet b)
+{
+    double q = a.v / b.v;
+    double qd = (a.d - q * b.d) / b.v;
+    double qdd = (a.dd - 2.0 * qd * b.d - q * b.dd) / b.v;
+    return j_make(q, qd, qdd);
+}
+
+/* f(x) given f, f', f'' at x.v (chain rule to second order). */
+static jet j_compose(jet x, double f, double f1, double f2)
+{
+    return j_make(f, f1 * x.d, f2 * x.d * x.d + f1 * x.dd);
+}
+
+static jet j_sqrt(jet x)
+{
+    double r = sqrt(x.v);
+    return j_compose(x, r, 0.5 / r, -0.25 / (r * x.v));
+}
+
+static jet j_atan2(jet y, jet x)
+{
+    double den = x.v * x.v + y.v * y.v;
+    double num = x.v * y.d - y.v * x.d;
+    double d1 = num / den;
+    double numd = x.v * y.dd - y.v * x.dd;
+    double dend = 2.0 * (x.v * x.d + y.v * y.d);
+    return j_make(atan2(y.v, x.v), d1, (numd - d1 * dend) / den);
+}
+
+/* G(y) = atan(sqrt y)/sqrt y and derivatives. Series sum (-1)^k y^k/(2k+1)
+ * below y = 0.1 (18 terms: truncation < 1e-19); above, G' = (1/(1+y) -
+ * G)/(2y) and G'' = (-1/(1+y)^2 - 3 G')/(2y) lose at most ~eps/y^2. */
+static jet j_G(jet y)
+{
+    double g, g1, g2;
+    if (y.v < 0.1) {
+        g = g1 = g2 = 0.0;
+        for (int k = 17; k >= 0; k--) {
+            double sg = (k & 1) ? -1.0 : 1.0, den = 2.0 * k + 1.0;
+            g = g * y.v + sg / den;
+            if (k >= 1)
+                g1 = g1 * y.v + sg * k / den;
+            if (k >= 2)
+                g2 = g2 * y.v + sg * k * (k - 1) / den;
+        }
+    } else {
+        double r = sqrt(y.v), op = 1.0 + y.v;
+        g = atan(r) / r;
+        g1 = (1.0 / op - g) / (2.0 * y.v);
+        g2 = (-1.0 / (op * op) - 3.0 * g1) / (2.0 * y.v);
+    }
+    return j_compose(y, g, g1, g2);
+}
+
+/* S(z) = sin(sqrt z)/sqrt z and C(z) = cos(sqrt z) with derivatives:
+ * C' = -S/2, C'' = -S'/2, S' = (C - S)/(2z), S'' = (-S/2 - 3 S')/(2z);
+ * series below z = 1 (14 terms, truncation < 1e-25). */
+static void j_SC(jet z, jet *S, jet *C)
+{
+    double s, s1, s2, c;
+    if (z.v < 1.0) {
+        s = s1 = s2 = c = 0.0;
+        /* 1/(2k+1)! and 1/(2k)! built downwards from k = 13. */
+        double fs[14], fc[14];
+        fs[0] = 1.0;
+        fc[0] = 1.0;
+        for (int k = 1; k < 14; k++) {
+            fc[k] = fs[k - 1] / (2.0 * k);
+            fs[k] = fc[k] / (2.0 * k + 1.0);
+        }
+        for (int k = 13; k >= 0; k--) {
+            double sg = (k & 1) ? -1.0 : 1.0;
+            s = s * z.v + sg * fs[k];
+            c = c * z.v + sg * fc[k];
+            if (k >= 1)
+                s1 = s1 * z.v + sg * k * fs[k];
+            if (k >= 2)
+                s2 = s2 * z.v + sg * k * (k - 1) * fs[k];
+        }
+    } else {
+        double r = sqrt(z.v);
+        s = sin(r) / r;
+        c = cos(r);
+        s1 = (c - s) / (2.0 * z.v);
+        s2 = (-0.5 * s - 3.0 * s1) / (2.0 * z.v);
+    }
+    *S = j_compose(z, s, s1, s2);
+    *C = j_compose(z, c, -0.5 * s, -0.5 * s1);
+}
+
+static qjet qj_const(rot_quat q)
+{
+    qjet r;
+    r.v = q;
+    r.d = r.dd = rot_i_quat(0.0, 0.0, 0.0, 0.0);
+    return r;
+}
+
+static rot_quat q_add(rot_quat a, rot_quat b)
+{
+    return rot_i_quat(a.x + b.x, a.y + b.y, a.z + b.z, a.w + b.w);
+}
+
+static rot_quat q_scale(rot_quat a, double s)
+{
+    return rot_i_quat(a.x * s, a.y * s, a.z * s, a.w * s);
+}
+
+static qjet qj_mul(const qjet *a, const qjet *b)
+{
+    qjet r;
+    r.v = rot_i_qmul(a->v, b->v);
+    r.d = q_add(rot_i_qmul(a->d, b->v), rot_i_qmul(a->v, b->d));
+    r.dd = q_add(q_add(rot_i_qmul(a->dd, b->v), q_scale(rot_i_qmul(a->d, b->d), 2.0)),
+                 rot_i_qmul(a->v, b->dd));
+    return r;
+}
+
+static qjet qj_conj(const qjet *a)
+{
+    qjet r = {rot_i_qconj(a->v), rot_i_qconj(a->d), rot_i_qconj(a->dd)};
+    return r;
+}
+
+/* L = atan2(|v|, w)/|v| for the unit D = (v, w), as a jet in x = |v|^2 and w. */
+static jet j_logfactor(jet x, jet w)
+{
+    if (w.v > 0.0 && x.v < 0.25) {
+        jet y = j_div(x, j_mul(w, w));
+        return j_div(j_G(y), w);
+    }
+    jet nv = j_sqrt(x);
+    return j_div(j_atan2(nv, w), nv);
+}
+
+/* slerp(A, B, u) = A exp(u log(A^* B)) without any sign flip, as a jet. */
+static qjet qj_slerp(const qjet *A, const qjet *B, jet u)
+{
+    qjet Ac = qj_conj(A);
+    qjet D = qj_mul(&Ac, B);
+    rot_vec3 v0 = rot_i_qvec(D.v), v1 = rot_i_qvec(D.d), v2 = rot_i_qvec(D.dd);
+    jet x = j_make(rot_i_dot3(v0, v0), 2.0 * rot_i_dot3(v0, v1),
+                   2.0 * (rot_i_dot3(v1, v1) + rot_i_dot3(v0, v2)));
+    jet w = j_make(D.v.w, D.d.w, D.dd.w);
+    jet L = j_logfactor(x, w);
+    jet uL = j_mul(u, L);
+    jet z = j_mul(j_mul(uL, uL), x);
+    jet S, C;
+    j_SC(z, &S, &C);
+    jet k = j_mul(uL, S);
+    qjet E;
+    E.v = rot_i_quat(k.v * v0.x, k.v * v0.y, k.v * v0.z, C.v);
+    E.d = rot_i_quat(k.d * v0.x + k.v * v1.x, k.d * v0.y + k.v * v1.y,
+                     k.d * v0.z + k.v * v1.z, C.d);
+    E.dd = rot_i_quat(k.dd * v0.x + 2.0 * k.d * v1.x + k.v * v2.x,
+                      k.dd * v0.y + 2.0 * k.d * v1.y + k.v * v2.y,
+                      k.dd * v0.z + 2.0 * k.d * v1.z + k.v * v2.z, C.dd);
+    return qj_mul(A, &E);
+}
+
+/* Plain (value only) slerp without flip: a exp(u log(a^* b)). */
+static rot_quat q_slerp_nf(rot_quat a, rot_quat b, double u)
+{
+    rot_vec3 phi = rot_i_quat_log(rot_i_qmul(rot_i_qconj(a), b));
+    if (rot_i_qdot(a, b) < 0.0) { /* follow the arc as given (long way) */
+        double th = rot_i_norm3(phi);
+        if (th > 0.0)
+            phi = rot_i_scale(phi, (th - 2.0 * ROT_PI) / th);
+    }
+    return rot_i_qmul(a, rot_i_quat_exp(rot_i_scale(phi, u)));
+}
+
+/* omega = 2 vec(q^* q') / h, alpha = 2 vec(q^* q'') / h^2 for the jet in tau. */
+static void qj_rates(const qjet *j, double h, rot_vec3 *omega, rot_vec3 *alpha)
+{
+    rot_quat qc = rot_i_qconj(j->v);
+    if (omega)
+        *omega = rot_i_scale(rot_i_qvec(rot_i_qmul(qc, j->d)), 2.0 / h);
+    if (alpha)
+        *alpha = rot_i_scale(rot_i_qvec(rot_i_qmul(qc, j->dd)), 2.0 / (h * h));
+}
+
+/* ======================================================================
+ * Segment evaluation
+ * ==================================================================== */
+
+static rot_quat seg_quat(const double *p)
+{
+    return rot_i_quat(p[0], p[1], p[2], p[3]);
+}
+
+static void eval_segment(const rot_curve *c, size_t i, double t, rot_quat *q, rot_vec3 *omega,
+                         rot_vec3 *alpha)
+{
+    double t0 = c->t[i - 1], h = c->t[i] - t0;
+    double tau = (t - t0) / h;
+    const double *p = c->seg + (i - 1) * c->stride;
+    rot_quat q0 = c->q[i - 1];
+    switch (c->kind) {
+    case ROT_CURVE_SLERP: {
+        rot_vec3 phi = rot_i_vec3(p[0], p[1], p[2]);
+        *q = rot_i_qmul(q0, rot_i_quat_exp(rot_i_scale(phi, tau)));
+        if (omega)
+            *omega = rot_i_scale(phi, 1.0 / h);
+        if (alpha)
+            *alpha = rot_i_vec3(0.0, 0.0, 0.0);
+        return;
+    }
+    case ROT_CURVE_BEZIER:
+    case ROT_CURVE_SQUAD: {
+        rot_quat q1 = c->q[i], s0 = seg_quat(p), s1 = seg_quat(p + 4);
+        if (!omega && !alpha) {
+            if (c->kind == ROT_CURVE_BEZIER) {
+                rot_quat a = q_slerp_nf(q0, s0, tau), b = q_slerp_nf(s0, s1, tau),
+                         e = q_slerp_nf(s1, q1, tau);
+                rot_quat d = q_slerp_nf(a, b, tau), f = q_slerp_nf(b, e, tau);
+                *q = q_slerp_nf(d, f, tau);
+            } else {
+                *q = q_slerp_nf(q_slerp_nf(q0, q1, tau), q_slerp_nf(s0, s1, tau),
+                                2.0 * tau * (1.0 - tau));
+            }
+        } else {
+            jet u = j_make(tau, 1.0, 0.0);
+            qjet P0 = qj_const(q0), P1 = qj_const(s0), P2 = qj_const(s1), P3 = qj_const(q1);
+            qjet r;
+            if (c->kind == ROT_CURVE_BEZIER) {
+                qjet a = qj_slerp(&P0, &P1, u), b = qj_slerp(&P1, &P2, u),
+                     e = qj_slerp(&P2, &P3, u);
+                qjet d = qj_slerp(&a, &b, u), f = qj_slerp(&b, &e, u);
+                r = qj_slerp(&d, &f, u);
+            } else {
+                qjet a = qj_slerp(&P0, &P3, u), b = qj_slerp(&P1, &P2, u);
+                r = qj_slerp(&a, &b, j_make(2.0 * tau * (1.0 - tau), 2.0 - 4.0 * tau, -4.0));
+            }
+            *q = r.v;
+            qj_rates(&r, h, omega, alpha);
+        }
+        rot_quat u;
+        if (rot_i_quat_normalize(*q, &u))
+            *q = u;
+        return;
+    }
+    case ROT_CURVE_SPLINE:
+    case ROT_CURVE_SPLINE_RECURSIVE:
+    default: {
+        /* Stored as (phi, b, c), a = phi - b - c: r = phi tau^3 +
+         * b tau^2 (1 - tau) + c tau (1 - tau^2), which is exactly phi at
+         * tau = 1 however large b and c are (so the keys are met to
+         * rounding of phi itself). Derivatives in tau:
+         * r' = 3 phi tau^2 + b (2 tau - 3 tau^2) + c (1 - 3 tau^2),
+         * r'' = 6 phi tau + b (2 - 6 tau) - 6 c tau. */
+        rot_vec3 phi = rot_i_vec3(p[0], p[1], p[2]), b = rot_i_vec3(p[3], p[4], p[5]),
+                 cc = rot_i_vec3(p[6], p[7], p[8]);
+        double t2 = tau * tau, t3 = t2 * tau;
+        rot_vec3 r = rot_i_add(rot_i_add(rot_i_scale(phi, t3), rot_i_scale(b, t2 - t3)),
+                               rot_i_scale(cc, tau - t3));
+        *q = rot_i_qmul(q0, rot_i_quat_exp(r));
+        if (!omega && !alpha)
+            return;
+        rot_vec3 rp = rot_i_add(rot_i_add(rot_i_scale(phi, 3.0 * t2),
+                                          rot_i_scale(b, 2.0 * tau - 3.0 * t2)),
+                                rot_i_scale(cc, 1.0 - 3.0 * t2));
+        so3_coefs k = so3_coefs_at(rot_i_norm3(r), alpha != NULL);
+        /* Park-Ravani: omega = J_r(r) r' / h; alpha = (J_r(r) r'' +
+         * dJ_r[r'] r') / h^2. */
+        if (omega)
+            *omega = rot_i_scale(jr_apply(r, &k, rp), 1.0 / h);
+        if (alpha) {
+            rot_vec3 rpp = rot_i_add(rot_i_add(rot_i_scale(phi, 6.0 * tau),
+                                               rot_i_scale(b, 2.0 - 6.0 * tau)),
+                                     rot_i_scale(cc, -6.0 * tau));
+            *alpha = rot_i_scale(rot_i_add(jr_apply(r, &k, rpp), jr_dir_quad(r, &k, rp)),
+                                 1.0 / (h * h));
+        }
+        return;
+    }
+    }
+}
+
+/* Segment holding t (1 <= i <= n-1), t_{i-1} <= t < t_i, the last segment
+ * also holding t >= t_{n-1}; t < t_0 gives 1. */
+static size_t find_segment(const double *tk, size_t lo, size_t hi, double t)
+{
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (t < tk[mid])
+            hi = mid;
+        else
+            lo = mid + 1;
+    }
+    return lo;
+}
+
+static void eval_at(const rot_curve *c, double t, size_t i, rot_quat *q, rot_vec3 *omega,
+                    rot_vec3 *alpha)
+{
+    size_t n = c->n;
+    if (n == 1 || (c->extrapolate != ROT_CURVE_EXTRAPOLATE_EXTEND &&
+                   (t < c->t[0] || t > c->t[n - 1]))) {
+        *q = (n == 1 || t < c->t[0]) ? c->q[0] : c->q[n - 1];
+        if (omega)
+            *omega = rot_i_vec3(0.0, 0.0, 0.0);
+        if (alpha)
+            *alpha = rot_i_vec3(0.0, 0.0, 0.0);
+        return;
+    }
+    eval_segment(c, i, t, q, omega, alpha);
+}
+
+/* ROT_OK if t may be evaluated: finite; inside the domain under ERROR;
+ * within ROT_CURVE_EXTEND_MAX end-segment lengths of the domain under
+ * EXTEND (ROT_ERANGE beyond). */
+static rot_status time_ok(const rot_curve *c, double t)
+{
+    if (!isfinite(t))
+        return ROT_EDOM;
+    double t0 = c->t[0], t1 = c->t[c->n - 1];
+    if (t >= t0 && t <= t1)
+        return ROT_OK;
+    if (c->extrapolate == ROT_CURVE_EXTRAPOLATE_ERROR)
+        return ROT_EDOM;
+    if (c->extrapolate == ROT_CURVE_EXTRAPOLATE_EXTEND && c->n > 1) {
+        double h = t < t0 ? c->t[1] - t0 : t1 - c->t[c->n - 2];
+        double d = t < t0 ? t0 - t : t - t1;
+        if (!(d <= ROT_CURVE_EXTEND_MAX * h))
+            return ROT_ERANGE;
+    }
+    return ROT_OK;
+}
+
+rot_status rot_curve_eval(const rot_curve *curve, double t, rot_quat *q, rot_vec3 *omega,
+                          rot_vec3 *alpha)
+{
+    if (!curve || !q)
+        return ROT_EINVAL;
+    rot_status st = time_ok(curve, t);
+    if (st != ROT_OK)
+        return st;
+    size_t i = curve->n > 1 ? find_segment(curve->t, 1, curve->n - 1, t) : 0;
+    rot_quat qq;
+    rot_vec3 w, a;
+    eval_at(curve, t, i, &qq, omega ? &w : NULL, alpha ? &a : NULL);
+    *q = qq;
+    if (omega)
+        *omega = w;
+    if (alpha)
+        *alpha = a;
+    return ROT_OK;
+}
+
+rot_status rot_curve_eval_n(const rot_curve *curve, const double *t, size_t n, rot_quat *q,
+                            rot_vec3 *omega, rot_vec3 *alpha)
+{
+    if (n == 0)
+        return ROT_OK;
+    if (!curve || !t || !q || !rot_i_size_ok(n, sizeof(rot_quat)))
+        return ROT_EINVAL;
+    for (size_t k = 0; k < n; k++) {
+        rot_status st = time_ok(curve, t[k]);
+        if (st != ROT_OK)
+            return st;
+    }
+    size_t nk = curve->n, i = 1;
+    double prev = (double)INFINITY;
+    for (size_t k = 0; k < n; k++) {
+        double tk = t[k];
+        if (nk > 1) {
+            if (tk >= prev) {
+                /* Walk forward a few segments, then fall back to a search
+                 * over the rest. */
+                int steps = 0;
+                while (i < nk - 1 && tk >= curve->t[i] && steps < 8) {
+                    i++;
+                    steps++;
+                }
+                if (i < nk - 1 && tk >= curve->t[i])
+                    i = find_segment(curve->t, i, nk - 1, tk);
+            } else {
+                i = find_segment(curve->t, 1, nk - 1, tk);
+            }
+        }
+        prev = tk;
+        eval_at(curve, tk, i, &q[k], omega ? &omega[k] : NULL, alpha ? &alpha[k] : NULL);
+    }
+    return ROT_OK;
+}
+
+/* ======================================================================
+ * Construction
+ * ==================================================================== */
+
+void rot_curve_options_init(rot_curve_options *opt)
+{
+    if (!opt)
+        return;
+    memset(opt, 0, sizeof *opt);
+    opt->version = ROT_CURVE_OPTIONS_VERSION;
+    opt->end = ROT_CURVE_END_NATURAL;
+    opt->omega_start = rot_i_vec3(0.0, 0.0, 0.0);
+    opt->omega_end = rot_i_vec3(0.0, 0.0, 0.0);
+    opt->tangent = ROT_CURVE_TANGENT_CATMULL_ROM;
+    opt->extrapolate = ROT_CURVE_EXTRAPOLATE_CLAMP;
+}
+
+/* Non-uniform Catmull-Rom tangent at a key between steps (hl, pl), (hr, pr). */
+static rot_vec3 catmull_rom(double hl, rot_vec3 pl, double hr, rot_vec3 pr)
+{
+    return rot_i_scale(rot_i_add(rot_i_scale(pl, hr / hl), rot_i_scale(pr, hl / hr)),
+                       1.0 / (hl + hr));
+}
+
+/* Knot tangents (body rates) for Bezier/squad, with effective spacings he
+ * (h_i, or 1 for the uniform Shoemake rule). phi[i], he[i] for segment i. */
+static void bezier_tangents(size_t n, const rot_vec3 *phi, const double *he,
+                            const rot_curve_options *o, rot_vec3 *w)
+{
+    for (size_t k = 1; k + 1 < n; k++)
+        w[k] = catmull_rom(he[k], phi[k], he[k + 1], phi[k + 1]);
+    if (o->end == ROT_CURVE_END_PERIODIC) {
+        w[0] = w[n - 1] = catmull_rom(he[n - 1], phi[n - 1], he[1], phi[1]);
+    } else if (o->end == ROT_CURVE_END_CLAMPED) {
+        /* Given in time units; he/h converts for the uniform rule. */
+        w[0] = o->omega_start;
+        w[n - 1] = o->omega_end;
+    } else if (n == 2) {
+        w[0] = w[1] = rot_i_scale(phi[1], 1.0 / he[1]);
+    } else {
+        w[0] = rot_i_scale(rot_i_sub(rot_i_scale(phi[1], 3.0 / he[1]), w[1]), 0.5);
+        w[n - 1] = rot_i_scale(rot_i_sub(rot_i_scale(phi[n - 1], 3.0 / he[n - 1]), w[n - 2]),
+                               0.5);
+    }
+}
+
+static void put_quat(double *p, rot_quat q)
+{
+    p[0] = q.x;
+    p[1] = q.y;
+    p[2] = q.z;
+    p[3] = q.w;
+}
+
+static double vmax(rot_vec3 v)
+{
+    return fmax(fabs(v.x), fmax(fabs(v.y), fabs(v.z)));
+}
+
+static rot_status build_bezier_squad(rot_curve *c, const rot_curve_options *o, rot_vec3 *phi,
+                                     double *he, rot_vec3 *w)
+{
+    size_t n = c->n;
+    int uniform = o->tangent == ROT_CURVE_TANGENT_SHOEMAKE;
+    for (size_t i = 1; i < n; i++)
+        he[i] = uniform ? 1.0 : c->t[i] - c->t[i - 1];
+    bezier_tangents(n, phi, he, o, w);
+    if (uniform && o->end == ROT_CURVE_END_CLAMPED) {
+        /* The end rates are in time units: in tau units they are h w. */
+        w[0] = rot_i_scale(w[0], c->t[1] - c->t[0]);
+        w[n - 1] = rot_i_scale(w[n - 1], c->t[n - 1] - c->t[n - 2]);
+    }
+    for (size_t i = 1; i < n; i++) {
+        double *p = c->seg + (i - 1) * c->stride;
+        rot_quat qa = c->q[i - 1], qb = c->q[i];
+        rot_vec3 ta = rot_i_scale(w[i - 1], he[i]), tb = rot_i_scale(w[i], he[i]);
+        if (c->kind == ROT_CURVE_BEZIER) {
+            /* The Bezier's rate at tau = 0 is 3 log(P0^-1 P1) (De Casteljau). */
+            put_quat(p, rot_i_qmul(qa, rot_i_quat_exp(rot_i_scale(ta, 1.0 / 3.0))));
+            put_quat(p + 4, rot_i_qmul(qb, rot_i_quat_exp(rot_i_scale(tb, -1.0 / 3.0))));
+        } else {
+            /* squad's rate at tau = 0 is phi_i + 2 log(q_{i-1}^-1 s^+), at
+             * tau = 1 it is phi_i - 2 log(q_i^-1 s^-). */
+            put_quat(p, rot_i_qmul(qa, rot_i_quat_exp(rot_i_scale(rot_i_sub(ta, phi[i]), 0.5))));
+            put_quat(p + 4,
+                     rot_i_qmul(qb, rot_i_quat_exp(rot_i_scale(rot_i_sub(phi[i], tb), 0.5))));
+        }
+    }
+    return ROT_OK;
+}
+
+static rot_status build_spline(rot_curve *c, const rot_curve_options *o, const rot_vec3 *phi,
+                               seg_geom *g, rot_vec3 *w, double *work, rot_vec3 *save)
+{
+    size_t n = c->n;
+    for (size_t i = 1; i < n; i++) {
+        g[i].phi = phi[i];
+        g[i].h = c->t[i] - c->t[i - 1];
+        double th = rot_i_norm3(phi[i]);
+        g[i].c = so3_coefs_at(th, 1);
+        g[i].d = rot_so3_coef_d(th);
+        double ih2 = 2.0 / g[i].h;
+        g[i].Ji = m3_series(phi[i], 0.5, g[i].d);
+        m3 J = m3_series(phi[i], -g[i].c.beta, g[i].c.gamma);
+        m3 z = m3_zero();
+        g[i].A = m3_axpy(ih2, &J, &z);
+        g[i].Ci = m3_axpy(ih2, &g[i].Ji, &z);
+    }
+    spline_sys s;
+    s.n = n;
+    s.end = o->end;
+    s.rows = o->end == ROT_CURVE_END_PERIODIC ? n - 1 : n;
+    s.w_start = o->omega_start;
+    s.w_end = o->omega_end;
+    s.g = g;
+    rot_status st = spline_solve(&s, w, work, save);
+    if (st != ROT_OK)
+        return st;
+    for (size_t i = 1; i < n; i++) {
+        double *p = c->seg + (i - 1) * c->stride;
+        rot_vec3 cc = rot_i_scale(w[i - 1], g[i].h);
+        rot_vec3 v = rot_i_scale(jri_apply(&g[i], w[i]), g[i].h);
+        rot_vec3 b = rot_i_sub(rot_i_sub(rot_i_scale(phi[i], 3.0), rot_i_scale(cc, 2.0)), v);
+        p[0] = phi[i].x; p[1] = phi[i].y; p[2] = phi[i].z;
+        p[3] = b.x; p[4] = b.y; p[5] = b.z;
+        p[6] = cc.x; p[7] = cc.y; p[8] = cc.z;
+    }
+    return ROT_OK;
+}
+
+/* Park and Ravani's recursion: the first segment starts at rest (b = c = 0),
+ * each next one takes c and b from omega and alpha at the end of the
+ * previous: c_{i+1} = h_{i+1} omega_i, b_{i+1} = h_{i+1}^2 alpha_i / 2,
+ * a_{i+1} = phi_{i+1} - b_{i+1} - c_{i+1}. */
+static rot_status build_recursive(rot_curve *c, const rot_vec3 *phi)
+{
+    size_t n = c->n;
+    double phimax = 0.0;
+    for (size_t i = 1; i < n; i++)
+        phimax = fmax(phimax, rot_i_norm3(phi[i]));
+    double bound = ROT_CURVE_RECURSIVE_GROWTH * phimax;
+    rot_vec3 b = rot_i_vec3(0.0, 0.0, 0.0), cc = b;
+    for (size_t i = 1; i < n; i++) {
+        if (i > 1) {
+            /* End of segment i-1: r'(1) = 3 phi - b - 2c, r''(1) = 6 phi -
+             * 4b - 6c (= 3a + 2b + c and 6a + 2b with a = phi - b - c). */
+            double hp = c->t[i - 1] - c->t[i - 2], h = c->t[i] - c->t[i - 1];
+            rot_vec3 pp = phi[i - 1];
+            so3_coefs k = so3_coefs_at(rot_i_norm3(pp), 1);
+            rot_vec3 v = rot_i_sub(rot_i_sub(rot_i_scale(pp, 3.0), b), rot_i_scale(cc, 2.0));
+            rot_vec3 acc = rot_i_sub(rot_i_sub(rot_i_scale(pp, 6.0), rot_i_scale(b, 4.0)),
+                                     rot_i_scale(cc, 6.0));
+            rot_vec3 omega = rot_i_scale(jr_apply(pp, &k, v), 1.0 / hp);
+            rot_vec3 alpha = rot_i_scale(rot_i_add(jr_apply(pp, &k, acc), jr_dir_quad(pp, &k, v)),
+                                         1.0 / (hp * hp));
+            cc = rot_i_scale(omega, h);
+            b = rot_i_scale(alpha, 0.5 * h * h);
+        }
+        rot_vec3 a = rot_i_sub(rot_i_sub(phi[i], b), cc);
+        double m = fmax(vmax(a), fmax(vmax(b), vmax(cc)));
+        if (!(m <= bound))
+            return ROT_ERANGE;
+        double *p = c->seg + (i - 1) * c->stride;
+        p[0] = phi[i].x; p[1] = phi[i].y; p[2] = phi[i].z;
+        p[3] = b.x; p[4] = b.y; p[5] = b.z;
+        p[6] = cc.x; p[7] = cc.y; p[8] = cc.z;
+    }
+    return ROT_OK;
+}
+
+static size_t kind_stride(rot_curve_kind kind)
+{
+    switch (kind) {
+    case ROT_CURVE_SLERP:
+        return 3;
+    case ROT_CURVE_BEZIER:
+    case ROT_CURVE_SQUAD:
+        return 8;
+    case ROT_CURVE_SPLINE:
+    case ROT_CURVE_SPLINE_RECURSIVE:
+        return 9;
+    default:
+        return 0;
+    }
+}
+
+rot_status rot_curve_create(rot_curve_kind kind, const double *times, const rot_quat *keys,
+                            size_t n, rot_curve **out)
+{
+    return rot_curve_create_ex(kind, times, keys, n, NULL, out);
+}
+
+rot_status rot_curve_create_ex(rot_curve_kind kind, const double *times, const rot_quat *keys,
+                               size_t n, const rot_curve_options *opt, rot_curve **out)
+{
+    if (!times || !keys || !out || n == 0)
+        return ROT_EINVAL;
+    size_t stride = kind_stride(kind);
+    if (stride == 0)
+        return ROT_EINVAL;
+    rot_curve_options o;
+    if (opt) {
+        if (opt->version != ROT_CURVE_OPTIONS_VERSION)
+            return ROT_EINVAL;
+        o = *opt;
+    } else {
+        rot_curve_options_init(&o);
+    }
+    if ((int)o.end < 0 || (int)o.end > 2 || (int)o.tangent < 0 || (int)o.tangent > 1 ||
+        (int)o.extrapolate < 0 || (int)o.extrapolate > 2)
+        return ROT_EINVAL;
+    int uses_end = kind == ROT_CURVE_BEZIER || kind == ROT_CURVE_SQUAD || kind == ROT_CURVE_SPLINE;
+    if (!uses_end)
+        o.end = ROT_CURVE_END_NATURAL;
+    if (o.end == ROT_CURVE_END_PERIODIC && n < 3)
+        return ROT_EINVAL;
+    if (o.end == ROT_CURVE_END_CLAMPED &&
+        (!rot_i_isfinite_vec3(&o.omega_start) || !rot_i_isfinite_vec3(&o.omega_end)))
+        return ROT_EDOM;
+    /* Sizes first (before reading the arrays): header, n times, n keys,
+     * (n-1) segments. */
+    size_t head = (sizeof(rot_curve) + 31) / 32 * 32;
+    if (!rot_i_size_ok(n, sizeof(double) * (1 + 4 + stride)))
+        return ROT_EINVAL;
+    size_t body = n * sizeof(double) * (1 + 4) + (n - 1) * stride * sizeof(double);
+    if (body > SIZE_MAX - head)
+        return ROT_EINVAL;
+    /* Work space of the construction (freed before returning): phi, the
+     * tangents or knot rates, and for the spline the segment geometry and
+     * the block solver's 21 doubles per row, a copy of the rates. */
+    size_t work_doubles = 9 + 21 + sizeof(seg_geom) / sizeof(double);
+    if (!rot_i_size_ok(n, work_doubles * sizeof(double)))
+        return ROT_EINVAL;
+    int range = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (!isfinite(times[i]) || (i > 0 && !(times[i] > times[i - 1])))
+            return ROT_EDOM;
+        if (i > 0 && !isfinite(times[i] - times[i - 1]))
+            return ROT_EDOM; /* spacing overflows */
+        if (i > 0 && times[i] - times[i - 1] < ROT_CURVE_MIN_SPACING)
+            range = 1; /* reported after the EDOM checks */
+        rot_quat u = keys[i];
+        if (!rot_i_quat_normalize(keys[i], &u))
+            return ROT_EDOM;
+    }
+    if (range)
+        return ROT_ERANGE;
+    unsigned char *mem = malloc(head + body);
+    double *work = malloc(n * work_doubles * sizeof(double));
+    if (!mem || !work) {
+        free(mem);
+        free(work);
+        return ROT_ENOMEM;
+    }
+    rot_curve *c = (rot_curve *)(void *)mem;
+    c->kind = kind;
+    c->extrapolate = o.extrapolate;
+    c->n = n;
+    c->stride = stride;
+    c->bytes = head + body;
+    c->t = (double *)(void *)(mem + head);
+    c->q = (rot_quat *)(void *)(c->t + n);
+    c->seg = (double *)(void *)(c->q + n);
+    rot_vec3 *phi = (rot_vec3 *)(void *)work;
+    rot_vec3 *w = phi + n;
+    rot_vec3 *save = w + n;
+    double *rest = work + 9 * n;
+    for (size_t i = 0; i < n; i++) {
+        c->t[i] = times[i];
+        rot_quat u = keys[i];
+        (void)rot_i_quat_normalize(keys[i], &u);
+        if (i > 0 && rot_i_qdot(c->q[i - 1], u) < 0.0)
+            u = rot_i_qneg(u);
+        c->q[i] = u;
+        phi[i] = i > 0 ? rot_i_quat_log(rot_i_qmul(rot_i_qconj(c->q[i - 1]), u))
+                       : rot_i_vec3(0.0, 0.0, 0.0);
+    }
+    rot_status st = ROT_OK;
+    if (o.end == ROT_CURVE_END_PERIODIC && rot_quat_distance(&c->q[0], &c->q[n - 1]) >
+                                               ROT_CURVE_PERIODIC_TOLERANCE)
+        st = ROT_EDOM;
+    if (st == ROT_OK && n > 1) {
+        switch (kind) {
+        case ROT_CURVE_SLERP:
+            for (size_t i = 1; i < n; i++) {
+                double *p = c->seg + (i - 1) * stride;
+                p[0] = phi[i].x;
+                p[1] = phi[i].y;
+                p[2] = phi[i].z;
+            }
+            break;
+        case ROT_CURVE_BEZIER:
+        case ROT_CURVE_SQUAD:
+            st = build_bezier_squad(c, &o, phi, rest, w);
+            break;
+        case ROT_CURVE_SPLINE:
+            st = build_spline(c, &o, phi, (seg_geom *)(void *)(rest + 21 * n), w, rest, save);
+            break;
+        case ROT_CURVE_SPLINE_RECURSIVE:
+        default:
+            st = build_recursive(c, phi);
+            break;
+        }
+    }
+    free(work);
+    if (st == ROT_OK) {
+        /* Rates or coefficients that overflowed (extreme steps over tiny
+         * spacings) make a curve that cannot be evaluated: refuse it. */
+        const double *p = c->seg;
+        for (size_t i = 0; i + 1 < n && st == ROT_OK; i++)
+            for (size_t j = 0; j < stride; j++)
+                if (!isfinite(p[i * stride + j]))
+                    st = ROT_ERANGE;
+    }
+    if (st != ROT_OK) {
+        free(mem);
+        return st;
+    }
+    *out = c;
+    return ROT_OK;
+}
+
+void rot_curve_free(rot_curve *curve)
+{
+    free(curve);
+}
+
+rot_curve_kind rot_curve_get_kind(const rot_curve *curve)
+{
+    return curve ? curve->kind : ROT_CURVE_SLERP;
+}
+
+size_t rot_curve_key_count(const rot_curve *curve)
+{
+    return curve ? curve->n : 0;
+}
+
+void rot_curve_domain(const rot_curve *curve, double *t0, double *t1)
+{
+    if (!curve)
+        return;
+    if (t0)
+        *t0 = curve->t[0];
+    if (t1)
+        *t1 = curve->t[curve->n - 1];
+}
+
+size_t rot_curve_memory(const rot_curve *curve)
+{
+    return curve ? curve->bytes : 0;
+}

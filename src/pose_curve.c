@@ -1,0 +1,758 @@
+/*
+ * pose_curve.c -- curves of rigid-body poses through key poses at given
+ * times, in two modes:
+ *
+ *   DECOUPLED  the rotation is a rot_curve of the chosen kind, and the
+ *              world position p = t + R c of a body point c (the centre of
+ *              mass) follows its own curve: linear for SLERP, a cubic
+ *              Hermite spline with the rotation's tangent rule for BEZIER
+ *              and SQUAD, the C2 cubic spline for SPLINE and
+ *              SPLINE_RECURSIVE. The pose is (q, p - R(q) c).
+ *   SCREW      piecewise geodesic motion on SE(3): T_i exp(tau xi_i) with
+ *              xi_i = log(T_i^-1 T_{i+1}) (SLERP kind only).
+ *
+ * The translation splines are solved here (tridiagonal systems for the knot
+ * velocities; cyclic ones by Sherman-Morrison for periodic curves), then
+ * stored in power form per segment for evaluation.
+ *
+ * References: de Boor, "A Practical Guide to Splines" (1978/2001), ch. IV
+ * (cubic spline interpolation through knot slopes, eq. (IV.10)); Park and
+ * Ravani (1997) for the SE(3) geodesic; Barfoot (2017) sec. 7.1 for exp/log.
+ */
+#include "internal.h"
+
+/* Samples per chunk when eval_n calls rot_curve_eval_n into stack buffers
+ * (one segment search per chunk, 3.5 KiB of stack). */
+#define PC_CHUNK 64
+
+struct rot_pose_curve {
+    rot_pose_mode mode;
+    rot_curve_kind kind;
+    rot_curve_extrapolate extrapolate;
+    size_t n;
+    rot_vec3 body_point;
+    int has_body_point;  /* body_point != 0: the rotation enters t */
+    double seg_scale;    /* (n - 1) / (t_{n-1} - t_0): first guess of a
+                            segment index at random times */
+    double *times;       /* n */
+    /* DECOUPLED */
+    rot_curve *rotation;
+    rot_vec3 *p;         /* n key positions of the body point */
+    rot_vec3 *coef;      /* 3 per segment: p(u) = p_i + u (c1 + u (c2 + u c3)) */
+    /* SCREW */
+    rot_pose *keys;      /* n, unit and sign-aligned */
+    rot_twist *twist;    /* n - 1 */
+    double *angle;       /* n - 1: |phi_i| of the twists */
+};
+
+/* R(u) v for a unit u (15 mul + 15 add). */
+static inline rot_vec3 pc_rotate(rot_quat u, rot_vec3 v)
+{
+    rot_vec3 uv = rot_i_qvec(u);
+    rot_vec3 c = rot_i_scale(rot_i_cross(uv, v), 2.0);
+    return rot_i_add(rot_i_add(v, rot_i_scale(c, u.w)), rot_i_cross(uv, c));
+}
+
+void rot_pose_curve_options_init(rot_pose_curve_options *opt)
+{
+    if (!opt)
+        return;
+    memset(opt, 0, sizeof *opt);
+    opt->version = ROT_POSE_CURVE_OPTIONS_VERSION;
+    opt->mode = ROT_POSE_DECOUPLED;
+    rot_curve_options_init(&opt->rotation);
+}
+
+/* The arrays live in the same allocation as the header (see create). */
+void rot_pose_curve_free(rot_pose_curve *curve)
+{
+    if (!curve)
+        return;
+    rot_curve_free(curve->rotation);
+    free(curve);
+}
+
+/* ---- translation splines ------------------------------------------------ */
+
+/* Solve the tridiagonal system a_i x_{i-1} + b_i x_i + c_i x_{i+1} = d_i
+ * (i < m; a_0 and c_{m-1} unused) in place by the Thomas algorithm: the
+ * systems here are strictly diagonally dominant (|b_i| >= |a_i| + |c_i| with
+ * a margin), so no pivoting is needed. c is overwritten; the solution
+ * replaces d. */
+static void pc_thomas(const double *a, const double *b, double *c, rot_vec3 *d, size_t m)
+{
+    double beta = b[0];
+    d[0] = rot_i_scale(d[0], 1.0 / beta);
+    for (size_t i = 1; i < m; i++) {
+        double g = c[i - 1] / beta;
+        c[i - 1] = g;
+        beta = b[i] - a[i] * g;
+        d[i] = rot_i_scale(rot_i_sub(d[i], rot_i_scale(d[i - 1], a[i])), 1.0 / beta);
+    }
+    for (size_t i = m - 1; i-- > 0;)
+        d[i] = rot_i_sub(d[i], rot_i_scale(d[i + 1], c[i]));
+}
+
+/* Scalar right-hand side version for the Sherman-Morrison correction. */
+static void pc_thomas_scalar(const double *a, const double *b, double *c, double *d, size_t m)
+{
+    double beta = b[0];
+    d[0] /= beta;
+    for (size_t i = 1; i < m; i++) {
+        double g = c[i - 1] / beta;
+        c[i - 1] = g;
+        beta = b[i] - a[i] * g;
+        d[i] = (d[i] - a[i] * d[i - 1]) / beta;
+    }
+    for (size_t i = m - 1; i-- > 0;)
+        d[i] -= c[i] * d[i + 1];
+}
+
+/* Knot slopes m_k (dp/dt) of the C2 cubic spline through (t_k, p_k):
+ * h_k m_{k-1} + 2 (h_{k-1} + h_k) m_k + h_{k-1} m_{k+1}
+ *     = 3 (h_k s_{k-1} + h_{k-1} s_k),
+ * h_k = t_{k+1} - t_k, s_k = (p_{k+1} - p_k)/h_k (de Boor, eq. IV.10), with
+ * natural ends (2 m_0 + m_1 = 3 s_0: p'' = 0), clamped ends (m_0, m_{n-1}
+ * given) or periodic (m_0 = m_{n-1}, the equations wrap around; cyclic
+ * system solved by Sherman-Morrison). h[k], s[k] for k < n - 1 given.
+ * n >= 2 (n >= 3 for periodic). work: 5 n doubles. */
+static void pc_spline_slopes(const double *h, const rot_vec3 *s, size_t n, rot_curve_end end,
+                             rot_vec3 m0, rot_vec3 m1, double *work, rot_vec3 *m)
+{
+    double *a = work, *b = work + n, *c = work + 2 * n, *z = work + 3 * n;
+    if (end == ROT_CURVE_END_PERIODIC) {
+        size_t q = n - 1; /* unknowns m_0 .. m_{n-2}; m_{n-1} = m_0 */
+        for (size_t k = 0; k < q; k++) {
+            size_t km = (k + q - 1) % q;
+            double hm = h[km], hk = h[k];
+            a[k] = hk;
+            b[k] = 2.0 * (hm + hk);
+            c[k] = hm;
+            m[k] = rot_i_scale(rot_i_add(rot_i_scale(s[km], hk), rot_i_scale(s[k], hm)), 3.0);
+        }
+        if (q == 2) {
+            /* x_{-1} = x_{+1} = the other unknown: a 2x2 system. */
+            double a00 = b[0], a01 = a[0] + c[0], a10 = a[1] + c[1], a11 = b[1];
+            double det = a00 * a11 - a01 * a10;
+            rot_vec3 r0 = m[0], r1 = m[1];
+            m[0] = rot_i_scale(rot_i_sub(rot_i_scale(r0, a11), rot_i_scale(r1, a01)), 1.0 / det);
+            m[1] = rot_i_scale(rot_i_sub(rot_i_scale(r1, a00), rot_i_scale(r0, a10)), 1.0 / det);
+        } else {
+            /* A = T + u v^T with the corners a_0 (row 0, col q-1) and
+             * c_{q-1} (row q-1, col 0): u = (g, 0.., c_{q-1}),
+             * v = (1, 0.., a_0/g), g = -b_0 (Press et al., Numerical
+             * Recipes, sec. 2.7). */
+            double g = -b[0];
+            double alpha = c[q - 1], beta = a[0];
+            b[0] -= g;
+            b[q - 1] -= alpha * beta / g;
+            for (size_t k = 0; k < q; k++)
+                z[k] = 0.0;
+            z[0] = g;
+            z[q - 1] = alpha;
+            /* pc_thomas overwrites c: the second solve gets a copy. */
+            double *c2 = work + 4 * n;
+            for (size_t k = 0; k < q; k++)
+                c2[k] = c[k];
+            pc_thomas(a, b, c, m, q);
+            pc_thomas_scalar(a, b, c2, z, q);
+            double den = 1.0 + z[0] + beta * z[q - 1] / g;
+            rot_vec3 num = rot_i_add(m[0], rot_i_scale(m[q - 1], beta / g));
+            rot_vec3 f = rot_i_scale(num, 1.0 / den);
+            for (size_t k = 0; k < q; k++)
+                m[k] = rot_i_sub(m[k], rot_i_scale(f, z[k]));
+        }
+        m[n - 1] = m[0];
+        return;
+    }
+    for (size_t k = 1; k + 1 < n; k++) {
+        double hm = h[k - 1], hk = h[k];
+        a[k] = hk;
+        b[k] = 2.0 * (hm + hk);
+        c[k] = hm;
+        m[k] = rot_i_scale(rot_i_add(rot_i_scale(s[k - 1], hk), rot_i_scale(s[k], hm)), 3.0);
+    }
+    if (end == ROT_CURVE_END_CLAMPED) {
+        a[0] = 0.0;
+        b[0] = 1.0;
+        c[0] = 0.0;
+        m[0] = m0;
+        a[n - 1] = 0.0;
+        b[n - 1] = 1.0;
+        c[n - 1] = 0.0;
+        m[n - 1] = m1;
+    } else {
+        a[0] = 0.0;
+        b[0] = 2.0;
+        c[0] = 1.0;
+        m[0] = rot_i_scale(s[0], 3.0);
+        a[n - 1] = 1.0;
+        b[n - 1] = 2.0;
+        c[n - 1] = 0.0;
+        m[n - 1] = rot_i_scale(s[n - 2], 3.0);
+    }
+    pc_thomas(a, b, c, m, n);
+}
+
+/* Power-form coefficients of the cubic Hermite segment with chord slope s
+ * = (p1 - p0)/h and end slopes d0, d1, in u = t - t_i:
+ * p(u) = p0 + u (c1 + u (c2 + u c3)), c1 = d0,
+ * c2 = (3 s - 2 d0 - d1)/h, c3 = (d0 + d1 - 2 s)/h^2. */
+static void pc_hermite(rot_vec3 s, rot_vec3 d0, rot_vec3 d1, double h, rot_vec3 *coef)
+{
+    coef[0] = d0;
+    coef[1] = rot_i_scale(rot_i_sub(rot_i_sub(rot_i_scale(s, 3.0), rot_i_scale(d0, 2.0)), d1),
+                          1.0 / h);
+    coef[2] = rot_i_scale(rot_i_sub(rot_i_add(d0, d1), rot_i_scale(s, 2.0)), 1.0 / (h * h));
+}
+
+/* Scratch memory of pc_build_translation, in doubles. */
+static size_t pc_scratch_doubles(size_t n)
+{
+    return n * (1 + 3 + 6 + 5); /* h, s, dl + dr, work */
+}
+
+/* Build the translation coefficients of a DECOUPLED curve (n >= 2) from the
+ * key positions c->p: slopes per knot and side, dl (arriving) and dr
+ * (leaving), in position per time unit, then Hermite segments. scratch:
+ * pc_scratch_doubles(n). */
+static void pc_build_translation(rot_pose_curve *c, const rot_pose_curve_options *opt,
+                                 rot_vec3 m_start, rot_vec3 m_end, double *scratch)
+{
+    size_t n = c->n;
+    const double *t = c->times;
+    const rot_vec3 *p = c->p;
+    rot_curve_end end = opt->rotation.end;
+    double *h = scratch;
+    rot_vec3 *s = (rot_vec3 *)(void *)(scratch + n);
+    rot_vec3 *dl = s + n, *dr = dl + n;
+    double *work = scratch + 10 * n;
+    if (c->kind == ROT_CURVE_SLERP) {
+        /* linear: p(u) = p_i + u s_i */
+        for (size_t k = 0; k + 1 < n; k++) {
+            rot_vec3 *co = c->coef + 3 * k;
+            co[0] = rot_i_scale(rot_i_sub(p[k + 1], p[k]), 1.0 / (t[k + 1] - t[k]));
+            co[1] = co[2] = rot_i_vec3(0.0, 0.0, 0.0);
+        }
+        return;
+    }
+    for (size_t k = 0; k + 1 < n; k++) {
+        h[k] = t[k + 1] - t[k];
+        s[k] = rot_i_scale(rot_i_sub(p[k + 1], p[k]), 1.0 / h[k]);
+    }
+    if (c->kind == ROT_CURVE_SPLINE || c->kind == ROT_CURVE_SPLINE_RECURSIVE) {
+        rot_curve_end e = c->kind == ROT_CURVE_SPLINE ? end : ROT_CURVE_END_NATURAL;
+        pc_spline_slopes(h, s, n, e, m_start, m_end, work, dl);
+        for (size_t k = 0; k < n; k++)
+            dr[k] = dl[k];
+    } else if (n == 2) {
+        /* BEZIER, SQUAD with two keys: the natural-end rule gives the chord */
+        dl[0] = dr[0] = dl[1] = dr[1] = s[0];
+        if (end == ROT_CURVE_END_CLAMPED) {
+            dl[0] = dr[0] = m_start;
+            dl[1] = dr[1] = m_end;
+        }
+    } else {
+        if (opt->rotation.tangent == ROT_CURVE_TANGENT_SHOEMAKE) {
+            /* Shoemake's rule ignores the times: in the segment parameter
+             * tau the tangent at key k is (p_{k+1} - p_{k-1})/2 on both
+             * sides, i.e. a slope of that over h of each segment. */
+            for (size_t k = 1; k + 1 < n; k++) {
+                rot_vec3 d = rot_i_scale(rot_i_sub(p[k + 1], p[k - 1]), 0.5);
+                dl[k] = rot_i_scale(d, 1.0 / h[k - 1]);
+                dr[k] = rot_i_scale(d, 1.0 / h[k]);
+            }
+            if (end == ROT_CURVE_END_PERIODIC) {
+                rot_vec3 d = rot_i_scale(rot_i_sub(p[1], p[n - 2]), 0.5);
+                dr[0] = rot_i_scale(d, 1.0 / h[0]);
+                dl[n - 1] = rot_i_scale(d, 1.0 / h[n - 2]);
+            }
+        } else {
+            /* Non-uniform Catmull-Rom: m_k = (h_k s_{k-1} + h_{k-1} s_k) /
+             * (h_{k-1} + h_k), the same rule as the rotation's omega_k. */
+            for (size_t k = 1; k + 1 < n; k++) {
+                double hm = h[k - 1], hk = h[k];
+                dl[k] = rot_i_scale(rot_i_add(rot_i_scale(s[k - 1], hk), rot_i_scale(s[k], hm)),
+                                    1.0 / (hm + hk));
+                dr[k] = dl[k];
+            }
+            if (end == ROT_CURVE_END_PERIODIC) {
+                double hm = h[n - 2], hk = h[0];
+                dr[0] = rot_i_scale(rot_i_add(rot_i_scale(s[n - 2], hk), rot_i_scale(s[0], hm)),
+                                    1.0 / (hm + hk));
+                dl[n - 1] = dr[0];
+            }
+        }
+        if (end == ROT_CURVE_END_CLAMPED) {
+            dr[0] = m_start;
+            dl[n - 1] = m_end;
+        } else if (end == ROT_CURVE_END_NATURAL) {
+            /* natural end: m_0 = (3 s_0 - m_1)/2 (p'' = 0 at the end) */
+            dr[0] = rot_i_scale(rot_i_sub(rot_i_scale(s[0], 3.0), dl[1]), 0.5);
+            dl[n - 1] = rot_i_scale(rot_i_sub(rot_i_scale(s[n - 2], 3.0), dr[n - 2]), 0.5);
+        }
+        dl[0] = dr[0];
+        dr[n - 1] = dl[n - 1];
+    }
+    for (size_t k = 0; k + 1 < n; k++)
+        pc_hermite(s[k], dr[k], dl[k + 1], h[k], c->coef + 3 * k);
+}
+
+/* ---- creation ----------------------------------------------------------- */
+
+rot_status rot_pose_curve_create(rot_curve_kind kind, const double *times, const rot_pose *keys,
+                                 size_t n, rot_pose_curve **out)
+{
+    return rot_pose_curve_create_ex(kind, times, keys, n, NULL, out);
+}
+
+static int pc_options_ok(const rot_pose_curve_options *o)
+{
+    const rot_curve_options *r = &o->rotation;
+    if (o->version != ROT_POSE_CURVE_OPTIONS_VERSION || r->version != ROT_CURVE_OPTIONS_VERSION)
+        return 0;
+    if (o->mode != ROT_POSE_DECOUPLED && o->mode != ROT_POSE_SCREW)
+        return 0;
+    if ((unsigned)r->end > (unsigned)ROT_CURVE_END_PERIODIC ||
+        (unsigned)r->tangent > (unsigned)ROT_CURVE_TANGENT_SHOEMAKE ||
+        (unsigned)r->extrapolate > (unsigned)ROT_CURVE_EXTRAPOLATE_ERROR)
+        return 0;
+    return 1;
+}
+
+/* One allocation holds the header and every array (all made of doubles, so
+ * the header size, a multiple of 8, keeps them aligned). */
+static rot_pose_curve *pc_alloc(rot_pose_mode mode, size_t n)
+{
+    size_t segs = n - 1;
+    size_t bytes = sizeof(rot_pose_curve) + n * sizeof(double);
+    if (mode == ROT_POSE_SCREW)
+        bytes += n * sizeof(rot_pose) + segs * (sizeof(rot_twist) + sizeof(double));
+    else
+        bytes += n * sizeof(rot_vec3) + 3 * segs * sizeof(rot_vec3);
+    unsigned char *m = calloc(1, bytes);
+    if (!m)
+        return NULL;
+    rot_pose_curve *c = (rot_pose_curve *)(void *)m;
+    unsigned char *q = m + sizeof(rot_pose_curve);
+    c->times = (double *)(void *)q;
+    q += n * sizeof(double);
+    if (mode == ROT_POSE_SCREW) {
+        c->keys = (rot_pose *)(void *)q;
+        q += n * sizeof(rot_pose);
+        c->twist = (rot_twist *)(void *)q;
+        q += segs * sizeof(rot_twist);
+        c->angle = (double *)(void *)q;
+    } else {
+        c->p = (rot_vec3 *)(void *)q;
+        q += n * sizeof(rot_vec3);
+        c->coef = (rot_vec3 *)(void *)q;
+    }
+    return c;
+}
+
+rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
+                                    const rot_pose *keys, size_t n,
+                                    const rot_pose_curve_options *opt, rot_pose_curve **out)
+{
+    rot_pose_curve_options defaults;
+    if (!times || !keys || !out || n == 0)
+        return ROT_EINVAL;
+    if ((unsigned)kind > (unsigned)ROT_CURVE_SPLINE_RECURSIVE)
+        return ROT_EINVAL;
+    if (!opt) {
+        rot_pose_curve_options_init(&defaults);
+        opt = &defaults;
+    }
+    if (!pc_options_ok(opt))
+        return ROT_EINVAL;
+    if (opt->mode == ROT_POSE_SCREW && kind != ROT_CURVE_SLERP)
+        return ROT_EINVAL;
+    int cubic_ends = opt->mode == ROT_POSE_DECOUPLED && kind != ROT_CURVE_SLERP &&
+                     kind != ROT_CURVE_SPLINE_RECURSIVE;
+    int periodic = cubic_ends && opt->rotation.end == ROT_CURVE_END_PERIODIC;
+    int clamped = cubic_ends && opt->rotation.end == ROT_CURVE_END_CLAMPED;
+    if (periodic && n < 3)
+        return ROT_EINVAL;
+    /* the largest per-key footprint: scratch of 15 doubles, arrays of 12 */
+    if (!rot_i_size_ok(n, 16 * sizeof(double)))
+        return ROT_EINVAL;
+    for (size_t k = 0; k < n; k++) {
+        if (!isfinite(times[k]) || (k > 0 && !(times[k] > times[k - 1])))
+            return ROT_EDOM;
+        rot_quat u;
+        if (!rot_i_isfinite_vec3(&keys[k].t) || !rot_i_quat_normalize(keys[k].q, &u))
+            return ROT_EDOM;
+    }
+    /* differences of times must be finite (e.g. -1e308 .. 1e308) */
+    if (n > 1 && !isfinite(times[n - 1] - times[0]))
+        return ROT_EDOM;
+    if (!rot_i_isfinite_vec3(&opt->body_point) ||
+        (clamped && (!rot_i_isfinite_vec3(&opt->velocity_start) ||
+                     !rot_i_isfinite_vec3(&opt->velocity_end))))
+        return ROT_EDOM;
+
+    rot_pose_curve *c = pc_alloc(opt->mode, n);
+    if (!c)
+        return ROT_ENOMEM;
+    c->mode = opt->mode;
+    c->kind = kind;
+    c->extrapolate = opt->rotation.extrapolate;
+    c->n = n;
+    c->body_point = opt->body_point;
+    c->has_body_point = c->mode == ROT_POSE_DECOUPLED &&
+                        (opt->body_point.x != 0.0 || opt->body_point.y != 0.0 ||
+                         opt->body_point.z != 0.0);
+    memcpy(c->times, times, n * sizeof *times);
+    c->seg_scale = n > 1 ? (double)(n - 1) / (times[n - 1] - times[0]) : 0.0;
+    if (!isfinite(c->seg_scale))
+        c->seg_scale = 0.0; /* the guess is only a hint */
+
+    if (c->mode == ROT_POSE_SCREW) {
+        for (size_t k = 0; k < n; k++) {
+            c->keys[k].q = keys[k].q;
+            (void)rot_i_quat_normalize(keys[k].q, &c->keys[k].q); /* checked above */
+            c->keys[k].t = keys[k].t;
+            if (k > 0 && rot_i_qdot(c->keys[k - 1].q, c->keys[k].q) < 0.0)
+                c->keys[k].q = rot_i_qneg(c->keys[k].q);
+        }
+        for (size_t k = 0; k + 1 < n; k++) {
+            rot_pose inv, d;
+            rot_pose_inverse(&c->keys[k], &inv);
+            rot_pose_compose(&inv, &c->keys[k + 1], &d);
+            rot_status st = rot_se3_log(&d, &c->twist[k]);
+            if (st != ROT_OK || !rot_i_isfinite_vec3(&c->twist[k].rho)) {
+                rot_pose_curve_free(c);
+                return st != ROT_OK ? st : ROT_EDOM;
+            }
+            c->angle[k] = rot_i_norm3(c->twist[k].phi);
+        }
+        *out = c;
+        return ROT_OK;
+    }
+
+    /* DECOUPLED. Scratch: the key rotations for rot_curve, then the
+     * translation solve. */
+    size_t nscratch = pc_scratch_doubles(n);
+    if (nscratch < 4 * n)
+        nscratch = 4 * n;
+    double *scratch = malloc(nscratch * sizeof(double));
+    if (!scratch) {
+        rot_pose_curve_free(c);
+        return ROT_ENOMEM;
+    }
+    rot_quat *q = (rot_quat *)(void *)scratch;
+    for (size_t k = 0; k < n; k++)
+        q[k] = keys[k].q;
+    /* The rotation curve checks the rotation options, periodic closure of
+     * the rotations, recursive growth ... */
+    rot_status st = rot_curve_create_ex(kind, times, q, n, &opt->rotation, &c->rotation);
+    if (st != ROT_OK) {
+        free(scratch);
+        rot_pose_curve_free(c);
+        return st;
+    }
+    double pmax = 0.0;
+    for (size_t k = 0; k < n; k++) {
+        if (c->has_body_point) {
+            rot_quat u = keys[k].q;
+            (void)rot_i_quat_normalize(keys[k].q, &u); /* checked above */
+            c->p[k] = rot_i_add(keys[k].t, pc_rotate(u, c->body_point));
+            if (!rot_i_isfinite_vec3(&c->p[k])) {
+                free(scratch);
+                rot_pose_curve_free(c);
+                return ROT_EDOM;
+            }
+        } else {
+            c->p[k] = keys[k].t;
+        }
+        if (periodic)
+            pmax = fmax(pmax, rot_i_norm3(c->p[k]));
+    }
+    if (periodic && rot_i_norm3(rot_i_sub(c->p[n - 1], c->p[0])) >
+                        ROT_CURVE_PERIODIC_TOLERANCE * fmax(1.0, pmax)) {
+        free(scratch);
+        rot_pose_curve_free(c);
+        return ROT_EDOM;
+    }
+    if (n > 1) {
+        /* Clamped end velocities are those of the pose translation; the
+         * body point moves at v + R(q) (omega x c) (omega in the body). */
+        rot_vec3 ms = opt->velocity_start, me = opt->velocity_end;
+        if (clamped && c->has_body_point) {
+            rot_quat u0 = keys[0].q, u1 = keys[n - 1].q;
+            (void)rot_i_quat_normalize(keys[0].q, &u0);
+            (void)rot_i_quat_normalize(keys[n - 1].q, &u1);
+            ms = rot_i_add(ms, pc_rotate(u0, rot_i_cross(opt->rotation.omega_start,
+                                                         c->body_point)));
+            me = rot_i_add(me, pc_rotate(u1, rot_i_cross(opt->rotation.omega_end,
+                                                         c->body_point)));
+        }
+        pc_build_translation(c, opt, ms, me, scratch);
+    }
+    free(scratch);
+    *out = c;
+    return ROT_OK;
+}
+
+/* ---- evaluation --------------------------------------------------------- */
+
+/* Segment of t: the largest i <= n - 2 with t_i <= t (0 below t_0). From a
+ * starting guess g (the previous segment in a sorted run, or where t would
+ * fall if the knots were uniform), walk up to four steps either way, then
+ * bisect what is left. */
+static size_t pc_segment(const double *times, size_t n, double t, size_t g)
+{
+    size_t last = n - 2, lo, hi;
+    if (g > last)
+        g = last;
+    if (t >= times[g]) {
+        for (int k = 0; k < 4; k++) {
+            if (g == last || t < times[g + 1])
+                return g;
+            g++;
+        }
+        lo = g; /* times[g] <= t */
+        hi = last;
+    } else {
+        for (int k = 0; k < 4; k++) {
+            if (g == 0)
+                return 0;
+            g--;
+            if (t >= times[g])
+                return g;
+        }
+        if (g == 0)
+            return 0;
+        lo = 0;
+        hi = g - 1; /* t < times[g] */
+    }
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo + 1) / 2;
+        if (t >= times[mid])
+            lo = mid;
+        else
+            hi = mid - 1;
+    }
+    return lo;
+}
+
+/* The uniform-knot guess of t's segment (t finite). */
+static size_t pc_guess(const rot_pose_curve *c, double t)
+{
+    double g = (t - c->times[0]) * c->seg_scale;
+    if (!(g > 0.0))
+        return 0;
+    if (g >= (double)(c->n - 2))
+        return c->n - 2;
+    return (size_t)g;
+}
+
+/* Whether t is refused by the extrapolation policy. */
+static int pc_refused(const rot_pose_curve *c, double t)
+{
+    if (!isfinite(t))
+        return 1;
+    return c->extrapolate == ROT_CURVE_EXTRAPOLATE_ERROR &&
+           (t < c->times[0] || t > c->times[c->n - 1]);
+}
+
+/* Translation part of a DECOUPLED curve at t (segment i): the body point's
+ * position and velocity. */
+static void pc_position(const rot_pose_curve *c, double t, size_t i, rot_vec3 *p, rot_vec3 *dp)
+{
+    size_t n = c->n;
+    if (n == 1 || (c->extrapolate == ROT_CURVE_EXTRAPOLATE_CLAMP &&
+                   (t < c->times[0] || t > c->times[n - 1]))) {
+        *p = (n == 1 || t < c->times[0]) ? c->p[0] : c->p[n - 1];
+        *dp = rot_i_vec3(0.0, 0.0, 0.0);
+        return;
+    }
+    /* Horner in u = t - t_i (u < 0 or > h_i only under EXTEND). */
+    const rot_vec3 *k = c->coef + 3 * i;
+    double u = t - c->times[i];
+    rot_vec3 pi = c->p[i];
+    if (t == c->times[n - 1])
+        *p = c->p[n - 1]; /* the last key exactly */
+    else
+        *p = rot_i_vec3(pi.x + u * (k[0].x + u * (k[1].x + u * k[2].x)),
+                        pi.y + u * (k[0].y + u * (k[1].y + u * k[2].y)),
+                        pi.z + u * (k[0].z + u * (k[1].z + u * k[2].z)));
+    *dp = rot_i_vec3(k[0].x + u * (2.0 * k[1].x + 3.0 * u * k[2].x),
+                     k[0].y + u * (2.0 * k[1].y + 3.0 * u * k[2].y),
+                     k[0].z + u * (2.0 * k[1].z + 3.0 * u * k[2].z));
+}
+
+/* A SCREW curve at t (segment i). */
+static void pc_screw(const rot_pose_curve *c, double t, size_t i, rot_pose *pose,
+                     rot_vec3 *velocity, rot_vec3 *omega)
+{
+    size_t n = c->n;
+    if (n == 1 || (c->extrapolate == ROT_CURVE_EXTRAPOLATE_CLAMP &&
+                   (t < c->times[0] || t > c->times[n - 1]))) {
+        *pose = (n == 1 || t < c->times[0]) ? c->keys[0] : c->keys[n - 1];
+        *velocity = *omega = rot_i_vec3(0.0, 0.0, 0.0);
+        return;
+    }
+    double h = c->times[i + 1] - c->times[i];
+    double tau = (t - c->times[i]) / h;
+    const rot_pose *k = &c->keys[i];
+    const rot_twist *xi = &c->twist[i];
+    if (t == c->times[i]) {
+        *pose = *k;
+    } else if (t == c->times[i + 1]) {
+        *pose = c->keys[i + 1];
+    } else {
+        /* exp(tau xi) = (Exp(tau phi), V(tau phi) tau rho) with one sin and
+         * one cos: theta = tau |phi| (signed under EXTEND), k = sin(theta/2)/
+         * theta, Exp = (k tau phi, cos(theta/2)), V x = x + B phi' x x +
+         * C phi' x (phi' x x), B = (1 - cos theta)/theta^2 = 2 k^2,
+         * C = rot_so3_coef_c(theta) (series below 3, no cancellation). */
+        double theta = tau * c->angle[i];
+        double half = 0.5 * theta, sh = sin(half), ch = cos(half);
+        double kk;
+        if (fabs(half) < 1e-4) /* sin(x)/(2x): series error < x^6/10080 */
+            kk = 0.5 * (1.0 - half * half / 6.0 * (1.0 - half * half / 20.0));
+        else
+            kk = sh / theta;
+        double b = 2.0 * kk * kk, cc = rot_so3_coef_c(theta);
+        rot_vec3 phi = rot_i_scale(xi->phi, tau), rho = rot_i_scale(xi->rho, tau);
+        rot_vec3 pr = rot_i_cross(phi, rho);
+        rot_vec3 vr = rot_i_add(rho, rot_i_add(rot_i_scale(pr, b),
+                                               rot_i_scale(rot_i_cross(phi, pr), cc)));
+        rot_quat e = rot_i_quat(phi.x * kk, phi.y * kk, phi.z * kk, ch);
+        pose->q = rot_i_qmul(k->q, e);
+        pose->t = rot_i_add(pc_rotate(k->q, vr), k->t);
+    }
+    /* dT/dt = T [xi]^ / h: omega = phi / h (body), dt/dt = R rho / h. */
+    *omega = rot_i_scale(xi->phi, 1.0 / h);
+    *velocity = rot_i_scale(pc_rotate(pose->q, xi->rho), 1.0 / h);
+}
+
+/* Combine rotation and body-point motion into the pose and its rates. */
+static inline void pc_combine(const rot_pose_curve *c, rot_quat q, rot_vec3 w, rot_vec3 p,
+                              rot_vec3 dp, rot_pose *pose, rot_vec3 *velocity)
+{
+    if (c->has_body_point) {
+        pose->t = rot_i_sub(p, pc_rotate(q, c->body_point));
+        if (velocity)
+            *velocity = rot_i_sub(dp, pc_rotate(q, rot_i_cross(w, c->body_point)));
+    } else {
+        pose->t = p;
+        if (velocity)
+            *velocity = dp;
+    }
+    pose->q = q;
+}
+
+rot_status rot_pose_curve_eval(const rot_pose_curve *curve, double t, rot_pose *pose,
+                               rot_vec3 *velocity, rot_vec3 *omega)
+{
+    if (!curve || !pose)
+        return ROT_EINVAL;
+    if (pc_refused(curve, t) ||
+        (curve->n == 1 && curve->extrapolate == ROT_CURVE_EXTRAPOLATE_ERROR &&
+         t != curve->times[0]))
+        return ROT_EDOM;
+    size_t i = curve->n > 1 ? pc_segment(curve->times, curve->n, t, pc_guess(curve, t)) : 0;
+    if (curve->mode == ROT_POSE_SCREW) {
+        rot_pose r;
+        rot_vec3 v, w;
+        pc_screw(curve, t, i, &r, &v, &w);
+        *pose = r;
+        if (velocity)
+            *velocity = v;
+        if (omega)
+            *omega = w;
+        return ROT_OK;
+    }
+    rot_quat q;
+    rot_vec3 w = {0.0, 0.0, 0.0};
+    int need_w = omega || (velocity && curve->has_body_point);
+    rot_status st = rot_curve_eval(curve->rotation, t, &q, need_w ? &w : NULL, NULL);
+    if (st != ROT_OK)
+        return st;
+    rot_vec3 p, dp;
+    pc_position(curve, t, i, &p, &dp);
+    rot_pose r;
+    rot_vec3 v;
+    pc_combine(curve, q, w, p, dp, &r, &v);
+    *pose = r;
+    if (velocity)
+        *velocity = v;
+    if (omega)
+        *omega = w;
+    return ROT_OK;
+}
+
+rot_status rot_pose_curve_eval_n(const rot_pose_curve *curve, const double *t, size_t n,
+                                 rot_pose *pose, rot_vec3 *velocity, rot_vec3 *omega)
+{
+    if (n == 0)
+        return ROT_OK;
+    if (!curve || !t || !pose)
+        return ROT_EINVAL;
+    for (size_t k = 0; k < n; k++)
+        if (pc_refused(curve, t[k]) ||
+            (curve->n == 1 && curve->extrapolate == ROT_CURVE_EXTRAPOLATE_ERROR &&
+             t[k] != curve->times[0]))
+            return ROT_EDOM;
+    size_t seg = 0;
+    if (curve->mode == ROT_POSE_SCREW) {
+        for (size_t k = 0; k < n; k++) {
+            if (curve->n > 1)
+                seg = pc_segment(curve->times, curve->n, t[k],
+                                 k > 0 && t[k] >= t[k - 1] ? seg : pc_guess(curve, t[k]));
+            rot_vec3 v, w;
+            pc_screw(curve, t[k], seg, &pose[k], &v, &w);
+            if (velocity)
+                velocity[k] = v;
+            if (omega)
+                omega[k] = w;
+        }
+        return ROT_OK;
+    }
+    int need_w = omega || (velocity && curve->has_body_point);
+    rot_quat qb[PC_CHUNK];
+    rot_vec3 wb[PC_CHUNK];
+    for (size_t k0 = 0; k0 < n; k0 += PC_CHUNK) {
+        size_t m = n - k0 < PC_CHUNK ? n - k0 : PC_CHUNK;
+        rot_status st = rot_curve_eval_n(curve->rotation, t + k0, m, qb, need_w ? wb : NULL,
+                                         NULL);
+        if (st != ROT_OK)
+            return st; /* not reached: the times were checked above */
+        for (size_t j = 0; j < m; j++) {
+            size_t k = k0 + j;
+            if (curve->n > 1)
+                seg = pc_segment(curve->times, curve->n, t[k],
+                                 k > 0 && t[k] >= t[k - 1] ? seg : pc_guess(curve, t[k]));
+            rot_vec3 p, dp;
+            pc_position(curve, t[k], seg, &p, &dp);
+            rot_vec3 w = need_w ? wb[j] : rot_i_vec3(0.0, 0.0, 0.0);
+            pc_combine(curve, qb[j], w, p, dp, &pose[k], velocity ? &velocity[k] : NULL);
+            if (omega)
+                omega[k] = w;
+        }
+    }
+    return ROT_OK;
+}
+
+rot_pose_mode rot_pose_curve_get_mode(const rot_pose_curve *curve)
+{
+    return curve ? curve->mode : ROT_POSE_DECOUPLED;
+}
+
+size_t rot_pose_curve_key_count(const rot_pose_curve *curve)
+{
+    return curve ? curve->n : 0;
+}
+
+void rot_pose_curve_domain(const rot_pose_curve *curve, double *t0, double *t1)
+{
+    if (!curve)
+        return;
+    if (t0)
+        *t0 = curve->times[0];
+    if (t1)
+        *t1 = curve->times[curve->n - 1];
+}

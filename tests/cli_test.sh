@@ -1,0 +1,181 @@
+#!/bin/sh
+# cli_test.sh -- end-to-end checks of the `rotkit` command on the recorded
+# data and on broken inputs. Usage: cli_test.sh ROTKIT DATA_DIR WORK_DIR
+#   ROTKIT    the rotkit executable
+#   DATA_DIR  examples/data/tum-fr1-xyz
+#   WORK_DIR  a scratch directory (created, emptied)
+# Plain POSIX sh + awk; prints one line per check and exits 1 if any failed.
+set -u
+R=$1
+D=$2
+W=$3
+rm -rf "$W"
+mkdir -p "$W" || exit 1
+cd "$W" || exit 1
+GT=$D/groundtruth.txt
+ORB=$D/orb-keyframes.txt
+EST=$D/rgbdslam-estimate.txt
+fails=0
+pass() { echo "ok   $1"; }
+fail() { echo "FAIL $1"; fails=$((fails + 1)); }
+
+# data lines of a trajectory file (no comments, no blank lines)
+datalines() { grep -v '^[[:space:]]*#' "$1" | grep -c -v '^[[:space:]]*$'; }
+
+# run NAME EXPECTED_STATUS CMD...: runs CMD with stdout in NAME.out and stderr
+# in NAME.err, checks the exit status.
+run() {
+    name=$1
+    want=$2
+    shift 2
+    "$@" >"$name.out" 2>"$name.err"
+    got=$?
+    if [ "$got" -eq "$want" ]; then
+        pass "$name (exit $got)"
+        return 0
+    fi
+    fail "$name: exit $got, expected $want"
+    sed 's/^/     | /' "$name.err" | head -5
+    return 1
+}
+
+# expect_err NAME PATTERN: NAME.err contains PATTERN (a fixed string)
+expect_err() {
+    if grep -F -q -- "$2" "$1.err"; then pass "$1 says '$2'"; else
+        fail "$1: stderr lacks '$2'"
+        sed 's/^/     | /' "$1.err" | head -5
+    fi
+}
+
+# ---- --help ------------------------------------------------------------
+run help_main 0 "$R" --help && grep -q 'usage: rotkit' help_main.out && pass "help_main text"
+for c in resample smooth mean; do
+    run "help_$c" 0 "$R" "$c" --help
+    grep -q "usage: rotkit $c" "help_$c.out" && pass "help_$c text" || fail "help_$c text"
+    run "helpcmd_$c" 0 "$R" help "$c"
+done
+run no_args 2 "$R"
+run bad_cmd 2 "$R" frobnicate "$GT"
+run bad_opt 2 "$R" smooth --width 5 --bogus "$GT"
+run even_width 2 "$R" smooth --width 4 "$GT"
+run no_rate 2 "$R" resample "$GT"
+
+# ---- the recorded data -------------------------------------------------
+n_gt=$(datalines "$GT")
+for m in slerp bezier squad spline; do
+    run "resample_$m" 0 "$R" resample --method "$m" --rate 50 "$GT"
+    n=$(datalines "resample_$m.out")
+    # 30.1 s at 50 Hz: 1505 or 1506 samples
+    if [ "$n" -ge 1500 ] && [ "$n" -le 1510 ]; then pass "resample_$m: $n samples"; else fail "resample_$m: $n samples"; fi
+done
+run resample_at 0 "$R" resample --at "$EST" --omega "$GT"
+n=$(datalines resample_at.out)
+[ "$n" -gt 700 ] && pass "resample_at: $n samples" || fail "resample_at: $n samples"
+# --omega: 11 columns
+awk '!/^#/ && NF != 11 { bad = 1 } END { exit bad }' resample_at.out && pass "resample_at: 11 columns" || fail "resample_at: 11 columns"
+# timestamps of --at are reproduced as written
+awk '!/^#/ { print $1 }' resample_at.out > at_times.txt
+awk '!/^#/ { print $1 }' "$EST" > est_times.txt
+if grep -F -x -f at_times.txt est_times.txt | cmp -s - at_times.txt; then pass "resample_at: timestamps copied"; else fail "resample_at: timestamps copied"; fi
+# resampling at the keys themselves gives the keys back
+run resample_self 0 "$R" resample --method spline --at "$ORB" --precision 9 "$ORB"
+awk 'NR == FNR { if (!/^#/) { k++; for (i = 1; i <= 8; i++) v[k, i] = $i } next }
+     !/^#/ { j++; s = ($5 * v[j, 5] + $6 * v[j, 6] + $7 * v[j, 7] + $8 * v[j, 8] < 0) ? -1 : 1
+             if ($1 != v[j, 1]) bad = 1
+             for (i = 2; i <= 4; i++) { d = $i - v[j, i]; if (d > 1e-6 || d < -1e-6) bad = 1 }
+             for (i = 5; i <= 8; i++) { d = $i - s * v[j, i]; if (d > 1e-6 || d < -1e-6) bad = 1 } }
+     END { exit bad || j != k }' "$ORB" resample_self.out &&
+    pass "resample_self: keys reproduced" || fail "resample_self: keys reproduced"
+run resample_recursive 1 "$R" resample --method spline-recursive --rate 10 "$GT"
+expect_err resample_recursive "spline"
+
+for m in quat svd karcher; do
+    run "smooth_$m" 0 "$R" smooth --method "$m" --width 9 --kernel gaussian "$GT"
+    n=$(datalines "smooth_$m.out")
+    [ "$n" -eq "$n_gt" ] && pass "smooth_$m: $n samples" || fail "smooth_$m: $n samples, input $n_gt"
+done
+# width 1 changes nothing (up to normalisation of the 4-decimal input)
+run smooth_w1 0 "$R" smooth --width 1 --precision 6 "$GT"
+awk 'NR == FNR { if (!/^#/) { k++; l[k] = $0 } next } !/^#/ { j++; split(l[j], v, " ")
+     if ($1 != v[1]) bad = 1
+     for (i = 2; i <= 4; i++) if ($i != v[i] + 0) bad = 1 } END { exit bad || j != k }' "$GT" smooth_w1.out &&
+    pass "smooth_w1: timestamps and positions unchanged" || fail "smooth_w1: timestamps and positions unchanged"
+# stdin, and the stream gives what the file gives
+run smooth_stdin 0 sh -c "cat '$GT' | '$R' smooth --width 9 --kernel gaussian -"
+cmp -s smooth_stdin.out smooth_quat.out && pass "smooth_stdin = smooth of the file" || fail "smooth_stdin = smooth of the file"
+
+for m in karcher quat svd median; do
+    run "mean_$m" 0 "$R" mean --method "$m" "$GT"
+    n=$(datalines "mean_$m.out")
+    [ "$n" -eq 1 ] && pass "mean_$m: one pose" || fail "mean_$m: $n lines"
+done
+
+# ---- formats -----------------------------------------------------------
+run to_euroc 0 "$R" smooth --width 1 --out-format euroc "$GT"
+head -1 to_euroc.out | grep -q '^#timestamp \[ns\]' && pass "to_euroc header" || fail "to_euroc header"
+awk -F, '!/^#/ && $1 !~ /^[0-9]+$/ { bad = 1 } END { exit bad }' to_euroc.out && pass "to_euroc: integer ns" || fail "to_euroc: integer ns"
+run from_euroc 0 "$R" smooth --width 1 --format euroc --out-format tum to_euroc.out
+# exact decimal ns <-> s: the timestamps come back equal as numbers
+awk 'NR == FNR { if (!/^#/) t[++k] = $1; next } !/^#/ { j++; if ($1 + 0 != t[j] + 0) bad = 1 } END { exit bad || j != k }' "$GT" from_euroc.out &&
+    pass "tum -> euroc -> tum timestamps" || fail "tum -> euroc -> tum timestamps"
+run euroc_resample 0 "$R" resample --format euroc --rate 20 --method squad to_euroc.out
+run to_csv 0 "$R" resample --rate 5 --out-format csv "$GT"
+head -1 to_csv.out | grep -q '^t,qx,qy,qz,qw$' && pass "to_csv header" || fail "to_csv header"
+run from_csv 0 "$R" mean --format csv to_csv.out
+# large EuRoC nanosecond values keep every digit
+printf '#timestamp [ns],p_x,p_y,p_z,q_w,q_x,q_y,q_z\n1403636579758555392,1,2,3,1,0,0,0\n1403636579758555393,1,2,3,1,0,0,0\n1403636579763555584,1,2,3,1,0,0,0\n' > ns.csv
+run euroc_ns 0 "$R" smooth --format euroc --width 1 ns.csv
+grep -q '^1403636579758555393,' euroc_ns.out && pass "euroc_ns: 1 ns apart kept" || fail "euroc_ns: 1 ns apart kept"
+
+# ---- bad input: exit 2 and FILE:LINE -----------------------------------
+printf '# header\n1.0 0 0 0 0 0 0 1\n2.0 0 0 0 0 0 1\n' > short.txt
+printf '1.0 0 0 0 0 0 0 1\n2.0 0 0 0 nan 0 0 1\n' > nan.txt
+printf '1.0 0 0 0 0 0 0 1\n2.0 0 inf 0 0 0 0 1\n' > inf.txt
+printf '1.0 0 0 0 0 0 0 1\n2.0 0 0 0 0 0 0 0\n' > zero.txt
+printf '1.0 0 0 0 0 0 0 1\n\n3.0 0 0 0 0 0 0 1\n2.0 0 0 0 0 0 0 1\n' > unsorted.txt
+printf '1.0 0 0 0 0 0 0 1\n2.0 0 0 0 0 0 0 1\n2.00 0 0 0 0 0 0 1\n' > dup.txt
+printf '1.0 0 0 0 0 0 0 1\n2.0 0 0 0 x 0 0 1\n' > word.txt
+printf '' > empty.txt
+for cmd in "resample --rate 10" "smooth --width 3" "mean"; do
+    c=${cmd%% *}
+    run "${c}_short" 2 "$R" $cmd short.txt && expect_err "${c}_short" "short.txt:3:"
+    run "${c}_nan" 2 "$R" $cmd nan.txt && expect_err "${c}_nan" "nan.txt:2:"
+    run "${c}_inf" 2 "$R" $cmd inf.txt && expect_err "${c}_inf" "inf.txt:2:"
+    run "${c}_zero" 2 "$R" $cmd zero.txt && expect_err "${c}_zero" "zero.txt:2: zero quaternion"
+    run "${c}_unsorted" 2 "$R" $cmd unsorted.txt && expect_err "${c}_unsorted" "unsorted.txt:4:"
+    run "${c}_dup" 2 "$R" $cmd dup.txt && expect_err "${c}_dup" "dup.txt:3: duplicate"
+    run "${c}_word" 2 "$R" $cmd word.txt && expect_err "${c}_word" "word.txt:2:"
+    run "${c}_empty" 2 "$R" $cmd empty.txt
+    run "${c}_missing" 2 "$R" $cmd does-not-exist.txt
+done
+run at_bad 2 "$R" resample --at unsorted.txt "$GT" && expect_err at_bad "unsorted.txt:4:"
+run stdin_bad 2 sh -c "cat nan.txt | '$R' smooth --width 3 -" && expect_err stdin_bad "<stdin>:2:"
+
+# ---- -o never clobbers on failure, replaces on success -------------------
+for cmd in "resample --rate 10" "smooth --width 3" "mean"; do
+    c=${cmd%% *}
+    echo precious > "keep_$c.txt"
+    run "${c}_o_fail" 2 "$R" $cmd -o "keep_$c.txt" nan.txt
+    [ "$(cat "keep_$c.txt")" = precious ] && pass "${c}_o_fail: OUT untouched" || fail "${c}_o_fail: OUT clobbered"
+    run "${c}_o_ok" 0 "$R" $cmd -o "keep_$c.txt" "$GT"
+    [ "$(cat "keep_$c.txt")" != precious ] && [ -s "keep_$c.txt" ] && pass "${c}_o_ok: OUT replaced" || fail "${c}_o_ok: OUT not replaced"
+done
+# a failure late in a long stream (the last line) leaves OUT untouched too
+cp "$GT" late.txt
+echo '9999999999.0 0 0 0 0 0 0 0' >> late.txt
+echo precious > keep_late.txt
+run smooth_late 2 "$R" smooth --width 5 -o keep_late.txt late.txt && expect_err smooth_late "late.txt:$(wc -l < late.txt):"
+[ "$(cat keep_late.txt)" = precious ] && pass "smooth_late: OUT untouched" || fail "smooth_late: OUT clobbered"
+# no temporary files left behind
+left=$(ls | grep -c '\.tmp-')
+[ "$left" -eq 0 ] && pass "no temporary files left" || fail "$left temporary files left"
+# an unwritable OUT directory is an I/O error (exit 1), not a crash
+run o_nodir 1 "$R" mean -o no/such/dir/out.txt "$GT"
+
+echo
+if [ "$fails" -ne 0 ]; then
+    echo "cli_test: $fails check(s) failed"
+    exit 1
+fi
+echo "cli_test: all checks passed"
+exit 0

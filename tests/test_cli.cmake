@@ -1,0 +1,64 @@
+# Tests of the rotkit command, the example programs and the Python bindings
+# (included by tests/CMakeLists.txt). The targets are defined later, in
+# examples/; $<TARGET_FILE:...> resolves at generate time, so order does
+# not matter.
+if(ROTKIT_BUILD_EXAMPLES)
+  set(ROTKIT_DATA_FR1 ${PROJECT_SOURCE_DIR}/examples/data/tum-fr1-xyz)
+
+  # The command on the recorded data and on broken inputs (tests/cli_test.sh:
+  # plain sh + awk).
+  add_test(NAME cli_rotkit
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:rotkit_cli>
+            ${ROTKIT_DATA_FR1} ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
+
+  # Smoke runs of the examples (each must exit 0 and write its plot).
+  add_test(NAME example_core_tour COMMAND core_tour)
+  add_test(NAME example_stabilize
+    COMMAND stabilize --out ${CMAKE_CURRENT_BINARY_DIR}/stabilize.svg)
+  set_tests_properties(example_stabilize PROPERTIES
+    PASS_REGULAR_EXPRESSION "wrote the plot to .*stabilize.svg")
+  add_test(NAME example_stabilize_noise
+    COMMAND stabilize --noise 0.5 --seed 3 --width 21 --kernel binomial
+            --out ${CMAKE_CURRENT_BINARY_DIR}/stabilize-noise.svg)
+  set_tests_properties(example_stabilize_noise PROPERTIES
+    PASS_REGULAR_EXPRESSION "karcher +[0-9.]+ +[0-9.]+ +[0-9.]+ +[0-9.]+")
+  add_test(NAME example_keyframes
+    COMMAND keyframes --out ${CMAKE_CURRENT_BINARY_DIR}/keyframes.svg)
+  set_tests_properties(example_keyframes PROPERTIES
+    PASS_REGULAR_EXPRESSION "spline +C2 .* C2 ")
+
+  # Python bindings over numpy: run with a python3 that has numpy (the
+  # first python3 on PATH may not: e.g. pyenv's, while Debian's does);
+  # skipped (exit 77) when none has. Not under the sanitizers: an
+  # ASan-instrumented library cannot be loaded into a plain interpreter.
+  if(NOT ROTKIT_SANITIZE)
+    set(ROTKIT_NUMPY_PYTHON "")
+    foreach(py ${ROTKIT_PYTHON3} /usr/bin/python3 /usr/local/bin/python3)
+      if(py AND EXISTS ${py} AND NOT ROTKIT_NUMPY_PYTHON)
+        execute_process(COMMAND ${py} -c "import numpy"
+          RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+        if(rc EQUAL 0)
+          set(ROTKIT_NUMPY_PYTHON ${py})
+        endif()
+      endif()
+    endforeach()
+    if(NOT ROTKIT_NUMPY_PYTHON)
+      set(ROTKIT_NUMPY_PYTHON ${ROTKIT_PYTHON3})
+    endif()
+    if(ROTKIT_NUMPY_PYTHON)
+      add_test(NAME python_ffi_numpy
+        COMMAND ${ROTKIT_NUMPY_PYTHON} ${PROJECT_SOURCE_DIR}/examples/python/ffi.py
+                $<TARGET_FILE:rotkit> ${ROTKIT_DATA_FR1})
+      set_tests_properties(python_ffi_numpy PROPERTIES SKIP_RETURN_CODE 77)
+    endif()
+  endif()
+endif()
+
+# The C snippets of the README draft for the rotkit command and examples
+# (docs/README-draft.md) compile and run, with the README's own checker.
+# Not under the sanitizers (the static library then needs the ASan runtime).
+if(NOT ROTKIT_SANITIZE AND EXISTS ${PROJECT_SOURCE_DIR}/docs/README-draft.md)
+  add_test(NAME readme_draft_snippets COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_readme.sh
+    ${PROJECT_SOURCE_DIR}/docs/README-draft.md ${PROJECT_SOURCE_DIR}/include
+    $<TARGET_FILE:rotkit_static> ${CMAKE_C_COMPILER})
+endif()

@@ -1,0 +1,998 @@
+/* test_curve.c -- curves through keys: the five kinds, their continuity at
+ * every knot (one-sided finite differences and analytic omega/alpha), key
+ * interpolation, the scalar-spline reduction, options, extrapolation and
+ * bad input.
+ *
+ * Independent references: the scalar natural (and clamped) cubic spline is
+ * solved here by the classical second-derivative ("moment") tridiagonal
+ * system, a formulation different from the library's knot-rate one;
+ * tests/data/curve_natural_1axis.txt holds scipy's CubicSpline
+ * (bc_type='natural') values for one case (tests/gen_curve_refs.py). Finite
+ * differences use only quaternion products and logs. */
+#include "testutil.h"
+
+#include "internal.h"
+
+#define NK_MAX 64
+
+static const rot_curve_kind kinds[5] = {ROT_CURVE_SLERP, ROT_CURVE_BEZIER, ROT_CURVE_SQUAD,
+                                        ROT_CURVE_SPLINE, ROT_CURVE_SPLINE_RECURSIVE};
+
+/* ---- helpers ------------------------------------------------------------ */
+
+static rot_quat qexp(rot_vec3 v)
+{
+    rot_quat q;
+    rot_quat_from_rotvec(&v, &q);
+    return q;
+}
+
+static rot_vec3 qlog(rot_quat q)
+{
+    rot_vec3 v;
+    rot_quat_to_rotvec(&q, &v);
+    return v;
+}
+
+static rot_quat qmul(rot_quat a, rot_quat b)
+{
+    rot_quat r;
+    rot_quat_mul(&a, &b, &r);
+    return r;
+}
+
+static rot_quat qconj(rot_quat a)
+{
+    rot_quat r;
+    rot_quat_conj(&a, &r);
+    return r;
+}
+
+/* Rotation vector of a^-1 b. */
+static rot_vec3 rel(rot_quat a, rot_quat b)
+{
+    return qlog(qmul(qconj(a), b));
+}
+
+static rot_vec3 vlin(double sa, rot_vec3 a, double sb, rot_vec3 b)
+{
+    rot_vec3 r = {sa * a.x + sb * b.x, sa * a.y + sb * b.y, sa * a.z + sb * b.z};
+    return r;
+}
+
+static rot_vec3 vsub(rot_vec3 a, rot_vec3 b)
+{
+    return vlin(1.0, a, -1.0, b);
+}
+
+static double vnorm(rot_vec3 v)
+{
+    return t_vnorm(&v);
+}
+
+static rot_vec3 rand_vec(t_rng *r, double scale)
+{
+    rot_vec3 v = {scale * t_rng_normal(r), scale * t_rng_normal(r), scale * t_rng_normal(r)};
+    return v;
+}
+
+/* Random walk keys: step rotation vectors of length up to maxstep; times with
+ * spacings in [1, ratio] times a base (log-uniform). Signs randomised. */
+static void make_keys(t_rng *r, size_t n, double maxstep, double ratio, double *t, rot_quat *q)
+{
+    t[0] = 0.3;
+    q[0] = t_rng_quat(r);
+    for (size_t i = 1; i < n; i++) {
+        double h = 0.1 * exp(log(ratio) * t_rng_uniform(r));
+        t[i] = t[i - 1] + h;
+        rot_vec3 v = rand_vec(r, 1.0);
+        double len = maxstep * (0.2 + 0.8 * t_rng_uniform(r));
+        v = vlin(len / vnorm(v), v, 0.0, v);
+        q[i] = qmul(q[i - 1], qexp(v));
+    }
+    for (size_t i = 0; i < n; i++)
+        if (t_rng_uniform(r) < 0.5) {
+            q[i].x = -q[i].x;
+            q[i].y = -q[i].y;
+            q[i].z = -q[i].z;
+            q[i].w = -q[i].w;
+        }
+}
+
+static rot_curve *make_curve(rot_curve_kind kind, const double *t, const rot_quat *q, size_t n,
+                             const rot_curve_options *o)
+{
+    rot_curve *c = NULL;
+    rot_status st = rot_curve_create_ex(kind, t, q, n, o, &c);
+    ck_assert_msg(st == ROT_OK, "create kind %d n %zu: %s", (int)kind, n, rot_strerror(st));
+    return c;
+}
+
+static void ev(const rot_curve *c, double t, rot_quat *q, rot_vec3 *w, rot_vec3 *a)
+{
+    rot_quat qq;
+    rot_vec3 ww, aa;
+    ck_assert_int_eq(rot_curve_eval(c, t, &qq, &ww, &aa), ROT_OK);
+    if (q)
+        *q = qq;
+    if (w)
+        *w = ww;
+    if (a)
+        *a = aa;
+}
+
+static rot_quat evq(const rot_curve *c, double t)
+{
+    rot_quat q;
+    ck_assert_int_eq(rot_curve_eval(c, t, &q, NULL, NULL), ROT_OK);
+    return q;
+}
+
+/* One-sided second-order finite difference of the body rate at t from the
+ * side sgn (+1 right, -1 left): r(s) = log(q(t)^-1 q(t + s)),
+ * omega ~ sgn (4 r(sgn d) - r(2 sgn d)) / (2 d) (r(0) = 0). */
+static rot_vec3 fd_omega_side(const rot_curve *c, double t, double sgn, double d)
+{
+    rot_quat q0 = evq(c, t);
+    rot_vec3 r1 = rel(q0, evq(c, t + sgn * d)), r2 = rel(q0, evq(c, t + 2 * sgn * d));
+    return vlin(4.0 * sgn / (2 * d), r1, -sgn / (2 * d), r2);
+}
+
+/* One-sided FD of alpha at t from analytic omega: sgn(-3 w0 + 4 w1 - w2)/(2d). */
+static rot_vec3 fd_alpha_side(const rot_curve *c, double t0, double sgn, double d)
+{
+    rot_vec3 w0, w1, w2;
+    ev(c, t0, NULL, &w0, NULL);
+    ev(c, t0 + sgn * d, NULL, &w1, NULL);
+    ev(c, t0 + 2 * sgn * d, NULL, &w2, NULL);
+    return vlin(sgn / (2 * d), vlin(-3.0, w0, 4.0, w1), -sgn / (2 * d), w2);
+}
+
+static double left_of(double t)
+{
+    return nextafter(t, -(double)INFINITY);
+}
+
+/* ---- key interpolation and continuity, every kind ----------------------- */
+
+typedef struct cont_stats {
+    double key_err, w_jump, a_jump, w_scale, a_scale, fdw_jump, fda_jump, fdw_err, fda_err;
+} cont_stats;
+
+static cont_stats continuity(const rot_curve *c, const double *t, const rot_quat *q, size_t n)
+{
+    cont_stats s;
+    memset(&s, 0, sizeof s);
+    double hmin = (double)INFINITY;
+    for (size_t i = 1; i < n; i++)
+        hmin = fmin(hmin, t[i] - t[i - 1]);
+    for (size_t i = 0; i < n; i++) {
+        rot_quat qr, ql;
+        rot_vec3 wr, wl, ar, al;
+        ev(c, t[i], &qr, &wr, &ar);
+        s.key_err = fmax(s.key_err, t_quat_diff(&qr, &q[i]));
+        s.w_scale = fmax(s.w_scale, vnorm(wr));
+        s.a_scale = fmax(s.a_scale, vnorm(ar));
+        if (i == 0 || i == n - 1) {
+            ev(c, i == 0 ? t[i] : left_of(t[i]), &ql, &wl, &al);
+            s.key_err = fmax(s.key_err, t_quat_diff(&ql, &q[i]) - vnorm(wl) * (t[i] - left_of(t[i])));
+            continue;
+        }
+        /* just left of the knot: the left segment at tau = 1 - ulp; allow
+         * for the motion over that ulp of time */
+        ev(c, left_of(t[i]), &ql, &wl, &al);
+        s.key_err = fmax(s.key_err, t_quat_diff(&ql, &q[i]) - vnorm(wl) * (t[i] - left_of(t[i])));
+        s.w_scale = fmax(s.w_scale, vnorm(wl));
+        s.a_scale = fmax(s.a_scale, vnorm(al));
+        /* The left value is taken one ulp of time before the knot: allow
+         * for the change over that ulp (alpha dt for omega, an estimate of
+         * the jerk times dt for alpha); with t ~ 1e3 the ulp is ~1e-13. */
+        double dt = t[i] - left_of(t[i]);
+        double dj = 1e-4 * (t[i] - t[i - 1]);
+        rot_vec3 aj;
+        ev(c, t[i] - dj, NULL, NULL, &aj);
+        double jerk = vnorm(vsub(al, aj)) / dj;
+        s.w_jump = fmax(s.w_jump, vnorm(vsub(wr, wl)) - 2.0 * vnorm(al) * dt);
+        s.a_jump = fmax(s.a_jump, vnorm(vsub(ar, al)) - 2.0 * jerk * dt);
+        /* Finite differences with a step well inside both segments. */
+        double d = 1e-4 * fmin(t[i] - t[i - 1], t[i + 1] - t[i]);
+        rot_vec3 fr = fd_omega_side(c, t[i], 1.0, d), fl = fd_omega_side(c, t[i], -1.0, d);
+        s.fdw_jump = fmax(s.fdw_jump, vnorm(vsub(fr, fl)));
+        s.fdw_err = fmax(s.fdw_err, fmax(vnorm(vsub(fr, wr)), vnorm(vsub(fl, wl))));
+        rot_vec3 gr = fd_alpha_side(c, t[i], 1.0, d), gl = fd_alpha_side(c, left_of(t[i]), -1.0, d);
+        s.fda_jump = fmax(s.fda_jump, vnorm(vsub(gr, gl)));
+        s.fda_err = fmax(s.fda_err, fmax(vnorm(vsub(gr, ar)), vnorm(vsub(gl, al))));
+    }
+    (void)hmin;
+    /* Rates inside the segments set the scale too (C1/C2 "relative" means
+     * relative to the curve's own rates). */
+    for (size_t i = 1; i < n; i++)
+        for (int k = 1; k < 16; k++) {
+            rot_vec3 w, a;
+            ev(c, t[i - 1] + (t[i] - t[i - 1]) * k / 16.0, NULL, &w, &a);
+            s.w_scale = fmax(s.w_scale, vnorm(w));
+            s.a_scale = fmax(s.a_scale, vnorm(a));
+        }
+    return s;
+}
+
+/* Keys interpolated to 1e-13 and C0/C1/C2 as claimed, for every kind, on
+ * random keys with steps up to 1.5 rad and spacing ratios up to 10. */
+START_TEST(test_continuity_all_kinds)
+{
+    t_rng r = {11};
+    double t[NK_MAX];
+    rot_quat q[NK_MAX];
+    for (int trial = 0; trial < 6; trial++) {
+        size_t n = 3 + (size_t)(t_rng_uniform(&r) * 10);
+        make_keys(&r, n, 1.5, 10.0, t, q);
+        for (int k = 0; k < 5; k++) {
+            size_t nn = n;
+            double tr[NK_MAX];
+            memcpy(tr, t, n * sizeof *t);
+            if (kinds[k] == ROT_CURVE_SPLINE_RECURSIVE) {
+                /* the recursion only survives a few keys, and spacing jumps
+                 * amplify it (c ~ h_{i+1}/h_i, b ~ (h_{i+1}/h_i)^2): four
+                 * keys, ratios <= 1.5 */
+                nn = n < 4 ? n : 4;
+                for (size_t i = 1; i < nn; i++)
+                    tr[i] = tr[i - 1] + 0.2 * (1.0 + 0.5 * (double)(i % 2));
+            }
+            rot_curve *c = make_curve(kinds[k], tr, q, nn, NULL);
+            cont_stats s = continuity(c, tr, q, nn);
+            ck_assert_msg(s.key_err <= 1e-13, "kind %d key err %g", k, s.key_err);
+            if (kinds[k] != ROT_CURVE_SLERP) {
+                /* C1: analytic and one-sided finite-difference rates agree
+                 * across each knot. */
+                ck_assert_msg(s.w_jump <= 1e-12 * s.w_scale, "kind %d w jump %g (scale %g)", k,
+                              s.w_jump, s.w_scale);
+                ck_assert_msg(s.fdw_jump <= 1e-6 * s.w_scale, "kind %d fd w jump %g", k,
+                              s.fdw_jump);
+                ck_assert_msg(s.fdw_err <= 1e-6 * s.w_scale, "kind %d fd w err %g", k, s.fdw_err);
+            } else {
+                /* C0 only: the rate jumps, and the analytic rate still
+                 * matches the finite differences on each side. */
+                ck_assert_msg(s.w_jump > 1e-3 * s.w_scale, "slerp should jump");
+                ck_assert_msg(s.fdw_err <= 1e-6 * s.w_scale, "slerp fd w err %g", s.fdw_err);
+            }
+            if (kinds[k] == ROT_CURVE_SPLINE || kinds[k] == ROT_CURVE_SPLINE_RECURSIVE) {
+                ck_assert_msg(s.a_jump <= 1e-10 * s.a_scale, "kind %d a jump %g (scale %g)", k,
+                              s.a_jump, s.a_scale);
+                ck_assert_msg(s.fda_jump <= 1e-5 * s.a_scale, "kind %d fd a jump %g (scale %g)",
+                              k, s.fda_jump, s.a_scale);
+            }
+            /* analytic alpha agrees with one-sided FD of omega on each side */
+            ck_assert_msg(s.fda_err <= 1e-5 * fmax(s.a_scale, s.w_scale), "kind %d fd a err %g", k,
+                          s.fda_err);
+            rot_curve_free(c);
+        }
+    }
+}
+END_TEST
+
+/* Inside segments: omega and alpha against central finite differences. */
+START_TEST(test_fd_inside_segments)
+{
+    t_rng r = {12};
+    double t[NK_MAX];
+    rot_quat q[NK_MAX];
+    size_t n = 8;
+    make_keys(&r, n, 2.0, 30.0, t, q);
+    for (int k = 0; k < 5; k++) {
+        size_t nn = kinds[k] == ROT_CURVE_SPLINE_RECURSIVE ? 4 : n;
+        rot_curve *c = make_curve(kinds[k], t, q, nn, NULL);
+        for (int s = 0; s < 40; s++) {
+            size_t i = 1 + (size_t)(t_rng_uniform(&r) * (double)(nn - 1));
+            double h = t[i] - t[i - 1];
+            double tt = t[i - 1] + h * (0.05 + 0.9 * t_rng_uniform(&r));
+            double d = 1e-5 * h;
+            rot_quat q0;
+            rot_vec3 w0, a0, wp, wm;
+            ev(c, tt, &q0, &w0, &a0);
+            ck_assert(fabs(rot_quat_norm(&q0) - 1.0) <= 4e-16);
+            rot_vec3 fdw = vlin(1.0 / (2 * d), rel(evq(c, tt - d), evq(c, tt + d)), 0.0, w0);
+            /* the relative rotation over [t-d, t+d] is expressed in the frame
+             * at t-d; map to t: to second order it is the same vector. */
+            ev(c, tt + d, NULL, &wp, NULL);
+            ev(c, tt - d, NULL, &wm, NULL);
+            rot_vec3 fda = vlin(1.0 / (2 * d), wp, -1.0 / (2 * d), wm);
+            double ws = fmax(vnorm(w0), 1.0 / h), as = fmax(vnorm(a0), ws / h);
+            ck_assert_msg(vnorm(vsub(fdw, w0)) <= 1e-7 * ws, "kind %d omega fd %g vs %g", k,
+                          vnorm(vsub(fdw, w0)), ws);
+            ck_assert_msg(vnorm(vsub(fda, a0)) <= 1e-6 * as, "kind %d alpha fd %g vs %g", k,
+                          vnorm(vsub(fda, a0)), as);
+        }
+        rot_curve_free(c);
+    }
+}
+END_TEST
+
+/* ---- the spline: scalar reduction, hard cases ---------------------------- */
+
+/* Scalar cubic spline by moments M_k = s''(t_k): the classical tridiagonal
+ * system h_k M_{k-1} + 2(h_k + h_{k+1}) M_k + h_{k+1} M_{k+1} =
+ * 6 (d_{k+1} - d_k), d_k = (y_k - y_{k-1})/h_k, with natural (M = 0) or
+ * clamped (given slopes) ends. Then s, s', s'' at t. */
+typedef struct sspline {
+    size_t n;
+    double t[NK_MAX], y[NK_MAX], M[NK_MAX];
+} sspline;
+
+static void sspline_build(sspline *s, const double *t, const double *y, size_t n, int clamped,
+                          double s0, double s1)
+{
+    double a[NK_MAX], b[NK_MAX], c[NK_MAX], d[NK_MAX];
+    s->n = n;
+    memcpy(s->t, t, n * sizeof *t);
+    memcpy(s->y, y, n * sizeof *y);
+    for (size_t k = 0; k < n; k++) {
+        a[k] = b[k] = c[k] = d[k] = 0.0;
+        if (k > 0 && k + 1 < n) {
+            double hl = t[k] - t[k - 1], hr = t[k + 1] - t[k];
+            a[k] = hl;
+            b[k] = 2 * (hl + hr);
+            c[k] = hr;
+            d[k] = 6 * ((y[k + 1] - y[k]) / hr - (y[k] - y[k - 1]) / hl);
+        } else if (!clamped) {
+            b[k] = 1.0;
+        } else if (k == 0) {
+            double h = t[1] - t[0];
+            b[k] = 2 * h;
+            c[k] = h;
+            d[k] = 6 * ((y[1] - y[0]) / h - s0);
+        } else {
+            double h = t[k] - t[k - 1];
+            a[k] = h;
+            b[k] = 2 * h;
+            d[k] = 6 * (s1 - (y[k] - y[k - 1]) / h);
+        }
+    }
+    for (size_t k = 1; k < n; k++) {
+        double m = a[k] / b[k - 1];
+        b[k] -= m * c[k - 1];
+        d[k] -= m * d[k - 1];
+    }
+    s->M[n - 1] = d[n - 1] / b[n - 1];
+    for (size_t k = n - 1; k-- > 0;)
+        s->M[k] = (d[k] - c[k] * s->M[k + 1]) / b[k];
+}
+
+static void sspline_eval(const sspline *s, double t, double *y, double *dy, double *ddy)
+{
+    size_t i = 1;
+    while (i + 1 < s->n && t >= s->t[i])
+        i++;
+    double h = s->t[i] - s->t[i - 1], A = (s->t[i] - t) / h, B = (t - s->t[i - 1]) / h;
+    double M0 = s->M[i - 1], M1 = s->M[i];
+    *y = A * s->y[i - 1] + B * s->y[i] + ((A * A * A - A) * M0 + (B * B * B - B) * M1) * h * h / 6;
+    *dy = (s->y[i] - s->y[i - 1]) / h - (3 * A * A - 1) / 6 * h * M0 + (3 * B * B - 1) / 6 * h * M1;
+    *ddy = A * M0 + B * M1;
+}
+
+/* Keys about one fixed axis reproduce the scalar natural cubic spline of
+ * the angle: q, omega and alpha, at knots and inside, with steps up to 3
+ * rad and spacing ratios of 100. */
+START_TEST(test_spline_single_axis)
+{
+    t_rng r = {13};
+    for (int trial = 0; trial < 4; trial++) {
+        size_t n = 4 + (size_t)(trial * 5);
+        double t[NK_MAX], y[NK_MAX];
+        rot_quat q[NK_MAX];
+        rot_vec3 axis = rand_vec(&r, 1.0);
+        axis = vlin(1.0 / vnorm(axis), axis, 0.0, axis);
+        t[0] = -1.0;
+        y[0] = 0.7;
+        for (size_t i = 1; i < n; i++) {
+            t[i] = t[i - 1] + 0.05 * exp(log(100.0) * t_rng_uniform(&r));
+            y[i] = y[i - 1] + (2 * t_rng_uniform(&r) - 1) * 3.0;
+        }
+        for (size_t i = 0; i < n; i++)
+            q[i] = qexp(vlin(y[i], axis, 0.0, axis));
+        for (int clamped = 0; clamped < 2; clamped++) {
+            rot_curve_options o;
+            rot_curve_options_init(&o);
+            double s0 = 0.3, s1 = -1.2;
+            if (clamped) {
+                o.end = ROT_CURVE_END_CLAMPED;
+                o.omega_start = vlin(s0, axis, 0.0, axis);
+                o.omega_end = vlin(s1, axis, 0.0, axis);
+            }
+            sspline ss;
+            sspline_build(&ss, t, y, n, clamped, s0, s1);
+            rot_curve *c = make_curve(ROT_CURVE_SPLINE, t, q, n, &o);
+            double ys = 0, dys = 0, ddys = 0;
+            for (size_t i = 0; i < n; i++)
+                ys = fmax(ys, fabs(y[i]));
+            for (int s = 0; s <= 400; s++) {
+                double tt = t[0] + (t[n - 1] - t[0]) * s / 400.0;
+                double yy, dy, ddy;
+                sspline_eval(&ss, tt, &yy, &dy, &ddy);
+                dys = fmax(dys, fabs(dy));
+                ddys = fmax(ddys, fabs(ddy));
+            }
+            for (int s = 0; s <= 400; s++) {
+                double tt = fmin(t[0] + (t[n - 1] - t[0]) * s / 400.0, t[n - 1]);
+                double yy, dy, ddy;
+                sspline_eval(&ss, tt, &yy, &dy, &ddy);
+                rot_quat qc, qr = qexp(vlin(yy, axis, 0.0, axis));
+                rot_vec3 w, a;
+                ev(c, tt, &qc, &w, &a);
+                ck_assert_msg(t_quat_diff(&qc, &qr) <= 1e-13 * fmax(1.0, ys),
+                              "q %g at %g", t_quat_diff(&qc, &qr), tt);
+                rot_vec3 wr = vlin(dy, axis, 0.0, axis), ar = vlin(ddy, axis, 0.0, axis);
+                ck_assert_msg(vnorm(vsub(w, wr)) <= 1e-12 * dys, "omega %g / %g at %g (i=%d) clamped %d n %zu: %g %g",
+                              vnorm(vsub(w, wr)), dys, tt, s, clamped, n, rot_i_dot3(w, axis), dy);
+                ck_assert_msg(vnorm(vsub(a, ar)) <= 1e-11 * ddys, "alpha %g / %g",
+                              vnorm(vsub(a, ar)), ddys);
+            }
+            rot_curve_free(c);
+        }
+    }
+}
+END_TEST
+
+/* scipy.interpolate.CubicSpline(bc_type='natural') values of one case
+ * (tests/gen_curve_refs.py): columns t, angle, rate, acceleration. */
+START_TEST(test_spline_scipy_reference)
+{
+    size_t rows = 0, krows = 0;
+    double *keys = t_read_table(ROT_TEST_DATA "/curve_natural_1axis_keys.txt", 2, &krows);
+    double *ref = t_read_table(ROT_TEST_DATA "/curve_natural_1axis.txt", 4, &rows);
+    ck_assert_ptr_nonnull(keys);
+    ck_assert_ptr_nonnull(ref);
+    ck_assert(krows >= 3 && krows <= NK_MAX && rows > 10);
+    double t[NK_MAX];
+    rot_quat q[NK_MAX];
+    rot_vec3 axis = {0.48, -0.6, 0.64}; /* unit */
+    for (size_t i = 0; i < krows; i++) {
+        t[i] = keys[2 * i];
+        q[i] = qexp(vlin(keys[2 * i + 1], axis, 0.0, axis));
+    }
+    rot_curve *c = make_curve(ROT_CURVE_SPLINE, t, q, krows, NULL);
+    for (size_t k = 0; k < rows; k++) {
+        const double *rw = ref + 4 * k;
+        rot_quat qc, qr = qexp(vlin(rw[1], axis, 0.0, axis));
+        rot_vec3 w, a;
+        ev(c, rw[0], &qc, &w, &a);
+        ck_assert_msg(t_quat_diff(&qc, &qr) <= 1e-13, "q at %g: %g", rw[0], t_quat_diff(&qc, &qr));
+        ck_assert(fabs(rot_i_dot3(w, axis) - rw[2]) <= 1e-12 * fmax(1.0, fabs(rw[2])));
+        ck_assert(fabs(rot_i_dot3(a, axis) - rw[3]) <= 1e-11 * fmax(1.0, fabs(rw[3])));
+    }
+    rot_curve_free(c);
+    free(keys);
+    free(ref);
+}
+END_TEST
+
+/* n = 2 spline (natural) is the slerp. */
+START_TEST(test_spline_two_keys_is_slerp)
+{
+    t_rng r = {14};
+    for (int trial = 0; trial < 20; trial++) {
+        double t[2] = {1.0, 1.0 + 0.01 + 10 * t_rng_uniform(&r)};
+        rot_quat q[2] = {t_rng_quat(&r), t_rng_quat(&r)};
+        for (int k = 0; k < 4; k++) { /* the recursion starts at rest: not slerp */
+            rot_curve *c = make_curve(kinds[k], t, q, 2, NULL);
+            for (int s = 0; s <= 10; s++) {
+                double u = s / 10.0;
+                rot_quat a = evq(c, t[0] + u * (t[1] - t[0])), b;
+                rot_slerp(&q[0], &q[1], u, &b);
+                ck_assert_msg(t_quat_diff(&a, &b) <= 2e-15, "kind %d diff %g", k,
+                              t_quat_diff(&a, &b));
+            }
+            rot_curve_free(c);
+        }
+    }
+}
+END_TEST
+
+/* Steps up to nearly pi and spacing ratios of 1000: still C2 to 1e-10
+ * relative, keys to 1e-13. */
+START_TEST(test_spline_hard_cases)
+{
+    t_rng r = {15};
+    double t[NK_MAX];
+    rot_quat q[NK_MAX];
+    for (int trial = 0; trial < 8; trial++) {
+        size_t n = 6 + (size_t)(t_rng_uniform(&r) * 30);
+        make_keys(&r, n, 0.999 * T_PI, 1000.0, t, q);
+        /* force the extreme ratio between two neighbouring segments:
+         * h_2 = 1000 h_1 */
+        double shift = 1000.0 * (t[1] - t[0]) - (t[2] - t[1]);
+        for (size_t i = 2; i < n; i++)
+            t[i] += shift;
+        rot_curve *c = make_curve(ROT_CURVE_SPLINE, t, q, n, NULL);
+        cont_stats s = continuity(c, t, q, n);
+        ck_assert_msg(s.key_err <= 1e-13, "key err %g", s.key_err);
+        ck_assert_msg(s.w_jump <= 1e-12 * s.w_scale, "w jump %g / %g", s.w_jump, s.w_scale);
+        ck_assert_msg(s.a_jump <= 1e-10 * s.a_scale, "a jump %g / %g", s.a_jump, s.a_scale);
+        /* natural ends */
+        rot_vec3 a0, a1;
+        ev(c, t[0], NULL, NULL, &a0);
+        ev(c, t[n - 1], NULL, NULL, &a1);
+        ck_assert(vnorm(a0) <= 1e-10 * s.a_scale && vnorm(a1) <= 1e-10 * s.a_scale);
+        rot_curve_free(c);
+    }
+}
+END_TEST
+
+/* Clamped ends give the requested rates; periodic closes with matching
+ * omega and alpha; bad periodic input is refused. */
+START_TEST(test_spline_end_conditions)
+{
+    t_rng r = {16};
+    double t[NK_MAX];
+    rot_quat q[NK_MAX];
+    size_t n = 9;
+    make_keys(&r, n, 1.2, 5.0, t, q);
+    rot_curve_options o;
+    rot_curve_options_init(&o);
+    o.end = ROT_CURVE_END_CLAMPED;
+    o.omega_start = rand_vec(&r, 2.0);
+    o.omega_end = rand_vec(&r, 2.0);
+    for (int k = 1; k < 4; k++) {
+        rot_curve *c = make_curve(kinds[k], t, q, n, &o);
+        rot_vec3 w0, w1;
+        ev(c, t[0], NULL, &w0, NULL);
+        ev(c, t[n - 1], NULL, &w1, NULL);
+        ck_assert_msg(vnorm(vsub(w0, o.omega_start)) <= 1e-12 * vnorm(o.omega_start) &&
+                          vnorm(vsub(w1, o.omega_end)) <= 1e-12 * vnorm(o.omega_end),
+                      "kind %d clamped %g %g", k, vnorm(vsub(w0, o.omega_start)),
+                      vnorm(vsub(w1, o.omega_end)));
+        cont_stats s = continuity(c, t, q, n);
+        ck_assert(s.key_err <= 1e-13 && s.w_jump <= 1e-12 * s.w_scale);
+        if (k == 3)
+            ck_assert_msg(s.a_jump <= 1e-10 * s.a_scale, "clamped a jump %g scale %g", s.a_jump, s.a_scale);
+        rot_curve_free(c);
+    }
+    /* periodic: close the loop with the first key (sign flipped) */
+    q[n - 1] = q[0];
+    q[n - 1].x = -q[n - 1].x;
+    q[n - 1].y = -q[n - 1].y;
+    q[n - 1].z = -q[n - 1].z;
+    q[n - 1].w = -q[n - 1].w;
+    rot_curve_options_init(&o);
+    o.end = ROT_CURVE_END_PERIODIC;
+    for (int k = 1; k < 4; k++) {
+        rot_curve *c = make_curve(kinds[k], t, q, n, &o);
+        rot_quat q0, q1;
+        rot_vec3 w0, w1, a0, a1;
+        ev(c, t[0], &q0, &w0, &a0);
+        ev(c, left_of(t[n - 1]), &q1, &w1, &a1);
+        cont_stats s = continuity(c, t, q, n);
+        ck_assert(t_quat_diff(&q0, &q1) <= 1e-13);
+        ck_assert_msg(vnorm(vsub(w0, w1)) <= 1e-12 * s.w_scale, "kind %d periodic w %g", k,
+                      vnorm(vsub(w0, w1)));
+        ck_assert(s.w_jump <= 1e-12 * s.w_scale);
+        if (k == 3) {
+            ck_assert_msg(vnorm(vsub(a0, a1)) <= 1e-10 * s.a_scale, "periodic a %g",
+                          vnorm(vsub(a0, a1)));
+            ck_assert(s.a_jump <= 1e-10 * s.a_scale);
+        }
+        rot_curve_free(c);
+    }
+    /* not closed -> EDOM, too few keys -> EINVAL; *out untouched */
+    rot_curve *sentinel = (rot_curve *)&o, *c = sentinel;
+    q[n - 1] = q[n - 2];
+    ck_assert_int_eq(rot_curve_create_ex(ROT_CURVE_SPLINE, t, q, n, &o, &c), ROT_EDOM);
+    ck_assert_ptr_eq(c, sentinel);
+    ck_assert_int_eq(rot_curve_create_ex(ROT_CURVE_SPLINE, t, q, 2, &o, &c), ROT_EINVAL);
+    ck_assert_ptr_eq(c, sentinel);
+}
+END_TEST
+
+/* ---- the recursive scheme ------------------------------------------------ */
+
+/* Keys at a constant rate (uniform times): the exact answer is the constant
+ * rate, which the globally solved natural spline reproduces; the recursion
+ * starts at rest and its error at the last key grows about 2 + sqrt 3 per
+ * knot until it is refused with ROT_ERANGE. */
+START_TEST(test_recursive_divergence)
+{
+    rot_vec3 step = {0.3, -0.2, 0.1};
+    double t[NK_MAX];
+    rot_quat q[NK_MAX];
+    q[0] = qexp(vlin(1.0, (rot_vec3){0.5, 0.1, -0.7}, 0.0, step));
+    for (size_t i = 0; i < 30; i++) {
+        t[i] = (double)i;
+        if (i > 0)
+            q[i] = qmul(q[i - 1], qexp(step));
+    }
+    double prev_err = 0.0;
+    int grew = 0;
+    size_t nmax = 0;
+    for (size_t n = 3; n < 30; n++) {
+        rot_curve *c = NULL;
+        rot_status st = rot_curve_create(ROT_CURVE_SPLINE_RECURSIVE, t, q, n, &c);
+        if (st == ROT_ERANGE) {
+            ck_assert_ptr_null(c);
+            nmax = n;
+            break;
+        }
+        ck_assert_int_eq(st, ROT_OK);
+        cont_stats s = continuity(c, t, q, n);
+        ck_assert(s.key_err <= 1e-13);
+        rot_vec3 w;
+        ev(c, t[n - 1], NULL, &w, NULL);
+        double err = vnorm(vsub(w, step));
+        if (n > 4) {
+            double ratio = err / prev_err;
+            ck_assert_msg(ratio > 3.0 && ratio < 4.5, "growth ratio %g at n %zu", ratio, n);
+            grew++;
+        }
+        prev_err = err;
+        rot_curve_free(c);
+    }
+    ck_assert_msg(grew >= 3 && nmax > 0 && nmax < 15, "grew %d, refused at %zu", grew, nmax);
+    /* The globally solved spline on the same 29 keys is fine (rate exact in
+     * the middle, where the natural ends have decayed). */
+    rot_curve *c = make_curve(ROT_CURVE_SPLINE, t, q, 29, NULL);
+    rot_vec3 w;
+    ev(c, t[14] + 0.3, NULL, &w, NULL);
+    ck_assert_msg(vnorm(vsub(w, step)) <= 1e-6, "spline mid rate %g", vnorm(vsub(w, step)));
+    rot_curve_free(c);
+}
+END_TEST
+
+/* ---- Bezier and squad: time-corrected tangents ---------------------------- */
+
+START_TEST(test_tangent_rules_nonuniform)
+{
+    t_rng r = {17};
+    double t[NK_MAX];
+    rot_quat q[NK_MAX];
+    size_t n = 7;
+    make_keys(&r, n, 1.0, 20.0, t, q);
+    rot_curve_options o;
+    rot_curve_options_init(&o);
+    for (int k = 1; k <= 2; k++) {
+        o.tangent = ROT_CURVE_TANGENT_CATMULL_ROM;
+        rot_curve *c = make_curve(kinds[k], t, q, n, &o);
+        cont_stats s = continuity(c, t, q, n);
+        ck_assert(s.w_jump <= 1e-12 * s.w_scale);
+        rot_curve_free(c);
+        /* Shoemake's uniform rules on non-uniform knots: the rate jumps. */
+        o.tangent = ROT_CURVE_TANGENT_SHOEMAKE;
+        c = make_curve(kinds[k], t, q, n, &o);
+        s = continuity(c, t, q, n);
+        ck_assert(s.key_err <= 1e-13);
+        ck_assert_msg(s.w_jump >= 1e-2 * s.w_scale, "kind %d shoemake jump %g", k, s.w_jump);
+        rot_curve_free(c);
+    }
+    /* uniform knots: both rules coincide */
+    for (size_t i = 0; i < n; i++)
+        t[i] = 0.5 * (double)i;
+    for (int k = 1; k <= 2; k++) {
+        o.tangent = ROT_CURVE_TANGENT_CATMULL_ROM;
+        rot_curve *a = make_curve(kinds[k], t, q, n, &o);
+        o.tangent = ROT_CURVE_TANGENT_SHOEMAKE;
+        rot_curve *b = make_curve(kinds[k], t, q, n, &o);
+        for (int s = 0; s <= 60; s++) {
+            double tt = t[n - 1] * s / 60.0;
+            rot_quat qa = evq(a, tt), qb = evq(b, tt);
+            ck_assert(t_quat_diff(&qa, &qb) <= 1e-14);
+        }
+        rot_curve_free(a);
+        rot_curve_free(b);
+    }
+}
+END_TEST
+
+/* Squad with uniform knots uses Shoemake's s_k = q_k exp(-(log(q_k^-1
+ * q_{k+1}) + log(q_k^-1 q_{k-1}))/4): compare at interior segments with the
+ * formula evaluated here. */
+START_TEST(test_squad_shoemake_formula)
+{
+    t_rng r = {18};
+    double t[NK_MAX];
+    rot_quat q[NK_MAX];
+    size_t n = 6;
+    make_keys(&r, n, 1.0, 1.0, t, q);
+    for (size_t i = 0; i < n; i++)
+        t[i] = (double)i;
+    for (size_t i = 1; i < n; i++) /* align signs as the curve does */
+        if (rot_quat_dot(&q[i - 1], &q[i]) < 0) {
+            q[i].x = -q[i].x; q[i].y = -q[i].y; q[i].z = -q[i].z; q[i].w = -q[i].w;
+        }
+    rot_curve *c = make_curve(ROT_CURVE_SQUAD, t, q, n, NULL);
+    rot_quat s[NK_MAX];
+    for (size_t i = 1; i + 1 < n; i++) {
+        rot_vec3 v = vlin(-0.25, rel(q[i], q[i + 1]), -0.25, rel(q[i], q[i - 1]));
+        s[i] = qmul(q[i], qexp(v));
+    }
+    for (size_t i = 2; i + 1 < n - 1; i++) {
+        for (int k = 1; k < 10; k++) {
+            double u = k / 10.0;
+            rot_quat a, b, ref, got = evq(c, t[i] + u);
+            rot_slerp_no_flip(&q[i], &q[i + 1], u, &a);
+            rot_slerp_no_flip(&s[i], &s[i + 1], u, &b);
+            rot_slerp_no_flip(&a, &b, 2 * u * (1 - u), &ref);
+            ck_assert_msg(t_quat_diff(&got, &ref) <= 1e-14, "squad %g", t_quat_diff(&got, &ref));
+        }
+    }
+    rot_curve_free(c);
+}
+END_TEST
+
+/* ---- signs, n = 1, extrapolation, eval_n ----------------------------------- */
+
+START_TEST(test_sign_invariance)
+{
+    t_rng r = {19};
+    double t[NK_MAX];
+    rot_quat q[NK_MAX], p[NK_MAX];
+    size_t n = 8;
+    make_keys(&r, n, 1.0, 3.0, t, q);
+    for (size_t i = 0; i < n; i++) {
+        p[i] = q[i];
+        if (i % 3 == 1) {
+            p[i].x = -p[i].x; p[i].y = -p[i].y; p[i].z = -p[i].z; p[i].w = -p[i].w;
+        }
+    }
+    for (int k = 0; k < 5; k++) {
+        size_t nn = k == 4 ? 4 : n;
+        rot_curve *a = make_curve(kinds[k], t, q, nn, NULL), *b = make_curve(kinds[k], t, p, nn, NULL);
+        for (int s = 0; s <= 50; s++) {
+            double tt = t[0] + (t[nn - 1] - t[0]) * s / 50.0;
+            rot_quat qa, qb;
+            rot_vec3 wa, wb;
+            ev(a, tt, &qa, &wa, NULL);
+            ev(b, tt, &qb, &wb, NULL);
+            ck_assert(t_quat_diff(&qa, &qb) <= 1e-15 && vnorm(vsub(wa, wb)) <= 1e-12);
+        }
+        rot_curve_free(a);
+        rot_curve_free(b);
+    }
+}
+END_TEST
+
+START_TEST(test_single_key_and_extrapolation)
+{
+    t_rng r = {20};
+    double t[NK_MAX];
+    rot_quat q[NK_MAX];
+    size_t n = 5;
+    make_keys(&r, n, 1.0, 3.0, t, q);
+    rot_curve_options o;
+    rot_curve_options_init(&o);
+    for (int k = 0; k < 5; k++) {
+        /* n = 1: constant */
+        rot_curve *c = make_curve(kinds[k], t, q, 1, NULL);
+        rot_quat qq;
+        rot_vec3 w, a;
+        ev(c, -100.0, &qq, &w, &a);
+        ck_assert(t_quat_diff(&qq, &q[0]) <= 3e-16 && vnorm(w) == 0 && vnorm(a) == 0);
+        ck_assert_uint_eq(rot_curve_key_count(c), 1);
+        rot_curve_free(c);
+        /* CLAMP (default): end keys held, zero rates */
+        c = make_curve(kinds[k], t, q, n, NULL);
+        ev(c, t[0] - 1.0, &qq, &w, &a);
+        ck_assert(t_quat_diff(&qq, &q[0]) <= 3e-16 && vnorm(w) == 0 && vnorm(a) == 0);
+        ev(c, t[n - 1] + 1.0, &qq, &w, &a);
+        ck_assert(t_quat_diff(&qq, &q[n - 1]) <= 1e-13 && vnorm(w) == 0 && vnorm(a) == 0);
+        rot_curve_free(c);
+        /* EXTEND: the end segments continue smoothly */
+        o.extrapolate = ROT_CURVE_EXTRAPOLATE_EXTEND;
+        c = make_curve(kinds[k], t, q, n, &o);
+        for (int side = 0; side < 2; side++) {
+            /* second-order symmetric check across the end: x(te - d) +
+             * x(te + d) - 2 x(te) = O(d^2) for omega and alpha */
+            double te = side ? t[n - 1] : t[0], d = 1e-6, sg = side ? 1.0 : -1.0;
+            rot_quat qi, qo;
+            rot_vec3 wi, wo, ai, ao, we, ae;
+            ev(c, te - sg * d, &qi, &wi, &ai);
+            ev(c, te + sg * d, &qo, &wo, &ao);
+            ev(c, side ? left_of(te) : te, NULL, &we, &ae);
+            ck_assert(t_quat_diff(&qi, &qo) <= 3.0 * d * fmax(1.0, vnorm(wi)));
+            rot_vec3 d2w = vlin(1.0, vlin(1.0, wi, 1.0, wo), -2.0, we);
+            rot_vec3 d2a = vlin(1.0, vlin(1.0, ai, 1.0, ao), -2.0, ae);
+            ck_assert_msg(vnorm(d2w) <= 1e-8 * fmax(1, vnorm(wi)), "kind %d ext w %g", k,
+                          vnorm(d2w));
+            ck_assert_msg(vnorm(d2a) <= 1e-6 * fmax(1, vnorm(ai)), "kind %d ext a %g", k,
+                          vnorm(d2a));
+            ck_assert(vnorm(wo) > 0.0);
+        }
+        if (kinds[k] == ROT_CURVE_SLERP) { /* constant rate on the geodesic */
+            rot_quat qe, ref;
+            ev(c, t[n - 1] + 0.5 * (t[n - 1] - t[n - 2]), &qe, NULL, NULL);
+            rot_slerp(&q[n - 2], &q[n - 1], 1.5, &ref);
+            ck_assert(t_quat_diff(&qe, &ref) <= 1e-15);
+        }
+        rot_curve_free(c);
+        /* ERROR: refused, outputs untouched */
+        o.extrapolate = ROT_CURVE_EXTRAPOLATE_ERROR;
+        c = make_curve(kinds[k], t, q, n, &o);
+        rot_quat keep = {9, 9, 9, 9};
+        rot_vec3 kw = {7, 7, 7};
+        qq = keep;
+        w = kw;
+        ck_assert_int_eq(rot_curve_eval(c, t[0] - 1e-9, &qq, &w, NULL), ROT_EDOM);
+        ck_assert_int_eq(rot_curve_eval(c, t[n - 1] + 1e-9, &qq, &w, NULL), ROT_EDOM);
+        ck_assert(qq.x == 9 && w.x == 7);
+        ck_assert_int_eq(rot_curve_eval(c, t[n - 1], &qq, &w, NULL), ROT_OK);
+        rot_curve_free(c);
+        o.extrapolate = ROT_CURVE_EXTRAPOLATE_CLAMP;
+    }
+}
+END_TEST
+
+START_TEST(test_eval_n_matches_eval)
+{
+    t_rng r = {21};
+    double t[NK_MAX];
+    rot_quat q[NK_MAX];
+    size_t n = 40;
+    make_keys(&r, n, 1.0, 10.0, t, q);
+    enum { M = 700 };
+    double *ts = malloc(M * sizeof *ts);
+    rot_quat *qs = malloc(M * sizeof *qs);
+    rot_vec3 *ws = malloc(M * sizeof *ws), *as = malloc(M * sizeof *as);
+    ck_assert(ts && qs && ws && as);
+    for (int k = 0; k < 5; k++) {
+        size_t nn = k == 4 ? 5 : n;
+        rot_curve *c = make_curve(kinds[k], t, q, nn, NULL);
+        double span = t[nn - 1] - t[0];
+        for (int pattern = 0; pattern < 3; pattern++) {
+            for (size_t i = 0; i < M; i++) {
+                double u = pattern == 0 ? (double)i / (M - 1)      /* sorted */
+                         : pattern == 1 ? t_rng_uniform(&r)        /* random */
+                                        : (double)(i / 7) / (M / 7); /* repeats, jumps */
+                ts[i] = t[0] - 0.05 * span + 1.1 * span * u;
+            }
+            if (pattern == 2)
+                ts[M - 1] = t[nn - 1];
+            ck_assert_int_eq(rot_curve_eval_n(c, ts, M, qs, ws, as), ROT_OK);
+            for (size_t i = 0; i < M; i++) {
+                rot_quat qq;
+                rot_vec3 w, a;
+                ev(c, ts[i], &qq, &w, &a);
+                ck_assert(memcmp(&qq, &qs[i], sizeof qq) == 0);
+                ck_assert(memcmp(&w, &ws[i], sizeof w) == 0 && memcmp(&a, &as[i], sizeof a) == 0);
+            }
+            ck_assert_int_eq(rot_curve_eval_n(c, ts, M, qs, NULL, NULL), ROT_OK);
+        }
+        /* a NaN anywhere: refused and nothing written */
+        for (size_t i = 0; i < M; i++)
+            qs[i] = (rot_quat){5, 5, 5, 5};
+        ts[M / 2] = ROT_NAN;
+        ck_assert_int_eq(rot_curve_eval_n(c, ts, M, qs, ws, NULL), ROT_EDOM);
+        for (size_t i = 0; i < M; i++)
+            ck_assert(qs[i].x == 5);
+        ck_assert_int_eq(rot_curve_eval_n(c, ts, 0, NULL, NULL, NULL), ROT_OK);
+        ck_assert_int_eq(rot_curve_eval_n(c, NULL, 3, qs, NULL, NULL), ROT_EINVAL);
+        ck_assert_int_eq(rot_curve_eval_n(c, ts, 3, NULL, NULL, NULL), ROT_EINVAL);
+        ck_assert_int_eq(rot_curve_eval_n(NULL, ts, 3, qs, NULL, NULL), ROT_EINVAL);
+        rot_curve_free(c);
+    }
+    free(ts);
+    free(qs);
+    free(ws);
+    free(as);
+}
+END_TEST
+
+/* ---- bad input ------------------------------------------------------------ */
+
+START_TEST(test_bad_input)
+{
+    double t[4] = {0, 1, 2, 3};
+    rot_quat q[4] = {{0, 0, 0, 1}, {0.1, 0, 0, 1}, {0, 0.2, 0, 1}, {0, 0, 0.3, 1}};
+    rot_curve *sentinel = (rot_curve *)(void *)t, *c = sentinel;
+    ck_assert_int_eq(rot_curve_create(ROT_CURVE_SPLINE, NULL, q, 4, &c), ROT_EINVAL);
+    ck_assert_int_eq(rot_curve_create(ROT_CURVE_SPLINE, t, NULL, 4, &c), ROT_EINVAL);
+    ck_assert_int_eq(rot_curve_create(ROT_CURVE_SPLINE, t, q, 4, NULL), ROT_EINVAL);
+    ck_assert_int_eq(rot_curve_create(ROT_CURVE_SPLINE, t, q, 0, &c), ROT_EINVAL);
+    ck_assert_int_eq(rot_curve_create((rot_curve_kind)5, t, q, 4, &c), ROT_EINVAL);
+    ck_assert_int_eq(rot_curve_create((rot_curve_kind)-1, t, q, 4, &c), ROT_EINVAL);
+    ck_assert_ptr_eq(c, sentinel);
+    for (int k = 0; k < 5; k++) {
+        double tb[4];
+        rot_quat qb[4];
+        /* NaN, Inf, unsorted, duplicate times */
+        double badt[4][4] = {{0, ROT_NAN, 2, 3}, {0, 1, 2, (double)INFINITY}, {0, 2, 1, 3}, {0, 1, 1, 3}};
+        for (int b = 0; b < 4; b++) {
+            memcpy(tb, badt[b], sizeof tb);
+            ck_assert_int_eq(rot_curve_create(kinds[k], tb, q, 4, &c), ROT_EDOM);
+        }
+        /* zero, NaN, Inf keys */
+        rot_quat badq[3] = {{0, 0, 0, 0}, {ROT_NAN, 0, 0, 1}, {0, (double)INFINITY, 0, 1}};
+        for (int b = 0; b < 3; b++) {
+            memcpy(qb, q, sizeof qb);
+            qb[2] = badq[b];
+            ck_assert_int_eq(rot_curve_create(kinds[k], t, qb, 4, &c), ROT_EDOM);
+        }
+        ck_assert_ptr_eq(c, sentinel);
+    }
+    /* options */
+    rot_curve_options o;
+    rot_curve_options_init(&o);
+    o.version = 99;
+    ck_assert_int_eq(rot_curve_create_ex(ROT_CURVE_SPLINE, t, q, 4, &o, &c), ROT_EINVAL);
+    rot_curve_options_init(&o);
+    o.end = (rot_curve_end)7;
+    ck_assert_int_eq(rot_curve_create_ex(ROT_CURVE_SPLINE, t, q, 4, &o, &c), ROT_EINVAL);
+    rot_curve_options_init(&o);
+    o.tangent = (rot_curve_tangent)3;
+    ck_assert_int_eq(rot_curve_create_ex(ROT_CURVE_BEZIER, t, q, 4, &o, &c), ROT_EINVAL);
+    rot_curve_options_init(&o);
+    o.extrapolate = (rot_curve_extrapolate)-2;
+    ck_assert_int_eq(rot_curve_create_ex(ROT_CURVE_SLERP, t, q, 4, &o, &c), ROT_EINVAL);
+    rot_curve_options_init(&o);
+    o.end = ROT_CURVE_END_CLAMPED;
+    o.omega_end.y = ROT_NAN;
+    ck_assert_int_eq(rot_curve_create_ex(ROT_CURVE_SPLINE, t, q, 4, &o, &c), ROT_EDOM);
+    ck_assert_ptr_eq(c, sentinel);
+    rot_curve_options_init(NULL);
+    /* eval */
+    ck_assert_int_eq(rot_curve_create(ROT_CURVE_SPLINE, t, q, 4, &c), ROT_OK);
+    rot_quat qq = {3, 3, 3, 3};
+    rot_vec3 w = {4, 4, 4};
+    ck_assert_int_eq(rot_curve_eval(NULL, 1.0, &qq, &w, NULL), ROT_EINVAL);
+    ck_assert_int_eq(rot_curve_eval(c, 1.0, NULL, &w, NULL), ROT_EINVAL);
+    ck_assert_int_eq(rot_curve_eval(c, ROT_NAN, &qq, &w, NULL), ROT_EDOM);
+    ck_assert_int_eq(rot_curve_eval(c, (double)INFINITY, &qq, &w, NULL), ROT_EDOM);
+    ck_assert(qq.x == 3 && w.x == 4);
+    double t0 = -1, t1 = -1;
+    rot_curve_domain(c, &t0, &t1);
+    ck_assert(t0 == 0 && t1 == 3);
+    ck_assert_int_eq(rot_curve_get_kind(c), ROT_CURVE_SPLINE);
+    rot_curve_free(c);
+    rot_curve_free(NULL);
+    ck_assert_uint_eq(rot_curve_memory(NULL), 0);
+    ck_assert_uint_eq(rot_curve_key_count(NULL), 0);
+}
+END_TEST
+
+/* Memory: at most 128 bytes per key for every kind. */
+START_TEST(test_memory_per_key)
+{
+    enum { N = 1000 };
+    double *t = malloc(N * sizeof *t);
+    rot_quat *q = malloc(N * sizeof *q);
+    ck_assert(t && q);
+    t_rng r = {22};
+    make_keys(&r, 2, 0.5, 1.0, t, q);
+    for (size_t i = 0; i < N; i++) {
+        t[i] = 0.01 * (double)i;
+        q[i] = qexp(vlin(0.01 * (double)i, (rot_vec3){0.3, 0.4, 0.5}, 0.0, (rot_vec3){0, 0, 0}));
+    }
+    for (int k = 0; k < 4; k++) {
+        rot_curve *c = make_curve(kinds[k], t, q, N, NULL);
+        double per = (double)rot_curve_memory(c) / N;
+        ck_assert_msg(per <= 128.0, "kind %d: %g bytes/key", k, per);
+        rot_curve_free(c);
+    }
+    free(t);
+    free(q);
+}
+END_TEST
+
+static Suite *curve_suite(void)
+{
+    Suite *s = suite_create("curve");
+    TCase *tc = tcase_create("all");
+    tcase_set_timeout(tc, 600);
+    tcase_add_test(tc, test_continuity_all_kinds);
+    tcase_add_test(tc, test_fd_inside_segments);
+    tcase_add_test(tc, test_spline_single_axis);
+    tcase_add_test(tc, test_spline_scipy_reference);
+    tcase_add_test(tc, test_spline_two_keys_is_slerp);
+    tcase_add_test(tc, test_spline_hard_cases);
+    tcase_add_test(tc, test_spline_end_conditions);
+    tcase_add_test(tc, test_recursive_divergence);
+    tcase_add_test(tc, test_tangent_rules_nonuniform);
+    tcase_add_test(tc, test_squad_shoemake_formula);
+    tcase_add_test(tc, test_sign_invariance);
+    tcase_add_test(tc, test_single_key_and_extrapolation);
+    tcase_add_test(tc, test_eval_n_matches_eval);
+    tcase_add_test(tc, test_bad_input);
+    tcase_add_test(tc, test_memory_per_key);
+    suite_add_tcase(s, tc);
+    return s;
+}
+
+int main(void)
+{
+    return t_run_suite(curve_suite());
+}

@@ -1,0 +1,653 @@
+/* test_mean.c -- rot_mean / rot_mean_ex: closed forms (rotations about one
+ * axis, symmetric sets), mpmath references (tests/gen_mean_refs.py ->
+ * tests/data/mean_refs.txt), degenerate inputs, properties (shuffle, sign,
+ * one element), argument errors, and the Gramkow (2001) accuracy check. */
+#include "testutil.h"
+
+#include "internal.h"
+
+static const rot_mean_method ALL[4] = {ROT_MEAN_KARCHER, ROT_MEAN_QUAT, ROT_MEAN_SVD,
+                                       ROT_MEAN_MEDIAN};
+
+static rot_quat qaxis(double x, double y, double z, double angle)
+{
+    rot_vec3 a = {x, y, z};
+    rot_quat q;
+    ck_assert_int_eq(rot_quat_from_axis_angle(&a, angle, &q), ROT_OK);
+    return q;
+}
+
+static rot_quat rz(double a)
+{
+    return rot_i_quat(0.0, 0.0, sin(0.5 * a), cos(0.5 * a));
+}
+
+static rot_quat qmul(rot_quat a, rot_quat b)
+{
+    rot_quat o;
+    rot_quat_mul(&a, &b, &o);
+    return o;
+}
+
+static rot_quat qexpv(double x, double y, double z)
+{
+    rot_vec3 v = {x, y, z};
+    rot_quat o;
+    rot_quat_from_rotvec(&v, &o);
+    return o;
+}
+
+static double qdist(rot_quat a, rot_quat b)
+{
+    return rot_quat_distance(&a, &b);
+}
+
+/* A sample of a cluster: c Exp(v) with v uniform in direction and its angle
+ * uniform in [0, radius]. */
+static rot_quat cluster_sample(t_rng *r, rot_quat c, double radius)
+{
+    double x, y, z, nn;
+    do {
+        x = 2 * t_rng_uniform(r) - 1;
+        y = 2 * t_rng_uniform(r) - 1;
+        z = 2 * t_rng_uniform(r) - 1;
+        nn = sqrt(x * x + y * y + z * z);
+    } while (nn < 0.1 || nn > 1.0);
+    double a = radius * t_rng_uniform(r) / nn;
+    return qmul(c, qexpv(x * a, y * a, z * a));
+}
+
+/* ---- rotations about one axis: closed forms ---------------------------- */
+
+/* About one axis, with angles a_k spread less than pi/2 from their mean:
+ *   KARCHER = the weighted mean of the angles,
+ *   QUAT    = 2 atan2(sum w sin(a/2), sum w cos(a/2)),
+ *   SVD     = atan2(sum w sin a, sum w cos a) (Sum Rz(a) = [[C, -S, 0], [S, C,
+ *             0], [0, 0, W]], whose nearest rotation is Rz(atan2(S, C))),
+ *   MEDIAN  = the weighted median of the angles. */
+START_TEST(test_one_axis_closed_forms)
+{
+    const double a[5] = {-0.4, 0.1, 0.25, 0.7, 1.1};
+    const double w[5] = {1.0, 2.0, 0.5, 1.5, 1.0};
+    rot_quat q[5];
+    double sw = 0, sa = 0, s2 = 0, c2 = 0, s1 = 0, c1 = 0;
+    for (int k = 0; k < 5; k++) {
+        q[k] = rz(a[k]);
+        if (k % 2)
+            q[k] = rot_i_qneg(q[k]); /* signs must not matter */
+        sw += w[k];
+        sa += w[k] * a[k];
+        s2 += w[k] * sin(0.5 * a[k]);
+        c2 += w[k] * cos(0.5 * a[k]);
+        s1 += w[k] * sin(a[k]);
+        c1 += w[k] * cos(a[k]);
+    }
+    rot_quat o;
+    ck_assert_int_eq(rot_mean(ROT_MEAN_KARCHER, q, w, 5, &o), ROT_OK);
+    rot_quat e = rz(sa / sw);
+    ck_assert_double_le(t_quat_diff(&o, &e), 2e-16);
+    ck_assert_int_eq(rot_mean(ROT_MEAN_QUAT, q, w, 5, &o), ROT_OK);
+    e = rz(2.0 * atan2(s2, c2));
+    ck_assert_double_le(t_quat_diff(&o, &e), 2e-16);
+    ck_assert_int_eq(rot_mean(ROT_MEAN_SVD, q, w, 5, &o), ROT_OK);
+    e = rz(atan2(s1, c1));
+    ck_assert_double_le(t_quat_diff(&o, &e), 1e-15);
+    /* Weighted median: with weights wm the sample at 0.1 carries 2.5, the
+     * others pull with |r| = |3 - 1| = 2 < 2.5 (Vardi-Zhang), so the median
+     * is that sample, exactly. */
+    const double wm[5] = {1.0, 2.5, 0.5, 1.5, 1.0};
+    ck_assert_int_eq(rot_mean(ROT_MEAN_MEDIAN, q, wm, 5, &o), ROT_OK);
+    e = rz(0.1);
+    ck_assert_double_le(t_quat_diff(&o, &e), 1e-16);
+    /* Exactly the (normalised, w >= 0) input sample. */
+    rot_quat in1 = q[1];
+    if (in1.w < 0)
+        in1 = rot_i_qneg(in1);
+    ck_assert(memcmp(&o, &in1, sizeof o) == 0 || t_quat_diff(&o, &in1) <= 1e-16);
+}
+END_TEST
+
+/* Median of an odd number of equal-weight samples on one axis: the middle
+ * one, exactly. */
+START_TEST(test_median_middle_sample_exact)
+{
+    rot_quat q[7];
+    const double a[7] = {0.9, -0.3, 0.05, 0.4, -0.1, 0.33, 1.2};
+    for (int k = 0; k < 7; k++)
+        q[k] = qmul(qaxis(1, 2, 3, 0.7), qaxis(0.3, -1, 0.2, a[k]));
+    rot_quat o;
+    rot_mean_info info;
+    ck_assert_int_eq(rot_mean_ex(ROT_MEAN_MEDIAN, q, NULL, 7, NULL, &o, &info), ROT_OK);
+    /* sorted: -0.3 -0.1 0.05 0.33 0.4 0.9 1.2 -> middle 0.33 = q[5] */
+    rot_quat e = q[5];
+    rot_quat_normalize(&e, &e);
+    if (e.w < 0)
+        e = rot_i_qneg(e);
+    ck_assert(memcmp(&o, &e, sizeof o) == 0);
+    ck_assert_double_eq(info.final_step, 0.0);
+}
+END_TEST
+
+/* A heavy sample among light ones, the light ones' pull |sum u_k| < its
+ * weight (Vardi-Zhang): the heavy sample is the median, exactly. */
+START_TEST(test_median_heavy_sample_exact)
+{
+    rot_quat c = qaxis(-1, 0.5, 2, 2.1);
+    /* tangent directions at c, distance 0.4 each; |sum of directions| is
+     * computed here: at most 4 < 4.5 */
+    const double d[4][3] = {{1, 0, 0}, {0, 1, 0}, {0.6, 0.8, 0}, {0, 0, 1}};
+    rot_quat q[5];
+    double wts[5] = {1, 1, 1, 1, 4.5};
+    double sx = 0, sy = 0, sz = 0;
+    for (int k = 0; k < 4; k++) {
+        q[k] = qmul(c, qexpv(0.4 * d[k][0], 0.4 * d[k][1], 0.4 * d[k][2]));
+        sx += d[k][0];
+        sy += d[k][1];
+        sz += d[k][2];
+    }
+    ck_assert_double_lt(sqrt(sx * sx + sy * sy + sz * sz), 4.5);
+    q[4] = c;
+    rot_quat o;
+    ck_assert_int_eq(rot_mean(ROT_MEAN_MEDIAN, q, wts, 5, &o), ROT_OK);
+    rot_quat e = c.w < 0 ? rot_i_qneg(c) : c;
+    ck_assert(memcmp(&o, &e, sizeof o) == 0);
+}
+END_TEST
+
+/* A set symmetric about c: c Rx(+-a), c Ry(+-a), c Rz(+-a). Every mean is c
+ * by symmetry. */
+START_TEST(test_symmetric_set)
+{
+    rot_quat c = qaxis(0.2, -0.7, 0.4, 2.5);
+    const double a = 0.9;
+    rot_quat q[6] = {qmul(c, qaxis(1, 0, 0, a)), qmul(c, qaxis(1, 0, 0, -a)),
+                     qmul(c, qaxis(0, 1, 0, a)), qmul(c, qaxis(0, 1, 0, -a)),
+                     qmul(c, qaxis(0, 0, 1, a)), qmul(c, qaxis(0, 0, 1, -a))};
+    for (int m = 0; m < 4; m++) {
+        rot_quat o;
+        ck_assert_int_eq(rot_mean(ALL[m], q, NULL, 6, &o), ROT_OK);
+        ck_assert_double_le(qdist(o, c), 1e-14);
+        ck_assert_double_ge(o.w, 0.0);
+    }
+}
+END_TEST
+
+/* ---- mpmath references ---------------------------------------------------- */
+
+START_TEST(test_mpmath_references)
+{
+    size_t rows = 0;
+    double *t = t_read_table(ROT_TEST_DATA "/mean_refs.txt", 7, &rows);
+    ck_assert_ptr_nonnull(t);
+    ck_assert_uint_gt(rows, 30);
+    int checked = 0;
+    for (size_t i = 0; i < rows;) {
+        int ci = (int)t[7 * i];
+        rot_quat q[64];
+        double w[64];
+        size_t n = 0;
+        while (i < rows && (int)t[7 * i] == ci && t[7 * i + 1] < 0) {
+            const double *r = t + 7 * i;
+            ck_assert_uint_lt(n, 64);
+            q[n] = rot_i_quat(r[2], r[3], r[4], r[5]);
+            w[n] = r[6];
+            n++;
+            i++;
+        }
+        while (i < rows && (int)t[7 * i] == ci && t[7 * i + 1] >= 0) {
+            const double *r = t + 7 * i;
+            int m = (int)r[1];
+            int st = (int)r[6];
+            rot_quat o = {9, 9, 9, 9};
+            rot_status got = rot_mean(ALL[m], q, w, n, &o);
+            if (got != st)
+                ck_abort_msg("case %d method %d: status %d, expected %d", ci, m, got, st);
+            if (st == ROT_OK) {
+                rot_quat e = rot_i_quat(r[2], r[3], r[4], r[5]);
+                double d = t_quat_diff(&o, &e);
+                /* 40-digit references of the same double inputs: only the
+                 * rounding of the sums remains, and for the iterative
+                 * methods the documented convergence tolerance (1e-14 rad
+                 * still to go, estimated from the contraction). */
+                double tol = m == ROT_MEAN_QUAT || m == ROT_MEAN_SVD ? 4e-15 : 1e-14 + 4e-15;
+                if (!(d <= tol))
+                    ck_abort_msg("case %d method %d: off by %g", ci, m, d);
+                ck_assert_double_ge(o.w, 0.0);
+            } else {
+                ck_assert_double_eq(o.x, 9.0); /* untouched */
+            }
+            checked++;
+            i++;
+        }
+    }
+    ck_assert_int_eq(checked, 24);
+    free(t);
+}
+END_TEST
+
+/* ---- degenerate inputs ----------------------------------------------------- */
+
+static void expect_degenerate(const rot_quat *q, const double *w, size_t n, int mask)
+{
+    for (int m = 0; m < 4; m++) {
+        if (!(mask & (1 << m)))
+            continue;
+        rot_quat o = {7, 7, 7, 7};
+        rot_status st = rot_mean(ALL[m], q, w, n, &o);
+        if (st != ROT_EDEGENERATE)
+            ck_abort_msg("method %d: status %d, expected ROT_EDEGENERATE", m, st);
+        ck_assert_double_eq(o.x, 7.0);
+    }
+}
+
+START_TEST(test_degenerate_pi_apart)
+{
+    rot_quat q[2] = {{0, 0, 0, 1}, {1, 0, 0, 0}}; /* I, Rx(pi) */
+    expect_degenerate(q, NULL, 2, 0xF);
+    rot_quat p[2] = {rz(-0.5 * T_PI), rz(0.5 * T_PI)}; /* pi apart about z */
+    expect_degenerate(p, NULL, 2, 0xF);
+    /* pi apart about an oblique axis, from a rotated frame */
+    rot_quat c = qaxis(1, 1, 0, 0.8);
+    rot_quat r[2] = {c, qmul(c, qaxis(0.3, 0.4, 1.2, T_PI))};
+    expect_degenerate(r, NULL, 2, 0xF);
+}
+END_TEST
+
+START_TEST(test_degenerate_three_120)
+{
+    rot_quat c = qaxis(-0.2, 0.9, 0.1, 1.3);
+    rot_quat q[3];
+    for (int k = 0; k < 3; k++)
+        q[k] = qmul(c, qaxis(0.5, -0.5, 1.0, 2.0 * T_PI * k / 3.0));
+    expect_degenerate(q, NULL, 3, 0xF);
+    double w[3] = {2, 2, 2};
+    expect_degenerate(q, w, 3, 0xF);
+}
+END_TEST
+
+/* KARCHER from a given start on two samples pi apart converges to a point
+ * pi/2 from both: the ball rule refuses it. */
+START_TEST(test_degenerate_karcher_ball)
+{
+    rot_quat q[2] = {rz(-0.5 * T_PI), rz(0.5 * T_PI)};
+    rot_quat id = {0, 0, 0, 1}, o = {7, 7, 7, 7};
+    rot_mean_options opt;
+    rot_mean_options_init(&opt);
+    opt.initial = &id;
+    rot_mean_info info = {-1, -1};
+    ck_assert_int_eq(rot_mean_ex(ROT_MEAN_KARCHER, q, NULL, 2, &opt, &o, &info), ROT_EDEGENERATE);
+    ck_assert_double_eq(o.x, 7.0);
+    ck_assert_int_ge(info.iterations, 1);
+    /* Spread beyond pi/2 of the mean (about one axis: -1, 0, +1.7 rad,
+     * mean 0.233, farthest 1.467 < pi/2 is fine; add 2.2 -> 1.93 away). */
+    rot_quat p[3] = {rz(-1.0), rz(0.0), rz(1.7)};
+    ck_assert_int_eq(rot_mean(ROT_MEAN_KARCHER, p, NULL, 3, &o), ROT_OK);
+    ck_assert_double_le(qdist(o, rz(0.7 / 3.0)), 1e-15);
+    rot_quat p2[3] = {rz(-1.0), rz(0.0), rz(2.2)};
+    ck_assert_int_eq(rot_mean(ROT_MEAN_KARCHER, p2, NULL, 3, &o), ROT_EDEGENERATE);
+}
+END_TEST
+
+/* The L1 median of two samples of equal weight is every point between them:
+ * degenerate. With unequal weights it is the heavier sample. */
+START_TEST(test_degenerate_median_two)
+{
+    rot_quat q[2] = {qaxis(1, 0, 0, 0.2), qaxis(0, 1, 1, 0.9)};
+    rot_quat o = {7, 7, 7, 7};
+    ck_assert_int_eq(rot_mean(ROT_MEAN_MEDIAN, q, NULL, 2, &o), ROT_EDEGENERATE);
+    ck_assert_double_eq(o.x, 7.0);
+    double w[2] = {1.0, 1.5};
+    ck_assert_int_eq(rot_mean(ROT_MEAN_MEDIAN, q, w, 2, &o), ROT_OK);
+    ck_assert_double_le(t_quat_diff(&o, &q[1]), 1e-16);
+    /* Four samples on one geodesic with balanced weights: flat. */
+    rot_quat p[4] = {rz(0.0), rz(0.2), rz(0.5), rz(0.6)};
+    ck_assert_int_eq(rot_mean(ROT_MEAN_MEDIAN, p, NULL, 4, &o), ROT_EDEGENERATE);
+}
+END_TEST
+
+/* The MEDIAN ignores outliers beyond pi/2 as long as most weight is near
+ * the estimate; with half the weight far away it is refused. A heavy
+ * sample a half turn from two light ones: the median is that sample. */
+START_TEST(test_median_majority)
+{
+    rot_quat q[4] = {rz(0.0), rz(0.1), rz(0.2), qaxis(1, 0, 0, 2.8)};
+    rot_quat o;
+    ck_assert_int_eq(rot_mean(ROT_MEAN_MEDIAN, q, NULL, 4, &o), ROT_OK);
+    double w[4] = {1, 1, 1, 3};
+    ck_assert_int_eq(rot_mean(ROT_MEAN_MEDIAN, q, w, 4, &o), ROT_EDEGENERATE);
+    /* {2 I, Rx(pi)}: Markley's eigenvector is I; the median is I (the
+     * majority), QUAT refuses (the half-turn sample has no sign), KARCHER
+     * refuses (two minimisers at Rx(+-pi/3)). */
+    rot_quat p[2] = {{0, 0, 0, 1}, {1, 0, 0, 0}};
+    double wp[2] = {2, 1};
+    rot_quat id = {0, 0, 0, 1};
+    ck_assert_int_eq(rot_mean(ROT_MEAN_MEDIAN, p, wp, 2, &o), ROT_OK);
+    ck_assert(memcmp(&o, &id, sizeof o) == 0);
+    ck_assert_int_eq(rot_mean(ROT_MEAN_QUAT, p, wp, 2, &o), ROT_EDEGENERATE);
+    ck_assert_int_eq(rot_mean(ROT_MEAN_KARCHER, p, wp, 2, &o), ROT_EDEGENERATE);
+    /* SVD: S = diag(2,2,2) + diag(1,-1,-1) = diag(3,1,1): unique, I. */
+    ck_assert_int_eq(rot_mean(ROT_MEAN_SVD, p, wp, 2, &o), ROT_OK);
+    ck_assert_double_le(t_quat_diff(&o, &id), 1e-16);
+}
+END_TEST
+
+/* ---- properties -------------------------------------------------------------- */
+
+START_TEST(test_shuffle_sign_invariance)
+{
+    t_rng r = {2024};
+    for (int trial = 0; trial < 20; trial++) {
+        rot_quat c = t_rng_quat(&r);
+        size_t n = 5 + (size_t)(t_rng_uniform(&r) * 40);
+        rot_quat q[64], p[64];
+        double w[64], wp[64];
+        double radius = 0.2 + 1.2 * t_rng_uniform(&r);
+        for (size_t k = 0; k < n; k++) {
+            q[k] = cluster_sample(&r, c, radius);
+            w[k] = 0.1 + t_rng_uniform(&r);
+        }
+        /* p: a shuffled copy with random signs */
+        size_t perm[64];
+        for (size_t k = 0; k < n; k++)
+            perm[k] = k;
+        for (size_t k = n - 1; k > 0; k--) {
+            size_t j = (size_t)(t_rng_uniform(&r) * (double)(k + 1));
+            size_t tmp = perm[k];
+            perm[k] = perm[j];
+            perm[j] = tmp;
+        }
+        for (size_t k = 0; k < n; k++) {
+            p[k] = q[perm[k]];
+            if (t_rng_uniform(&r) < 0.5)
+                p[k] = rot_i_qneg(p[k]);
+            wp[k] = w[perm[k]];
+        }
+        for (int m = 0; m < 4; m++) {
+            rot_quat a, b;
+            rot_status sa = rot_mean(ALL[m], q, w, n, &a);
+            rot_status sb = rot_mean(ALL[m], p, wp, n, &b);
+            ck_assert_int_eq(sa, sb);
+            if (sa == ROT_OK) {
+                double tol = ALL[m] == ROT_MEAN_MEDIAN ? 1e-13 : 4e-15;
+                if (!(t_quat_diff(&a, &b) <= tol))
+                    ck_abort_msg("trial %d method %d: %g", trial, m, t_quat_diff(&a, &b));
+                ck_assert_double_ge(a.w, 0.0);
+            }
+        }
+    }
+}
+END_TEST
+
+/* Wide sets where the QUAT fast path cannot prove its signs (a sample more
+ * than pi/2 from the first one): the result must not depend on which
+ * sample comes first. */
+START_TEST(test_quat_wide_order)
+{
+    rot_quat c = qaxis(1, -1, 0.5, 0.4);
+    rot_quat q[5];
+    const double deg[5] = {-100, -50, 0, 50, 100};
+    for (int k = 0; k < 5; k++)
+        q[k] = qmul(c, qmul(rz(deg[k] * T_PI / 180.0), qaxis(1, 0, 0, 0.01 * k)));
+    rot_quat a, b;
+    ck_assert_int_eq(rot_mean(ROT_MEAN_QUAT, q, NULL, 5, &a), ROT_OK);
+    rot_quat p[5] = {q[2], q[4], q[0], q[3], q[1]};
+    ck_assert_int_eq(rot_mean(ROT_MEAN_QUAT, p, NULL, 5, &b), ROT_OK);
+    ck_assert_double_le(t_quat_diff(&a, &b), 4e-16);
+    ck_assert_double_le(qdist(a, qmul(c, qaxis(1, 0, 0, 0.02))), 0.02);
+}
+END_TEST
+
+START_TEST(test_one_element)
+{
+    rot_quat q = {0.3, -0.2, 0.9, -0.4}; /* not unit, w < 0 */
+    rot_quat e;
+    rot_quat_normalize(&q, &e);
+    e = rot_i_qneg(e);
+    for (int m = 0; m < 4; m++) {
+        rot_quat o;
+        ck_assert_int_eq(rot_mean(ALL[m], &q, NULL, 1, &o), ROT_OK);
+        ck_assert(memcmp(&o, &e, sizeof o) == 0);
+        /* one sample of non-zero weight among others */
+        rot_quat qs[3] = {{1, 0, 0, 0}, q, {0, 1, 0, 0}};
+        double w[3] = {0, 2, 0};
+        ck_assert_int_eq(rot_mean(ALL[m], qs, w, 3, &o), ROT_OK);
+        ck_assert(memcmp(&o, &e, sizeof o) == 0);
+    }
+}
+END_TEST
+
+/* Zero-weight samples take no part: the mean equals the mean of the rest,
+ * even when they are far away. */
+START_TEST(test_zero_weights_ignored)
+{
+    rot_quat q[5] = {rz(0.1), qaxis(1, 0, 0, 3.0), rz(0.3), rz(0.4), qaxis(0, 1, 0, 2.9)};
+    double w[5] = {1, 0, 1, 1, 0};
+    rot_quat r[3] = {rz(0.1), rz(0.3), rz(0.4)};
+    for (int m = 0; m < 4; m++) {
+        rot_quat a, b;
+        ck_assert_int_eq(rot_mean(ALL[m], q, w, 5, &a), ROT_OK);
+        ck_assert_int_eq(rot_mean(ALL[m], r, NULL, 3, &b), ROT_OK);
+        ck_assert_double_le(t_quat_diff(&a, &b), 2e-16);
+    }
+}
+END_TEST
+
+/* Inputs of any scale, like the 4-decimal quaternions of recorded data. */
+START_TEST(test_non_unit_inputs)
+{
+    rot_quat q[5] = {rz(0.1), rz(0.2), rz(0.35), rz(0.5), qaxis(1, 0, 0, 0.2)};
+    rot_quat p[5];
+    const double s[5] = {1.00008, 3e-120, 0.99993, 7e150, 1e-300};
+    for (int k = 0; k < 5; k++)
+        p[k] = rot_i_quat(q[k].x * s[k], q[k].y * s[k], q[k].z * s[k], q[k].w * s[k]);
+    for (int m = 0; m < 4; m++) {
+        rot_quat a, b;
+        ck_assert_int_eq(rot_mean(ALL[m], q, NULL, 5, &a), ROT_OK);
+        ck_assert_int_eq(rot_mean(ALL[m], p, NULL, 5, &b), ROT_OK);
+        ck_assert_double_le(t_quat_diff(&a, &b), 4e-16);
+    }
+}
+END_TEST
+
+/* ---- errors ------------------------------------------------------------------ */
+
+START_TEST(test_bad_arguments)
+{
+    rot_quat q[3] = {rz(0.1), rz(0.2), rz(0.3)};
+    double w[3] = {1, 1, 1};
+    rot_quat o = {5, 5, 5, 5};
+    rot_mean_info info = {-7, -7};
+    for (int m = 0; m < 4; m++) {
+        ck_assert_int_eq(rot_mean(ALL[m], NULL, w, 3, &o), ROT_EINVAL);
+        ck_assert_int_eq(rot_mean(ALL[m], q, w, 3, NULL), ROT_EINVAL);
+        ck_assert_int_eq(rot_mean(ALL[m], q, w, 0, &o), ROT_EINVAL);
+        double bad[4][3] = {{1, -1, 1}, {1, ROT_NAN, 1}, {0, 0, 0}, {1, (double)INFINITY, 1}};
+        for (int b = 0; b < 4; b++)
+            ck_assert_int_eq(rot_mean_ex(ALL[m], q, bad[b], 3, NULL, &o, &info), ROT_EDOM);
+        double huge[3] = {1e308, 1e308, 1e308};
+        ck_assert_int_eq(rot_mean(ALL[m], q, huge, 3, &o), ROT_EDOM);
+        rot_quat bq[3] = {rz(0.1), {0, 0, 0, 0}, rz(0.3)};
+        ck_assert_int_eq(rot_mean(ALL[m], bq, w, 3, &o), ROT_EDOM);
+        bq[1] = rot_i_quat(ROT_NAN, 0, 0, 1);
+        ck_assert_int_eq(rot_mean(ALL[m], bq, w, 3, &o), ROT_EDOM);
+        double w0[3] = {1, 0, 1}; /* refused even with weight 0 */
+        ck_assert_int_eq(rot_mean(ALL[m], bq, w0, 3, &o), ROT_EDOM);
+        bq[1] = rot_i_quat((double)INFINITY, 0, 0, 1);
+        ck_assert_int_eq(rot_mean(ALL[m], bq, NULL, 3, &o), ROT_EDOM);
+        rot_mean_options opt;
+        rot_mean_options_init(&opt);
+        opt.size = 3;
+        ck_assert_int_eq(rot_mean_ex(ALL[m], q, w, 3, &opt, &o, NULL), ROT_EINVAL);
+        rot_mean_options_init(&opt);
+        opt.tolerance = 0.0;
+        ck_assert_int_eq(rot_mean_ex(ALL[m], q, w, 3, &opt, &o, NULL), ROT_EINVAL);
+        opt.tolerance = ROT_NAN;
+        ck_assert_int_eq(rot_mean_ex(ALL[m], q, w, 3, &opt, &o, NULL), ROT_EINVAL);
+        rot_mean_options_init(&opt);
+        opt.max_iterations = 0;
+        ck_assert_int_eq(rot_mean_ex(ALL[m], q, w, 3, &opt, &o, NULL), ROT_EINVAL);
+    }
+    ck_assert_int_eq(rot_mean((rot_mean_method)4, q, w, 3, &o), ROT_EINVAL);
+    ck_assert_int_eq(rot_mean((rot_mean_method)-1, q, w, 3, &o), ROT_EINVAL);
+    rot_mean_options opt;
+    rot_mean_options_init(&opt);
+    rot_quat zero = {0, 0, 0, 0};
+    opt.initial = &zero;
+    ck_assert_int_eq(rot_mean_ex(ROT_MEAN_KARCHER, q, w, 3, &opt, &o, &info), ROT_EDOM);
+    ck_assert_double_eq(o.x, 5.0);
+    ck_assert_int_eq(info.iterations, -7);
+    rot_mean_options_init(NULL); /* harmless */
+}
+END_TEST
+
+START_TEST(test_options_and_info)
+{
+    rot_mean_options opt;
+    rot_mean_options_init(&opt);
+    ck_assert_uint_eq(opt.size, sizeof opt);
+    ck_assert_double_eq(opt.tolerance, 1e-14);
+    ck_assert_int_eq(opt.max_iterations, 1000);
+    ck_assert_ptr_null(opt.initial);
+
+    t_rng r = {77};
+    rot_quat c = t_rng_quat(&r), q[30];
+    for (int k = 0; k < 30; k++)
+        q[k] = cluster_sample(&r, c, 1.3);
+    rot_quat full, o = {5, 5, 5, 5};
+    rot_mean_info info, finfo;
+    ck_assert_int_eq(rot_mean_ex(ROT_MEAN_KARCHER, q, NULL, 30, NULL, &full, &finfo), ROT_OK);
+    ck_assert_int_ge(finfo.iterations, 2);
+    ck_assert_double_le(finfo.final_step, 1e-14);
+    /* One iteration is not enough: ROT_ENOCONV, and the estimate after one
+     * step is written. */
+    opt.max_iterations = 1;
+    ck_assert_int_eq(rot_mean_ex(ROT_MEAN_KARCHER, q, NULL, 30, &opt, &o, &info), ROT_ENOCONV);
+    ck_assert_int_eq(info.iterations, 1);
+    ck_assert_double_gt(info.final_step, 1e-14);
+    ck_assert_double_lt(qdist(o, full), 0.05);
+    ck_assert_double_gt(qdist(o, full), 0.0);
+    /* A loose tolerance stops earlier; a different start ends at the same
+     * mean. */
+    rot_mean_options_init(&opt);
+    opt.tolerance = 1e-6;
+    rot_mean_info li;
+    ck_assert_int_eq(rot_mean_ex(ROT_MEAN_KARCHER, q, NULL, 30, &opt, &o, &li), ROT_OK);
+    ck_assert_int_lt(li.iterations, finfo.iterations);
+    ck_assert_double_lt(qdist(o, full), 1e-5);
+    rot_mean_options_init(&opt);
+    opt.initial = &q[3];
+    ck_assert_int_eq(rot_mean_ex(ROT_MEAN_KARCHER, q, NULL, 30, &opt, &o, &info), ROT_OK);
+    ck_assert_double_le(qdist(o, full), 1e-14);
+    ck_assert_int_eq(rot_mean_ex(ROT_MEAN_MEDIAN, q, NULL, 30, NULL, &o, &info), ROT_OK);
+    ck_assert_int_ge(info.iterations, 1);
+    ck_assert_int_eq(rot_mean_ex(ROT_MEAN_QUAT, q, NULL, 30, NULL, &o, &info), ROT_OK);
+    ck_assert_int_eq(info.iterations, 0);
+    ck_assert_double_eq(info.final_step, 0.0);
+}
+END_TEST
+
+/* Large n: the sums keep their accuracy and KARCHER still converges. About
+ * one axis the KARCHER mean is the mean of the angles. */
+START_TEST(test_large_n)
+{
+    size_t n = 200000;
+    rot_quat *q = malloc(n * sizeof *q);
+    ck_assert_ptr_nonnull(q);
+    t_rng r = {5};
+    double sa = 0.0;
+    for (size_t k = 0; k < n; k++) {
+        double a = 1.2 * (t_rng_uniform(&r) - 0.5);
+        sa += a;
+        q[k] = rz(a);
+        if (k % 3 == 0)
+            q[k] = rot_i_qneg(q[k]);
+    }
+    rot_quat o;
+    ck_assert_int_eq(rot_mean(ROT_MEAN_KARCHER, q, NULL, n, &o), ROT_OK);
+    ck_assert_double_le(qdist(o, rz(sa / (double)n)), 1e-14);
+    free(q);
+}
+END_TEST
+
+/* ---- Gramkow (2001) ------------------------------------------------------------ */
+
+/* QUAT and SVD are second-order approximations of the Karcher mean: on sets
+ * spread up to 40 degrees about a centre, both are within a few percent of
+ * the spread from it, and QUAT is the closer one. */
+START_TEST(test_gramkow_accuracy)
+{
+    t_rng r = {2001};
+    const double spreads_deg[4] = {5, 10, 20, 40};
+    for (int s = 0; s < 4; s++) {
+        double spread = spreads_deg[s] * T_PI / 180.0;
+        double sum_q = 0, sum_s = 0, worst_q = 0, worst_s = 0;
+        int closer = 0, trials = 50;
+        for (int t = 0; t < trials; t++) {
+            rot_quat c = t_rng_quat(&r), q[12];
+            double w[12];
+            for (int k = 0; k < 12; k++) {
+                q[k] = cluster_sample(&r, c, spread);
+                w[k] = 0.5 + t_rng_uniform(&r);
+            }
+            rot_quat k_, qu, sv;
+            ck_assert_int_eq(rot_mean(ROT_MEAN_KARCHER, q, w, 12, &k_), ROT_OK);
+            ck_assert_int_eq(rot_mean(ROT_MEAN_QUAT, q, w, 12, &qu), ROT_OK);
+            ck_assert_int_eq(rot_mean(ROT_MEAN_SVD, q, w, 12, &sv), ROT_OK);
+            double eq = qdist(qu, k_) / spread, es = qdist(sv, k_) / spread;
+            sum_q += eq;
+            sum_s += es;
+            worst_q = fmax(worst_q, eq);
+            worst_s = fmax(worst_s, es);
+            closer += eq <= es;
+        }
+        if (!(worst_q < 0.03 && worst_s < 0.03))
+            ck_abort_msg("spread %g deg: worst relative error quat %g svd %g",
+                         spreads_deg[s], worst_q, worst_s);
+        ck_assert_double_lt(sum_q, sum_s);
+        ck_assert_int_ge(closer, trials * 9 / 10);
+    }
+}
+END_TEST
+
+static Suite *mean_suite(void)
+{
+    Suite *s = suite_create("mean");
+    TCase *tc = tcase_create("closed_forms");
+    tcase_add_test(tc, test_one_axis_closed_forms);
+    tcase_add_test(tc, test_median_middle_sample_exact);
+    tcase_add_test(tc, test_median_heavy_sample_exact);
+    tcase_add_test(tc, test_symmetric_set);
+    suite_add_tcase(s, tc);
+    tc = tcase_create("references");
+    tcase_add_test(tc, test_mpmath_references);
+    suite_add_tcase(s, tc);
+    tc = tcase_create("degenerate");
+    tcase_add_test(tc, test_degenerate_pi_apart);
+    tcase_add_test(tc, test_degenerate_three_120);
+    tcase_add_test(tc, test_degenerate_karcher_ball);
+    tcase_add_test(tc, test_degenerate_median_two);
+    tcase_add_test(tc, test_median_majority);
+    suite_add_tcase(s, tc);
+    tc = tcase_create("properties");
+    tcase_add_test(tc, test_shuffle_sign_invariance);
+    tcase_add_test(tc, test_quat_wide_order);
+    tcase_add_test(tc, test_one_element);
+    tcase_add_test(tc, test_zero_weights_ignored);
+    tcase_add_test(tc, test_non_unit_inputs);
+    tcase_add_test(tc, test_large_n);
+    suite_add_tcase(s, tc);
+    tc = tcase_create("errors");
+    tcase_add_test(tc, test_bad_arguments);
+    tcase_add_test(tc, test_options_and_info);
+    suite_add_tcase(s, tc);
+    tc = tcase_create("accuracy");
+    tcase_add_test(tc, test_gramkow_accuracy);
+    tcase_set_timeout(tc, 120);
+    suite_add_tcase(s, tc);
+    return s;
+}
+
+int main(void)
+{
+    return t_run_suite(mean_suite());
+}

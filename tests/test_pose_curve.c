@@ -1,0 +1,1065 @@
+/* test_pose_curve.c -- pose curves (decoupled and screw), pose smoothing and
+ * pose mean.
+ *
+ * References: closed forms (a free rigid body tumbling about a fixed axis
+ * through its centre of mass while the centre moves on a straight line;
+ * polynomials that a cubic spline must reproduce), finite differences for
+ * the rates, and the recorded TUM fr1/xyz trajectory
+ * (examples/data/tum-fr1-xyz/groundtruth.txt) for held-out poses. */
+#include "testutil.h"
+
+#include "internal.h"
+
+#define EPS 2.220446049250313e-16
+
+static const rot_curve_kind KINDS[5] = {ROT_CURVE_SLERP, ROT_CURVE_BEZIER, ROT_CURVE_SQUAD,
+                                        ROT_CURVE_SPLINE, ROT_CURVE_SPLINE_RECURSIVE};
+static const char *KIND_NAMES[5] = {"slerp", "bezier", "squad", "spline", "spline_recursive"};
+
+static rot_vec3 v3(double x, double y, double z)
+{
+    rot_vec3 v = {x, y, z};
+    return v;
+}
+
+static rot_quat quat_aa(rot_vec3 axis, double angle)
+{
+    rot_quat q;
+    ck_assert_int_eq(rot_quat_from_axis_angle(&axis, angle, &q), ROT_OK);
+    return q;
+}
+
+static rot_vec3 rotate(rot_quat q, rot_vec3 v)
+{
+    rot_vec3 o;
+    rot_quat_rotate(&q, &v, &o);
+    return o;
+}
+
+static double rot_err(const rot_pose *a, const rot_pose *b)
+{
+    return rot_quat_distance(&a->q, &b->q);
+}
+
+static double trans_err(const rot_pose *a, const rot_pose *b)
+{
+    rot_vec3 d = rot_i_sub(a->t, b->t);
+    return t_vnorm(&d);
+}
+
+static rot_pose_curve *make_curve(rot_curve_kind kind, rot_pose_mode mode, const double *times,
+                                  const rot_pose *keys, size_t n, const rot_vec3 *c)
+{
+    rot_pose_curve_options o;
+    rot_pose_curve_options_init(&o);
+    o.mode = mode;
+    if (c)
+        o.body_point = *c;
+    rot_pose_curve *pc = NULL;
+    rot_status st = rot_pose_curve_create_ex(kind, times, keys, n, &o, &pc);
+    ck_assert_msg(st == ROT_OK, "create %d/%d: %s", (int)kind, (int)mode, rot_strerror(st));
+    return pc;
+}
+
+/* ---- the free rigid body ----------------------------------------------- */
+
+/* A torque-free body spinning about a principal axis: the world angular
+ * velocity Omega a is constant, R(t) = exp(t Omega [a]x) R0, and its centre
+ * of mass (body coordinates c) moves on the line p(t) = p0 + v t, so the
+ * pose is (R(t), p(t) - R(t) c). */
+typedef struct free_body {
+    rot_vec3 axis, c, p0, v;
+    double rate;
+    rot_quat q0;
+} free_body;
+
+static free_body the_body(void)
+{
+    free_body b;
+    b.axis = v3(0.0, 0.6, 0.8);
+    b.rate = 1.3;
+    b.c = v3(0.3, -0.2, 0.5);
+    b.p0 = v3(1.0, 2.0, -0.5);
+    b.v = v3(0.9, -0.4, 0.2); /* not parallel to the axis */
+    b.q0 = quat_aa(v3(1, 2, -1), 0.7);
+    return b;
+}
+
+static rot_pose body_pose(const free_body *b, double t)
+{
+    rot_quat r = quat_aa(b->axis, b->rate * t);
+    rot_pose p;
+    rot_quat_mul(&r, &b->q0, &p.q);
+    rot_vec3 pc = rot_i_add(b->p0, rot_i_scale(b->v, t));
+    p.t = rot_i_sub(pc, rotate(p.q, b->c));
+    return p;
+}
+
+/* dt/dt = v - Omega a x (R c) and the body angular velocity R^T Omega a. */
+static void body_rates(const free_body *b, double t, rot_vec3 *vel, rot_vec3 *omega)
+{
+    rot_pose p = body_pose(b, t);
+    rot_vec3 w = rot_i_scale(b->axis, b->rate);
+    *vel = rot_i_sub(b->v, rot_i_cross(w, rotate(p.q, b->c)));
+    rot_quat qc = rot_i_qconj(p.q);
+    *omega = rotate(qc, w);
+}
+
+static const double BODY_TIMES[7] = {0.0, 0.4, 1.1, 1.5, 2.3, 3.0, 3.2};
+
+START_TEST(test_free_body_decoupled_slerp_exact)
+{
+    free_body b = the_body();
+    rot_pose keys[7];
+    for (int i = 0; i < 7; i++)
+        keys[i] = body_pose(&b, BODY_TIMES[i]);
+    keys[3].q = rot_i_qneg(keys[3].q); /* a sign flip changes nothing */
+    rot_pose_curve *pc = make_curve(ROT_CURVE_SLERP, ROT_POSE_DECOUPLED, BODY_TIMES, keys, 7,
+                                    &b.c);
+    double er = 0, et = 0, ev = 0, ew = 0;
+    for (int k = 0; k <= 640; k++) {
+        double t = 3.2 * k / 640.0;
+        rot_pose p, want = body_pose(&b, t);
+        rot_vec3 vel, om, wv, ww;
+        ck_assert_int_eq(rot_pose_curve_eval(pc, t, &p, &vel, &om), ROT_OK);
+        body_rates(&b, t, &wv, &ww);
+        er = fmax(er, rot_err(&p, &want));
+        et = fmax(et, trans_err(&p, &want));
+        ev = fmax(ev, t_vec_diff(&vel, &wv));
+        ew = fmax(ew, t_vec_diff(&om, &ww));
+    }
+    ck_assert_msg(er <= 1e-13, "rotation error %g", er);
+    ck_assert_msg(et <= 1e-12, "translation error %g", et);
+    ck_assert_msg(ev <= 1e-12, "velocity error %g", ev);
+    ck_assert_msg(ew <= 1e-12, "omega error %g", ew);
+    rot_pose_curve_free(pc);
+}
+END_TEST
+
+/* The same samples through the screw interpolation (and through decoupled
+ * interpolation of the wrong body point, the origin): the rotations agree
+ * (both are slerp), but the centre of mass leaves its straight line. */
+START_TEST(test_free_body_screw_is_wrong)
+{
+    free_body b = the_body();
+    rot_pose keys[7];
+    for (int i = 0; i < 7; i++)
+        keys[i] = body_pose(&b, BODY_TIMES[i]);
+    rot_pose_curve *screw = make_curve(ROT_CURVE_SLERP, ROT_POSE_SCREW, BODY_TIMES, keys, 7, NULL);
+    rot_pose_curve *origin =
+        make_curve(ROT_CURVE_SLERP, ROT_POSE_DECOUPLED, BODY_TIMES, keys, 7, NULL);
+    double er = 0, et_screw = 0, et_origin = 0, knot_err = 0;
+    for (int k = 0; k <= 640; k++) {
+        double t = 3.2 * k / 640.0;
+        rot_pose p, q, want = body_pose(&b, t);
+        ck_assert_int_eq(rot_pose_curve_eval(screw, t, &p, NULL, NULL), ROT_OK);
+        ck_assert_int_eq(rot_pose_curve_eval(origin, t, &q, NULL, NULL), ROT_OK);
+        er = fmax(er, rot_err(&p, &want));
+        /* the centre of mass of the interpolated pose */
+        rot_vec3 cm = rot_i_add(p.t, rotate(p.q, b.c));
+        rot_vec3 cw = rot_i_add(b.p0, rot_i_scale(b.v, t));
+        rot_vec3 d = rot_i_sub(cm, cw);
+        et_screw = fmax(et_screw, t_vnorm(&d));
+        et_origin = fmax(et_origin, trans_err(&q, &want));
+        for (int i = 0; i < 7; i++)
+            if (t == BODY_TIMES[i])
+                knot_err = fmax(knot_err, trans_err(&p, &want));
+    }
+    ck_assert_msg(er <= 1e-13, "screw rotation differs from slerp: %g", er);
+    ck_assert_msg(knot_err <= 1e-13, "screw misses its keys: %g", knot_err);
+    /* chord |v_perp| h ~ 0.8 over a turn of ~1 rad: the arc of the screw
+     * about its axis bulges from the chord by (chord/2) tan(theta/4) ~ 0.1 */
+    ck_assert_msg(et_screw > 2e-2, "screw error only %g", et_screw);
+    ck_assert_msg(et_origin > 2e-2, "wrong body point error only %g", et_origin);
+    rot_pose_curve_free(screw);
+    rot_pose_curve_free(origin);
+}
+END_TEST
+
+/* ---- keys, rates, continuity ---------------------------------------------- */
+
+/* SPLINE_RECURSIVE refuses more than a few keys (its growth bound): use the
+ * first four of a set for it. */
+static size_t nkeys(rot_curve_kind kind, size_t n)
+{
+    return kind == ROT_CURVE_SPLINE_RECURSIVE && n > 4 ? 4 : n;
+}
+
+static void random_keys(t_rng *r, size_t n, double *times, rot_pose *keys)
+{
+    double t = 0.5;
+    rot_quat q = t_rng_quat(r);
+    rot_vec3 p = v3(0, 0, 0);
+    for (size_t i = 0; i < n; i++) {
+        times[i] = t;
+        keys[i].q = (i % 3 == 2) ? rot_i_qneg(q) : q;
+        keys[i].t = p;
+        t += 0.2 + 1.5 * t_rng_uniform(r);
+        rot_vec3 step = v3(2 * t_rng_uniform(r) - 1, 2 * t_rng_uniform(r) - 1,
+                           2 * t_rng_uniform(r) - 1);
+        rot_quat dq;
+        rot_quat_from_rotvec(&step, &dq);
+        q = rot_i_qmul(q, dq);
+        p = rot_i_add(p, v3(3 * t_rng_uniform(r) - 1.5, 3 * t_rng_uniform(r) - 1.5,
+                            3 * t_rng_uniform(r) - 1.5));
+    }
+}
+
+START_TEST(test_keys_interpolated)
+{
+    t_rng rng = {41};
+    const size_t n = 6;
+    double times[6];
+    rot_pose keys[6];
+    random_keys(&rng, n, times, keys);
+    rot_vec3 c = v3(0.4, -0.3, 0.2);
+    for (int m = 0; m < 2; m++)
+        for (int k = 0; k < 5; k++) {
+            if (m == 1 && k > 0)
+                break;
+            size_t nn = nkeys(KINDS[k], n);
+            rot_pose_curve *pc = make_curve(KINDS[k], (rot_pose_mode)m, times, keys, nn, &c);
+            for (size_t i = 0; i < nn; i++) {
+                rot_pose p;
+                ck_assert_int_eq(rot_pose_curve_eval(pc, times[i], &p, NULL, NULL), ROT_OK);
+                ck_assert_msg(rot_err(&p, &keys[i]) <= 1e-13 && trans_err(&p, &keys[i]) <= 1e-13,
+                              "%s mode %d key %zu: %g %g", KIND_NAMES[k], m, i,
+                              rot_err(&p, &keys[i]), trans_err(&p, &keys[i]));
+            }
+            rot_pose_curve_free(pc);
+        }
+}
+END_TEST
+
+/* velocity and omega against central differences of the pose, inside the
+ * segments, for every kind and both modes, with a body point. */
+START_TEST(test_rates_finite_differences)
+{
+    t_rng rng = {42};
+    const size_t n = 6;
+    double times[6];
+    rot_pose keys[6];
+    random_keys(&rng, n, times, keys);
+    rot_vec3 c = v3(0.4, -0.3, 0.2);
+    const double d = 1e-5;
+    for (int m = 0; m < 2; m++)
+        for (int k = 0; k < 5; k++) {
+            if (m == 1 && k > 0)
+                break;
+            size_t nn = nkeys(KINDS[k], n);
+            rot_pose_curve *pc = make_curve(KINDS[k], (rot_pose_mode)m, times, keys, nn, &c);
+            double ev = 0, ew = 0;
+            for (size_t i = 0; i + 1 < nn; i++)
+                for (int j = 1; j < 10; j++) {
+                    double t = times[i] + (times[i + 1] - times[i]) * j / 10.0;
+                    rot_pose p, pm, pp;
+                    rot_vec3 vel, om;
+                    ck_assert_int_eq(rot_pose_curve_eval(pc, t, &p, &vel, &om), ROT_OK);
+                    ck_assert_int_eq(rot_pose_curve_eval(pc, t - d, &pm, NULL, NULL), ROT_OK);
+                    ck_assert_int_eq(rot_pose_curve_eval(pc, t + d, &pp, NULL, NULL), ROT_OK);
+                    rot_vec3 fv = rot_i_scale(rot_i_sub(pp.t, pm.t), 0.5 / d);
+                    rot_vec3 fw = rot_i_scale(rot_i_quat_log(rot_i_qmul(rot_i_qconj(pm.q), pp.q)),
+                                              0.5 / d);
+                    ev = fmax(ev, t_vec_diff(&vel, &fv) / fmax(1.0, t_vnorm(&fv)));
+                    ew = fmax(ew, t_vec_diff(&om, &fw) / fmax(1.0, t_vnorm(&fw)));
+                }
+            ck_assert_msg(ev <= 1e-7, "%s mode %d: velocity vs FD %g", KIND_NAMES[k], m, ev);
+            ck_assert_msg(ew <= 1e-7, "%s mode %d: omega vs FD %g", KIND_NAMES[k], m, ew);
+            rot_pose_curve_free(pc);
+        }
+}
+END_TEST
+
+/* Velocity of the body point c at t: the pose velocity plus R (omega x c). */
+static rot_vec3 point_velocity(const rot_pose_curve *pc, rot_vec3 c, double t)
+{
+    rot_pose p;
+    rot_vec3 vel, om;
+    ck_assert_int_eq(rot_pose_curve_eval(pc, t, &p, &vel, &om), ROT_OK);
+    return rot_i_add(vel, rotate(p.q, rot_i_cross(om, c)));
+}
+
+/* One-sided limits of the body point's velocity and acceleration at t, from
+ * samples at t +- d, 2d, 3d inside the segments: on a cubic segment the
+ * velocity is a quadratic, so the extrapolations
+ * v(t+-) = 3 v(t+-d) - 3 v(t+-2d) + v(t+-3d)
+ * and a(t+-) = the derivative at t of the quadratic through the three
+ * samples are exact up to rounding. */
+static void one_sided(const rot_pose_curve *pc, rot_vec3 c, double t, double side, double d,
+                      rot_vec3 *v, rot_vec3 *a)
+{
+    rot_vec3 v1 = point_velocity(pc, c, t + side * d);
+    rot_vec3 v2 = point_velocity(pc, c, t + side * 2 * d);
+    rot_vec3 v3_ = point_velocity(pc, c, t + side * 3 * d);
+    *v = rot_i_add(rot_i_scale(rot_i_sub(v1, v2), 3.0), v3_);
+    /* quadratic through (d, v1), (2d, v2), (3d, v3): slope at 0 is
+     * (-5 v1 + 8 v2 - 3 v3) / (2d) (per unit of side * t) */
+    rot_vec3 s = rot_i_add(rot_i_add(rot_i_scale(v1, -5.0), rot_i_scale(v2, 8.0)),
+                           rot_i_scale(v3_, -3.0));
+    *a = rot_i_scale(s, side / (2.0 * d));
+}
+
+/* C1 (BEZIER, SQUAD) and C2 (SPLINE, SPLINE_RECURSIVE) of the body point's
+ * path at the knots, and p'' = 0 at the natural ends. */
+START_TEST(test_translation_continuity)
+{
+    t_rng rng = {43};
+    const size_t n = 7;
+    double times[7];
+    rot_pose keys[7];
+    random_keys(&rng, n, times, keys);
+    rot_vec3 c = v3(0.4, -0.3, 0.2);
+    const double d = 1e-3;
+    for (int k = 1; k < 5; k++) {
+        size_t nn = nkeys(KINDS[k], n);
+        rot_pose_curve *pc = make_curve(KINDS[k], ROT_POSE_DECOUPLED, times, keys, nn, &c);
+        int c2 = KINDS[k] == ROT_CURVE_SPLINE || KINDS[k] == ROT_CURVE_SPLINE_RECURSIVE;
+        for (size_t i = 1; i + 1 < nn; i++) {
+            rot_vec3 vl, al, vr, ar;
+            one_sided(pc, c, times[i], -1.0, d, &vl, &al);
+            one_sided(pc, c, times[i], 1.0, d, &vr, &ar);
+            rot_vec3 jv = rot_i_sub(vr, vl), ja = rot_i_sub(ar, al);
+            ck_assert_msg(t_vnorm(&jv) <= 1e-10 * fmax(1.0, t_vnorm(&vl)),
+                          "%s knot %zu: velocity jump %g", KIND_NAMES[k], i, t_vnorm(&jv));
+            if (c2)
+                ck_assert_msg(t_vnorm(&ja) <= 1e-7 * fmax(1.0, t_vnorm(&al)),
+                              "%s knot %zu: acceleration jump %g", KIND_NAMES[k], i,
+                              t_vnorm(&ja));
+            else /* a C1 curve, not C2 (so the measurement can see a jump) */
+                ck_assert_msg(t_vnorm(&ja) > 1e-3, "%s knot %zu: no acceleration jump",
+                              KIND_NAMES[k], i);
+        }
+        {
+            /* natural ends (SPLINE: p'' = 0; BEZIER, SQUAD: the end rule
+             * m_0 = (3 s_0 - m_1)/2, which also makes p'' = 0 there): the
+             * body point's acceleration vanishes */
+            rot_vec3 v0, a0, v1, a1;
+            one_sided(pc, c, times[0], 1.0, d, &v0, &a0);
+            one_sided(pc, c, times[nn - 1], -1.0, d, &v1, &a1);
+            ck_assert_double_le(t_vnorm(&a0), 1e-7 * fmax(1.0, t_vnorm(&v0)));
+            ck_assert_double_le(t_vnorm(&a1), 1e-7 * fmax(1.0, t_vnorm(&v1)));
+        }
+        rot_pose_curve_free(pc);
+    }
+}
+END_TEST
+
+/* Identity rotations and positions on a cubic polynomial: the clamped
+ * spline with the exact end velocities is that polynomial (uniqueness of
+ * the interpolating cubic spline); with positions on a quadratic and exact
+ * end slopes, the Catmull-Rom Hermite curve (BEZIER, SQUAD) is that
+ * quadratic (the non-uniform Catmull-Rom slope is exact for quadratics). A
+ * natural spline and all kinds reproduce a straight line. */
+static rot_vec3 poly(double t, int degree)
+{
+    if (degree == 3)
+        return v3(1 + t - 0.5 * t * t + 0.25 * t * t * t, -2 + 0.3 * t * t * t, 0.5 * t - t * t);
+    if (degree == 2)
+        return v3(1 + t - 0.5 * t * t, -2 + 0.3 * t * t, 0.5 * t - t * t);
+    return v3(1 + t, -2 + 0.3 * t, 0.5 * t);
+}
+
+static rot_vec3 dpoly(double t, int degree)
+{
+    if (degree == 3)
+        return v3(1 - t + 0.75 * t * t, 0.9 * t * t, 0.5 - 2 * t);
+    if (degree == 2)
+        return v3(1 - t, 0.6 * t, 0.5 - 2 * t);
+    return v3(1, 0.3, 0.5);
+}
+
+START_TEST(test_translation_reproduces_polynomials)
+{
+    const double times[6] = {-1.0, -0.7, 0.1, 0.3, 1.4, 2.0};
+    rot_pose keys[6];
+    for (int deg = 1; deg <= 3; deg++) {
+        for (int i = 0; i < 6; i++) {
+            keys[i].q = rot_i_quat(0, 0, 0, 1);
+            keys[i].t = poly(times[i], deg);
+        }
+        for (int k = 0; k < 5; k++) {
+            int exact_needed;
+            rot_pose_curve_options o;
+            rot_pose_curve_options_init(&o);
+            if (deg == 1) {
+                exact_needed = 1; /* every kind, natural ends */
+            } else if (deg == 2) {
+                exact_needed = KINDS[k] == ROT_CURVE_BEZIER || KINDS[k] == ROT_CURVE_SQUAD ||
+                               KINDS[k] == ROT_CURVE_SPLINE;
+                o.rotation.end = ROT_CURVE_END_CLAMPED;
+            } else {
+                exact_needed = KINDS[k] == ROT_CURVE_SPLINE;
+                o.rotation.end = ROT_CURVE_END_CLAMPED;
+            }
+            if (!exact_needed)
+                continue;
+            o.velocity_start = dpoly(times[0], deg);
+            o.velocity_end = dpoly(times[5], deg);
+            rot_pose_curve *pc = NULL;
+            ck_assert_int_eq(rot_pose_curve_create_ex(KINDS[k], times, keys, 6, &o, &pc), ROT_OK);
+            double ep = 0, ev = 0;
+            for (int j = 0; j <= 300; j++) {
+                double t = -1.0 + 3.0 * j / 300.0;
+                rot_pose p;
+                rot_vec3 vel;
+                ck_assert_int_eq(rot_pose_curve_eval(pc, t, &p, &vel, NULL), ROT_OK);
+                rot_vec3 w = poly(t, deg), dw = dpoly(t, deg);
+                ep = fmax(ep, t_vec_diff(&p.t, &w));
+                ev = fmax(ev, t_vec_diff(&vel, &dw));
+            }
+            ck_assert_msg(ep <= 1e-14 && ev <= 1e-13, "degree %d %s: position %g velocity %g",
+                          deg, KIND_NAMES[k], ep, ev);
+            rot_pose_curve_free(pc);
+        }
+    }
+}
+END_TEST
+
+/* Periodic end conditions: a closed loop of poses; the body point's
+ * velocity (and for SPLINE acceleration) match at t_0 and t_{n-1}. */
+START_TEST(test_periodic)
+{
+    /* _i = 0: seven keys; _i = 1: three keys (the smallest loop, two
+     * unknown knot slopes) */
+    const size_t n = _i == 0 ? 7 : 3;
+    double times[7] = {0.0, 0.8, 1.5, 2.9, 3.6, 4.4, 6.0};
+    if (_i == 1) {
+        times[1] = 2.5;
+        times[2] = 6.0;
+    }
+    rot_pose keys[7];
+    for (size_t i = 0; i < n; i++) {
+        double a = 2 * T_PI * times[i] / 6.0;
+        keys[i].q = quat_aa(v3(0.2, 0.3, 1.0), i + 1 < n ? 0.8 * sin(a) : 0.0);
+        keys[i].t = v3(cos(a), sin(a), 0.3 * sin(2 * a));
+    }
+    keys[n - 1].t = keys[0].t;
+    rot_curve_kind kinds[3] = {ROT_CURVE_BEZIER, ROT_CURVE_SQUAD, ROT_CURVE_SPLINE};
+    for (int k = 0; k < 3; k++) {
+        rot_pose_curve_options o;
+        rot_pose_curve_options_init(&o);
+        o.rotation.end = ROT_CURVE_END_PERIODIC;
+        rot_pose_curve *pc = NULL;
+        ck_assert_int_eq(rot_pose_curve_create_ex(kinds[k], times, keys, n, &o, &pc), ROT_OK);
+        const double d = 1e-3;
+        const rot_vec3 c = v3(0, 0, 0);
+        int c2 = kinds[k] == ROT_CURVE_SPLINE;
+        for (size_t i = 0; i + 1 < n; i++) {
+            /* left limit at t_i; at i = 0 it is the left limit at t_{n-1} */
+            rot_vec3 vl, al, vr, ar;
+            one_sided(pc, c, i == 0 ? times[n - 1] : times[i], -1.0, d, &vl, &al);
+            one_sided(pc, c, times[i], 1.0, d, &vr, &ar);
+            rot_vec3 jv = rot_i_sub(vr, vl), ja = rot_i_sub(ar, al);
+            ck_assert_msg(t_vnorm(&jv) <= 1e-10 * fmax(1.0, t_vnorm(&vl)),
+                          "periodic kind %d knot %zu: velocity jump %g", (int)kinds[k], i,
+                          t_vnorm(&jv));
+            if (c2)
+                ck_assert_msg(t_vnorm(&ja) <= 1e-7 * fmax(1.0, t_vnorm(&al)),
+                              "periodic spline knot %zu: acceleration jump %g", i, t_vnorm(&ja));
+        }
+        rot_pose_curve_free(pc);
+        /* an open loop is refused */
+        rot_pose bad[7];
+        memcpy(bad, keys, sizeof bad);
+        bad[n - 1].t.x += 1e-3;
+        pc = NULL;
+        ck_assert_int_eq(rot_pose_curve_create_ex(kinds[k], times, bad, n, &o, &pc), ROT_EDOM);
+        ck_assert_ptr_null(pc);
+    }
+}
+END_TEST
+
+/* ---- the recorded trajectory ------------------------------------------- */
+
+typedef struct traj {
+    size_t n;
+    double *t;
+    rot_pose *p;
+} traj;
+
+static traj load_tum(void)
+{
+    size_t rows = 0;
+    double *d = t_read_table(ROT_EXAMPLE_DATA "/tum-fr1-xyz/groundtruth.txt", 8, &rows);
+    ck_assert_ptr_nonnull(d);
+    ck_assert_uint_ge(rows, 2900);
+    traj tr = {rows, malloc(rows * sizeof(double)), malloc(rows * sizeof(rot_pose))};
+    ck_assert(tr.t && tr.p);
+    for (size_t i = 0; i < rows; i++) {
+        const double *r = d + 8 * i;
+        tr.t[i] = r[0] - d[0]; /* seconds from the start (exact: same exponent) */
+        rot_quat q = {r[4], r[5], r[6], r[7]};
+        ck_assert_int_eq(rot_quat_normalize(&q, &tr.p[i].q), ROT_OK);
+        tr.p[i].t = v3(r[1], r[2], r[3]);
+    }
+    free(d);
+    return tr;
+}
+
+START_TEST(test_tum_decimated_spline_beats_slerp)
+{
+    traj tr = load_tum();
+    const size_t step = 10;
+    size_t nk = (tr.n - 1) / step + 1;
+    double *kt = malloc(nk * sizeof *kt);
+    rot_pose *kp = malloc(nk * sizeof *kp);
+    ck_assert(kt && kp);
+    size_t flips = 0;
+    for (size_t i = 0; i < nk; i++) {
+        kt[i] = tr.t[i * step];
+        kp[i] = tr.p[i * step];
+        if (i > 0 && rot_quat_dot(&kp[i].q, &kp[i - 1].q) < 0)
+            flips++;
+    }
+    double rms_r[5] = {0}, rms_t[5] = {0};
+    size_t cnt = 0;
+    for (int k = 0; k < 4; k++) { /* SPLINE_RECURSIVE refuses 300 keys */
+        rot_pose_curve *pc = make_curve(KINDS[k], ROT_POSE_DECOUPLED, kt, kp, nk, NULL);
+        double sr = 0, st = 0;
+        cnt = 0;
+        for (size_t i = 0; i <= (nk - 1) * step; i++) {
+            if (i % step == 0)
+                continue;
+            rot_pose p;
+            ck_assert_int_eq(rot_pose_curve_eval(pc, tr.t[i], &p, NULL, NULL), ROT_OK);
+            double er = rot_err(&p, &tr.p[i]), et = trans_err(&p, &tr.p[i]);
+            sr += er * er;
+            st += et * et;
+            cnt++;
+        }
+        rms_r[k] = sqrt(sr / (double)cnt);
+        rms_t[k] = sqrt(st / (double)cnt);
+        rot_pose_curve_free(pc);
+    }
+    printf("tum fr1/xyz, every 10th of %zu poses as keys (%zu sign flips), %zu held out:\n",
+           tr.n, flips, cnt);
+    for (int k = 0; k < 4; k++)
+        printf("  decoupled %-7s rms rotation %.3e rad, rms translation %.3e m\n", KIND_NAMES[k],
+               rms_r[k], rms_t[k]);
+    ck_assert_msg(rms_r[3] < rms_r[0], "spline rotation %g vs slerp %g", rms_r[3], rms_r[0]);
+    ck_assert_msg(rms_t[3] < rms_t[0], "spline translation %g vs slerp %g", rms_t[3], rms_t[0]);
+    free(kt);
+    free(kp);
+    free(tr.t);
+    free(tr.p);
+}
+END_TEST
+
+/* ---- screw mode, extrapolation, batches, n = 1 ---------------------------- */
+
+START_TEST(test_screw_mode_matches_pairwise)
+{
+    t_rng rng = {44};
+    double times[6];
+    rot_pose keys[6];
+    random_keys(&rng, 6, times, keys);
+    rot_pose_curve *pc = make_curve(ROT_CURVE_SLERP, ROT_POSE_SCREW, times, keys, 6, NULL);
+    ck_assert_int_eq(rot_pose_curve_get_mode(pc), ROT_POSE_SCREW);
+    for (size_t i = 0; i + 1 < 6; i++)
+        for (int j = 0; j <= 8; j++) {
+            double s = j / 8.0, t = times[i] + s * (times[i + 1] - times[i]);
+            rot_pose a, b;
+            ck_assert_int_eq(rot_pose_curve_eval(pc, t, &a, NULL, NULL), ROT_OK);
+            double sl = (t - times[i]) / (times[i + 1] - times[i]);
+            ck_assert_int_eq(rot_pose_interpolate_screw(&keys[i], &keys[i + 1], sl, &b), ROT_OK);
+            ck_assert_double_le(rot_err(&a, &b), 1e-14);
+            ck_assert_double_le(trans_err(&a, &b), 1e-13);
+        }
+    rot_pose_curve_free(pc);
+}
+END_TEST
+
+START_TEST(test_extrapolation_policies)
+{
+    t_rng rng = {45};
+    double times[5];
+    rot_pose keys[5];
+    random_keys(&rng, 5, times, keys);
+    rot_vec3 c = v3(0.1, 0.2, 0.3);
+    for (int m = 0; m < 2; m++) {
+        rot_pose_curve_options o;
+        rot_pose_curve_options_init(&o);
+        o.mode = (rot_pose_mode)m;
+        o.body_point = c;
+        rot_pose_curve *pc = NULL;
+        /* CLAMP (default): the end poses, zero rates */
+        ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SLERP, times, keys, 5, &o, &pc),
+                         ROT_OK);
+        rot_pose p;
+        rot_vec3 vel, om;
+        ck_assert_int_eq(rot_pose_curve_eval(pc, times[0] - 3.0, &p, &vel, &om), ROT_OK);
+        ck_assert_double_le(rot_err(&p, &keys[0]), 1e-15);
+        ck_assert_double_le(trans_err(&p, &keys[0]), 1e-15);
+        ck_assert(t_vnorm(&vel) == 0.0 && t_vnorm(&om) == 0.0);
+        ck_assert_int_eq(rot_pose_curve_eval(pc, times[4] + 3.0, &p, &vel, &om), ROT_OK);
+        ck_assert_double_le(rot_err(&p, &keys[4]), 1e-13);
+        ck_assert_double_le(trans_err(&p, &keys[4]), 1e-13);
+        ck_assert(t_vnorm(&vel) == 0.0 && t_vnorm(&om) == 0.0);
+        rot_pose_curve_free(pc);
+        /* EXTEND: the end segment continues; rates stay those of the end
+         * segment (constant for SLERP) */
+        o.rotation.extrapolate = ROT_CURVE_EXTRAPOLATE_EXTEND;
+        ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SLERP, times, keys, 5, &o, &pc),
+                         ROT_OK);
+        rot_pose pin;
+        rot_vec3 vin, win, vout;
+        double tin = times[4] - 0.1, tout = times[4] + 0.5;
+        ck_assert_int_eq(rot_pose_curve_eval(pc, tin, &pin, &vin, &win), ROT_OK);
+        ck_assert_int_eq(rot_pose_curve_eval(pc, tout, &p, &vout, &om), ROT_OK);
+        ck_assert_double_le(t_vec_diff(&om, &win), 1e-13);
+        if (m == 0) {
+            /* the body point moves on at its constant end velocity */
+            rot_vec3 bin = rot_i_add(pin.t, rotate(pin.q, c));
+            rot_vec3 bout = rot_i_add(p.t, rotate(p.q, c));
+            rot_vec3 bv = rot_i_add(vin, rotate(pin.q, rot_i_cross(win, c)));
+            rot_vec3 want = rot_i_add(bin, rot_i_scale(bv, tout - tin));
+            ck_assert_double_le(t_vec_diff(&bout, &want), 1e-12);
+        }
+        /* the rotation continues on the same geodesic */
+        rot_quat qexp;
+        rot_vec3 step = rot_i_scale(win, tout - tin);
+        rot_quat_from_rotvec(&step, &qexp);
+        rot_quat qw = rot_i_qmul(pin.q, qexp);
+        ck_assert_double_le(rot_quat_distance(&qw, &p.q), 1e-13);
+        rot_pose_curve_free(pc);
+        /* ERROR: refused, untouched */
+        o.rotation.extrapolate = ROT_CURVE_EXTRAPOLATE_ERROR;
+        ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SLERP, times, keys, 5, &o, &pc),
+                         ROT_OK);
+        rot_pose sent = {{7, 7, 7, 7}, {7, 7, 7}}, q = sent;
+        rot_vec3 vs = {8, 8, 8}, ws = {9, 9, 9};
+        ck_assert_int_eq(rot_pose_curve_eval(pc, times[0] - 1e-9, &q, &vs, &ws), ROT_EDOM);
+        ck_assert_int_eq(rot_pose_curve_eval(pc, times[4] + 1e-9, &q, &vs, &ws), ROT_EDOM);
+        ck_assert_mem_eq(&q, &sent, sizeof q);
+        ck_assert(vs.x == 8 && ws.x == 9);
+        ck_assert_int_eq(rot_pose_curve_eval(pc, times[4], &q, &vs, &ws), ROT_OK);
+        rot_pose_curve_free(pc);
+    }
+}
+END_TEST
+
+START_TEST(test_eval_n_matches_eval)
+{
+    t_rng rng = {46};
+    double times[8];
+    rot_pose keys[8];
+    random_keys(&rng, 8, times, keys);
+    rot_vec3 c = v3(-0.3, 0.1, 0.25);
+    enum { NS = 301 };
+    static double ts[NS];
+    static rot_pose pa[NS];
+    static rot_vec3 va[NS], wa[NS];
+    double span = times[7] - times[0];
+    for (int order = 0; order < 2; order++) {
+        for (int i = 0; i < NS; i++) {
+            double u = order == 0 ? (double)i / (NS - 1) : t_rng_uniform(&rng);
+            ts[i] = times[0] - 0.1 * span + 1.2 * span * u;
+        }
+        for (int m = 0; m < 2; m++)
+            for (int k = 0; k < 5; k++) {
+                if (m == 1 && k > 0)
+                    break;
+                rot_pose_curve *pc =
+                    make_curve(KINDS[k], (rot_pose_mode)m, times, keys, nkeys(KINDS[k], 8), &c);
+                ck_assert_int_eq(rot_pose_curve_eval_n(pc, ts, NS, pa, va, wa), ROT_OK);
+                for (int i = 0; i < NS; i++) {
+                    rot_pose p;
+                    rot_vec3 v, w;
+                    ck_assert_int_eq(rot_pose_curve_eval(pc, ts[i], &p, &v, &w), ROT_OK);
+                    ck_assert_mem_eq(&p, &pa[i], sizeof p);
+                    ck_assert_mem_eq(&v, &va[i], sizeof v);
+                    ck_assert_mem_eq(&w, &wa[i], sizeof w);
+                }
+                /* without rates */
+                ck_assert_int_eq(rot_pose_curve_eval_n(pc, ts, NS, pa, NULL, NULL), ROT_OK);
+                for (int i = 0; i < NS; i++) {
+                    rot_pose p;
+                    ck_assert_int_eq(rot_pose_curve_eval(pc, ts[i], &p, NULL, NULL), ROT_OK);
+                    ck_assert_mem_eq(&p, &pa[i], sizeof p);
+                }
+                /* one bad time: nothing written */
+                double keep = ts[NS / 2];
+                ts[NS / 2] = ROT_NAN;
+                rot_pose sent = {{5, 5, 5, 5}, {5, 5, 5}};
+                for (int i = 0; i < NS; i++)
+                    pa[i] = sent;
+                ck_assert_int_eq(rot_pose_curve_eval_n(pc, ts, NS, pa, va, wa), ROT_EDOM);
+                for (int i = 0; i < NS; i++)
+                    ck_assert_mem_eq(&pa[i], &sent, sizeof sent);
+                ts[NS / 2] = keep;
+                ck_assert_int_eq(rot_pose_curve_eval_n(pc, ts, 0, NULL, NULL, NULL), ROT_OK);
+                ck_assert_int_eq(rot_pose_curve_eval_n(NULL, ts, NS, pa, NULL, NULL), ROT_EINVAL);
+                ck_assert_int_eq(rot_pose_curve_eval_n(pc, NULL, NS, pa, NULL, NULL), ROT_EINVAL);
+                ck_assert_int_eq(rot_pose_curve_eval_n(pc, ts, NS, NULL, NULL, NULL), ROT_EINVAL);
+                rot_pose_curve_free(pc);
+            }
+    }
+}
+END_TEST
+
+/* Segment search at random, sorted and reversed times over very uneven
+ * knots (geometric spacing over six decades): a piecewise linear path
+ * (SLERP kind, identity rotations) must equal the linear interpolation of
+ * the segment found here by a plain scan. */
+START_TEST(test_segment_search)
+{
+    enum { NK = 300, NS = 2000 };
+    static double kt[NK], ts[NS];
+    static rot_pose kp[NK], out[NS];
+    t_rng rng = {47};
+    for (int i = 0; i < NK; i++) {
+        kt[i] = -1.0 + pow(10.0, 6.0 * i / (NK - 1.0)) + 1e-3 * i;
+        kp[i].q = rot_i_quat(0, 0, 0, 1);
+        kp[i].t = v3(t_rng_normal(&rng), t_rng_normal(&rng), t_rng_normal(&rng));
+    }
+    rot_pose_curve *pc = make_curve(ROT_CURVE_SLERP, ROT_POSE_DECOUPLED, kt, kp, NK, NULL);
+    for (int order = 0; order < 3; order++) {
+        for (int j = 0; j < NS; j++) {
+            double u = t_rng_uniform(&rng);
+            /* log-uniform so every decade of knots is visited */
+            ts[j] = -1.0 + pow(10.0, 6.0 * u);
+            if (j % 97 == 0)
+                ts[j] = kt[(j / 97) % NK]; /* exactly on knots */
+        }
+        if (order > 0)
+            for (int a = 1; a < NS; a++) /* insertion sort, then maybe reverse */
+                for (int b = a; b > 0 && ts[b - 1] > ts[b]; b--) {
+                    double x = ts[b];
+                    ts[b] = ts[b - 1];
+                    ts[b - 1] = x;
+                }
+        if (order == 2)
+            for (int a = 0; a < NS / 2; a++) {
+                double x = ts[a];
+                ts[a] = ts[NS - 1 - a];
+                ts[NS - 1 - a] = x;
+            }
+        ck_assert_int_eq(rot_pose_curve_eval_n(pc, ts, NS, out, NULL, NULL), ROT_OK);
+        for (int j = 0; j < NS; j++) {
+            int i = 0;
+            while (i < NK - 2 && ts[j] >= kt[i + 1])
+                i++;
+            double f = (ts[j] - kt[i]) / (kt[i + 1] - kt[i]);
+            rot_vec3 want = rot_i_add(kp[i].t, rot_i_scale(rot_i_sub(kp[i + 1].t, kp[i].t), f));
+            rot_pose one;
+            ck_assert_int_eq(rot_pose_curve_eval(pc, ts[j], &one, NULL, NULL), ROT_OK);
+            ck_assert_mem_eq(&one, &out[j], sizeof one);
+            ck_assert_msg(t_vec_diff(&one.t, &want) <= 1e-12, "order %d t = %.17g: off by %g",
+                          order, ts[j], t_vec_diff(&one.t, &want));
+        }
+    }
+    rot_pose_curve_free(pc);
+}
+END_TEST
+
+START_TEST(test_single_key)
+{
+    double t0 = 2.0;
+    rot_pose key = {{0.1, 0.2, 0.3, 0.9}, {1, 2, 3}};
+    rot_quat qn;
+    rot_quat_normalize(&key.q, &qn);
+    for (int m = 0; m < 2; m++) {
+        rot_pose_curve *pc = make_curve(ROT_CURVE_SLERP, (rot_pose_mode)m, &t0, &key, 1, NULL);
+        ck_assert_uint_eq(rot_pose_curve_key_count(pc), 1);
+        double a, b;
+        rot_pose_curve_domain(pc, &a, &b);
+        ck_assert(a == 2.0 && b == 2.0);
+        for (int i = -2; i <= 2; i++) {
+            rot_pose p;
+            rot_vec3 v, w;
+            ck_assert_int_eq(rot_pose_curve_eval(pc, t0 + i, &p, &v, &w), ROT_OK);
+            ck_assert_double_le(t_quat_diff(&p.q, &qn), 1e-15);
+            ck_assert_mem_eq(&p.t, &key.t, sizeof p.t);
+            ck_assert(t_vnorm(&v) == 0.0 && t_vnorm(&w) == 0.0);
+        }
+        rot_pose_curve_free(pc);
+    }
+}
+END_TEST
+
+START_TEST(test_create_bad_input)
+{
+    double times[4] = {0, 1, 2, 3};
+    rot_pose keys[4];
+    for (int i = 0; i < 4; i++) {
+        keys[i].q = quat_aa(v3(0, 0, 1), 0.3 * i);
+        keys[i].t = v3(i, 0, 0);
+    }
+    rot_pose_curve *sentinel = (rot_pose_curve *)(void *)&keys[0], *pc = sentinel;
+    ck_assert_int_eq(rot_pose_curve_create(ROT_CURVE_SPLINE, NULL, keys, 4, &pc), ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_curve_create(ROT_CURVE_SPLINE, times, NULL, 4, &pc), ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_curve_create(ROT_CURVE_SPLINE, times, keys, 4, NULL), ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_curve_create(ROT_CURVE_SPLINE, times, keys, 0, &pc), ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_curve_create((rot_curve_kind)7, times, keys, 4, &pc), ROT_EINVAL);
+    rot_pose_curve_options o;
+    rot_pose_curve_options_init(&o);
+    o.mode = ROT_POSE_SCREW;
+    ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SPLINE, times, keys, 4, &o, &pc),
+                     ROT_EINVAL);
+    o.mode = (rot_pose_mode)5;
+    ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SLERP, times, keys, 4, &o, &pc),
+                     ROT_EINVAL);
+    rot_pose_curve_options_init(&o);
+    o.version = 99;
+    ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SLERP, times, keys, 4, &o, &pc),
+                     ROT_EINVAL);
+    rot_pose_curve_options_init(&o);
+    o.rotation.end = ROT_CURVE_END_PERIODIC;
+    ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SPLINE, times, keys, 2, &o, &pc),
+                     ROT_EINVAL);
+    rot_pose_curve_options_init(&o);
+    o.body_point.y = ROT_NAN;
+    ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SLERP, times, keys, 4, &o, &pc),
+                     ROT_EDOM);
+    rot_pose_curve_options_init(&o);
+    o.rotation.end = ROT_CURVE_END_CLAMPED;
+    o.velocity_end.z = (double)INFINITY;
+    ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SPLINE, times, keys, 4, &o, &pc),
+                     ROT_EDOM);
+    double bt[4] = {0, 1, 1, 3};
+    ck_assert_int_eq(rot_pose_curve_create(ROT_CURVE_SLERP, bt, keys, 4, &pc), ROT_EDOM);
+    bt[2] = ROT_NAN;
+    ck_assert_int_eq(rot_pose_curve_create(ROT_CURVE_SLERP, bt, keys, 4, &pc), ROT_EDOM);
+    for (int m = 0; m < 2; m++) {
+        rot_pose_curve_options_init(&o);
+        o.mode = (rot_pose_mode)m;
+        rot_pose bk[4];
+        memcpy(bk, keys, sizeof bk);
+        bk[1].t.y = ROT_NAN;
+        ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SLERP, times, bk, 4, &o, &pc),
+                         ROT_EDOM);
+        memcpy(bk, keys, sizeof bk);
+        bk[2].q = rot_i_quat(0, 0, 0, 0);
+        ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SLERP, times, bk, 4, &o, &pc),
+                         ROT_EDOM);
+        bk[2].q = rot_i_quat(0, ROT_NAN, 0, 1);
+        ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SLERP, times, bk, 4, &o, &pc),
+                         ROT_EDOM);
+    }
+    ck_assert_ptr_eq(pc, sentinel);
+    /* eval with bad arguments */
+    pc = make_curve(ROT_CURVE_SPLINE, ROT_POSE_DECOUPLED, times, keys, 4, NULL);
+    rot_pose ps = {{4, 4, 4, 4}, {4, 4, 4}}, p = ps;
+    ck_assert_int_eq(rot_pose_curve_eval(NULL, 1.0, &p, NULL, NULL), ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_curve_eval(pc, 1.0, NULL, NULL, NULL), ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_curve_eval(pc, ROT_NAN, &p, NULL, NULL), ROT_EDOM);
+    ck_assert_int_eq(rot_pose_curve_eval(pc, (double)INFINITY, &p, NULL, NULL), ROT_EDOM);
+    ck_assert_mem_eq(&p, &ps, sizeof p);
+    rot_pose_curve_free(pc);
+    rot_pose_curve_free(NULL);
+    rot_pose_curve_options_init(NULL);
+    ck_assert_uint_eq(rot_pose_curve_key_count(NULL), 0);
+}
+END_TEST
+
+/* ---- smoothing and mean ------------------------------------------------- */
+
+/* Samples of the free rigid body at a uniform rate: its centre of mass
+ * moves uniformly on a line and its rotation uniformly on a geodesic, so a
+ * symmetric kernel reproduces the interior poses when the body point is the
+ * centre of mass, whatever the rotation method; with the origin as body
+ * point the averaged origin leaves its (curved) path. */
+START_TEST(test_smooth_free_body)
+{
+    free_body b = the_body();
+    enum { N = 40 };
+    rot_pose in[N], out[N], out0[N];
+    for (int i = 0; i < N; i++)
+        in[i] = body_pose(&b, 0.1 * i);
+    double w[7];
+    ck_assert_int_eq(rot_smooth_kernel_binomial(7, w), ROT_OK);
+    for (int m = 0; m < 3; m++) {
+        ck_assert_int_eq(rot_pose_smooth((rot_smooth_method)m, in, N, w, 7, &b.c, NULL, out, NULL),
+                         ROT_OK);
+        ck_assert_int_eq(
+            rot_pose_smooth((rot_smooth_method)m, in, N, w, 7, NULL, NULL, out0, NULL), ROT_OK);
+        double er = 0, et = 0, et0 = 0;
+        for (int i = 3; i < N - 3; i++) {
+            er = fmax(er, rot_err(&out[i], &in[i]));
+            et = fmax(et, trans_err(&out[i], &in[i]));
+            et0 = fmax(et0, trans_err(&out0[i], &in[i]));
+        }
+        ck_assert_msg(er <= 1e-13 && et <= 1e-13, "method %d: %g %g", m, er, et);
+        ck_assert_msg(et0 > 1e-3, "method %d: origin error only %g", m, et0);
+    }
+}
+END_TEST
+
+/* Translation smoothing is the convolution with the truncated,
+ * renormalised kernel; the rotation part is rot_smooth_ex's output bit for
+ * bit; out may alias in. */
+START_TEST(test_smooth_convolution)
+{
+    t_rng rng = {51};
+    enum { N = 25 };
+    rot_pose in[N], out[N];
+    rot_quat qi[N], qo[N];
+    rot_vec3 c = v3(0.2, -0.1, 0.4);
+    rot_quat q = t_rng_quat(&rng);
+    for (int i = 0; i < N; i++) {
+        rot_vec3 st = v3(0.1 * t_rng_normal(&rng), 0.1 * t_rng_normal(&rng),
+                         0.1 * t_rng_normal(&rng));
+        rot_quat dq;
+        rot_quat_from_rotvec(&st, &dq);
+        q = rot_i_qmul(q, dq);
+        in[i].q = (i % 4 == 1) ? rot_i_qneg(q) : q;
+        in[i].t = v3(t_rng_normal(&rng), t_rng_normal(&rng), t_rng_normal(&rng));
+        qi[i] = in[i].q;
+    }
+    const double w[5] = {0.1, 0.2, 0.4, 0.2, 0.1};
+    for (int m = 0; m < 3; m++) {
+        ck_assert_int_eq(rot_smooth_ex((rot_smooth_method)m, qi, N, w, 5, NULL, qo, NULL), ROT_OK);
+        ck_assert_int_eq(rot_pose_smooth((rot_smooth_method)m, in, N, w, 5, &c, NULL, out, NULL),
+                         ROT_OK);
+        for (int k = 0; k < N; k++) {
+            ck_assert_mem_eq(&out[k].q, &qo[k], sizeof qo[k]);
+            rot_vec3 s = v3(0, 0, 0);
+            double ws = 0;
+            for (int j = 0; j < 5; j++) {
+                int i = k + j - 2;
+                if (i < 0 || i >= N)
+                    continue;
+                s = rot_i_add(s, rot_i_scale(rot_i_add(in[i].t, rotate(in[i].q, c)), w[j]));
+                ws += w[j];
+            }
+            rot_vec3 want = rot_i_sub(rot_i_scale(s, 1.0 / ws), rotate(qo[k], c));
+            ck_assert_double_le(t_vec_diff(&out[k].t, &want), 1e-14);
+        }
+        rot_pose al[N];
+        memcpy(al, in, sizeof al);
+        ck_assert_int_eq(rot_pose_smooth((rot_smooth_method)m, al, N, w, 5, &c, NULL, al, NULL),
+                         ROT_OK);
+        ck_assert_mem_eq(al, out, sizeof al);
+    }
+}
+END_TEST
+
+START_TEST(test_smooth_bad_input)
+{
+    enum { N = 6 };
+    rot_pose in[N], out[N], sent[N];
+    for (int i = 0; i < N; i++) {
+        in[i].q = quat_aa(v3(1, 0, 0), 0.1 * i);
+        in[i].t = v3(i, 0, 0);
+        sent[i].q = rot_i_quat(6, 6, 6, 6);
+        sent[i].t = v3(6, 6, 6);
+    }
+    memcpy(out, sent, sizeof out);
+    const double w[3] = {1, 0, 0};
+    ck_assert_int_eq(rot_pose_smooth(ROT_SMOOTH_QUAT, NULL, N, NULL, 3, NULL, NULL, out, NULL),
+                     ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smooth(ROT_SMOOTH_QUAT, in, N, NULL, 3, NULL, NULL, NULL, NULL),
+                     ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smooth(ROT_SMOOTH_QUAT, in, 0, NULL, 3, NULL, NULL, out, NULL),
+                     ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smooth(ROT_SMOOTH_QUAT, in, N, NULL, 4, NULL, NULL, out, NULL),
+                     ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smooth((rot_smooth_method)9, in, N, NULL, 3, NULL, NULL, out, NULL),
+                     ROT_EINVAL);
+    rot_vec3 badc = {0, ROT_NAN, 0};
+    ck_assert_int_eq(rot_pose_smooth(ROT_SMOOTH_QUAT, in, N, NULL, 3, &badc, NULL, out, NULL),
+                     ROT_EDOM);
+    rot_smooth_info info;
+    /* the truncated kernel {1, 0, 0} has no weight at k = 0 */
+    ck_assert_int_eq(rot_pose_smooth(ROT_SMOOTH_QUAT, in, N, w, 3, NULL, NULL, out, &info),
+                     ROT_EDOM);
+    ck_assert_uint_eq(info.index, 0);
+    rot_pose b[N];
+    memcpy(b, in, sizeof b);
+    b[3].t.z = (double)INFINITY;
+    ck_assert_int_eq(rot_pose_smooth(ROT_SMOOTH_SVD, b, N, NULL, 3, NULL, NULL, out, NULL),
+                     ROT_EDOM);
+    memcpy(b, in, sizeof b);
+    b[2].q = rot_i_quat(0, 0, 0, 0);
+    ck_assert_int_eq(rot_pose_smooth(ROT_SMOOTH_KARCHER, b, N, NULL, 3, NULL, NULL, out, NULL),
+                     ROT_EDOM);
+    ck_assert_mem_eq(out, sent, sizeof out);
+}
+END_TEST
+
+START_TEST(test_pose_mean)
+{
+    free_body b = the_body();
+    /* symmetric samples of the free body about t = 1: the mean with the
+     * centre of mass as body point is the pose at t = 1 */
+    rot_pose s[5];
+    const double w[5] = {1, 2, 3, 2, 1};
+    for (int i = 0; i < 5; i++)
+        s[i] = body_pose(&b, 1.0 + 0.2 * (i - 2));
+    s[1].q = rot_i_qneg(s[1].q);
+    rot_pose want = body_pose(&b, 1.0);
+    rot_mean_method methods[3] = {ROT_MEAN_KARCHER, ROT_MEAN_QUAT, ROT_MEAN_SVD};
+    for (int m = 0; m < 3; m++) {
+        rot_pose out;
+        ck_assert_int_eq(rot_pose_mean(methods[m], s, w, 5, &b.c, NULL, &out, NULL), ROT_OK);
+        ck_assert_double_le(rot_err(&out, &want), 1e-14);
+        ck_assert_double_le(trans_err(&out, &want), 1e-14);
+        ck_assert(out.q.w >= 0.0);
+        ck_assert_int_eq(rot_pose_mean(methods[m], s, w, 5, NULL, NULL, &out, NULL), ROT_OK);
+        ck_assert_double_gt(trans_err(&out, &want), 1e-3);
+    }
+    /* same rotation: the translation is the weighted mean; zero weights
+     * take no part; one sample returns itself */
+    rot_pose t3[3] = {{{0, 0, 0, 1}, {1, 0, 0}}, {{0, 0, 0, 1}, {0, 4, 0}},
+                      {{0, 0, 0, -1}, {100, 100, 100}}};
+    const double w3[3] = {3, 1, 0};
+    rot_pose out;
+    ck_assert_int_eq(rot_pose_mean(ROT_MEAN_QUAT, t3, w3, 3, NULL, NULL, &out, NULL), ROT_OK);
+    ck_assert(out.t.x == 0.75 && out.t.y == 1.0 && out.t.z == 0.0);
+    ck_assert_int_eq(rot_pose_mean(ROT_MEAN_KARCHER, t3 + 1, NULL, 1, NULL, NULL, &out, NULL),
+                     ROT_OK);
+    ck_assert_mem_eq(&out.t, &t3[1].t, sizeof out.t);
+    /* errors leave out untouched */
+    rot_pose sent = {{2, 2, 2, 2}, {2, 2, 2}};
+    out = sent;
+    ck_assert_int_eq(rot_pose_mean(ROT_MEAN_QUAT, NULL, NULL, 3, NULL, NULL, &out, NULL),
+                     ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_mean(ROT_MEAN_QUAT, t3, NULL, 0, NULL, NULL, &out, NULL),
+                     ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_mean(ROT_MEAN_QUAT, t3, NULL, 3, NULL, NULL, NULL, NULL),
+                     ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_mean((rot_mean_method)17, t3, NULL, 3, NULL, NULL, &out, NULL),
+                     ROT_EINVAL);
+    const double wneg[3] = {1, -1, 1};
+    ck_assert_int_eq(rot_pose_mean(ROT_MEAN_QUAT, t3, wneg, 3, NULL, NULL, &out, NULL), ROT_EDOM);
+    rot_pose bad[2] = {{{0, 0, 0, 1}, {0, ROT_NAN, 0}}, {{0, 0, 0, 1}, {0, 0, 0}}};
+    ck_assert_int_eq(rot_pose_mean(ROT_MEAN_QUAT, bad, NULL, 2, NULL, NULL, &out, NULL), ROT_EDOM);
+    /* {I, Rx(pi)}: the rotation mean is not unique */
+    rot_pose amb[2] = {{{0, 0, 0, 1}, {0, 0, 0}}, {{1, 0, 0, 0}, {1, 0, 0}}};
+    ck_assert_int_eq(rot_pose_mean(ROT_MEAN_QUAT, amb, NULL, 2, NULL, NULL, &out, NULL),
+                     ROT_EDEGENERATE);
+    ck_assert_mem_eq(&out, &sent, sizeof out);
+}
+END_TEST
+
+static Suite *pose_curve_suite(void)
+{
+    Suite *s = suite_create("pose_curve");
+    TCase *tc = tcase_create("pose_curve");
+    tcase_set_timeout(tc, 120);
+    tcase_add_test(tc, test_free_body_decoupled_slerp_exact);
+    tcase_add_test(tc, test_free_body_screw_is_wrong);
+    tcase_add_test(tc, test_keys_interpolated);
+    tcase_add_test(tc, test_rates_finite_differences);
+    tcase_add_test(tc, test_translation_continuity);
+    tcase_add_test(tc, test_translation_reproduces_polynomials);
+    tcase_add_loop_test(tc, test_periodic, 0, 2);
+    tcase_add_test(tc, test_tum_decimated_spline_beats_slerp);
+    tcase_add_test(tc, test_screw_mode_matches_pairwise);
+    tcase_add_test(tc, test_extrapolation_policies);
+    tcase_add_test(tc, test_eval_n_matches_eval);
+    tcase_add_test(tc, test_segment_search);
+    tcase_add_test(tc, test_single_key);
+    tcase_add_test(tc, test_create_bad_input);
+    tcase_add_test(tc, test_smooth_free_body);
+    tcase_add_test(tc, test_smooth_convolution);
+    tcase_add_test(tc, test_smooth_bad_input);
+    tcase_add_test(tc, test_pose_mean);
+    suite_add_tcase(s, tc);
+    return s;
+}
+
+int main(void)
+{
+    return t_run_suite(pose_curve_suite());
+}

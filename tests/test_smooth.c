@@ -1,0 +1,606 @@
+/* test_smooth.c -- rot_smooth / rot_smooth_ex, the kernel helpers and the
+ * streaming smoother: closed forms for rotations about one axis (with
+ * truncated, renormalised ends and widths past the sequence), the window
+ * rule (which window fails, by an independent closed-form computation),
+ * bit-for-bit equality of the streaming smoother, argument errors, and the
+ * noisy TUM fr1/xyz trajectory. */
+#include "testutil.h"
+
+#include "internal.h"
+
+static const rot_smooth_method ALL[3] = {ROT_SMOOTH_QUAT, ROT_SMOOTH_SVD, ROT_SMOOTH_KARCHER};
+
+static rot_quat rz(double a)
+{
+    return rot_i_quat(0.0, 0.0, sin(0.5 * a), cos(0.5 * a));
+}
+
+static rot_quat qmul(rot_quat a, rot_quat b)
+{
+    rot_quat o;
+    rot_quat_mul(&a, &b, &o);
+    return o;
+}
+
+static double qdist(rot_quat a, rot_quat b)
+{
+    return rot_quat_distance(&a, &b);
+}
+
+/* Angle in (-pi, pi]. */
+static double wrap(double a)
+{
+    return atan2(sin(a), cos(a));
+}
+
+/* ---- closed forms about one axis ------------------------------------------
+ * For samples Rz(a_j) in the window of k with weights v_j (the kernel part
+ * that overlaps the sequence):
+ *   QUAT:    phi_j = wrap(a_j - a_k) (alignment to the centre keeps the
+ *            representative with |phi_j/2| < pi/2), mean = a_k +
+ *            2 atan2(sum v sin(phi/2), sum v cos(phi/2));
+ *   SVD:     atan2(sum v sin a_j, sum v cos a_j);
+ *   KARCHER: a_k + sum v phi_j / sum v, when every sample is within pi/2.
+ * The window rule: every sample of non-zero weight less than pi/2 - 1e-9
+ * from the result. Returns 0 if the rule fails. */
+static int closed_form(rot_smooth_method m, const double *a, size_t n, const double *w,
+                       size_t width, size_t k, double *mean)
+{
+    size_t h = width / 2;
+    double sv = 0, s2 = 0, c2 = 0, s1 = 0, c1 = 0, sp = 0;
+    for (size_t j = 0; j < width; j++) {
+        if (k + j < h || k + j - h >= n)
+            continue;
+        double v = w ? w[j] : 1.0;
+        double aj = a[k + j - h];
+        double phi = wrap(aj - a[k]);
+        sv += v;
+        s2 += v * sin(0.5 * phi);
+        c2 += v * cos(0.5 * phi);
+        s1 += v * sin(aj);
+        c1 += v * cos(aj);
+        sp += v * phi;
+    }
+    double r;
+    if (m == ROT_SMOOTH_QUAT)
+        r = a[k] + 2.0 * atan2(s2, c2);
+    else if (m == ROT_SMOOTH_SVD)
+        r = atan2(s1, c1);
+    else
+        r = a[k] + sp / sv;
+    /* KARCHER starts from the QUAT mean: its rule applies too. */
+    double rq = a[k] + 2.0 * atan2(s2, c2);
+    for (size_t j = 0; j < width; j++) {
+        if (k + j < h || k + j - h >= n)
+            continue;
+        double v = w ? w[j] : 1.0;
+        if (v == 0.0)
+            continue;
+        double aj = a[k + j - h];
+        if (!(fabs(wrap(aj - r)) < 0.5 * T_PI - 1e-9))
+            return 0;
+        if (m == ROT_SMOOTH_KARCHER && !(fabs(wrap(aj - rq)) < 0.5 * T_PI - 1e-9))
+            return 0;
+    }
+    *mean = r;
+    return 1;
+}
+
+START_TEST(test_one_axis_closed_forms)
+{
+    double kern5[5], kern7[7], kern9[9];
+    ck_assert_int_eq(rot_smooth_kernel_binomial(7, kern7), ROT_OK);
+    ck_assert_int_eq(rot_smooth_kernel_gaussian(9, 1.7, kern9), ROT_OK);
+    const double skew[5] = {0.5, 0.0, 2.0, 1.0, 0.25}; /* not symmetric on purpose */
+    memcpy(kern5, skew, sizeof kern5);
+    struct { const double *w; size_t width; } ks[] = {
+        {NULL, 1}, {NULL, 5}, {kern5, 5}, {kern7, 7}, {kern9, 9}, {NULL, 31}};
+    const size_t ns[3] = {40, 3, 1};
+    for (size_t ni = 0; ni < 3; ni++) {
+        size_t n = ns[ni];
+        double a[40];
+        rot_quat in[40], out[40];
+        for (size_t k = 0; k < n; k++) {
+            a[k] = 0.04 * (double)k + 0.03 * sin(1.7 * (double)k) - 0.5;
+            in[k] = rz(a[k]);
+            if (k % 3 == 1)
+                in[k] = rot_i_qneg(in[k]);
+        }
+        for (size_t ki = 0; ki < sizeof ks / sizeof ks[0]; ki++)
+            for (int m = 0; m < 3; m++) {
+                ck_assert_int_eq(rot_smooth(ALL[m], in, n, ks[ki].w, ks[ki].width, out), ROT_OK);
+                for (size_t k = 0; k < n; k++) {
+                    double e;
+                    ck_assert(closed_form(ALL[m], a, n, ks[ki].w, ks[ki].width, k, &e));
+                    rot_quat eq = rz(e);
+                    double tol = ALL[m] == ROT_SMOOTH_KARCHER ? 1e-14 + 4e-16 : 4e-16;
+                    if (!(t_quat_diff(&out[k], &eq) <= tol))
+                        ck_abort_msg("n %zu kernel %zu method %d k %zu: off by %g", n, ki, m,
+                                     k, t_quat_diff(&out[k], &eq));
+                    ck_assert_double_ge(out[k].w, 0.0);
+                }
+            }
+    }
+}
+END_TEST
+
+/* Width 1 returns the input (normalised, w >= 0); a constant sequence (any
+ * signs) is returned unchanged. */
+START_TEST(test_identity_cases)
+{
+    t_rng r = {11};
+    rot_quat in[25], out[25];
+    for (int k = 0; k < 25; k++) {
+        in[k] = t_rng_quat(&r);
+        in[k].x *= 1.00007;
+    }
+    for (int m = 0; m < 3; m++) {
+        ck_assert_int_eq(rot_smooth(ALL[m], in, 25, NULL, 1, out), ROT_OK);
+        for (int k = 0; k < 25; k++) {
+            rot_quat e;
+            rot_quat_normalize(&in[k], &e);
+            /* normalised twice: one rounding apart at most */
+            ck_assert_double_le(t_quat_diff(&out[k], &e), DBL_EPSILON);
+            ck_assert_double_ge(out[k].w, 0.0);
+        }
+    }
+    rot_quat c = t_rng_quat(&r);
+    for (int k = 0; k < 25; k++)
+        in[k] = k % 2 ? rot_i_qneg(c) : c;
+    double g[11];
+    rot_smooth_kernel_gaussian(11, 3.0, g);
+    for (int m = 0; m < 3; m++) {
+        ck_assert_int_eq(rot_smooth(ALL[m], in, 25, g, 11, out), ROT_OK);
+        for (int k = 0; k < 25; k++)
+            ck_assert_double_le(qdist(out[k], c), 1e-15);
+    }
+}
+END_TEST
+
+/* ---- the window rule ------------------------------------------------------ */
+
+/* The issue's example: a box of 21 over a spin of 0.3 rad per sample. The
+ * truncated window of k = 0 spans 3 rad, its samples 1.5 rad from its mean
+ * (fine); that of k = 1 spans 3.3 rad: the first to fail. */
+START_TEST(test_window_too_wide)
+{
+    rot_quat in[60], out[60];
+    for (int k = 0; k < 60; k++)
+        in[k] = rz(0.3 * k);
+    for (int m = 0; m < 3; m++) {
+        for (int k = 0; k < 60; k++)
+            out[k] = rot_i_quat(7, 7, 7, 7);
+        rot_smooth_info info = {99, -1};
+        ck_assert_int_eq(rot_smooth_ex(ALL[m], in, 60, NULL, 21, NULL, out, &info),
+                         ROT_EDEGENERATE);
+        ck_assert_uint_eq(info.index, 1);
+        ck_assert_double_ne(out[0].x, 7.0);
+        ck_assert_double_eq(out[1].x, 7.0);
+        ck_assert_double_eq(out[59].x, 7.0);
+        double a[60], e;
+        for (int k = 0; k < 60; k++)
+            a[k] = 0.3 * k;
+        ck_assert(closed_form(ALL[m], a, 60, NULL, 21, 0, &e));
+        ck_assert(!closed_form(ALL[m], a, 60, NULL, 21, 1, &e));
+    }
+}
+END_TEST
+
+/* A slow spin that speeds up: the failing window is the first one the rule
+ * (evaluated here in closed form) rejects; the outputs before it are the
+ * closed-form means, the rest untouched. */
+START_TEST(test_window_rule_index)
+{
+    enum { N = 120 };
+    double a[N], acc = 0.0;
+    rot_quat in[N], out[N];
+    for (int k = 0; k < N; k++) {
+        double rate = k < 60 ? 0.02 : 0.02 + 0.012 * (k - 60);
+        acc += rate;
+        a[k] = acc;
+        in[k] = rz(a[k]);
+    }
+    double bin[21];
+    rot_smooth_kernel_binomial(21, bin);
+    const double *kernels[2] = {NULL, bin};
+    for (int ki = 0; ki < 2; ki++)
+        for (int m = 0; m < 3; m++) {
+            size_t expect = N;
+            for (size_t k = 0; k < N; k++) {
+                double e;
+                if (!closed_form(ALL[m], a, N, kernels[ki], 21, k, &e)) {
+                    expect = k;
+                    break;
+                }
+            }
+            ck_assert_uint_gt(expect, 60);
+            ck_assert_uint_lt(expect, N);
+            for (int k = 0; k < N; k++)
+                out[k] = rot_i_quat(7, 7, 7, 7);
+            rot_smooth_info info;
+            ck_assert_int_eq(rot_smooth_ex(ALL[m], in, N, kernels[ki], 21, NULL, out, &info),
+                             ROT_EDEGENERATE);
+            if (info.index != expect)
+                ck_abort_msg("kernel %d method %d: index %zu, expected %zu", ki, m,
+                             info.index, expect);
+            for (size_t k = 0; k < expect; k++) {
+                double e;
+                closed_form(ALL[m], a, N, kernels[ki], 21, k, &e);
+                rot_quat eq = rz(e);
+                ck_assert_double_le(t_quat_diff(&out[k], &eq), 1e-14 + 4e-16);
+            }
+            for (size_t k = expect; k < N; k++)
+                ck_assert_double_eq(out[k].x, 7.0);
+        }
+}
+END_TEST
+
+/* A truncated window with no weight: ROT_EDOM at that window. */
+START_TEST(test_zero_weight_window)
+{
+    rot_quat in[6], out[6];
+    for (int k = 0; k < 6; k++)
+        in[k] = rz(0.1 * k);
+    const double left[3] = {1, 0, 0}, right[3] = {0, 0, 1};
+    for (int m = 0; m < 3; m++) {
+        rot_smooth_info info;
+        for (int k = 0; k < 6; k++)
+            out[k] = rot_i_quat(7, 7, 7, 7);
+        ck_assert_int_eq(rot_smooth_ex(ALL[m], in, 6, left, 3, NULL, out, &info), ROT_EDOM);
+        ck_assert_uint_eq(info.index, 0);
+        ck_assert_double_eq(out[0].x, 7.0);
+        ck_assert_int_eq(rot_smooth_ex(ALL[m], in, 6, right, 3, NULL, out, &info), ROT_EDOM);
+        ck_assert_uint_eq(info.index, 5);
+        /* out[k] = in[k+1] for k < 5 (a pure advance), out[5] untouched */
+        for (int k = 0; k < 5; k++)
+            ck_assert_double_le(t_quat_diff(&out[k], &in[k + 1]), DBL_EPSILON);
+        ck_assert_double_eq(out[5].x, 7.0);
+    }
+}
+END_TEST
+
+/* KARCHER with an iteration cap too small: ROT_ENOCONV at the first window
+ * that needs more; info reports the iterations. */
+START_TEST(test_karcher_options)
+{
+    rot_quat in[30], out[30];
+    t_rng r = {3};
+    for (int k = 0; k < 30; k++) {
+        rot_vec3 v = {0.4 * t_rng_normal(&r), 0.4 * t_rng_normal(&r), 0.4 * t_rng_normal(&r)};
+        rot_quat_from_rotvec(&v, &in[k]);
+    }
+    rot_smooth_options opt;
+    rot_smooth_options_init(&opt);
+    ck_assert_uint_eq(opt.size, sizeof opt);
+    ck_assert_double_eq(opt.tolerance, 1e-14);
+    ck_assert_int_eq(opt.max_iterations, 1000);
+    rot_smooth_info info;
+    ck_assert_int_eq(rot_smooth_ex(ROT_SMOOTH_KARCHER, in, 30, NULL, 5, &opt, out, &info), ROT_OK);
+    ck_assert_uint_eq(info.index, 30);
+    ck_assert_int_ge(info.max_iterations, 2);
+    opt.max_iterations = 1;
+    ck_assert_int_eq(rot_smooth_ex(ROT_SMOOTH_KARCHER, in, 30, NULL, 5, &opt, out, &info),
+                     ROT_ENOCONV);
+    ck_assert_uint_eq(info.index, 0);
+    ck_assert_int_eq(rot_smooth_ex(ROT_SMOOTH_QUAT, in, 30, NULL, 5, &opt, out, &info), ROT_OK);
+    ck_assert_int_eq(info.max_iterations, 0);
+    opt.size = 0;
+    ck_assert_int_eq(rot_smooth_ex(ROT_SMOOTH_QUAT, in, 30, NULL, 5, &opt, out, &info), ROT_EINVAL);
+}
+END_TEST
+
+/* ---- errors ---------------------------------------------------------------- */
+
+START_TEST(test_bad_arguments)
+{
+    rot_quat in[8], out[8], buf[16];
+    for (int k = 0; k < 8; k++)
+        in[k] = rz(0.1 * k);
+    for (int k = 0; k < 8; k++)
+        out[k] = rot_i_quat(7, 7, 7, 7);
+    double w3[3] = {1, 2, 1};
+    for (int m = 0; m < 3; m++) {
+        rot_smooth_method me = ALL[m];
+        ck_assert_int_eq(rot_smooth(me, NULL, 8, w3, 3, out), ROT_EINVAL);
+        ck_assert_int_eq(rot_smooth(me, in, 8, w3, 3, NULL), ROT_EINVAL);
+        ck_assert_int_eq(rot_smooth(me, in, 0, w3, 3, out), ROT_EINVAL);
+        ck_assert_int_eq(rot_smooth(me, in, 8, w3, 0, out), ROT_EINVAL);
+        ck_assert_int_eq(rot_smooth(me, in, 8, NULL, 4, out), ROT_EINVAL);
+        ck_assert_int_eq(rot_smooth(me, in, 8, w3, 3, in), ROT_EINVAL);
+        memcpy(buf, in, sizeof in);
+        ck_assert_int_eq(rot_smooth(me, buf, 8, w3, 3, buf + 4), ROT_EINVAL);
+        ck_assert_int_eq(rot_smooth(me, buf + 4, 8, w3, 3, buf), ROT_EINVAL);
+        double bw[4][3] = {{1, -1, 1}, {1, ROT_NAN, 1}, {0, 0, 0}, {1, (double)INFINITY, 1}};
+        for (int b = 0; b < 4; b++)
+            ck_assert_int_eq(rot_smooth(me, in, 8, bw[b], 3, out), ROT_EDOM);
+        double huge[3] = {1.7e308, 1.7e308, 1.7e308};
+        ck_assert_int_eq(rot_smooth(me, in, 8, huge, 3, out), ROT_EDOM);
+        rot_quat bad[8];
+        memcpy(bad, in, sizeof in);
+        bad[6] = rot_i_quat(0, 0, 0, 0);
+        ck_assert_int_eq(rot_smooth(me, bad, 8, w3, 3, out), ROT_EDOM);
+        bad[6] = rot_i_quat(0, ROT_NAN, 0, 1);
+        ck_assert_int_eq(rot_smooth(me, bad, 8, w3, 3, out), ROT_EDOM);
+        bad[6] = rot_i_quat(0, 0, (double)INFINITY, 1);
+        ck_assert_int_eq(rot_smooth(me, bad, 8, w3, 3, out), ROT_EDOM);
+    }
+    ck_assert_int_eq(rot_smooth((rot_smooth_method)3, in, 8, w3, 3, out), ROT_EINVAL);
+    ck_assert_int_eq(rot_smooth((rot_smooth_method)-1, in, 8, w3, 3, out), ROT_EINVAL);
+    for (int k = 0; k < 8; k++)
+        ck_assert_double_eq(out[k].x, 7.0);
+    rot_smooth_options_init(NULL);
+}
+END_TEST
+
+/* ---- kernels --------------------------------------------------------------- */
+
+START_TEST(test_kernels)
+{
+    double w[201];
+    ck_assert_int_eq(rot_smooth_kernel_box(5, w), ROT_OK);
+    for (int j = 0; j < 5; j++)
+        ck_assert_double_eq(w[j], 0.2);
+    ck_assert_int_eq(rot_smooth_kernel_binomial(5, w), ROT_OK);
+    const double b5[5] = {1.0 / 16, 4.0 / 16, 6.0 / 16, 4.0 / 16, 1.0 / 16};
+    for (int j = 0; j < 5; j++)
+        ck_assert_double_eq(w[j], b5[j]);
+    ck_assert_int_eq(rot_smooth_kernel_binomial(1, w), ROT_OK);
+    ck_assert_double_eq(w[0], 1.0);
+    /* C(200, j) / 2^200, from lgamma */
+    ck_assert_int_eq(rot_smooth_kernel_binomial(201, w), ROT_OK);
+    double sum = 0.0;
+    for (int j = 0; j < 201; j++) {
+        double e = exp(lgamma(201.0) - lgamma(j + 1.0) - lgamma(201.0 - j) - 200.0 * log(2.0));
+        ck_assert_double_le(t_relerr(w[j], e, 1e-300), 1e-11);
+        ck_assert_double_eq(w[j], w[200 - j]);
+        sum += w[j];
+    }
+    ck_assert_double_le(fabs(sum - 1.0), 1e-15);
+    ck_assert_int_eq(rot_smooth_kernel_gaussian(9, 1.5, w), ROT_OK);
+    sum = 0.0;
+    for (int j = 0; j < 9; j++) {
+        ck_assert_double_eq(w[j], w[8 - j]);
+        ck_assert_double_le(t_relerr(w[j] / w[4], exp(-(j - 4) * (j - 4) / (2 * 2.25)), 0), 1e-15);
+        sum += w[j];
+    }
+    ck_assert_double_le(fabs(sum - 1.0), 1e-15);
+    ck_assert_int_eq(rot_smooth_kernel_gaussian(3, 1e-3, w), ROT_OK); /* tails underflow */
+    ck_assert_double_eq(w[1], 1.0);
+    ck_assert_double_eq(w[0], 0.0);
+    ck_assert_int_eq(rot_smooth_kernel_box(4, w), ROT_EINVAL);
+    ck_assert_int_eq(rot_smooth_kernel_box(0, w), ROT_EINVAL);
+    ck_assert_int_eq(rot_smooth_kernel_box(3, NULL), ROT_EINVAL);
+    ck_assert_int_eq(rot_smooth_kernel_binomial(6, w), ROT_EINVAL);
+    ck_assert_int_eq(rot_smooth_kernel_binomial(3, NULL), ROT_EINVAL);
+    ck_assert_int_eq(rot_smooth_kernel_gaussian(2, 1.0, w), ROT_EINVAL);
+    ck_assert_int_eq(rot_smooth_kernel_gaussian(3, 0.0, w), ROT_EDOM);
+    ck_assert_int_eq(rot_smooth_kernel_gaussian(3, -1.0, w), ROT_EDOM);
+    ck_assert_int_eq(rot_smooth_kernel_gaussian(3, ROT_NAN, w), ROT_EDOM);
+    ck_assert_int_eq(rot_smooth_kernel_gaussian(3, (double)INFINITY, w), ROT_EDOM);
+    ck_assert_int_eq(rot_smooth_kernel_gaussian(3, 1.0, NULL), ROT_EINVAL);
+}
+END_TEST
+
+/* ---- streaming ------------------------------------------------------------- */
+
+/* Push everything, flush, compare bit for bit with rot_smooth_ex. */
+static void stream_matches(rot_smooth_method m, const rot_quat *in, size_t n, const double *w,
+                           size_t width)
+{
+    rot_quat *a = malloc(n * sizeof *a), *b = malloc((n + width) * sizeof *b);
+    ck_assert(a && b);
+    rot_status sa = rot_smooth_ex(m, in, n, w, width, NULL, a, NULL);
+    ck_assert_int_eq(sa, ROT_OK);
+    rot_smoother *s = NULL;
+    ck_assert_int_eq(rot_smoother_create(m, w, width, NULL, &s), ROT_OK);
+    for (int round = 0; round < 2; round++) { /* the smoother is reusable */
+        size_t got = 0;
+        for (size_t k = 0; k < n; k++) {
+            size_t c = 9;
+            ck_assert_int_eq(rot_smoother_push(s, &in[k], &b[got], &c, NULL), ROT_OK);
+            ck_assert_uint_eq(c, k >= width / 2 ? 1u : 0u);
+            got += c;
+        }
+        size_t c = 9;
+        ck_assert_int_eq(rot_smoother_flush(s, b + got, &c, NULL), ROT_OK);
+        ck_assert_uint_eq(c, n < width / 2 ? n : width / 2);
+        got += c;
+        ck_assert_uint_eq(got, n);
+        ck_assert(memcmp(a, b, n * sizeof *a) == 0);
+    }
+    rot_smoother_free(s);
+    free(a);
+    free(b);
+}
+
+START_TEST(test_streaming_equals_batch)
+{
+    t_rng r = {99};
+    rot_quat in[60];
+    rot_quat q = t_rng_quat(&r);
+    for (int k = 0; k < 60; k++) {
+        rot_vec3 v = {0.05 * t_rng_normal(&r), 0.05 * t_rng_normal(&r), 0.05 * t_rng_normal(&r)};
+        rot_quat d;
+        rot_quat_from_rotvec(&v, &d);
+        q = qmul(q, d);
+        in[k] = t_rng_uniform(&r) < 0.3 ? rot_i_qneg(q) : q;
+        in[k].w *= 1.00003;
+    }
+    double bin[41];
+    const size_t widths[5] = {1, 3, 5, 21, 41};
+    const size_t ns[4] = {1, 2, 7, 60};
+    for (int m = 0; m < 3; m++)
+        for (int wi = 0; wi < 5; wi++)
+            for (int ni = 0; ni < 4; ni++) {
+                stream_matches(ALL[m], in, ns[ni], NULL, widths[wi]);
+                rot_smooth_kernel_binomial(widths[wi], bin);
+                stream_matches(ALL[m], in, ns[ni], bin, widths[wi]);
+            }
+}
+END_TEST
+
+START_TEST(test_streaming_errors)
+{
+    rot_smoother *s = (rot_smoother *)&s; /* must stay as is on error */
+    rot_smoother *keep = s;
+    double w3[3] = {1, 2, 1}, bad[3] = {1, -1, 1};
+    ck_assert_int_eq(rot_smoother_create(ROT_SMOOTH_QUAT, w3, 3, NULL, NULL), ROT_EINVAL);
+    ck_assert_int_eq(rot_smoother_create(ROT_SMOOTH_QUAT, w3, 2, NULL, &s), ROT_EINVAL);
+    ck_assert_int_eq(rot_smoother_create(ROT_SMOOTH_QUAT, w3, 0, NULL, &s), ROT_EINVAL);
+    ck_assert_int_eq(rot_smoother_create((rot_smooth_method)5, w3, 3, NULL, &s), ROT_EINVAL);
+    ck_assert_int_eq(rot_smoother_create(ROT_SMOOTH_QUAT, bad, 3, NULL, &s), ROT_EDOM);
+    rot_smooth_options opt;
+    rot_smooth_options_init(&opt);
+    opt.tolerance = -1;
+    ck_assert_int_eq(rot_smoother_create(ROT_SMOOTH_QUAT, w3, 3, &opt, &s), ROT_EINVAL);
+    ck_assert_ptr_eq(s, keep);
+    rot_smoother_free(NULL);
+    rot_smoother_reset(NULL);
+
+    ck_assert_int_eq(rot_smoother_create(ROT_SMOOTH_SVD, w3, 3, NULL, &s), ROT_OK);
+    rot_quat q = rz(0.1), o = {7, 7, 7, 7}, nanq = {ROT_NAN, 0, 0, 1};
+    size_t c = 5;
+    ck_assert_int_eq(rot_smoother_push(NULL, &q, &o, &c, NULL), ROT_EINVAL);
+    ck_assert_int_eq(rot_smoother_push(s, NULL, &o, &c, NULL), ROT_EINVAL);
+    ck_assert_int_eq(rot_smoother_push(s, &q, NULL, &c, NULL), ROT_EINVAL);
+    ck_assert_int_eq(rot_smoother_push(s, &q, &o, NULL, NULL), ROT_EINVAL);
+    ck_assert_int_eq(rot_smoother_push(s, &nanq, &o, &c, NULL), ROT_EDOM);
+    ck_assert_uint_eq(c, 5); /* nothing changed */
+    ck_assert_int_eq(rot_smoother_push(s, &q, &o, &c, NULL), ROT_OK);
+    ck_assert_uint_eq(c, 0);
+    ck_assert_int_eq(rot_smoother_flush(s, NULL, &c, NULL), ROT_EINVAL); /* 1 pending */
+    ck_assert_int_eq(rot_smoother_flush(s, &o, NULL, NULL), ROT_EINVAL);
+    ck_assert_int_eq(rot_smoother_flush(NULL, &o, &c, NULL), ROT_EINVAL);
+    ck_assert_int_eq(rot_smoother_flush(s, &o, &c, NULL), ROT_OK);
+    ck_assert_uint_eq(c, 1);
+    ck_assert_double_le(t_quat_diff(&o, &q), 2e-16);
+    ck_assert_int_eq(rot_smoother_flush(s, NULL, &c, NULL), ROT_OK); /* nothing pending */
+    ck_assert_uint_eq(c, 0);
+    rot_smoother_free(s);
+
+    /* A window error in the stream: that output is skipped, the stream
+     * goes on; the index names the sample. */
+    ck_assert_int_eq(rot_smoother_create(ROT_SMOOTH_QUAT, NULL, 5, NULL, &s), ROT_OK);
+    const double a[8] = {0, 0.1, 0.2, 3.0, 0.3, 0.4, 0.5, 0.6};
+    int errors = 0;
+    size_t outs = 0;
+    for (int k = 0; k < 8; k++) {
+        rot_quat in = rz(a[k]);
+        rot_smooth_info info = {77, 0};
+        rot_status st = rot_smoother_push(s, &in, &o, &c, &info);
+        if (st != ROT_OK) {
+            ck_assert_int_eq(st, ROT_EDEGENERATE);
+            ck_assert_uint_eq(c, 0);
+            ck_assert_uint_eq(info.index, (size_t)k - 2);
+            errors++;
+        }
+        outs += c;
+    }
+    /* the windows of outputs 1..5 hold the sample at 3.0 rad, more than
+     * pi/2 from their mean (about 0.8 to 1.0 rad); output 0 (0, 0.1, 0.2)
+     * and outputs 6, 7 are fine */
+    ck_assert_int_eq(errors, 5);
+    ck_assert_uint_eq(outs, 1);
+    rot_quat rest[2];
+    rot_smooth_info info;
+    ck_assert_int_eq(rot_smoother_flush(s, rest, &c, &info), ROT_OK);
+    ck_assert_uint_eq(c, 2);
+    ck_assert_uint_eq(info.index, 8);
+    rot_smoother_free(s);
+}
+END_TEST
+
+/* ---- recorded trajectory ---------------------------------------------------- */
+
+/* TUM fr1/xyz ground truth (3000 poses at ~100 Hz; 4-decimal quaternions,
+ * normalised here) as the clean trajectory; a noisy copy with 0.02 rad
+ * per-axis noise (fixed seed) and random sign flips. Every smoother must
+ * reduce the RMS error by a similar amount. */
+START_TEST(test_tum_noisy_trajectory)
+{
+    size_t rows = 0;
+    double *t = t_read_table(ROT_EXAMPLE_DATA "/tum-fr1-xyz/groundtruth.txt", 8, &rows);
+    ck_assert_ptr_nonnull(t);
+    ck_assert_uint_ge(rows, 2900);
+    size_t n = rows;
+    rot_quat *clean = malloc(n * sizeof *clean), *noisy = malloc(n * sizeof *noisy),
+             *out = malloc(n * sizeof *out);
+    ck_assert(clean && noisy && out);
+    t_rng r = {20120101};
+    double e0 = 0.0;
+    for (size_t k = 0; k < n; k++) {
+        rot_quat q = rot_i_quat(t[8 * k + 4], t[8 * k + 5], t[8 * k + 6], t[8 * k + 7]);
+        ck_assert_int_eq(rot_quat_normalize(&q, &clean[k]), ROT_OK);
+        rot_vec3 v = {0.02 * t_rng_normal(&r), 0.02 * t_rng_normal(&r), 0.02 * t_rng_normal(&r)};
+        rot_quat d;
+        rot_quat_from_rotvec(&v, &d);
+        noisy[k] = qmul(clean[k], d);
+        if (t_rng_uniform(&r) < 0.5)
+            noisy[k] = rot_i_qneg(noisy[k]);
+        double dd = qdist(noisy[k], clean[k]);
+        e0 += dd * dd;
+    }
+    e0 = sqrt(e0 / (double)n);
+    double g[13];
+    rot_smooth_kernel_gaussian(13, 2.5, g);
+    double ratio[3];
+    for (int m = 0; m < 3; m++) {
+        ck_assert_int_eq(rot_smooth(ALL[m], noisy, n, g, 13, out), ROT_OK);
+        double e = 0.0;
+        for (size_t k = 0; k < n; k++) {
+            double dd = qdist(out[k], clean[k]);
+            e += dd * dd;
+        }
+        ratio[m] = sqrt(e / (double)n) / e0;
+    }
+    /* White noise through a Gaussian of sigma 2.5 samples keeps
+     * sqrt(sum g^2) ~ 1/sqrt(2 sqrt(pi) 2.5) = 0.34 of it; the motion adds
+     * a little bias. */
+    for (int m = 0; m < 3; m++)
+        if (!(ratio[m] < 0.45))
+            ck_abort_msg("method %d: error ratio %g", m, ratio[m]);
+    double lo = fmin(ratio[0], fmin(ratio[1], ratio[2]));
+    double hi = fmax(ratio[0], fmax(ratio[1], ratio[2]));
+    if (!(hi / lo < 1.02))
+        ck_abort_msg("ratios differ: %g %g %g", ratio[0], ratio[1], ratio[2]);
+    free(clean);
+    free(noisy);
+    free(out);
+    free(t);
+}
+END_TEST
+
+static Suite *smooth_suite(void)
+{
+    Suite *s = suite_create("smooth");
+    TCase *tc = tcase_create("closed_forms");
+    tcase_add_test(tc, test_one_axis_closed_forms);
+    tcase_add_test(tc, test_identity_cases);
+    suite_add_tcase(s, tc);
+    tc = tcase_create("window_rule");
+    tcase_add_test(tc, test_window_too_wide);
+    tcase_add_test(tc, test_window_rule_index);
+    tcase_add_test(tc, test_zero_weight_window);
+    tcase_add_test(tc, test_karcher_options);
+    suite_add_tcase(s, tc);
+    tc = tcase_create("errors");
+    tcase_add_test(tc, test_bad_arguments);
+    suite_add_tcase(s, tc);
+    tc = tcase_create("kernels");
+    tcase_add_test(tc, test_kernels);
+    suite_add_tcase(s, tc);
+    tc = tcase_create("streaming");
+    tcase_add_test(tc, test_streaming_equals_batch);
+    tcase_add_test(tc, test_streaming_errors);
+    suite_add_tcase(s, tc);
+    tc = tcase_create("trajectory");
+    tcase_add_test(tc, test_tum_noisy_trajectory);
+    tcase_set_timeout(tc, 120);
+    suite_add_tcase(s, tc);
+    return s;
+}
+
+int main(void)
+{
+    return t_run_suite(smooth_suite());
+}
