@@ -25,6 +25,11 @@
  *     rot_status (ROT_OK == 0, errors negative) and write their outputs only
  *     on success, unless their comment says exactly what they write on error.
  *     Unless stated otherwise an output may alias an input of the same type.
+ *   - NULL pointers never crash: a function returning rot_status returns
+ *     ROT_EINVAL; a void function returns without writing anything; a
+ *     function returning double returns NaN. A NaN or Inf in the input of a
+ *     void or double function gives a non-finite result (it is the caller's
+ *     to check); functions that validate return ROT_EDOM instead.
  *   - There is no global state: every function is safe to call from several
  *     threads at once on distinct outputs.
  */
@@ -593,9 +598,10 @@ ROT_API size_t rot_curve_memory(const rot_curve *curve);
  *     same sample. A zero or non-finite q[k] is refused (ROT_EDOM), even
  *     when its weight is 0.
  *   - weights NULL means equal weights. Otherwise every weight must be
- *     finite and >= 0 and at least one > 0 (else ROT_EDOM); only the ratios
- *     matter (the weights are divided by their sum). A sample of weight 0
- *     takes no part in the mean or in the degeneracy rules below.
+ *     finite and >= 0, at least one > 0, and their sum finite (else
+ *     ROT_EDOM); only the ratios matter (the weights are divided by their
+ *     sum). A sample of weight 0 takes no part in the mean or in the
+ *     degeneracy rules below.
  *   - n = 0, a NULL q or out, or a bad method: ROT_EINVAL.
  *   - One sample (or one sample of non-zero weight) returns that sample,
  *     normalised, for every method (with w >= 0).
@@ -613,7 +619,7 @@ ROT_API size_t rot_curve_memory(const rot_curve *curve);
  *           axis), or a sample's sign is ambiguous, |q_k . e| <= tol with e
  *           the top eigenvector (a sample a half turn from the mean), or the
  *           aligned sum vanishes. (Only evaluated when the one-pass test
- *           below does not already prove the alignment unique.)
+ *           of rot_mean_ex does not already prove the alignment unique.)
  *   SVD     with S = sum w_k R(q_k) = U diag(s1, s2, s3) V^T and
  *           d = det(U) det(V): s2 + d s3 <= tol * s1 (the Procrustes
  *           maximiser of tr(R^T S) is not unique; e.g. {I, Rx(pi)} gives
@@ -635,7 +641,8 @@ ROT_API size_t rot_curve_memory(const rot_curve *curve);
  *           what it is for.
  */
 
-/* Values 0..2 are fixed (the same order as rot_smooth_method). */
+/* Values 0..2 in this order are part of the contract; MEDIAN comes after
+ * them. (rot_smooth_method lists its methods in another order.) */
 typedef enum rot_mean_method {
     ROT_MEAN_KARCHER = 0, /* geodesic L2 (maximum-likelihood, Karcher/Frechet)
                              mean: argmin_R sum w_k d_geo(R, R_k)^2 */
@@ -745,7 +752,14 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  *   in[k] (sign of the dot product; not chained to its neighbour), the
  *   aligned quaternions are convolved with the weights and renormalised.
  * SVD: the rotation matrices are convolved and projected:
- *   out[k] = U diag(1, 1, det(U) det(V)) V^T of the weighted sum.
+ *   out[k] = U diag(1, 1, det(U) det(V)) V^T of S = sum w_j R(q_j). This is
+ *   computed, as the same rotation, as the unit quaternion e maximising
+ *   tr(R(e)^T S) = e^T (4 M - W I) e, M = sum w_j q_j q_j^T, i.e. the top
+ *   eigenvector of M (Davenport's q-method; Markley 1988), by power
+ *   iteration from the window's aligned sum (each step gains several
+ *   digits on a tight window), accepted when its step is below 1e-15 with
+ *   a contraction below 0.1; otherwise the SVD itself decides, with the
+ *   degeneracy rule of rot_mean. The two agree to rounding.
  * KARCHER: the geodesic L2 mean of the window (rot_mean_ex ROT_MEAN_KARCHER
  *   with opt's tolerance and iteration cap, started from the window's QUAT
  *   mean).
@@ -761,10 +775,14 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  * every sample is less than pi/2 from the result, so the QUAT alignment is
  * unambiguous and out[k] equals rot_mean of the window.
  *
- * Cost: O(n width) (times the iteration count for KARCHER), no allocation.
+ * Cost: O(n width) (times the iteration count for KARCHER). No allocation
+ * per sample: rot_smooth_ex keeps its ring of 2 width normalised samples on
+ * the stack up to width 32 and allocates it once above (so it may return
+ * ROT_ENOMEM there).
  */
 
-/* Values 0..2 in this order (same as the first three of rot_mean_method). */
+/* Values 0..2 in this order are part of the contract (note: QUAT first, not
+ * the order of rot_mean_method). */
 typedef enum rot_smooth_method {
     ROT_SMOOTH_QUAT = 0,
     ROT_SMOOTH_SVD = 1,
@@ -802,7 +820,8 @@ ROT_API rot_status rot_smooth(rot_smooth_method method, const rot_quat *in, size
  * NULL.
  * Errors, with nothing written: ROT_EINVAL (NULL in or out, n = 0, width
  * even or 0, bad method, overlapping in/out, bad opt); ROT_EDOM (bad
- * weights, a zero or non-finite sample).
+ * weights or a weight sum that overflows, a zero or non-finite sample);
+ * ROT_ENOMEM (width > 32 and no memory for the ring).
  * Errors found at a window, with out[0 .. info->index - 1] written and the
  * rest untouched: ROT_EDOM (the truncated kernel has zero weight at that
  * window, e.g. weights {1, 0, 0} at k = 0), ROT_EDEGENERATE (window rule),

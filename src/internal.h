@@ -90,9 +90,11 @@ static inline double rot_i_norm3(rot_vec3 v)
     double s = v.x * v.x + v.y * v.y + v.z * v.z;
     if (s > 1e-290 && s < 1e290)
         return sqrt(s);
+    if (!rot_i_isfinite_vec3(&v)) /* fmax below would skip a NaN */
+        return isnan(v.x) || isnan(v.y) || isnan(v.z) ? ROT_NAN : (double)INFINITY;
     double m = fmax(fabs(v.x), fmax(fabs(v.y), fabs(v.z)));
-    if (m == 0.0 || !isfinite(m))
-        return m == 0.0 ? 0.0 : (isnan(v.x + v.y + v.z) ? ROT_NAN : (double)INFINITY);
+    if (m == 0.0)
+        return 0.0;
     double a = v.x / m, b = v.y / m, c = v.z / m;
     return m * sqrt(a * a + b * b + c * c);
 }

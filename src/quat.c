@@ -35,16 +35,22 @@ const char *rot_strerror(rot_status status)
 
 void rot_quat_identity(rot_quat *out)
 {
+    if (!out)
+        return;
     *out = rot_i_quat(0.0, 0.0, 0.0, 1.0);
 }
 
 void rot_quat_mul(const rot_quat *a, const rot_quat *b, rot_quat *out)
 {
+    if (!a || !b || !out)
+        return;
     *out = rot_i_qmul(*a, *b);
 }
 
 void rot_quat_conj(const rot_quat *q, rot_quat *out)
 {
+    if (!q || !out)
+        return;
     *out = rot_i_qconj(*q);
 }
 
@@ -78,11 +84,15 @@ rot_status rot_quat_inverse(const rot_quat *q, rot_quat *out)
 
 double rot_quat_dot(const rot_quat *a, const rot_quat *b)
 {
+    if (!a || !b)
+        return ROT_NAN;
     return rot_i_qdot(*a, *b);
 }
 
 double rot_quat_norm(const rot_quat *q)
 {
+    if (!q)
+        return ROT_NAN;
     double s = rot_i_qdot(*q, *q);
     if (s > 1e-290 && s < 1e290)
         return sqrt(s);
@@ -111,6 +121,8 @@ rot_status rot_quat_normalize(const rot_quat *q, rot_quat *out)
 
 void rot_quat_rotate(const rot_quat *q, const rot_vec3 *v, rot_vec3 *out)
 {
+    if (!q || !v || !out)
+        return;
     rot_quat u = *q;
     double s = rot_i_qdot(u, u);
     if (!(s > 1e-290 && s < 1e290) && !rot_i_quat_rescale(&u)) {
@@ -126,11 +138,15 @@ void rot_quat_rotate(const rot_quat *q, const rot_vec3 *v, rot_vec3 *out)
 
 void rot_quat_from_rotvec(const rot_vec3 *v, rot_quat *out)
 {
+    if (!v || !out)
+        return;
     *out = rot_i_quat_exp(*v);
 }
 
 void rot_quat_to_rotvec(const rot_quat *q, rot_vec3 *out)
 {
+    if (!q || !out)
+        return;
     *out = rot_i_quat_log(*q);
 }
 
@@ -177,6 +193,8 @@ rot_status rot_quat_to_axis_angle(const rot_quat *q, rot_vec3 *axis, double *ang
 
 void rot_quat_to_mat3(const rot_quat *q, rot_mat3 *out)
 {
+    if (!q || !out)
+        return;
     rot_quat u = *q;
     double s = rot_i_qdot(u, u);
     if (!(s > 1e-290 && s < 1e290) && !rot_i_quat_rescale(&u)) {
@@ -246,6 +264,8 @@ rot_status rot_quat_from_mat3(const rot_mat3 *m, rot_quat *out)
 
 double rot_quat_distance(const rot_quat *a, const rot_quat *b)
 {
+    if (!a || !b)
+        return ROT_NAN;
     rot_quat ua, ub;
     if (!rot_i_quat_normalize(*a, &ua) || !rot_i_quat_normalize(*b, &ub))
         return ROT_NAN;

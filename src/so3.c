@@ -10,32 +10,44 @@
 
 void rot_mat3_identity(rot_mat3 *out)
 {
+    if (!out)
+        return;
     memset(out, 0, sizeof *out);
     out->m[0][0] = out->m[1][1] = out->m[2][2] = 1.0;
 }
 
 void rot_mat3_mul(const rot_mat3 *a, const rot_mat3 *b, rot_mat3 *out)
 {
+    if (!a || !b || !out)
+        return;
     *out = rot_i_mat3_mul(a, b);
 }
 
 void rot_mat3_transpose(const rot_mat3 *a, rot_mat3 *out)
 {
+    if (!a || !out)
+        return;
     *out = rot_i_mat3_transpose(a);
 }
 
 void rot_mat3_apply(const rot_mat3 *a, const rot_vec3 *v, rot_vec3 *out)
 {
+    if (!a || !v || !out)
+        return;
     *out = rot_i_mat3_apply(a, *v);
 }
 
 double rot_mat3_det(const rot_mat3 *a)
 {
+    if (!a)
+        return ROT_NAN;
     return rot_i_mat3_det(a);
 }
 
 void rot_so3_hat(const rot_vec3 *v, rot_mat3 *out)
 {
+    if (!v || !out)
+        return;
     rot_vec3 w = *v;
     out->m[0][0] = 0.0;  out->m[0][1] = -w.z; out->m[0][2] = w.y;
     out->m[1][0] = w.z;  out->m[1][1] = 0.0;  out->m[1][2] = -w.x;
@@ -44,12 +56,16 @@ void rot_so3_hat(const rot_vec3 *v, rot_mat3 *out)
 
 void rot_so3_vee(const rot_mat3 *m, rot_vec3 *out)
 {
+    if (!m || !out)
+        return;
     *out = rot_i_vec3(0.5 * (m->m[2][1] - m->m[1][2]), 0.5 * (m->m[0][2] - m->m[2][0]),
                       0.5 * (m->m[1][0] - m->m[0][1]));
 }
 
 void rot_so3_exp(const rot_vec3 *phi, rot_mat3 *out)
 {
+    if (!phi || !out)
+        return;
     *out = rot_i_mat3_from_quat_unit(rot_i_quat_exp(*phi));
 }
 
@@ -163,20 +179,28 @@ rot_mat3 rot_i_jacobian(rot_vec3 phi, double sign_b)
 
 void rot_so3_jacobian_right(const rot_vec3 *phi, rot_mat3 *out)
 {
+    if (!phi || !out)
+        return;
     *out = rot_i_jacobian(*phi, -1.0);
 }
 
 void rot_so3_jacobian_left(const rot_vec3 *phi, rot_mat3 *out)
 {
+    if (!phi || !out)
+        return;
     *out = rot_i_jacobian(*phi, 1.0);
 }
 
 void rot_so3_jacobian_right_inverse(const rot_vec3 *phi, rot_mat3 *out)
 {
+    if (!phi || !out)
+        return;
     *out = so3_series(*phi, 0.5, rot_so3_coef_d(rot_i_norm3(*phi)));
 }
 
 void rot_so3_jacobian_left_inverse(const rot_vec3 *phi, rot_mat3 *out)
 {
+    if (!phi || !out)
+        return;
     *out = so3_series(*phi, -0.5, rot_so3_coef_d(rot_i_norm3(*phi)));
 }

@@ -1,6 +1,7 @@
 #!/bin/sh
 # Build the libFuzzer harnesses with clang and run each for a bounded number
-# of executions (default 10^6; FUZZ_RUNS overrides, FUZZ_TIME caps seconds).
+# of executions (default 10^6; FUZZ_RUNS overrides, FUZZ_TIME caps seconds,
+# FUZZ_SEED picks the random seed, default 1).
 # Any crash, sanitizer report or harness assertion fails the script. The
 # committed seed corpus in tests/fuzz/corpus/<harness>/ is copied, so runs
 # never grow it; crashing inputs land in fuzz-out/ (commit them to
@@ -9,6 +10,7 @@ set -eu
 cd "$(dirname "$0")/.."
 RUNS=${FUZZ_RUNS:-1000000}
 TIME=${FUZZ_TIME:-600}
+SEED=${FUZZ_SEED:-1}   # fixed seed: a run is reproducible (given the run count)
 BUILD=${FUZZ_BUILD:-build-fuzz}
 CC=${CC_FUZZ:-clang} cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Debug -DROTKIT_FUZZ=ON \
     -DROTKIT_BUILD_TESTS=OFF -DROTKIT_BUILD_EXAMPLES=OFF -DROTKIT_BUILD_BENCH=OFF >/dev/null
@@ -21,7 +23,7 @@ for f in "$BUILD"/tests/fuzz/fuzz_*; do
     work=$(mktemp -d)
     [ -d "tests/fuzz/corpus/$name" ] && cp -r "tests/fuzz/corpus/$name/." "$work/"
     echo "== $name: up to $RUNS runs / ${TIME}s"
-    if ! "$f" -runs="$RUNS" -max_total_time="$TIME" -artifact_prefix="fuzz-out/$name-" \
+    if ! "$f" -seed="$SEED" -runs="$RUNS" -max_total_time="$TIME" -artifact_prefix="fuzz-out/$name-" \
             -print_final_stats=1 "$work" > "fuzz-out/$name.log" 2>&1; then
         echo "FAIL: $name (see fuzz-out/$name.log)"; tail -n 30 "fuzz-out/$name.log"; status=1
     else
