@@ -1,11 +1,15 @@
 /* bench_se3.c -- SE(3): exp/log and screw interpolation per operation, and
  * pose curves next to the rotation-only rot_curve of the same kind, built
  * from the same keys and evaluated at the same times in the same run (the
- * ratio is what the translation part costs; target: at most 1.3x).
+ * ratio is what the translation part costs; target: at most 1.3x). Each
+ * pair is timed alternately five times and the median ratio printed (the
+ * ns column is the median of the pose curve's times).
  *
  * The pose curves are DECOUPLED with a body point off the origin (the
  * costlier case: the key positions and every evaluated pose need a rotation
- * of the body point), plus the SCREW mode against rot_curve SLERP. */
+ * of the body point; one row per kind with the default body point, the
+ * origin), plus the SCREW mode against rot_curve SLERP (a different motion,
+ * with an SE(3) exp per sample, listed for scale). */
 #include "bench.h"
 #include "rotkit.h"
 
@@ -185,6 +189,46 @@ static const char *kind_name(rot_curve_kind k)
     return names[k];
 }
 
+/* Time a (baseline) and b alternately, pairs times, and report the median
+ * of each and the median of the per-pair ratios b/a (the machines are shared:
+ * interleaving keeps a burst of load from landing on one side only). */
+typedef struct pair_result {
+    double a, b, ratio;
+} pair_result;
+
+static int cmp_d(const void *x, const void *y)
+{
+    double u = *(const double *)x, v = *(const double *)y;
+    return (u > v) - (u < v);
+}
+
+static pair_result time_pair(const bench_ctx *ctx, void (*fa)(void *, size_t),
+                             void (*fb)(void *, size_t), void *arg, double ops)
+{
+    enum { MAXP = 9 };
+    int pairs = ctx->quick ? 1 : 5;
+    double ta[MAXP], tb[MAXP], tr[MAXP];
+    for (int i = 0; i < pairs; i++) {
+        ta[i] = bench_time(ctx, fa, arg, ops);
+        tb[i] = bench_time(ctx, fb, arg, ops);
+        tr[i] = tb[i] / ta[i];
+    }
+    qsort(ta, (size_t)pairs, sizeof ta[0], cmp_d);
+    qsort(tb, (size_t)pairs, sizeof tb[0], cmp_d);
+    qsort(tr, (size_t)pairs, sizeof tr[0], cmp_d);
+    pair_result r = {ta[pairs / 2], tb[pairs / 2], tr[pairs / 2]};
+    return r;
+}
+
+/* bench_report prints b / a; print the median pair ratio instead by
+ * scaling the baseline figure accordingly (the ns column stays the median
+ * of b). */
+static void report_pair(const char *g, const char *name, pair_result r, const char *base,
+                        const char *note)
+{
+    bench_report(g, name, r.b, base, r.b / r.ratio, note);
+}
+
 static void run_case(const bench_ctx *ctx, rot_curve_kind kind, rot_pose_mode mode, size_t n,
                      size_t per_seg)
 {
@@ -246,31 +290,41 @@ static void run_case(const bench_ctx *ctx, rot_curve_kind kind, rot_pose_mode mo
     snprintf(base, sizeof base, "rot_curve %s", kind_name(kind));
     snprintf(note, sizeof note, "%zu keys", n);
 
-    double rb = bench_time(ctx, b_rot_build, &c, (double)n);
-    double pb = bench_time(ctx, b_pose_build, &c, (double)n);
     snprintf(name, sizeof name, "%s build, per key", kind_name(kind));
-    bench_report(g, name, pb, base, rb, note);
+    report_pair(g, name, time_pair(ctx, b_rot_build, b_pose_build, &c, (double)n), base, note);
 
     snprintf(note, sizeof note, "%zu samples, sorted", c.m);
     c.rates = 0;
-    double re = bench_time(ctx, b_rot_eval_n, &c, (double)c.m);
-    double pe = bench_time(ctx, b_pose_eval_n, &c, (double)c.m);
     snprintf(name, sizeof name, "%s eval_n, per sample", kind_name(kind));
-    bench_report(g, name, pe, base, re, note);
+    report_pair(g, name, time_pair(ctx, b_rot_eval_n, b_pose_eval_n, &c, (double)c.m), base,
+                note);
 
     c.rates = 1;
-    re = bench_time(ctx, b_rot_eval_n, &c, (double)c.m);
-    pe = bench_time(ctx, b_pose_eval_n, &c, (double)c.m);
     snprintf(name, sizeof name, "%s eval_n + rates, per sample", kind_name(kind));
-    bench_report(g, name, pe, base, re, "pose: v, omega; rot: omega");
+    report_pair(g, name, time_pair(ctx, b_rot_eval_n, b_pose_eval_n, &c, (double)c.m), base,
+                "pose: v, omega; rot: omega");
+
+    if (mode == ROT_POSE_DECOUPLED) {
+        /* the default body point (the origin): no rotation of c per sample */
+        rot_pose_curve *with_c = c.pc;
+        rot_pose_curve_options o0 = c.opt;
+        o0.body_point.x = o0.body_point.y = o0.body_point.z = 0.0;
+        if (rot_pose_curve_create_ex(kind, c.times, c.keys, n, &o0, &c.pc) == ROT_OK) {
+            c.rates = 0;
+            snprintf(name, sizeof name, "%s eval_n, body point 0", kind_name(kind));
+            report_pair(g, name, time_pair(ctx, b_rot_eval_n, b_pose_eval_n, &c, (double)c.m),
+                        base, "the default body point");
+            rot_pose_curve_free(c.pc);
+        }
+        c.pc = with_c;
+    }
 
     double *sorted = c.ts;
     c.ts = rnd;
-    re = bench_time(ctx, b_rot_eval, &c, (double)c.m);
-    pe = bench_time(ctx, b_pose_eval, &c, (double)c.m);
-    c.ts = sorted;
     snprintf(name, sizeof name, "%s eval at random t", kind_name(kind));
-    bench_report(g, name, pe, base, re, "one call per sample");
+    report_pair(g, name, time_pair(ctx, b_rot_eval, b_pose_eval, &c, (double)c.m), base,
+                "one call per sample");
+    c.ts = sorted;
 done:
     rot_curve_free(c.rc);
     rot_pose_curve_free(c.pc);

@@ -24,3 +24,8 @@ foreach(src ${ROTKIT_EXAMPLE_SOURCES})
   target_link_libraries(${name} PRIVATE rotkit_exutil rotkit_static rotkit_warnings)
   target_compile_definitions(${name} PRIVATE ROT_EXAMPLE_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 endforeach()
+
+# Checks of trajio's number printing and timestamp conversions (ctest
+# trajio_check).
+add_executable(trajio_check rotkit/trajio_check.c)
+target_link_libraries(trajio_check PRIVATE rotkit_exutil rotkit_static rotkit_warnings)

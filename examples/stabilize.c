@@ -297,16 +297,16 @@ int main(int argc, char **argv)
     for (int s = 0; s < 4; s++)
         jit_of[s] = series + (12 + (size_t)s) * n;
     jitter_stats before = jitter(tr.t, raw, n, jit_of[0]);
-    printf("%-8s %13s %13s %13s %13s %12s%s\n", "method", "jitter RMS", "jitter max",
-           "moved RMS", noise_deg > 0 ? "err vs clean" : "", "ns/sample", "");
-    printf("%-8s %13s %13s %13s %13s %12s\n", "", "(deg)", "(deg)", "(deg)",
-           noise_deg > 0 ? "RMS (deg)" : "", "");
-    printf("%-8s %13.5f %13.5f %13s ", "raw", before.rms * DEG, before.max * DEG, "-");
-    if (noise_deg > 0)
-        printf("%13.5f", rms_distance(raw, clean, n) * DEG);
-    else
-        printf("%13s", "");
-    printf(" %12s\n", "-");
+    int noisy = noise_deg > 0;
+    /* columns: method, jitter RMS, jitter max, moved RMS, [err vs clean],
+     * ns/sample */
+    printf("%-8s %11s %11s %10s%s %10s\n", "method", "jitter RMS", "jitter max", "moved RMS",
+           noisy ? "  err vs clean" : "", "ns/sample");
+    printf("%-8s %11s %11s %10s%s\n", "", "(deg)", "(deg)", "(deg)", noisy ? "     RMS (deg)" : "");
+    printf("%-8s %11.5f %11.5f %10s", "raw", before.rms * DEG, before.max * DEG, "-");
+    if (noisy)
+        printf(" %13.5f", rms_distance(raw, clean, n) * DEG);
+    printf(" %10s\n", "-");
     int ok[3] = {0, 0, 0};
     for (int m = 0; m < 3; m++) {
         /* time: repeat until at least 0.1 s has passed (one run for long
@@ -326,13 +326,20 @@ int main(int argc, char **argv)
         ok[m] = 1;
         double ns = (t1 - t0) / reps / (double)n * 1e9;
         jitter_stats after = jitter(tr.t, sm[m], n, jit_of[m + 1]);
-        printf("%-8s %13.5f %13.5f %13.5f ", names[m], after.rms * DEG, after.max * DEG,
+        printf("%-8s %11.5f %11.5f %10.5f", names[m], after.rms * DEG, after.max * DEG,
                rms_distance(raw, sm[m], n) * DEG);
-        if (noise_deg > 0)
-            printf("%13.5f", rms_distance(sm[m], clean, n) * DEG);
-        else
-            printf("%13s", "");
-        printf(" %12.1f\n", ns);
+        if (noisy)
+            printf(" %13.5f", rms_distance(sm[m], clean, n) * DEG);
+        printf(" %10.1f\n", ns);
+    }
+    if (ok[0] && ok[1] && ok[2]) {
+        double dq = 0, ds = 0;
+        for (size_t k = 0; k < n; k++) {
+            dq = fmax(dq, rot_quat_distance(&sm[0][k], &sm[2][k]));
+            ds = fmax(ds, rot_quat_distance(&sm[1][k], &sm[2][k]));
+        }
+        printf("largest difference from the karcher result: quat %.2g deg, svd %.2g deg\n",
+               dq * DEG, ds * DEG);
     }
     printf("\njitter: angle between each orientation and the slerp of its two neighbours;\n"
            "moved: how far smoothing moved the orientations from the input.\n");

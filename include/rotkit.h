@@ -357,8 +357,14 @@ ROT_API rot_status rot_quat_to_euler(const rot_quat *q, rot_euler_seq seq,
  * rotation angle between a and b, in [0, pi/2]) and the weights as sinc
  * ratios w_a = (1-t) sinc((1-t) Omega) / sinc(Omega),
  * w_b = t sinc(t Omega) / sinc(Omega): no switch to lerp/nlerp for close
- * inputs, so the result is accurate to a few ulps for every angle, and the
- * angular velocity is constant in t.
+ * inputs, so the result is accurate to a few ulps for every angle (worst
+ * error ~4e-16 against an 80-bit reference over random, close and
+ * q/-q-antipodal pairs), and the angular velocity is constant in t. For unit
+ * inputs and 0 < t < 1 the weights come from polynomial approximations of
+ * atan and sinc in squared quantities (errors below 1.3e-18 relative, so
+ * invisible at double precision; see src/slerp.c); t outside [0, 1] is
+ * computed as a exp(t log(a^* b)), whose error is |t| times the rounding
+ * of the inputs' relative rotation.
  * Edges: t = 0 gives a, t = 1 gives b or -b (bit-exact for unit inputs);
  * a = b gives a for every t; at exactly 180 degrees (a.b == 0 exactly) both
  * directions are equally short and the tie is broken by NOT flipping b (the
@@ -373,7 +379,10 @@ ROT_API void rot_slerp(const rot_quat *a, const rot_quat *b, double t, rot_quat 
  * a.b < 0), for callers who manage their own signs. Omega is in [0, pi].
  * At exactly antipodal inputs (b == -a, the same rotation reached by a full
  * turn) the arc is not unique; the tie-break turns about the x axis of the
- * body (out = a exp(t * 2 pi e_x)), finite and unit. */
+ * body (out = a (sin(pi t), 0, 0, cos(pi t)) in quaternion terms), finite
+ * and unit. Near that point the arc's direction is ill-conditioned (it is
+ * set by the tiny difference b + a), as it must be. Endpoints, NaN and
+ * normalisation as rot_slerp. */
 ROT_API void rot_slerp_no_flip(const rot_quat *a, const rot_quat *b, double t,
                                rot_quat *out);
 
@@ -406,7 +415,12 @@ ROT_API rot_status rot_slerp_n(const rot_quat *a, const rot_quat *b, const doubl
  * product; returned quaternions are continuous in t, and equal each key up
  * to sign). phi_i = log(q_{i-1}^* q_i) (rotation vector, |phi_i| <= pi) is
  * the step of segment i.
- * Memory: at most 112 bytes per key plus a fixed header of < 128 bytes. */
+ * Memory: at most 112 bytes per key (SLERP 64, BEZIER/SQUAD 104, the
+ * splines 112) plus a header of 64 bytes. Construction also uses a
+ * temporary work area, freed before returning: 216 bytes per key for
+ * SPLINE, 56 for BEZIER/SQUAD, 24 for the others.
+ * A curve does not change after creation: any number of threads may
+ * evaluate it at once. */
 
 typedef struct rot_curve rot_curve;
 
@@ -525,11 +539,14 @@ ROT_API void rot_curve_options_init(rot_curve_options *opt);
  *                     linearised solution, to machine precision. C2. Keys on
  *                     one fixed axis give exactly the scalar cubic spline of
  *                     the angle.
- *   SPLINE_RECURSIVE  Park and Ravani's forward recursion (b_1 = c_1 = 0 on
- *                     the first segment, then c_{i+1}, b_{i+1} from omega and
- *                     alpha at the end of segment i, a = phi - b - c): C2 but
- *                     unstable (see ROT_CURVE_RECURSIVE_GROWTH); for a few
- *                     keys only, to reproduce the paper.
+ *   SPLINE_RECURSIVE  Park and Ravani's forward recursion (b = c = 0 on the
+ *                     first segment, the b_0 = c_0 = 0 above, so the curve
+ *                     starts at rest; then c_{i+1} = h_{i+1} omega(t_i),
+ *                     b_{i+1} = h_{i+1}^2 alpha(t_i)/2 from the end of
+ *                     segment i, a = phi - b - c): C2 but unstable (see
+ *                     ROT_CURVE_RECURSIVE_GROWTH); for a few keys only, to
+ *                     reproduce the paper. n = 2 is therefore NOT the slerp
+ *                     (r = phi tau^3), unlike every other kind.
  * n = 1 gives a constant curve. times and keys are copied.
  * Keys need not be unit (any non-zero finite scale; they are normalised).
  * Errors: ROT_EINVAL for NULL pointers, n = 0, an n whose storage overflows
@@ -719,20 +736,28 @@ ROT_API rot_status rot_mean(rot_mean_method method, const rot_quat *q,
  *   the sums and the step is the modified one of Vardi and Zhang (2000):
  *   if |r| <= W with r = sum_{others} w_k v_k / t_k and W their weight, the
  *   sample is the median and is returned exactly (normalised input);
- *   otherwise delta is scaled by (1 - W/|r|). When the estimate comes
- *   within max(1e-6 rad, 2 |delta|) of a sample it is moved onto that
- *   sample to test this (not twice in a row, at most 16 times per call), so
- *   a median that is a data point is found exactly and quickly (plain
- *   Weiszfeld approaches it only sublinearly).
+ *   otherwise delta is scaled by (1 - W/|r|). Plain Weiszfeld is slow (and
+ *   only sublinear toward a median at a data point), so three safeguards
+ *   speed it up without changing its fixed point: a Newton step with the
+ *   Riemannian Hessian sum w_k (1/2) cot(t_k/2) (I - u_k u_k^T), kept only
+ *   when the cost sum w_k t_k went down (trust region 0.25 rad); Aitken's
+ *   extrapolation of steady linear steps where Newton is not available;
+ *   and moving onto the nearest sample to test it exactly (above) when the
+ *   estimate comes within max(1e-6 rad, twice the extrapolated remaining
+ *   distance) of it, when a Newton step was refused, or after 8 steps each
+ *   above 0.9 of the last (never the sample tested last; at most 16 times
+ *   per call).
+ *   The stopping rule is that of KARCHER, on the Weiszfeld step.
  *
  * Errors: ROT_EINVAL (NULL q or out, n = 0, bad method, opt->size not
  * sizeof(rot_mean_options), tolerance not > 0 or not finite,
- * max_iterations < 1); ROT_EDOM (bad weights or samples, non-unit-able
- * opt->initial); ROT_EDEGENERATE (see the rules above; out untouched);
- * ROT_ENOCONV: max_iterations steps did not reach the tolerance; the last
- * estimate (the best one available) IS written to out and info is filled.
- * info is filled on success, ROT_ENOCONV and ROT_EDEGENERATE of the
- * iterative methods, and left untouched on argument errors. */
+ * max_iterations < 1); ROT_EDOM (bad weights or samples, a zero or
+ * non-finite opt->initial); ROT_EDEGENERATE (see the rules above; out
+ * untouched); ROT_ENOCONV: max_iterations steps did not reach the
+ * tolerance; the last estimate (the best one available) IS written to out
+ * and info is filled. info is filled on success, on ROT_ENOCONV and on
+ * ROT_EDEGENERATE of the iterative methods, and left untouched on argument
+ * errors. */
 ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
                                const double *weights, size_t n,
                                const rot_mean_options *opt, rot_quat *out,
@@ -757,9 +782,11 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  *   tr(R(e)^T S) = e^T (4 M - W I) e, M = sum w_j q_j q_j^T, i.e. the top
  *   eigenvector of M (Davenport's q-method; Markley 1988), by power
  *   iteration from the window's aligned sum (each step gains several
- *   digits on a tight window), accepted when its step is below 1e-15 with
- *   a contraction below 0.1; otherwise the SVD itself decides, with the
- *   degeneracy rule of rot_mean. The two agree to rounding.
+ *   digits on a tight window), accepted when its step is below 1e-15 after
+ *   an observed contraction below 0.1 and with a Rayleigh quotient above
+ *   half the trace of M (which only the top eigenvalue can have);
+ *   otherwise the SVD itself decides, with the degeneracy rule of rot_mean.
+ *   The two agree to rounding.
  * KARCHER: the geodesic L2 mean of the window (rot_mean_ex ROT_MEAN_KARCHER
  *   with opt's tolerance and iteration cap, started from the window's QUAT
  *   mean).
@@ -773,7 +800,7 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  * window of k = 0 spans 3 rad, its ends 1.5 rad from its mean, that of
  * k = 1 spans 3.3 rad; full windows span 6 rad). Within the rule
  * every sample is less than pi/2 from the result, so the QUAT alignment is
- * unambiguous and out[k] equals rot_mean of the window.
+ * unambiguous and out[k] equals rot_mean of the window (to rounding).
  *
  * Cost: O(n width) (times the iteration count for KARCHER). No allocation
  * per sample: rot_smooth_ex keeps its ring of 2 width normalised samples on
@@ -868,8 +895,9 @@ ROT_API void rot_smoother_free(rot_smoother *s);
 /* Push the next sample q. If an output became ready (from the (h+1)-th push
  * on) it is written to *out and *n_out = 1, else *n_out = 0. Outputs come
  * in order: the j-th output written since create/flush is sample j.
- * info (may be NULL) gets index = the output sample concerned on a window
- * error.
+ * info (may be NULL), when an output was due: index = that output sample
+ * (written or failed), max_iterations = the most KARCHER iterations of a
+ * window so far.
  * Errors: ROT_EINVAL (NULL s, q, out or n_out); ROT_EDOM (zero or
  * non-finite q: the sample is NOT taken, nothing changes); window errors as
  * rot_smooth_ex (ROT_EDOM zero-weight window, ROT_EDEGENERATE,
@@ -882,7 +910,8 @@ ROT_API rot_status rot_smoother_push(rot_smoother *s, const rot_quat *q, rot_qua
  * out[0 .. *n_out - 1] (room for width/2 quaternions needed) and reset the
  * smoother for a new sequence. On a window error the outputs before the
  * failing one are written, *n_out counts them, info->index names the
- * failing sample, and the smoother is reset all the same.
+ * failing sample, and the smoother is reset all the same (on success
+ * info->index = the number of samples of the sequence).
  * Errors: ROT_EINVAL (NULL s, n_out, or out when outputs are pending);
  * window errors as rot_smoother_push. */
 ROT_API rot_status rot_smoother_flush(rot_smoother *s, rot_quat *out, size_t *n_out,
@@ -906,11 +935,12 @@ typedef struct rot_pose { rot_quat q; rot_vec3 t; } rot_pose;
 typedef struct rot_mat4 { double m[4][4]; } rot_mat4;
 
 /* A twist xi = (rho, phi) in se(3), translational part first as in Barfoot
- * (2017, eq. 7.14) and Sophus: its hat is [[phi]x rho; 0 0 0 0]. phi is a
+ * (2017, ch. 7) and Sophus: its hat is [[phi]x rho; 0 0 0 0]. phi is a
  * rotation vector (radians), rho has the unit of the translations. */
 typedef struct rot_twist { rot_vec3 rho; rot_vec3 phi; } rot_twist;
 
-/* out = (identity quaternion, 0). */
+/* out = (identity quaternion, 0). (The void functions of this section do
+ * nothing when a pointer is NULL, as everywhere.) */
 ROT_API void rot_pose_identity(rot_pose *out);
 
 /* Composition out = a b: applies b first, then a, like the matrix product
@@ -938,8 +968,8 @@ ROT_API void rot_pose_to_mat4(const rot_pose *p, rot_mat4 *out);
  * other than 0 0 0 1, or a block that is not a rotation. */
 ROT_API rot_status rot_pose_from_mat4(const rot_mat4 *m, rot_pose *out);
 
-/* SE(3) exponential (Barfoot 2017, eqs. 7.83-7.86; Sola et al. 2018,
- * eqs. 172-174): exp(xi) = (Exp(phi), V(phi) rho) with
+/* SE(3) exponential (Barfoot 2017, ch. 7; Sola, Deray, Atchuthan 2018,
+ * arXiv:1812.01537, the SE(3) appendix): exp(xi) = (Exp(phi), V(phi) rho) with
  * V(phi) = J_l(phi) = I + (1 - cos t)/t^2 [phi]x + (t - sin t)/t^3 [phi]x^2,
  * t = |phi| (the left Jacobian of SO(3), see rot_so3_jacobian_left). Exact
  * at phi = 0 (V = I, so t = rho bit for bit) and accurate for tiny phi
@@ -951,8 +981,9 @@ ROT_API rot_status rot_se3_exp(const rot_twist *xi, rot_pose *out);
 /* SE(3) logarithm, the inverse of rot_se3_exp on |phi| <= pi:
  * phi = Log(q) (|phi| in [0, pi], see rot_quat_to_rotvec), rho = J_l^-1(phi) t
  * with J_l^-1(phi) = I - [phi]x/2 + (1 - (t/2) cot(t/2))/t^2 [phi]x^2
- * (Barfoot 2017, eq. 7.95). J_l is well conditioned on the whole range
- * (singular values between 2/pi and 1), so the result is accurate at 0,
+ * (the closed-form inverse of J_l, Barfoot 2017, ch. 7). J_l is well
+ * conditioned on the whole range (singular values 1 along phi and
+ * |sin(t/2)/(t/2)| in [2/pi, 1] across it), so the result is accurate at 0,
  * tiny angles, near pi and at pi. At exactly pi both phi and -phi are
  * logarithms; the one of rot_quat_to_rotvec is chosen and rho matches it, so
  * exp(log T) = T either way. A pure translation (q = +-identity) gives
@@ -963,9 +994,10 @@ ROT_API rot_status rot_se3_log(const rot_pose *p, rot_twist *out);
 
 /* Screw (geodesic) interpolation on SE(3): out = a exp(s log(a^-1 b)), the
  * constant-twist motion from a (s = 0) to b (s = 1), invariant under a change
- * of the world and of the body frame (Park and Ravani 1997; Sola et al.
- * 2018, eq. 68). The relative rotation takes the shorter way (|phi| <= pi;
- * at exactly pi the tie-break of rot_se3_log). s outside [0, 1] continues
+ * of the world and of the body frame: out(G a K, G b K) = G out(a, b) K (the
+ * geodesic of SE(3); cf. Park and Ravani 1997 for the SO(3) analogue). The
+ * relative rotation takes the shorter way (|phi| <= pi; at exactly pi the
+ * tie-break of rot_se3_log). s outside [0, 1] continues
  * the same screw. s = 0 gives a exactly and s = 1 gives b exactly (its
  * quaternion possibly negated to the hemisphere of the path). Note that a
  * free rigid body does NOT move like this unless its centre of mass lies
@@ -1002,7 +1034,7 @@ ROT_API rot_status rot_pose_interpolate_screw(const rot_pose *a, const rot_pose 
  *                         (natural: m_0 = (3 s_0 - m_1)/2, clamped,
  *                         periodic). (Shoemake's Bezier and squad in
  *                         Euclidean space are exactly this cubic.)
- *       SPLINE            the C2 cubic spline (de Boor 2001, eq. IV.10),
+ *       SPLINE            the C2 cubic spline (de Boor 2001, ch. IV),
  *                         natural (p'' = 0 at the ends), clamped or periodic
  *                         as the rotation's end condition;
  *       SPLINE_RECURSIVE  the natural C2 cubic spline (the translation
@@ -1070,9 +1102,13 @@ ROT_API rot_status rot_pose_curve_create(rot_curve_kind kind, const double *time
  * or non-finite key quaternion, a non-finite translation, body point or
  * clamped velocity, or PERIODIC keys whose rotations (see rot_curve) or
  * body-point positions (|p_{n-1} - p_0| > ROT_CURVE_PERIODIC_TOLERANCE *
- * max(1, max |p_k|)) do not close; and every error of rot_curve_create_ex
- * (ROT_ERANGE for SPLINE_RECURSIVE growth, ROT_ENOCONV); ROT_ENOMEM. *out
- * is written only on success. */
+ * max(1, max |p_k|)) do not close; ROT_ERANGE (both modes) for a spacing
+ * below ROT_CURVE_MIN_SPACING, or rates or translation coefficients that
+ * overflow (a large step over a tiny spacing); every other error of
+ * rot_curve_create_ex (ROT_ERANGE for SPLINE_RECURSIVE growth,
+ * ROT_ENOCONV); ROT_ENOMEM. The n check (ROT_EINVAL when the storage would
+ * overflow size_t) comes before any array is read. *out is written only on
+ * success. */
 ROT_API rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
                                             const rot_pose *keys, size_t n,
                                             const rot_pose_curve_options *opt,
@@ -1082,15 +1118,18 @@ ROT_API rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *t
  * not NULL the translation velocity dt/dt and the body angular velocity
  * omega (per time unit; see above). Does not allocate.
  * Errors: ROT_EINVAL for a NULL curve or pose; ROT_EDOM for a non-finite t
- * or, under ROT_CURVE_EXTRAPOLATE_ERROR, t outside [t_0, t_{n-1}]. Outputs
- * are written only on success. */
+ * or, under ROT_CURVE_EXTRAPOLATE_ERROR, t outside [t_0, t_{n-1}];
+ * ROT_ERANGE (both modes) under EXTEND for t more than
+ * ROT_CURVE_EXTEND_MAX end-segment lengths outside the domain (the rule of
+ * rot_curve_eval). Outputs are written only on success. */
 ROT_API rot_status rot_pose_curve_eval(const rot_pose_curve *curve, double t, rot_pose *pose,
                                        rot_vec3 *velocity, rot_vec3 *omega);
 
 /* Evaluate at n times into pose[0..n-1] (and velocity[], omega[] when not
  * NULL). Increasing runs of times walk the segments; no allocation. n = 0
  * is a no-op.
- * Errors: ROT_EINVAL for NULL curve, t or pose with n > 0; ROT_EDOM as
+ * Errors: ROT_EINVAL for NULL curve, t or pose with n > 0, or an n whose
+ * byte count (of the poses) overflows size_t; ROT_EDOM / ROT_ERANGE as
  * rot_pose_curve_eval for any t[i]: all times are checked first and
  * nothing is written on error. */
 ROT_API rot_status rot_pose_curve_eval_n(const rot_pose_curve *curve, const double *t,
@@ -1117,11 +1156,12 @@ ROT_API void rot_pose_curve_domain(const rot_pose_curve *curve, double *t0, doub
  * then out[k] = (q'_k, p'_k - R(q'_k) c). out may alias in (the whole input
  * is read before anything is written). Allocates O(n) working memory once.
  * Errors (nothing written to out in every case): ROT_EINVAL (NULL in or
- * out, n = 0, width even or 0, bad method or opt); ROT_EDOM (bad weights,
- * a zero or non-finite quaternion, a non-finite translation or body point,
- * a window whose truncated kernel has zero weight); ROT_EDEGENERATE and
- * ROT_ENOCONV from the rotation smoother (info->index names the sample, as
- * rot_smooth_ex); ROT_ENOMEM. info may be NULL. */
+ * out, n = 0, width even or 0, bad method or opt, an n or width whose byte
+ * count overflows size_t, checked before any array is read); ROT_EDOM (bad
+ * weights, a zero or non-finite quaternion, a non-finite translation or
+ * body point, a window whose truncated kernel has zero weight);
+ * ROT_EDEGENERATE and ROT_ENOCONV from the rotation smoother (info->index
+ * names the sample, as rot_smooth_ex); ROT_ENOMEM. info may be NULL. */
 ROT_API rot_status rot_pose_smooth(rot_smooth_method method, const rot_pose *in, size_t n,
                                    const double *weights, size_t width,
                                    const rot_vec3 *body_point,
@@ -1134,9 +1174,11 @@ ROT_API rot_status rot_pose_smooth(rot_smooth_method method, const rot_pose *in,
  * p' = sum w_k (t_k + R(q_k) c) / sum w_k; out = (q', p' - R(q') c). c is
  * in body coordinates (NULL = the origin). Allocates n quaternions.
  * Errors (out untouched): ROT_EINVAL (NULL poses or out, n = 0, bad method
- * or opt); ROT_EDOM (bad weights, a zero or non-finite quaternion, a
- * non-finite translation or body point); ROT_EDEGENERATE (the rotation mean
- * is not unique); ROT_ENOMEM. ROT_ENOCONV (KARCHER / MEDIAN did not
+ * or opt, an n whose byte count overflows size_t: checked before any array
+ * is read); ROT_EDOM (bad weights, a zero or non-finite quaternion, a
+ * non-finite translation or body point, or finite translations whose
+ * weighted sum overflows); ROT_EDEGENERATE (the rotation mean is not
+ * unique); ROT_ENOMEM. ROT_ENOCONV (KARCHER / MEDIAN did not
  * converge): out IS written with the last estimate, as rot_mean_ex. info
  * may be NULL (see rot_mean_ex). */
 ROT_API rot_status rot_pose_mean(rot_mean_method method, const rot_pose *poses,

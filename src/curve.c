@@ -69,6 +69,90 @@ typedef struct so3_coefs {
     double beta, gamma, dbeta, dgamma;
 } so3_coefs;
 
+/* gamma = (th - sin th)/th^3 = sum_k (-1)^k th^(2k)/(2k+3)!: the first ten
+ * terms (mpmath), used below th = 1 where the truncation error is under
+ * 1e-22 relative. */
+static const double gamma_series[10] = {
+    1.6666666666666666667e-01,  -8.3333333333333333333e-03, 1.9841269841269841270e-04,
+    -2.7557319223985890653e-06, 2.5052108385441718775e-08,  -1.6059043836821614599e-10,
+    7.6471637318198164759e-13,  -2.8114572543455207632e-15, 8.2206352466243297170e-18,
+    -1.9572941063391261231e-20,
+};
+
+/* The coefficients for curve evaluation, given beta and sinc(th) from the
+ * exponential's own sin and cos. Below th = 1 the three series (ten terms
+ * each, truncation < 1e-21 relative) run in one loop so their latencies
+ * overlap; at and above 1 the closed forms gamma = (1 - sinc th)/th^2,
+ * dbeta = (sinc th - 2 beta)/th^2, dgamma = (beta - 3 gamma)/th^2 lose at
+ * most ~12 eps to cancellation (at th = 1). */
+static so3_coefs so3_coefs_from(double th, double beta, double sinc_th, int derivs)
+{
+    so3_coefs c;
+    c.beta = beta;
+    double t2 = th * th;
+    if (th < 1.0) {
+        double sc = 0.0, sb = 0.0, sg = 0.0;
+        for (int k = 9; k >= 0; k--) {
+            sc = sc * t2 + gamma_series[k];
+            sb = sb * t2 + dbeta_series[k];
+            sg = sg * t2 + dgamma_series[k];
+        }
+        c.gamma = sc;
+        c.dbeta = derivs ? sb : 0.0;
+        c.dgamma = derivs ? sg : 0.0;
+    } else {
+        c.gamma = (1.0 - sinc_th) / t2;
+        c.dbeta = derivs ? (sinc_th - 2.0 * beta) / t2 : 0.0;
+        c.dgamma = derivs ? (beta - 3.0 * c.gamma) / t2 : 0.0;
+    }
+    return c;
+}
+
+/* beta = (1 - cos th)/th^2 = sum_k (-1)^k th^(2k)/(2k+2)! and
+ * d = (1 - (th/2) cot(th/2))/th^2 = sum_k |B_(2k+2)| th^(2k)/(2k+2)!
+ * (Bernoulli numbers; radius 2 pi), from mpmath: ten and thirteen terms,
+ * truncation below 1e-19 relative for th < 1. */
+static const double beta_series[10] = {
+    5.0000000000000000000e-01,  -4.1666666666666666667e-02, 1.3888888888888888889e-03,
+    -2.4801587301587301587e-05, 2.7557319223985890653e-07,  -2.0876756987868098979e-09,
+    1.1470745597729724714e-11,  -4.7794773323873852974e-14, 1.5619206968586226462e-16,
+    -4.1103176233121648585e-19,
+};
+static const double d_series[13] = {
+    8.3333333333333333333e-02, 1.3888888888888888889e-03, 3.3068783068783068783e-05,
+    8.2671957671957671958e-07, 2.0876756987868098979e-08, 5.2841901386874931848e-10,
+    1.3382536530684678833e-11, 3.3896802963225828668e-13, 8.5860620562778445641e-15,
+    2.1748686985580618730e-16, 5.5090028283602295152e-18, 1.3954464685812523341e-19,
+    3.5347070396294674717e-21,
+};
+
+/* All coefficients a spline segment needs (beta, gamma, dbeta, dgamma and
+ * d) in one pass: below th = 1 by the series above (interleaved, no libm
+ * call), at and above 1 by the closed forms from one sin and cos of th/2
+ * (cancellation at most ~12 eps there). */
+static so3_coefs so3_coefs_all(double th, double *d)
+{
+    if (th < 1.0) {
+        double t2 = th * th, sb = 0.0, sc = 0.0, sdb = 0.0, sdg = 0.0, sd = 0.0;
+        for (int k = 12; k >= 10; k--)
+            sd = sd * t2 + d_series[k];
+        for (int k = 9; k >= 0; k--) {
+            sb = sb * t2 + beta_series[k];
+            sc = sc * t2 + gamma_series[k];
+            sdb = sdb * t2 + dbeta_series[k];
+            sdg = sdg * t2 + dgamma_series[k];
+            sd = sd * t2 + d_series[k];
+        }
+        so3_coefs c = {sb, sc, sdb, sdg};
+        *d = sd;
+        return c;
+    }
+    double h = 0.5 * th, sh = sin(h), ch = cos(h);
+    double sinch = sh / h;
+    *d = (1.0 - h * ch / sh) / (th * th);
+    return so3_coefs_from(th, 0.5 * sinch * sinch, sinch * ch, 1);
+}
+
 static so3_coefs so3_coefs_at(double th, int derivs)
 {
     so3_coefs c;
@@ -213,14 +297,15 @@ typedef struct seg_geom {
     double h;
     so3_coefs c; /* at |phi| */
     double d;    /* rot_so3_coef_d(|phi|): J_r^-1 = I + [phi]/2 + d [phi]^2 */
-    m3 A;        /* (2/h) J_r(phi): coefficient of w_{k-1} in row k */
-    m3 Ci;       /* (2/h) J_r^-1(phi): coefficient of w_k in row k-1 */
-    m3 Ji;       /* J_r^-1(phi) */
-} seg_geom;
+} seg_geom;   /* 9 doubles: the 3x3 blocks are rebuilt when needed, which
+                  costs less than streaming them from memory for long curves */
 
 static inline rot_vec3 jri_apply(const seg_geom *g, rot_vec3 x)
 {
-    return m3_apply(&g->Ji, x);
+    rot_vec3 px = rot_i_cross(g->phi, x);
+    rot_vec3 ppx = rot_i_cross(g->phi, px);
+    return rot_i_vec3(x.x + 0.5 * px.x + g->d * ppx.x, x.y + 0.5 * px.y + g->d * ppx.y,
+                      x.z + 0.5 * px.z + g->d * ppx.z);
 }
 
 /* I + s1 [p]x + s2 [p]x^2. */
@@ -278,6 +363,9 @@ typedef struct spline_sys {
     rot_vec3 w_start, w_end;
     const seg_geom *g;     /* g[i] for segment i = 1..n-1 (g[0] unused) */
     double lambda;         /* weight of the quadratic term (homotopy), 1 at the end */
+    m3 *G;                 /* n-1 blocks G_k of the Thomas sweep (the curve's own
+                              segment storage, free until the coefficients are
+                              written) */
 } spline_sys;
 
 /* Row k's neighbours: the segment ending at knot k (lseg, 0 if none), the
@@ -309,8 +397,17 @@ static inline row_info spline_row_info(const spline_sys *s, size_t k)
 
 /* Residual F_k of row k at the rates w (and, if B is not NULL, the
  * diagonal Jacobian block B_k; the off-diagonal blocks are constant:
- * A_k = g[lseg].A, C_k = g[rseg].Ci). */
-static rot_vec3 spline_row(const spline_sys *s, size_t k, const rot_vec3 *w, m3 *B)
+ * A_k = (2/h) J_r(phi_lseg), C_k = (2/h) J_r^-1(phi_rseg)). */
+/* J_r^-1(phi_seg) w_widx from the previous row (rows are visited in
+ * order: row k's right product is row k+1's left one). */
+typedef struct row_cache {
+    size_t seg, widx;
+    rot_vec3 u;
+    int valid;
+} row_cache;
+
+static rot_vec3 spline_row(const spline_sys *s, size_t k, const rot_vec3 *w, m3 *B,
+                           row_cache *cache)
 {
     row_info r = spline_row_info(s, k);
     if (r.clamped) {
@@ -318,6 +415,7 @@ static rot_vec3 spline_row(const spline_sys *s, size_t k, const rot_vec3 *w, m3 
             memset(B, 0, sizeof *B);
             B->a[0] = B->a[4] = B->a[8] = 1.0;
         }
+        cache->valid = 0;
         return rot_i_sub(w[k], k == 0 ? s->w_start : s->w_end);
     }
     rot_vec3 f = rot_i_vec3(0.0, 0.0, 0.0);
@@ -327,14 +425,19 @@ static rot_vec3 spline_row(const spline_sys *s, size_t k, const rot_vec3 *w, m3 
     if (r.lseg) {
         const seg_geom *g = &s->g[r.lseg];
         double ih = 1.0 / g->h;
-        rot_vec3 v = rot_i_scale(jri_apply(g, w[k]), g->h);
+        rot_vec3 jw = (cache->valid && cache->seg == r.lseg && cache->widx == k)
+                          ? cache->u
+                          : jri_apply(g, w[k]);
+        rot_vec3 v = rot_i_scale(jw, g->h);
         /* (2/h) J w_{k-1} + (4/h) w_k + (lambda Q(v) - 6 phi)/h^2 */
-        f = rot_i_add(m3_apply(&g->A, w[r.kl]), rot_i_scale(w[k], 4.0 * ih));
+        f = rot_i_add(rot_i_scale(jr_apply(g->phi, &g->c, w[r.kl]), 2.0 * ih),
+                      rot_i_scale(w[k], 4.0 * ih));
         f = rot_i_add(f, rot_i_scale(rot_i_sub(rot_i_scale(jr_dir_quad(g->phi, &g->c, v), s->lambda),
                                                rot_i_scale(g->phi, 6.0)), ih * ih));
         if (B && s->lambda != 0.0) {
             m3 M = jr_dir_quad_jacobian(g, v);
-            m3 MJi = m3_mul(&M, &g->Ji);
+            m3 Ji = m3_series(g->phi, 0.5, g->d);
+            m3 MJi = m3_mul(&M, &Ji);
             *B = m3_axpy(ih * s->lambda, &MJi, B);
         }
         diag += 4.0 * ih;
@@ -344,7 +447,12 @@ static rot_vec3 spline_row(const spline_sys *s, size_t k, const rot_vec3 *w, m3 
         double ih = 1.0 / g->h;
         /* (4/h) w_k + (2/h) J^-1 w_{k+1} - 6 phi/h^2 */
         f = rot_i_add(f, rot_i_scale(w[k], 4.0 * ih));
-        f = rot_i_add(f, m3_apply(&g->Ci, w[r.kr]));
+        rot_vec3 jw = jri_apply(g, w[r.kr]);
+        cache->seg = r.rseg;
+        cache->widx = r.kr;
+        cache->u = jw;
+        cache->valid = 1;
+        f = rot_i_add(f, rot_i_scale(jw, 2.0 * ih));
         f = rot_i_sub(f, rot_i_scale(g->phi, 6.0 * ih * ih));
         diag += 4.0 * ih;
     }
@@ -356,14 +464,28 @@ static rot_vec3 spline_row(const spline_sys *s, size_t k, const rot_vec3 *w, m3 
     return f;
 }
 
-static inline const m3 *row_A(const spline_sys *s, const row_info *r)
+/* A_k = (2/h_k) J_r(phi_k) into *A; returns A, or NULL if the row has no
+ * left neighbour. */
+static inline const m3 *row_A(const spline_sys *s, const row_info *r, m3 *A)
 {
-    return (!r->clamped && r->lseg) ? &s->g[r->lseg].A : NULL;
+    if (r->clamped || !r->lseg)
+        return NULL;
+    const seg_geom *g = &s->g[r->lseg];
+    m3 J = m3_series(g->phi, -g->c.beta, g->c.gamma), z = m3_zero();
+    *A = m3_axpy(2.0 / g->h, &J, &z);
+    return A;
 }
 
-static inline const m3 *row_C(const spline_sys *s, const row_info *r)
+/* C_k = (2/h_{k+1}) J_r^-1(phi_{k+1}) into *C; returns C, or NULL if the
+ * row has no right neighbour. */
+static inline const m3 *row_C(const spline_sys *s, const row_info *r, m3 *C)
 {
-    return (!r->clamped && r->rseg) ? &s->g[r->rseg].Ci : NULL;
+    if (r->clamped || !r->rseg)
+        return NULL;
+    const seg_geom *g = &s->g[r->rseg];
+    m3 Ji = m3_series(g->phi, 0.5, g->d), z = m3_zero();
+    *C = m3_axpy(2.0 / g->h, &Ji, &z);
+    return C;
 }
 
 static inline double vec_maxabs(rot_vec3 d)
@@ -384,24 +506,31 @@ static int spline_step_chain(const spline_sys *s, rot_vec3 *w, double *work, int
                              double *step)
 {
     size_t rows = s->rows;
-    m3 *G = (m3 *)(void *)work;
-    m3 *Si = G + rows;
-    rot_vec3 *y = (rot_vec3 *)(void *)(work + 18 * rows);
+    m3 *G = s->G; /* G[k] for k < rows - 1 (the last row has no C) */
+    m3 *Si = (m3 *)(void *)work;
+    rot_vec3 *y = (rot_vec3 *)(void *)(work + 9 * rows);
+    row_cache cache = {0, 0, {0.0, 0.0, 0.0}, 0};
     for (size_t k = 0; k < rows; k++) {
         row_info ri = spline_row_info(s, k);
-        const m3 *A = k > 0 ? row_A(s, &ri) : NULL, *C = row_C(s, &ri);
+        int has_a = k > 0 && !ri.clamped && ri.lseg;
         m3 B;
-        rot_vec3 r = rot_i_scale(spline_row(s, k, w, refactor ? &B : NULL), -1.0);
-        if (A)
-            r = rot_i_sub(r, m3_apply(A, y[k - 1]));
+        rot_vec3 r = rot_i_scale(spline_row(s, k, w, refactor ? &B : NULL, &cache), -1.0);
+        if (has_a) { /* r -= A_k y_{k-1}, A_k = (2/h) J_r(phi) */
+            const seg_geom *g = &s->g[ri.lseg];
+            r = rot_i_sub(r, rot_i_scale(jr_apply(g->phi, &g->c, y[k - 1]), 2.0 / g->h));
+        }
         if (refactor) {
-            if (A) {
-                m3 AG = m3_mul(A, &G[k - 1]);
+            m3 Am, Cm;
+            const m3 *C = row_C(s, &ri, &Cm);
+            if (has_a) {
+                row_A(s, &ri, &Am);
+                m3 AG = m3_mul(&Am, &G[k - 1]);
                 B = m3_axpy(-1.0, &AG, &B);
             }
             if (!m3_inverse(&B, &Si[k]))
                 return 0;
-            G[k] = C ? m3_mul(&Si[k], C) : m3_zero();
+            if (k + 1 < rows)
+                G[k] = C ? m3_mul(&Si[k], C) : m3_zero();
         }
         y[k] = m3_apply(&Si[k], r);
     }
@@ -423,23 +552,25 @@ static int spline_step_chain(const spline_sys *s, rot_vec3 *w, double *work, int
 /* One full Newton step for the cyclic (periodic) system. Unknown 0 is the
  * border: rows 1..N-1 form a block-tridiagonal chain whose couplings to
  * w_0 (A_1 and C_{N-1}) move to the right-hand side, so the chain gives
- * dw_k = y_k + Z_k dw_0; row 0 then is a 3x3 system for dw_0. work: 21
+ * dw_k = y_k + Z_k dw_0; row 0 then is a 3x3 system for dw_0. work: 12
  * doubles per row. */
 static int spline_step_cyclic(const spline_sys *s, rot_vec3 *w, double *work, double *step)
 {
     size_t N = s->rows;
-    m3 *G = (m3 *)(void *)work;
-    m3 *Z = G + N;
-    rot_vec3 *y = (rot_vec3 *)(void *)(work + 18 * N);
-    m3 B0;
-    rot_vec3 F0 = spline_row(s, 0, w, &B0);
+    m3 *G = s->G; /* G[k], 1 <= k < N */
+    m3 *Z = (m3 *)(void *)work;
+    rot_vec3 *y = (rot_vec3 *)(void *)(work + 9 * N);
+    m3 B0, A0m, C0m;
+    row_cache cache = {0, 0, {0.0, 0.0, 0.0}, 0};
+    rot_vec3 F0 = spline_row(s, 0, w, &B0, &cache);
     row_info r0 = spline_row_info(s, 0);
-    const m3 *A0 = row_A(s, &r0), *C0 = row_C(s, &r0);
+    const m3 *A0 = row_A(s, &r0, &A0m), *C0 = row_C(s, &r0, &C0m);
     for (size_t k = 1; k < N; k++) {
         row_info ri = spline_row_info(s, k);
-        const m3 *A = row_A(s, &ri), *C = row_C(s, &ri);
+        m3 Am, Cm;
+        const m3 *A = row_A(s, &ri, &Am), *C = row_C(s, &ri, &Cm);
         m3 B, Si;
-        rot_vec3 r = rot_i_scale(spline_row(s, k, w, &B), -1.0);
+        rot_vec3 r = rot_i_scale(spline_row(s, k, w, &B, &cache), -1.0);
         m3 E = m3_zero(); /* coefficient of dw_0 on the right-hand side */
         if (k == 1)
             E = m3_axpy(-1.0, A, &E);
@@ -454,7 +585,8 @@ static int spline_step_cyclic(const spline_sys *s, rot_vec3 *w, double *work, do
         }
         if (!m3_inverse(&B, &Si))
             return 0;
-        G[k] = (k + 1 < N) ? m3_mul(&Si, C) : m3_zero();
+        if (k + 1 < N)
+            G[k] = m3_mul(&Si, C);
         y[k] = m3_apply(&Si, r);
         Z[k] = m3_mul(&Si, &E);
     }
@@ -521,8 +653,8 @@ static int spline_newton(const spline_sys *s, rot_vec3 *w, double *work, double 
         /* Converging by a factor rho = step/prev < 0.01 per step: the error
          * left is about rho * step; below a quarter of the tolerance the next
          * step would only confirm it. */
-        double rho = step / prev;
-        if (rho < 0.01 && rho * step <= 0.25 * tol * scale)
+        double rho = step / prev; /* 0 on the first step: prev = inf */
+        if (it > 0 && rho < 0.01 && rho * step <= 0.25 * tol * scale)
             return 1;
         /* keep the factors after two full steps while they work */
         refactor = full < 2 || step > 0.25 * prev;
@@ -537,8 +669,8 @@ static int spline_newton(const spline_sys *s, rot_vec3 *w, double *work, double 
  * radians and the quadratic term dominates) plain Newton can wander; then
  * the quadratic term is switched on gradually (homotopy lambda: 0 -> 1,
  * step halved on failure), each stage solved by Newton from the previous
- * one. save: 3 n doubles. */
-static rot_status spline_solve(spline_sys *s, rot_vec3 *w, double *work, rot_vec3 *save)
+ * one. The copy of the rates this needs is allocated only then. */
+static rot_status spline_solve(spline_sys *s, rot_vec3 *w, double *work)
 {
     size_t n = s->n;
     for (size_t k = 0; k < n; k++)
@@ -551,6 +683,9 @@ static rot_status spline_solve(spline_sys *s, rot_vec3 *w, double *work, rot_vec
         s->lambda = 0.0;
         if (!spline_newton(s, w, work, 1e-12))
             return ROT_ENOCONV;
+        rot_vec3 *save = malloc(n * sizeof *save);
+        if (!save)
+            return ROT_ENOMEM;
         double lam = 0.0, dl = 0.125;
         while (lam < 1.0) {
             double next = fmin(1.0, lam + dl);
@@ -562,10 +697,13 @@ static rot_status spline_solve(spline_sys *s, rot_vec3 *w, double *work, rot_vec
             } else {
                 memcpy(w, save, s->rows * sizeof *w);
                 dl *= 0.25;
-                if (dl < 1e-6)
+                if (dl < 1e-6) {
+                    free(save);
                     return ROT_ENOCONV;
+                }
             }
         }
+        free(save);
         s->lambda = 1.0;
         ok = spline_newton(s, w, work, 4.0 * DBL_EPSILON);
     }
@@ -858,13 +996,19 @@ static void eval_segment(const rot_curve *c, size_t i, double t, rot_quat *q, ro
         double t2 = tau * tau, t3 = t2 * tau;
         rot_vec3 r = rot_i_add(rot_i_add(rot_i_scale(phi, t3), rot_i_scale(b, t2 - t3)),
                                rot_i_scale(cc, tau - t3));
-        *q = rot_i_qmul(q0, rot_i_quat_exp(r));
-        if (!omega && !alpha)
+        if (!omega && !alpha) {
+            *q = rot_i_qmul(q0, rot_i_quat_exp(r));
             return;
+        }
+        /* Exp and the Jacobian coefficients from one sin and one cos of
+         * theta/2: with s = sinc(theta/2), c = cos(theta/2),
+         * exp(r) = (s r / 2, c), beta = s^2 / 2, sinc(theta) = s c. */
+        double th = rot_i_norm3(r), sh = rot_i_sinc(0.5 * th), ch = cos(0.5 * th);
+        *q = rot_i_qmul(q0, rot_i_quat(0.5 * sh * r.x, 0.5 * sh * r.y, 0.5 * sh * r.z, ch));
         rot_vec3 rp = rot_i_add(rot_i_add(rot_i_scale(phi, 3.0 * t2),
                                           rot_i_scale(b, 2.0 * tau - 3.0 * t2)),
                                 rot_i_scale(cc, 1.0 - 3.0 * t2));
-        so3_coefs k = so3_coefs_at(rot_i_norm3(r), alpha != NULL);
+        so3_coefs k = so3_coefs_from(th, 0.5 * sh * sh, sh * ch, alpha != NULL);
         /* Park-Ravani: omega = J_r(r) r' / h; alpha = (J_r(r) r'' +
          * dJ_r[r'] r') / h^2. */
         if (omega)
@@ -881,18 +1025,22 @@ static void eval_segment(const rot_curve *c, size_t i, double t, rot_quat *q, ro
     }
 }
 
-/* Segment holding t (1 <= i <= n-1), t_{i-1} <= t < t_i, the last segment
- * also holding t >= t_{n-1}; t < t_0 gives 1. */
+/* Segment holding t among segments lo..hi (1 <= lo <= hi <= n-1): the
+ * smallest i in [lo, hi] with t < t_i, or hi if there is none (so
+ * t_{i-1} <= t < t_i, the last segment also holding t >= t_{n-1}, and
+ * t < t_0 giving the first). Branch-free halving (the comparison becomes a
+ * conditional move): random times cost no branch mispredictions. */
 static size_t find_segment(const double *tk, size_t lo, size_t hi, double t)
 {
-    while (lo < hi) {
-        size_t mid = lo + (hi - lo) / 2;
-        if (t < tk[mid])
-            hi = mid;
-        else
-            lo = mid + 1;
+    const double *base = tk + lo;
+    size_t len = hi - lo + 1;
+    while (len > 1) {
+        size_t half = len / 2;
+        base = (base[half - 1] <= t) ? base + half : base;
+        len -= half;
     }
-    return lo;
+    size_t i = (size_t)(base - tk) + (*base <= t);
+    return i > hi ? hi : i;
 }
 
 static void eval_at(const rot_curve *c, double t, size_t i, rot_quat *q, rot_vec3 *omega,
@@ -1081,21 +1229,14 @@ static rot_status build_bezier_squad(rot_curve *c, const rot_curve_options *o, r
 }
 
 static rot_status build_spline(rot_curve *c, const rot_curve_options *o, const rot_vec3 *phi,
-                               seg_geom *g, rot_vec3 *w, double *work, rot_vec3 *save)
+                               seg_geom *g, rot_vec3 *w, double *work)
 {
     size_t n = c->n;
     for (size_t i = 1; i < n; i++) {
         g[i].phi = phi[i];
         g[i].h = c->t[i] - c->t[i - 1];
         double th = rot_i_norm3(phi[i]);
-        g[i].c = so3_coefs_at(th, 1);
-        g[i].d = rot_so3_coef_d(th);
-        double ih2 = 2.0 / g[i].h;
-        g[i].Ji = m3_series(phi[i], 0.5, g[i].d);
-        m3 J = m3_series(phi[i], -g[i].c.beta, g[i].c.gamma);
-        m3 z = m3_zero();
-        g[i].A = m3_axpy(ih2, &J, &z);
-        g[i].Ci = m3_axpy(ih2, &g[i].Ji, &z);
+        g[i].c = so3_coefs_all(th, &g[i].d);
     }
     spline_sys s;
     s.n = n;
@@ -1104,7 +1245,8 @@ static rot_status build_spline(rot_curve *c, const rot_curve_options *o, const r
     s.w_start = o->omega_start;
     s.w_end = o->omega_end;
     s.g = g;
-    rot_status st = spline_solve(&s, w, work, save);
+    s.G = (m3 *)(void *)c->seg;
+    rot_status st = spline_solve(&s, w, work);
     if (st != ROT_OK)
         return st;
     for (size_t i = 1; i < n; i++) {
@@ -1219,7 +1361,9 @@ rot_status rot_curve_create_ex(rot_curve_kind kind, const double *times, const r
     /* Work space of the construction (freed before returning): phi, the
      * tangents or knot rates, and for the spline the segment geometry and
      * the block solver's 21 doubles per row, a copy of the rates. */
-    size_t work_doubles = 9 + 21 + sizeof(seg_geom) / sizeof(double);
+    size_t work_doubles = kind == ROT_CURVE_SPLINE ? 6 + 12 + sizeof(seg_geom) / sizeof(double)
+                        : kind == ROT_CURVE_BEZIER || kind == ROT_CURVE_SQUAD ? 7
+                                                                              : 3;
     if (!rot_i_size_ok(n, work_doubles * sizeof(double)))
         return ROT_EINVAL;
     int range = 0;
@@ -1252,10 +1396,10 @@ rot_status rot_curve_create_ex(rot_curve_kind kind, const double *times, const r
     c->t = (double *)(void *)(mem + head);
     c->q = (rot_quat *)(void *)(c->t + n);
     c->seg = (double *)(void *)(c->q + n);
+    /* work: phi (3n doubles); then for BEZIER/SQUAD the tangents (3n) and
+     * spacings (n), for SPLINE the knot rates (3n), the solver's 12n and the
+     * segment geometry (9n). */
     rot_vec3 *phi = (rot_vec3 *)(void *)work;
-    rot_vec3 *w = phi + n;
-    rot_vec3 *save = w + n;
-    double *rest = work + 9 * n;
     for (size_t i = 0; i < n; i++) {
         c->t[i] = times[i];
         rot_quat u = keys[i];
@@ -1282,10 +1426,11 @@ rot_status rot_curve_create_ex(rot_curve_kind kind, const double *times, const r
             break;
         case ROT_CURVE_BEZIER:
         case ROT_CURVE_SQUAD:
-            st = build_bezier_squad(c, &o, phi, rest, w);
+            st = build_bezier_squad(c, &o, phi, work + 6 * n, phi + n);
             break;
         case ROT_CURVE_SPLINE:
-            st = build_spline(c, &o, phi, (seg_geom *)(void *)(rest + 21 * n), w, rest, save);
+            st = build_spline(c, &o, phi, (seg_geom *)(void *)(work + 18 * n), phi + n,
+                              work + 6 * n);
             break;
         case ROT_CURVE_SPLINE_RECURSIVE:
         default:

@@ -322,6 +322,26 @@ static inline int rot_i_quat_normalize_near_unit(rot_quat q, rot_quat *out)
     return rot_i_quat_normalize(q, out);
 }
 
+/* Weights of means and kernels: only their ratios matter. When the largest
+ * one is outside [2^-500, 2^500] (products w q could underflow, sums or
+ * w / t overflow) they are used as a copy scaled by the power of two that
+ * brings the largest into [0.5, 1): exact, except that weights below
+ * 2^-1074 of the largest become 0 (they could not move a double anyway).
+ * Inside the range they are used as given, and scaling them would not
+ * change a bit of any result. */
+static inline int rot_i_weights_need_scaling(double wmax)
+{
+    return wmax < 0x1p-500 || wmax > 0x1p500;
+}
+
+static inline void rot_i_weights_scale(const double *w, size_t n, double wmax, double *out)
+{
+    int e;
+    (void)frexp(wmax, &e);
+    for (size_t k = 0; k < n; k++)
+        out[k] = ldexp(w[k], -e);
+}
+
 /* ---- Averaging cores (src/mean.c), shared with src/smooth.c ------------
  * No argument checks: samples finite and non-zero, weights (NULL = all 1)
  * finite, >= 0, with sum W > 0. Same rules and statuses as rot_mean_ex. */

@@ -370,11 +370,12 @@ rot_status rot_i_mean_quat(const rot_quat *q, const double *w, size_t n, rot_qua
     if (r0 == n || !rot_i_quat_normalize(q[r0], &r))
         return ROT_EDOM;
 
-    /* One pass: align each sample to r, sum w q / |q|, and record the
-     * smallest |cos| of the half angle to r over the samples that count and
-     * whether every squared norm was in the safe range. Two interleaved
-     * sets of accumulators (even and odd k) keep the additions from forming
-     * one long dependency chain. */
+    /* One pass, block by block: align each sample to r, sum w q / |q|, and
+     * check that every sample that counts is within pi/2 of r
+     * (|q^ . r| > COS_FAST). Blocks of nearly unit samples take the
+     * branch-free quat_block_unit; any other block is summed again with
+     * the exact quat_acc_add, which also notes squared norms outside the
+     * safe range (those go to the careful path). */
     rot_quat s = {0, 0, 0, 0};
     int fast_ok = 1, scale_ok = 1;
     for (size_t b = 0; b < n; b += MEAN_BLOCK) {
@@ -583,23 +584,38 @@ rot_status rot_i_mean_karcher(const rot_quat *q, const double *w, size_t n, doub
 /* ---- MEDIAN -------------------------------------------------------------- */
 
 typedef struct median_pass {
-    rot_vec3 num;    /* sum over samples away from m of (w/t) v */
+    rot_vec3 num;    /* sum over samples away from m of (w/t) v: the
+                        negative gradient of the cost */
     double den;      /* sum of w/t */
+    double cost;     /* sum w t */
     double w_at;     /* weight of the samples at m (t <= MEDIAN_AT_SAMPLE) */
     double w_in;     /* weight within pi/2 - tol of m */
     size_t nearest;  /* index of the nearest sample of non-zero weight */
     double t_near;
 } median_pass;
 
-/* One pass of the Weiszfeld iteration at m. With hess != NULL, also the
- * Hessian of the cost at m restricted to the samples away from m,
+/* (t/2) cot(t/2): its series 1 - t^2/12 - t^4/720 - t^6/30240 - t^8/1209600
+ * below t = 0.5 (omitted terms < 3e-11: it only shapes the Newton steps,
+ * not the fixed point), the closed form above. */
+static double half_cot_factor(double t)
+{
+    if (t < 0.5) {
+        double t2 = t * t;
+        return 1.0 - t2 * (1.0 / 12.0 + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 / 1209600.0)));
+    }
+    return 0.5 * t / tan(0.5 * t);
+}
+
+/* One pass of the Weiszfeld iteration at m, with the Hessian of the cost at
+ * m restricted to the samples away from m,
  * H = sum w_k (1/2) cot(t_k/2) (I - u_k u_k^T), u_k = v_k/t_k (the Hessian of
- * the distance on SO(3), of sectional curvature 1/4 in the angle metric). */
+ * the distance on SO(3), of sectional curvature 1/4 in the angle metric),
+ * in hess[0..2][0..2]. */
 static void median_eval(const rot_quat *q, const double *w, size_t n, rot_quat m,
                         median_pass *mp, double hess[4][4])
 {
     rot_quat mc = rot_i_qconj(m);
-    median_pass r = {{0, 0, 0}, 0.0, 0.0, 0.0, 0, (double)INFINITY};
+    median_pass r = {{0, 0, 0}, 0.0, 0.0, 0.0, 0.0, 0, (double)INFINITY};
     double h6[6] = {0};
     for (size_t k = 0; k < n; k++) {
         double wk = weight_at(w, k);
@@ -612,6 +628,7 @@ static void median_eval(const rot_quat *q, const double *w, size_t n, rot_quat m
             r.t_near = t;
             r.nearest = k;
         }
+        r.cost += wk * t;
         if (t < 0.5 * ROT_PI - ROT_MEAN_DEGENERATE_TOL)
             r.w_in += wk;
         if (t <= MEDIAN_AT_SAMPLE) {
@@ -621,43 +638,89 @@ static void median_eval(const rot_quat *q, const double *w, size_t n, rot_quat m
         double f = wk / t;
         r.num = rot_i_add(r.num, rot_i_scale(v, f));
         r.den += f;
-        if (hess) {
-            double g = wk * 0.5 / tan(0.5 * t);
-            rot_vec3 u = rot_i_scale(v, 1.0 / t);
-            h6[0] += g * (1.0 - u.x * u.x);
-            h6[1] -= g * u.x * u.y;
-            h6[2] -= g * u.x * u.z;
-            h6[3] += g * (1.0 - u.y * u.y);
-            h6[4] -= g * u.y * u.z;
-            h6[5] += g * (1.0 - u.z * u.z);
-        }
+        double g = f * half_cot_factor(t);
+        rot_vec3 u = rot_i_scale(v, 1.0 / t);
+        h6[0] += g * (1.0 - u.x * u.x);
+        h6[1] -= g * u.x * u.y;
+        h6[2] -= g * u.x * u.z;
+        h6[3] += g * (1.0 - u.y * u.y);
+        h6[4] -= g * u.y * u.z;
+        h6[5] += g * (1.0 - u.z * u.z);
     }
-    if (hess) {
-        for (int i = 0; i < 4; i++)
-            for (int j = 0; j < 4; j++)
-                hess[i][j] = 0.0;
-        hess[0][0] = h6[0];
-        hess[0][1] = hess[1][0] = h6[1];
-        hess[0][2] = hess[2][0] = h6[2];
-        hess[1][1] = h6[3];
-        hess[1][2] = hess[2][1] = h6[4];
-        hess[2][2] = h6[5];
-    }
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+            hess[i][j] = 0.0;
+    hess[0][0] = h6[0];
+    hess[0][1] = hess[1][0] = h6[1];
+    hess[0][2] = hess[2][0] = h6[2];
+    hess[1][1] = h6[3];
+    hess[1][2] = hess[2][1] = h6[4];
+    hess[2][2] = h6[5];
     *mp = r;
 }
 
+/* Solve H x = b for the symmetric 3x3 H by Cramer's rule; 0 if H is not
+ * safely positive definite (det <= 1e-12 (trace/3)^3). */
+static int solve_sym3(double h[4][4], rot_vec3 b, rot_vec3 *x)
+{
+    double c00 = h[1][1] * h[2][2] - h[1][2] * h[2][1];
+    double c01 = h[1][2] * h[2][0] - h[1][0] * h[2][2];
+    double c02 = h[1][0] * h[2][1] - h[1][1] * h[2][0];
+    double det = h[0][0] * c00 + h[0][1] * c01 + h[0][2] * c02;
+    double tr = (h[0][0] + h[1][1] + h[2][2]) / 3.0;
+    if (!(tr > 0.0) || !(det > 1e-12 * tr * tr * tr) || !isfinite(det))
+        return 0;
+    double c11 = h[0][0] * h[2][2] - h[0][2] * h[2][0];
+    double c12 = h[0][1] * h[2][0] - h[0][0] * h[2][1];
+    double c22 = h[0][0] * h[1][1] - h[0][1] * h[1][0];
+    double id = 1.0 / det;
+    *x = rot_i_vec3((c00 * b.x + c01 * b.y + c02 * b.z) * id,
+                    (c01 * b.x + c11 * b.y + c12 * b.z) * id,
+                    (c02 * b.x + c12 * b.y + c22 * b.z) * id);
+    return 1;
+}
+
+/* MEDIAN: Weiszfeld steps (Hartley, Aftab, Trumpf 2011) with the Vardi-Zhang
+ * step at a sample, accelerated three ways, none of which changes the fixed
+ * point: (1) a safeguarded Newton step delta = H^-1 num, kept only if the
+ * cost went down (else back to the Weiszfeld step from the same point);
+ * (2) where Newton is not available (H singular), Aitken's extrapolation of
+ * steady linear steps; (3) moving onto a sample the iteration approaches,
+ * so that the exact Vardi-Zhang test decides whether it is the median. */
 static rot_status mean_median(const rot_quat *q, const double *w, size_t n, double wsum,
                               rot_quat start, double tol, int max_iter, rot_quat *out,
                               rot_mean_info *info)
 {
-    rot_quat m = start;
-    double step = 0.0, prev = (double)INFINITY;
-    int it = 0, converged = 0, on_sample = 0;
-    size_t snapped = (size_t)-1, at = 0;
-    int snaps = 0;
+    rot_quat m = start, m_prev = start;
+    double step = 0.0, prev = (double)INFINITY, prev_rho = 0.0, cost_prev = 0.0;
+    rot_vec3 prev_delta = {0, 0, 0}, weisz_prev = {0, 0, 0};
+    int it = 0, converged = 0, on_sample = 0, tried_newton = 0, newton_off = 0;
+    size_t snapped = (size_t)-1, at = 0, near_prev = 0;
+    int snaps = 0, slow = 0;
     median_pass mp;
+    double h[4][4];
     while (it < max_iter) {
-        median_eval(q, w, n, m, &mp, NULL);
+        median_eval(q, w, n, m, &mp, h);
+        if (tried_newton && !(mp.cost <= cost_prev)) {
+            /* The Newton step went uphill (a kink of the cost: the median
+             * may be a sample). Test the nearest sample if not done yet,
+             * else take the Weiszfeld step from the previous point. */
+            tried_newton = 0;
+            newton_off = 4;
+            prev = (double)INFINITY;
+            it++;
+            rot_quat u;
+            if (near_prev != snapped && snaps < MEDIAN_MAX_SNAPS &&
+                rot_i_quat_normalize(q[near_prev], &u)) {
+                snapped = near_prev;
+                snaps++;
+                m = u;
+                continue;
+            }
+            m = quat_step(m_prev, weisz_prev);
+            continue;
+        }
+        tried_newton = 0;
         rot_vec3 delta = {0, 0, 0};
         if (mp.w_at > 0.0) {
             /* At a sample: Vardi and Zhang (2000). The others pull with the
@@ -682,20 +745,55 @@ static rot_status mean_median(const rot_quat *q, const double *w, size_t n, doub
             converged = 1;
             break;
         }
+        /* Aitken: when the last steps point the same way and shrink by a
+         * steady ratio rho, the rest of the geometric series is about
+         * step rho / (1 - rho). */
+        double rho = step / prev;
+        double reach = step;
+        int steady = it >= 3 && rho > 0.3 && rho < 0.999 && fabs(rho - prev_rho) < 0.1 &&
+                     rot_i_dot3(delta, prev_delta) > 0.99 * step * prev;
+        if (steady)
+            reach = step / (1.0 - rho);
+        prev_rho = rho;
+        prev_delta = delta;
         prev = step;
-        if (mp.t_near <= fmax(MEDIAN_SNAP, 2.0 * step) && mp.t_near > MEDIAN_AT_SAMPLE &&
-            mp.nearest != snapped && snaps < MEDIAN_MAX_SNAPS) {
-            /* Near a sample, or heading for it: move onto it and let the
-             * next pass test it exactly (Weiszfeld approaches a median at a
-             * data point only sublinearly). */
+        slow = rho > 0.9 ? slow + 1 : (rho > 0.0 ? 0 : slow);
+        if ((mp.t_near <= fmax(MEDIAN_SNAP, 2.0 * reach) || slow >= 8) &&
+            mp.t_near > MEDIAN_AT_SAMPLE && mp.nearest != snapped && snaps < MEDIAN_MAX_SNAPS) {
+            /* Near a sample, heading for it, or crawling (8 steps each
+             * above 0.9 of the last: typical of a median at a data point
+             * whose pull nearly balances, which Weiszfeld approaches only
+             * sublinearly): move onto the nearest sample and let the next
+             * pass test it exactly. */
             snapped = mp.nearest;
             snaps++;
+            slow = 0;
             prev = (double)INFINITY;
             rot_quat u;
             if (rot_i_quat_normalize(q[snapped], &u)) {
                 m = u;
                 continue;
             }
+        }
+        rot_vec3 dn;
+        if (mp.w_at == 0.0 && newton_off == 0 && solve_sym3(h, mp.num, &dn)) {
+            double nn = rot_i_norm3(dn);
+            if (nn > 0.25)
+                dn = rot_i_scale(dn, 0.25 / nn); /* trust region */
+            m_prev = m;
+            cost_prev = mp.cost;
+            weisz_prev = delta;
+            near_prev = mp.nearest;
+            tried_newton = 1;
+            m = quat_step(m, dn);
+            continue;
+        }
+        if (newton_off > 0)
+            newton_off--;
+        if (steady) {
+            delta = rot_i_scale(delta, reach / step);
+            prev = (double)INFINITY; /* the next ratio starts afresh */
+            prev_rho = 0.0;
         }
         m = quat_step(m, delta);
     }
@@ -714,7 +812,7 @@ static rot_status mean_median(const rot_quat *q, const double *w, size_t n, doub
         return ROT_OK;
     }
     /* Degeneracy rules at the final estimate. */
-    double h[4][4], v[4][4];
+    double v[4][4];
     median_eval(q, w, n, m, &mp, h);
     if (!(mp.w_in > 0.5 * wsum))
         return ROT_EDEGENERATE;
@@ -751,7 +849,7 @@ rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q, const double *
                        size_t n, const rot_mean_options *opt, rot_quat *out,
                        rot_mean_info *info)
 {
-    if (!q || !out || n == 0)
+    if (!q || !out || n == 0 || !rot_i_size_ok(n, sizeof(rot_quat)))
         return ROT_EINVAL;
     int mi = (int)method;
     if (mi < 0 || mi > 3)
@@ -768,9 +866,9 @@ rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q, const double *
         initial = opt->initial;
     }
 
-    /* Weights: finite, >= 0, not all zero, finite sum. Count the samples
-     * that take part. */
-    double wsum = 0.0;
+    /* Weights: finite, >= 0, not all zero. Count the samples that take
+     * part. */
+    double wsum = 0.0, wmax = 0.0;
     size_t active = 0, last = 0;
     if (weights) {
         for (size_t k = 0; k < n; k++) {
@@ -781,9 +879,10 @@ rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q, const double *
                 active++;
                 last = k;
             }
+            wmax = wk > wmax ? wk : wmax;
             wsum += wk;
         }
-        if (!(wsum > 0.0) || !isfinite(wsum))
+        if (!(wmax > 0.0))
             return ROT_EDOM;
     } else {
         wsum = (double)n;
@@ -818,6 +917,19 @@ rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q, const double *
         return ROT_OK;
     }
 
+    /* Weights far from 1: a scaled copy (see rot_i_weights_scale). */
+    double *scaled = NULL;
+    if (weights && rot_i_weights_need_scaling(wmax)) {
+        scaled = malloc(n * sizeof *scaled);
+        if (!scaled)
+            return ROT_ENOMEM;
+        rot_i_weights_scale(weights, n, wmax, scaled);
+        weights = scaled;
+        wsum = 0.0;
+        for (size_t k = 0; k < n; k++)
+            wsum += scaled[k];
+    }
+
     rot_quat r;
     rot_status st;
     switch (mi) {
@@ -836,32 +948,25 @@ rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q, const double *
         }
         break;
     case ROT_MEAN_KARCHER:
-        if (!initial) {
-            st = rot_i_mean_quat(q, weights, n, &start);
-            if (st != ROT_OK) {
-                if (info) {
-                    info->iterations = 0;
-                    info->final_step = 0.0;
-                }
-                return st;
-            }
+        st = initial ? ROT_OK : rot_i_mean_quat(q, weights, n, &start);
+        if (st == ROT_OK) {
+            st = rot_i_mean_karcher(q, weights, n, wsum, start, tol, max_iter, &r, info);
+        } else if (info) {
+            info->iterations = 0;
+            info->final_step = 0.0;
         }
-        st = rot_i_mean_karcher(q, weights, n, wsum, start, tol, max_iter, &r, info);
         break;
     default: /* ROT_MEAN_MEDIAN */
-        if (!initial) {
-            st = markley_eigenvector(q, weights, n, &start);
-            if (st != ROT_OK) {
-                if (info) {
-                    info->iterations = 0;
-                    info->final_step = 0.0;
-                }
-                return st;
-            }
+        st = initial ? ROT_OK : markley_eigenvector(q, weights, n, &start);
+        if (st == ROT_OK) {
+            st = mean_median(q, weights, n, wsum, start, tol, max_iter, &r, info);
+        } else if (info) {
+            info->iterations = 0;
+            info->final_step = 0.0;
         }
-        st = mean_median(q, weights, n, wsum, start, tol, max_iter, &r, info);
         break;
     }
+    free(scaled);
     if (st == ROT_OK || st == ROT_ENOCONV)
         *out = r;
     return st;

@@ -16,8 +16,8 @@
  * stored in power form per segment for evaluation.
  *
  * References: de Boor, "A Practical Guide to Splines" (1978/2001), ch. IV
- * (cubic spline interpolation through knot slopes, eq. (IV.10)); Park and
- * Ravani (1997) for the SE(3) geodesic; Barfoot (2017) sec. 7.1 for exp/log.
+ * (cubic spline interpolation through the knot slopes); Park and
+ * Ravani (1997) for the rotation curves; Barfoot (2017) ch. 7 for exp/log.
  */
 #include "internal.h"
 
@@ -51,6 +51,23 @@ static inline rot_vec3 pc_rotate(rot_quat u, rot_vec3 v)
     rot_vec3 uv = rot_i_qvec(u);
     rot_vec3 c = rot_i_scale(rot_i_cross(uv, v), 2.0);
     return rot_i_add(rot_i_add(v, rot_i_scale(c, u.w)), rot_i_cross(uv, c));
+}
+
+/* R(q) v for any finite non-zero q without normalising it first:
+ * v + (2/|q|^2) (w (u x v) + u x (u x v)), u = vec q, exact at every scale
+ * where |q|^2 neither overflows nor underflows (else normalised first). */
+static inline rot_vec3 pc_rotate_any(rot_quat q, rot_vec3 v)
+{
+    double n2 = rot_i_qdot(q, q);
+    if (!(n2 > 1e-290 && n2 < 1e290)) {
+        rot_quat u = q;
+        (void)rot_i_quat_normalize(q, &u);
+        return pc_rotate(u, v);
+    }
+    rot_vec3 uv = rot_i_qvec(q);
+    rot_vec3 c = rot_i_cross(uv, v);
+    rot_vec3 d = rot_i_add(rot_i_scale(c, q.w), rot_i_cross(uv, c));
+    return rot_i_add(v, rot_i_scale(d, 2.0 / n2));
 }
 
 void rot_pose_curve_options_init(rot_pose_curve_options *opt)
@@ -111,7 +128,7 @@ static void pc_thomas_scalar(const double *a, const double *b, double *c, double
 /* Knot slopes m_k (dp/dt) of the C2 cubic spline through (t_k, p_k):
  * h_k m_{k-1} + 2 (h_{k-1} + h_k) m_k + h_{k-1} m_{k+1}
  *     = 3 (h_k s_{k-1} + h_{k-1} s_k),
- * h_k = t_{k+1} - t_k, s_k = (p_{k+1} - p_k)/h_k (de Boor, eq. IV.10), with
+ * h_k = t_{k+1} - t_k, s_k = (p_{k+1} - p_k)/h_k (de Boor 2001, ch. IV), with
  * natural ends (2 m_0 + m_1 = 3 s_0: p'' = 0), clamped ends (m_0, m_{n-1}
  * given) or periodic (m_0 = m_{n-1}, the equations wrap around; cyclic
  * system solved by Sherman-Morrison). h[k], s[k] for k < n - 1 given.
@@ -330,10 +347,11 @@ static rot_pose_curve *pc_alloc(rot_pose_mode mode, size_t n)
         bytes += n * sizeof(rot_pose) + segs * (sizeof(rot_twist) + sizeof(double));
     else
         bytes += n * sizeof(rot_vec3) + 3 * segs * sizeof(rot_vec3);
-    unsigned char *m = calloc(1, bytes);
+    unsigned char *m = malloc(bytes);
     if (!m)
         return NULL;
     rot_pose_curve *c = (rot_pose_curve *)(void *)m;
+    memset(c, 0, sizeof *c); /* the arrays are all written by create */
     unsigned char *q = m + sizeof(rot_pose_curve);
     c->times = (double *)(void *)q;
     q += n * sizeof(double);
@@ -380,8 +398,10 @@ rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
     for (size_t k = 0; k < n; k++) {
         if (!isfinite(times[k]) || (k > 0 && !(times[k] > times[k - 1])))
             return ROT_EDOM;
-        rot_quat u;
-        if (!rot_i_isfinite_vec3(&keys[k].t) || !rot_i_quat_normalize(keys[k].q, &u))
+        /* rot_i_quat_normalize succeeds exactly for finite non-zero q */
+        const rot_quat *q = &keys[k].q;
+        if (!rot_i_isfinite_vec3(&keys[k].t) || !rot_i_isfinite_quat(q) ||
+            (q->x == 0.0 && q->y == 0.0 && q->z == 0.0 && q->w == 0.0))
             return ROT_EDOM;
     }
     /* differences of times must be finite (e.g. -1e308 .. 1e308) */
@@ -391,6 +411,12 @@ rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
         (clamped && (!rot_i_isfinite_vec3(&opt->velocity_start) ||
                      !rot_i_isfinite_vec3(&opt->velocity_end))))
         return ROT_EDOM;
+    /* as rot_curve: spacings below ROT_CURVE_MIN_SPACING are refused (the
+     * rates 1/h and coefficients 1/h^2 would approach overflow), after the
+     * ROT_EDOM checks */
+    for (size_t k = 1; k < n; k++)
+        if (times[k] - times[k - 1] < ROT_CURVE_MIN_SPACING)
+            return ROT_ERANGE;
 
     rot_pose_curve *c = pc_alloc(opt->mode, n);
     if (!c)
@@ -426,6 +452,13 @@ rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
                 return st != ROT_OK ? st : ROT_EDOM;
             }
             c->angle[k] = rot_i_norm3(c->twist[k].phi);
+            /* the rates phi/h and rho/h must be finite */
+            double ih = 1.0 / (times[k + 1] - times[k]);
+            rot_vec3 w = rot_i_scale(c->twist[k].phi, ih), v = rot_i_scale(c->twist[k].rho, ih);
+            if (!rot_i_isfinite_vec3(&w) || !rot_i_isfinite_vec3(&v)) {
+                rot_pose_curve_free(c);
+                return ROT_ERANGE;
+            }
         }
         *out = c;
         return ROT_OK;
@@ -433,9 +466,7 @@ rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
 
     /* DECOUPLED. Scratch: the key rotations for rot_curve, then the
      * translation solve. */
-    size_t nscratch = pc_scratch_doubles(n);
-    if (nscratch < 4 * n)
-        nscratch = 4 * n;
+    size_t nscratch = kind == ROT_CURVE_SLERP ? 4 * n : pc_scratch_doubles(n);
     double *scratch = malloc(nscratch * sizeof(double));
     if (!scratch) {
         rot_pose_curve_free(c);
@@ -455,9 +486,7 @@ rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
     double pmax = 0.0;
     for (size_t k = 0; k < n; k++) {
         if (c->has_body_point) {
-            rot_quat u = keys[k].q;
-            (void)rot_i_quat_normalize(keys[k].q, &u); /* checked above */
-            c->p[k] = rot_i_add(keys[k].t, pc_rotate(u, c->body_point));
+            c->p[k] = rot_i_add(keys[k].t, pc_rotate_any(keys[k].q, c->body_point));
             if (!rot_i_isfinite_vec3(&c->p[k])) {
                 free(scratch);
                 rot_pose_curve_free(c);
@@ -480,15 +509,20 @@ rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
          * body point moves at v + R(q) (omega x c) (omega in the body). */
         rot_vec3 ms = opt->velocity_start, me = opt->velocity_end;
         if (clamped && c->has_body_point) {
-            rot_quat u0 = keys[0].q, u1 = keys[n - 1].q;
-            (void)rot_i_quat_normalize(keys[0].q, &u0);
-            (void)rot_i_quat_normalize(keys[n - 1].q, &u1);
-            ms = rot_i_add(ms, pc_rotate(u0, rot_i_cross(opt->rotation.omega_start,
-                                                         c->body_point)));
-            me = rot_i_add(me, pc_rotate(u1, rot_i_cross(opt->rotation.omega_end,
+            ms = rot_i_add(ms, pc_rotate_any(keys[0].q, rot_i_cross(opt->rotation.omega_start,
+                                                                    c->body_point)));
+            me = rot_i_add(me, pc_rotate_any(keys[n - 1].q,
+                                             rot_i_cross(opt->rotation.omega_end,
                                                          c->body_point)));
         }
         pc_build_translation(c, opt, ms, me, scratch);
+        /* positions and rates that overflow (huge steps over short spacings) */
+        for (size_t k = 0; k < 3 * (n - 1); k++)
+            if (!rot_i_isfinite_vec3(&c->coef[k])) {
+                free(scratch);
+                rot_pose_curve_free(c);
+                return ROT_ERANGE;
+            }
     }
     free(scratch);
     *out = c;
@@ -501,7 +535,7 @@ rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
  * starting guess g (the previous segment in a sorted run, or where t would
  * fall if the knots were uniform), walk up to four steps either way, then
  * bisect what is left. */
-static size_t pc_segment(const double *times, size_t n, double t, size_t g)
+static inline size_t pc_segment(const double *times, size_t n, double t, size_t g)
 {
     size_t last = n - 2, lo, hi;
     if (g > last)
@@ -548,24 +582,39 @@ static size_t pc_guess(const rot_pose_curve *c, double t)
     return (size_t)g;
 }
 
-/* Whether t is refused by the extrapolation policy. */
-static int pc_refused(const rot_pose_curve *c, double t)
+/* ROT_OK if t may be evaluated, as rot_curve's rule: finite (else
+ * ROT_EDOM); inside the domain under ERROR (else ROT_EDOM; a one-key curve
+ * only at t_0); within ROT_CURVE_EXTEND_MAX end-segment lengths of the
+ * domain under EXTEND (else ROT_ERANGE). */
+static rot_status pc_time_ok(const rot_pose_curve *c, double t)
 {
     if (!isfinite(t))
-        return 1;
-    return c->extrapolate == ROT_CURVE_EXTRAPOLATE_ERROR &&
-           (t < c->times[0] || t > c->times[c->n - 1]);
+        return ROT_EDOM;
+    double t0 = c->times[0], t1 = c->times[c->n - 1];
+    if (t >= t0 && t <= t1)
+        return ROT_OK;
+    if (c->extrapolate == ROT_CURVE_EXTRAPOLATE_ERROR)
+        return ROT_EDOM;
+    if (c->extrapolate == ROT_CURVE_EXTRAPOLATE_EXTEND && c->n > 1) {
+        double h = t < t0 ? c->times[1] - t0 : t1 - c->times[c->n - 2];
+        double d = t < t0 ? t0 - t : t - t1;
+        if (!(d <= ROT_CURVE_EXTEND_MAX * h))
+            return ROT_ERANGE;
+    }
+    return ROT_OK;
 }
 
 /* Translation part of a DECOUPLED curve at t (segment i): the body point's
- * position and velocity. */
-static void pc_position(const rot_pose_curve *c, double t, size_t i, rot_vec3 *p, rot_vec3 *dp)
+ * position and (dp not NULL) velocity. */
+static inline void pc_position(const rot_pose_curve *c, double t, size_t i, rot_vec3 *p,
+                               rot_vec3 *dp)
 {
     size_t n = c->n;
     if (n == 1 || (c->extrapolate == ROT_CURVE_EXTRAPOLATE_CLAMP &&
                    (t < c->times[0] || t > c->times[n - 1]))) {
         *p = (n == 1 || t < c->times[0]) ? c->p[0] : c->p[n - 1];
-        *dp = rot_i_vec3(0.0, 0.0, 0.0);
+        if (dp)
+            *dp = rot_i_vec3(0.0, 0.0, 0.0);
         return;
     }
     /* Horner in u = t - t_i (u < 0 or > h_i only under EXTEND). */
@@ -578,7 +627,8 @@ static void pc_position(const rot_pose_curve *c, double t, size_t i, rot_vec3 *p
         *p = rot_i_vec3(pi.x + u * (k[0].x + u * (k[1].x + u * k[2].x)),
                         pi.y + u * (k[0].y + u * (k[1].y + u * k[2].y)),
                         pi.z + u * (k[0].z + u * (k[1].z + u * k[2].z)));
-    *dp = rot_i_vec3(k[0].x + u * (2.0 * k[1].x + 3.0 * u * k[2].x),
+    if (dp)
+        *dp = rot_i_vec3(k[0].x + u * (2.0 * k[1].x + 3.0 * u * k[2].x),
                      k[0].y + u * (2.0 * k[1].y + 3.0 * u * k[2].y),
                      k[0].z + u * (2.0 * k[1].z + 3.0 * u * k[2].z));
 }
@@ -650,10 +700,9 @@ rot_status rot_pose_curve_eval(const rot_pose_curve *curve, double t, rot_pose *
 {
     if (!curve || !pose)
         return ROT_EINVAL;
-    if (pc_refused(curve, t) ||
-        (curve->n == 1 && curve->extrapolate == ROT_CURVE_EXTRAPOLATE_ERROR &&
-         t != curve->times[0]))
-        return ROT_EDOM;
+    rot_status st = pc_time_ok(curve, t);
+    if (st != ROT_OK)
+        return st;
     size_t i = curve->n > 1 ? pc_segment(curve->times, curve->n, t, pc_guess(curve, t)) : 0;
     if (curve->mode == ROT_POSE_SCREW) {
         rot_pose r;
@@ -669,11 +718,11 @@ rot_status rot_pose_curve_eval(const rot_pose_curve *curve, double t, rot_pose *
     rot_quat q;
     rot_vec3 w = {0.0, 0.0, 0.0};
     int need_w = omega || (velocity && curve->has_body_point);
-    rot_status st = rot_curve_eval(curve->rotation, t, &q, need_w ? &w : NULL, NULL);
+    st = rot_curve_eval(curve->rotation, t, &q, need_w ? &w : NULL, NULL);
     if (st != ROT_OK)
         return st;
-    rot_vec3 p, dp;
-    pc_position(curve, t, i, &p, &dp);
+    rot_vec3 p, dp = {0.0, 0.0, 0.0};
+    pc_position(curve, t, i, &p, velocity ? &dp : NULL);
     rot_pose r;
     rot_vec3 v;
     pc_combine(curve, q, w, p, dp, &r, &v);
@@ -692,11 +741,14 @@ rot_status rot_pose_curve_eval_n(const rot_pose_curve *curve, const double *t, s
         return ROT_OK;
     if (!curve || !t || !pose)
         return ROT_EINVAL;
-    for (size_t k = 0; k < n; k++)
-        if (pc_refused(curve, t[k]) ||
-            (curve->n == 1 && curve->extrapolate == ROT_CURVE_EXTRAPOLATE_ERROR &&
-             t[k] != curve->times[0]))
-            return ROT_EDOM;
+    /* the largest element written per time is a rot_pose */
+    if (!rot_i_size_ok(n, sizeof(rot_pose)))
+        return ROT_EINVAL;
+    for (size_t k = 0; k < n; k++) {
+        rot_status st = pc_time_ok(curve, t[k]);
+        if (st != ROT_OK)
+            return st;
+    }
     size_t seg = 0;
     if (curve->mode == ROT_POSE_SCREW) {
         for (size_t k = 0; k < n; k++) {
@@ -713,6 +765,13 @@ rot_status rot_pose_curve_eval_n(const rot_pose_curve *curve, const double *t, s
         return ROT_OK;
     }
     int need_w = omega || (velocity && curve->has_body_point);
+    const double *tk = curve->times;
+    const size_t nk = curve->n, last = nk > 1 ? nk - 2 : 0;
+    const int clamp = curve->extrapolate == ROT_CURVE_EXTRAPOLATE_CLAMP || nk == 1;
+    const int has_c = curve->has_body_point;
+    const int linear = curve->kind == ROT_CURVE_SLERP; /* c2 = c3 = 0 */
+    const rot_vec3 c = curve->body_point;
+    const double t_first = tk[0], t_last = tk[nk - 1];
     rot_quat qb[PC_CHUNK];
     rot_vec3 wb[PC_CHUNK];
     for (size_t k0 = 0; k0 < n; k0 += PC_CHUNK) {
@@ -720,18 +779,53 @@ rot_status rot_pose_curve_eval_n(const rot_pose_curve *curve, const double *t, s
         rot_status st = rot_curve_eval_n(curve->rotation, t + k0, m, qb, need_w ? wb : NULL,
                                          NULL);
         if (st != ROT_OK)
-            return st; /* not reached: the times were checked above */
+            return st; /* not reached: the times were checked above with the
+                          same rule as rot_curve_eval_n's */
         for (size_t j = 0; j < m; j++) {
             size_t k = k0 + j;
-            if (curve->n > 1)
-                seg = pc_segment(curve->times, curve->n, t[k],
-                                 k > 0 && t[k] >= t[k - 1] ? seg : pc_guess(curve, t[k]));
-            rot_vec3 p, dp;
-            pc_position(curve, t[k], seg, &p, &dp);
-            rot_vec3 w = need_w ? wb[j] : rot_i_vec3(0.0, 0.0, 0.0);
-            pc_combine(curve, qb[j], w, p, dp, &pose[k], velocity ? &velocity[k] : NULL);
+            double tt = t[k];
+            rot_vec3 p, dp = {0.0, 0.0, 0.0};
+            if (clamp && (nk == 1 || tt < t_first || tt > t_last)) {
+                p = (nk == 1 || tt < t_first) ? curve->p[0] : curve->p[nk - 1];
+            } else {
+                /* a sorted run merges with the knots (O(keys + samples) in
+                 * all); a step back searches from the uniform guess */
+                if (tt >= tk[seg])
+                    while (seg < last && tt >= tk[seg + 1])
+                        seg++;
+                else
+                    seg = pc_segment(tk, nk, tt, pc_guess(curve, tt));
+                const rot_vec3 *co = curve->coef + 3 * seg;
+                double u = tt - tk[seg];
+                rot_vec3 pi = curve->p[seg];
+                if (tt == t_last)
+                    p = curve->p[nk - 1];
+                else if (linear)
+                    p = rot_i_vec3(pi.x + u * co[0].x, pi.y + u * co[0].y, pi.z + u * co[0].z);
+                else
+                    p = rot_i_vec3(pi.x + u * (co[0].x + u * (co[1].x + u * co[2].x)),
+                                   pi.y + u * (co[0].y + u * (co[1].y + u * co[2].y)),
+                                   pi.z + u * (co[0].z + u * (co[1].z + u * co[2].z)));
+                if (velocity && linear)
+                    dp = co[0];
+                else if (velocity)
+                    dp = rot_i_vec3(co[0].x + u * (2.0 * co[1].x + 3.0 * u * co[2].x),
+                                    co[0].y + u * (2.0 * co[1].y + 3.0 * u * co[2].y),
+                                    co[0].z + u * (2.0 * co[1].z + 3.0 * u * co[2].z));
+            }
+            rot_quat q = qb[j];
+            pose[k].q = q;
+            if (has_c) {
+                pose[k].t = rot_i_sub(p, pc_rotate(q, c));
+                if (velocity)
+                    velocity[k] = rot_i_sub(dp, pc_rotate(q, rot_i_cross(wb[j], c)));
+            } else {
+                pose[k].t = p;
+                if (velocity)
+                    velocity[k] = dp;
+            }
             if (omega)
-                omega[k] = w;
+                omega[k] = wb[j];
         }
     }
     return ROT_OK;

@@ -2,10 +2,11 @@
  * se3.c -- rigid motions: the rot_pose type, its group operations, 4x4
  * matrices, and the SE(3) exponential and logarithm.
  *
- * References: Barfoot, "State Estimation for Robotics" (2017), sec. 7.1.3
- * and 7.1.5 (SE(3) exp, V = J_l, eqs. 7.83-7.95); Sola, Deray, Atchuthan,
- * "A micro Lie theory for state estimation in robotics" (2018), eqs.
- * 172-174 (the same V written with the left Jacobian of SO(3)).
+ * References: Barfoot, "State Estimation for Robotics" (2017), ch. 7 (the
+ * SE(3) exponential with V = J_l, the left Jacobian of SO(3), and its
+ * closed-form inverse); Sola, Deray, Atchuthan, "A micro Lie theory for
+ * state estimation in robotics" (2018, arXiv:1812.01537), SE(3) appendix
+ * (the same V).
  */
 #include "internal.h"
 
@@ -29,12 +30,16 @@ static rot_vec3 se3_rotate(rot_quat q, rot_vec3 v)
 
 void rot_pose_identity(rot_pose *out)
 {
+    if (!out)
+        return;
     out->q = rot_i_quat(0.0, 0.0, 0.0, 1.0);
     out->t = rot_i_vec3(0.0, 0.0, 0.0);
 }
 
 void rot_pose_compose(const rot_pose *a, const rot_pose *b, rot_pose *out)
 {
+    if (!a || !b || !out)
+        return;
     rot_pose r;
     r.q = rot_i_qmul(a->q, b->q);
     r.t = rot_i_add(se3_rotate(a->q, b->t), a->t);
@@ -43,6 +48,8 @@ void rot_pose_compose(const rot_pose *a, const rot_pose *b, rot_pose *out)
 
 void rot_pose_inverse(const rot_pose *p, rot_pose *out)
 {
+    if (!p || !out)
+        return;
     rot_pose r;
     r.q = rot_i_qconj(p->q);
     r.t = rot_i_scale(se3_rotate(r.q, p->t), -1.0);
@@ -51,11 +58,15 @@ void rot_pose_inverse(const rot_pose *p, rot_pose *out)
 
 void rot_pose_apply(const rot_pose *p, const rot_vec3 *x, rot_vec3 *out)
 {
+    if (!p || !x || !out)
+        return;
     *out = rot_i_add(se3_rotate(p->q, *x), p->t);
 }
 
 void rot_pose_to_mat4(const rot_pose *p, rot_mat4 *out)
 {
+    if (!p || !out)
+        return;
     rot_mat3 r;
     rot_quat_to_mat3(&p->q, &r);
     double t[3] = {p->t.x, p->t.y, p->t.z};
@@ -91,9 +102,9 @@ rot_status rot_pose_from_mat4(const rot_mat4 *m, rot_pose *out)
     return ROT_OK;
 }
 
-/* V(phi) = J_l(phi) (Barfoot eq. 7.86 with the coefficient functions of
+/* V(phi) = J_l(phi) (Barfoot ch. 7), with the coefficient functions of
  * so3.c: series below their thresholds, so exact at 0 and accurate for tiny
- * angles; at phi = 0 the matrix is I exactly and V rho = rho bit for bit). */
+ * angles; at phi = 0 the matrix is I exactly and V rho = rho bit for bit. */
 rot_status rot_se3_exp(const rot_twist *xi, rot_pose *out)
 {
     if (!xi || !out)
@@ -106,7 +117,7 @@ rot_status rot_se3_exp(const rot_twist *xi, rot_pose *out)
     return ROT_OK;
 }
 
-/* rho = J_l^-1(phi) t (Barfoot eq. 7.95). For |phi| <= pi the coefficient
+/* rho = J_l^-1(phi) t. For |phi| <= pi the coefficient
  * (1 - (t/2)cot(t/2))/t^2 lies in [1/12, 1/pi^2], computed by
  * rot_so3_coef_d without cancellation; the matrix is I exactly at phi = 0,
  * so a pure translation gives rho = t bit for bit. */
@@ -185,12 +196,16 @@ rot_status rot_pose_smooth(rot_smooth_method method, const rot_pose *in, size_t 
 {
     if (!in || !out || n == 0 || width == 0 || width % 2 == 0)
         return ROT_EINVAL;
+    if (!rot_i_size_ok(width, sizeof(double))) /* before weights[] is read */
+        return ROT_EINVAL;
     if ((unsigned)method > (unsigned)ROT_SMOOTH_KARCHER)
+        return ROT_EINVAL;
+    /* the working copy (2 quaternions and a position per pose) bounds n
+     * more tightly than the input array does */
+    if (!rot_i_size_ok(n, sizeof(rot_quat) * 2 + sizeof(rot_vec3)))
         return ROT_EINVAL;
     if (body_point && !rot_i_isfinite_vec3(body_point))
         return ROT_EDOM;
-    if (!rot_i_size_ok(n, sizeof(rot_quat) * 2 + sizeof(rot_vec3)))
-        return ROT_EINVAL;
     for (size_t k = 0; k < n; k++)
         if (!rot_i_isfinite_vec3(&in[k].t))
             return ROT_EDOM;
@@ -257,13 +272,14 @@ rot_status rot_pose_mean(rot_mean_method method, const rot_pose *poses, const do
         return ROT_EINVAL;
     if ((unsigned)method > (unsigned)ROT_MEAN_MEDIAN)
         return ROT_EINVAL;
+    /* before any array is read: the poses (and the copy of n quaternions) */
+    if (!rot_i_size_ok(n, sizeof(rot_pose)))
+        return ROT_EINVAL;
     if (body_point && !rot_i_isfinite_vec3(body_point))
         return ROT_EDOM;
     for (size_t k = 0; k < n; k++)
         if (!rot_i_isfinite_vec3(&poses[k].t))
             return ROT_EDOM;
-    if (!rot_i_size_ok(n, sizeof(rot_quat)))
-        return ROT_EINVAL;
     rot_quat *q = malloc(n * sizeof *q);
     if (!q)
         return ROT_ENOMEM;

@@ -23,8 +23,9 @@ struct rot_smoother {
     const double *kernel; /* width weights, or NULL for a box */
     double tol;
     int max_iter;
-    rot_quat *ring;       /* 2 * width normalised samples */
-    size_t head;          /* pushed % width, kept without a division */
+    rot_quat *ring;       /* 2 * cap normalised samples */
+    size_t cap;           /* ring capacity: width, or n if smaller (batch) */
+    size_t head;          /* pushed % cap, kept without a division */
     size_t pushed;        /* samples of this sequence */
     size_t emitted;       /* outputs of this sequence produced or skipped */
     int max_seen;         /* KARCHER: most iterations of a window */
@@ -221,12 +222,19 @@ static rot_status window_svd(const rot_quat *win, const double *w, size_t m, siz
                                     m01 * x.x + m11 * x.y + m12 * x.z + m13 * x.w,
                                     m02 * x.x + m12 * x.y + m22 * x.z + m23 * x.w,
                                     m03 * x.x + m13 * x.y + m23 * x.z + m33 * x.w);
+            double mu = rot_i_qdot(x, y); /* Rayleigh quotient x^T M x */
             if (!rot_i_quat_normalize(y, &y))
                 break;
             double dx = y.x - x.x, dy = y.y - x.y, dz = y.z - x.z, dw = y.w - x.w;
             double step = sqrt(dx * dx + dy * dy + dz * dz + dw * dw);
             x = y;
-            if (step <= 1e-15 && step <= 0.1 * prev) {
+            /* Accepted only after an observed contraction, and only with a
+             * Rayleigh quotient above half the trace W of M: an eigenvalue
+             * above W/2 can only be the largest (the eigenvalues are >= 0
+             * and sum to W), so a start that happened to be another
+             * eigenvector is never taken. */
+            if (step <= 1e-15 && step <= 0.1 * prev && isfinite(prev) &&
+                mu > 0.5 * (m00 + m11 + m22 + m33)) {
                 ok = 1;
                 break;
             }
@@ -305,13 +313,15 @@ static void ring_store(rot_smoother *s, rot_quat u)
 {
     size_t slot = s->head;
     s->ring[slot] = u;
-    s->ring[slot + s->width] = u;
-    s->head = slot + 1 == s->width ? 0 : slot + 1;
+    s->ring[slot + s->cap] = u;
+    s->head = slot + 1 == s->cap ? 0 : slot + 1;
     s->pushed++;
 }
 
 /* The window of output k once sample k + h is the newest: it starts at
- * sample k - h = pushed - width, whose slot is head (or at sample 0). */
+ * sample k - h = pushed - width, whose slot is head (or at sample 0). (A
+ * window with k >= h at a push needs pushed >= width samples, so then
+ * cap = width.) */
 static rot_status window_at_push(rot_smoother *s, size_t k, rot_quat *out)
 {
     size_t slot = k >= s->h ? s->head : 0;
@@ -323,24 +333,32 @@ static rot_status window_at_push(rot_smoother *s, size_t k, rot_quat *out)
 static rot_status window_at_end(rot_smoother *s, size_t k, rot_quat *out)
 {
     size_t lo = k >= s->h ? k - s->h : 0;
-    return window_eval(s, k, s->pushed - 1, lo % s->width, out);
+    return window_eval(s, k, s->pushed - 1, lo % s->cap, out);
 }
 
 /* ---- argument checks -------------------------------------------------- */
 
-static rot_status check_kernel(const double *weights, size_t width)
+/* width odd >= 1; the byte counts of the weights (if given) and of a ring
+ * of ring_bytes per unit of width (0: no such ring) fit in size_t; weights
+ * finite, >= 0, not all zero. *wmax gets the largest weight (1 for a
+ * box). */
+static rot_status check_kernel(const double *weights, size_t width, size_t ring_bytes,
+                               double *wmax)
 {
-    if (width == 0 || width % 2 == 0)
+    if (width == 0 || width % 2 == 0 || (weights && !rot_i_size_ok(width, sizeof(double))) ||
+        !rot_i_size_ok(width, ring_bytes))
         return ROT_EINVAL;
+    *wmax = 1.0;
     if (!weights)
         return ROT_OK;
-    double sum = 0.0;
+    double mx = 0.0;
     for (size_t j = 0; j < width; j++) {
         if (!(weights[j] >= 0.0) || !isfinite(weights[j]))
             return ROT_EDOM;
-        sum += weights[j];
+        mx = weights[j] > mx ? weights[j] : mx;
     }
-    return sum > 0.0 && isfinite(sum) ? ROT_OK : ROT_EDOM;
+    *wmax = mx;
+    return mx > 0.0 ? ROT_OK : ROT_EDOM;
 }
 
 static rot_status read_options(const rot_smooth_options *opt, double *tol, int *max_iter)
@@ -395,7 +413,8 @@ rot_status rot_smooth_ex(rot_smooth_method method, const rot_quat *in, size_t n,
     rot_status st = read_options(opt, &s.tol, &s.max_iter);
     if (st != ROT_OK)
         return st;
-    st = check_kernel(weights, width);
+    double wmax;
+    st = check_kernel(weights, width, 0, &wmax);
     if (st != ROT_OK)
         return st;
     for (size_t k = 0; k < n; k++) {
@@ -404,19 +423,33 @@ rot_status rot_smooth_ex(rot_smooth_method method, const rot_quat *in, size_t n,
         if (!rot_i_isfinite_quat(a) || (a->x == 0.0 && a->y == 0.0 && a->z == 0.0 && a->w == 0.0))
             return ROT_EDOM;
     }
-    if (!rot_i_size_ok(width, 2 * sizeof(rot_quat)))
-        return ROT_ENOMEM;
+    /* A box wider than 2n - 1 has the same (fully truncated) windows as
+     * one of 2n - 1. */
+    if (!weights && width > 2 * n - 1)
+        width = 2 * n - 1;
+    /* The ring holds a window: at most min(width, n) samples. */
+    size_t cap = width < n ? width : n;
     rot_quat stack_ring[2 * SMOOTH_STACK_WIDTH];
+    double stack_kernel[SMOOTH_STACK_WIDTH];
+    double *scaled = NULL;
     s.method = method;
     s.width = width;
     s.h = width / 2;
+    s.cap = cap;
     s.kernel = weights;
-    if (width <= SMOOTH_STACK_WIDTH) {
-        s.ring = stack_ring;
-    } else {
-        s.ring = malloc(2 * width * sizeof *s.ring);
-        if (!s.ring)
-            return ROT_ENOMEM;
+    s.ring = cap <= SMOOTH_STACK_WIDTH ? stack_ring : malloc(2 * cap * sizeof *s.ring);
+    if (weights && rot_i_weights_need_scaling(wmax)) {
+        scaled = width <= SMOOTH_STACK_WIDTH ? stack_kernel : malloc(width * sizeof *scaled);
+        if (scaled)
+            rot_i_weights_scale(weights, width, wmax, scaled);
+        s.kernel = scaled;
+    }
+    if (!s.ring || (weights && !s.kernel)) {
+        if (s.ring != stack_ring)
+            free(s.ring);
+        if (scaled != stack_kernel)
+            free(scaled);
+        return ROT_ENOMEM;
     }
     s.pend_out = out;
     size_t k = 0;
@@ -439,6 +472,8 @@ rot_status rot_smooth_ex(rot_smooth_method method, const rot_quat *in, size_t n,
     flush_pending(&s); /* all pending windows are before any failing one */
     if (s.ring != stack_ring)
         free(s.ring);
+    if (scaled != stack_kernel)
+        free(scaled);
     if (info) {
         info->index = st == ROT_OK ? n : k;
         info->max_iterations = s.max_seen;
@@ -459,7 +494,7 @@ static void normalise_kernel(double *w, size_t width)
 
 rot_status rot_smooth_kernel_box(size_t width, double *weights)
 {
-    if (!weights || width == 0 || width % 2 == 0)
+    if (!weights || width == 0 || width % 2 == 0 || !rot_i_size_ok(width, sizeof(double)))
         return ROT_EINVAL;
     for (size_t j = 0; j < width; j++)
         weights[j] = 1.0 / (double)width;
@@ -468,7 +503,7 @@ rot_status rot_smooth_kernel_box(size_t width, double *weights)
 
 rot_status rot_smooth_kernel_binomial(size_t width, double *weights)
 {
-    if (!weights || width == 0 || width % 2 == 0)
+    if (!weights || width == 0 || width % 2 == 0 || !rot_i_size_ok(width, sizeof(double)))
         return ROT_EINVAL;
     size_t nn = width - 1, h = width / 2;
     /* C(N, j) / C(N, h) outward from the centre: decreasing, never
@@ -484,7 +519,7 @@ rot_status rot_smooth_kernel_binomial(size_t width, double *weights)
 
 rot_status rot_smooth_kernel_gaussian(size_t width, double sigma, double *weights)
 {
-    if (!weights || width == 0 || width % 2 == 0)
+    if (!weights || width == 0 || width % 2 == 0 || !rot_i_size_ok(width, sizeof(double)))
         return ROT_EINVAL;
     if (!(sigma > 0.0) || !isfinite(sigma))
         return ROT_EDOM;
@@ -512,11 +547,10 @@ rot_status rot_smoother_create(rot_smooth_method method, const double *weights, 
     rot_status st = read_options(opt, &tol, &max_iter);
     if (st != ROT_OK)
         return st;
-    st = check_kernel(weights, width);
+    double wmax;
+    st = check_kernel(weights, width, 2 * sizeof(rot_quat), &wmax);
     if (st != ROT_OK)
         return st;
-    if (!rot_i_size_ok(width, 2 * sizeof(rot_quat)) || !rot_i_size_ok(width, sizeof(double)))
-        return ROT_ENOMEM;
     rot_smoother *s = calloc(1, sizeof *s);
     if (!s)
         return ROT_ENOMEM;
@@ -529,11 +563,17 @@ rot_status rot_smoother_create(rot_smooth_method method, const double *weights, 
         free(s);
         return ROT_ENOMEM;
     }
-    if (weights)
-        memcpy(s->own_kernel, weights, width * sizeof *weights);
+    if (weights) {
+        /* scaled exactly as rot_smooth_ex scales it, so the bits agree */
+        if (rot_i_weights_need_scaling(wmax))
+            rot_i_weights_scale(weights, width, wmax, s->own_kernel);
+        else
+            memcpy(s->own_kernel, weights, width * sizeof *weights);
+    }
     s->method = method;
     s->width = width;
     s->h = width / 2;
+    s->cap = width;
     s->kernel = s->own_kernel;
     s->tol = tol;
     s->max_iter = max_iter;

@@ -127,6 +127,23 @@ printf '#timestamp [ns],p_x,p_y,p_z,q_w,q_x,q_y,q_z\n1403636579758555392,1,2,3,1
 run euroc_ns 0 "$R" smooth --format euroc --width 1 ns.csv
 grep -q '^1403636579758555393,' euroc_ns.out && pass "euroc_ns: 1 ns apart kept" || fail "euroc_ns: 1 ns apart kept"
 
+# Windows line ends and a UTF-8 byte order mark are accepted
+printf '\357\273\2771.0 0 0 0 0 0 0 1\r\n# c\r\n2.0 1 0 0 0 0 0 1\r\n' > crlf.txt
+run crlf 0 "$R" smooth --width 3 crlf.txt
+[ "$(datalines crlf.out)" -eq 2 ] && pass "crlf: 2 samples" || fail "crlf: $(datalines crlf.out) samples"
+# --at with a one-column file with a header
+printf 'time\n1305031100.5\n1305031101\n' > times.csv
+run at_times 0 "$R" resample --at times.csv "$GT"
+[ "$(datalines at_times.out)" -eq 2 ] && pass "at_times: 2 samples" || fail "at_times: $(datalines at_times.out) samples"
+awk '!/^#/ { print $1 }' at_times.out | tr '\n' ' ' | grep -q '^1305031100.5 1305031101 $' && pass "at_times: timestamps as written" || fail "at_times: timestamps as written"
+# times far outside the nanosecond range still convert without overflow
+printf '1e12 0 0 0 0 0 0 1\n2e12 0 0 0 0 0 0 1\n' > huge.txt
+run huge_to_euroc 0 "$R" resample --rate 1e-12 --out-format euroc huge.txt
+# in place: OUT may be IN (the temporary file is renamed at the end)
+cp "$ORB" inplace.txt
+run inplace 0 "$R" smooth --width 3 -o inplace.txt inplace.txt
+[ "$(datalines inplace.txt)" -eq "$(datalines "$ORB")" ] && pass "inplace: OUT = IN smoothed" || fail "inplace"
+
 # ---- bad input: exit 2 and FILE:LINE -----------------------------------
 printf '# header\n1.0 0 0 0 0 0 0 1\n2.0 0 0 0 0 0 1\n' > short.txt
 printf '1.0 0 0 0 0 0 0 1\n2.0 0 0 0 nan 0 0 1\n' > nan.txt
@@ -149,6 +166,10 @@ for cmd in "resample --rate 10" "smooth --width 3" "mean"; do
     run "${c}_missing" 2 "$R" $cmd does-not-exist.txt
 done
 run at_bad 2 "$R" resample --at unsorted.txt "$GT" && expect_err at_bad "unsorted.txt:4:"
+printf '#timestamp [ns],p_x,p_y,p_z,q_w,q_x,q_y,q_z\n100,0,0,0,1,0,0,0\n-5,0,0,0,1,0,0,0\n' > negns.csv
+run euroc_negative 2 "$R" smooth --format euroc --width 3 negns.csv && expect_err euroc_negative "negns.csv:3:"
+printf '#timestamp [ns],p_x,p_y,p_z,q_w,q_x,q_y,q_z\n100.5,0,0,0,1,0,0,0\n' > fracns.csv
+run euroc_fraction 2 "$R" mean --format euroc fracns.csv && expect_err euroc_fraction "fracns.csv:2:"
 run stdin_bad 2 sh -c "cat nan.txt | '$R' smooth --width 3 -" && expect_err stdin_bad "<stdin>:2:"
 
 # ---- -o never clobbers on failure, replaces on success -------------------

@@ -24,7 +24,7 @@ for f in "$BUILD"/tests/fuzz/fuzz_*; do
     [ -d "tests/fuzz/corpus/$name" ] && cp -r "tests/fuzz/corpus/$name/." "$work/"
     echo "== $name: up to $RUNS runs / ${TIME}s"
     if ! "$f" -seed="$SEED" -runs="$RUNS" -max_total_time="$TIME" -artifact_prefix="fuzz-out/$name-" \
-            -print_final_stats=1 "$work" > "fuzz-out/$name.log" 2>&1; then
+            -print_final_stats=1 -close_fd_mask=2 "$work" > "fuzz-out/$name.log" 2>&1; then
         echo "FAIL: $name (see fuzz-out/$name.log)"; tail -n 30 "fuzz-out/$name.log"; status=1
     else
         grep -E "stat::number_of_executed_units|Done" "fuzz-out/$name.log" | tail -n 2

@@ -11,6 +11,9 @@ if(ROTKIT_BUILD_EXAMPLES)
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:rotkit_cli>
             ${ROTKIT_DATA_FR1} ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
 
+  # Number printing and timestamp conversions of the trajectory writer.
+  add_test(NAME trajio_check COMMAND trajio_check)
+
   # Smoke runs of the examples (each must exit 0 and write its plot).
   add_test(NAME example_core_tour COMMAND core_tour)
   add_test(NAME example_stabilize

@@ -38,6 +38,18 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define T_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define T_ASAN 1
+#endif
+#ifdef T_ASAN
+#include <sanitizer/lsan_interface.h>
+#endif
+
 #define D_NAN ((double)NAN)
 #define D_INF ((double)INFINITY)
 #define D_SUB 4.9406564584124654e-324 /* the smallest subnormal */
@@ -192,7 +204,13 @@ static const char *in_child(child_fn fn, size_t n)
         return "fork failed";
     if (pid == 0) {
         alarm(30);
-        _exit(fn(n) ? 0 : 1);
+        int ok = fn(n);
+#ifdef T_ASAN
+        /* Under ASan, also no allocation left behind by the refused call. */
+        if (__lsan_do_recoverable_leak_check() != 0)
+            _exit(2);
+#endif
+        _exit(ok ? 0 : 1);
     }
     int st = 0;
     if (waitpid(pid, &st, 0) != pid)
@@ -204,8 +222,8 @@ static const char *in_child(child_fn fn, size_t n)
                  WTERMSIG(st), strsignal(WTERMSIG(st)));
     else
         snprintf(child_msg, sizeof child_msg,
-                 "n = %zu: child exited with %d (1 = wrong status or output touched; "
-                 "ASan reports also exit 1: see stderr)",
+                 "n = %zu: child exited with %d (1 = wrong status or output touched, "
+                 "or an ASan report: see stderr; 2 = memory leaked)",
                  n, WEXITSTATUS(st));
     return child_msg;
 }
@@ -297,9 +315,10 @@ START_TEST(test_core_void_bad_quat)
         ck_assert(isnan(rot_quat_distance(&zeros[k], &one)));
         ck_assert(isnan(rot_quat_distance(&one, &zeros[k])));
         ck_assert(rot_quat_norm(&zeros[k]) == 0.0);
-        /* OBSERVED (header silent, Q1): zero q gives phi = 0 and a NaN matrix. */
+        /* header: a zero q gives phi = 0 */
         rot_quat_to_rotvec(&zeros[k], &o);
         ck_assert(o.x == 0.0 && o.y == 0.0 && o.z == 0.0);
+        /* OBSERVED (header silent, Q1): a NaN matrix */
         rot_quat_to_mat3(&zeros[k], &m);
         ck_assert(isnan(m.m[0][0]) && isnan(m.m[1][1]) && isnan(m.m[2][2]));
     }
@@ -395,6 +414,63 @@ START_TEST(test_core_void_bad_rotvec)
         rot_quat q;
         rot_quat_from_rotvec(&p, &q);
         ck_assert(finite_q(q) && q.w == 1.0);
+    }
+}
+END_TEST
+
+/* The remaining void functions: no status, IEEE propagation (a NaN/Inf
+ * input component gives a non-finite output somewhere); inputs unchanged. */
+START_TEST(test_core_void_propagation)
+{
+    for (int b = 0; b < 3; b++) {
+        for (int i = 0; i < 4; i++) {
+            rot_quat a = rz(0.3), c = rx(0.2), o;
+            *qc(&a, i) = BAD[b];
+            rot_quat ac = a;
+            rot_quat_mul(&a, &c, &o);
+            ck_assert(any_nonfinite_q(o));
+            rot_quat_mul(&c, &a, &o);
+            ck_assert(any_nonfinite_q(o));
+            rot_quat_conj(&a, &o);
+            ck_assert(!isfinite(*qc(&o, i)));
+            ck_assert(!isfinite(rot_quat_dot(&a, &c)));
+            ck_assert(memcmp(&a, &ac, sizeof a) == 0);
+        }
+        for (int k = 0; k < 9; k++) {
+            rot_mat3 m = rot_of(rz(0.4)), r = rot_of(rx(0.1)), o;
+            m.m[k / 3][k % 3] = BAD[b];
+            rot_mat3 mc = m;
+            rot_mat3_mul(&m, &r, &o);
+            ck_assert(!isfinite(o.m[k / 3][0]) || !isfinite(o.m[k / 3][1]) ||
+                      !isfinite(o.m[k / 3][2]));
+            rot_mat3_transpose(&m, &o);
+            ck_assert(!isfinite(o.m[k % 3][k / 3]));
+            ck_assert(!isfinite(rot_mat3_det(&m)));
+            rot_vec3 v = V(1, 1, 1), ov;
+            rot_mat3_apply(&m, &v, &ov);
+            ck_assert(!isfinite(*vc(&ov, k / 3)));
+            ck_assert(memcmp(&m, &mc, sizeof m) == 0);
+        }
+        for (int i = 0; i < 3; i++) {
+            rot_vec3 p = V(0.1, 0.2, 0.3);
+            *vc(&p, i) = BAD[b];
+            rot_mat3 o;
+            rot_so3_hat(&p, &o);
+            rot_vec3 back;
+            rot_so3_vee(&o, &back);
+            ck_assert(!isfinite(*vc(&back, i)));
+            void (*jac[4])(const rot_vec3 *, rot_mat3 *) = {
+                rot_so3_jacobian_left, rot_so3_jacobian_right, rot_so3_jacobian_left_inverse,
+                rot_so3_jacobian_right_inverse};
+            for (int j = 0; j < 4; j++) {
+                jac[j](&p, &o);
+                int bad = 0;
+                for (int r = 0; r < 3; r++)
+                    for (int c = 0; c < 3; c++)
+                        bad |= !isfinite(o.m[r][c]);
+                ck_assert_msg(bad, "jacobian %d comp %d bad %d", j, i, b);
+            }
+        }
     }
 }
 END_TEST
@@ -842,10 +918,8 @@ static int child_slerp_n(size_t n)
 
 START_TEST(test_slerp_n_huge)
 {
-    /* FINDING: rot_slerp_n has no size check; with n > SIZE_MAX /
-     * sizeof(rot_quat) it reads a[], b[], t[] and writes out[] past their
-     * ends (SIGSEGV at the guard page) instead of returning ROT_EINVAL.
-     * The header is silent on huge n; issue 7 requires the refusal. */
+    /* Header: an n whose byte count overflows size_t is ROT_EINVAL, nothing
+     * read or written. */
     CHECK_HUGE(child_slerp_n, sizeof(rot_quat));
 }
 END_TEST
@@ -956,7 +1030,7 @@ START_TEST(test_curve_create_times)
         sent(&c, sizeof c);
         ck_assert_int_eq(rot_curve_create(KINDS[k], tz, q, 2, &c), ROT_EDOM);
         ck_assert_int_eq(rot_curve_create(KINDS[k], tz2, q, 2, &c), ROT_EDOM);
-        /* the spacing t1 - t0 overflows: OBSERVED ROT_EDOM (Q3) */
+        /* the spacing t1 - t0 overflows: ROT_EDOM */
         double tb[2] = {-1e308, 1e308};
         ck_assert_int_eq(rot_curve_create(KINDS[k], tb, q, 2, &c), ROT_EDOM);
         ck_assert(SENT_OK(c));
@@ -1256,6 +1330,7 @@ static int child_curve_eval_n(size_t n)
     if (rot_curve_create(ROT_CURVE_SPLINE, s.t, s.q, 3, &c) != ROT_OK)
         return 0;
     rot_status st = rot_curve_eval_n(c, s.t, n, s.out, NULL, NULL);
+    rot_curve_free(c);
     if (st != ROT_EINVAL)
         fprintf(stderr, "rot_curve_eval_n n = %zu: status %d\n", n, st);
     return st == ROT_EINVAL && is_sent(s.out, 3 * sizeof(rot_quat));
@@ -1263,19 +1338,15 @@ static int child_curve_eval_n(size_t n)
 
 START_TEST(test_curve_huge_create)
 {
-    /* FINDING: rot_curve_create_ex validates times[] and keys[] over all n
-     * BEFORE its size check, so a huge n with a 3-element array reads past
-     * the arrays (SIGSEGV at the guard page; ASan: SEGV/overflow) instead
-     * of returning ROT_EINVAL. The size check itself is correct. */
+    /* Header: "an n whose storage overflows size_t (checked before the
+     * arrays are read)" is ROT_EINVAL. */
     CHECK_HUGE(child_curve_create, sizeof(rot_quat));
 }
 END_TEST
 
 START_TEST(test_curve_huge_eval_n)
 {
-    /* FINDING: rot_curve_eval_n has no size check: with n > SIZE_MAX /
-     * sizeof(rot_quat) it reads t[] (and would write q[]) past their ends
-     * instead of returning ROT_EINVAL. */
+    /* Header: an n whose byte count overflows size_t is ROT_EINVAL. */
     CHECK_HUGE(child_curve_eval_n, sizeof(rot_quat));
 }
 END_TEST
@@ -1507,11 +1578,48 @@ START_TEST(test_mean_degenerate)
         ck_assert_int_eq(rot_mean(me[m], q, NULL, 2, &out), ROT_EDEGENERATE);
         ck_assert(SENT_OK(out));
     }
-    /* KARCHER and MEDIAN too (their start is the degenerate QUAT one) */
-    sent(&out, sizeof out);
-    ck_assert_int_eq(rot_mean(ROT_MEAN_KARCHER, q, NULL, 2, &out), ROT_EDEGENERATE);
-    ck_assert_int_eq(rot_mean(ROT_MEAN_MEDIAN, q, NULL, 2, &out), ROT_EDEGENERATE);
-    ck_assert(SENT_OK(out));
+    /* KARCHER and MEDIAN too (their start is the degenerate QUAT one);
+     * info is filled for the iterative methods */
+    rot_mean_info info;
+    for (int m = 0; m < 2; m++) {
+        sent(&out, sizeof out);
+        sent(&info, sizeof info);
+        ck_assert_int_eq(rot_mean_ex(m ? ROT_MEAN_MEDIAN : ROT_MEAN_KARCHER, q, NULL, 2, NULL,
+                                     &out, &info),
+                         ROT_EDEGENERATE);
+        ck_assert(SENT_OK(out));
+        ck_assert(!SENT_OK(info) && info.iterations >= 0);
+    }
+}
+END_TEST
+
+/* ROT_ENOCONV: the last estimate IS written to out and info is filled. */
+START_TEST(test_mean_enoconv)
+{
+    rot_quat q[3] = {rz(0.0), rz(0.8), rx(0.9)}, out;
+    rot_mean_options o;
+    rot_mean_options_init(&o);
+    o.max_iterations = 1;
+    rot_mean_info info;
+    for (int m = 0; m < 2; m++) {
+        sent(&out, sizeof out);
+        sent(&info, sizeof info);
+        rot_status st = rot_mean_ex(m ? ROT_MEAN_MEDIAN : ROT_MEAN_KARCHER, q, NULL, 3, &o, &out,
+                                    &info);
+        ck_assert_int_eq(st, ROT_ENOCONV);
+        ck_assert(unit_q(out) && out.w >= 0.0);
+        ck_assert_int_eq(info.iterations, 1);
+        ck_assert(info.final_step > 0.0 && isfinite(info.final_step));
+        /* rot_pose_mean: the same */
+        rot_pose p[3], po;
+        for (int i = 0; i < 3; i++)
+            p[i] = (rot_pose){q[i], V(i, 0, 0)};
+        sent(&po, sizeof po);
+        st = rot_pose_mean(m ? ROT_MEAN_MEDIAN : ROT_MEAN_KARCHER, p, NULL, 3, NULL, &o, &po,
+                           NULL);
+        ck_assert_int_eq(st, ROT_ENOCONV);
+        ck_assert(unit_q(po.q) && fabs(po.t.x - 1.0) < 1e-15);
+    }
 }
 END_TEST
 
@@ -1708,6 +1816,40 @@ START_TEST(test_smooth_zero_window)
         ck_assert_int_eq(rot_smooth(me, in, NS, NULL, 101, out), ROT_OK);
         ck_assert(memcmp(out, ref, sizeof out) == 0);
     }
+}
+END_TEST
+
+/* Window rule and KARCHER non-convergence: out[0 .. index-1] written, the
+ * rest (out[index] too) untouched. */
+START_TEST(test_smooth_window_errors)
+{
+    rot_quat in[30], out[30];
+    for (int i = 0; i < 30; i++)
+        in[i] = rz(0.3 * i);
+    rot_smooth_info info;
+    for (int m = 0; m < 3; m++) {
+        /* a box of 21 over a spin of 0.3 rad per sample fails at k = 1 */
+        sent(out, sizeof out);
+        sent(&info, sizeof info);
+        ck_assert_int_eq(rot_smooth_ex(SMOOTHS[m], in, 30, NULL, 21, NULL, out, &info),
+                         ROT_EDEGENERATE);
+        ck_assert_uint_eq(info.index, 1);
+        ck_assert(unit_q(out[0]));
+        ck_assert(is_sent(&out[1], sizeof out - sizeof out[0]));
+    }
+    rot_quat in2[NS];
+    smooth_data(in2);
+    rot_smooth_options o;
+    rot_smooth_options_init(&o);
+    o.max_iterations = 1;
+    sent(out, sizeof out);
+    sent(&info, sizeof info);
+    rot_status st = rot_smooth_ex(ROT_SMOOTH_KARCHER, in2, NS, NULL, 5, &o, out, &info);
+    ck_assert_int_eq(st, ROT_ENOCONV);
+    ck_assert(info.index < NS);
+    for (size_t k = 0; k < info.index; k++)
+        ck_assert(unit_q(out[k]));
+    ck_assert(is_sent(&out[info.index], (NS - info.index) * sizeof out[0]));
 }
 END_TEST
 
@@ -2384,11 +2526,11 @@ START_TEST(test_pose_curve_extend_far)
          * velocity[0..63], omega[0..63] (it checks the times only with
          * pc_refused, which knows no EXTEND bound, then calls
          * rot_curve_eval_n chunk by chunk, 64 at a time). */
+        rot_pose_curve_free(c); /* before the assertion: no leak when it fails */
         if (st != ROT_OK)
             ck_assert_msg(is_sent(ps, sizeof ps) && is_sent(vs, sizeof vs) &&
                               is_sent(ws, sizeof ws),
                           "mode %d: status %d but outputs written", mode, st);
-        rot_pose_curve_free(c);
     }
 }
 END_TEST
@@ -2420,16 +2562,32 @@ START_TEST(test_pose_curve_spacing)
                     ck_assert(SENT_OK(c));
                     continue;
                 }
+                /* FINDING: SCREW mode does not apply ROT_CURVE_MIN_SPACING
+                 * (DECOUPLED refuses with ROT_ERANGE): with times {0, D_SUB,
+                 * 1} it is built and rot_pose_curve_eval(t = 0) returns
+                 * ROT_OK with infinite velocity and omega (1e299 for a
+                 * spacing of 1e-300). */
                 const double ts[3] = {0.0, small[j], 0.5};
-                for (int i = 0; i < 3; i++) {
+                int bad_at = -1;
+                rot_status est = ROT_OK;
+                rot_vec3 bv = V(0, 0, 0), bw = V(0, 0, 0);
+                for (int i = 0; i < 3 && bad_at < 0; i++) {
                     rot_pose p;
                     rot_vec3 v, w;
-                    ck_assert_int_eq(rot_pose_curve_eval(c, ts[i], &p, &v, &w), ROT_OK);
-                    ck_assert_msg(unit_q(p.q) && finite_v(p.t) && finite_v(v) && finite_v(w),
-                                  "kind %d mode %d spacing %g at t = %g", kk, mode, small[j],
-                                  ts[i]);
+                    est = rot_pose_curve_eval(c, ts[i], &p, &v, &w);
+                    if (est != ROT_OK || !unit_q(p.q) || !finite_v(p.t) || !finite_v(v) ||
+                        !finite_v(w)) {
+                        bad_at = i;
+                        bv = v;
+                        bw = w;
+                    }
                 }
-                rot_pose_curve_free(c);
+                rot_pose_curve_free(c); /* before the assertion: no leak */
+                ck_assert_msg(bad_at < 0,
+                              "kind %d mode %d spacing %g at t = %g: status %d, velocity.x %g, "
+                              "omega.z %g",
+                              kk, mode, small[j], bad_at >= 0 ? ts[bad_at] : 0.0, est, bv.x,
+                              bw.z);
             }
         }
     }
@@ -2464,6 +2622,7 @@ static int child_pose_curve_eval_n(size_t n)
         return 0;
     rot_pose *out = (rot_pose *)(void *)s.out; /* 96 bytes: one pose */
     rot_status st = rot_pose_curve_eval_n(c, s.t, n, out, NULL, NULL);
+    rot_pose_curve_free(c);
     if (st != ROT_EINVAL)
         fprintf(stderr, "rot_pose_curve_eval_n n = %zu: status %d\n", n, st);
     return st == ROT_EINVAL && is_sent(s.out, 3 * sizeof(rot_quat));
@@ -2707,6 +2866,7 @@ static Suite *contract_suite(void)
     tcase_add_test(tc, test_core_void_bad_quat);
     tcase_add_test(tc, test_core_void_nonunit);
     tcase_add_test(tc, test_core_void_bad_rotvec);
+    tcase_add_test(tc, test_core_void_propagation);
     tcase_add_test(tc, test_core_null);
     tcase_add_test(tc, test_core_nonfinite);
     tcase_add_test(tc, test_core_zero);
@@ -2744,6 +2904,7 @@ static Suite *contract_suite(void)
     tcase_add_test(tc, test_mean_samples);
     tcase_add_test(tc, test_mean_initial);
     tcase_add_test(tc, test_mean_degenerate);
+    tcase_add_test(tc, test_mean_enoconv);
     tcase_add_test(tc, test_mean_huge);
     suite_add_tcase(s, tc);
 
@@ -2752,6 +2913,7 @@ static Suite *contract_suite(void)
     tcase_add_test(tc, test_smooth_args);
     tcase_add_test(tc, test_smooth_bad_values);
     tcase_add_test(tc, test_smooth_zero_window);
+    tcase_add_test(tc, test_smooth_window_errors);
     tcase_add_test(tc, test_smooth_huge_width_box);
     tcase_add_test(tc, test_smooth_huge);
     tcase_add_test(tc, test_smooth_kernels);

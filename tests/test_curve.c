@@ -572,6 +572,24 @@ START_TEST(test_spline_end_conditions)
         }
         rot_curve_free(c);
     }
+    /* the smallest loop, n = 3 (the cyclic system has two unknowns whose
+     * neighbours coincide) */
+    {
+        double t3[3] = {0.0, 0.7, 1.1};
+        rot_quat q3[3] = {q[0], q[3], q[0]};
+        for (int k = 1; k < 4; k++) {
+            rot_curve *c = make_curve(kinds[k], t3, q3, 3, &o);
+            rot_vec3 w0, w1, a0, a1;
+            ev(c, t3[0], NULL, &w0, &a0);
+            ev(c, left_of(t3[2]), NULL, &w1, &a1);
+            cont_stats s = continuity(c, t3, q3, 3);
+            ck_assert(s.key_err <= 1e-13 && s.w_jump <= 1e-12 * s.w_scale);
+            ck_assert(vnorm(vsub(w0, w1)) <= 1e-12 * s.w_scale);
+            if (k == 3)
+                ck_assert(s.a_jump <= 1e-10 * s.a_scale && vnorm(vsub(a0, a1)) <= 1e-10 * s.a_scale);
+            rot_curve_free(c);
+        }
+    }
     /* not closed -> EDOM, too few keys -> EINVAL; *out untouched */
     rot_curve *sentinel = (rot_curve *)&o, *c = sentinel;
     q[n - 1] = q[n - 2];
@@ -872,6 +890,35 @@ START_TEST(test_eval_n_matches_eval)
 }
 END_TEST
 
+/* At a knot the segment to the right is used (the last knot belongs to the
+ * last segment): for the SLERP kind omega there is phi_{i+1}/h_{i+1}, and
+ * just below it phi_i/h_i. Random order of the queries exercises the
+ * search. */
+START_TEST(test_knot_uses_right_segment)
+{
+    t_rng r = {23};
+    double t[NK_MAX];
+    rot_quat q[NK_MAX];
+    size_t n = 50;
+    make_keys(&r, n, 1.0, 30.0, t, q);
+    rot_curve *c = make_curve(ROT_CURVE_SLERP, t, q, n, NULL);
+    for (int s = 0; s < 300; s++) {
+        size_t i = (size_t)(t_rng_uniform(&r) * (double)n);
+        rot_vec3 w, wl;
+        ev(c, t[i], NULL, &w, NULL);
+        size_t seg = i + 1 < n ? i + 1 : n - 1;
+        rot_vec3 ref = vlin(1.0 / (t[seg] - t[seg - 1]), rel(q[seg - 1], q[seg]), 0.0, w);
+        ck_assert_msg(vnorm(vsub(w, ref)) <= 1e-12 * vnorm(ref), "knot %zu", i);
+        if (i > 0) {
+            ev(c, left_of(t[i]), NULL, &wl, NULL);
+            rot_vec3 refl = vlin(1.0 / (t[i] - t[i - 1]), rel(q[i - 1], q[i]), 0.0, w);
+            ck_assert(vnorm(vsub(wl, refl)) <= 1e-12 * vnorm(refl));
+        }
+    }
+    rot_curve_free(c);
+}
+END_TEST
+
 /* ---- bad input ------------------------------------------------------------ */
 
 START_TEST(test_bad_input)
@@ -937,7 +984,37 @@ START_TEST(test_bad_input)
     rot_curve_domain(c, &t0, &t1);
     ck_assert(t0 == 0 && t1 == 3);
     ck_assert_int_eq(rot_curve_get_kind(c), ROT_CURVE_SPLINE);
+    /* huge n: refused before the arrays are read */
+    ck_assert_int_eq(rot_curve_eval_n(c, t, SIZE_MAX / 16, &qq, NULL, NULL), ROT_EINVAL);
     rot_curve_free(c);
+    rot_curve *c2 = sentinel;
+    for (int k = 0; k < 5; k++)
+        ck_assert_int_eq(rot_curve_create(kinds[k], t, q, SIZE_MAX / 16, &c2), ROT_EINVAL);
+    /* a spacing below ROT_CURVE_MIN_SPACING, or rates that overflow */
+    double ts[3] = {0.0, 1e-200, 1.0}, tsub[3] = {0.0, 4.9e-324, 1.0};
+    for (int k = 0; k < 5; k++) {
+        ck_assert_int_eq(rot_curve_create(kinds[k], ts, q, 3, &c2), ROT_ERANGE);
+        ck_assert_int_eq(rot_curve_create(kinds[k], tsub, q, 3, &c2), ROT_ERANGE);
+    }
+    ck_assert_ptr_eq(c2, sentinel);
+    /* EXTEND is bounded by ROT_CURVE_EXTEND_MAX end-segment lengths */
+    rot_curve_options_init(&o);
+    o.extrapolate = ROT_CURVE_EXTRAPOLATE_EXTEND;
+    for (int k = 0; k < 5; k++) {
+        ck_assert_int_eq(rot_curve_create_ex(kinds[k], t, q, 4, &o, &c2), ROT_OK);
+        rot_vec3 a;
+        ck_assert_int_eq(rot_curve_eval(c2, 3.0 + 0.9 * ROT_CURVE_EXTEND_MAX, &qq, &w, &a), ROT_OK);
+        ck_assert(fabs(rot_quat_norm(&qq) - 1.0) <= 1e-12 && isfinite(w.x) && isfinite(a.x));
+        ck_assert_int_eq(rot_curve_eval(c2, -0.9 * ROT_CURVE_EXTEND_MAX, &qq, &w, &a), ROT_OK);
+        ck_assert(fabs(rot_quat_norm(&qq) - 1.0) <= 1e-12 && isfinite(w.x) && isfinite(a.x));
+        qq.x = 3;
+        ck_assert_int_eq(rot_curve_eval(c2, 3.0 + 1.1 * ROT_CURVE_EXTEND_MAX, &qq, &w, NULL), ROT_ERANGE);
+        ck_assert_int_eq(rot_curve_eval(c2, 1e300, &qq, &w, NULL), ROT_ERANGE);
+        double tt[2] = {1.0, -2e6};
+        ck_assert_int_eq(rot_curve_eval_n(c2, tt, 2, &qq, NULL, NULL), ROT_ERANGE);
+        ck_assert(qq.x == 3);
+        rot_curve_free(c2);
+    }
     rot_curve_free(NULL);
     ck_assert_uint_eq(rot_curve_memory(NULL), 0);
     ck_assert_uint_eq(rot_curve_key_count(NULL), 0);
@@ -986,6 +1063,7 @@ static Suite *curve_suite(void)
     tcase_add_test(tc, test_sign_invariance);
     tcase_add_test(tc, test_single_key_and_extrapolation);
     tcase_add_test(tc, test_eval_n_matches_eval);
+    tcase_add_test(tc, test_knot_uses_right_segment);
     tcase_add_test(tc, test_bad_input);
     tcase_add_test(tc, test_memory_per_key);
     suite_add_tcase(s, tc);

@@ -331,6 +331,90 @@ START_TEST(test_median_majority)
 }
 END_TEST
 
+/* A median at a data point whose pull nearly balances: a duplicated sample
+ * (weight 2) and two samples close to each other about 0.3 and 0.5 rad
+ * away. At the duplicate the others pull with |u1 + u2| < 2 (computed here
+ * from their logs), so it is the median; plain Weiszfeld crawls towards it
+ * (it needed more than 1000 iterations before the accelerations). */
+START_TEST(test_median_slow_data_point)
+{
+    rot_quat q[4] = {{-0.055860346035997321, 0.34632394046273385, 0.12137863251372415,
+                      0.92855079428763709},
+                     {0.12973155631757427, 0.76092601985834574, 0.051520542193854837,
+                      0.63364576012943352},
+                     {0.18398025266893031, 0.85908684666000801, 0.026663915571212823,
+                      0.47687534233807044},
+                     {-0.055860346035997321, 0.34632394046273385, 0.12137863251372415,
+                      0.92855079428763709}};
+    rot_vec3 pull = {0, 0, 0};
+    for (int k = 1; k <= 2; k++) {
+        rot_quat c, rel;
+        rot_quat_conj(&q[0], &c);
+        rot_quat_mul(&c, &q[k], &rel);
+        rot_vec3 v;
+        rot_quat_to_rotvec(&rel, &v);
+        double t = t_vnorm(&v);
+        pull.x += v.x / t;
+        pull.y += v.y / t;
+        pull.z += v.z / t;
+    }
+    ck_assert_double_lt(t_vnorm(&pull), 2.0);
+    rot_quat o, e;
+    rot_quat_normalize(&q[0], &e);
+    rot_mean_info info;
+    ck_assert_int_eq(rot_mean_ex(ROT_MEAN_MEDIAN, q, NULL, 4, NULL, &o, &info), ROT_OK);
+    ck_assert(memcmp(&o, &e, sizeof o) == 0);
+    ck_assert_int_le(info.iterations, 100);
+}
+END_TEST
+
+/* Random sets, compact or wide, weighted or not, with duplicates: MEDIAN
+ * converges within the default cap every time (or reports a degenerate
+ * set), and its result is a local minimum of the cost: no small rotation
+ * about any axis lowers sum w d. */
+START_TEST(test_median_random_sets)
+{
+    t_rng r = {123};
+    int degenerate = 0;
+    for (int it = 0; it < 3000; it++) {
+        size_t n = 1 + (size_t)(t_rng_uniform(&r) * 12);
+        rot_quat q[16];
+        double w[16];
+        double spread = t_rng_uniform(&r) * 3.0;
+        rot_quat c = t_rng_quat(&r);
+        for (size_t k = 0; k < n; k++) {
+            q[k] = cluster_sample(&r, c, spread);
+            if (t_rng_uniform(&r) < 0.1)
+                q[k] = q[0];
+            w[k] = t_rng_uniform(&r) < 0.2 ? 0.0 : t_rng_uniform(&r);
+        }
+        w[0] = 0.5;
+        const double *wp = (it & 1) ? w : NULL;
+        rot_quat o;
+        rot_status st = rot_mean(ROT_MEAN_MEDIAN, q, wp, n, &o);
+        if (st == ROT_EDEGENERATE) {
+            degenerate++;
+            continue;
+        }
+        if (st != ROT_OK)
+            ck_abort_msg("set %d: status %d", it, st);
+        double f0 = 0.0;
+        for (size_t k = 0; k < n; k++)
+            f0 += (wp ? w[k] : 1.0) * qdist(o, q[k]);
+        const double ax[6][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}};
+        for (int a = 0; a < 6; a++) {
+            rot_quat p = qmul(o, qexpv(1e-5 * ax[a][0], 1e-5 * ax[a][1], 1e-5 * ax[a][2]));
+            double f = 0.0;
+            for (size_t k = 0; k < n; k++)
+                f += (wp ? w[k] : 1.0) * qdist(p, q[k]);
+            if (!(f >= f0 - 1e-12 * f0))
+                ck_abort_msg("set %d: cost %.17g below the median's %.17g", it, f, f0);
+        }
+    }
+    ck_assert_int_lt(degenerate, 3000 / 4);
+}
+END_TEST
+
 /* ---- properties -------------------------------------------------------------- */
 
 START_TEST(test_shuffle_sign_invariance)
@@ -464,8 +548,16 @@ START_TEST(test_bad_arguments)
         double bad[4][3] = {{1, -1, 1}, {1, ROT_NAN, 1}, {0, 0, 0}, {1, (double)INFINITY, 1}};
         for (int b = 0; b < 4; b++)
             ck_assert_int_eq(rot_mean_ex(ALL[m], q, bad[b], 3, NULL, &o, &info), ROT_EDOM);
-        double huge[3] = {1e308, 1e308, 1e308};
-        ck_assert_int_eq(rot_mean(ALL[m], q, huge, 3, &o), ROT_EDOM);
+        /* weights whose sum overflows, or subnormal ones: only the ratios
+         * matter (they are rescaled by a power of two, exactly: equal powers
+         * of two give the bits of equal weights) */
+        double huge[3] = {0x1p1023, 0x1p1023, 0x1p1023}, tiny[3] = {0x1p-1074, 0x1p-1074, 0x1p-1074};
+        rot_quat ref, got;
+        ck_assert_int_eq(rot_mean(ALL[m], q, NULL, 3, &ref), ROT_OK);
+        ck_assert_int_eq(rot_mean(ALL[m], q, huge, 3, &got), ROT_OK);
+        ck_assert(memcmp(&got, &ref, sizeof ref) == 0);
+        ck_assert_int_eq(rot_mean(ALL[m], q, tiny, 3, &got), ROT_OK);
+        ck_assert(memcmp(&got, &ref, sizeof ref) == 0);
         rot_quat bq[3] = {rz(0.1), {0, 0, 0, 0}, rz(0.3)};
         ck_assert_int_eq(rot_mean(ALL[m], bq, w, 3, &o), ROT_EDOM);
         bq[1] = rot_i_quat(ROT_NAN, 0, 0, 1);
@@ -627,6 +719,8 @@ static Suite *mean_suite(void)
     tcase_add_test(tc, test_degenerate_karcher_ball);
     tcase_add_test(tc, test_degenerate_median_two);
     tcase_add_test(tc, test_median_majority);
+    tcase_add_test(tc, test_median_slow_data_point);
+    tcase_add_test(tc, test_median_random_sets);
     suite_add_tcase(s, tc);
     tc = tcase_create("properties");
     tcase_add_test(tc, test_shuffle_sign_invariance);

@@ -304,6 +304,22 @@ START_TEST(test_compose_inverse_apply)
         rot_pose_apply(&a, &x, &x);
         ck_assert_mem_eq(&x, &y, sizeof x);
     }
+    /* NULL pointers: the void functions do nothing */
+    rot_pose a = {{0, 0, 0, 1}, {1, 2, 3}};
+    rot_vec3 x = {1, 1, 1};
+    rot_mat4 m4;
+    rot_pose_identity(NULL);
+    rot_pose_compose(NULL, &a, &a);
+    rot_pose_compose(&a, NULL, &a);
+    rot_pose_compose(&a, &a, NULL);
+    rot_pose_inverse(NULL, &a);
+    rot_pose_inverse(&a, NULL);
+    rot_pose_apply(NULL, &x, &x);
+    rot_pose_apply(&a, NULL, &x);
+    rot_pose_apply(&a, &x, NULL);
+    rot_pose_to_mat4(NULL, &m4);
+    rot_pose_to_mat4(&a, NULL);
+    ck_assert(a.t.x == 1 && a.t.y == 2 && a.t.z == 3 && a.q.w == 1 && x.x == 1);
     rot_pose i;
     rot_pose_identity(&i);
     ck_assert(i.q.x == 0 && i.q.y == 0 && i.q.z == 0 && i.q.w == 1 && i.t.x == 0 &&

@@ -356,6 +356,8 @@ START_TEST(test_batch)
     ck_assert_int_eq(rot_slerp_n(a, NULL, t, 1, o), ROT_EINVAL);
     ck_assert_int_eq(rot_slerp_n(a, b, NULL, 1, o), ROT_EINVAL);
     ck_assert_int_eq(rot_slerp_n(a, b, t, 1, NULL), ROT_EINVAL);
+    /* an n whose byte count overflows: refused before anything is read */
+    ck_assert_int_eq(rot_slerp_n(a, b, t, SIZE_MAX / 16, o), ROT_EINVAL);
 }
 END_TEST
 

@@ -313,8 +313,16 @@ START_TEST(test_bad_arguments)
         double bw[4][3] = {{1, -1, 1}, {1, ROT_NAN, 1}, {0, 0, 0}, {1, (double)INFINITY, 1}};
         for (int b = 0; b < 4; b++)
             ck_assert_int_eq(rot_smooth(me, in, 8, bw[b], 3, out), ROT_EDOM);
-        double huge[3] = {1.7e308, 1.7e308, 1.7e308};
-        ck_assert_int_eq(rot_smooth(me, in, 8, huge, 3, out), ROT_EDOM);
+        /* weights whose sum overflows, or subnormal ones: only the ratios
+         * matter (they are rescaled by a power of two, exactly: equal powers
+         * of two give the bits of equal weights) */
+        double huge[3] = {0x1p1023, 0x1p1023, 0x1p1023}, tiny[3] = {0x1p-1074, 0x1p-1074, 0x1p-1074};
+        rot_quat ref[8], got[8];
+        ck_assert_int_eq(rot_smooth(me, in, 8, NULL, 3, ref), ROT_OK);
+        ck_assert_int_eq(rot_smooth(me, in, 8, huge, 3, got), ROT_OK);
+        ck_assert(memcmp(got, ref, sizeof ref) == 0);
+        ck_assert_int_eq(rot_smooth(me, in, 8, tiny, 3, got), ROT_OK);
+        ck_assert(memcmp(got, ref, sizeof ref) == 0);
         rot_quat bad[8];
         memcpy(bad, in, sizeof in);
         bad[6] = rot_i_quat(0, 0, 0, 0);
@@ -506,6 +514,31 @@ START_TEST(test_streaming_errors)
     ck_assert_int_eq(rot_smoother_flush(s, rest, &c, &info), ROT_OK);
     ck_assert_uint_eq(c, 2);
     ck_assert_uint_eq(info.index, 8);
+
+    /* A failure inside flush: {0, 0.1, 0.2, 0.3, 3.0}; the windows of
+     * outputs 2, 3 and 4 hold the 3.0 sample. Output 2 fails at its push,
+     * output 3 in flush (nothing written, index 3), and the smoother is
+     * reset. */
+    const double b[5] = {0, 0.1, 0.2, 0.3, 3.0};
+    outs = 0;
+    for (int k = 0; k < 5; k++) {
+        rot_quat in = rz(b[k]);
+        rot_status stp = rot_smoother_push(s, &in, &o, &c, &info);
+        ck_assert_int_eq(stp, k == 4 ? ROT_EDEGENERATE : ROT_OK);
+        outs += c;
+    }
+    ck_assert_uint_eq(outs, 2);
+    c = 9;
+    ck_assert_int_eq(rot_smoother_flush(s, rest, &c, &info), ROT_EDEGENERATE);
+    ck_assert_uint_eq(c, 0);
+    ck_assert_uint_eq(info.index, 3);
+    /* reset: a new sequence starts from scratch */
+    rot_quat z = rz(0.0);
+    ck_assert_int_eq(rot_smoother_push(s, &z, &o, &c, NULL), ROT_OK);
+    ck_assert_uint_eq(c, 0);
+    ck_assert_int_eq(rot_smoother_flush(s, rest, &c, NULL), ROT_OK);
+    ck_assert_uint_eq(c, 1);
+    ck_assert_double_le(t_quat_diff(&rest[0], &z), DBL_EPSILON);
     rot_smoother_free(s);
 }
 END_TEST

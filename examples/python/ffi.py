@@ -107,6 +107,10 @@ for method in ("quat", "svd", "karcher"):
     check("smooth %-7s: error vs clean %.3f -> %.3f deg" % (method, np.degrees(err_before),
                                                           np.degrees(err_after)),
           err_after < 0.5 * err_before)
+buf = np.empty_like(noisy)
+res = rotkit.smooth(noisy, 5, out=buf)
+check("smooth writes into the out= array given (no copy back)",
+      res is buf and np.shares_memory(res, buf) and np.all(np.isfinite(buf)))
 ref = rotkit.smooth(noisy, 9, kernel="binomial")
 s = rotkit.Smoother(9, kernel="binomial")
 streamed = [o for o in (s.push(np.ascontiguousarray(x)) for x in noisy) if o is not None]

@@ -135,7 +135,7 @@ static int usage_error(const char *cmd, const char *fmt, const char *what)
 {
     fprintf(stderr, "%s%s%s: ", PROG, cmd ? " " : "", cmd ? cmd : "");
     fprintf(stderr, fmt, what);
-    fprintf(stderr, "\n(see: rotkit %s --help)\n", cmd ? cmd : "");
+    fprintf(stderr, "\n(see: rotkit %s%s--help)\n", cmd ? cmd : "", cmd ? " " : "");
     return TRAJ_EXIT_INPUT;
 }
 
@@ -200,7 +200,7 @@ static int parse_args(int argc, char **argv, const char *help, args *a)
             return usage_error(a->cmd, "unknown option '%s'", arg);
         if (strcmp(name, "omega") == 0) {
             if (val)
-                return usage_error(a->cmd, "--omega takes no value", NULL);
+                return usage_error(a->cmd, "--omega takes no value%s", "");
             a->omega = 1;
             continue;
         }
@@ -302,7 +302,6 @@ static int lib_error(const char *cmd, const char *what, rot_status st)
 }
 
 /* ---- resample ------------------------------------------------------------ */
-
 
 static int parse_kind(const char *s, rot_curve_kind *k)
 {
@@ -444,6 +443,9 @@ static int cmd_resample(const args *a)
         status = lib_error(a->cmd, what, st);
         if (kind == ROT_CURVE_SPLINE_RECURSIVE && st == ROT_ERANGE)
             fprintf(stderr, "(the Park-Ravani recursion diverges after a few keys; use --method spline)\n");
+        if (opt.end == ROT_CURVE_END_PERIODIC && st == ROT_EDOM)
+            fprintf(stderr, "(--end periodic needs the last pose equal to the first, rotation "
+                            "and position)\n");
         goto done;
     }
     poses = malloc(CHUNK * sizeof *poses);

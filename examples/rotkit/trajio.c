@@ -141,35 +141,138 @@ static void ns_to_sec_text(long long ns, char *buf, size_t size)
     snprintf(buf, size, "%s%llu.%s", ns < 0 ? "-" : "", ip, frac);
 }
 
-/* Significant digits in a %g rendering. */
-static int sig_digits(const char *s)
+/* a + round(d) without overflow (saturating at the long long range). */
+static long long ns_add(long long a, double d)
 {
-    int n = 0, started = 0;
-    for (; *s && *s != 'e' && *s != 'E'; s++) {
-        if (*s >= '1' && *s <= '9')
-            started = 1;
-        if (started && *s >= '0' && *s <= '9')
-            n++;
+    if (!(fabs(d) < 9.2e18))
+        return d > 0 ? LLONG_MAX : LLONG_MIN;
+    long long r = llround(d);
+    if (r > 0 && a > LLONG_MAX - r)
+        return LLONG_MAX;
+    if (r < 0 && a < LLONG_MIN - r)
+        return LLONG_MIN;
+    return a + r;
+}
+
+/* Seconds x as integer nanoseconds; beyond the 64-bit range (about 292
+ * years), the nearest double's digits. */
+static void sec_double_to_ns_text(double x, char *buf, size_t size)
+{
+    double d = x * 1e9;
+    if (fabs(d) < 9.2e18)
+        snprintf(buf, size, "%lld", llround(d));
+    else
+        snprintf(buf, size, "%.0f", d);
+}
+
+/* Shortest round-trip printing. printf is the costly part, so the 17
+ * significant digits of x are printed once ("%.16e", correctly rounded by
+ * the C library) and the 16- and 15-digit candidates are rounded from that
+ * text. That equals rounding x itself unless the dropped digits are exactly
+ * "5" (16) or "50" (15), where double rounding could differ: then printf
+ * is asked directly. The fewest digits that strtod reads back as x win;
+ * the result is written as "%.<P>g" would write it (the same text as
+ * trying "%.15g", "%.16g", "%.17g" in turn, at about half the cost). */
+
+/* digits: P significant digits (no dot), exp10: decimal exponent of the
+ * first; writes the %.<P>g form (trailing zeros dropped). */
+static void write_g(char *buf, size_t size, int neg, const char *digits, int P, int exp10)
+{
+    int nd = P;
+    while (nd > 1 && digits[nd - 1] == '0')
+        nd--;
+    char out[64];
+    size_t k = 0;
+    if (neg)
+        out[k++] = '-';
+    if (exp10 < -4 || exp10 >= P) {
+        out[k++] = digits[0];
+        if (nd > 1) {
+            out[k++] = '.';
+            for (int i = 1; i < nd; i++)
+                out[k++] = digits[i];
+        }
+        snprintf(out + k, sizeof out - k, "e%c%02d", exp10 < 0 ? '-' : '+',
+                 exp10 < 0 ? -exp10 : exp10);
+    } else if (exp10 >= 0) {
+        for (int i = 0; i <= exp10; i++)
+            out[k++] = i < nd ? digits[i] : '0';
+        if (nd > exp10 + 1) {
+            out[k++] = '.';
+            for (int i = exp10 + 1; i < nd; i++)
+                out[k++] = digits[i];
+        }
+        out[k] = '\0';
+    } else {
+        out[k++] = '0';
+        out[k++] = '.';
+        for (int i = 0; i < -exp10 - 1; i++)
+            out[k++] = '0';
+        for (int i = 0; i < nd; i++)
+            out[k++] = digits[i];
+        out[k] = '\0';
     }
-    return n;
+    snprintf(buf, size, "%s", out);
+}
+
+/* Rounds the 17 digits d17 to P < 17 digits (half up: ties were excluded
+ * by the caller) into dst; *exp10 is incremented on a carry out. */
+static void round_digits(const char *d17, int P, char *dst, int *exp10)
+{
+    memcpy(dst, d17, (size_t)P);
+    if (d17[P] >= '5') {
+        int i = P - 1;
+        while (i >= 0 && dst[i] == '9')
+            dst[i--] = '0';
+        if (i >= 0) {
+            dst[i]++;
+        } else { /* 99..9 -> 100..0 */
+            dst[0] = '1';
+            (*exp10)++;
+        }
+    }
 }
 
 void traj_format_double(char *buf, size_t size, double x)
 {
-    /* %.16g first: when it reads back and has fewer than 16 significant
-     * digits (%g drops trailing zeros) it is the shortest already; with 16,
-     * %.15g may still do; otherwise 17 digits always read back. */
-    snprintf(buf, size, "%.16g", x);
-    if (strtod(buf, NULL) == x) {
-        if (sig_digits(buf) < 16)
-            return;
-        char tmp[40];
-        snprintf(tmp, sizeof tmp, "%.15g", x);
-        if (strtod(tmp, NULL) == x && strlen(tmp) < size)
-            memcpy(buf, tmp, strlen(tmp) + 1);
+    if (!isfinite(x) || x == 0.0) {
+        snprintf(buf, size, "%.17g", x);
         return;
     }
-    snprintf(buf, size, "%.17g", x);
+    char e17[40];
+    snprintf(e17, sizeof e17, "%.16e", x); /* [-]d.dddddddddddddddde[+-]xx */
+    const char *p = e17;
+    int neg = *p == '-';
+    if (neg)
+        p++;
+    char d17[17];
+    d17[0] = p[0];
+    memcpy(d17 + 1, p + 2, 16);
+    int exp10 = atoi(p + 19);
+    int best = 17, best_exp = exp10;
+    char best_d[17];
+    memcpy(best_d, d17, 17);
+    for (int P = 16; P >= 15; P--) {
+        char d[17], tmp[40];
+        int e = exp10;
+        int tie = P == 16 ? d17[16] == '5' : (d17[15] == '5' && d17[16] == '0');
+        if (tie) { /* let printf round x itself */
+            snprintf(tmp, sizeof tmp, "%.*e", P - 1, x);
+            const char *q = tmp + neg;
+            d[0] = q[0];
+            memcpy(d + 1, q + 2, (size_t)(P - 1));
+            e = atoi(q + 2 + (P - 1) + 1);
+        } else {
+            round_digits(d17, P, d, &e);
+        }
+        write_g(tmp, sizeof tmp, neg, d, P, e);
+        if (strtod(tmp, NULL) != x)
+            continue; /* (15 digits may still read back when 16 do not) */
+        best = P;
+        best_exp = e;
+        memcpy(best_d, d, (size_t)P);
+    }
+    write_g(buf, size, neg, best_d, best, best_exp);
 }
 
 /* ---- reader ------------------------------------------------------------ */
@@ -334,14 +437,13 @@ static int parse_double(const field *f, double *out)
     return 0;
 }
 
+/* A non-negative integer (EuRoC nanoseconds since the epoch); so that
+ * differences of two never overflow. */
 static int parse_ns(const field *f, long long *out)
 {
     size_t i = 0;
-    int neg = 0;
-    if (f->len > 0 && (f->s[0] == '+' || f->s[0] == '-')) {
-        neg = f->s[0] == '-';
+    if (f->len > 0 && f->s[0] == '+')
         i = 1;
-    }
     if (i >= f->len)
         return -1;
     long long v = 0;
@@ -353,7 +455,7 @@ static int parse_ns(const field *f, long long *out)
             return -1;
         v = v * 10 + (c - '0');
     }
-    *out = neg ? -v : v;
+    *out = v;
     return 0;
 }
 
@@ -436,7 +538,7 @@ int traj_reader_next(traj_reader *r, traj_sample *s)
         s->toklen = f[0].len;
         if (r->fmt == TRAJ_EUROC) {
             if (parse_ns(&f[0], &s->t_ns) != 0) {
-                rerr(r, "timestamp is not an integer number of nanoseconds: '%.*s'",
+                rerr(r, "timestamp is not a non-negative integer number of nanoseconds: '%.*s'",
                      (int)(f[0].len > 40 ? 40 : f[0].len), f[0].s);
                 return -1;
             }
@@ -502,10 +604,10 @@ double traj_time_rel(traj_origin *o, traj_format fmt, const traj_sample *s)
         if (traj_format_is_ns(fmt)) {
             o->ns = s->t_ns;
             o->s = s->t_s;
+            o->ns_ok = 1;
         } else {
             o->s = s->t_s;
-            if (sec_text_to_ns(s->tok, s->toklen, &o->ns) != 0)
-                o->ns = llround(s->t_s * 1e9);
+            o->ns_ok = sec_text_to_ns(s->tok, s->toklen, &o->ns) == 0;
         }
     }
     if (traj_format_is_ns(fmt))
@@ -680,22 +782,35 @@ static void fmt_time(const traj_writer *w, char *buf, size_t size, const char *t
         if (in_ns == out_ns) {
             snprintf(buf, size, "%.*s", (int)toklen, tok);
         } else if (in_ns) {
-            long long ns = strtoll(tok, NULL, 10);
-            ns_to_sec_text(ns, buf, size);
+            char tmp[32];
+            size_t l = toklen < sizeof tmp - 1 ? toklen : sizeof tmp - 1;
+            memcpy(tmp, tok, l);
+            tmp[l] = '\0';
+            ns_to_sec_text(strtoll(tmp, NULL, 10), buf, size);
         } else {
             long long ns;
-            if (sec_text_to_ns(tok, toklen, &ns) != 0)
-                ns = llround(strtod(tok, NULL) * 1e9);
-            snprintf(buf, size, "%lld", ns);
+            if (sec_text_to_ns(tok, toklen, &ns) == 0) {
+                snprintf(buf, size, "%lld", ns);
+            } else {
+                char tmp[80];
+                size_t l = toklen < sizeof tmp - 1 ? toklen : sizeof tmp - 1;
+                memcpy(tmp, tok, l);
+                tmp[l] = '\0';
+                sec_double_to_ns_text(strtod(tmp, NULL), buf, size);
+            }
         }
         return;
     }
-    if (in_ns || out_ns) {
-        long long ns = w->origin->ns + llround(t_rel * 1e9);
+    if (in_ns || (out_ns && w->origin->ns_ok)) {
+        long long ns = ns_add(w->origin->ns, t_rel * 1e9);
         if (out_ns)
             snprintf(buf, size, "%lld", ns);
         else
             ns_to_sec_text(ns, buf, size);
+        return;
+    }
+    if (out_ns) {
+        sec_double_to_ns_text(w->origin->s + t_rel, buf, size);
         return;
     }
     traj_format_double(buf, size, w->origin->s + t_rel);

@@ -45,14 +45,16 @@ int traj_format_is_ns(traj_format f);
 typedef struct traj_origin {
     int set;
     double s;     /* seconds, for TUM/CSV */
-    long long ns; /* nanoseconds, for EuRoC */
+    long long ns; /* nanoseconds (EuRoC; for TUM/CSV converted from the
+                     timestamp text when it fits in 64 bits) */
+    int ns_ok;    /* ns is valid */
 } traj_origin;
 
 /* One parsed line. tok points into the reader's buffer (valid until the
  * next call). */
 typedef struct traj_sample {
     double t_s;      /* timestamp in seconds as a double (TUM/CSV value) */
-    long long t_ns;  /* EuRoC: the exact nanoseconds */
+    long long t_ns;  /* EuRoC: the exact nanoseconds (>= 0) */
     rot_quat q;      /* normalised */
     rot_vec3 p;      /* zero for CSV */
     const char *tok; /* timestamp text */

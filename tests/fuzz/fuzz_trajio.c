@@ -4,13 +4,10 @@
  * unit quaternion and a strictly increasing time, and writing it in every
  * output format (echoing and converting the timestamp text) must not fail.
  *
- * Build (clang), from the top of the repository:
- *   clang -g -O1 -fsanitize=fuzzer,address,undefined -Iinclude
- *     -Iexamples/rotkit examples/rotkit/fuzz_trajio.c examples/rotkit/trajio.c
- *     src/[a-z]*.c -lm -o fuzz_trajio
- * and run with -close_fd_mask=2 (the readers' messages go to stderr). Or
- * hook it into tests/fuzz/ with ROTKIT_FUZZ_EXTRA_fuzz_trajio set to
- * examples/rotkit/trajio.c. */
+ * Built by tests/run_fuzz.sh (ROTKIT_FUZZ, with examples/rotkit/trajio.c
+ * from tests/fuzz/extra.cmake) and replayed over its corpus and regression
+ * inputs by the suite. The readers' messages go to stderr: run with
+ * -close_fd_mask=2 by hand to keep the output readable. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdint.h>
