@@ -615,11 +615,15 @@ ROT_API size_t rot_curve_memory(const rot_curve *curve);
  *     same sample. A zero or non-finite q[k] is refused (ROT_EDOM), even
  *     when its weight is 0.
  *   - weights NULL means equal weights. Otherwise every weight must be
- *     finite and >= 0, at least one > 0, and their sum finite (else
- *     ROT_EDOM); only the ratios matter (the weights are divided by their
- *     sum). A sample of weight 0 takes no part in the mean or in the
- *     degeneracy rules below.
- *   - n = 0, a NULL q or out, or a bad method: ROT_EINVAL.
+ *     finite and >= 0 and at least one > 0 (else ROT_EDOM); only the ratios
+ *     matter. Weights far from 1 (the largest outside [2^-500, 2^500]) are
+ *     used as a copy scaled by the power of two that brings the largest
+ *     into [0.5, 1) (exact; rot_mean_ex allocates it: ROT_ENOMEM), so
+ *     subnormal weights or weights whose sum overflows work too. A sample
+ *     of weight 0 (or -0.0) takes no part in the mean or in the degeneracy
+ *     rules below.
+ *   - n = 0, n * sizeof(rot_quat) overflowing size_t, a NULL q or out, or a
+ *     bad method: ROT_EINVAL.
  *   - One sample (or one sample of non-zero weight) returns that sample,
  *     normalised, for every method (with w >= 0).
  *   - The result does not depend on the order of the samples (up to the
@@ -749,10 +753,11 @@ ROT_API rot_status rot_mean(rot_mean_method method, const rot_quat *q,
  *   per call).
  *   The stopping rule is that of KARCHER, on the Weiszfeld step.
  *
- * Errors: ROT_EINVAL (NULL q or out, n = 0, bad method, opt->size not
- * sizeof(rot_mean_options), tolerance not > 0 or not finite,
+ * Errors: ROT_EINVAL (NULL q or out, n = 0 or too large, bad method,
+ * opt->size not sizeof(rot_mean_options), tolerance not > 0 or not finite,
  * max_iterations < 1); ROT_EDOM (bad weights or samples, a zero or
- * non-finite opt->initial); ROT_EDEGENERATE (see the rules above; out
+ * non-finite opt->initial); ROT_ENOMEM (no memory for the scaled copy of
+ * extreme weights); ROT_EDEGENERATE (see the rules above; out
  * untouched); ROT_ENOCONV: max_iterations steps did not reach the
  * tolerance; the last estimate (the best one available) IS written to out
  * and info is filled. info is filled on success, on ROT_ENOCONV and on
@@ -771,7 +776,10 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  * Near the ends the window is truncated to the samples that exist and the
  * weights of the remaining samples are renormalised (divided by their sum):
  * out[0] uses in[0 .. h] with weights[h .. 2h]. A width larger than n is
- * fine (every window is truncated). The output has n samples.
+ * fine (every window is truncated); a box (weights NULL) of any width above
+ * 2n - 1, up to SIZE_MAX, gives exactly the outputs of width 2n - 1. Only
+ * the ratios of the weights matter; weights far from 1 are rescaled by a
+ * power of two as in rot_mean (exact). The output has n samples.
  *
  * QUAT: each sample of the window is aligned to the window's centre sample
  *   in[k] (sign of the dot product; not chained to its neighbour), the
@@ -803,9 +811,9 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  * unambiguous and out[k] equals rot_mean of the window (to rounding).
  *
  * Cost: O(n width) (times the iteration count for KARCHER). No allocation
- * per sample: rot_smooth_ex keeps its ring of 2 width normalised samples on
- * the stack up to width 32 and allocates it once above (so it may return
- * ROT_ENOMEM there).
+ * per sample: rot_smooth_ex keeps its ring of 2 min(width, n) normalised
+ * samples (and a rescaled kernel, if one is needed) on the stack up to 32
+ * and allocates them once above (so it may return ROT_ENOMEM there).
  */
 
 /* Values 0..2 in this order are part of the contract (note: QUAT first, not
@@ -845,10 +853,11 @@ ROT_API rot_status rot_smooth(rot_smooth_method method, const rot_quat *in, size
  * >= 0, not all zero; width odd and >= 1. in must not be zero or
  * non-finite anywhere. out must not overlap in (checked). opt, info may be
  * NULL.
- * Errors, with nothing written: ROT_EINVAL (NULL in or out, n = 0, width
- * even or 0, bad method, overlapping in/out, bad opt); ROT_EDOM (bad
- * weights or a weight sum that overflows, a zero or non-finite sample);
- * ROT_ENOMEM (width > 32 and no memory for the ring).
+ * Errors, with nothing written: ROT_EINVAL (NULL in or out, n = 0 or
+ * n * sizeof(rot_quat) overflowing, width even or 0, weights given with
+ * width * sizeof(double) overflowing, bad method, overlapping in/out, bad
+ * opt); ROT_EDOM (bad weights, a zero or non-finite sample); ROT_ENOMEM
+ * (see Cost above).
  * Errors found at a window, with out[0 .. info->index - 1] written and the
  * rest untouched: ROT_EDOM (the truncated kernel has zero weight at that
  * window, e.g. weights {1, 0, 0} at k = 0), ROT_EDEGENERATE (window rule),
@@ -867,7 +876,8 @@ ROT_API rot_status rot_smooth_ex(rot_smooth_method method, const rot_quat *in, s
  *             underflow to 0).
  *   gaussian: exp(-(j - h)^2 / (2 sigma^2)) / sum, sigma in samples, finite
  *             and > 0.
- * Errors: ROT_EINVAL (NULL, width even or 0); ROT_EDOM (bad sigma). */
+ * Errors: ROT_EINVAL (NULL, width even or 0, width * sizeof(double)
+ * overflowing size_t); ROT_EDOM (bad sigma). */
 ROT_API rot_status rot_smooth_kernel_box(size_t width, double *weights);
 ROT_API rot_status rot_smooth_kernel_binomial(size_t width, double *weights);
 ROT_API rot_status rot_smooth_kernel_gaussian(size_t width, double sigma, double *weights);
@@ -882,8 +892,10 @@ ROT_API rot_status rot_smooth_kernel_gaussian(size_t width, double sigma, double
 typedef struct rot_smoother rot_smoother;
 
 /* Create a smoother. weights: width kernel weights copied (NULL: a box);
- * width odd >= 1; opt may be NULL.
- * Errors: ROT_EINVAL (NULL out, bad width, method or opt), ROT_EDOM (bad
+ * width odd >= 1; opt may be NULL. Extreme weights are rescaled as by
+ * rot_smooth_ex (the same bits).
+ * Errors: ROT_EINVAL (NULL out, bad width, method or opt, or a ring of
+ * 2 width quaternions whose byte count overflows size_t), ROT_EDOM (bad
  * weights), ROT_ENOMEM. *out is set only on success. */
 ROT_API rot_status rot_smoother_create(rot_smooth_method method, const double *weights,
                                        size_t width, const rot_smooth_options *opt,

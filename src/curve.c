@@ -34,6 +34,8 @@ struct rot_curve {
     double *t;      /* n times */
     rot_quat *q;    /* n keys, unit, consecutive dots >= 0 */
     double *seg;    /* (n-1) * stride: segment i at seg + (i-1)*stride */
+    size_t *bucket; /* n entries (n >= 2): time index, see segment_of */
+    double bucket_scale; /* (n - 1) / (t_{n-1} - t_0) */
 };
 
 /* ======================================================================
@@ -1043,6 +1045,45 @@ static size_t find_segment(const double *tk, size_t lo, size_t hi, double t)
     return i > hi ? hi : i;
 }
 
+/* Segment of t through the time index: [t_0, t_{n-1}] is cut into n-1
+ * equal buckets and bucket[j] is the segment holding the start of bucket j
+ * (bucket[n-1] = n-1). The answer for t in bucket j lies in
+ * [bucket[j], bucket[j+1]]; one segment of margin on each side absorbs the
+ * rounding of j, and the exact comparisons of find_segment decide. For
+ * evenly spread knots the range holds one or two segments: no search. */
+static size_t segment_of(const rot_curve *c, double t)
+{
+    size_t n = c->n, nb = n - 1;
+    double x = (t - c->t[0]) * c->bucket_scale;
+    size_t j = x > 0.0 ? (x < (double)(nb - 1) ? (size_t)x : nb - 1) : 0; /* NaN: 0 */
+    size_t lo = c->bucket[j], hi = c->bucket[j + 1];
+    lo = lo > 1 ? lo - 1 : 1;
+    hi = hi + 1 < n - 1 ? hi + 1 : n - 1;
+    return find_segment(c->t, lo, hi, t);
+}
+
+static void build_bucket_index(rot_curve *c)
+{
+    size_t n = c->n, nb = n - 1, i = 1;
+    double t0 = c->t[0], span = c->t[n - 1] - t0;
+    c->bucket_scale = (double)nb / span;
+    if (!(isfinite(span) && isfinite(c->bucket_scale) && c->bucket_scale > 0.0)) {
+        /* span overflows: one bucket holding everything (plain search) */
+        c->bucket_scale = 0.0;
+        c->bucket[0] = 1;
+        for (size_t j = 1; j <= nb; j++)
+            c->bucket[j] = n - 1;
+        return;
+    }
+    for (size_t j = 0; j < nb; j++) {
+        double tj = t0 + span * ((double)j / (double)nb);
+        while (i < n - 1 && tj >= c->t[i])
+            i++;
+        c->bucket[j] = i;
+    }
+    c->bucket[nb] = n - 1;
+}
+
 static void eval_at(const rot_curve *c, double t, size_t i, rot_quat *q, rot_vec3 *omega,
                     rot_vec3 *alpha)
 {
@@ -1088,7 +1129,7 @@ rot_status rot_curve_eval(const rot_curve *curve, double t, rot_quat *q, rot_vec
     rot_status st = time_ok(curve, t);
     if (st != ROT_OK)
         return st;
-    size_t i = curve->n > 1 ? find_segment(curve->t, 1, curve->n - 1, t) : 0;
+    size_t i = curve->n > 1 ? segment_of(curve, t) : 0;
     rot_quat qq;
     rot_vec3 w, a;
     eval_at(curve, t, i, &qq, omega ? &w : NULL, alpha ? &a : NULL);
@@ -1128,7 +1169,7 @@ rot_status rot_curve_eval_n(const rot_curve *curve, const double *t, size_t n, r
                 if (i < nk - 1 && tk >= curve->t[i])
                     i = find_segment(curve->t, i, nk - 1, tk);
             } else {
-                i = find_segment(curve->t, 1, nk - 1, tk);
+                i = segment_of(curve, tk);
             }
         }
         prev = tk;
@@ -1353,9 +1394,10 @@ rot_status rot_curve_create_ex(rot_curve_kind kind, const double *times, const r
     /* Sizes first (before reading the arrays): header, n times, n keys,
      * (n-1) segments. */
     size_t head = (sizeof(rot_curve) + 31) / 32 * 32;
-    if (!rot_i_size_ok(n, sizeof(double) * (1 + 4 + stride)))
+    if (!rot_i_size_ok(n, sizeof(double) * (1 + 4 + stride) + sizeof(size_t)))
         return ROT_EINVAL;
-    size_t body = n * sizeof(double) * (1 + 4) + (n - 1) * stride * sizeof(double);
+    size_t body = n * sizeof(double) * (1 + 4) + (n - 1) * stride * sizeof(double) +
+                  (n > 1 ? n * sizeof(size_t) : 0);
     if (body > SIZE_MAX - head)
         return ROT_EINVAL;
     /* Work space of the construction (freed before returning): phi, the
@@ -1396,6 +1438,8 @@ rot_status rot_curve_create_ex(rot_curve_kind kind, const double *times, const r
     c->t = (double *)(void *)(mem + head);
     c->q = (rot_quat *)(void *)(c->t + n);
     c->seg = (double *)(void *)(c->q + n);
+    c->bucket = n > 1 ? (size_t *)(void *)(c->seg + (n - 1) * stride) : NULL;
+    c->bucket_scale = 0.0;
     /* work: phi (3n doubles); then for BEZIER/SQUAD the tangents (3n) and
      * spacings (n), for SPLINE the knot rates (3n), the solver's 12n and the
      * segment geometry (9n). */
@@ -1410,6 +1454,8 @@ rot_status rot_curve_create_ex(rot_curve_kind kind, const double *times, const r
         phi[i] = i > 0 ? rot_i_quat_log(rot_i_qmul(rot_i_qconj(c->q[i - 1]), u))
                        : rot_i_vec3(0.0, 0.0, 0.0);
     }
+    if (n > 1)
+        build_bucket_index(c);
     rot_status st = ROT_OK;
     if (o.end == ROT_CURVE_END_PERIODIC && rot_quat_distance(&c->q[0], &c->q[n - 1]) >
                                                ROT_CURVE_PERIODIC_TOLERANCE)

@@ -12,6 +12,20 @@ RUNS=${FUZZ_RUNS:-1000000}
 TIME=${FUZZ_TIME:-600}
 SEED=${FUZZ_SEED:-1}   # fixed seed: a run is reproducible (given the run count)
 BUILD=${FUZZ_BUILD:-build-fuzz}
+# clang and its fuzzer/sanitizer runtimes (Debian: clang libclang-rt-dev),
+# installed here when missing and we are root on a Debian-like system.
+probe=$(mktemp -d)
+printf '#include <stdint.h>\n#include <stddef.h>\nint LLVMFuzzerTestOneInput(const uint8_t *d, size_t n) { (void)d; (void)n; return 0; }\n' > "$probe/p.c"
+if ! ${CC_FUZZ:-clang} -fsanitize=fuzzer,address,undefined "$probe/p.c" -o "$probe/p" 2>/dev/null; then
+    if command -v apt-get >/dev/null 2>&1 && [ "$(id -u)" = 0 ]; then
+        echo "run_fuzz.sh: installing clang and libclang-rt-dev"
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -q clang libclang-rt-dev >/dev/null
+    else
+        echo "run_fuzz.sh: clang with libFuzzer is missing (Debian: apt-get install clang libclang-rt-dev)" >&2
+        rm -rf "$probe"; exit 1
+    fi
+fi
+rm -rf "$probe"
 CC=${CC_FUZZ:-clang} cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Debug -DROTKIT_FUZZ=ON \
     -DROTKIT_BUILD_TESTS=OFF -DROTKIT_BUILD_EXAMPLES=OFF -DROTKIT_BUILD_BENCH=OFF >/dev/null
 cmake --build "$BUILD" -j2
