@@ -81,10 +81,18 @@ static const double gamma_series[10] = {
     -1.9572941063391261231e-20,
 };
 
+/* sum_{k<10} c[k] x^k by Estrin's scheme (depth five instead of ten). */
+static inline double estrin10(const double *c, double x)
+{
+    double x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
+    double p01 = c[0] + c[1] * x, p23 = c[2] + c[3] * x, p45 = c[4] + c[5] * x,
+           p67 = c[6] + c[7] * x, p89 = c[8] + c[9] * x;
+    return ((p01 + p23 * x2) + (p45 + p67 * x2) * x4) + p89 * x8;
+}
+
 /* The coefficients for curve evaluation, given beta and sinc(th) from the
  * exponential's own sin and cos. Below th = 1 the three series (ten terms
- * each, truncation < 1e-21 relative) run in one loop so their latencies
- * overlap; at and above 1 the closed forms gamma = (1 - sinc th)/th^2,
+ * each, truncation < 1e-21 relative) by Estrin's scheme; at and above 1 the closed forms gamma = (1 - sinc th)/th^2,
  * dbeta = (sinc th - 2 beta)/th^2, dgamma = (beta - 3 gamma)/th^2 lose at
  * most ~12 eps to cancellation (at th = 1). */
 static so3_coefs so3_coefs_from(double th, double beta, double sinc_th, int derivs)
@@ -93,15 +101,9 @@ static so3_coefs so3_coefs_from(double th, double beta, double sinc_th, int deri
     c.beta = beta;
     double t2 = th * th;
     if (th < 1.0) {
-        double sc = 0.0, sb = 0.0, sg = 0.0;
-        for (int k = 9; k >= 0; k--) {
-            sc = sc * t2 + gamma_series[k];
-            sb = sb * t2 + dbeta_series[k];
-            sg = sg * t2 + dgamma_series[k];
-        }
-        c.gamma = sc;
-        c.dbeta = derivs ? sb : 0.0;
-        c.dgamma = derivs ? sg : 0.0;
+        c.gamma = estrin10(gamma_series, t2);
+        c.dbeta = derivs ? estrin10(dbeta_series, t2) : 0.0;
+        c.dgamma = derivs ? estrin10(dgamma_series, t2) : 0.0;
     } else {
         c.gamma = (1.0 - sinc_th) / t2;
         c.dbeta = derivs ? (sinc_th - 2.0 * beta) / t2 : 0.0;
@@ -902,6 +904,8 @@ static qjet qj_slerp(const qjet *A, const qjet *B, jet u)
     return qj_mul(A, &E);
 }
 
+static inline rot_quat quat_exp_fast(rot_vec3 r);
+
 /* Plain (value only) slerp without flip: a exp(u log(a^* b)). */
 static rot_quat q_slerp_nf(rot_quat a, rot_quat b, double u)
 {
@@ -911,7 +915,7 @@ static rot_quat q_slerp_nf(rot_quat a, rot_quat b, double u)
         if (th > 0.0)
             phi = rot_i_scale(phi, (th - 2.0 * ROT_PI) / th);
     }
-    return rot_i_qmul(a, rot_i_quat_exp(rot_i_scale(phi, u)));
+    return rot_i_qmul(a, quat_exp_fast(rot_i_scale(phi, u)));
 }
 
 /* omega = 2 vec(q^* q') / h, alpha = 2 vec(q^* q'') / h^2 for the jet in tau. */
@@ -928,6 +932,68 @@ static void qj_rates(const qjet *j, double h, rot_vec3 *omega, rot_vec3 *alpha)
  * Segment evaluation
  * ==================================================================== */
 
+/* sin(x)/x and cos(x) as polynomials in z = x^2 for x in [0, pi/2]
+ * (mpmath.chebyfit, 50 digits, on [0, (pi/2)^2]: errors 2.1e-19 relative
+ * and 6.4e-21 absolute, far under an ulp), evaluated by Estrin's scheme;
+ * the curve's exponential then needs no libm call for rotations up to pi,
+ * the usual case. Coefficients from the highest power down. */
+static const double sinc_z[9] = {
+    2.7215660921125597e-15, -7.643025738964345e-13, 1.6058940847832492e-10,
+    -2.505210688997513e-08, 2.7557319211223257e-06, -0.00019841269841208638,
+    0.008333333333333186,   -0.16666666666666666,   1.0,
+};
+static const double cos_z[10] = {
+    -1.51197786600161e-16, 4.776871733415368e-14,  -1.1470670142864075e-11,
+    2.087675566605353e-09, -2.755731920964734e-07, 2.4801587301492586e-05,
+    -0.001388888888888853, 0.04166666666666666,    -0.5,
+    1.0,
+};
+#define HALF_PI_SQ 2.4674011002723395 /* (pi/2)^2 */
+
+static inline double poly_sinc_z(double z)
+{
+    const double *c = sinc_z;
+    double z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
+    double e0 = c[8] + c[7] * z, e1 = c[6] + c[5] * z, e2 = c[4] + c[3] * z,
+           e3 = c[2] + c[1] * z;
+    return ((e0 + e1 * z2) + (e2 + e3 * z2) * z4) + c[0] * z8;
+}
+
+static inline double poly_cos_z(double z)
+{
+    const double *c = cos_z;
+    double z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
+    double e0 = c[9] + c[8] * z, e1 = c[7] + c[6] * z, e2 = c[5] + c[4] * z,
+           e3 = c[3] + c[2] * z, e4 = c[1] + c[0] * z;
+    return ((e0 + e1 * z2) + (e2 + e3 * z2) * z4) + e4 * z8;
+}
+
+/* sinc(theta/2) and cos(theta/2) of the rotation vector r, theta = |r|:
+ * polynomials for theta <= pi (z = theta^2/4 <= (pi/2)^2, no sqrt), libm
+ * beyond. */
+static inline void half_sinc_cos(rot_vec3 r, double *sh, double *ch)
+{
+    double z = 0.25 * rot_i_dot3(r, r);
+    if (z <= HALF_PI_SQ) {
+        *sh = poly_sinc_z(z);
+        *ch = poly_cos_z(z);
+        return;
+    }
+    double h = 0.5 * rot_i_norm3(r);
+    *sh = rot_i_sinc(h);
+    *ch = cos(h);
+}
+
+/* Exp: the unit quaternion (sinc(theta/2) r/2, cos(theta/2)). Non-finite r
+ * gives NaN. */
+static inline rot_quat quat_exp_fast(rot_vec3 r)
+{
+    double sh, ch;
+    half_sinc_cos(r, &sh, &ch);
+    double k = 0.5 * sh;
+    return rot_i_quat(k * r.x, k * r.y, k * r.z, ch);
+}
+
 static rot_quat seg_quat(const double *p)
 {
     return rot_i_quat(p[0], p[1], p[2], p[3]);
@@ -943,7 +1009,7 @@ static void eval_segment(const rot_curve *c, size_t i, double t, rot_quat *q, ro
     switch (c->kind) {
     case ROT_CURVE_SLERP: {
         rot_vec3 phi = rot_i_vec3(p[0], p[1], p[2]);
-        *q = rot_i_qmul(q0, rot_i_quat_exp(rot_i_scale(phi, tau)));
+        *q = rot_i_qmul(q0, quat_exp_fast(rot_i_scale(phi, tau)));
         if (omega)
             *omega = rot_i_scale(phi, 1.0 / h);
         if (alpha)
@@ -999,13 +1065,14 @@ static void eval_segment(const rot_curve *c, size_t i, double t, rot_quat *q, ro
         rot_vec3 r = rot_i_add(rot_i_add(rot_i_scale(phi, t3), rot_i_scale(b, t2 - t3)),
                                rot_i_scale(cc, tau - t3));
         if (!omega && !alpha) {
-            *q = rot_i_qmul(q0, rot_i_quat_exp(r));
+            *q = rot_i_qmul(q0, quat_exp_fast(r));
             return;
         }
         /* Exp and the Jacobian coefficients from one sin and one cos of
          * theta/2: with s = sinc(theta/2), c = cos(theta/2),
          * exp(r) = (s r / 2, c), beta = s^2 / 2, sinc(theta) = s c. */
-        double th = rot_i_norm3(r), sh = rot_i_sinc(0.5 * th), ch = cos(0.5 * th);
+        double th = rot_i_norm3(r), sh, ch;
+        half_sinc_cos(r, &sh, &ch);
         *q = rot_i_qmul(q0, rot_i_quat(0.5 * sh * r.x, 0.5 * sh * r.y, 0.5 * sh * r.z, ch));
         rot_vec3 rp = rot_i_add(rot_i_add(rot_i_scale(phi, 3.0 * t2),
                                           rot_i_scale(b, 2.0 * tau - 3.0 * t2)),

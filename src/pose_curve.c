@@ -32,9 +32,11 @@ struct rot_pose_curve {
     size_t n;
     rot_vec3 body_point;
     int has_body_point;  /* body_point != 0: the rotation enters t */
-    double seg_scale;    /* (n - 1) / (t_{n-1} - t_0): first guess of a
-                            segment index at random times */
+    double seg_scale;    /* (n - 1) / (t_{n-1} - t_0): the bucket of a time */
     double *times;       /* n */
+    size_t *bucket;      /* n - 1 buckets of equal length over the domain:
+                            bucket[b] = the segment holding the bucket's
+                            start, the first guess of a search */
     /* DECOUPLED */
     rot_curve *rotation;
     rot_vec3 *p;         /* n key positions of the body point */
@@ -342,7 +344,7 @@ static int pc_options_ok(const rot_pose_curve_options *o)
 static rot_pose_curve *pc_alloc(rot_pose_mode mode, size_t n)
 {
     size_t segs = n - 1;
-    size_t bytes = sizeof(rot_pose_curve) + n * sizeof(double);
+    size_t bytes = sizeof(rot_pose_curve) + n * sizeof(double) + segs * sizeof(size_t);
     if (mode == ROT_POSE_SCREW)
         bytes += n * sizeof(rot_pose) + segs * (sizeof(rot_twist) + sizeof(double));
     else
@@ -355,6 +357,8 @@ static rot_pose_curve *pc_alloc(rot_pose_mode mode, size_t n)
     unsigned char *q = m + sizeof(rot_pose_curve);
     c->times = (double *)(void *)q;
     q += n * sizeof(double);
+    c->bucket = (size_t *)(void *)q;
+    q += segs * sizeof(size_t);
     if (mode == ROT_POSE_SCREW) {
         c->keys = (rot_pose *)(void *)q;
         q += n * sizeof(rot_pose);
@@ -432,7 +436,18 @@ rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
     memcpy(c->times, times, n * sizeof *times);
     c->seg_scale = n > 1 ? (double)(n - 1) / (times[n - 1] - times[0]) : 0.0;
     if (!isfinite(c->seg_scale))
-        c->seg_scale = 0.0; /* the guess is only a hint */
+        c->seg_scale = 0.0; /* the guess is only a hint: bucket 0 */
+    if (n > 1) {
+        /* bucket b starts at t_0 + b (t_{n-1} - t_0)/(n - 1) */
+        size_t i = 0, nb = n - 1;
+        double w = (times[n - 1] - times[0]) / (double)nb;
+        for (size_t b = 0; b < nb; b++) {
+            double tb = times[0] + (double)b * w;
+            while (i < n - 2 && times[i + 1] <= tb)
+                i++;
+            c->bucket[b] = i;
+        }
+    }
 
     if (c->mode == ROT_POSE_SCREW) {
         for (size_t k = 0; k < n; k++) {
@@ -571,15 +586,18 @@ static inline size_t pc_segment(const double *times, size_t n, double t, size_t 
     return lo;
 }
 
-/* The uniform-knot guess of t's segment (t finite). */
-static size_t pc_guess(const rot_pose_curve *c, double t)
+/* First guess of t's segment (t finite, n >= 2): the segment at the start
+ * of t's bucket (off by at most the knots inside one bucket, and by one at
+ * a bucket edge; pc_segment walks from there either way). */
+static inline size_t pc_guess(const rot_pose_curve *c, double t)
 {
     double g = (t - c->times[0]) * c->seg_scale;
     if (!(g > 0.0))
         return 0;
-    if (g >= (double)(c->n - 2))
-        return c->n - 2;
-    return (size_t)g;
+    size_t nb = c->n - 1;
+    if (g >= (double)(nb - 1))
+        return c->bucket[nb - 1];
+    return c->bucket[(size_t)g];
 }
 
 /* ROT_OK if t may be evaluated, as rot_curve's rule: finite (else

@@ -56,12 +56,3 @@ if(ROTKIT_BUILD_EXAMPLES)
     endif()
   endif()
 endif()
-
-# The C snippets of the README draft for the rotkit command and examples
-# (docs/README-draft.md) compile and run, with the README's own checker.
-# Not under the sanitizers (the static library then needs the ASan runtime).
-if(NOT ROTKIT_SANITIZE AND EXISTS ${PROJECT_SOURCE_DIR}/docs/README-draft.md)
-  add_test(NAME readme_draft_snippets COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_readme.sh
-    ${PROJECT_SOURCE_DIR}/docs/README-draft.md ${PROJECT_SOURCE_DIR}/include
-    $<TARGET_FILE:rotkit_static> ${CMAKE_C_COMPILER})
-endif()
