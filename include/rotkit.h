@@ -415,8 +415,10 @@ ROT_API rot_status rot_slerp_n(const rot_quat *a, const rot_quat *b, const doubl
  * product; returned quaternions are continuous in t, and equal each key up
  * to sign). phi_i = log(q_{i-1}^* q_i) (rotation vector, |phi_i| <= pi) is
  * the step of segment i.
- * Memory: at most 112 bytes per key (SLERP 64, BEZIER/SQUAD 104, the
- * splines 112) plus a header of 64 bytes. Construction also uses a
+ * Memory: at most 120 bytes per key (SLERP 72, BEZIER/SQUAD 112, the
+ * splines 120, each including an 8-byte time index that makes evaluation
+ * at random times a constant-time lookup for evenly spread knots) plus a
+ * header of 72 bytes. Construction also uses a
  * temporary work area, freed before returning: 216 bytes per key for
  * SPLINE, 56 for BEZIER/SQUAD, 24 for the others.
  * A curve does not change after creation: any number of threads may
@@ -627,7 +629,8 @@ ROT_API size_t rot_curve_memory(const rot_curve *curve);
  *   - One sample (or one sample of non-zero weight) returns that sample,
  *     normalised, for every method (with w >= 0).
  *   - The result does not depend on the order of the samples (up to the
- *     rounding of the sums, a few ulps) nor on the sign of any q[k].
+ *     rounding of the sums, a few ulps) nor on the sign of any q[k] (for
+ *     MEDIAN: when all samples lie within pi/2 of the result, see below).
  *   - The result is written with w >= 0. On error out is untouched, except
  *     ROT_ENOCONV (see rot_mean_ex).
  *
@@ -659,7 +662,14 @@ ROT_API size_t rot_curve_memory(const rot_curve *curve);
  *           through it with balanced weights, e.g. two samples of equal
  *           weight: every point between them is a median). The L1 median may
  *           have up to half of the weight anywhere else (outliers), which is
- *           what it is for.
+ *           what it is for. These MEDIAN rules are heuristics, not a proof:
+ *           the L1 cost is only known to have a single minimiser when all
+ *           samples lie within pi/2 of it. With samples beyond that (e.g.
+ *           {I, Rx(pi), R_(1,1,0)(pi)}, whose cost is the same at R and at
+ *           R^-1) a second minimum may exist, and which one the iteration
+ *           finds can then depend on the order and signs of the samples.
+ *           Check rot_quat_distance from the result to the samples when
+ *           your data may be spread that far.
  */
 
 /* Values 0..2 in this order are part of the contract; MEDIAN comes after

@@ -20,8 +20,9 @@
  * d omega/dt = 2 vec(q^* d^2q/dt^2) (the product dq^* dq is real).
  *
  * Storage: one allocation; per key the time (8 bytes), the sign-aligned key
- * (32) and the segment data that starts there (slerp: phi, 24; Bezier/squad:
- * two quaternions, 64; spline: a, b, c, 72): at most 112 bytes per key.
+ * (32), the segment data that starts there (slerp: phi, 24; Bezier/squad:
+ * two quaternions, 64; splines: phi, b, c, 72) and one entry of the time
+ * index (8): at most 120 bytes per key.
  */
 #include "internal.h"
 
@@ -504,8 +505,8 @@ static inline double vec_maxabs(rot_vec3 d)
  * (r_k - A_k y_{k-1})), then w += dw; *step = max |dw|. With refactor the
  * Jacobian is evaluated at w and its factors (S_k^-1, G_k) are stored in
  * work; without, the stored factors are reused (a simplified Newton step:
- * only the residual is new). work: 21 doubles per row. Returns 0 on a
- * singular block or a non-finite step. */
+ * only the residual is new). work: 12 doubles per row (S_k^-1, y_k); the
+ * G_k live in s->G. Returns 0 on a singular block or a non-finite step. */
 static int spline_step_chain(const spline_sys *s, rot_vec3 *w, double *work, int refactor,
                              double *step)
 {
@@ -557,7 +558,7 @@ static int spline_step_chain(const spline_sys *s, rot_vec3 *w, double *work, int
  * border: rows 1..N-1 form a block-tridiagonal chain whose couplings to
  * w_0 (A_1 and C_{N-1}) move to the right-hand side, so the chain gives
  * dw_k = y_k + Z_k dw_0; row 0 then is a 3x3 system for dw_0. work: 12
- * doubles per row. */
+ * doubles per row (Z_k, y_k); the G_k live in s->G. */
 static int spline_step_cyclic(const spline_sys *s, rot_vec3 *w, double *work, double *step)
 {
     size_t N = s->rows;
@@ -1460,16 +1461,17 @@ rot_status rot_curve_create_ex(rot_curve_kind kind, const double *times, const r
         return ROT_EDOM;
     /* Sizes first (before reading the arrays): header, n times, n keys,
      * (n-1) segments. */
-    size_t head = (sizeof(rot_curve) + 31) / 32 * 32;
+    size_t head = (sizeof(rot_curve) + 7) / 8 * 8;
     if (!rot_i_size_ok(n, sizeof(double) * (1 + 4 + stride) + sizeof(size_t)))
         return ROT_EINVAL;
     size_t body = n * sizeof(double) * (1 + 4) + (n - 1) * stride * sizeof(double) +
                   (n > 1 ? n * sizeof(size_t) : 0);
     if (body > SIZE_MAX - head)
         return ROT_EINVAL;
-    /* Work space of the construction (freed before returning): phi, the
-     * tangents or knot rates, and for the spline the segment geometry and
-     * the block solver's 21 doubles per row, a copy of the rates. */
+    /* Work space of the construction (freed before returning): phi for
+     * every kind; the tangents and spacings for BEZIER/SQUAD; the knot
+     * rates, the block solver's 12 doubles per row and the segment
+     * geometry (9) for SPLINE. */
     size_t work_doubles = kind == ROT_CURVE_SPLINE ? 6 + 12 + sizeof(seg_geom) / sizeof(double)
                         : kind == ROT_CURVE_BEZIER || kind == ROT_CURVE_SQUAD ? 7
                                                                               : 3;

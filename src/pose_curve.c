@@ -23,7 +23,7 @@
 
 /* Samples per chunk when eval_n calls rot_curve_eval_n into stack buffers
  * (one segment search per chunk, 3.5 KiB of stack). */
-#define PC_CHUNK 64
+#define PC_CHUNK 256
 
 struct rot_pose_curve {
     rot_pose_mode mode;
@@ -741,12 +741,7 @@ rot_status rot_pose_curve_eval(const rot_pose_curve *curve, double t, rot_pose *
         return st;
     rot_vec3 p, dp = {0.0, 0.0, 0.0};
     pc_position(curve, t, i, &p, velocity ? &dp : NULL);
-    rot_pose r;
-    rot_vec3 v;
-    pc_combine(curve, q, w, p, dp, &r, &v);
-    *pose = r;
-    if (velocity)
-        *velocity = v;
+    pc_combine(curve, q, w, p, dp, pose, velocity); /* nothing fails now */
     if (omega)
         *omega = w;
     return ROT_OK;
@@ -762,10 +757,30 @@ rot_status rot_pose_curve_eval_n(const rot_pose_curve *curve, const double *t, s
     /* the largest element written per time is a rot_pose */
     if (!rot_i_size_ok(n, sizeof(rot_pose)))
         return ROT_EINVAL;
-    for (size_t k = 0; k < n; k++) {
-        rot_status st = pc_time_ok(curve, t[k]);
-        if (st != ROT_OK)
-            return st;
+    /* All times first (nothing is written on error). Fast pass: every t in
+     * [lo, hi], the widest interval pc_time_ok accepts (NaN fails the
+     * comparisons); only if that fails, find the first bad one. */
+    {
+        double lo = -DBL_MAX, hi = DBL_MAX, t0 = curve->times[0],
+               t1 = curve->times[curve->n - 1];
+        if (curve->extrapolate == ROT_CURVE_EXTRAPOLATE_ERROR) {
+            lo = t0;
+            hi = t1;
+        } else if (curve->extrapolate == ROT_CURVE_EXTRAPOLATE_EXTEND && curve->n > 1) {
+            /* strictly inside the bound, so rounding never lets a refused t
+             * through */
+            lo = t0 - 0.5 * ROT_CURVE_EXTEND_MAX * (curve->times[1] - t0);
+            hi = t1 + 0.5 * ROT_CURVE_EXTEND_MAX * (t1 - curve->times[curve->n - 2]);
+        }
+        int ok = 1;
+        for (size_t k = 0; k < n; k++)
+            ok &= (t[k] >= lo) & (t[k] <= hi);
+        if (!ok)
+            for (size_t k = 0; k < n; k++) {
+                rot_status st = pc_time_ok(curve, t[k]);
+                if (st != ROT_OK)
+                    return st;
+            }
     }
     size_t seg = 0;
     if (curve->mode == ROT_POSE_SCREW) {

@@ -44,7 +44,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         q[k].w = -q[k].w;
         rot_quat out2;
         rot_status st2 = rot_mean((rot_mean_method)method, q, use_weights ? w : NULL, n, &out2);
-        if (st2 == ROT_OK)
+        /* MEDIAN is only unique (so sign-invariant) when every sample of
+         * non-zero weight lies within pi/2 of it (see rotkit.h). */
+        int unique = 1;
+        if (method == ROT_MEAN_MEDIAN)
+            for (size_t i = 0; i < n; i++)
+                if ((!use_weights || w[i] > 0) && rot_quat_distance(&out, &q[i]) >= 1.5707963)
+                    unique = 0;
+        if (st2 == ROT_OK && unique)
             FZ_REQUIRE(rot_quat_distance(&out, &out2) < 1e-6);
     }
     return 0;
