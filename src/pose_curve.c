@@ -23,7 +23,7 @@
 
 /* Samples per chunk when eval_n calls rot_curve_eval_n into stack buffers
  * (one segment search per chunk, 3.5 KiB of stack). */
-#define PC_CHUNK 256
+#define PC_CHUNK 64
 
 struct rot_pose_curve {
     rot_pose_mode mode;
