@@ -49,8 +49,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     for (int k = 0; k < 16; k++) {
         double u = (double)fz_byte(&f) / 255.0;
         ts[k] = t0 + (t1 - t0) * u;
-        if (!isfinite(ts[k]))
+        /* t0 + (t1 - t0) u can round past t1 (or overflow): keep it inside */
+        if (!isfinite(ts[k]) || ts[k] < t0)
             ts[k] = t0;
+        if (ts[k] > t1)
+            ts[k] = t1;
         rot_quat q;
         rot_vec3 w, a;
         st = rot_curve_eval(c, ts[k], &q, &w, &a);
