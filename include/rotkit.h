@@ -156,7 +156,8 @@ ROT_API rot_status rot_quat_inverse(const rot_quat *q, rot_quat *out);
  * unit inputs, with the sign telling the hemisphere). */
 ROT_API double rot_quat_dot(const rot_quat *a, const rot_quat *b);
 
-/* Euclidean norm |q|, without overflow or underflow for any finite q. */
+/* Euclidean norm |q|, without overflow or underflow for any finite q. A NaN
+ * component gives NaN; otherwise an infinite one gives +Inf (as hypot). */
 ROT_API double rot_quat_norm(const rot_quat *q);
 
 /* out = q / |q|, safe at every scale (1e-300 .. 1e300 and subnormal).
@@ -164,14 +165,15 @@ ROT_API double rot_quat_norm(const rot_quat *q);
 ROT_API rot_status rot_quat_normalize(const rot_quat *q, rot_quat *out);
 
 /* out = R(q) v for a unit q. A non-unit q is normalised first, so any
- * non-zero finite q gives a pure rotation; a zero or non-finite q gives a
- * non-finite out. */
+ * non-zero finite q gives a pure rotation; a zero or non-finite q gives an
+ * all-NaN out (a NaN/Inf in v propagates as in a matrix product). */
 ROT_API void rot_quat_rotate(const rot_quat *q, const rot_vec3 *v, rot_vec3 *out);
 
 /* Exp: the unit quaternion of the rotation by angle |v| about v/|v|:
  * (sin(|v|/2) v/|v|, cos(|v|/2)), computed with sin(x)/x so that it is exact
  * at v = 0 and accurate for tiny v. Any finite v (angles past pi wrap
- * around: the result is still the rotation by |v|). */
+ * around: the result is still the rotation by |v|); a NaN or Inf in any
+ * component gives an all-NaN out. */
 ROT_API void rot_quat_from_rotvec(const rot_vec3 *v, rot_quat *out);
 
 /* Log: the rotation vector phi of q, |phi| = 2 atan2(|vec q|, |w|) in
@@ -179,7 +181,7 @@ ROT_API void rot_quat_from_rotvec(const rot_vec3 *v, rot_quat *out);
  * not, at any scale); q and -q give the same phi except at exactly pi, where
  * both phi and -phi are correct and the result follows the sign of vec q.
  * The identity gives phi = 0 exactly. A zero q (not a rotation) also gives
- * phi = 0; a non-finite q gives a non-finite phi. */
+ * phi = 0; a non-finite q gives an all-NaN phi. */
 ROT_API void rot_quat_to_rotvec(const rot_quat *q, rot_vec3 *out);
 
 /* The rotation by angle (radians, any finite value) about axis (any
@@ -196,7 +198,8 @@ ROT_API rot_status rot_quat_to_axis_angle(const rot_quat *q, rot_vec3 *axis,
                                           double *angle);
 
 /* Rotation matrix of q (q normalised first, so any non-zero finite q at any
- * scale gives an orthogonal matrix to rounding). */
+ * scale gives an orthogonal matrix to rounding). A zero or non-finite q
+ * gives an all-NaN matrix. */
 ROT_API void rot_quat_to_mat3(const rot_quat *q, rot_mat3 *out);
 
 /* Quaternion of a rotation matrix by Shepperd's method (the largest of
@@ -239,7 +242,8 @@ ROT_API void rot_so3_vee(const rot_mat3 *m, rot_vec3 *out);
 
 /* Exp on SO(3): out = exp([phi]x) = I + sin(t)/t [phi]x + (1-cos t)/t^2
  * [phi]x^2 with t = |phi| (Rodrigues), computed through the quaternion so it
- * is orthogonal to rounding and exact at phi = 0. Any finite phi. */
+ * is orthogonal to rounding and exact at phi = 0. Any finite phi; a NaN or
+ * Inf in any component gives an all-NaN matrix. */
 ROT_API void rot_so3_exp(const rot_vec3 *phi, rot_mat3 *out);
 
 /* Log on SO(3): the rotation vector phi with exp([phi]x) = R, |phi| in
@@ -257,7 +261,8 @@ ROT_API rot_status rot_so3_log(const rot_mat3 *r, rot_vec3 *out);
  *   rot_so3_coef_c(t) = (t - sin t)/t^3          (1/6 at 0)
  *   rot_so3_coef_d(t) = (1 - (t/2) cot(t/2))/t^2 (1/12 at 0), the coefficient
  *                      of [phi]x^2 in the inverse Jacobians; finite for
- *                      |t| < 2 pi, infinite at 2 pi where J is singular. */
+ *                      |t| < 2 pi, infinite at 2 pi where J is singular.
+ * A NaN or infinite argument gives NaN. */
 ROT_API double rot_so3_coef_a(double t);
 ROT_API double rot_so3_coef_b(double t);
 ROT_API double rot_so3_coef_c(double t);
@@ -267,7 +272,8 @@ ROT_API double rot_so3_coef_d(double t);
  * t = |phi|): exp(phi + d) = exp(phi) exp(J_r(phi) d) to first order in d.
  * Left Jacobian J_l(phi) = I + B [phi]x + C [phi]x^2 = J_r(-phi):
  * exp(phi + d) = exp(J_l(phi) d) exp(phi); J_l = R J_r with R = exp(phi).
- * J_l is also the V matrix of the SE(3) exponential. */
+ * J_l is also the V matrix of the SE(3) exponential. A NaN or Inf in any
+ * component of phi gives an all-NaN matrix (also for the inverses). */
 ROT_API void rot_so3_jacobian_right(const rot_vec3 *phi, rot_mat3 *out);
 ROT_API void rot_so3_jacobian_left(const rot_vec3 *phi, rot_mat3 *out);
 
@@ -371,7 +377,8 @@ ROT_API rot_status rot_quat_to_euler(const rot_quat *q, rot_euler_seq seq,
  * path goes from a towards +b). Inputs are normalised first (an input with
  * | |q|^2 - 1 | <= 8 eps is used as given, so unit inputs keep exact
  * endpoints); the output is unit to a few ulps. A zero or non-finite input,
- * or a non-finite t, gives a NaN output. out may alias a or b. */
+ * or a non-finite t, gives an all-NaN output (also at t = 0 and t = 1).
+ * out may alias a or b. */
 ROT_API void rot_slerp(const rot_quat *a, const rot_quat *b, double t, rot_quat *out);
 
 /* As rot_slerp but WITHOUT the shortest-path flip: interpolates along the
@@ -700,7 +707,8 @@ typedef struct rot_mean_options {
     const rot_quat *initial;/* start of KARCHER / MEDIAN (normalised; any
                                sign), or NULL for the default start: the QUAT
                                mean for KARCHER, Markley's eigenvector for
-                               MEDIAN (default NULL) */
+                               MEDIAN (default NULL). QUAT and SVD ignore it
+                               (it is not even read) */
 } rot_mean_options;
 
 /* What an iterative mean did. */
@@ -765,14 +773,15 @@ ROT_API rot_status rot_mean(rot_mean_method method, const rot_quat *q,
  *
  * Errors: ROT_EINVAL (NULL q or out, n = 0 or too large, bad method,
  * opt->size not sizeof(rot_mean_options), tolerance not > 0 or not finite,
- * max_iterations < 1); ROT_EDOM (bad weights or samples, a zero or
- * non-finite opt->initial); ROT_ENOMEM (no memory for the scaled copy of
- * extreme weights); ROT_EDEGENERATE (see the rules above; out
+ * max_iterations < 1); ROT_EDOM (bad weights or samples; for KARCHER and
+ * MEDIAN a zero or non-finite opt->initial); ROT_ENOMEM (no memory for
+ * the scaled copy of extreme weights); ROT_EDEGENERATE (see the rules above; out
  * untouched); ROT_ENOCONV: max_iterations steps did not reach the
  * tolerance; the last estimate (the best one available) IS written to out
  * and info is filled. info is filled on success, on ROT_ENOCONV and on
- * ROT_EDEGENERATE of the iterative methods, and left untouched on argument
- * errors. */
+ * ROT_EDEGENERATE of the iterative methods, and left untouched on every
+ * other error (ROT_EINVAL, ROT_EDOM, ROT_ENOMEM, ROT_EDEGENERATE of QUAT and
+ * SVD). */
 ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
                                const double *weights, size_t n,
                                const rot_mean_options *opt, rot_quat *out,
@@ -863,8 +872,8 @@ ROT_API rot_status rot_smooth(rot_smooth_method method, const rot_quat *in, size
  * >= 0, not all zero; width odd and >= 1. in must not be zero or
  * non-finite anywhere. out must not overlap in (checked). opt, info may be
  * NULL.
- * Errors, with nothing written: ROT_EINVAL (NULL in or out, n = 0 or
- * n * sizeof(rot_quat) overflowing, width even or 0, weights given with
+ * Errors, with nothing written (out and info untouched): ROT_EINVAL (NULL
+ * in or out, n = 0 or n * sizeof(rot_quat) overflowing, width even or 0, weights given with
  * width * sizeof(double) overflowing, bad method, overlapping in/out, bad
  * opt); ROT_EDOM (bad weights, a zero or non-finite sample); ROT_ENOMEM
  * (see Cost above).
@@ -921,7 +930,8 @@ ROT_API void rot_smoother_free(rot_smoother *s);
  * (written or failed), max_iterations = the most KARCHER iterations of a
  * window so far.
  * Errors: ROT_EINVAL (NULL s, q, out or n_out); ROT_EDOM (zero or
- * non-finite q: the sample is NOT taken, nothing changes); window errors as
+ * non-finite q: the sample is NOT taken, nothing changes); on both, out,
+ * *n_out and info are untouched. Window errors as
  * rot_smooth_ex (ROT_EDOM zero-weight window, ROT_EDEGENERATE,
  * ROT_ENOCONV): the sample IS taken, that output is skipped (*n_out = 0)
  * and the next push continues with the following output. */
@@ -1045,7 +1055,8 @@ ROT_API rot_status rot_pose_interpolate_screw(const rot_pose *a, const rot_pose 
  *     p = t + R(q) c of a body point c (given in body coordinates; the
  *     origin by default; set it to the centre of mass) follows its own
  *     curve through the key positions:
- *       SLERP             linear: p constant-velocity on each segment;
+ *       SLERP             linear: p constant-velocity on each segment
+ *                         (end conditions do not apply);
  *       BEZIER, SQUAD     the C1 cubic Hermite spline with the rotation's
  *                         tangent rule: non-uniform Catmull-Rom slopes
  *                         m_k = (h_k s_{k-1} + h_{k-1} s_k) / (h_{k-1} + h_k)
@@ -1080,7 +1091,9 @@ ROT_API rot_status rot_pose_interpolate_screw(const rot_pose *a, const rot_pose 
  * Rates returned by the evaluators: omega is the body angular velocity of
  * the rotation (dR/dt = R [omega]x, as rot_curve), velocity is dt/dt, the
  * world-frame velocity of the pose's translation (the body origin). The
- * velocity of the body point c is velocity + R(q) (omega x c). */
+ * velocity of the body point c is velocity + R(q) (omega x c).
+ * Memory: a DECOUPLED curve holds 112 bytes per key besides its rot_curve
+ * (see rot_curve_memory), a SCREW curve 128 bytes per key. */
 
 typedef struct rot_pose_curve rot_pose_curve;
 

@@ -25,6 +25,15 @@
  * (one segment search per chunk, 3.5 KiB of stack). */
 #define PC_CHUNK 64
 
+/* One knot of a DECOUPLED curve: the body point's position p_i and the
+ * power-form coefficients of segment i, p(u) = p_i + u (c[0] + u (c[1] +
+ * u c[2])), u = t - t_i, together in one record (one or two cache lines
+ * per random evaluation). The last record holds p_{n-1} only. */
+typedef struct pc_seg {
+    rot_vec3 p;
+    rot_vec3 c[3];
+} pc_seg;
+
 struct rot_pose_curve {
     rot_pose_mode mode;
     rot_curve_kind kind;
@@ -39,8 +48,7 @@ struct rot_pose_curve {
                             start, the first guess of a search */
     /* DECOUPLED */
     rot_curve *rotation;
-    rot_vec3 *p;         /* n key positions of the body point */
-    rot_vec3 *coef;      /* 3 per segment: p(u) = p_i + u (c1 + u (c2 + u c3)) */
+    pc_seg *seg;         /* n records: key positions and segment cubics */
     /* SCREW */
     rot_pose *keys;      /* n, unit and sign-aligned */
     rot_twist *twist;    /* n - 1 */
@@ -232,15 +240,15 @@ static size_t pc_scratch_doubles(size_t n)
 }
 
 /* Build the translation coefficients of a DECOUPLED curve (n >= 2) from the
- * key positions c->p: slopes per knot and side, dl (arriving) and dr
+ * key positions p: slopes per knot and side, dl (arriving) and dr
  * (leaving), in position per time unit, then Hermite segments. scratch:
  * pc_scratch_doubles(n). */
 static void pc_build_translation(rot_pose_curve *c, const rot_pose_curve_options *opt,
-                                 rot_vec3 m_start, rot_vec3 m_end, double *scratch)
+                                 const rot_vec3 *p, rot_vec3 m_start, rot_vec3 m_end,
+                                 double *scratch)
 {
     size_t n = c->n;
     const double *t = c->times;
-    const rot_vec3 *p = c->p;
     rot_curve_end end = opt->rotation.end;
     double *h = scratch;
     rot_vec3 *s = (rot_vec3 *)(void *)(scratch + n);
@@ -249,7 +257,7 @@ static void pc_build_translation(rot_pose_curve *c, const rot_pose_curve_options
     if (c->kind == ROT_CURVE_SLERP) {
         /* linear: p(u) = p_i + u s_i */
         for (size_t k = 0; k + 1 < n; k++) {
-            rot_vec3 *co = c->coef + 3 * k;
+            rot_vec3 *co = c->seg[k].c;
             co[0] = rot_i_scale(rot_i_sub(p[k + 1], p[k]), 1.0 / (t[k + 1] - t[k]));
             co[1] = co[2] = rot_i_vec3(0.0, 0.0, 0.0);
         }
@@ -314,7 +322,7 @@ static void pc_build_translation(rot_pose_curve *c, const rot_pose_curve_options
         dr[n - 1] = dl[n - 1];
     }
     for (size_t k = 0; k + 1 < n; k++)
-        pc_hermite(s[k], dr[k], dl[k + 1], h[k], c->coef + 3 * k);
+        pc_hermite(s[k], dr[k], dl[k + 1], h[k], c->seg[k].c);
 }
 
 /* ---- creation ----------------------------------------------------------- */
@@ -348,7 +356,7 @@ static rot_pose_curve *pc_alloc(rot_pose_mode mode, size_t n)
     if (mode == ROT_POSE_SCREW)
         bytes += n * sizeof(rot_pose) + segs * (sizeof(rot_twist) + sizeof(double));
     else
-        bytes += n * sizeof(rot_vec3) + 3 * segs * sizeof(rot_vec3);
+        bytes += n * sizeof(pc_seg);
     unsigned char *m = malloc(bytes);
     if (!m)
         return NULL;
@@ -366,9 +374,7 @@ static rot_pose_curve *pc_alloc(rot_pose_mode mode, size_t n)
         q += segs * sizeof(rot_twist);
         c->angle = (double *)(void *)q;
     } else {
-        c->p = (rot_vec3 *)(void *)q;
-        q += n * sizeof(rot_vec3);
-        c->coef = (rot_vec3 *)(void *)q;
+        c->seg = (pc_seg *)(void *)q;
     }
     return c;
 }
@@ -480,13 +486,14 @@ rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
     }
 
     /* DECOUPLED. Scratch: the key rotations for rot_curve, then the
-     * translation solve. */
-    size_t nscratch = kind == ROT_CURVE_SLERP ? 4 * n : pc_scratch_doubles(n);
-    double *scratch = malloc(nscratch * sizeof(double));
+     * translation solve; after them the n key positions. */
+    size_t nwork = kind == ROT_CURVE_SLERP ? 4 * n : pc_scratch_doubles(n);
+    double *scratch = malloc((nwork + 3 * n) * sizeof(double));
     if (!scratch) {
         rot_pose_curve_free(c);
         return ROT_ENOMEM;
     }
+    rot_vec3 *pos = (rot_vec3 *)(void *)(scratch + nwork);
     rot_quat *q = (rot_quat *)(void *)scratch;
     for (size_t k = 0; k < n; k++)
         q[k] = keys[k].q;
@@ -501,24 +508,26 @@ rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
     double pmax = 0.0;
     for (size_t k = 0; k < n; k++) {
         if (c->has_body_point) {
-            c->p[k] = rot_i_add(keys[k].t, pc_rotate_any(keys[k].q, c->body_point));
-            if (!rot_i_isfinite_vec3(&c->p[k])) {
+            pos[k] = rot_i_add(keys[k].t, pc_rotate_any(keys[k].q, c->body_point));
+            if (!rot_i_isfinite_vec3(&pos[k])) {
                 free(scratch);
                 rot_pose_curve_free(c);
                 return ROT_EDOM;
             }
         } else {
-            c->p[k] = keys[k].t;
+            pos[k] = keys[k].t;
         }
+        c->seg[k].p = pos[k];
         if (periodic)
-            pmax = fmax(pmax, rot_i_norm3(c->p[k]));
+            pmax = fmax(pmax, rot_i_norm3(pos[k]));
     }
-    if (periodic && rot_i_norm3(rot_i_sub(c->p[n - 1], c->p[0])) >
+    if (periodic && rot_i_norm3(rot_i_sub(pos[n - 1], pos[0])) >
                         ROT_CURVE_PERIODIC_TOLERANCE * fmax(1.0, pmax)) {
         free(scratch);
         rot_pose_curve_free(c);
         return ROT_EDOM;
     }
+    c->seg[n - 1].c[0] = c->seg[n - 1].c[1] = c->seg[n - 1].c[2] = rot_i_vec3(0.0, 0.0, 0.0);
     if (n > 1) {
         /* Clamped end velocities are those of the pose translation; the
          * body point moves at v + R(q) (omega x c) (omega in the body). */
@@ -530,14 +539,15 @@ rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
                                              rot_i_cross(opt->rotation.omega_end,
                                                          c->body_point)));
         }
-        pc_build_translation(c, opt, ms, me, scratch);
+        pc_build_translation(c, opt, pos, ms, me, scratch);
         /* positions and rates that overflow (huge steps over short spacings) */
-        for (size_t k = 0; k < 3 * (n - 1); k++)
-            if (!rot_i_isfinite_vec3(&c->coef[k])) {
-                free(scratch);
-                rot_pose_curve_free(c);
-                return ROT_ERANGE;
-            }
+        for (size_t k = 0; k + 1 < n; k++)
+            for (int j = 0; j < 3; j++)
+                if (!rot_i_isfinite_vec3(&c->seg[k].c[j])) {
+                    free(scratch);
+                    rot_pose_curve_free(c);
+                    return ROT_ERANGE;
+                }
     }
     free(scratch);
     *out = c;
@@ -600,6 +610,23 @@ static inline size_t pc_guess(const rot_pose_curve *c, double t)
     return c->bucket[(size_t)g];
 }
 
+/* Segment of a single t (n >= 2) from its bucket: four branch-free steps
+ * forward cover every bucket holding up to four knots (the search of random
+ * times is otherwise dominated by mispredicted branches); a guess past t
+ * (at a bucket edge) or a crowded bucket falls back to pc_segment. */
+static inline size_t pc_find(const rot_pose_curve *c, double t)
+{
+    const double *tk = c->times;
+    size_t last = c->n - 2, g = pc_guess(c, t);
+    if (t < tk[g])
+        return pc_segment(tk, c->n, t, g);
+    for (int k = 0; k < 4; k++)
+        g += (size_t)((g < last) & (t >= tk[g + 1]));
+    if (g < last && t >= tk[g + 1])
+        return pc_segment(tk, c->n, t, g);
+    return g;
+}
+
 /* ROT_OK if t may be evaluated, as rot_curve's rule: finite (else
  * ROT_EDOM); inside the domain under ERROR (else ROT_EDOM; a one-key curve
  * only at t_0); within ROT_CURVE_EXTEND_MAX end-segment lengths of the
@@ -630,17 +657,17 @@ static inline void pc_position(const rot_pose_curve *c, double t, size_t i, rot_
     size_t n = c->n;
     if (n == 1 || (c->extrapolate == ROT_CURVE_EXTRAPOLATE_CLAMP &&
                    (t < c->times[0] || t > c->times[n - 1]))) {
-        *p = (n == 1 || t < c->times[0]) ? c->p[0] : c->p[n - 1];
+        *p = (n == 1 || t < c->times[0]) ? c->seg[0].p : c->seg[n - 1].p;
         if (dp)
             *dp = rot_i_vec3(0.0, 0.0, 0.0);
         return;
     }
     /* Horner in u = t - t_i (u < 0 or > h_i only under EXTEND). */
-    const rot_vec3 *k = c->coef + 3 * i;
+    const rot_vec3 *k = c->seg[i].c;
     double u = t - c->times[i];
-    rot_vec3 pi = c->p[i];
-    if (t == c->times[n - 1])
-        *p = c->p[n - 1]; /* the last key exactly */
+    rot_vec3 pi = c->seg[i].p;
+    if (i == n - 2 && t == c->times[n - 1])
+        *p = c->seg[n - 1].p; /* the last key exactly */
     else
         *p = rot_i_vec3(pi.x + u * (k[0].x + u * (k[1].x + u * k[2].x)),
                         pi.y + u * (k[0].y + u * (k[1].y + u * k[2].y)),
@@ -721,7 +748,7 @@ rot_status rot_pose_curve_eval(const rot_pose_curve *curve, double t, rot_pose *
     rot_status st = pc_time_ok(curve, t);
     if (st != ROT_OK)
         return st;
-    size_t i = curve->n > 1 ? pc_segment(curve->times, curve->n, t, pc_guess(curve, t)) : 0;
+    size_t i = curve->n > 1 ? pc_find(curve, t) : 0;
     if (curve->mode == ROT_POSE_SCREW) {
         rot_pose r;
         rot_vec3 v, w;
@@ -818,8 +845,9 @@ rot_status rot_pose_curve_eval_n(const rot_pose_curve *curve, const double *t, s
             size_t k = k0 + j;
             double tt = t[k];
             rot_vec3 p, dp = {0.0, 0.0, 0.0};
-            if (clamp && (nk == 1 || tt < t_first || tt > t_last)) {
-                p = (nk == 1 || tt < t_first) ? curve->p[0] : curve->p[nk - 1];
+            int inside = (tt >= t_first) & (tt <= t_last) & (nk > 1);
+            if (!inside && clamp) {
+                p = (nk == 1 || tt < t_first) ? curve->seg[0].p : curve->seg[nk - 1].p;
             } else {
                 /* a sorted run merges with the knots (O(keys + samples) in
                  * all); a step back searches from the uniform guess */
@@ -828,11 +856,11 @@ rot_status rot_pose_curve_eval_n(const rot_pose_curve *curve, const double *t, s
                         seg++;
                 else
                     seg = pc_segment(tk, nk, tt, pc_guess(curve, tt));
-                const rot_vec3 *co = curve->coef + 3 * seg;
+                const rot_vec3 *co = curve->seg[seg].c;
                 double u = tt - tk[seg];
-                rot_vec3 pi = curve->p[seg];
-                if (tt == t_last)
-                    p = curve->p[nk - 1];
+                rot_vec3 pi = curve->seg[seg].p;
+                if (seg == last && tt == t_last)
+                    p = curve->seg[nk - 1].p;
                 else if (linear)
                     p = rot_i_vec3(pi.x + u * co[0].x, pi.y + u * co[0].y, pi.z + u * co[0].z);
                 else

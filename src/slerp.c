@@ -202,12 +202,16 @@ static void slerp_impl(const rot_quat *pa, const rot_quat *pb, double t, int sho
 
 void rot_slerp(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
 {
+    if (!a || !b || !out)
+        return;
     if (!slerp_fast(a, b, t, out))
         slerp_impl(a, b, t, 1, out);
 }
 
 void rot_slerp_no_flip(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
 {
+    if (!a || !b || !out)
+        return;
     slerp_impl(a, b, t, 0, out);
 }
 

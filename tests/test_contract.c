@@ -1,5 +1,5 @@
-/* test_contract.c -- the written contract (docs/CONTRACT.md), one test per
- * row: for every public function, what it does with NULL pointers, n = 0,
+/* test_contract.c -- the written contract (README.md, section "Bad input:
+ * the contract"), one test per row: for every public function, what it does with NULL pointers, n = 0,
  * NaN/Inf in each position of its input, zero and non-unit quaternions,
  * non-rotation matrices, unsorted/duplicate/NaN times, zero or negative
  * weights, even or zero widths, and sizes whose byte count overflows size_t.
@@ -24,10 +24,9 @@
  * says must give the same answer (a scaled quaternion, a shuffled time
  * list), or with a closed form.
  *
- * Tests that fail because the library does not do what its header says are
- * marked FINDING: the test states the documented behaviour and stays as it
- * is until the library is fixed. Rows where the header is silent test the
- * current behaviour and are marked OBSERVED (a question for the header). */
+ * Every row tests what the header documents. A test that fails because the
+ * library does not do what its header says is marked FINDING: it states the
+ * documented behaviour and stays as it is until the library is fixed. */
 #define _GNU_SOURCE 1
 #include "testutil.h"
 
@@ -115,14 +114,23 @@ static int all_nan_q(rot_quat q)
     return isnan(q.x) && isnan(q.y) && isnan(q.z) && isnan(q.w);
 }
 
+static int all_nan_v(rot_vec3 v)
+{
+    return isnan(v.x) && isnan(v.y) && isnan(v.z);
+}
+
+static int all_nan_m(const rot_mat3 *m)
+{
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 3; c++)
+            if (!isnan(m->m[r][c]))
+                return 0;
+    return 1;
+}
+
 static int any_nonfinite_q(rot_quat q)
 {
     return !isfinite(q.x) || !isfinite(q.y) || !isfinite(q.z) || !isfinite(q.w);
-}
-
-static int all_nonfinite_v(rot_vec3 v)
-{
-    return !isfinite(v.x) && !isfinite(v.y) && !isfinite(v.z);
 }
 
 static int any_nonfinite_v(rot_vec3 v)
@@ -311,16 +319,16 @@ START_TEST(test_core_void_bad_quat)
     rot_quat zeros[2] = {z, zn};
     for (int k = 0; k < 2; k++) {
         rot_quat_rotate(&zeros[k], &v, &o);
-        ck_assert_msg(all_nonfinite_v(o), "rotate by zero q must be non-finite");
+        ck_assert_msg(all_nan_v(o), "rotate by zero q must be all NaN");
         ck_assert(isnan(rot_quat_distance(&zeros[k], &one)));
         ck_assert(isnan(rot_quat_distance(&one, &zeros[k])));
         ck_assert(rot_quat_norm(&zeros[k]) == 0.0);
         /* header: a zero q gives phi = 0 */
         rot_quat_to_rotvec(&zeros[k], &o);
         ck_assert(o.x == 0.0 && o.y == 0.0 && o.z == 0.0);
-        /* OBSERVED (header silent, Q1): a NaN matrix */
+        /* header: a zero q gives an all-NaN matrix */
         rot_quat_to_mat3(&zeros[k], &m);
-        ck_assert(isnan(m.m[0][0]) && isnan(m.m[1][1]) && isnan(m.m[2][2]));
+        ck_assert(all_nan_m(&m));
     }
     /* NaN / Inf in each component. */
     for (int b = 0; b < 3; b++) {
@@ -329,19 +337,22 @@ START_TEST(test_core_void_bad_quat)
             *qc(&q, i) = BAD[b];
             rot_quat qcopy = q;
             rot_quat_rotate(&q, &v, &o);
-            ck_assert_msg(all_nonfinite_v(o), "rotate: comp %d bad %d", i, b);
+            ck_assert_msg(all_nan_v(o), "rotate: comp %d bad %d", i, b);
             rot_quat_to_rotvec(&q, &o);
-            ck_assert_msg(any_nonfinite_v(o), "to_rotvec: comp %d bad %d", i, b);
+            ck_assert_msg(all_nan_v(o), "to_rotvec: comp %d bad %d", i, b);
             ck_assert(isnan(rot_quat_distance(&q, &one)));
             ck_assert(isnan(rot_quat_distance(&one, &q)));
-            /* OBSERVED (header silent, Q1): NaN -> NaN norm, Inf -> Inf. */
+            /* header: a NaN gives NaN, otherwise an Inf gives +Inf */
             double nn = rot_quat_norm(&q);
             ck_assert(b == 0 ? isnan(nn) : nn == D_INF);
             rot_quat_to_mat3(&q, &m);
-            ck_assert(!isfinite(m.m[0][0]));
+            ck_assert_msg(all_nan_m(&m), "to_mat3: comp %d bad %d", i, b);
             ck_assert(memcmp(&q, &qcopy, sizeof q) == 0);
         }
     }
+    /* A NaN together with an Inf: NaN. */
+    rot_quat qni = Q(D_NAN, D_INF, 0.0, 1.0);
+    ck_assert(isnan(rot_quat_norm(&qni)));
 }
 END_TEST
 
@@ -374,8 +385,8 @@ START_TEST(test_core_void_nonunit)
 }
 END_TEST
 
-/* rot_quat_from_rotvec, rot_so3_exp, Jacobians and coefficients with NaN/Inf:
- * the header says "any finite phi" and is silent on the rest. */
+/* rot_quat_from_rotvec, rot_so3_exp, the four Jacobians and the
+ * coefficients with NaN/Inf: all-NaN outputs (header). */
 START_TEST(test_core_void_bad_rotvec)
 {
     for (int b = 0; b < 3; b++) {
@@ -385,24 +396,24 @@ START_TEST(test_core_void_bad_rotvec)
             rot_vec3 pcopy = p;
             rot_quat q;
             rot_mat3 m;
-            /* OBSERVED (header silent, Q2): some output component is
-             * non-finite; not necessarily all (NaN in x alone gives
-             * (NaN, 0, 0, 1)). */
             rot_quat_from_rotvec(&p, &q);
-            ck_assert_msg(any_nonfinite_q(q), "from_rotvec comp %d bad %d", i, b);
+            ck_assert_msg(all_nan_q(q), "from_rotvec comp %d bad %d", i, b);
             rot_so3_exp(&p, &m);
-            int bad = 0;
-            for (int r = 0; r < 3; r++)
-                for (int c = 0; c < 3; c++)
-                    bad |= !isfinite(m.m[r][c]);
-            ck_assert_msg(bad, "so3_exp comp %d bad %d", i, b);
+            ck_assert_msg(all_nan_m(&m), "so3_exp comp %d bad %d", i, b);
+            void (*jac[4])(const rot_vec3 *, rot_mat3 *) = {
+                rot_so3_jacobian_left, rot_so3_jacobian_right, rot_so3_jacobian_left_inverse,
+                rot_so3_jacobian_right_inverse};
+            for (int j = 0; j < 4; j++) {
+                jac[j](&p, &m);
+                ck_assert_msg(all_nan_m(&m), "jacobian %d comp %d bad %d", j, i, b);
+            }
             ck_assert(memcmp(&p, &pcopy, sizeof p) == 0);
         }
+        ck_assert(isnan(rot_so3_coef_a(BAD[b])));
+        ck_assert(isnan(rot_so3_coef_b(BAD[b])));
+        ck_assert(isnan(rot_so3_coef_c(BAD[b])));
+        ck_assert(isnan(rot_so3_coef_d(BAD[b])));
     }
-    ck_assert(isnan(rot_so3_coef_a(D_NAN)));
-    ck_assert(isnan(rot_so3_coef_b(D_NAN)));
-    ck_assert(isnan(rot_so3_coef_c(D_NAN)));
-    ck_assert(isnan(rot_so3_coef_d(D_NAN)));
     /* -0.0 and subnormal arguments: the values at 0. */
     const double zs[] = {-0.0, D_SUB, -D_SUB};
     for (int k = 0; k < 3; k++) {
@@ -459,19 +470,173 @@ START_TEST(test_core_void_propagation)
             rot_vec3 back;
             rot_so3_vee(&o, &back);
             ck_assert(!isfinite(*vc(&back, i)));
-            void (*jac[4])(const rot_vec3 *, rot_mat3 *) = {
-                rot_so3_jacobian_left, rot_so3_jacobian_right, rot_so3_jacobian_left_inverse,
-                rot_so3_jacobian_right_inverse};
-            for (int j = 0; j < 4; j++) {
-                jac[j](&p, &o);
-                int bad = 0;
-                for (int r = 0; r < 3; r++)
-                    for (int c = 0; c < 3; c++)
-                        bad |= !isfinite(o.m[r][c]);
-                ck_assert_msg(bad, "jacobian %d comp %d bad %d", j, i, b);
-            }
         }
     }
+}
+END_TEST
+
+
+/* NULL pointers never crash (header, top): every void function returns
+ * without writing anything when any of its pointers is NULL, every double
+ * one returns NaN; the getters return 0 (DECOUPLED) and write nothing. Each
+ * pointer is made NULL in turn, the others valid, the output pre-filled. */
+#define NULL_OUT(call, out)                                                            \
+    do {                                                                              \
+        sent(&(out), sizeof(out));                                                    \
+        call;                                                                         \
+        ck_assert_msg(SENT_OK(out), "%s wrote its output", #call);                    \
+    } while (0)
+
+START_TEST(test_null_void_double)
+{
+    rot_quat q = rz(0.3), q2 = rx(0.2), oq;
+    rot_vec3 v = V(0.1, 0.2, 0.3), ov;
+    rot_mat3 m = rot_of(q), om;
+    rot_pose p = {q, V(1, 2, 3)}, p2 = {q2, V(0, 1, 0)}, op;
+    rot_mat4 om4;
+    double t0, t1;
+    const rot_quat q0 = q;
+    const rot_vec3 v0 = v;
+    const rot_mat3 m0 = m;
+    const rot_pose p0 = p;
+    /* quaternions */
+    rot_quat_identity(NULL);
+    NULL_OUT(rot_quat_mul(NULL, &q2, &oq), oq);
+    NULL_OUT(rot_quat_mul(&q, NULL, &oq), oq);
+    rot_quat_mul(&q, &q2, NULL);
+    NULL_OUT(rot_quat_conj(NULL, &oq), oq);
+    rot_quat_conj(&q, NULL);
+    NULL_OUT(rot_quat_rotate(NULL, &v, &ov), ov);
+    NULL_OUT(rot_quat_rotate(&q, NULL, &ov), ov);
+    rot_quat_rotate(&q, &v, NULL);
+    NULL_OUT(rot_quat_from_rotvec(NULL, &oq), oq);
+    rot_quat_from_rotvec(&v, NULL);
+    NULL_OUT(rot_quat_to_rotvec(NULL, &ov), ov);
+    rot_quat_to_rotvec(&q, NULL);
+    NULL_OUT(rot_quat_to_mat3(NULL, &om), om);
+    rot_quat_to_mat3(&q, NULL);
+    ck_assert(isnan(rot_quat_dot(NULL, &q2)) && isnan(rot_quat_dot(&q, NULL)));
+    ck_assert(isnan(rot_quat_norm(NULL)));
+    ck_assert(isnan(rot_quat_distance(NULL, &q2)) && isnan(rot_quat_distance(&q, NULL)));
+    /* matrices, SO(3) */
+    rot_mat3_identity(NULL);
+    NULL_OUT(rot_mat3_mul(NULL, &m, &om), om);
+    NULL_OUT(rot_mat3_mul(&m, NULL, &om), om);
+    rot_mat3_mul(&m, &m, NULL);
+    NULL_OUT(rot_mat3_transpose(NULL, &om), om);
+    rot_mat3_transpose(&m, NULL);
+    NULL_OUT(rot_mat3_apply(NULL, &v, &ov), ov);
+    NULL_OUT(rot_mat3_apply(&m, NULL, &ov), ov);
+    rot_mat3_apply(&m, &v, NULL);
+    ck_assert(isnan(rot_mat3_det(NULL)));
+    NULL_OUT(rot_so3_hat(NULL, &om), om);
+    rot_so3_hat(&v, NULL);
+    NULL_OUT(rot_so3_vee(NULL, &ov), ov);
+    rot_so3_vee(&m, NULL);
+    NULL_OUT(rot_so3_exp(NULL, &om), om);
+    rot_so3_exp(&v, NULL);
+    void (*jac[4])(const rot_vec3 *, rot_mat3 *) = {rot_so3_jacobian_left,
+                                                    rot_so3_jacobian_right,
+                                                    rot_so3_jacobian_left_inverse,
+                                                    rot_so3_jacobian_right_inverse};
+    for (int j = 0; j < 4; j++) {
+        NULL_OUT(jac[j](NULL, &om), om);
+        jac[j](&v, NULL);
+    }
+    /* rot_slerp, rot_slerp_no_flip: test_slerp_null (in a child process) */
+    /* curves, means, smoothing: init / free / reset / getters */
+    rot_curve_options_init(NULL);
+    rot_curve_free(NULL);
+    ck_assert_int_eq(rot_curve_get_kind(NULL), 0);
+    ck_assert_uint_eq(rot_curve_key_count(NULL), 0);
+    ck_assert_uint_eq(rot_curve_memory(NULL), 0);
+    sent(&t0, sizeof t0);
+    sent(&t1, sizeof t1);
+    rot_curve_domain(NULL, &t0, &t1);
+    rot_curve_domain(NULL, NULL, NULL);
+    ck_assert(SENT_OK(t0) && SENT_OK(t1));
+    rot_mean_options_init(NULL);
+    rot_smooth_options_init(NULL);
+    rot_smoother_free(NULL);
+    rot_smoother_reset(NULL);
+    /* SE(3) */
+    rot_pose_identity(NULL);
+    NULL_OUT(rot_pose_compose(NULL, &p2, &op), op);
+    NULL_OUT(rot_pose_compose(&p, NULL, &op), op);
+    rot_pose_compose(&p, &p2, NULL);
+    NULL_OUT(rot_pose_inverse(NULL, &op), op);
+    rot_pose_inverse(&p, NULL);
+    NULL_OUT(rot_pose_apply(NULL, &v, &ov), ov);
+    NULL_OUT(rot_pose_apply(&p, NULL, &ov), ov);
+    rot_pose_apply(&p, &v, NULL);
+    NULL_OUT(rot_pose_to_mat4(NULL, &om4), om4);
+    rot_pose_to_mat4(&p, NULL);
+    rot_pose_curve_options_init(NULL);
+    rot_pose_curve_free(NULL);
+    ck_assert_int_eq(rot_pose_curve_get_mode(NULL), ROT_POSE_DECOUPLED);
+    ck_assert_uint_eq(rot_pose_curve_key_count(NULL), 0);
+    sent(&t0, sizeof t0);
+    sent(&t1, sizeof t1);
+    rot_pose_curve_domain(NULL, &t0, &t1);
+    rot_pose_curve_domain(NULL, NULL, NULL);
+    ck_assert(SENT_OK(t0) && SENT_OK(t1));
+    /* inputs unchanged */
+    ck_assert(memcmp(&q, &q0, sizeof q) == 0 && memcmp(&v, &v0, sizeof v) == 0);
+    ck_assert(memcmp(&m, &m0, sizeof m) == 0 && memcmp(&p, &p0, sizeof p) == 0);
+}
+END_TEST
+
+/* The identities, and the void functions of SE(3): a NaN/Inf component of
+ * the input gives a non-finite result (the general rule); a zero or
+ * non-finite q in rot_pose_apply gives an all-NaN point (it rotates as
+ * rot_quat_rotate). */
+START_TEST(test_void_identities_and_poses)
+{
+    rot_quat oq;
+    rot_mat3 om;
+    rot_pose op;
+    sent(&oq, sizeof oq);
+    rot_quat_identity(&oq);
+    ck_assert(oq.x == 0.0 && oq.y == 0.0 && oq.z == 0.0 && oq.w == 1.0);
+    sent(&om, sizeof om);
+    rot_mat3_identity(&om);
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 3; c++)
+            ck_assert(om.m[r][c] == (r == c ? 1.0 : 0.0));
+    sent(&op, sizeof op);
+    rot_pose_identity(&op);
+    ck_assert(op.q.x == 0.0 && op.q.y == 0.0 && op.q.z == 0.0 && op.q.w == 1.0);
+    ck_assert(op.t.x == 0.0 && op.t.y == 0.0 && op.t.z == 0.0);
+    rot_pose a = {rz(0.3), V(1, 2, 3)}, b = {rx(0.2), V(0, 1, 0)};
+    rot_vec3 x = V(0.5, -1.0, 2.0), ox;
+    rot_mat4 m4;
+    for (int bb = 0; bb < 3; bb++) {
+        for (int i = 0; i < 7; i++) {
+            rot_pose pa = a, pcopy;
+            *(i < 4 ? qc(&pa.q, i) : vc(&pa.t, i - 4)) = BAD[bb];
+            pcopy = pa;
+            rot_pose_compose(&pa, &b, &op);
+            ck_assert(any_nonfinite_q(op.q) || any_nonfinite_v(op.t));
+            rot_pose_compose(&b, &pa, &op);
+            ck_assert(any_nonfinite_q(op.q) || any_nonfinite_v(op.t));
+            rot_pose_inverse(&pa, &op);
+            ck_assert(any_nonfinite_q(op.q) || any_nonfinite_v(op.t));
+            rot_pose_apply(&pa, &x, &ox);
+            if (i < 4)
+                ck_assert_msg(all_nan_v(ox), "pose_apply comp %d bad %d", i, bb);
+            else
+                ck_assert(any_nonfinite_v(ox));
+            rot_pose_to_mat4(&pa, &m4);
+            int bad = 0;
+            for (int k = 0; k < 16; k++)
+                bad |= !isfinite(m4.m[k / 4][k % 4]);
+            ck_assert(bad);
+            ck_assert(memcmp(&pa, &pcopy, sizeof pa) == 0);
+        }
+    }
+    rot_pose z = {Q(0, 0, 0, 0), V(1, 2, 3)};
+    rot_pose_apply(&z, &x, &ox);
+    ck_assert(all_nan_v(ox));
 }
 END_TEST
 
@@ -907,6 +1072,35 @@ START_TEST(test_slerp_n)
 }
 END_TEST
 
+/* NULL pointers given to rot_slerp / rot_slerp_no_flip: no crash, nothing
+ * written (header, top). Run in a child: a crash fails this test only. */
+static int child_slerp_null(size_t which)
+{
+    rot_quat a = rz(0.2), b = rx(1.0), o;
+    void (*f)(const rot_quat *, const rot_quat *, double, rot_quat *) =
+        which ? rot_slerp_no_flip : rot_slerp;
+    sent(&o, sizeof o);
+    f(NULL, &b, 0.5, &o);
+    f(&a, NULL, 0.5, &o);
+    f(NULL, NULL, 0.5, &o);
+    f(&a, &b, 0.5, NULL);
+    return SENT_OK(o);
+}
+
+START_TEST(test_slerp_null)
+{
+    /* FINDING: rot_slerp and rot_slerp_no_flip dereference a, b and out
+     * without a NULL check (src/slerp.c: slerp_fast / slerp_impl), so each
+     * of the calls above is a SIGSEGV, against the header's "NULL pointers
+     * never crash: a void function returns without writing anything". */
+    for (size_t which = 0; which < 2; which++) {
+        const char *m = in_child(child_slerp_null, which);
+        ck_assert_msg(m == NULL, "%s: %s", which ? "rot_slerp_no_flip" : "rot_slerp",
+                      m ? m : "");
+    }
+}
+END_TEST
+
 static int child_slerp_n(size_t n)
 {
     small_in s;
@@ -1299,7 +1493,25 @@ START_TEST(test_curve_null_getters)
     ck_assert(t1 == 2.0);
     rot_curve_domain(c, &t0, NULL);
     ck_assert(t0 == 0.0);
+    rot_curve_domain(c, NULL, NULL);
     rot_curve_free(c);
+    /* On real curves: the kind, n, the domain, and the memory bound of the
+     * header (72 bytes + 72 per key for SLERP, 112 for BEZIER/SQUAD, 120
+     * for the splines). */
+    const size_t per_key[5] = {72, 112, 112, 120, 120};
+    for (int k = 0; k < 5; k++) {
+        for (size_t n = 1; n <= NK; n += 2) {
+            c = make_curve(KINDS[k], ROT_CURVE_EXTRAPOLATE_CLAMP, n);
+            ck_assert_int_eq(rot_curve_get_kind(c), KINDS[k]);
+            ck_assert_uint_eq(rot_curve_key_count(c), n);
+            rot_curve_domain(c, &t0, &t1);
+            ck_assert(t0 == 0.0 && t1 == 0.5 * (double)(n - 1));
+            size_t mem = rot_curve_memory(c);
+            ck_assert_msg(mem > 0 && mem <= 72 + per_key[k] * n, "kind %d n %zu: %zu bytes", k,
+                          n, mem);
+            rot_curve_free(c);
+        }
+    }
 }
 END_TEST
 
@@ -1465,17 +1677,9 @@ END_TEST
 
 START_TEST(test_mean_weight_scale)
 {
-    /* FINDING: "only the ratios matter (the weights are divided by their
-     * sum)", and every finite weight >= 0 is valid, but the weights are
-     * used unscaled: with four equal weights of
-     *   D_SUB (4.9e-324): KARCHER and MEDIAN return ROT_EDEGENERATE, QUAT
-     *     and SVD return ROT_OK with a WRONG mean (0.075 off, the products
-     *     w q underflow);
-     *   1e-310: KARCHER ROT_EDEGENERATE, MEDIAN a wrong mean (0.076 off);
-     *   DBL_MAX/4: MEDIAN ROT_EDEGENERATE;
-     *   DBL_MAX/2 (sum overflows): all methods ROT_EDOM.
-     * Rescaling the weights by a power of two (1/max w) first would fix
-     * all of these. */
+    /* Header: only the ratios matter; weights whose largest is outside
+     * [2^-500, 2^500] are rescaled by a power of two, so subnormal weights
+     * and weights whose sum overflows give the equal-weight mean. */
     rot_quat q[NM], out, ref;
     mean_data(q);
     const double scale[5] = {D_SUB, 1e-310, 0.25 * DBL_MAX, 0.5 * DBL_MAX, DBL_MAX};
@@ -1559,9 +1763,11 @@ START_TEST(test_mean_initial)
                 ck_assert_msg(st == ROT_EDOM, "method %d initial %d", m, b);
                 ck_assert(SENT_OK(out) && SENT_OK(info));
             } else {
-                /* OBSERVED (header ambiguous, Q4): QUAT and SVD ignore
-                 * opt->initial, even a zero or NaN one. */
+                /* header: QUAT and SVD ignore opt->initial (not read) */
                 ck_assert_int_eq(st, ROT_OK);
+                rot_quat ref;
+                ck_assert_int_eq(rot_mean(MEANS[m], q, NULL, NM, &ref), ROT_OK);
+                ck_assert(memcmp(&out, &ref, sizeof out) == 0);
             }
         }
     }
@@ -1573,14 +1779,15 @@ START_TEST(test_mean_degenerate)
     /* {I, Rx(pi)}: QUAT and SVD have no unique answer: out untouched. */
     rot_quat q[2] = {Q(0, 0, 0, 1), Q(1, 0, 0, 0)}, out;
     const rot_mean_method me[2] = {ROT_MEAN_QUAT, ROT_MEAN_SVD};
+    rot_mean_info info;
     for (int m = 0; m < 2; m++) {
         sent(&out, sizeof out);
-        ck_assert_int_eq(rot_mean(me[m], q, NULL, 2, &out), ROT_EDEGENERATE);
-        ck_assert(SENT_OK(out));
+        sent(&info, sizeof info);
+        ck_assert_int_eq(rot_mean_ex(me[m], q, NULL, 2, NULL, &out, &info), ROT_EDEGENERATE);
+        ck_assert(SENT_OK(out) && SENT_OK(info)); /* info untouched for QUAT, SVD */
     }
     /* KARCHER and MEDIAN too (their start is the degenerate QUAT one);
      * info is filled for the iterative methods */
-    rot_mean_info info;
     for (int m = 0; m < 2; m++) {
         sent(&out, sizeof out);
         sent(&info, sizeof info);
@@ -1643,9 +1850,8 @@ static int child_mean(size_t n)
 
 START_TEST(test_mean_huge)
 {
-    /* FINDING: rot_mean_ex has no size check: with n > SIZE_MAX /
-     * sizeof(rot_quat) it reads weights[] and q[] past their ends
-     * (SIGSEGV at the guard page) instead of returning ROT_EINVAL. */
+    /* Header: n * sizeof(rot_quat) overflowing size_t is ROT_EINVAL,
+     * before weights[] or q[] is read. */
     CHECK_HUGE(child_mean, sizeof(rot_quat));
 }
 END_TEST
@@ -1855,13 +2061,9 @@ END_TEST
 
 START_TEST(test_smooth_huge_width_box)
 {
-    /* FINDING: "A width larger than n is fine" and weights NULL is a box,
-     * so rot_smooth(QUAT, in, 7, NULL, SIZE_MAX, out) is the box mean of
-     * every window, as with width 2n+1. rot_smooth_ex sizes its ring by
-     * width (2 * width quaternions, malloc'd above 32) and returns
-     * ROT_ENOMEM, a status its header does not list. (Also: the header
-     * says "Cost: O(n width), no allocation", but it allocates for
-     * width > 32.) */
+    /* Header: a box (weights NULL) of any width above 2n - 1, up to
+     * SIZE_MAX, gives exactly the outputs of width 2n - 1 (here 2n + 1,
+     * the same fully truncated windows); no allocation of that size. */
     rot_quat in[NS], out[NS], ref[NS];
     smooth_data(in);
     ck_assert_int_eq(rot_smooth(ROT_SMOOTH_QUAT, in, NS, NULL, 2 * NS + 1, ref), ROT_OK);
@@ -1918,11 +2120,8 @@ static int child_smooth_width(size_t width)
 START_TEST(test_smooth_huge)
 {
     CHECK_HUGE(child_smooth_n, sizeof(rot_quat));
-    /* FINDING: with a weights array (3 elements here) and an odd width
-     * whose byte count overflows (width > SIZE_MAX / sizeof(double)),
-     * rot_smooth_ex reads weights[] past its end (check_kernel runs before
-     * any size check; SIGSEGV at the guard page) instead of returning
-     * ROT_EINVAL ("byte count overflowing size_t"). */
+    /* Header: weights given with width * sizeof(double) overflowing is
+     * ROT_EINVAL, before weights[] is read. */
     CHECK_HUGE(child_smooth_width, sizeof(double));
 }
 END_TEST
@@ -1980,10 +2179,8 @@ static int child_kernel(size_t width)
 
 START_TEST(test_smooth_kernels_huge)
 {
-    /* FINDING: the kernel helpers have no size check: an odd width with
-     * width * sizeof(double) overflowing size_t makes them write past the
-     * caller's array (SIGSEGV at the guard page) instead of returning
-     * ROT_EINVAL. */
+    /* Header: width * sizeof(double) overflowing size_t is ROT_EINVAL,
+     * nothing written. */
     CHECK_HUGE(child_kernel, sizeof(double));
 }
 END_TEST
@@ -2106,6 +2303,44 @@ START_TEST(test_smoother_push_flush)
 }
 END_TEST
 
+/* rot_smoother_reset forgets the pushed samples: the outputs after a reset
+ * are those of a new smoother; NULL is a no-op. */
+START_TEST(test_smoother_reset)
+{
+    rot_quat in[NS];
+    smooth_data(in);
+    rot_smoother_reset(NULL);
+    for (int m = 0; m < 3; m++) {
+        rot_smoother *s, *ref;
+        ck_assert_int_eq(rot_smoother_create(SMOOTHS[m], NULL, 5, NULL, &s), ROT_OK);
+        ck_assert_int_eq(rot_smoother_create(SMOOTHS[m], NULL, 5, NULL, &ref), ROT_OK);
+        rot_quat o, o2, junk = rx(2.5), fo[2], fo2[2];
+        size_t no, no2;
+        for (int i = 0; i < 4; i++)
+            ck_assert_int_eq(rot_smoother_push(s, &junk, &o, &no, NULL), ROT_OK);
+        rot_smoother_reset(s);
+        for (int i = 0; i < NS; i++) {
+            ck_assert_int_eq(rot_smoother_push(s, &in[i], &o, &no, NULL), ROT_OK);
+            ck_assert_int_eq(rot_smoother_push(ref, &in[i], &o2, &no2, NULL), ROT_OK);
+            ck_assert_uint_eq(no, no2);
+            if (no)
+                ck_assert(memcmp(&o, &o2, sizeof o) == 0);
+        }
+        ck_assert_int_eq(rot_smoother_flush(s, fo, &no, NULL), ROT_OK);
+        ck_assert_int_eq(rot_smoother_flush(ref, fo2, &no2, NULL), ROT_OK);
+        ck_assert_uint_eq(no, 2);
+        ck_assert_uint_eq(no2, 2);
+        ck_assert(memcmp(fo, fo2, sizeof fo) == 0);
+        /* reset with nothing pushed: nothing pending afterwards */
+        rot_smoother_reset(s);
+        ck_assert_int_eq(rot_smoother_flush(s, NULL, &no, NULL), ROT_OK);
+        ck_assert_uint_eq(no, 0);
+        rot_smoother_free(s);
+        rot_smoother_free(ref);
+    }
+}
+END_TEST
+
 static int child_smoother_width(size_t width)
 {
     small_in s;
@@ -2128,11 +2363,8 @@ static int child_smoother_width(size_t width)
 
 START_TEST(test_smoother_huge)
 {
-    /* FINDING: rot_smoother_create with an odd width whose byte count
-     * overflows: with weights NULL it returns ROT_ENOMEM (the status enum
-     * says byte counts overflowing size_t are ROT_EINVAL); with a weights
-     * array it reads past it (check_kernel before the size check; SIGSEGV
-     * at the guard page). */
+    /* Header: a ring of 2 width quaternions whose byte count overflows is
+     * ROT_EINVAL (weights NULL or given; weights[] not read). */
     CHECK_HUGE(child_smoother_width, sizeof(double));
 }
 END_TEST
@@ -2465,6 +2697,17 @@ START_TEST(test_pose_curve_eval)
             ck_assert_int_eq(rot_pose_curve_eval(c, tt[i], &p, &v, &w), ROT_OK);
             ck_assert(t_quat_diff(&p.q, &ps[i].q) < 1e-15 && t_vec_diff(&p.t, &ps[i].t) < 1e-14);
         }
+        /* getters on a real curve */
+        ck_assert_int_eq(rot_pose_curve_get_mode(c), mode);
+        ck_assert_uint_eq(rot_pose_curve_key_count(c), NK);
+        double d0, d1;
+        rot_pose_curve_domain(c, &d0, &d1);
+        ck_assert(d0 == 0.0 && d1 == 2.0);
+        sent(&d0, sizeof d0);
+        rot_pose_curve_domain(c, &d0, NULL);
+        ck_assert(d0 == 0.0);
+        rot_pose_curve_domain(c, NULL, &d1);
+        ck_assert(d1 == 2.0);
         rot_pose_curve_free(c);
     }
     rot_pose_curve_free(NULL);
@@ -2478,11 +2721,9 @@ START_TEST(test_pose_curve_eval)
 }
 END_TEST
 
-/* EXTEND far outside the domain: rot_curve refuses beyond
- * ROT_CURVE_EXTEND_MAX end-segment lengths with ROT_ERANGE. For pose
- * curves the header only says "the extrapolation conventions of rot_curve";
- * whatever is refused, nothing may be written (eval_n: "all times are
- * checked first and nothing is written on error"). */
+/* EXTEND far outside the domain: ROT_ERANGE in both modes beyond
+ * ROT_CURVE_EXTEND_MAX end-segment lengths (the rule of rot_curve_eval),
+ * outputs untouched; eval_n checks all times first and writes nothing. */
 START_TEST(test_pose_curve_extend_far)
 {
     double t[NK];
@@ -2502,13 +2743,14 @@ START_TEST(test_pose_curve_extend_far)
         sent(&v, sizeof v);
         sent(&w, sizeof w);
         rot_status st1 = rot_pose_curve_eval(c, far, &p, &v, &w);
-        /* OBSERVED (Q6): DECOUPLED gives ROT_ERANGE (from the rotation
-         * curve; not in the pose-curve header), SCREW evaluates. */
-        ck_assert(st1 == ROT_OK || st1 == ROT_ERANGE);
-        if (st1 != ROT_OK)
-            ck_assert(SENT_OK(p) && SENT_OK(v) && SENT_OK(w));
-        else
-            ck_assert(unit_q(p.q));
+        ck_assert_msg(st1 == ROT_ERANGE, "mode %d: status %d", mode, st1);
+        ck_assert(SENT_OK(p) && SENT_OK(v) && SENT_OK(w));
+        ck_assert_int_eq(rot_pose_curve_eval(c, -far, &p, &v, &w), ROT_ERANGE);
+        ck_assert(SENT_OK(p) && SENT_OK(v) && SENT_OK(w));
+        /* within the bound: evaluated */
+        ck_assert_int_eq(rot_pose_curve_eval(c, 2.0 + 0.25 * ROT_CURVE_EXTEND_MAX, &p, &v, &w),
+                         ROT_OK);
+        ck_assert(unit_q(p.q));
         /* eval_n with the far time after more than one internal chunk */
         double tt[70];
         rot_pose ps[70];
@@ -2520,23 +2762,16 @@ START_TEST(test_pose_curve_extend_far)
         sent(vs, sizeof vs);
         sent(ws, sizeof ws);
         rot_status st = rot_pose_curve_eval_n(c, tt, 70, ps, vs, ws);
-        ck_assert_int_eq(st, st1);
-        /* FINDING: DECOUPLED + EXTEND: rot_pose_curve_eval_n returns
-         * ROT_ERANGE for t[69] but has already written pose[0..63],
-         * velocity[0..63], omega[0..63] (it checks the times only with
-         * pc_refused, which knows no EXTEND bound, then calls
-         * rot_curve_eval_n chunk by chunk, 64 at a time). */
-        rot_pose_curve_free(c); /* before the assertion: no leak when it fails */
-        if (st != ROT_OK)
-            ck_assert_msg(is_sent(ps, sizeof ps) && is_sent(vs, sizeof vs) &&
-                              is_sent(ws, sizeof ws),
-                          "mode %d: status %d but outputs written", mode, st);
+        rot_pose_curve_free(c); /* before the assertions: no leak when they fail */
+        ck_assert_int_eq(st, ROT_ERANGE);
+        ck_assert_msg(is_sent(ps, sizeof ps) && is_sent(vs, sizeof vs) && is_sent(ws, sizeof ws),
+                      "mode %d: status %d but outputs written", mode, st);
     }
 }
 END_TEST
 
-/* Tiny knot spacings: ROT_ERANGE (as rot_curve) with *out untouched, or a
- * curve that evaluates to finite poses. */
+/* Knot spacings below ROT_CURVE_MIN_SPACING: ROT_ERANGE in both modes,
+ * *out untouched (header). */
 START_TEST(test_pose_curve_spacing)
 {
     rot_pose k[3];
@@ -2544,12 +2779,12 @@ START_TEST(test_pose_curve_spacing)
         k[i].q = rz(0.2 * i);
         k[i].t = V(i, 0, 0);
     }
-    const double small[2] = {D_SUB, 1e-300};
+    const double small[3] = {D_SUB, 1e-300, 0.5 * ROT_CURVE_MIN_SPACING};
     for (int kk = 0; kk < 5; kk++) {
         for (int mode = 0; mode < 2; mode++) {
             if (mode == ROT_POSE_SCREW && KINDS[kk] != ROT_CURVE_SLERP)
                 continue;
-            for (int j = 0; j < 2; j++) {
+            for (int j = 0; j < 3; j++) {
                 double t[3] = {0.0, small[j], 1.0};
                 rot_pose_curve_options o;
                 rot_pose_curve_options_init(&o);
@@ -2557,37 +2792,11 @@ START_TEST(test_pose_curve_spacing)
                 rot_pose_curve *c;
                 sent(&c, sizeof c);
                 rot_status st = rot_pose_curve_create_ex(KINDS[kk], t, k, 3, &o, &c);
-                if (st != ROT_OK) {
-                    ck_assert_msg(st == ROT_ERANGE, "kind %d mode %d: status %d", kk, mode, st);
-                    ck_assert(SENT_OK(c));
-                    continue;
-                }
-                /* FINDING: SCREW mode does not apply ROT_CURVE_MIN_SPACING
-                 * (DECOUPLED refuses with ROT_ERANGE): with times {0, D_SUB,
-                 * 1} it is built and rot_pose_curve_eval(t = 0) returns
-                 * ROT_OK with infinite velocity and omega (1e299 for a
-                 * spacing of 1e-300). */
-                const double ts[3] = {0.0, small[j], 0.5};
-                int bad_at = -1;
-                rot_status est = ROT_OK;
-                rot_vec3 bv = V(0, 0, 0), bw = V(0, 0, 0);
-                for (int i = 0; i < 3 && bad_at < 0; i++) {
-                    rot_pose p;
-                    rot_vec3 v, w;
-                    est = rot_pose_curve_eval(c, ts[i], &p, &v, &w);
-                    if (est != ROT_OK || !unit_q(p.q) || !finite_v(p.t) || !finite_v(v) ||
-                        !finite_v(w)) {
-                        bad_at = i;
-                        bv = v;
-                        bw = w;
-                    }
-                }
-                rot_pose_curve_free(c); /* before the assertion: no leak */
-                ck_assert_msg(bad_at < 0,
-                              "kind %d mode %d spacing %g at t = %g: status %d, velocity.x %g, "
-                              "omega.z %g",
-                              kk, mode, small[j], bad_at >= 0 ? ts[bad_at] : 0.0, est, bv.x,
-                              bw.z);
+                if (st == ROT_OK)
+                    rot_pose_curve_free(c); /* before the assertion: no leak */
+                ck_assert_msg(st == ROT_ERANGE, "kind %d mode %d spacing %g: status %d", kk,
+                              mode, small[j], st);
+                ck_assert(SENT_OK(c));
             }
         }
     }
@@ -2637,9 +2846,8 @@ END_TEST
 
 START_TEST(test_pose_curve_huge_eval_n)
 {
-    /* FINDING: rot_pose_curve_eval_n has no size check: with a huge n it
-     * reads t[] past its end (SIGSEGV at the guard page) instead of
-     * returning ROT_EINVAL. */
+    /* Header: an n whose byte count (of the poses) overflows size_t is
+     * ROT_EINVAL, before t[] is read. */
     CHECK_HUGE(child_pose_curve_eval_n, sizeof(rot_pose));
 }
 END_TEST
@@ -2751,8 +2959,8 @@ START_TEST(test_pose_smooth_huge)
 {
     CHECK_HUGE(child_pose_smooth_n, sizeof(rot_pose));
     CHECK_HUGE(child_pose_smooth_n, sizeof(rot_quat));
-    /* FINDING (through rot_smooth_ex): a huge odd width with a 3-element
-     * weights array reads past the array instead of ROT_EINVAL. */
+    /* An odd width whose weights' byte count overflows: ROT_EINVAL before
+     * the 3-element weights array is read past (through rot_smooth_ex). */
     CHECK_HUGE(child_pose_smooth_width, sizeof(double));
 }
 END_TEST
@@ -2809,7 +3017,7 @@ START_TEST(test_pose_mean)
         x[2].q = Q(-0.0, 0, -0.0, 0);
         double w0[NM] = {1, 1, 0, 1};
         ck_assert_int_eq(rot_pose_mean(me, x, w0, NM, NULL, NULL, &out, NULL), ROT_EDOM);
-        /* the sum of finite translations overflows: OBSERVED ROT_EDOM (Q5) */
+        /* header: finite translations whose weighted sum overflows: ROT_EDOM */
         memcpy(x, p, sizeof p);
         x[0].t.x = DBL_MAX;
         x[1].t.x = DBL_MAX;
@@ -2842,11 +3050,9 @@ static int child_pose_mean(size_t n)
 
 START_TEST(test_pose_mean_huge)
 {
-    /* FINDING: rot_pose_mean checks every translation poses[k].t over all
-     * n BEFORE its size check, so a huge n with a 3-pose array reads past
-     * it (SIGSEGV at the guard page) instead of returning ROT_EINVAL. Its
-     * size check also uses sizeof(rot_quat) (32), not sizeof(rot_pose)
-     * (56): n in (SIZE_MAX/56, SIZE_MAX/32] passes it. */
+    /* Header: an n whose byte count overflows size_t is ROT_EINVAL, checked
+     * before any array is read; both bounds (rot_pose and rot_quat) are
+     * tried, since the rotations are copied into n quaternions. */
     CHECK_HUGE(child_pose_mean, sizeof(rot_pose));
     CHECK_HUGE(child_pose_mean, sizeof(rot_quat));
 }
@@ -2867,6 +3073,8 @@ static Suite *contract_suite(void)
     tcase_add_test(tc, test_core_void_nonunit);
     tcase_add_test(tc, test_core_void_bad_rotvec);
     tcase_add_test(tc, test_core_void_propagation);
+    tcase_add_test(tc, test_null_void_double);
+    tcase_add_test(tc, test_void_identities_and_poses);
     tcase_add_test(tc, test_core_null);
     tcase_add_test(tc, test_core_nonfinite);
     tcase_add_test(tc, test_core_zero);
@@ -2877,6 +3085,7 @@ static Suite *contract_suite(void)
 
     tc = tcase_create("slerp");
     tcase_add_test(tc, test_slerp_bad_values);
+    tcase_add_test(tc, test_slerp_null);
     tcase_add_test(tc, test_slerp_mat3);
     tcase_add_test(tc, test_slerp_n);
     tcase_add_test(tc, test_slerp_n_huge);
@@ -2920,6 +3129,7 @@ static Suite *contract_suite(void)
     tcase_add_test(tc, test_smooth_kernels_huge);
     tcase_add_test(tc, test_smoother_create);
     tcase_add_test(tc, test_smoother_push_flush);
+    tcase_add_test(tc, test_smoother_reset);
     tcase_add_test(tc, test_smoother_huge);
     suite_add_tcase(s, tc);
 

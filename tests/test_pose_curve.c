@@ -136,6 +136,44 @@ START_TEST(test_free_body_decoupled_slerp_exact)
 }
 END_TEST
 
+/* The same body through clamped cubic curves (SPLINE, BEZIER, SQUAD) whose
+ * end conditions are the body's own rates: the pose velocity dt/dt and the
+ * body angular velocity at t_0 and t_{n-1}. A constant-rate turn about a
+ * fixed axis is reproduced exactly by each rotation curve (the angle is
+ * linear in t), and the centre of mass, linear in t, by the clamped cubic
+ * with the matching end velocities of the body point, which the pose curve
+ * derives from velocity_start/_end, omega_start/_end and c. */
+START_TEST(test_free_body_clamped_cubics_exact)
+{
+    free_body b = the_body();
+    rot_pose keys[7];
+    for (int i = 0; i < 7; i++)
+        keys[i] = body_pose(&b, BODY_TIMES[i]);
+    const rot_curve_kind kinds[3] = {ROT_CURVE_SPLINE, ROT_CURVE_BEZIER, ROT_CURVE_SQUAD};
+    for (int k = 0; k < 3; k++) {
+        rot_pose_curve_options o;
+        rot_pose_curve_options_init(&o);
+        o.body_point = b.c;
+        o.rotation.end = ROT_CURVE_END_CLAMPED;
+        body_rates(&b, BODY_TIMES[0], &o.velocity_start, &o.rotation.omega_start);
+        body_rates(&b, BODY_TIMES[6], &o.velocity_end, &o.rotation.omega_end);
+        rot_pose_curve *pc = NULL;
+        ck_assert_int_eq(rot_pose_curve_create_ex(kinds[k], BODY_TIMES, keys, 7, &o, &pc), ROT_OK);
+        double er = 0, et = 0;
+        for (int j = 0; j <= 320; j++) {
+            double t = 3.2 * j / 320.0;
+            rot_pose p, want = body_pose(&b, t);
+            ck_assert_int_eq(rot_pose_curve_eval(pc, t, &p, NULL, NULL), ROT_OK);
+            er = fmax(er, rot_err(&p, &want));
+            et = fmax(et, trans_err(&p, &want));
+        }
+        ck_assert_msg(er <= 1e-12 && et <= 1e-12, "kind %d: rotation %g translation %g",
+                      (int)kinds[k], er, et);
+        rot_pose_curve_free(pc);
+    }
+}
+END_TEST
+
 /* The same samples through the screw interpolation (and through decoupled
  * interpolation of the wrong body point, the origin): the rotations agree
  * (both are slerp), but the centre of mass leaves its straight line. */
@@ -1111,6 +1149,7 @@ static Suite *pose_curve_suite(void)
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, test_free_body_decoupled_slerp_exact);
     tcase_add_test(tc, test_free_body_screw_is_wrong);
+    tcase_add_test(tc, test_free_body_clamped_cubics_exact);
     tcase_add_test(tc, test_keys_interpolated);
     tcase_add_test(tc, test_rates_finite_differences);
     tcase_add_test(tc, test_translation_continuity);
