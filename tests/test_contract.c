@@ -1089,10 +1089,8 @@ static int child_slerp_null(size_t which)
 
 START_TEST(test_slerp_null)
 {
-    /* FINDING: rot_slerp and rot_slerp_no_flip dereference a, b and out
-     * without a NULL check (src/slerp.c: slerp_fast / slerp_impl), so each
-     * of the calls above is a SIGSEGV, against the header's "NULL pointers
-     * never crash: a void function returns without writing anything". */
+    /* Found by this test and fixed: both used to dereference a, b and out
+     * without a check (a SIGSEGV for each call). */
     for (size_t which = 0; which < 2; which++) {
         const char *m = in_child(child_slerp_null, which);
         ck_assert_msg(m == NULL, "%s: %s", which ? "rot_slerp_no_flip" : "rot_slerp",

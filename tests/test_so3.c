@@ -15,23 +15,6 @@
 #define TINY 0x1p-1074
 #define SENT 12345.678
 
-/* Exact ulps distance (see test_quat.c: t_ulps rounds to multiples of 512). */
-static inline double ulps(double a, double b)
-{
-    if (a == b)
-        return 0.0;
-    if (!isfinite(a) || !isfinite(b))
-        return (double)INFINITY;
-    int64_t ia, ib;
-    memcpy(&ia, &a, 8);
-    memcpy(&ib, &b, 8);
-    if (ia < 0)
-        ia = INT64_MIN - ia;
-    if (ib < 0)
-        ib = INT64_MIN - ib;
-    uint64_t d = ia > ib ? (uint64_t)ia - (uint64_t)ib : (uint64_t)ib - (uint64_t)ia;
-    return (double)d;
-}
 
 static inline double *load(const char *name, int cols, size_t *rows)
 {
@@ -126,7 +109,7 @@ START_TEST(test_coef_ref)
             /* D is only meaningful (and documented) for |t| < 2 pi; past it,
              * test it where the closed form does not cancel */
             double v = f[k](t), vm = f[k](-t);
-            double e = ulps(v, r[1 + k]);
+            double e = t_ulps(v, r[1 + k]);
             ck_assert_msg(e <= 4.0, "%s(%.17g) = %.17g, ref %.17g (%.0f ulps)", name[k], t, v,
                           r[1 + k], e);
             ck_assert_msg(v == vm, "%s is not even at %.17g", name[k], t);
