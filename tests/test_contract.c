@@ -293,6 +293,8 @@ START_TEST(test_strerror_version)
         const char *s = rot_strerror(all[i]);
         ck_assert_ptr_nonnull(s);
         ck_assert_str_ne(s, "unknown status");
+        for (size_t j = 0; j < i; j++)
+            ck_assert_str_ne(s, rot_strerror(all[j])); /* each its own text */
     }
     ck_assert_str_eq(rot_strerror((rot_status)7), "unknown status");
     ck_assert_str_eq(rot_strerror((rot_status)-1000), "unknown status");
@@ -425,6 +427,11 @@ START_TEST(test_core_void_bad_rotvec)
         rot_quat q;
         rot_quat_from_rotvec(&p, &q);
         ck_assert(finite_q(q) && q.w == 1.0);
+        rot_mat3 m;
+        rot_so3_exp(&p, &m);
+        for (int r = 0; r < 3; r++)
+            for (int c = 0; c < 3; c++)
+                ck_assert(r == c ? m.m[r][c] == 1.0 : fabs(m.m[r][c]) <= 2.0 * D_SUB);
     }
 }
 END_TEST
@@ -2240,7 +2247,10 @@ START_TEST(test_smoother_push_flush)
         rot_smooth_info info;
         sent(&o, sizeof o);
         sent(&no, sizeof no);
-        ck_assert_int_eq(rot_smoother_push(NULL, &in[0], &o, &no, NULL), ROT_EINVAL);
+        sent(&info, sizeof info);
+        ck_assert_int_eq(rot_smoother_push(NULL, &in[0], &o, &no, &info), ROT_EINVAL);
+        ck_assert_int_eq(rot_smoother_push(s, NULL, &o, &no, &info), ROT_EINVAL);
+        ck_assert(SENT_OK(info));
         ck_assert_int_eq(rot_smoother_push(s, NULL, &o, &no, NULL), ROT_EINVAL);
         ck_assert_int_eq(rot_smoother_push(s, &in[0], NULL, &no, NULL), ROT_EINVAL);
         ck_assert_int_eq(rot_smoother_push(s, &in[0], &o, NULL, NULL), ROT_EINVAL);
@@ -2255,7 +2265,7 @@ START_TEST(test_smoother_push_flush)
                 sent(&no, sizeof no);
                 sent(&info, sizeof info);
                 ck_assert_int_eq(rot_smoother_push(s, &bad, &o, &no, &info), ROT_EDOM);
-                ck_assert(SENT_OK(o) && SENT_OK(no));
+                ck_assert(SENT_OK(o) && SENT_OK(no) && SENT_OK(info));
                 ck_assert(memcmp(&bad, &bc, sizeof bad) == 0);
             }
             rot_quat qcopy = in[i];
