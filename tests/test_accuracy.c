@@ -91,13 +91,12 @@ static ld l_coef_d(ld t)
     t = fabsl(t);
     if (t < 1.0L) {
         /* (1/t^2)(1 - (t/2)cot(t/2)) from the series of x cot x written as
-         * 1/t^2 * (1 - A/(2B)) with A, B as long-double series. */
+         * 1/t^2 * (1 - A/(2B)) with A, B as long-double series (B summed
+         * here; 2B - A is summed directly below). */
         ld t2 = t * t;
-        ld a = 0, b = 0, ta = 1, tb = 0.5L;
+        ld b = 0, tb = 0.5L;
         for (int k = 0; k < 20; k++) {
-            a += ta;
             b += tb;
-            ta *= -t2 / ((ld)(2 * k + 2) * (ld)(2 * k + 3));
             tb *= -t2 / ((ld)(2 * k + 3) * (ld)(2 * k + 4));
         }
         /* 1 - a/(2b) = (2b - a)/(2b); 2b - a = sum of (2/(2k+2)! - 1/(2k+1)!)
@@ -194,7 +193,7 @@ START_TEST(sweep_exp_log)
     double e_exp = 0, e_log = 0, e_mat = 0, e_so3log = 0, e_frommat = 0;
     for (int i = 0; i < N_CASES; i++) {
         rot_vec3 v = random_rotvec(&r, i);
-        ld lv[3] = {v.x, v.y, v.z}, lq[4], lm[9];
+        ld lv[3] = {(ld)v.x, (ld)v.y, (ld)v.z}, lq[4], lm[9];
         l_exp(lv, lq);
         rot_quat q;
         rot_quat_from_rotvec(&v, &q);
@@ -203,7 +202,7 @@ START_TEST(sweep_exp_log)
 
         /* Log of the correctly rounded quaternion of v: reference is the
          * long-double log of that same double quaternion. */
-        ld qq[4] = {q.x, q.y, q.z, q.w};
+        ld qq[4] = {(ld)q.x, (ld)q.y, (ld)q.z, (ld)q.w};
         ld vn = sqrtl(qq[0] * qq[0] + qq[1] * qq[1] + qq[2] * qq[2]);
         if (qq[3] < 0)
             for (int k = 0; k < 4; k++)
@@ -218,7 +217,7 @@ START_TEST(sweep_exp_log)
 
         rot_mat3 m;
         rot_quat_to_mat3(&q, &m);
-        ld qs[4] = {q.x, q.y, q.z, q.w};
+        ld qs[4] = {(ld)q.x, (ld)q.y, (ld)q.z, (ld)q.w};
         l_mat(qs, lm);
         e_mat = fmax(e_mat, err_mat(&m.m[0][0], lm));
 
@@ -226,7 +225,7 @@ START_TEST(sweep_exp_log)
          * long-double quaternion of the same matrix (Shepperd in ld). */
         ld a[9];
         for (int k = 0; k < 9; k++)
-            a[k] = (&m.m[0][0])[k];
+            a[k] = (ld)(&m.m[0][0])[k];
         ld tr = a[0] + a[4] + a[8], rq[4];
         if (tr >= a[0] && tr >= a[4] && tr >= a[8]) {
             ld s = sqrtl(1 + tr);
@@ -283,7 +282,7 @@ START_TEST(sweep_coefficients)
     double ea = 0, eb = 0, ec = 0, ed = 0;
     for (int i = 0; i < N_CASES; i++) {
         double t = random_angle(&r, i);
-        ld lt = t;
+        ld lt = (ld)t;
         ea = fmax(ea, err_scalar(rot_so3_coef_a(t), l_sinc(lt)));
         ld s = l_sinc(lt / 2);
         eb = fmax(eb, err_scalar(rot_so3_coef_b(t), s * s / 2));
@@ -308,7 +307,7 @@ START_TEST(sweep_jacobians)
     double er = 0, el = 0, eri = 0, eli = 0;
     for (int i = 0; i < N_CASES; i++) {
         rot_vec3 v = random_rotvec(&r, i);
-        ld p[3] = {v.x, v.y, v.z};
+        ld p[3] = {(ld)v.x, (ld)v.y, (ld)v.z};
         ld t = sqrtl(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
         ld s = l_sinc(t / 2), B = s * s / 2, C = l_coef_c(t), D = l_coef_d(t);
         /* [p]x and [p]x^2 in long double */
@@ -356,7 +355,7 @@ START_TEST(sweep_products_distance)
         rot_quat dq;
         rot_quat_from_rotvec(&d, &dq);
         rot_quat_mul(&a, &dq, &b); /* b = a * Exp(d): distance |d| */
-        ld A[4] = {a.x, a.y, a.z, a.w}, Bq[4] = {b.x, b.y, b.z, b.w}, D[4] = {dq.x, dq.y, dq.z, dq.w};
+        ld A[4] = {(ld)a.x, (ld)a.y, (ld)a.z, (ld)a.w}, Bq[4] = {(ld)b.x, (ld)b.y, (ld)b.z, (ld)b.w}, D[4] = {(ld)dq.x, (ld)dq.y, (ld)dq.z, (ld)dq.w};
         ld P[4] = {A[3] * D[0] + A[0] * D[3] + A[1] * D[2] - A[2] * D[1],
                    A[3] * D[1] - A[0] * D[2] + A[1] * D[3] + A[2] * D[0],
                    A[3] * D[2] + A[0] * D[1] - A[1] * D[0] + A[2] * D[3],
@@ -387,8 +386,10 @@ START_TEST(sweep_products_distance)
         rot_quat_rotate(&a, &x, &y);
         ld m[9];
         l_mat(A, m);
-        ld ry3[3] = {m[0] * x.x + m[1] * x.y + m[2] * x.z, m[3] * x.x + m[4] * x.y + m[5] * x.z,
-                     m[6] * x.x + m[7] * x.y + m[8] * x.z};
+        ld lx[3] = {(ld)x.x, (ld)x.y, (ld)x.z};
+        ld ry3[3] = {m[0] * lx[0] + m[1] * lx[1] + m[2] * lx[2],
+                     m[3] * lx[0] + m[4] * lx[1] + m[5] * lx[2],
+                     m[6] * lx[0] + m[7] * lx[1] + m[8] * lx[2]};
         double yd[3] = {y.x, y.y, y.z};
         erot = fmax(erot, err_vec(yd, ry3, 3));
 
@@ -407,6 +408,491 @@ START_TEST(sweep_products_distance)
 }
 END_TEST
 
+/* ---- further long-double helpers --------------------------------------- */
+
+/* Hamilton product in long double, scalar last. */
+static void l_qmul(const ld a[4], const ld b[4], ld out[4])
+{
+    ld r[4] = {a[3] * b[0] + a[0] * b[3] + a[1] * b[2] - a[2] * b[1],
+               a[3] * b[1] - a[0] * b[2] + a[1] * b[3] + a[2] * b[0],
+               a[3] * b[2] + a[0] * b[1] - a[1] * b[0] + a[2] * b[3],
+               a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2]};
+    memcpy(out, r, sizeof r);
+}
+
+static void l_qnormalize(ld q[4])
+{
+    ld n = sqrtl(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (int k = 0; k < 4; k++)
+        q[k] /= n;
+}
+
+/* Normwise error of a quaternion against ref, up to the sign of ref (q and
+ * -q are the same rotation), in ulps of |ref|. */
+static double err_quat_pm(const double got[4], const ld ref[4])
+{
+    ld neg[4] = {-ref[0], -ref[1], -ref[2], -ref[3]};
+    return fmin(err_vec(got, ref, 4), err_vec(got, neg, 4));
+}
+
+/* Axes of the 12 sequences in the order of rot_euler_seq (from the names in
+ * the header, not from src/euler.c). */
+static const int l_seq_axes[12][3] = {
+    {0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0},
+    {0, 1, 0}, {0, 2, 0}, {1, 0, 1}, {1, 2, 1}, {2, 0, 2}, {2, 1, 2},
+};
+static const char *const l_seq_names[12] = {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX",
+                                            "XYX", "XZX", "YXY", "YZY", "ZXZ", "ZYZ"};
+
+/* Quaternion of three elementary rotations, as the header defines them:
+ * intrinsic q1(a0) q2(a1) q3(a2), extrinsic q3(a2) q2(a1) q1(a0). */
+static void l_euler(const ld ang[3], int seq, int extrinsic, ld q[4])
+{
+    ld e[3][4];
+    for (int k = 0; k < 3; k++) {
+        memset(e[k], 0, sizeof e[k]);
+        e[k][l_seq_axes[seq][k]] = sinl(ang[k] / 2);
+        e[k][3] = cosl(ang[k] / 2);
+    }
+    ld t[4];
+    if (extrinsic) {
+        l_qmul(e[2], e[1], t);
+        l_qmul(t, e[0], q);
+    } else {
+        l_qmul(e[0], e[1], t);
+        l_qmul(t, e[2], q);
+    }
+}
+
+/* ---- Euler angles ------------------------------------------------------ */
+
+START_TEST(sweep_euler)
+{
+    if (LDBL_MANT_DIG <= DBL_MANT_DIG)
+        return;
+    t_rng r = {5};
+    double e_from = 0, e_to = 0, e_to_fwd = 0, e_from_c[24] = {0}, e_to_c[24] = {0};
+    for (int i = 0; i < N_CASES; i++) {
+        int combo = i % 24, seq = combo / 2, ext = combo % 2;
+        rot_euler_frame fr = ext ? ROT_EULER_EXTRINSIC : ROT_EULER_INTRINSIC;
+        int proper = seq >= 6;
+
+        /* from_euler: any angles; mostly (-pi, pi], some tiny, some large. */
+        double a[3];
+        for (int k = 0; k < 3; k++) {
+            switch ((i / 24 + k) % 4) {
+            case 0: a[k] = T_PI * (2 * t_rng_uniform(&r) - 1); break;
+            case 1: a[k] = T_PI * (2 * t_rng_uniform(&r) - 1); break;
+            case 2: a[k] = (t_rng_uniform(&r) < 0.5 ? -1 : 1) *
+                           exp(log(1e-12) + (log(1.0) - log(1e-12)) * t_rng_uniform(&r));
+                    break;
+            default: a[k] = 20.0 * (2 * t_rng_uniform(&r) - 1); break;
+            }
+        }
+        ld la[3] = {(ld)a[0], (ld)a[1], (ld)a[2]}, lq[4];
+        l_euler(la, seq, ext, lq);
+        rot_quat q;
+        ck_assert_int_eq(rot_quat_from_euler(a, (rot_euler_seq)seq, fr, &q), ROT_OK);
+        double qd[4] = {q.x, q.y, q.z, q.w};
+        double e = err_quat_pm(qd, lq);
+        e_from = fmax(e_from, e);
+        e_from_c[combo] = fmax(e_from_c[combo], e);
+
+        /* to_euler: middle angle at least 0.1 rad from its singular values,
+         * q = the long-double quaternion rounded to double. Measure: the
+         * returned angles composed in long double must give back q
+         * (normalised in long double), up to sign, in units of eps. */
+        double b[3];
+        b[0] = T_PI * (2 * t_rng_uniform(&r) - 1);
+        b[2] = T_PI * (2 * t_rng_uniform(&r) - 1);
+        b[1] = proper ? 0.1 + (T_PI - 0.2) * t_rng_uniform(&r)
+                      : (T_PI / 2 - 0.1) * (2 * t_rng_uniform(&r) - 1);
+        ld lb[3] = {(ld)b[0], (ld)b[1], (ld)b[2]}, lp[4];
+        l_euler(lb, seq, ext, lp);
+        rot_quat p = {(double)lp[0], (double)lp[1], (double)lp[2], (double)lp[3]};
+        ld pu[4] = {(ld)p.x, (ld)p.y, (ld)p.z, (ld)p.w};
+        l_qnormalize(pu);
+        double out[3];
+        int lock = -1;
+        ck_assert_int_eq(rot_quat_to_euler(&p, (rot_euler_seq)seq, fr, out, &lock), ROT_OK);
+        ck_assert_int_eq(lock, 0);
+        ck_assert(out[0] > -T_PI && out[0] <= T_PI && out[2] > -T_PI && out[2] <= T_PI);
+        if (proper)
+            ck_assert(out[1] >= 0 && out[1] <= T_PI);
+        else
+            ck_assert(out[1] >= -T_PI / 2 && out[1] <= T_PI / 2);
+        ld lo[3] = {(ld)out[0], (ld)out[1], (ld)out[2]}, lr[4];
+        l_euler(lo, seq, ext, lr);
+        ld d1 = 0, d2 = 0;
+        for (int k = 0; k < 4; k++) {
+            d1 = fmaxl(d1, fabsl(lr[k] - pu[k]));
+            d2 = fmaxl(d2, fabsl(lr[k] + pu[k]));
+        }
+        e = (double)fminl(d1, d2) / DBL_EPSILON;
+        e_to = fmax(e_to, e);
+        e_to_c[combo] = fmax(e_to_c[combo], e);
+        /* Secondary (forward) measure: the angles against the ones q was
+         * made from, absolute, in eps radians. It includes the rounding of
+         * q to double amplified by the conditioning of the angles (about
+         * 1/sin of the middle angle's distance to its singular values, at
+         * most 1/sin(0.1) = 10 here), so it is looser than the round trip. */
+        for (int k = 0; k < 3; k++) {
+            ld dk = (ld)out[k] - lb[k];
+            if (dk > 3.14159265358979323846L)
+                dk -= 2 * 3.14159265358979323846L;
+            else if (dk < -3.14159265358979323846L)
+                dk += 2 * 3.14159265358979323846L;
+            e_to_fwd = fmax(e_to_fwd, (double)fabsl(dk) / DBL_EPSILON);
+        }
+    }
+    int wf = 0, wt = 0;
+    for (int c = 1; c < 24; c++) {
+        if (e_from_c[c] > e_from_c[wf])
+            wf = c;
+        if (e_to_c[c] > e_to_c[wt])
+            wt = c;
+    }
+    printf("accuracy: euler worst cases: from %s %s (%.3f), to %s %s (%.3f)\n",
+           l_seq_names[wf / 2], wf % 2 ? "extrinsic" : "intrinsic", e_from_c[wf],
+           l_seq_names[wt / 2], wt % 2 ? "extrinsic" : "intrinsic", e_to_c[wt]);
+    acc_row rows[] = {
+        {"rot_quat_from_euler (24 conventions)", e_from, 99.0},
+        {"rot_quat_to_euler (round trip, eps)", e_to, 99.0},
+        {"rot_quat_to_euler (angles, abs eps rad)", e_to_fwd, 99.0},
+    };
+    report_all(rows, (int)(sizeof rows / sizeof rows[0]));
+}
+END_TEST
+
+/* ---- axis-angle, inverse, norm ------------------------------------------ */
+
+/* A log-uniform scale in [1e-300, 1e300]. */
+static double random_scale(t_rng *r)
+{
+    return exp(log(10.0) * (600 * t_rng_uniform(r) - 300));
+}
+
+START_TEST(sweep_axis_angle_inverse_norm)
+{
+    if (LDBL_MANT_DIG <= DBL_MANT_DIG)
+        return;
+    t_rng r = {6};
+    double e_fa = 0, e_ta_ang = 0, e_ta_ax = 0, e_inv = 0, e_norm = 0, e_nz = 0;
+    for (int i = 0; i < N_CASES; i++) {
+        /* from_axis_angle: a non-unit axis (length 1e-3 .. 1e3) and any
+         * angle; every fourth case past pi, up to 4 pi. */
+        rot_vec3 ax = random_axis(&r);
+        double sc = exp(log(10.0) * (6 * t_rng_uniform(&r) - 3));
+        rot_vec3 axs = {ax.x * sc, ax.y * sc, ax.z * sc};
+        double ang = i % 4 == 3 ? 4 * T_PI * (2 * t_rng_uniform(&r) - 1) : random_angle(&r, i);
+        ld la[3] = {(ld)axs.x, (ld)axs.y, (ld)axs.z};
+        ld an = sqrtl(la[0] * la[0] + la[1] * la[1] + la[2] * la[2]);
+        ld sh = sinl((ld)ang / 2);
+        ld lq[4] = {la[0] / an * sh, la[1] / an * sh, la[2] / an * sh, cosl((ld)ang / 2)};
+        rot_quat q;
+        ck_assert_int_eq(rot_quat_from_axis_angle(&axs, ang, &q), ROT_OK);
+        double qd[4] = {q.x, q.y, q.z, q.w};
+        e_fa = fmax(e_fa, err_quat_pm(qd, lq));
+
+        /* to_axis_angle of a double quaternion: reference from the same
+         * double q in long double (normalised, w >= 0). Half the cases are
+         * random rotations, half the quaternion of a rotation vector (tiny
+         * and near-pi angles). */
+        rot_quat p;
+        if (i % 2) {
+            p = t_rng_quat(&r);
+        } else {
+            rot_vec3 v = random_rotvec(&r, i / 2);
+            rot_quat_from_rotvec(&v, &p);
+        }
+        ld lp[4] = {(ld)p.x, (ld)p.y, (ld)p.z, (ld)p.w};
+        l_qnormalize(lp);
+        if (lp[3] < 0)
+            for (int k = 0; k < 4; k++)
+                lp[k] = -lp[k];
+        ld vn = sqrtl(lp[0] * lp[0] + lp[1] * lp[1] + lp[2] * lp[2]);
+        rot_vec3 axis;
+        double angle;
+        ck_assert_int_eq(rot_quat_to_axis_angle(&p, &axis, &angle), ROT_OK);
+        if (vn > 0) {
+            ld lax[3] = {lp[0] / vn, lp[1] / vn, lp[2] / vn};
+            double axd[3] = {axis.x, axis.y, axis.z};
+            e_ta_ax = fmax(e_ta_ax, err_vec(axd, lax, 3));
+            e_ta_ang = fmax(e_ta_ang, err_scalar(angle, 2 * atan2l(vn, lp[3])));
+        } else {
+            ck_assert(angle == 0.0);
+        }
+
+        /* inverse and norm at scales 1e-300 .. 1e300, components of mixed
+         * sizes. */
+        double s = random_scale(&r);
+        rot_quat g = {t_rng_normal(&r) * s, t_rng_normal(&r) * s, t_rng_normal(&r) * s,
+                      t_rng_normal(&r) * s};
+        ld lg[4] = {(ld)g.x, (ld)g.y, (ld)g.z, (ld)g.w};
+        ld n2 = lg[0] * lg[0] + lg[1] * lg[1] + lg[2] * lg[2] + lg[3] * lg[3];
+        ld li[4] = {-lg[0] / n2, -lg[1] / n2, -lg[2] / n2, lg[3] / n2};
+        rot_quat gi;
+        ck_assert_int_eq(rot_quat_inverse(&g, &gi), ROT_OK);
+        double gid[4] = {gi.x, gi.y, gi.z, gi.w};
+        e_inv = fmax(e_inv, err_vec(gid, li, 4));
+        e_norm = fmax(e_norm, err_scalar(rot_quat_norm(&g), sqrtl(n2)));
+        rot_quat gu;
+        ck_assert_int_eq(rot_quat_normalize(&g, &gu), ROT_OK);
+        ld lu[4] = {lg[0], lg[1], lg[2], lg[3]};
+        l_qnormalize(lu);
+        double gud[4] = {gu.x, gu.y, gu.z, gu.w};
+        e_nz = fmax(e_nz, err_vec(gud, lu, 4));
+    }
+    acc_row rows[] = {
+        {"rot_quat_from_axis_angle", e_fa, 99.0},
+        {"rot_quat_to_axis_angle (angle)", e_ta_ang, 99.0},
+        {"rot_quat_to_axis_angle (axis)", e_ta_ax, 99.0},
+        {"rot_quat_inverse (scales 1e-300..1e300)", e_inv, 99.0},
+        {"rot_quat_norm (scales 1e-300..1e300)", e_norm, 99.0},
+        {"rot_quat_normalize (scales 1e-300..1e300)", e_nz, 99.0},
+    };
+    report_all(rows, (int)(sizeof rows / sizeof rows[0]));
+}
+END_TEST
+
+/* ---- SO(3) exp, hat, vee ------------------------------------------------ */
+
+START_TEST(sweep_so3_exp_hat_vee)
+{
+    if (LDBL_MANT_DIG <= DBL_MANT_DIG)
+        return;
+    t_rng r = {7};
+    double e_exp = 0, e_hat = 0, e_vh = 0, e_vee = 0;
+    for (int i = 0; i < N_CASES; i++) {
+        rot_vec3 v = random_rotvec(&r, i);
+        /* Rodrigues in long double: I + A K + B K^2, A = sinc t,
+         * B = (1 - cos t)/t^2 = sinc(t/2)^2 / 2 (no cancellation). */
+        ld p[3] = {(ld)v.x, (ld)v.y, (ld)v.z};
+        ld t = sqrtl(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+        ld A = l_sinc(t), s = l_sinc(t / 2), B = s * s / 2;
+        ld K[9] = {0, -p[2], p[1], p[2], 0, -p[0], -p[1], p[0], 0}, R[9];
+        for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++) {
+                ld k2 = p[a] * p[b] - (a == b ? t * t : 0);
+                R[a * 3 + b] = (a == b ? 1 : 0) + A * K[a * 3 + b] + B * k2;
+            }
+        rot_mat3 m;
+        rot_so3_exp(&v, &m);
+        e_exp = fmax(e_exp, err_mat(&m.m[0][0], R));
+
+        /* hat is exact; vee(hat(v)) == v exactly. */
+        rot_mat3 h;
+        rot_so3_hat(&v, &h);
+        double hk[9] = {0, -v.z, v.y, v.z, 0, -v.x, -v.y, v.x, 0};
+        for (int k = 0; k < 9; k++)
+            e_hat = fmax(e_hat, t_ulps((&h.m[0][0])[k], hk[k]));
+        rot_vec3 back;
+        rot_so3_vee(&h, &back);
+        e_vh = fmax(e_vh, fmax(t_ulps(back.x, v.x), fmax(t_ulps(back.y, v.y), t_ulps(back.z, v.z))));
+
+        /* vee of a general matrix: one rounded subtraction and an exact
+         * halving, so each component is correctly rounded (<= 0.5 ulp). */
+        rot_mat3 g;
+        for (int k = 0; k < 9; k++)
+            (&g.m[0][0])[k] = t_rng_normal(&r);
+        rot_vec3 w;
+        rot_so3_vee(&g, &w);
+        ld lw[3] = {((ld)g.m[2][1] - (ld)g.m[1][2]) / 2, ((ld)g.m[0][2] - (ld)g.m[2][0]) / 2,
+                    ((ld)g.m[1][0] - (ld)g.m[0][1]) / 2};
+        e_vee = fmax(e_vee, fmax(err_scalar(w.x, lw[0]),
+                                 fmax(err_scalar(w.y, lw[1]), err_scalar(w.z, lw[2]))));
+    }
+    acc_row rows[] = {
+        {"rot_so3_exp", e_exp, 99.0},
+        {"rot_so3_hat (exact)", e_hat, 0.0},
+        {"rot_so3_vee of hat (exact)", e_vh, 0.0},
+        {"rot_so3_vee (general m, componentwise)", e_vee, 0.5},
+    };
+    report_all(rows, (int)(sizeof rows / sizeof rows[0]));
+}
+END_TEST
+
+/* ---- SVD and the nearest rotation ---------------------------------------- */
+
+/* Singular values of a (row-major) in long double by one-sided Jacobi
+ * (Hestenes): rotate column pairs until all are orthogonal to long-double
+ * rounding; the singular values are then the column norms, sorted down. */
+static void l_svd_values(const ld a0[9], ld sv[3])
+{
+    ld a[9];
+    memcpy(a, a0, sizeof a);
+    for (int sweep = 0; sweep < 60; sweep++) {
+        int rotated = 0;
+        for (int p = 0; p < 2; p++)
+            for (int q = p + 1; q < 3; q++) {
+                ld al = 0, be = 0, ga = 0;
+                for (int k = 0; k < 3; k++) {
+                    al += a[k * 3 + p] * a[k * 3 + p];
+                    be += a[k * 3 + q] * a[k * 3 + q];
+                    ga += a[k * 3 + p] * a[k * 3 + q];
+                }
+                if (fabsl(ga) <= 4 * LDBL_EPSILON * sqrtl(al * be))
+                    continue;
+                rotated = 1;
+                ld zeta = (be - al) / (2 * ga);
+                ld tn = (zeta >= 0 ? 1 : -1) / (fabsl(zeta) + sqrtl(1 + zeta * zeta));
+                ld c = 1 / sqrtl(1 + tn * tn), s = c * tn;
+                for (int k = 0; k < 3; k++) {
+                    ld x = a[k * 3 + p], y = a[k * 3 + q];
+                    a[k * 3 + p] = c * x - s * y;
+                    a[k * 3 + q] = s * x + c * y;
+                }
+            }
+        if (!rotated)
+            break;
+    }
+    for (int c = 0; c < 3; c++)
+        sv[c] = sqrtl(a[c] * a[c] + a[3 + c] * a[3 + c] + a[6 + c] * a[6 + c]);
+    for (int i = 0; i < 2; i++) /* sort descending */
+        for (int j = 0; j < 2 - i; j++)
+            if (sv[j] < sv[j + 1]) {
+                ld tmp = sv[j];
+                sv[j] = sv[j + 1];
+                sv[j + 1] = tmp;
+            }
+}
+
+static ld l_det3(const ld m[9])
+{
+    return m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) +
+           m[2] * (m[3] * m[7] - m[4] * m[6]);
+}
+
+/* Orthogonal polar factor of m (det > 0) by Newton's iteration
+ * X <- (X + X^-T)/2, run in long double until a step changes no entry by
+ * more than 1e-18 (quadratic convergence: the error is then far below
+ * long-double rounding), plus one more step. */
+static void l_polar(const ld m[9], ld x[9])
+{
+    memcpy(x, m, 9 * sizeof *x);
+    int done = 0;
+    for (int it = 0; it < 100 && done < 2; it++) {
+        ld d = l_det3(x), c[9]; /* c = cofactor matrix = det * X^-T */
+        c[0] = x[4] * x[8] - x[5] * x[7]; c[1] = x[5] * x[6] - x[3] * x[8];
+        c[2] = x[3] * x[7] - x[4] * x[6]; c[3] = x[2] * x[7] - x[1] * x[8];
+        c[4] = x[0] * x[8] - x[2] * x[6]; c[5] = x[1] * x[6] - x[0] * x[7];
+        c[6] = x[1] * x[5] - x[2] * x[4]; c[7] = x[2] * x[3] - x[0] * x[5];
+        c[8] = x[0] * x[4] - x[1] * x[3];
+        ld step = 0;
+        for (int k = 0; k < 9; k++) {
+            ld nx = (x[k] + c[k] / d) / 2;
+            step = fmaxl(step, fabsl(nx - x[k]));
+            x[k] = nx;
+        }
+        if (step < 1e-18L || done)
+            done++;
+    }
+}
+
+START_TEST(sweep_svd_nearest_rotation)
+{
+    if (LDBL_MANT_DIG <= DBL_MANT_DIG)
+        return;
+    t_rng r = {8};
+    double e_sv = 0, e_nr = 0;
+    for (int i = 0; i < N_CASES; i++) {
+        /* SVD: Gaussian matrices at scales 1e-100 .. 1e100, kept when the
+         * reference condition number s1/s3 is at most 1e3. */
+        rot_mat3 a;
+        ld la[9], sv[3];
+        double sc = exp(log(10.0) * (200 * t_rng_uniform(&r) - 100));
+        do {
+            for (int k = 0; k < 9; k++) {
+                (&a.m[0][0])[k] = t_rng_normal(&r) * sc;
+                la[k] = (ld)(&a.m[0][0])[k];
+            }
+            l_svd_values(la, sv);
+        } while (!(sv[2] * 1e3L >= sv[0]));
+        rot_vec3 s;
+        ck_assert_int_eq(rot_mat3_svd(&a, NULL, &s, NULL), ROT_OK);
+        ld es = fmaxl(fabsl((ld)s.x - sv[0]),
+                      fmaxl(fabsl((ld)s.y - sv[1]), fabsl((ld)s.z - sv[2])));
+        e_sv = fmax(e_sv, (double)(es / sv[0]) / DBL_EPSILON);
+
+        /* nearest rotation of R + E, E uniform in [-e, e] entrywise with e
+         * log-uniform in [1e-3, 1e-1] (||E||_2 <= 0.3: det > 0, singular
+         * values in [0.7, 1.3]). */
+        rot_quat q = t_rng_quat(&r);
+        ld lq[4] = {(ld)q.x, (ld)q.y, (ld)q.z, (ld)q.w}, lr[9];
+        l_mat(lq, lr);
+        double e = exp(log(1e-3) + (log(1e-1) - log(1e-3)) * t_rng_uniform(&r));
+        rot_mat3 m;
+        ld lm[9], lp[9];
+        for (int k = 0; k < 9; k++) {
+            (&m.m[0][0])[k] = (double)lr[k] + e * (2 * t_rng_uniform(&r) - 1);
+            lm[k] = (ld)(&m.m[0][0])[k];
+        }
+        ck_assert(l_det3(lm) > 0);
+        l_polar(lm, lp);
+        rot_mat3 o;
+        ck_assert_int_eq(rot_mat3_nearest_rotation(&m, &o), ROT_OK);
+        e_nr = fmax(e_nr, err_mat(&o.m[0][0], lp));
+    }
+    acc_row rows[] = {
+        {"rot_mat3_svd (values, eps rel. to s1)", e_sv, 99.0},
+        {"rot_mat3_nearest_rotation", e_nr, 99.0},
+    };
+    report_all(rows, (int)(sizeof rows / sizeof rows[0]));
+}
+END_TEST
+
+/* ---- SLERP ----------------------------------------------------------------- */
+
+START_TEST(sweep_slerp)
+{
+    if (LDBL_MANT_DIG <= DBL_MANT_DIG)
+        return;
+    t_rng r = {9};
+    double e_sl = 0;
+    for (int i = 0; i < N_CASES; i++) {
+        /* b = a Exp(d): relative rotation angles from 1e-12 to pi - 1e-12
+         * and past pi up to 3.5 (where the shortest path flips b). */
+        rot_quat a = t_rng_quat(&r), dq, b;
+        rot_vec3 d = random_rotvec(&r, i);
+        rot_quat_from_rotvec(&d, &dq);
+        rot_quat_mul(&a, &dq, &b);
+        double t = t_rng_uniform(&r);
+        if (i % 50 == 0)
+            t = 0.0;
+        else if (i % 50 == 1)
+            t = 1.0;
+        /* reference: a exp(t log(a^* b)) in long double on the normalised
+         * double inputs, with b -> -b when a.b < 0. */
+        ld la[4] = {(ld)a.x, (ld)a.y, (ld)a.z, (ld)a.w}, lb[4] = {(ld)b.x, (ld)b.y, (ld)b.z, (ld)b.w};
+        l_qnormalize(la);
+        l_qnormalize(lb);
+        if (la[0] * lb[0] + la[1] * lb[1] + la[2] * lb[2] + la[3] * lb[3] < 0)
+            for (int k = 0; k < 4; k++)
+                lb[k] = -lb[k];
+        ld ac[4] = {-la[0], -la[1], -la[2], la[3]}, rel[4], ex[4], ref[4];
+        l_qmul(ac, lb, rel);
+        ld vn = sqrtl(rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2]);
+        ld half = atan2l(vn, rel[3]); /* half the rotation angle, >= 0 */
+        if (vn > 0) {
+            ld f = sinl((ld)t * half) / vn;
+            ex[0] = rel[0] * f; ex[1] = rel[1] * f; ex[2] = rel[2] * f;
+        } else {
+            ex[0] = ex[1] = ex[2] = 0;
+        }
+        ex[3] = cosl((ld)t * half);
+        l_qmul(la, ex, ref);
+        rot_quat o;
+        rot_slerp(&a, &b, t, &o);
+        double od[4] = {o.x, o.y, o.z, o.w};
+        e_sl = fmax(e_sl, err_vec(od, ref, 4));
+    }
+    acc_row rows[] = {
+        {"rot_slerp (t in [0, 1])", e_sl, 99.0},
+    };
+    report_all(rows, (int)(sizeof rows / sizeof rows[0]));
+}
+END_TEST
+
 static Suite *accuracy_suite(void)
 {
     Suite *s = suite_create("accuracy");
@@ -416,6 +902,11 @@ static Suite *accuracy_suite(void)
     tcase_add_test(tc, sweep_coefficients);
     tcase_add_test(tc, sweep_jacobians);
     tcase_add_test(tc, sweep_products_distance);
+    tcase_add_test(tc, sweep_euler);
+    tcase_add_test(tc, sweep_axis_angle_inverse_norm);
+    tcase_add_test(tc, sweep_so3_exp_hat_vee);
+    tcase_add_test(tc, sweep_svd_nearest_rotation);
+    tcase_add_test(tc, sweep_slerp);
     suite_add_tcase(s, tc);
     return s;
 }
