@@ -303,6 +303,11 @@ rot_quat rot_i_quat_from_rotation(const rot_mat3 *m);
 /* Whether m is a rotation within ROT_MAT3_TOLERANCE. */
 int rot_i_mat3_is_rotation(const rot_mat3 *m);
 
+/* Orthogonal Procrustes: out = U diag(1, 1, d) V^T from the SVD of m, the
+ * rotation maximising tr(R^T m). ROT_EDEGENERATE when it is not unique,
+ * s2 + d s3 <= tol s1 (or m = 0); ROT_EDOM for non-finite m. */
+rot_status rot_i_procrustes(const rot_mat3 *m, double tol, rot_mat3 *out);
+
 /* Right Jacobian of SO(3) applied to / built for phi (see rotkit.h). */
 rot_mat3 rot_i_jacobian(rot_vec3 phi, double sign_b);
 

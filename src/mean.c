@@ -441,20 +441,10 @@ rot_status rot_i_mean_svd(const rot_quat *q, const double *w, size_t n, rot_quat
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++)
             sm.m[i][j] = acc[3 * i + j];
-    rot_mat3 u, v;
-    rot_vec3 sv;
-    rot_status st = rot_mat3_svd(&sm, &u, &sv, &v);
-    if (st != ROT_OK)
-        return st == ROT_EDOM ? ROT_EDOM : st;
-    double d = rot_i_mat3_det(&u) * rot_i_mat3_det(&v) < 0.0 ? -1.0 : 1.0;
-    /* The maximiser of tr(R^T S) over SO(3) is unique iff s2 + d s3 > 0. */
-    if (!(sv.x > 0.0) || !(sv.y + d * sv.z > ROT_MEAN_DEGENERATE_TOL * sv.x))
-        return ROT_EDEGENERATE;
     rot_mat3 r;
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            r.m[i][j] = u.m[i][0] * v.m[j][0] + u.m[i][1] * v.m[j][1] +
-                        d * u.m[i][2] * v.m[j][2];
+    rot_status st = rot_i_procrustes(&sm, ROT_MEAN_DEGENERATE_TOL, &r);
+    if (st != ROT_OK)
+        return st;
     *out = rot_i_quat_from_rotation(&r);
     return ROT_OK;
 }

@@ -142,20 +142,16 @@ rot_status rot_mat3_svd(const rot_mat3 *a, rot_mat3 *u, rot_vec3 *s, rot_mat3 *v
     return ROT_OK;
 }
 
-rot_status rot_mat3_nearest_rotation(const rot_mat3 *m, rot_mat3 *out)
+rot_status rot_i_procrustes(const rot_mat3 *m, double tol, rot_mat3 *out)
 {
-    if (!m || !out)
-        return ROT_EINVAL;
     rot_mat3 u, v;
     rot_vec3 s;
     rot_status st = rot_mat3_svd(m, &u, &s, &v);
     if (st != ROT_OK)
         return st;
-    if (!(s.x > 0.0))
-        return ROT_EDOM;
     double d = rot_i_mat3_det(&u) * rot_i_mat3_det(&v) < 0.0 ? -1.0 : 1.0;
     /* The maximiser of tr(R^T M) is unique iff s2 + d s3 > 0. */
-    if (!(s.y + d * s.z > 1e-12 * s.x))
+    if (!(s.x > 0.0) || !(s.y + d * s.z > tol * s.x))
         return ROT_EDEGENERATE;
     /* out = U diag(1, 1, d) V^T */
     rot_mat3 r;
@@ -165,4 +161,17 @@ rot_status rot_mat3_nearest_rotation(const rot_mat3 *m, rot_mat3 *out)
                         d * u.m[i][2] * v.m[j][2];
     *out = r;
     return ROT_OK;
+}
+
+rot_status rot_mat3_nearest_rotation(const rot_mat3 *m, rot_mat3 *out)
+{
+    if (!m || !out)
+        return ROT_EINVAL;
+    int zero = 1;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            zero &= m->m[i][j] == 0.0;
+    if (zero)
+        return ROT_EDOM;
+    return rot_i_procrustes(m, 1e-12, out);
 }
