@@ -126,7 +126,24 @@ ROT_API const char *rot_strerror(rot_status status);
  *   rot_so3_jacobian_left/right 3   their inverses 2
  *   rot_quat_distance: absolute error at most 4 DBL_EPSILON radians (a^* b
  *   is formed in double, so tiny distances are absolute- not relative-
- *   accurate). */
+ *   accurate).
+ *   rot_quat_from_axis_angle 2 (any axis length 1e-3..1e3, angles to 4 pi)
+ *   rot_quat_to_axis_angle: angle 2.5 ulps of the angle, axis 2
+ *   rot_quat_inverse 3.5   rot_quat_norm 2 (ulps of |q|)   rot_quat_normalize
+ *   2 (both at scales 1e-300 .. 1e300)
+ *   rot_so3_exp 3   rot_so3_hat exact   rot_so3_vee exact on hat(v), and
+ *   correctly rounded (0.5 ulp per component) on any matrix
+ *   rot_quat_from_euler 2 (all 12 sequences, intrinsic and extrinsic)
+ *   rot_quat_to_euler, middle angle at least 0.1 rad from gimbal lock: the
+ *   returned angles reproduce q (unit) to 2 DBL_EPSILON; they differ from
+ *   the angles q was rounded from by at most 7 DBL_EPSILON radians (the
+ *   rounding of q times the angles' condition number, which grows as
+ *   1/sin(distance to gimbal lock)).
+ *   rot_mat3_svd: singular values within 5 DBL_EPSILON s1 (matrices with
+ *   s1/s3 <= 1e3, scales 1e-100 .. 1e100)
+ *   rot_mat3_nearest_rotation 4.5 on M = R + E, |E_ij| <= 1e-3 .. 1e-1
+ *   rot_slerp 2 (t in [0, 1]; angles between a and b from 1e-12 to pi, and
+ *   past pi, where b is flipped). */
 
 /* Tolerance of rot_quat_from_mat3 and rot_so3_log: a matrix M is accepted
  * as a rotation when every entry of M^T M - I is at most this in absolute

@@ -11,7 +11,17 @@
  *
  * Error measure for vector/matrix outputs: max_i |out_i - ref_i| divided by
  * the ulp of the largest |ref_j| (an error "relative to the output's size").
- * For scalars: plain ulps of the reference.
+ * For scalars: plain ulps of the reference. Quaternion outputs whose sign
+ * the header leaves open are compared up to sign. Exceptions, named in the
+ * rows: rot_quat_distance (absolute, eps radians); rot_quat_to_euler (the
+ * returned angles composed in long double against the unit q, in eps, plus
+ * the angles against the ones q was made from, absolute, eps radians);
+ * rot_mat3_svd (singular values, absolute error over s1, in eps).
+ *
+ * References written here, independent of src/: quaternion products of
+ * the elementary rotations (Euler), Rodrigues' formula (so3_exp), Newton's
+ * polar iteration X <- (X + X^-T)/2 (nearest rotation), one-sided Jacobi
+ * (singular values) and a exp(t log(a^* b)) (slerp), all in long double.
  */
 #include <float.h>
 
@@ -175,7 +185,7 @@ typedef struct acc_row { const char *name; double err, bound; } acc_row;
 static void report_all(const acc_row *rows, int n)
 {
     for (int i = 0; i < n; i++)
-        printf("accuracy: %-40s max %7.3f ulp (bound %4.1f) over %d cases\n", rows[i].name,
+        printf("accuracy: %-44s max %7.3f ulp (bound %4.1f) over %d cases\n", rows[i].name,
                rows[i].err, rows[i].bound, N_CASES);
     fflush(stdout);
     for (int i = 0; i < n; i++)
@@ -556,9 +566,9 @@ START_TEST(sweep_euler)
            l_seq_names[wf / 2], wf % 2 ? "extrinsic" : "intrinsic", e_from_c[wf],
            l_seq_names[wt / 2], wt % 2 ? "extrinsic" : "intrinsic", e_to_c[wt]);
     acc_row rows[] = {
-        {"rot_quat_from_euler (24 conventions)", e_from, 99.0},
-        {"rot_quat_to_euler (round trip, eps)", e_to, 99.0},
-        {"rot_quat_to_euler (angles, abs eps rad)", e_to_fwd, 99.0},
+        {"rot_quat_from_euler (24 conventions)", e_from, 2.0},
+        {"rot_quat_to_euler (round trip, eps)", e_to, 2.0},
+        {"rot_quat_to_euler (angles, abs eps rad)", e_to_fwd, 7.0},
     };
     report_all(rows, (int)(sizeof rows / sizeof rows[0]));
 }
@@ -644,12 +654,12 @@ START_TEST(sweep_axis_angle_inverse_norm)
         e_nz = fmax(e_nz, err_vec(gud, lu, 4));
     }
     acc_row rows[] = {
-        {"rot_quat_from_axis_angle", e_fa, 99.0},
-        {"rot_quat_to_axis_angle (angle)", e_ta_ang, 99.0},
-        {"rot_quat_to_axis_angle (axis)", e_ta_ax, 99.0},
-        {"rot_quat_inverse (scales 1e-300..1e300)", e_inv, 99.0},
-        {"rot_quat_norm (scales 1e-300..1e300)", e_norm, 99.0},
-        {"rot_quat_normalize (scales 1e-300..1e300)", e_nz, 99.0},
+        {"rot_quat_from_axis_angle", e_fa, 2.0},
+        {"rot_quat_to_axis_angle (angle)", e_ta_ang, 2.5},
+        {"rot_quat_to_axis_angle (axis)", e_ta_ax, 2.0},
+        {"rot_quat_inverse (scales 1e-300..1e300)", e_inv, 3.5},
+        {"rot_quat_norm (scales 1e-300..1e300)", e_norm, 2.0},
+        {"rot_quat_normalize (scales 1e-300..1e300)", e_nz, 2.0},
     };
     report_all(rows, (int)(sizeof rows / sizeof rows[0]));
 }
@@ -703,7 +713,7 @@ START_TEST(sweep_so3_exp_hat_vee)
                                  fmax(err_scalar(w.y, lw[1]), err_scalar(w.z, lw[2]))));
     }
     acc_row rows[] = {
-        {"rot_so3_exp", e_exp, 99.0},
+        {"rot_so3_exp", e_exp, 3.0},
         {"rot_so3_hat (exact)", e_hat, 0.0},
         {"rot_so3_vee of hat (exact)", e_vh, 0.0},
         {"rot_so3_vee (general m, componentwise)", e_vee, 0.5},
@@ -834,8 +844,8 @@ START_TEST(sweep_svd_nearest_rotation)
         e_nr = fmax(e_nr, err_mat(&o.m[0][0], lp));
     }
     acc_row rows[] = {
-        {"rot_mat3_svd (values, eps rel. to s1)", e_sv, 99.0},
-        {"rot_mat3_nearest_rotation", e_nr, 99.0},
+        {"rot_mat3_svd (values, eps rel. to s1)", e_sv, 5.0},
+        {"rot_mat3_nearest_rotation", e_nr, 4.5},
     };
     report_all(rows, (int)(sizeof rows / sizeof rows[0]));
 }
@@ -887,7 +897,7 @@ START_TEST(sweep_slerp)
         e_sl = fmax(e_sl, err_vec(od, ref, 4));
     }
     acc_row rows[] = {
-        {"rot_slerp (t in [0, 1])", e_sl, 99.0},
+        {"rot_slerp (t in [0, 1])", e_sl, 2.0},
     };
     report_all(rows, (int)(sizeof rows / sizeof rows[0]));
 }
