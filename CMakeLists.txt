@@ -79,6 +79,10 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/rotkitConfigVersion.cmake
   COMPATIBILITY SameMajorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/rotkitConfig.cmake ${PROJECT_BINARY_DIR}/rotkitConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rotkit)
+# The .pc file locates the prefix relative to itself, so it stays right
+# when the install is relocated (cmake --install --prefix DIR).
+file(RELATIVE_PATH ROTKIT_PC_TO_PREFIX "${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig" "${CMAKE_INSTALL_PREFIX}")
+string(REGEX REPLACE "/$" "" ROTKIT_PC_TO_PREFIX "${ROTKIT_PC_TO_PREFIX}")
 configure_file(cmake/rotkit.pc.in ${PROJECT_BINARY_DIR}/rotkit.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/rotkit.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
