@@ -1,5 +1,6 @@
-/* bench_smooth.c -- rot_smooth per sample at widths 5, 21 and 101, and the
- * streaming smoother at width 5, on a noisy random-walk trajectory of
+/* bench_smooth.c -- rot_smooth per sample at widths 5, 21 and 101 (and QUAT
+ * with a binomial kernel at width 5), and the streaming smoother at width
+ * 5, on a noisy random-walk trajectory of
  * 10^4 samples (quick: 10^3). Baseline per width: a plain box sum of the
  * raw quaternions over the window plus one normalisation (no alignment, no
  * checks; the least a windowed average costs). Targets of issue 4 at width
@@ -16,6 +17,7 @@ typedef struct smooth_data {
     size_t n, width;
     rot_smooth_method method;
     rot_smoother *s;
+    const double *kernel; /* NULL: a box */
 } smooth_data;
 
 static void b_plain_window(void *a, size_t it)
@@ -46,7 +48,7 @@ static void b_smooth(void *a, size_t it)
 {
     smooth_data *d = a;
     for (size_t r = 0; r < it; r++) {
-        if (rot_smooth(d->method, d->in, d->n, NULL, d->width, d->out) == ROT_OK)
+        if (rot_smooth(d->method, d->in, d->n, d->kernel, d->width, d->out) == ROT_OK)
             bench_sink(d->out[d->n / 2].w);
     }
 }
@@ -71,7 +73,7 @@ void bench_smooth(bench_ctx *ctx)
 {
     size_t n = ctx->quick ? 1000 : 10000;
     smooth_data d = {malloc(n * sizeof(rot_quat)), malloc(n * sizeof(rot_quat)), n, 5,
-                     ROT_SMOOTH_QUAT, NULL};
+                     ROT_SMOOTH_QUAT, NULL, NULL};
     if (!d.in || !d.out) {
         free(d.in);
         free(d.out);
@@ -122,9 +124,19 @@ void bench_smooth(bench_ctx *ctx)
             bench_report(g, name, ns, base_name, base, note[0] ? note : NULL);
         }
     }
-    /* The streaming smoother: the same engine one sample at a time. */
+    /* QUAT with a binomial kernel (the weighted loop) at width 5. */
     d.width = 5;
     double base = bench_time(ctx, b_plain_window, &d, (double)n);
+    double bin5[5];
+    if (rot_smooth_kernel_binomial(5, bin5) == ROT_OK) {
+        d.method = ROT_SMOOTH_QUAT;
+        d.kernel = bin5;
+        double ns = bench_time(ctx, b_smooth, &d, (double)n);
+        d.kernel = NULL;
+        bench_report(g, "rot_smooth QUAT width 5, binomial kernel", ns, "plain window w=5", base,
+                     NULL);
+    }
+    /* The streaming smoother: the same engine one sample at a time. */
     for (int mi = 0; mi < 3; mi++) {
         d.method = methods[mi].m;
         if (rot_smoother_create(d.method, NULL, 5, NULL, &d.s) != ROT_OK)

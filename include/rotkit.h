@@ -611,6 +611,16 @@ ROT_API rot_status rot_curve_eval(const rot_curve *curve, double t, rot_quat *q,
  * not NULL). Increasing runs of times walk the segments (no search per
  * sample); a time before its predecessor restarts with a binary search. Does
  * not allocate. n = 0 is a no-op.
+ * Results: omega and alpha, and q for BEZIER and SQUAD and for the splines
+ * when omega or alpha is asked for, are bit for bit those of rot_curve_eval.
+ * On the fast paths the q differ from rot_curve_eval's by rounding only
+ * (at most 4 DBL_EPSILON per component, | |q| - 1 | <= 2 DBL_EPSILON, as
+ * tested): SLERP carries (cos, sin) of the angle along runs of uniformly
+ * spaced samples by the angle-addition recurrence (the phase of slightly
+ * jittered times such as t_k = k/100 corrected to first order, an exact
+ * evaluation at least every 16 samples and whenever the spacing changes);
+ * the splines evaluate their cubic with quaternion coefficients formed once
+ * per segment.
  * Errors: ROT_EINVAL for NULL curve, t or q with n > 0, or an n whose byte
  * count overflows size_t; ROT_EDOM / ROT_ERANGE for a t[i] that
  * rot_curve_eval would refuse: all times are checked first and nothing is

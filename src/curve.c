@@ -221,13 +221,22 @@ static inline m3 m3_zero(void)
     return m;
 }
 
+/* Written out (the same sums in the same order as the loop form): -O2
+ * does not fully unroll the nested loop, and its index arithmetic was a
+ * visible part of the spline build. */
 static inline m3 m3_mul(const m3 *x, const m3 *y)
 {
+    const double *a = x->a, *b = y->a;
     m3 r;
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            r.a[3 * i + j] = x->a[3 * i] * y->a[j] + x->a[3 * i + 1] * y->a[3 + j] +
-                             x->a[3 * i + 2] * y->a[6 + j];
+    r.a[0] = a[0] * b[0] + a[1] * b[3] + a[2] * b[6];
+    r.a[1] = a[0] * b[1] + a[1] * b[4] + a[2] * b[7];
+    r.a[2] = a[0] * b[2] + a[1] * b[5] + a[2] * b[8];
+    r.a[3] = a[3] * b[0] + a[4] * b[3] + a[5] * b[6];
+    r.a[4] = a[3] * b[1] + a[4] * b[4] + a[5] * b[7];
+    r.a[5] = a[3] * b[2] + a[4] * b[5] + a[5] * b[8];
+    r.a[6] = a[6] * b[0] + a[7] * b[3] + a[8] * b[6];
+    r.a[7] = a[6] * b[1] + a[7] * b[4] + a[8] * b[7];
+    r.a[8] = a[6] * b[2] + a[7] * b[5] + a[8] * b[8];
     return r;
 }
 
@@ -299,10 +308,10 @@ static int m3_inverse(const m3 *x, m3 *out)
 
 typedef struct seg_geom {
     rot_vec3 phi;
-    double h;
-    so3_coefs c; /* at |phi| */
-    double d;    /* rot_so3_coef_d(|phi|): J_r^-1 = I + [phi]/2 + d [phi]^2 */
-} seg_geom;   /* 9 doubles: the 3x3 blocks are rebuilt when needed, which
+    double h, ih; /* h and 1/h (so a Newton step divides nothing) */
+    so3_coefs c;  /* at |phi| */
+    double d;     /* rot_so3_coef_d(|phi|): J_r^-1 = I + [phi]/2 + d [phi]^2 */
+} seg_geom;   /* 10 doubles: the 3x3 blocks are rebuilt when needed, which
                   costs less than streaming them from memory for long curves */
 
 static inline rot_vec3 jri_apply(const seg_geom *g, rot_vec3 x)
@@ -429,7 +438,7 @@ static rot_vec3 spline_row(const spline_sys *s, size_t k, const rot_vec3 *w, m3 
         memset(B, 0, sizeof *B);
     if (r.lseg) {
         const seg_geom *g = &s->g[r.lseg];
-        double ih = 1.0 / g->h;
+        double ih = g->ih;
         rot_vec3 jw = (cache->valid && cache->seg == r.lseg && cache->widx == k)
                           ? cache->u
                           : jri_apply(g, w[k]);
@@ -439,7 +448,8 @@ static rot_vec3 spline_row(const spline_sys *s, size_t k, const rot_vec3 *w, m3 
                       rot_i_scale(w[k], 4.0 * ih));
         f = rot_i_add(f, rot_i_scale(rot_i_sub(rot_i_scale(jr_dir_quad(g->phi, &g->c, v), s->lambda),
                                                rot_i_scale(g->phi, 6.0)), ih * ih));
-        if (B && s->lambda != 0.0) {
+        /* M(0) = 0 (the first step, from w = 0): nothing to add */
+        if (B && s->lambda != 0.0 && (v.x != 0.0 || v.y != 0.0 || v.z != 0.0)) {
             m3 M = jr_dir_quad_jacobian(g, v);
             m3 Ji = m3_series(g->phi, 0.5, g->d);
             m3 MJi = m3_mul(&M, &Ji);
@@ -449,7 +459,7 @@ static rot_vec3 spline_row(const spline_sys *s, size_t k, const rot_vec3 *w, m3 
     }
     if (r.rseg) {
         const seg_geom *g = &s->g[r.rseg];
-        double ih = 1.0 / g->h;
+        double ih = g->ih;
         /* (4/h) w_k + (2/h) J^-1 w_{k+1} - 6 phi/h^2 */
         f = rot_i_add(f, rot_i_scale(w[k], 4.0 * ih));
         rot_vec3 jw = jri_apply(g, w[r.kr]);
@@ -476,8 +486,10 @@ static inline const m3 *row_A(const spline_sys *s, const row_info *r, m3 *A)
     if (r->clamped || !r->lseg)
         return NULL;
     const seg_geom *g = &s->g[r->lseg];
-    m3 J = m3_series(g->phi, -g->c.beta, g->c.gamma), z = m3_zero();
-    *A = m3_axpy(2.0 / g->h, &J, &z);
+    m3 J = m3_series(g->phi, -g->c.beta, g->c.gamma);
+    double s2 = 2.0 * g->ih; /* = 2/h exactly */
+    for (int j = 0; j < 9; j++)
+        A->a[j] = s2 * J.a[j];
     return A;
 }
 
@@ -488,8 +500,10 @@ static inline const m3 *row_C(const spline_sys *s, const row_info *r, m3 *C)
     if (r->clamped || !r->rseg)
         return NULL;
     const seg_geom *g = &s->g[r->rseg];
-    m3 Ji = m3_series(g->phi, 0.5, g->d), z = m3_zero();
-    *C = m3_axpy(2.0 / g->h, &Ji, &z);
+    m3 Ji = m3_series(g->phi, 0.5, g->d);
+    double s2 = 2.0 * g->ih;
+    for (int j = 0; j < 9; j++)
+        C->a[j] = s2 * Ji.a[j];
     return C;
 }
 
@@ -522,7 +536,7 @@ static int spline_step_chain(const spline_sys *s, rot_vec3 *w, double *work, int
         rot_vec3 r = rot_i_scale(spline_row(s, k, w, refactor ? &B : NULL, &cache), -1.0);
         if (has_a) { /* r -= A_k y_{k-1}, A_k = (2/h) J_r(phi) */
             const seg_geom *g = &s->g[ri.lseg];
-            r = rot_i_sub(r, rot_i_scale(jr_apply(g->phi, &g->c, y[k - 1]), 2.0 / g->h));
+            r = rot_i_sub(r, rot_i_scale(jr_apply(g->phi, &g->c, y[k - 1]), 2.0 * g->ih));
         }
         if (refactor) {
             m3 Am, Cm;
@@ -1209,6 +1223,137 @@ rot_status rot_curve_eval(const rot_curve *curve, double t, rot_quat *q, rot_vec
     return ROT_OK;
 }
 
+/* ======================================================================
+ * Runs of sorted samples inside one segment (rot_curve_eval_n)
+ *
+ * SLERP: q(tau) = q0 exp(tau phi) = cos(x) q0 + sin(x) q0 (n, 0) with
+ * x = tau theta/2, n = phi/theta. Along a run of samples whose times
+ * advance by a constant step dt, (cos x, sin x) turns by the same angle
+ * d = dt theta/(2h) from one sample to the next, so it is carried by the
+ * angle-addition recurrence in its modified form
+ *   c' = c - (A c + S s),  s' = s + (S c - A s),  A = 1 - cos d, S = sin d
+ * (A and S from the polynomials below, so small steps keep full relative
+ * accuracy; the increments are O(d), so each step rounds by about half an
+ * ulp of c and s, not more). Real sample times are rarely an exact
+ * arithmetic progression (t_k = k/100 rounds each one): the phase of
+ * sample r + p is corrected to first order by e = ((t - t_r) - p dt)
+ * theta/(2h), while |e| <= RUN_JITTER (the neglected e^2/2 <= 2^-55 is
+ * under a quarter of an ulp); a larger e (times not uniform) restarts from
+ * an exact evaluation, and so does every RUN_RESTART-th sample, which
+ * bounds the accumulated rounding. Each emitted (c, s) gets one Newton step
+ * towards unit norm, g = (3 - c^2 - s^2)/2 (off the recurrence's chain), so
+ * |q| - 1 stays at the rounding of the final combination. Measured against
+ * rot_curve_eval sample by sample (test_eval_n_uniform_fast_path): at most
+ * 3 eps per component with RUN_RESTART = 16 (2.75 with 4, 4 with 16 and no
+ * Newton step, whose norm error then reached 5 eps). omega = phi/h and
+ * alpha = 0 are exact.
+ *
+ * SPLINE (value only): q0 exp(r(tau)) = cos(|r|/2) q0 + (sinc(|r|/2)/2)
+ * q0 (r, 0), and q0 (r, 0) is the same cubic in tau with quaternion
+ * coefficients q0 (phi, 0), q0 (b, 0), q0 (c, 0), formed once per run: no
+ * quaternion product per sample.
+ * ==================================================================== */
+
+#define RUN_RESTART 16
+#define RUN_JITTER 0x1p-27
+
+/* 1 - cos(sqrt z) from the cos_z polynomial: -z times its terms of degree
+ * >= 1 divided by z (no cancellation for small z). */
+static inline double poly_omc_z(double z)
+{
+    const double *c = cos_z;
+    double z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
+    double e0 = c[8] + c[7] * z, e1 = c[6] + c[5] * z, e2 = c[4] + c[3] * z,
+           e3 = c[2] + c[1] * z;
+    return -z * ((((e0 + e1 * z2) + (e2 + e3 * z2) * z4)) + c[0] * z8);
+}
+
+static inline rot_quat quat_comb(double a, rot_quat p, double b, rot_quat r)
+{
+    return rot_i_quat(a * p.x + b * r.x, a * p.y + b * r.y, a * p.z + b * r.z,
+                      a * p.w + b * r.w);
+}
+
+/* The samples t[0], t[1], ... (at most m) that lie in segment i, i.e. in
+ * [lo, lim) with lo = t_{i-1} and lim = t_i (just above t_i for the last
+ * segment); t[0] must. Returns how many were evaluated (>= 1). */
+static size_t run_slerp(const rot_curve *c, size_t i, double lim, const double *t, size_t m,
+                        rot_quat *q)
+{
+    const double *p = c->seg + (i - 1) * c->stride;
+    rot_vec3 phi = rot_i_vec3(p[0], p[1], p[2]);
+    double t0 = c->t[i - 1], h = c->t[i] - t0;
+    rot_quat q0 = c->q[i - 1];
+    double th = rot_i_norm3(phi), hth = 0.5 * th, rate = hth / h;
+    rot_vec3 nv = th > 0.0 ? rot_i_scale(phi, 1.0 / th) : rot_i_vec3(0.0, 0.0, 0.0);
+    rot_quat qn = rot_i_qmul(q0, rot_i_quat(nv.x, nv.y, nv.z, 0.0));
+    size_t j = 0;
+    for (;;) {
+        /* exact evaluation at t[j] (in the segment) */
+        double tr = t[j];
+        double x = (tr - t0) / h * hth, z = x * x;
+        double cs = poly_cos_z(z), sn = x * poly_sinc_z(z);
+        q[j] = quat_comb(cs, q0, sn, qn);
+        size_t end = m - j > RUN_RESTART ? j + RUN_RESTART : m, k = j + 1;
+        if (k >= m || !(t[k] >= t0 && t[k] < lim))
+            return k;
+        if (k >= end) { /* RUN_RESTART == 1 */
+            j = k;
+            continue;
+        }
+        double dt = t[k] - tr, d = dt * rate, dz = d * d;
+        double A = poly_omc_z(dz), S = d * poly_sinc_z(dz), pk = 0.0;
+        for (; k < end; k++) {
+            double tk = t[k];
+            if (!(tk >= t0 && tk < lim))
+                return k; /* left the segment */
+            pk += 1.0;
+            double e = ((tk - tr) - pk * dt) * rate;
+            if (!(fabs(e) <= RUN_JITTER))
+                break; /* not uniform: restart here */
+            double c1 = cs - (A * cs + S * sn), s1 = sn + (S * cs - A * sn);
+            cs = c1;
+            sn = s1;
+            /* the phase correction, then one Newton step for 1/|(c, s)|
+             * (its drift is a few eps at most): |q| stays 1 to rounding */
+            double ce = cs - e * sn, se = sn + e * cs;
+            double g = 1.5 - 0.5 * (ce * ce + se * se);
+            q[k] = quat_comb(g * ce, q0, g * se, qn);
+        }
+        if (k >= m || !(t[k] >= t0 && t[k] < lim))
+            return k;
+        j = k;
+    }
+}
+
+static size_t run_spline(const rot_curve *c, size_t i, double lim, const double *t, size_t m,
+                         rot_quat *q)
+{
+    const double *p = c->seg + (i - 1) * c->stride;
+    double t0 = c->t[i - 1], h = c->t[i] - t0;
+    rot_quat q0 = c->q[i - 1];
+    rot_quat P = rot_i_qmul(q0, rot_i_quat(p[0], p[1], p[2], 0.0)),
+             B = rot_i_qmul(q0, rot_i_quat(p[3], p[4], p[5], 0.0)),
+             C = rot_i_qmul(q0, rot_i_quat(p[6], p[7], p[8], 0.0));
+    size_t k = 0;
+    for (; k < m; k++) {
+        double tk = t[k];
+        if (!(tk >= t0 && tk < lim))
+            break;
+        double tau = (tk - t0) / h, t2 = tau * tau, t3 = t2 * tau;
+        double u2 = t2 - t3, u1 = tau - t3;
+        rot_quat R = rot_i_quat(P.x * t3 + B.x * u2 + C.x * u1, P.y * t3 + B.y * u2 + C.y * u1,
+                                P.z * t3 + B.z * u2 + C.z * u1, P.w * t3 + B.w * u2 + C.w * u1);
+        double z = 0.25 * rot_i_qdot(R, R);
+        if (!(z <= HALF_PI_SQ)) { /* |r| > pi: the libm path */
+            eval_segment(c, i, tk, &q[k], NULL, NULL);
+            continue;
+        }
+        q[k] = quat_comb(poly_cos_z(z), q0, 0.5 * poly_sinc_z(z), R);
+    }
+    return k;
+}
+
 rot_status rot_curve_eval_n(const rot_curve *curve, const double *t, size_t n, rot_quat *q,
                             rot_vec3 *omega, rot_vec3 *alpha)
 {
@@ -1216,13 +1361,20 @@ rot_status rot_curve_eval_n(const rot_curve *curve, const double *t, size_t n, r
         return ROT_OK;
     if (!curve || !t || !q || !rot_i_size_ok(n, sizeof(rot_quat)))
         return ROT_EINVAL;
+    double dom0 = curve->t[0], dom1 = curve->t[curve->n - 1];
     for (size_t k = 0; k < n; k++) {
+        if (t[k] >= dom0 && t[k] <= dom1)
+            continue; /* the common case, inside the domain */
         rot_status st = time_ok(curve, t[k]);
         if (st != ROT_OK)
             return st;
     }
     size_t nk = curve->n, i = 1;
     double prev = (double)INFINITY;
+    int runs = nk > 1 && (curve->kind == ROT_CURVE_SLERP ||
+                          ((curve->kind == ROT_CURVE_SPLINE ||
+                            curve->kind == ROT_CURVE_SPLINE_RECURSIVE) &&
+                           !omega && !alpha));
     for (size_t k = 0; k < n; k++) {
         double tk = t[k];
         if (nk > 1) {
@@ -1241,6 +1393,31 @@ rot_status rot_curve_eval_n(const rot_curve *curve, const double *t, size_t n, r
             }
         }
         prev = tk;
+        double lo = curve->t[i - 1], hi = curve->t[i];
+        /* the segment is [lo, hi), the last one [lo, hi] */
+        double lim = i == nk - 1 ? nextafter(hi, (double)INFINITY) : hi;
+        if (runs && tk >= lo && tk < lim) {
+            /* the samples that follow in segment i, in one go */
+            size_t e;
+            if (curve->kind == ROT_CURVE_SLERP) {
+                e = k + run_slerp(curve, i, lim, t + k, n - k, q + k);
+                if (omega || alpha) { /* constant on the segment: exact */
+                    const double *p = curve->seg + (i - 1) * curve->stride;
+                    rot_vec3 w = rot_i_scale(rot_i_vec3(p[0], p[1], p[2]), 1.0 / (hi - lo));
+                    for (size_t j = k; j < e; j++) {
+                        if (omega)
+                            omega[j] = w;
+                        if (alpha)
+                            alpha[j] = rot_i_vec3(0.0, 0.0, 0.0);
+                    }
+                }
+            } else {
+                e = k + run_spline(curve, i, lim, t + k, n - k, q + k);
+            }
+            prev = t[e - 1];
+            k = e - 1;
+            continue;
+        }
         eval_at(curve, tk, i, &q[k], omega ? &omega[k] : NULL, alpha ? &alpha[k] : NULL);
     }
     return ROT_OK;
@@ -1344,6 +1521,7 @@ static rot_status build_spline(rot_curve *c, const rot_curve_options *o, const r
     for (size_t i = 1; i < n; i++) {
         g[i].phi = phi[i];
         g[i].h = c->t[i] - c->t[i - 1];
+        g[i].ih = 1.0 / g[i].h;
         double th = rot_i_norm3(phi[i]);
         g[i].c = so3_coefs_all(th, &g[i].d);
     }
@@ -1471,7 +1649,7 @@ rot_status rot_curve_create_ex(rot_curve_kind kind, const double *times, const r
     /* Work space of the construction (freed before returning): phi for
      * every kind; the tangents and spacings for BEZIER/SQUAD; the knot
      * rates, the block solver's 12 doubles per row and the segment
-     * geometry (9) for SPLINE. */
+     * geometry (10) for SPLINE. */
     size_t work_doubles = kind == ROT_CURVE_SPLINE ? 6 + 12 + sizeof(seg_geom) / sizeof(double)
                         : kind == ROT_CURVE_BEZIER || kind == ROT_CURVE_SQUAD ? 7
                                                                               : 3;
@@ -1511,7 +1689,7 @@ rot_status rot_curve_create_ex(rot_curve_kind kind, const double *times, const r
     c->bucket_scale = 0.0;
     /* work: phi (3n doubles); then for BEZIER/SQUAD the tangents (3n) and
      * spacings (n), for SPLINE the knot rates (3n), the solver's 12n and the
-     * segment geometry (9n). */
+     * segment geometry (10n). */
     rot_vec3 *phi = (rot_vec3 *)(void *)work;
     for (size_t i = 0; i < n; i++) {
         c->t[i] = times[i];

@@ -15,6 +15,13 @@
 
 #define NK_MAX 64
 
+/* rot_curve_eval_n against rot_curve_eval where eval_n takes its uniform-run
+ * fast path (slerp recurrence, spline cubic with quaternion coefficients):
+ * max component difference, and | |q| - 1 |, in units of DBL_EPSILON
+ * (measured: 3.0 and 2.0; rot_curve_eval's own | |q| - 1 | reaches 2.5). */
+#define FAST_ERR_TOL 4.0
+#define FAST_NORM_TOL 2.0
+
 static const rot_curve_kind kinds[5] = {ROT_CURVE_SLERP, ROT_CURVE_BEZIER, ROT_CURVE_SQUAD,
                                         ROT_CURVE_SPLINE, ROT_CURVE_SPLINE_RECURSIVE};
 
@@ -865,10 +872,21 @@ START_TEST(test_eval_n_matches_eval)
                 rot_quat qq;
                 rot_vec3 w, a;
                 ev(c, ts[i], &qq, &w, &a);
-                ck_assert(memcmp(&qq, &qs[i], sizeof qq) == 0);
+                /* SLERP's q comes from the uniform-run recurrence (equal to
+                 * rounding, see test_eval_n_uniform_fast_path); every other
+                 * output bit for bit. */
+                if (kinds[k] == ROT_CURVE_SLERP)
+                    ck_assert(t_quat_diff(&qq, &qs[i]) <= FAST_ERR_TOL * DBL_EPSILON);
+                else
+                    ck_assert(memcmp(&qq, &qs[i], sizeof qq) == 0);
                 ck_assert(memcmp(&w, &ws[i], sizeof w) == 0 && memcmp(&a, &as[i], sizeof a) == 0);
             }
             ck_assert_int_eq(rot_curve_eval_n(c, ts, M, qs, NULL, NULL), ROT_OK);
+            for (size_t i = 0; i < M; i++) { /* value only: the spline run path */
+                rot_quat qq;
+                ev(c, ts[i], &qq, NULL, NULL);
+                ck_assert(t_quat_diff(&qq, &qs[i]) <= FAST_ERR_TOL * DBL_EPSILON);
+            }
         }
         /* a NaN anywhere: refused and nothing written */
         for (size_t i = 0; i < M; i++)
@@ -887,6 +905,132 @@ START_TEST(test_eval_n_matches_eval)
     free(qs);
     free(ws);
     free(as);
+}
+END_TEST
+
+/* ---- eval_n's fast path on uniform runs ------------------------------------ */
+
+/* rot_curve_eval_n carries slerp's (cos, sin) by a recurrence along runs of
+ * uniformly spaced samples and evaluates the spline's cubic with quaternion
+ * coefficients (src/curve.c, "Runs of sorted samples"). Against rot_curve_eval
+ * at every sample: long runs (up to 4000 samples per segment), exact
+ * arithmetic progressions and the usual rounded t_k = t_0 + k dt, tiny key
+ * steps (1e-9 rad), steps near pi, equal keys, and sample steps from 1e-9 of
+ * a segment up to a whole one, and sorted non-uniform times (which must
+ * fall back to exact evaluations). Errors in units of DBL_EPSILON (the
+ * quaternions are unit); |q| - 1 likewise. */
+
+/* grid: 0 rounded t_0 + span k/(m-1), 1 exact t_0 + k step, 2 sorted random
+ * increments of 0.5 to 1.5 step. */
+static void fast_path_case(rot_curve_kind kind, const double *t, const rot_quat *q, size_t n,
+                           double step, size_t m, int exact_grid, double *err, double *nrm,
+                           double *nrm_ref)
+{
+    rot_curve *c = make_curve(kind, t, q, n, NULL);
+    double *ts = malloc(m * sizeof *ts);
+    rot_quat *qs = malloc(m * sizeof *qs), *qw = malloc(m * sizeof *qw);
+    rot_vec3 *ws = malloc(m * sizeof *ws);
+    ck_assert(ts && qs && qw && ws);
+    for (size_t k = 0; k < m; k++) {
+        ts[k] = t[0] + step * (double)k;
+        if (ts[k] > t[n - 1])
+            ts[k] = t[n - 1];
+    }
+    if (exact_grid == 0) /* rounded times: t_k = t_0 + span k / m */
+        for (size_t k = 0; k < m; k++)
+            ts[k] = t[0] + (t[n - 1] - t[0]) * ((double)k / (double)(m - 1));
+    if (exact_grid == 2) { /* sorted but not uniform: every sample restarts */
+        t_rng r = {(uint64_t)m};
+        ts[0] = t[0];
+        for (size_t k = 1; k < m; k++)
+            ts[k] = fmin(t[n - 1], ts[k - 1] + step * (0.5 + t_rng_uniform(&r)));
+    }
+    ck_assert_int_eq(rot_curve_eval_n(c, ts, m, qs, NULL, NULL), ROT_OK);
+    ck_assert_int_eq(rot_curve_eval_n(c, ts, m, qw, ws, NULL), ROT_OK);
+    for (size_t k = 0; k < m; k++) {
+        rot_quat r;
+        rot_vec3 w;
+        ck_assert_int_eq(rot_curve_eval(c, ts[k], &r, &w, NULL), ROT_OK);
+        const double *a = &qs[k].x, *b = &r.x, *aw = &qw[k].x;
+        for (int j = 0; j < 4; j++) {
+            *err = fmax(*err, fabs(a[j] - b[j]) / DBL_EPSILON);
+            *err = fmax(*err, fabs(aw[j] - b[j]) / DBL_EPSILON);
+        }
+        *nrm = fmax(*nrm, fabs(rot_quat_norm(&qs[k]) - 1.0) / DBL_EPSILON);
+        *nrm_ref = fmax(*nrm_ref, fabs(rot_quat_norm(&r) - 1.0) / DBL_EPSILON);
+        /* omega is exact: bit for bit what rot_curve_eval gives */
+        ck_assert(memcmp(&w, &ws[k], sizeof w) == 0);
+    }
+    free(ts);
+    free(qs);
+    free(qw);
+    free(ws);
+    rot_curve_free(c);
+}
+
+START_TEST(test_eval_n_uniform_fast_path)
+{
+    t_rng r = {77};
+    double t[NK_MAX];
+    rot_quat q[NK_MAX];
+    const rot_curve_kind fk[3] = {ROT_CURVE_SLERP, ROT_CURVE_SPLINE, ROT_CURVE_SPLINE_RECURSIVE};
+    double worst[3] = {0, 0, 0}, wn[3] = {0, 0, 0}, wr[3] = {0, 0, 0};
+    for (int kk = 0; kk < 3; kk++) {
+        for (int keyset = 0; keyset < 5; keyset++) {
+            size_t n = fk[kk] == ROT_CURVE_SPLINE_RECURSIVE ? 4 : 12;
+            /* key steps: random up to 1 rad, tiny, near pi (not for the
+             * recursion, which refuses their growth), equal keys, mixed */
+            double maxstep = keyset == 0 ? 1.0 : keyset == 1 ? 1e-9 : keyset == 2 ? 3.1 : 1.0;
+            if (fk[kk] == ROT_CURVE_SPLINE_RECURSIVE && keyset == 2)
+                maxstep = 0.5;
+            make_keys(&r, n, maxstep, 4.0, t, q);
+            if (keyset == 2 && fk[kk] == ROT_CURVE_SLERP)
+                for (size_t i = 1; i < n; i++) { /* steps pi (1 - 1e-9) */
+                    rot_vec3 v = rand_vec(&r, 1.0);
+                    v = vlin(T_PI * (1 - 1e-9) / vnorm(v), v, 0.0, v);
+                    q[i] = qmul(q[i - 1], qexp(v));
+                }
+            if (keyset == 3)
+                for (size_t i = 1; i < n; i++)
+                    q[i] = q[0];
+            if (keyset == 4) { /* times far from 0: t_k rounds at 1e-13 */
+                for (size_t i = 0; i < n; i++)
+                    t[i] += 1000.0;
+            }
+            double span = t[n - 1] - t[0];
+            const size_t ms[4] = {4001 * 11, 301, 23, 12};
+            for (int mi = 0; mi < 4; mi++) {
+                size_t m = ms[mi];
+                double e = 0, nr = 0, nrr = 0;
+                fast_path_case(fk[kk], t, q, n, 0.0, m, 0, &e, &nr, &nrr);
+                /* exact progressions: steps 2^-j */
+                double st = ldexp(1.0, (int)floor(log2(span / (double)m)));
+                fast_path_case(fk[kk], t, q, n, st, m, 1, &e, &nr, &nrr);
+                worst[kk] = fmax(worst[kk], e);
+                wn[kk] = fmax(wn[kk], nr);
+                wr[kk] = fmax(wr[kk], nrr);
+            }
+            /* sorted non-uniform times */
+            {
+                double e = 0, nr = 0, nrr = 0;
+                fast_path_case(fk[kk], t, q, n, span / 500.0, 1000, 2, &e, &nr, &nrr);
+                worst[kk] = fmax(worst[kk], e);
+                wn[kk] = fmax(wn[kk], nr);
+                wr[kk] = fmax(wr[kk], nrr);
+            }
+            /* tiny sample steps: 1e-9 of the first segment, 3000 samples */
+            double e = 0, nr = 0, nrr = 0;
+            fast_path_case(fk[kk], t, q, n, 1e-9 * (t[1] - t[0]), 3000, 1, &e, &nr, &nrr);
+            worst[kk] = fmax(worst[kk], e);
+            wn[kk] = fmax(wn[kk], nr);
+            wr[kk] = fmax(wr[kk], nrr);
+        }
+        printf("eval_n fast path, kind %d: max err %.2f eps, max ||q|-1| %.2f eps "
+               "(rot_curve_eval: %.2f eps)\n", (int)fk[kk], worst[kk], wn[kk], wr[kk]);
+        fflush(stdout);
+        ck_assert_msg(worst[kk] <= FAST_ERR_TOL, "kind %d: %.2f eps", (int)fk[kk], worst[kk]);
+        ck_assert_msg(wn[kk] <= FAST_NORM_TOL, "kind %d: norm %.2f eps", (int)fk[kk], wn[kk]);
+    }
 }
 END_TEST
 
@@ -1063,6 +1207,7 @@ static Suite *curve_suite(void)
     tcase_add_test(tc, test_sign_invariance);
     tcase_add_test(tc, test_single_key_and_extrapolation);
     tcase_add_test(tc, test_eval_n_matches_eval);
+    tcase_add_test(tc, test_eval_n_uniform_fast_path);
     tcase_add_test(tc, test_knot_uses_right_segment);
     tcase_add_test(tc, test_bad_input);
     tcase_add_test(tc, test_memory_per_key);

@@ -447,6 +447,138 @@ START_TEST(test_streaming_equals_batch)
 }
 END_TEST
 
+/* ---- QUAT: the definition, bit for bit ---------------------------------------
+ * rot_smooth QUAT stores each sample once with a sign chained to its
+ * neighbour and sums windows without dot products where a chain test allows
+ * it (src/smooth.c). This checks it against the definition in the header,
+ * transcribed directly: each sample normalised, aligned to the window's
+ * centre by the sign of its dot product, convolved in window order (from 0,
+ * lane by lane), renormalised to w >= 0; the window rule by the quick test
+ * against the centre (cos((pi/4 - 5e-10)/2)) or against the result
+ * (cos((pi/2 - 1e-9)/2)). Sequences: random signs, rotations about one axis
+ * with +0 and -0 components, steps on both sides of the chain test's
+ * threshold, outliers, zero weights, scales far from 1. */
+static int ref_quat_window(const rot_quat *in, size_t n, const double *w, size_t width,
+                           size_t k, rot_quat *out)
+{
+    const double cos_quick = cos(0.5 * (0.25 * T_PI - 0.5e-9));
+    const double cos_rule = cos(0.5 * (0.5 * T_PI - 1e-9));
+    size_t h = width / 2, lo = k >= h ? k - h : 0, hi = k + h < n ? k + h : n - 1;
+    rot_quat c;
+    ck_assert(rot_i_quat_normalize_near_unit(in[k], &c));
+    double sx = 0, sy = 0, sz = 0, sw = 0, wsum = 0, cmin = 1.0;
+    for (size_t j = lo; j <= hi; j++) {
+        rot_quat u;
+        ck_assert(rot_i_quat_normalize_near_unit(in[j], &u));
+        double wj = w ? w[j + h - k] : 1.0;
+        double d = (u.x * c.x + u.y * c.y) + (u.z * c.z + u.w * c.w);
+        double f = d < 0.0 ? -wj : wj;
+        sx += f * u.x;
+        sy += f * u.y;
+        sz += f * u.z;
+        sw += f * u.w;
+        wsum += wj;
+        if (wj > 0.0 && fabs(d) < cmin)
+            cmin = fabs(d);
+    }
+    if (!(wsum > 0.0))
+        return ROT_EDOM;
+    double s2 = sx * sx + sy * sy + sz * sz + sw * sw;
+    ck_assert(s2 > 1e-290 && s2 < 1e290);
+    double kk = copysign(1.0 / sqrt(s2), sw);
+    rot_quat r = rot_i_quat(sx * kk, sy * kk, sz * kk, sw * kk);
+    if (!(cmin > cos_quick)) {
+        for (size_t j = lo; j <= hi; j++) {
+            rot_quat u;
+            ck_assert(rot_i_quat_normalize_near_unit(in[j], &u));
+            if ((w ? w[j + h - k] : 1.0) > 0.0 && !(fabs(rot_i_qdot(u, r)) > cos_rule))
+                return ROT_EDEGENERATE;
+        }
+    }
+    *out = r;
+    return ROT_OK;
+}
+
+START_TEST(test_quat_chain_matches_definition)
+{
+    enum { N = 97 };
+    t_rng r = {2024};
+    rot_quat in[N], out[N], ref[N];
+    const size_t widths[9] = {1, 3, 5, 7, 9, 15, 21, 31, 33};
+    int checked_fail = 0, checked_ok = 0;
+    for (int kind = 0; kind < 6; kind++)
+        for (int wi = 0; wi < 9; wi++)
+            for (int ki = 0; ki < 3; ki++) {
+                size_t width = widths[wi];
+                double kern[33];
+                const double *w = NULL;
+                if (ki == 1) {
+                    rot_smooth_kernel_binomial(width, kern);
+                    w = kern;
+                } else if (ki == 2) {
+                    for (size_t j = 0; j < width; j++)
+                        kern[j] = t_rng_uniform(&r) < 0.25 ? 0.0 : t_rng_uniform(&r);
+                    kern[width / 2] = 1.0;
+                    w = kern;
+                }
+                /* steps: kind 0 smooth, 1 near the chain threshold for
+                 * h = 2 (links of 0.3 to 0.45 rad), 2 about z only, 3 with
+                 * outliers, 4 non-unit, 5 fast spin (windows fail) */
+                double step = kind == 1 ? 0.38 : kind == 5 ? 0.9 : 0.03;
+                rot_quat q = t_rng_quat(&r);
+                if (kind == 2)
+                    q = rot_i_quat(0.0, 0.0, sin(0.3), cos(0.3));
+                for (int k = 0; k < N; k++) {
+                    rot_vec3 v = {step * (t_rng_uniform(&r) - 0.5), step * (t_rng_uniform(&r) - 0.5),
+                                  step * (t_rng_uniform(&r) - 0.5)};
+                    if (kind == 1)
+                        v.x = step * (0.8 + 0.4 * t_rng_uniform(&r));
+                    if (kind == 2)
+                        v = (rot_vec3){0.0, 0.0, step * (t_rng_uniform(&r) - 0.2)};
+                    rot_quat d;
+                    rot_quat_from_rotvec(&v, &d);
+                    q = qmul(q, d);
+                    in[k] = q;
+                    if (kind == 3 && k % 17 == 5)
+                        in[k] = qmul(q, rz(2.8));
+                    if (kind == 4)
+                        in[k].x *= 1.0 + 1e-9 * (double)(k % 5), in[k].w *= k % 7 ? 1.0 : 3.0;
+                    if (t_rng_uniform(&r) < 0.5)
+                        in[k] = rot_i_qneg(in[k]);
+                }
+                rot_status expect = ROT_OK;
+                size_t fail = N;
+                for (size_t k = 0; k < N; k++) {
+                    expect = ref_quat_window(in, N, w, width, k, &ref[k]);
+                    if (expect != ROT_OK) {
+                        fail = k;
+                        break;
+                    }
+                }
+                for (int k = 0; k < N; k++)
+                    out[k] = rot_i_quat(7, 7, 7, 7);
+                rot_smooth_info info;
+                rot_status st = rot_smooth_ex(ROT_SMOOTH_QUAT, in, N, w, width, NULL, out, &info);
+                if (st != expect || info.index != fail)
+                    ck_abort_msg("kind %d width %zu kernel %d: status %d index %zu, expected %d %zu",
+                                 kind, width, ki, st, info.index, expect, fail);
+                if (memcmp(out, ref, fail * sizeof out[0]) != 0)
+                    ck_abort_msg("kind %d width %zu kernel %d: outputs differ", kind, width, ki);
+                for (size_t k = fail; k < N; k++)
+                    ck_assert_double_eq(out[k].x, 7.0);
+                if (st == ROT_OK) {
+                    stream_matches(ROT_SMOOTH_QUAT, in, N, w, width);
+                    checked_ok++;
+                } else {
+                    checked_fail++;
+                }
+            }
+    /* both outcomes were exercised */
+    ck_assert_int_gt(checked_ok, 50);
+    ck_assert_int_gt(checked_fail, 10);
+}
+END_TEST
+
 START_TEST(test_streaming_errors)
 {
     rot_smoother *s = (rot_smoother *)&s; /* must stay as is on error */
@@ -625,6 +757,7 @@ static Suite *smooth_suite(void)
     tc = tcase_create("streaming");
     tcase_add_test(tc, test_streaming_equals_batch);
     tcase_add_test(tc, test_streaming_errors);
+    tcase_add_test(tc, test_quat_chain_matches_definition);
     suite_add_tcase(s, tc);
     tc = tcase_create("trajectory");
     tcase_add_test(tc, test_tum_noisy_trajectory);
