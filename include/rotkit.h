@@ -858,8 +858,10 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  *
  * Cost: O(n width) (times the iteration count for KARCHER). No allocation
  * per sample: rot_smooth_ex keeps its ring of 2 min(width, n) normalised
- * samples (and a rescaled kernel, if one is needed) on the stack up to 32
- * and allocates them once above (so it may return ROT_ENOMEM there).
+ * samples (and a rescaled kernel, if one is needed, and for QUAT their
+ * signs) on the stack up to width 32 and allocates them once above (so it
+ * may return ROT_ENOMEM there). QUAT up to width 31 uses a block buffer of
+ * about 10 KB of stack.
  */
 
 /* Values 0..2 in this order are part of the contract (note: QUAT first, not

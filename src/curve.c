@@ -249,10 +249,32 @@ static inline rot_vec3 m3_apply(const m3 *x, rot_vec3 v)
 
 static inline m3 m3_axpy(double s, const m3 *x, const m3 *y) /* s x + y */
 {
+    const double *a = x->a, *b = y->a;
     m3 r;
-    for (int i = 0; i < 9; i++)
-        r.a[i] = s * x->a[i] + y->a[i];
+    r.a[0] = s * a[0] + b[0];
+    r.a[1] = s * a[1] + b[1];
+    r.a[2] = s * a[2] + b[2];
+    r.a[3] = s * a[3] + b[3];
+    r.a[4] = s * a[4] + b[4];
+    r.a[5] = s * a[5] + b[5];
+    r.a[6] = s * a[6] + b[6];
+    r.a[7] = s * a[7] + b[7];
+    r.a[8] = s * a[8] + b[8];
     return r;
+}
+
+static inline void m3_scale_to(double s, const m3 *x, m3 *out) /* out = s x */
+{
+    const double *a = x->a;
+    out->a[0] = s * a[0];
+    out->a[1] = s * a[1];
+    out->a[2] = s * a[2];
+    out->a[3] = s * a[3];
+    out->a[4] = s * a[4];
+    out->a[5] = s * a[5];
+    out->a[6] = s * a[6];
+    out->a[7] = s * a[7];
+    out->a[8] = s * a[8];
 }
 
 /* Inverse by the adjugate; returns 0 if singular or not finite. */
@@ -356,11 +378,21 @@ static m3 jr_dir_quad_jacobian(const seg_geom *g, rot_vec3 v)
     double sk = -pd * c->dbeta;              /* coefficient of [phi]x */
     double pp = pd * c->dgamma;              /* coefficient of phi phi^T */
     double diag = -pp * rot_i_dot3(p, p) - c->gamma * pd;
-    double uu[3] = {u.x, u.y, u.z}, ph[3] = {p.x, p.y, p.z}, vv[3] = {v.x, v.y, v.z};
+    /* entry (i, j): u_i phi_j + (pp phi_i) phi_j + (gamma phi_i) v_j, row by
+     * row (written out: the loop form was not unrolled) */
+    double gm = c->gamma, ux = u.x, uy = u.y, uz = u.z;
+    double px = pp * p.x, py = pp * p.y, pz = pp * p.z;
+    double gx = gm * p.x, gy = gm * p.y, gz = gm * p.z;
     m3 m;
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            m.a[3 * i + j] = uu[i] * ph[j] + pp * ph[i] * ph[j] + c->gamma * ph[i] * vv[j];
+    m.a[0] = ux * p.x + px * p.x + gx * v.x;
+    m.a[1] = ux * p.y + px * p.y + gx * v.y;
+    m.a[2] = ux * p.z + px * p.z + gx * v.z;
+    m.a[3] = uy * p.x + py * p.x + gy * v.x;
+    m.a[4] = uy * p.y + py * p.y + gy * v.y;
+    m.a[5] = uy * p.z + py * p.z + gy * v.z;
+    m.a[6] = uz * p.x + pz * p.x + gz * v.x;
+    m.a[7] = uz * p.y + pz * p.y + gz * v.y;
+    m.a[8] = uz * p.z + pz * p.z + gz * v.z;
     /* skew part: sk [phi]x - gamma [phi x v]x */
     rot_vec3 sv = rot_i_sub(rot_i_scale(p, sk), rot_i_scale(pv, c->gamma));
     m.a[1] -= sv.z; m.a[3] += sv.z;
@@ -487,9 +519,7 @@ static inline const m3 *row_A(const spline_sys *s, const row_info *r, m3 *A)
         return NULL;
     const seg_geom *g = &s->g[r->lseg];
     m3 J = m3_series(g->phi, -g->c.beta, g->c.gamma);
-    double s2 = 2.0 * g->ih; /* = 2/h exactly */
-    for (int j = 0; j < 9; j++)
-        A->a[j] = s2 * J.a[j];
+    m3_scale_to(2.0 * g->ih, &J, A); /* 2 (1/h) = 2/h exactly */
     return A;
 }
 
@@ -501,9 +531,7 @@ static inline const m3 *row_C(const spline_sys *s, const row_info *r, m3 *C)
         return NULL;
     const seg_geom *g = &s->g[r->rseg];
     m3 Ji = m3_series(g->phi, 0.5, g->d);
-    double s2 = 2.0 * g->ih;
-    for (int j = 0; j < 9; j++)
-        C->a[j] = s2 * Ji.a[j];
+    m3_scale_to(2.0 * g->ih, &Ji, C);
     return C;
 }
 
@@ -1663,8 +1691,11 @@ rot_status rot_curve_create_ex(rot_curve_kind kind, const double *times, const r
             return ROT_EDOM; /* spacing overflows */
         if (i > 0 && times[i] - times[i - 1] < ROT_CURVE_MIN_SPACING)
             range = 1; /* reported after the EDOM checks */
-        rot_quat u = keys[i];
-        if (!rot_i_quat_normalize(keys[i], &u))
+        /* exactly the keys rot_i_quat_normalize refuses (zero or not
+         * finite); they are normalised once, below */
+        const rot_quat *kq = &keys[i];
+        if (!rot_i_isfinite_quat(kq) ||
+            (kq->x == 0.0 && kq->y == 0.0 && kq->z == 0.0 && kq->w == 0.0))
             return ROT_EDOM;
     }
     if (range)
