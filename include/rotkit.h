@@ -830,6 +830,12 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  * QUAT: each sample of the window is aligned to the window's centre sample
  *   in[k] (sign of the dot product; not chained to its neighbour), the
  *   aligned quaternions are convolved with the weights and renormalised.
+ *   Ties are broken canonically, so that the result never depends on the
+ *   signs of the inputs nor on the sign of a zero: a dot product of exactly
+ *   0 (a sample a half turn from a centre of weight 0) aligns the sample by
+ *   the product of its and the centre's canonical signs, and the output
+ *   takes w >= 0, or where w = 0 the first non-zero of x, y, z positive
+ *   (the canonical sign: that of w, else of the first non-zero of x, y, z).
  * SVD: the rotation matrices are convolved and projected:
  *   out[k] = U diag(1, 1, det(U) det(V)) V^T of S = sum w_j R(q_j). This is
  *   computed, as the same rotation, as the unit quaternion e maximising

@@ -84,6 +84,23 @@ static int window_rule(const rot_quat *win, const double *w, size_t m, rot_quat 
  * |q_j . c| over the samples of non-zero weight (for the quick test).
  * boxed is a constant at each call (w == NULL), so the box loop is compiled
  * without the weight loads and tests. */
+/* The sign that makes a quaternion canonical: that of w, or where w is
+ * (+-)0 that of the first non-zero of x, y, z (+1 for zero). It is
+ * invariant in the sense that canon_sign(-q) = -canon_sign(q), which the
+ * sign-chained paths need: ties broken by it (an alignment dot product of
+ * exactly 0, a sum with w = 0) come out the same whatever signs the
+ * samples were stored with, and whatever the sign of a zero. */
+static inline double canon_sign(rot_quat q)
+{
+    if (q.w != 0.0)
+        return copysign(1.0, q.w);
+    if (q.x != 0.0)
+        return copysign(1.0, q.x);
+    if (q.y != 0.0)
+        return copysign(1.0, q.y);
+    return q.z < 0.0 ? -1.0 : 1.0;
+}
+
 static inline rot_quat window_quat_sum_impl(const rot_quat *win, const double *w, size_t m,
                                             size_t ci, double *cmin_out, int boxed)
 {
@@ -102,6 +119,8 @@ static inline rot_quat window_quat_sum_impl(const rot_quat *win, const double *w
         double d = p[0] + p[1];
         double wj = boxed ? 1.0 : w[j];
         double f = copysign(wj, d);
+        if (d == 0.0) /* a half turn from the centre: canonical tie-break */
+            f = wj * canon_sign(win[j]) * canon_sign(c);
         sxy += f * axy;
         szw += f * azw;
         double ad = boxed || wj > 0.0 ? fabs(d) : 1.0;
@@ -115,6 +134,8 @@ static inline rot_quat window_quat_sum_impl(const rot_quat *win, const double *w
         double d = (a.x * c.x + a.y * c.y) + (a.z * c.z + a.w * c.w);
         double wj = boxed ? 1.0 : w[j];
         double f = copysign(wj, d);
+        if (d == 0.0) /* a half turn from the centre: canonical tie-break */
+            f = wj * canon_sign(a) * canon_sign(c);
         sx += f * a.x;
         sy += f * a.y;
         sz += f * a.z;
@@ -143,14 +164,14 @@ static inline int quat_normalize_canonical(rot_quat sum, rot_quat *out)
 {
     double s2 = rot_i_qdot(sum, sum);
     if (s2 > 1e-290 && s2 < 1e290) {
-        double k = copysign(1.0 / sqrt(s2), sum.w);
+        double k = (1.0 / sqrt(s2)) * canon_sign(sum); /* w >= 0; w = 0: canonical */
         *out = rot_i_quat(sum.x * k, sum.y * k, sum.z * k, sum.w * k);
         return 1;
     }
     rot_quat r;
     if (!rot_i_quat_normalize(sum, &r))
         return 0;
-    *out = r.w < 0.0 ? rot_i_qneg(r) : r;
+    *out = canon_sign(r) < 0.0 ? rot_i_qneg(r) : r;
     return 1;
 }
 
@@ -365,7 +386,7 @@ static inline void normalize_pair(sm_quat a, sm_quat b, rot_quat *oa, rot_quat *
     sm_v2d s2 = x * x + y * y + z * z + w * w; /* the order of rot_i_qdot */
     __m128d ok = _mm_and_pd(_mm_cmpgt_pd((__m128d)s2, _mm_set1_pd(1e-290)),
                             _mm_cmplt_pd((__m128d)s2, _mm_set1_pd(1e290)));
-    if (_mm_movemask_pd(ok) == 3) {
+    if (_mm_movemask_pd(ok) == 3 && a.zw[1] != 0.0 && b.zw[1] != 0.0) {
         const sm_v2d one = {1.0, 1.0};
         const sm_v2u sign = {SMOOTH_SIGN_BIT, SMOOTH_SIGN_BIT};
         sm_v2d inv = one / (sm_v2d)_mm_sqrt_pd((__m128d)s2);
@@ -636,6 +657,8 @@ static rot_status window_svd(const rot_quat *win, const double *w, size_t m, siz
         double wj = w ? w[j] : 1.0;
         double d = a.x * c.x + a.y * c.y + a.z * c.z + a.w * c.w;
         double f = copysign(wj, d);
+        if (d == 0.0)
+            f = wj * canon_sign(a) * canon_sign(c);
         sx += f * a.x;
         sy += f * a.y;
         sz += f * a.z;

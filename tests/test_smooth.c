@@ -458,6 +458,20 @@ END_TEST
  * (cos((pi/2 - 1e-9)/2)). Sequences: random signs, rotations about one axis
  * with +0 and -0 components, steps on both sides of the chain test's
  * threshold, outliers, zero weights, scales far from 1. */
+
+/* The documented canonical sign: that of w, or where w = 0 that of the
+ * first non-zero of x, y, z (+1 for zero). */
+static double def_canon_sign(rot_quat q)
+{
+    if (q.w != 0.0)
+        return q.w < 0.0 ? -1.0 : 1.0;
+    if (q.x != 0.0)
+        return q.x < 0.0 ? -1.0 : 1.0;
+    if (q.y != 0.0)
+        return q.y < 0.0 ? -1.0 : 1.0;
+    return q.z < 0.0 ? -1.0 : 1.0;
+}
+
 static int ref_quat_window(const rot_quat *in, size_t n, const double *w, size_t width,
                            size_t k, rot_quat *out)
 {
@@ -472,7 +486,11 @@ static int ref_quat_window(const rot_quat *in, size_t n, const double *w, size_t
         ck_assert(rot_i_quat_normalize_near_unit(in[j], &u));
         double wj = w ? w[j + h - k] : 1.0;
         double d = (u.x * c.x + u.y * c.y) + (u.z * c.z + u.w * c.w);
+        /* d == 0 (a half turn from the centre): the documented tie-break by
+         * the canonical signs of the sample and the centre */
         double f = d < 0.0 ? -wj : wj;
+        if (d == 0.0)
+            f = wj * def_canon_sign(u) * def_canon_sign(c);
         sx += f * u.x;
         sy += f * u.y;
         sz += f * u.z;
@@ -485,7 +503,7 @@ static int ref_quat_window(const rot_quat *in, size_t n, const double *w, size_t
         return ROT_EDOM;
     double s2 = sx * sx + sy * sy + sz * sz + sw * sw;
     ck_assert(s2 > 1e-290 && s2 < 1e290);
-    double kk = copysign(1.0 / sqrt(s2), sw);
+    double kk = (1.0 / sqrt(s2)) * def_canon_sign(rot_i_quat(sx, sy, sz, sw));
     rot_quat r = rot_i_quat(sx * kk, sy * kk, sz * kk, sw * kk);
     if (!(cmin > cos_quick)) {
         for (size_t j = lo; j <= hi; j++) {
