@@ -1313,7 +1313,8 @@ static size_t run_slerp(const rot_curve *c, size_t i, double lim, const double *
     double t0 = c->t[i - 1], h = c->t[i] - t0;
     rot_quat q0 = c->q[i - 1];
     double th = rot_i_norm3(phi), hth = 0.5 * th, rate = hth / h;
-    rot_vec3 nv = th > 0.0 ? rot_i_scale(phi, 1.0 / th) : rot_i_vec3(0.0, 0.0, 0.0);
+    /* phi/th component-wise: 1/th overflows for a subnormal step */
+    rot_vec3 nv = th > 0.0 ? rot_i_vec3(phi.x / th, phi.y / th, phi.z / th) : rot_i_vec3(0.0, 0.0, 0.0);
     rot_quat qn = rot_i_qmul(q0, rot_i_quat(nv.x, nv.y, nv.z, 0.0));
     size_t j = 0;
     for (;;) {

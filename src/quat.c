@@ -186,7 +186,7 @@ rot_status rot_quat_to_axis_angle(const rot_quat *q, rot_vec3 *axis, double *ang
         *angle = 0.0;
         return ROT_OK;
     }
-    *axis = rot_i_scale(v, 1.0 / vn);
+    *axis = rot_i_vec3(v.x / vn, v.y / vn, v.z / vn); /* 1/vn overflows for subnormal vn */
     *angle = 2.0 * atan2(vn, u.w);
     return ROT_OK;
 }

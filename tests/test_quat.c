@@ -824,6 +824,23 @@ START_TEST(test_random_round_trips)
 }
 END_TEST
 
+/* A subnormal vector part: the axis is the exact direction, not an
+ * overflow (1/|v| is not representable; found in review). */
+START_TEST(test_axis_angle_subnormal)
+{
+    const double tiny[] = {1e-320, 5e-324, 3e-310};
+    for (int k = 0; k < 3; k++) {
+        rot_quat q = {0.0, tiny[k], 0.0, 1.0};
+        rot_vec3 axis;
+        double angle;
+        ck_assert_int_eq(rot_quat_to_axis_angle(&q, &axis, &angle), ROT_OK);
+        ck_assert(axis.x == 0.0 && axis.y == 1.0 && axis.z == 0.0);
+        /* angle = 2 atan(tiny) = 2 tiny exactly (tiny is far below ulp) */
+        ck_assert(angle == 2.0 * tiny[k]);
+    }
+}
+END_TEST
+
 static Suite *quat_suite(void)
 {
     Suite *s = suite_create("quat");
@@ -850,6 +867,7 @@ static Suite *quat_suite(void)
     tcase_add_test(tc, test_from_mat3_ref);
     tcase_add_test(tc, test_from_mat3_refuses);
     tcase_add_test(tc, test_random_round_trips);
+    tcase_add_test(tc, test_axis_angle_subnormal);
     suite_add_tcase(s, tc);
     return s;
 }
