@@ -927,6 +927,16 @@ static qjet qj_slerp(const qjet *A, const qjet *B, jet u)
 {
     qjet Ac = qj_conj(A);
     qjet D = qj_mul(&Ac, B);
+    rot_vec3 dv = rot_i_qvec(D.v);
+    if (rot_i_dot3(dv, dv) == 0.0 && D.v.w < 0.0) {
+        /* B = -A (to within an underflowing |v|^2): the same rotation, and
+         * without the flip a turn of 2 pi about no defined axis, where the
+         * derivatives of log are singular. Take the path of no motion, as
+         * q_slerp_nf does: D -> -D. */
+        D.v = rot_i_qneg(D.v);
+        D.d = rot_i_qneg(D.d);
+        D.dd = rot_i_qneg(D.dd);
+    }
     rot_vec3 v0 = rot_i_qvec(D.v), v1 = rot_i_qvec(D.d), v2 = rot_i_qvec(D.dd);
     jet x = j_make(rot_i_dot3(v0, v0), 2.0 * rot_i_dot3(v0, v1),
                    2.0 * (rot_i_dot3(v1, v1) + rot_i_dot3(v0, v2)));
