@@ -922,17 +922,26 @@ static jet j_logfactor(jet x, jet w)
     return j_div(j_atan2(nv, w), nv);
 }
 
+/* The no-flip slerps of the Bezier/squad constructions follow the long arc
+ * when the dot product is negative, except for ends within
+ * CURVE_ANTIPODAL_TH = 2e-10 rad (|vec(A^* B)|^2 < 1e-20) of exactly
+ * antipodal: there the long arc is a full turn about an axis that rounding
+ * decides, with derivatives that overflow, and the short one (no motion at
+ * B = -A, the same rotation) is taken. */
+#define CURVE_ANTIPODAL_X 1e-20
+#define CURVE_ANTIPODAL_TH 2e-10
+
 /* slerp(A, B, u) = A exp(u log(A^* B)) without any sign flip, as a jet. */
 static qjet qj_slerp(const qjet *A, const qjet *B, jet u)
 {
     qjet Ac = qj_conj(A);
     qjet D = qj_mul(&Ac, B);
     rot_vec3 dv = rot_i_qvec(D.v);
-    if (rot_i_dot3(dv, dv) == 0.0 && D.v.w < 0.0) {
-        /* B = -A (to within an underflowing |v|^2): the same rotation, and
-         * without the flip a turn of 2 pi about no defined axis, where the
-         * derivatives of log are singular. Take the path of no motion, as
-         * q_slerp_nf does: D -> -D. */
+    if (D.v.w < 0.0 && rot_i_dot3(dv, dv) < CURVE_ANTIPODAL_X) {
+        /* B within 2e-10 rad of -A: without the flip nearly a full turn
+         * about an axis that rounding decides, with derivatives of log that
+         * overflow as the axis degenerates. Take the short path (no motion
+         * at B = -A), as q_slerp_nf does: D -> -D. */
         D.v = rot_i_qneg(D.v);
         D.d = rot_i_qneg(D.d);
         D.dd = rot_i_qneg(D.dd);
@@ -965,7 +974,8 @@ static rot_quat q_slerp_nf(rot_quat a, rot_quat b, double u)
     rot_vec3 phi = rot_i_quat_log(rot_i_qmul(rot_i_qconj(a), b));
     if (rot_i_qdot(a, b) < 0.0) { /* follow the arc as given (long way) */
         double th = rot_i_norm3(phi);
-        if (th > 0.0)
+        /* except within 2e-10 rad of b = -a (as qj_slerp): the short path */
+        if (th >= CURVE_ANTIPODAL_TH)
             phi = rot_i_scale(phi, (th - 2.0 * ROT_PI) / th);
     }
     return rot_i_qmul(a, quat_exp_fast(rot_i_scale(phi, u)));
