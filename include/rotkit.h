@@ -556,6 +556,12 @@ ROT_API void rot_curve_options_init(rot_curve_options *opt);
  *                     s_k^+ = q_k exp((h_{k+1} omega_k - phi_{k+1})/2),
  *                     s_k^- = q_k exp((phi_k - h_k omega_k)/2) (equal for
  *                     uniform knots, giving Shoemake's s_k): C1.
+ *                     The slerps of BEZIER and SQUAD do not flip signs (the
+ *                     arc as the control points give it), except between
+ *                     points within 2e-10 rad of antipodal (e.g. a half-turn
+ *                     step with zero clamped rates), where the long arc is a
+ *                     full turn about an axis rounding decides: there the
+ *                     short path is taken.
  *   SPLINE            Park and Ravani (1997): R(t) = R_{i-1} exp([a_i tau^3 +
  *                     b_i tau^2 + c_i tau]x), the coefficients from the knot
  *                     rates omega_k solving the whole C2 boundary-value
