@@ -65,7 +65,7 @@ extern "C" {
  * ===================================================================== */
 
 #define ROT_VERSION_MAJOR 0
-#define ROT_VERSION_MINOR 1
+#define ROT_VERSION_MINOR 2
 #define ROT_VERSION_PATCH 0
 /* ROT_VERSION_NUMBER = major*10000 + minor*100 + patch. */
 #define ROT_VERSION_NUMBER \
@@ -103,7 +103,11 @@ typedef enum rot_status {
     ROT_EDEGENERATE = -5, /* the answer is not unique (e.g. the mean of two
                              rotations pi apart) or the problem is
                              ill-conditioned beyond a documented bound */
-    ROT_ERANGE = -6       /* a result grew past a documented bound */
+    ROT_ERANGE = -6,      /* a result grew past a documented bound */
+    ROT_ENOTINIT = -7     /* options not initialised: an options struct whose
+                             version field is 0 (zero-initialised, never
+                             passed through rot_X_options_init or set from
+                             ROT_X_OPTIONS_INIT) */
 } rot_status;
 
 /* A static English description of a status code (never NULL; unknown codes

@@ -29,6 +29,7 @@ const char *rot_strerror(rot_status status)
     case ROT_ENOCONV: return "iteration did not converge";
     case ROT_EDEGENERATE: return "degenerate input: the answer is not unique";
     case ROT_ERANGE: return "result grew past a documented bound";
+    case ROT_ENOTINIT: return "options not initialised (call rot_X_options_init or use ROT_X_OPTIONS_INIT)";
     }
     return "unknown status";
 }

@@ -1,0 +1,31 @@
+/*
+ * options.c -- versioned options structs (see options.h).
+ */
+#include "options.h"
+
+#include <string.h>
+
+rot_status rot_i_options_init(void *opt, unsigned int version, const rot_i_options_layout *l)
+{
+    if (!opt || version == 0 || version > l->nver)
+        return ROT_EINVAL;
+    memcpy(opt, l->defaults, l->sizes[version]);
+    memcpy(opt, &version, sizeof version); /* the version field comes first */
+    return ROT_OK;
+}
+
+rot_status rot_i_options_read(const void *opt, void *copy, const rot_i_options_layout *l)
+{
+    memcpy(copy, l->defaults, l->sizes[l->nver]);
+    if (!opt)
+        return ROT_OK;
+    unsigned int version;
+    memcpy(&version, opt, sizeof version);
+    if (version == 0)
+        return ROT_ENOTINIT;
+    if (version > l->nver)
+        return ROT_EINVAL;
+    memcpy(copy, opt, l->sizes[version]);
+    memcpy(copy, &l->nver, sizeof l->nver);
+    return ROT_OK;
+}
