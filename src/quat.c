@@ -62,7 +62,7 @@ rot_status rot_quat_inverse(const rot_quat *q, rot_quat *out)
     if (!rot_i_isfinite_quat(q))
         return ROT_EDOM;
     double s = rot_i_qdot(*q, *q);
-    if (s > 1e-300 && s < 1e300) {
+    if (rot_i_sq_safe(s)) {
         *out = rot_i_quat(-q->x / s, -q->y / s, -q->z / s, q->w / s);
         return ROT_OK;
     }
@@ -95,7 +95,7 @@ double rot_quat_norm(const rot_quat *q)
     if (!q)
         return ROT_NAN;
     double s = rot_i_qdot(*q, *q);
-    if (s > 1e-290 && s < 1e290)
+    if (rot_i_sq_safe(s))
         return sqrt(s);
     rot_quat p = *q;
     double m = fmax(fmax(fabs(p.x), fabs(p.y)), fmax(fabs(p.z), fabs(p.w)));
@@ -124,17 +124,7 @@ void rot_quat_rotate(const rot_quat *q, const rot_vec3 *v, rot_vec3 *out)
 {
     if (!q || !v || !out)
         return;
-    rot_quat u = *q;
-    double s = rot_i_qdot(u, u);
-    if (!(s > 1e-290 && s < 1e290) && !rot_i_quat_rescale(&u)) {
-        *out = rot_i_vec3(ROT_NAN, ROT_NAN, ROT_NAN);
-        return;
-    }
-    /* Through the matrix: it is both more accurate (see
-     * rot_i_mat3_from_quat_unit) than v + 2w (u x v) + 2 u x (u x v) on a
-     * normalised u, and needs no square root. */
-    rot_mat3 r = rot_i_mat3_from_quat_unit(u);
-    *out = rot_i_mat3_apply(&r, *v);
+    *out = rot_i_rotate(*q, *v);
 }
 
 void rot_quat_from_rotvec(const rot_vec3 *v, rot_quat *out)
@@ -198,7 +188,7 @@ void rot_quat_to_mat3(const rot_quat *q, rot_mat3 *out)
         return;
     rot_quat u = *q;
     double s = rot_i_qdot(u, u);
-    if (!(s > 1e-290 && s < 1e290) && !rot_i_quat_rescale(&u)) {
+    if (!rot_i_sq_safe(s) && !rot_i_quat_rescale(&u)) {
         for (int i = 0; i < 3; i++)
             for (int j = 0; j < 3; j++)
                 out->m[i][j] = ROT_NAN;

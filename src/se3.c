@@ -10,24 +10,6 @@
  */
 #include "internal.h"
 
-/* R(u) v for a unit u: v + 2w (u x v) + 2 u x (u x v). */
-static rot_vec3 se3_rotate_unit(rot_quat u, rot_vec3 v)
-{
-    rot_vec3 uv = rot_i_qvec(u);
-    rot_vec3 c = rot_i_scale(rot_i_cross(uv, v), 2.0);
-    return rot_i_add(rot_i_add(v, rot_i_scale(c, u.w)), rot_i_cross(uv, c));
-}
-
-/* R(q) v for any q: normalised as rot_quat_rotate does (NaN for a zero or
- * non-finite q). */
-static rot_vec3 se3_rotate(rot_quat q, rot_vec3 v)
-{
-    rot_quat u;
-    if (!rot_i_quat_normalize(q, &u))
-        return rot_i_vec3(ROT_NAN, ROT_NAN, ROT_NAN);
-    return se3_rotate_unit(u, v);
-}
-
 void rot_pose_identity(rot_pose *out)
 {
     if (!out)
@@ -42,7 +24,7 @@ void rot_pose_compose(const rot_pose *a, const rot_pose *b, rot_pose *out)
         return;
     rot_pose r;
     r.q = rot_i_qmul(a->q, b->q);
-    r.t = rot_i_add(se3_rotate(a->q, b->t), a->t);
+    r.t = rot_i_add(rot_i_rotate(a->q, b->t), a->t);
     *out = r;
 }
 
@@ -52,7 +34,7 @@ void rot_pose_inverse(const rot_pose *p, rot_pose *out)
         return;
     rot_pose r;
     r.q = rot_i_qconj(p->q);
-    r.t = rot_i_scale(se3_rotate(r.q, p->t), -1.0);
+    r.t = rot_i_scale(rot_i_rotate(r.q, p->t), -1.0);
     *out = r;
 }
 
@@ -60,7 +42,7 @@ void rot_pose_apply(const rot_pose *p, const rot_vec3 *x, rot_vec3 *out)
 {
     if (!p || !x || !out)
         return;
-    *out = rot_i_add(se3_rotate(p->q, *x), p->t);
+    *out = rot_i_add(rot_i_rotate(p->q, *x), p->t);
 }
 
 void rot_pose_to_mat4(const rot_pose *p, rot_mat4 *out)
@@ -163,7 +145,7 @@ rot_status rot_pose_interpolate_screw(const rot_pose *a, const rot_pose *b, doub
     /* Relative motion D = a^-1 b = (ua^* ub, R(ua)^T (t_b - t_a)). */
     rot_pose d;
     d.q = rot_i_qmul(rot_i_qconj(ua), ub);
-    d.t = se3_rotate_unit(rot_i_qconj(ua), rot_i_sub(b->t, a->t));
+    d.t = rot_i_rotate(rot_i_qconj(ua), rot_i_sub(b->t, a->t));
     rot_twist xi;
     rot_status st = rot_se3_log(&d, &xi);
     if (st != ROT_OK)
@@ -176,7 +158,7 @@ rot_status rot_pose_interpolate_screw(const rot_pose *a, const rot_pose *b, doub
         return st;
     rot_pose r;
     r.q = rot_i_qmul(ua, e.q);
-    r.t = rot_i_add(se3_rotate_unit(ua, e.t), a->t);
+    r.t = rot_i_add(rot_i_rotate(ua, e.t), a->t);
     *out = r;
     return ROT_OK;
 }
@@ -186,7 +168,7 @@ rot_status rot_pose_interpolate_screw(const rot_pose *a, const rot_pose *b, doub
 /* World position of the body point c of a pose with unit quaternion u. */
 static rot_vec3 se3_body_point(rot_quat u, rot_vec3 t, const rot_vec3 *c)
 {
-    return c ? rot_i_add(t, se3_rotate_unit(u, *c)) : t;
+    return c ? rot_i_add(t, rot_i_rotate(u, *c)) : t;
 }
 
 rot_status rot_pose_smooth(rot_smooth_method method, const rot_pose *in, size_t n,
@@ -254,7 +236,7 @@ rot_status rot_pose_smooth(rot_smooth_method method, const rot_pose *in, size_t 
         /* ws > 0: rot_smooth_ex refuses windows of zero weight. */
         s = rot_i_scale(s, 1.0 / ws);
         rot_quat u = qout[k];
-        tout[k] = body_point ? rot_i_sub(s, se3_rotate_unit(u, *body_point)) : s;
+        tout[k] = body_point ? rot_i_sub(s, rot_i_rotate(u, *body_point)) : s;
     }
     for (size_t k = 0; k < n; k++) {
         out[k].q = qout[k];
@@ -310,6 +292,6 @@ rot_status rot_pose_mean(rot_mean_method method, const rot_pose *poses, const do
     rot_quat u = rot_i_quat(0.0, 0.0, 0.0, 1.0);
     (void)rot_i_quat_normalize(m, &u); /* unit already */
     out->q = m;
-    out->t = body_point ? rot_i_sub(s, se3_rotate_unit(u, *body_point)) : s;
+    out->t = body_point ? rot_i_sub(s, rot_i_rotate(u, *body_point)) : s;
     return st;
 }

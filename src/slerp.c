@@ -14,9 +14,11 @@
  *   w_b = t sinc(t Omega) / sinc(Omega),
  * which are exact at Omega = 0 and need no switch to lerp (rot_i_sinc is
  * accurate to about an ulp everywhere). With the shortest-path flip Omega is
- * at most pi/2, where sinc >= 2/pi, so nothing is ill-conditioned. At t = 0
- * the ratio sinc(Omega)/sinc(Omega) is exactly 1 and w_b exactly 0, so the
- * endpoints are reproduced bit for bit.
+ * at most pi/2, where sinc >= 2/pi, so nothing is ill-conditioned. The
+ * endpoints are reproduced bit for bit. That general form is
+ * rot_i_slerp_arc in numerics.h (shared with every other module, with the
+ * library's one near-antipodal policy for the no-flip variant); this file
+ * adds the input handling and a libm-free fast path.
  */
 #include "internal.h"
 
@@ -33,61 +35,6 @@ static int slerp_unit(rot_quat q, rot_quat *out)
         return 1;
     }
     return rot_i_quat_normalize(q, out);
-}
-
-static rot_quat quat_axpby(double wa, rot_quat a, double wb, rot_quat b)
-{
-    return rot_i_quat(wa * a.x + wb * b.x, wa * a.y + wb * b.y, wa * a.z + wb * b.z,
-                      wa * a.w + wb * b.w);
-}
-
-static double norm4(rot_quat q)
-{
-    return sqrt(rot_i_qdot(q, q));
-}
-
-/* Slerp of unit a, b (already sign-chosen) at finite t. */
-static rot_quat slerp_unit_core(rot_quat a, rot_quat b, double t)
-{
-    if (!(t >= 0.0 && t <= 1.0)) {
-        /* Extrapolation: a exp(t log(a^* b)) keeps full accuracy for any t
-         * (the sinc-ratio weights would cancel when |t| is large). */
-        rot_vec3 phi = rot_i_quat_log(rot_i_qmul(rot_i_qconj(a), b));
-        /* rot_i_quat_log returns the rotation vector of the SHORTER arc of
-         * a^* b; when a.b < 0 (no-flip variant) the arc to follow is the
-         * long one: phi - 2 pi phi/|phi|. */
-        if (rot_i_qdot(a, b) < 0.0) {
-            double th = rot_i_norm3(phi);
-            phi = rot_i_scale(phi, (th - 2.0 * ROT_PI) / th);
-        }
-        rot_quat r = rot_i_qmul(a, rot_i_quat_exp(rot_i_scale(phi, t)));
-        rot_quat u = r;
-        (void)rot_i_quat_normalize(r, &u);
-        return u;
-    }
-    double nd = norm4(rot_i_quat(b.x - a.x, b.y - a.y, b.z - a.z, b.w - a.w));
-    double ns = norm4(rot_i_quat(b.x + a.x, b.y + a.y, b.z + a.z, b.w + a.w));
-    double omega = 2.0 * atan2(nd, ns);
-    double wa, wb;
-    if (omega <= 0.5 * ROT_PI) {
-        double s = rot_i_sinc(omega);
-        wa = (1.0 - t) * rot_i_sinc((1.0 - t) * omega) / s;
-        wb = t * rot_i_sinc(t * omega) / s;
-    } else if (t == 0.0) {
-        wa = 1.0;
-        wb = 0.0;
-    } else if (t == 1.0) {
-        wa = 0.0;
-        wb = 1.0;
-    } else {
-        /* Only without the flip: sin(Omega) = 2 sin(Omega/2) cos(Omega/2) =
-         * nd ns / 2 keeps its relative accuracy as Omega -> pi, where
-         * sin(fl(Omega)) would not. */
-        double s = 0.5 * nd * ns;
-        wa = sin((1.0 - t) * omega) / s;
-        wb = sin(t * omega) / s;
-    }
-    return quat_axpby(wa, a, wb, b);
 }
 
 /* ---- Fast path (shortest path, unit inputs, 0 < t < 1) -----------------
@@ -113,25 +60,10 @@ static const double slerp_F[12] = {
     -0.06662951813629191,  0.07692045330902225,  -0.09090896809064027, 0.11111110744919658,
     -0.14285714279250245,  0.19999999999940893,  -0.3333333333333312,  1.0,
 };
-static const double slerp_S[9] = {
-    2.7215660921125597e-15, -7.643025738964345e-13, 1.6058940847832492e-10,
-    -2.505210688997513e-08, 2.7557319211223257e-06, -0.00019841269841208638,
-    0.008333333333333186,   -0.16666666666666666,   1.0,
-};
-/* Estrin's scheme (pairs, then powers z^2, z^4, z^8): a dependency depth of
- * four or five multiply-adds instead of Horner's nine or eleven, so the
- * polynomials overlap in the pipeline. Coefficients from the highest power
- * down. */
-static inline double slerp_poly_S(double z)
-{
-    const double *c = slerp_S;
-    double z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
-    double e0 = c[8] + c[7] * z, e1 = c[6] + c[5] * z, e2 = c[4] + c[3] * z,
-           e3 = c[2] + c[1] * z;
-    double f0 = e0 + e1 * z2, f1 = e2 + e3 * z2;
-    return (f0 + f1 * z4) + c[0] * z8;
-}
-
+/* S is numerics.h's rot_i_sinc_z (the library's one sinc table); F by
+ * Estrin's scheme like it (pairs, then powers y^2, y^4, y^8: a dependency
+ * depth of five multiply-adds instead of Horner's eleven). Coefficients
+ * from the highest power down. */
 static inline double slerp_poly_F(double y)
 {
     const double *c = slerp_F;
@@ -165,9 +97,10 @@ static inline int slerp_fast(const rot_quat *pa, const rot_quat *pb, double t, r
     double f = slerp_poly_F(y4);
     double om2 = 16.0 * y4 * f * f, k8 = 8.0 * f * r; /* Omega^2, Omega/sin(Omega) */
     double u = 1.0 - t;
-    double wb = t * slerp_poly_S(t * t * om2) * k8;
-    double wa = u * slerp_poly_S(u * u * om2) * k8;
-    rot_quat o = quat_axpby(wa, a, wb, b);
+    double wb = t * rot_i_sinc_z(t * t * om2) * k8;
+    double wa = u * rot_i_sinc_z(u * u * om2) * k8;
+    rot_quat o = rot_i_quat(wa * a.x + wb * b.x, wa * a.y + wb * b.y, wa * a.z + wb * b.z,
+                            wa * a.w + wb * b.w);
     /* |o|^2 = 1 + d with |d| of a few eps: one Newton step for 1/|o|,
      * (3 - |o|^2)/2, brings the norm to 1 within an ulp without a sqrt. */
     double k = 0.5 * (3.0 - rot_i_qdot(o, o));
@@ -175,6 +108,10 @@ static inline int slerp_fast(const rot_quat *pa, const rot_quat *pb, double t, r
     return 1;
 }
 
+/* The general path: inputs normalised (NaN for zero or non-finite ones, or
+ * a non-finite t), b flipped for the shortest path when asked, then the
+ * one slerp of the library on the arc as given (numerics.h, with its
+ * near-antipodal policy for the no-flip variant). */
 static void slerp_impl(const rot_quat *pa, const rot_quat *pb, double t, int shortest,
                        rot_quat *out)
 {
@@ -183,21 +120,9 @@ static void slerp_impl(const rot_quat *pa, const rot_quat *pb, double t, int sho
         *out = rot_i_quat(ROT_NAN, ROT_NAN, ROT_NAN, ROT_NAN);
         return;
     }
-    double d = rot_i_qdot(a, b);
-    if (shortest && d < 0.0) /* tie-break at d == 0: keep b */
+    if (shortest && rot_i_qdot(a, b) < 0.0) /* tie-break at a.b == 0: keep b */
         b = rot_i_qneg(b);
-    if (!shortest && rot_i_qdot(rot_i_quat(a.x + b.x, a.y + b.y, a.z + b.z, a.w + b.w),
-                                rot_i_quat(a.x + b.x, a.y + b.y, a.z + b.z, a.w + b.w)) == 0.0) {
-        /* b == -a exactly: the full turn about the body x axis. */
-        if (t == 1.0) {
-            *out = b;
-            return;
-        }
-        double h = ROT_PI * t;
-        *out = rot_i_qmul(a, rot_i_quat(sin(h), 0.0, 0.0, cos(h)));
-        return;
-    }
-    *out = slerp_unit_core(a, b, t);
+    *out = shortest ? rot_i_slerp_arc(a, b, t) : rot_i_slerp_no_flip(a, b, t);
 }
 
 void rot_slerp(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)

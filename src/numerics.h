@@ -1,0 +1,535 @@
+/*
+ * numerics.h -- the one numerics layer of rotkit: every primitive that more
+ * than one module needs, written once (vectors, quaternions, norms at any
+ * scale, the sinc/cos table, Exp/Log, rotation of a vector, the canonical
+ * sign, the slerp arc and its near-antipodal policy, 3x3 helpers, weight
+ * scaling). Internal, not installed; included through internal.h. Every
+ * name is rot_i_ / ROT_ prefixed.
+ *
+ * A module that needs one of these must call it, not keep a copy: fixes
+ * then reach every caller (the lesson of the no-flip slerp that existed
+ * twice and got a fix in one copy only).
+ */
+#ifndef ROTKIT_NUMERICS_H
+#define ROTKIT_NUMERICS_H
+
+#include "rotkit.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define ROT_PI 3.14159265358979323846
+/* ROT_NAN is a float expression; this spares -Wdouble-promotion everywhere. */
+#define ROT_NAN ((double)NAN)
+
+/* ---- Safe ranges ---------------------------------------------------------
+ * A squared norm s with ROT_SAFE_SQ_MIN < s < ROT_SAFE_SQ_MAX can be used
+ * as it is (sqrt(s), 1/s, products with unit quantities neither overflow nor
+ * lose precision to underflow); outside it, code rescales by a power of two
+ * first. A single component above ROT_HUGE_COMPONENT may overflow when
+ * squared or added: such vectors are halved before taking their norm. */
+#define ROT_SAFE_SQ_MIN 1e-290
+#define ROT_SAFE_SQ_MAX 1e290
+#define ROT_HUGE_COMPONENT 1e300
+
+static inline int rot_i_sq_safe(double s)
+{
+    return s > ROT_SAFE_SQ_MIN && s < ROT_SAFE_SQ_MAX;
+}
+
+
+/* ---- Finite checks ---------------------------------------------------- */
+
+static inline int rot_i_isfinite_quat(const rot_quat *q)
+{
+    return isfinite(q->x) && isfinite(q->y) && isfinite(q->z) && isfinite(q->w);
+}
+
+static inline int rot_i_isfinite_vec3(const rot_vec3 *v)
+{
+    return isfinite(v->x) && isfinite(v->y) && isfinite(v->z);
+}
+
+static inline int rot_i_isfinite_mat3(const rot_mat3 *m)
+{
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            if (!isfinite(m->m[i][j]))
+                return 0;
+    return 1;
+}
+
+/* n * size fits in size_t (and n itself is not absurd). */
+static inline int rot_i_size_ok(size_t n, size_t size)
+{
+    return size == 0 || n <= SIZE_MAX / size;
+}
+
+/* ---- Vectors ----------------------------------------------------------- */
+
+static inline rot_vec3 rot_i_vec3(double x, double y, double z)
+{
+    rot_vec3 v = {x, y, z};
+    return v;
+}
+
+static inline rot_vec3 rot_i_add(rot_vec3 a, rot_vec3 b)
+{
+    return rot_i_vec3(a.x + b.x, a.y + b.y, a.z + b.z);
+}
+
+static inline rot_vec3 rot_i_sub(rot_vec3 a, rot_vec3 b)
+{
+    return rot_i_vec3(a.x - b.x, a.y - b.y, a.z - b.z);
+}
+
+static inline rot_vec3 rot_i_scale(rot_vec3 a, double s)
+{
+    return rot_i_vec3(a.x * s, a.y * s, a.z * s);
+}
+
+static inline double rot_i_dot3(rot_vec3 a, rot_vec3 b)
+{
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+
+static inline rot_vec3 rot_i_cross(rot_vec3 a, rot_vec3 b)
+{
+    return rot_i_vec3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z,
+                      a.x * b.y - a.y * b.x);
+}
+
+/* |v| without overflow or underflow: the plain sum of squares when it is in
+ * the safe range (the common case), otherwise rescaled by the largest
+ * component. */
+static inline double rot_i_norm3(rot_vec3 v)
+{
+    double s = v.x * v.x + v.y * v.y + v.z * v.z;
+    if (rot_i_sq_safe(s))
+        return sqrt(s);
+    if (!rot_i_isfinite_vec3(&v)) /* fmax below would skip a NaN */
+        return isnan(v.x) || isnan(v.y) || isnan(v.z) ? ROT_NAN : (double)INFINITY;
+    double m = fmax(fabs(v.x), fmax(fabs(v.y), fabs(v.z)));
+    if (m == 0.0)
+        return 0.0;
+    double a = v.x / m, b = v.y / m, c = v.z / m;
+    return m * sqrt(a * a + b * b + c * c);
+}
+
+/* ---- Quaternions ------------------------------------------------------- */
+
+static inline rot_quat rot_i_quat(double x, double y, double z, double w)
+{
+    rot_quat q = {x, y, z, w};
+    return q;
+}
+
+/* Hamilton product a b. Each component sums its four products in pairs,
+ * (a.w b.v + a.v b.w) + (cross term), so that conj(q) q and q conj(q) are
+ * EXACTLY the identity (each pair cancels exactly): curves through identical
+ * keys are then exactly constant, with exactly zero rates. */
+static inline rot_quat rot_i_qmul(rot_quat a, rot_quat b)
+{
+    return rot_i_quat((a.w * b.x + a.x * b.w) + (a.y * b.z - a.z * b.y),
+                      (a.w * b.y + a.y * b.w) + (a.z * b.x - a.x * b.z),
+                      (a.w * b.z + a.z * b.w) + (a.x * b.y - a.y * b.x),
+                      (a.w * b.w - a.x * b.x) - (a.y * b.y + a.z * b.z));
+}
+
+static inline rot_quat rot_i_qconj(rot_quat q)
+{
+    return rot_i_quat(-q.x, -q.y, -q.z, q.w);
+}
+
+static inline rot_quat rot_i_qneg(rot_quat q)
+{
+    return rot_i_quat(-q.x, -q.y, -q.z, -q.w);
+}
+
+static inline double rot_i_qdot(rot_quat a, rot_quat b)
+{
+    return a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w;
+}
+
+static inline rot_vec3 rot_i_qvec(rot_quat q)
+{
+    return rot_i_vec3(q.x, q.y, q.z);
+}
+
+/* Multiply q by 2^k so that its largest component is in [0.5, 1); exact.
+ * Returns 0 (and leaves q) if q is zero or not finite. */
+static inline int rot_i_quat_rescale(rot_quat *q)
+{
+    double m = fmax(fmax(fabs(q->x), fabs(q->y)), fmax(fabs(q->z), fabs(q->w)));
+    if (!(m > 0.0) || !isfinite(m) || !rot_i_isfinite_quat(q))
+        return 0;
+    int e;
+    (void)frexp(m, &e);
+    q->x = ldexp(q->x, -e);
+    q->y = ldexp(q->y, -e);
+    q->z = ldexp(q->z, -e);
+    q->w = ldexp(q->w, -e);
+    return 1;
+}
+
+/* q / |q| at any scale. Returns 0 for zero or non-finite q (out untouched).
+ * Fast path: sum of squares in the safe range, one sqrt and one division. */
+static inline int rot_i_quat_normalize(rot_quat q, rot_quat *out)
+{
+    double s = rot_i_qdot(q, q);
+    if (!rot_i_sq_safe(s)) {
+        if (!rot_i_quat_rescale(&q))
+            return 0;
+        s = rot_i_qdot(q, q);
+    }
+    double inv = 1.0 / sqrt(s);
+    *out = rot_i_quat(q.x * inv, q.y * inv, q.z * inv, q.w * inv);
+    return 1;
+}
+
+/* sin(x)/x. Below 1e-4 the series 1 - x^2/6 + x^4/120 has truncation error
+ * below x^6/5040 < 2e-28 (far under half an ulp of 1); above it sin(x)/x is
+ * accurate to about one ulp (sin is correctly rounded to within an ulp and
+ * there is no cancellation). So the switch costs nothing. */
+static inline double rot_i_sinc(double x)
+{
+    if (fabs(x) < 1e-4) {
+        double x2 = x * x;
+        return 1.0 - x2 / 6.0 * (1.0 - x2 / 20.0);
+    }
+    return sin(x) / x;
+}
+
+/* atan(r)/r for |r| <= 1. Below 1e-4 the series 1 - r^2/3 + r^4/5 errs by
+ * under r^6/7 < 2e-25 relative; above, atan(r)/r has no cancellation. */
+static inline double rot_i_atanc(double r)
+{
+    if (fabs(r) < 1e-4) {
+        double r2 = r * r;
+        return 1.0 - r2 * (1.0 / 3.0 - r2 / 5.0);
+    }
+    return atan(r) / r;
+}
+
+/* ---- The one sinc / cos table ------------------------------------------
+ * sin(sqrt z)/sqrt z and cos(sqrt z) as polynomials in z for 0 <= z <=
+ * (pi/2)^2 (mpmath.chebyfit, 50 digits: errors 2.1e-19 relative and 6.4e-21
+ * absolute, far under an ulp), by Estrin's scheme (dependency depth four or
+ * five instead of Horner's nine). Exp of a rotation up to pi (half angle up
+ * to pi/2) and the slerp fast path then need no libm call. Coefficients
+ * from the highest power down. */
+#define ROT_HALF_PI_SQ 2.4674011002723395 /* (pi/2)^2 */
+
+static const double rot_i_sinc_z_coef[9] = {
+    2.7215660921125597e-15, -7.643025738964345e-13, 1.6058940847832492e-10,
+    -2.505210688997513e-08, 2.7557319211223257e-06, -0.00019841269841208638,
+    0.008333333333333186,   -0.16666666666666666,   1.0,
+};
+static const double rot_i_cos_z_coef[10] = {
+    -1.51197786600161e-16, 4.776871733415368e-14,  -1.1470670142864075e-11,
+    2.087675566605353e-09, -2.755731920964734e-07, 2.4801587301492586e-05,
+    -0.001388888888888853, 0.04166666666666666,    -0.5,
+    1.0,
+};
+
+static inline double rot_i_sinc_z(double z)
+{
+    const double *c = rot_i_sinc_z_coef;
+    double z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
+    double e0 = c[8] + c[7] * z, e1 = c[6] + c[5] * z, e2 = c[4] + c[3] * z,
+           e3 = c[2] + c[1] * z;
+    return ((e0 + e1 * z2) + (e2 + e3 * z2) * z4) + c[0] * z8;
+}
+
+static inline double rot_i_cos_z(double z)
+{
+    const double *c = rot_i_cos_z_coef;
+    double z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
+    double e0 = c[9] + c[8] * z, e1 = c[7] + c[6] * z, e2 = c[5] + c[4] * z,
+           e3 = c[3] + c[2] * z, e4 = c[1] + c[0] * z;
+    return ((e0 + e1 * z2) + (e2 + e3 * z2) * z4) + e4 * z8;
+}
+
+/* sinc(theta/2) and cos(theta/2) of the rotation vector r, theta = |r|:
+ * the polynomials for theta <= pi (z = theta^2/4, no square root), libm
+ * beyond (the half angle from r/2 when r is huge, so |r| may overflow). A
+ * non-finite r gives NaN. */
+static inline void rot_i_half_sinc_cos(rot_vec3 r, double *sh, double *ch)
+{
+    double z = 0.25 * rot_i_dot3(r, r);
+    if (z <= ROT_HALF_PI_SQ) {
+        *sh = rot_i_sinc_z(z);
+        *ch = rot_i_cos_z(z);
+        return;
+    }
+    double big = fmax(fabs(r.x), fmax(fabs(r.y), fabs(r.z)));
+    double half = big > ROT_HUGE_COMPONENT ? rot_i_norm3(rot_i_scale(r, 0.5)) : 0.5 * rot_i_norm3(r);
+    if (!isfinite(half)) {
+        *sh = *ch = ROT_NAN;
+        return;
+    }
+    *sh = rot_i_sinc(half);
+    *ch = cos(half);
+}
+
+/* Exp: the unit quaternion (sinc(theta/2) v/2, cos(theta/2)) of the
+ * rotation vector v, theta = |v|; every finite v works (even one whose
+ * length would overflow); a non-finite v gives NaN. The one quaternion
+ * exponential of the library. */
+static inline rot_quat rot_i_quat_exp(rot_vec3 v)
+{
+    double sh, ch;
+    rot_i_half_sinc_cos(v, &sh, &ch);
+    double k = 0.5 * sh;
+    return rot_i_quat(v.x * k, v.y * k, v.z * k, ch);
+}
+
+/* Log: rotation vector of a non-zero finite q of any scale, |result| in
+ * [0, pi]. theta = 2 atan2(|vec|, |w|); the factor theta/|vec| is taken as
+ * (2/w) atan(r)/r with r = |vec|/w when |vec| < w, so tiny angles keep full
+ * relative accuracy and theta -> 0 needs no special case. */
+static inline rot_vec3 rot_i_quat_log(rot_quat q)
+{
+    double s = rot_i_qdot(q, q);
+    if (!rot_i_sq_safe(s)) {
+        if (!rot_i_quat_rescale(&q)) {
+            if (rot_i_isfinite_quat(&q))
+                return rot_i_vec3(0.0, 0.0, 0.0);
+            return rot_i_vec3(ROT_NAN, ROT_NAN, ROT_NAN);
+        }
+    }
+    if (q.w < 0.0)
+        q = rot_i_qneg(q);
+    rot_vec3 u = rot_i_qvec(q);
+    double vn = rot_i_norm3(u);
+    double f;
+    if (vn < q.w)
+        f = 2.0 * rot_i_atanc(vn / q.w) / q.w;
+    else
+        f = 2.0 * atan2(vn, q.w) / vn;
+    return rot_i_scale(u, f);
+}
+
+/* ---- Matrices ---------------------------------------------------------- */
+
+/* Rotation matrix of a quaternion of any norm whose squared norm is in the
+ * safe range [1e-290, 1e290] (unit ones included). The diagonal is
+ * (w^2 + x^2 - y^2 - z^2)/|q|^2 etc. and the off-diagonal 2(xy - wz)/|q|^2
+ * etc.: no square root, and about half the rounding error of normalising
+ * first (max 1.5 ulp on the diagonal, 3 ulp off it, against 6 ulp). */
+static inline rot_mat3 rot_i_mat3_from_quat_unit(rot_quat q)
+{
+    double xx = q.x * q.x, yy = q.y * q.y, zz = q.z * q.z, ww = q.w * q.w;
+    double n2 = xx + yy + zz + ww, s = 2.0 / n2;
+    double xy = q.x * q.y, xz = q.x * q.z, yz = q.y * q.z;
+    double wx = q.w * q.x, wy = q.w * q.y, wz = q.w * q.z;
+    rot_mat3 r;
+    r.m[0][0] = (ww + xx - yy - zz) / n2;
+    r.m[1][1] = (ww - xx + yy - zz) / n2;
+    r.m[2][2] = (ww - xx - yy + zz) / n2;
+    r.m[0][1] = s * (xy - wz);
+    r.m[0][2] = s * (xz + wy);
+    r.m[1][0] = s * (xy + wz);
+    r.m[1][2] = s * (yz - wx);
+    r.m[2][0] = s * (xz - wy);
+    r.m[2][1] = s * (yz + wx);
+    return r;
+}
+
+static inline rot_mat3 rot_i_mat3_mul(const rot_mat3 *a, const rot_mat3 *b)
+{
+    rot_mat3 r;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            r.m[i][j] = a->m[i][0] * b->m[0][j] + a->m[i][1] * b->m[1][j] +
+                        a->m[i][2] * b->m[2][j];
+    return r;
+}
+
+static inline rot_vec3 rot_i_mat3_apply(const rot_mat3 *a, rot_vec3 v)
+{
+    return rot_i_vec3(a->m[0][0] * v.x + a->m[0][1] * v.y + a->m[0][2] * v.z,
+                      a->m[1][0] * v.x + a->m[1][1] * v.y + a->m[1][2] * v.z,
+                      a->m[2][0] * v.x + a->m[2][1] * v.y + a->m[2][2] * v.z);
+}
+
+static inline rot_vec3 rot_i_mat3_apply_t(const rot_mat3 *a, rot_vec3 v)
+{
+    return rot_i_vec3(a->m[0][0] * v.x + a->m[1][0] * v.y + a->m[2][0] * v.z,
+                      a->m[0][1] * v.x + a->m[1][1] * v.y + a->m[2][1] * v.z,
+                      a->m[0][2] * v.x + a->m[1][2] * v.y + a->m[2][2] * v.z);
+}
+
+static inline rot_mat3 rot_i_mat3_transpose(const rot_mat3 *a)
+{
+    rot_mat3 r;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            r.m[i][j] = a->m[j][i];
+    return r;
+}
+
+static inline double rot_i_mat3_det(const rot_mat3 *a)
+{
+    return a->m[0][0] * (a->m[1][1] * a->m[2][2] - a->m[1][2] * a->m[2][1]) -
+           a->m[0][1] * (a->m[1][0] * a->m[2][2] - a->m[1][2] * a->m[2][0]) +
+           a->m[0][2] * (a->m[1][0] * a->m[2][1] - a->m[1][1] * a->m[2][0]);
+}
+
+/* q / |q| as rot_i_quat_normalize, faster for nearly unit q (the common
+ * case in averaging loops): with |q|^2 = 1 + e and |e| <= 2^-20,
+ * 1/sqrt(1 + e) = 1 - e/2 + 3e^2/8 - ..., the omitted terms below
+ * (5/16)|e|^3 < 3e-19, far under half an ulp. Otherwise the exact path.
+ * Returns 0 for zero or non-finite q (out untouched). */
+static inline int rot_i_quat_normalize_near_unit(rot_quat q, rot_quat *out)
+{
+    double e = rot_i_qdot(q, q) - 1.0;
+    if (fabs(e) <= 0x1p-20) {
+        double inv = 1.0 - e * (0.5 - 0.375 * e);
+        *out = rot_i_quat(q.x * inv, q.y * inv, q.z * inv, q.w * inv);
+        return 1;
+    }
+    return rot_i_quat_normalize(q, out);
+}
+
+/* Weights of means and kernels: only their ratios matter. When the largest
+ * one is outside [2^-500, 2^500] (products w q could underflow, sums or
+ * w / t overflow) they are used as a copy scaled by the power of two that
+ * brings the largest into [0.5, 1): exact, except that weights below
+ * 2^-1074 of the largest become 0 (they could not move a double anyway).
+ * Inside the range they are used as given, and scaling them would not
+ * change a bit of any result. */
+static inline int rot_i_weights_need_scaling(double wmax)
+{
+    return wmax < 0x1p-500 || wmax > 0x1p500;
+}
+
+static inline void rot_i_weights_scale(const double *w, size_t n, double wmax, double *out)
+{
+    int e;
+    (void)frexp(wmax, &e);
+    for (size_t k = 0; k < n; k++)
+        out[k] = ldexp(w[k], -e);
+}
+
+
+/* ---- Rotating a vector -------------------------------------------------
+ * R(q) v for any non-zero finite q (not necessarily unit), through the
+ * matrix of rot_i_mat3_from_quat_unit: more accurate (2.5 ulp measured
+ * against 4.2) than v + 2w (u x v) + 2 u x (u x v), and without a square
+ * root. A zero or non-finite q gives NaN. The one rotate of the library. */
+static inline rot_vec3 rot_i_rotate(rot_quat q, rot_vec3 v)
+{
+    if (!rot_i_sq_safe(rot_i_qdot(q, q)) && !rot_i_quat_rescale(&q))
+        return rot_i_vec3(ROT_NAN, ROT_NAN, ROT_NAN);
+    rot_mat3 r = rot_i_mat3_from_quat_unit(q);
+    return rot_i_mat3_apply(&r, v);
+}
+
+/* ---- The canonical sign --------------------------------------------------
+ * +1 or -1: the sign of w, and at w = +-0 that of the first non-zero of x,
+ * y, z (+1 for the zero quaternion). canon_sign(-q) = -canon_sign(q) for
+ * every q (signed zeros included), so a result made canonical does not
+ * depend on the sign a sample was stored with. Results documented "with
+ * w >= 0" are q * rot_i_canon_sign(q). */
+static inline double rot_i_canon_sign(rot_quat q)
+{
+    if (q.w != 0.0)
+        return copysign(1.0, q.w);
+    if (q.x != 0.0)
+        return copysign(1.0, q.x);
+    if (q.y != 0.0)
+        return copysign(1.0, q.y);
+    return q.z < 0.0 ? -1.0 : 1.0;
+}
+
+static inline rot_quat rot_i_quat_canonical(rot_quat q)
+{
+    double s = rot_i_canon_sign(q);
+    return rot_i_quat(s * q.x, s * q.y, s * q.z, s * q.w);
+}
+
+/* ---- Slerp on a given arc --------------------------------------------------
+ * Shoemake (1985): slerp(a, b; t) = sin((1-t) W)/sin W a + sin(t W)/sin W b
+ * on the great arc from unit a to unit b as given (no sign flip), W the
+ * angle between them. */
+
+/* The near-antipodal policy, one for the whole library. Without the
+ * shortest-path flip, a.b < 0 means the long arc: a rotation by
+ * 2 pi - theta about the axis of vec(a^* b) (theta the short distance).
+ * When b is within ROT_I_ANTIPODAL_TH rad of -a, that axis is set by the
+ * rounding of the tiny vec(a^* b) (and is undefined at b = -a exactly,
+ * where the body x axis is taken); values stay finite and on an arc from a
+ * to b, but any derivative of the arc with respect to a or b would
+ * overflow, so code that differentiates it (the Bezier/squad jets) holds
+ * the axis fixed there. |vec(a^* b)| = sin(theta/2) < ROT_I_ANTIPODAL_TH/2
+ * is the test, on squares: ROT_I_ANTIPODAL_X. */
+#define ROT_I_ANTIPODAL_TH 2e-10
+#define ROT_I_ANTIPODAL_X 1e-20
+
+/* Rotation vector of the arc from unit a to unit b without the flip:
+ * log(a^* b) when a.b >= 0, else the long arc alpha n with
+ * alpha = 2 atan2(|v|, w) in (pi, 2 pi] and n = v/|v| (v = vec(a^* b),
+ * normalised scale-safely; the body x axis when v = 0). */
+static inline rot_vec3 rot_i_no_flip_step(rot_quat a, rot_quat b)
+{
+    rot_quat d = rot_i_qmul(rot_i_qconj(a), b);
+    if (!(d.w < 0.0))
+        return rot_i_quat_log(d);
+    rot_vec3 v = rot_i_qvec(d);
+    double vn = rot_i_norm3(v);
+    double alpha = 2.0 * atan2(vn, d.w);
+    if (vn == 0.0)
+        return rot_i_vec3(alpha, 0.0, 0.0);
+    /* component-wise: 1/vn would overflow for a subnormal vn */
+    return rot_i_vec3(alpha * (v.x / vn), alpha * (v.y / vn), alpha * (v.z / vn));
+}
+
+/* a Exp(t step), renormalised: the arc for any finite t (extrapolation keeps
+ * full accuracy: the error is |t| times the rounding of the step). */
+static inline rot_quat rot_i_slerp_exp(rot_quat a, rot_vec3 step, double t)
+{
+    rot_quat r = rot_i_qmul(a, rot_i_quat_exp(rot_i_scale(step, t)));
+    rot_quat u = r;
+    (void)rot_i_quat_normalize(r, &u);
+    return u;
+}
+
+/* Slerp of unit a, b along the great arc as given (no flip), finite t.
+ * For 0 < t < 1 and W <= pi/2 (always the case after a shortest-path flip)
+ * the weights are sinc ratios with W = 2 atan2(|b - a|, |b + a|) (accurate
+ * at every angle, unlike acos(a.b); no switch to lerp). Past pi/2 the sine
+ * weights would be ill-conditioned (they divide by sin W, which vanishes at
+ * the antipode: |q| was off by 2e-6 at 2e-10 rad from it), so there, and
+ * outside [0, 1], the arc is a Exp(t step) with rot_i_no_flip_step, which
+ * carries the near-antipodal policy and is unit by construction. t = 0 and
+ * t = 1 give a and b bit for bit. */
+static inline rot_quat rot_i_slerp_arc(rot_quat a, rot_quat b, double t)
+{
+    if (t == 0.0)
+        return a;
+    if (t == 1.0)
+        return b;
+    rot_quat d = rot_i_quat(b.x - a.x, b.y - a.y, b.z - a.z, b.w - a.w);
+    rot_quat p = rot_i_quat(b.x + a.x, b.y + a.y, b.z + a.z, b.w + a.w);
+    double nd2 = rot_i_qdot(d, d), ns2 = rot_i_qdot(p, p);
+    if (!(t > 0.0 && t < 1.0 && nd2 <= ns2))
+        return rot_i_slerp_exp(a, rot_i_no_flip_step(a, b), t);
+    double omega = 2.0 * atan2(sqrt(nd2), sqrt(ns2)); /* <= pi/2 */
+    double s = rot_i_sinc(omega);
+    double wa = (1.0 - t) * rot_i_sinc((1.0 - t) * omega) / s;
+    double wb = t * rot_i_sinc(t * omega) / s;
+    return rot_i_quat(wa * a.x + wb * b.x, wa * a.y + wb * b.y, wa * a.z + wb * b.z,
+                      wa * a.w + wb * b.w);
+}
+
+/* The one no-flip slerp: rot_i_slerp_arc. (Named for its callers.) */
+static inline rot_quat rot_i_slerp_no_flip(rot_quat a, rot_quat b, double t)
+{
+    return rot_i_slerp_arc(a, b, t);
+}
+
+#endif /* ROTKIT_NUMERICS_H */
