@@ -32,6 +32,18 @@
  *     to check); functions that validate return ROT_EDOM instead.
  *   - There is no global state: every function is safe to call from several
  *     threads at once on distinct outputs.
+ *   - Options structs (rot_X_options) begin with `unsigned int version`.
+ *     Fill one with rot_X_options_init(&opt, ROT_X_OPTIONS_VERSION) or
+ *     initialise it with ROT_X_OPTIONS_INIT, then change fields. The
+ *     library reads and writes only the bytes of the version the caller
+ *     states, so code compiled against an older header keeps working when
+ *     a struct grows. Passing NULL for options means the defaults; a
+ *     zero-initialised struct (version 0) is refused with ROT_ENOTINIT, a
+ *     version newer than the library's with ROT_EINVAL.
+ *   - Each module's comments state the contract: what is computed, units,
+ *     ranges, errors, accuracy. Blocks headed "Implementation notes (may
+ *     change between versions)" describe how it is currently done (fast
+ *     paths, storage, internal constants) and promise nothing.
  */
 #ifndef ROTKIT_H
 #define ROTKIT_H
@@ -60,9 +72,7 @@
 extern "C" {
 #endif
 
-/* ========================================================================
- * Version
- * ===================================================================== */
+/* ==== SECTION: version (src/quat.c) ==== */
 
 #define ROT_VERSION_MAJOR 0
 #define ROT_VERSION_MINOR 2
@@ -78,9 +88,7 @@ ROT_API int rot_version(void);
 /* The library's version as a static string "MAJOR.MINOR.PATCH". */
 ROT_API const char *rot_version_string(void);
 
-/* ========================================================================
- * Types and status codes
- * ===================================================================== */
+/* ==== SECTION: types and status codes (src/quat.c) ==== */
 
 /* Quaternion x i + y j + z k + w, scalar last. Rotations are unit ones. */
 typedef struct rot_quat { double x, y, z, w; } rot_quat;
@@ -114,9 +122,7 @@ typedef enum rot_status {
  * give "unknown status"). */
 ROT_API const char *rot_strerror(rot_status status);
 
-/* ========================================================================
- * Core: quaternions
- * ===================================================================== */
+/* ==== SECTION: core: quaternions (src/quat.c) ==== */
 
 /* Accuracy. tests/test_accuracy.c checks, over 10^5 random cases each
  * (angles log-uniform in [1e-12, pi], uniform in [0, pi], near pi, and past
@@ -235,9 +241,7 @@ ROT_API rot_status rot_quat_from_mat3(const rot_mat3 *m, rot_quat *out);
  * be unit (each is normalised). A zero or non-finite input gives NaN. */
 ROT_API double rot_quat_distance(const rot_quat *a, const rot_quat *b);
 
-/* ========================================================================
- * Core: SO(3) matrices, exp/log and Jacobians
- * ===================================================================== */
+/* ==== SECTION: core: SO(3) matrices, exp/log and Jacobians (src/so3.c) ==== */
 
 /* out = I. */
 ROT_API void rot_mat3_identity(rot_mat3 *out);
@@ -305,9 +309,7 @@ ROT_API void rot_so3_jacobian_left(const rot_vec3 *phi, rot_mat3 *out);
 ROT_API void rot_so3_jacobian_right_inverse(const rot_vec3 *phi, rot_mat3 *out);
 ROT_API void rot_so3_jacobian_left_inverse(const rot_vec3 *phi, rot_mat3 *out);
 
-/* ========================================================================
- * Core: 3x3 SVD and projection onto SO(3)
- * ===================================================================== */
+/* ==== SECTION: core: 3x3 SVD and projection onto SO(3) (src/svd3.c) ==== */
 
 /* Singular value decomposition a = U diag(s) V^T of any finite 3x3 matrix,
  * by one-sided Jacobi rotations (accurate small singular values, no
@@ -328,9 +330,7 @@ ROT_API rot_status rot_mat3_svd(const rot_mat3 *a, rot_mat3 *u, rot_vec3 *s,
  * ROT_EDEGENERATE as said. */
 ROT_API rot_status rot_mat3_nearest_rotation(const rot_mat3 *m, rot_mat3 *out);
 
-/* ========================================================================
- * Core: Euler angles
- * ===================================================================== */
+/* ==== SECTION: core: Euler angles (src/euler.c) ==== */
 
 /* The 12 axis sequences. Names give the axes in the order the angles are
  * listed (angles[0] about the first axis, ...). */
@@ -379,19 +379,11 @@ ROT_API rot_status rot_quat_to_euler(const rot_quat *q, rot_euler_seq seq,
  *   SLERP(a, b, t) = a (a^-1 b)^t = a exp(t log(a^* b)),
  * along the SHORTEST path: b is replaced by -b when a.b < 0 (q and -q are
  * the same rotation). t is any finite real: t outside [0, 1] extrapolates
- * on the same geodesic at the same angular rate.
- * Computed as w_a a + w_b b with Omega = 2 atan2(|b - a|, |b + a|) (half the
- * rotation angle between a and b, in [0, pi/2]) and the weights as sinc
- * ratios w_a = (1-t) sinc((1-t) Omega) / sinc(Omega),
- * w_b = t sinc(t Omega) / sinc(Omega): no switch to lerp/nlerp for close
- * inputs, so the result is accurate to a few ulps for every angle (worst
- * error ~4e-16 against an 80-bit reference over random, close and
- * q/-q-antipodal pairs), and the angular velocity is constant in t. For unit
- * inputs and 0 < t < 1 the weights come from polynomial approximations of
- * atan and sinc in squared quantities (errors below 1.3e-18 relative, so
- * invisible at double precision; see src/slerp.c); t outside [0, 1] is
- * computed as a exp(t log(a^* b)), whose error is |t| times the rounding
- * of the inputs' relative rotation.
+ * on the same geodesic at the same angular rate (constant in t).
+ * Accuracy: within 2 ulps for t in [0, 1] (see "Accuracy." above), with no
+ * switch to lerp/nlerp for close inputs, at every angle including tiny ones
+ * and q/-q-antipodal pairs; for t outside [0, 1] the error is |t| times the
+ * rounding of the inputs' relative rotation.
  * Edges: t = 0 gives a, t = 1 gives b or -b (bit-exact for unit inputs);
  * a = b gives a for every t; at exactly 180 degrees (a.b == 0 exactly) both
  * directions are equally short and the tie is broken by NOT flipping b (the
@@ -404,13 +396,16 @@ ROT_API void rot_slerp(const rot_quat *a, const rot_quat *b, double t, rot_quat 
 
 /* As rot_slerp but WITHOUT the shortest-path flip: interpolates along the
  * great arc from a to b as given (the rotation path is longer than pi when
- * a.b < 0), for callers who manage their own signs. Omega is in [0, pi].
- * At exactly antipodal inputs (b == -a, the same rotation reached by a full
- * turn) the arc is not unique; the tie-break turns about the x axis of the
- * body (out = a (sin(pi t), 0, 0, cos(pi t)) in quaternion terms), finite
- * and unit. Near that point the arc's direction is ill-conditioned (it is
- * set by the tiny difference b + a), as it must be. Endpoints, NaN and
- * normalisation as rot_slerp. */
+ * a.b < 0: a rotation by 2 pi - theta about the axis of a^* b, theta the
+ * short distance), for callers who manage their own signs. Every finite t
+ * gives a unit result on that arc, at a constant rate.
+ * Near antipodal inputs (b within 2e-10 rad of -a as a rotation) the arc's
+ * axis is ill-conditioned: it is set by the tiny vec(a^* b), as it must be;
+ * the result is still unit and on an arc from a to b. At exactly antipodal
+ * inputs (vec(a^* b) = 0, e.g. b = -a) the arc is not unique; the
+ * tie-break turns about the x axis of the body (out = a (sin(pi t), 0, 0,
+ * cos(pi t)) in quaternion terms). Endpoints, NaN and normalisation as
+ * rot_slerp. */
 ROT_API void rot_slerp_no_flip(const rot_quat *a, const rot_quat *b, double t,
                                rot_quat *out);
 
@@ -430,6 +425,20 @@ ROT_API rot_status rot_slerp_mat3(const rot_mat3 *r1, const rot_mat3 *r2, double
  * not an error: they give NaN elements as in rot_slerp. */
 ROT_API rot_status rot_slerp_n(const rot_quat *a, const rot_quat *b, const double *t,
                                size_t n, rot_quat *out);
+
+/* Implementation notes (may change between versions).
+ * rot_slerp and rot_slerp_no_flip compute w_a a + w_b b with
+ * Omega = 2 atan2(|b - a|, |b + a|) (half the rotation angle between a and
+ * b, accurate at every angle unlike acos(a.b)) and sinc-ratio weights
+ * w_a = (1-t) sinc((1-t) Omega) / sinc(Omega), w_b = t sinc(t Omega) /
+ * sinc(Omega), exact at Omega = 0. For unit inputs and 0 < t < 1, rot_slerp
+ * takes the weights from polynomial approximations of atan and sinc in
+ * squared quantities (errors below 1.3e-18 relative), without libm calls.
+ * Past Omega = pi/2 (only without the flip) and for t outside [0, 1] the arc
+ * is computed as a exp(t step), step the rotation vector of the arc. One
+ * implementation of the arc and of its near-antipodal rule serves the whole
+ * library (src/numerics.h), the curves' Bezier and squad constructions
+ * included. */
 
 /* ---- Curves through key rotations ----------------------------------------
  *
