@@ -6,6 +6,7 @@
  * and near gimbal lock (flag set, third angle 0, rotation reproduced).
  */
 #include "testutil.h"
+#include "testutil_case.h"
 #include "internal.h"
 
 #include <float.h>
@@ -302,14 +303,12 @@ END_TEST
 static Suite *euler_suite(void)
 {
     Suite *s = suite_create("euler");
-    TCase *tc = tcase_create("core");
-    tcase_add_test(tc, test_from_euler_ref);
-    tcase_add_test(tc, test_to_euler_ref);
-    tcase_add_test(tc, test_round_trip_random);
-    tcase_add_test(tc, test_gimbal_lock);
-    tcase_add_test(tc, test_conventions);
-    tcase_add_test(tc, test_euler_errors);
-    suite_add_tcase(s, tc);
+    ADD_CASE(s, test_from_euler_ref);
+    ADD_CASE(s, test_to_euler_ref);
+    ADD_CASE(s, test_round_trip_random);
+    ADD_CASE(s, test_gimbal_lock);
+    ADD_CASE(s, test_conventions);
+    ADD_CASE(s, test_euler_errors);
     return s;
 }
 

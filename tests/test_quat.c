@@ -9,6 +9,7 @@
  * the rest. Every bound below is a few units; the maxima are printed.
  */
 #include "testutil.h"
+#include "testutil_case.h"
 #include "internal.h"
 
 #include <float.h>
@@ -844,31 +845,29 @@ END_TEST
 static Suite *quat_suite(void)
 {
     Suite *s = suite_create("quat");
-    TCase *tc = tcase_create("core");
-    tcase_add_test(tc, test_from_rotvec_ref);
-    tcase_add_test(tc, test_from_rotvec_special);
-    tcase_add_test(tc, test_normalize_ref);
-    tcase_add_test(tc, test_to_rotvec_ref);
-    tcase_add_test(tc, test_to_mat3_ref);
-    tcase_add_test(tc, test_inverse_ref);
-    tcase_add_test(tc, test_decimal_scales);
-    tcase_add_test(tc, test_subnormal);
-    tcase_add_test(tc, test_norm_extremes);
-    tcase_add_test(tc, test_errors);
-    tcase_add_test(tc, test_strings);
-    tcase_add_test(tc, test_mul_closed_forms);
-    tcase_add_test(tc, test_mul_ref);
-    tcase_add_test(tc, test_mul_associative);
-    tcase_add_test(tc, test_rotate_ref);
-    tcase_add_test(tc, test_distance_ref);
-    tcase_add_test(tc, test_distance_special);
-    tcase_add_test(tc, test_axis_angle);
-    tcase_add_test(tc, test_to_axis_angle_ref);
-    tcase_add_test(tc, test_from_mat3_ref);
-    tcase_add_test(tc, test_from_mat3_refuses);
-    tcase_add_test(tc, test_random_round_trips);
-    tcase_add_test(tc, test_axis_angle_subnormal);
-    suite_add_tcase(s, tc);
+    ADD_CASE(s, test_from_rotvec_ref);
+    ADD_CASE(s, test_from_rotvec_special);
+    ADD_CASE(s, test_normalize_ref);
+    ADD_CASE(s, test_to_rotvec_ref);
+    ADD_CASE(s, test_to_mat3_ref);
+    ADD_CASE(s, test_inverse_ref);
+    ADD_CASE(s, test_decimal_scales);
+    ADD_CASE(s, test_subnormal);
+    ADD_CASE(s, test_norm_extremes);
+    ADD_CASE(s, test_errors);
+    ADD_CASE(s, test_strings);
+    ADD_CASE(s, test_mul_closed_forms);
+    ADD_CASE(s, test_mul_ref);
+    ADD_CASE(s, test_mul_associative);
+    ADD_CASE(s, test_rotate_ref);
+    ADD_CASE(s, test_distance_ref);
+    ADD_CASE(s, test_distance_special);
+    ADD_CASE(s, test_axis_angle);
+    ADD_CASE(s, test_to_axis_angle_ref);
+    ADD_CASE(s, test_from_mat3_ref);
+    ADD_CASE(s, test_from_mat3_refuses);
+    ADD_CASE(s, test_random_round_trips);
+    ADD_CASE(s, test_axis_angle_subnormal);
     return s;
 }
 

@@ -8,6 +8,7 @@
  * inputs, nlerp above dot 0.9995), re-implemented here as the thing not to
  * do. */
 #include "testutil.h"
+#include "testutil_case.h"
 
 #include <float.h>
 
@@ -364,19 +365,17 @@ END_TEST
 static Suite *slerp_suite(void)
 {
     Suite *s = suite_create("slerp");
-    TCase *tc = tcase_create("all");
-    tcase_add_test(tc, test_endpoints_exact);
-    tcase_add_test(tc, test_single_axis_closed_form);
-    tcase_add_test(tc, test_constant_rate);
-    tcase_add_test(tc, test_no_nlerp_threshold);
-    tcase_add_test(tc, test_nearly_antipodal_inputs);
-    tcase_add_test(tc, test_half_turn_tie_break);
-    tcase_add_test(tc, test_non_unit_and_bad_values);
-    tcase_add_test(tc, test_no_flip);
-    tcase_add_test(tc, test_far_extrapolation);
-    tcase_add_test(tc, test_mat3_form);
-    tcase_add_test(tc, test_batch);
-    suite_add_tcase(s, tc);
+    ADD_CASE(s, test_endpoints_exact);
+    ADD_CASE(s, test_single_axis_closed_form);
+    ADD_CASE(s, test_constant_rate);
+    ADD_CASE(s, test_no_nlerp_threshold);
+    ADD_CASE(s, test_nearly_antipodal_inputs);
+    ADD_CASE(s, test_half_turn_tie_break);
+    ADD_CASE(s, test_non_unit_and_bad_values);
+    ADD_CASE(s, test_no_flip);
+    ADD_CASE(s, test_far_extrapolation);
+    ADD_CASE(s, test_mat3_form);
+    ADD_CASE(s, test_batch);
     return s;
 }
 

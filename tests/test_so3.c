@@ -7,6 +7,7 @@
  * Jacobian with an O(h^2) check.
  */
 #include "testutil.h"
+#include "testutil_case.h"
 #include "internal.h"
 
 #include <float.h>
@@ -600,19 +601,17 @@ END_TEST
 static Suite *so3_suite(void)
 {
     Suite *s = suite_create("so3");
-    TCase *tc = tcase_create("core");
-    tcase_add_test(tc, test_coef_ref);
-    tcase_add_test(tc, test_coef_exact_zero);
-    tcase_add_test(tc, test_exp_ref);
-    tcase_add_test(tc, test_log_ref);
-    tcase_add_test(tc, test_jacobian_ref);
-    tcase_add_test(tc, test_log_errors);
-    tcase_add_test(tc, test_hat_vee_matrix);
-    tcase_add_test(tc, test_exp_log_round_trips);
-    tcase_add_test(tc, test_jacobian_identities);
-    tcase_add_test(tc, test_jacobian_finite_differences);
-    tcase_add_test(tc, test_jacobian_first_order);
-    suite_add_tcase(s, tc);
+    ADD_CASE(s, test_coef_ref);
+    ADD_CASE(s, test_coef_exact_zero);
+    ADD_CASE(s, test_exp_ref);
+    ADD_CASE(s, test_log_ref);
+    ADD_CASE(s, test_jacobian_ref);
+    ADD_CASE(s, test_log_errors);
+    ADD_CASE(s, test_hat_vee_matrix);
+    ADD_CASE(s, test_exp_log_round_trips);
+    ADD_CASE(s, test_jacobian_identities);
+    ADD_CASE(s, test_jacobian_finite_differences);
+    ADD_CASE(s, test_jacobian_first_order);
     return s;
 }
 

@@ -6,6 +6,7 @@
  * reconstruction, orthogonality, ordering, signs, scales 1e-200 .. 1e200.
  */
 #include "testutil.h"
+#include "testutil_case.h"
 #include "internal.h"
 
 #include <float.h>
@@ -369,15 +370,13 @@ END_TEST
 static Suite *svd_suite(void)
 {
     Suite *s = suite_create("svd");
-    TCase *tc = tcase_create("core");
-    tcase_add_test(tc, test_svd_ref);
-    tcase_add_test(tc, test_nearest_rotation_ref);
-    tcase_add_test(tc, test_svd_random);
-    tcase_add_test(tc, test_svd_integer);
-    tcase_add_test(tc, test_svd_special);
-    tcase_add_test(tc, test_nearest_rotation_cases);
-    tcase_add_test(tc, test_svd_errors);
-    suite_add_tcase(s, tc);
+    ADD_CASE(s, test_svd_ref);
+    ADD_CASE(s, test_nearest_rotation_ref);
+    ADD_CASE(s, test_svd_random);
+    ADD_CASE(s, test_svd_integer);
+    ADD_CASE(s, test_svd_special);
+    ADD_CASE(s, test_nearest_rotation_cases);
+    ADD_CASE(s, test_svd_errors);
     return s;
 }
 
