@@ -2,10 +2,16 @@
  * test_threads.c -- curves, smoothing and means from several threads at once
  * on shared read-only inputs give results bit-identical to a single-threaded
  * run (no global state, no static buffers), and leave the inputs untouched.
+ *
+ * One TCase per behaviour: curves, smoothing and means each on their own
+ * (threads_curves, threads_smooth, threads_mean), and all three in every
+ * thread at once (threads_identical). Runs clean under
+ * -fsanitize=thread with CK_FORK=no.
  */
 #include <pthread.h>
 
 #include "testutil.h"
+#include "testutil_case.h"
 
 #define N_KEYS 400
 #define N_EVAL 2000
@@ -31,10 +37,13 @@ typedef struct results {
 
 static shared_input g_in; /* written once before the threads start */
 
-static rot_status compute(const shared_input *in, results *r)
+/* What compute() runs. */
+enum { DO_CURVES = 1, DO_SMOOTH = 2, DO_MEAN = 4, DO_ALL = 7 };
+
+static rot_status compute(const shared_input *in, results *r, int what)
 {
     rot_status st;
-    for (int k = 0; k < 5; k++) {
+    for (int k = 0; k < 5 && (what & DO_CURVES); k++) {
         rot_curve *c = NULL;
         int nk = k == ROT_CURVE_SPLINE_RECURSIVE ? 5 : N_KEYS; /* recursion: few keys */
         st = rot_curve_create((rot_curve_kind)k, in->times, in->keys, (size_t)nk, &c);
@@ -45,12 +54,12 @@ static rot_status compute(const shared_input *in, results *r)
         if (st != ROT_OK)
             return st;
     }
-    for (int m = 0; m < 3; m++) {
+    for (int m = 0; m < 3 && (what & DO_SMOOTH); m++) {
         st = rot_smooth((rot_smooth_method)m, in->noisy, N_SMOOTH, in->kernel, 21, r->smooth_q[m]);
         if (st != ROT_OK)
             return st;
     }
-    for (int m = 0; m < 4; m++) {
+    for (int m = 0; m < 4 && (what & DO_MEAN); m++) {
         st = rot_mean((rot_mean_method)m, in->noisy, NULL, 200, &r->mean_q[m]);
         if (st != ROT_OK)
             return st;
@@ -58,15 +67,19 @@ static rot_status compute(const shared_input *in, results *r)
     return ROT_OK;
 }
 
+typedef struct job { results *r; int what; } job;
+
 static void *worker(void *arg)
 {
-    results *r = arg;
+    job *j = arg;
+    results *r = j->r;
     for (int rep = 0; rep < N_REPEAT && r->status == ROT_OK; rep++)
-        r->status = compute(&g_in, r);
+        r->status = compute(&g_in, r, j->what);
     return NULL;
 }
 
-START_TEST(threads_identical)
+/* The shared inputs, made before any thread starts. */
+static void make_inputs(void)
 {
     t_rng rng = {99};
     rot_quat q = {0, 0, 0, 1};
@@ -92,20 +105,31 @@ START_TEST(threads_identical)
         rot_quat_mul(&base, &g_in.noisy[i], &g_in.noisy[i]);
     }
     ck_assert_int_eq(rot_smooth_kernel_gaussian(21, 3.0, g_in.kernel), ROT_OK);
+}
 
+/* Run `what` single-threaded for the reference, then in N_THREADS threads
+ * at once (each N_REPEAT times); every thread's results must equal the
+ * reference byte for byte and the shared inputs must be unchanged. */
+static void run_threads(int what)
+{
+    make_inputs();
     shared_input *copy = malloc(sizeof *copy);
     ck_assert_ptr_nonnull(copy);
     memcpy(copy, &g_in, sizeof *copy);
 
     results *ref = calloc(1, sizeof *ref);
     ck_assert_ptr_nonnull(ref);
-    ck_assert_int_eq(compute(&g_in, ref), ROT_OK);
+    ck_assert_int_eq(compute(&g_in, ref, what), ROT_OK);
 
     results *r = calloc(N_THREADS, sizeof *r);
     ck_assert_ptr_nonnull(r);
     pthread_t th[N_THREADS];
-    for (int i = 0; i < N_THREADS; i++)
-        ck_assert_int_eq(pthread_create(&th[i], NULL, worker, &r[i]), 0);
+    job jobs[N_THREADS];
+    for (int i = 0; i < N_THREADS; i++) {
+        jobs[i].r = &r[i];
+        jobs[i].what = what;
+        ck_assert_int_eq(pthread_create(&th[i], NULL, worker, &jobs[i]), 0);
+    }
     for (int i = 0; i < N_THREADS; i++)
         ck_assert_int_eq(pthread_join(th[i], NULL), 0);
     for (int i = 0; i < N_THREADS; i++) {
@@ -125,14 +149,37 @@ START_TEST(threads_identical)
     free(ref);
     free(r);
 }
+
+START_TEST(threads_curves)
+{
+    run_threads(DO_CURVES);
+}
+END_TEST
+
+START_TEST(threads_smooth)
+{
+    run_threads(DO_SMOOTH);
+}
+END_TEST
+
+START_TEST(threads_mean)
+{
+    run_threads(DO_MEAN);
+}
+END_TEST
+
+START_TEST(threads_identical)
+{
+    run_threads(DO_ALL);
+}
 END_TEST
 
 int main(void)
 {
     Suite *s = suite_create("threads");
-    TCase *tc = tcase_create("shared-inputs");
-    tcase_set_timeout(tc, 300);
-    tcase_add_test(tc, threads_identical);
-    suite_add_tcase(s, tc);
+    ADD_CASE_T(s, threads_curves, 300);
+    ADD_CASE_T(s, threads_smooth, 300);
+    ADD_CASE_T(s, threads_mean, 300);
+    ADD_CASE_T(s, threads_identical, 300);
     return t_run_suite(s);
 }
