@@ -15,13 +15,7 @@
  */
 #include "testutil.h"
 #include "numerics.h"
-
-#define ADD_CASE(s, fn)                                                                  \
-    do {                                                                                 \
-        TCase *tc_ = tcase_create(#fn);                                                  \
-        tcase_add_test(tc_, fn);                                                         \
-        suite_add_tcase(s, tc_);                                                         \
-    } while (0)
+#include "testutil_case.h"
 
 static rot_quat rand_quat(t_rng *r, double scale)
 {
