@@ -462,6 +462,9 @@ typedef enum rot_curve_kind {  /* values 0..4 in this order */
     ROT_CURVE_SPLINE_RECURSIVE  /* Park-Ravani's own recursion, b0 = c0 = 0 */
 } rot_curve_kind;
 
+/* Number of curve kinds: valid kinds are 0 .. ROT_CURVE_KIND_COUNT - 1. */
+#define ROT_CURVE_KIND_COUNT 5
+
 /* End conditions (rot_curve_options.end).
  *   NATURAL  SPLINE: alpha = 0 at t_0 and t_{n-1} (the default).
  *            BEZIER/SQUAD: end tangents omega_0 = (3 phi_1/h_1 - omega_1)/2

@@ -1,0 +1,174 @@
+/*
+ * curve_kind.h -- the table of rotation-curve kinds (internal; not
+ * installed).
+ *
+ * A kind is one row (rot_i_curve_kind) in its own file plus one entry of
+ * the table in curve.c, indexed by the public rot_curve_kind value. The
+ * generic code (curve.c) owns the storage, the knots (knots.h), the key
+ * normalisation and sign alignment, the option checks, the extrapolation
+ * policy and the eval_n loop; a row supplies what is particular to the
+ * kind:
+ *   - seg_doubles   per-segment data (stored for segments 0 .. n-2)
+ *   - key_doubles   per-key extra data copied at creation from the caller's
+ *                   key_data (e.g. user tangents; 0 for today's kinds)
+ *   - work_doubles  per-key build work beyond the steps phi
+ *   - uses_end      whether rot_curve_options.end applies (otherwise it is
+ *                   reset to NATURAL)
+ *   - keys_per_segment  2: segment i reads keys i and i+1; 4: keys i-1 ..
+ *                   i+2 (B-spline-like; the row handles the ends, e.g.
+ *                   with phantom keys in its segment data). The evaluators
+ *                   receive the whole curve and the segment index, so
+ *                   either works.
+ *   - build, eval, run (the batch path of eval_n, optional).
+ *
+ * Segment index: knots.h's convention (segment i joins knots i and i+1).
+ * Steps: phi[i] = log(q_{i-1}^* q_i) for i = 1 .. n-1 (phi[0] = 0), the
+ * step of segment i - 1, indexed by the knot it ends at (as in the
+ * papers: h_i = t_i - t_{i-1}).
+ */
+#ifndef ROTKIT_CURVE_KIND_H
+#define ROTKIT_CURVE_KIND_H
+
+#include "internal.h"
+#include "knots.h"
+
+typedef struct rot_i_curve_kind rot_i_curve_kind;
+
+struct rot_curve {
+    rot_i_knots k;               /* times, time index, extrapolation */
+    const rot_i_curve_kind *ops; /* the kind's row */
+    size_t bytes;                /* total allocation */
+    rot_quat *q;                 /* n keys, unit, consecutive dots >= 0 */
+    double *seg;                 /* (n-1) * seg_doubles: segment i at seg + i * seg_doubles */
+    double *key_data;            /* n * key_doubles (NULL when 0): the caller's per-key data */
+};
+
+/* Build the segment data of a curve of n >= 2 keys (c->q, c->k and, when
+ * the row has key_doubles, c->key_data are set). phi: the steps (above);
+ * o: validated options (end reset to NATURAL unless uses_end); work:
+ * n * work_doubles doubles; key_data: the caller's per-key input as given
+ * (NULL for today's kinds; already copied into c->key_data). The segment
+ * storage may serve as scratch until it is written. Returns ROT_OK or an
+ * error status (the curve is then discarded); non-finite segment data is
+ * refused by the caller with ROT_ERANGE. */
+typedef rot_status (*rot_i_curve_build_fn)(rot_curve *c, const rot_curve_options *o,
+                                           const rot_vec3 *phi, double *work,
+                                           const void *key_data);
+
+/* Evaluate segment seg (0 <= seg <= n-2) at local parameter tau (any real
+ * under EXTEND) of a segment of length h: q (unit), and omega / alpha when
+ * not NULL (per time unit). */
+typedef void (*rot_i_curve_eval_fn)(const rot_curve *c, size_t seg, double tau, double h,
+                                    rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha);
+
+/* Batch path of eval_n: the samples t[0 ..] (at most m) that lie in
+ * [t_seg, lim) (lim from rot_i_knots_seg_limit), t[0] among them, written to
+ * q[0 ..] (and omega, alpha when not NULL). Returns how many were
+ * evaluated, or 0 to decline (e.g. rates asked for where the row has no
+ * fast path): the generic loop then evaluates sample by sample. */
+typedef size_t (*rot_i_curve_run_fn)(const rot_curve *c, size_t seg, double lim,
+                                     const double *t, size_t m, rot_quat *q,
+                                     rot_vec3 *omega, rot_vec3 *alpha);
+
+struct rot_i_curve_kind {
+    rot_curve_kind kind;
+    const char *name;
+    size_t seg_doubles;
+    size_t key_doubles;
+    size_t work_doubles;
+    int uses_end;
+    int keys_per_segment;
+    rot_i_curve_build_fn build;
+    rot_i_curve_eval_fn eval;
+    rot_i_curve_run_fn run; /* NULL: no batch path */
+};
+
+/* The rows (one per file). */
+extern const rot_i_curve_kind rot_i_curve_slerp;            /* curve_slerp.c */
+extern const rot_i_curve_kind rot_i_curve_bezier;           /* curve_bezier.c */
+extern const rot_i_curve_kind rot_i_curve_squad;            /* curve_bezier.c */
+extern const rot_i_curve_kind rot_i_curve_spline;           /* curve_spline.c */
+extern const rot_i_curve_kind rot_i_curve_spline_recursive; /* curve_spline.c */
+
+/* The row of a public kind value, NULL for a value outside the enum. */
+const rot_i_curve_kind *rot_i_curve_kind_row(rot_curve_kind kind);
+
+/* Creation with per-key data (the public rot_curve_create_ex passes NULL;
+ * rot_curve_create_hermite of issue 12 will pass its tangents): key_data
+ * holds n * key_doubles doubles of the row, copied into the curve. */
+rot_status rot_i_curve_create(rot_curve_kind kind, const double *times, const rot_quat *keys,
+                              const double *key_data, size_t n, const rot_curve_options *opt,
+                              rot_curve **out);
+
+/* Segment data of segment i. */
+static inline const double *rot_i_curve_seg(const rot_curve *c, size_t i)
+{
+    return c->seg + i * c->ops->seg_doubles;
+}
+
+static inline double *rot_i_curve_seg_w(rot_curve *c, size_t i)
+{
+    return c->seg + i * c->ops->seg_doubles;
+}
+
+/* ---- Shared numerics of the kinds (until src/numerics.h) -------------- */
+
+/* sin(x)/x and cos(x) as polynomials in z = x^2 for x in [0, pi/2]
+ * (mpmath.chebyfit, 50 digits, on [0, (pi/2)^2]: errors 2.1e-19 relative
+ * and 6.4e-21 absolute, far under an ulp), evaluated by Estrin's scheme.
+ * Coefficients from the highest power down. */
+extern const double rot_i_curve_sinc_z[9];
+extern const double rot_i_curve_cos_z[10];
+#define ROT_I_CURVE_HALF_PI_SQ 2.4674011002723395 /* (pi/2)^2 */
+
+static inline double rot_i_curve_poly_sinc_z(double z)
+{
+    const double *c = rot_i_curve_sinc_z;
+    double z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
+    double e0 = c[8] + c[7] * z, e1 = c[6] + c[5] * z, e2 = c[4] + c[3] * z,
+           e3 = c[2] + c[1] * z;
+    return ((e0 + e1 * z2) + (e2 + e3 * z2) * z4) + c[0] * z8;
+}
+
+static inline double rot_i_curve_poly_cos_z(double z)
+{
+    const double *c = rot_i_curve_cos_z;
+    double z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
+    double e0 = c[9] + c[8] * z, e1 = c[7] + c[6] * z, e2 = c[5] + c[4] * z,
+           e3 = c[3] + c[2] * z, e4 = c[1] + c[0] * z;
+    return ((e0 + e1 * z2) + (e2 + e3 * z2) * z4) + e4 * z8;
+}
+
+/* sinc(theta/2) and cos(theta/2) of the rotation vector r, theta = |r|:
+ * polynomials for theta <= pi (z = theta^2/4 <= (pi/2)^2, no sqrt), libm
+ * beyond. */
+static inline void rot_i_curve_half_sinc_cos(rot_vec3 r, double *sh, double *ch)
+{
+    double z = 0.25 * rot_i_dot3(r, r);
+    if (z <= ROT_I_CURVE_HALF_PI_SQ) {
+        *sh = rot_i_curve_poly_sinc_z(z);
+        *ch = rot_i_curve_poly_cos_z(z);
+        return;
+    }
+    double h = 0.5 * rot_i_norm3(r);
+    *sh = rot_i_sinc(h);
+    *ch = cos(h);
+}
+
+/* Exp: the unit quaternion (sinc(theta/2) r/2, cos(theta/2)). Non-finite r
+ * gives NaN. */
+static inline rot_quat rot_i_curve_exp(rot_vec3 r)
+{
+    double sh, ch;
+    rot_i_curve_half_sinc_cos(r, &sh, &ch);
+    double k = 0.5 * sh;
+    return rot_i_quat(k * r.x, k * r.y, k * r.z, ch);
+}
+
+static inline rot_quat rot_i_curve_comb(double a, rot_quat p, double b, rot_quat r)
+{
+    return rot_i_quat(a * p.x + b * r.x, a * p.y + b * r.y, a * p.z + b * r.z,
+                      a * p.w + b * r.w);
+}
+
+#endif /* ROTKIT_CURVE_KIND_H */

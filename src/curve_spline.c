@@ -1,0 +1,941 @@
+/*
+ * curve_spline.c -- the Park-Ravani cubic kinds: SPLINE (globally solved,
+ * C2: knot rates from a block-tridiagonal Newton/Thomas solve) and
+ * SPLINE_RECURSIVE (the paper's own forward recursion).
+ *
+ * Reference: F. C. Park, B. Ravani, "Smooth invariant interpolation of
+ * rotations", ACM Trans. Graphics 16(3), 1997 (segments
+ * R_{i-1} exp([a t^3 + b t^2 + c t]x), velocity and acceleration continuity
+ * through dexp).
+ *
+ * Notation (the papers'): step k joins key k-1 to key k (it is segment
+ * k - 1 of knots.h), h_k = t_k - t_{k-1}, phi_k = log(q_{k-1}^* q_k).
+ * Body angular velocity omega = 2 vec(q^* dq/dt), acceleration alpha =
+ * d omega/dt = 2 vec(q^* d^2q/dt^2) (the product dq^* dq is real).
+ *
+ * Segment data (both kinds): phi, b, c (9 doubles), a = phi - b - c.
+ * Build work (SPLINE): the knot rates (3 doubles per key), the block
+ * solver's 12 and the segment geometry (10).
+ */
+#include "curve_kind.h"
+
+/* ======================================================================
+ * SO(3) coefficient functions with the derivatives the acceleration needs
+ * ==================================================================== */
+
+/* beta = (1 - cos th)/th^2, gamma = (th - sin th)/th^3 (rot_so3_coef_b/_c),
+ * and their derivatives divided by th:
+ *   dbeta  = beta'(th)/th  = (sinc(th) - 2 beta)/th^2,
+ *   dgamma = gamma'(th)/th = (beta - 3 gamma)/th^2.
+ * Both closed forms cancel like 1/th^2 near 0; below th = 2 we sum the
+ * Taylor series sum_j (-1)^(j+1) 2(j+1) th^(2j) / (2j+4)! (resp. (2j+5)!),
+ * whose 14 terms leave a truncation error under 1e-22 relative at th = 2;
+ * at and above 2 the closed forms lose at most a few ulps (the numerators
+ * are then >= 0.2 in size relative to their terms). Coefficients from
+ * mpmath (40 digits). */
+static const double dbeta_series[14] = {
+    -8.3333333333333333333e-02, 5.5555555555555555556e-03, -1.4880952380952380952e-04,
+    2.2045855379188712522e-06,  -2.0876756987868098979e-08, 1.3764894717275669657e-10,
+    -6.6912682653423394164e-13, 2.4990731149737962340e-15, -7.3985717219618967453e-18,
+    1.7793582784901146573e-20,  -3.5458226564114603679e-23, 5.9510310317395139042e-26,
+    -8.5277120163815785664e-29, 1.0555965360684535803e-31,
+};
+static const double dgamma_series[14] = {
+    -1.6666666666666666667e-02, 7.9365079365079365079e-04, -1.6534391534391534392e-05,
+    2.0041686708353375020e-07,  -1.6059043836821614599e-09, 9.1765964781837797711e-12,
+    -3.9360401560837290685e-14, 1.3153016394598927547e-16, -3.5231293914104270216e-19,
+    7.7363403412613680754e-22,  -1.4183290625645841472e-24, 2.2040855673109310756e-27,
+    -2.9405903504764064022e-30, 3.4051501163498502590e-33,
+};
+
+typedef struct so3_coefs {
+    double beta, gamma, dbeta, dgamma;
+} so3_coefs;
+
+/* gamma = (th - sin th)/th^3 = sum_k (-1)^k th^(2k)/(2k+3)!: the first ten
+ * terms (mpmath), used below th = 1 where the truncation error is under
+ * 1e-22 relative. */
+static const double gamma_series[10] = {
+    1.6666666666666666667e-01,  -8.3333333333333333333e-03, 1.9841269841269841270e-04,
+    -2.7557319223985890653e-06, 2.5052108385441718775e-08,  -1.6059043836821614599e-10,
+    7.6471637318198164759e-13,  -2.8114572543455207632e-15, 8.2206352466243297170e-18,
+    -1.9572941063391261231e-20,
+};
+
+/* sum_{k<10} c[k] x^k by Estrin's scheme (depth five instead of ten). */
+static inline double estrin10(const double *c, double x)
+{
+    double x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
+    double p01 = c[0] + c[1] * x, p23 = c[2] + c[3] * x, p45 = c[4] + c[5] * x,
+           p67 = c[6] + c[7] * x, p89 = c[8] + c[9] * x;
+    return ((p01 + p23 * x2) + (p45 + p67 * x2) * x4) + p89 * x8;
+}
+
+/* The coefficients for curve evaluation, given beta and sinc(th) from the
+ * exponential's own sin and cos. Below th = 1 the three series (ten terms
+ * each, truncation < 1e-21 relative) by Estrin's scheme; at and above 1 the closed forms gamma = (1 - sinc th)/th^2,
+ * dbeta = (sinc th - 2 beta)/th^2, dgamma = (beta - 3 gamma)/th^2 lose at
+ * most ~12 eps to cancellation (at th = 1). */
+static so3_coefs so3_coefs_from(double th, double beta, double sinc_th, int derivs)
+{
+    so3_coefs c;
+    c.beta = beta;
+    double t2 = th * th;
+    if (th < 1.0) {
+        c.gamma = estrin10(gamma_series, t2);
+        c.dbeta = derivs ? estrin10(dbeta_series, t2) : 0.0;
+        c.dgamma = derivs ? estrin10(dgamma_series, t2) : 0.0;
+    } else {
+        c.gamma = (1.0 - sinc_th) / t2;
+        c.dbeta = derivs ? (sinc_th - 2.0 * beta) / t2 : 0.0;
+        c.dgamma = derivs ? (beta - 3.0 * c.gamma) / t2 : 0.0;
+    }
+    return c;
+}
+
+/* beta = (1 - cos th)/th^2 = sum_k (-1)^k th^(2k)/(2k+2)! and
+ * d = (1 - (th/2) cot(th/2))/th^2 = sum_k |B_(2k+2)| th^(2k)/(2k+2)!
+ * (Bernoulli numbers; radius 2 pi), from mpmath: ten and thirteen terms,
+ * truncation below 1e-19 relative for th < 1. */
+static const double beta_series[10] = {
+    5.0000000000000000000e-01,  -4.1666666666666666667e-02, 1.3888888888888888889e-03,
+    -2.4801587301587301587e-05, 2.7557319223985890653e-07,  -2.0876756987868098979e-09,
+    1.1470745597729724714e-11,  -4.7794773323873852974e-14, 1.5619206968586226462e-16,
+    -4.1103176233121648585e-19,
+};
+static const double d_series[13] = {
+    8.3333333333333333333e-02, 1.3888888888888888889e-03, 3.3068783068783068783e-05,
+    8.2671957671957671958e-07, 2.0876756987868098979e-08, 5.2841901386874931848e-10,
+    1.3382536530684678833e-11, 3.3896802963225828668e-13, 8.5860620562778445641e-15,
+    2.1748686985580618730e-16, 5.5090028283602295152e-18, 1.3954464685812523341e-19,
+    3.5347070396294674717e-21,
+};
+
+/* All coefficients a spline segment needs (beta, gamma, dbeta, dgamma and
+ * d) in one pass: below th = 1 by the series above (interleaved, no libm
+ * call), at and above 1 by the closed forms from one sin and cos of th/2
+ * (cancellation at most ~12 eps there). */
+static so3_coefs so3_coefs_all(double th, double *d)
+{
+    if (th < 1.0) {
+        double t2 = th * th, sb = 0.0, sc = 0.0, sdb = 0.0, sdg = 0.0, sd = 0.0;
+        for (int k = 12; k >= 10; k--)
+            sd = sd * t2 + d_series[k];
+        for (int k = 9; k >= 0; k--) {
+            sb = sb * t2 + beta_series[k];
+            sc = sc * t2 + gamma_series[k];
+            sdb = sdb * t2 + dbeta_series[k];
+            sdg = sdg * t2 + dgamma_series[k];
+            sd = sd * t2 + d_series[k];
+        }
+        so3_coefs c = {sb, sc, sdb, sdg};
+        *d = sd;
+        return c;
+    }
+    double h = 0.5 * th, sh = sin(h), ch = cos(h);
+    double sinch = sh / h;
+    *d = (1.0 - h * ch / sh) / (th * th);
+    return so3_coefs_from(th, 0.5 * sinch * sinch, sinch * ch, 1);
+}
+
+static so3_coefs so3_coefs_at(double th, int derivs)
+{
+    so3_coefs c;
+    c.beta = rot_so3_coef_b(th);
+    c.gamma = rot_so3_coef_c(th);
+    c.dbeta = c.dgamma = 0.0;
+    if (!derivs)
+        return c;
+    if (th < 2.0) {
+        double t2 = th * th, sb = 0.0, sg = 0.0;
+        for (int k = 13; k >= 0; k--) {
+            sb = sb * t2 + dbeta_series[k];
+            sg = sg * t2 + dgamma_series[k];
+        }
+        c.dbeta = sb;
+        c.dgamma = sg;
+    } else {
+        double t2 = th * th;
+        c.dbeta = (rot_i_sinc(th) - 2.0 * c.beta) / t2;
+        c.dgamma = (c.beta - 3.0 * c.gamma) / t2;
+    }
+    return c;
+}
+
+/* J_r(phi) x = x - beta phi x x + gamma phi x (phi x x). */
+static inline rot_vec3 jr_apply(rot_vec3 phi, const so3_coefs *c, rot_vec3 x)
+{
+    rot_vec3 px = rot_i_cross(phi, x);
+    rot_vec3 ppx = rot_i_cross(phi, px);
+    return rot_i_vec3(x.x - c->beta * px.x + c->gamma * ppx.x,
+                      x.y - c->beta * px.y + c->gamma * ppx.y,
+                      x.z - c->beta * px.z + c->gamma * ppx.z);
+}
+
+/* Q_phi(v) = (d/ds J_r(phi + s v))|_{s=0} v, the quadratic term of the
+ * acceleration: with dJ_r[x] = -dbeta (phi.x)[phi]x - beta [x]x +
+ * dgamma (phi.x)[phi]x^2 + gamma ([x]x[phi]x + [phi]x[x]x),
+ *   Q(v) = (phi.v) (-dbeta phi x v + dgamma phi x (phi x v))
+ *          + gamma v x (phi x v). */
+static inline rot_vec3 jr_dir_quad(rot_vec3 phi, const so3_coefs *c, rot_vec3 v)
+{
+    rot_vec3 pv = rot_i_cross(phi, v);
+    rot_vec3 ppv = rot_i_cross(phi, pv);
+    rot_vec3 vpv = rot_i_cross(v, pv);
+    double d = rot_i_dot3(phi, v);
+    return rot_i_vec3(d * (-c->dbeta * pv.x + c->dgamma * ppv.x) + c->gamma * vpv.x,
+                      d * (-c->dbeta * pv.y + c->dgamma * ppv.y) + c->gamma * vpv.y,
+                      d * (-c->dbeta * pv.z + c->dgamma * ppv.z) + c->gamma * vpv.z);
+}
+
+/* ======================================================================
+ * Matrices 3x3 (small helpers for the block solver)
+ * ==================================================================== */
+
+typedef struct m3 { double a[9]; } m3;
+
+static inline m3 m3_zero(void)
+{
+    m3 m;
+    memset(&m, 0, sizeof m);
+    return m;
+}
+
+/* Written out (the same sums in the same order as the loop form): -O2
+ * does not fully unroll the nested loop, and its index arithmetic was a
+ * visible part of the spline build. */
+static inline m3 m3_mul(const m3 *x, const m3 *y)
+{
+    const double *a = x->a, *b = y->a;
+    m3 r;
+    r.a[0] = a[0] * b[0] + a[1] * b[3] + a[2] * b[6];
+    r.a[1] = a[0] * b[1] + a[1] * b[4] + a[2] * b[7];
+    r.a[2] = a[0] * b[2] + a[1] * b[5] + a[2] * b[8];
+    r.a[3] = a[3] * b[0] + a[4] * b[3] + a[5] * b[6];
+    r.a[4] = a[3] * b[1] + a[4] * b[4] + a[5] * b[7];
+    r.a[5] = a[3] * b[2] + a[4] * b[5] + a[5] * b[8];
+    r.a[6] = a[6] * b[0] + a[7] * b[3] + a[8] * b[6];
+    r.a[7] = a[6] * b[1] + a[7] * b[4] + a[8] * b[7];
+    r.a[8] = a[6] * b[2] + a[7] * b[5] + a[8] * b[8];
+    return r;
+}
+
+static inline rot_vec3 m3_apply(const m3 *x, rot_vec3 v)
+{
+    return rot_i_vec3(x->a[0] * v.x + x->a[1] * v.y + x->a[2] * v.z,
+                      x->a[3] * v.x + x->a[4] * v.y + x->a[5] * v.z,
+                      x->a[6] * v.x + x->a[7] * v.y + x->a[8] * v.z);
+}
+
+static inline m3 m3_axpy(double s, const m3 *x, const m3 *y) /* s x + y */
+{
+    const double *a = x->a, *b = y->a;
+    m3 r;
+    r.a[0] = s * a[0] + b[0];
+    r.a[1] = s * a[1] + b[1];
+    r.a[2] = s * a[2] + b[2];
+    r.a[3] = s * a[3] + b[3];
+    r.a[4] = s * a[4] + b[4];
+    r.a[5] = s * a[5] + b[5];
+    r.a[6] = s * a[6] + b[6];
+    r.a[7] = s * a[7] + b[7];
+    r.a[8] = s * a[8] + b[8];
+    return r;
+}
+
+static inline void m3_scale_to(double s, const m3 *x, m3 *out) /* out = s x */
+{
+    const double *a = x->a;
+    out->a[0] = s * a[0];
+    out->a[1] = s * a[1];
+    out->a[2] = s * a[2];
+    out->a[3] = s * a[3];
+    out->a[4] = s * a[4];
+    out->a[5] = s * a[5];
+    out->a[6] = s * a[6];
+    out->a[7] = s * a[7];
+    out->a[8] = s * a[8];
+}
+
+/* Inverse by the adjugate; returns 0 if singular or not finite. */
+static int m3_inverse(const m3 *x, m3 *out)
+{
+    const double *a = x->a;
+    double c00 = a[4] * a[8] - a[5] * a[7];
+    double c01 = a[5] * a[6] - a[3] * a[8];
+    double c02 = a[3] * a[7] - a[4] * a[6];
+    double det = a[0] * c00 + a[1] * c01 + a[2] * c02;
+    if (!(fabs(det) > 0.0) || !isfinite(det))
+        return 0;
+    double id = 1.0 / det;
+    out->a[0] = c00 * id;
+    out->a[1] = (a[2] * a[7] - a[1] * a[8]) * id;
+    out->a[2] = (a[1] * a[5] - a[2] * a[4]) * id;
+    out->a[3] = c01 * id;
+    out->a[4] = (a[0] * a[8] - a[2] * a[6]) * id;
+    out->a[5] = (a[2] * a[3] - a[0] * a[5]) * id;
+    out->a[6] = c02 * id;
+    out->a[7] = (a[1] * a[6] - a[0] * a[7]) * id;
+    out->a[8] = (a[0] * a[4] - a[1] * a[3]) * id;
+    return 1;
+}
+
+/* ======================================================================
+ * The globally solved Park-Ravani spline
+ *
+ * Unknowns: the body rates omega_k at the knots. On segment i, with
+ * v_i = h_i J_r(phi_i)^-1 omega_i (rate at the end in tau units) and
+ * c_i = h_i omega_{i-1}, the cubic through both keys with those end rates
+ * (Park-Ravani's velocity conditions) is
+ *   a_i = v_i + c_i - 2 phi_i,  b_i = 3 phi_i - 2 c_i - v_i,
+ * and its accelerations at the ends are (using J_r(phi) phi = phi)
+ *   alpha(t_{i-1}+) = 2 b_i / h_i^2
+ *                   = 6 phi_i/h_i^2 - (4 omega_{i-1} + 2 J_r^-1 omega_i)/h_i,
+ *   alpha(t_i-)     = (J_r (6 a_i + 2 b_i) + Q_i(v_i)) / h_i^2
+ *                   = (2 J_r omega_{i-1} + 4 omega_i)/h_i - 6 phi_i/h_i^2
+ *                     + Q_i(v_i)/h_i^2.
+ * Row k of the system is F_k = alpha(t_k-) - alpha(t_k+) = 0 (natural ends:
+ * the missing side is 0, so alpha = 0 there), block tridiagonal in omega:
+ *   (2/h_k) J_k w_{k-1} + 4 (1/h_k + 1/h_{k+1}) w_k + (2/h_{k+1}) J_{k+1}^-1
+ *   w_{k+1} + Q_k(h_k J_k^-1 w_k)/h_k^2 = 6 phi_k/h_k^2 + 6 phi_{k+1}/h_{k+1}^2,
+ * the exact analogue of the scalar spline's slope equations (Q vanishes
+ * when all steps share one axis). The linear part is strictly diagonally
+ * dominant (|J_r| <= 1, |J_r^-1| <= pi/2 for |phi| <= pi, against 4/h), so
+ * the block Thomas sweep needs no pivoting. Q is quadratic, so Newton's
+ * method from omega = 0 (whose first step is the linearised solve)
+ * converges quadratically; its Jacobian adds
+ * (1/h_k) M_k(v_k) J_k^-1 to the diagonal block, M(v) d = dJ_r[d] v +
+ * dJ_r[v] d.
+ * ==================================================================== */
+
+typedef struct seg_geom {
+    rot_vec3 phi;
+    double h, ih; /* h and 1/h (so a Newton step divides nothing) */
+    so3_coefs c;  /* at |phi| */
+    double d;     /* rot_so3_coef_d(|phi|): J_r^-1 = I + [phi]/2 + d [phi]^2 */
+} seg_geom;   /* 10 doubles: the 3x3 blocks are rebuilt when needed, which
+                  costs less than streaming them from memory for long curves */
+
+static inline rot_vec3 jri_apply(const seg_geom *g, rot_vec3 x)
+{
+    rot_vec3 px = rot_i_cross(g->phi, x);
+    rot_vec3 ppx = rot_i_cross(g->phi, px);
+    return rot_i_vec3(x.x + 0.5 * px.x + g->d * ppx.x, x.y + 0.5 * px.y + g->d * ppx.y,
+                      x.z + 0.5 * px.z + g->d * ppx.z);
+}
+
+/* I + s1 [p]x + s2 [p]x^2. */
+static m3 m3_series(rot_vec3 p, double s1, double s2)
+{
+    double xx = p.x * p.x, yy = p.y * p.y, zz = p.z * p.z;
+    m3 j;
+    j.a[0] = 1.0 - s2 * (yy + zz);
+    j.a[4] = 1.0 - s2 * (xx + zz);
+    j.a[8] = 1.0 - s2 * (xx + yy);
+    j.a[1] = s2 * p.x * p.y - s1 * p.z;
+    j.a[3] = s2 * p.x * p.y + s1 * p.z;
+    j.a[2] = s2 * p.x * p.z + s1 * p.y;
+    j.a[6] = s2 * p.x * p.z - s1 * p.y;
+    j.a[5] = s2 * p.y * p.z - s1 * p.x;
+    j.a[7] = s2 * p.y * p.z + s1 * p.x;
+    return j;
+}
+
+/* M(v), the derivative of Q(v) (M(v) d = dJ_r[d] v + dJ_r[v] d):
+ *   M = u phi^T + (phi.v)(-dbeta [phi]x + dgamma [phi]x^2)
+ *       + gamma ([v]x [phi]x - [phi x v]x),
+ * u = -dbeta phi x v + dgamma phi x (phi x v). With [v]x[phi]x =
+ * phi v^T - (v.phi) I and [phi]x^2 = phi phi^T - |phi|^2 I, every term is a
+ * rank-one or skew matrix, built entry by entry. */
+static m3 jr_dir_quad_jacobian(const seg_geom *g, rot_vec3 v)
+{
+    rot_vec3 p = g->phi;
+    const so3_coefs *c = &g->c;
+    rot_vec3 pv = rot_i_cross(p, v);
+    rot_vec3 ppv = rot_i_cross(p, pv);
+    rot_vec3 u = rot_i_add(rot_i_scale(pv, -c->dbeta), rot_i_scale(ppv, c->dgamma));
+    double pd = rot_i_dot3(p, v);
+    double sk = -pd * c->dbeta;              /* coefficient of [phi]x */
+    double pp = pd * c->dgamma;              /* coefficient of phi phi^T */
+    double diag = -pp * rot_i_dot3(p, p) - c->gamma * pd;
+    /* entry (i, j): u_i phi_j + (pp phi_i) phi_j + (gamma phi_i) v_j, row by
+     * row (written out: the loop form was not unrolled) */
+    double gm = c->gamma, ux = u.x, uy = u.y, uz = u.z;
+    double px = pp * p.x, py = pp * p.y, pz = pp * p.z;
+    double gx = gm * p.x, gy = gm * p.y, gz = gm * p.z;
+    m3 m;
+    m.a[0] = ux * p.x + px * p.x + gx * v.x;
+    m.a[1] = ux * p.y + px * p.y + gx * v.y;
+    m.a[2] = ux * p.z + px * p.z + gx * v.z;
+    m.a[3] = uy * p.x + py * p.x + gy * v.x;
+    m.a[4] = uy * p.y + py * p.y + gy * v.y;
+    m.a[5] = uy * p.z + py * p.z + gy * v.z;
+    m.a[6] = uz * p.x + pz * p.x + gz * v.x;
+    m.a[7] = uz * p.y + pz * p.y + gz * v.y;
+    m.a[8] = uz * p.z + pz * p.z + gz * v.z;
+    /* skew part: sk [phi]x - gamma [phi x v]x */
+    rot_vec3 sv = rot_i_sub(rot_i_scale(p, sk), rot_i_scale(pv, c->gamma));
+    m.a[1] -= sv.z; m.a[3] += sv.z;
+    m.a[2] += sv.y; m.a[6] -= sv.y;
+    m.a[5] -= sv.x; m.a[7] += sv.x;
+    m.a[0] += diag; m.a[4] += diag; m.a[8] += diag;
+    return m;
+}
+
+typedef struct spline_sys {
+    size_t n;              /* keys */
+    size_t rows;           /* unknown knot rates: n, or n-1 when periodic */
+    rot_curve_end end;
+    rot_vec3 w_start, w_end;
+    const seg_geom *g;     /* g[i] for segment i = 1..n-1 (g[0] unused) */
+    double lambda;         /* weight of the quadratic term (homotopy), 1 at the end */
+    m3 *G;                 /* n-1 blocks G_k of the Thomas sweep (the curve's own
+                              segment storage, free until the coefficients are
+                              written) */
+} spline_sys;
+
+/* Row k's neighbours: the segment ending at knot k (lseg, 0 if none), the
+ * one starting there (rseg, 0 if none), and the unknowns they couple to
+ * (cyclic for PERIODIC). clamped: row k is w_k = given. */
+typedef struct row_info {
+    size_t lseg, rseg, kl, kr;
+    int clamped;
+} row_info;
+
+static inline row_info spline_row_info(const spline_sys *s, size_t k)
+{
+    size_t n = s->n, rows = s->rows;
+    row_info r;
+    r.clamped = s->end == ROT_CURVE_END_CLAMPED && (k == 0 || k == n - 1);
+    if (s->end == ROT_CURVE_END_PERIODIC) {
+        r.lseg = k == 0 ? n - 1 : k;
+        r.rseg = k + 1;
+        r.kl = k == 0 ? rows - 1 : k - 1;
+        r.kr = k + 1 == rows ? 0 : k + 1;
+    } else {
+        r.lseg = k;
+        r.rseg = k + 1 <= n - 1 ? k + 1 : 0;
+        r.kl = k > 0 ? k - 1 : 0;
+        r.kr = k + 1;
+    }
+    return r;
+}
+
+/* Residual F_k of row k at the rates w (and, if B is not NULL, the
+ * diagonal Jacobian block B_k; the off-diagonal blocks are constant:
+ * A_k = (2/h) J_r(phi_lseg), C_k = (2/h) J_r^-1(phi_rseg)). */
+/* J_r^-1(phi_seg) w_widx from the previous row (rows are visited in
+ * order: row k's right product is row k+1's left one). */
+typedef struct row_cache {
+    size_t seg, widx;
+    rot_vec3 u;
+    int valid;
+} row_cache;
+
+static rot_vec3 spline_row(const spline_sys *s, size_t k, const rot_vec3 *w, m3 *B,
+                           row_cache *cache)
+{
+    row_info r = spline_row_info(s, k);
+    if (r.clamped) {
+        if (B) {
+            memset(B, 0, sizeof *B);
+            B->a[0] = B->a[4] = B->a[8] = 1.0;
+        }
+        cache->valid = 0;
+        return rot_i_sub(w[k], k == 0 ? s->w_start : s->w_end);
+    }
+    rot_vec3 f = rot_i_vec3(0.0, 0.0, 0.0);
+    double diag = 0.0;
+    if (B)
+        memset(B, 0, sizeof *B);
+    if (r.lseg) {
+        const seg_geom *g = &s->g[r.lseg];
+        double ih = g->ih;
+        rot_vec3 jw = (cache->valid && cache->seg == r.lseg && cache->widx == k)
+                          ? cache->u
+                          : jri_apply(g, w[k]);
+        rot_vec3 v = rot_i_scale(jw, g->h);
+        /* (2/h) J w_{k-1} + (4/h) w_k + (lambda Q(v) - 6 phi)/h^2 */
+        f = rot_i_add(rot_i_scale(jr_apply(g->phi, &g->c, w[r.kl]), 2.0 * ih),
+                      rot_i_scale(w[k], 4.0 * ih));
+        f = rot_i_add(f, rot_i_scale(rot_i_sub(rot_i_scale(jr_dir_quad(g->phi, &g->c, v), s->lambda),
+                                               rot_i_scale(g->phi, 6.0)), ih * ih));
+        /* M(0) = 0 (the first step, from w = 0): nothing to add */
+        if (B && s->lambda != 0.0 && (v.x != 0.0 || v.y != 0.0 || v.z != 0.0)) {
+            m3 M = jr_dir_quad_jacobian(g, v);
+            m3 Ji = m3_series(g->phi, 0.5, g->d);
+            m3 MJi = m3_mul(&M, &Ji);
+            *B = m3_axpy(ih * s->lambda, &MJi, B);
+        }
+        diag += 4.0 * ih;
+    }
+    if (r.rseg) {
+        const seg_geom *g = &s->g[r.rseg];
+        double ih = g->ih;
+        /* (4/h) w_k + (2/h) J^-1 w_{k+1} - 6 phi/h^2 */
+        f = rot_i_add(f, rot_i_scale(w[k], 4.0 * ih));
+        rot_vec3 jw = jri_apply(g, w[r.kr]);
+        cache->seg = r.rseg;
+        cache->widx = r.kr;
+        cache->u = jw;
+        cache->valid = 1;
+        f = rot_i_add(f, rot_i_scale(jw, 2.0 * ih));
+        f = rot_i_sub(f, rot_i_scale(g->phi, 6.0 * ih * ih));
+        diag += 4.0 * ih;
+    }
+    if (B) {
+        B->a[0] += diag;
+        B->a[4] += diag;
+        B->a[8] += diag;
+    }
+    return f;
+}
+
+/* A_k = (2/h_k) J_r(phi_k) into *A; returns A, or NULL if the row has no
+ * left neighbour. */
+static inline const m3 *row_A(const spline_sys *s, const row_info *r, m3 *A)
+{
+    if (r->clamped || !r->lseg)
+        return NULL;
+    const seg_geom *g = &s->g[r->lseg];
+    m3 J = m3_series(g->phi, -g->c.beta, g->c.gamma);
+    m3_scale_to(2.0 * g->ih, &J, A); /* 2 (1/h) = 2/h exactly */
+    return A;
+}
+
+/* C_k = (2/h_{k+1}) J_r^-1(phi_{k+1}) into *C; returns C, or NULL if the
+ * row has no right neighbour. */
+static inline const m3 *row_C(const spline_sys *s, const row_info *r, m3 *C)
+{
+    if (r->clamped || !r->rseg)
+        return NULL;
+    const seg_geom *g = &s->g[r->rseg];
+    m3 Ji = m3_series(g->phi, 0.5, g->d);
+    m3_scale_to(2.0 * g->ih, &Ji, C);
+    return C;
+}
+
+static inline double vec_maxabs(rot_vec3 d)
+{
+    double a = fabs(d.x), b = fabs(d.y), c = fabs(d.z);
+    double m = a > b ? a : b;
+    return m > c ? m : c; /* a NaN propagates through the isfinite check of the caller */
+}
+
+/* One step for the non-periodic system: solve J dw = -F by the block
+ * Thomas sweep (S_k = B_k - A_k G_{k-1}, G_k = S_k^-1 C_k, y_k = S_k^-1
+ * (r_k - A_k y_{k-1})), then w += dw; *step = max |dw|. With refactor the
+ * Jacobian is evaluated at w and its factors (S_k^-1, G_k) are stored in
+ * work; without, the stored factors are reused (a simplified Newton step:
+ * only the residual is new). work: 12 doubles per row (S_k^-1, y_k); the
+ * G_k live in s->G. Returns 0 on a singular block or a non-finite step. */
+static int spline_step_chain(const spline_sys *s, rot_vec3 *w, double *work, int refactor,
+                             double *step)
+{
+    size_t rows = s->rows;
+    m3 *G = s->G; /* G[k] for k < rows - 1 (the last row has no C) */
+    m3 *Si = (m3 *)(void *)work;
+    rot_vec3 *y = (rot_vec3 *)(void *)(work + 9 * rows);
+    row_cache cache = {0, 0, {0.0, 0.0, 0.0}, 0};
+    for (size_t k = 0; k < rows; k++) {
+        row_info ri = spline_row_info(s, k);
+        int has_a = k > 0 && !ri.clamped && ri.lseg;
+        m3 B;
+        rot_vec3 r = rot_i_scale(spline_row(s, k, w, refactor ? &B : NULL, &cache), -1.0);
+        if (has_a) { /* r -= A_k y_{k-1}, A_k = (2/h) J_r(phi) */
+            const seg_geom *g = &s->g[ri.lseg];
+            r = rot_i_sub(r, rot_i_scale(jr_apply(g->phi, &g->c, y[k - 1]), 2.0 * g->ih));
+        }
+        if (refactor) {
+            m3 Am, Cm;
+            const m3 *C = row_C(s, &ri, &Cm);
+            if (has_a) {
+                row_A(s, &ri, &Am);
+                m3 AG = m3_mul(&Am, &G[k - 1]);
+                B = m3_axpy(-1.0, &AG, &B);
+            }
+            if (!m3_inverse(&B, &Si[k]))
+                return 0;
+            if (k + 1 < rows)
+                G[k] = C ? m3_mul(&Si[k], C) : m3_zero();
+        }
+        y[k] = m3_apply(&Si[k], r);
+    }
+    double mx = 0.0;
+    rot_vec3 next = rot_i_vec3(0.0, 0.0, 0.0);
+    for (size_t k = rows; k-- > 0;) {
+        rot_vec3 d = y[k];
+        if (k + 1 < rows)
+            d = rot_i_sub(d, m3_apply(&G[k], next));
+        next = d;
+        w[k] = rot_i_add(w[k], d);
+        double m = vec_maxabs(d);
+        mx = (m > mx || m != m) ? m : mx;
+    }
+    *step = mx;
+    return isfinite(mx);
+}
+
+/* One full Newton step for the cyclic (periodic) system. Unknown 0 is the
+ * border: rows 1..N-1 form a block-tridiagonal chain whose couplings to
+ * w_0 (A_1 and C_{N-1}) move to the right-hand side, so the chain gives
+ * dw_k = y_k + Z_k dw_0; row 0 then is a 3x3 system for dw_0. work: 12
+ * doubles per row (Z_k, y_k); the G_k live in s->G. */
+static int spline_step_cyclic(const spline_sys *s, rot_vec3 *w, double *work, double *step)
+{
+    size_t N = s->rows;
+    m3 *G = s->G; /* G[k], 1 <= k < N */
+    m3 *Z = (m3 *)(void *)work;
+    rot_vec3 *y = (rot_vec3 *)(void *)(work + 9 * N);
+    m3 B0, A0m, C0m;
+    row_cache cache = {0, 0, {0.0, 0.0, 0.0}, 0};
+    rot_vec3 F0 = spline_row(s, 0, w, &B0, &cache);
+    row_info r0 = spline_row_info(s, 0);
+    const m3 *A0 = row_A(s, &r0, &A0m), *C0 = row_C(s, &r0, &C0m);
+    for (size_t k = 1; k < N; k++) {
+        row_info ri = spline_row_info(s, k);
+        m3 Am, Cm;
+        const m3 *A = row_A(s, &ri, &Am), *C = row_C(s, &ri, &Cm);
+        m3 B, Si;
+        rot_vec3 r = rot_i_scale(spline_row(s, k, w, &B, &cache), -1.0);
+        m3 E = m3_zero(); /* coefficient of dw_0 on the right-hand side */
+        if (k == 1)
+            E = m3_axpy(-1.0, A, &E);
+        if (k == N - 1)
+            E = m3_axpy(-1.0, C, &E);
+        if (k > 1) {
+            m3 AG = m3_mul(A, &G[k - 1]);
+            B = m3_axpy(-1.0, &AG, &B);
+            r = rot_i_sub(r, m3_apply(A, y[k - 1]));
+            m3 AZ = m3_mul(A, &Z[k - 1]);
+            E = m3_axpy(-1.0, &AZ, &E);
+        }
+        if (!m3_inverse(&B, &Si))
+            return 0;
+        if (k + 1 < N)
+            G[k] = m3_mul(&Si, C);
+        y[k] = m3_apply(&Si, r);
+        Z[k] = m3_mul(&Si, &E);
+    }
+    /* Back substitution of y and Z (both columns of the chain's solution). */
+    for (size_t k = N - 1; k >= 1; k--) {
+        if (k + 1 < N) {
+            y[k] = rot_i_sub(y[k], m3_apply(&G[k], y[k + 1]));
+            m3 GZ = m3_mul(&G[k], &Z[k + 1]);
+            Z[k] = m3_axpy(-1.0, &GZ, &Z[k]);
+        }
+        if (k == 1)
+            break;
+    }
+    /* Row 0: A0 dw_{N-1} + B0 dw_0 + C0 dw_1 = -F0. */
+    m3 AZ = m3_mul(A0, &Z[N - 1]), CZ = m3_mul(C0, &Z[1]), S, Si;
+    S = m3_axpy(1.0, &AZ, &B0);
+    S = m3_axpy(1.0, &CZ, &S);
+    rot_vec3 r0v = rot_i_sub(rot_i_scale(F0, -1.0),
+                             rot_i_add(m3_apply(A0, y[N - 1]), m3_apply(C0, y[1])));
+    if (!m3_inverse(&S, &Si))
+        return 0;
+    rot_vec3 d0 = m3_apply(&Si, r0v);
+    double mx = vec_maxabs(d0);
+    w[0] = rot_i_add(w[0], d0);
+    for (size_t k = 1; k < N; k++) {
+        rot_vec3 d = rot_i_add(y[k], m3_apply(&Z[k], d0));
+        w[k] = rot_i_add(w[k], d);
+        mx = fmax(mx, vec_maxabs(d));
+    }
+    *step = mx;
+    return isfinite(mx);
+}
+
+#define SPLINE_MAX_NEWTON 40
+
+/* Newton's method from the current w at the current lambda. The
+ * non-periodic system reuses its last factorisation while that keeps
+ * shrinking the step by at least 4x (Shamanskii's simplified Newton: after
+ * two full steps the frozen Jacobian is already accurate to ~1e-3, and a
+ * reuse costs a residual and two triangular sweeps instead of a
+ * refactorisation), and refactors otherwise. tol: relative step that counts
+ * as converged (4 eps for the final solve); a step that stops shrinking
+ * once below 1e-10 relative is at rounding level and also ends the
+ * iteration. Returns 1 when converged. */
+static int spline_newton(const spline_sys *s, rot_vec3 *w, double *work, double tol)
+{
+    double prev = (double)INFINITY;
+    int periodic = s->end == ROT_CURVE_END_PERIODIC, full = 0, refactor = 1;
+    for (int it = 0; it < SPLINE_MAX_NEWTON; it++) {
+        double step;
+        int ok = periodic ? spline_step_cyclic(s, w, work, &step)
+                          : spline_step_chain(s, w, work, refactor, &step);
+        if (!ok)
+            return 0;
+        if (refactor)
+            full++;
+        double scale = 0.0;
+        for (size_t k = 0; k < s->rows; k++) {
+            double m = vec_maxabs(w[k]);
+            scale = m > scale ? m : scale;
+        }
+        if (step <= tol * scale || (step <= 1e-10 * scale && step >= 0.5 * prev))
+            return 1;
+        /* Converging by a factor rho = step/prev < 0.01 per step: the error
+         * left is about rho * step; below a quarter of the tolerance the next
+         * step would only confirm it. */
+        double rho = step / prev; /* 0 on the first step: prev = inf */
+        if (it > 0 && rho < 0.01 && rho * step <= 0.25 * tol * scale)
+            return 1;
+        /* keep the factors after two full steps while they work */
+        refactor = full < 2 || step > 0.25 * prev;
+        prev = step;
+    }
+    return 0;
+}
+
+/* Solve for the knot rates w[0..n-1] (n >= 2). Newton from w = 0: the first
+ * step is the linearised solve. For extreme data (steps near pi next to
+ * knot spacing jumps of 100 or more, where one segment turns by hundreds of
+ * radians and the quadratic term dominates) plain Newton can wander; then
+ * the quadratic term is switched on gradually (homotopy lambda: 0 -> 1,
+ * step halved on failure), each stage solved by Newton from the previous
+ * one. The copy of the rates this needs is allocated only then. */
+static rot_status spline_solve(spline_sys *s, rot_vec3 *w, double *work)
+{
+    size_t n = s->n;
+    for (size_t k = 0; k < n; k++)
+        w[k] = rot_i_vec3(0.0, 0.0, 0.0);
+    s->lambda = 1.0;
+    int ok = spline_newton(s, w, work, 4.0 * DBL_EPSILON);
+    if (!ok) {
+        for (size_t k = 0; k < n; k++)
+            w[k] = rot_i_vec3(0.0, 0.0, 0.0);
+        s->lambda = 0.0;
+        if (!spline_newton(s, w, work, 1e-12))
+            return ROT_ENOCONV;
+        rot_vec3 *save = malloc(n * sizeof *save);
+        if (!save)
+            return ROT_ENOMEM;
+        double lam = 0.0, dl = 0.125;
+        while (lam < 1.0) {
+            double next = fmin(1.0, lam + dl);
+            memcpy(save, w, s->rows * sizeof *w);
+            s->lambda = next;
+            if (spline_newton(s, w, work, 1e-9)) {
+                lam = next;
+                dl = fmin(2.0 * dl, 0.5);
+            } else {
+                memcpy(w, save, s->rows * sizeof *w);
+                dl *= 0.25;
+                if (dl < 1e-6) {
+                    free(save);
+                    return ROT_ENOCONV;
+                }
+            }
+        }
+        free(save);
+        s->lambda = 1.0;
+        ok = spline_newton(s, w, work, 4.0 * DBL_EPSILON);
+    }
+    if (!ok)
+        return ROT_ENOCONV;
+    if (s->end == ROT_CURVE_END_PERIODIC)
+        w[n - 1] = w[0];
+    return ROT_OK;
+}
+
+
+/* ======================================================================
+ * Construction
+ * ==================================================================== */
+
+static void put_seg(double *p, rot_vec3 phi, rot_vec3 b, rot_vec3 cc)
+{
+    p[0] = phi.x; p[1] = phi.y; p[2] = phi.z;
+    p[3] = b.x; p[4] = b.y; p[5] = b.z;
+    p[6] = cc.x; p[7] = cc.y; p[8] = cc.z;
+}
+
+/* work: the knot rates w (3n doubles), the solver's 12n, the geometry g
+ * (10n, g[k] for step k = 1 .. n-1). */
+static rot_status spline_build(rot_curve *c, const rot_curve_options *o, const rot_vec3 *phi,
+                               double *work, const void *key_data)
+{
+    (void)key_data;
+    size_t n = c->k.n;
+    const double *t = c->k.t;
+    rot_vec3 *w = (rot_vec3 *)(void *)work;
+    double *solver = work + 3 * n;
+    seg_geom *g = (seg_geom *)(void *)(work + 15 * n);
+    for (size_t i = 1; i < n; i++) {
+        g[i].phi = phi[i];
+        g[i].h = t[i] - t[i - 1];
+        g[i].ih = 1.0 / g[i].h;
+        double th = rot_i_norm3(phi[i]);
+        g[i].c = so3_coefs_all(th, &g[i].d);
+    }
+    spline_sys s;
+    s.n = n;
+    s.end = o->end;
+    s.rows = o->end == ROT_CURVE_END_PERIODIC ? n - 1 : n;
+    s.w_start = o->omega_start;
+    s.w_end = o->omega_end;
+    s.g = g;
+    s.G = (m3 *)(void *)c->seg; /* scratch until the coefficients are written */
+    rot_status st = spline_solve(&s, w, solver);
+    if (st != ROT_OK)
+        return st;
+    for (size_t i = 1; i < n; i++) {
+        rot_vec3 cc = rot_i_scale(w[i - 1], g[i].h);
+        rot_vec3 v = rot_i_scale(jri_apply(&g[i], w[i]), g[i].h);
+        rot_vec3 b = rot_i_sub(rot_i_sub(rot_i_scale(phi[i], 3.0), rot_i_scale(cc, 2.0)), v);
+        put_seg(rot_i_curve_seg_w(c, i - 1), phi[i], b, cc);
+    }
+    return ROT_OK;
+}
+
+static double vmax(rot_vec3 v)
+{
+    return fmax(fabs(v.x), fmax(fabs(v.y), fabs(v.z)));
+}
+
+/* Park and Ravani's recursion: the first segment starts at rest (b = c = 0),
+ * each next one takes c and b from omega and alpha at the end of the
+ * previous: c_{i+1} = h_{i+1} omega_i, b_{i+1} = h_{i+1}^2 alpha_i / 2,
+ * a_{i+1} = phi_{i+1} - b_{i+1} - c_{i+1}. */
+static rot_status recursive_build(rot_curve *c, const rot_curve_options *o,
+                                  const rot_vec3 *phi, double *work, const void *key_data)
+{
+    (void)o;
+    (void)work;
+    (void)key_data;
+    size_t n = c->k.n;
+    const double *t = c->k.t;
+    double phimax = 0.0;
+    for (size_t i = 1; i < n; i++)
+        phimax = fmax(phimax, rot_i_norm3(phi[i]));
+    double bound = ROT_CURVE_RECURSIVE_GROWTH * phimax;
+    rot_vec3 b = rot_i_vec3(0.0, 0.0, 0.0), cc = b;
+    for (size_t i = 1; i < n; i++) {
+        if (i > 1) {
+            /* End of segment i-1: r'(1) = 3 phi - b - 2c, r''(1) = 6 phi -
+             * 4b - 6c (= 3a + 2b + c and 6a + 2b with a = phi - b - c). */
+            double hp = t[i - 1] - t[i - 2], h = t[i] - t[i - 1];
+            rot_vec3 pp = phi[i - 1];
+            so3_coefs k = so3_coefs_at(rot_i_norm3(pp), 1);
+            rot_vec3 v = rot_i_sub(rot_i_sub(rot_i_scale(pp, 3.0), b), rot_i_scale(cc, 2.0));
+            rot_vec3 acc = rot_i_sub(rot_i_sub(rot_i_scale(pp, 6.0), rot_i_scale(b, 4.0)),
+                                     rot_i_scale(cc, 6.0));
+            rot_vec3 omega = rot_i_scale(jr_apply(pp, &k, v), 1.0 / hp);
+            rot_vec3 alpha = rot_i_scale(rot_i_add(jr_apply(pp, &k, acc), jr_dir_quad(pp, &k, v)),
+                                         1.0 / (hp * hp));
+            cc = rot_i_scale(omega, h);
+            b = rot_i_scale(alpha, 0.5 * h * h);
+        }
+        rot_vec3 a = rot_i_sub(rot_i_sub(phi[i], b), cc);
+        double m = fmax(vmax(a), fmax(vmax(b), vmax(cc)));
+        if (!(m <= bound))
+            return ROT_ERANGE;
+        put_seg(rot_i_curve_seg_w(c, i - 1), phi[i], b, cc);
+    }
+    return ROT_OK;
+}
+
+/* ======================================================================
+ * Evaluation (both kinds)
+ * ==================================================================== */
+
+static void cubic_eval(const rot_curve *c, size_t seg, double tau, double h, rot_quat *q,
+                       rot_vec3 *omega, rot_vec3 *alpha)
+{
+    const double *p = rot_i_curve_seg(c, seg);
+    rot_quat q0 = c->q[seg];
+    /* Stored as (phi, b, c), a = phi - b - c: r = phi tau^3 +
+     * b tau^2 (1 - tau) + c tau (1 - tau^2), which is exactly phi at
+     * tau = 1 however large b and c are (so the keys are met to
+     * rounding of phi itself). Derivatives in tau:
+     * r' = 3 phi tau^2 + b (2 tau - 3 tau^2) + c (1 - 3 tau^2),
+     * r'' = 6 phi tau + b (2 - 6 tau) - 6 c tau. */
+    rot_vec3 phi = rot_i_vec3(p[0], p[1], p[2]), b = rot_i_vec3(p[3], p[4], p[5]),
+             cc = rot_i_vec3(p[6], p[7], p[8]);
+    double t2 = tau * tau, t3 = t2 * tau;
+    rot_vec3 r = rot_i_add(rot_i_add(rot_i_scale(phi, t3), rot_i_scale(b, t2 - t3)),
+                           rot_i_scale(cc, tau - t3));
+    if (!omega && !alpha) {
+        *q = rot_i_qmul(q0, rot_i_curve_exp(r));
+        return;
+    }
+    /* Exp and the Jacobian coefficients from one sin and one cos of
+     * theta/2: with s = sinc(theta/2), c = cos(theta/2),
+     * exp(r) = (s r / 2, c), beta = s^2 / 2, sinc(theta) = s c. */
+    double th = rot_i_norm3(r), sh, ch;
+    rot_i_curve_half_sinc_cos(r, &sh, &ch);
+    *q = rot_i_qmul(q0, rot_i_quat(0.5 * sh * r.x, 0.5 * sh * r.y, 0.5 * sh * r.z, ch));
+    rot_vec3 rp = rot_i_add(rot_i_add(rot_i_scale(phi, 3.0 * t2),
+                                      rot_i_scale(b, 2.0 * tau - 3.0 * t2)),
+                            rot_i_scale(cc, 1.0 - 3.0 * t2));
+    so3_coefs k = so3_coefs_from(th, 0.5 * sh * sh, sh * ch, alpha != NULL);
+    /* Park-Ravani: omega = J_r(r) r' / h; alpha = (J_r(r) r'' +
+     * dJ_r[r'] r') / h^2. */
+    if (omega)
+        *omega = rot_i_scale(jr_apply(r, &k, rp), 1.0 / h);
+    if (alpha) {
+        rot_vec3 rpp = rot_i_add(rot_i_add(rot_i_scale(phi, 6.0 * tau),
+                                           rot_i_scale(b, 2.0 - 6.0 * tau)),
+                                 rot_i_scale(cc, -6.0 * tau));
+        *alpha = rot_i_scale(rot_i_add(jr_apply(r, &k, rpp), jr_dir_quad(r, &k, rp)),
+                             1.0 / (h * h));
+    }
+}
+
+/* Runs of sorted samples inside one segment (rot_curve_eval_n), value
+ * only: q0 exp(r(tau)) = cos(|r|/2) q0 + (sinc(|r|/2)/2) q0 (r, 0), and
+ * q0 (r, 0) is the same cubic in tau with quaternion coefficients
+ * q0 (phi, 0), q0 (b, 0), q0 (c, 0), formed once per run: no quaternion
+ * product per sample. Declines when rates are asked for. */
+static size_t cubic_run(const rot_curve *c, size_t seg, double lim, const double *t, size_t m,
+                        rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha)
+{
+    if (omega || alpha)
+        return 0;
+    const double *p = rot_i_curve_seg(c, seg);
+    double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
+    rot_quat q0 = c->q[seg];
+    rot_quat P = rot_i_qmul(q0, rot_i_quat(p[0], p[1], p[2], 0.0)),
+             B = rot_i_qmul(q0, rot_i_quat(p[3], p[4], p[5], 0.0)),
+             C = rot_i_qmul(q0, rot_i_quat(p[6], p[7], p[8], 0.0));
+    size_t k = 0;
+    for (; k < m; k++) {
+        double tk = t[k];
+        if (!(tk >= t0 && tk < lim))
+            break;
+        double tau = (tk - t0) / h, t2 = tau * tau, t3 = t2 * tau;
+        double u2 = t2 - t3, u1 = tau - t3;
+        rot_quat R = rot_i_quat(P.x * t3 + B.x * u2 + C.x * u1, P.y * t3 + B.y * u2 + C.y * u1,
+                                P.z * t3 + B.z * u2 + C.z * u1, P.w * t3 + B.w * u2 + C.w * u1);
+        double z = 0.25 * rot_i_qdot(R, R);
+        if (!(z <= ROT_I_CURVE_HALF_PI_SQ)) { /* |r| > pi: the libm path */
+            cubic_eval(c, seg, tau, h, &q[k], NULL, NULL);
+            continue;
+        }
+        q[k] = rot_i_curve_comb(rot_i_curve_poly_cos_z(z), q0, 0.5 * rot_i_curve_poly_sinc_z(z), R);
+    }
+    return k;
+}
+
+const rot_i_curve_kind rot_i_curve_spline = {
+    ROT_CURVE_SPLINE, "spline",
+    9,  /* seg_doubles: phi, b, c */
+    0,  /* key_doubles */
+    3 + 12 + sizeof(seg_geom) / sizeof(double), /* work_doubles: rates, solver, geometry */
+    1,  /* uses_end */
+    2,  /* keys_per_segment */
+    spline_build, cubic_eval, cubic_run,
+};
+
+const rot_i_curve_kind rot_i_curve_spline_recursive = {
+    ROT_CURVE_SPLINE_RECURSIVE, "spline_recursive",
+    9, /* seg_doubles: phi, b, c */
+    0, /* key_doubles */
+    0, /* work_doubles */
+    0, /* uses_end (always starts at rest) */
+    2, /* keys_per_segment */
+    recursive_build, cubic_eval, cubic_run,
+};
