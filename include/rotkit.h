@@ -532,16 +532,27 @@ typedef enum rot_curve_extrapolate {
 
 #define ROT_CURVE_OPTIONS_VERSION 1
 
+/* Options of rot_curve_create_ex. Initialise with ROT_CURVE_OPTIONS_INIT or
+ * rot_curve_options_init(&opt, ROT_CURVE_OPTIONS_VERSION) before setting
+ * fields: a zero-initialised struct (version 0) is refused with
+ * ROT_ENOTINIT. The defaults are given next to each field. */
 typedef struct rot_curve_options {
-    int version;                       /* ROT_CURVE_OPTIONS_VERSION (set by init) */
+    unsigned int version;              /* ROT_CURVE_OPTIONS_VERSION */
     rot_curve_end end;                 /* ROT_CURVE_END_NATURAL */
     rot_vec3 omega_start, omega_end;   /* for CLAMPED; zero */
     rot_curve_tangent tangent;         /* ROT_CURVE_TANGENT_CATMULL_ROM */
     rot_curve_extrapolate extrapolate; /* ROT_CURVE_EXTRAPOLATE_CLAMP */
 } rot_curve_options;
 
-/* Fill *opt with the defaults above (no-op for NULL). */
-ROT_API void rot_curve_options_init(rot_curve_options *opt);
+#define ROT_CURVE_OPTIONS_INIT                                                     \
+    { ROT_CURVE_OPTIONS_VERSION, ROT_CURVE_END_NATURAL, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, \
+      ROT_CURVE_TANGENT_CATMULL_ROM, ROT_CURVE_EXTRAPOLATE_CLAMP }
+
+/* Write the defaults of the given version into *opt (version set), no more
+ * than that version's bytes of the struct.
+ * Errors: ROT_EINVAL for a NULL opt or an unknown version (0 or newer than
+ * the library's); *opt is untouched then. */
+ROT_API rot_status rot_curve_options_init(rot_curve_options *opt, unsigned int version);
 
 /* SPLINE_RECURSIVE refuses (ROT_ERANGE) when a segment's coefficients grow
  * past this bound: max(|a_i|, |b_i|, |c_i|) > ROT_CURVE_RECURSIVE_GROWTH *

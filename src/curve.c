@@ -128,17 +128,18 @@ rot_status rot_curve_eval_n(const rot_curve *curve, const double *t, size_t n, r
  * Construction
  * ==================================================================== */
 
-void rot_curve_options_init(rot_curve_options *opt)
+static const rot_curve_options curve_defaults = ROT_CURVE_OPTIONS_INIT;
+/* sizes[v]: bytes of rot_curve_options at version v (sizes[0] unused) */
+static const size_t curve_options_sizes[] = {0, sizeof(rot_curve_options)};
+_Static_assert(sizeof curve_options_sizes / sizeof curve_options_sizes[0] ==
+                   ROT_CURVE_OPTIONS_VERSION + 1,
+               "one size per options version");
+static const rot_i_options_layout curve_options_layout = {&curve_defaults, curve_options_sizes,
+                                                          ROT_CURVE_OPTIONS_VERSION};
+
+rot_status rot_curve_options_init(rot_curve_options *opt, unsigned int version)
 {
-    if (!opt)
-        return;
-    memset(opt, 0, sizeof *opt);
-    opt->version = ROT_CURVE_OPTIONS_VERSION;
-    opt->end = ROT_CURVE_END_NATURAL;
-    opt->omega_start = rot_i_vec3(0.0, 0.0, 0.0);
-    opt->omega_end = rot_i_vec3(0.0, 0.0, 0.0);
-    opt->tangent = ROT_CURVE_TANGENT_CATMULL_ROM;
-    opt->extrapolate = ROT_CURVE_EXTRAPOLATE_CLAMP;
+    return rot_i_options_init(opt, version, &curve_options_layout);
 }
 
 static int end_valid(rot_curve_end e)
@@ -195,13 +196,9 @@ rot_status rot_i_curve_create(rot_curve_kind kind, const double *times, const ro
     if (!ops || (ops->key_doubles > 0 && !key_data))
         return ROT_EINVAL;
     rot_curve_options o;
-    if (opt) {
-        if (opt->version != ROT_CURVE_OPTIONS_VERSION)
-            return ROT_EINVAL;
-        o = *opt;
-    } else {
-        rot_curve_options_init(&o);
-    }
+    rot_status ost = rot_i_options_read(opt, &o, &curve_options_layout);
+    if (ost != ROT_OK)
+        return ost;
     if (!end_valid(o.end) || !tangent_valid(o.tangent) || !extrapolate_valid(o.extrapolate))
         return ROT_EINVAL;
     if (!ops->uses_end)

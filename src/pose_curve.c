@@ -87,7 +87,7 @@ void rot_pose_curve_options_init(rot_pose_curve_options *opt)
     memset(opt, 0, sizeof *opt);
     opt->version = ROT_POSE_CURVE_OPTIONS_VERSION;
     opt->mode = ROT_POSE_DECOUPLED;
-    rot_curve_options_init(&opt->rotation);
+    (void)rot_curve_options_init(&opt->rotation, ROT_CURVE_OPTIONS_VERSION);
 }
 
 /* The arrays live in the same allocation as the header (see create). */

@@ -552,7 +552,7 @@ START_TEST(test_null_void_double)
     }
     /* rot_slerp, rot_slerp_no_flip: test_slerp_null (in a child process) */
     /* curves, means, smoothing: init / free / reset / getters */
-    rot_curve_options_init(NULL);
+    ck_assert_int_eq(rot_curve_options_init(NULL, ROT_CURVE_OPTIONS_VERSION), ROT_EINVAL);
     rot_curve_free(NULL);
     ck_assert_int_eq(rot_curve_get_kind(NULL), 0);
     ck_assert_uint_eq(rot_curve_key_count(NULL), 0);
@@ -1155,24 +1155,24 @@ START_TEST(test_curve_create_args)
         ck_assert_int_eq(rot_curve_create(kind, t, q, 0, &c), ROT_EINVAL);
         ck_assert_int_eq(rot_curve_create_ex(kind, t, q, 0, NULL, &c), ROT_EINVAL);
         rot_curve_options o;
-        rot_curve_options_init(&o);
+        ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
         o.version = 0;
-        ck_assert_int_eq(rot_curve_create_ex(kind, t, q, NK, &o, &c), ROT_EINVAL);
+        ck_assert_int_eq(rot_curve_create_ex(kind, t, q, NK, &o, &c), ROT_ENOTINIT);
         const int bad_end[2] = {-1, 3}, bad_tan[2] = {-1, 2}, bad_ext[2] = {-1, 3};
         for (int j = 0; j < 2; j++) {
-            rot_curve_options_init(&o);
+            ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
             o.end = (rot_curve_end)bad_end[j];
             ck_assert_msg(rot_curve_create_ex(kind, t, q, NK, &o, &c) == ROT_EINVAL,
                           "kind %d end %d", kind, bad_end[j]);
-            rot_curve_options_init(&o);
+            ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
             o.tangent = (rot_curve_tangent)bad_tan[j];
             ck_assert_int_eq(rot_curve_create_ex(kind, t, q, NK, &o, &c), ROT_EINVAL);
-            rot_curve_options_init(&o);
+            ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
             o.extrapolate = (rot_curve_extrapolate)bad_ext[j];
             ck_assert_int_eq(rot_curve_create_ex(kind, t, q, NK, &o, &c), ROT_EINVAL);
         }
         if (kind == ROT_CURVE_BEZIER || kind == ROT_CURVE_SQUAD || kind == ROT_CURVE_SPLINE) {
-            rot_curve_options_init(&o);
+            ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
             o.end = ROT_CURVE_END_PERIODIC;
             rot_quat qp[2] = {q[0], q[0]};
             ck_assert_int_eq(rot_curve_create_ex(kind, t, qp, 2, &o, &c), ROT_EINVAL);
@@ -1299,7 +1299,7 @@ START_TEST(test_curve_create_end_conditions)
         int uses_end = k == 1 || k == 2 || k == 3;
         for (int b = 0; b < 3; b++) {
             for (int i = 0; i < 6; i++) {
-                rot_curve_options_init(&o);
+                ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
                 o.end = ROT_CURVE_END_CLAMPED;
                 *vc(i < 3 ? &o.omega_start : &o.omega_end, i % 3) = BAD[b];
                 rot_curve_options ocp = o;
@@ -1317,7 +1317,7 @@ START_TEST(test_curve_create_end_conditions)
             }
         }
         /* PERIODIC keys that do not close */
-        rot_curve_options_init(&o);
+        ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
         o.end = ROT_CURVE_END_PERIODIC;
         sent(&c, sizeof c);
         rot_status st = rot_curve_create_ex(KINDS[k], t, q, NK, &o, &c);
@@ -1381,7 +1381,7 @@ static rot_curve *make_curve(rot_curve_kind kind, rot_curve_extrapolate ex, size
     rot_quat q[NK];
     curve_data(t, q);
     rot_curve_options o;
-    rot_curve_options_init(&o);
+    ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
     o.extrapolate = ex;
     rot_curve *c = NULL;
     ck_assert_int_eq(rot_curve_create_ex(kind, t, q, n, &o, &c), ROT_OK);
@@ -1484,7 +1484,7 @@ END_TEST
 START_TEST(test_curve_null_getters)
 {
     rot_curve_free(NULL);
-    rot_curve_options_init(NULL);
+    ck_assert_int_eq(rot_curve_options_init(NULL, ROT_CURVE_OPTIONS_VERSION), ROT_EINVAL);
     ck_assert_int_eq(rot_curve_get_kind(NULL), 0);
     ck_assert_uint_eq(rot_curve_key_count(NULL), 0);
     ck_assert_uint_eq(rot_curve_memory(NULL), 0);

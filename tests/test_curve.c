@@ -22,8 +22,13 @@
 #define FAST_ERR_TOL 4.0
 #define FAST_NORM_TOL 2.0
 
-static const rot_curve_kind kinds[5] = {ROT_CURVE_SLERP, ROT_CURVE_BEZIER, ROT_CURVE_SQUAD,
-                                        ROT_CURVE_SPLINE, ROT_CURVE_SPLINE_RECURSIVE};
+/* Every kind: loops run k = 0 .. ROT_CURVE_KIND_COUNT - 1 over KIND(k), so a
+ * new kind is tested by every such test the moment it is registered. */
+#define KIND(k) ((rot_curve_kind)(k))
+
+/* The kinds that take end conditions, and those with a tangent rule. */
+static const rot_curve_kind end_kinds[3] = {ROT_CURVE_BEZIER, ROT_CURVE_SQUAD, ROT_CURVE_SPLINE};
+static const rot_curve_kind tangent_kinds[2] = {ROT_CURVE_BEZIER, ROT_CURVE_SQUAD};
 
 /* ---- helpers ------------------------------------------------------------ */
 
@@ -233,11 +238,11 @@ START_TEST(test_continuity_all_kinds)
     for (int trial = 0; trial < 6; trial++) {
         size_t n = 3 + (size_t)(t_rng_uniform(&r) * 10);
         make_keys(&r, n, 1.5, 10.0, t, q);
-        for (int k = 0; k < 5; k++) {
+        for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
             size_t nn = n;
             double tr[NK_MAX];
             memcpy(tr, t, n * sizeof *t);
-            if (kinds[k] == ROT_CURVE_SPLINE_RECURSIVE) {
+            if (KIND(k) == ROT_CURVE_SPLINE_RECURSIVE) {
                 /* the recursion only survives a few keys, and spacing jumps
                  * amplify it (c ~ h_{i+1}/h_i, b ~ (h_{i+1}/h_i)^2): four
                  * keys, ratios <= 1.5 */
@@ -245,10 +250,10 @@ START_TEST(test_continuity_all_kinds)
                 for (size_t i = 1; i < nn; i++)
                     tr[i] = tr[i - 1] + 0.2 * (1.0 + 0.5 * (double)(i % 2));
             }
-            rot_curve *c = make_curve(kinds[k], tr, q, nn, NULL);
+            rot_curve *c = make_curve(KIND(k), tr, q, nn, NULL);
             cont_stats s = continuity(c, tr, q, nn);
             ck_assert_msg(s.key_err <= 1e-13, "kind %d key err %g", k, s.key_err);
-            if (kinds[k] != ROT_CURVE_SLERP) {
+            if (KIND(k) != ROT_CURVE_SLERP) {
                 /* C1: analytic and one-sided finite-difference rates agree
                  * across each knot. */
                 ck_assert_msg(s.w_jump <= 1e-12 * s.w_scale, "kind %d w jump %g (scale %g)", k,
@@ -262,7 +267,7 @@ START_TEST(test_continuity_all_kinds)
                 ck_assert_msg(s.w_jump > 1e-3 * s.w_scale, "slerp should jump");
                 ck_assert_msg(s.fdw_err <= 1e-6 * s.w_scale, "slerp fd w err %g", s.fdw_err);
             }
-            if (kinds[k] == ROT_CURVE_SPLINE || kinds[k] == ROT_CURVE_SPLINE_RECURSIVE) {
+            if (KIND(k) == ROT_CURVE_SPLINE || KIND(k) == ROT_CURVE_SPLINE_RECURSIVE) {
                 ck_assert_msg(s.a_jump <= 1e-10 * s.a_scale, "kind %d a jump %g (scale %g)", k,
                               s.a_jump, s.a_scale);
                 ck_assert_msg(s.fda_jump <= 1e-5 * s.a_scale, "kind %d fd a jump %g (scale %g)",
@@ -285,9 +290,9 @@ START_TEST(test_fd_inside_segments)
     rot_quat q[NK_MAX];
     size_t n = 8;
     make_keys(&r, n, 2.0, 30.0, t, q);
-    for (int k = 0; k < 5; k++) {
-        size_t nn = kinds[k] == ROT_CURVE_SPLINE_RECURSIVE ? 4 : n;
-        rot_curve *c = make_curve(kinds[k], t, q, nn, NULL);
+    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+        size_t nn = KIND(k) == ROT_CURVE_SPLINE_RECURSIVE ? 4 : n;
+        rot_curve *c = make_curve(KIND(k), t, q, nn, NULL);
         for (int s = 0; s < 40; s++) {
             size_t i = 1 + (size_t)(t_rng_uniform(&r) * (double)(nn - 1));
             double h = t[i] - t[i - 1];
@@ -398,7 +403,7 @@ START_TEST(test_spline_single_axis)
             q[i] = qexp(vlin(y[i], axis, 0.0, axis));
         for (int clamped = 0; clamped < 2; clamped++) {
             rot_curve_options o;
-            rot_curve_options_init(&o);
+            ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
             double s0 = 0.3, s1 = -1.2;
             if (clamped) {
                 o.end = ROT_CURVE_END_CLAMPED;
@@ -479,8 +484,10 @@ START_TEST(test_spline_two_keys_is_slerp)
     for (int trial = 0; trial < 20; trial++) {
         double t[2] = {1.0, 1.0 + 0.01 + 10 * t_rng_uniform(&r)};
         rot_quat q[2] = {t_rng_quat(&r), t_rng_quat(&r)};
-        for (int k = 0; k < 4; k++) { /* the recursion starts at rest: not slerp */
-            rot_curve *c = make_curve(kinds[k], t, q, 2, NULL);
+        for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+            if (KIND(k) == ROT_CURVE_SPLINE_RECURSIVE)
+                continue; /* the recursion starts at rest: not slerp */
+            rot_curve *c = make_curve(KIND(k), t, q, 2, NULL);
             for (int s = 0; s <= 10; s++) {
                 double u = s / 10.0;
                 rot_quat a = evq(c, t[0] + u * (t[1] - t[0])), b;
@@ -534,12 +541,12 @@ START_TEST(test_spline_end_conditions)
     size_t n = 9;
     make_keys(&r, n, 1.2, 5.0, t, q);
     rot_curve_options o;
-    rot_curve_options_init(&o);
+    ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
     o.end = ROT_CURVE_END_CLAMPED;
     o.omega_start = rand_vec(&r, 2.0);
     o.omega_end = rand_vec(&r, 2.0);
-    for (int k = 1; k < 4; k++) {
-        rot_curve *c = make_curve(kinds[k], t, q, n, &o);
+    for (int k = 0; k < 3; k++) {
+        rot_curve *c = make_curve(end_kinds[k], t, q, n, &o);
         rot_vec3 w0, w1;
         ev(c, t[0], NULL, &w0, NULL);
         ev(c, t[n - 1], NULL, &w1, NULL);
@@ -549,7 +556,7 @@ START_TEST(test_spline_end_conditions)
                       vnorm(vsub(w1, o.omega_end)));
         cont_stats s = continuity(c, t, q, n);
         ck_assert(s.key_err <= 1e-13 && s.w_jump <= 1e-12 * s.w_scale);
-        if (k == 3)
+        if (end_kinds[k] == ROT_CURVE_SPLINE)
             ck_assert_msg(s.a_jump <= 1e-10 * s.a_scale, "clamped a jump %g scale %g", s.a_jump, s.a_scale);
         rot_curve_free(c);
     }
@@ -559,10 +566,10 @@ START_TEST(test_spline_end_conditions)
     q[n - 1].y = -q[n - 1].y;
     q[n - 1].z = -q[n - 1].z;
     q[n - 1].w = -q[n - 1].w;
-    rot_curve_options_init(&o);
+    ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
     o.end = ROT_CURVE_END_PERIODIC;
-    for (int k = 1; k < 4; k++) {
-        rot_curve *c = make_curve(kinds[k], t, q, n, &o);
+    for (int k = 0; k < 3; k++) {
+        rot_curve *c = make_curve(end_kinds[k], t, q, n, &o);
         rot_quat q0, q1;
         rot_vec3 w0, w1, a0, a1;
         ev(c, t[0], &q0, &w0, &a0);
@@ -572,7 +579,7 @@ START_TEST(test_spline_end_conditions)
         ck_assert_msg(vnorm(vsub(w0, w1)) <= 1e-12 * s.w_scale, "kind %d periodic w %g", k,
                       vnorm(vsub(w0, w1)));
         ck_assert(s.w_jump <= 1e-12 * s.w_scale);
-        if (k == 3) {
+        if (end_kinds[k] == ROT_CURVE_SPLINE) {
             ck_assert_msg(vnorm(vsub(a0, a1)) <= 1e-10 * s.a_scale, "periodic a %g",
                           vnorm(vsub(a0, a1)));
             ck_assert(s.a_jump <= 1e-10 * s.a_scale);
@@ -584,15 +591,15 @@ START_TEST(test_spline_end_conditions)
     {
         double t3[3] = {0.0, 0.7, 1.1};
         rot_quat q3[3] = {q[0], q[3], q[0]};
-        for (int k = 1; k < 4; k++) {
-            rot_curve *c = make_curve(kinds[k], t3, q3, 3, &o);
+        for (int k = 0; k < 3; k++) {
+            rot_curve *c = make_curve(end_kinds[k], t3, q3, 3, &o);
             rot_vec3 w0, w1, a0, a1;
             ev(c, t3[0], NULL, &w0, &a0);
             ev(c, left_of(t3[2]), NULL, &w1, &a1);
             cont_stats s = continuity(c, t3, q3, 3);
             ck_assert(s.key_err <= 1e-13 && s.w_jump <= 1e-12 * s.w_scale);
             ck_assert(vnorm(vsub(w0, w1)) <= 1e-12 * s.w_scale);
-            if (k == 3)
+            if (end_kinds[k] == ROT_CURVE_SPLINE)
                 ck_assert(s.a_jump <= 1e-10 * s.a_scale && vnorm(vsub(a0, a1)) <= 1e-10 * s.a_scale);
             rot_curve_free(c);
         }
@@ -670,16 +677,16 @@ START_TEST(test_tangent_rules_nonuniform)
     size_t n = 7;
     make_keys(&r, n, 1.0, 20.0, t, q);
     rot_curve_options o;
-    rot_curve_options_init(&o);
-    for (int k = 1; k <= 2; k++) {
+    ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
+    for (int k = 0; k < 2; k++) {
         o.tangent = ROT_CURVE_TANGENT_CATMULL_ROM;
-        rot_curve *c = make_curve(kinds[k], t, q, n, &o);
+        rot_curve *c = make_curve(tangent_kinds[k], t, q, n, &o);
         cont_stats s = continuity(c, t, q, n);
         ck_assert(s.w_jump <= 1e-12 * s.w_scale);
         rot_curve_free(c);
         /* Shoemake's uniform rules on non-uniform knots: the rate jumps. */
         o.tangent = ROT_CURVE_TANGENT_SHOEMAKE;
-        c = make_curve(kinds[k], t, q, n, &o);
+        c = make_curve(tangent_kinds[k], t, q, n, &o);
         s = continuity(c, t, q, n);
         ck_assert(s.key_err <= 1e-13);
         ck_assert_msg(s.w_jump >= 1e-2 * s.w_scale, "kind %d shoemake jump %g", k, s.w_jump);
@@ -688,11 +695,11 @@ START_TEST(test_tangent_rules_nonuniform)
     /* uniform knots: both rules coincide */
     for (size_t i = 0; i < n; i++)
         t[i] = 0.5 * (double)i;
-    for (int k = 1; k <= 2; k++) {
+    for (int k = 0; k < 2; k++) {
         o.tangent = ROT_CURVE_TANGENT_CATMULL_ROM;
-        rot_curve *a = make_curve(kinds[k], t, q, n, &o);
+        rot_curve *a = make_curve(tangent_kinds[k], t, q, n, &o);
         o.tangent = ROT_CURVE_TANGENT_SHOEMAKE;
-        rot_curve *b = make_curve(kinds[k], t, q, n, &o);
+        rot_curve *b = make_curve(tangent_kinds[k], t, q, n, &o);
         for (int s = 0; s <= 60; s++) {
             double tt = t[n - 1] * s / 60.0;
             rot_quat qa = evq(a, tt), qb = evq(b, tt);
@@ -755,9 +762,9 @@ START_TEST(test_sign_invariance)
             p[i].x = -p[i].x; p[i].y = -p[i].y; p[i].z = -p[i].z; p[i].w = -p[i].w;
         }
     }
-    for (int k = 0; k < 5; k++) {
-        size_t nn = k == 4 ? 4 : n;
-        rot_curve *a = make_curve(kinds[k], t, q, nn, NULL), *b = make_curve(kinds[k], t, p, nn, NULL);
+    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+        size_t nn = KIND(k) == ROT_CURVE_SPLINE_RECURSIVE ? 4 : n;
+        rot_curve *a = make_curve(KIND(k), t, q, nn, NULL), *b = make_curve(KIND(k), t, p, nn, NULL);
         for (int s = 0; s <= 50; s++) {
             double tt = t[0] + (t[nn - 1] - t[0]) * s / 50.0;
             rot_quat qa, qb;
@@ -780,10 +787,10 @@ START_TEST(test_single_key_and_extrapolation)
     size_t n = 5;
     make_keys(&r, n, 1.0, 3.0, t, q);
     rot_curve_options o;
-    rot_curve_options_init(&o);
-    for (int k = 0; k < 5; k++) {
+    ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
+    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
         /* n = 1: constant */
-        rot_curve *c = make_curve(kinds[k], t, q, 1, NULL);
+        rot_curve *c = make_curve(KIND(k), t, q, 1, NULL);
         rot_quat qq;
         rot_vec3 w, a;
         ev(c, -100.0, &qq, &w, &a);
@@ -791,7 +798,7 @@ START_TEST(test_single_key_and_extrapolation)
         ck_assert_uint_eq(rot_curve_key_count(c), 1);
         rot_curve_free(c);
         /* CLAMP (default): end keys held, zero rates */
-        c = make_curve(kinds[k], t, q, n, NULL);
+        c = make_curve(KIND(k), t, q, n, NULL);
         ev(c, t[0] - 1.0, &qq, &w, &a);
         ck_assert(t_quat_diff(&qq, &q[0]) <= 3e-16 && vnorm(w) == 0 && vnorm(a) == 0);
         ev(c, t[n - 1] + 1.0, &qq, &w, &a);
@@ -799,7 +806,7 @@ START_TEST(test_single_key_and_extrapolation)
         rot_curve_free(c);
         /* EXTEND: the end segments continue smoothly */
         o.extrapolate = ROT_CURVE_EXTRAPOLATE_EXTEND;
-        c = make_curve(kinds[k], t, q, n, &o);
+        c = make_curve(KIND(k), t, q, n, &o);
         for (int side = 0; side < 2; side++) {
             /* second-order symmetric check across the end: x(te - d) +
              * x(te + d) - 2 x(te) = O(d^2) for omega and alpha */
@@ -818,7 +825,7 @@ START_TEST(test_single_key_and_extrapolation)
                           vnorm(d2a));
             ck_assert(vnorm(wo) > 0.0);
         }
-        if (kinds[k] == ROT_CURVE_SLERP) { /* constant rate on the geodesic */
+        if (KIND(k) == ROT_CURVE_SLERP) { /* constant rate on the geodesic */
             rot_quat qe, ref;
             ev(c, t[n - 1] + 0.5 * (t[n - 1] - t[n - 2]), &qe, NULL, NULL);
             rot_slerp(&q[n - 2], &q[n - 1], 1.5, &ref);
@@ -827,7 +834,7 @@ START_TEST(test_single_key_and_extrapolation)
         rot_curve_free(c);
         /* ERROR: refused, outputs untouched */
         o.extrapolate = ROT_CURVE_EXTRAPOLATE_ERROR;
-        c = make_curve(kinds[k], t, q, n, &o);
+        c = make_curve(KIND(k), t, q, n, &o);
         rot_quat keep = {9, 9, 9, 9};
         rot_vec3 kw = {7, 7, 7};
         qq = keep;
@@ -854,9 +861,9 @@ START_TEST(test_eval_n_matches_eval)
     rot_quat *qs = malloc(M * sizeof *qs);
     rot_vec3 *ws = malloc(M * sizeof *ws), *as = malloc(M * sizeof *as);
     ck_assert(ts && qs && ws && as);
-    for (int k = 0; k < 5; k++) {
-        size_t nn = k == 4 ? 5 : n;
-        rot_curve *c = make_curve(kinds[k], t, q, nn, NULL);
+    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+        size_t nn = KIND(k) == ROT_CURVE_SPLINE_RECURSIVE ? 5 : n;
+        rot_curve *c = make_curve(KIND(k), t, q, nn, NULL);
         double span = t[nn - 1] - t[0];
         for (int pattern = 0; pattern < 3; pattern++) {
             for (size_t i = 0; i < M; i++) {
@@ -875,7 +882,7 @@ START_TEST(test_eval_n_matches_eval)
                 /* SLERP's q comes from the uniform-run recurrence (equal to
                  * rounding, see test_eval_n_uniform_fast_path); every other
                  * output bit for bit. */
-                if (kinds[k] == ROT_CURVE_SLERP)
+                if (KIND(k) == ROT_CURVE_SLERP)
                     ck_assert(t_quat_diff(&qq, &qs[i]) <= FAST_ERR_TOL * DBL_EPSILON);
                 else
                     ck_assert(memcmp(&qq, &qs[i], sizeof qq) == 0);
@@ -1077,44 +1084,44 @@ START_TEST(test_bad_input)
     ck_assert_int_eq(rot_curve_create((rot_curve_kind)5, t, q, 4, &c), ROT_EINVAL);
     ck_assert_int_eq(rot_curve_create((rot_curve_kind)-1, t, q, 4, &c), ROT_EINVAL);
     ck_assert_ptr_eq(c, sentinel);
-    for (int k = 0; k < 5; k++) {
+    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
         double tb[4];
         rot_quat qb[4];
         /* NaN, Inf, unsorted, duplicate times */
         double badt[4][4] = {{0, ROT_NAN, 2, 3}, {0, 1, 2, (double)INFINITY}, {0, 2, 1, 3}, {0, 1, 1, 3}};
         for (int b = 0; b < 4; b++) {
             memcpy(tb, badt[b], sizeof tb);
-            ck_assert_int_eq(rot_curve_create(kinds[k], tb, q, 4, &c), ROT_EDOM);
+            ck_assert_int_eq(rot_curve_create(KIND(k), tb, q, 4, &c), ROT_EDOM);
         }
         /* zero, NaN, Inf keys */
         rot_quat badq[3] = {{0, 0, 0, 0}, {ROT_NAN, 0, 0, 1}, {0, (double)INFINITY, 0, 1}};
         for (int b = 0; b < 3; b++) {
             memcpy(qb, q, sizeof qb);
             qb[2] = badq[b];
-            ck_assert_int_eq(rot_curve_create(kinds[k], t, qb, 4, &c), ROT_EDOM);
+            ck_assert_int_eq(rot_curve_create(KIND(k), t, qb, 4, &c), ROT_EDOM);
         }
         ck_assert_ptr_eq(c, sentinel);
     }
     /* options */
     rot_curve_options o;
-    rot_curve_options_init(&o);
+    ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
     o.version = 99;
     ck_assert_int_eq(rot_curve_create_ex(ROT_CURVE_SPLINE, t, q, 4, &o, &c), ROT_EINVAL);
-    rot_curve_options_init(&o);
+    ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
     o.end = (rot_curve_end)7;
     ck_assert_int_eq(rot_curve_create_ex(ROT_CURVE_SPLINE, t, q, 4, &o, &c), ROT_EINVAL);
-    rot_curve_options_init(&o);
+    ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
     o.tangent = (rot_curve_tangent)3;
     ck_assert_int_eq(rot_curve_create_ex(ROT_CURVE_BEZIER, t, q, 4, &o, &c), ROT_EINVAL);
-    rot_curve_options_init(&o);
+    ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
     o.extrapolate = (rot_curve_extrapolate)-2;
     ck_assert_int_eq(rot_curve_create_ex(ROT_CURVE_SLERP, t, q, 4, &o, &c), ROT_EINVAL);
-    rot_curve_options_init(&o);
+    ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
     o.end = ROT_CURVE_END_CLAMPED;
     o.omega_end.y = ROT_NAN;
     ck_assert_int_eq(rot_curve_create_ex(ROT_CURVE_SPLINE, t, q, 4, &o, &c), ROT_EDOM);
     ck_assert_ptr_eq(c, sentinel);
-    rot_curve_options_init(NULL);
+    ck_assert_int_eq(rot_curve_options_init(NULL, ROT_CURVE_OPTIONS_VERSION), ROT_EINVAL);
     /* eval */
     ck_assert_int_eq(rot_curve_create(ROT_CURVE_SPLINE, t, q, 4, &c), ROT_OK);
     rot_quat qq = {3, 3, 3, 3};
@@ -1132,20 +1139,20 @@ START_TEST(test_bad_input)
     ck_assert_int_eq(rot_curve_eval_n(c, t, SIZE_MAX / 16, &qq, NULL, NULL), ROT_EINVAL);
     rot_curve_free(c);
     rot_curve *c2 = sentinel;
-    for (int k = 0; k < 5; k++)
-        ck_assert_int_eq(rot_curve_create(kinds[k], t, q, SIZE_MAX / 16, &c2), ROT_EINVAL);
+    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++)
+        ck_assert_int_eq(rot_curve_create(KIND(k), t, q, SIZE_MAX / 16, &c2), ROT_EINVAL);
     /* a spacing below ROT_CURVE_MIN_SPACING, or rates that overflow */
     double ts[3] = {0.0, 1e-200, 1.0}, tsub[3] = {0.0, 4.9e-324, 1.0};
-    for (int k = 0; k < 5; k++) {
-        ck_assert_int_eq(rot_curve_create(kinds[k], ts, q, 3, &c2), ROT_ERANGE);
-        ck_assert_int_eq(rot_curve_create(kinds[k], tsub, q, 3, &c2), ROT_ERANGE);
+    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+        ck_assert_int_eq(rot_curve_create(KIND(k), ts, q, 3, &c2), ROT_ERANGE);
+        ck_assert_int_eq(rot_curve_create(KIND(k), tsub, q, 3, &c2), ROT_ERANGE);
     }
     ck_assert_ptr_eq(c2, sentinel);
     /* EXTEND is bounded by ROT_CURVE_EXTEND_MAX end-segment lengths */
-    rot_curve_options_init(&o);
+    ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
     o.extrapolate = ROT_CURVE_EXTRAPOLATE_EXTEND;
-    for (int k = 0; k < 5; k++) {
-        ck_assert_int_eq(rot_curve_create_ex(kinds[k], t, q, 4, &o, &c2), ROT_OK);
+    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+        ck_assert_int_eq(rot_curve_create_ex(KIND(k), t, q, 4, &o, &c2), ROT_OK);
         rot_vec3 a;
         ck_assert_int_eq(rot_curve_eval(c2, 3.0 + 0.9 * ROT_CURVE_EXTEND_MAX, &qq, &w, &a), ROT_OK);
         ck_assert(fabs(rot_quat_norm(&qq) - 1.0) <= 1e-12 && isfinite(w.x) && isfinite(a.x));
@@ -1178,8 +1185,10 @@ START_TEST(test_memory_per_key)
         t[i] = 0.01 * (double)i;
         q[i] = qexp(vlin(0.01 * (double)i, (rot_vec3){0.3, 0.4, 0.5}, 0.0, (rot_vec3){0, 0, 0}));
     }
-    for (int k = 0; k < 4; k++) {
-        rot_curve *c = make_curve(kinds[k], t, q, N, NULL);
+    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+        if (KIND(k) == ROT_CURVE_SPLINE_RECURSIVE)
+            continue; /* diverges over 1000 keys; the storage of SPLINE */
+        rot_curve *c = make_curve(KIND(k), t, q, N, NULL);
         double per = (double)rot_curve_memory(c) / N;
         ck_assert_msg(per <= 128.0, "kind %d: %g bytes/key", k, per);
         rot_curve_free(c);
@@ -1189,29 +1198,303 @@ START_TEST(test_memory_per_key)
 }
 END_TEST
 
+/* ---- the kind table ------------------------------------------------------ */
+
+/* Every value 0 .. ROT_CURVE_KIND_COUNT - 1 is a kind that builds and
+ * reports itself; the values around it are refused. */
+START_TEST(test_kind_table_complete)
+{
+    double t[4] = {0.0, 0.5, 1.25, 2.0};
+    rot_quat q[4];
+    t_rng r = {31};
+    make_keys(&r, 4, 0.8, 2.0, t, q);
+    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+        rot_curve *c = make_curve(KIND(k), t, q, 4, NULL);
+        ck_assert_int_eq(rot_curve_get_kind(c), KIND(k));
+        ck_assert_uint_eq(rot_curve_key_count(c), 4);
+        rot_curve_free(c);
+    }
+    rot_curve *sentinel = (rot_curve *)(uintptr_t)0x1234, *c = sentinel;
+    const int bad[3] = {ROT_CURVE_KIND_COUNT, -1, 1000};
+    for (int j = 0; j < 3; j++)
+        ck_assert_int_eq(rot_curve_create(KIND(bad[j]), t, q, 4, &c), ROT_EINVAL);
+    ck_assert_ptr_eq(c, sentinel);
+}
+END_TEST
+
+/* ---- options (the libgit2-style scheme) --------------------------------- */
+
+START_TEST(test_options_init_macro_equals_init)
+{
+    rot_curve_options a = ROT_CURVE_OPTIONS_INIT, b;
+    memset(&b, 0x5a, sizeof b);
+    ck_assert_int_eq(rot_curve_options_init(&b, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
+    ck_assert(memcmp(&a, &b, sizeof a) == 0);
+    ck_assert_uint_eq(a.version, ROT_CURVE_OPTIONS_VERSION);
+    ck_assert_int_eq(a.end, ROT_CURVE_END_NATURAL);
+    ck_assert_int_eq(a.tangent, ROT_CURVE_TANGENT_CATMULL_ROM);
+    ck_assert_int_eq(a.extrapolate, ROT_CURVE_EXTRAPOLATE_CLAMP);
+    ck_assert(a.omega_start.x == 0.0 && a.omega_start.y == 0.0 && a.omega_start.z == 0.0);
+    ck_assert(a.omega_end.x == 0.0 && a.omega_end.y == 0.0 && a.omega_end.z == 0.0);
+    /* the macro's options give the same curve as NULL */
+    double t[5];
+    rot_quat q[5];
+    t_rng r = {32};
+    make_keys(&r, 5, 1.0, 3.0, t, q);
+    rot_curve *c1 = make_curve(ROT_CURVE_SPLINE, t, q, 5, &a), *c2 = make_curve(ROT_CURVE_SPLINE, t, q, 5, NULL);
+    for (int s = 0; s <= 20; s++) {
+        double tt = t[0] + (t[4] - t[0]) * s / 20.0;
+        rot_quat q1 = evq(c1, tt), q2 = evq(c2, tt);
+        ck_assert(memcmp(&q1, &q2, sizeof q1) == 0);
+    }
+    rot_curve_free(c1);
+    rot_curve_free(c2);
+}
+END_TEST
+
+START_TEST(test_options_init_bad_arguments)
+{
+    ck_assert_int_eq(rot_curve_options_init(NULL, ROT_CURVE_OPTIONS_VERSION), ROT_EINVAL);
+    rot_curve_options o, keep;
+    memset(&o, 0x77, sizeof o);
+    keep = o;
+    ck_assert_int_eq(rot_curve_options_init(&o, 0), ROT_EINVAL);
+    ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION + 1), ROT_EINVAL);
+    ck_assert(memcmp(&o, &keep, sizeof o) == 0);
+}
+END_TEST
+
+/* init writes no byte past the struct of the version asked for. */
+START_TEST(test_options_init_writes_only_its_version)
+{
+    unsigned char buf[sizeof(rot_curve_options) + 64];
+    memset(buf, 0xa5, sizeof buf);
+    rot_curve_options *o = (rot_curve_options *)(void *)buf;
+    ck_assert_int_eq(rot_curve_options_init(o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
+    for (size_t i = sizeof(rot_curve_options); i < sizeof buf; i++)
+        ck_assert_msg(buf[i] == 0xa5, "byte %zu written", i);
+}
+END_TEST
+
+START_TEST(test_options_zero_refused)
+{
+    double t[4] = {0.0, 1.0, 2.0, 3.0};
+    rot_quat q[4];
+    t_rng r = {33};
+    make_keys(&r, 4, 0.8, 1.0, t, q);
+    rot_curve_options o;
+    memset(&o, 0, sizeof o);
+    rot_curve *sentinel = (rot_curve *)(uintptr_t)0x4321, *c = sentinel;
+    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++)
+        ck_assert_int_eq(rot_curve_create_ex(KIND(k), t, q, 4, &o, &c), ROT_ENOTINIT);
+    ck_assert_ptr_eq(c, sentinel);
+    ck_assert_str_ne(rot_strerror(ROT_ENOTINIT), rot_strerror(ROT_EINVAL));
+    /* a version newer than the library's */
+    ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
+    o.version = ROT_CURVE_OPTIONS_VERSION + 1;
+    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++)
+        ck_assert_int_eq(rot_curve_create_ex(KIND(k), t, q, 4, &o, &c), ROT_EINVAL);
+    ck_assert_ptr_eq(c, sentinel);
+}
+END_TEST
+
+/* ---- identical keys: exactly constant ----------------------------------- */
+
+static void assert_exact_constant(const rot_curve *c, const rot_quat *qn, double t, const char *what)
+{
+    rot_quat q;
+    rot_vec3 w, a;
+    ck_assert_int_eq(rot_curve_eval(c, t, &q, &w, &a), ROT_OK);
+    ck_assert_msg(q.x == qn->x && q.y == qn->y && q.z == qn->z && q.w == qn->w,
+                  "%s kind %d t %.17g: q (%.17g %.17g %.17g %.17g) vs (%.17g %.17g %.17g %.17g)",
+                  what, (int)rot_curve_get_kind(c), t, q.x, q.y, q.z, q.w, qn->x, qn->y, qn->z,
+                  qn->w);
+    ck_assert_msg(w.x == 0.0 && w.y == 0.0 && w.z == 0.0, "%s kind %d t %.17g: omega %g %g %g",
+                  what, (int)rot_curve_get_kind(c), t, w.x, w.y, w.z);
+    ck_assert_msg(a.x == 0.0 && a.y == 0.0 && a.z == 0.0, "%s kind %d t %.17g: alpha %g %g %g",
+                  what, (int)rot_curve_get_kind(c), t, a.x, a.y, a.z);
+    ck_assert_int_eq(rot_curve_eval(c, t, &q, NULL, NULL), ROT_OK);
+    ck_assert_msg(q.x == qn->x && q.y == qn->y && q.z == qn->z && q.w == qn->w,
+                  "%s kind %d t %.17g (value only)", what, (int)rot_curve_get_kind(c), t);
+}
+
+/* A curve through n copies of one key (any kind, uneven times) is exactly
+ * that key, normalised, with exactly zero omega and alpha: inside, at the
+ * knots, under EXTEND beyond both ends, through rot_curve_eval and
+ * rot_curve_eval_n (sorted runs on the batch paths, and unsorted). */
+START_TEST(test_identical_keys_exactly_constant)
+{
+    t_rng r = {34};
+    const size_t ns[3] = {2, 3, 7};
+    enum { M = 97 };
+    for (int trial = 0; trial < 6; trial++) {
+        rot_quat key = t_rng_quat(&r);
+        if (trial == 1) /* a non-unit key */
+            key = (rot_quat){3.0 * key.x, 3.0 * key.y, 3.0 * key.z, 3.0 * key.w};
+        if (trial == 2) /* the identity itself */
+            key = (rot_quat){0.0, 0.0, 0.0, 1.0};
+        rot_quat qn;
+        ck_assert_int_eq(rot_quat_normalize(&key, &qn), ROT_OK);
+        for (int in = 0; in < 3; in++) {
+            size_t n = ns[in];
+            double t[7];
+            rot_quat q[7];
+            t[0] = -1.0 + t_rng_uniform(&r);
+            for (size_t i = 0; i < n; i++) {
+                if (i > 0)
+                    t[i] = t[i - 1] + 0.05 + 3.0 * t_rng_uniform(&r) * t_rng_uniform(&r);
+                q[i] = key;
+            }
+            for (int ext = 0; ext < 2; ext++) {
+                rot_curve_options o = ROT_CURVE_OPTIONS_INIT;
+                o.extrapolate = ext ? ROT_CURVE_EXTRAPOLATE_EXTEND : ROT_CURVE_EXTRAPOLATE_CLAMP;
+                double h0 = t[1] - t[0], h1 = t[n - 1] - t[n - 2];
+                for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+                    rot_curve *c = make_curve(KIND(k), t, q, n, &o);
+                    double ts[M];
+                    for (int j = 0; j < M; j++) /* sorted: beyond both ends and inside */
+                        ts[j] = t[0] - 3.0 * h0 + (t[n - 1] - t[0] + 3.0 * h0 + 5.0 * h1) * j / (M - 1);
+                    for (int j = 0; j < M; j++)
+                        assert_exact_constant(c, &qn, ts[j], ext ? "extend" : "clamp");
+                    for (size_t i = 0; i < n; i++) {
+                        assert_exact_constant(c, &qn, t[i], "knot");
+                        assert_exact_constant(c, &qn, left_of(t[i]), "left of knot");
+                    }
+                    /* eval_n, sorted and then reversed, with and without rates */
+                    for (int pass = 0; pass < 4; pass++) {
+                        double tt[M];
+                        for (int j = 0; j < M; j++)
+                            tt[j] = pass & 1 ? ts[M - 1 - j] : ts[j];
+                        rot_quat qb[M];
+                        rot_vec3 wb[M], ab[M];
+                        int rates = pass < 2;
+                        ck_assert_int_eq(rot_curve_eval_n(c, tt, M, qb, rates ? wb : NULL,
+                                                          rates ? ab : NULL), ROT_OK);
+                        for (int j = 0; j < M; j++) {
+                            ck_assert_msg(qb[j].x == qn.x && qb[j].y == qn.y && qb[j].z == qn.z &&
+                                              qb[j].w == qn.w,
+                                          "eval_n kind %d pass %d t %.17g", k, pass, tt[j]);
+                            if (rates)
+                                ck_assert_msg(wb[j].x == 0.0 && wb[j].y == 0.0 && wb[j].z == 0.0 &&
+                                                  ab[j].x == 0.0 && ab[j].y == 0.0 && ab[j].z == 0.0,
+                                              "eval_n rates kind %d t %.17g", k, tt[j]);
+                        }
+                    }
+                    rot_curve_free(c);
+                }
+            }
+        }
+    }
+}
+END_TEST
+
+/* The same with end conditions: CLAMPED with zero end rates and PERIODIC
+ * give the constant curve exactly too. */
+START_TEST(test_identical_keys_end_conditions)
+{
+    t_rng r = {35};
+    for (int trial = 0; trial < 4; trial++) {
+        rot_quat key = t_rng_quat(&r), qn;
+        ck_assert_int_eq(rot_quat_normalize(&key, &qn), ROT_OK);
+        double t[7];
+        rot_quat q[7];
+        t[0] = 0.0;
+        for (size_t i = 0; i < 7; i++) {
+            if (i > 0)
+                t[i] = t[i - 1] + 0.1 + t_rng_uniform(&r);
+            q[i] = key;
+        }
+        for (int e = 0; e < 2; e++) {
+            rot_curve_options o = ROT_CURVE_OPTIONS_INIT;
+            o.end = e ? ROT_CURVE_END_PERIODIC : ROT_CURVE_END_CLAMPED;
+            o.extrapolate = ROT_CURVE_EXTRAPOLATE_EXTEND;
+            for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+                rot_curve *c = make_curve(KIND(k), t, q, 7, &o);
+                for (int j = -20; j <= 120; j++)
+                    assert_exact_constant(c, &qn, t[0] + (t[6] - t[0]) * j / 100.0,
+                                          e ? "periodic" : "clamped");
+                rot_curve_free(c);
+            }
+        }
+    }
+}
+END_TEST
+
+/* The segment convention at knots through the public API: at t_i the
+ * segment to the right is used, at t_{n-1} the last; a SLERP curve's omega
+ * is constant per segment, so it tells which one. */
+START_TEST(test_segment_convention_at_knots)
+{
+    double t[5] = {0.0, 0.3, 1.0, 1.1, 2.5};
+    rot_quat q[5];
+    t_rng r = {36};
+    make_keys(&r, 5, 1.0, 3.0, t, q);
+    rot_curve *c = make_curve(ROT_CURVE_SLERP, t, q, 5, NULL);
+    for (size_t i = 0; i < 5; i++) {
+        size_t seg = i < 4 ? i : 3;
+        rot_quat mid;
+        rot_vec3 w_knot, w_mid;
+        ev(c, t[i], NULL, &w_knot, NULL);
+        ev(c, 0.5 * (t[seg] + t[seg + 1]), &mid, &w_mid, NULL);
+        ck_assert_msg(memcmp(&w_knot, &w_mid, sizeof w_knot) == 0, "knot %zu", i);
+    }
+    /* eval_n agrees at the knots, sorted and reversed */
+    double tr[5] = {t[4], t[3], t[2], t[1], t[0]};
+    rot_quat qa[5], qb[5];
+    rot_vec3 wa[5], wb[5];
+    ck_assert_int_eq(rot_curve_eval_n(c, t, 5, qa, wa, NULL), ROT_OK);
+    ck_assert_int_eq(rot_curve_eval_n(c, tr, 5, qb, wb, NULL), ROT_OK);
+    for (size_t i = 0; i < 5; i++) {
+        rot_vec3 w;
+        ev(c, t[i], NULL, &w, NULL);
+        ck_assert(memcmp(&w, &wa[i], sizeof w) == 0 && memcmp(&w, &wb[4 - i], sizeof w) == 0);
+    }
+    rot_curve_free(c);
+}
+END_TEST
+
+#ifndef ADD_CASE_T
+/* One TCase per test, named after the function without "test_", so
+ * CK_RUN_CASE can run one alone: ADD_CASE_T of tests/testutil_case.h
+ * (defined here the same way until that header is on main). */
+#define T_CASE_NAME(fn) (strncmp(#fn, "test_", 5) == 0 ? &#fn[5] : #fn)
+#define ADD_CASE_T(s, fn, seconds)                  \
+    do {                                            \
+        TCase *tc_ = tcase_create(T_CASE_NAME(fn)); \
+        tcase_set_timeout(tc_, (seconds));          \
+        tcase_add_test(tc_, fn);                    \
+        suite_add_tcase((s), tc_);                  \
+    } while (0)
+#endif
+
 static Suite *curve_suite(void)
 {
     Suite *s = suite_create("curve");
-    TCase *tc = tcase_create("all");
-    tcase_set_timeout(tc, 600);
-    tcase_add_test(tc, test_continuity_all_kinds);
-    tcase_add_test(tc, test_fd_inside_segments);
-    tcase_add_test(tc, test_spline_single_axis);
-    tcase_add_test(tc, test_spline_scipy_reference);
-    tcase_add_test(tc, test_spline_two_keys_is_slerp);
-    tcase_add_test(tc, test_spline_hard_cases);
-    tcase_add_test(tc, test_spline_end_conditions);
-    tcase_add_test(tc, test_recursive_divergence);
-    tcase_add_test(tc, test_tangent_rules_nonuniform);
-    tcase_add_test(tc, test_squad_shoemake_formula);
-    tcase_add_test(tc, test_sign_invariance);
-    tcase_add_test(tc, test_single_key_and_extrapolation);
-    tcase_add_test(tc, test_eval_n_matches_eval);
-    tcase_add_test(tc, test_eval_n_uniform_fast_path);
-    tcase_add_test(tc, test_knot_uses_right_segment);
-    tcase_add_test(tc, test_bad_input);
-    tcase_add_test(tc, test_memory_per_key);
-    suite_add_tcase(s, tc);
+    ADD_CASE_T(s, test_continuity_all_kinds, 600);
+    ADD_CASE_T(s, test_fd_inside_segments, 600);
+    ADD_CASE_T(s, test_spline_single_axis, 600);
+    ADD_CASE_T(s, test_spline_scipy_reference, 600);
+    ADD_CASE_T(s, test_spline_two_keys_is_slerp, 600);
+    ADD_CASE_T(s, test_spline_hard_cases, 600);
+    ADD_CASE_T(s, test_spline_end_conditions, 600);
+    ADD_CASE_T(s, test_recursive_divergence, 600);
+    ADD_CASE_T(s, test_tangent_rules_nonuniform, 600);
+    ADD_CASE_T(s, test_squad_shoemake_formula, 600);
+    ADD_CASE_T(s, test_sign_invariance, 600);
+    ADD_CASE_T(s, test_single_key_and_extrapolation, 600);
+    ADD_CASE_T(s, test_eval_n_matches_eval, 600);
+    ADD_CASE_T(s, test_eval_n_uniform_fast_path, 600);
+    ADD_CASE_T(s, test_knot_uses_right_segment, 600);
+    ADD_CASE_T(s, test_bad_input, 600);
+    ADD_CASE_T(s, test_memory_per_key, 600);
+    ADD_CASE_T(s, test_kind_table_complete, 600);
+    ADD_CASE_T(s, test_options_init_macro_equals_init, 600);
+    ADD_CASE_T(s, test_options_init_bad_arguments, 600);
+    ADD_CASE_T(s, test_options_init_writes_only_its_version, 600);
+    ADD_CASE_T(s, test_options_zero_refused, 600);
+    ADD_CASE_T(s, test_identical_keys_exactly_constant, 600);
+    ADD_CASE_T(s, test_identical_keys_end_conditions, 600);
+    ADD_CASE_T(s, test_segment_convention_at_knots, 600);
     return s;
 }
 

@@ -343,7 +343,7 @@ static int cmd_resample(const args *a)
             return usage_error(a->cmd, "unknown --outside policy '%s' (drop, clamp, error)", a->outside);
     }
     rot_curve_options opt;
-    rot_curve_options_init(&opt);
+    (void)rot_curve_options_init(&opt, ROT_CURVE_OPTIONS_VERSION);
     if (a->end) {
         if (strcmp(a->end, "natural") == 0)
             opt.end = ROT_CURVE_END_NATURAL;

@@ -15,7 +15,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     int kind = fz_byte(&f) % 6; /* 5 is a bad kind */
     size_t n = fz_byte(&f) % MAXN;
     rot_curve_options opt;
-    rot_curve_options_init(&opt);
+    (void)rot_curve_options_init(&opt, ROT_CURVE_OPTIONS_VERSION);
     uint8_t o = fz_byte(&f);
     opt.end = (rot_curve_end)(o % 4); /* 3 is invalid */
     opt.tangent = (rot_curve_tangent)((o >> 2) % 2);
