@@ -179,41 +179,43 @@ static jet j_logfactor(jet x, jet w)
     return j_div(j_atan2(nv, w), nv);
 }
 
-/* The no-flip slerps of the Bezier/squad constructions follow the long arc
- * when the dot product is negative, except for ends within
- * CURVE_ANTIPODAL_TH = 2e-10 rad (|vec(A^* B)|^2 < 1e-20) of exactly
- * antipodal: there the long arc is a full turn about an axis that rounding
- * decides, with derivatives that overflow, and the short one (no motion at
- * B = -A, the same rotation) is taken. */
-#define CURVE_ANTIPODAL_X 1e-20
-#define CURVE_ANTIPODAL_TH 2e-10
-
-/* slerp(A, B, u) = A exp(u log(A^* B)) without any sign flip, as a jet. */
+/* slerp(A, B, u) = A exp(u log(A^* B)) without any sign flip, as a jet:
+ * the arc of rot_i_no_flip_step (the long one when A.B < 0), with
+ * numerics.h's near-antipodal policy: within ROT_I_ANTIPODAL_TH rad of
+ * B = -A the long arc's axis n = vec(A^* B)/|vec(A^* B)| (the body x axis
+ * when that is exactly 0) is set by rounding, and the derivatives of the
+ * general form (through log) overflow; there the axis is held fixed and
+ * the derivatives come from the angle alpha = 2 atan2(n.v, w) only, which
+ * keeps omega and alpha finite, the value being the value form's arc. */
 static qjet qj_slerp(const qjet *A, const qjet *B, jet u)
 {
     qjet Ac = qj_conj(A);
     qjet D = qj_mul(&Ac, B);
-    rot_vec3 dv = rot_i_qvec(D.v);
-    if (D.v.w < 0.0 && rot_i_dot3(dv, dv) < CURVE_ANTIPODAL_X) {
-        /* B within 2e-10 rad of -A: without the flip nearly a full turn
-         * about an axis that rounding decides, with derivatives of log that
-         * overflow as the axis degenerates. Take the short path (no motion
-         * at B = -A), as q_slerp_nf does: D -> -D. */
-        D.v = rot_i_qneg(D.v);
-        D.d = rot_i_qneg(D.d);
-        D.dd = rot_i_qneg(D.dd);
-    }
     rot_vec3 v0 = rot_i_qvec(D.v), v1 = rot_i_qvec(D.d), v2 = rot_i_qvec(D.dd);
+    jet w = j_make(D.v.w, D.d.w, D.dd.w);
+    qjet E;
+    if (D.v.w < 0.0 && rot_i_dot3(v0, v0) < ROT_I_ANTIPODAL_X) {
+        double vn = rot_i_norm3(v0);
+        /* component-wise: 1/vn would overflow for a subnormal vn */
+        rot_vec3 n = vn == 0.0 ? rot_i_vec3(1.0, 0.0, 0.0)
+                               : rot_i_vec3(v0.x / vn, v0.y / vn, v0.z / vn);
+        jet s = j_make(vn, rot_i_dot3(n, v1), rot_i_dot3(n, v2));
+        jet half = j_mul(u, j_atan2(s, w)); /* u alpha / 2 */
+        double sn = sin(half.v), cs = cos(half.v);
+        jet S = j_compose(half, sn, cs, -sn), C = j_compose(half, cs, -sn, -cs);
+        E.v = rot_i_quat(S.v * n.x, S.v * n.y, S.v * n.z, C.v);
+        E.d = rot_i_quat(S.d * n.x, S.d * n.y, S.d * n.z, C.d);
+        E.dd = rot_i_quat(S.dd * n.x, S.dd * n.y, S.dd * n.z, C.dd);
+        return qj_mul(A, &E);
+    }
     jet x = j_make(rot_i_dot3(v0, v0), 2.0 * rot_i_dot3(v0, v1),
                    2.0 * (rot_i_dot3(v1, v1) + rot_i_dot3(v0, v2)));
-    jet w = j_make(D.v.w, D.d.w, D.dd.w);
     jet L = j_logfactor(x, w);
     jet uL = j_mul(u, L);
     jet z = j_mul(j_mul(uL, uL), x);
     jet S, C;
     j_SC(z, &S, &C);
     jet k = j_mul(uL, S);
-    qjet E;
     E.v = rot_i_quat(k.v * v0.x, k.v * v0.y, k.v * v0.z, C.v);
     E.d = rot_i_quat(k.d * v0.x + k.v * v1.x, k.d * v0.y + k.v * v1.y,
                      k.d * v0.z + k.v * v1.z, C.d);
@@ -223,17 +225,11 @@ static qjet qj_slerp(const qjet *A, const qjet *B, jet u)
     return qj_mul(A, &E);
 }
 
-/* Plain (value only) slerp without flip: a exp(u log(a^* b)). */
+/* Plain (value only) slerp without flip: the library's one
+ * (rot_i_slerp_no_flip, same arc and near-antipodal policy as qj_slerp). */
 static rot_quat q_slerp_nf(rot_quat a, rot_quat b, double u)
 {
-    rot_vec3 phi = rot_i_quat_log(rot_i_qmul(rot_i_qconj(a), b));
-    if (rot_i_qdot(a, b) < 0.0) { /* follow the arc as given (long way) */
-        double th = rot_i_norm3(phi);
-        /* except within 2e-10 rad of b = -a (as qj_slerp): the short path */
-        if (th >= CURVE_ANTIPODAL_TH)
-            phi = rot_i_scale(phi, (th - 2.0 * ROT_PI) / th);
-    }
-    return rot_i_qmul(a, rot_i_curve_exp(rot_i_scale(phi, u)));
+    return rot_i_slerp_no_flip(a, b, u);
 }
 
 /* omega = 2 vec(q^* q') / h, alpha = 2 vec(q^* q'') / h^2 for the jet in tau. */
@@ -355,6 +351,28 @@ static rot_quat seg_quat(const double *p)
     return rot_i_quat(p[0], p[1], p[2], p[3]);
 }
 
+static int q_same(rot_quat a, rot_quat b)
+{
+    return a.x == b.x && a.y == b.y && a.z == b.z && a.w == b.w;
+}
+
+/* A segment whose four control points coincide (identical keys with zero
+ * tangents) is constant: the key and exactly zero rates, for every tau (the
+ * slerps would reproduce the point only to rounding, and the final
+ * normalisation is not idempotent). */
+static int constant_segment(rot_quat q0, rot_quat s0, rot_quat s1, rot_quat q1, rot_quat *q,
+                            rot_vec3 *omega, rot_vec3 *alpha)
+{
+    if (!(q_same(q0, s0) && q_same(q0, s1) && q_same(q0, q1)))
+        return 0;
+    *q = q0;
+    if (omega)
+        *omega = rot_i_vec3(0.0, 0.0, 0.0);
+    if (alpha)
+        *alpha = rot_i_vec3(0.0, 0.0, 0.0);
+    return 1;
+}
+
 static void finish(rot_quat *q)
 {
     rot_quat u;
@@ -367,6 +385,8 @@ static void bezier_eval(const rot_curve *c, size_t seg, double tau, double h, ro
 {
     const double *p = rot_i_curve_seg(c, seg);
     rot_quat q0 = c->q[seg], q1 = c->q[seg + 1], s0 = seg_quat(p), s1 = seg_quat(p + 4);
+    if (constant_segment(q0, s0, s1, q1, q, omega, alpha))
+        return;
     if (!omega && !alpha) {
         rot_quat a = q_slerp_nf(q0, s0, tau), b = q_slerp_nf(s0, s1, tau),
                  e = q_slerp_nf(s1, q1, tau);
@@ -389,6 +409,8 @@ static void squad_eval(const rot_curve *c, size_t seg, double tau, double h, rot
 {
     const double *p = rot_i_curve_seg(c, seg);
     rot_quat q0 = c->q[seg], q1 = c->q[seg + 1], s0 = seg_quat(p), s1 = seg_quat(p + 4);
+    if (constant_segment(q0, s0, s1, q1, q, omega, alpha))
+        return;
     if (!omega && !alpha) {
         *q = q_slerp_nf(q_slerp_nf(q0, q1, tau), q_slerp_nf(s0, s1, tau),
                         2.0 * tau * (1.0 - tau));

@@ -111,60 +111,9 @@ static inline double *rot_i_curve_seg_w(rot_curve *c, size_t i)
     return c->seg + i * c->ops->seg_doubles;
 }
 
-/* ---- Shared numerics of the kinds (until src/numerics.h) -------------- */
+/* ---- Shared helper of the kinds (the primitives are numerics.h's) ---- */
 
-/* sin(x)/x and cos(x) as polynomials in z = x^2 for x in [0, pi/2]
- * (mpmath.chebyfit, 50 digits, on [0, (pi/2)^2]: errors 2.1e-19 relative
- * and 6.4e-21 absolute, far under an ulp), evaluated by Estrin's scheme.
- * Coefficients from the highest power down. */
-extern const double rot_i_curve_sinc_z[9];
-extern const double rot_i_curve_cos_z[10];
-#define ROT_I_CURVE_HALF_PI_SQ 2.4674011002723395 /* (pi/2)^2 */
-
-static inline double rot_i_curve_poly_sinc_z(double z)
-{
-    const double *c = rot_i_curve_sinc_z;
-    double z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
-    double e0 = c[8] + c[7] * z, e1 = c[6] + c[5] * z, e2 = c[4] + c[3] * z,
-           e3 = c[2] + c[1] * z;
-    return ((e0 + e1 * z2) + (e2 + e3 * z2) * z4) + c[0] * z8;
-}
-
-static inline double rot_i_curve_poly_cos_z(double z)
-{
-    const double *c = rot_i_curve_cos_z;
-    double z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
-    double e0 = c[9] + c[8] * z, e1 = c[7] + c[6] * z, e2 = c[5] + c[4] * z,
-           e3 = c[3] + c[2] * z, e4 = c[1] + c[0] * z;
-    return ((e0 + e1 * z2) + (e2 + e3 * z2) * z4) + e4 * z8;
-}
-
-/* sinc(theta/2) and cos(theta/2) of the rotation vector r, theta = |r|:
- * polynomials for theta <= pi (z = theta^2/4 <= (pi/2)^2, no sqrt), libm
- * beyond. */
-static inline void rot_i_curve_half_sinc_cos(rot_vec3 r, double *sh, double *ch)
-{
-    double z = 0.25 * rot_i_dot3(r, r);
-    if (z <= ROT_I_CURVE_HALF_PI_SQ) {
-        *sh = rot_i_curve_poly_sinc_z(z);
-        *ch = rot_i_curve_poly_cos_z(z);
-        return;
-    }
-    double h = 0.5 * rot_i_norm3(r);
-    *sh = rot_i_sinc(h);
-    *ch = cos(h);
-}
-
-/* Exp: the unit quaternion (sinc(theta/2) r/2, cos(theta/2)). Non-finite r
- * gives NaN. */
-static inline rot_quat rot_i_curve_exp(rot_vec3 r)
-{
-    double sh, ch;
-    rot_i_curve_half_sinc_cos(r, &sh, &ch);
-    double k = 0.5 * sh;
-    return rot_i_quat(k * r.x, k * r.y, k * r.z, ch);
-}
-
+/* a p + b r. */
 static inline rot_quat rot_i_curve_comb(double a, rot_quat p, double b, rot_quat r)
 {
     return rot_i_quat(a * p.x + b * r.x, a * p.y + b * r.y, a * p.z + b * r.z,

@@ -26,7 +26,7 @@ static void slerp_eval(const rot_curve *c, size_t seg, double tau, double h, rot
 {
     const double *p = rot_i_curve_seg(c, seg);
     rot_vec3 phi = rot_i_vec3(p[0], p[1], p[2]);
-    *q = rot_i_qmul(c->q[seg], rot_i_curve_exp(rot_i_scale(phi, tau)));
+    *q = rot_i_qmul(c->q[seg], rot_i_quat_exp(rot_i_scale(phi, tau)));
     if (omega)
         *omega = rot_i_scale(phi, 1.0 / h);
     if (alpha)
@@ -66,7 +66,7 @@ static void slerp_eval(const rot_curve *c, size_t seg, double tau, double h, rot
  * >= 1 divided by z (no cancellation for small z). */
 static inline double poly_omc_z(double z)
 {
-    const double *c = rot_i_curve_cos_z;
+    const double *c = rot_i_cos_z_coef;
     double z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
     double e0 = c[8] + c[7] * z, e1 = c[6] + c[5] * z, e2 = c[4] + c[3] * z,
            e3 = c[2] + c[1] * z;
@@ -90,7 +90,7 @@ static size_t run_values(const rot_curve *c, size_t seg, double lim, const doubl
         /* exact evaluation at t[j] (in the segment) */
         double tr = t[j];
         double x = (tr - t0) / h * hth, z = x * x;
-        double cs = rot_i_curve_poly_cos_z(z), sn = x * rot_i_curve_poly_sinc_z(z);
+        double cs = rot_i_cos_z(z), sn = x * rot_i_sinc_z(z);
         q[j] = rot_i_curve_comb(cs, q0, sn, qn);
         size_t end = m - j > RUN_RESTART ? j + RUN_RESTART : m, k = j + 1;
         if (k >= m || !(t[k] >= t0 && t[k] < lim))
@@ -100,7 +100,7 @@ static size_t run_values(const rot_curve *c, size_t seg, double lim, const doubl
             continue;
         }
         double dt = t[k] - tr, d = dt * rate, dz = d * d;
-        double A = poly_omc_z(dz), S = d * rot_i_curve_poly_sinc_z(dz), pk = 0.0;
+        double A = poly_omc_z(dz), S = d * rot_i_sinc_z(dz), pk = 0.0;
         for (; k < end; k++) {
             double tk = t[k];
             if (!(tk >= t0 && tk < lim))

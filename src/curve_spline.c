@@ -859,14 +859,14 @@ static void cubic_eval(const rot_curve *c, size_t seg, double tau, double h, rot
     rot_vec3 r = rot_i_add(rot_i_add(rot_i_scale(phi, t3), rot_i_scale(b, t2 - t3)),
                            rot_i_scale(cc, tau - t3));
     if (!omega && !alpha) {
-        *q = rot_i_qmul(q0, rot_i_curve_exp(r));
+        *q = rot_i_qmul(q0, rot_i_quat_exp(r));
         return;
     }
     /* Exp and the Jacobian coefficients from one sin and one cos of
      * theta/2: with s = sinc(theta/2), c = cos(theta/2),
      * exp(r) = (s r / 2, c), beta = s^2 / 2, sinc(theta) = s c. */
     double th = rot_i_norm3(r), sh, ch;
-    rot_i_curve_half_sinc_cos(r, &sh, &ch);
+    rot_i_half_sinc_cos(r, &sh, &ch);
     *q = rot_i_qmul(q0, rot_i_quat(0.5 * sh * r.x, 0.5 * sh * r.y, 0.5 * sh * r.z, ch));
     rot_vec3 rp = rot_i_add(rot_i_add(rot_i_scale(phi, 3.0 * t2),
                                       rot_i_scale(b, 2.0 * tau - 3.0 * t2)),
@@ -911,11 +911,11 @@ static size_t cubic_run(const rot_curve *c, size_t seg, double lim, const double
         rot_quat R = rot_i_quat(P.x * t3 + B.x * u2 + C.x * u1, P.y * t3 + B.y * u2 + C.y * u1,
                                 P.z * t3 + B.z * u2 + C.z * u1, P.w * t3 + B.w * u2 + C.w * u1);
         double z = 0.25 * rot_i_qdot(R, R);
-        if (!(z <= ROT_I_CURVE_HALF_PI_SQ)) { /* |r| > pi: the libm path */
+        if (!(z <= ROT_HALF_PI_SQ)) { /* |r| > pi: the libm path */
             cubic_eval(c, seg, tau, h, &q[k], NULL, NULL);
             continue;
         }
-        q[k] = rot_i_curve_comb(rot_i_curve_poly_cos_z(z), q0, 0.5 * rot_i_curve_poly_sinc_z(z), R);
+        q[k] = rot_i_curve_comb(rot_i_cos_z(z), q0, 0.5 * rot_i_sinc_z(z), R);
     }
     return k;
 }

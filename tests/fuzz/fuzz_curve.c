@@ -12,7 +12,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     fz f = {data, size};
-    int kind = fz_byte(&f) % 6; /* 5 is a bad kind */
+    int kind = fz_byte(&f) % (ROT_CURVE_KIND_COUNT + 1); /* the last is a bad kind */
     size_t n = fz_byte(&f) % MAXN;
     rot_curve_options opt;
     (void)rot_curve_options_init(&opt, ROT_CURVE_OPTIONS_VERSION);
