@@ -371,7 +371,7 @@ ROT_API rot_status rot_quat_to_euler(const rot_quat *q, rot_euler_seq seq,
                                      rot_euler_frame frame, double angles[3],
                                      int *gimbal_lock);
 
-/* ==== SECTION: interpolation and curves (src/slerp.c, src/curve.c) ==== */
+/* ==== SECTION: interpolation and curves (src/slerp.c, src/curve*.c, src/knots.c) ==== */
 
 /* ---- SLERP ------------------------------------------------------------ */
 
@@ -443,27 +443,38 @@ ROT_API rot_status rot_slerp_n(const rot_quat *a, const rot_quat *b, const doubl
 /* ---- Curves through key rotations ----------------------------------------
  *
  * A curve passes through keys q_0 .. q_{n-1} at strictly increasing times
- * t_0 < ... < t_{n-1}. Segment i (1 <= i <= n-1) covers [t_{i-1}, t_i] with
- * local parameter tau = (t - t_{i-1}) / h_i, h_i = t_i - t_{i-1}. The curve
- * is evaluated together with its body angular velocity omega (dR/dt =
- * R [omega]x, rad per time unit) and its derivative alpha = d omega / dt.
+ * t_0 < ... < t_{n-1} (its knots). It is evaluated together with its body
+ * angular velocity omega (dR/dt = R [omega]x, rad per time unit) and its
+ * derivative alpha = d omega / dt.
+ *
+ * Segment index (the one convention of every curve in rotkit, rotation and
+ * pose curves alike): segment i, 0 <= i <= n - 2, joins knot i and knot
+ * i + 1 and covers [t_i, t_{i+1}] with local parameter
+ * tau = (t - t_i) / h_{i+1}; at a knot t_i the segment to the right
+ * (segment i) is used, and the last knot t_{n-1} belongs to the last
+ * segment (tau = 1). Steps are indexed by the knot where they end:
+ * h_k = t_k - t_{k-1} and phi_k = log(q_{k-1}^* q_k) (rotation vector,
+ * |phi_k| <= pi) for k = 1 .. n-1, so segment i has step phi_{i+1} and
+ * length h_{i+1} (the papers' notation).
+ *
  * Keys may come with any signs: q and -q are the same key (keys are sign
  * aligned internally so that consecutive ones have a non-negative dot
  * product; returned quaternions are continuous in t, and equal each key up
- * to sign). phi_i = log(q_{i-1}^* q_i) (rotation vector, |phi_i| <= pi) is
- * the step of segment i.
- * Memory: at most 120 bytes per key (SLERP 72, BEZIER/SQUAD 112, the
- * splines 120, each including an 8-byte time index that makes evaluation
- * at random times a constant-time lookup for evenly spread knots) plus a
- * header of 72 bytes. Construction also uses a
- * temporary work area, freed before returning: 216 bytes per key for
- * SPLINE, 56 for BEZIER/SQUAD, 24 for the others.
+ * to sign).
+ * Keys that are all one key (bitwise, up to sign) give exactly the constant
+ * curve, for every kind and end condition, inside the domain and under
+ * EXTEND: q is the normalised key (rot_quat_normalize, bit for bit, up to
+ * sign) and omega = alpha = 0 exactly, through rot_curve_eval and
+ * rot_curve_eval_n.
+ * Memory: at most 120 bytes per key plus a constant header (see
+ * rot_curve_memory); construction also uses a temporary work area of at most
+ * 224 bytes per key, freed before returning.
  * A curve does not change after creation: any number of threads may
  * evaluate it at once. */
 
 typedef struct rot_curve rot_curve;
 
-typedef enum rot_curve_kind {  /* values 0..4 in this order */
+typedef enum rot_curve_kind {  /* values 0 .. ROT_CURVE_KIND_COUNT - 1 in this order */
     ROT_CURVE_SLERP,            /* piecewise slerp: C0 */
     ROT_CURVE_BEZIER,           /* Shoemake 1985 cubic Bezier, De Casteljau with slerp, C1 control points */
     ROT_CURVE_SQUAD,            /* Shoemake 1987 squad, C1 */
@@ -534,7 +545,7 @@ typedef enum rot_curve_extrapolate {
 
 #define ROT_CURVE_EXTEND_MAX 1e6
 
-/* Smallest accepted knot spacing h_i (absolute, in time units): below it
+/* Smallest accepted knot spacing h_k (absolute, in time units): below it
  * 1/h^2 (in the accelerations) approaches overflow, so such times are
  * refused with ROT_ERANGE. */
 #define ROT_CURVE_MIN_SPACING 1e-150
@@ -553,7 +564,7 @@ typedef struct rot_curve_options {
     rot_curve_extrapolate extrapolate; /* ROT_CURVE_EXTRAPOLATE_CLAMP */
 } rot_curve_options;
 
-#define ROT_CURVE_OPTIONS_INIT                                                     \
+#define ROT_CURVE_OPTIONS_INIT                                                               \
     { ROT_CURVE_OPTIONS_VERSION, ROT_CURVE_END_NATURAL, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, \
       ROT_CURVE_TANGENT_CATMULL_ROM, ROT_CURVE_EXTRAPOLATE_CLAMP }
 
@@ -564,62 +575,63 @@ typedef struct rot_curve_options {
 ROT_API rot_status rot_curve_options_init(rot_curve_options *opt, unsigned int version);
 
 /* SPLINE_RECURSIVE refuses (ROT_ERANGE) when a segment's coefficients grow
- * past this bound: max(|a_i|, |b_i|, |c_i|) > ROT_CURVE_RECURSIVE_GROWTH *
+ * past this bound: max(|a_k|, |b_k|, |c_k|) > ROT_CURVE_RECURSIVE_GROWTH *
  * max_j |phi_j| (coefficients in the segment parameter tau, so they compare
  * with the steps). Errors of the recursion grow about 2 + sqrt(3) = 3.73
  * times per knot, so this allows roughly five to eight keys. */
 #define ROT_CURVE_RECURSIVE_GROWTH 1e3
 
 /* Build a curve of the given kind through n keys at the given times, with
- * the default options (rot_curve_create_ex with opt = NULL).
- *   SLERP             R(t) = R_{i-1} exp(tau [phi_i]x): C0, omega constant on
- *                     each segment, alpha = 0.
+ * the default options (rot_curve_create_ex with opt = NULL). On the segment
+ * joining keys k-1 and k (step phi_k, length h_k, tau in [0, 1]):
+ *   SLERP             R(t) = R_{k-1} exp(tau [phi_k]x): C0, omega constant
+ *                     on each segment, alpha = 0.
  *   BEZIER            Shoemake (1985) cubic Bezier through De Casteljau's
- *                     construction with slerp on control points q_{i-1},
- *                     q_{i-1} exp(h_i omega_{i-1}/3), q_i exp(-h_i omega_i/3),
- *                     q_i (tangents omega_k: rot_curve_tangent): C1.
- *   SQUAD             Shoemake (1987): slerp(slerp(q_{i-1}, q_i, tau),
- *                     slerp(s_{i-1}^+, s_i^-, tau), 2 tau (1 - tau)) with
- *                     s_k^+ = q_k exp((h_{k+1} omega_k - phi_{k+1})/2),
- *                     s_k^- = q_k exp((phi_k - h_k omega_k)/2) (equal for
- *                     uniform knots, giving Shoemake's s_k): C1.
- *                     The slerps of BEZIER and SQUAD do not flip signs (the
- *                     arc as the control points give it), except between
- *                     points within 2e-10 rad of antipodal (e.g. a half-turn
- *                     step with zero clamped rates), where the long arc is a
- *                     full turn about an axis rounding decides: there the
- *                     short path is taken.
- *   SPLINE            Park and Ravani (1997): R(t) = R_{i-1} exp([a_i tau^3 +
- *                     b_i tau^2 + c_i tau]x), the coefficients from the knot
- *                     rates omega_k solving the whole C2 boundary-value
+ *                     construction with slerp on control points q_{k-1},
+ *                     q_{k-1} exp(h_k omega_{k-1}/3), q_k exp(-h_k omega_k/3),
+ *                     q_k (tangents omega_k: rot_curve_tangent): C1.
+ *   SQUAD             Shoemake (1987): slerp(slerp(q_{k-1}, q_k, tau),
+ *                     slerp(s_{k-1}^+, s_k^-, tau), 2 tau (1 - tau)) with
+ *                     s_j^+ = q_j exp((h_{j+1} omega_j - phi_{j+1})/2),
+ *                     s_j^- = q_j exp((phi_j - h_j omega_j)/2) (equal for
+ *                     uniform knots, giving Shoemake's s_j): C1.
+ *                     The slerps of BEZIER and SQUAD do not flip signs: each
+ *                     follows the arc between its control points as given
+ *                     (rot_slerp_no_flip's arc, also for points within
+ *                     2e-10 rad of antipodal, e.g. a half-turn step with
+ *                     zero clamped rates: there omega and alpha hold that
+ *                     arc's axis fixed and stay finite).
+ *   SPLINE            Park and Ravani (1997): R(t) = R_{k-1} exp([a_k tau^3 +
+ *                     b_k tau^2 + c_k tau]x), the coefficients from the knot
+ *                     rates omega_j solving the whole C2 boundary-value
  *                     problem (continuity of omega and alpha through the right
- *                     Jacobian and its derivative) by Newton's method with a
- *                     3x3 block-tridiagonal (Thomas) solve per step, from the
- *                     linearised solution, to machine precision. C2. Keys on
- *                     one fixed axis give exactly the scalar cubic spline of
- *                     the angle.
+ *                     Jacobian and its derivative), to machine precision. C2.
+ *                     Keys on one fixed axis give exactly the scalar cubic
+ *                     spline of the angle.
  *   SPLINE_RECURSIVE  Park and Ravani's forward recursion (b = c = 0 on the
  *                     first segment, the b_0 = c_0 = 0 above, so the curve
- *                     starts at rest; then c_{i+1} = h_{i+1} omega(t_i),
- *                     b_{i+1} = h_{i+1}^2 alpha(t_i)/2 from the end of
- *                     segment i, a = phi - b - c): C2 but unstable (see
+ *                     starts at rest; then c_{k+1} = h_{k+1} omega(t_k),
+ *                     b_{k+1} = h_{k+1}^2 alpha(t_k)/2 from the end of the
+ *                     previous segment, a = phi - b - c): C2 but unstable (see
  *                     ROT_CURVE_RECURSIVE_GROWTH); for a few keys only, to
  *                     reproduce the paper. n = 2 is therefore NOT the slerp
  *                     (r = phi tau^3), unlike every other kind.
  * n = 1 gives a constant curve. times and keys are copied.
  * Keys need not be unit (any non-zero finite scale; they are normalised).
  * Errors: ROT_EINVAL for NULL pointers, n = 0, an n whose storage overflows
- * size_t (checked before the arrays are read), a bad kind or options (bad
- * version or enum, PERIODIC with n < 3); ROT_EDOM for non-finite or not
- * strictly increasing times (-0.0 and 0.0 are equal), a spacing that
- * overflows, a zero or non-finite key, non-finite clamped rates, or
- * PERIODIC keys that do not close; ROT_ERANGE for a spacing below
- * ROT_CURVE_MIN_SPACING, for rates or coefficients that overflow (a step
- * over a spacing too small to represent its rate), and (SPLINE_RECURSIVE)
- * for growth past ROT_CURVE_RECURSIVE_GROWTH; ROT_ENOCONV if Newton's
- * method does not converge (SPLINE; not observed in tests with steps up to
- * 0.999 pi and spacing ratios of 1000, which need the homotopy fallback of
- * the solver); ROT_ENOMEM. *out is written only on success. */
+ * size_t (checked before the arrays are read), a kind outside
+ * 0 .. ROT_CURVE_KIND_COUNT - 1, bad options (an enum value outside its
+ * range, a version newer than the library's, PERIODIC with n < 3);
+ * ROT_ENOTINIT for options whose version is 0 (not initialised); ROT_EDOM
+ * for non-finite or not strictly increasing times (-0.0 and 0.0 are equal),
+ * a spacing that overflows, a zero or non-finite key, non-finite clamped
+ * rates, or PERIODIC keys that do not close; ROT_ERANGE (only when no
+ * ROT_EDOM applies) for a spacing below ROT_CURVE_MIN_SPACING, for rates or
+ * coefficients that overflow (a step over a spacing too small to represent
+ * its rate), and (SPLINE_RECURSIVE) for growth past
+ * ROT_CURVE_RECURSIVE_GROWTH; ROT_ENOCONV if the SPLINE solve does not
+ * converge (not observed in tests with steps up to 0.999 pi and spacing
+ * ratios of 1000); ROT_ENOMEM. *out is written only on success. */
 ROT_API rot_status rot_curve_create(rot_curve_kind kind, const double *times,
                                     const rot_quat *keys, size_t n, rot_curve **out);
 
@@ -629,10 +641,10 @@ ROT_API rot_status rot_curve_create_ex(rot_curve_kind kind, const double *times,
                                        const rot_curve_options *opt, rot_curve **out);
 
 /* Evaluate at time t: the rotation q (unit), and if not NULL the body
- * angular velocity omega and acceleration alpha (per time unit). At a knot
- * the segment to the right is used (the last knot belongs to the last
- * segment); the kinds are continuous there as stated. Outside
- * [t_0, t_{n-1}]: see rot_curve_extrapolate. Does not allocate.
+ * angular velocity omega and acceleration alpha (per time unit), on the
+ * segment given by the segment-index convention above (at a knot the
+ * segment to the right); the kinds are continuous at knots as stated.
+ * Outside [t_0, t_{n-1}]: see rot_curve_extrapolate. Does not allocate.
  * Errors: ROT_EINVAL for a NULL curve or q; ROT_EDOM for a non-finite t, or
  * t outside the domain under ROT_CURVE_EXTRAPOLATE_ERROR; ROT_ERANGE for t
  * beyond ROT_CURVE_EXTEND_MAX end-segment lengths under EXTEND. Outputs are
@@ -641,19 +653,13 @@ ROT_API rot_status rot_curve_eval(const rot_curve *curve, double t, rot_quat *q,
                                   rot_vec3 *omega, rot_vec3 *alpha);
 
 /* Evaluate at n times t[0..n-1] into q[0..n-1] (and omega[], alpha[] when
- * not NULL). Increasing runs of times walk the segments (no search per
- * sample); a time before its predecessor restarts with a binary search. Does
- * not allocate. n = 0 is a no-op.
+ * not NULL), in any order; increasing runs are cheapest. Does not allocate.
+ * n = 0 is a no-op.
  * Results: omega and alpha, and q for BEZIER and SQUAD and for the splines
  * when omega or alpha is asked for, are bit for bit those of rot_curve_eval.
- * On the fast paths the q differ from rot_curve_eval's by rounding only
- * (at most 4 DBL_EPSILON per component, | |q| - 1 | <= 2 DBL_EPSILON, as
- * tested): SLERP carries (cos, sin) of the angle along runs of uniformly
- * spaced samples by the angle-addition recurrence (the phase of slightly
- * jittered times such as t_k = k/100 corrected to first order, an exact
- * evaluation at least every 16 samples and whenever the spacing changes);
- * the splines evaluate their cubic with quaternion coefficients formed once
- * per segment.
+ * Otherwise (SLERP, and the splines' values alone) the q differ from
+ * rot_curve_eval's by rounding only: at most 4 DBL_EPSILON per component,
+ * with | |q| - 1 | <= 2 DBL_EPSILON.
  * Errors: ROT_EINVAL for NULL curve, t or q with n > 0, or an n whose byte
  * count overflows size_t; ROT_EDOM / ROT_ERANGE for a t[i] that
  * rot_curve_eval would refuse: all times are checked first and nothing is
@@ -673,6 +679,37 @@ ROT_API void rot_curve_domain(const rot_curve *curve, double *t0, double *t1);
 /* Bytes of memory the curve holds (header plus per-key storage); 0 for
  * NULL. */
 ROT_API size_t rot_curve_memory(const rot_curve *curve);
+
+/* Implementation notes (may change between versions).
+ * Storage: one allocation per curve: a header (80 bytes), then per key the
+ * time (8 bytes), one entry of a time index (8), the sign-aligned unit key
+ * (32) and the data of the segment that starts there: SLERP phi (24),
+ * BEZIER/SQUAD the two inner control points (64), the splines phi, b, c
+ * (72; a = phi - b - c, so tau = 1 gives exactly phi): 72, 112 and 120
+ * bytes per key. The time index cuts [t_0, t_{n-1}] into n - 1 equal
+ * buckets, each naming the segment at its start, so evaluation at random
+ * times is a constant-time lookup for evenly spread knots (a binary search
+ * otherwise). Construction work: 24 bytes per key for the steps, plus 32
+ * for BEZIER/SQUAD (tangents, spacings) and 200 for SPLINE (knot rates, the
+ * block solver, segment geometry).
+ * SPLINE solve: Newton's method on the knot rates from the linearised
+ * solution, with a 3x3 block-tridiagonal (Thomas) solve per step (a
+ * bordered one for PERIODIC), reusing a factorisation while it converges;
+ * for extreme data (steps near pi next to spacing jumps of 100 or more) the
+ * quadratic term is switched on gradually (homotopy).
+ * rot_curve_eval_n walks the segments along increasing runs (no search per
+ * sample; a time before its predecessor restarts with a lookup). SLERP
+ * carries (cos, sin) of the angle along runs of uniformly spaced samples by
+ * the angle-addition recurrence (the phase of slightly jittered times such
+ * as t_k = k/100 corrected to first order, an exact evaluation at least
+ * every 16 samples and whenever the spacing changes); the splines evaluate
+ * their cubic with quaternion coefficients formed once per segment.
+ * Measured against rot_curve_eval: 3 eps (SLERP) and 3.5 eps (splines) per
+ * component at most, | |q| - 1 | <= 2 eps.
+ * Kinds are rows of one table (src/curve_kind.h), each in its own file
+ * (src/curve_slerp.c, src/curve_bezier.c, src/curve_spline.c); the knots
+ * (times, index, extrapolation) are src/knots.c's, shared with the pose
+ * curves. */
 
 /* ==== SECTION: averaging and smoothing (src/mean.c, src/smooth.c) ==== */
 
