@@ -286,7 +286,7 @@ START_TEST(test_null_void_double)
     }
     /* rot_slerp, rot_slerp_no_flip: test_slerp_null (in a child process) */
     /* curves, means, smoothing: init / free / reset / getters */
-    rot_curve_options_init(NULL);
+    ck_assert_int_eq(rot_curve_options_init(NULL, ROT_CURVE_OPTIONS_VERSION), ROT_EINVAL);
     rot_curve_free(NULL);
     ck_assert_int_eq(rot_curve_get_kind(NULL), 0);
     ck_assert_uint_eq(rot_curve_key_count(NULL), 0);
