@@ -39,7 +39,7 @@ class _Vec3(ctypes.Structure):
 
 
 class _CurveOptions(ctypes.Structure):
-    _fields_ = [("version", ctypes.c_int), ("end", ctypes.c_int),
+    _fields_ = [("version", ctypes.c_uint), ("end", ctypes.c_int),
                 ("omega_start", _Vec3), ("omega_end", _Vec3),
                 ("tangent", ctypes.c_int), ("extrapolate", ctypes.c_int)]
 
@@ -61,6 +61,12 @@ class _MeanOptions(ctypes.Structure):
 class _MeanInfo(ctypes.Structure):
     _fields_ = [("iterations", ctypes.c_int), ("final_step", ctypes.c_double)]
 
+
+# The options structs' versions this module was written against
+# (ROT_X_OPTIONS_VERSION in rotkit.h).
+CURVE_OPTIONS_VERSION = 1
+SMOOTH_OPTIONS_VERSION = 1
+MEAN_OPTIONS_VERSION = 1
 
 CURVE_KINDS = {"slerp": 0, "bezier": 1, "squad": 2, "spline": 3, "spline-recursive": 4}
 CURVE_ENDS = {"natural": 0, "clamped": 1, "periodic": 2}
@@ -125,7 +131,7 @@ def load(path=None):
         "rot_strerror": (ctypes.c_char_p, [I]),
         "rot_slerp": (None, [P, P, D, P]),
         "rot_slerp_n": (I, [P, P, P, Z, P]),
-        "rot_curve_options_init": (None, [ctypes.POINTER(_CurveOptions)]),
+        "rot_curve_options_init": (I, [ctypes.POINTER(_CurveOptions), ctypes.c_uint]),
         "rot_curve_create_ex": (I, [I, P, P, Z, ctypes.POINTER(_CurveOptions),
                                     ctypes.POINTER(V)]),
         "rot_curve_eval_n": (I, [V, P, Z, P, P, P]),
@@ -247,7 +253,8 @@ class Curve:
         if times.shape[0] != keys.shape[0]:
             raise ValueError("times and keys must have the same length")
         opt = _CurveOptions()
-        lib.rot_curve_options_init(ctypes.byref(opt))
+        _check("rot_curve_options_init",
+               lib.rot_curve_options_init(ctypes.byref(opt), CURVE_OPTIONS_VERSION))
         opt.end = CURVE_ENDS[end]
         opt.tangent = CURVE_TANGENTS[tangent]
         opt.extrapolate = CURVE_EXTRAPOLATE[extrapolate]
