@@ -13,7 +13,8 @@ add_executable(rotkit_bench bench_main.c ${ROTKIT_BENCH_SOURCES})
 target_include_directories(rotkit_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(rotkit_bench PRIVATE "BENCH_MODULES=${mods}"
   ROT_EXAMPLE_DATA="${PROJECT_SOURCE_DIR}/examples/data")
-target_link_libraries(rotkit_bench PRIVATE rotkit_static rotkit_warnings)
+rotkit_program(rotkit_bench)
+target_link_libraries(rotkit_bench PRIVATE rotkit_static)
 
 # Optional side-by-side rows (bench_curve.c): Eigen 3's Quaterniond::slerp
 # through a small C++ file exposing extern "C" loops, and cglm's

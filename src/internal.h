@@ -9,6 +9,8 @@
 #ifndef ROTKIT_INTERNAL_H
 #define ROTKIT_INTERNAL_H
 
+#include "fpenv.h"
+
 #include "rotkit.h"
 
 #include <float.h>

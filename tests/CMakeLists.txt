@@ -23,7 +23,7 @@ else()
       list(APPEND ROTKIT_CHECK_LIBS ${${l}})
     endif()
   endforeach()
-  include_directories(${CHECK_INCLUDE_DIR})
+  set(ROTKIT_CHECK_INCLUDE ${CHECK_INCLUDE_DIR})
 endif()
 
 find_package(Threads REQUIRED)
@@ -34,18 +34,20 @@ file(GLOB ROTKIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test
 foreach(src ${ROTKIT_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}
+    ${ROTKIT_CHECK_INCLUDE})
   target_compile_definitions(${name} PRIVATE
     ROT_TEST_DATA="${ROTKIT_TEST_DATA}" ROT_EXAMPLE_DATA="${ROTKIT_EXAMPLE_DATA}")
-  target_link_libraries(${name} PRIVATE rotkit_static rotkit_warnings ${ROTKIT_CHECK_LIBS} Threads::Threads)
+  rotkit_program(${name})
+  target_link_libraries(${name} PRIVATE rotkit_static ${ROTKIT_CHECK_LIBS} Threads::Threads)
   add_test(NAME ${name} COMMAND ${name})
-  # CK_FORK=no keeps ASan/valgrind reports in one process.
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "CK_FORK=no" TIMEOUT 600)
+  # CK_FORK=no keeps ASan/TSan/valgrind reports in one process.
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "CK_FORK=no" TIMEOUT 600 LABELS unit)
 endforeach()
 
 # The shared library loaded from Python through ctypes (plain data, no numpy).
 find_program(ROTKIT_PYTHON3 NAMES python3)
-if(ROTKIT_PYTHON3 AND NOT ROTKIT_SANITIZE)
+if(ROTKIT_PYTHON3 AND NOT ROTKIT_SANITIZE AND NOT ROTKIT_TSAN)
   add_test(NAME ffi_ctypes_smoke
     COMMAND ${ROTKIT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/ffi_smoke.py $<TARGET_FILE:rotkit>)
 endif()
@@ -54,4 +56,39 @@ endif()
 file(GLOB ROTKIT_TEST_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
 foreach(f ${ROTKIT_TEST_CMAKE})
   include(${f})
+endforeach()
+
+# ---- labels (ctest -L / -LE) ---------------------------------------------
+#   unit   the Check suites (test_*.c)
+#   slow   test_scale (10^7 elements; minutes): CI legs other than the
+#          README's command skip it with `ctest -LE slow`
+#   build  build system, packaging and ABI: install, subproject, abi,
+#          README snippets, -ffast-math refusal
+#   cli    the rotkit command, the example programs
+#   ffi    the shared library from Python
+#   fuzz   replay of the fuzz corpora and regression inputs
+if(TEST test_scale)
+  set_tests_properties(test_scale PROPERTIES LABELS "unit;slow")
+endif()
+foreach(t install_consumer abi_hygiene readme_snippets fastmath_refused subproject_consumer)
+  if(TEST ${t})
+    set_tests_properties(${t} PROPERTIES LABELS build)
+  endif()
+endforeach()
+foreach(t cli_rotkit trajio_check example_core_tour example_stabilize
+          example_stabilize_noise example_keyframes)
+  if(TEST ${t})
+    set_tests_properties(${t} PROPERTIES LABELS cli)
+  endif()
+endforeach()
+foreach(t ffi_ctypes_smoke python_ffi_numpy)
+  if(TEST ${t})
+    set_tests_properties(${t} PROPERTIES LABELS ffi)
+  endif()
+endforeach()
+foreach(h ${ROTKIT_FUZZ_HARNESSES})
+  get_filename_component(name ${h} NAME_WE)
+  if(TEST replay_${name})
+    set_tests_properties(replay_${name} PROPERTIES LABELS fuzz)
+  endif()
 endforeach()

@@ -6,7 +6,9 @@
 #  3. the header preprocessed with ROT_API defined empty and ROT_NO_INCLUDES
 #     is a plain declaration list (what cffi.cdef() reads): no '#' lines,
 #     no function bodies, and it compiles with only size_t predeclared;
-#  4. ROT_VERSION_* in the header match rot_version() of the library.
+#  4. ROT_VERSION_* in the header match rot_version() of the library;
+#  5. (when ROTKIT_PROJECT_VERSION is set: the build's project VERSION) they
+#     match the version CMake builds and packages (soname, rotkitConfigVersion).
 set -eu
 lib=$1 inc=$2 cc=$3 cxx=${4:-}
 tmp=$(mktemp -d)
@@ -54,5 +56,16 @@ if "$cc" -I"$inc" "$tmp/v.c" "$lib" -o "$tmp/v" -lm && LD_LIBRARY_PATH=$(dirname
     echo "ok: ROT_VERSION_* match rot_version()"
 else
     echo "FAIL: version macros and rot_version() disagree"; fail=1
+fi
+if [ -n "${ROTKIT_PROJECT_VERSION:-}" ] && [ -x "$tmp/v" ]; then
+    pmaj=${ROTKIT_PROJECT_VERSION%%.*} rest=${ROTKIT_PROJECT_VERSION#*.}
+    pmin=${rest%%.*} ppat=${rest#*.}
+    want=$((pmaj * 10000 + pmin * 100 + ppat))
+    got=$(LD_LIBRARY_PATH=$(dirname "$lib") "$tmp/v" || true)
+    if [ "$got" = "$want" ]; then
+        echo "ok: ROT_VERSION_NUMBER $got matches the project version $ROTKIT_PROJECT_VERSION"
+    else
+        echo "FAIL: header/library version $got, but CMake's project version is $ROTKIT_PROJECT_VERSION ($want)"; fail=1
+    fi
 fi
 exit $fail

@@ -34,7 +34,7 @@ if(ROTKIT_BUILD_EXAMPLES)
   # first python3 on PATH may not: e.g. pyenv's, while Debian's does);
   # skipped (exit 77) when none has. Not under the sanitizers: an
   # ASan-instrumented library cannot be loaded into a plain interpreter.
-  if(NOT ROTKIT_SANITIZE)
+  if(NOT ROTKIT_SANITIZE AND NOT ROTKIT_TSAN)
     set(ROTKIT_NUMPY_PYTHON "")
     foreach(py ${ROTKIT_PYTHON3} /usr/bin/python3 /usr/local/bin/python3)
       if(py AND EXISTS ${py} AND NOT ROTKIT_NUMPY_PYTHON)

@@ -14,5 +14,8 @@ foreach(src ${ROTKIT_FUZZ_SOURCES})
     ${PROJECT_SOURCE_DIR}/examples/rotkit)
   target_compile_options(${name} PRIVATE ${ROTKIT_FUZZ_FLAGS})
   target_link_options(${name} PRIVATE ${ROTKIT_FUZZ_FLAGS})
-  target_link_libraries(${name} PRIVATE m)
+  # The library sources are compiled into the harness: same C11 and
+  # floating-point settings (and ROTKIT_NO_SIMD) as the library objects.
+  rotkit_c11(${name})
+  target_link_libraries(${name} PRIVATE rotkit_fp m)
 endforeach()
