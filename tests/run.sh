@@ -1,5 +1,9 @@
 #!/bin/sh
-# Build rotkit and run the whole test suite (the README's second command).
+# Build rotkit and run the whole test suite (the README's second command),
+# the slow tests too (label slow: test_scale). CI step 1 runs this.
+# Environment: BUILD (build directory, default build), CMAKE_ARGS (extra
+# configure arguments, e.g. -DROTKIT_WERROR=ON), CTEST_ARGS (extra ctest
+# arguments, e.g. -LE slow).
 # On a fresh Debian/Ubuntu machine (as root) it installs the Check framework
 # first when it is missing; nothing else is needed beyond a C compiler and
 # CMake.
@@ -28,4 +32,4 @@ fi
 
 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release ${CMAKE_ARGS:-}
 cmake --build "$BUILD" -j "$(nproc 2>/dev/null || echo 2)"
-ctest --test-dir "$BUILD" --output-on-failure -j "$(nproc 2>/dev/null || echo 2)"
+ctest --test-dir "$BUILD" --output-on-failure -j "$(nproc 2>/dev/null || echo 2)" ${CTEST_ARGS:-}
