@@ -17,5 +17,6 @@ foreach(src ${ROTKIT_FUZZ_SOURCES})
   # The library sources are compiled into the harness: same C11 and
   # floating-point settings (and ROTKIT_NO_SIMD) as the library objects.
   rotkit_c11(${name})
+  target_compile_definitions(${name} PRIVATE ROT_STATIC)
   target_link_libraries(${name} PRIVATE rotkit_fp m)
 endforeach()
