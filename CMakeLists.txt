@@ -143,7 +143,7 @@ foreach(t rotkit rotkit_static)
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   if(ROTKIT_SANITIZER_FLAGS)
-    target_link_options(${t} PUBLIC $<BUILD_INTERFACE:${ROTKIT_SANITIZER_FLAGS}>)
+    target_link_options(${t} PUBLIC "$<BUILD_INTERFACE:${ROTKIT_SANITIZER_FLAGS}>")
   endif()
 endforeach()
 if(ROTKIT_HAVE_LIBM)
