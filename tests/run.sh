@@ -30,6 +30,8 @@ if ! have_check; then
     fi
 fi
 
+# shellcheck disable=SC2086 # CMAKE_ARGS and CTEST_ARGS are word lists
 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release ${CMAKE_ARGS:-}
 cmake --build "$BUILD" -j "$(nproc 2>/dev/null || echo 2)"
+# shellcheck disable=SC2086
 ctest --test-dir "$BUILD" --output-on-failure -j "$(nproc 2>/dev/null || echo 2)" ${CTEST_ARGS:-}
