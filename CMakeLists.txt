@@ -20,8 +20,13 @@ project(rotkit VERSION 0.2.0 DESCRIPTION "Interpolation and smoothing of 3-D rot
 # (src/simd/*.c), compiled like the rest (see ROTKIT_SIMD below).
 set(ROTKIT_SOURCES
   src/curve.c
+  src/curve_bezier.c
+  src/curve_slerp.c
+  src/curve_spline.c
   src/euler.c
+  src/knots.c
   src/mean.c
+  src/options.c
   src/pose_curve.c
   src/quat.c
   src/se3.c

@@ -57,10 +57,18 @@
 /* ROT_API marks exported symbols. The library builds with hidden
  * visibility; define ROT_API to nothing before including this header to
  * obtain plain declarations (e.g. for cffi.cdef over the preprocessed
- * header). */
+ * header). On Windows, define ROT_STATIC when linking the static library
+ * (the CMake target rotkit::rotkit_static does it for you); the shared
+ * library's own build defines ROT_BUILDING_SHARED. */
 #ifndef ROT_API
-#  if defined(_WIN32) && defined(ROT_BUILDING_SHARED)
-#    define ROT_API __declspec(dllexport)
+#  if defined(_WIN32) || defined(__CYGWIN__)
+#    if defined(ROT_STATIC)
+#      define ROT_API
+#    elif defined(ROT_BUILDING_SHARED)
+#      define ROT_API __declspec(dllexport)
+#    else
+#      define ROT_API __declspec(dllimport)
+#    endif
 #  elif defined(__GNUC__) || defined(__clang__)
 #    define ROT_API __attribute__((visibility("default")))
 #  else

@@ -41,7 +41,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     double t0, t1;
     rot_curve_domain(c, &t0, &t1);
-    double hmin = INFINITY;
+    double hmin = (double)INFINITY;
     for (size_t i = 1; i < n; i++)
         hmin = fmin(hmin, times[i] - times[i - 1]);
     int sane = n < 2 || (hmin > 1e-6 * fmax(1.0, fabs(t1 - t0)) && fabs(t0) < 1e12 && fabs(t1) < 1e12);
