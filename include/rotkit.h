@@ -716,8 +716,10 @@ ROT_API size_t rot_curve_memory(const rot_curve *curve);
  *           your data may be spread that far.
  */
 
-/* Values 0..2 in this order are part of the contract; MEDIAN comes after
- * them. (rot_smooth_method lists its methods in another order.) */
+/* The values are part of the contract, and a method has the same value in
+ * rot_mean_method and rot_smooth_method (ROT_MEAN_QUAT == ROT_SMOOTH_QUAT,
+ * ...): KARCHER 0, QUAT 1, SVD 2, MEDIAN 3. New methods get the next
+ * values; ROT_MEAN_METHOD_COUNT is one past the last. */
 typedef enum rot_mean_method {
     ROT_MEAN_KARCHER = 0, /* geodesic L2 (maximum-likelihood, Karcher/Frechet)
                              mean: argmin_R sum w_k d_geo(R, R_k)^2 */
@@ -730,13 +732,21 @@ typedef enum rot_mean_method {
                              Weiszfeld iteration on SO(3) */
 } rot_mean_method;
 
+/* The number of averaging methods: valid values are 0 .. COUNT - 1. */
+#define ROT_MEAN_METHOD_COUNT 4
+
 /* Tolerance of the degeneracy rules above (dimensionless for QUAT and SVD,
  * radians for KARCHER and MEDIAN). */
 #define ROT_MEAN_DEGENERATE_TOL 1e-9
 
-/* Options of rot_mean_ex; fill with rot_mean_options_init, then change. */
+/* Options of rot_mean_ex. Initialise with ROT_MEAN_OPTIONS_INIT or
+ * rot_mean_options_init(&opt, ROT_MEAN_OPTIONS_VERSION), then change
+ * fields. A zero-initialised struct (version 0) is refused with
+ * ROT_ENOTINIT. */
+#define ROT_MEAN_OPTIONS_VERSION 1
+
 typedef struct rot_mean_options {
-    size_t size;            /* sizeof(rot_mean_options), set by _init */
+    unsigned int version;   /* ROT_MEAN_OPTIONS_VERSION (set by _init) */
     double tolerance;       /* radians, > 0: stop when the update step
                                |delta| <= tolerance (default 1e-14) */
     int max_iterations;     /* >= 1: cap on the iterations of KARCHER and
@@ -748,6 +758,10 @@ typedef struct rot_mean_options {
                                (it is not even read) */
 } rot_mean_options;
 
+/* The defaults, in field order: tolerance 1e-14 rad, max_iterations 1000,
+ * initial NULL. */
+#define ROT_MEAN_OPTIONS_INIT { ROT_MEAN_OPTIONS_VERSION, 1e-14, 1000, NULL }
+
 /* What an iterative mean did. */
 typedef struct rot_mean_info {
     int iterations;     /* update steps taken (0 for QUAT and SVD) */
@@ -755,9 +769,10 @@ typedef struct rot_mean_info {
                            SVD, and when MEDIAN stopped exactly on a sample) */
 } rot_mean_info;
 
-/* Default options: tolerance 1e-14 rad, max_iterations 1000, initial NULL.
- * A NULL opt is ignored. */
-ROT_API void rot_mean_options_init(rot_mean_options *opt);
+/* Write the defaults of options version `version` (pass
+ * ROT_MEAN_OPTIONS_VERSION) into *opt, no more than that version's bytes.
+ * Errors: ROT_EINVAL (NULL opt, version 0 or newer than the library's). */
+ROT_API rot_status rot_mean_options_init(rot_mean_options *opt, unsigned int version);
 
 /* The weighted mean of n rotations by `method`, with the default options.
  * Same as rot_mean_ex(method, q, weights, n, NULL, out, NULL); see the
@@ -809,8 +824,9 @@ ROT_API rot_status rot_mean(rot_mean_method method, const rot_quat *q,
  *   The stopping rule is that of KARCHER, on the Weiszfeld step.
  *
  * Errors: ROT_EINVAL (NULL q or out, n = 0 or too large, bad method,
- * opt->size not sizeof(rot_mean_options), tolerance not > 0 or not finite,
- * max_iterations < 1); ROT_EDOM (bad weights or samples; for KARCHER and
+ * opt->version newer than the library's, tolerance not > 0 or not finite,
+ * max_iterations < 1); ROT_ENOTINIT (opt->version 0: options not
+ * initialised, e.g. a zero-initialised struct); ROT_EDOM (bad weights or samples; for KARCHER and
  * MEDIAN a zero or non-finite opt->initial); ROT_ENOMEM (no memory for
  * the scaled copy of extreme weights); ROT_EDEGENERATE (see the rules above; out
  * untouched); ROT_ENOCONV: max_iterations steps did not reach the
@@ -880,20 +896,33 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  * about 10 KB of stack.
  */
 
-/* Values 0..2 in this order are part of the contract (note: QUAT first, not
- * the order of rot_mean_method). */
+/* The values are part of the contract and equal those of the same method
+ * in rot_mean_method (the window mean is that method's mean). (Before
+ * 0.2.0 QUAT was 0, SVD 1, KARCHER 2.) */
 typedef enum rot_smooth_method {
-    ROT_SMOOTH_QUAT = 0,
-    ROT_SMOOTH_SVD = 1,
-    ROT_SMOOTH_KARCHER = 2
+    ROT_SMOOTH_KARCHER = 0, /* = ROT_MEAN_KARCHER */
+    ROT_SMOOTH_QUAT = 1,    /* = ROT_MEAN_QUAT */
+    ROT_SMOOTH_SVD = 2      /* = ROT_MEAN_SVD */
 } rot_smooth_method;
 
-/* Options of rot_smooth_ex / rot_smoother_create (KARCHER only so far). */
+/* The number of smoothing methods: valid values are 0 .. COUNT - 1. */
+#define ROT_SMOOTH_METHOD_COUNT 3
+
+/* Options of rot_smooth_ex / rot_smoother_create (KARCHER only so far).
+ * Initialise with ROT_SMOOTH_OPTIONS_INIT or
+ * rot_smooth_options_init(&opt, ROT_SMOOTH_OPTIONS_VERSION), then change
+ * fields. A zero-initialised struct (version 0) is refused with
+ * ROT_ENOTINIT. */
+#define ROT_SMOOTH_OPTIONS_VERSION 1
+
 typedef struct rot_smooth_options {
-    size_t size;          /* sizeof(rot_smooth_options), set by _init */
+    unsigned int version; /* ROT_SMOOTH_OPTIONS_VERSION (set by _init) */
     double tolerance;     /* radians, > 0, KARCHER step tolerance (1e-14) */
     int max_iterations;   /* >= 1, KARCHER iteration cap per window (1000) */
 } rot_smooth_options;
+
+/* The defaults, in field order: tolerance 1e-14, max_iterations 1000. */
+#define ROT_SMOOTH_OPTIONS_INIT { ROT_SMOOTH_OPTIONS_VERSION, 1e-14, 1000 }
 
 /* Where and why a smoothing call failed. */
 typedef struct rot_smooth_info {
@@ -904,8 +933,10 @@ typedef struct rot_smooth_info {
                              (0 for QUAT and SVD) */
 } rot_smooth_info;
 
-/* Defaults: tolerance 1e-14, max_iterations 1000. A NULL opt is ignored. */
-ROT_API void rot_smooth_options_init(rot_smooth_options *opt);
+/* Write the defaults of options version `version` (pass
+ * ROT_SMOOTH_OPTIONS_VERSION) into *opt, no more than that version's bytes.
+ * Errors: ROT_EINVAL (NULL opt, version 0 or newer than the library's). */
+ROT_API rot_status rot_smooth_options_init(rot_smooth_options *opt, unsigned int version);
 
 /* Smooth n rotations with a sliding window (see the rules above), default
  * options. Same as rot_smooth_ex(method, in, n, weights, width, NULL, out,
@@ -920,7 +951,10 @@ ROT_API rot_status rot_smooth(rot_smooth_method method, const rot_quat *in, size
  * Errors, with nothing written (out and info untouched): ROT_EINVAL (NULL
  * in or out, n = 0 or n * sizeof(rot_quat) overflowing, width even or 0, weights given with
  * width * sizeof(double) overflowing, bad method, overlapping in/out, bad
- * opt); ROT_EDOM (bad weights, a zero or non-finite sample); ROT_ENOMEM
+ * opt: version newer than the library's, tolerance not > 0 or not finite,
+ * max_iterations < 1); ROT_ENOTINIT (opt->version 0: options not
+ * initialised); ROT_EDOM (bad weights, a zero or non-finite sample);
+ * ROT_ENOMEM
  * (see Cost above).
  * Errors found at a window, with out[0 .. info->index - 1] written and the
  * rest untouched: ROT_EDOM (the truncated kernel has zero weight at that
@@ -958,9 +992,9 @@ typedef struct rot_smoother rot_smoother;
 /* Create a smoother. weights: width kernel weights copied (NULL: a box);
  * width odd >= 1; opt may be NULL. Extreme weights are rescaled as by
  * rot_smooth_ex (the same bits).
- * Errors: ROT_EINVAL (NULL out, bad width, method or opt, or a ring of
- * 2 width quaternions whose byte count overflows size_t), ROT_EDOM (bad
- * weights), ROT_ENOMEM. *out is set only on success. */
+ * Errors: ROT_EINVAL (NULL out, bad width, method or opt (as rot_smooth_ex),
+ * or a ring of 2 width quaternions whose byte count overflows size_t),
+ * ROT_ENOTINIT (opt->version 0), ROT_EDOM (bad weights), ROT_ENOMEM. *out is set only on success. */
 ROT_API rot_status rot_smoother_create(rot_smooth_method method, const double *weights,
                                        size_t width, const rot_smooth_options *opt,
                                        rot_smoother **out);

@@ -7,14 +7,13 @@
  * smoothing"; the comments here say how the code meets them.
  */
 #include "internal.h"
+#include "options.h"
 
 /* Sums over many samples are taken in blocks: the partial sum of a block is
  * added to the total, so the rounding error grows like (BLOCK + n/BLOCK)
  * eps instead of n eps, at no cost. */
 #define MEAN_BLOCK 256
 
-#define MEAN_DEFAULT_TOL 1e-14
-#define MEAN_DEFAULT_MAX_ITER 1000
 
 /* Rounding floor of the iterations: a step below this that no longer
  * decreases is the noise of the sums (a few eps times sqrt(n) times the
@@ -819,14 +818,14 @@ static rot_status mean_median(const rot_quat *q, const double *w, size_t n, doub
 
 /* ---- public entry points -------------------------------------------------- */
 
-void rot_mean_options_init(rot_mean_options *opt)
+static const rot_mean_options mean_defaults = ROT_MEAN_OPTIONS_INIT;
+static const size_t mean_options_sizes[] = {0, sizeof(rot_mean_options)};
+static const rot_i_options_layout mean_options_layout = {&mean_defaults, mean_options_sizes,
+                                                         ROT_MEAN_OPTIONS_VERSION};
+
+rot_status rot_mean_options_init(rot_mean_options *opt, unsigned int version)
 {
-    if (!opt)
-        return;
-    opt->size = sizeof *opt;
-    opt->tolerance = MEAN_DEFAULT_TOL;
-    opt->max_iterations = MEAN_DEFAULT_MAX_ITER;
-    opt->initial = NULL;
+    return rot_i_options_init(opt, version, &mean_options_layout);
 }
 
 rot_status rot_mean(rot_mean_method method, const rot_quat *q, const double *weights, size_t n,
@@ -842,19 +841,17 @@ rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q, const double *
     if (!q || !out || n == 0 || !rot_i_size_ok(n, sizeof(rot_quat)))
         return ROT_EINVAL;
     int mi = (int)method;
-    if (mi < 0 || mi > 3)
+    if (mi < 0 || mi >= ROT_MEAN_METHOD_COUNT)
         return ROT_EINVAL;
-    double tol = MEAN_DEFAULT_TOL;
-    int max_iter = MEAN_DEFAULT_MAX_ITER;
-    const rot_quat *initial = NULL;
-    if (opt) {
-        if (opt->size != sizeof *opt || !(opt->tolerance > 0.0) || !isfinite(opt->tolerance) ||
-            opt->max_iterations < 1)
-            return ROT_EINVAL;
-        tol = opt->tolerance;
-        max_iter = opt->max_iterations;
-        initial = opt->initial;
-    }
+    rot_mean_options o;
+    rot_status ost = rot_i_options_read(opt, &o, &mean_options_layout);
+    if (ost != ROT_OK)
+        return ost;
+    if (!(o.tolerance > 0.0) || !isfinite(o.tolerance) || o.max_iterations < 1)
+        return ROT_EINVAL;
+    double tol = o.tolerance;
+    int max_iter = o.max_iterations;
+    const rot_quat *initial = o.initial;
 
     /* Weights: finite, >= 0, not all zero. Count the samples that take
      * part. */

@@ -198,7 +198,7 @@ rot_status rot_pose_smooth(rot_smooth_method method, const rot_pose *in, size_t 
         return ROT_EINVAL;
     if (!rot_i_size_ok(width, sizeof(double))) /* before weights[] is read */
         return ROT_EINVAL;
-    if ((unsigned)method > (unsigned)ROT_SMOOTH_KARCHER)
+    if ((unsigned)method >= (unsigned)ROT_SMOOTH_METHOD_COUNT)
         return ROT_EINVAL;
     /* the working copy (2 quaternions and a position per pose) bounds n
      * more tightly than the input array does */

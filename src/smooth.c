@@ -11,9 +11,8 @@
  * (smooth_quat_chain, see "QUAT with chained signs").
  */
 #include "internal.h"
+#include "options.h"
 
-#define SMOOTH_DEFAULT_TOL 1e-14
-#define SMOOTH_DEFAULT_MAX_ITER 1000
 /* rot_smooth_ex keeps the ring on the stack up to this width. */
 #define SMOOTH_STACK_WIDTH 32
 /* Deferred QUAT renormalisations of rot_smooth_ex (see flush_pending). */
@@ -853,17 +852,21 @@ static rot_status check_kernel(const double *weights, size_t width, size_t ring_
     return mx > 0.0 ? ROT_OK : ROT_EDOM;
 }
 
+static const rot_smooth_options smooth_defaults = ROT_SMOOTH_OPTIONS_INIT;
+static const size_t smooth_options_sizes[] = {0, sizeof(rot_smooth_options)};
+static const rot_i_options_layout smooth_options_layout = {
+    &smooth_defaults, smooth_options_sizes, ROT_SMOOTH_OPTIONS_VERSION};
+
 static rot_status read_options(const rot_smooth_options *opt, double *tol, int *max_iter)
 {
-    *tol = SMOOTH_DEFAULT_TOL;
-    *max_iter = SMOOTH_DEFAULT_MAX_ITER;
-    if (!opt)
-        return ROT_OK;
-    if (opt->size != sizeof *opt || !(opt->tolerance > 0.0) || !isfinite(opt->tolerance) ||
-        opt->max_iterations < 1)
+    rot_smooth_options o;
+    rot_status st = rot_i_options_read(opt, &o, &smooth_options_layout);
+    if (st != ROT_OK)
+        return st;
+    if (!(o.tolerance > 0.0) || !isfinite(o.tolerance) || o.max_iterations < 1)
         return ROT_EINVAL;
-    *tol = opt->tolerance;
-    *max_iter = opt->max_iterations;
+    *tol = o.tolerance;
+    *max_iter = o.max_iterations;
     return ROT_OK;
 }
 
@@ -903,18 +906,14 @@ static int samples_ok(const rot_quat *in, size_t n)
 static int method_ok(rot_smooth_method method)
 {
     int mi = (int)method;
-    return mi >= 0 && mi <= 2;
+    return mi >= 0 && mi < ROT_SMOOTH_METHOD_COUNT;
 }
 
 /* ---- public -------------------------------------------------------------- */
 
-void rot_smooth_options_init(rot_smooth_options *opt)
+rot_status rot_smooth_options_init(rot_smooth_options *opt, unsigned int version)
 {
-    if (!opt)
-        return;
-    opt->size = sizeof *opt;
-    opt->tolerance = SMOOTH_DEFAULT_TOL;
-    opt->max_iterations = SMOOTH_DEFAULT_MAX_ITER;
+    return rot_i_options_init(opt, version, &smooth_options_layout);
 }
 
 rot_status rot_smooth(rot_smooth_method method, const rot_quat *in, size_t n,

@@ -562,8 +562,8 @@ START_TEST(test_null_void_double)
     rot_curve_domain(NULL, &t0, &t1);
     rot_curve_domain(NULL, NULL, NULL);
     ck_assert(SENT_OK(t0) && SENT_OK(t1));
-    rot_mean_options_init(NULL);
-    rot_smooth_options_init(NULL);
+    ck_assert_int_eq(rot_mean_options_init(NULL, ROT_MEAN_OPTIONS_VERSION), ROT_EINVAL);
+    ck_assert_int_eq(rot_smooth_options_init(NULL, ROT_SMOOTH_OPTIONS_VERSION), ROT_EINVAL);
     rot_smoother_free(NULL);
     rot_smoother_reset(NULL);
     /* SE(3) */
@@ -1600,26 +1600,26 @@ START_TEST(test_mean_args)
         ck_assert_int_eq(rot_mean_ex(me, q, NULL, 0, NULL, &out, &info), ROT_EINVAL);
         ck_assert_int_eq(rot_mean_ex(me, NULL, NULL, NM, NULL, &out, &info), ROT_EINVAL);
         rot_mean_options o;
-        rot_mean_options_init(&o);
-        o.size = 0;
-        ck_assert_int_eq(rot_mean_ex(me, q, NULL, NM, &o, &out, &info), ROT_EINVAL);
+        ck_assert_int_eq(rot_mean_options_init(&o, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
+        o.version = 0;
+        ck_assert_int_eq(rot_mean_ex(me, q, NULL, NM, &o, &out, &info), ROT_ENOTINIT);
         const double bad_tol[5] = {0.0, -0.0, -1.0, D_NAN, D_INF};
         for (int j = 0; j < 5; j++) {
-            rot_mean_options_init(&o);
+            ck_assert_int_eq(rot_mean_options_init(&o, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
             o.tolerance = bad_tol[j];
             ck_assert_msg(rot_mean_ex(me, q, NULL, NM, &o, &out, &info) == ROT_EINVAL,
                           "method %d tolerance %g", m, bad_tol[j]);
         }
         const int bad_it[2] = {0, -1};
         for (int j = 0; j < 2; j++) {
-            rot_mean_options_init(&o);
+            ck_assert_int_eq(rot_mean_options_init(&o, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
             o.max_iterations = bad_it[j];
             ck_assert_int_eq(rot_mean_ex(me, q, NULL, NM, &o, &out, &info), ROT_EINVAL);
         }
         ck_assert(SENT_OK(out) && SENT_OK(info));
         ck_assert(memcmp(q, qcp, sizeof q) == 0);
         /* a subnormal tolerance is > 0 and finite: accepted */
-        rot_mean_options_init(&o);
+        ck_assert_int_eq(rot_mean_options_init(&o, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
         o.tolerance = D_SUB;
         o.max_iterations = 50;
         rot_status st = rot_mean_ex(me, q, NULL, NM, &o, &out, &info);
@@ -1632,7 +1632,7 @@ START_TEST(test_mean_args)
         ck_assert_int_eq(rot_mean((rot_mean_method)bad_m[j], q, NULL, NM, &out), ROT_EINVAL);
         ck_assert(SENT_OK(out));
     }
-    rot_mean_options_init(NULL);
+    ck_assert_int_eq(rot_mean_options_init(NULL, ROT_MEAN_OPTIONS_VERSION), ROT_EINVAL);
 }
 END_TEST
 
@@ -1759,7 +1759,7 @@ START_TEST(test_mean_initial)
                        Q(-0.0, -0.0, -0.0, -0.0)};
     for (int m = 0; m < 4; m++) {
         for (int b = 0; b < 4; b++) {
-            rot_mean_options_init(&o);
+            ck_assert_int_eq(rot_mean_options_init(&o, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
             o.initial = &bad[b];
             sent(&out, sizeof out);
             sent(&info, sizeof info);
@@ -1810,7 +1810,7 @@ START_TEST(test_mean_enoconv)
 {
     rot_quat q[3] = {rz(0.0), rz(0.8), rx(0.9)}, out;
     rot_mean_options o;
-    rot_mean_options_init(&o);
+    ck_assert_int_eq(rot_mean_options_init(&o, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
     o.max_iterations = 1;
     rot_mean_info info;
     for (int m = 0; m < 2; m++) {
@@ -1908,16 +1908,16 @@ START_TEST(test_smooth_args)
         ck_assert_int_eq(rot_smooth(me, buf + 1, NS, w3, 3, buf), ROT_EINVAL);
         ck_assert(memcmp(buf, bcp, sizeof(rot_quat) * NS) == 0);
         rot_smooth_options o;
-        rot_smooth_options_init(&o);
-        o.size = 1;
+        ck_assert_int_eq(rot_smooth_options_init(&o, ROT_SMOOTH_OPTIONS_VERSION), ROT_OK);
+        o.version = ROT_SMOOTH_OPTIONS_VERSION + 1;
         ck_assert_int_eq(rot_smooth_ex(me, in, NS, w3, 3, &o, out, &info), ROT_EINVAL);
         const double bad_tol[4] = {0.0, -1.0, D_NAN, D_INF};
         for (int j = 0; j < 4; j++) {
-            rot_smooth_options_init(&o);
+            ck_assert_int_eq(rot_smooth_options_init(&o, ROT_SMOOTH_OPTIONS_VERSION), ROT_OK);
             o.tolerance = bad_tol[j];
             ck_assert_int_eq(rot_smooth_ex(me, in, NS, w3, 3, &o, out, &info), ROT_EINVAL);
         }
-        rot_smooth_options_init(&o);
+        ck_assert_int_eq(rot_smooth_options_init(&o, ROT_SMOOTH_OPTIONS_VERSION), ROT_OK);
         o.max_iterations = 0;
         ck_assert_int_eq(rot_smooth_ex(me, in, NS, w3, 3, &o, out, &info), ROT_EINVAL);
         ck_assert(is_sent(out, sizeof out) && SENT_OK(info));
@@ -1930,7 +1930,7 @@ START_TEST(test_smooth_args)
                          ROT_EINVAL);
         ck_assert(is_sent(out, sizeof out));
     }
-    rot_smooth_options_init(NULL);
+    ck_assert_int_eq(rot_smooth_options_init(NULL, ROT_SMOOTH_OPTIONS_VERSION), ROT_EINVAL);
 }
 END_TEST
 
@@ -2051,7 +2051,7 @@ START_TEST(test_smooth_window_errors)
     rot_quat in2[NS];
     smooth_data(in2);
     rot_smooth_options o;
-    rot_smooth_options_init(&o);
+    ck_assert_int_eq(rot_smooth_options_init(&o, ROT_SMOOTH_OPTIONS_VERSION), ROT_OK);
     o.max_iterations = 1;
     sent(out, sizeof out);
     sent(&info, sizeof info);
@@ -2202,13 +2202,13 @@ START_TEST(test_smoother_create)
         ck_assert_int_eq(rot_smoother_create(me, w3, 3, NULL, NULL), ROT_EINVAL);
         ck_assert_int_eq(rot_smoother_create(me, w3, 0, NULL, &s), ROT_EINVAL);
         ck_assert_int_eq(rot_smoother_create(me, NULL, 2, NULL, &s), ROT_EINVAL);
-        rot_smooth_options_init(&o);
-        o.size = 0;
-        ck_assert_int_eq(rot_smoother_create(me, w3, 3, &o, &s), ROT_EINVAL);
-        rot_smooth_options_init(&o);
+        ck_assert_int_eq(rot_smooth_options_init(&o, ROT_SMOOTH_OPTIONS_VERSION), ROT_OK);
+        o.version = 0;
+        ck_assert_int_eq(rot_smoother_create(me, w3, 3, &o, &s), ROT_ENOTINIT);
+        ck_assert_int_eq(rot_smooth_options_init(&o, ROT_SMOOTH_OPTIONS_VERSION), ROT_OK);
         o.tolerance = D_NAN;
         ck_assert_int_eq(rot_smoother_create(me, w3, 3, &o, &s), ROT_EINVAL);
-        rot_smooth_options_init(&o);
+        ck_assert_int_eq(rot_smooth_options_init(&o, ROT_SMOOTH_OPTIONS_VERSION), ROT_OK);
         o.max_iterations = -3;
         ck_assert_int_eq(rot_smoother_create(me, w3, 3, &o, &s), ROT_EINVAL);
         for (int i = 0; i < 3; i++) {
@@ -2884,8 +2884,8 @@ START_TEST(test_pose_smooth)
         ck_assert_int_eq(rot_pose_smooth(me, in, NS, w3, 0, &bp, NULL, out, &info), ROT_EINVAL);
         ck_assert_int_eq(rot_pose_smooth(me, in, NS, w3, 2, &bp, NULL, out, &info), ROT_EINVAL);
         rot_smooth_options o;
-        rot_smooth_options_init(&o);
-        o.size = 3;
+        ck_assert_int_eq(rot_smooth_options_init(&o, ROT_SMOOTH_OPTIONS_VERSION), ROT_OK);
+        o.version = ROT_SMOOTH_OPTIONS_VERSION + 1;
         ck_assert_int_eq(rot_pose_smooth(me, in, NS, w3, 3, &bp, &o, out, &info), ROT_EINVAL);
         for (int b = 0; b < 3; b++) {
             for (int i = 0; i < 3; i++) {
@@ -2992,7 +2992,7 @@ START_TEST(test_pose_mean)
         ck_assert_int_eq(rot_pose_mean(me, p, NULL, NM, &bp, NULL, NULL, &info), ROT_EINVAL);
         ck_assert_int_eq(rot_pose_mean(me, p, NULL, 0, &bp, NULL, &out, &info), ROT_EINVAL);
         rot_mean_options o;
-        rot_mean_options_init(&o);
+        ck_assert_int_eq(rot_mean_options_init(&o, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
         o.max_iterations = 0;
         ck_assert_int_eq(rot_pose_mean(me, p, NULL, NM, &bp, &o, &out, &info), ROT_EINVAL);
         ck_assert(SENT_OK(info));

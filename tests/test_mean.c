@@ -272,7 +272,7 @@ START_TEST(test_degenerate_karcher_ball)
     rot_quat q[2] = {rz(-0.5 * T_PI), rz(0.5 * T_PI)};
     rot_quat id = {0, 0, 0, 1}, o = {7, 7, 7, 7};
     rot_mean_options opt;
-    rot_mean_options_init(&opt);
+    ck_assert_int_eq(rot_mean_options_init(&opt, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
     opt.initial = &id;
     rot_mean_info info = {-1, -1};
     ck_assert_int_eq(rot_mean_ex(ROT_MEAN_KARCHER, q, NULL, 2, &opt, &o, &info), ROT_EDEGENERATE);
@@ -567,36 +567,36 @@ START_TEST(test_bad_arguments)
         bq[1] = rot_i_quat((double)INFINITY, 0, 0, 1);
         ck_assert_int_eq(rot_mean(ALL[m], bq, NULL, 3, &o), ROT_EDOM);
         rot_mean_options opt;
-        rot_mean_options_init(&opt);
-        opt.size = 3;
+        ck_assert_int_eq(rot_mean_options_init(&opt, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
+        opt.version = ROT_MEAN_OPTIONS_VERSION + 1;
         ck_assert_int_eq(rot_mean_ex(ALL[m], q, w, 3, &opt, &o, NULL), ROT_EINVAL);
-        rot_mean_options_init(&opt);
+        ck_assert_int_eq(rot_mean_options_init(&opt, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
         opt.tolerance = 0.0;
         ck_assert_int_eq(rot_mean_ex(ALL[m], q, w, 3, &opt, &o, NULL), ROT_EINVAL);
         opt.tolerance = ROT_NAN;
         ck_assert_int_eq(rot_mean_ex(ALL[m], q, w, 3, &opt, &o, NULL), ROT_EINVAL);
-        rot_mean_options_init(&opt);
+        ck_assert_int_eq(rot_mean_options_init(&opt, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
         opt.max_iterations = 0;
         ck_assert_int_eq(rot_mean_ex(ALL[m], q, w, 3, &opt, &o, NULL), ROT_EINVAL);
     }
     ck_assert_int_eq(rot_mean((rot_mean_method)4, q, w, 3, &o), ROT_EINVAL);
     ck_assert_int_eq(rot_mean((rot_mean_method)-1, q, w, 3, &o), ROT_EINVAL);
     rot_mean_options opt;
-    rot_mean_options_init(&opt);
+    ck_assert_int_eq(rot_mean_options_init(&opt, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
     rot_quat zero = {0, 0, 0, 0};
     opt.initial = &zero;
     ck_assert_int_eq(rot_mean_ex(ROT_MEAN_KARCHER, q, w, 3, &opt, &o, &info), ROT_EDOM);
     ck_assert_double_eq(o.x, 5.0);
     ck_assert_int_eq(info.iterations, -7);
-    rot_mean_options_init(NULL); /* harmless */
+    ck_assert_int_eq(rot_mean_options_init(NULL, ROT_MEAN_OPTIONS_VERSION), ROT_EINVAL);
 }
 END_TEST
 
 START_TEST(test_options_and_info)
 {
     rot_mean_options opt;
-    rot_mean_options_init(&opt);
-    ck_assert_uint_eq(opt.size, sizeof opt);
+    ck_assert_int_eq(rot_mean_options_init(&opt, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
+    ck_assert_uint_eq(opt.version, ROT_MEAN_OPTIONS_VERSION);
     ck_assert_double_eq(opt.tolerance, 1e-14);
     ck_assert_int_eq(opt.max_iterations, 1000);
     ck_assert_ptr_null(opt.initial);
@@ -620,13 +620,13 @@ START_TEST(test_options_and_info)
     ck_assert_double_gt(qdist(o, full), 0.0);
     /* A loose tolerance stops earlier; a different start ends at the same
      * mean. */
-    rot_mean_options_init(&opt);
+    ck_assert_int_eq(rot_mean_options_init(&opt, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
     opt.tolerance = 1e-6;
     rot_mean_info li;
     ck_assert_int_eq(rot_mean_ex(ROT_MEAN_KARCHER, q, NULL, 30, &opt, &o, &li), ROT_OK);
     ck_assert_int_lt(li.iterations, finfo.iterations);
     ck_assert_double_lt(qdist(o, full), 1e-5);
-    rot_mean_options_init(&opt);
+    ck_assert_int_eq(rot_mean_options_init(&opt, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
     opt.initial = &q[3];
     ck_assert_int_eq(rot_mean_ex(ROT_MEAN_KARCHER, q, NULL, 30, &opt, &o, &info), ROT_OK);
     ck_assert_double_le(qdist(o, full), 1e-14);

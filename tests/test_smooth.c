@@ -270,8 +270,8 @@ START_TEST(test_karcher_options)
         rot_quat_from_rotvec(&v, &in[k]);
     }
     rot_smooth_options opt;
-    rot_smooth_options_init(&opt);
-    ck_assert_uint_eq(opt.size, sizeof opt);
+    ck_assert_int_eq(rot_smooth_options_init(&opt, ROT_SMOOTH_OPTIONS_VERSION), ROT_OK);
+    ck_assert_uint_eq(opt.version, ROT_SMOOTH_OPTIONS_VERSION);
     ck_assert_double_eq(opt.tolerance, 1e-14);
     ck_assert_int_eq(opt.max_iterations, 1000);
     rot_smooth_info info;
@@ -284,8 +284,8 @@ START_TEST(test_karcher_options)
     ck_assert_uint_eq(info.index, 0);
     ck_assert_int_eq(rot_smooth_ex(ROT_SMOOTH_QUAT, in, 30, NULL, 5, &opt, out, &info), ROT_OK);
     ck_assert_int_eq(info.max_iterations, 0);
-    opt.size = 0;
-    ck_assert_int_eq(rot_smooth_ex(ROT_SMOOTH_QUAT, in, 30, NULL, 5, &opt, out, &info), ROT_EINVAL);
+    opt.version = 0;
+    ck_assert_int_eq(rot_smooth_ex(ROT_SMOOTH_QUAT, in, 30, NULL, 5, &opt, out, &info), ROT_ENOTINIT);
 }
 END_TEST
 
@@ -336,7 +336,7 @@ START_TEST(test_bad_arguments)
     ck_assert_int_eq(rot_smooth((rot_smooth_method)-1, in, 8, w3, 3, out), ROT_EINVAL);
     for (int k = 0; k < 8; k++)
         ck_assert_double_eq(out[k].x, 7.0);
-    rot_smooth_options_init(NULL);
+    ck_assert_int_eq(rot_smooth_options_init(NULL, ROT_SMOOTH_OPTIONS_VERSION), ROT_EINVAL);
 }
 END_TEST
 
@@ -608,7 +608,7 @@ START_TEST(test_streaming_errors)
     ck_assert_int_eq(rot_smoother_create((rot_smooth_method)5, w3, 3, NULL, &s), ROT_EINVAL);
     ck_assert_int_eq(rot_smoother_create(ROT_SMOOTH_QUAT, bad, 3, NULL, &s), ROT_EDOM);
     rot_smooth_options opt;
-    rot_smooth_options_init(&opt);
+    ck_assert_int_eq(rot_smooth_options_init(&opt, ROT_SMOOTH_OPTIONS_VERSION), ROT_OK);
     opt.tolerance = -1;
     ck_assert_int_eq(rot_smoother_create(ROT_SMOOTH_QUAT, w3, 3, &opt, &s), ROT_EINVAL);
     ck_assert_ptr_eq(s, keep);
