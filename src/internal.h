@@ -347,13 +347,5 @@ static inline void rot_i_weights_scale(const double *w, size_t n, double wmax, d
         out[k] = ldexp(w[k], -e);
 }
 
-/* ---- Averaging cores (src/mean.c), shared with src/smooth.c ------------
- * No argument checks: samples finite and non-zero, weights (NULL = all 1)
- * finite, >= 0, with sum W > 0. Same rules and statuses as rot_mean_ex. */
-rot_status rot_i_mean_quat(const rot_quat *q, const double *w, size_t n, rot_quat *out);
-rot_status rot_i_mean_svd(const rot_quat *q, const double *w, size_t n, rot_quat *out);
-rot_status rot_i_mean_karcher(const rot_quat *q, const double *w, size_t n, double wsum,
-                              rot_quat start, double tol, int max_iter, rot_quat *out,
-                              rot_mean_info *info);
 
 #endif /* ROTKIT_INTERNAL_H */
