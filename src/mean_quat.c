@@ -355,7 +355,7 @@ static rot_status mean_svd(const rot_quat *q, const double *w, size_t n, rot_qua
     rot_status st = rot_i_procrustes(&sm, ROT_MEAN_DEGENERATE_TOL, &r);
     if (st != ROT_OK)
         return st;
-    *out = rot_i_quat_from_rotation(&r);
+    *out = rot_i_mk_canonical(rot_i_quat_from_rotation(&r));
     return ROT_OK;
 }
 

@@ -6,6 +6,26 @@
 
 #include "internal.h"
 
+/* One TCase per test (the ADD_CASE of tests/testutil_case.h; local until
+ * that header is on main). */
+#ifndef ADD_CASE
+#include <string.h>
+#define T_CASE_NAME(fn) (strncmp(#fn, "test_", 5) == 0 ? &#fn[5] : #fn)
+#define ADD_CASE(s, fn)                             \
+    do {                                            \
+        TCase *tc_ = tcase_create(T_CASE_NAME(fn)); \
+        tcase_add_test(tc_, fn);                    \
+        suite_add_tcase((s), tc_);                  \
+    } while (0)
+#define ADD_CASE_T(s, fn, seconds)                  \
+    do {                                            \
+        TCase *tc_ = tcase_create(T_CASE_NAME(fn)); \
+        tcase_set_timeout(tc_, (seconds));          \
+        tcase_add_test(tc_, fn);                    \
+        suite_add_tcase((s), tc_);                  \
+    } while (0)
+#endif
+
 static const rot_mean_method ALL[4] = {ROT_MEAN_KARCHER, ROT_MEAN_QUAT, ROT_MEAN_SVD,
                                        ROT_MEAN_MEDIAN};
 
@@ -701,43 +721,263 @@ START_TEST(test_gramkow_accuracy)
 }
 END_TEST
 
+
+/* ---- the options scheme ----------------------------------------------------- */
+
+START_TEST(test_options_scheme)
+{
+    rot_quat q[3] = {rz(0.1), rz(0.2), rz(0.4)};
+    /* ROT_MEAN_OPTIONS_INIT is what _init writes (a static object: zero
+     * padding, as the library's defaults) */
+    static const rot_mean_options init = ROT_MEAN_OPTIONS_INIT;
+    rot_mean_options o;
+    memset(&o, 0xab, sizeof o);
+    ck_assert_int_eq(rot_mean_options_init(&o, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
+    ck_assert(memcmp(&o, &init, sizeof o) == 0);
+    ck_assert_uint_eq(o.version, ROT_MEAN_OPTIONS_VERSION);
+    ck_assert_double_eq(o.tolerance, 1e-14);
+    ck_assert_int_eq(o.max_iterations, 1000);
+    ck_assert_ptr_null(o.initial);
+    /* bad init calls, writing nothing */
+    ck_assert_int_eq(rot_mean_options_init(NULL, ROT_MEAN_OPTIONS_VERSION), ROT_EINVAL);
+    unsigned char buf[sizeof(rot_mean_options) + 64];
+    memset(buf, 0x5c, sizeof buf);
+    ck_assert_int_eq(rot_mean_options_init((rot_mean_options *)(void *)buf, 0), ROT_EINVAL);
+    ck_assert_int_eq(rot_mean_options_init((rot_mean_options *)(void *)buf,
+                                           ROT_MEAN_OPTIONS_VERSION + 1),
+                     ROT_EINVAL);
+    for (size_t i = 0; i < sizeof buf; i++)
+        ck_assert_uint_eq(buf[i], 0x5c);
+    /* no byte past the version's size */
+    ck_assert_int_eq(rot_mean_options_init((rot_mean_options *)(void *)buf,
+                                           ROT_MEAN_OPTIONS_VERSION),
+                     ROT_OK);
+    for (size_t i = sizeof(rot_mean_options); i < sizeof buf; i++)
+        ck_assert_uint_eq(buf[i], 0x5c);
+    for (int m = 0; m < 4; m++) {
+        rot_quat out = rot_i_quat(5, 5, 5, 5);
+        rot_mean_info info = {-7, -7.0};
+        /* a zero-initialised struct: not initialised; nothing written */
+        rot_mean_options z;
+        memset(&z, 0, sizeof z);
+        ck_assert_int_eq(rot_mean_ex(ALL[m], q, NULL, 3, &z, &out, &info), ROT_ENOTINIT);
+        rot_mean_options zc = {0};
+        ck_assert_int_eq(rot_mean_ex(ALL[m], q, NULL, 3, &zc, &out, &info), ROT_ENOTINIT);
+        /* a newer version than the library's */
+        rot_mean_options nv = ROT_MEAN_OPTIONS_INIT;
+        nv.version = ROT_MEAN_OPTIONS_VERSION + 1;
+        ck_assert_int_eq(rot_mean_ex(ALL[m], q, NULL, 3, &nv, &out, &info), ROT_EINVAL);
+        ck_assert_double_eq(out.x, 5.0);
+        ck_assert_double_eq(out.w, 5.0);
+        ck_assert_int_eq(info.iterations, -7);
+        ck_assert_double_eq(info.final_step, -7.0);
+        /* the macro's struct works and gives the defaults' result */
+        rot_mean_options d = ROT_MEAN_OPTIONS_INIT;
+        rot_quat a, b;
+        ck_assert_int_eq(rot_mean_ex(ALL[m], q, NULL, 3, &d, &a, NULL), ROT_OK);
+        ck_assert_int_eq(rot_mean_ex(ALL[m], q, NULL, 3, NULL, &b, NULL), ROT_OK);
+        ck_assert(memcmp(&a, &b, sizeof a) == 0);
+    }
+}
+END_TEST
+
+/* ---- method values -------------------------------------------------------- */
+
+START_TEST(test_method_values)
+{
+    /* the same method has the same value in both enums, and the counts
+     * bound the valid values */
+    ck_assert_int_eq(ROT_MEAN_KARCHER, 0);
+    ck_assert_int_eq(ROT_MEAN_QUAT, 1);
+    ck_assert_int_eq(ROT_MEAN_SVD, 2);
+    ck_assert_int_eq(ROT_MEAN_MEDIAN, 3);
+    ck_assert_int_eq((int)ROT_SMOOTH_KARCHER, (int)ROT_MEAN_KARCHER);
+    ck_assert_int_eq((int)ROT_SMOOTH_QUAT, (int)ROT_MEAN_QUAT);
+    ck_assert_int_eq((int)ROT_SMOOTH_SVD, (int)ROT_MEAN_SVD);
+    ck_assert_int_eq(ROT_MEAN_METHOD_COUNT, 4);
+    rot_quat q[3] = {rz(0.1), rz(0.2), rz(0.4)};
+    for (int m = 0; m < ROT_MEAN_METHOD_COUNT; m++) {
+        rot_quat o;
+        ck_assert_int_eq(rot_mean((rot_mean_method)m, q, NULL, 3, &o), ROT_OK);
+        ck_assert_double_lt(qdist(o, rz(0.7 / 3.0)), 0.05); /* mean 0.233, median 0.2 */
+    }
+    rot_quat o = rot_i_quat(5, 5, 5, 5);
+    ck_assert_int_eq(rot_mean((rot_mean_method)ROT_MEAN_METHOD_COUNT, q, NULL, 3, &o), ROT_EINVAL);
+    ck_assert_double_eq(o.x, 5.0);
+}
+END_TEST
+
+/* ---- the canonical sign at w = 0 ------------------------------------------ */
+
+START_TEST(test_canonical_sign_at_w0)
+{
+    /* Results are written with w >= 0, and where w = 0 with the first
+     * non-zero of x, y, z positive (the header's rule). Half turns, w = 0
+     * exactly, given with the "wrong" sign. */
+    const rot_quat h[4] = {{-0.6, 0.8, 0.0, 0.0}, {0.0, -0.6, 0.8, 0.0}, {0.0, 0.0, -1.0, 0.0},
+                           {-0.0, 0.6, -0.8, 0.0}};
+    const rot_quat e[4] = {{0.6, -0.8, 0.0, 0.0}, {0.0, 0.6, -0.8, 0.0}, {0.0, 0.0, 1.0, 0.0},
+                           {0.0, 0.6, -0.8, 0.0}};
+    for (int m = 0; m < 4; m++)
+        for (int i = 0; i < 4; i++) {
+            /* one sample, and the same sample twice */
+            rot_quat two[2] = {h[i], h[i]};
+            for (size_t n = 1; n <= 2; n++) {
+                rot_quat o;
+                ck_assert_int_eq(rot_mean(ALL[m], two, NULL, n, &o), ROT_OK);
+                ck_assert_double_eq_tol(o.w, 0.0, 1e-15);
+                if (fabs(o.w) == 0.0) {
+                    double f = o.x != 0.0 ? o.x : o.y != 0.0 ? o.y : o.z;
+                    if (!(f > 0.0))
+                        ck_abort_msg("method %d sample %d n %zu: (%g %g %g %g)", m, i, n, o.x,
+                                     o.y, o.z, o.w);
+                }
+                ck_assert_double_eq_tol(o.x, e[i].x, 1e-15);
+                ck_assert_double_eq_tol(o.y, e[i].y, 1e-15);
+                ck_assert_double_eq_tol(o.z, e[i].z, 1e-15);
+            }
+        }
+}
+END_TEST
+
+/* ---- QUAT's one-pass lanes against a plain scalar transcription ----------
+ * rot_mean QUAT sums nearly unit samples two at a time in the lanes of
+ * src/simd/quat4.h (SSE2, vector extensions or the scalar reference,
+ * depending on the build). This is the same computation written plainly,
+ * one double at a time: blocks of 256 samples; in a block, samples at even
+ * and odd offsets in two accumulators, each sample aligned to the first
+ * sample r of non-zero weight and scaled by 1/|q| from its series
+ * 1 - e (1/2 - 3/8 e), e = |q|^2 - 1; the two accumulators added, then an
+ * odd last sample; blocks added in order; the sum normalised (w >= 0).
+ * memcmp equality over a few thousand sets proves the lanes do exactly
+ * these IEEE operations in every build. Sets where the fast path does not
+ * apply are skipped (the reference says so). */
+static int ref_quat_fast(const rot_quat *q, const double *w, size_t n, rot_quat *out)
+{
+    size_t r0 = 0, active = 0;
+    if (w)
+        while (r0 < n && !(w[r0] > 0.0))
+            r0++;
+    for (size_t k = 0; k < n; k++)
+        active += !w || w[k] > 0.0;
+    rot_quat r;
+    if (active < 2 || !rot_i_quat_normalize(q[r0], &r))
+        return 0; /* one sample that counts: returned as it is, normalised */
+    const double t = 0.70710678118654752440 + 1e-12, t2 = t * t;
+    double S[4] = {0, 0, 0, 0};
+    for (size_t b = 0; b < n; b += 256) {
+        size_t end = n - b > 256 ? b + 256 : n;
+        double acc[2][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}};
+        double blk[4];
+        size_t k = b;
+        for (; k < end; k++) {
+            const rot_quat a = q[k];
+            double wk = w ? w[k] : 1.0;
+            double n2 = a.x * a.x + a.y * a.y + a.z * a.z + a.w * a.w;
+            double d = a.x * r.x + a.y * r.y + a.z * r.z + a.w * r.w;
+            double e = n2 - 1.0;
+            if (!(fabs(e) <= 0x1p-20))
+                return 0; /* that block takes the exact path */
+            if (wk > 0.0 && !(d * d - t2 * n2 > 0.0))
+                return 0; /* the careful path */
+            double f = copysign(wk * (1.0 - e * (0.5 - 0.375 * e)), d);
+            double *A = (k + 1 == end && (k - b) % 2 == 0) ? NULL : acc[(k - b) % 2];
+            if (!A)
+                break; /* the odd last sample, after the lanes */
+            A[0] += f * a.x;
+            A[1] += f * a.y;
+            A[2] += f * a.z;
+            A[3] += f * a.w;
+        }
+        for (int c = 0; c < 4; c++)
+            blk[c] = acc[0][c] + acc[1][c];
+        if (k < end) {
+            const rot_quat a = q[k];
+            double wk = w ? w[k] : 1.0;
+            double n2 = a.x * a.x + a.y * a.y + a.z * a.z + a.w * a.w;
+            double d = a.x * r.x + a.y * r.y + a.z * r.z + a.w * r.w;
+            double e = n2 - 1.0;
+            double f = copysign(wk * (1.0 - e * (0.5 - 0.375 * e)), d);
+            blk[0] += f * a.x;
+            blk[1] += f * a.y;
+            blk[2] += f * a.z;
+            blk[3] += f * a.w;
+        }
+        for (int c = 0; c < 4; c++)
+            S[c] += blk[c];
+    }
+    rot_quat m;
+    if (!rot_i_quat_normalize(rot_i_quat(S[0], S[1], S[2], S[3]), &m))
+        return 0;
+    if (m.w < 0.0 || (m.w == 0.0 && (m.x != 0.0 ? m.x : m.y != 0.0 ? m.y : m.z) < 0.0))
+        m = rot_i_qneg(m);
+    *out = m;
+    return 1;
+}
+
+START_TEST(test_quat_lanes_match_scalar_reference)
+{
+    t_rng r = {777};
+    enum { NMAX = 700 };
+    static rot_quat q[NMAX];
+    static double w[NMAX];
+    int checked = 0;
+    for (int c = 0; c < 3000; c++) {
+        size_t n = 2 + (size_t)(t_rng_uniform(&r) * (c % 10 == 0 ? NMAX - 2 : 40));
+        rot_quat centre = t_rng_quat(&r);
+        double spread = c % 3 == 0 ? 0.02 : 0.6;
+        for (size_t k = 0; k < n; k++) {
+            q[k] = cluster_sample(&r, centre, spread);
+            double sc = 1.0 + 4e-7 * (t_rng_uniform(&r) - 0.5);
+            q[k].x *= sc, q[k].y *= sc, q[k].z *= sc, q[k].w *= sc;
+            if (t_rng_uniform(&r) < 0.5)
+                q[k] = rot_i_qneg(q[k]);
+            w[k] = t_rng_uniform(&r) < 0.2 ? 0.0 : t_rng_uniform(&r);
+        }
+        w[n / 2] = 1.0;
+        const double *wp = c % 2 ? w : NULL;
+        rot_quat ref, got;
+        if (!ref_quat_fast(q, wp, n, &ref))
+            continue;
+        ck_assert_int_eq(rot_mean(ROT_MEAN_QUAT, q, wp, n, &got), ROT_OK);
+        if (memcmp(&ref, &got, sizeof ref) != 0)
+            ck_abort_msg("set %d (n %zu): (%.17g %.17g %.17g %.17g) vs reference (%.17g %.17g "
+                         "%.17g %.17g)",
+                         c, n, got.x, got.y, got.z, got.w, ref.x, ref.y, ref.z, ref.w);
+        checked++;
+    }
+    ck_assert_int_gt(checked, 2500);
+}
+END_TEST
+
 static Suite *mean_suite(void)
 {
     Suite *s = suite_create("mean");
-    TCase *tc = tcase_create("closed_forms");
-    tcase_add_test(tc, test_one_axis_closed_forms);
-    tcase_add_test(tc, test_median_middle_sample_exact);
-    tcase_add_test(tc, test_median_heavy_sample_exact);
-    tcase_add_test(tc, test_symmetric_set);
-    suite_add_tcase(s, tc);
-    tc = tcase_create("references");
-    tcase_add_test(tc, test_mpmath_references);
-    suite_add_tcase(s, tc);
-    tc = tcase_create("degenerate");
-    tcase_add_test(tc, test_degenerate_pi_apart);
-    tcase_add_test(tc, test_degenerate_three_120);
-    tcase_add_test(tc, test_degenerate_karcher_ball);
-    tcase_add_test(tc, test_degenerate_median_two);
-    tcase_add_test(tc, test_median_majority);
-    tcase_add_test(tc, test_median_slow_data_point);
-    tcase_add_test(tc, test_median_random_sets);
-    suite_add_tcase(s, tc);
-    tc = tcase_create("properties");
-    tcase_add_test(tc, test_shuffle_sign_invariance);
-    tcase_add_test(tc, test_quat_wide_order);
-    tcase_add_test(tc, test_one_element);
-    tcase_add_test(tc, test_zero_weights_ignored);
-    tcase_add_test(tc, test_non_unit_inputs);
-    tcase_add_test(tc, test_large_n);
-    suite_add_tcase(s, tc);
-    tc = tcase_create("errors");
-    tcase_add_test(tc, test_bad_arguments);
-    tcase_add_test(tc, test_options_and_info);
-    suite_add_tcase(s, tc);
-    tc = tcase_create("accuracy");
-    tcase_add_test(tc, test_gramkow_accuracy);
-    tcase_set_timeout(tc, 120);
-    suite_add_tcase(s, tc);
+    ADD_CASE(s, test_one_axis_closed_forms);
+    ADD_CASE(s, test_median_middle_sample_exact);
+    ADD_CASE(s, test_median_heavy_sample_exact);
+    ADD_CASE(s, test_symmetric_set);
+    ADD_CASE(s, test_mpmath_references);
+    ADD_CASE(s, test_degenerate_pi_apart);
+    ADD_CASE(s, test_degenerate_three_120);
+    ADD_CASE(s, test_degenerate_karcher_ball);
+    ADD_CASE(s, test_degenerate_median_two);
+    ADD_CASE(s, test_median_majority);
+    ADD_CASE(s, test_median_slow_data_point);
+    ADD_CASE(s, test_median_random_sets);
+    ADD_CASE(s, test_shuffle_sign_invariance);
+    ADD_CASE(s, test_quat_wide_order);
+    ADD_CASE(s, test_one_element);
+    ADD_CASE(s, test_zero_weights_ignored);
+    ADD_CASE(s, test_non_unit_inputs);
+    ADD_CASE(s, test_large_n);
+    ADD_CASE(s, test_bad_arguments);
+    ADD_CASE(s, test_options_and_info);
+    ADD_CASE_T(s, test_gramkow_accuracy, 120);
+    ADD_CASE(s, test_options_scheme);
+    ADD_CASE(s, test_method_values);
+    ADD_CASE(s, test_canonical_sign_at_w0);
+    ADD_CASE(s, test_quat_lanes_match_scalar_reference);
     return s;
 }
 

@@ -8,6 +8,26 @@
 
 #include "internal.h"
 
+/* One TCase per test (the ADD_CASE of tests/testutil_case.h; local until
+ * that header is on main). */
+#ifndef ADD_CASE
+#include <string.h>
+#define T_CASE_NAME(fn) (strncmp(#fn, "test_", 5) == 0 ? &#fn[5] : #fn)
+#define ADD_CASE(s, fn)                             \
+    do {                                            \
+        TCase *tc_ = tcase_create(T_CASE_NAME(fn)); \
+        tcase_add_test(tc_, fn);                    \
+        suite_add_tcase((s), tc_);                  \
+    } while (0)
+#define ADD_CASE_T(s, fn, seconds)                  \
+    do {                                            \
+        TCase *tc_ = tcase_create(T_CASE_NAME(fn)); \
+        tcase_set_timeout(tc_, (seconds));          \
+        tcase_add_test(tc_, fn);                    \
+        suite_add_tcase((s), tc_);                  \
+    } while (0)
+#endif
+
 static const rot_smooth_method ALL[3] = {ROT_SMOOTH_QUAT, ROT_SMOOTH_SVD, ROT_SMOOTH_KARCHER};
 
 static rot_quat rz(double a)
@@ -753,34 +773,152 @@ START_TEST(test_tum_noisy_trajectory)
 }
 END_TEST
 
+
+/* ---- batch = stream: the README's Gaussian kernel of width 9 -------------
+ * A noisy trajectory of 3000 samples (random walk, 0.02 rad noise, random
+ * signs, slightly non-unit), a Gaussian kernel of width 9 (the README's
+ * rot_smooth_kernel_gaussian(9, sigma, w)), for every method: the streaming
+ * outputs are the batch outputs bit for bit. */
+START_TEST(test_stream_equals_batch_gaussian9)
+{
+    enum { N = 3000 };
+    t_rng r = {4242};
+    rot_quat *in = malloc(N * sizeof *in);
+    ck_assert_ptr_nonnull(in);
+    rot_quat q = t_rng_quat(&r);
+    for (int k = 0; k < N; k++) {
+        rot_vec3 v = {0.01 * t_rng_normal(&r), 0.01 * t_rng_normal(&r), 0.01 * t_rng_normal(&r)};
+        rot_vec3 e = {0.02 * t_rng_normal(&r), 0.02 * t_rng_normal(&r), 0.02 * t_rng_normal(&r)};
+        rot_quat d, noise;
+        rot_quat_from_rotvec(&v, &d);
+        rot_quat_from_rotvec(&e, &noise);
+        q = qmul(q, d);
+        in[k] = qmul(q, noise);
+        if (t_rng_uniform(&r) < 0.5)
+            in[k] = rot_i_qneg(in[k]);
+        in[k].y *= 1.0 + 1e-6 * (t_rng_uniform(&r) - 0.5);
+    }
+    const double sigmas[3] = {1.0, 2.0, 1.5}; /* the README uses 2 */
+    for (int si = 0; si < 3; si++) {
+        double g[9];
+        ck_assert_int_eq(rot_smooth_kernel_gaussian(9, sigmas[si], g), ROT_OK);
+        for (int m = 0; m < ROT_SMOOTH_METHOD_COUNT; m++)
+            stream_matches((rot_smooth_method)m, in, N, g, 9);
+    }
+    free(in);
+}
+END_TEST
+
+/* ---- the options scheme and the method values ------------------------------ */
+
+START_TEST(test_options_scheme)
+{
+    rot_quat in[30], out[30];
+    for (int k = 0; k < 30; k++)
+        in[k] = rz(0.01 * k);
+    static const rot_smooth_options init = ROT_SMOOTH_OPTIONS_INIT;
+    rot_smooth_options o;
+    memset(&o, 0xab, sizeof o);
+    ck_assert_int_eq(rot_smooth_options_init(&o, ROT_SMOOTH_OPTIONS_VERSION), ROT_OK);
+    ck_assert(memcmp(&o, &init, sizeof o) == 0);
+    ck_assert_double_eq(o.tolerance, 1e-14);
+    ck_assert_int_eq(o.max_iterations, 1000);
+    ck_assert_int_eq(rot_smooth_options_init(NULL, ROT_SMOOTH_OPTIONS_VERSION), ROT_EINVAL);
+    unsigned char buf[sizeof(rot_smooth_options) + 64];
+    memset(buf, 0x5c, sizeof buf);
+    ck_assert_int_eq(rot_smooth_options_init((rot_smooth_options *)(void *)buf, 0), ROT_EINVAL);
+    ck_assert_int_eq(rot_smooth_options_init((rot_smooth_options *)(void *)buf,
+                                             ROT_SMOOTH_OPTIONS_VERSION + 1),
+                     ROT_EINVAL);
+    for (size_t i = 0; i < sizeof buf; i++)
+        ck_assert_uint_eq(buf[i], 0x5c);
+    ck_assert_int_eq(rot_smooth_options_init((rot_smooth_options *)(void *)buf,
+                                             ROT_SMOOTH_OPTIONS_VERSION),
+                     ROT_OK);
+    for (size_t i = sizeof(rot_smooth_options); i < sizeof buf; i++)
+        ck_assert_uint_eq(buf[i], 0x5c);
+    for (int m = 0; m < ROT_SMOOTH_METHOD_COUNT; m++) {
+        rot_smooth_method me = (rot_smooth_method)m;
+        rot_smooth_options z;
+        memset(&z, 0, sizeof z);
+        rot_smooth_options nv = ROT_SMOOTH_OPTIONS_INIT;
+        nv.version = ROT_SMOOTH_OPTIONS_VERSION + 1;
+        for (int k = 0; k < 30; k++)
+            out[k] = rot_i_quat(5, 5, 5, 5);
+        rot_smooth_info info = {77, -7};
+        ck_assert_int_eq(rot_smooth_ex(me, in, 30, NULL, 5, &z, out, &info), ROT_ENOTINIT);
+        ck_assert_int_eq(rot_smooth_ex(me, in, 30, NULL, 5, &nv, out, &info), ROT_EINVAL);
+        for (int k = 0; k < 30; k++)
+            ck_assert_double_eq(out[k].x, 5.0);
+        ck_assert_uint_eq(info.index, 77);
+        ck_assert_int_eq(info.max_iterations, -7);
+        rot_smoother *sm = (rot_smoother *)(void *)buf;
+        ck_assert_int_eq(rot_smoother_create(me, NULL, 5, &z, &sm), ROT_ENOTINIT);
+        ck_assert_int_eq(rot_smoother_create(me, NULL, 5, &nv, &sm), ROT_EINVAL);
+        ck_assert_ptr_eq(sm, (rot_smoother *)(void *)buf);
+        /* the macro's struct gives the defaults' outputs */
+        rot_smooth_options d = ROT_SMOOTH_OPTIONS_INIT;
+        rot_quat a[30];
+        ck_assert_int_eq(rot_smooth_ex(me, in, 30, NULL, 5, &d, a, NULL), ROT_OK);
+        ck_assert_int_eq(rot_smooth_ex(me, in, 30, NULL, 5, NULL, out, NULL), ROT_OK);
+        ck_assert(memcmp(a, out, sizeof a) == 0);
+    }
+}
+END_TEST
+
+static rot_quat qaxis_x(double a)
+{
+    return rot_i_quat(sin(0.5 * a), 0.0, 0.0, cos(0.5 * a));
+}
+
+START_TEST(test_method_values)
+{
+    ck_assert_int_eq(ROT_SMOOTH_KARCHER, 0);
+    ck_assert_int_eq(ROT_SMOOTH_QUAT, 1);
+    ck_assert_int_eq(ROT_SMOOTH_SVD, 2);
+    ck_assert_int_eq(ROT_SMOOTH_METHOD_COUNT, 3);
+    rot_quat in[9], out[9], ref;
+    for (int k = 0; k < 9; k++)
+        in[k] = qmul(rz(0.03 * k * k), qaxis_x(0.02 * k));
+    /* each smoothing method's window mean is the averaging method of the
+     * same value (width 9 over 9 samples: the centre's window is all) */
+    for (int m = 0; m < ROT_SMOOTH_METHOD_COUNT; m++) {
+        ck_assert_int_eq(rot_smooth((rot_smooth_method)m, in, 9, NULL, 9, out), ROT_OK);
+        ck_assert_int_eq(rot_mean((rot_mean_method)m, in, NULL, 9, &ref), ROT_OK);
+        ck_assert_double_lt(qdist(out[4], ref), 1e-13);
+        /* and not that of another value */
+        rot_quat other;
+        ck_assert_int_eq(rot_mean((rot_mean_method)((m + 1) % 3), in, NULL, 9, &other), ROT_OK);
+        ck_assert_double_gt(qdist(out[4], other), 1e-9);
+    }
+    rot_smoother *sm = NULL;
+    ck_assert_int_eq(rot_smooth((rot_smooth_method)ROT_SMOOTH_METHOD_COUNT, in, 9, NULL, 3, out),
+                     ROT_EINVAL);
+    ck_assert_int_eq(
+        rot_smoother_create((rot_smooth_method)ROT_SMOOTH_METHOD_COUNT, NULL, 3, NULL, &sm),
+        ROT_EINVAL);
+    ck_assert_ptr_null(sm);
+}
+END_TEST
+
 static Suite *smooth_suite(void)
 {
     Suite *s = suite_create("smooth");
-    TCase *tc = tcase_create("closed_forms");
-    tcase_add_test(tc, test_one_axis_closed_forms);
-    tcase_add_test(tc, test_identity_cases);
-    suite_add_tcase(s, tc);
-    tc = tcase_create("window_rule");
-    tcase_add_test(tc, test_window_too_wide);
-    tcase_add_test(tc, test_window_rule_index);
-    tcase_add_test(tc, test_zero_weight_window);
-    tcase_add_test(tc, test_karcher_options);
-    suite_add_tcase(s, tc);
-    tc = tcase_create("errors");
-    tcase_add_test(tc, test_bad_arguments);
-    suite_add_tcase(s, tc);
-    tc = tcase_create("kernels");
-    tcase_add_test(tc, test_kernels);
-    suite_add_tcase(s, tc);
-    tc = tcase_create("streaming");
-    tcase_add_test(tc, test_streaming_equals_batch);
-    tcase_add_test(tc, test_streaming_errors);
-    tcase_add_test(tc, test_quat_chain_matches_definition);
-    suite_add_tcase(s, tc);
-    tc = tcase_create("trajectory");
-    tcase_add_test(tc, test_tum_noisy_trajectory);
-    tcase_set_timeout(tc, 120);
-    suite_add_tcase(s, tc);
+    ADD_CASE(s, test_one_axis_closed_forms);
+    ADD_CASE(s, test_identity_cases);
+    ADD_CASE(s, test_window_too_wide);
+    ADD_CASE(s, test_window_rule_index);
+    ADD_CASE(s, test_zero_weight_window);
+    ADD_CASE(s, test_karcher_options);
+    ADD_CASE(s, test_bad_arguments);
+    ADD_CASE(s, test_kernels);
+    ADD_CASE(s, test_streaming_equals_batch);
+    ADD_CASE(s, test_streaming_errors);
+    ADD_CASE(s, test_quat_chain_matches_definition);
+    ADD_CASE_T(s, test_tum_noisy_trajectory, 120);
+    ADD_CASE(s, test_stream_equals_batch_gaussian9);
+    ADD_CASE(s, test_options_scheme);
+    ADD_CASE(s, test_method_values);
     return s;
 }
 
