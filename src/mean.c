@@ -91,7 +91,7 @@ rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q, const double *
             info->iterations = 0;
             info->final_step = 0.0;
         }
-        *out = rot_i_mk_canonical(u);
+        *out = rot_i_quat_canonical(u);
         return ROT_OK;
     }
 

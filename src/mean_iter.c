@@ -21,24 +21,10 @@
 
 /* ---- KARCHER ------------------------------------------------------------- */
 
-/* Log of p (of any sign; |p| about 1) for the iteration loops, and |Log|^2
- * in *t2. For small angles, r = |vec p| / |w| <= 0.05 (below 0.1 rad),
- * theta / |vec p| = (2/|w|) atan(r)/r by its series to r^10 (the omitted
- * terms are below r^12/13 < 2e-17 relative): no atan, no sqrt. Elsewhere
- * rot_i_quat_log. */
-static inline rot_vec3 log_fast(rot_quat p, double *t2)
+/* Log of p (of any sign and scale) for the iteration loops: numerics.h's
+ * one Log, and |Log|^2 in *t2. */
+static inline rot_vec3 log_t2(rot_quat p, double *t2)
 {
-    double vv = p.x * p.x + p.y * p.y + p.z * p.z, ww = p.w * p.w;
-    double n2 = vv + ww;
-    if (n2 > 0.5 && n2 < 2.0 && vv <= 0.0025 * ww) {
-        double iw = 1.0 / p.w;
-        double r2 = vv * (iw * iw);
-        double s = 1.0 - r2 * (1.0 / 3.0 -
-                               r2 * (1.0 / 5.0 - r2 * (1.0 / 7.0 - r2 * (1.0 / 9.0 - r2 / 11.0))));
-        double f = 2.0 * s * iw; /* the sign of w flips p to w > 0 */
-        *t2 = vv * f * f;
-        return rot_i_vec3(p.x * f, p.y * f, p.z * f);
-    }
     rot_vec3 v = rot_i_quat_log(p);
     *t2 = v.x * v.x + v.y * v.y + v.z * v.z;
     return v;
@@ -60,27 +46,10 @@ static int stop_rule(double step, double prev, double tol)
     return step <= tol && step * rho <= tol * (1.0 - rho);
 }
 
-/* Exp of a small rotation vector: for half angles x = |delta|/2 <= 0.05,
- * cos x and sin(x)/x by their series to x^8 (omitted terms below
- * x^10/3628800 < 3e-20); rot_i_quat_exp otherwise. The iterations end with
- * steps far below that. */
-static inline rot_quat exp_fast(rot_vec3 d)
-{
-    double t2 = d.x * d.x + d.y * d.y + d.z * d.z;
-    if (t2 <= 0.01) {
-        double x2 = 0.25 * t2;
-        double c = 1.0 - x2 * (1.0 / 2.0 - x2 * (1.0 / 24.0 - x2 * (1.0 / 720.0 - x2 / 40320.0)));
-        double sc = 1.0 - x2 * (1.0 / 6.0 - x2 * (1.0 / 120.0 - x2 * (1.0 / 5040.0 - x2 / 362880.0)));
-        double k = 0.5 * sc; /* sin(x)/(2x): the factor of delta */
-        return rot_i_quat(d.x * k, d.y * k, d.z * k, c);
-    }
-    return rot_i_quat_exp(d);
-}
-
 /* m Exp(delta), renormalised. */
 static inline rot_quat quat_step(rot_quat m, rot_vec3 delta)
 {
-    rot_quat r = rot_i_qmul(m, exp_fast(delta));
+    rot_quat r = rot_i_qmul(m, rot_i_quat_exp(delta));
     rot_quat u;
     if (!rot_i_quat_normalize_near_unit(r, &u))
         return m;
@@ -108,7 +77,7 @@ static rot_status mean_karcher(const rot_quat *q, const double *w, size_t n, dou
                 if (wk == 0.0)
                     continue;
                 double t2;
-                rot_vec3 v = log_fast(rot_i_qmul(mc, q[k]), &t2);
+                rot_vec3 v = log_t2(rot_i_qmul(mc, q[k]), &t2);
                 p.x += wk * v.x;
                 p.y += wk * v.y;
                 p.z += wk * v.z;
@@ -137,7 +106,7 @@ static rot_status mean_karcher(const rot_quat *q, const double *w, size_t n, dou
      * the distances from the final estimate are at most tmax + step. */
     if (!(tmax + step < 0.5 * ROT_PI - ROT_MEAN_DEGENERATE_TOL))
         return ROT_EDEGENERATE;
-    *out = rot_i_mk_canonical(m);
+    *out = rot_i_quat_canonical(m);
     return converged ? ROT_OK : ROT_ENOCONV;
 }
 
@@ -182,7 +151,7 @@ static void median_eval(const rot_quat *q, const double *w, size_t n, rot_quat m
         if (wk == 0.0)
             continue;
         double t2;
-        rot_vec3 v = log_fast(rot_i_qmul(mc, q[k]), &t2);
+        rot_vec3 v = log_t2(rot_i_qmul(mc, q[k]), &t2);
         double t = sqrt(t2);
         if (t < r.t_near) {
             r.t_near = t;
@@ -368,7 +337,7 @@ static rot_status mean_median(const rot_quat *q, const double *w, size_t n, doub
         /* Majority rule at the sample (mp was evaluated there). */
         if (!(mp.w_in > 0.5 * wsum))
             return ROT_EDEGENERATE;
-        *out = rot_i_mk_canonical(u);
+        *out = rot_i_quat_canonical(u);
         return ROT_OK;
     }
     /* Degeneracy rules at the final estimate. */
@@ -383,7 +352,7 @@ static rot_status mean_median(const rot_quat *q, const double *w, size_t n, doub
         if (!(lmin > ROT_MEAN_DEGENERATE_TOL * lmax))
             return ROT_EDEGENERATE;
     }
-    *out = rot_i_mk_canonical(m);
+    *out = rot_i_quat_canonical(m);
     return converged ? ROT_OK : ROT_ENOCONV;
 }
 

@@ -88,32 +88,10 @@ extern const rot_i_mean_method rot_i_mean_methods[ROT_MEAN_METHOD_COUNT];
  * eps instead of n eps, at no cost. */
 #define ROT_I_MEAN_BLOCK 256
 
-#ifndef ROT_SAFE_SQ_MIN
-#define ROT_SAFE_SQ_MIN 1e-290
-#define ROT_SAFE_SQ_MAX 1e290
-#endif
 
 static inline double rot_i_weight_at(const double *w, size_t k)
 {
     return w ? w[k] : 1.0;
-}
-
-/* The canonical sign: that of w, or where w is +-0 that of the first
- * non-zero of x, y, z (+1 for zero); canon_sign(-q) = -canon_sign(q). */
-static inline double rot_i_mk_canon_sign(rot_quat q)
-{
-    if (q.w != 0.0)
-        return copysign(1.0, q.w);
-    if (q.x != 0.0)
-        return copysign(1.0, q.x);
-    if (q.y != 0.0)
-        return copysign(1.0, q.y);
-    return q.z < 0.0 ? -1.0 : 1.0;
-}
-
-static inline rot_quat rot_i_mk_canonical(rot_quat q)
-{
-    return rot_i_mk_canon_sign(q) < 0.0 ? rot_i_qneg(q) : q;
 }
 
 /* Markley's matrix M = sum w_k u_k u_k^T (Markley, Cheng, Crassidis, Oshman
@@ -153,7 +131,6 @@ rot_status rot_i_mean_median_kernel(const rot_quat *q, const double *w, size_t n
                                     rot_mean_info *info);
 /* src/smooth_quat.c */
 int rot_i_window_rule(const rot_quat *win, const double *w, size_t m, rot_quat r);
-int rot_i_quat_normalize_canonical(rot_quat sum, rot_quat *out);
 void rot_i_defer_flush(rot_i_defer *d);
 rot_status rot_i_window_quat(const rot_quat *q, const double *w, size_t n,
                              const rot_i_mean_params *p, rot_quat *out, rot_mean_info *info);

@@ -146,7 +146,7 @@ static rot_status mean_quat_eigen(const rot_quat *q, const double *w, size_t n, 
     rot_quat m;
     if (!rot_i_quat_normalize(s, &m))
         return ROT_EDEGENERATE;
-    *out = rot_i_mk_canonical(m);
+    *out = rot_i_quat_canonical(m);
     return ROT_OK;
 }
 
@@ -170,7 +170,7 @@ static inline void quat_acc_add(quat_acc *acc, rot_quat a, double wk, rot_quat r
     } else {
         /* exact; NaN and 0 propagate into the sum */
         inv = 1.0 / sqrt(n2);
-        acc->ok &= (n2 > ROT_SAFE_SQ_MIN) & (n2 < ROT_SAFE_SQ_MAX);
+        acc->ok &= rot_i_sq_safe(n2);
     }
     double f = copysign(wk * inv, d);
     acc->x += f * a.x;
@@ -319,7 +319,7 @@ static rot_status mean_quat(const rot_quat *q, const double *w, size_t n, rot_qu
     if (fast_ok && scale_ok && rot_i_isfinite_quat(&s)) {
         rot_quat m;
         if (rot_i_quat_normalize(s, &m)) {
-            *out = rot_i_mk_canonical(m);
+            *out = rot_i_quat_canonical(m);
             return ROT_OK;
         }
     }
@@ -355,7 +355,7 @@ static rot_status mean_svd(const rot_quat *q, const double *w, size_t n, rot_qua
     rot_status st = rot_i_procrustes(&sm, ROT_MEAN_DEGENERATE_TOL, &r);
     if (st != ROT_OK)
         return st;
-    *out = rot_i_mk_canonical(rot_i_quat_from_rotation(&r));
+    *out = rot_i_quat_canonical(rot_i_quat_from_rotation(&r));
     return ROT_OK;
 }
 

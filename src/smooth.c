@@ -176,7 +176,7 @@ static int samples_ok(const rot_quat *in, size_t n)
     int fast = rot_i_m2_all(good);
     for (; k < n; k++) {
         double n2 = rot_i_qdot(in[k], in[k]);
-        fast &= (n2 > ROT_SAFE_SQ_MIN) & (n2 < ROT_SAFE_SQ_MAX);
+        fast &= rot_i_sq_safe(n2);
     }
     if (fast)
         return 1;

@@ -39,21 +39,16 @@ int rot_i_window_rule(const rot_quat *win, const double *w, size_t m, rot_quat r
 static inline int normalize_canonical(rot_quat sum, rot_quat *out)
 {
     double s2 = rot_i_qdot(sum, sum);
-    if (s2 > ROT_SAFE_SQ_MIN && s2 < ROT_SAFE_SQ_MAX) {
-        double k = (1.0 / sqrt(s2)) * rot_i_mk_canon_sign(sum);
+    if (rot_i_sq_safe(s2)) {
+        double k = (1.0 / sqrt(s2)) * rot_i_canon_sign(sum);
         *out = rot_i_quat(sum.x * k, sum.y * k, sum.z * k, sum.w * k);
         return 1;
     }
     rot_quat r;
     if (!rot_i_quat_normalize(sum, &r))
         return 0;
-    *out = rot_i_mk_canonical(r);
+    *out = rot_i_quat_canonical(r);
     return 1;
-}
-
-int rot_i_quat_normalize_canonical(rot_quat sum, rot_quat *out)
-{
-    return normalize_canonical(sum, out);
 }
 
 /* normalize_canonical of two sums at once, into oa and ob: the square
@@ -117,7 +112,7 @@ static inline rot_i_q4 window_sum_impl(const rot_quat *win, const double *w, siz
                                        size_t ci, double *cmin_out, int boxed)
 {
     rot_i_q4 c = rot_i_q4_load(&win[ci]);
-    double cs = rot_i_mk_canon_sign(win[ci]);
+    double cs = rot_i_canon_sign(win[ci]);
     double cmin = 1.0;
     rot_i_q4 s = rot_i_q4_zero();
     for (size_t j = 0; j < m; j++) {
@@ -126,7 +121,7 @@ static inline rot_i_q4 window_sum_impl(const rot_quat *win, const double *w, siz
         double wj = boxed ? 1.0 : w[j];
         double f = copysign(wj, d);
         if (d == 0.0)
-            f = wj * rot_i_mk_canon_sign(win[j]) * cs;
+            f = wj * rot_i_canon_sign(win[j]) * cs;
         s = rot_i_q4_madd(s, f, a);
         double ad = boxed || wj > 0.0 ? fabs(d) : 1.0;
         cmin = ad < cmin ? ad : cmin;

@@ -22,7 +22,7 @@ rot_status rot_i_window_svd(const rot_quat *win, const double *w, size_t m,
 {
     (void)info;
     rot_quat c = win[p->centre];
-    double cs = rot_i_mk_canon_sign(c);
+    double cs = rot_i_canon_sign(c);
     double sx = 0, sy = 0, sz = 0, sw = 0;
     double mk[10] = {0};
     for (size_t j = 0; j < m; j++) {
@@ -31,7 +31,7 @@ rot_status rot_i_window_svd(const rot_quat *win, const double *w, size_t m,
         double d = a.x * c.x + a.y * c.y + a.z * c.z + a.w * c.w;
         double f = copysign(wj, d);
         if (d == 0.0)
-            f = wj * rot_i_mk_canon_sign(a) * cs;
+            f = wj * rot_i_canon_sign(a) * cs;
         sx += f * a.x;
         sy += f * a.y;
         sz += f * a.z;
@@ -72,7 +72,7 @@ rot_status rot_i_window_svd(const rot_quat *win, const double *w, size_t m,
     }
     rot_quat r;
     if (ok) {
-        r = rot_i_mk_canonical(x);
+        r = rot_i_quat_canonical(x);
     } else {
         rot_status st = rot_i_mean_svd_kernel(win, w, m, p, &r, NULL);
         if (st != ROT_OK)
