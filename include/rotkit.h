@@ -660,7 +660,7 @@ ROT_API void rot_curve_domain(const rot_curve *curve, double *t0, double *t1);
  * NULL. */
 ROT_API size_t rot_curve_memory(const rot_curve *curve);
 
-/* ==== SECTION: averaging and smoothing (src/mean.c, src/smooth.c) ==== */
+/* ==== SECTION: averaging and smoothing (src/mean*.c, src/smooth*.c) ==== */
 
 /* ---- Averaging ----------------------------------------------------------
  *
@@ -684,8 +684,9 @@ ROT_API size_t rot_curve_memory(const rot_curve *curve);
  *   - The result does not depend on the order of the samples (up to the
  *     rounding of the sums, a few ulps) nor on the sign of any q[k] (for
  *     MEDIAN: when all samples lie within pi/2 of the result, see below).
- *   - The result is written with w >= 0. On error out is untouched, except
- *     ROT_ENOCONV (see rot_mean_ex).
+ *   - The result is written with the canonical sign: w >= 0, and where
+ *     w = 0 (a half turn) the first non-zero of x, y, z positive. On error
+ *     out is untouched, except ROT_ENOCONV (see rot_mean_ex).
  *
  * Degenerate input. Where the method's answer is not unique the functions
  * return ROT_EDEGENERATE instead of an arbitrary rotation. The rule for each
@@ -795,12 +796,7 @@ ROT_API rot_status rot_mean(rot_mean_method method, const rot_quat *q,
  * QUAT: out = normalise(sum w_k s_k q_k) with s_k = sign(q_k . e), e the
  *   unit quaternion maximising sum w_k (q_k . e)^2 (Markley, Cheng,
  *   Crassidis, Oshman 2007, eq. 13). Gramkow (2001) shows this is a
- *   second-order approximation of the Karcher mean. Fast path: when every
- *   sample lies within a rotation of pi/2 of the first sample of non-zero
- *   weight r (|q_k . r| > cos(pi/4)), the data are pairwise less than pi
- *   apart and the signs sign(q_k . r) are those of e (Perron-Frobenius), so
- *   one pass suffices; otherwise M is accumulated in a second pass, its
- *   eigenvector found by Jacobi rotations, and a third pass sums.
+ *   second-order approximation of the Karcher mean.
  * SVD: S = sum w_k R(q_k); out = U diag(1, 1, det(U)det(V)) V^T (the
  *   nearest rotation to S; the chordal L2 mean: it maximises
  *   sum w_k tr(R^T R_k) and is the same rotation as Markley's eigenvector e).
@@ -819,18 +815,10 @@ ROT_API rot_status rot_mean(rot_mean_method method, const rot_quat *q,
  *   the sums and the step is the modified one of Vardi and Zhang (2000):
  *   if |r| <= W with r = sum_{others} w_k v_k / t_k and W their weight, the
  *   sample is the median and is returned exactly (normalised input);
- *   otherwise delta is scaled by (1 - W/|r|). Plain Weiszfeld is slow (and
- *   only sublinear toward a median at a data point), so three safeguards
- *   speed it up without changing its fixed point: a Newton step with the
- *   Riemannian Hessian sum w_k (1/2) cot(t_k/2) (I - u_k u_k^T), kept only
- *   when the cost sum w_k t_k went down (trust region 0.25 rad); Aitken's
- *   extrapolation of steady linear steps where Newton is not available;
- *   and moving onto the nearest sample to test it exactly (above) when the
- *   estimate comes within max(1e-6 rad, twice the extrapolated remaining
- *   distance) of it, when a Newton step was refused, or after 8 steps each
- *   above 0.9 of the last (never the sample tested last; at most 16 times
- *   per call).
- *   The stopping rule is that of KARCHER, on the Weiszfeld step.
+ *   otherwise delta is scaled by (1 - W/|r|). Safeguards that speed the
+ *   iteration up without changing its fixed point are described in the
+ *   implementation notes below. The stopping rule is that of KARCHER, on
+ *   the Weiszfeld step.
  *
  * Errors: ROT_EINVAL (NULL q or out, n = 0 or too large, bad method,
  * opt->version newer than the library's, tolerance not > 0 or not finite,
@@ -848,6 +836,28 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
                                const double *weights, size_t n,
                                const rot_mean_options *opt, rot_quat *out,
                                rot_mean_info *info);
+
+/* Implementation notes (may change between versions).
+ * QUAT: when every sample lies within a rotation of pi/2 of the first
+ *   sample of non-zero weight r (|q_k . r| > cos(pi/4) + 1e-12), the data
+ *   are pairwise less than pi apart and the signs sign(q_k . r) are those of
+ *   e (Perron-Frobenius), so one pass suffices (two samples at a time, 1/|q|
+ *   by its series for nearly unit samples, sums in blocks of 256);
+ *   otherwise M is accumulated in a second pass, its eigenvector found by
+ *   cyclic Jacobi rotations, and a third pass sums.
+ * MEDIAN: plain Weiszfeld is slow (and only sublinear toward a median at a
+ *   data point), so three safeguards speed it up: a Newton step with the
+ *   Riemannian Hessian sum w_k (1/2) cot(t_k/2) (I - u_k u_k^T), kept only
+ *   when the cost sum w_k t_k went down (trust region 0.25 rad); Aitken's
+ *   extrapolation of steady linear steps where Newton is not available;
+ *   and moving onto the nearest sample to test it exactly (Vardi-Zhang)
+ *   when the estimate comes within max(1e-6 rad, twice the extrapolated
+ *   remaining distance) of it, when a Newton step was refused, or after 8
+ *   steps each above 0.9 of the last (never the sample tested last; at
+ *   most 16 times per call). Samples within 1e-15 rad of the estimate
+ *   count as "at" it.
+ * Every method is a row of one internal table (kernel, flags, work); the
+ *   smoothers below run the same table's window kernels. */
 
 /* ---- Windowed smoothing -------------------------------------------------
  *
@@ -872,16 +882,9 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  *   takes w >= 0, or where w = 0 the first non-zero of x, y, z positive
  *   (the canonical sign: that of w, else of the first non-zero of x, y, z).
  * SVD: the rotation matrices are convolved and projected:
- *   out[k] = U diag(1, 1, det(U) det(V)) V^T of S = sum w_j R(q_j). This is
- *   computed, as the same rotation, as the unit quaternion e maximising
- *   tr(R(e)^T S) = e^T (4 M - W I) e, M = sum w_j q_j q_j^T, i.e. the top
- *   eigenvector of M (Davenport's q-method; Markley 1988), by power
- *   iteration from the window's aligned sum (each step gains several
- *   digits on a tight window), accepted when its step is below 1e-15 after
- *   an observed contraction below 0.1 and with a Rayleigh quotient above
- *   half the trace of M (which only the top eigenvalue can have);
- *   otherwise the SVD itself decides, with the degeneracy rule of rot_mean.
- *   The two agree to rounding.
+ *   out[k] = U diag(1, 1, det(U) det(V)) V^T of S = sum w_j R(q_j) (the
+ *   rot_mean SVD mean of the window, with its degeneracy rule; to
+ *   rounding, see the implementation notes).
  * KARCHER: the geodesic L2 mean of the window (rot_mean_ex ROT_MEAN_KARCHER
  *   with opt's tolerance and iteration cap, started from the window's QUAT
  *   mean).
@@ -898,11 +901,36 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  * unambiguous and out[k] equals rot_mean of the window (to rounding).
  *
  * Cost: O(n width) (times the iteration count for KARCHER). No allocation
- * per sample: rot_smooth_ex keeps its ring of 2 min(width, n) normalised
- * samples (and a rescaled kernel, if one is needed, and for QUAT their
- * signs) on the stack up to width 32 and allocates them once above (so it
- * may return ROT_ENOMEM there). QUAT up to width 31 uses a block buffer of
- * about 10 KB of stack.
+ * per sample; rot_smooth_ex allocates at most once per call (O(width)), so
+ * it may return ROT_ENOMEM.
+ *
+ * Methods: rot_smooth_method has the values of rot_mean_method for the same
+ * method (KARCHER 0, QUAT 1, SVD 2); ROT_SMOOTH_METHOD_COUNT bounds them.
+ *
+ * Implementation notes (may change between versions).
+ *   - rot_smooth_ex and the streaming smoother run one generic window loop
+ *     over the method table's window kernels (the same bits either way).
+ *     rot_smooth_ex keeps its ring of 2 min(width, n) normalised samples (a
+ *     rescaled kernel, if one is needed, and for QUAT their chain signs, 8
+ *     bytes per slot) on the stack up to width 32 and allocates them once
+ *     above. QUAT up to width 31 uses a block buffer of about 10 KB of
+ *     stack instead.
+ *   - QUAT fast path: samples are stored once with a sign chained to their
+ *     neighbour's; a full window whose every link passes a chain test
+ *     (|u_i . u_(i-1)| > 1 - 0.99 (1 - cos((pi/4 - 5e-10)/2)) / h^2) is
+ *     summed without dot products, with bit-for-bit the result of the
+ *     centre alignment above; other windows are aligned to the centre.
+ *     Renormalisations of rot_smooth_ex are batched 16 at a time.
+ *   - SVD is computed, as the same rotation, as the unit quaternion e
+ *     maximising tr(R(e)^T S) = e^T (4 M - W I) e, M = sum w_j q_j q_j^T,
+ *     i.e. the top eigenvector of M (Davenport's q-method; Markley 1988), by
+ *     power iteration from the window's aligned sum, accepted when its step
+ *     is below 1e-15 after an observed contraction below 0.1 and with a
+ *     Rayleigh quotient above half the trace of M (which only the top
+ *     eigenvalue can have); otherwise the SVD itself decides.
+ *   - Vector code (SSE2, or GCC/Clang vector extensions) performs the same
+ *     IEEE operations as the scalar reference built with ROTKIT_SIMD=OFF:
+ *     the results are the same bits.
  */
 
 /* The values are part of the contract and equal those of the same method
