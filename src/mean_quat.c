@@ -238,9 +238,12 @@ static inline quat_block quat_block_lanes(const rot_quat *q, const double *w, si
     }
     double m0 = rot_i_d2_lane0(mm), m1 = rot_i_d2_lane1(mm);
     double e0 = rot_i_d2_lane0(em), e1 = rot_i_d2_lane1(em);
-    quat_block o = {rot_i_d2_lane0(sx) + rot_i_d2_lane1(sx), rot_i_d2_lane0(sy) + rot_i_d2_lane1(sy),
-                    rot_i_d2_lane0(sz) + rot_i_d2_lane1(sz), rot_i_d2_lane0(sw) + rot_i_d2_lane1(sw),
-                    m0 < m1 ? m0 : m1, e0 > e1 ? e0 : e1};
+    quat_block o = {rot_i_d2_lane0(sx) + rot_i_d2_lane1(sx),
+                    rot_i_d2_lane0(sy) + rot_i_d2_lane1(sy),
+                    rot_i_d2_lane0(sz) + rot_i_d2_lane1(sz),
+                    rot_i_d2_lane0(sw) + rot_i_d2_lane1(sw),
+                    m0 < m1 ? m0 : m1,
+                    e0 > e1 ? e0 : e1};
     if (k < end) {
         rot_quat a = q[k];
         double wk = weighted ? w[k] : 1.0;

@@ -43,7 +43,8 @@ struct rot_smoother {
 /* The output for sample k of the current sequence; samples lo .. hi of it
  * are in the ring, sample lo at slot `slot` (lo % width). The generic
  * window: gather, truncated kernel and its sum, the row's kernel. */
-static rot_status window_eval(rot_smoother *s, size_t k, size_t hi, size_t slot, rot_quat *out)
+static inline rot_status window_eval(rot_smoother *s, size_t k, size_t hi, size_t slot,
+                                     rot_quat *out)
 {
     size_t lo = k >= s->h ? k - s->h : 0;
     size_t m = hi - lo + 1;
@@ -74,7 +75,7 @@ static rot_status window_eval(rot_smoother *s, size_t k, size_t hi, size_t slot,
 /* Append the normalised sample u. SIGN_CHAIN rows: stored as v_i = s_i u_i with
  * s_i = sign(u_i . v_(i-1)) (so v_i . v_(i-1) >= 0; s_0 = +1), and the
  * chain test of the link (i - 1, i) noted in last_bad. */
-static void ring_store(rot_smoother *s, rot_quat u)
+static inline void ring_store(rot_smoother *s, rot_quat u)
 {
     size_t slot = s->head;
     if (s->sig) {

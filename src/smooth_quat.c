@@ -57,24 +57,23 @@ static inline int normalize_canonical(rot_quat sum, rot_quat *out)
  * range with w != 0 take normalize_canonical. */
 static inline void normalize_pair(rot_i_q4 a4, rot_i_q4 b4, rot_quat *oa, rot_quat *ob)
 {
-    rot_quat a = rot_i_q4_quat(a4), b = rot_i_q4_quat(b4);
-    rot_i_d2 x = rot_i_d2_set(a.x, b.x), y = rot_i_d2_set(a.y, b.y);
-    rot_i_d2 z = rot_i_d2_set(a.z, b.z), w = rot_i_d2_set(a.w, b.w);
+    rot_i_d2 x, y, z, w;
+    rot_i_q4_transpose2(a4, b4, &x, &y, &z, &w);
     /* the order of rot_i_qdot */
     rot_i_d2 s2 = rot_i_d2_add(
         rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(x, x), rot_i_d2_mul(y, y)), rot_i_d2_mul(z, z)),
         rot_i_d2_mul(w, w));
     rot_i_m2 ok = rot_i_m2_and(rot_i_d2_gt(s2, rot_i_d2_splat(ROT_SAFE_SQ_MIN)),
                                rot_i_d2_lt(s2, rot_i_d2_splat(ROT_SAFE_SQ_MAX)));
-    if (rot_i_m2_all(ok) && a.w != 0.0 && b.w != 0.0) {
+    if (rot_i_m2_all(ok) && rot_i_d2_lane0(w) != 0.0 && rot_i_d2_lane1(w) != 0.0) {
         rot_i_d2 inv = rot_i_d2_div(rot_i_d2_splat(1.0), rot_i_d2_sqrt(s2));
         rot_i_d2 k = rot_i_d2_xorsign(inv, w); /* copysign(inv, w), inv > 0 */
         rot_i_q4_store(oa, rot_i_q4_scale(a4, rot_i_d2_lane0(k)));
         rot_i_q4_store(ob, rot_i_q4_scale(b4, rot_i_d2_lane1(k)));
         return;
     }
-    (void)normalize_canonical(a, oa); /* |sum| > 0.92 W: never 0 */
-    (void)normalize_canonical(b, ob);
+    (void)normalize_canonical(rot_i_q4_quat(a4), oa); /* |sum| > 0.92 W: never 0 */
+    (void)normalize_canonical(rot_i_q4_quat(b4), ob);
 }
 
 /* ---- deferred renormalisation (rot_smooth_ex) ----------------------------

@@ -217,4 +217,15 @@ static inline rot_i_d2 rot_i_d2_select(rot_i_m2 m, rot_i_d2 a, rot_i_d2 b)
     return r;
 }
 
+/* Two quaternions to four pairs, one lane per quaternion: x = (a.x, b.x),
+ * y = (a.y, b.y), ... */
+static inline void rot_i_q4_transpose2(rot_i_q4 a, rot_i_q4 b, rot_i_d2 *x, rot_i_d2 *y,
+                                       rot_i_d2 *z, rot_i_d2 *w)
+{
+    x->v0 = a.x, x->v1 = b.x;
+    y->v0 = a.y, y->v1 = b.y;
+    z->v0 = a.z, z->v1 = b.z;
+    w->v0 = a.w, w->v1 = b.w;
+}
+
 #endif /* ROTKIT_SIMD_QUAT4_SCALAR_H */

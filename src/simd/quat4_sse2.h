@@ -185,4 +185,13 @@ static inline rot_i_d2 rot_i_d2_select(rot_i_m2 m, rot_i_d2 a, rot_i_d2 b)
     return _mm_or_pd(_mm_and_pd(m, a), _mm_andnot_pd(m, b));
 }
 
+static inline void rot_i_q4_transpose2(rot_i_q4 a, rot_i_q4 b, rot_i_d2 *x, rot_i_d2 *y,
+                                       rot_i_d2 *z, rot_i_d2 *w)
+{
+    *x = _mm_unpacklo_pd(a.xy, b.xy);
+    *y = _mm_unpackhi_pd(a.xy, b.xy);
+    *z = _mm_unpacklo_pd(a.zw, b.zw);
+    *w = _mm_unpackhi_pd(a.zw, b.zw);
+}
+
 #endif /* ROTKIT_SIMD_QUAT4_SSE2_H */

@@ -182,4 +182,12 @@ static inline rot_i_d2 rot_i_d2_select(rot_i_m2 m, rot_i_d2 a, rot_i_d2 b)
     return (rot_i_d2)(((rot_i_v2i_)a & m) | ((rot_i_v2i_)b & ~m));
 }
 
+static inline void rot_i_q4_transpose2(rot_i_q4 a, rot_i_q4 b, rot_i_d2 *x, rot_i_d2 *y,
+                                       rot_i_d2 *z, rot_i_d2 *w)
+{
+    rot_i_d2 tx = {a.xy[0], b.xy[0]}, ty = {a.xy[1], b.xy[1]};
+    rot_i_d2 tz = {a.zw[0], b.zw[0]}, tw = {a.zw[1], b.zw[1]};
+    *x = tx, *y = ty, *z = tz, *w = tw;
+}
+
 #endif /* ROTKIT_SIMD_QUAT4_VEXT_H */
