@@ -26,12 +26,17 @@ set(ROTKIT_SOURCES
   src/euler.c
   src/knots.c
   src/mean.c
+  src/mean_iter.c
+  src/mean_quat.c
+  src/mean_table.c
   src/options.c
   src/pose_curve.c
   src/quat.c
   src/se3.c
   src/slerp.c
   src/smooth.c
+  src/smooth_quat.c
+  src/smooth_window.c
   src/so3.c
   src/svd3.c
   # src/simd/*.c: not yet; list each file here when it is added.

@@ -719,7 +719,7 @@ ROT_API size_t rot_curve_memory(const rot_curve *curve);
  * (times, index, extrapolation) are src/knots.c's, shared with the pose
  * curves. */
 
-/* ==== SECTION: averaging and smoothing (src/mean.c, src/smooth.c) ==== */
+/* ==== SECTION: averaging and smoothing (src/mean*.c, src/smooth*.c) ==== */
 
 /* ---- Averaging ----------------------------------------------------------
  *
@@ -743,8 +743,9 @@ ROT_API size_t rot_curve_memory(const rot_curve *curve);
  *   - The result does not depend on the order of the samples (up to the
  *     rounding of the sums, a few ulps) nor on the sign of any q[k] (for
  *     MEDIAN: when all samples lie within pi/2 of the result, see below).
- *   - The result is written with w >= 0. On error out is untouched, except
- *     ROT_ENOCONV (see rot_mean_ex).
+ *   - The result is written with the canonical sign: w >= 0, and where
+ *     w = 0 (a half turn) the first non-zero of x, y, z positive. On error
+ *     out is untouched, except ROT_ENOCONV (see rot_mean_ex).
  *
  * Degenerate input. Where the method's answer is not unique the functions
  * return ROT_EDEGENERATE instead of an arbitrary rotation. The rule for each
@@ -784,8 +785,10 @@ ROT_API size_t rot_curve_memory(const rot_curve *curve);
  *           your data may be spread that far.
  */
 
-/* Values 0..2 in this order are part of the contract; MEDIAN comes after
- * them. (rot_smooth_method lists its methods in another order.) */
+/* The values are part of the contract, and a method has the same value in
+ * rot_mean_method and rot_smooth_method (ROT_MEAN_QUAT == ROT_SMOOTH_QUAT,
+ * ...): KARCHER 0, QUAT 1, SVD 2, MEDIAN 3. New methods get the next
+ * values; ROT_MEAN_METHOD_COUNT is one past the last. */
 typedef enum rot_mean_method {
     ROT_MEAN_KARCHER = 0, /* geodesic L2 (maximum-likelihood, Karcher/Frechet)
                              mean: argmin_R sum w_k d_geo(R, R_k)^2 */
@@ -798,13 +801,21 @@ typedef enum rot_mean_method {
                              Weiszfeld iteration on SO(3) */
 } rot_mean_method;
 
+/* The number of averaging methods: valid values are 0 .. COUNT - 1. */
+#define ROT_MEAN_METHOD_COUNT 4
+
 /* Tolerance of the degeneracy rules above (dimensionless for QUAT and SVD,
  * radians for KARCHER and MEDIAN). */
 #define ROT_MEAN_DEGENERATE_TOL 1e-9
 
-/* Options of rot_mean_ex; fill with rot_mean_options_init, then change. */
+/* Options of rot_mean_ex. Initialise with ROT_MEAN_OPTIONS_INIT or
+ * rot_mean_options_init(&opt, ROT_MEAN_OPTIONS_VERSION), then change
+ * fields. A zero-initialised struct (version 0) is refused with
+ * ROT_ENOTINIT. */
+#define ROT_MEAN_OPTIONS_VERSION 1
+
 typedef struct rot_mean_options {
-    size_t size;            /* sizeof(rot_mean_options), set by _init */
+    unsigned int version;   /* ROT_MEAN_OPTIONS_VERSION (set by _init) */
     double tolerance;       /* radians, > 0: stop when the update step
                                |delta| <= tolerance (default 1e-14) */
     int max_iterations;     /* >= 1: cap on the iterations of KARCHER and
@@ -816,6 +827,10 @@ typedef struct rot_mean_options {
                                (it is not even read) */
 } rot_mean_options;
 
+/* The defaults, in field order: tolerance 1e-14 rad, max_iterations 1000,
+ * initial NULL. */
+#define ROT_MEAN_OPTIONS_INIT { ROT_MEAN_OPTIONS_VERSION, 1e-14, 1000, NULL }
+
 /* What an iterative mean did. */
 typedef struct rot_mean_info {
     int iterations;     /* update steps taken (0 for QUAT and SVD) */
@@ -823,9 +838,10 @@ typedef struct rot_mean_info {
                            SVD, and when MEDIAN stopped exactly on a sample) */
 } rot_mean_info;
 
-/* Default options: tolerance 1e-14 rad, max_iterations 1000, initial NULL.
- * A NULL opt is ignored. */
-ROT_API void rot_mean_options_init(rot_mean_options *opt);
+/* Write the defaults of options version `version` (pass
+ * ROT_MEAN_OPTIONS_VERSION) into *opt, no more than that version's bytes.
+ * Errors: ROT_EINVAL (NULL opt, version 0 or newer than the library's). */
+ROT_API rot_status rot_mean_options_init(rot_mean_options *opt, unsigned int version);
 
 /* The weighted mean of n rotations by `method`, with the default options.
  * Same as rot_mean_ex(method, q, weights, n, NULL, out, NULL); see the
@@ -839,12 +855,7 @@ ROT_API rot_status rot_mean(rot_mean_method method, const rot_quat *q,
  * QUAT: out = normalise(sum w_k s_k q_k) with s_k = sign(q_k . e), e the
  *   unit quaternion maximising sum w_k (q_k . e)^2 (Markley, Cheng,
  *   Crassidis, Oshman 2007, eq. 13). Gramkow (2001) shows this is a
- *   second-order approximation of the Karcher mean. Fast path: when every
- *   sample lies within a rotation of pi/2 of the first sample of non-zero
- *   weight r (|q_k . r| > cos(pi/4)), the data are pairwise less than pi
- *   apart and the signs sign(q_k . r) are those of e (Perron-Frobenius), so
- *   one pass suffices; otherwise M is accumulated in a second pass, its
- *   eigenvector found by Jacobi rotations, and a third pass sums.
+ *   second-order approximation of the Karcher mean.
  * SVD: S = sum w_k R(q_k); out = U diag(1, 1, det(U)det(V)) V^T (the
  *   nearest rotation to S; the chordal L2 mean: it maximises
  *   sum w_k tr(R^T R_k) and is the same rotation as Markley's eigenvector e).
@@ -863,22 +874,15 @@ ROT_API rot_status rot_mean(rot_mean_method method, const rot_quat *q,
  *   the sums and the step is the modified one of Vardi and Zhang (2000):
  *   if |r| <= W with r = sum_{others} w_k v_k / t_k and W their weight, the
  *   sample is the median and is returned exactly (normalised input);
- *   otherwise delta is scaled by (1 - W/|r|). Plain Weiszfeld is slow (and
- *   only sublinear toward a median at a data point), so three safeguards
- *   speed it up without changing its fixed point: a Newton step with the
- *   Riemannian Hessian sum w_k (1/2) cot(t_k/2) (I - u_k u_k^T), kept only
- *   when the cost sum w_k t_k went down (trust region 0.25 rad); Aitken's
- *   extrapolation of steady linear steps where Newton is not available;
- *   and moving onto the nearest sample to test it exactly (above) when the
- *   estimate comes within max(1e-6 rad, twice the extrapolated remaining
- *   distance) of it, when a Newton step was refused, or after 8 steps each
- *   above 0.9 of the last (never the sample tested last; at most 16 times
- *   per call).
- *   The stopping rule is that of KARCHER, on the Weiszfeld step.
+ *   otherwise delta is scaled by (1 - W/|r|). Safeguards that speed the
+ *   iteration up without changing its fixed point are described in the
+ *   implementation notes below. The stopping rule is that of KARCHER, on
+ *   the Weiszfeld step.
  *
  * Errors: ROT_EINVAL (NULL q or out, n = 0 or too large, bad method,
- * opt->size not sizeof(rot_mean_options), tolerance not > 0 or not finite,
- * max_iterations < 1); ROT_EDOM (bad weights or samples; for KARCHER and
+ * opt->version newer than the library's, tolerance not > 0 or not finite,
+ * max_iterations < 1); ROT_ENOTINIT (opt->version 0: options not
+ * initialised, e.g. a zero-initialised struct); ROT_EDOM (bad weights or samples; for KARCHER and
  * MEDIAN a zero or non-finite opt->initial); ROT_ENOMEM (no memory for
  * the scaled copy of extreme weights); ROT_EDEGENERATE (see the rules above; out
  * untouched); ROT_ENOCONV: max_iterations steps did not reach the
@@ -891,6 +895,28 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
                                const double *weights, size_t n,
                                const rot_mean_options *opt, rot_quat *out,
                                rot_mean_info *info);
+
+/* Implementation notes (may change between versions).
+ * QUAT: when every sample lies within a rotation of pi/2 of the first
+ *   sample of non-zero weight r (|q_k . r| > cos(pi/4) + 1e-12), the data
+ *   are pairwise less than pi apart and the signs sign(q_k . r) are those of
+ *   e (Perron-Frobenius), so one pass suffices (two samples at a time, 1/|q|
+ *   by its series for nearly unit samples, sums in blocks of 256);
+ *   otherwise M is accumulated in a second pass, its eigenvector found by
+ *   cyclic Jacobi rotations, and a third pass sums.
+ * MEDIAN: plain Weiszfeld is slow (and only sublinear toward a median at a
+ *   data point), so three safeguards speed it up: a Newton step with the
+ *   Riemannian Hessian sum w_k (1/2) cot(t_k/2) (I - u_k u_k^T), kept only
+ *   when the cost sum w_k t_k went down (trust region 0.25 rad); Aitken's
+ *   extrapolation of steady linear steps where Newton is not available;
+ *   and moving onto the nearest sample to test it exactly (Vardi-Zhang)
+ *   when the estimate comes within max(1e-6 rad, twice the extrapolated
+ *   remaining distance) of it, when a Newton step was refused, or after 8
+ *   steps each above 0.9 of the last (never the sample tested last; at
+ *   most 16 times per call). Samples within 1e-15 rad of the estimate
+ *   count as "at" it.
+ * Every method is a row of one internal table (kernel, flags, work); the
+ *   smoothers below run the same table's window kernels. */
 
 /* ---- Windowed smoothing -------------------------------------------------
  *
@@ -915,16 +941,9 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  *   takes w >= 0, or where w = 0 the first non-zero of x, y, z positive
  *   (the canonical sign: that of w, else of the first non-zero of x, y, z).
  * SVD: the rotation matrices are convolved and projected:
- *   out[k] = U diag(1, 1, det(U) det(V)) V^T of S = sum w_j R(q_j). This is
- *   computed, as the same rotation, as the unit quaternion e maximising
- *   tr(R(e)^T S) = e^T (4 M - W I) e, M = sum w_j q_j q_j^T, i.e. the top
- *   eigenvector of M (Davenport's q-method; Markley 1988), by power
- *   iteration from the window's aligned sum (each step gains several
- *   digits on a tight window), accepted when its step is below 1e-15 after
- *   an observed contraction below 0.1 and with a Rayleigh quotient above
- *   half the trace of M (which only the top eigenvalue can have);
- *   otherwise the SVD itself decides, with the degeneracy rule of rot_mean.
- *   The two agree to rounding.
+ *   out[k] = U diag(1, 1, det(U) det(V)) V^T of S = sum w_j R(q_j) (the
+ *   rot_mean SVD mean of the window, with its degeneracy rule; to
+ *   rounding, see the implementation notes).
  * KARCHER: the geodesic L2 mean of the window (rot_mean_ex ROT_MEAN_KARCHER
  *   with opt's tolerance and iteration cap, started from the window's QUAT
  *   mean).
@@ -941,27 +960,65 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  * unambiguous and out[k] equals rot_mean of the window (to rounding).
  *
  * Cost: O(n width) (times the iteration count for KARCHER). No allocation
- * per sample: rot_smooth_ex keeps its ring of 2 min(width, n) normalised
- * samples (and a rescaled kernel, if one is needed, and for QUAT their
- * signs) on the stack up to width 32 and allocates them once above (so it
- * may return ROT_ENOMEM there). QUAT up to width 31 uses a block buffer of
- * about 10 KB of stack.
+ * per sample; rot_smooth_ex allocates at most once per call (O(width)), so
+ * it may return ROT_ENOMEM.
+ *
+ * Methods: rot_smooth_method has the values of rot_mean_method for the same
+ * method (KARCHER 0, QUAT 1, SVD 2); ROT_SMOOTH_METHOD_COUNT bounds them.
+ *
+ * Implementation notes (may change between versions).
+ *   - rot_smooth_ex and the streaming smoother run one generic window loop
+ *     over the method table's window kernels (the same bits either way).
+ *     rot_smooth_ex keeps its ring of 2 min(width, n) normalised samples (a
+ *     rescaled kernel, if one is needed, and for QUAT their chain signs, 8
+ *     bytes per slot) on the stack up to width 32 and allocates them once
+ *     above. QUAT up to width 31 uses a block buffer of about 10 KB of
+ *     stack instead.
+ *   - QUAT fast path: samples are stored once with a sign chained to their
+ *     neighbour's; a full window whose every link passes a chain test
+ *     (|u_i . u_(i-1)| > 1 - 0.99 (1 - cos((pi/4 - 5e-10)/2)) / h^2) is
+ *     summed without dot products, with bit-for-bit the result of the
+ *     centre alignment above; other windows are aligned to the centre.
+ *     Renormalisations of rot_smooth_ex are batched 16 at a time.
+ *   - SVD is computed, as the same rotation, as the unit quaternion e
+ *     maximising tr(R(e)^T S) = e^T (4 M - W I) e, M = sum w_j q_j q_j^T,
+ *     i.e. the top eigenvector of M (Davenport's q-method; Markley 1988), by
+ *     power iteration from the window's aligned sum, accepted when its step
+ *     is below 1e-15 after an observed contraction below 0.1 and with a
+ *     Rayleigh quotient above half the trace of M (which only the top
+ *     eigenvalue can have); otherwise the SVD itself decides.
+ *   - Vector code (SSE2, or GCC/Clang vector extensions) performs the same
+ *     IEEE operations as the scalar reference built with ROTKIT_SIMD=OFF:
+ *     the results are the same bits.
  */
 
-/* Values 0..2 in this order are part of the contract (note: QUAT first, not
- * the order of rot_mean_method). */
+/* The values are part of the contract and equal those of the same method
+ * in rot_mean_method (the window mean is that method's mean). (Before
+ * 0.2.0 QUAT was 0, SVD 1, KARCHER 2.) */
 typedef enum rot_smooth_method {
-    ROT_SMOOTH_QUAT = 0,
-    ROT_SMOOTH_SVD = 1,
-    ROT_SMOOTH_KARCHER = 2
+    ROT_SMOOTH_KARCHER = 0, /* = ROT_MEAN_KARCHER */
+    ROT_SMOOTH_QUAT = 1,    /* = ROT_MEAN_QUAT */
+    ROT_SMOOTH_SVD = 2      /* = ROT_MEAN_SVD */
 } rot_smooth_method;
 
-/* Options of rot_smooth_ex / rot_smoother_create (KARCHER only so far). */
+/* The number of smoothing methods: valid values are 0 .. COUNT - 1. */
+#define ROT_SMOOTH_METHOD_COUNT 3
+
+/* Options of rot_smooth_ex / rot_smoother_create (KARCHER only so far).
+ * Initialise with ROT_SMOOTH_OPTIONS_INIT or
+ * rot_smooth_options_init(&opt, ROT_SMOOTH_OPTIONS_VERSION), then change
+ * fields. A zero-initialised struct (version 0) is refused with
+ * ROT_ENOTINIT. */
+#define ROT_SMOOTH_OPTIONS_VERSION 1
+
 typedef struct rot_smooth_options {
-    size_t size;          /* sizeof(rot_smooth_options), set by _init */
+    unsigned int version; /* ROT_SMOOTH_OPTIONS_VERSION (set by _init) */
     double tolerance;     /* radians, > 0, KARCHER step tolerance (1e-14) */
     int max_iterations;   /* >= 1, KARCHER iteration cap per window (1000) */
 } rot_smooth_options;
+
+/* The defaults, in field order: tolerance 1e-14, max_iterations 1000. */
+#define ROT_SMOOTH_OPTIONS_INIT { ROT_SMOOTH_OPTIONS_VERSION, 1e-14, 1000 }
 
 /* Where and why a smoothing call failed. */
 typedef struct rot_smooth_info {
@@ -972,8 +1029,10 @@ typedef struct rot_smooth_info {
                              (0 for QUAT and SVD) */
 } rot_smooth_info;
 
-/* Defaults: tolerance 1e-14, max_iterations 1000. A NULL opt is ignored. */
-ROT_API void rot_smooth_options_init(rot_smooth_options *opt);
+/* Write the defaults of options version `version` (pass
+ * ROT_SMOOTH_OPTIONS_VERSION) into *opt, no more than that version's bytes.
+ * Errors: ROT_EINVAL (NULL opt, version 0 or newer than the library's). */
+ROT_API rot_status rot_smooth_options_init(rot_smooth_options *opt, unsigned int version);
 
 /* Smooth n rotations with a sliding window (see the rules above), default
  * options. Same as rot_smooth_ex(method, in, n, weights, width, NULL, out,
@@ -988,7 +1047,10 @@ ROT_API rot_status rot_smooth(rot_smooth_method method, const rot_quat *in, size
  * Errors, with nothing written (out and info untouched): ROT_EINVAL (NULL
  * in or out, n = 0 or n * sizeof(rot_quat) overflowing, width even or 0, weights given with
  * width * sizeof(double) overflowing, bad method, overlapping in/out, bad
- * opt); ROT_EDOM (bad weights, a zero or non-finite sample); ROT_ENOMEM
+ * opt: version newer than the library's, tolerance not > 0 or not finite,
+ * max_iterations < 1); ROT_ENOTINIT (opt->version 0: options not
+ * initialised); ROT_EDOM (bad weights, a zero or non-finite sample);
+ * ROT_ENOMEM
  * (see Cost above).
  * Errors found at a window, with out[0 .. info->index - 1] written and the
  * rest untouched: ROT_EDOM (the truncated kernel has zero weight at that
@@ -1026,9 +1088,9 @@ typedef struct rot_smoother rot_smoother;
 /* Create a smoother. weights: width kernel weights copied (NULL: a box);
  * width odd >= 1; opt may be NULL. Extreme weights are rescaled as by
  * rot_smooth_ex (the same bits).
- * Errors: ROT_EINVAL (NULL out, bad width, method or opt, or a ring of
- * 2 width quaternions whose byte count overflows size_t), ROT_EDOM (bad
- * weights), ROT_ENOMEM. *out is set only on success. */
+ * Errors: ROT_EINVAL (NULL out, bad width, method or opt (as rot_smooth_ex),
+ * or a ring of 2 width quaternions whose byte count overflows size_t),
+ * ROT_ENOTINIT (opt->version 0), ROT_EDOM (bad weights), ROT_ENOMEM. *out is set only on success. */
 ROT_API rot_status rot_smoother_create(rot_smooth_method method, const double *weights,
                                        size_t width, const rot_smooth_options *opt,
                                        rot_smoother **out);

@@ -39,13 +39,5 @@ rot_status rot_i_procrustes(const rot_mat3 *m, double tol, rot_mat3 *out);
 /* Right Jacobian of SO(3) applied to / built for phi (see rotkit.h). */
 rot_mat3 rot_i_jacobian(rot_vec3 phi, double sign_b);
 
-/* ---- Averaging cores (src/mean.c), shared with src/smooth.c ------------
- * No argument checks: samples finite and non-zero, weights (NULL = all 1)
- * finite, >= 0, with sum W > 0. Same rules and statuses as rot_mean_ex. */
-rot_status rot_i_mean_quat(const rot_quat *q, const double *w, size_t n, rot_quat *out);
-rot_status rot_i_mean_svd(const rot_quat *q, const double *w, size_t n, rot_quat *out);
-rot_status rot_i_mean_karcher(const rot_quat *q, const double *w, size_t n, double wsum,
-                              rot_quat start, double tol, int max_iter, rot_quat *out,
-                              rot_mean_info *info);
 
 #endif /* ROTKIT_INTERNAL_H */

@@ -296,8 +296,8 @@ START_TEST(test_null_void_double)
     rot_curve_domain(NULL, &t0, &t1);
     rot_curve_domain(NULL, NULL, NULL);
     ck_assert(SENT_OK(t0) && SENT_OK(t1));
-    rot_mean_options_init(NULL);
-    rot_smooth_options_init(NULL);
+    ck_assert_int_eq(rot_mean_options_init(NULL, ROT_MEAN_OPTIONS_VERSION), ROT_EINVAL);
+    ck_assert_int_eq(rot_smooth_options_init(NULL, ROT_SMOOTH_OPTIONS_VERSION), ROT_EINVAL);
     rot_smoother_free(NULL);
     rot_smoother_reset(NULL);
     /* SE(3) */

@@ -43,26 +43,26 @@ START_TEST(test_mean_args)
         ck_assert_int_eq(rot_mean_ex(me, q, NULL, 0, NULL, &out, &info), ROT_EINVAL);
         ck_assert_int_eq(rot_mean_ex(me, NULL, NULL, NM, NULL, &out, &info), ROT_EINVAL);
         rot_mean_options o;
-        rot_mean_options_init(&o);
-        o.size = 0;
-        ck_assert_int_eq(rot_mean_ex(me, q, NULL, NM, &o, &out, &info), ROT_EINVAL);
+        ck_assert_int_eq(rot_mean_options_init(&o, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
+        o.version = 0;
+        ck_assert_int_eq(rot_mean_ex(me, q, NULL, NM, &o, &out, &info), ROT_ENOTINIT);
         const double bad_tol[5] = {0.0, -0.0, -1.0, D_NAN, D_INF};
         for (int j = 0; j < 5; j++) {
-            rot_mean_options_init(&o);
+            ck_assert_int_eq(rot_mean_options_init(&o, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
             o.tolerance = bad_tol[j];
             ck_assert_msg(rot_mean_ex(me, q, NULL, NM, &o, &out, &info) == ROT_EINVAL,
                           "method %d tolerance %g", m, bad_tol[j]);
         }
         const int bad_it[2] = {0, -1};
         for (int j = 0; j < 2; j++) {
-            rot_mean_options_init(&o);
+            ck_assert_int_eq(rot_mean_options_init(&o, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
             o.max_iterations = bad_it[j];
             ck_assert_int_eq(rot_mean_ex(me, q, NULL, NM, &o, &out, &info), ROT_EINVAL);
         }
         ck_assert(SENT_OK(out) && SENT_OK(info));
         ck_assert(memcmp(q, qcp, sizeof q) == 0);
         /* a subnormal tolerance is > 0 and finite: accepted */
-        rot_mean_options_init(&o);
+        ck_assert_int_eq(rot_mean_options_init(&o, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
         o.tolerance = D_SUB;
         o.max_iterations = 50;
         rot_status st = rot_mean_ex(me, q, NULL, NM, &o, &out, &info);
@@ -75,7 +75,7 @@ START_TEST(test_mean_args)
         ck_assert_int_eq(rot_mean((rot_mean_method)bad_m[j], q, NULL, NM, &out), ROT_EINVAL);
         ck_assert(SENT_OK(out));
     }
-    rot_mean_options_init(NULL);
+    ck_assert_int_eq(rot_mean_options_init(NULL, ROT_MEAN_OPTIONS_VERSION), ROT_EINVAL);
 }
 END_TEST
 
@@ -202,7 +202,7 @@ START_TEST(test_mean_initial)
                        Q(-0.0, -0.0, -0.0, -0.0)};
     for (int m = 0; m < 4; m++) {
         for (int b = 0; b < 4; b++) {
-            rot_mean_options_init(&o);
+            ck_assert_int_eq(rot_mean_options_init(&o, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
             o.initial = &bad[b];
             sent(&out, sizeof out);
             sent(&info, sizeof info);
@@ -253,7 +253,7 @@ START_TEST(test_mean_enoconv)
 {
     rot_quat q[3] = {rz(0.0), rz(0.8), rx(0.9)}, out;
     rot_mean_options o;
-    rot_mean_options_init(&o);
+    ck_assert_int_eq(rot_mean_options_init(&o, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
     o.max_iterations = 1;
     rot_mean_info info;
     for (int m = 0; m < 2; m++) {

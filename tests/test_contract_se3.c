@@ -522,8 +522,8 @@ START_TEST(test_pose_smooth)
         ck_assert_int_eq(rot_pose_smooth(me, in, NS, w3, 0, &bp, NULL, out, &info), ROT_EINVAL);
         ck_assert_int_eq(rot_pose_smooth(me, in, NS, w3, 2, &bp, NULL, out, &info), ROT_EINVAL);
         rot_smooth_options o;
-        rot_smooth_options_init(&o);
-        o.size = 3;
+        ck_assert_int_eq(rot_smooth_options_init(&o, ROT_SMOOTH_OPTIONS_VERSION), ROT_OK);
+        o.version = ROT_SMOOTH_OPTIONS_VERSION + 1;
         ck_assert_int_eq(rot_pose_smooth(me, in, NS, w3, 3, &bp, &o, out, &info), ROT_EINVAL);
         for (int b = 0; b < 3; b++) {
             for (int i = 0; i < 3; i++) {
@@ -630,7 +630,7 @@ START_TEST(test_pose_mean)
         ck_assert_int_eq(rot_pose_mean(me, p, NULL, NM, &bp, NULL, NULL, &info), ROT_EINVAL);
         ck_assert_int_eq(rot_pose_mean(me, p, NULL, 0, &bp, NULL, &out, &info), ROT_EINVAL);
         rot_mean_options o;
-        rot_mean_options_init(&o);
+        ck_assert_int_eq(rot_mean_options_init(&o, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
         o.max_iterations = 0;
         ck_assert_int_eq(rot_pose_mean(me, p, NULL, NM, &bp, &o, &out, &info), ROT_EINVAL);
         ck_assert(SENT_OK(info));

@@ -58,16 +58,16 @@ START_TEST(test_smooth_args)
         ck_assert_int_eq(rot_smooth(me, buf + 1, NS, w3, 3, buf), ROT_EINVAL);
         ck_assert(memcmp(buf, bcp, sizeof(rot_quat) * NS) == 0);
         rot_smooth_options o;
-        rot_smooth_options_init(&o);
-        o.size = 1;
+        ck_assert_int_eq(rot_smooth_options_init(&o, ROT_SMOOTH_OPTIONS_VERSION), ROT_OK);
+        o.version = ROT_SMOOTH_OPTIONS_VERSION + 1;
         ck_assert_int_eq(rot_smooth_ex(me, in, NS, w3, 3, &o, out, &info), ROT_EINVAL);
         const double bad_tol[4] = {0.0, -1.0, D_NAN, D_INF};
         for (int j = 0; j < 4; j++) {
-            rot_smooth_options_init(&o);
+            ck_assert_int_eq(rot_smooth_options_init(&o, ROT_SMOOTH_OPTIONS_VERSION), ROT_OK);
             o.tolerance = bad_tol[j];
             ck_assert_int_eq(rot_smooth_ex(me, in, NS, w3, 3, &o, out, &info), ROT_EINVAL);
         }
-        rot_smooth_options_init(&o);
+        ck_assert_int_eq(rot_smooth_options_init(&o, ROT_SMOOTH_OPTIONS_VERSION), ROT_OK);
         o.max_iterations = 0;
         ck_assert_int_eq(rot_smooth_ex(me, in, NS, w3, 3, &o, out, &info), ROT_EINVAL);
         ck_assert(is_sent(out, sizeof out) && SENT_OK(info));
@@ -80,7 +80,7 @@ START_TEST(test_smooth_args)
                          ROT_EINVAL);
         ck_assert(is_sent(out, sizeof out));
     }
-    rot_smooth_options_init(NULL);
+    ck_assert_int_eq(rot_smooth_options_init(NULL, ROT_SMOOTH_OPTIONS_VERSION), ROT_EINVAL);
 }
 END_TEST
 
@@ -201,7 +201,7 @@ START_TEST(test_smooth_window_errors)
     rot_quat in2[NS];
     smooth_data(in2);
     rot_smooth_options o;
-    rot_smooth_options_init(&o);
+    ck_assert_int_eq(rot_smooth_options_init(&o, ROT_SMOOTH_OPTIONS_VERSION), ROT_OK);
     o.max_iterations = 1;
     sent(out, sizeof out);
     sent(&info, sizeof info);
@@ -346,13 +346,13 @@ START_TEST(test_smoother_create)
         ck_assert_int_eq(rot_smoother_create(me, w3, 3, NULL, NULL), ROT_EINVAL);
         ck_assert_int_eq(rot_smoother_create(me, w3, 0, NULL, &s), ROT_EINVAL);
         ck_assert_int_eq(rot_smoother_create(me, NULL, 2, NULL, &s), ROT_EINVAL);
-        rot_smooth_options_init(&o);
-        o.size = 0;
-        ck_assert_int_eq(rot_smoother_create(me, w3, 3, &o, &s), ROT_EINVAL);
-        rot_smooth_options_init(&o);
+        ck_assert_int_eq(rot_smooth_options_init(&o, ROT_SMOOTH_OPTIONS_VERSION), ROT_OK);
+        o.version = 0;
+        ck_assert_int_eq(rot_smoother_create(me, w3, 3, &o, &s), ROT_ENOTINIT);
+        ck_assert_int_eq(rot_smooth_options_init(&o, ROT_SMOOTH_OPTIONS_VERSION), ROT_OK);
         o.tolerance = D_NAN;
         ck_assert_int_eq(rot_smoother_create(me, w3, 3, &o, &s), ROT_EINVAL);
-        rot_smooth_options_init(&o);
+        ck_assert_int_eq(rot_smooth_options_init(&o, ROT_SMOOTH_OPTIONS_VERSION), ROT_OK);
         o.max_iterations = -3;
         ck_assert_int_eq(rot_smoother_create(me, w3, 3, &o, &s), ROT_EINVAL);
         for (int i = 0; i < 3; i++) {

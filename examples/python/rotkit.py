@@ -45,7 +45,7 @@ class _CurveOptions(ctypes.Structure):
 
 
 class _SmoothOptions(ctypes.Structure):
-    _fields_ = [("size", ctypes.c_size_t), ("tolerance", ctypes.c_double),
+    _fields_ = [("version", ctypes.c_uint), ("tolerance", ctypes.c_double),
                 ("max_iterations", ctypes.c_int)]
 
 
@@ -54,7 +54,7 @@ class _SmoothInfo(ctypes.Structure):
 
 
 class _MeanOptions(ctypes.Structure):
-    _fields_ = [("size", ctypes.c_size_t), ("tolerance", ctypes.c_double),
+    _fields_ = [("version", ctypes.c_uint), ("tolerance", ctypes.c_double),
                 ("max_iterations", ctypes.c_int), ("initial", _c_double_p)]
 
 
@@ -73,7 +73,7 @@ CURVE_ENDS = {"natural": 0, "clamped": 1, "periodic": 2}
 CURVE_TANGENTS = {"catmull-rom": 0, "shoemake": 1}
 CURVE_EXTRAPOLATE = {"clamp": 0, "extend": 1, "error": 2}
 MEAN_METHODS = {"karcher": 0, "quat": 1, "svd": 2, "median": 3}
-SMOOTH_METHODS = {"quat": 0, "svd": 1, "karcher": 2}
+SMOOTH_METHODS = {"karcher": 0, "quat": 1, "svd": 2}  # numbered as MEAN_METHODS
 
 _lib = None
 
@@ -137,7 +137,7 @@ def load(path=None):
         "rot_curve_eval_n": (I, [V, P, Z, P, P, P]),
         "rot_curve_free": (None, [V]),
         "rot_curve_key_count": (Z, [V]),
-        "rot_smooth_options_init": (None, [ctypes.POINTER(_SmoothOptions)]),
+        "rot_smooth_options_init": (I, [ctypes.POINTER(_SmoothOptions), ctypes.c_uint]),
         "rot_smooth_ex": (I, [I, P, Z, P, Z, ctypes.POINTER(_SmoothOptions), P,
                               ctypes.POINTER(_SmoothInfo)]),
         "rot_smooth_kernel_box": (I, [Z, P]),
@@ -148,7 +148,7 @@ def load(path=None):
         "rot_smoother_free": (None, [V]),
         "rot_smoother_push": (I, [V, P, P, ctypes.POINTER(Z), ctypes.POINTER(_SmoothInfo)]),
         "rot_smoother_flush": (I, [V, P, ctypes.POINTER(Z), ctypes.POINTER(_SmoothInfo)]),
-        "rot_mean_options_init": (None, [ctypes.POINTER(_MeanOptions)]),
+        "rot_mean_options_init": (I, [ctypes.POINTER(_MeanOptions), ctypes.c_uint]),
         "rot_mean_ex": (I, [I, P, P, Z, ctypes.POINTER(_MeanOptions), P,
                             ctypes.POINTER(_MeanInfo)]),
     }
@@ -416,7 +416,8 @@ def mean(q, method="karcher", weights=None, tolerance=None, max_iterations=None,
         if weights.shape[0] != q.shape[0]:
             raise ValueError("weights must have length n")
     opt = _MeanOptions()
-    lib.rot_mean_options_init(ctypes.byref(opt))
+    _check("rot_mean_options_init",
+           lib.rot_mean_options_init(ctypes.byref(opt), MEAN_OPTIONS_VERSION))
     if tolerance is not None:
         opt.tolerance = float(tolerance)
     if max_iterations is not None:
