@@ -278,9 +278,20 @@ static inline void rot_i_half_sinc_cos(rot_vec3 r, double *sh, double *ch)
 /* Exp: the unit quaternion (sinc(theta/2) v/2, cos(theta/2)) of the
  * rotation vector v, theta = |v|; every finite v works (even one whose
  * length would overflow); a non-finite v gives NaN. The one quaternion
- * exponential of the library. */
+ * exponential of the library. Half angles x <= 0.05 (theta <= 0.1: the steps
+ * of every iteration) take cos x and sin(x)/x from their series to x^8
+ * (omitted terms below x^10/3628800 < 3e-20), shorter than the full
+ * polynomials. */
 static inline rot_quat rot_i_quat_exp(rot_vec3 v)
 {
+    double t2 = rot_i_dot3(v, v);
+    if (t2 <= 0.01) {
+        double x2 = 0.25 * t2;
+        double c = 1.0 - x2 * (1.0 / 2.0 - x2 * (1.0 / 24.0 - x2 * (1.0 / 720.0 - x2 / 40320.0)));
+        double k = 0.5 * (1.0 - x2 * (1.0 / 6.0 - x2 * (1.0 / 120.0 - x2 * (1.0 / 5040.0 -
+                                                                          x2 / 362880.0))));
+        return rot_i_quat(v.x * k, v.y * k, v.z * k, c);
+    }
     double sh, ch;
     rot_i_half_sinc_cos(v, &sh, &ch);
     double k = 0.5 * sh;
@@ -290,11 +301,23 @@ static inline rot_quat rot_i_quat_exp(rot_vec3 v)
 /* Log: rotation vector of a non-zero finite q of any scale, |result| in
  * [0, pi]. theta = 2 atan2(|vec|, |w|); the factor theta/|vec| is taken as
  * (2/w) atan(r)/r with r = |vec|/w when |vec| < w, so tiny angles keep full
- * relative accuracy and theta -> 0 needs no special case. */
+ * relative accuracy and theta -> 0 needs no special case.
+ * Small angles (r <= 0.05, below about 0.1 rad, for |q|^2 in (1/2, 2): the
+ * steps of every iteration and most smoothing windows) take atan(r)/r from
+ * its series to r^10 (omitted terms below r^12/13 < 2e-17 relative, 0.1
+ * ulp) with r^2 = |vec|^2/w^2: no square root, no atan. */
 static inline rot_vec3 rot_i_quat_log(rot_quat q)
 {
-    double s = rot_i_qdot(q, q);
-    if (!rot_i_sq_safe(s)) {
+    double vv = q.x * q.x + q.y * q.y + q.z * q.z, ww = q.w * q.w;
+    double n2 = vv + ww;
+    if (n2 > 0.5 && n2 < 2.0 && vv <= 0.0025 * ww) {
+        double iw = 1.0 / q.w, r2 = vv * (iw * iw);
+        double a = 1.0 - r2 * (1.0 / 3.0 -
+                               r2 * (1.0 / 5.0 - r2 * (1.0 / 7.0 - r2 * (1.0 / 9.0 - r2 / 11.0))));
+        double f = 2.0 * a * iw; /* a negative w flips the sign: q and -q agree */
+        return rot_i_vec3(q.x * f, q.y * f, q.z * f);
+    }
+    if (!rot_i_sq_safe(n2)) {
         if (!rot_i_quat_rescale(&q)) {
             if (rot_i_isfinite_quat(&q))
                 return rot_i_vec3(0.0, 0.0, 0.0);
