@@ -1147,6 +1147,29 @@ typedef enum rot_pose_mode {
     ROT_POSE_SCREW = 1      /* piecewise SE(3) geodesic (SLERP kind only) */
 } rot_pose_mode;
 
+/* The curve of the body point's position in DECOUPLED mode (see above).
+ *   AUTO     the rule of the rotation kind (the table above): LINEAR for
+ *            SLERP, HERMITE for BEZIER and SQUAD, SPLINE for SPLINE and
+ *            SPLINE_RECURSIVE.
+ *   LINEAR   constant velocity on each segment (C0).
+ *   HERMITE  the C1 cubic Hermite spline with the rotation options' tangent
+ *            rule (non-uniform Catmull-Rom, or Shoemake's uniform rule).
+ *   SPLINE   the C2 cubic spline (de Boor 2001, ch. IV).
+ * The rotation options' end condition shapes HERMITE and SPLINE for the
+ * kinds that take end conditions (BEZIER, SQUAD, SPLINE); with SLERP and
+ * SPLINE_RECURSIVE, whose rotations ignore them, the translation has
+ * natural ends. LINEAR takes no end condition (clamped velocities are
+ * ignored; PERIODIC keys must still close). SCREW ignores the rule. */
+typedef enum rot_pose_translation {
+    ROT_POSE_TRANSLATION_AUTO = 0,
+    ROT_POSE_TRANSLATION_LINEAR = 1,
+    ROT_POSE_TRANSLATION_HERMITE = 2,
+    ROT_POSE_TRANSLATION_SPLINE = 3
+} rot_pose_translation;
+
+/* The number of translation rules (valid values are 0 .. COUNT - 1). */
+#define ROT_POSE_TRANSLATION_COUNT 4
+
 #define ROT_POSE_CURVE_OPTIONS_VERSION 1
 
 typedef struct rot_pose_curve_options {
@@ -1162,6 +1185,7 @@ typedef struct rot_pose_curve_options {
              velocity_end;       /* pose at t_0 and t_{n-1} (world frame;
                                     rotation.omega_start/_end give omega);
                                     zero */
+    rot_pose_translation translation; /* ROT_POSE_TRANSLATION_AUTO */
 } rot_pose_curve_options;
 
 /* Fill *opt with the defaults above (no-op for NULL). */

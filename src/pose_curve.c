@@ -21,18 +21,12 @@
  */
 #include "internal.h"
 
+#include "cubic.h"
+
 /* Samples per chunk when eval_n calls rot_curve_eval_n into stack buffers
  * (one segment search per chunk, 3.5 KiB of stack). */
 #define PC_CHUNK 64
 
-/* One knot of a DECOUPLED curve: the body point's position p_i and the
- * power-form coefficients of segment i, p(u) = p_i + u (c[0] + u (c[1] +
- * u c[2])), u = t - t_i, together in one record (one or two cache lines
- * per random evaluation). The last record holds p_{n-1} only. */
-typedef struct pc_seg {
-    rot_vec3 p;
-    rot_vec3 c[3];
-} pc_seg;
 
 struct rot_pose_curve {
     rot_pose_mode mode;
@@ -48,7 +42,10 @@ struct rot_pose_curve {
                             start, the first guess of a search */
     /* DECOUPLED */
     rot_curve *rotation;
-    pc_seg *seg;         /* n records: key positions and segment cubics */
+    rot_i_cubic_knot *seg; /* n records: the body point's key positions and
+                              segment cubics (cubic.h), one record per
+                              random evaluation */
+    rot_i_cubic_rule rule; /* the translation rule */
     /* SCREW */
     rot_pose *keys;      /* n, unit and sign-aligned */
     rot_twist *twist;    /* n - 1 */
@@ -99,230 +96,52 @@ void rot_pose_curve_free(rot_pose_curve *curve)
     free(curve);
 }
 
-/* ---- translation splines ------------------------------------------------ */
+/* ---- the translation rule ------------------------------------------------ */
 
-/* Solve the tridiagonal system a_i x_{i-1} + b_i x_i + c_i x_{i+1} = d_i
- * (i < m; a_0 and c_{m-1} unused) in place by the Thomas algorithm: the
- * systems here are strictly diagonally dominant (|b_i| >= |a_i| + |c_i| with
- * a margin), so no pivoting is needed. c is overwritten; the solution
- * replaces d. */
-static void pc_thomas(const double *a, const double *b, double *c, rot_vec3 *d, size_t m)
-{
-    double beta = b[0];
-    d[0] = rot_i_scale(d[0], 1.0 / beta);
-    for (size_t i = 1; i < m; i++) {
-        double g = c[i - 1] / beta;
-        c[i - 1] = g;
-        beta = b[i] - a[i] * g;
-        d[i] = rot_i_scale(rot_i_sub(d[i], rot_i_scale(d[i - 1], a[i])), 1.0 / beta);
-    }
-    for (size_t i = m - 1; i-- > 0;)
-        d[i] = rot_i_sub(d[i], rot_i_scale(d[i + 1], c[i]));
-}
+/* Per rotation kind: the translation rule AUTO stands for, and whether the
+ * rotation options' end condition applies (else the translation has natural
+ * ends and no periodic closure or clamped velocities). A kind without a row
+ * is a build error. */
+typedef struct pc_kind_row {
+    rot_pose_translation auto_rule;
+    int ends;
+} pc_kind_row;
 
-/* Scalar right-hand side version for the Sherman-Morrison correction. */
-static void pc_thomas_scalar(const double *a, const double *b, double *c, double *d, size_t m)
-{
-    double beta = b[0];
-    d[0] /= beta;
-    for (size_t i = 1; i < m; i++) {
-        double g = c[i - 1] / beta;
-        c[i - 1] = g;
-        beta = b[i] - a[i] * g;
-        d[i] = (d[i] - a[i] * d[i - 1]) / beta;
-    }
-    for (size_t i = m - 1; i-- > 0;)
-        d[i] -= c[i] * d[i + 1];
-}
+#ifdef ROT_CURVE_KIND_COUNT
+#define PC_KIND_COUNT ROT_CURVE_KIND_COUNT
+#else
+/* Until the header defines ROT_CURVE_KIND_COUNT: the kinds 0..4. */
+#define PC_KIND_COUNT ((size_t)ROT_CURVE_SPLINE_RECURSIVE + 1)
+#endif
 
-/* Knot slopes m_k (dp/dt) of the C2 cubic spline through (t_k, p_k):
- * h_k m_{k-1} + 2 (h_{k-1} + h_k) m_k + h_{k-1} m_{k+1}
- *     = 3 (h_k s_{k-1} + h_{k-1} s_k),
- * h_k = t_{k+1} - t_k, s_k = (p_{k+1} - p_k)/h_k (de Boor 2001, ch. IV), with
- * natural ends (2 m_0 + m_1 = 3 s_0: p'' = 0), clamped ends (m_0, m_{n-1}
- * given) or periodic (m_0 = m_{n-1}, the equations wrap around; cyclic
- * system solved by Sherman-Morrison). h[k], s[k] for k < n - 1 given.
- * n >= 2 (n >= 3 for periodic). work: 5 n doubles. */
-static void pc_spline_slopes(const double *h, const rot_vec3 *s, size_t n, rot_curve_end end,
-                             rot_vec3 m0, rot_vec3 m1, double *work, rot_vec3 *m)
-{
-    double *a = work, *b = work + n, *c = work + 2 * n, *z = work + 3 * n;
-    if (end == ROT_CURVE_END_PERIODIC) {
-        size_t q = n - 1; /* unknowns m_0 .. m_{n-2}; m_{n-1} = m_0 */
-        for (size_t k = 0; k < q; k++) {
-            size_t km = (k + q - 1) % q;
-            double hm = h[km], hk = h[k];
-            a[k] = hk;
-            b[k] = 2.0 * (hm + hk);
-            c[k] = hm;
-            m[k] = rot_i_scale(rot_i_add(rot_i_scale(s[km], hk), rot_i_scale(s[k], hm)), 3.0);
-        }
-        if (q == 2) {
-            /* x_{-1} = x_{+1} = the other unknown: a 2x2 system. */
-            double a00 = b[0], a01 = a[0] + c[0], a10 = a[1] + c[1], a11 = b[1];
-            double det = a00 * a11 - a01 * a10;
-            rot_vec3 r0 = m[0], r1 = m[1];
-            m[0] = rot_i_scale(rot_i_sub(rot_i_scale(r0, a11), rot_i_scale(r1, a01)), 1.0 / det);
-            m[1] = rot_i_scale(rot_i_sub(rot_i_scale(r1, a00), rot_i_scale(r0, a10)), 1.0 / det);
-        } else {
-            /* A = T + u v^T with the corners a_0 (row 0, col q-1) and
-             * c_{q-1} (row q-1, col 0): u = (g, 0.., c_{q-1}),
-             * v = (1, 0.., a_0/g), g = -b_0 (Press et al., Numerical
-             * Recipes, sec. 2.7). */
-            double g = -b[0];
-            double alpha = c[q - 1], beta = a[0];
-            b[0] -= g;
-            b[q - 1] -= alpha * beta / g;
-            for (size_t k = 0; k < q; k++)
-                z[k] = 0.0;
-            z[0] = g;
-            z[q - 1] = alpha;
-            /* pc_thomas overwrites c: the second solve gets a copy. */
-            double *c2 = work + 4 * n;
-            for (size_t k = 0; k < q; k++)
-                c2[k] = c[k];
-            pc_thomas(a, b, c, m, q);
-            pc_thomas_scalar(a, b, c2, z, q);
-            double den = 1.0 + z[0] + beta * z[q - 1] / g;
-            rot_vec3 num = rot_i_add(m[0], rot_i_scale(m[q - 1], beta / g));
-            rot_vec3 f = rot_i_scale(num, 1.0 / den);
-            for (size_t k = 0; k < q; k++)
-                m[k] = rot_i_sub(m[k], rot_i_scale(f, z[k]));
-        }
-        m[n - 1] = m[0];
-        return;
-    }
-    for (size_t k = 1; k + 1 < n; k++) {
-        double hm = h[k - 1], hk = h[k];
-        a[k] = hk;
-        b[k] = 2.0 * (hm + hk);
-        c[k] = hm;
-        m[k] = rot_i_scale(rot_i_add(rot_i_scale(s[k - 1], hk), rot_i_scale(s[k], hm)), 3.0);
-    }
-    if (end == ROT_CURVE_END_CLAMPED) {
-        a[0] = 0.0;
-        b[0] = 1.0;
-        c[0] = 0.0;
-        m[0] = m0;
-        a[n - 1] = 0.0;
-        b[n - 1] = 1.0;
-        c[n - 1] = 0.0;
-        m[n - 1] = m1;
-    } else {
-        a[0] = 0.0;
-        b[0] = 2.0;
-        c[0] = 1.0;
-        m[0] = rot_i_scale(s[0], 3.0);
-        a[n - 1] = 1.0;
-        b[n - 1] = 2.0;
-        c[n - 1] = 0.0;
-        m[n - 1] = rot_i_scale(s[n - 2], 3.0);
-    }
-    pc_thomas(a, b, c, m, n);
-}
+static const pc_kind_row PC_KINDS[] = {
+    [ROT_CURVE_SLERP] = {ROT_POSE_TRANSLATION_LINEAR, 0},
+    [ROT_CURVE_BEZIER] = {ROT_POSE_TRANSLATION_HERMITE, 1},
+    [ROT_CURVE_SQUAD] = {ROT_POSE_TRANSLATION_HERMITE, 1},
+    [ROT_CURVE_SPLINE] = {ROT_POSE_TRANSLATION_SPLINE, 1},
+    /* the translation analogue of Park-Ravani's recursion is unstable: the
+     * natural C2 spline instead (the rotation ignores end conditions) */
+    [ROT_CURVE_SPLINE_RECURSIVE] = {ROT_POSE_TRANSLATION_SPLINE, 0},
+};
 
-/* Power-form coefficients of the cubic Hermite segment with chord slope s
- * = (p1 - p0)/h and end slopes d0, d1, in u = t - t_i:
- * p(u) = p0 + u (c1 + u (c2 + u c3)), c1 = d0,
- * c2 = (3 s - 2 d0 - d1)/h, c3 = (d0 + d1 - 2 s)/h^2. */
-static void pc_hermite(rot_vec3 s, rot_vec3 d0, rot_vec3 d1, double h, rot_vec3 *coef)
-{
-    coef[0] = d0;
-    coef[1] = rot_i_scale(rot_i_sub(rot_i_sub(rot_i_scale(s, 3.0), rot_i_scale(d0, 2.0)), d1),
-                          1.0 / h);
-    coef[2] = rot_i_scale(rot_i_sub(rot_i_add(d0, d1), rot_i_scale(s, 2.0)), 1.0 / (h * h));
-}
+_Static_assert(sizeof PC_KINDS / sizeof PC_KINDS[0] == PC_KIND_COUNT,
+               "every rot_curve_kind needs a row in PC_KINDS (pose_curve.c)");
 
-/* Scratch memory of pc_build_translation, in doubles. */
-static size_t pc_scratch_doubles(size_t n)
+/* The cubic rule of a translation option for a kind (kind valid). */
+static rot_i_cubic_rule pc_rule(rot_pose_translation tr, rot_curve_kind kind)
 {
-    return n * (1 + 3 + 6 + 5); /* h, s, dl + dr, work */
-}
-
-/* Build the translation coefficients of a DECOUPLED curve (n >= 2) from the
- * key positions p: slopes per knot and side, dl (arriving) and dr
- * (leaving), in position per time unit, then Hermite segments. scratch:
- * pc_scratch_doubles(n). */
-static void pc_build_translation(rot_pose_curve *c, const rot_pose_curve_options *opt,
-                                 const rot_vec3 *p, rot_vec3 m_start, rot_vec3 m_end,
-                                 double *scratch)
-{
-    size_t n = c->n;
-    const double *t = c->times;
-    rot_curve_end end = opt->rotation.end;
-    double *h = scratch;
-    rot_vec3 *s = (rot_vec3 *)(void *)(scratch + n);
-    rot_vec3 *dl = s + n, *dr = dl + n;
-    double *work = scratch + 10 * n;
-    if (c->kind == ROT_CURVE_SLERP) {
-        /* linear: p(u) = p_i + u s_i */
-        for (size_t k = 0; k + 1 < n; k++) {
-            rot_vec3 *co = c->seg[k].c;
-            co[0] = rot_i_scale(rot_i_sub(p[k + 1], p[k]), 1.0 / (t[k + 1] - t[k]));
-            co[1] = co[2] = rot_i_vec3(0.0, 0.0, 0.0);
-        }
-        return;
+    if (tr == ROT_POSE_TRANSLATION_AUTO)
+        tr = PC_KINDS[kind].auto_rule;
+    switch (tr) {
+    case ROT_POSE_TRANSLATION_LINEAR:
+        return ROT_I_CUBIC_LINEAR;
+    case ROT_POSE_TRANSLATION_HERMITE:
+        return ROT_I_CUBIC_HERMITE;
+    case ROT_POSE_TRANSLATION_AUTO: /* not reached: every row names a rule */
+    case ROT_POSE_TRANSLATION_SPLINE:
+        return ROT_I_CUBIC_SPLINE;
     }
-    for (size_t k = 0; k + 1 < n; k++) {
-        h[k] = t[k + 1] - t[k];
-        s[k] = rot_i_scale(rot_i_sub(p[k + 1], p[k]), 1.0 / h[k]);
-    }
-    if (c->kind == ROT_CURVE_SPLINE || c->kind == ROT_CURVE_SPLINE_RECURSIVE) {
-        rot_curve_end e = c->kind == ROT_CURVE_SPLINE ? end : ROT_CURVE_END_NATURAL;
-        pc_spline_slopes(h, s, n, e, m_start, m_end, work, dl);
-        for (size_t k = 0; k < n; k++)
-            dr[k] = dl[k];
-    } else if (n == 2) {
-        /* BEZIER, SQUAD with two keys: the natural-end rule gives the chord */
-        dl[0] = dr[0] = dl[1] = dr[1] = s[0];
-        if (end == ROT_CURVE_END_CLAMPED) {
-            dl[0] = dr[0] = m_start;
-            dl[1] = dr[1] = m_end;
-        }
-    } else {
-        if (opt->rotation.tangent == ROT_CURVE_TANGENT_SHOEMAKE) {
-            /* Shoemake's rule ignores the times: in the segment parameter
-             * tau the tangent at key k is (p_{k+1} - p_{k-1})/2 on both
-             * sides, i.e. a slope of that over h of each segment. */
-            for (size_t k = 1; k + 1 < n; k++) {
-                rot_vec3 d = rot_i_scale(rot_i_sub(p[k + 1], p[k - 1]), 0.5);
-                dl[k] = rot_i_scale(d, 1.0 / h[k - 1]);
-                dr[k] = rot_i_scale(d, 1.0 / h[k]);
-            }
-            if (end == ROT_CURVE_END_PERIODIC) {
-                rot_vec3 d = rot_i_scale(rot_i_sub(p[1], p[n - 2]), 0.5);
-                dr[0] = rot_i_scale(d, 1.0 / h[0]);
-                dl[n - 1] = rot_i_scale(d, 1.0 / h[n - 2]);
-            }
-        } else {
-            /* Non-uniform Catmull-Rom: m_k = (h_k s_{k-1} + h_{k-1} s_k) /
-             * (h_{k-1} + h_k), the same rule as the rotation's omega_k. */
-            for (size_t k = 1; k + 1 < n; k++) {
-                double hm = h[k - 1], hk = h[k];
-                dl[k] = rot_i_scale(rot_i_add(rot_i_scale(s[k - 1], hk), rot_i_scale(s[k], hm)),
-                                    1.0 / (hm + hk));
-                dr[k] = dl[k];
-            }
-            if (end == ROT_CURVE_END_PERIODIC) {
-                double hm = h[n - 2], hk = h[0];
-                dr[0] = rot_i_scale(rot_i_add(rot_i_scale(s[n - 2], hk), rot_i_scale(s[0], hm)),
-                                    1.0 / (hm + hk));
-                dl[n - 1] = dr[0];
-            }
-        }
-        if (end == ROT_CURVE_END_CLAMPED) {
-            dr[0] = m_start;
-            dl[n - 1] = m_end;
-        } else if (end == ROT_CURVE_END_NATURAL) {
-            /* natural end: m_0 = (3 s_0 - m_1)/2 (p'' = 0 at the end) */
-            dr[0] = rot_i_scale(rot_i_sub(rot_i_scale(s[0], 3.0), dl[1]), 0.5);
-            dl[n - 1] = rot_i_scale(rot_i_sub(rot_i_scale(s[n - 2], 3.0), dr[n - 2]), 0.5);
-        }
-        dl[0] = dr[0];
-        dr[n - 1] = dl[n - 1];
-    }
-    for (size_t k = 0; k + 1 < n; k++)
-        pc_hermite(s[k], dr[k], dl[k + 1], h[k], c->seg[k].c);
+    return ROT_I_CUBIC_SPLINE;
 }
 
 /* ---- creation ----------------------------------------------------------- */
@@ -344,6 +163,8 @@ static int pc_options_ok(const rot_pose_curve_options *o)
         (unsigned)r->tangent > (unsigned)ROT_CURVE_TANGENT_SHOEMAKE ||
         (unsigned)r->extrapolate > (unsigned)ROT_CURVE_EXTRAPOLATE_ERROR)
         return 0;
+    if ((unsigned)o->translation >= (unsigned)ROT_POSE_TRANSLATION_COUNT)
+        return 0;
     return 1;
 }
 
@@ -356,7 +177,7 @@ static rot_pose_curve *pc_alloc(rot_pose_mode mode, size_t n)
     if (mode == ROT_POSE_SCREW)
         bytes += n * sizeof(rot_pose) + segs * (sizeof(rot_twist) + sizeof(double));
     else
-        bytes += n * sizeof(pc_seg);
+        bytes += n * sizeof(rot_i_cubic_knot);
     unsigned char *m = malloc(bytes);
     if (!m)
         return NULL;
@@ -374,7 +195,7 @@ static rot_pose_curve *pc_alloc(rot_pose_mode mode, size_t n)
         q += segs * sizeof(rot_twist);
         c->angle = (double *)(void *)q;
     } else {
-        c->seg = (pc_seg *)(void *)q;
+        c->seg = (rot_i_cubic_knot *)(void *)q;
     }
     return c;
 }
@@ -386,7 +207,7 @@ rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
     rot_pose_curve_options defaults;
     if (!times || !keys || !out || n == 0)
         return ROT_EINVAL;
-    if ((unsigned)kind > (unsigned)ROT_CURVE_SPLINE_RECURSIVE)
+    if ((size_t)kind >= PC_KIND_COUNT)
         return ROT_EINVAL;
     if (!opt) {
         rot_pose_curve_options_init(&defaults);
@@ -396,8 +217,7 @@ rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
         return ROT_EINVAL;
     if (opt->mode == ROT_POSE_SCREW && kind != ROT_CURVE_SLERP)
         return ROT_EINVAL;
-    int cubic_ends = opt->mode == ROT_POSE_DECOUPLED && kind != ROT_CURVE_SLERP &&
-                     kind != ROT_CURVE_SPLINE_RECURSIVE;
+    int cubic_ends = opt->mode == ROT_POSE_DECOUPLED && PC_KINDS[kind].ends;
     int periodic = cubic_ends && opt->rotation.end == ROT_CURVE_END_PERIODIC;
     int clamped = cubic_ends && opt->rotation.end == ROT_CURVE_END_CLAMPED;
     if (periodic && n < 3)
@@ -487,7 +307,9 @@ rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
 
     /* DECOUPLED. Scratch: the key rotations for rot_curve, then the
      * translation solve; after them the n key positions. */
-    size_t nwork = kind == ROT_CURVE_SLERP ? 4 * n : pc_scratch_doubles(n);
+    c->rule = pc_rule(opt->translation, kind);
+    /* the n key rotations (4 n doubles) or the cubic's scratch */
+    size_t nwork = c->rule == ROT_I_CUBIC_LINEAR ? 4 * n : rot_i_cubic_scratch_doubles(n);
     double *scratch = malloc((nwork + 3 * n) * sizeof(double));
     if (!scratch) {
         rot_pose_curve_free(c);
@@ -539,7 +361,9 @@ rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
                                              rot_i_cross(opt->rotation.omega_end,
                                                          c->body_point)));
         }
-        pc_build_translation(c, opt, pos, ms, me, scratch);
+        rot_i_cubic_build(c->rule, times, c->seg, n,
+                          cubic_ends ? opt->rotation.end : ROT_CURVE_END_NATURAL,
+                          opt->rotation.tangent, ms, me, scratch);
         /* positions and rates that overflow (huge steps over short spacings) */
         for (size_t k = 0; k + 1 < n; k++)
             for (int j = 0; j < 3; j++)
@@ -829,7 +653,7 @@ rot_status rot_pose_curve_eval_n(const rot_pose_curve *curve, const double *t, s
     const size_t nk = curve->n, last = nk > 1 ? nk - 2 : 0;
     const int clamp = curve->extrapolate == ROT_CURVE_EXTRAPOLATE_CLAMP || nk == 1;
     const int has_c = curve->has_body_point;
-    const int linear = curve->kind == ROT_CURVE_SLERP; /* c2 = c3 = 0 */
+    const int linear = curve->rule == ROT_I_CUBIC_LINEAR; /* c2 = c3 = 0 */
     const rot_vec3 c = curve->body_point;
     const double t_first = tk[0], t_last = tk[nk - 1];
     rot_quat qb[PC_CHUNK];
