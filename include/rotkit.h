@@ -1257,8 +1257,13 @@ ROT_API void rot_pose_curve_domain(const rot_pose_curve *curve, double *t0, doub
  * positions p_k = t_k + R(q_k) c of the body point c (body coordinates;
  * NULL = the origin) by the same kernel with the same truncation:
  *   p'_k = sum_j w_j p_{k+j-h} / sum_j w_j (j over the samples that exist),
- * then out[k] = (q'_k, p'_k - R(q'_k) c). out may alias in (the whole input
- * is read before anything is written). Allocates O(n) working memory once.
+ * computed relative to the centre sample as
+ *   p'_k = p_k + sum_j w_j (p_{k+j-h} - p_k) / sum_j w_j
+ * (positions far from the origin keep their digits), with the kernel as
+ * given or, when it is extreme, scaled exactly as the rotation smoother
+ * scales it; then out[k] = (q'_k, p'_k - R(q'_k) c). out may alias in (the
+ * whole input is read before anything is written). Allocates O(n) working
+ * memory once (and a copy of an extreme kernel).
  * Errors (nothing written to out in every case): ROT_EINVAL (NULL in or
  * out, n = 0, width even or 0, bad method or opt, an n or width whose byte
  * count overflows size_t, checked before any array is read); ROT_EDOM (bad
@@ -1271,6 +1276,60 @@ ROT_API rot_status rot_pose_smooth(rot_smooth_method method, const rot_pose *in,
                                    const rot_vec3 *body_point,
                                    const rot_smooth_options *opt, rot_pose *out,
                                    rot_smooth_info *info);
+
+/* ---- Streaming pose smoother ----
+ * rot_pose_smooth one sample at a time, as rot_smoother is rot_smooth_ex
+ * one sample at a time: the output for sample j comes out when sample
+ * j + h has been pushed (fixed lag h = width/2), rot_pose_smoother_flush
+ * emits the last min(h, pushed) outputs, and the outputs are bit for bit
+ * those of rot_pose_smooth on the whole sequence (same method, kernel,
+ * options and body point). O(width) memory, allocated once in _create;
+ * push and flush never allocate. Every rule of rot_smoother (output order,
+ * info, window errors, flush and reset) holds for the pose smoother. */
+typedef struct rot_pose_smoother rot_pose_smoother;
+
+/* Create a pose smoother: method, weights (width kernel weights, copied;
+ * NULL: a box), width (odd >= 1) and opt (may be NULL) as
+ * rot_smoother_create; body_point c in body coordinates (copied; NULL =
+ * the origin).
+ * Errors: every error of rot_smoother_create (ROT_EINVAL for NULL out, bad
+ * width, method or opt or a ring whose byte count overflows size_t;
+ * ROT_EDOM for bad weights; ROT_ENOMEM), ROT_EDOM for a non-finite body
+ * point. *out is set only on success. */
+ROT_API rot_status rot_pose_smoother_create(rot_smooth_method method, const double *weights,
+                                            size_t width, const rot_smooth_options *opt,
+                                            const rot_vec3 *body_point,
+                                            rot_pose_smoother **out);
+
+/* Free a pose smoother (NULL is fine). */
+ROT_API void rot_pose_smoother_free(rot_pose_smoother *s);
+
+/* Push the next pose. If an output became ready (from the (h+1)-th push on)
+ * it is written to *out and *n_out = 1, else *n_out = 0. info as
+ * rot_smoother_push.
+ * Errors: ROT_EINVAL (NULL s, pose, out or n_out); ROT_EDOM (a zero or
+ * non-finite quaternion, a non-finite translation, or a body-point position
+ * t + R(q) c that overflows: the sample is NOT taken, nothing changes); on
+ * both, out, *n_out and info are untouched. Window errors as
+ * rot_smoother_push (ROT_EDOM zero-weight window, ROT_EDEGENERATE,
+ * ROT_ENOCONV): the sample IS taken, that output is skipped (*n_out = 0)
+ * and the next push continues with the following output. */
+ROT_API rot_status rot_pose_smoother_push(rot_pose_smoother *s, const rot_pose *pose,
+                                          rot_pose *out, size_t *n_out, rot_smooth_info *info);
+
+/* End the sequence: write the remaining min(h, pushed) outputs to
+ * out[0 .. *n_out - 1] (room for width/2 poses needed) and reset the
+ * smoother, as rot_smoother_flush (on a window error the outputs before the
+ * failing one are written and counted, info->index names the failing
+ * sample, and the smoother is reset all the same).
+ * Errors: ROT_EINVAL (NULL s, n_out, or out when outputs are pending);
+ * window errors as rot_pose_smoother_push. */
+ROT_API rot_status rot_pose_smoother_flush(rot_pose_smoother *s, rot_pose *out, size_t *n_out,
+                                           rot_smooth_info *info);
+
+/* Forget all pushed poses (start a new sequence without flushing). NULL is
+ * fine. */
+ROT_API void rot_pose_smoother_reset(rot_pose_smoother *s);
 
 /* The weighted mean of n poses, decoupled: q' = rot_mean_ex(method, q_k,
  * weights, opt) (every rule of rot_mean applies: weights NULL = equal,

@@ -10,6 +10,32 @@
 
 #include "internal.h"
 
+/* One TCase per test (the ADD_CASE family of tests/testutil_case.h; these
+ * local copies stand in until that header is on this branch). */
+#ifndef ROTKIT_TESTUTIL_CASE_H
+#define T_CASE_NAME(fn) (strncmp(#fn, "test_", 5) == 0 ? &#fn[5] : #fn)
+#define ADD_CASE(s, fn)                             \
+    do {                                            \
+        TCase *tc_ = tcase_create(T_CASE_NAME(fn)); \
+        tcase_add_test(tc_, fn);                    \
+        suite_add_tcase((s), tc_);                  \
+    } while (0)
+#define ADD_CASE_T(s, fn, seconds)                  \
+    do {                                            \
+        TCase *tc_ = tcase_create(T_CASE_NAME(fn)); \
+        tcase_set_timeout(tc_, (seconds));          \
+        tcase_add_test(tc_, fn);                    \
+        suite_add_tcase((s), tc_);                  \
+    } while (0)
+#define ADD_LOOP_CASE_T(s, fn, lo, hi, seconds)     \
+    do {                                            \
+        TCase *tc_ = tcase_create(T_CASE_NAME(fn)); \
+        tcase_set_timeout(tc_, (seconds));          \
+        tcase_add_loop_test(tc_, fn, (lo), (hi));   \
+        suite_add_tcase((s), tc_);                  \
+    } while (0)
+#endif
+
 #define EPS 2.220446049250313e-16
 
 static const rot_curve_kind KINDS[5] = {ROT_CURVE_SLERP, ROT_CURVE_BEZIER, ROT_CURVE_SQUAD,
@@ -1142,31 +1168,311 @@ START_TEST(test_pose_mean)
 }
 END_TEST
 
+/* ---- the streaming pose smoother ---------------------------------------- */
+
+/* A random walk of poses: rotation steps of about 0.1 rad (some keys
+ * negated) and positions far from the origin (1e5 plus unit noise), where
+ * the centred sums of the smoothers matter. */
+static void walk_poses(t_rng *r, size_t n, rot_pose *p)
+{
+    rot_quat q = t_rng_quat(r);
+    for (size_t i = 0; i < n; i++) {
+        rot_vec3 st = v3(0.1 * t_rng_normal(r), 0.1 * t_rng_normal(r), 0.1 * t_rng_normal(r));
+        rot_quat dq;
+        rot_quat_from_rotvec(&st, &dq);
+        q = rot_i_qmul(q, dq);
+        p[i].q = (i % 5 == 2) ? rot_i_qneg(q) : q;
+        p[i].t = v3(1e5 + t_rng_normal(r), -2e5 + t_rng_normal(r), t_rng_normal(r));
+    }
+}
+
+/* Run the pose smoother over in[0..n-1] (one push at a time, then flush)
+ * into out[0..n-1]; every status must be ROT_OK. Returns the outputs. */
+static size_t stream_poses(rot_pose_smoother *s, const rot_pose *in, size_t n, size_t width,
+                           rot_pose *out)
+{
+    size_t got = 0;
+    for (size_t i = 0; i < n; i++) {
+        size_t n_out = 7;
+        rot_smooth_info info;
+        ck_assert_int_eq(rot_pose_smoother_push(s, &in[i], &out[got], &n_out, &info), ROT_OK);
+        ck_assert_uint_eq(n_out, i >= width / 2 ? 1 : 0);
+        if (n_out)
+            ck_assert_uint_eq(info.index, got);
+        got += n_out;
+    }
+    size_t n_out = 7;
+    rot_smooth_info info;
+    ck_assert_int_eq(rot_pose_smoother_flush(s, &out[got], &n_out, &info), ROT_OK);
+    ck_assert_uint_eq(info.index, n);
+    return got + n_out;
+}
+
+START_TEST(test_pose_smoother_matches_batch)
+{
+    enum { N = 41 };
+    static const size_t widths[] = {1, 3, 5, 9, 15, 101};
+    static const size_t lens[] = {1, 2, 6, N};
+    t_rng rng = {77};
+    rot_pose in[N], want[N], got[N], junk[N];
+    walk_poses(&rng, N, in);
+    walk_poses(&rng, N, junk);
+    rot_vec3 c = v3(0.3, -0.7, 1.1);
+    for (int m = 0; m < 3; m++)
+        for (size_t wi = 0; wi < sizeof widths / sizeof widths[0]; wi++) {
+            size_t width = widths[wi];
+            double *w = malloc(width * sizeof *w);
+            ck_assert_ptr_nonnull(w);
+            for (int kern = 0; kern < 4; kern++) {
+                const double *wk = NULL;
+                if (kern == 1) {
+                    ck_assert_int_eq(rot_smooth_kernel_binomial(width, w), ROT_OK);
+                    wk = w;
+                } else if (kern == 2 || kern == 3) {
+                    ck_assert_int_eq(
+                        rot_smooth_kernel_gaussian(width, 0.3 + (double)width / 6.0, w), ROT_OK);
+                    if (kern == 3) /* extreme weights: scaled by a power of two */
+                        for (size_t j = 0; j < width; j++)
+                            w[j] *= 0x1p-700;
+                    wk = w;
+                }
+                for (int bp = 0; bp < 2; bp++) {
+                    const rot_vec3 *cp = bp ? &c : NULL;
+                    rot_pose_smoother *s = NULL;
+                    ck_assert_int_eq(rot_pose_smoother_create((rot_smooth_method)m, wk, width,
+                                                              NULL, cp, &s),
+                                     ROT_OK);
+                    for (size_t li = 0; li < sizeof lens / sizeof lens[0]; li++) {
+                        size_t n = lens[li];
+                        ck_assert_int_eq(rot_pose_smooth((rot_smooth_method)m, in, n, wk, width,
+                                                         cp, NULL, want, NULL),
+                                         ROT_OK);
+                        /* pattern 1: a fresh sequence (after the previous
+                         * flush) */
+                        memset(got, 0x5a, sizeof got);
+                        ck_assert_uint_eq(stream_poses(s, in, n, width, got), n);
+                        ck_assert_msg(memcmp(got, want, n * sizeof want[0]) == 0,
+                                      "method %d width %zu kernel %d bp %d n %zu", m, width, kern,
+                                      bp, n);
+                        /* pattern 2: other poses pushed, then reset */
+                        for (size_t i = 0; i < 5; i++) {
+                            size_t n_out;
+                            ck_assert_int_eq(
+                                rot_pose_smoother_push(s, &junk[i], &got[0], &n_out, NULL),
+                                ROT_OK);
+                        }
+                        rot_pose_smoother_reset(s);
+                        memset(got, 0x5a, sizeof got);
+                        ck_assert_uint_eq(stream_poses(s, in, n, width, got), n);
+                        ck_assert_msg(memcmp(got, want, n * sizeof want[0]) == 0,
+                                      "after reset: method %d width %zu kernel %d n %zu", m,
+                                      width, kern, n);
+                    }
+                    rot_pose_smoother_free(s);
+                }
+            }
+            free(w);
+        }
+    rot_pose_smoother_free(NULL);
+    rot_pose_smoother_reset(NULL);
+}
+END_TEST
+
+/* The centred sums keep the digits of positions far from the origin: the
+ * smoothed position of points on a line, 1e9 away, is the point itself
+ * (a symmetric kernel's weighted mean of equally spaced points). */
+START_TEST(test_pose_smooth_far_positions)
+{
+    enum { N = 21 };
+    rot_pose in[N], out[N];
+    for (int i = 0; i < N; i++) {
+        in[i].q = rot_i_quat(0, 0, 0, 1);
+        in[i].t = v3(1e9 + 0.25 * i, -3e9, 7.0);
+    }
+    double w[5];
+    ck_assert_int_eq(rot_smooth_kernel_binomial(5, w), ROT_OK);
+    ck_assert_int_eq(rot_pose_smooth(ROT_SMOOTH_QUAT, in, N, w, 5, NULL, NULL, out, NULL),
+                     ROT_OK);
+    for (int i = 2; i < N - 2; i++)
+        ck_assert_double_le(trans_err(&out[i], &in[i]), 0.0);
+}
+END_TEST
+
+/* Statuses, outputs and info of the pose smoother track those of the
+ * rotation smoother on the same data, window errors included. */
+static void parallel_run(rot_smooth_method m, const double *w, size_t width, const rot_pose *in,
+                         size_t n, int *n_errors)
+{
+    rot_smoother *rs = NULL;
+    rot_pose_smoother *ps = NULL;
+    ck_assert_int_eq(rot_smoother_create(m, w, width, NULL, &rs), ROT_OK);
+    ck_assert_int_eq(rot_pose_smoother_create(m, w, width, NULL, NULL, &ps), ROT_OK);
+    for (size_t i = 0; i < n; i++) {
+        rot_quat q;
+        rot_pose p;
+        size_t nq = 9, np = 9;
+        rot_smooth_info iq = {77, 77}, ip = {77, 77};
+        rot_status sq = rot_smoother_push(rs, &in[i].q, &q, &nq, &iq);
+        rot_status sp = rot_pose_smoother_push(ps, &in[i], &p, &np, &ip);
+        ck_assert_int_eq(sp, sq);
+        ck_assert_uint_eq(np, nq);
+        ck_assert_uint_eq(ip.index, iq.index);
+        ck_assert_int_eq(ip.max_iterations, iq.max_iterations);
+        if (nq)
+            ck_assert_mem_eq(&p.q, &q, sizeof q);
+        *n_errors += sq != ROT_OK;
+    }
+    rot_quat qf[64];
+    rot_pose pf[64];
+    size_t nq = 9, np = 9;
+    rot_smooth_info iq = {77, 77}, ip = {77, 77};
+    rot_status sq = rot_smoother_flush(rs, qf, &nq, &iq);
+    rot_status sp = rot_pose_smoother_flush(ps, pf, &np, &ip);
+    ck_assert_int_eq(sp, sq);
+    ck_assert_uint_eq(np, nq);
+    ck_assert_uint_eq(ip.index, iq.index);
+        ck_assert_int_eq(ip.max_iterations, iq.max_iterations);
+    for (size_t k = 0; k < nq; k++)
+        ck_assert_mem_eq(&pf[k].q, &qf[k], sizeof qf[k]);
+    *n_errors += sq != ROT_OK;
+    rot_smoother_free(rs);
+    rot_pose_smoother_free(ps);
+}
+
+START_TEST(test_pose_smoother_window_errors)
+{
+    enum { N = 30 };
+    rot_pose in[N];
+    int errors = 0;
+    /* a spin of 0.3 rad per sample: a box of 21 is refused from k = 1 on */
+    for (int i = 0; i < N; i++) {
+        in[i].q = quat_aa(v3(0, 0, 1), 0.3 * i);
+        in[i].t = v3(i, 0, 0);
+    }
+    parallel_run(ROT_SMOOTH_QUAT, NULL, 21, in, N, &errors);
+    ck_assert_int_gt(errors, 0);
+    /* the kernel {0, 0, 1} has no weight at the last output (flush) and
+     * {1, 0, 0} none at the first (push) */
+    const double w1[3] = {1, 0, 0}, w2[3] = {0, 0, 1};
+    for (int i = 0; i < N; i++)
+        in[i].q = quat_aa(v3(0, 0, 1), 0.01 * i);
+    errors = 0;
+    parallel_run(ROT_SMOOTH_SVD, w1, 3, in, N, &errors);
+    ck_assert_int_eq(errors, 1);
+    errors = 0;
+    parallel_run(ROT_SMOOTH_KARCHER, w2, 3, in, N, &errors);
+    ck_assert_int_eq(errors, 1);
+    errors = 0;
+    parallel_run(ROT_SMOOTH_QUAT, NULL, 7, in, N, &errors);
+    ck_assert_int_eq(errors, 0);
+}
+END_TEST
+
+START_TEST(test_pose_smoother_bad_input)
+{
+    enum { N = 12 };
+    t_rng rng = {5};
+    rot_pose in[N], want[N], got[N];
+    walk_poses(&rng, N, in);
+    rot_pose_smoother *const SENT = (rot_pose_smoother *)(uintptr_t)0x1234;
+    rot_pose_smoother *s = SENT;
+    const double neg[3] = {1, -1, 1};
+    rot_vec3 badc = v3(0, (double)INFINITY, 0), c = v3(1e308, 0, 0);
+    ck_assert_int_eq(rot_pose_smoother_create(ROT_SMOOTH_QUAT, NULL, 3, NULL, NULL, NULL),
+                     ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smoother_create(ROT_SMOOTH_QUAT, NULL, 4, NULL, NULL, &s),
+                     ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smoother_create(ROT_SMOOTH_QUAT, NULL, 0, NULL, NULL, &s),
+                     ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smoother_create((rot_smooth_method)7, NULL, 3, NULL, NULL, &s),
+                     ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smoother_create(ROT_SMOOTH_QUAT, NULL, SIZE_MAX, NULL, NULL, &s),
+                     ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smoother_create(ROT_SMOOTH_QUAT, neg, 3, NULL, NULL, &s), ROT_EDOM);
+    ck_assert_int_eq(rot_pose_smoother_create(ROT_SMOOTH_QUAT, NULL, 3, NULL, &badc, &s),
+                     ROT_EDOM);
+    ck_assert_ptr_eq(s, SENT);
+
+    ck_assert_int_eq(rot_pose_smoother_create(ROT_SMOOTH_QUAT, NULL, 5, NULL, &c, &s), ROT_OK);
+    rot_pose o, osent;
+    memset(&osent, 0x6b, sizeof osent);
+    o = osent;
+    size_t n_out = 99;
+    rot_smooth_info info = {88, 88};
+    ck_assert_int_eq(rot_pose_smoother_push(NULL, &in[0], &o, &n_out, &info), ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smoother_push(s, NULL, &o, &n_out, &info), ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smoother_push(s, &in[0], NULL, &n_out, &info), ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smoother_push(s, &in[0], &o, NULL, &info), ROT_EINVAL);
+    /* bad samples: refused, not taken */
+    rot_pose bad = in[0];
+    bad.t.y = ROT_NAN;
+    ck_assert_int_eq(rot_pose_smoother_push(s, &bad, &o, &n_out, &info), ROT_EDOM);
+    bad = in[0];
+    bad.q = rot_i_quat(0, 0, 0, 0);
+    ck_assert_int_eq(rot_pose_smoother_push(s, &bad, &o, &n_out, &info), ROT_EDOM);
+    bad = in[0];
+    bad.q.x = (double)INFINITY;
+    ck_assert_int_eq(rot_pose_smoother_push(s, &bad, &o, &n_out, &info), ROT_EDOM);
+    /* t + R(q) c overflows */
+    bad.q = rot_i_quat(0, 0, 0, 1);
+    bad.t = v3(1e308, 0, 0);
+    ck_assert_int_eq(rot_pose_smoother_push(s, &bad, &o, &n_out, &info), ROT_EDOM);
+    ck_assert_mem_eq(&o, &osent, sizeof o);
+    ck_assert_uint_eq(n_out, 99);
+    ck_assert_uint_eq(info.index, 88);
+    ck_assert_int_eq(info.max_iterations, 88);
+    /* nothing pending: flush takes a NULL out */
+    ck_assert_int_eq(rot_pose_smoother_flush(s, NULL, &n_out, NULL), ROT_OK);
+    ck_assert_uint_eq(n_out, 0);
+    ck_assert_int_eq(rot_pose_smoother_flush(NULL, got, &n_out, NULL), ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smoother_flush(s, got, NULL, NULL), ROT_EINVAL);
+    /* bad samples between good ones change nothing */
+    size_t k = 0;
+    for (size_t i = 0; i < N; i++) {
+        bad = in[i];
+        bad.t.z = (double)-INFINITY;
+        ck_assert_int_eq(rot_pose_smoother_push(s, &bad, &got[k], &n_out, NULL), ROT_EDOM);
+        ck_assert_int_eq(rot_pose_smoother_push(s, &in[i], &got[k], &n_out, NULL), ROT_OK);
+        k += n_out;
+    }
+    n_out = 99;
+    ck_assert_int_eq(rot_pose_smoother_flush(s, NULL, &n_out, NULL), ROT_EINVAL);
+    ck_assert_uint_eq(n_out, 99);
+    ck_assert_int_eq(rot_pose_smoother_flush(s, &got[k], &n_out, NULL), ROT_OK);
+    ck_assert_uint_eq(k + n_out, N);
+    ck_assert_int_eq(rot_pose_smooth(ROT_SMOOTH_QUAT, in, N, NULL, 5, &c, NULL, want, NULL),
+                     ROT_OK);
+    ck_assert_mem_eq(got, want, sizeof want);
+    rot_pose_smoother_free(s);
+}
+END_TEST
+
 static Suite *pose_curve_suite(void)
 {
     Suite *s = suite_create("pose_curve");
-    TCase *tc = tcase_create("pose_curve");
-    tcase_set_timeout(tc, 120);
-    tcase_add_test(tc, test_free_body_decoupled_slerp_exact);
-    tcase_add_test(tc, test_free_body_screw_is_wrong);
-    tcase_add_test(tc, test_free_body_clamped_cubics_exact);
-    tcase_add_test(tc, test_keys_interpolated);
-    tcase_add_test(tc, test_rates_finite_differences);
-    tcase_add_test(tc, test_translation_continuity);
-    tcase_add_test(tc, test_translation_reproduces_polynomials);
-    tcase_add_loop_test(tc, test_periodic, 0, 2);
-    tcase_add_test(tc, test_tum_decimated_spline_beats_slerp);
-    tcase_add_test(tc, test_screw_mode_matches_pairwise);
-    tcase_add_test(tc, test_extrapolation_policies);
-    tcase_add_test(tc, test_eval_n_matches_eval);
-    tcase_add_test(tc, test_segment_search);
-    tcase_add_test(tc, test_single_key);
-    tcase_add_test(tc, test_create_bad_input);
-    tcase_add_test(tc, test_smooth_free_body);
-    tcase_add_test(tc, test_smooth_convolution);
-    tcase_add_test(tc, test_smooth_bad_input);
-    tcase_add_test(tc, test_pose_mean);
-    suite_add_tcase(s, tc);
+    ADD_CASE_T(s, test_free_body_decoupled_slerp_exact, 120);
+    ADD_CASE_T(s, test_free_body_screw_is_wrong, 120);
+    ADD_CASE_T(s, test_free_body_clamped_cubics_exact, 120);
+    ADD_CASE_T(s, test_keys_interpolated, 120);
+    ADD_CASE_T(s, test_rates_finite_differences, 120);
+    ADD_CASE_T(s, test_translation_continuity, 120);
+    ADD_CASE_T(s, test_translation_reproduces_polynomials, 120);
+    ADD_LOOP_CASE_T(s, test_periodic, 0, 2, 120);
+    ADD_CASE_T(s, test_tum_decimated_spline_beats_slerp, 120);
+    ADD_CASE_T(s, test_screw_mode_matches_pairwise, 120);
+    ADD_CASE_T(s, test_extrapolation_policies, 120);
+    ADD_CASE_T(s, test_eval_n_matches_eval, 120);
+    ADD_CASE_T(s, test_segment_search, 120);
+    ADD_CASE_T(s, test_single_key, 120);
+    ADD_CASE_T(s, test_create_bad_input, 120);
+    ADD_CASE_T(s, test_smooth_free_body, 120);
+    ADD_CASE_T(s, test_smooth_convolution, 120);
+    ADD_CASE_T(s, test_smooth_bad_input, 120);
+    ADD_CASE_T(s, test_pose_mean, 120);
+    ADD_CASE_T(s, test_pose_smoother_matches_batch, 120);
+    ADD_CASE_T(s, test_pose_smooth_far_positions, 120);
+    ADD_CASE_T(s, test_pose_smoother_window_errors, 120);
+    ADD_CASE_T(s, test_pose_smoother_bad_input, 120);
     return s;
 }
 

@@ -9,6 +9,32 @@
 
 #include "internal.h"
 
+/* One TCase per test (the ADD_CASE family of tests/testutil_case.h; these
+ * local copies stand in until that header is on this branch). */
+#ifndef ROTKIT_TESTUTIL_CASE_H
+#define T_CASE_NAME(fn) (strncmp(#fn, "test_", 5) == 0 ? &#fn[5] : #fn)
+#define ADD_CASE(s, fn)                             \
+    do {                                            \
+        TCase *tc_ = tcase_create(T_CASE_NAME(fn)); \
+        tcase_add_test(tc_, fn);                    \
+        suite_add_tcase((s), tc_);                  \
+    } while (0)
+#define ADD_CASE_T(s, fn, seconds)                  \
+    do {                                            \
+        TCase *tc_ = tcase_create(T_CASE_NAME(fn)); \
+        tcase_set_timeout(tc_, (seconds));          \
+        tcase_add_test(tc_, fn);                    \
+        suite_add_tcase((s), tc_);                  \
+    } while (0)
+#define ADD_LOOP_CASE_T(s, fn, lo, hi, seconds)     \
+    do {                                            \
+        TCase *tc_ = tcase_create(T_CASE_NAME(fn)); \
+        tcase_set_timeout(tc_, (seconds));          \
+        tcase_add_loop_test(tc_, fn, (lo), (hi));   \
+        suite_add_tcase((s), tc_);                  \
+    } while (0)
+#endif
+
 #define EPS 2.220446049250313e-16
 
 static rot_pose mkpose(rot_quat q, rot_vec3 t)
@@ -496,20 +522,18 @@ END_TEST
 static Suite *se3_suite(void)
 {
     Suite *s = suite_create("se3");
-    TCase *tc = tcase_create("se3");
-    tcase_add_test(tc, test_exp_matches_mpmath);
-    tcase_add_test(tc, test_log_matches_mpmath);
-    tcase_add_test(tc, test_exp_log_roundtrip_hard_angles);
-    tcase_add_test(tc, test_log_exp_roundtrip_random);
-    tcase_add_test(tc, test_pure_translation_exact);
-    tcase_add_test(tc, test_exp_log_bad_input);
-    tcase_add_test(tc, test_compose_inverse_apply);
-    tcase_add_test(tc, test_mat4_roundtrip);
-    tcase_add_test(tc, test_mat4_refused);
-    tcase_add_test(tc, test_screw_closed_form_helix);
-    tcase_add_test(tc, test_screw_endpoints_and_invariance);
-    tcase_add_test(tc, test_screw_bad_input);
-    suite_add_tcase(s, tc);
+    ADD_CASE(s, test_exp_matches_mpmath);
+    ADD_CASE(s, test_log_matches_mpmath);
+    ADD_CASE(s, test_exp_log_roundtrip_hard_angles);
+    ADD_CASE(s, test_log_exp_roundtrip_random);
+    ADD_CASE(s, test_pure_translation_exact);
+    ADD_CASE(s, test_exp_log_bad_input);
+    ADD_CASE(s, test_compose_inverse_apply);
+    ADD_CASE(s, test_mat4_roundtrip);
+    ADD_CASE(s, test_mat4_refused);
+    ADD_CASE(s, test_screw_closed_form_helix);
+    ADD_CASE(s, test_screw_endpoints_and_invariance);
+    ADD_CASE(s, test_screw_bad_input);
     return s;
 }
 
