@@ -14,18 +14,10 @@
  */
 #include "internal.h"
 
-/* R(u) v for a unit u: v + 2w (u x v) + 2 u x (u x v). */
-static rot_vec3 ps_rotate_unit(rot_quat u, rot_vec3 v)
-{
-    rot_vec3 uv = rot_i_qvec(u);
-    rot_vec3 c = rot_i_scale(rot_i_cross(uv, v), 2.0);
-    return rot_i_add(rot_i_add(v, rot_i_scale(c, u.w)), rot_i_cross(uv, c));
-}
-
 /* World position of the body point c of a pose with unit quaternion u. */
 static rot_vec3 ps_body_point(rot_quat u, rot_vec3 t, const rot_vec3 *c)
 {
-    return c ? rot_i_add(t, ps_rotate_unit(u, *c)) : t;
+    return c ? rot_i_add(t, rot_i_rotate(u, *c)) : t;
 }
 
 /* The largest of the (validated: finite, >= 0) kernel weights. The
@@ -65,7 +57,7 @@ static rot_pose ps_finish(rot_quat q, rot_vec3 c, rot_vec3 acc, double ws,
     rot_pose r;
     rot_vec3 s = rot_i_vec3(c.x + acc.x / ws, c.y + acc.y / ws, c.z + acc.z / ws);
     r.q = q;
-    r.t = body_point ? rot_i_sub(s, ps_rotate_unit(q, *body_point)) : s;
+    r.t = body_point ? rot_i_sub(s, rot_i_rotate(q, *body_point)) : s;
     return r;
 }
 
@@ -360,6 +352,6 @@ rot_status rot_pose_mean(rot_mean_method method, const rot_pose *poses, const do
     rot_quat u = rot_i_quat(0.0, 0.0, 0.0, 1.0);
     (void)rot_i_quat_normalize(m, &u); /* unit already */
     out->q = m;
-    out->t = body_point ? rot_i_sub(s, ps_rotate_unit(u, *body_point)) : s;
+    out->t = body_point ? rot_i_sub(s, rot_i_rotate(u, *body_point)) : s;
     return st;
 }
