@@ -1195,24 +1195,38 @@ typedef enum rot_pose_translation {
 
 #define ROT_POSE_CURVE_OPTIONS_VERSION 1
 
+/* Options of rot_pose_curve_create_ex. Initialise with
+ * ROT_POSE_CURVE_OPTIONS_INIT or rot_pose_curve_options_init(&opt,
+ * ROT_POSE_CURVE_OPTIONS_VERSION) before setting fields (the embedded
+ * rotation options are initialised with them); a zero-initialised struct is
+ * refused with ROT_ENOTINIT. The defaults are given next to each field. */
 typedef struct rot_pose_curve_options {
-    int version;                 /* ROT_POSE_CURVE_OPTIONS_VERSION (init) */
-    rot_pose_mode mode;          /* ROT_POSE_DECOUPLED */
-    rot_vec3 body_point;         /* c in body coordinates (DECOUPLED): the
-                                    origin */
-    rot_curve_options rotation;  /* the rotation curve's options (end
-                                    condition, tangent rule, extrapolation),
-                                    also used by the translation:
-                                    rot_curve_options_init defaults */
-    rot_vec3 velocity_start,     /* for ROT_CURVE_END_CLAMPED: dt/dt of the */
-             velocity_end;       /* pose at t_0 and t_{n-1} (world frame;
-                                    rotation.omega_start/_end give omega);
-                                    zero */
+    unsigned int version;             /* ROT_POSE_CURVE_OPTIONS_VERSION */
+    rot_pose_mode mode;               /* ROT_POSE_DECOUPLED */
     rot_pose_translation translation; /* ROT_POSE_TRANSLATION_AUTO */
+    rot_vec3 body_point;              /* c in body coordinates (DECOUPLED):
+                                         the origin */
+    rot_curve_options rotation;       /* the rotation curve's options (end
+                                         condition, tangent rule,
+                                         extrapolation), also used by the
+                                         translation: ROT_CURVE_OPTIONS_INIT */
+    rot_vec3 velocity_start,          /* for ROT_CURVE_END_CLAMPED: dt/dt of */
+             velocity_end;            /* the pose at t_0 and t_{n-1} (world
+                                         frame; rotation.omega_start/_end
+                                         give omega); zero */
 } rot_pose_curve_options;
 
-/* Fill *opt with the defaults above (no-op for NULL). */
-ROT_API void rot_pose_curve_options_init(rot_pose_curve_options *opt);
+#define ROT_POSE_CURVE_OPTIONS_INIT                                                 \
+    { ROT_POSE_CURVE_OPTIONS_VERSION, ROT_POSE_DECOUPLED, ROT_POSE_TRANSLATION_AUTO, \
+      {0.0, 0.0, 0.0}, ROT_CURVE_OPTIONS_INIT, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0} }
+
+/* Write the defaults of the given version into *opt (version set; the
+ * embedded rotation options as ROT_CURVE_OPTIONS_INIT), no more than that
+ * version's bytes of the struct.
+ * Errors: ROT_EINVAL for a NULL opt or an unknown version (0 or newer than
+ * the library's); *opt is untouched then. */
+ROT_API rot_status rot_pose_curve_options_init(rot_pose_curve_options *opt,
+                                               unsigned int version);
 
 /* Build a DECOUPLED pose curve of the given kind with default options
  * (rot_pose_curve_create_ex with opt = NULL). */

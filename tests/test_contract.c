@@ -578,7 +578,7 @@ START_TEST(test_null_void_double)
     rot_pose_apply(&p, &v, NULL);
     NULL_OUT(rot_pose_to_mat4(NULL, &om4), om4);
     rot_pose_to_mat4(&p, NULL);
-    rot_pose_curve_options_init(NULL);
+    ck_assert_int_eq(rot_pose_curve_options_init(NULL, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_EINVAL);
     rot_pose_curve_free(NULL);
     ck_assert_int_eq(rot_pose_curve_get_mode(NULL), ROT_POSE_DECOUPLED);
     ck_assert_uint_eq(rot_pose_curve_key_count(NULL), 0);
@@ -2536,7 +2536,7 @@ START_TEST(test_pose_curve_create)
         for (int mode = 0; mode < 2; mode++) {
             if (mode == ROT_POSE_SCREW && kind != ROT_CURVE_SLERP)
                 continue;
-            rot_pose_curve_options_init(&o);
+            ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
             o.mode = (rot_pose_mode)mode;
             sent(&c, sizeof c);
             ck_assert_int_eq(rot_pose_curve_create_ex(kind, NULL, k, NK, &o, &c), ROT_EINVAL);
@@ -2588,33 +2588,33 @@ START_TEST(test_pose_curve_create)
         }
         /* options */
         sent(&c, sizeof c);
-        rot_pose_curve_options_init(&o);
+        ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
         o.version = 0;
-        ck_assert_int_eq(rot_pose_curve_create_ex(kind, t, k, NK, &o, &c), ROT_EINVAL);
-        rot_pose_curve_options_init(&o);
+        ck_assert_int_eq(rot_pose_curve_create_ex(kind, t, k, NK, &o, &c), ROT_ENOTINIT);
+        ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
         o.rotation.version = 0;
-        ck_assert_int_eq(rot_pose_curve_create_ex(kind, t, k, NK, &o, &c), ROT_EINVAL);
-        rot_pose_curve_options_init(&o);
+        ck_assert_int_eq(rot_pose_curve_create_ex(kind, t, k, NK, &o, &c), ROT_ENOTINIT);
+        ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
         o.mode = (rot_pose_mode)2;
         ck_assert_int_eq(rot_pose_curve_create_ex(kind, t, k, NK, &o, &c), ROT_EINVAL);
-        rot_pose_curve_options_init(&o);
+        ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
         o.rotation.end = (rot_curve_end)3;
         ck_assert_int_eq(rot_pose_curve_create_ex(kind, t, k, NK, &o, &c), ROT_EINVAL);
-        rot_pose_curve_options_init(&o);
+        ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
         o.rotation.tangent = (rot_curve_tangent)-1;
         ck_assert_int_eq(rot_pose_curve_create_ex(kind, t, k, NK, &o, &c), ROT_EINVAL);
-        rot_pose_curve_options_init(&o);
+        ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
         o.rotation.extrapolate = (rot_curve_extrapolate)7;
         ck_assert_int_eq(rot_pose_curve_create_ex(kind, t, k, NK, &o, &c), ROT_EINVAL);
         if (kind != ROT_CURVE_SLERP) {
-            rot_pose_curve_options_init(&o);
+            ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
             o.mode = ROT_POSE_SCREW;
             ck_assert_int_eq(rot_pose_curve_create_ex(kind, t, k, NK, &o, &c), ROT_EINVAL);
         }
         int uses_end = kind == ROT_CURVE_BEZIER || kind == ROT_CURVE_SQUAD ||
                        kind == ROT_CURVE_SPLINE;
         if (uses_end) {
-            rot_pose_curve_options_init(&o);
+            ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
             o.rotation.end = ROT_CURVE_END_PERIODIC;
             rot_pose k2[2] = {k[0], k[0]};
             ck_assert_int_eq(rot_pose_curve_create_ex(kind, t, k2, 2, &o, &c), ROT_EINVAL);
@@ -2623,17 +2623,17 @@ START_TEST(test_pose_curve_create)
         }
         for (int b = 0; b < 3; b++) {
             for (int i = 0; i < 3; i++) {
-                rot_pose_curve_options_init(&o);
+                ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
                 *vc(&o.body_point, i) = BAD[b];
                 ck_assert_int_eq(rot_pose_curve_create_ex(kind, t, k, NK, &o, &c), ROT_EDOM);
                 if (uses_end) {
                     for (int e = 0; e < 2; e++) {
-                        rot_pose_curve_options_init(&o);
+                        ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
                         o.rotation.end = ROT_CURVE_END_CLAMPED;
                         *vc(e ? &o.velocity_end : &o.velocity_start, i) = BAD[b];
                         ck_assert_int_eq(rot_pose_curve_create_ex(kind, t, k, NK, &o, &c),
                                          ROT_EDOM);
-                        rot_pose_curve_options_init(&o);
+                        ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
                         o.rotation.end = ROT_CURVE_END_CLAMPED;
                         *vc(e ? &o.rotation.omega_end : &o.rotation.omega_start, i) = BAD[b];
                         ck_assert_int_eq(rot_pose_curve_create_ex(kind, t, k, NK, &o, &c),
@@ -2648,7 +2648,7 @@ START_TEST(test_pose_curve_create)
     ck_assert_int_eq(rot_pose_curve_create((rot_curve_kind)5, t, k, NK, &c), ROT_EINVAL);
     ck_assert_int_eq(rot_pose_curve_create((rot_curve_kind)-1, t, k, NK, &c), ROT_EINVAL);
     ck_assert(SENT_OK(c));
-    rot_pose_curve_options_init(NULL);
+    ck_assert_int_eq(rot_pose_curve_options_init(NULL, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_EINVAL);
 }
 END_TEST
 
@@ -2659,7 +2659,7 @@ START_TEST(test_pose_curve_eval)
     pose_data(t, k);
     for (int mode = 0; mode < 2; mode++) {
         rot_pose_curve_options o;
-        rot_pose_curve_options_init(&o);
+        ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
         o.mode = (rot_pose_mode)mode;
         o.rotation.extrapolate = ROT_CURVE_EXTRAPOLATE_ERROR;
         rot_pose_curve *c;
@@ -2739,7 +2739,7 @@ START_TEST(test_pose_curve_extend_far)
     pose_data(t, k);
     for (int mode = 0; mode < 2; mode++) {
         rot_pose_curve_options o;
-        rot_pose_curve_options_init(&o);
+        ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
         o.mode = (rot_pose_mode)mode;
         o.rotation.extrapolate = ROT_CURVE_EXTRAPOLATE_EXTEND;
         rot_pose_curve *c;
@@ -2795,7 +2795,7 @@ START_TEST(test_pose_curve_spacing)
             for (int j = 0; j < 3; j++) {
                 double t[3] = {0.0, small[j], 1.0};
                 rot_pose_curve_options o;
-                rot_pose_curve_options_init(&o);
+                ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
                 o.mode = (rot_pose_mode)mode;
                 rot_pose_curve *c;
                 sent(&c, sizeof c);

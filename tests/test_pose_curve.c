@@ -77,7 +77,7 @@ static rot_pose_curve *make_curve(rot_curve_kind kind, rot_pose_mode mode, const
                                   const rot_pose *keys, size_t n, const rot_vec3 *c)
 {
     rot_pose_curve_options o;
-    rot_pose_curve_options_init(&o);
+    ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
     o.mode = mode;
     if (c)
         o.body_point = *c;
@@ -178,7 +178,7 @@ START_TEST(test_free_body_clamped_cubics_exact)
     const rot_curve_kind kinds[3] = {ROT_CURVE_SPLINE, ROT_CURVE_BEZIER, ROT_CURVE_SQUAD};
     for (int k = 0; k < 3; k++) {
         rot_pose_curve_options o;
-        rot_pose_curve_options_init(&o);
+        ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
         o.body_point = b.c;
         o.rotation.end = ROT_CURVE_END_CLAMPED;
         body_rates(&b, BODY_TIMES[0], &o.velocity_start, &o.rotation.omega_start);
@@ -444,7 +444,7 @@ START_TEST(test_translation_reproduces_polynomials)
         for (int k = 0; k < 5; k++) {
             int exact_needed;
             rot_pose_curve_options o;
-            rot_pose_curve_options_init(&o);
+            ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
             if (deg == 1) {
                 exact_needed = 1; /* every kind, natural ends */
             } else if (deg == 2) {
@@ -501,7 +501,7 @@ START_TEST(test_periodic)
     rot_curve_kind kinds[3] = {ROT_CURVE_BEZIER, ROT_CURVE_SQUAD, ROT_CURVE_SPLINE};
     for (int k = 0; k < 3; k++) {
         rot_pose_curve_options o;
-        rot_pose_curve_options_init(&o);
+        ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
         o.rotation.end = ROT_CURVE_END_PERIODIC;
         rot_pose_curve *pc = NULL;
         ck_assert_int_eq(rot_pose_curve_create_ex(kinds[k], times, keys, n, &o, &pc), ROT_OK);
@@ -662,7 +662,7 @@ START_TEST(test_extrapolation_policies)
     rot_vec3 c = v3(0.1, 0.2, 0.3);
     for (int m = 0; m < 2; m++) {
         rot_pose_curve_options o;
-        rot_pose_curve_options_init(&o);
+        ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
         o.mode = (rot_pose_mode)m;
         o.body_point = c;
         rot_pose_curve *pc = NULL;
@@ -908,26 +908,26 @@ START_TEST(test_create_bad_input)
     ck_assert_int_eq(rot_pose_curve_create(ROT_CURVE_SPLINE, times, keys, 0, &pc), ROT_EINVAL);
     ck_assert_int_eq(rot_pose_curve_create((rot_curve_kind)7, times, keys, 4, &pc), ROT_EINVAL);
     rot_pose_curve_options o;
-    rot_pose_curve_options_init(&o);
+    ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
     o.mode = ROT_POSE_SCREW;
     ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SPLINE, times, keys, 4, &o, &pc),
                      ROT_EINVAL);
     o.mode = (rot_pose_mode)5;
     ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SLERP, times, keys, 4, &o, &pc),
                      ROT_EINVAL);
-    rot_pose_curve_options_init(&o);
+    ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
     o.version = 99;
     ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SLERP, times, keys, 4, &o, &pc),
                      ROT_EINVAL);
-    rot_pose_curve_options_init(&o);
+    ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
     o.rotation.end = ROT_CURVE_END_PERIODIC;
     ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SPLINE, times, keys, 2, &o, &pc),
                      ROT_EINVAL);
-    rot_pose_curve_options_init(&o);
+    ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
     o.body_point.y = ROT_NAN;
     ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SLERP, times, keys, 4, &o, &pc),
                      ROT_EDOM);
-    rot_pose_curve_options_init(&o);
+    ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
     o.rotation.end = ROT_CURVE_END_CLAMPED;
     o.velocity_end.z = (double)INFINITY;
     ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SPLINE, times, keys, 4, &o, &pc),
@@ -937,7 +937,7 @@ START_TEST(test_create_bad_input)
     bt[2] = ROT_NAN;
     ck_assert_int_eq(rot_pose_curve_create(ROT_CURVE_SLERP, bt, keys, 4, &pc), ROT_EDOM);
     for (int m = 0; m < 2; m++) {
-        rot_pose_curve_options_init(&o);
+        ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
         o.mode = (rot_pose_mode)m;
         rot_pose bk[4];
         memcpy(bk, keys, sizeof bk);
@@ -955,7 +955,7 @@ START_TEST(test_create_bad_input)
     /* spacings below ROT_CURVE_MIN_SPACING: ROT_ERANGE in both modes */
     double tiny[4] = {0, 1e-300, 1, 2};
     for (int m = 0; m < 2; m++) {
-        rot_pose_curve_options_init(&o);
+        ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
         o.mode = (rot_pose_mode)m;
         ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SLERP, tiny, keys, 4, &o, &pc),
                          ROT_ERANGE);
@@ -974,7 +974,7 @@ START_TEST(test_create_bad_input)
     ck_assert_mem_eq(&p, &ps, sizeof p);
     rot_pose_curve_free(pc);
     rot_pose_curve_free(NULL);
-    rot_pose_curve_options_init(NULL);
+    ck_assert_int_eq(rot_pose_curve_options_init(NULL, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_EINVAL);
     ck_assert_uint_eq(rot_pose_curve_key_count(NULL), 0);
 }
 END_TEST

@@ -386,8 +386,8 @@ static int cmd_resample(const args *a)
     double T0 = keys.t[0], T1 = keys.t[keys.n - 1];
     size_t nout, first = 0;
     int status = TRAJ_EXIT_OK;
-    rot_pose_curve *curve = NULL, *poscurve = NULL;
-    rot_pose *poses = NULL, *pp = NULL;
+    rot_pose_curve *curve = NULL;
+    rot_pose *poses = NULL;
     rot_vec3 *w = NULL;
     double *tt = NULL;
     outfile of;
@@ -424,18 +424,15 @@ static int cmd_resample(const args *a)
         }
         nout = (size_t)nn;
     }
-    /* Decoupled pose curves (rotkit's SE(3) module): the rotation follows
+    /* A decoupled pose curve (rotkit's SE(3) module): the rotation follows
      * the chosen kind, the position of the body origin a linear (slerp) or
-     * a natural cubic spline (the other kinds). The library's BEZIER and
-     * SQUAD pose curves move positions on a C1 Catmull-Rom cubic instead,
-     * so for those the positions come from a second, SPLINE pose curve. */
-    rot_pose_curve_options popt;
-    rot_pose_curve_options_init(&popt);
+     * a cubic spline (the other kinds: natural, or periodic with --end
+     * periodic), whatever the library's default for the kind. */
+    rot_pose_curve_options popt = ROT_POSE_CURVE_OPTIONS_INIT;
     popt.rotation = opt;
+    popt.translation = kind == ROT_CURVE_SLERP ? ROT_POSE_TRANSLATION_LINEAR
+                                               : ROT_POSE_TRANSLATION_SPLINE;
     rot_status st = rot_pose_curve_create_ex(kind, keys.t, keys.pose, keys.n, &popt, &curve);
-    if (st == ROT_OK && (kind == ROT_CURVE_BEZIER || kind == ROT_CURVE_SQUAD))
-        st = rot_pose_curve_create_ex(ROT_CURVE_SPLINE, keys.t, keys.pose, keys.n, &popt,
-                                      &poscurve);
     if (st != ROT_OK) {
         char what[160];
         snprintf(what, sizeof what, "cannot build the %s curve through the %zu poses of %s",
@@ -449,10 +446,9 @@ static int cmd_resample(const args *a)
         goto done;
     }
     poses = malloc(CHUNK * sizeof *poses);
-    pp = malloc(CHUNK * sizeof *pp);
     w = malloc(CHUNK * sizeof *w);
     tt = malloc(CHUNK * sizeof *tt);
-    if (!poses || !pp || !w || !tt) {
+    if (!poses || !w || !tt) {
         fprintf(stderr, "%s resample: out of memory\n", PROG);
         status = TRAJ_EXIT_FAIL;
         goto done;
@@ -475,8 +471,6 @@ static int cmd_resample(const args *a)
             tt[j] = t;
         }
         st = rot_pose_curve_eval_n(curve, tt, m, poses, NULL, a->omega ? w : NULL);
-        if (st == ROT_OK && poscurve)
-            st = rot_pose_curve_eval_n(poscurve, tt, m, pp, NULL, NULL);
         if (st != ROT_OK) {
             status = lib_error(a->cmd, "curve evaluation failed", st);
             goto done;
@@ -484,7 +478,7 @@ static int cmd_resample(const args *a)
         for (size_t j = 0; j < m; j++) {
             const char *tok = a->at ? traj_token(&at, first + k0 + j) : NULL;
             traj_write_sample(&wr, tok, tok ? strlen(tok) : 0, tt[j], &poses[j].q,
-                              poscurve ? &pp[j].t : &poses[j].t, &w[j]);
+                              &poses[j].t, &w[j]);
         }
     }
     if (outfile_commit(&of) != 0)
@@ -493,11 +487,9 @@ done:
     if (status != TRAJ_EXIT_OK)
         outfile_abort(&of);
     free(poses);
-    free(pp);
     free(w);
     free(tt);
     rot_pose_curve_free(curve);
-    rot_pose_curve_free(poscurve);
     traj_free(&keys);
     traj_free(&at);
     return status;
@@ -520,45 +512,28 @@ static int parse_smooth_method(const char *s, rot_smooth_method *m)
 
 #define TOKMAX 80
 
-/* The last `width` input samples: what an output needs besides its
- * rotation (its timestamp text and line, its input sign, and the positions
- * of its window). */
+/* The last `width` input samples: what an output needs besides its pose
+ * (its timestamp text and line, and its input sign). */
 typedef struct ring {
     size_t width;
-    rot_vec3 *p;
     rot_quat *q;
     unsigned long *line;
     char (*tok)[TOKMAX];
 } ring;
 
-static void smooth_emit(traj_writer *wr, const ring *rg, const double *w, size_t j,
-                        size_t total, rot_quat q)
+static void smooth_emit(traj_writer *wr, const ring *rg, size_t j, rot_pose p)
 {
-    size_t W = rg->width, h = W / 2;
-    size_t slot = j % W;
+    size_t slot = j % rg->width;
     /* output sign follows the input sample (easier to compare) */
     const rot_quat *in = &rg->q[slot];
+    rot_quat q = p.q;
     if (q.x * in->x + q.y * in->y + q.z * in->z + q.w * in->w < 0) {
         q.x = -q.x;
         q.y = -q.y;
         q.z = -q.z;
         q.w = -q.w;
     }
-    /* positions: the same kernel, truncated at the ends and renormalised;
-     * accumulated relative to the centre sample for accuracy */
-    size_t lo = j >= h ? j - h : 0, hi = j + h < total - 1 ? j + h : total - 1;
-    rot_vec3 c = rg->p[slot], acc = {0, 0, 0};
-    double ws = 0;
-    for (size_t i = lo; i <= hi; i++) {
-        double wi = w[i + h - j];
-        const rot_vec3 *pi = &rg->p[i % W];
-        acc.x += wi * (pi->x - c.x);
-        acc.y += wi * (pi->y - c.y);
-        acc.z += wi * (pi->z - c.z);
-        ws += wi;
-    }
-    rot_vec3 p = {c.x + acc.x / ws, c.y + acc.y / ws, c.z + acc.z / ws};
-    traj_write_sample(wr, rg->tok[slot], strlen(rg->tok[slot]), 0.0, &q, &p, NULL);
+    traj_write_sample(wr, rg->tok[slot], strlen(rg->tok[slot]), 0.0, &q, &p.t, NULL);
 }
 
 static int smooth_window_error(const args *a, const ring *rg, rot_status st, size_t j)
@@ -597,17 +572,16 @@ static int cmd_smooth(const args *a)
     double *w = malloc(width * sizeof *w);
     ring rg;
     rg.width = width;
-    rg.p = malloc(width * sizeof *rg.p);
     rg.q = malloc(width * sizeof *rg.q);
     rg.line = malloc(width * sizeof *rg.line);
     rg.tok = malloc(width * sizeof *rg.tok);
-    rot_quat *flushed = malloc((width / 2 + 1) * sizeof *flushed);
-    rot_smoother *sm = NULL;
+    rot_pose *flushed = malloc((width / 2 + 1) * sizeof *flushed);
+    rot_pose_smoother *sm = NULL;
     traj_reader rd;
     memset(&rd, 0, sizeof rd);
     outfile of;
     memset(&of, 0, sizeof of);
-    if (!w || !rg.p || !rg.q || !rg.line || !rg.tok || !flushed) {
+    if (!w || !rg.q || !rg.line || !rg.tok || !flushed) {
         fprintf(stderr, "%s smooth: out of memory (--width %zu)\n", PROG, width);
         status = TRAJ_EXIT_FAIL;
         goto done;
@@ -627,7 +601,9 @@ static int cmd_smooth(const args *a)
         status = lib_error(a->cmd, "kernel", st);
         goto done;
     }
-    st = rot_smoother_create(method, w, width, NULL, &sm);
+    /* the rotations and the positions of the body origin, with the same
+     * kernel (rotkit's streaming pose smoother) */
+    st = rot_pose_smoother_create(method, w, width, NULL, NULL, &sm);
     if (st != ROT_OK) {
         status = lib_error(a->cmd, "cannot create the smoother", st);
         goto done;
@@ -657,23 +633,20 @@ static int cmd_smooth(const args *a)
             goto done;
         }
         size_t slot = pushed % width;
-        rg.p[slot] = s.p;
         rg.q[slot] = s.q;
         rg.line[slot] = s.line;
         memcpy(rg.tok[slot], s.tok, s.toklen);
         rg.tok[slot][s.toklen] = '\0';
-        rot_quat out;
+        rot_pose in = {s.q, s.p}, out;
         size_t n_out = 0;
-        st = rot_smoother_push(sm, &s.q, &out, &n_out, &info);
+        st = rot_pose_smoother_push(sm, &in, &out, &n_out, &info);
         pushed++;
         if (st != ROT_OK) {
             status = smooth_window_error(a, &rg, st, emitted);
             goto done;
         }
         if (n_out == 1) {
-            /* all of this output's window is in (total is not needed yet:
-             * the window ends at or before the last pushed sample) */
-            smooth_emit(&wr, &rg, w, emitted, SIZE_MAX, out);
+            smooth_emit(&wr, &rg, emitted, out);
             emitted++;
         }
     }
@@ -687,9 +660,9 @@ static int cmd_smooth(const args *a)
         goto done;
     }
     size_t n_out = 0;
-    st = rot_smoother_flush(sm, flushed, &n_out, &info);
+    st = rot_pose_smoother_flush(sm, flushed, &n_out, &info);
     for (size_t k = 0; k < n_out; k++, emitted++)
-        smooth_emit(&wr, &rg, w, emitted, pushed, flushed[k]);
+        smooth_emit(&wr, &rg, emitted, flushed[k]);
     if (st != ROT_OK) {
         status = smooth_window_error(a, &rg, st, emitted);
         goto done;
@@ -700,9 +673,8 @@ done:
     if (status != TRAJ_EXIT_OK)
         outfile_abort(&of);
     traj_reader_close(&rd);
-    rot_smoother_free(sm);
+    rot_pose_smoother_free(sm);
     free(w);
-    free(rg.p);
     free(rg.q);
     free(rg.line);
     free(rg.tok);
