@@ -369,9 +369,18 @@ static inline void pc_combine(const rot_pose_curve *c, rot_quat q, rot_vec3 w, r
                               rot_vec3 dp, rot_pose *pose, rot_vec3 *velocity)
 {
     if (c->has_body_point) {
-        pose->t = rot_i_sub(p, rot_i_rotate(q, c->body_point));
-        if (velocity)
-            *velocity = rot_i_sub(dp, rot_i_rotate(q, rot_i_cross(w, c->body_point)));
+        /* R(q) (rot_i_rotate's matrix, formed once for both products; q is
+         * unit to rounding, inside the safe range) */
+        if (!rot_i_sq_safe(rot_i_qdot(q, q))) {
+            pose->t = rot_i_sub(p, rot_i_rotate(q, c->body_point));
+            if (velocity)
+                *velocity = rot_i_sub(dp, rot_i_rotate(q, rot_i_cross(w, c->body_point)));
+        } else {
+            rot_mat3 r = rot_i_mat3_from_quat_unit(q);
+            pose->t = rot_i_sub(p, rot_i_mat3_apply(&r, c->body_point));
+            if (velocity)
+                *velocity = rot_i_sub(dp, rot_i_mat3_apply(&r, rot_i_cross(w, c->body_point)));
+        }
     } else {
         pose->t = p;
         if (velocity)
