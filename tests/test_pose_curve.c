@@ -1447,6 +1447,296 @@ START_TEST(test_pose_smoother_bad_input)
 }
 END_TEST
 
+/* ---- the translation rule option ----------------------------------------- */
+
+static rot_pose_curve *make_tr_curve(rot_curve_kind kind, rot_pose_translation tr,
+                                     const double *times, const rot_pose *keys, size_t n)
+{
+    rot_pose_curve_options o = ROT_POSE_CURVE_OPTIONS_INIT;
+    o.translation = tr;
+    rot_pose_curve *pc = NULL;
+    rot_status st = rot_pose_curve_create_ex(kind, times, keys, n, &o, &pc);
+    ck_assert_msg(st == ROT_OK, "create kind %d rule %d: %s", (int)kind, (int)tr,
+                  rot_strerror(st));
+    return pc;
+}
+
+/* position of the pose curve (identity rotations: the translation itself) */
+static rot_vec3 tr_pos(const rot_pose_curve *pc, double t)
+{
+    rot_pose p;
+    ck_assert_int_eq(rot_pose_curve_eval(pc, t, &p, NULL, NULL), ROT_OK);
+    return p.t;
+}
+
+enum { TR_N = 7 };
+static const double TR_T[TR_N] = {0.0, 0.3, 1.0, 1.25, 2.5, 2.9, 4.0};
+
+static void tr_keys(rot_pose *k)
+{
+    t_rng rng = {91};
+    for (int i = 0; i < TR_N; i++) {
+        k[i].q = rot_i_quat(0, 0, 0, 1);
+        k[i].t = v3(t_rng_normal(&rng), t_rng_normal(&rng), t_rng_normal(&rng));
+    }
+}
+
+/* AUTO is the table's rule for each kind (the same bits as the explicit
+ * rule); every rule works with every kind. */
+START_TEST(test_translation_auto_table)
+{
+    static const rot_pose_translation want[5] = {
+        ROT_POSE_TRANSLATION_LINEAR, ROT_POSE_TRANSLATION_HERMITE, ROT_POSE_TRANSLATION_HERMITE,
+        ROT_POSE_TRANSLATION_SPLINE, ROT_POSE_TRANSLATION_SPLINE};
+    ck_assert_int_eq(ROT_CURVE_KIND_COUNT, 5); /* one row above per kind */
+    rot_pose k[TR_N];
+    tr_keys(k);
+    for (int i = 0; i < TR_N; i++) /* rotations too, so the kinds differ */
+        k[i].q = quat_aa(v3(1, 2, 3), 0.1 * i * i);
+    enum { M = 97 };
+    double ts[M];
+    for (int j = 0; j < M; j++)
+        ts[j] = -0.5 + 5.0 * j / (M - 1.0);
+    for (int kind = 0; kind < ROT_CURVE_KIND_COUNT; kind++) {
+        size_t n = kind == ROT_CURVE_SPLINE_RECURSIVE ? 4 : TR_N;
+        rot_pose_curve *a = make_tr_curve((rot_curve_kind)kind, ROT_POSE_TRANSLATION_AUTO, TR_T,
+                                          k, n);
+        rot_pose_curve *b = make_tr_curve((rot_curve_kind)kind, want[kind], TR_T, k, n);
+        rot_pose pa[M], pb[M];
+        rot_vec3 va[M], vb[M];
+        ck_assert_int_eq(rot_pose_curve_eval_n(a, ts, M, pa, va, NULL), ROT_OK);
+        ck_assert_int_eq(rot_pose_curve_eval_n(b, ts, M, pb, vb, NULL), ROT_OK);
+        ck_assert_mem_eq(pa, pb, sizeof pa);
+        ck_assert_mem_eq(va, vb, sizeof va);
+        rot_pose_curve_free(a);
+        rot_pose_curve_free(b);
+        for (int tr = 1; tr < ROT_POSE_TRANSLATION_COUNT; tr++) {
+            rot_pose_curve *c = make_tr_curve((rot_curve_kind)kind, (rot_pose_translation)tr,
+                                              TR_T, k, n);
+            for (size_t i = 0; i < n; i++) { /* through the keys */
+                rot_pose p;
+                ck_assert_int_eq(rot_pose_curve_eval(c, TR_T[i], &p, NULL, NULL), ROT_OK);
+                ck_assert_double_le(t_vec_diff(&p.t, &k[i].t), 4 * EPS);
+            }
+            rot_pose_curve_free(c);
+        }
+    }
+}
+END_TEST
+
+/* LINEAR: the chord, exactly at the midpoint (to rounding), with the chord
+ * slope as velocity. */
+START_TEST(test_translation_linear_closed_form)
+{
+    rot_pose k[TR_N];
+    tr_keys(k);
+    for (int kind = 0; kind < 4; kind++) {
+        rot_pose_curve *c = make_tr_curve((rot_curve_kind)kind, ROT_POSE_TRANSLATION_LINEAR, TR_T,
+                                          k, TR_N);
+        for (int i = 0; i + 1 < TR_N; i++) {
+            double h = TR_T[i + 1] - TR_T[i];
+            rot_vec3 mid = rot_i_scale(rot_i_add(k[i].t, k[i + 1].t), 0.5);
+            rot_vec3 slope = rot_i_scale(rot_i_sub(k[i + 1].t, k[i].t), 1.0 / h);
+            rot_pose p;
+            rot_vec3 v;
+            ck_assert_int_eq(rot_pose_curve_eval(c, TR_T[i] + 0.5 * h, &p, &v, NULL), ROT_OK);
+            ck_assert_double_le(t_vec_diff(&p.t, &mid), 8 * EPS);
+            ck_assert_double_le(t_vec_diff(&v, &slope), 16 * EPS / h);
+        }
+        rot_pose_curve_free(c);
+    }
+}
+END_TEST
+
+/* One-sided second differences at a knot (Richardson-corrected: the O(d)
+ * terms cancel), for the acceleration left and right of it. */
+static rot_vec3 accel_side(const rot_pose_curve *pc, double t, double s, double d)
+{
+    rot_vec3 a1 = {0, 0, 0}, a2 = {0, 0, 0};
+    for (int r = 0; r < 2; r++) {
+        double e = r ? d / 2 : d;
+        rot_vec3 p0 = tr_pos(pc, t), p1 = tr_pos(pc, t + s * e), p2 = tr_pos(pc, t + 2 * s * e);
+        rot_vec3 a = rot_i_scale(rot_i_add(rot_i_sub(p0, rot_i_scale(p1, 2.0)), p2), 1.0 / (e * e));
+        if (r)
+            a2 = a;
+        else
+            a1 = a;
+    }
+    return rot_i_sub(rot_i_scale(a2, 2.0), a1);
+}
+
+static rot_vec3 vel_side(const rot_pose_curve *pc, double t, double s, double d)
+{
+    /* second-order one-sided difference: (-3 p0 + 4 p1 - p2) / (2 s d) */
+    rot_vec3 p0 = tr_pos(pc, t), p1 = tr_pos(pc, t + s * d), p2 = tr_pos(pc, t + 2 * s * d);
+    rot_vec3 r = rot_i_sub(rot_i_add(rot_i_scale(p0, -3.0), rot_i_scale(p1, 4.0)), p2);
+    return rot_i_scale(r, 1.0 / (2.0 * s * d));
+}
+
+/* SPLINE is C2 at the interior knots (by finite differences) and HERMITE is
+ * C1 but not C2 there; HERMITE's knot slopes are the non-uniform
+ * Catmull-Rom slopes (h_k s_{k-1} + h_{k-1} s_k)/(h_{k-1} + h_k). */
+START_TEST(test_translation_spline_c2_hermite_c1)
+{
+    rot_pose k[TR_N];
+    tr_keys(k);
+    double d = 1e-4;
+    for (int kind = 0; kind < 4; kind++) {
+        rot_pose_curve *sp = make_tr_curve((rot_curve_kind)kind, ROT_POSE_TRANSLATION_SPLINE,
+                                           TR_T, k, TR_N);
+        rot_pose_curve *he = make_tr_curve((rot_curve_kind)kind, ROT_POSE_TRANSLATION_HERMITE,
+                                           TR_T, k, TR_N);
+        double hermite_jump = 0.0;
+        for (int i = 1; i + 1 < TR_N; i++) {
+            double t = TR_T[i];
+            rot_vec3 al = accel_side(sp, t, -1.0, d), ar = accel_side(sp, t, 1.0, d);
+            ck_assert_msg(t_vec_diff(&al, &ar) <= 1e-4 * (1.0 + t_vnorm(&al)),
+                          "spline kind %d knot %d: acceleration jumps by %g", kind, i,
+                          t_vec_diff(&al, &ar));
+            rot_vec3 vl = vel_side(he, t, -1.0, d), vr = vel_side(he, t, 1.0, d);
+            ck_assert_msg(t_vec_diff(&vl, &vr) <= 1e-6, "hermite kind %d knot %d: %g", kind, i,
+                          t_vec_diff(&vl, &vr));
+            double hm = TR_T[i] - TR_T[i - 1], hk = TR_T[i + 1] - TR_T[i];
+            rot_vec3 sm = rot_i_scale(rot_i_sub(k[i].t, k[i - 1].t), 1.0 / hm);
+            rot_vec3 sk = rot_i_scale(rot_i_sub(k[i + 1].t, k[i].t), 1.0 / hk);
+            rot_vec3 cr = rot_i_scale(rot_i_add(rot_i_scale(sm, hk), rot_i_scale(sk, hm)),
+                                      1.0 / (hm + hk));
+            rot_pose p;
+            rot_vec3 v;
+            ck_assert_int_eq(rot_pose_curve_eval(he, t, &p, &v, NULL), ROT_OK);
+            ck_assert_double_le(t_vec_diff(&v, &cr), 1e-13);
+            al = accel_side(he, t, -1.0, d);
+            ar = accel_side(he, t, 1.0, d);
+            hermite_jump = fmax(hermite_jump, t_vec_diff(&al, &ar));
+        }
+        /* the C2 check above can tell the rules apart */
+        ck_assert_msg(hermite_jump > 0.1, "kind %d: hermite jump only %g", kind, hermite_jump);
+        rot_pose_curve_free(sp);
+        rot_pose_curve_free(he);
+    }
+}
+END_TEST
+
+/* Identical key poses give exactly constant poses with exactly zero
+ * velocities (every kind, both modes, every translation rule, inside and
+ * outside the domain). */
+START_TEST(test_identical_keys_constant)
+{
+    enum { N = 6, M = 41 };
+    const double t[N] = {0.0, 0.5, 0.7, 1.9, 2.0, 3.5};
+    rot_pose k[N];
+    rot_quat q = rot_i_quat(0.1, -0.7, 0.3, 0.6);
+    (void)rot_i_quat_normalize(q, &q);
+    for (int i = 0; i < N; i++) {
+        k[i].q = q;
+        k[i].t = v3(1.5, -2.25, 1e3);
+    }
+    double ts[M];
+    for (int j = 0; j < M; j++)
+        ts[j] = -1.0 + 5.5 * j / (M - 1.0);
+    for (int kind = 0; kind < ROT_CURVE_KIND_COUNT; kind++)
+        for (int mode = 0; mode < 2; mode++)
+            for (int tr = 0; tr < ROT_POSE_TRANSLATION_COUNT; tr++)
+                for (int ext = 0; ext < 2; ext++) {
+                    if (mode == 1 && kind != ROT_CURVE_SLERP)
+                        continue;
+                    rot_pose_curve_options o = ROT_POSE_CURVE_OPTIONS_INIT;
+                    o.mode = (rot_pose_mode)mode;
+                    o.translation = (rot_pose_translation)tr;
+                    o.rotation.extrapolate = ext ? ROT_CURVE_EXTRAPOLATE_EXTEND
+                                                 : ROT_CURVE_EXTRAPOLATE_CLAMP;
+                    size_t n = kind == ROT_CURVE_SPLINE_RECURSIVE ? 5 : N;
+                    rot_pose_curve *pc = NULL;
+                    ck_assert_int_eq(
+                        rot_pose_curve_create_ex((rot_curve_kind)kind, t, k, n, &o, &pc),
+                        ROT_OK);
+                    rot_pose p[M];
+                    rot_vec3 v[M], w[M];
+                    ck_assert_int_eq(rot_pose_curve_eval_n(pc, ts, M, p, v, w), ROT_OK);
+                    for (int j = 0; j < M; j++) {
+                        ck_assert_msg(memcmp(&p[j].t, &k[0].t, sizeof k[0].t) == 0,
+                                      "kind %d mode %d rule %d t %g: t (%.17g %.17g %.17g)",
+                                      kind, mode, tr, ts[j], p[j].t.x, p[j].t.y, p[j].t.z);
+                        ck_assert(v[j].x == 0.0 && v[j].y == 0.0 && v[j].z == 0.0);
+                        ck_assert(w[j].x == 0.0 && w[j].y == 0.0 && w[j].z == 0.0);
+                        ck_assert_double_le(rot_err(&p[j], &k[0]), 0.0);
+                    }
+                    rot_pose_curve_free(pc);
+                }
+}
+END_TEST
+
+/* ---- the options scheme --------------------------------------------------- */
+
+START_TEST(test_pose_curve_options_scheme)
+{
+    static const rot_pose_curve_options lit = ROT_POSE_CURVE_OPTIONS_INIT;
+    rot_pose_curve_options o;
+    memset(&o, 0xa5, sizeof o);
+    ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
+    ck_assert_mem_eq(&o, &lit, sizeof o);
+    ck_assert_uint_eq(o.version, ROT_POSE_CURVE_OPTIONS_VERSION);
+    ck_assert_uint_eq(o.rotation.version, ROT_CURVE_OPTIONS_VERSION);
+    ck_assert_int_eq(o.mode, ROT_POSE_DECOUPLED);
+    ck_assert_int_eq(o.translation, ROT_POSE_TRANSLATION_AUTO);
+    rot_curve_options ro;
+    ck_assert_int_eq(rot_curve_options_init(&ro, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
+    ck_assert_mem_eq(&o.rotation, &ro, sizeof ro);
+    /* bad versions and NULL: refused, nothing written */
+    rot_pose_curve_options s;
+    memset(&s, 0x3c, sizeof s);
+    rot_pose_curve_options s0 = s;
+    ck_assert_int_eq(rot_pose_curve_options_init(NULL, ROT_POSE_CURVE_OPTIONS_VERSION),
+                     ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_curve_options_init(&s, 0), ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_curve_options_init(&s, ROT_POSE_CURVE_OPTIONS_VERSION + 1),
+                     ROT_EINVAL);
+    ck_assert_mem_eq(&s, &s0, sizeof s);
+    /* no byte past the version's size is written */
+    unsigned char big[sizeof(rot_pose_curve_options) + 64];
+    memset(big, 0xee, sizeof big);
+    ck_assert_int_eq(rot_pose_curve_options_init((rot_pose_curve_options *)(void *)big,
+                                                 ROT_POSE_CURVE_OPTIONS_VERSION),
+                     ROT_OK);
+    for (size_t i = sizeof(rot_pose_curve_options); i < sizeof big; i++)
+        ck_assert_uint_eq(big[i], 0xee);
+    /* create: zero struct, newer versions, bad translation rule */
+    enum { N = 4 };
+    const double t[N] = {0, 1, 2, 3};
+    rot_pose k[N];
+    for (int i = 0; i < N; i++) {
+        k[i].q = rot_i_quat(0, 0, 0, 1);
+        k[i].t = v3(i, 0, 0);
+    }
+    rot_pose_curve *const SENT = (rot_pose_curve *)(uintptr_t)0x77;
+    rot_pose_curve *c = SENT;
+    rot_pose_curve_options z;
+    memset(&z, 0, sizeof z);
+    ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SPLINE, t, k, N, &z, &c), ROT_ENOTINIT);
+    rot_pose_curve_options b = lit;
+    b.version = ROT_POSE_CURVE_OPTIONS_VERSION + 1;
+    ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SPLINE, t, k, N, &b, &c), ROT_EINVAL);
+    b = lit;
+    b.rotation.version = 0;
+    ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SPLINE, t, k, N, &b, &c), ROT_ENOTINIT);
+    b = lit;
+    b.rotation.version = ROT_CURVE_OPTIONS_VERSION + 1;
+    ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SPLINE, t, k, N, &b, &c), ROT_EINVAL);
+    const int bad_tr[3] = {-1, ROT_POSE_TRANSLATION_COUNT, 99};
+    for (int i = 0; i < 3; i++) {
+        b = lit;
+        b.translation = (rot_pose_translation)bad_tr[i];
+        ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SPLINE, t, k, N, &b, &c),
+                         ROT_EINVAL);
+    }
+    ck_assert_ptr_eq(c, SENT);
+    /* the kinds through ROT_CURVE_KIND_COUNT: one past is refused */
+    ck_assert_int_eq(
+        rot_pose_curve_create((rot_curve_kind)ROT_CURVE_KIND_COUNT, t, k, N, &c), ROT_EINVAL);
+    ck_assert_ptr_eq(c, SENT);
+}
+END_TEST
+
 static Suite *pose_curve_suite(void)
 {
     Suite *s = suite_create("pose_curve");
@@ -1473,6 +1763,11 @@ static Suite *pose_curve_suite(void)
     ADD_CASE_T(s, test_pose_smooth_far_positions, 120);
     ADD_CASE_T(s, test_pose_smoother_window_errors, 120);
     ADD_CASE_T(s, test_pose_smoother_bad_input, 120);
+    ADD_CASE_T(s, test_translation_auto_table, 120);
+    ADD_CASE_T(s, test_translation_linear_closed_form, 120);
+    ADD_CASE_T(s, test_translation_spline_c2_hermite_c1, 120);
+    ADD_CASE_T(s, test_identical_keys_constant, 120);
+    ADD_CASE_T(s, test_pose_curve_options_scheme, 120);
     return s;
 }
 
