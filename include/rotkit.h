@@ -1022,7 +1022,7 @@ ROT_API rot_status rot_smoother_flush(rot_smoother *s, rot_quat *out, size_t *n_
 ROT_API void rot_smoother_reset(rot_smoother *s);
 
 
-/* ==== SECTION: SE(3) (src/se3.c, src/pose_curve.c) ==== */
+/* ==== SECTION: SE(3) (src/se3.c, src/pose_curve.c, src/pose_smooth.c, src/cubic.c) ==== */
 
 /* Rigid motions (SE(3)). A pose T = (q, t) maps body coordinates to world
  * coordinates: x' = R(q) x + t. As a 4x4 homogeneous matrix (row-major,
@@ -1110,19 +1110,19 @@ ROT_API rot_status rot_pose_interpolate_screw(const rot_pose *a, const rot_pose 
 /* ---- Pose curves ----------------------------------------------------------
  *
  * A pose curve passes through key poses T_0 .. T_{n-1} at strictly
- * increasing times t_0 < ... < t_{n-1}, with the segment, knot and
- * extrapolation conventions of rot_curve (segment i covers [t_i, t_{i+1}];
- * at a knot the segment to the right is used; outside the domain the
- * rotation options' extrapolate policy holds for the whole pose: CLAMP holds
- * the end pose with zero velocities, EXTEND continues the end segment,
- * ERROR refuses). Two modes, chosen by name, because they are different
- * motions:
+ * increasing times t_0 < ... < t_{n-1}, with the segment-index, knot and
+ * extrapolation conventions of rot_curve, stated once in the curves section
+ * above (they are not repeated here). Outside the domain the rotation
+ * options' extrapolate policy holds for the whole pose: CLAMP holds the end
+ * pose with zero velocities, EXTEND continues the end segment, ERROR
+ * refuses. Two modes, chosen by name, because they are different motions:
  *
  *   ROT_POSE_DECOUPLED (the default): the rotation follows a rot_curve of
  *     the chosen kind through the key rotations, and the world position
  *     p = t + R(q) c of a body point c (given in body coordinates; the
  *     origin by default; set it to the centre of mass) follows its own
- *     curve through the key positions:
+ *     curve through the key positions, by default (the translation rule
+ *     ROT_POSE_TRANSLATION_AUTO; other rules: rot_pose_translation below):
  *       SLERP             linear: p constant-velocity on each segment
  *                         (end conditions do not apply);
  *       BEZIER, SQUAD     the C1 cubic Hermite spline with the rotation's
@@ -1160,8 +1160,9 @@ ROT_API rot_status rot_pose_interpolate_screw(const rot_pose *a, const rot_pose 
  * the rotation (dR/dt = R [omega]x, as rot_curve), velocity is dt/dt, the
  * world-frame velocity of the pose's translation (the body origin). The
  * velocity of the body point c is velocity + R(q) (omega x c).
- * Memory: a DECOUPLED curve holds 112 bytes per key besides its rot_curve
- * (see rot_curve_memory), a SCREW curve 128 bytes per key. */
+ * Identical key poses give exactly constant poses with zero velocities.
+ * A pose curve does not change after creation: any number of threads may
+ * evaluate it at once. */
 
 typedef struct rot_pose_curve rot_pose_curve;
 
@@ -1237,9 +1238,11 @@ ROT_API rot_status rot_pose_curve_create(rot_curve_kind kind, const double *time
 /* Build a pose curve through n key poses (copied; quaternions normalised,
  * any sign) at the given times. n = 1 gives a constant curve. opt NULL =
  * defaults.
- * Errors: ROT_EINVAL for NULL pointers, n = 0, a bad kind, bad options (bad
- * version or enum value, SCREW with a kind other than SLERP, PERIODIC with
- * n < 3); ROT_EDOM for non-finite or not strictly increasing times, a zero
+ * Errors: ROT_EINVAL for NULL pointers, n = 0, a bad kind, bad options (a
+ * version newer than the library's, here or in the embedded rotation
+ * options; a bad enum value, translation rule included; SCREW with a kind
+ * other than SLERP; PERIODIC with n < 3); ROT_ENOTINIT for options not
+ * initialised (version 0, here or in the embedded rotation options); ROT_EDOM for non-finite or not strictly increasing times, a zero
  * or non-finite key quaternion, a non-finite translation, body point or
  * clamped velocity, or PERIODIC keys whose rotations (see rot_curve) or
  * body-point positions (|p_{n-1} - p_0| > ROT_CURVE_PERIODIC_TOLERANCE *
@@ -1285,6 +1288,25 @@ ROT_API void rot_pose_curve_free(rot_pose_curve *curve);
 ROT_API rot_pose_mode rot_pose_curve_get_mode(const rot_pose_curve *curve);
 ROT_API size_t rot_pose_curve_key_count(const rot_pose_curve *curve);
 ROT_API void rot_pose_curve_domain(const rot_pose_curve *curve, double *t0, double *t1);
+
+/* Implementation notes (may change between versions).
+ * Storage: a DECOUPLED curve holds its rot_curve (whose knots, the times
+ * and their time index, it shares: one time check and one segment search
+ * per evaluation) and 96 bytes per key: the body point's key position and
+ * the power-form coefficients of the segment's cubic in one record; a
+ * SCREW curve holds its own knots and 128 bytes per key in all. Creation
+ * uses a temporary work area of at most 144 bytes per key.
+ * Evaluation: the rotation is evaluated at the segment found, through the
+ * kind's own code; eval_n runs the kind's batch path over the samples of a
+ * segment in blocks of 64 (stack buffers of 3.5 KiB, block boundaries at
+ * multiples of 64 samples, so the rotations are those of rot_curve_eval_n
+ * and independent of the caller's chunking), so its rotations differ from
+ * rot_pose_curve_eval's by the rounding documented for rot_curve_eval_n.
+ * R(q) c is formed once per sample for the pose and its velocity.
+ * Translation splines: tridiagonal systems for the knot slopes (Thomas;
+ * cyclic ones by Sherman-Morrison), then Hermite segments (src/cubic.c).
+ * SCREW: exp(tau xi) with one sinc/cos pair of the library's polynomials
+ * and rot_so3_coef_c. */
 
 /* ---- Pose smoothing and averaging (decoupled) ---------------------------- */
 
@@ -1367,6 +1389,14 @@ ROT_API rot_status rot_pose_smoother_flush(rot_pose_smoother *s, rot_pose *out, 
 /* Forget all pushed poses (start a new sequence without flushing). NULL is
  * fine. */
 ROT_API void rot_pose_smoother_reset(rot_pose_smoother *s);
+
+/* Implementation notes (may change between versions).
+ * A pose smoother holds a rot_smoother (see its memory) plus a ring of
+ * width positions (24 bytes each), the kernel (8 bytes per weight, when
+ * given) and width/2 rotations for flush (32 bytes each), in one
+ * allocation. The position sums of rot_pose_smooth and of the streaming
+ * smoother are one function accumulating in the same order, which makes
+ * them bit-identical. */
 
 /* The weighted mean of n poses, decoupled: q' = rot_mean_ex(method, q_k,
  * weights, opt) (every rule of rot_mean applies: weights NULL = equal,
