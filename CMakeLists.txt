@@ -23,6 +23,7 @@ set(ROTKIT_SOURCES
   src/curve_bezier.c
   src/curve_slerp.c
   src/curve_spline.c
+  src/cubic.c
   src/euler.c
   src/knots.c
   src/mean.c
@@ -31,6 +32,7 @@ set(ROTKIT_SOURCES
   src/mean_table.c
   src/options.c
   src/pose_curve.c
+  src/pose_smooth.c
   src/quat.c
   src/se3.c
   src/slerp.c

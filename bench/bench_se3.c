@@ -274,7 +274,7 @@ static void run_case(const bench_ctx *ctx, rot_curve_kind kind, rot_pose_mode mo
         c.ts[i] = t0 + span * (double)i / (double)c.m;
         rnd[i] = t0 + span * bench_uniform(&st);
     }
-    rot_pose_curve_options_init(&c.opt);
+    (void)rot_pose_curve_options_init(&c.opt, ROT_POSE_CURVE_OPTIONS_VERSION);
     c.opt.mode = mode;
     if (mode == ROT_POSE_DECOUPLED) {
         rot_vec3 com = {0.12, -0.05, 0.3};

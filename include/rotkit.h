@@ -1129,7 +1129,7 @@ ROT_API rot_status rot_smoother_flush(rot_smoother *s, rot_quat *out, size_t *n_
 ROT_API void rot_smoother_reset(rot_smoother *s);
 
 
-/* ==== SECTION: SE(3) (src/se3.c, src/pose_curve.c) ==== */
+/* ==== SECTION: SE(3) (src/se3.c, src/pose_curve.c, src/pose_smooth.c, src/cubic.c) ==== */
 
 /* Rigid motions (SE(3)). A pose T = (q, t) maps body coordinates to world
  * coordinates: x' = R(q) x + t. As a 4x4 homogeneous matrix (row-major,
@@ -1217,19 +1217,19 @@ ROT_API rot_status rot_pose_interpolate_screw(const rot_pose *a, const rot_pose 
 /* ---- Pose curves ----------------------------------------------------------
  *
  * A pose curve passes through key poses T_0 .. T_{n-1} at strictly
- * increasing times t_0 < ... < t_{n-1}, with the segment, knot and
- * extrapolation conventions of rot_curve (segment i covers [t_i, t_{i+1}];
- * at a knot the segment to the right is used; outside the domain the
- * rotation options' extrapolate policy holds for the whole pose: CLAMP holds
- * the end pose with zero velocities, EXTEND continues the end segment,
- * ERROR refuses). Two modes, chosen by name, because they are different
- * motions:
+ * increasing times t_0 < ... < t_{n-1}, with the segment-index, knot and
+ * extrapolation conventions of rot_curve, stated once in the curves section
+ * above (they are not repeated here). Outside the domain the rotation
+ * options' extrapolate policy holds for the whole pose: CLAMP holds the end
+ * pose with zero velocities, EXTEND continues the end segment, ERROR
+ * refuses. Two modes, chosen by name, because they are different motions:
  *
  *   ROT_POSE_DECOUPLED (the default): the rotation follows a rot_curve of
  *     the chosen kind through the key rotations, and the world position
  *     p = t + R(q) c of a body point c (given in body coordinates; the
  *     origin by default; set it to the centre of mass) follows its own
- *     curve through the key positions:
+ *     curve through the key positions, by default (the translation rule
+ *     ROT_POSE_TRANSLATION_AUTO; other rules: rot_pose_translation below):
  *       SLERP             linear: p constant-velocity on each segment
  *                         (end conditions do not apply);
  *       BEZIER, SQUAD     the C1 cubic Hermite spline with the rotation's
@@ -1267,8 +1267,9 @@ ROT_API rot_status rot_pose_interpolate_screw(const rot_pose *a, const rot_pose 
  * the rotation (dR/dt = R [omega]x, as rot_curve), velocity is dt/dt, the
  * world-frame velocity of the pose's translation (the body origin). The
  * velocity of the body point c is velocity + R(q) (omega x c).
- * Memory: a DECOUPLED curve holds 112 bytes per key besides its rot_curve
- * (see rot_curve_memory), a SCREW curve 128 bytes per key. */
+ * Identical key poses give exactly constant poses with zero velocities.
+ * A pose curve does not change after creation: any number of threads may
+ * evaluate it at once. */
 
 typedef struct rot_pose_curve rot_pose_curve;
 
@@ -1277,25 +1278,63 @@ typedef enum rot_pose_mode {
     ROT_POSE_SCREW = 1      /* piecewise SE(3) geodesic (SLERP kind only) */
 } rot_pose_mode;
 
+/* The curve of the body point's position in DECOUPLED mode (see above).
+ *   AUTO     the rule of the rotation kind (the table above): LINEAR for
+ *            SLERP, HERMITE for BEZIER and SQUAD, SPLINE for SPLINE and
+ *            SPLINE_RECURSIVE.
+ *   LINEAR   constant velocity on each segment (C0).
+ *   HERMITE  the C1 cubic Hermite spline with the rotation options' tangent
+ *            rule (non-uniform Catmull-Rom, or Shoemake's uniform rule).
+ *   SPLINE   the C2 cubic spline (de Boor 2001, ch. IV).
+ * The rotation options' end condition shapes HERMITE and SPLINE for the
+ * kinds that take end conditions (BEZIER, SQUAD, SPLINE); with SLERP and
+ * SPLINE_RECURSIVE, whose rotations ignore them, the translation has
+ * natural ends. LINEAR takes no end condition (clamped velocities are
+ * ignored; PERIODIC keys must still close). SCREW ignores the rule. */
+typedef enum rot_pose_translation {
+    ROT_POSE_TRANSLATION_AUTO = 0,
+    ROT_POSE_TRANSLATION_LINEAR = 1,
+    ROT_POSE_TRANSLATION_HERMITE = 2,
+    ROT_POSE_TRANSLATION_SPLINE = 3
+} rot_pose_translation;
+
+/* The number of translation rules (valid values are 0 .. COUNT - 1). */
+#define ROT_POSE_TRANSLATION_COUNT 4
+
 #define ROT_POSE_CURVE_OPTIONS_VERSION 1
 
+/* Options of rot_pose_curve_create_ex. Initialise with
+ * ROT_POSE_CURVE_OPTIONS_INIT or rot_pose_curve_options_init(&opt,
+ * ROT_POSE_CURVE_OPTIONS_VERSION) before setting fields (the embedded
+ * rotation options are initialised with them); a zero-initialised struct is
+ * refused with ROT_ENOTINIT. The defaults are given next to each field. */
 typedef struct rot_pose_curve_options {
-    int version;                 /* ROT_POSE_CURVE_OPTIONS_VERSION (init) */
-    rot_pose_mode mode;          /* ROT_POSE_DECOUPLED */
-    rot_vec3 body_point;         /* c in body coordinates (DECOUPLED): the
-                                    origin */
-    rot_curve_options rotation;  /* the rotation curve's options (end
-                                    condition, tangent rule, extrapolation),
-                                    also used by the translation:
-                                    rot_curve_options_init defaults */
-    rot_vec3 velocity_start,     /* for ROT_CURVE_END_CLAMPED: dt/dt of the */
-             velocity_end;       /* pose at t_0 and t_{n-1} (world frame;
-                                    rotation.omega_start/_end give omega);
-                                    zero */
+    unsigned int version;             /* ROT_POSE_CURVE_OPTIONS_VERSION */
+    rot_pose_mode mode;               /* ROT_POSE_DECOUPLED */
+    rot_pose_translation translation; /* ROT_POSE_TRANSLATION_AUTO */
+    rot_vec3 body_point;              /* c in body coordinates (DECOUPLED):
+                                         the origin */
+    rot_curve_options rotation;       /* the rotation curve's options (end
+                                         condition, tangent rule,
+                                         extrapolation), also used by the
+                                         translation: ROT_CURVE_OPTIONS_INIT */
+    rot_vec3 velocity_start,          /* for ROT_CURVE_END_CLAMPED: dt/dt of */
+             velocity_end;            /* the pose at t_0 and t_{n-1} (world
+                                         frame; rotation.omega_start/_end
+                                         give omega); zero */
 } rot_pose_curve_options;
 
-/* Fill *opt with the defaults above (no-op for NULL). */
-ROT_API void rot_pose_curve_options_init(rot_pose_curve_options *opt);
+#define ROT_POSE_CURVE_OPTIONS_INIT                                                 \
+    { ROT_POSE_CURVE_OPTIONS_VERSION, ROT_POSE_DECOUPLED, ROT_POSE_TRANSLATION_AUTO, \
+      {0.0, 0.0, 0.0}, ROT_CURVE_OPTIONS_INIT, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0} }
+
+/* Write the defaults of the given version into *opt (version set; the
+ * embedded rotation options as ROT_CURVE_OPTIONS_INIT), no more than that
+ * version's bytes of the struct.
+ * Errors: ROT_EINVAL for a NULL opt or an unknown version (0 or newer than
+ * the library's); *opt is untouched then. */
+ROT_API rot_status rot_pose_curve_options_init(rot_pose_curve_options *opt,
+                                               unsigned int version);
 
 /* Build a DECOUPLED pose curve of the given kind with default options
  * (rot_pose_curve_create_ex with opt = NULL). */
@@ -1306,9 +1345,11 @@ ROT_API rot_status rot_pose_curve_create(rot_curve_kind kind, const double *time
 /* Build a pose curve through n key poses (copied; quaternions normalised,
  * any sign) at the given times. n = 1 gives a constant curve. opt NULL =
  * defaults.
- * Errors: ROT_EINVAL for NULL pointers, n = 0, a bad kind, bad options (bad
- * version or enum value, SCREW with a kind other than SLERP, PERIODIC with
- * n < 3); ROT_EDOM for non-finite or not strictly increasing times, a zero
+ * Errors: ROT_EINVAL for NULL pointers, n = 0, a bad kind, bad options (a
+ * version newer than the library's, here or in the embedded rotation
+ * options; a bad enum value, translation rule included; SCREW with a kind
+ * other than SLERP; PERIODIC with n < 3); ROT_ENOTINIT for options not
+ * initialised (version 0, here or in the embedded rotation options); ROT_EDOM for non-finite or not strictly increasing times, a zero
  * or non-finite key quaternion, a non-finite translation, body point or
  * clamped velocity, or PERIODIC keys whose rotations (see rot_curve) or
  * body-point positions (|p_{n-1} - p_0| > ROT_CURVE_PERIODIC_TOLERANCE *
@@ -1355,6 +1396,25 @@ ROT_API rot_pose_mode rot_pose_curve_get_mode(const rot_pose_curve *curve);
 ROT_API size_t rot_pose_curve_key_count(const rot_pose_curve *curve);
 ROT_API void rot_pose_curve_domain(const rot_pose_curve *curve, double *t0, double *t1);
 
+/* Implementation notes (may change between versions).
+ * Storage: a DECOUPLED curve holds its rot_curve (whose knots, the times
+ * and their time index, it shares: one time check and one segment search
+ * per evaluation) and 96 bytes per key: the body point's key position and
+ * the power-form coefficients of the segment's cubic in one record; a
+ * SCREW curve holds its own knots and 128 bytes per key in all. Creation
+ * uses a temporary work area of at most 144 bytes per key.
+ * Evaluation: the rotation is evaluated at the segment found, through the
+ * kind's own code; eval_n runs the kind's batch path over the samples of a
+ * segment in blocks of 64 (stack buffers of 3.5 KiB, block boundaries at
+ * multiples of 64 samples, so the rotations are those of rot_curve_eval_n
+ * and independent of the caller's chunking), so its rotations differ from
+ * rot_pose_curve_eval's by the rounding documented for rot_curve_eval_n.
+ * R(q) c is formed once per sample for the pose and its velocity.
+ * Translation splines: tridiagonal systems for the knot slopes (Thomas;
+ * cyclic ones by Sherman-Morrison), then Hermite segments (src/cubic.c).
+ * SCREW: exp(tau xi) with one sinc/cos pair of the library's polynomials
+ * and rot_so3_coef_c. */
+
 /* ---- Pose smoothing and averaging (decoupled) ---------------------------- */
 
 /* Smooth n poses with a sliding window: the rotations by rot_smooth_ex
@@ -1363,8 +1423,13 @@ ROT_API void rot_pose_curve_domain(const rot_pose_curve *curve, double *t0, doub
  * positions p_k = t_k + R(q_k) c of the body point c (body coordinates;
  * NULL = the origin) by the same kernel with the same truncation:
  *   p'_k = sum_j w_j p_{k+j-h} / sum_j w_j (j over the samples that exist),
- * then out[k] = (q'_k, p'_k - R(q'_k) c). out may alias in (the whole input
- * is read before anything is written). Allocates O(n) working memory once.
+ * computed relative to the centre sample as
+ *   p'_k = p_k + sum_j w_j (p_{k+j-h} - p_k) / sum_j w_j
+ * (positions far from the origin keep their digits), with the kernel as
+ * given or, when it is extreme, scaled exactly as the rotation smoother
+ * scales it; then out[k] = (q'_k, p'_k - R(q'_k) c). out may alias in (the
+ * whole input is read before anything is written). Allocates O(n) working
+ * memory once (and a copy of an extreme kernel).
  * Errors (nothing written to out in every case): ROT_EINVAL (NULL in or
  * out, n = 0, width even or 0, bad method or opt, an n or width whose byte
  * count overflows size_t, checked before any array is read); ROT_EDOM (bad
@@ -1377,6 +1442,68 @@ ROT_API rot_status rot_pose_smooth(rot_smooth_method method, const rot_pose *in,
                                    const rot_vec3 *body_point,
                                    const rot_smooth_options *opt, rot_pose *out,
                                    rot_smooth_info *info);
+
+/* ---- Streaming pose smoother ----
+ * rot_pose_smooth one sample at a time, as rot_smoother is rot_smooth_ex
+ * one sample at a time: the output for sample j comes out when sample
+ * j + h has been pushed (fixed lag h = width/2), rot_pose_smoother_flush
+ * emits the last min(h, pushed) outputs, and the outputs are bit for bit
+ * those of rot_pose_smooth on the whole sequence (same method, kernel,
+ * options and body point). O(width) memory, allocated once in _create;
+ * push and flush never allocate. Every rule of rot_smoother (output order,
+ * info, window errors, flush and reset) holds for the pose smoother. */
+typedef struct rot_pose_smoother rot_pose_smoother;
+
+/* Create a pose smoother: method, weights (width kernel weights, copied;
+ * NULL: a box), width (odd >= 1) and opt (may be NULL) as
+ * rot_smoother_create; body_point c in body coordinates (copied; NULL =
+ * the origin).
+ * Errors: every error of rot_smoother_create (ROT_EINVAL for NULL out, bad
+ * width, method or opt or a ring whose byte count overflows size_t;
+ * ROT_EDOM for bad weights; ROT_ENOMEM), ROT_EDOM for a non-finite body
+ * point. *out is set only on success. */
+ROT_API rot_status rot_pose_smoother_create(rot_smooth_method method, const double *weights,
+                                            size_t width, const rot_smooth_options *opt,
+                                            const rot_vec3 *body_point,
+                                            rot_pose_smoother **out);
+
+/* Free a pose smoother (NULL is fine). */
+ROT_API void rot_pose_smoother_free(rot_pose_smoother *s);
+
+/* Push the next pose. If an output became ready (from the (h+1)-th push on)
+ * it is written to *out and *n_out = 1, else *n_out = 0. info as
+ * rot_smoother_push.
+ * Errors: ROT_EINVAL (NULL s, pose, out or n_out); ROT_EDOM (a zero or
+ * non-finite quaternion, a non-finite translation, or a body-point position
+ * t + R(q) c that overflows: the sample is NOT taken, nothing changes); on
+ * both, out, *n_out and info are untouched. Window errors as
+ * rot_smoother_push (ROT_EDOM zero-weight window, ROT_EDEGENERATE,
+ * ROT_ENOCONV): the sample IS taken, that output is skipped (*n_out = 0)
+ * and the next push continues with the following output. */
+ROT_API rot_status rot_pose_smoother_push(rot_pose_smoother *s, const rot_pose *pose,
+                                          rot_pose *out, size_t *n_out, rot_smooth_info *info);
+
+/* End the sequence: write the remaining min(h, pushed) outputs to
+ * out[0 .. *n_out - 1] (room for width/2 poses needed) and reset the
+ * smoother, as rot_smoother_flush (on a window error the outputs before the
+ * failing one are written and counted, info->index names the failing
+ * sample, and the smoother is reset all the same).
+ * Errors: ROT_EINVAL (NULL s, n_out, or out when outputs are pending);
+ * window errors as rot_pose_smoother_push. */
+ROT_API rot_status rot_pose_smoother_flush(rot_pose_smoother *s, rot_pose *out, size_t *n_out,
+                                           rot_smooth_info *info);
+
+/* Forget all pushed poses (start a new sequence without flushing). NULL is
+ * fine. */
+ROT_API void rot_pose_smoother_reset(rot_pose_smoother *s);
+
+/* Implementation notes (may change between versions).
+ * A pose smoother holds a rot_smoother (see its memory) plus a ring of
+ * width positions (24 bytes each), the kernel (8 bytes per weight, when
+ * given) and width/2 rotations for flush (32 bytes each), in one
+ * allocation. The position sums of rot_pose_smooth and of the streaming
+ * smoother are one function accumulating in the same order, which makes
+ * them bit-identical. */
 
 /* The weighted mean of n poses, decoupled: q' = rot_mean_ex(method, q_k,
  * weights, opt) (every rule of rot_mean applies: weights NULL = equal,

@@ -312,7 +312,7 @@ START_TEST(test_null_void_double)
     rot_pose_apply(&p, &v, NULL);
     NULL_OUT(rot_pose_to_mat4(NULL, &om4), om4);
     rot_pose_to_mat4(&p, NULL);
-    rot_pose_curve_options_init(NULL);
+    ck_assert_int_eq(rot_pose_curve_options_init(NULL, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_EINVAL);
     rot_pose_curve_free(NULL);
     ck_assert_int_eq(rot_pose_curve_get_mode(NULL), ROT_POSE_DECOUPLED);
     ck_assert_uint_eq(rot_pose_curve_key_count(NULL), 0);

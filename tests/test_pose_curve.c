@@ -10,6 +10,32 @@
 
 #include "internal.h"
 
+/* One TCase per test (the ADD_CASE family of tests/testutil_case.h; these
+ * local copies stand in until that header is on this branch). */
+#ifndef ROTKIT_TESTUTIL_CASE_H
+#define T_CASE_NAME(fn) (strncmp(#fn, "test_", 5) == 0 ? &#fn[5] : #fn)
+#define ADD_CASE(s, fn)                             \
+    do {                                            \
+        TCase *tc_ = tcase_create(T_CASE_NAME(fn)); \
+        tcase_add_test(tc_, fn);                    \
+        suite_add_tcase((s), tc_);                  \
+    } while (0)
+#define ADD_CASE_T(s, fn, seconds)                  \
+    do {                                            \
+        TCase *tc_ = tcase_create(T_CASE_NAME(fn)); \
+        tcase_set_timeout(tc_, (seconds));          \
+        tcase_add_test(tc_, fn);                    \
+        suite_add_tcase((s), tc_);                  \
+    } while (0)
+#define ADD_LOOP_CASE_T(s, fn, lo, hi, seconds)     \
+    do {                                            \
+        TCase *tc_ = tcase_create(T_CASE_NAME(fn)); \
+        tcase_set_timeout(tc_, (seconds));          \
+        tcase_add_loop_test(tc_, fn, (lo), (hi));   \
+        suite_add_tcase((s), tc_);                  \
+    } while (0)
+#endif
+
 #define EPS 2.220446049250313e-16
 
 static const rot_curve_kind KINDS[5] = {ROT_CURVE_SLERP, ROT_CURVE_BEZIER, ROT_CURVE_SQUAD,
@@ -51,7 +77,7 @@ static rot_pose_curve *make_curve(rot_curve_kind kind, rot_pose_mode mode, const
                                   const rot_pose *keys, size_t n, const rot_vec3 *c)
 {
     rot_pose_curve_options o;
-    rot_pose_curve_options_init(&o);
+    ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
     o.mode = mode;
     if (c)
         o.body_point = *c;
@@ -152,7 +178,7 @@ START_TEST(test_free_body_clamped_cubics_exact)
     const rot_curve_kind kinds[3] = {ROT_CURVE_SPLINE, ROT_CURVE_BEZIER, ROT_CURVE_SQUAD};
     for (int k = 0; k < 3; k++) {
         rot_pose_curve_options o;
-        rot_pose_curve_options_init(&o);
+        ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
         o.body_point = b.c;
         o.rotation.end = ROT_CURVE_END_CLAMPED;
         body_rates(&b, BODY_TIMES[0], &o.velocity_start, &o.rotation.omega_start);
@@ -418,7 +444,7 @@ START_TEST(test_translation_reproduces_polynomials)
         for (int k = 0; k < 5; k++) {
             int exact_needed;
             rot_pose_curve_options o;
-            rot_pose_curve_options_init(&o);
+            ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
             if (deg == 1) {
                 exact_needed = 1; /* every kind, natural ends */
             } else if (deg == 2) {
@@ -475,7 +501,7 @@ START_TEST(test_periodic)
     rot_curve_kind kinds[3] = {ROT_CURVE_BEZIER, ROT_CURVE_SQUAD, ROT_CURVE_SPLINE};
     for (int k = 0; k < 3; k++) {
         rot_pose_curve_options o;
-        rot_pose_curve_options_init(&o);
+        ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
         o.rotation.end = ROT_CURVE_END_PERIODIC;
         rot_pose_curve *pc = NULL;
         ck_assert_int_eq(rot_pose_curve_create_ex(kinds[k], times, keys, n, &o, &pc), ROT_OK);
@@ -636,7 +662,7 @@ START_TEST(test_extrapolation_policies)
     rot_vec3 c = v3(0.1, 0.2, 0.3);
     for (int m = 0; m < 2; m++) {
         rot_pose_curve_options o;
-        rot_pose_curve_options_init(&o);
+        ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
         o.mode = (rot_pose_mode)m;
         o.body_point = c;
         rot_pose_curve *pc = NULL;
@@ -882,26 +908,26 @@ START_TEST(test_create_bad_input)
     ck_assert_int_eq(rot_pose_curve_create(ROT_CURVE_SPLINE, times, keys, 0, &pc), ROT_EINVAL);
     ck_assert_int_eq(rot_pose_curve_create((rot_curve_kind)7, times, keys, 4, &pc), ROT_EINVAL);
     rot_pose_curve_options o;
-    rot_pose_curve_options_init(&o);
+    ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
     o.mode = ROT_POSE_SCREW;
     ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SPLINE, times, keys, 4, &o, &pc),
                      ROT_EINVAL);
     o.mode = (rot_pose_mode)5;
     ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SLERP, times, keys, 4, &o, &pc),
                      ROT_EINVAL);
-    rot_pose_curve_options_init(&o);
+    ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
     o.version = 99;
     ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SLERP, times, keys, 4, &o, &pc),
                      ROT_EINVAL);
-    rot_pose_curve_options_init(&o);
+    ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
     o.rotation.end = ROT_CURVE_END_PERIODIC;
     ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SPLINE, times, keys, 2, &o, &pc),
                      ROT_EINVAL);
-    rot_pose_curve_options_init(&o);
+    ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
     o.body_point.y = ROT_NAN;
     ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SLERP, times, keys, 4, &o, &pc),
                      ROT_EDOM);
-    rot_pose_curve_options_init(&o);
+    ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
     o.rotation.end = ROT_CURVE_END_CLAMPED;
     o.velocity_end.z = (double)INFINITY;
     ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SPLINE, times, keys, 4, &o, &pc),
@@ -911,7 +937,7 @@ START_TEST(test_create_bad_input)
     bt[2] = ROT_NAN;
     ck_assert_int_eq(rot_pose_curve_create(ROT_CURVE_SLERP, bt, keys, 4, &pc), ROT_EDOM);
     for (int m = 0; m < 2; m++) {
-        rot_pose_curve_options_init(&o);
+        ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
         o.mode = (rot_pose_mode)m;
         rot_pose bk[4];
         memcpy(bk, keys, sizeof bk);
@@ -929,7 +955,7 @@ START_TEST(test_create_bad_input)
     /* spacings below ROT_CURVE_MIN_SPACING: ROT_ERANGE in both modes */
     double tiny[4] = {0, 1e-300, 1, 2};
     for (int m = 0; m < 2; m++) {
-        rot_pose_curve_options_init(&o);
+        ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
         o.mode = (rot_pose_mode)m;
         ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SLERP, tiny, keys, 4, &o, &pc),
                          ROT_ERANGE);
@@ -948,7 +974,7 @@ START_TEST(test_create_bad_input)
     ck_assert_mem_eq(&p, &ps, sizeof p);
     rot_pose_curve_free(pc);
     rot_pose_curve_free(NULL);
-    rot_pose_curve_options_init(NULL);
+    ck_assert_int_eq(rot_pose_curve_options_init(NULL, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_EINVAL);
     ck_assert_uint_eq(rot_pose_curve_key_count(NULL), 0);
 }
 END_TEST
@@ -1142,31 +1168,606 @@ START_TEST(test_pose_mean)
 }
 END_TEST
 
+/* ---- the streaming pose smoother ---------------------------------------- */
+
+/* A random walk of poses: rotation steps of about 0.1 rad (some keys
+ * negated) and positions far from the origin (1e5 plus unit noise), where
+ * the centred sums of the smoothers matter. */
+static void walk_poses(t_rng *r, size_t n, rot_pose *p)
+{
+    rot_quat q = t_rng_quat(r);
+    for (size_t i = 0; i < n; i++) {
+        rot_vec3 st = v3(0.1 * t_rng_normal(r), 0.1 * t_rng_normal(r), 0.1 * t_rng_normal(r));
+        rot_quat dq;
+        rot_quat_from_rotvec(&st, &dq);
+        q = rot_i_qmul(q, dq);
+        p[i].q = (i % 5 == 2) ? rot_i_qneg(q) : q;
+        p[i].t = v3(1e5 + t_rng_normal(r), -2e5 + t_rng_normal(r), t_rng_normal(r));
+    }
+}
+
+/* Run the pose smoother over in[0..n-1] (one push at a time, then flush)
+ * into out[0..n-1]; every status must be ROT_OK. Returns the outputs. */
+static size_t stream_poses(rot_pose_smoother *s, const rot_pose *in, size_t n, size_t width,
+                           rot_pose *out)
+{
+    size_t got = 0;
+    for (size_t i = 0; i < n; i++) {
+        size_t n_out = 7;
+        rot_smooth_info info;
+        ck_assert_int_eq(rot_pose_smoother_push(s, &in[i], &out[got], &n_out, &info), ROT_OK);
+        ck_assert_uint_eq(n_out, i >= width / 2 ? 1 : 0);
+        if (n_out)
+            ck_assert_uint_eq(info.index, got);
+        got += n_out;
+    }
+    size_t n_out = 7;
+    rot_smooth_info info;
+    ck_assert_int_eq(rot_pose_smoother_flush(s, &out[got], &n_out, &info), ROT_OK);
+    ck_assert_uint_eq(info.index, n);
+    return got + n_out;
+}
+
+START_TEST(test_pose_smoother_matches_batch)
+{
+    enum { N = 41 };
+    static const size_t widths[] = {1, 3, 5, 9, 15, 101};
+    static const size_t lens[] = {1, 2, 6, N};
+    t_rng rng = {77};
+    rot_pose in[N], want[N], got[N], junk[N];
+    walk_poses(&rng, N, in);
+    walk_poses(&rng, N, junk);
+    rot_vec3 c = v3(0.3, -0.7, 1.1);
+    for (int m = 0; m < 3; m++)
+        for (size_t wi = 0; wi < sizeof widths / sizeof widths[0]; wi++) {
+            size_t width = widths[wi];
+            double *w = malloc(width * sizeof *w);
+            ck_assert_ptr_nonnull(w);
+            for (int kern = 0; kern < 4; kern++) {
+                const double *wk = NULL;
+                if (kern == 1) {
+                    ck_assert_int_eq(rot_smooth_kernel_binomial(width, w), ROT_OK);
+                    wk = w;
+                } else if (kern == 2 || kern == 3) {
+                    ck_assert_int_eq(
+                        rot_smooth_kernel_gaussian(width, 0.3 + (double)width / 6.0, w), ROT_OK);
+                    if (kern == 3) /* extreme weights: scaled by a power of two */
+                        for (size_t j = 0; j < width; j++)
+                            w[j] *= 0x1p-700;
+                    wk = w;
+                }
+                for (int bp = 0; bp < 2; bp++) {
+                    const rot_vec3 *cp = bp ? &c : NULL;
+                    rot_pose_smoother *s = NULL;
+                    ck_assert_int_eq(rot_pose_smoother_create((rot_smooth_method)m, wk, width,
+                                                              NULL, cp, &s),
+                                     ROT_OK);
+                    for (size_t li = 0; li < sizeof lens / sizeof lens[0]; li++) {
+                        size_t n = lens[li];
+                        ck_assert_int_eq(rot_pose_smooth((rot_smooth_method)m, in, n, wk, width,
+                                                         cp, NULL, want, NULL),
+                                         ROT_OK);
+                        /* pattern 1: a fresh sequence (after the previous
+                         * flush) */
+                        memset(got, 0x5a, sizeof got);
+                        ck_assert_uint_eq(stream_poses(s, in, n, width, got), n);
+                        ck_assert_msg(memcmp(got, want, n * sizeof want[0]) == 0,
+                                      "method %d width %zu kernel %d bp %d n %zu", m, width, kern,
+                                      bp, n);
+                        /* pattern 2: other poses pushed, then reset */
+                        for (size_t i = 0; i < 5; i++) {
+                            size_t n_out;
+                            ck_assert_int_eq(
+                                rot_pose_smoother_push(s, &junk[i], &got[0], &n_out, NULL),
+                                ROT_OK);
+                        }
+                        rot_pose_smoother_reset(s);
+                        memset(got, 0x5a, sizeof got);
+                        ck_assert_uint_eq(stream_poses(s, in, n, width, got), n);
+                        ck_assert_msg(memcmp(got, want, n * sizeof want[0]) == 0,
+                                      "after reset: method %d width %zu kernel %d n %zu", m,
+                                      width, kern, n);
+                    }
+                    rot_pose_smoother_free(s);
+                }
+            }
+            free(w);
+        }
+    rot_pose_smoother_free(NULL);
+    rot_pose_smoother_reset(NULL);
+}
+END_TEST
+
+/* The centred sums keep the digits of positions far from the origin: the
+ * smoothed position of points on a line, 1e9 away, is the point itself
+ * (a symmetric kernel's weighted mean of equally spaced points). */
+START_TEST(test_pose_smooth_far_positions)
+{
+    enum { N = 21 };
+    rot_pose in[N], out[N];
+    for (int i = 0; i < N; i++) {
+        in[i].q = rot_i_quat(0, 0, 0, 1);
+        in[i].t = v3(1e9 + 0.25 * i, -3e9, 7.0);
+    }
+    double w[5];
+    ck_assert_int_eq(rot_smooth_kernel_binomial(5, w), ROT_OK);
+    ck_assert_int_eq(rot_pose_smooth(ROT_SMOOTH_QUAT, in, N, w, 5, NULL, NULL, out, NULL),
+                     ROT_OK);
+    for (int i = 2; i < N - 2; i++)
+        ck_assert_double_le(trans_err(&out[i], &in[i]), 0.0);
+}
+END_TEST
+
+/* Statuses, outputs and info of the pose smoother track those of the
+ * rotation smoother on the same data, window errors included. */
+static void parallel_run(rot_smooth_method m, const double *w, size_t width, const rot_pose *in,
+                         size_t n, int *n_errors)
+{
+    rot_smoother *rs = NULL;
+    rot_pose_smoother *ps = NULL;
+    ck_assert_int_eq(rot_smoother_create(m, w, width, NULL, &rs), ROT_OK);
+    ck_assert_int_eq(rot_pose_smoother_create(m, w, width, NULL, NULL, &ps), ROT_OK);
+    for (size_t i = 0; i < n; i++) {
+        rot_quat q;
+        rot_pose p;
+        size_t nq = 9, np = 9;
+        rot_smooth_info iq = {77, 77}, ip = {77, 77};
+        rot_status sq = rot_smoother_push(rs, &in[i].q, &q, &nq, &iq);
+        rot_status sp = rot_pose_smoother_push(ps, &in[i], &p, &np, &ip);
+        ck_assert_int_eq(sp, sq);
+        ck_assert_uint_eq(np, nq);
+        ck_assert_uint_eq(ip.index, iq.index);
+        ck_assert_int_eq(ip.max_iterations, iq.max_iterations);
+        if (nq)
+            ck_assert_mem_eq(&p.q, &q, sizeof q);
+        *n_errors += sq != ROT_OK;
+    }
+    rot_quat qf[64];
+    rot_pose pf[64];
+    size_t nq = 9, np = 9;
+    rot_smooth_info iq = {77, 77}, ip = {77, 77};
+    rot_status sq = rot_smoother_flush(rs, qf, &nq, &iq);
+    rot_status sp = rot_pose_smoother_flush(ps, pf, &np, &ip);
+    ck_assert_int_eq(sp, sq);
+    ck_assert_uint_eq(np, nq);
+    ck_assert_uint_eq(ip.index, iq.index);
+        ck_assert_int_eq(ip.max_iterations, iq.max_iterations);
+    for (size_t k = 0; k < nq; k++)
+        ck_assert_mem_eq(&pf[k].q, &qf[k], sizeof qf[k]);
+    *n_errors += sq != ROT_OK;
+    rot_smoother_free(rs);
+    rot_pose_smoother_free(ps);
+}
+
+START_TEST(test_pose_smoother_window_errors)
+{
+    enum { N = 30 };
+    rot_pose in[N];
+    int errors = 0;
+    /* a spin of 0.3 rad per sample: a box of 21 is refused from k = 1 on */
+    for (int i = 0; i < N; i++) {
+        in[i].q = quat_aa(v3(0, 0, 1), 0.3 * i);
+        in[i].t = v3(i, 0, 0);
+    }
+    parallel_run(ROT_SMOOTH_QUAT, NULL, 21, in, N, &errors);
+    ck_assert_int_gt(errors, 0);
+    /* the kernel {0, 0, 1} has no weight at the last output (flush) and
+     * {1, 0, 0} none at the first (push) */
+    const double w1[3] = {1, 0, 0}, w2[3] = {0, 0, 1};
+    for (int i = 0; i < N; i++)
+        in[i].q = quat_aa(v3(0, 0, 1), 0.01 * i);
+    errors = 0;
+    parallel_run(ROT_SMOOTH_SVD, w1, 3, in, N, &errors);
+    ck_assert_int_eq(errors, 1);
+    errors = 0;
+    parallel_run(ROT_SMOOTH_KARCHER, w2, 3, in, N, &errors);
+    ck_assert_int_eq(errors, 1);
+    errors = 0;
+    parallel_run(ROT_SMOOTH_QUAT, NULL, 7, in, N, &errors);
+    ck_assert_int_eq(errors, 0);
+}
+END_TEST
+
+START_TEST(test_pose_smoother_bad_input)
+{
+    enum { N = 12 };
+    t_rng rng = {5};
+    rot_pose in[N], want[N], got[N];
+    walk_poses(&rng, N, in);
+    rot_pose_smoother *const SENT = (rot_pose_smoother *)(uintptr_t)0x1234;
+    rot_pose_smoother *s = SENT;
+    const double neg[3] = {1, -1, 1};
+    rot_vec3 badc = v3(0, (double)INFINITY, 0), c = v3(1e308, 0, 0);
+    ck_assert_int_eq(rot_pose_smoother_create(ROT_SMOOTH_QUAT, NULL, 3, NULL, NULL, NULL),
+                     ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smoother_create(ROT_SMOOTH_QUAT, NULL, 4, NULL, NULL, &s),
+                     ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smoother_create(ROT_SMOOTH_QUAT, NULL, 0, NULL, NULL, &s),
+                     ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smoother_create((rot_smooth_method)7, NULL, 3, NULL, NULL, &s),
+                     ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smoother_create(ROT_SMOOTH_QUAT, NULL, SIZE_MAX, NULL, NULL, &s),
+                     ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smoother_create(ROT_SMOOTH_QUAT, neg, 3, NULL, NULL, &s), ROT_EDOM);
+    ck_assert_int_eq(rot_pose_smoother_create(ROT_SMOOTH_QUAT, NULL, 3, NULL, &badc, &s),
+                     ROT_EDOM);
+    ck_assert_ptr_eq(s, SENT);
+
+    ck_assert_int_eq(rot_pose_smoother_create(ROT_SMOOTH_QUAT, NULL, 5, NULL, &c, &s), ROT_OK);
+    rot_pose o, osent;
+    memset(&osent, 0x6b, sizeof osent);
+    o = osent;
+    size_t n_out = 99;
+    rot_smooth_info info = {88, 88};
+    ck_assert_int_eq(rot_pose_smoother_push(NULL, &in[0], &o, &n_out, &info), ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smoother_push(s, NULL, &o, &n_out, &info), ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smoother_push(s, &in[0], NULL, &n_out, &info), ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smoother_push(s, &in[0], &o, NULL, &info), ROT_EINVAL);
+    /* bad samples: refused, not taken */
+    rot_pose bad = in[0];
+    bad.t.y = ROT_NAN;
+    ck_assert_int_eq(rot_pose_smoother_push(s, &bad, &o, &n_out, &info), ROT_EDOM);
+    bad = in[0];
+    bad.q = rot_i_quat(0, 0, 0, 0);
+    ck_assert_int_eq(rot_pose_smoother_push(s, &bad, &o, &n_out, &info), ROT_EDOM);
+    bad = in[0];
+    bad.q.x = (double)INFINITY;
+    ck_assert_int_eq(rot_pose_smoother_push(s, &bad, &o, &n_out, &info), ROT_EDOM);
+    /* t + R(q) c overflows */
+    bad.q = rot_i_quat(0, 0, 0, 1);
+    bad.t = v3(1e308, 0, 0);
+    ck_assert_int_eq(rot_pose_smoother_push(s, &bad, &o, &n_out, &info), ROT_EDOM);
+    ck_assert_mem_eq(&o, &osent, sizeof o);
+    ck_assert_uint_eq(n_out, 99);
+    ck_assert_uint_eq(info.index, 88);
+    ck_assert_int_eq(info.max_iterations, 88);
+    /* nothing pending: flush takes a NULL out */
+    ck_assert_int_eq(rot_pose_smoother_flush(s, NULL, &n_out, NULL), ROT_OK);
+    ck_assert_uint_eq(n_out, 0);
+    ck_assert_int_eq(rot_pose_smoother_flush(NULL, got, &n_out, NULL), ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smoother_flush(s, got, NULL, NULL), ROT_EINVAL);
+    /* bad samples between good ones change nothing */
+    size_t k = 0;
+    for (size_t i = 0; i < N; i++) {
+        bad = in[i];
+        bad.t.z = (double)-INFINITY;
+        ck_assert_int_eq(rot_pose_smoother_push(s, &bad, &got[k], &n_out, NULL), ROT_EDOM);
+        ck_assert_int_eq(rot_pose_smoother_push(s, &in[i], &got[k], &n_out, NULL), ROT_OK);
+        k += n_out;
+    }
+    n_out = 99;
+    ck_assert_int_eq(rot_pose_smoother_flush(s, NULL, &n_out, NULL), ROT_EINVAL);
+    ck_assert_uint_eq(n_out, 99);
+    ck_assert_int_eq(rot_pose_smoother_flush(s, &got[k], &n_out, NULL), ROT_OK);
+    ck_assert_uint_eq(k + n_out, N);
+    ck_assert_int_eq(rot_pose_smooth(ROT_SMOOTH_QUAT, in, N, NULL, 5, &c, NULL, want, NULL),
+                     ROT_OK);
+    ck_assert_mem_eq(got, want, sizeof want);
+    rot_pose_smoother_free(s);
+}
+END_TEST
+
+/* ---- the translation rule option ----------------------------------------- */
+
+static rot_pose_curve *make_tr_curve(rot_curve_kind kind, rot_pose_translation tr,
+                                     const double *times, const rot_pose *keys, size_t n)
+{
+    rot_pose_curve_options o = ROT_POSE_CURVE_OPTIONS_INIT;
+    o.translation = tr;
+    rot_pose_curve *pc = NULL;
+    rot_status st = rot_pose_curve_create_ex(kind, times, keys, n, &o, &pc);
+    ck_assert_msg(st == ROT_OK, "create kind %d rule %d: %s", (int)kind, (int)tr,
+                  rot_strerror(st));
+    return pc;
+}
+
+/* position of the pose curve (identity rotations: the translation itself) */
+static rot_vec3 tr_pos(const rot_pose_curve *pc, double t)
+{
+    rot_pose p;
+    ck_assert_int_eq(rot_pose_curve_eval(pc, t, &p, NULL, NULL), ROT_OK);
+    return p.t;
+}
+
+enum { TR_N = 7 };
+static const double TR_T[TR_N] = {0.0, 0.3, 1.0, 1.25, 2.5, 2.9, 4.0};
+
+static void tr_keys(rot_pose *k)
+{
+    t_rng rng = {91};
+    for (int i = 0; i < TR_N; i++) {
+        k[i].q = rot_i_quat(0, 0, 0, 1);
+        k[i].t = v3(t_rng_normal(&rng), t_rng_normal(&rng), t_rng_normal(&rng));
+    }
+}
+
+/* AUTO is the table's rule for each kind (the same bits as the explicit
+ * rule); every rule works with every kind. */
+START_TEST(test_translation_auto_table)
+{
+    static const rot_pose_translation want[5] = {
+        ROT_POSE_TRANSLATION_LINEAR, ROT_POSE_TRANSLATION_HERMITE, ROT_POSE_TRANSLATION_HERMITE,
+        ROT_POSE_TRANSLATION_SPLINE, ROT_POSE_TRANSLATION_SPLINE};
+    ck_assert_int_eq(ROT_CURVE_KIND_COUNT, 5); /* one row above per kind */
+    rot_pose k[TR_N];
+    tr_keys(k);
+    for (int i = 0; i < TR_N; i++) /* rotations too, so the kinds differ */
+        k[i].q = quat_aa(v3(1, 2, 3), 0.1 * i * i);
+    enum { M = 97 };
+    double ts[M];
+    for (int j = 0; j < M; j++)
+        ts[j] = -0.5 + 5.0 * j / (M - 1.0);
+    for (int kind = 0; kind < ROT_CURVE_KIND_COUNT; kind++) {
+        size_t n = kind == ROT_CURVE_SPLINE_RECURSIVE ? 4 : TR_N;
+        rot_pose_curve *a = make_tr_curve((rot_curve_kind)kind, ROT_POSE_TRANSLATION_AUTO, TR_T,
+                                          k, n);
+        rot_pose_curve *b = make_tr_curve((rot_curve_kind)kind, want[kind], TR_T, k, n);
+        rot_pose pa[M], pb[M];
+        rot_vec3 va[M], vb[M];
+        ck_assert_int_eq(rot_pose_curve_eval_n(a, ts, M, pa, va, NULL), ROT_OK);
+        ck_assert_int_eq(rot_pose_curve_eval_n(b, ts, M, pb, vb, NULL), ROT_OK);
+        ck_assert_mem_eq(pa, pb, sizeof pa);
+        ck_assert_mem_eq(va, vb, sizeof va);
+        rot_pose_curve_free(a);
+        rot_pose_curve_free(b);
+        for (int tr = 1; tr < ROT_POSE_TRANSLATION_COUNT; tr++) {
+            rot_pose_curve *c = make_tr_curve((rot_curve_kind)kind, (rot_pose_translation)tr,
+                                              TR_T, k, n);
+            for (size_t i = 0; i < n; i++) { /* through the keys */
+                rot_pose p;
+                ck_assert_int_eq(rot_pose_curve_eval(c, TR_T[i], &p, NULL, NULL), ROT_OK);
+                ck_assert_double_le(t_vec_diff(&p.t, &k[i].t), 4 * EPS);
+            }
+            rot_pose_curve_free(c);
+        }
+    }
+}
+END_TEST
+
+/* LINEAR: the chord, exactly at the midpoint (to rounding), with the chord
+ * slope as velocity. */
+START_TEST(test_translation_linear_closed_form)
+{
+    rot_pose k[TR_N];
+    tr_keys(k);
+    for (int kind = 0; kind < 4; kind++) {
+        rot_pose_curve *c = make_tr_curve((rot_curve_kind)kind, ROT_POSE_TRANSLATION_LINEAR, TR_T,
+                                          k, TR_N);
+        for (int i = 0; i + 1 < TR_N; i++) {
+            double h = TR_T[i + 1] - TR_T[i];
+            rot_vec3 mid = rot_i_scale(rot_i_add(k[i].t, k[i + 1].t), 0.5);
+            rot_vec3 slope = rot_i_scale(rot_i_sub(k[i + 1].t, k[i].t), 1.0 / h);
+            rot_pose p;
+            rot_vec3 v;
+            ck_assert_int_eq(rot_pose_curve_eval(c, TR_T[i] + 0.5 * h, &p, &v, NULL), ROT_OK);
+            ck_assert_double_le(t_vec_diff(&p.t, &mid), 8 * EPS);
+            ck_assert_double_le(t_vec_diff(&v, &slope), 16 * EPS / h);
+        }
+        rot_pose_curve_free(c);
+    }
+}
+END_TEST
+
+/* One-sided second differences at a knot (Richardson-corrected: the O(d)
+ * terms cancel), for the acceleration left and right of it. */
+static rot_vec3 accel_side(const rot_pose_curve *pc, double t, double s, double d)
+{
+    rot_vec3 a1 = {0, 0, 0}, a2 = {0, 0, 0};
+    for (int r = 0; r < 2; r++) {
+        double e = r ? d / 2 : d;
+        rot_vec3 p0 = tr_pos(pc, t), p1 = tr_pos(pc, t + s * e), p2 = tr_pos(pc, t + 2 * s * e);
+        rot_vec3 a = rot_i_scale(rot_i_add(rot_i_sub(p0, rot_i_scale(p1, 2.0)), p2), 1.0 / (e * e));
+        if (r)
+            a2 = a;
+        else
+            a1 = a;
+    }
+    return rot_i_sub(rot_i_scale(a2, 2.0), a1);
+}
+
+static rot_vec3 vel_side(const rot_pose_curve *pc, double t, double s, double d)
+{
+    /* second-order one-sided difference: (-3 p0 + 4 p1 - p2) / (2 s d) */
+    rot_vec3 p0 = tr_pos(pc, t), p1 = tr_pos(pc, t + s * d), p2 = tr_pos(pc, t + 2 * s * d);
+    rot_vec3 r = rot_i_sub(rot_i_add(rot_i_scale(p0, -3.0), rot_i_scale(p1, 4.0)), p2);
+    return rot_i_scale(r, 1.0 / (2.0 * s * d));
+}
+
+/* SPLINE is C2 at the interior knots (by finite differences) and HERMITE is
+ * C1 but not C2 there; HERMITE's knot slopes are the non-uniform
+ * Catmull-Rom slopes (h_k s_{k-1} + h_{k-1} s_k)/(h_{k-1} + h_k). */
+START_TEST(test_translation_spline_c2_hermite_c1)
+{
+    rot_pose k[TR_N];
+    tr_keys(k);
+    double d = 1e-4;
+    for (int kind = 0; kind < 4; kind++) {
+        rot_pose_curve *sp = make_tr_curve((rot_curve_kind)kind, ROT_POSE_TRANSLATION_SPLINE,
+                                           TR_T, k, TR_N);
+        rot_pose_curve *he = make_tr_curve((rot_curve_kind)kind, ROT_POSE_TRANSLATION_HERMITE,
+                                           TR_T, k, TR_N);
+        double hermite_jump = 0.0;
+        for (int i = 1; i + 1 < TR_N; i++) {
+            double t = TR_T[i];
+            rot_vec3 al = accel_side(sp, t, -1.0, d), ar = accel_side(sp, t, 1.0, d);
+            ck_assert_msg(t_vec_diff(&al, &ar) <= 1e-4 * (1.0 + t_vnorm(&al)),
+                          "spline kind %d knot %d: acceleration jumps by %g", kind, i,
+                          t_vec_diff(&al, &ar));
+            rot_vec3 vl = vel_side(he, t, -1.0, d), vr = vel_side(he, t, 1.0, d);
+            ck_assert_msg(t_vec_diff(&vl, &vr) <= 1e-6, "hermite kind %d knot %d: %g", kind, i,
+                          t_vec_diff(&vl, &vr));
+            double hm = TR_T[i] - TR_T[i - 1], hk = TR_T[i + 1] - TR_T[i];
+            rot_vec3 sm = rot_i_scale(rot_i_sub(k[i].t, k[i - 1].t), 1.0 / hm);
+            rot_vec3 sk = rot_i_scale(rot_i_sub(k[i + 1].t, k[i].t), 1.0 / hk);
+            rot_vec3 cr = rot_i_scale(rot_i_add(rot_i_scale(sm, hk), rot_i_scale(sk, hm)),
+                                      1.0 / (hm + hk));
+            rot_pose p;
+            rot_vec3 v;
+            ck_assert_int_eq(rot_pose_curve_eval(he, t, &p, &v, NULL), ROT_OK);
+            ck_assert_double_le(t_vec_diff(&v, &cr), 1e-13);
+            al = accel_side(he, t, -1.0, d);
+            ar = accel_side(he, t, 1.0, d);
+            hermite_jump = fmax(hermite_jump, t_vec_diff(&al, &ar));
+        }
+        /* the C2 check above can tell the rules apart */
+        ck_assert_msg(hermite_jump > 0.1, "kind %d: hermite jump only %g", kind, hermite_jump);
+        rot_pose_curve_free(sp);
+        rot_pose_curve_free(he);
+    }
+}
+END_TEST
+
+/* Identical key poses give exactly constant poses with exactly zero
+ * velocities (every kind, both modes, every translation rule, inside and
+ * outside the domain). */
+START_TEST(test_identical_keys_constant)
+{
+    enum { N = 6, M = 41 };
+    const double t[N] = {0.0, 0.5, 0.7, 1.9, 2.0, 3.5};
+    rot_pose k[N];
+    rot_quat q = rot_i_quat(0.1, -0.7, 0.3, 0.6);
+    (void)rot_i_quat_normalize(q, &q);
+    for (int i = 0; i < N; i++) {
+        k[i].q = q;
+        k[i].t = v3(1.5, -2.25, 1e3);
+    }
+    double ts[M];
+    for (int j = 0; j < M; j++)
+        ts[j] = -1.0 + 5.5 * j / (M - 1.0);
+    for (int kind = 0; kind < ROT_CURVE_KIND_COUNT; kind++)
+        for (int mode = 0; mode < 2; mode++)
+            for (int tr = 0; tr < ROT_POSE_TRANSLATION_COUNT; tr++)
+                for (int ext = 0; ext < 2; ext++) {
+                    if (mode == 1 && kind != ROT_CURVE_SLERP)
+                        continue;
+                    rot_pose_curve_options o = ROT_POSE_CURVE_OPTIONS_INIT;
+                    o.mode = (rot_pose_mode)mode;
+                    o.translation = (rot_pose_translation)tr;
+                    o.rotation.extrapolate = ext ? ROT_CURVE_EXTRAPOLATE_EXTEND
+                                                 : ROT_CURVE_EXTRAPOLATE_CLAMP;
+                    size_t n = kind == ROT_CURVE_SPLINE_RECURSIVE ? 5 : N;
+                    rot_pose_curve *pc = NULL;
+                    ck_assert_int_eq(
+                        rot_pose_curve_create_ex((rot_curve_kind)kind, t, k, n, &o, &pc),
+                        ROT_OK);
+                    rot_pose p[M];
+                    rot_vec3 v[M], w[M];
+                    ck_assert_int_eq(rot_pose_curve_eval_n(pc, ts, M, p, v, w), ROT_OK);
+                    for (int j = 0; j < M; j++) {
+                        ck_assert_msg(memcmp(&p[j].t, &k[0].t, sizeof k[0].t) == 0,
+                                      "kind %d mode %d rule %d t %g: t (%.17g %.17g %.17g)",
+                                      kind, mode, tr, ts[j], p[j].t.x, p[j].t.y, p[j].t.z);
+                        ck_assert(v[j].x == 0.0 && v[j].y == 0.0 && v[j].z == 0.0);
+                        ck_assert(w[j].x == 0.0 && w[j].y == 0.0 && w[j].z == 0.0);
+                        ck_assert_double_le(rot_err(&p[j], &k[0]), 0.0);
+                    }
+                    rot_pose_curve_free(pc);
+                }
+}
+END_TEST
+
+/* ---- the options scheme --------------------------------------------------- */
+
+START_TEST(test_pose_curve_options_scheme)
+{
+    static const rot_pose_curve_options lit = ROT_POSE_CURVE_OPTIONS_INIT;
+    rot_pose_curve_options o;
+    memset(&o, 0xa5, sizeof o);
+    ck_assert_int_eq(rot_pose_curve_options_init(&o, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_OK);
+    ck_assert_mem_eq(&o, &lit, sizeof o);
+    ck_assert_uint_eq(o.version, ROT_POSE_CURVE_OPTIONS_VERSION);
+    ck_assert_uint_eq(o.rotation.version, ROT_CURVE_OPTIONS_VERSION);
+    ck_assert_int_eq(o.mode, ROT_POSE_DECOUPLED);
+    ck_assert_int_eq(o.translation, ROT_POSE_TRANSLATION_AUTO);
+    rot_curve_options ro;
+    ck_assert_int_eq(rot_curve_options_init(&ro, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
+    ck_assert_mem_eq(&o.rotation, &ro, sizeof ro);
+    /* bad versions and NULL: refused, nothing written */
+    rot_pose_curve_options s;
+    memset(&s, 0x3c, sizeof s);
+    rot_pose_curve_options s0 = s;
+    ck_assert_int_eq(rot_pose_curve_options_init(NULL, ROT_POSE_CURVE_OPTIONS_VERSION),
+                     ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_curve_options_init(&s, 0), ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_curve_options_init(&s, ROT_POSE_CURVE_OPTIONS_VERSION + 1),
+                     ROT_EINVAL);
+    ck_assert_mem_eq(&s, &s0, sizeof s);
+    /* no byte past the version's size is written */
+    unsigned char big[sizeof(rot_pose_curve_options) + 64];
+    memset(big, 0xee, sizeof big);
+    ck_assert_int_eq(rot_pose_curve_options_init((rot_pose_curve_options *)(void *)big,
+                                                 ROT_POSE_CURVE_OPTIONS_VERSION),
+                     ROT_OK);
+    for (size_t i = sizeof(rot_pose_curve_options); i < sizeof big; i++)
+        ck_assert_uint_eq(big[i], 0xee);
+    /* create: zero struct, newer versions, bad translation rule */
+    enum { N = 4 };
+    const double t[N] = {0, 1, 2, 3};
+    rot_pose k[N];
+    for (int i = 0; i < N; i++) {
+        k[i].q = rot_i_quat(0, 0, 0, 1);
+        k[i].t = v3(i, 0, 0);
+    }
+    rot_pose_curve *const SENT = (rot_pose_curve *)(uintptr_t)0x77;
+    rot_pose_curve *c = SENT;
+    rot_pose_curve_options z;
+    memset(&z, 0, sizeof z);
+    ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SPLINE, t, k, N, &z, &c), ROT_ENOTINIT);
+    rot_pose_curve_options b = lit;
+    b.version = ROT_POSE_CURVE_OPTIONS_VERSION + 1;
+    ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SPLINE, t, k, N, &b, &c), ROT_EINVAL);
+    b = lit;
+    b.rotation.version = 0;
+    ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SPLINE, t, k, N, &b, &c), ROT_ENOTINIT);
+    b = lit;
+    b.rotation.version = ROT_CURVE_OPTIONS_VERSION + 1;
+    ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SPLINE, t, k, N, &b, &c), ROT_EINVAL);
+    const int bad_tr[3] = {-1, ROT_POSE_TRANSLATION_COUNT, 99};
+    for (int i = 0; i < 3; i++) {
+        b = lit;
+        b.translation = (rot_pose_translation)bad_tr[i];
+        ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SPLINE, t, k, N, &b, &c),
+                         ROT_EINVAL);
+    }
+    ck_assert_ptr_eq(c, SENT);
+    /* the kinds through ROT_CURVE_KIND_COUNT: one past is refused */
+    ck_assert_int_eq(
+        rot_pose_curve_create((rot_curve_kind)ROT_CURVE_KIND_COUNT, t, k, N, &c), ROT_EINVAL);
+    ck_assert_ptr_eq(c, SENT);
+}
+END_TEST
+
 static Suite *pose_curve_suite(void)
 {
     Suite *s = suite_create("pose_curve");
-    TCase *tc = tcase_create("pose_curve");
-    tcase_set_timeout(tc, 120);
-    tcase_add_test(tc, test_free_body_decoupled_slerp_exact);
-    tcase_add_test(tc, test_free_body_screw_is_wrong);
-    tcase_add_test(tc, test_free_body_clamped_cubics_exact);
-    tcase_add_test(tc, test_keys_interpolated);
-    tcase_add_test(tc, test_rates_finite_differences);
-    tcase_add_test(tc, test_translation_continuity);
-    tcase_add_test(tc, test_translation_reproduces_polynomials);
-    tcase_add_loop_test(tc, test_periodic, 0, 2);
-    tcase_add_test(tc, test_tum_decimated_spline_beats_slerp);
-    tcase_add_test(tc, test_screw_mode_matches_pairwise);
-    tcase_add_test(tc, test_extrapolation_policies);
-    tcase_add_test(tc, test_eval_n_matches_eval);
-    tcase_add_test(tc, test_segment_search);
-    tcase_add_test(tc, test_single_key);
-    tcase_add_test(tc, test_create_bad_input);
-    tcase_add_test(tc, test_smooth_free_body);
-    tcase_add_test(tc, test_smooth_convolution);
-    tcase_add_test(tc, test_smooth_bad_input);
-    tcase_add_test(tc, test_pose_mean);
-    suite_add_tcase(s, tc);
+    ADD_CASE_T(s, test_free_body_decoupled_slerp_exact, 120);
+    ADD_CASE_T(s, test_free_body_screw_is_wrong, 120);
+    ADD_CASE_T(s, test_free_body_clamped_cubics_exact, 120);
+    ADD_CASE_T(s, test_keys_interpolated, 120);
+    ADD_CASE_T(s, test_rates_finite_differences, 120);
+    ADD_CASE_T(s, test_translation_continuity, 120);
+    ADD_CASE_T(s, test_translation_reproduces_polynomials, 120);
+    ADD_LOOP_CASE_T(s, test_periodic, 0, 2, 120);
+    ADD_CASE_T(s, test_tum_decimated_spline_beats_slerp, 120);
+    ADD_CASE_T(s, test_screw_mode_matches_pairwise, 120);
+    ADD_CASE_T(s, test_extrapolation_policies, 120);
+    ADD_CASE_T(s, test_eval_n_matches_eval, 120);
+    ADD_CASE_T(s, test_segment_search, 120);
+    ADD_CASE_T(s, test_single_key, 120);
+    ADD_CASE_T(s, test_create_bad_input, 120);
+    ADD_CASE_T(s, test_smooth_free_body, 120);
+    ADD_CASE_T(s, test_smooth_convolution, 120);
+    ADD_CASE_T(s, test_smooth_bad_input, 120);
+    ADD_CASE_T(s, test_pose_mean, 120);
+    ADD_CASE_T(s, test_pose_smoother_matches_batch, 120);
+    ADD_CASE_T(s, test_pose_smooth_far_positions, 120);
+    ADD_CASE_T(s, test_pose_smoother_window_errors, 120);
+    ADD_CASE_T(s, test_pose_smoother_bad_input, 120);
+    ADD_CASE_T(s, test_translation_auto_table, 120);
+    ADD_CASE_T(s, test_translation_linear_closed_form, 120);
+    ADD_CASE_T(s, test_translation_spline_c2_hermite_c1, 120);
+    ADD_CASE_T(s, test_identical_keys_constant, 120);
+    ADD_CASE_T(s, test_pose_curve_options_scheme, 120);
     return s;
 }
 
