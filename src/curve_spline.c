@@ -18,149 +18,12 @@
  * solver's 12 and the segment geometry (10).
  */
 #include "curve_kind.h"
+#include "so3_coefs.h"
 
-/* ======================================================================
- * SO(3) coefficient functions with the derivatives the acceleration needs
- * ==================================================================== */
-
-/* beta = (1 - cos th)/th^2, gamma = (th - sin th)/th^3 (rot_so3_coef_b/_c),
- * and their derivatives divided by th:
- *   dbeta  = beta'(th)/th  = (sinc(th) - 2 beta)/th^2,
- *   dgamma = gamma'(th)/th = (beta - 3 gamma)/th^2.
- * Both closed forms cancel like 1/th^2 near 0; below th = 2 we sum the
- * Taylor series sum_j (-1)^(j+1) 2(j+1) th^(2j) / (2j+4)! (resp. (2j+5)!),
- * whose 14 terms leave a truncation error under 1e-22 relative at th = 2;
- * at and above 2 the closed forms lose at most a few ulps (the numerators
- * are then >= 0.2 in size relative to their terms). Coefficients from
- * mpmath (40 digits). */
-static const double dbeta_series[14] = {
-    -8.3333333333333333333e-02, 5.5555555555555555556e-03, -1.4880952380952380952e-04,
-    2.2045855379188712522e-06,  -2.0876756987868098979e-08, 1.3764894717275669657e-10,
-    -6.6912682653423394164e-13, 2.4990731149737962340e-15, -7.3985717219618967453e-18,
-    1.7793582784901146573e-20,  -3.5458226564114603679e-23, 5.9510310317395139042e-26,
-    -8.5277120163815785664e-29, 1.0555965360684535803e-31,
-};
-static const double dgamma_series[14] = {
-    -1.6666666666666666667e-02, 7.9365079365079365079e-04, -1.6534391534391534392e-05,
-    2.0041686708353375020e-07,  -1.6059043836821614599e-09, 9.1765964781837797711e-12,
-    -3.9360401560837290685e-14, 1.3153016394598927547e-16, -3.5231293914104270216e-19,
-    7.7363403412613680754e-22,  -1.4183290625645841472e-24, 2.2040855673109310756e-27,
-    -2.9405903504764064022e-30, 3.4051501163498502590e-33,
-};
-
-typedef struct so3_coefs {
-    double beta, gamma, dbeta, dgamma;
-} so3_coefs;
-
-/* gamma = (th - sin th)/th^3 = sum_k (-1)^k th^(2k)/(2k+3)!: the first ten
- * terms (mpmath), used below th = 1 where the truncation error is under
- * 1e-22 relative. */
-static const double gamma_series[10] = {
-    1.6666666666666666667e-01,  -8.3333333333333333333e-03, 1.9841269841269841270e-04,
-    -2.7557319223985890653e-06, 2.5052108385441718775e-08,  -1.6059043836821614599e-10,
-    7.6471637318198164759e-13,  -2.8114572543455207632e-15, 8.2206352466243297170e-18,
-    -1.9572941063391261231e-20,
-};
-
-/* sum_{k<10} c[k] x^k by Estrin's scheme (depth five instead of ten). */
-static inline double estrin10(const double *c, double x)
-{
-    double x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
-    double p01 = c[0] + c[1] * x, p23 = c[2] + c[3] * x, p45 = c[4] + c[5] * x,
-           p67 = c[6] + c[7] * x, p89 = c[8] + c[9] * x;
-    return ((p01 + p23 * x2) + (p45 + p67 * x2) * x4) + p89 * x8;
-}
-
-/* The coefficients for curve evaluation, given beta and sinc(th) from the
- * exponential's own sin and cos. Below th = 1 the three series (ten terms
- * each, truncation < 1e-21 relative) by Estrin's scheme; at and above 1 the closed forms gamma = (1 - sinc th)/th^2,
- * dbeta = (sinc th - 2 beta)/th^2, dgamma = (beta - 3 gamma)/th^2 lose at
- * most ~12 eps to cancellation (at th = 1). */
-static so3_coefs so3_coefs_from(double th, double beta, double sinc_th, int derivs)
-{
-    so3_coefs c;
-    c.beta = beta;
-    double t2 = th * th;
-    if (th < 1.0) {
-        c.gamma = estrin10(gamma_series, t2);
-        c.dbeta = derivs ? estrin10(dbeta_series, t2) : 0.0;
-        c.dgamma = derivs ? estrin10(dgamma_series, t2) : 0.0;
-    } else {
-        c.gamma = (1.0 - sinc_th) / t2;
-        c.dbeta = derivs ? (sinc_th - 2.0 * beta) / t2 : 0.0;
-        c.dgamma = derivs ? (beta - 3.0 * c.gamma) / t2 : 0.0;
-    }
-    return c;
-}
-
-/* beta = (1 - cos th)/th^2 = sum_k (-1)^k th^(2k)/(2k+2)! and
- * d = (1 - (th/2) cot(th/2))/th^2 = sum_k |B_(2k+2)| th^(2k)/(2k+2)!
- * (Bernoulli numbers; radius 2 pi), from mpmath: ten and thirteen terms,
- * truncation below 1e-19 relative for th < 1. */
-static const double beta_series[10] = {
-    5.0000000000000000000e-01,  -4.1666666666666666667e-02, 1.3888888888888888889e-03,
-    -2.4801587301587301587e-05, 2.7557319223985890653e-07,  -2.0876756987868098979e-09,
-    1.1470745597729724714e-11,  -4.7794773323873852974e-14, 1.5619206968586226462e-16,
-    -4.1103176233121648585e-19,
-};
-static const double d_series[13] = {
-    8.3333333333333333333e-02, 1.3888888888888888889e-03, 3.3068783068783068783e-05,
-    8.2671957671957671958e-07, 2.0876756987868098979e-08, 5.2841901386874931848e-10,
-    1.3382536530684678833e-11, 3.3896802963225828668e-13, 8.5860620562778445641e-15,
-    2.1748686985580618730e-16, 5.5090028283602295152e-18, 1.3954464685812523341e-19,
-    3.5347070396294674717e-21,
-};
-
-/* All coefficients a spline segment needs (beta, gamma, dbeta, dgamma and
- * d) in one pass: below th = 1 by the series above (interleaved, no libm
- * call), at and above 1 by the closed forms from one sin and cos of th/2
- * (cancellation at most ~12 eps there). */
-static so3_coefs so3_coefs_all(double th, double *d)
-{
-    if (th < 1.0) {
-        double t2 = th * th, sb = 0.0, sc = 0.0, sdb = 0.0, sdg = 0.0, sd = 0.0;
-        for (int k = 12; k >= 10; k--)
-            sd = sd * t2 + d_series[k];
-        for (int k = 9; k >= 0; k--) {
-            sb = sb * t2 + beta_series[k];
-            sc = sc * t2 + gamma_series[k];
-            sdb = sdb * t2 + dbeta_series[k];
-            sdg = sdg * t2 + dgamma_series[k];
-            sd = sd * t2 + d_series[k];
-        }
-        so3_coefs c = {sb, sc, sdb, sdg};
-        *d = sd;
-        return c;
-    }
-    double h = 0.5 * th, sh = sin(h), ch = cos(h);
-    double sinch = sh / h;
-    *d = (1.0 - h * ch / sh) / (th * th);
-    return so3_coefs_from(th, 0.5 * sinch * sinch, sinch * ch, 1);
-}
-
-static so3_coefs so3_coefs_at(double th, int derivs)
-{
-    so3_coefs c;
-    c.beta = rot_so3_coef_b(th);
-    c.gamma = rot_so3_coef_c(th);
-    c.dbeta = c.dgamma = 0.0;
-    if (!derivs)
-        return c;
-    if (th < 2.0) {
-        double t2 = th * th, sb = 0.0, sg = 0.0;
-        for (int k = 13; k >= 0; k--) {
-            sb = sb * t2 + dbeta_series[k];
-            sg = sg * t2 + dgamma_series[k];
-        }
-        c.dbeta = sb;
-        c.dgamma = sg;
-    } else {
-        double t2 = th * th;
-        c.dbeta = (rot_i_sinc(th) - 2.0 * c.beta) / t2;
-        c.dgamma = (c.beta - 3.0 * c.gamma) / t2;
-    }
-    return c;
-}
+/* The SO(3) coefficients beta, gamma, dbeta = beta'/th, dgamma = gamma'/th
+ * and d come from the one family in so3_coefs.h (series and thresholds
+ * there). */
+typedef rot_i_so3_coefs so3_coefs;
 
 /* J_r(phi) x = x - beta phi x x + gamma phi x (phi x x). */
 static inline rot_vec3 jr_apply(rot_vec3 phi, const so3_coefs *c, rot_vec3 x)
@@ -311,8 +174,7 @@ static int m3_inverse(const m3 *x, m3 *out)
 typedef struct seg_geom {
     rot_vec3 phi;
     double h, ih; /* h and 1/h (so a Newton step divides nothing) */
-    so3_coefs c;  /* at |phi| */
-    double d;     /* rot_so3_coef_d(|phi|): J_r^-1 = I + [phi]/2 + d [phi]^2 */
+    so3_coefs c;  /* at |phi|, with d: J_r^-1 = I + [phi]/2 + d [phi]^2 */
 } seg_geom;   /* 10 doubles: the 3x3 blocks are rebuilt when needed, which
                   costs less than streaming them from memory for long curves */
 
@@ -320,8 +182,8 @@ static inline rot_vec3 jri_apply(const seg_geom *g, rot_vec3 x)
 {
     rot_vec3 px = rot_i_cross(g->phi, x);
     rot_vec3 ppx = rot_i_cross(g->phi, px);
-    return rot_i_vec3(x.x + 0.5 * px.x + g->d * ppx.x, x.y + 0.5 * px.y + g->d * ppx.y,
-                      x.z + 0.5 * px.z + g->d * ppx.z);
+    return rot_i_vec3(x.x + 0.5 * px.x + g->c.d * ppx.x, x.y + 0.5 * px.y + g->c.d * ppx.y,
+                      x.z + 0.5 * px.z + g->c.d * ppx.z);
 }
 
 /* I + s1 [p]x + s2 [p]x^2. */
@@ -463,7 +325,7 @@ static rot_vec3 spline_row(const spline_sys *s, size_t k, const rot_vec3 *w, m3 
         /* M(0) = 0 (the first step, from w = 0): nothing to add */
         if (B && s->lambda != 0.0 && (v.x != 0.0 || v.y != 0.0 || v.z != 0.0)) {
             m3 M = jr_dir_quad_jacobian(g, v);
-            m3 Ji = m3_series(g->phi, 0.5, g->d);
+            m3 Ji = m3_series(g->phi, 0.5, g->c.d);
             m3 MJi = m3_mul(&M, &Ji);
             *B = m3_axpy(ih * s->lambda, &MJi, B);
         }
@@ -510,7 +372,7 @@ static inline const m3 *row_C(const spline_sys *s, const row_info *r, m3 *C)
     if (r->clamped || !r->rseg)
         return NULL;
     const seg_geom *g = &s->g[r->rseg];
-    m3 Ji = m3_series(g->phi, 0.5, g->d);
+    m3 Ji = m3_series(g->phi, 0.5, g->c.d);
     m3_scale_to(2.0 * g->ih, &Ji, C);
     return C;
 }
@@ -768,8 +630,7 @@ static rot_status spline_build(rot_curve *c, const rot_curve_options *o, const r
         g[i].phi = phi[i];
         g[i].h = t[i] - t[i - 1];
         g[i].ih = 1.0 / g[i].h;
-        double th = rot_i_norm3(phi[i]);
-        g[i].c = so3_coefs_all(th, &g[i].d);
+        g[i].c = rot_i_so3_coefs_vec(phi[i], ROT_I_SO3_GAMMA | ROT_I_SO3_DERIV | ROT_I_SO3_D);
     }
     spline_sys s;
     s.n = n;
@@ -819,7 +680,7 @@ static rot_status recursive_build(rot_curve *c, const rot_curve_options *o,
              * 4b - 6c (= 3a + 2b + c and 6a + 2b with a = phi - b - c). */
             double hp = t[i - 1] - t[i - 2], h = t[i] - t[i - 1];
             rot_vec3 pp = phi[i - 1];
-            so3_coefs k = so3_coefs_at(rot_i_norm3(pp), 1);
+            so3_coefs k = rot_i_so3_coefs_vec(pp, ROT_I_SO3_GAMMA | ROT_I_SO3_DERIV);
             rot_vec3 v = rot_i_sub(rot_i_sub(rot_i_scale(pp, 3.0), b), rot_i_scale(cc, 2.0));
             rot_vec3 acc = rot_i_sub(rot_i_sub(rot_i_scale(pp, 6.0), rot_i_scale(b, 4.0)),
                                      rot_i_scale(cc, 6.0));
@@ -871,7 +732,7 @@ static void cubic_eval(const rot_curve *c, size_t seg, double tau, double h, rot
     rot_vec3 rp = rot_i_add(rot_i_add(rot_i_scale(phi, 3.0 * t2),
                                       rot_i_scale(b, 2.0 * tau - 3.0 * t2)),
                             rot_i_scale(cc, 1.0 - 3.0 * t2));
-    so3_coefs k = so3_coefs_from(th, 0.5 * sh * sh, sh * ch, alpha != NULL);
+    so3_coefs k = rot_i_so3_coefs_half(th, sh, ch, alpha ? ROT_I_SO3_DERIV : ROT_I_SO3_GAMMA);
     /* Park-Ravani: omega = J_r(r) r' / h; alpha = (J_r(r) r'' +
      * dJ_r[r'] r') / h^2. */
     if (omega)
