@@ -48,7 +48,10 @@
  *   under 3e-19, 6e-20 and 7e-21 relative at t = 3 (first omitted term
  *   over the value), i.e. under 1/300 ulp, and their alternating terms
  *   sum to at most ~3.3 times the value, so Estrin's evaluation costs a
- *   few roundings (measured <= 2, 2 and 3 ulps).
+ *   few roundings.
+ * Bounds (ulps; measured max over tests/data/coef_family.txt in brackets,
+ * libm pair / table pair): gamma 3 [1.9 / 1.9], dbeta 4 [2.4 / 2.7],
+ * dgamma 8 [4.6 / 7.7]; test_so3.c's test_coef_family checks them.
  * The curves' segments have |r| mostly below pi, so their evaluation is
  * series (no division) almost always. */
 #define ROT_I_SO3_SERIES_TH 3.0
@@ -58,7 +61,9 @@
  * it would lose 3, at t = 1 12); below, the series (Bernoulli numbers,
  * radius of convergence 2 pi: its terms shrink only by (t/2pi)^2 = 0.16
  * per step at 2.5) needs 23 terms for a truncation error under 2e-18
- * relative at 2.5. Its terms are all positive: no cancellation. */
+ * relative at 2.5. Its terms are all positive: no cancellation.
+ * Bound 3 ulps (measured 1.6 over coef_family.txt, 2.5 over test_accuracy's
+ * double-double sweep). */
 #define ROT_I_SO3_D_TH 2.5
 
 /* Past this t, t^2 could overflow (1.34e154): divide by t twice. */

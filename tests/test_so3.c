@@ -1,7 +1,8 @@
 /*
  * test_so3.c -- SO(3) exp/log, the coefficient functions and the four
  * Jacobians (src/so3.c) against mpmath references (tests/gen_core_refs.py:
- * core_exp.txt, core_coef.txt), and property tests over a fixed list of
+ * core_exp.txt, core_coef.txt; tests/gen_coef_refs.py: coef_family.txt for
+ * the internal family of src/so3_coefs.h), and property tests over a fixed list of
  * hard rotations: exp(log) and log(exp) round trips, matrix <-> quaternion,
  * J_l = R J_r, J J^-1 = I, and central finite differences of every
  * Jacobian with an O(h^2) check.
@@ -9,6 +10,7 @@
 #include "testutil.h"
 #include "testutil_case.h"
 #include "internal.h"
+#include "so3_coefs.h"
 
 #include <float.h>
 
@@ -120,6 +122,93 @@ START_TEST(test_coef_ref)
     for (int k = 0; k < 4; k++)
         report(name[k], worst[k], "ulps");
     free(d);
+}
+END_TEST
+
+/* ---- The coefficient family (src/so3_coefs.h) -------------------------
+ * Against tests/data/coef_family.txt (tests/gen_coef_refs.py: mpmath at 40
+ * digits, each value as a double-double so the error is measured against
+ * the exact value), at 0, 1e-300, 1e-8, both sides of every threshold (a
+ * few ulps each way), pi, 2 pi - 1e-3, a grid and huge t. Both regimes
+ * (the half-angle pair from libm, and from numerics.h's table), and the
+ * public rot_so3_coef_b..d, which must be the family bit for bit. */
+
+/* Error of got against hi + lo in ulps of hi (exact zero: any non-zero got
+ * counts in units of the smallest subnormal). */
+static double dd_ulps(double got, double hi, double lo)
+{
+    double u = nextafter(fabs(hi), INFINITY) - fabs(hi);
+    return fabs((got - hi) - lo) / u;
+}
+
+START_TEST(test_coef_family)
+{
+    size_t n;
+    double *d = load(ROT_TEST_DATA "/coef_family.txt", 11, &n);
+    static const char *name[5] = {"beta", "gamma", "d", "dbeta", "dgamma"};
+    /* bounds in ulps: accurate regime (the public bounds for beta, gamma,
+     * d: rotkit.h "Accuracy."), fast regime (beta from the polynomial
+     * pair; the others do not depend on it below the thresholds) */
+    static const double bound[2][5] = {{4.0, 3.0, 3.0, 4.0, 8.0}, {6.0, 3.0, 3.0, 4.0, 8.0}};
+    double worst[2][5] = {{0}};
+    unsigned all = ROT_I_SO3_GAMMA | ROT_I_SO3_DERIV | ROT_I_SO3_D;
+    for (size_t i = 0; i < n; i++) {
+        const double *r = d + 11 * i;
+        double t = r[0];
+        for (int regime = 0; regime < 2; regime++) {
+            rot_i_so3_coefs c = regime == 0 ? rot_i_so3_coefs_at(t, all)
+                                            : rot_i_so3_coefs_vec(rot_i_vec3(t, 0.0, 0.0), all);
+            rot_i_so3_coefs cm = regime == 0
+                                     ? rot_i_so3_coefs_at(-t, all)
+                                     : rot_i_so3_coefs_vec(rot_i_vec3(0.0, -t, 0.0), all);
+            double v[5] = {c.beta, c.gamma, c.d, c.dbeta, c.dgamma};
+            double vm[5] = {cm.beta, cm.gamma, cm.d, cm.dbeta, cm.dgamma};
+            for (int k = 0; k < 5; k++) {
+                double hi = r[1 + 2 * k], lo = r[2 + 2 * k];
+                if (isnan(hi)) /* d past 2 pi: outside its domain */
+                    continue;
+                double e = dd_ulps(v[k], hi, lo);
+                ck_assert_msg(e <= bound[regime][k],
+                              "%s (regime %d) at t = %.17g: %.17g, ref %.17g (%.2f ulps)",
+                              name[k], regime, t, v[k], hi, e);
+                ck_assert_msg(v[k] == vm[k], "%s (regime %d) not even at %.17g", name[k], regime,
+                              t);
+                worst[regime][k] = fmax(worst[regime][k], e);
+            }
+        }
+        /* the single-coefficient functions and the public ones are the
+         * accurate regime, bit for bit */
+        rot_i_so3_coefs c = rot_i_so3_coefs_at(t, all);
+        ck_assert(rot_i_so3_beta(t) == c.beta && rot_so3_coef_b(t) == c.beta);
+        ck_assert(rot_i_so3_gamma(t) == c.gamma && rot_so3_coef_c(t) == c.gamma);
+        ck_assert(rot_i_so3_dbeta(t) == c.dbeta && rot_i_so3_dgamma(t) == c.dgamma);
+        if (!isnan(r[5]))
+            ck_assert(rot_i_so3_d(t) == c.d && rot_so3_coef_d(t) == c.d);
+    }
+    char label[64];
+    for (int regime = 0; regime < 2; regime++)
+        for (int k = 0; k < 5; k++) {
+            snprintf(label, sizeof label, "family %s (%s)", name[k],
+                     regime == 0 ? "libm pair" : "table pair");
+            report(label, worst[regime][k], "ulps");
+        }
+    free(d);
+}
+END_TEST
+
+/* Non-finite t gives NaN in every coefficient, in both regimes. */
+START_TEST(test_coef_family_nonfinite)
+{
+    const double bad[3] = {NAN, INFINITY, -INFINITY};
+    unsigned all = ROT_I_SO3_GAMMA | ROT_I_SO3_DERIV | ROT_I_SO3_D;
+    for (int i = 0; i < 3; i++) {
+        rot_i_so3_coefs a = rot_i_so3_coefs_at(bad[i], all);
+        rot_i_so3_coefs b = rot_i_so3_coefs_vec(rot_i_vec3(bad[i], 0.0, 0.0), all);
+        ck_assert(isnan(a.beta) && isnan(a.gamma) && isnan(a.d) && isnan(a.dbeta) &&
+                  isnan(a.dgamma));
+        ck_assert(isnan(b.beta) && isnan(b.gamma) && isnan(b.d) && isnan(b.dbeta) &&
+                  isnan(b.dgamma));
+    }
 }
 END_TEST
 
@@ -603,6 +692,8 @@ static Suite *so3_suite(void)
     Suite *s = suite_create("so3");
     ADD_CASE(s, test_coef_ref);
     ADD_CASE(s, test_coef_exact_zero);
+    ADD_CASE(s, test_coef_family);
+    ADD_CASE(s, test_coef_family_nonfinite);
     ADD_CASE(s, test_exp_ref);
     ADD_CASE(s, test_log_ref);
     ADD_CASE(s, test_jacobian_ref);
