@@ -13,7 +13,7 @@
  * Fast math. -ffast-math (or -ffinite-math-only alone) is refused: it
  *  - lets the compiler assume there are no NaNs or infinities, so the
  *    library's isfinite()/isnan() input checks fold to "true" and
- *    non-finite input is no longer reported as ROT_ERR_NONFINITE;
+ *    non-finite input is no longer reported as ROT_EDOM;
  *  - reassociates and contracts arithmetic, which breaks the exact
  *    guarantees (curves pass through their keys at the endpoints,
  *    identity in gives identity out) and makes batch evaluation

@@ -4,6 +4,7 @@
  * stated in rotkit.h, section "averaging and smoothing".
  */
 #include "mean_kernels.h"
+#include "so3_coefs.h"
 
 /* Rounding floor of the iterations: a step below this that no longer
  * decreases is the noise of the sums (a few eps times sqrt(n) times the
@@ -123,16 +124,12 @@ typedef struct median_pass {
     double t_near;
 } median_pass;
 
-/* (t/2) cot(t/2): its series 1 - t^2/12 - t^4/720 - t^6/30240 - t^8/1209600
- * below t = 0.5 (omitted terms < 3e-11: it only shapes the Newton steps,
- * not the fixed point), the closed form above. */
+/* (t/2) cot(t/2) = 1 - t^2 d(t), d the SO(3) coefficient of the inverse
+ * Jacobians (the one family, src/so3_coefs.h); t <= pi here. It only shapes
+ * the Newton steps, not the fixed point. */
 static double half_cot_factor(double t)
 {
-    if (t < 0.5) {
-        double t2 = t * t;
-        return 1.0 - t2 * (1.0 / 12.0 + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 / 1209600.0)));
-    }
-    return 0.5 * t / tan(0.5 * t);
+    return 1.0 - t * t * rot_i_so3_d(t);
 }
 
 /* One pass of the Weiszfeld iteration at m, with the Hessian of the cost at

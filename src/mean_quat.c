@@ -44,7 +44,7 @@ void rot_i_jacobi_sym(int n, double a[4][4], double v[4][4])
                  * root of t^2 + 2 theta t - 1 = 0. */
                 double theta = (a[q][q] - a[p][p]) / (2.0 * apq);
                 double t;
-                if (fabs(theta) > 1e150)
+                if (fabs(theta) > ROT_SAFE_NORM_MAX) /* theta^2 would overflow */
                     t = 0.5 / theta;
                 else
                     t = (theta >= 0.0 ? 1.0 : -1.0) / (fabs(theta) + sqrt(theta * theta + 1.0));

@@ -34,6 +34,11 @@
 #define ROT_SAFE_SQ_MIN 1e-290
 #define ROT_SAFE_SQ_MAX 1e290
 #define ROT_HUGE_COMPONENT 1e300
+/* A length n with ROT_SAFE_NORM_MIN < n < ROT_SAFE_NORM_MAX can be squared,
+ * and 1/n taken, without overflow or underflow (the square roots of the
+ * squared-norm range, with margin). */
+#define ROT_SAFE_NORM_MIN 1e-150
+#define ROT_SAFE_NORM_MAX 1e150
 
 static inline int rot_i_sq_safe(double s)
 {
@@ -443,9 +448,9 @@ static inline void rot_i_weights_scale(const double *w, size_t n, double wmax, d
 
 /* ---- Rotating a vector -------------------------------------------------
  * R(q) v for any non-zero finite q (not necessarily unit), through the
- * matrix of rot_i_mat3_from_quat_unit: more accurate (2.5 ulp measured
- * against 4.2 on unit q) than v + 2w (u x v) + 2 u x (u x v), with one
- * division and no square root. A zero or non-finite q gives NaN. The one rotate of the library. */
+ * matrix of rot_i_mat3_from_quat_unit: more accurate (3.9 ulp measured by
+ * test_accuracy, against 4.2 for v + 2w (u x v) + 2 u x (u x v) on a unit
+ * q), with one division and no square root. A zero or non-finite q gives NaN. The one rotate of the library. */
 static inline rot_vec3 rot_i_rotate(rot_quat q, rot_vec3 v)
 {
     if (!rot_i_sq_safe(rot_i_qdot(q, q)) && !rot_i_quat_rescale(&q))

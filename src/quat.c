@@ -153,7 +153,7 @@ rot_status rot_quat_from_axis_angle(const rot_vec3 *axis, double angle, rot_quat
     double s = sin(0.5 * angle) / n;
     /* Divide component-wise first when n is huge or tiny, so s*axis cannot
      * overflow or lose everything to underflow. */
-    rot_vec3 u = (n > 1e-150 && n < 1e150)
+    rot_vec3 u = (n > ROT_SAFE_NORM_MIN && n < ROT_SAFE_NORM_MAX)
                      ? rot_i_scale(*axis, s)
                      : rot_i_scale(rot_i_vec3(axis->x / n, axis->y / n, axis->z / n),
                                    sin(0.5 * angle)); /* 1/n overflows for subnormal n */
