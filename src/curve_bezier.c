@@ -187,20 +187,53 @@ static jet j_logfactor(jet x, jet w)
  * general form (through log) overflow; there the axis is held fixed and
  * the derivatives come from the angle alpha = 2 atan2(n.v, w) only, which
  * keeps omega and alpha finite, the value being the value form's arc. */
-static qjet qj_slerp(const qjet *A, const qjet *B, jet u)
+/* qj_slerp in two parts: what depends only on the ends (D = A^* B, the
+ * branch, log's factor L as a jet, or the antipodal branch's angle jet),
+ * and the rest at u. An arc with constant ends (the first De Casteljau
+ * level, squad's two arcs) is prepared once per run of samples; the
+ * results are qj_slerp's bit for bit (the same operations). */
+typedef struct qj_arc {
+    int anti;            /* the near-antipodal branch */
+    rot_vec3 v0, v1, v2; /* vec of D and of its derivatives */
+    rot_vec3 n;          /* anti: the held axis */
+    jet x, L;            /* general: |v|^2 and L as jets */
+    jet ang;             /* anti: atan2(n.v, w) = alpha / 2 as a jet */
+} qj_arc;
+
+static inline qj_arc qj_arc_prepare(const qjet *A, const qjet *B)
 {
     qjet Ac = qj_conj(A);
     qjet D = qj_mul(&Ac, B);
-    rot_vec3 v0 = rot_i_qvec(D.v), v1 = rot_i_qvec(D.d), v2 = rot_i_qvec(D.dd);
+    qj_arc r;
+    r.v0 = rot_i_qvec(D.v);
+    r.v1 = rot_i_qvec(D.d);
+    r.v2 = rot_i_qvec(D.dd);
     jet w = j_make(D.v.w, D.d.w, D.dd.w);
-    qjet E;
-    if (D.v.w < 0.0 && rot_i_dot3(v0, v0) < ROT_I_ANTIPODAL_X) {
-        double vn = rot_i_norm3(v0);
+    r.anti = D.v.w < 0.0 && rot_i_dot3(r.v0, r.v0) < ROT_I_ANTIPODAL_X;
+    if (r.anti) {
+        double vn = rot_i_norm3(r.v0);
         /* component-wise: 1/vn would overflow for a subnormal vn */
-        rot_vec3 n = vn == 0.0 ? rot_i_vec3(1.0, 0.0, 0.0)
-                               : rot_i_vec3(v0.x / vn, v0.y / vn, v0.z / vn);
-        jet s = j_make(vn, rot_i_dot3(n, v1), rot_i_dot3(n, v2));
-        jet half = j_mul(u, j_atan2(s, w)); /* u alpha / 2 */
+        r.n = vn == 0.0 ? rot_i_vec3(1.0, 0.0, 0.0)
+                        : rot_i_vec3(r.v0.x / vn, r.v0.y / vn, r.v0.z / vn);
+        jet sj = j_make(vn, rot_i_dot3(r.n, r.v1), rot_i_dot3(r.n, r.v2));
+        r.ang = j_atan2(sj, w);
+        r.x = r.L = j_make(0.0, 0.0, 0.0);
+        return r;
+    }
+    r.n = rot_i_vec3(0.0, 0.0, 0.0);
+    r.ang = j_make(0.0, 0.0, 0.0);
+    r.x = j_make(rot_i_dot3(r.v0, r.v0), 2.0 * rot_i_dot3(r.v0, r.v1),
+                 2.0 * (rot_i_dot3(r.v1, r.v1) + rot_i_dot3(r.v0, r.v2)));
+    r.L = j_logfactor(r.x, w);
+    return r;
+}
+
+static inline qjet qj_arc_at(const qj_arc *r, const qjet *A, jet u)
+{
+    qjet E;
+    if (r->anti) {
+        rot_vec3 n = r->n;
+        jet half = j_mul(u, r->ang); /* u alpha / 2 */
         double sn = sin(half.v), cs = cos(half.v);
         jet S = j_compose(half, sn, cs, -sn), C = j_compose(half, cs, -sn, -cs);
         E.v = rot_i_quat(S.v * n.x, S.v * n.y, S.v * n.z, C.v);
@@ -208,11 +241,9 @@ static qjet qj_slerp(const qjet *A, const qjet *B, jet u)
         E.dd = rot_i_quat(S.dd * n.x, S.dd * n.y, S.dd * n.z, C.dd);
         return qj_mul(A, &E);
     }
-    jet x = j_make(rot_i_dot3(v0, v0), 2.0 * rot_i_dot3(v0, v1),
-                   2.0 * (rot_i_dot3(v1, v1) + rot_i_dot3(v0, v2)));
-    jet L = j_logfactor(x, w);
-    jet uL = j_mul(u, L);
-    jet z = j_mul(j_mul(uL, uL), x);
+    rot_vec3 v0 = r->v0, v1 = r->v1, v2 = r->v2;
+    jet uL = j_mul(u, r->L);
+    jet z = j_mul(j_mul(uL, uL), r->x);
     jet S, C;
     j_SC(z, &S, &C);
     jet k = j_mul(uL, S);
@@ -223,6 +254,12 @@ static qjet qj_slerp(const qjet *A, const qjet *B, jet u)
                       k.dd * v0.y + 2.0 * k.d * v1.y + k.v * v2.y,
                       k.dd * v0.z + 2.0 * k.d * v1.z + k.v * v2.z, C.dd);
     return qj_mul(A, &E);
+}
+
+static qjet qj_slerp(const qjet *A, const qjet *B, jet u)
+{
+    qj_arc r = qj_arc_prepare(A, B);
+    return qj_arc_at(&r, A, u);
 }
 
 /* Plain (value only) slerp without flip: the library's one
@@ -380,6 +417,59 @@ static void finish(rot_quat *q)
         *q = u;
 }
 
+/* The jet paths (rates asked for), split so that a run of samples
+ * prepares the constant-ended arcs once (qj_arc_prepare). */
+typedef struct bezier_arcs {
+    qjet P[4];    /* the control points as constant jets */
+    qj_arc a[3];  /* Bezier: P0 P1, P1 P2, P2 P3; squad: P0 P3, P1 P2 */
+} bezier_arcs;
+
+static void bezier_arcs_prepare(rot_quat q0, rot_quat s0, rot_quat s1, rot_quat q1,
+                                bezier_arcs *r)
+{
+    r->P[0] = qj_const(q0);
+    r->P[1] = qj_const(s0);
+    r->P[2] = qj_const(s1);
+    r->P[3] = qj_const(q1);
+    for (int i = 0; i < 3; i++)
+        r->a[i] = qj_arc_prepare(&r->P[i], &r->P[i + 1]);
+}
+
+static void squad_arcs_prepare(rot_quat q0, rot_quat s0, rot_quat s1, rot_quat q1,
+                               bezier_arcs *r)
+{
+    r->P[0] = qj_const(q0);
+    r->P[1] = qj_const(s0);
+    r->P[2] = qj_const(s1);
+    r->P[3] = qj_const(q1);
+    r->a[0] = qj_arc_prepare(&r->P[0], &r->P[3]);
+    r->a[1] = qj_arc_prepare(&r->P[1], &r->P[2]);
+}
+
+/* De Casteljau's jets at tau (before finish). */
+static inline void bezier_jet(const bezier_arcs *r, double tau, double h, rot_quat *q,
+                              rot_vec3 *omega, rot_vec3 *alpha)
+{
+    jet u = j_make(tau, 1.0, 0.0);
+    qjet a = qj_arc_at(&r->a[0], &r->P[0], u), b = qj_arc_at(&r->a[1], &r->P[1], u),
+         e = qj_arc_at(&r->a[2], &r->P[2], u);
+    qjet d = qj_slerp(&a, &b, u), f = qj_slerp(&b, &e, u);
+    qjet j = qj_slerp(&d, &f, u);
+    *q = j.v;
+    qj_rates(&j, h, omega, alpha);
+}
+
+/* squad's jets at tau (before finish). */
+static inline void squad_jet(const bezier_arcs *r, double tau, double h, rot_quat *q,
+                             rot_vec3 *omega, rot_vec3 *alpha)
+{
+    jet u = j_make(tau, 1.0, 0.0);
+    qjet a = qj_arc_at(&r->a[0], &r->P[0], u), b = qj_arc_at(&r->a[1], &r->P[1], u);
+    qjet j = qj_slerp(&a, &b, j_make(2.0 * tau * (1.0 - tau), 2.0 - 4.0 * tau, -4.0));
+    *q = j.v;
+    qj_rates(&j, h, omega, alpha);
+}
+
 static void bezier_eval(const rot_curve *c, size_t seg, double tau, double h, rot_quat *q,
                         rot_vec3 *omega, rot_vec3 *alpha)
 {
@@ -393,13 +483,9 @@ static void bezier_eval(const rot_curve *c, size_t seg, double tau, double h, ro
         rot_quat d = q_slerp_nf(a, b, tau), f = q_slerp_nf(b, e, tau);
         *q = q_slerp_nf(d, f, tau);
     } else {
-        jet u = j_make(tau, 1.0, 0.0);
-        qjet P0 = qj_const(q0), P1 = qj_const(s0), P2 = qj_const(s1), P3 = qj_const(q1);
-        qjet a = qj_slerp(&P0, &P1, u), b = qj_slerp(&P1, &P2, u), e = qj_slerp(&P2, &P3, u);
-        qjet d = qj_slerp(&a, &b, u), f = qj_slerp(&b, &e, u);
-        qjet r = qj_slerp(&d, &f, u);
-        *q = r.v;
-        qj_rates(&r, h, omega, alpha);
+        bezier_arcs arcs;
+        bezier_arcs_prepare(q0, s0, s1, q1, &arcs);
+        bezier_jet(&arcs, tau, h, q, omega, alpha);
     }
     finish(q);
 }
@@ -415,14 +501,129 @@ static void squad_eval(const rot_curve *c, size_t seg, double tau, double h, rot
         *q = q_slerp_nf(q_slerp_nf(q0, q1, tau), q_slerp_nf(s0, s1, tau),
                         2.0 * tau * (1.0 - tau));
     } else {
-        jet u = j_make(tau, 1.0, 0.0);
-        qjet P0 = qj_const(q0), P1 = qj_const(s0), P2 = qj_const(s1), P3 = qj_const(q1);
-        qjet a = qj_slerp(&P0, &P3, u), b = qj_slerp(&P1, &P2, u);
-        qjet r = qj_slerp(&a, &b, j_make(2.0 * tau * (1.0 - tau), 2.0 - 4.0 * tau, -4.0));
-        *q = r.v;
-        qj_rates(&r, h, omega, alpha);
+        bezier_arcs arcs;
+        squad_arcs_prepare(q0, s0, s1, q1, &arcs);
+        squad_jet(&arcs, tau, h, q, omega, alpha);
     }
     finish(q);
+}
+
+/* ======================================================================
+ * Runs of sorted samples inside one segment (rot_curve_eval_n)
+ *
+ * The arcs whose ends are fixed on the segment (the first De Casteljau
+ * level of the Bezier: q0 s0, s0 s1, s1 q1; squad's q0 q1 and s0 s1) take
+ * their angle once per run (rot_i_slerp_arc_prepare): the samples are those
+ * of bezier_eval / squad_eval bit for bit. With rates (jet_run) the
+ * same for the jets' arcs (qj_arc_prepare).
+ * ==================================================================== */
+
+/* With rates: the jets, the constant-ended arcs prepared once per run. */
+static size_t jet_run(const rot_curve *c, size_t seg, double lim, const double *t, size_t m,
+                      rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha, int squad)
+{
+    const double *p = rot_i_curve_seg(c, seg);
+    double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
+    rot_quat q0 = c->q[seg], q1 = c->q[seg + 1], s0 = seg_quat(p), s1 = seg_quat(p + 4);
+    rot_quat cq;
+    rot_vec3 cw, ca;
+    int constant = constant_segment(q0, s0, s1, q1, &cq, &cw, &ca);
+    bezier_arcs arcs;
+    if (!constant) {
+        if (squad)
+            squad_arcs_prepare(q0, s0, s1, q1, &arcs);
+        else
+            bezier_arcs_prepare(q0, s0, s1, q1, &arcs);
+    }
+    size_t k = 0;
+    for (; k < m; k++) {
+        double tk = t[k];
+        if (!(tk >= t0 && tk < lim))
+            break;
+        rot_vec3 *w = omega ? &omega[k] : NULL, *a = alpha ? &alpha[k] : NULL;
+        if (constant) {
+            q[k] = cq;
+            if (w)
+                *w = cw;
+            if (a)
+                *a = ca;
+            continue;
+        }
+        double tau = (tk - t0) / h;
+        if (squad)
+            squad_jet(&arcs, tau, h, &q[k], w, a);
+        else
+            bezier_jet(&arcs, tau, h, &q[k], w, a);
+        finish(&q[k]);
+    }
+    return k;
+}
+
+static size_t bezier_run(const rot_curve *c, size_t seg, double lim, const double *t, size_t m,
+                         rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha)
+{
+    if (omega || alpha)
+        return jet_run(c, seg, lim, t, m, q, omega, alpha, 0);
+    const double *p = rot_i_curve_seg(c, seg);
+    double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
+    rot_quat q0 = c->q[seg], q1 = c->q[seg + 1], s0 = seg_quat(p), s1 = seg_quat(p + 4);
+    rot_quat cq;
+    int constant = constant_segment(q0, s0, s1, q1, &cq, NULL, NULL);
+    rot_i_slerp_arc_prep p0 = {0.0, 0.0, 0}, p1 = p0, p2 = p0;
+    if (!constant) {
+        p0 = rot_i_slerp_arc_prepare(q0, s0);
+        p1 = rot_i_slerp_arc_prepare(s0, s1);
+        p2 = rot_i_slerp_arc_prepare(s1, q1);
+    }
+    size_t k = 0;
+    for (; k < m; k++) {
+        double tk = t[k];
+        if (!(tk >= t0 && tk < lim))
+            break;
+        if (constant) {
+            q[k] = cq;
+            continue;
+        }
+        double tau = (tk - t0) / h;
+        rot_quat a = rot_i_slerp_arc_at(q0, s0, &p0, tau), b = rot_i_slerp_arc_at(s0, s1, &p1, tau),
+                 e = rot_i_slerp_arc_at(s1, q1, &p2, tau);
+        rot_quat d = q_slerp_nf(a, b, tau), f = q_slerp_nf(b, e, tau);
+        q[k] = q_slerp_nf(d, f, tau);
+        finish(&q[k]);
+    }
+    return k;
+}
+
+static size_t squad_run(const rot_curve *c, size_t seg, double lim, const double *t, size_t m,
+                        rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha)
+{
+    if (omega || alpha)
+        return jet_run(c, seg, lim, t, m, q, omega, alpha, 1);
+    const double *p = rot_i_curve_seg(c, seg);
+    double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
+    rot_quat q0 = c->q[seg], q1 = c->q[seg + 1], s0 = seg_quat(p), s1 = seg_quat(p + 4);
+    rot_quat cq;
+    int constant = constant_segment(q0, s0, s1, q1, &cq, NULL, NULL);
+    rot_i_slerp_arc_prep pa = {0.0, 0.0, 0}, pb = pa;
+    if (!constant) {
+        pa = rot_i_slerp_arc_prepare(q0, q1);
+        pb = rot_i_slerp_arc_prepare(s0, s1);
+    }
+    size_t k = 0;
+    for (; k < m; k++) {
+        double tk = t[k];
+        if (!(tk >= t0 && tk < lim))
+            break;
+        if (constant) {
+            q[k] = cq;
+            continue;
+        }
+        double tau = (tk - t0) / h;
+        q[k] = q_slerp_nf(rot_i_slerp_arc_at(q0, q1, &pa, tau),
+                          rot_i_slerp_arc_at(s0, s1, &pb, tau), 2.0 * tau * (1.0 - tau));
+        finish(&q[k]);
+    }
+    return k;
 }
 
 const rot_i_curve_kind rot_i_curve_bezier = {
@@ -432,7 +633,7 @@ const rot_i_curve_kind rot_i_curve_bezier = {
     4, /* work_doubles: spacing and tangent per key */
     1, /* uses_end */
     2, /* keys_per_segment */
-    bezier_build, bezier_eval, NULL,
+    bezier_build, bezier_eval, bezier_run,
 };
 
 const rot_i_curve_kind rot_i_curve_squad = {
@@ -442,5 +643,5 @@ const rot_i_curve_kind rot_i_curve_squad = {
     4, /* work_doubles: spacing and tangent per key */
     1, /* uses_end */
     2, /* keys_per_segment */
-    squad_build, squad_eval, NULL,
+    squad_build, squad_eval, squad_run,
 };

@@ -532,23 +532,56 @@ static inline rot_quat rot_i_slerp_exp(rot_quat a, rot_vec3 step, double t)
  * outside [0, 1], the arc is a Exp(t step) with rot_i_no_flip_step, which
  * carries the near-antipodal policy and is unit by construction. t = 0 and
  * t = 1 give a and b bit for bit. */
+/* rot_i_slerp_arc in two parts, so that callers sampling one arc at many t
+ * (the first De Casteljau level of a Bezier segment, squad's two arcs) take
+ * its angle once: rot_i_slerp_arc_prepare(a, b) and then
+ * rot_i_slerp_arc_at(a, b, &prep, t) give rot_i_slerp_arc(a, b, t) bit for
+ * bit. sine: the sine-weights form applies (W <= pi/2); omega = W and
+ * s = sinc(W) then. */
+typedef struct rot_i_slerp_arc_prep {
+    double omega, s;
+    int sine;
+} rot_i_slerp_arc_prep;
+
+static inline rot_i_slerp_arc_prep rot_i_slerp_arc_prepare(rot_quat a, rot_quat b)
+{
+    rot_quat d = rot_i_quat(b.x - a.x, b.y - a.y, b.z - a.z, b.w - a.w);
+    rot_quat p = rot_i_quat(b.x + a.x, b.y + a.y, b.z + a.z, b.w + a.w);
+    double nd2 = rot_i_qdot(d, d), ns2 = rot_i_qdot(p, p);
+    rot_i_slerp_arc_prep r = {0.0, 0.0, nd2 <= ns2};
+    if (r.sine) {
+        r.omega = 2.0 * atan2(sqrt(nd2), sqrt(ns2)); /* <= pi/2 */
+        r.s = rot_i_sinc(r.omega);
+    }
+    return r;
+}
+
+static inline rot_quat rot_i_slerp_arc_at(rot_quat a, rot_quat b,
+                                          const rot_i_slerp_arc_prep *pr, double t)
+{
+    if (t == 0.0)
+        return a;
+    if (t == 1.0)
+        return b;
+    if (!(t > 0.0 && t < 1.0 && pr->sine))
+        return rot_i_slerp_exp(a, rot_i_no_flip_step(a, b), t);
+    double omega = pr->omega, s = pr->s;
+    double wa = (1.0 - t) * rot_i_sinc((1.0 - t) * omega) / s;
+    double wb = t * rot_i_sinc(t * omega) / s;
+    return rot_i_quat(wa * a.x + wb * b.x, wa * a.y + wb * b.y, wa * a.z + wb * b.z,
+                      wa * a.w + wb * b.w);
+}
+
 static inline rot_quat rot_i_slerp_arc(rot_quat a, rot_quat b, double t)
 {
     if (t == 0.0)
         return a;
     if (t == 1.0)
         return b;
-    rot_quat d = rot_i_quat(b.x - a.x, b.y - a.y, b.z - a.z, b.w - a.w);
-    rot_quat p = rot_i_quat(b.x + a.x, b.y + a.y, b.z + a.z, b.w + a.w);
-    double nd2 = rot_i_qdot(d, d), ns2 = rot_i_qdot(p, p);
-    if (!(t > 0.0 && t < 1.0 && nd2 <= ns2))
+    if (!(t > 0.0 && t < 1.0)) /* the exp form: no angle needed */
         return rot_i_slerp_exp(a, rot_i_no_flip_step(a, b), t);
-    double omega = 2.0 * atan2(sqrt(nd2), sqrt(ns2)); /* <= pi/2 */
-    double s = rot_i_sinc(omega);
-    double wa = (1.0 - t) * rot_i_sinc((1.0 - t) * omega) / s;
-    double wb = t * rot_i_sinc(t * omega) / s;
-    return rot_i_quat(wa * a.x + wb * b.x, wa * a.y + wb * b.y, wa * a.z + wb * b.z,
-                      wa * a.w + wb * b.w);
+    rot_i_slerp_arc_prep pr = rot_i_slerp_arc_prepare(a, b);
+    return rot_i_slerp_arc_at(a, b, &pr, t);
 }
 
 /* The one no-flip slerp: rot_i_slerp_arc. (Named for its callers.) */
