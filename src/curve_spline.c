@@ -703,11 +703,11 @@ static rot_status recursive_build(rot_curve *c, const rot_curve_options *o,
  * Evaluation (both kinds)
  * ==================================================================== */
 
-/* The cubic of segment data p from key q0 at tau, with ih = 1/h and
- * ih2 = 1/(h*h) given (so a run hoists them out of its sample loop). */
-static inline void cubic_at(const double *p, rot_quat q0, double tau, double ih, double ih2,
-                            rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha)
+static void cubic_eval(const rot_curve *c, size_t seg, double tau, double h, rot_quat *q,
+                       rot_vec3 *omega, rot_vec3 *alpha)
 {
+    const double *p = rot_i_curve_seg(c, seg);
+    rot_quat q0 = c->q[seg];
     /* Stored as (phi, b, c), a = phi - b - c: r = phi tau^3 +
      * b tau^2 (1 - tau) + c tau (1 - tau^2), which is exactly phi at
      * tau = 1 however large b and c are (so the keys are met to
@@ -736,39 +736,31 @@ static inline void cubic_at(const double *p, rot_quat q0, double tau, double ih,
     /* Park-Ravani: omega = J_r(r) r' / h; alpha = (J_r(r) r'' +
      * dJ_r[r'] r') / h^2. */
     if (omega)
-        *omega = rot_i_scale(jr_apply(r, &k, rp), ih);
+        *omega = rot_i_scale(jr_apply(r, &k, rp), 1.0 / h);
     if (alpha) {
         rot_vec3 rpp = rot_i_add(rot_i_add(rot_i_scale(phi, 6.0 * tau),
                                            rot_i_scale(b, 2.0 - 6.0 * tau)),
                                  rot_i_scale(cc, -6.0 * tau));
-        *alpha = rot_i_scale(rot_i_add(jr_apply(r, &k, rpp), jr_dir_quad(r, &k, rp)), ih2);
+        *alpha = rot_i_scale(rot_i_add(jr_apply(r, &k, rpp), jr_dir_quad(r, &k, rp)),
+                             1.0 / (h * h));
     }
 }
 
-static void cubic_eval(const rot_curve *c, size_t seg, double tau, double h, rot_quat *q,
-                       rot_vec3 *omega, rot_vec3 *alpha)
-{
-    cubic_at(rot_i_curve_seg(c, seg), c->q[seg], tau, 1.0 / h, 1.0 / (h * h), q, omega, alpha);
-}
-
-/* Runs of sorted samples inside one segment with rates: the samples of
- * rot_curve_eval (the same cubic_at, bit for bit), with the segment's
- * data, key and 1/h, 1/h^2 taken once per run instead of once per sample
- * (and no per-sample search, policy or indirect call). The two loops let
- * the compiler specialise cubic_at for omega only and for alpha. */
+/* Runs of sorted samples inside one segment with rates: cubic_eval (the
+ * samples of rot_curve_eval, bit for bit) without the per-sample search,
+ * policy and indirect call of the generic loop. The two loops let the
+ * compiler specialise it for omega only and for alpha. */
 static size_t cubic_run_rates(const rot_curve *c, size_t seg, double lim, const double *t,
                               size_t m, rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha)
 {
-    const double *p = rot_i_curve_seg(c, seg);
-    double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0, ih = 1.0 / h, ih2 = 1.0 / (h * h);
-    rot_quat q0 = c->q[seg];
+    double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
     size_t k = 0;
     if (!alpha) {
         for (; k < m; k++) {
             double tk = t[k];
             if (!(tk >= t0 && tk < lim))
                 break;
-            cubic_at(p, q0, (tk - t0) / h, ih, ih2, &q[k], &omega[k], NULL);
+            cubic_eval(c, seg, (tk - t0) / h, h, &q[k], &omega[k], NULL);
         }
         return k;
     }
@@ -776,7 +768,7 @@ static size_t cubic_run_rates(const rot_curve *c, size_t seg, double lim, const 
         double tk = t[k];
         if (!(tk >= t0 && tk < lim))
             break;
-        cubic_at(p, q0, (tk - t0) / h, ih, ih2, &q[k], omega ? &omega[k] : NULL, &alpha[k]);
+        cubic_eval(c, seg, (tk - t0) / h, h, &q[k], omega ? &omega[k] : NULL, &alpha[k]);
     }
     return k;
 }

@@ -574,13 +574,10 @@ static inline rot_quat rot_i_slerp_arc_at(rot_quat a, rot_quat b,
 
 static inline rot_quat rot_i_slerp_arc(rot_quat a, rot_quat b, double t)
 {
-    if (t == 0.0)
-        return a;
-    if (t == 1.0)
-        return b;
-    if (!(t > 0.0 && t < 1.0)) /* the exp form: no angle needed */
-        return rot_i_slerp_exp(a, rot_i_no_flip_step(a, b), t);
-    rot_i_slerp_arc_prep pr = rot_i_slerp_arc_prepare(a, b);
+    /* outside (0, 1) _at takes the exp form (or an end) without the angle */
+    rot_i_slerp_arc_prep pr = {0.0, 0.0, 0};
+    if (t > 0.0 && t < 1.0)
+        pr = rot_i_slerp_arc_prepare(a, b);
     return rot_i_slerp_arc_at(a, b, &pr, t);
 }
 
