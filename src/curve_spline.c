@@ -746,16 +746,43 @@ static void cubic_eval(const rot_curve *c, size_t seg, double tau, double h, rot
     }
 }
 
+/* Runs of sorted samples inside one segment with rates: cubic_eval (the
+ * samples of rot_curve_eval, bit for bit) without the per-sample search,
+ * policy and indirect call of the generic loop. The two loops let the
+ * compiler specialise it for omega only and for alpha. */
+static size_t cubic_run_rates(const rot_curve *c, size_t seg, double lim, const double *t,
+                              size_t m, rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha)
+{
+    double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
+    size_t k = 0;
+    if (!alpha) {
+        for (; k < m; k++) {
+            double tk = t[k];
+            if (!(tk >= t0 && tk < lim))
+                break;
+            cubic_eval(c, seg, (tk - t0) / h, h, &q[k], &omega[k], NULL);
+        }
+        return k;
+    }
+    for (; k < m; k++) {
+        double tk = t[k];
+        if (!(tk >= t0 && tk < lim))
+            break;
+        cubic_eval(c, seg, (tk - t0) / h, h, &q[k], omega ? &omega[k] : NULL, &alpha[k]);
+    }
+    return k;
+}
+
 /* Runs of sorted samples inside one segment (rot_curve_eval_n), value
  * only: q0 exp(r(tau)) = cos(|r|/2) q0 + (sinc(|r|/2)/2) q0 (r, 0), and
  * q0 (r, 0) is the same cubic in tau with quaternion coefficients
  * q0 (phi, 0), q0 (b, 0), q0 (c, 0), formed once per run: no quaternion
- * product per sample. Declines when rates are asked for. */
+ * product per sample. With rates: cubic_run_rates. */
 static size_t cubic_run(const rot_curve *c, size_t seg, double lim, const double *t, size_t m,
                         rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha)
 {
     if (omega || alpha)
-        return 0;
+        return cubic_run_rates(c, seg, lim, t, m, q, omega, alpha);
     const double *p = rot_i_curve_seg(c, seg);
     double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
     rot_quat q0 = c->q[seg];
