@@ -12,7 +12,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     fz f = {data, size};
-    int method = fz_byte(&f) % 5; /* 4 is a bad method */
+    int method = fz_byte(&f) % (ROT_MEAN_METHOD_COUNT + 1); /* COUNT is a bad method */
     size_t n = fz_byte(&f) % MAXN;
     int use_weights = fz_byte(&f) & 1;
     rot_quat q[MAXN] = {{0, 0, 0, 0}}, copy[MAXN];

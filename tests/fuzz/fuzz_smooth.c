@@ -13,7 +13,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     fz f = {data, size};
-    int method = fz_byte(&f) % 4; /* 3 is a bad method */
+    int method = fz_byte(&f) % (ROT_SMOOTH_METHOD_COUNT + 1); /* COUNT is a bad method */
     size_t n = fz_byte(&f) % MAXN;
     size_t width = fz_byte(&f) % (MAXW + 1); /* includes 0 and even widths */
     int use_weights = fz_byte(&f) & 1;
