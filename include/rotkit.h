@@ -407,7 +407,8 @@ ROT_API void rot_slerp(const rot_quat *a, const rot_quat *b, double t, rot_quat 
  * a.b < 0: a rotation by 2 pi - theta about the axis of a^* b, theta the
  * short distance), for callers who manage their own signs. Every finite t
  * gives a unit result on that arc, at a constant rate.
- * Near antipodal inputs (b within 2e-10 rad of -a as a rotation) the arc's
+ * Near antipodal inputs (b within 2e-10 of -a on the unit sphere: nearly
+ * the same rotation as a, reached by almost a full turn) the arc's
  * axis is ill-conditioned: it is set by the tiny vec(a^* b), as it must be;
  * the result is still unit and on an arc from a to b. At exactly antipodal
  * inputs (vec(a^* b) = 0, e.g. b = -a) the arc is not unique; the

@@ -9,7 +9,11 @@
 /* ---- public entry points -------------------------------------------------- */
 
 static const rot_mean_options mean_defaults = ROT_MEAN_OPTIONS_INIT;
+/* sizes[v]: bytes of rot_mean_options at version v (sizes[0] unused) */
 static const size_t mean_options_sizes[] = {0, sizeof(rot_mean_options)};
+_Static_assert(sizeof mean_options_sizes / sizeof mean_options_sizes[0] ==
+                   ROT_MEAN_OPTIONS_VERSION + 1,
+               "one size per rot_mean_options version");
 static const rot_i_options_layout mean_options_layout = {&mean_defaults, mean_options_sizes,
                                                          ROT_MEAN_OPTIONS_VERSION};
 

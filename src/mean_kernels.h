@@ -94,6 +94,19 @@ static inline double rot_i_weight_at(const double *w, size_t k)
     return w ? w[k] : 1.0;
 }
 
+/* The sum of a (truncated) window's kernel weights w[0..m-1] into *wsum;
+ * ROT_EDOM when it is not > 0 (a window that sees no weight). */
+static inline rot_status rot_i_window_wsum(const double *w, size_t m, double *wsum)
+{
+    double s = 0.0;
+    for (size_t j = 0; j < m; j++)
+        s += w[j];
+    if (!(s > 0.0))
+        return ROT_EDOM;
+    *wsum = s;
+    return ROT_OK;
+}
+
 /* Markley's matrix M = sum w_k u_k u_k^T (Markley, Cheng, Crassidis, Oshman
  * 2007, eq. 13), its upper triangle m[0..9] = M00 M01 M02 M03 M11 M12 M13
  * M22 M23 M33: add w u u^T. The one copy, used by the QUAT/MEDIAN

@@ -57,14 +57,8 @@ static inline rot_status window_eval(rot_smoother *s, size_t k, size_t hi, size_
          * sum is that of the whole kernel, > 0 */
         p.chained = m == s->width && s->last_bad + s->h <= k;
     }
-    if (w && !p.chained) {
-        double wsum = 0.0;
-        for (size_t j = 0; j < m; j++)
-            wsum += w[j];
-        if (!(wsum > 0.0))
-            return ROT_EDOM;
-        p.wsum = wsum;
-    }
+    if (w && !p.chained && rot_i_window_wsum(w, m, &p.wsum) != ROT_OK)
+        return ROT_EDOM;
     rot_mean_info info = {0, 0.0};
     rot_status st = s->row->window(win, w, m, &p, out, &info);
     if (info.iterations > s->max_seen)
@@ -140,7 +134,11 @@ static rot_status check_kernel(const double *weights, size_t width, size_t ring_
 }
 
 static const rot_smooth_options smooth_defaults = ROT_SMOOTH_OPTIONS_INIT;
+/* sizes[v]: bytes of rot_smooth_options at version v (sizes[0] unused) */
 static const size_t smooth_options_sizes[] = {0, sizeof(rot_smooth_options)};
+_Static_assert(sizeof smooth_options_sizes / sizeof smooth_options_sizes[0] ==
+                   ROT_SMOOTH_OPTIONS_VERSION + 1,
+               "one size per rot_smooth_options version");
 static const rot_i_options_layout smooth_options_layout = {
     &smooth_defaults, smooth_options_sizes, ROT_SMOOTH_OPTIONS_VERSION};
 

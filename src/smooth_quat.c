@@ -325,14 +325,8 @@ static rot_status window_chained_general(const rot_quat *win, const double *w, s
                                          size_t ci, uint64_t sk, rot_quat *out)
 {
     rot_i_mean_params p = {(double)m, 0.0, 0, NULL, ci, sk, 0, NULL};
-    if (w) {
-        double wsum = 0.0;
-        for (size_t j = 0; j < m; j++)
-            wsum += w[j];
-        if (!(wsum > 0.0))
-            return ROT_EDOM;
-        p.wsum = wsum;
-    }
+    if (w && rot_i_window_wsum(w, m, &p.wsum) != ROT_OK)
+        return ROT_EDOM;
     rot_mean_info info = {0, 0.0};
     return rot_i_window_quat(win, w, m, &p, out, &info);
 }
