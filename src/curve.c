@@ -95,7 +95,14 @@ rot_status rot_curve_eval_n(const rot_curve *curve, const double *t, size_t n, r
             /* the segment is [lo, lim): the samples that follow in it, in one go */
             double lo = kn->t[seg], lim = rot_i_knots_seg_limit(kn, seg);
             if (tk >= lo && tk < lim) {
-                size_t e = run(curve, seg, lim, t + k, n - k, q + k, omega ? omega + k : NULL,
+                /* runs end at multiples of ROT_I_CURVE_RUN_BLOCK samples
+                 * (where the batch path restarts exactly), as in
+                 * rot_pose_curve_eval_n: the same run calls, the same
+                 * rotations */
+                size_t m = ROT_I_CURVE_RUN_BLOCK - k % ROT_I_CURVE_RUN_BLOCK;
+                if (m > n - k)
+                    m = n - k;
+                size_t e = run(curve, seg, lim, t + k, m, q + k, omega ? omega + k : NULL,
                                alpha ? alpha + k : NULL);
                 if (e > 0) {
                     k += e - 1;
@@ -161,6 +168,16 @@ static int extrapolate_valid(rot_curve_extrapolate x)
     return 0;
 }
 
+rot_status rot_i_curve_options_check(const rot_curve_options *o)
+{
+    if (o->version == 0)
+        return ROT_ENOTINIT;
+    if (o->version > ROT_CURVE_OPTIONS_VERSION || !end_valid(o->end) ||
+        !tangent_valid(o->tangent) || !extrapolate_valid(o->extrapolate))
+        return ROT_EINVAL;
+    return ROT_OK;
+}
+
 rot_status rot_curve_create(rot_curve_kind kind, const double *times, const rot_quat *keys,
                             size_t n, rot_curve **out)
 {
@@ -186,7 +203,11 @@ rot_status rot_i_curve_create(rot_curve_kind kind, const double *times, const ro
     rot_status ost = rot_i_options_read(opt, &o, &curve_options_layout);
     if (ost != ROT_OK)
         return ost;
-    if (!end_valid(o.end) || !tangent_valid(o.tangent) || !extrapolate_valid(o.extrapolate))
+    ost = rot_i_curve_options_check(&o);
+    if (ost != ROT_OK)
+        return ost;
+    /* a kind whose segment reads more keys than the curve has */
+    if (n > 1 && n < (size_t)ops->keys_per_segment)
         return ROT_EINVAL;
     if (!ops->uses_end)
         o.end = ROT_CURVE_END_NATURAL;

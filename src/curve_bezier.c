@@ -186,7 +186,20 @@ static jet j_logfactor(jet x, jet w)
  * when that is exactly 0) is set by rounding, and the derivatives of the
  * general form (through log) overflow; there the axis is held fixed and
  * the derivatives come from the angle alpha = 2 atan2(n.v, w) only, which
- * keeps omega and alpha finite, the value being the value form's arc. */
+ * keeps omega and alpha finite, the value being the value form's arc.
+ * The value part is the value form's own (rot_i_slerp_no_flip of the
+ * values), not the jet's product: the series and cut-offs of the jet differ
+ * from numerics.h's, so the jet's value would differ from it in the last
+ * bits, and q would depend on whether omega or alpha were asked for; with
+ * the value form's value, the chain of values is that of the value-only
+ * evaluation, bit for bit (the derivatives still come from the jet, which
+ * is consistent with it to rounding). */
+static qjet qj_value_of(qjet r, const qjet *A, const qjet *B, jet u)
+{
+    r.v = rot_i_slerp_no_flip(A->v, B->v, u.v);
+    return r;
+}
+
 static qjet qj_slerp(const qjet *A, const qjet *B, jet u)
 {
     qjet Ac = qj_conj(A);
@@ -206,7 +219,7 @@ static qjet qj_slerp(const qjet *A, const qjet *B, jet u)
         E.v = rot_i_quat(S.v * n.x, S.v * n.y, S.v * n.z, C.v);
         E.d = rot_i_quat(S.d * n.x, S.d * n.y, S.d * n.z, C.d);
         E.dd = rot_i_quat(S.dd * n.x, S.dd * n.y, S.dd * n.z, C.dd);
-        return qj_mul(A, &E);
+        return qj_value_of(qj_mul(A, &E), A, B, u);
     }
     jet x = j_make(rot_i_dot3(v0, v0), 2.0 * rot_i_dot3(v0, v1),
                    2.0 * (rot_i_dot3(v1, v1) + rot_i_dot3(v0, v2)));
@@ -222,7 +235,7 @@ static qjet qj_slerp(const qjet *A, const qjet *B, jet u)
     E.dd = rot_i_quat(k.dd * v0.x + 2.0 * k.d * v1.x + k.v * v2.x,
                       k.dd * v0.y + 2.0 * k.d * v1.y + k.v * v2.y,
                       k.dd * v0.z + 2.0 * k.d * v1.z + k.v * v2.z, C.dd);
-    return qj_mul(A, &E);
+    return qj_value_of(qj_mul(A, &E), A, B, u);
 }
 
 /* Plain (value only) slerp without flip: the library's one
@@ -432,6 +445,7 @@ const rot_i_curve_kind rot_i_curve_bezier = {
     4, /* work_doubles: spacing and tangent per key */
     1, /* uses_end */
     2, /* keys_per_segment */
+    ROT_POSE_TRANSLATION_HERMITE, /* pose_translation */
     bezier_build, bezier_eval, NULL,
 };
 
@@ -442,5 +456,6 @@ const rot_i_curve_kind rot_i_curve_squad = {
     4, /* work_doubles: spacing and tangent per key */
     1, /* uses_end */
     2, /* keys_per_segment */
+    ROT_POSE_TRANSLATION_HERMITE, /* pose_translation */
     squad_build, squad_eval, NULL,
 };

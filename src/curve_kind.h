@@ -6,20 +6,36 @@
  * the table in curve.c, indexed by the public rot_curve_kind value. The
  * generic code (curve.c) owns the storage, the knots (knots.h), the key
  * normalisation and sign alignment, the option checks, the extrapolation
- * policy and the eval_n loop; a row supplies what is particular to the
- * kind:
+ * policy and the eval_n loop; the pose curve (pose_curve.c) reads the row
+ * too (its eval and run, uses_end, pose_translation). A row supplies what
+ * is particular to the kind:
+ *   - kind, name    its public value (the row's index in the table) and its
+ *                   user-facing name, as the command and the Python
+ *                   bindings spell it ("spline-recursive")
  *   - seg_doubles   per-segment data (stored for segments 0 .. n-2)
  *   - key_doubles   per-key extra data copied at creation from the caller's
  *                   key_data (e.g. user tangents; 0 for today's kinds)
  *   - work_doubles  per-key build work beyond the steps phi
  *   - uses_end      whether rot_curve_options.end applies (otherwise it is
- *                   reset to NATURAL)
+ *                   reset to NATURAL; the pose curve's translation then has
+ *                   natural ends too)
  *   - keys_per_segment  2: segment i reads keys i and i+1; 4: keys i-1 ..
  *                   i+2 (B-spline-like; the row handles the ends, e.g.
  *                   with phantom keys in its segment data). The evaluators
  *                   receive the whole curve and the segment index, so
- *                   either works.
+ *                   either works. rot_i_curve_create refuses (ROT_EINVAL)
+ *                   1 < n < keys_per_segment.
+ *   - pose_translation  the rule ROT_POSE_TRANSLATION_AUTO stands for in a
+ *                   pose curve of this kind (LINEAR, HERMITE or SPLINE;
+ *                   never AUTO)
  *   - build, eval, run (the batch path of eval_n, optional).
+ *
+ * A new kind touches: its enum value and ROT_CURVE_KIND_COUNT in rotkit.h,
+ * one extern below plus one entry of kind_table in curve.c, its own file
+ * (the row and its functions), and the CMake source list. The user-facing
+ * name lists (the command's --method parser in examples/rotkit/ and the
+ * Python bindings) are separate programs on the public API: add the name
+ * there too, spelt as the row's name.
  *
  * Segment index: knots.h's convention (segment i joins knots i and i+1).
  * Steps: phi[i] = log(q_{i-1}^* q_i) for i = 1 .. n-1 (phi[0] = 0), the
@@ -78,6 +94,7 @@ struct rot_i_curve_kind {
     size_t work_doubles;
     int uses_end;
     int keys_per_segment;
+    rot_pose_translation pose_translation; /* AUTO's rule for pose curves */
     rot_i_curve_build_fn build;
     rot_i_curve_eval_fn eval;
     rot_i_curve_run_fn run; /* NULL: no batch path */
@@ -93,12 +110,27 @@ extern const rot_i_curve_kind rot_i_curve_spline_recursive; /* curve_spline.c */
 /* The row of a public kind value, NULL for a value outside the enum. */
 const rot_i_curve_kind *rot_i_curve_kind_row(rot_curve_kind kind);
 
+/* The one validator of a rot_curve_options (rot_curve_create_ex and the
+ * pose curve's embedded rotation options): ROT_ENOTINIT for version 0,
+ * ROT_EINVAL for a version newer than the library's or an end, tangent or
+ * extrapolate value outside its enum, else ROT_OK. The checks that depend
+ * on the keys (PERIODIC with n < 3, finite clamped rates) are the
+ * creator's. */
+rot_status rot_i_curve_options_check(const rot_curve_options *o);
+
 /* Creation with per-key data (the public rot_curve_create_ex passes NULL;
  * rot_curve_create_hermite of issue 12 will pass its tangents): key_data
  * holds n * key_doubles doubles of the row, copied into the curve. */
 rot_status rot_i_curve_create(rot_curve_kind kind, const double *times, const rot_quat *keys,
                               const double *key_data, size_t n, const rot_curve_options *opt,
                               rot_curve **out);
+
+/* Samples per call of a row's batch path in the eval_n loops: rot_curve_eval_n
+ * and rot_pose_curve_eval_n both end runs at multiples of this many samples
+ * of their call (where the batch path restarts from an exact evaluation),
+ * so they make the same run calls and their rotations are bit-identical.
+ * The pose curve's stack buffers hold this many rotations and rates. */
+#define ROT_I_CURVE_RUN_BLOCK 64
 
 /* Segment data of segment i. */
 static inline const double *rot_i_curve_seg(const rot_curve *c, size_t i)

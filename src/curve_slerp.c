@@ -62,17 +62,6 @@ static void slerp_eval(const rot_curve *c, size_t seg, double tau, double h, rot
 #define RUN_RESTART 16
 #define RUN_JITTER 0x1p-27
 
-/* 1 - cos(sqrt z) from the cos_z polynomial: -z times its terms of degree
- * >= 1 divided by z (no cancellation for small z). */
-static inline double poly_omc_z(double z)
-{
-    const double *c = rot_i_cos_z_coef;
-    double z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
-    double e0 = c[8] + c[7] * z, e1 = c[6] + c[5] * z, e2 = c[4] + c[3] * z,
-           e3 = c[2] + c[1] * z;
-    return -z * ((((e0 + e1 * z2) + (e2 + e3 * z2) * z4)) + c[0] * z8);
-}
-
 static size_t run_values(const rot_curve *c, size_t seg, double lim, const double *t, size_t m,
                          rot_quat *q)
 {
@@ -100,7 +89,7 @@ static size_t run_values(const rot_curve *c, size_t seg, double lim, const doubl
             continue;
         }
         double dt = t[k] - tr, d = dt * rate, dz = d * d;
-        double A = poly_omc_z(dz), S = d * rot_i_sinc_z(dz), pk = 0.0;
+        double A = rot_i_omc_z(dz), S = d * rot_i_sinc_z(dz), pk = 0.0;
         for (; k < end; k++) {
             double tk = t[k];
             if (!(tk >= t0 && tk < lim))
@@ -149,5 +138,6 @@ const rot_i_curve_kind rot_i_curve_slerp = {
     0, /* work_doubles */
     0, /* uses_end */
     2, /* keys_per_segment */
+    ROT_POSE_TRANSLATION_LINEAR, /* pose_translation */
     slerp_build, slerp_eval, slerp_run,
 };

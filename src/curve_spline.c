@@ -788,15 +788,20 @@ const rot_i_curve_kind rot_i_curve_spline = {
     3 + 12 + sizeof(seg_geom) / sizeof(double), /* work_doubles: rates, solver, geometry */
     1,  /* uses_end */
     2,  /* keys_per_segment */
+    ROT_POSE_TRANSLATION_SPLINE, /* pose_translation */
     spline_build, cubic_eval, cubic_run,
 };
 
 const rot_i_curve_kind rot_i_curve_spline_recursive = {
-    ROT_CURVE_SPLINE_RECURSIVE, "spline_recursive",
+    ROT_CURVE_SPLINE_RECURSIVE, "spline-recursive",
     9, /* seg_doubles: phi, b, c */
     0, /* key_doubles */
     0, /* work_doubles */
     0, /* uses_end (always starts at rest) */
     2, /* keys_per_segment */
+    /* pose_translation: the translation analogue of Park-Ravani's
+     * recursion is unstable, so the natural C2 spline (natural ends, as
+     * uses_end is 0) */
+    ROT_POSE_TRANSLATION_SPLINE,
     recursive_build, cubic_eval, cubic_run,
 };

@@ -234,7 +234,6 @@ static const double rot_i_cos_z_coef[10] = {
     -0.001388888888888853, 0.04166666666666666,    -0.5,
     1.0,
 };
-
 static inline double rot_i_sinc_z(double z)
 {
     const double *c = rot_i_sinc_z_coef;
@@ -251,6 +250,21 @@ static inline double rot_i_cos_z(double z)
     double e0 = c[9] + c[8] * z, e1 = c[7] + c[6] * z, e2 = c[5] + c[4] * z,
            e3 = c[3] + c[2] * z, e4 = c[1] + c[0] * z;
     return ((e0 + e1 * z2) + (e2 + e3 * z2) * z4) + e4 * z8;
+}
+
+/* 1 - cos(sqrt z) from the same cos_z table, for 0 <= z <= ROT_HALF_PI_SQ:
+ * -z times the table's terms of degree >= 1 divided by z (the constant term
+ * 1 cancels exactly, so small z keeps full relative accuracy; the slerp
+ * fast path's angle-addition step, curve_slerp.c). */
+static inline double rot_i_omc_z(double z)
+{
+    _Static_assert(sizeof rot_i_cos_z_coef / sizeof rot_i_cos_z_coef[0] == 10,
+                   "rot_i_omc_z reads the degree-9 cos_z table by index");
+    const double *c = rot_i_cos_z_coef;
+    double z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
+    double e0 = c[8] + c[7] * z, e1 = c[6] + c[5] * z, e2 = c[4] + c[3] * z,
+           e3 = c[2] + c[1] * z;
+    return -z * ((((e0 + e1 * z2) + (e2 + e3 * z2) * z4)) + c[0] * z8);
 }
 
 /* sinc(theta/2) and cos(theta/2) of the rotation vector r, theta = |r|:

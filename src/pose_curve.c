@@ -23,10 +23,13 @@
 
 #include "cubic.h"
 #include "options.h"
+#include "so3_coefs.h"
 
-/* Samples per run of the rotation's batch path in eval_n (the run writes
- * its rotations and rates into stack buffers of this many: 3.5 KiB). */
-#define PC_CHUNK 64
+/* Samples per run of the rotation's batch path in eval_n: the block of
+ * rot_curve_eval_n (curve_kind.h), so the rotations are that function's bit
+ * for bit; the run writes its rotations and rates into stack buffers of
+ * this many (3.5 KiB). */
+#define PC_CHUNK ROT_I_CURVE_RUN_BLOCK
 
 struct rot_pose_curve {
     const rot_i_knots *k;  /* the knots: rotation->k (DECOUPLED) or own */
@@ -57,6 +60,12 @@ _Static_assert(sizeof pc_options_sizes / sizeof pc_options_sizes[0] ==
                "one size per options version");
 static const rot_i_options_layout pc_options_layout = {&pc_defaults, pc_options_sizes,
                                                        ROT_POSE_CURVE_OPTIONS_VERSION};
+/* The prefix copy of rot_i_options_read (a version-v struct is its first
+ * sizes[v] bytes) holds only while the embedded rot_curve_options keeps its
+ * version-1 layout: once it grows, the pose options' later fields move. */
+_Static_assert(ROT_CURVE_OPTIONS_VERSION == 1,
+               "rot_curve_options grew: bump ROT_POSE_CURVE_OPTIONS_VERSION and convert older "
+               "pose options field by field (a prefix copy no longer matches)");
 
 rot_status rot_pose_curve_options_init(rot_pose_curve_options *opt, unsigned int version)
 {
@@ -85,18 +94,18 @@ static int pc_translation_valid(rot_pose_translation tr)
     return 0;
 }
 
-/* The enums of the options (rotation's too: the pose curve reads them
- * before the rotation curve is built). */
-static int pc_options_ok(const rot_pose_curve_options *o)
+/* The options (the embedded rotation options through curve.c's validator:
+ * the pose curve reads them before the rotation curve is built):
+ * ROT_ENOTINIT for embedded rotation options of version 0, ROT_EINVAL for
+ * a newer version or a bad enum value. */
+static rot_status pc_options_check(const rot_pose_curve_options *o)
 {
-    const rot_curve_options *r = &o->rotation;
+    rot_status st = rot_i_curve_options_check(&o->rotation);
+    if (st != ROT_OK)
+        return st;
     if (!pc_mode_valid(o->mode) || !pc_translation_valid(o->translation))
-        return 0;
-    if ((unsigned)r->end > (unsigned)ROT_CURVE_END_PERIODIC ||
-        (unsigned)r->tangent > (unsigned)ROT_CURVE_TANGENT_SHOEMAKE ||
-        (unsigned)r->extrapolate > (unsigned)ROT_CURVE_EXTRAPOLATE_ERROR)
-        return 0;
-    return 1;
+        return ROT_EINVAL;
+    return ROT_OK;
 }
 
 /* The arrays live in the same allocation as the header (see create). */
@@ -110,41 +119,20 @@ void rot_pose_curve_free(rot_pose_curve *curve)
 
 /* ---- the translation rule ------------------------------------------------ */
 
-/* Per rotation kind: the translation rule AUTO stands for, and whether the
- * rotation options' end condition applies (else the translation has natural
- * ends and no periodic closure or clamped velocities). A kind without a row
- * is a build error. */
-typedef struct pc_kind_row {
-    rot_pose_translation auto_rule;
-    int ends;
-} pc_kind_row;
-
-#define PC_KIND_COUNT ROT_CURVE_KIND_COUNT
-
-static const pc_kind_row PC_KINDS[] = {
-    [ROT_CURVE_SLERP] = {ROT_POSE_TRANSLATION_LINEAR, 0},
-    [ROT_CURVE_BEZIER] = {ROT_POSE_TRANSLATION_HERMITE, 1},
-    [ROT_CURVE_SQUAD] = {ROT_POSE_TRANSLATION_HERMITE, 1},
-    [ROT_CURVE_SPLINE] = {ROT_POSE_TRANSLATION_SPLINE, 1},
-    /* the translation analogue of Park-Ravani's recursion is unstable: the
-     * natural C2 spline instead (the rotation ignores end conditions) */
-    [ROT_CURVE_SPLINE_RECURSIVE] = {ROT_POSE_TRANSLATION_SPLINE, 0},
-};
-
-_Static_assert(sizeof PC_KINDS / sizeof PC_KINDS[0] == PC_KIND_COUNT,
-               "every rot_curve_kind needs a row in PC_KINDS (pose_curve.c)");
-
-/* The cubic rule of a translation option for a kind (kind valid). */
-static rot_i_cubic_rule pc_rule(rot_pose_translation tr, rot_curve_kind kind)
+/* The cubic rule of a translation option for a kind's row: AUTO stands
+ * for the row's pose_translation (curve_kind.h). Whether the rotation
+ * options' end condition shapes the translation is the row's uses_end
+ * (else natural ends, no periodic closure or clamped velocities). */
+static rot_i_cubic_rule pc_rule(rot_pose_translation tr, const rot_i_curve_kind *row)
 {
     if (tr == ROT_POSE_TRANSLATION_AUTO)
-        tr = PC_KINDS[kind].auto_rule;
+        tr = row->pose_translation;
     switch (tr) {
     case ROT_POSE_TRANSLATION_LINEAR:
         return ROT_I_CUBIC_LINEAR;
     case ROT_POSE_TRANSLATION_HERMITE:
         return ROT_I_CUBIC_HERMITE;
-    case ROT_POSE_TRANSLATION_AUTO: /* not reached: every row names a rule */
+    case ROT_POSE_TRANSLATION_AUTO: /* not reached: no row names AUTO */
     case ROT_POSE_TRANSLATION_SPLINE:
         return ROT_I_CUBIC_SPLINE;
     }
@@ -233,21 +221,21 @@ rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
 {
     if (!times || !keys || !out || n == 0)
         return ROT_EINVAL;
-    if ((unsigned int)kind >= (unsigned int)PC_KIND_COUNT)
+    const rot_i_curve_kind *row = rot_i_curve_kind_row(kind);
+    if (!row)
         return ROT_EINVAL;
     rot_pose_curve_options o;
     rot_status st = rot_i_options_read(opt, &o, &pc_options_layout);
     if (st != ROT_OK)
         return st;
-    /* the embedded rotation options: initialised (version 0 is a struct
-     * set up by hand) and not newer than the library */
-    if (o.rotation.version == 0)
-        return ROT_ENOTINIT;
-    if (o.rotation.version > ROT_CURVE_OPTIONS_VERSION || !pc_options_ok(&o))
-        return ROT_EINVAL;
+    /* the embedded rotation options too: version 0 (a struct set up by
+     * hand) is ROT_ENOTINIT */
+    st = pc_options_check(&o);
+    if (st != ROT_OK)
+        return st;
     if (o.mode == ROT_POSE_SCREW && kind != ROT_CURVE_SLERP)
         return ROT_EINVAL;
-    int cubic_ends = o.mode == ROT_POSE_DECOUPLED && PC_KINDS[kind].ends;
+    int cubic_ends = o.mode == ROT_POSE_DECOUPLED && row->uses_end;
     int periodic = cubic_ends && o.rotation.end == ROT_CURVE_END_PERIODIC;
     int clamped = cubic_ends && o.rotation.end == ROT_CURVE_END_CLAMPED;
     if (periodic && n < 3)
@@ -293,7 +281,7 @@ rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
 
     /* DECOUPLED. Scratch: the key rotations for rot_curve, then the
      * translation solve; after them the n key positions. */
-    c->rule = pc_rule(o.translation, kind);
+    c->rule = pc_rule(o.translation, row);
     size_t nwork = c->rule == ROT_I_CUBIC_LINEAR ? 4 * n : rot_i_cubic_scratch_doubles(n);
     double *scratch = malloc((nwork + 3 * n) * sizeof(double));
     if (!scratch)
@@ -433,14 +421,17 @@ static void pc_screw(const rot_pose_curve *c, const rot_i_knot_pos *pos, double 
          * ch. 7) with theta = tau |phi| (signed under EXTEND), k =
          * sin(theta/2)/theta = sinc(theta/2)/2 (numerics.h), Exp = (k tau
          * phi, cos(theta/2)), V x = x + B phi' x x + C phi' x (phi' x x),
-         * B = (1 - cos theta)/theta^2 = 2 k^2, C = rot_so3_coef_c(theta)
-         * (series below 3, no cancellation). */
-        double theta = tau * c->angle[i];
+         * B = (1 - cos theta)/theta^2 and C = (theta - sin theta)/theta^3:
+         * beta and gamma of the one coefficient family (so3_coefs.h) from
+         * the same half-angle pair (B = sh^2/2 = 2 k^2; C a series below 3,
+         * no cancellation). */
+        double theta = fabs(tau * c->angle[i]);
         rot_vec3 phi = rot_i_scale(xi->phi, tau), rho = rot_i_scale(xi->rho, tau);
         double sh, ch;
         rot_i_half_sinc_cos(phi, &sh, &ch);
         double kk = 0.5 * sh;
-        double b = 2.0 * kk * kk, cc = rot_so3_coef_c(theta);
+        rot_i_so3_coefs co = rot_i_so3_coefs_half(theta, sh, ch, ROT_I_SO3_GAMMA);
+        double b = co.beta, cc = co.gamma;
         rot_vec3 pr = rot_i_cross(phi, rho);
         rot_vec3 vr = rot_i_add(rho, rot_i_add(rot_i_scale(pr, b),
                                                rot_i_scale(rot_i_cross(phi, pr), cc)));
