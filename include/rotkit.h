@@ -629,7 +629,9 @@ ROT_API rot_status rot_curve_options_init(rot_curve_options *opt, unsigned int v
  * Errors: ROT_EINVAL for NULL pointers, n = 0, an n whose storage overflows
  * size_t (checked before the arrays are read), a kind outside
  * 0 .. ROT_CURVE_KIND_COUNT - 1, bad options (an enum value outside its
- * range, a version newer than the library's, PERIODIC with n < 3);
+ * range, a version newer than the library's, PERIODIC with n < 3), or
+ * 1 < n < the number of keys a segment of the kind reads (2 for every kind
+ * today, so no n is refused for this yet);
  * ROT_ENOTINIT for options whose version is 0 (not initialised); ROT_EDOM
  * for non-finite or not strictly increasing times (-0.0 and 0.0 are equal),
  * a spacing that overflows, a zero or non-finite key, non-finite clamped
@@ -652,6 +654,8 @@ ROT_API rot_status rot_curve_create_ex(rot_curve_kind kind, const double *times,
  * angular velocity omega and acceleration alpha (per time unit), on the
  * segment given by the segment-index convention above (at a knot the
  * segment to the right); the kinds are continuous at knots as stated.
+ * For SLERP, BEZIER and SQUAD, q is the same bits whether or not omega or
+ * alpha is asked for.
  * Outside [t_0, t_{n-1}]: see rot_curve_extrapolate. Does not allocate.
  * Errors: ROT_EINVAL for a NULL curve or q; ROT_EDOM for a non-finite t, or
  * t outside the domain under ROT_CURVE_EXTRAPOLATE_ERROR; ROT_ERANGE for t
@@ -706,7 +710,9 @@ ROT_API size_t rot_curve_memory(const rot_curve *curve);
  * for extreme data (steps near pi next to spacing jumps of 100 or more) the
  * quadratic term is switched on gradually (homotopy).
  * rot_curve_eval_n walks the segments along increasing runs (no search per
- * sample; a time before its predecessor restarts with a lookup). SLERP
+ * sample; a time before its predecessor restarts with a lookup), in blocks
+ * that end at the multiples of 64 samples of the call (as
+ * rot_pose_curve_eval_n's, so the two give the same rotations). SLERP
  * carries (cos, sin) of the angle along runs of uniformly spaced samples by
  * the angle-addition recurrence (the phase of slightly jittered times such
  * as t_k = k/100 corrected to first order, an exact evaluation at least
@@ -714,6 +720,10 @@ ROT_API size_t rot_curve_memory(const rot_curve *curve);
  * their cubic with quaternion coefficients formed once per segment.
  * Measured against rot_curve_eval: 3 eps (SLERP) and 3.5 eps (splines) per
  * component at most, | |q| - 1 | <= 2 eps.
+ * BEZIER and SQUAD take omega and alpha from second-order quaternion jets
+ * of their slerp constructions (their own series for atan and sinc); each
+ * jet's value part is the value form's slerp of the values (numerics.h), so
+ * q is the value-only q bit for bit.
  * Kinds are rows of one table (src/curve_kind.h), each in its own file
  * (src/curve_slerp.c, src/curve_bezier.c, src/curve_spline.c); the knots
  * (times, index, extrapolation) are src/knots.c's, shared with the pose
@@ -1234,12 +1244,16 @@ ROT_API rot_status rot_pose_interpolate_screw(const rot_pose *a, const rot_pose 
  *                         (end conditions do not apply);
  *       BEZIER, SQUAD     the C1 cubic Hermite spline with the rotation's
  *                         tangent rule: non-uniform Catmull-Rom slopes
- *                         m_k = (h_k s_{k-1} + h_{k-1} s_k) / (h_{k-1} + h_k)
- *                         (h_k = t_{k+1} - t_k, s_k = (p_{k+1} - p_k)/h_k),
- *                         or for ROT_CURVE_TANGENT_SHOEMAKE the uniform rule
- *                         (p_{k+1} - p_{k-1})/2 per unit of the segment
- *                         parameter; ends as the rotation's end condition
- *                         (natural: m_0 = (3 s_0 - m_1)/2, clamped,
+ *                         m_k = (h_{k+1} s_k + h_k s_{k+1}) / (h_k + h_{k+1})
+ *                         at interior knots, with the curves section's
+ *                         h_k = t_k - t_{k-1} and the step slopes
+ *                         s_k = (p_k - p_{k-1})/h_k (the slope of segment
+ *                         k - 1, indexed by the knot where it ends, as
+ *                         phi_k), or for ROT_CURVE_TANGENT_SHOEMAKE the
+ *                         uniform rule (p_{k+1} - p_{k-1})/2 per unit of the
+ *                         segment parameter; ends as the rotation's end
+ *                         condition (natural: m_0 = (3 s_1 - m_1)/2 and
+ *                         m_{n-1} = (3 s_{n-1} - m_{n-2})/2, clamped,
  *                         periodic). (Shoemake's Bezier and squad in
  *                         Euclidean space are exactly this cubic.)
  *       SPLINE            the C2 cubic spline (de Boor 2001, ch. IV),
@@ -1254,8 +1268,9 @@ ROT_API rot_status rot_pose_interpolate_screw(const rot_pose *a, const rot_pose 
  *     interpolation with c = the centre of mass reproduces such a motion
  *     exactly when the body rotates about a fixed axis at a constant rate.
  *
- *   ROT_POSE_SCREW: piecewise geodesic (screw) motion on SE(3), T(t) =
- *     T_i exp(tau log(T_i^-1 T_{i+1})), tau = (t - t_i)/h_i (see
+ *   ROT_POSE_SCREW: piecewise geodesic (screw) motion on SE(3): on segment
+ *     i, T(t) = T_i exp(tau log(T_i^-1 T_{i+1})) with the curves section's
+ *     tau = (t - t_i)/h_{i+1}, h_{i+1} = t_{i+1} - t_i (see
  *     rot_pose_interpolate_screw): frame-invariant, C0 at the knots, only
  *     with kind ROT_CURVE_SLERP. It moves every body point on a helix about
  *     the segment's screw axis, so a free body's centre of mass does NOT
@@ -1307,7 +1322,11 @@ typedef enum rot_pose_translation {
  * ROT_POSE_CURVE_OPTIONS_INIT or rot_pose_curve_options_init(&opt,
  * ROT_POSE_CURVE_OPTIONS_VERSION) before setting fields (the embedded
  * rotation options are initialised with them); a zero-initialised struct is
- * refused with ROT_ENOTINIT. The defaults are given next to each field. */
+ * refused with ROT_ENOTINIT. The defaults are given next to each field.
+ * Versioning rule: the struct embeds a whole rot_curve_options, so when
+ * rot_curve_options gains a version, ROT_POSE_CURVE_OPTIONS_VERSION is
+ * bumped too and older pose options are converted field by field (the
+ * fields after `rotation` move, so a prefix copy no longer matches). */
 typedef struct rot_pose_curve_options {
     unsigned int version;             /* ROT_POSE_CURVE_OPTIONS_VERSION */
     rot_pose_mode mode;               /* ROT_POSE_DECOUPLED */
@@ -1405,15 +1424,20 @@ ROT_API void rot_pose_curve_domain(const rot_pose_curve *curve, double *t0, doub
  * uses a temporary work area of at most 144 bytes per key.
  * Evaluation: the rotation is evaluated at the segment found, through the
  * kind's own code; eval_n runs the kind's batch path over the samples of a
- * segment in blocks of 64 (stack buffers of 3.5 KiB, block boundaries at
- * multiples of 64 samples, so the rotations are those of rot_curve_eval_n
- * and independent of the caller's chunking), so its rotations differ from
- * rot_pose_curve_eval's by the rounding documented for rot_curve_eval_n.
+ * segment in blocks of 64 (stack buffers of 3.5 KiB), with block
+ * boundaries at the multiples of 64 samples of the call where
+ * rot_curve_eval_n ends its runs too, so the rotations of a DECOUPLED
+ * curve's eval_n are bit for bit those of rot_curve_eval_n of its rotation
+ * curve at the same times (with omega asked for when the pose's omega, or
+ * its velocity with a non-zero body point, is), and differ from
+ * rot_pose_curve_eval's by the rounding documented for rot_curve_eval_n
+ * (at most 4 DBL_EPSILON per component).
  * R(q) c is formed once per sample for the pose and its velocity.
  * Translation splines: tridiagonal systems for the knot slopes (Thomas;
  * cyclic ones by Sherman-Morrison), then Hermite segments (src/cubic.c).
- * SCREW: exp(tau xi) with one sinc/cos pair of the library's polynomials
- * and rot_so3_coef_c. */
+ * SCREW: exp(tau xi) with one sinc/cos pair of the library's polynomials,
+ * from which V's two coefficients come too (the library's one SO(3)
+ * coefficient family). */
 
 /* ---- Pose smoothing and averaging (decoupled) ---------------------------- */
 
@@ -1432,7 +1456,8 @@ ROT_API void rot_pose_curve_domain(const rot_pose_curve *curve, double *t0, doub
  * memory once (and a copy of an extreme kernel).
  * Errors (nothing written to out in every case): ROT_EINVAL (NULL in or
  * out, n = 0, width even or 0, bad method or opt, an n or width whose byte
- * count overflows size_t, checked before any array is read); ROT_EDOM (bad
+ * count overflows size_t, checked before any array is read); ROT_ENOTINIT
+ * (opt not initialised: version 0); ROT_EDOM (bad
  * weights, a zero or non-finite quaternion, a non-finite translation or
  * body point, a window whose truncated kernel has zero weight);
  * ROT_EDEGENERATE and ROT_ENOCONV from the rotation smoother (info->index
@@ -1443,7 +1468,7 @@ ROT_API rot_status rot_pose_smooth(rot_smooth_method method, const rot_pose *in,
                                    const rot_smooth_options *opt, rot_pose *out,
                                    rot_smooth_info *info);
 
-/* ---- Streaming pose smoother ----
+/* ---- Streaming pose smoother --------------------------------------------
  * rot_pose_smooth one sample at a time, as rot_smoother is rot_smooth_ex
  * one sample at a time: the output for sample j comes out when sample
  * j + h has been pushed (fixed lag h = width/2), rot_pose_smoother_flush
@@ -1460,8 +1485,9 @@ typedef struct rot_pose_smoother rot_pose_smoother;
  * the origin).
  * Errors: every error of rot_smoother_create (ROT_EINVAL for NULL out, bad
  * width, method or opt or a ring whose byte count overflows size_t;
- * ROT_EDOM for bad weights; ROT_ENOMEM), ROT_EDOM for a non-finite body
- * point. *out is set only on success. */
+ * ROT_ENOTINIT for opt not initialised (version 0); ROT_EDOM for bad
+ * weights; ROT_ENOMEM), ROT_EDOM for a non-finite body point. *out is set
+ * only on success. */
 ROT_API rot_status rot_pose_smoother_create(rot_smooth_method method, const double *weights,
                                             size_t width, const rot_smooth_options *opt,
                                             const rot_vec3 *body_point,
@@ -1512,9 +1538,10 @@ ROT_API void rot_pose_smoother_reset(rot_pose_smoother *s);
  * in body coordinates (NULL = the origin). Allocates n quaternions.
  * Errors (out untouched): ROT_EINVAL (NULL poses or out, n = 0, bad method
  * or opt, an n whose byte count overflows size_t: checked before any array
- * is read); ROT_EDOM (bad weights, a zero or non-finite quaternion, a
- * non-finite translation or body point, or finite translations whose
- * weighted sum overflows); ROT_EDEGENERATE (the rotation mean is not
+ * is read); ROT_ENOTINIT (opt not initialised: version 0); ROT_EDOM (bad
+ * weights, a zero or non-finite quaternion, a non-finite translation or
+ * body point, or finite translations whose weighted sum overflows);
+ * ROT_EDEGENERATE (the rotation mean is not
  * unique); ROT_ENOMEM. ROT_ENOCONV (KARCHER / MEDIAN did not
  * converge): out IS written with the last estimate, as rot_mean_ex. info
  * may be NULL (see rot_mean_ex). */

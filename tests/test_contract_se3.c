@@ -611,6 +611,51 @@ START_TEST(test_pose_smooth_huge)
 }
 END_TEST
 
+/* The header's error lists of rot_pose_smooth, rot_pose_smoother_create and
+ * rot_pose_mean: options not initialised (a zeroed struct, version 0) are
+ * ROT_ENOTINIT, with the outputs untouched and the inputs unchanged. */
+START_TEST(test_pose_options_not_initialised)
+{
+    rot_pose in[NS], inc[NS], out[NS];
+    for (int i = 0; i < NS; i++) {
+        in[i].q = rz(0.1 * i);
+        in[i].t = V(0.1 * i, 0.2, -0.3 * i);
+    }
+    memcpy(inc, in, sizeof in);
+    double w3[3] = {1, 2, 1};
+    rot_vec3 bp = V(0.1, 0.2, 0.3);
+    rot_smooth_options zs;
+    memset(&zs, 0, sizeof zs);
+    rot_mean_options zm;
+    memset(&zm, 0, sizeof zm);
+    for (int m = 0; m < 3; m++) {
+        rot_smooth_info info;
+        sent(out, sizeof out);
+        sent(&info, sizeof info);
+        ck_assert_int_eq(rot_pose_smooth(SMOOTHS[m], in, NS, w3, 3, &bp, &zs, out, &info),
+                         ROT_ENOTINIT);
+        ck_assert(is_sent(out, sizeof out));
+        ck_assert(SENT_OK(info));
+        rot_pose_smoother *const S0 = (rot_pose_smoother *)(uintptr_t)0x99;
+        rot_pose_smoother *ps = S0;
+        ck_assert_int_eq(rot_pose_smoother_create(SMOOTHS[m], w3, 3, &zs, &bp, &ps),
+                         ROT_ENOTINIT);
+        ck_assert_ptr_eq(ps, S0);
+    }
+    for (int m = 0; m < 4; m++) {
+        rot_pose o1;
+        rot_mean_info info;
+        sent(&o1, sizeof o1);
+        sent(&info, sizeof info);
+        ck_assert_int_eq(rot_pose_mean(MEANS[m], in, NULL, NM, &bp, &zm, &o1, &info),
+                         ROT_ENOTINIT);
+        ck_assert(SENT_OK(o1));
+        ck_assert(SENT_OK(info));
+    }
+    ck_assert(memcmp(in, inc, sizeof in) == 0);
+}
+END_TEST
+
 START_TEST(test_pose_mean)
 {
     rot_pose p[NM], pcp[NM], out;
@@ -723,6 +768,7 @@ static Suite *contract_se3_suite(void)
     ADD_CASE_T(s, test_pose_smooth, 120);
     ADD_CASE_T(s, test_pose_smooth_huge, 120);
     ADD_CASE_T(s, test_pose_mean, 120);
+    ADD_CASE_T(s, test_pose_options_not_initialised, 120);
     ADD_CASE_T(s, test_pose_mean_huge, 120);
     return s;
 }

@@ -12,6 +12,7 @@
 #include "testutil.h"
 
 #include "internal.h"
+#include "curve_kind.h"
 
 #define NK_MAX 64
 
@@ -1219,6 +1220,166 @@ START_TEST(test_kind_table_complete)
     for (int j = 0; j < 3; j++)
         ck_assert_int_eq(rot_curve_create(KIND(bad[j]), t, q, 4, &c), ROT_EINVAL);
     ck_assert_ptr_eq(c, sentinel);
+    /* The rows (curve_kind.h): each at the index of its kind, named as the
+     * command (examples/rotkit) and the Python bindings spell the kinds,
+     * with a pose translation rule of its own (never AUTO) and a segment of
+     * 2 or 4 keys, which creation enforces (1 < n < keys_per_segment is
+     * refused; n = keys_per_segment and n = 1 are curves). */
+    static const char *const user_names[5] = {"slerp", "bezier", "squad", "spline",
+                                              "spline-recursive"};
+    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+        const rot_i_curve_kind *row = rot_i_curve_kind_row(KIND(k));
+        ck_assert_ptr_nonnull(row);
+        ck_assert_int_eq(row->kind, KIND(k));
+        ck_assert_ptr_nonnull(row->name);
+        if (k < 5)
+            ck_assert_str_eq(row->name, user_names[k]);
+        ck_assert(row->pose_translation == ROT_POSE_TRANSLATION_LINEAR ||
+                  row->pose_translation == ROT_POSE_TRANSLATION_HERMITE ||
+                  row->pose_translation == ROT_POSE_TRANSLATION_SPLINE);
+        ck_assert(row->keys_per_segment == 2 || row->keys_per_segment == 4);
+        ck_assert(row->build != NULL);
+        ck_assert(row->eval != NULL);
+        for (int n = 1; n <= row->keys_per_segment; n++) {
+            rot_curve *cn = sentinel;
+            rot_status st = rot_curve_create(KIND(k), t, q, (size_t)n, &cn);
+            if (n > 1 && n < row->keys_per_segment) {
+                ck_assert_int_eq(st, ROT_EINVAL);
+                ck_assert_ptr_eq(cn, sentinel);
+            } else {
+                ck_assert_int_eq(st, ROT_OK);
+                rot_curve_free(cn);
+            }
+        }
+    }
+    ck_assert_ptr_null(rot_i_curve_kind_row(KIND(ROT_CURVE_KIND_COUNT)));
+    ck_assert_ptr_null(rot_i_curve_kind_row(KIND(-1)));
+}
+END_TEST
+
+/* The one validator of rot_curve_options (curve.c), used by
+ * rot_curve_create_ex and by the pose curve for its embedded rotation
+ * options: version 0 is ROT_ENOTINIT, a newer version or an enum value out
+ * of range ROT_EINVAL, and the public functions answer as it does. */
+START_TEST(test_curve_options_check)
+{
+    double t[4] = {0.0, 0.5, 1.25, 2.0};
+    rot_quat q[4];
+    t_rng r = {33};
+    make_keys(&r, 4, 0.8, 2.0, t, q);
+    rot_curve_options ok;
+    ck_assert_int_eq(rot_curve_options_init(&ok, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
+    ck_assert_int_eq(rot_i_curve_options_check(&ok), ROT_OK);
+    enum { NB = 8 };
+    rot_curve_options bad[NB];
+    rot_status want[NB];
+    for (int i = 0; i < NB; i++)
+        bad[i] = ok;
+    bad[0].version = 0;
+    want[0] = ROT_ENOTINIT;
+    bad[1].version = ROT_CURVE_OPTIONS_VERSION + 1;
+    want[1] = ROT_EINVAL;
+    bad[2].end = (rot_curve_end)3;
+    want[2] = ROT_EINVAL;
+    bad[3].end = (rot_curve_end)-1;
+    want[3] = ROT_EINVAL;
+    bad[4].tangent = (rot_curve_tangent)2;
+    want[4] = ROT_EINVAL;
+    bad[5].extrapolate = (rot_curve_extrapolate)3;
+    want[5] = ROT_EINVAL;
+    bad[6].extrapolate = (rot_curve_extrapolate)-7;
+    want[6] = ROT_EINVAL;
+    bad[7].end = ROT_CURVE_END_PERIODIC; /* valid values pass (n is the creator's) */
+    want[7] = ROT_OK;
+    for (int i = 0; i < NB; i++) {
+        ck_assert_int_eq(rot_i_curve_options_check(&bad[i]), want[i]);
+        if (want[i] == ROT_OK)
+            continue;
+        rot_curve *sentinel = (rot_curve *)(uintptr_t)0x1234, *c = sentinel;
+        for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++)
+            ck_assert_int_eq(rot_curve_create_ex(KIND(k), t, q, 4, &bad[i], &c), want[i]);
+        ck_assert_ptr_eq(c, sentinel);
+    }
+}
+END_TEST
+
+/* q does not depend on whether omega or alpha is asked for (SLERP, BEZIER,
+ * SQUAD; the header's rot_curve_eval): bit for bit, through rot_curve_eval
+ * and rot_curve_eval_n, for both tangent rules, clamped ends with large
+ * rates (control points far from the keys: long arcs between them),
+ * periodic ends, and extrapolation under EXTEND. */
+START_TEST(test_rates_do_not_change_q)
+{
+    enum { NKEY = 9, M = 401 };
+    const rot_curve_kind kinds[3] = {ROT_CURVE_SLERP, ROT_CURVE_BEZIER, ROT_CURVE_SQUAD};
+    double t[NKEY], ts[M];
+    rot_quat q[NKEY];
+    static rot_quat qa[M], qb[M];
+    static rot_vec3 wa[M], aa[M];
+    t_rng r = {34};
+    size_t checked = 0;
+    for (int cfg = 0; cfg < 5; cfg++) {
+        make_keys(&r, NKEY, cfg == 4 ? 3.0 : 1.5, 10.0, t, q);
+        rot_curve_options o;
+        ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
+        o.extrapolate = ROT_CURVE_EXTRAPOLATE_EXTEND;
+        if (cfg == 1)
+            o.tangent = ROT_CURVE_TANGENT_SHOEMAKE;
+        if (cfg == 2 || cfg == 4) {
+            o.end = ROT_CURVE_END_CLAMPED;
+            o.omega_start = rot_i_vec3(30.0, -20.0, 10.0);
+            o.omega_end = rot_i_vec3(-5.0, 40.0, 25.0);
+        }
+        if (cfg == 3) {
+            o.end = ROT_CURVE_END_PERIODIC;
+            q[NKEY - 1] = q[0];
+        }
+        double span = t[NKEY - 1] - t[0];
+        for (int j = 0; j < M; j++)
+            ts[j] = t[0] - 0.1 * span + 1.2 * span * j / (M - 1.0);
+        for (int k = 0; k < 3; k++) {
+            rot_curve *c = make_curve(kinds[k], t, q, NKEY, &o);
+            for (int j = 0; j < M; j++) {
+                rot_quat q0, q1, q2, q3;
+                rot_vec3 w, a;
+                ck_assert_int_eq(rot_curve_eval(c, ts[j], &q0, NULL, NULL), ROT_OK);
+                ck_assert_int_eq(rot_curve_eval(c, ts[j], &q1, &w, NULL), ROT_OK);
+                ck_assert_int_eq(rot_curve_eval(c, ts[j], &q2, NULL, &a), ROT_OK);
+                ck_assert_int_eq(rot_curve_eval(c, ts[j], &q3, &w, &a), ROT_OK);
+                ck_assert_msg(memcmp(&q0, &q1, sizeof q0) == 0 &&
+                                  memcmp(&q0, &q2, sizeof q0) == 0 &&
+                                  memcmp(&q0, &q3, sizeof q0) == 0,
+                              "kind %d cfg %d t = %.17g: q with rates differs by %g", (int)kinds[k],
+                              cfg, ts[j], t_quat_diff(&q0, &q3));
+                checked++;
+            }
+            ck_assert_int_eq(rot_curve_eval_n(c, ts, M, qa, NULL, NULL), ROT_OK);
+            ck_assert_int_eq(rot_curve_eval_n(c, ts, M, qb, wa, aa), ROT_OK);
+            ck_assert_mem_eq(qa, qb, sizeof qa);
+            rot_curve_free(c);
+        }
+    }
+    ck_assert_uint_eq(checked, 5u * 3u * M);
+}
+END_TEST
+
+/* rot_i_omc_z(z) = 1 - cos(sqrt z) (numerics.h, the slerp recurrence's
+ * step) against the cancellation-free closed form 2 sin^2(sqrt(z)/2) from
+ * libm, relative, over [0, (pi/2)^2] with small z densely covered. */
+START_TEST(test_omc_z)
+{
+    ck_assert(rot_i_omc_z(0.0) == 0.0);
+    double worst = 0.0;
+    for (int i = 1; i <= 4000; i++) {
+        double z = i <= 2000 ? ROT_HALF_PI_SQ * pow(10.0, -12.0 * (2000 - i) / 2000.0)
+                             : ROT_HALF_PI_SQ * (i - 2000) / 2000.0;
+        double s = sin(0.5 * sqrt(z)), ref = 2.0 * s * s;
+        double e = fabs(rot_i_omc_z(z) - ref) / ref;
+        if (e > worst)
+            worst = e;
+    }
+    /* the reference's own rounding is ~1.5 ulp */
+    ck_assert_msg(worst <= 4.0 * DBL_EPSILON, "rot_i_omc_z off by %g eps", worst / DBL_EPSILON);
 }
 END_TEST
 
@@ -1488,6 +1649,9 @@ static Suite *curve_suite(void)
     ADD_CASE_T(s, test_bad_input, 600);
     ADD_CASE_T(s, test_memory_per_key, 600);
     ADD_CASE_T(s, test_kind_table_complete, 600);
+    ADD_CASE_T(s, test_curve_options_check, 600);
+    ADD_CASE_T(s, test_rates_do_not_change_q, 600);
+    ADD_CASE_T(s, test_omc_z, 600);
     ADD_CASE_T(s, test_options_init_macro_equals_init, 600);
     ADD_CASE_T(s, test_options_init_bad_arguments, 600);
     ADD_CASE_T(s, test_options_init_writes_only_its_version, 600);

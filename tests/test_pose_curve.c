@@ -40,7 +40,7 @@
 
 static const rot_curve_kind KINDS[5] = {ROT_CURVE_SLERP, ROT_CURVE_BEZIER, ROT_CURVE_SQUAD,
                                         ROT_CURVE_SPLINE, ROT_CURVE_SPLINE_RECURSIVE};
-static const char *KIND_NAMES[5] = {"slerp", "bezier", "squad", "spline", "spline_recursive"};
+static const char *KIND_NAMES[5] = {"slerp", "bezier", "squad", "spline", "spline-recursive"};
 
 static rot_vec3 v3(double x, double y, double z)
 {
@@ -810,6 +810,72 @@ START_TEST(test_eval_n_matches_eval)
                 rot_pose_curve_free(pc);
             }
     }
+}
+END_TEST
+
+/* The rotations of a DECOUPLED curve's eval_n are rot_curve_eval_n's, bit
+ * for bit (the header's implementation notes): a rotation curve built with
+ * the same kind, times, keys and rotation options, evaluated at the same
+ * times. Several thousand samples over few segments (long runs, so the
+ * batch paths' restarts and the 64-sample blocks matter), uniform times
+ * (t_k = t_0 + k dt, rounded) and jittered ones (restarts by jitter), some
+ * of them outside the domain; without rates, and with omega (which the
+ * pose asks its rotation for), with and without a body point. */
+START_TEST(test_eval_n_rotations_equal_curve_eval_n)
+{
+    enum { NS = 4099, NK = 6 };
+    static double ts[NS];
+    static rot_pose pa[NS];
+    static rot_vec3 wa[NS], wb[NS], va[NS];
+    static rot_quat qb[NS];
+    t_rng rng = {91};
+    double times[NK];
+    rot_pose keys[NK];
+    rot_quat kq[NK];
+    random_keys(&rng, NK, times, keys);
+    for (int i = 0; i < NK; i++)
+        kq[i] = keys[i].q;
+    const rot_curve_kind kinds[4] = {ROT_CURVE_SLERP, ROT_CURVE_BEZIER, ROT_CURVE_SQUAD,
+                                     ROT_CURVE_SPLINE};
+    rot_vec3 body = v3(0.4, -0.3, 0.2);
+    size_t compared = 0;
+    for (int jitter = 0; jitter < 2; jitter++) {
+        double t0 = times[0], span = times[NK - 1] - times[0];
+        double dt = 1.1 * span / (NS - 1);
+        for (int i = 0; i < NS; i++) {
+            ts[i] = t0 - 0.05 * span + i * dt;
+            if (jitter)
+                ts[i] += (t_rng_uniform(&rng) - 0.5) * (i % 7 == 3 ? 0.5 * dt : 1e-9 * dt);
+        }
+        for (int k = 0; k < 4; k++)
+            for (int bp = 0; bp < 2; bp++) {
+                rot_pose_curve *pc = make_curve(kinds[k], ROT_POSE_DECOUPLED, times, keys, NK,
+                                                bp ? &body : NULL);
+                rot_curve *rc = NULL;
+                ck_assert_int_eq(rot_curve_create(kinds[k], times, kq, NK, &rc), ROT_OK);
+                /* no rates */
+                ck_assert_int_eq(rot_pose_curve_eval_n(pc, ts, NS, pa, NULL, NULL), ROT_OK);
+                ck_assert_int_eq(rot_curve_eval_n(rc, ts, NS, qb, NULL, NULL), ROT_OK);
+                for (int i = 0; i < NS; i++)
+                    ck_assert_msg(memcmp(&pa[i].q, &qb[i], sizeof qb[i]) == 0,
+                                  "%s jitter %d body %d, no rates: sample %d differs by %g",
+                                  KIND_NAMES[k], jitter, bp, i, t_quat_diff(&pa[i].q, &qb[i]));
+                /* omega (and the velocity, which with a body point needs
+                 * omega too) */
+                ck_assert_int_eq(rot_pose_curve_eval_n(pc, ts, NS, pa, va, wa), ROT_OK);
+                ck_assert_int_eq(rot_curve_eval_n(rc, ts, NS, qb, wb, NULL), ROT_OK);
+                for (int i = 0; i < NS; i++) {
+                    ck_assert_msg(memcmp(&pa[i].q, &qb[i], sizeof qb[i]) == 0,
+                                  "%s jitter %d body %d, omega: sample %d differs by %g",
+                                  KIND_NAMES[k], jitter, bp, i, t_quat_diff(&pa[i].q, &qb[i]));
+                    ck_assert(memcmp(&wa[i], &wb[i], sizeof wb[i]) == 0);
+                }
+                compared += 2 * NS;
+                rot_curve_free(rc);
+                rot_pose_curve_free(pc);
+            }
+    }
+    ck_assert_uint_eq(compared, 2u * 4u * 2u * 2u * NS);
 }
 END_TEST
 
@@ -1668,6 +1734,50 @@ END_TEST
 
 /* ---- the options scheme --------------------------------------------------- */
 
+/* The embedded rotation options are validated by the rotation curve's own
+ * validator: every bad rot_curve_options gets the status
+ * rot_curve_create_ex gives it, for every kind, and nothing is written. */
+START_TEST(test_rotation_options_as_curve)
+{
+    enum { N = 4 };
+    const double t[N] = {0, 1, 2.5, 3};
+    rot_pose k[N];
+    rot_quat q[N];
+    for (int i = 0; i < N; i++) {
+        k[i].q = q[i] = quat_aa(v3(1, -2, 0.5), 0.3 * i);
+        k[i].t = v3(i, 0.5 * i, 0);
+    }
+    static const rot_pose_curve_options lit = ROT_POSE_CURVE_OPTIONS_INIT;
+    enum { NB = 7 };
+    rot_curve_options bad[NB];
+    for (int i = 0; i < NB; i++)
+        bad[i] = lit.rotation;
+    bad[0].version = 0;
+    bad[1].version = ROT_CURVE_OPTIONS_VERSION + 1;
+    bad[2].end = (rot_curve_end)3;
+    bad[3].end = (rot_curve_end)-1;
+    bad[4].tangent = (rot_curve_tangent)2;
+    bad[5].extrapolate = (rot_curve_extrapolate)3;
+    bad[6].extrapolate = (rot_curve_extrapolate)-2;
+    for (int i = 0; i < NB; i++)
+        for (int kind = 0; kind < ROT_CURVE_KIND_COUNT; kind++) {
+            rot_curve *const CS = (rot_curve *)(uintptr_t)0x55;
+            rot_curve *rc = CS;
+            rot_status want = rot_curve_create_ex((rot_curve_kind)kind, t, q, N, &bad[i], &rc);
+            ck_assert(want == ROT_EINVAL || want == ROT_ENOTINIT);
+            ck_assert_int_eq(want, i == 0 ? ROT_ENOTINIT : ROT_EINVAL);
+            ck_assert_ptr_eq(rc, CS);
+            rot_pose_curve_options o = lit;
+            o.rotation = bad[i];
+            rot_pose_curve *const PS = (rot_pose_curve *)(uintptr_t)0x66;
+            rot_pose_curve *pc = PS;
+            ck_assert_int_eq(rot_pose_curve_create_ex((rot_curve_kind)kind, t, k, N, &o, &pc),
+                             want);
+            ck_assert_ptr_eq(pc, PS);
+        }
+}
+END_TEST
+
 START_TEST(test_pose_curve_options_scheme)
 {
     static const rot_pose_curve_options lit = ROT_POSE_CURVE_OPTIONS_INIT;
@@ -1752,6 +1862,7 @@ static Suite *pose_curve_suite(void)
     ADD_CASE_T(s, test_screw_mode_matches_pairwise, 120);
     ADD_CASE_T(s, test_extrapolation_policies, 120);
     ADD_CASE_T(s, test_eval_n_matches_eval, 120);
+    ADD_CASE_T(s, test_eval_n_rotations_equal_curve_eval_n, 120);
     ADD_CASE_T(s, test_segment_search, 120);
     ADD_CASE_T(s, test_single_key, 120);
     ADD_CASE_T(s, test_create_bad_input, 120);
@@ -1768,6 +1879,7 @@ static Suite *pose_curve_suite(void)
     ADD_CASE_T(s, test_translation_spline_c2_hermite_c1, 120);
     ADD_CASE_T(s, test_identical_keys_constant, 120);
     ADD_CASE_T(s, test_pose_curve_options_scheme, 120);
+    ADD_CASE_T(s, test_rotation_options_as_curve, 120);
     return s;
 }
 
