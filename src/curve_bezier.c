@@ -186,7 +186,14 @@ static jet j_logfactor(jet x, jet w)
  * when that is exactly 0) is set by rounding, and the derivatives of the
  * general form (through log) overflow; there the axis is held fixed and
  * the derivatives come from the angle alpha = 2 atan2(n.v, w) only, which
- * keeps omega and alpha finite, the value being the value form's arc. */
+ * keeps omega and alpha finite, the value being the value form's arc.
+ * The value part is the value form's own (rot_i_slerp_no_flip of the
+ * values), not the jet's product: the series and cut-offs of the jet differ
+ * from numerics.h's, so the jet's value would differ from it in the last
+ * bits, and q would depend on whether omega or alpha were asked for; with
+ * the value form's value, the chain of values is that of the value-only
+ * evaluation, bit for bit (the derivatives still come from the jet, which
+ * is consistent with it to rounding). */
 /* qj_slerp in two parts: what depends only on the ends (D = A^* B, the
  * branch, log's factor L as a jet, or the antipodal branch's angle jet),
  * and the rest at u. An arc with constant ends (the first De Casteljau
@@ -198,6 +205,7 @@ typedef struct qj_arc {
     rot_vec3 n;          /* anti: the held axis */
     jet x, L;            /* general: |v|^2 and L as jets */
     jet ang;             /* anti: atan2(n.v, w) = alpha / 2 as a jet */
+    rot_quat bv;         /* the value of B, for the value part */
 } qj_arc;
 
 static inline qj_arc qj_arc_prepare(const qjet *A, const qjet *B)
@@ -205,6 +213,7 @@ static inline qj_arc qj_arc_prepare(const qjet *A, const qjet *B)
     qjet Ac = qj_conj(A);
     qjet D = qj_mul(&Ac, B);
     qj_arc r;
+    r.bv = B->v;
     r.v0 = rot_i_qvec(D.v);
     r.v1 = rot_i_qvec(D.d);
     r.v2 = rot_i_qvec(D.dd);
@@ -239,7 +248,9 @@ static inline qjet qj_arc_at(const qj_arc *r, const qjet *A, jet u)
         E.v = rot_i_quat(S.v * n.x, S.v * n.y, S.v * n.z, C.v);
         E.d = rot_i_quat(S.d * n.x, S.d * n.y, S.d * n.z, C.d);
         E.dd = rot_i_quat(S.dd * n.x, S.dd * n.y, S.dd * n.z, C.dd);
-        return qj_mul(A, &E);
+        qjet res = qj_mul(A, &E);
+        res.v = rot_i_slerp_no_flip(A->v, r->bv, u.v);
+        return res;
     }
     rot_vec3 v0 = r->v0, v1 = r->v1, v2 = r->v2;
     jet uL = j_mul(u, r->L);
@@ -253,7 +264,9 @@ static inline qjet qj_arc_at(const qj_arc *r, const qjet *A, jet u)
     E.dd = rot_i_quat(k.dd * v0.x + 2.0 * k.d * v1.x + k.v * v2.x,
                       k.dd * v0.y + 2.0 * k.d * v1.y + k.v * v2.y,
                       k.dd * v0.z + 2.0 * k.d * v1.z + k.v * v2.z, C.dd);
-    return qj_mul(A, &E);
+    qjet res = qj_mul(A, &E);
+    res.v = rot_i_slerp_no_flip(A->v, r->bv, u.v);
+    return res;
 }
 
 static qjet qj_slerp(const qjet *A, const qjet *B, jet u)
@@ -633,6 +646,7 @@ const rot_i_curve_kind rot_i_curve_bezier = {
     4, /* work_doubles: spacing and tangent per key */
     1, /* uses_end */
     2, /* keys_per_segment */
+    ROT_POSE_TRANSLATION_HERMITE, /* pose_translation */
     bezier_build, bezier_eval, bezier_run,
 };
 
@@ -643,5 +657,6 @@ const rot_i_curve_kind rot_i_curve_squad = {
     4, /* work_doubles: spacing and tangent per key */
     1, /* uses_end */
     2, /* keys_per_segment */
+    ROT_POSE_TRANSLATION_HERMITE, /* pose_translation */
     squad_build, squad_eval, squad_run,
 };
