@@ -158,12 +158,12 @@ START_TEST(exp_closed_form_and_log_round_trip)
         /* reference from the double v itself, in long double (80-bit on
          * x86-64, 128-bit on aarch64 Linux; test_accuracy has the sweep
          * that does not depend on long double) */
-        long double tl = sqrtl((long double)v.x * v.x + (long double)v.y * v.y +
-                               (long double)v.z * v.z);
+        long double lx = (long double)v.x, ly = (long double)v.y, lz = (long double)v.z;
+        long double tl = sqrtl(lx * lx + ly * ly + lz * lz);
         long double sl = tl > 0 ? sinl(tl / 2) / tl : 0.5L, cl = cosl(tl / 2);
-        long double rx = sl * v.x, ry = sl * v.y, rz = sl * v.z;
-        double e = (double)fmaxl(fmaxl(fabsl(q.x - rx), fabsl(q.y - ry)),
-                                 fmaxl(fabsl(q.z - rz), fabsl(q.w - cl)));
+        long double rx = sl * lx, ry = sl * ly, rz = sl * lz;
+        double e = (double)fmaxl(fmaxl(fabsl((long double)q.x - rx), fabsl((long double)q.y - ry)),
+                                 fmaxl(fabsl((long double)q.z - rz), fabsl((long double)q.w - cl)));
         ck_assert_msg(e <= (th > 10 ? 1e-9 : 2 * DBL_EPSILON), "Exp theta %g err %g", th, e);
         if (th <= T_PI - 1e-9) {
             rot_vec3 b = rot_i_quat_log(q);
