@@ -672,7 +672,9 @@ ROT_API rot_status rot_curve_eval(const rot_curve *curve, double t, rot_quat *q,
  * when omega or alpha is asked for, are bit for bit those of rot_curve_eval.
  * Otherwise (SLERP, and the splines' values alone) the q differ from
  * rot_curve_eval's by rounding only: at most 4 DBL_EPSILON per component,
- * with | |q| - 1 | <= 2 DBL_EPSILON.
+ * at every knot spacing, with | |q| - 1 | at most 2 DBL_EPSILON or
+ * rot_curve_eval's own, whichever is larger (rot_curve_eval itself reaches
+ * 3 DBL_EPSILON where a short segment meets a long one).
  * Errors: ROT_EINVAL for NULL curve, t or q with n > 0, or an n whose byte
  * count overflows size_t; ROT_EDOM / ROT_ERANGE for a t[i] that
  * rot_curve_eval would refuse: all times are checked first and nothing is
@@ -720,7 +722,12 @@ ROT_API size_t rot_curve_memory(const rot_curve *curve);
  * every 16 samples and whenever the spacing changes); the splines evaluate
  * their cubic with quaternion coefficients formed once per segment.
  * Measured against rot_curve_eval: 3 eps (SLERP) and 3.5 eps (splines) per
- * component at most, | |q| - 1 | <= 2 eps.
+ * component at most, | |q| - 1 | <= 2 eps. A spline segment whose
+ * coefficients are large (|phi| + |b| + |c| > 4: steps near pi, or a short
+ * segment next to a long one, where b and c cancel) is evaluated with
+ * rot_curve_eval's own formula, bit for bit, because the quaternion
+ * coefficients' rounding would exceed the bound there (13 to 33 eps were
+ * seen at spacing ratios of 50 to 1000).
  * BEZIER and SQUAD take omega and alpha from second-order quaternion jets
  * of their slerp constructions (their own series for atan and sinc); each
  * jet's value part is the value form's slerp of the values (numerics.h), so

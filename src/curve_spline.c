@@ -778,6 +778,9 @@ static size_t cubic_run_rates(const rot_curve *c, size_t seg, double lim, const 
  * q0 (r, 0) is the same cubic in tau with quaternion coefficients
  * q0 (phi, 0), q0 (b, 0), q0 (c, 0), formed once per run: no quaternion
  * product per sample. With rates: cubic_run_rates. */
+/* Largest |phi| + |b| + |c| of a segment evaluated by the fast form. */
+#define CUBIC_RUN_FAST_MAX 4.0
+
 static size_t cubic_run(const rot_curve *c, size_t seg, double lim, const double *t, size_t m,
                         rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha)
 {
@@ -786,10 +789,29 @@ static size_t cubic_run(const rot_curve *c, size_t seg, double lim, const double
     const double *p = rot_i_curve_seg(c, seg);
     double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
     rot_quat q0 = c->q[seg];
+    /* The quaternion coefficients carry the rounding of q0 (v, 0) for each
+     * of phi, b, c; when b and c are large and cancel (uneven spacing: a
+     * short segment next to a long one), that rounding, relative to |b| and
+     * |c|, exceeds the documented 4 DBL_EPSILON against rot_curve_eval
+     * (13 to 33 eps were seen). Such segments take rot_curve_eval's own
+     * formula per sample (bit for bit); below the bound the fast form stays
+     * within it (tests: test_eval_n_uneven_spacing_bound, fuzz_pose). */
+    double size = rot_i_norm3(rot_i_vec3(p[0], p[1], p[2])) +
+                  rot_i_norm3(rot_i_vec3(p[3], p[4], p[5])) +
+                  rot_i_norm3(rot_i_vec3(p[6], p[7], p[8]));
+    size_t k = 0;
+    if (!(size <= CUBIC_RUN_FAST_MAX)) {
+        for (; k < m; k++) {
+            double tk = t[k];
+            if (!(tk >= t0 && tk < lim))
+                break;
+            cubic_eval(c, seg, (tk - t0) / h, h, &q[k], NULL, NULL);
+        }
+        return k;
+    }
     rot_quat P = rot_i_qmul(q0, rot_i_quat(p[0], p[1], p[2], 0.0)),
              B = rot_i_qmul(q0, rot_i_quat(p[3], p[4], p[5], 0.0)),
              C = rot_i_qmul(q0, rot_i_quat(p[6], p[7], p[8], 0.0));
-    size_t k = 0;
     for (; k < m; k++) {
         double tk = t[k];
         if (!(tk >= t0 && tk < lim))

@@ -976,6 +976,40 @@ static void fast_path_case(rot_curve_kind kind, const double *t, const rot_quat 
     rot_curve_free(c);
 }
 
+/* The eval_n bound at uneven spacings (issue 12's report): keys at
+ * {0, 1, 2, 50, 51, 52} sampled at 600 Hz gave 13.5 eps, random uneven
+ * spacings (ratios to 1000) up to 33 eps and a norm error of 13 eps, where
+ * the header promises 4 DBL_EPSILON per component and 2 on the norm. */
+START_TEST(test_eval_n_uneven_spacing_bound)
+{
+    t_rng r = {4242};
+    double t[NK_MAX];
+    rot_quat q[NK_MAX];
+    /* SPLINE only: the recursion refuses such spacings (its growth bound);
+     * it shares the batch path. */
+    const rot_curve_kind fk[1] = {ROT_CURVE_SPLINE};
+    for (int kk = 0; kk < 1; kk++) {
+        double worst = 0, wn = 0, wr = 0;
+        for (int set = 0; set < 40; set++) {
+            size_t n = fk[kk] == ROT_CURVE_SPLINE_RECURSIVE ? 4 : (set == 0 ? 6 : 10);
+            make_keys(&r, n, fk[kk] == ROT_CURVE_SPLINE_RECURSIVE ? 0.3 : 1.5, 1000.0, t, q);
+            if (set == 0 && n == 6) {
+                static const double tk[6] = {0, 1, 2, 50, 51, 52};
+                memcpy(t, tk, sizeof tk);
+            }
+            double span = t[n - 1] - t[0];
+            size_t m = (size_t)fmin(40000.0, span * 600.0) + 2;
+            fast_path_case(fk[kk], t, q, n, span / (double)(m - 1), m, 1, &worst, &wn, &wr);
+            fast_path_case(fk[kk], t, q, n, span / 400.0, 800, 2, &worst, &wn, &wr);
+        }
+        printf("eval_n at uneven spacings, kind %d: max err %.2f eps, max ||q|-1| %.2f eps "
+               "(rot_curve_eval: %.2f eps)\n", (int)fk[kk], worst, wn, wr);
+        ck_assert_msg(worst <= FAST_ERR_TOL, "kind %d: %.2f eps", (int)fk[kk], worst);
+        ck_assert_msg(wn <= fmax(FAST_NORM_TOL, wr), "kind %d: norm %.2f eps", (int)fk[kk], wn);
+    }
+}
+END_TEST
+
 START_TEST(test_eval_n_uniform_fast_path)
 {
     t_rng r = {77};
@@ -1645,6 +1679,7 @@ static Suite *curve_suite(void)
     ADD_CASE_T(s, test_single_key_and_extrapolation, 600);
     ADD_CASE_T(s, test_eval_n_matches_eval, 600);
     ADD_CASE_T(s, test_eval_n_uniform_fast_path, 600);
+    ADD_CASE_T(s, test_eval_n_uneven_spacing_bound, 600);
     ADD_CASE_T(s, test_knot_uses_right_segment, 600);
     ADD_CASE_T(s, test_bad_input, 600);
     ADD_CASE_T(s, test_memory_per_key, 600);
