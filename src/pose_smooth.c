@@ -333,11 +333,22 @@ rot_status rot_pose_mean(rot_mean_method method, const rot_pose *poses, const do
         free(q);
         return st;
     }
-    /* Weights were validated by rot_mean_ex (finite, >= 0, sum > 0). */
+    /* Weights were validated by rot_mean_ex (finite, >= 0, sum > 0). Far
+     * from 1 they are scaled by the power of two that brings the largest
+     * into [0.5, 1), as rot_mean_ex does (exact; numerics.h), so subnormal
+     * weights and weights whose sum overflows work here too. */
+    int e = 0;
+    if (weights) {
+        double wmax = 0.0;
+        for (size_t k = 0; k < n; k++)
+            wmax = fmax(wmax, weights[k]);
+        if (rot_i_weights_need_scaling(wmax))
+            (void)frexp(wmax, &e);
+    }
     double ws = 0.0;
     rot_vec3 s = rot_i_vec3(0.0, 0.0, 0.0);
     for (size_t k = 0; k < n; k++) {
-        double w = weights ? weights[k] : 1.0;
+        double w = weights ? ldexp(weights[k], -e) : 1.0;
         if (w == 0.0)
             continue;
         rot_quat u = rot_i_quat(0.0, 0.0, 0.0, 1.0);

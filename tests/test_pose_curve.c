@@ -1176,6 +1176,32 @@ START_TEST(test_smooth_bad_input)
 }
 END_TEST
 
+/* Extreme weights (subnormal, or a sum that overflows) give the same pose
+ * mean as equal unit weights, as rot_mean promises for the rotation (found
+ * by fuzz_pose: subnormal weights gave ROT_EDOM, 1/sum overflowed). */
+START_TEST(test_pose_mean_extreme_weights)
+{
+    rot_pose p[3];
+    for (int k = 0; k < 3; k++) {
+        rot_vec3 v = {0.1 * k, -0.2 * k, 0.05};
+        rot_quat_from_rotvec(&v, &p[k].q);
+        p[k].t = (rot_vec3){0.3 + 0.2 * k, -1.0 * k, 2.0};
+    }
+    rot_pose ref;
+    ck_assert_int_eq(rot_pose_mean(ROT_MEAN_QUAT, p, NULL, 3, NULL, NULL, &ref, NULL), ROT_OK);
+    static const double scales[] = {1e-310, 4.9e-324 * 4, 1e-200, 1e200, 1e308};
+    for (size_t i = 0; i < sizeof scales / sizeof scales[0]; i++) {
+        double w[3] = {scales[i], scales[i], scales[i]};
+        rot_pose out;
+        ck_assert_int_eq(rot_pose_mean(ROT_MEAN_QUAT, p, w, 3, NULL, NULL, &out, NULL), ROT_OK);
+        ck_assert_msg(fabs(out.t.x - ref.t.x) <= 1e-15 && fabs(out.t.y - ref.t.y) <= 1e-15 &&
+                          fabs(out.t.z - ref.t.z) <= 1e-15,
+                      "weights %g: t (%g %g %g)", scales[i], out.t.x, out.t.y, out.t.z);
+        ck_assert(t_quat_diff(&out.q, &ref.q) <= 1e-15);
+    }
+}
+END_TEST
+
 START_TEST(test_pose_mean)
 {
     free_body b = the_body();
@@ -1870,6 +1896,7 @@ static Suite *pose_curve_suite(void)
     ADD_CASE_T(s, test_smooth_convolution, 120);
     ADD_CASE_T(s, test_smooth_bad_input, 120);
     ADD_CASE_T(s, test_pose_mean, 120);
+    ADD_CASE(s, test_pose_mean_extreme_weights);
     ADD_CASE_T(s, test_pose_smoother_matches_batch, 120);
     ADD_CASE_T(s, test_pose_smooth_far_positions, 120);
     ADD_CASE_T(s, test_pose_smoother_window_errors, 120);
