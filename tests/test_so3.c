@@ -137,7 +137,7 @@ END_TEST
  * counts in units of the smallest subnormal). */
 static double dd_ulps(double got, double hi, double lo)
 {
-    double u = nextafter(fabs(hi), INFINITY) - fabs(hi);
+    double u = nextafter(fabs(hi), (double)INFINITY) - fabs(hi);
     return fabs((got - hi) - lo) / u;
 }
 
@@ -199,7 +199,7 @@ END_TEST
 /* Non-finite t gives NaN in every coefficient, in both regimes. */
 START_TEST(test_coef_family_nonfinite)
 {
-    const double bad[3] = {NAN, INFINITY, -INFINITY};
+    const double bad[3] = {(double)NAN, (double)INFINITY, -(double)INFINITY};
     unsigned all = ROT_I_SO3_GAMMA | ROT_I_SO3_DERIV | ROT_I_SO3_D;
     for (int i = 0; i < 3; i++) {
         rot_i_so3_coefs a = rot_i_so3_coefs_at(bad[i], all);
