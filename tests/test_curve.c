@@ -1648,19 +1648,7 @@ START_TEST(test_segment_convention_at_knots)
 }
 END_TEST
 
-#ifndef ADD_CASE_T
-/* One TCase per test, named after the function without "test_", so
- * CK_RUN_CASE can run one alone: ADD_CASE_T of tests/testutil_case.h
- * (defined here the same way until that header is on main). */
-#define T_CASE_NAME(fn) (strncmp(#fn, "test_", 5) == 0 ? &#fn[5] : #fn)
-#define ADD_CASE_T(s, fn, seconds)                  \
-    do {                                            \
-        TCase *tc_ = tcase_create(T_CASE_NAME(fn)); \
-        tcase_set_timeout(tc_, (seconds));          \
-        tcase_add_test(tc_, fn);                    \
-        suite_add_tcase((s), tc_);                  \
-    } while (0)
-#endif
+#include "testutil_case.h"
 
 static Suite *curve_suite(void)
 {

@@ -9,31 +9,7 @@
 
 #include "internal.h"
 
-/* One TCase per test (the ADD_CASE family of tests/testutil_case.h; these
- * local copies stand in until that header is on this branch). */
-#ifndef ROTKIT_TESTUTIL_CASE_H
-#define T_CASE_NAME(fn) (strncmp(#fn, "test_", 5) == 0 ? &#fn[5] : #fn)
-#define ADD_CASE(s, fn)                             \
-    do {                                            \
-        TCase *tc_ = tcase_create(T_CASE_NAME(fn)); \
-        tcase_add_test(tc_, fn);                    \
-        suite_add_tcase((s), tc_);                  \
-    } while (0)
-#define ADD_CASE_T(s, fn, seconds)                  \
-    do {                                            \
-        TCase *tc_ = tcase_create(T_CASE_NAME(fn)); \
-        tcase_set_timeout(tc_, (seconds));          \
-        tcase_add_test(tc_, fn);                    \
-        suite_add_tcase((s), tc_);                  \
-    } while (0)
-#define ADD_LOOP_CASE_T(s, fn, lo, hi, seconds)     \
-    do {                                            \
-        TCase *tc_ = tcase_create(T_CASE_NAME(fn)); \
-        tcase_set_timeout(tc_, (seconds));          \
-        tcase_add_loop_test(tc_, fn, (lo), (hi));   \
-        suite_add_tcase((s), tc_);                  \
-    } while (0)
-#endif
+#include "testutil_case.h"
 
 #define EPS 2.220446049250313e-16
 

@@ -8,25 +8,7 @@
 
 #include "internal.h"
 
-/* One TCase per test (the ADD_CASE of tests/testutil_case.h; local until
- * that header is on main). */
-#ifndef ADD_CASE
-#include <string.h>
-#define T_CASE_NAME(fn) (strncmp(#fn, "test_", 5) == 0 ? &#fn[5] : #fn)
-#define ADD_CASE(s, fn)                             \
-    do {                                            \
-        TCase *tc_ = tcase_create(T_CASE_NAME(fn)); \
-        tcase_add_test(tc_, fn);                    \
-        suite_add_tcase((s), tc_);                  \
-    } while (0)
-#define ADD_CASE_T(s, fn, seconds)                  \
-    do {                                            \
-        TCase *tc_ = tcase_create(T_CASE_NAME(fn)); \
-        tcase_set_timeout(tc_, (seconds));          \
-        tcase_add_test(tc_, fn);                    \
-        suite_add_tcase((s), tc_);                  \
-    } while (0)
-#endif
+#include "testutil_case.h"
 
 static const rot_smooth_method ALL[3] = {ROT_SMOOTH_QUAT, ROT_SMOOTH_SVD, ROT_SMOOTH_KARCHER};
 
