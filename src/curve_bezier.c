@@ -572,18 +572,23 @@ static size_t jet_run(const rot_curve *c, size_t seg, double lim, const double *
     return k;
 }
 
-static size_t bezier_run(const rot_curve *c, size_t seg, double lim, const double *t, size_t m,
-                         rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha)
+/* Runs of sorted samples inside one segment, values only: the arcs whose
+ * ends are fixed for the segment (BEZIER's first De Casteljau level,
+ * squad's two outer arcs) are prepared once per run; the results are those
+ * of bezier_eval / squad_eval bit for bit. With rates: jet_run. */
+static size_t value_run(const rot_curve *c, size_t seg, double lim, const double *t, size_t m,
+                        rot_quat *q, int squad)
 {
-    if (omega || alpha)
-        return jet_run(c, seg, lim, t, m, q, omega, alpha, 0);
     const double *p = rot_i_curve_seg(c, seg);
     double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
     rot_quat q0 = c->q[seg], q1 = c->q[seg + 1], s0 = seg_quat(p), s1 = seg_quat(p + 4);
     rot_quat cq;
     int constant = constant_segment(q0, s0, s1, q1, &cq, NULL, NULL);
     rot_i_slerp_arc_prep p0 = {0.0, 0.0, 0}, p1 = p0, p2 = p0;
-    if (!constant) {
+    if (!constant && squad) {
+        p0 = rot_i_slerp_arc_prepare(q0, q1);
+        p1 = rot_i_slerp_arc_prepare(s0, s1);
+    } else if (!constant) {
         p0 = rot_i_slerp_arc_prepare(q0, s0);
         p1 = rot_i_slerp_arc_prepare(s0, s1);
         p2 = rot_i_slerp_arc_prepare(s1, q1);
@@ -598,13 +603,27 @@ static size_t bezier_run(const rot_curve *c, size_t seg, double lim, const doubl
             continue;
         }
         double tau = (tk - t0) / h;
-        rot_quat a = rot_i_slerp_arc_at(q0, s0, &p0, tau), b = rot_i_slerp_arc_at(s0, s1, &p1, tau),
-                 e = rot_i_slerp_arc_at(s1, q1, &p2, tau);
-        rot_quat d = q_slerp_nf(a, b, tau), f = q_slerp_nf(b, e, tau);
-        q[k] = q_slerp_nf(d, f, tau);
+        if (squad) {
+            q[k] = q_slerp_nf(rot_i_slerp_arc_at(q0, q1, &p0, tau),
+                              rot_i_slerp_arc_at(s0, s1, &p1, tau), 2.0 * tau * (1.0 - tau));
+        } else {
+            rot_quat a = rot_i_slerp_arc_at(q0, s0, &p0, tau),
+                     b = rot_i_slerp_arc_at(s0, s1, &p1, tau),
+                     e = rot_i_slerp_arc_at(s1, q1, &p2, tau);
+            rot_quat d = q_slerp_nf(a, b, tau), f = q_slerp_nf(b, e, tau);
+            q[k] = q_slerp_nf(d, f, tau);
+        }
         finish(&q[k]);
     }
     return k;
+}
+
+static size_t bezier_run(const rot_curve *c, size_t seg, double lim, const double *t, size_t m,
+                         rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha)
+{
+    if (omega || alpha)
+        return jet_run(c, seg, lim, t, m, q, omega, alpha, 0);
+    return value_run(c, seg, lim, t, m, q, 0);
 }
 
 static size_t squad_run(const rot_curve *c, size_t seg, double lim, const double *t, size_t m,
@@ -612,31 +631,7 @@ static size_t squad_run(const rot_curve *c, size_t seg, double lim, const double
 {
     if (omega || alpha)
         return jet_run(c, seg, lim, t, m, q, omega, alpha, 1);
-    const double *p = rot_i_curve_seg(c, seg);
-    double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
-    rot_quat q0 = c->q[seg], q1 = c->q[seg + 1], s0 = seg_quat(p), s1 = seg_quat(p + 4);
-    rot_quat cq;
-    int constant = constant_segment(q0, s0, s1, q1, &cq, NULL, NULL);
-    rot_i_slerp_arc_prep pa = {0.0, 0.0, 0}, pb = pa;
-    if (!constant) {
-        pa = rot_i_slerp_arc_prepare(q0, q1);
-        pb = rot_i_slerp_arc_prepare(s0, s1);
-    }
-    size_t k = 0;
-    for (; k < m; k++) {
-        double tk = t[k];
-        if (!(tk >= t0 && tk < lim))
-            break;
-        if (constant) {
-            q[k] = cq;
-            continue;
-        }
-        double tau = (tk - t0) / h;
-        q[k] = q_slerp_nf(rot_i_slerp_arc_at(q0, q1, &pa, tau),
-                          rot_i_slerp_arc_at(s0, s1, &pb, tau), 2.0 * tau * (1.0 - tau));
-        finish(&q[k]);
-    }
-    return k;
+    return value_run(c, seg, lim, t, m, q, 1);
 }
 
 const rot_i_curve_kind rot_i_curve_bezier = {
