@@ -352,11 +352,11 @@ static void knot_rates(const rot_curve *c, const rot_curve_options *o, const rot
     }
 }
 
-/* work: he (n doubles), then w (3n). */
-static rot_status bezier_build(rot_curve *c, const rot_curve_options *o, const rot_vec3 *phi,
-                               double *work, const void *key_data)
+/* The two inner control points of every segment from the knot rates.
+ * work: he (n doubles), then w (3n). */
+static void control_points_build(rot_curve *c, const rot_curve_options *o, const rot_vec3 *phi,
+                                 double *work, int squad)
 {
-    (void)key_data;
     size_t n = c->k.n;
     double *he = work;
     rot_vec3 *w = (rot_vec3 *)(void *)(work + n);
@@ -365,10 +365,27 @@ static rot_status bezier_build(rot_curve *c, const rot_curve_options *o, const r
         double *p = rot_i_curve_seg_w(c, i - 1);
         rot_quat qa = c->q[i - 1], qb = c->q[i];
         rot_vec3 ta = rot_i_scale(w[i - 1], he[i]), tb = rot_i_scale(w[i], he[i]);
-        /* The Bezier's rate at tau = 0 is 3 log(P0^-1 P1) (De Casteljau). */
-        put_quat(p, rot_i_qmul(qa, rot_i_quat_exp(rot_i_scale(ta, 1.0 / 3.0))));
-        put_quat(p + 4, rot_i_qmul(qb, rot_i_quat_exp(rot_i_scale(tb, -1.0 / 3.0))));
+        rot_vec3 va, vb;
+        if (squad) {
+            /* squad's rate at tau = 0 is phi_i + 2 log(q_{i-1}^-1 s^+), at
+             * tau = 1 it is phi_i - 2 log(q_i^-1 s^-). */
+            va = rot_i_scale(rot_i_sub(ta, phi[i]), 0.5);
+            vb = rot_i_scale(rot_i_sub(phi[i], tb), 0.5);
+        } else {
+            /* The Bezier's rate at tau = 0 is 3 log(P0^-1 P1) (De Casteljau). */
+            va = rot_i_scale(ta, 1.0 / 3.0);
+            vb = rot_i_scale(tb, -1.0 / 3.0);
+        }
+        put_quat(p, rot_i_qmul(qa, rot_i_quat_exp(va)));
+        put_quat(p + 4, rot_i_qmul(qb, rot_i_quat_exp(vb)));
     }
+}
+
+static rot_status bezier_build(rot_curve *c, const rot_curve_options *o, const rot_vec3 *phi,
+                               double *work, const void *key_data)
+{
+    (void)key_data;
+    control_points_build(c, o, phi, work, 0);
     return ROT_OK;
 }
 
@@ -376,19 +393,7 @@ static rot_status squad_build(rot_curve *c, const rot_curve_options *o, const ro
                               double *work, const void *key_data)
 {
     (void)key_data;
-    size_t n = c->k.n;
-    double *he = work;
-    rot_vec3 *w = (rot_vec3 *)(void *)(work + n);
-    knot_rates(c, o, phi, he, w);
-    for (size_t i = 1; i < n; i++) {
-        double *p = rot_i_curve_seg_w(c, i - 1);
-        rot_quat qa = c->q[i - 1], qb = c->q[i];
-        rot_vec3 ta = rot_i_scale(w[i - 1], he[i]), tb = rot_i_scale(w[i], he[i]);
-        /* squad's rate at tau = 0 is phi_i + 2 log(q_{i-1}^-1 s^+), at
-         * tau = 1 it is phi_i - 2 log(q_i^-1 s^-). */
-        put_quat(p, rot_i_qmul(qa, rot_i_quat_exp(rot_i_scale(rot_i_sub(ta, phi[i]), 0.5))));
-        put_quat(p + 4, rot_i_qmul(qb, rot_i_quat_exp(rot_i_scale(rot_i_sub(phi[i], tb), 0.5))));
-    }
+    control_points_build(c, o, phi, work, 1);
     return ROT_OK;
 }
 
