@@ -737,7 +737,7 @@ ROT_API size_t rot_curve_memory(const rot_curve *curve);
  * (times, index, extrapolation) are src/knots.c's, shared with the pose
  * curves. */
 
-/* ==== SECTION: averaging and smoothing (src/mean*.c, src/smooth*.c) ==== */
+/* ==== SECTION: averaging and smoothing (src/mean*.c, src/smooth*.c, src/stabilize.c) ==== */
 
 /* ---- Averaging ----------------------------------------------------------
  *
@@ -1146,6 +1146,287 @@ ROT_API rot_status rot_smoother_flush(rot_smoother *s, rot_quat *out, size_t *n_
  * is fine. */
 ROT_API void rot_smoother_reset(rot_smoother *s);
 
+/* ---- Smoothing in time --------------------------------------------------
+ *
+ * The windowed smoothers above count samples. Recorded trajectories are
+ * sampled unevenly and have gaps, so these count time instead. Inputs are
+ * timestamps t[0..n-1] (any time unit, finite, non-decreasing: a repeated
+ * time is allowed and counts as two samples at the same time) and
+ * rotations in[0..n-1].
+ *
+ * Segments. Two consecutive samples more than opt->max_gap apart
+ * (t[i+1] - t[i] > max_gap) belong to different segments, and no window
+ * crosses from one segment into another: each segment is smoothed on its
+ * own, with the same truncated and renormalised windows at its ends as
+ * rot_smooth has at the ends of the whole sequence. max_gap 0 (the
+ * default) or +INFINITY: no splitting.
+ *
+ * Window. With H = half_width (> 0, in the unit of t), out[k] is the
+ * `method` mean (QUAT, SVD or KARCHER, exactly as for rot_smooth_ex) of the
+ * samples j of k's segment with |t[j] - t[k]| <= H, sample j weighted by
+ * K(t[j] - t[k]), the kernel evaluated at its actual time offset d:
+ *   TRIWEIGHT (default)  K(d) = (1 - (d/H)^2)^3, a smooth bell that falls
+ *                        to 0 at |d| = H with zero slope and curvature;
+ *                        standard deviation H/3: the time counterpart of
+ *                        the binomial kernel (whose width-W version has
+ *                        sd sqrt(W - 1)/2 samples over a half-width of
+ *                        (W - 1)/2 samples);
+ *   GAUSSIAN             K(d) = exp(-d^2 / (2 sigma^2)), cut at |d| <= H
+ *                        (opt->sigma; 0 means H/3);
+ *   BOX                  K(d) = 1.
+ * K(0) = 1, so every window has positive weight, and a sample alone in its
+ * window (isolated by gaps) is returned as it is (normalised, canonical
+ * sign for QUAT). On evenly spaced times t[k] = t0 + k dt the result is
+ * that of rot_smooth_ex with the kernel weights K((j - h) dt), h the number
+ * of whole steps dt within H (to rounding: the weights are computed from
+ * the times). The window rule, the degeneracy rules and the accuracy are
+ * those of rot_smooth_ex.
+ *
+ * Cost: O(sum of the window sizes) kernel evaluations and means, the same
+ * per window as rot_smooth_ex. rot_smooth_timed allocates once per call
+ * (O(largest window)); the streaming smoother allocates only in _create.
+ */
+typedef enum rot_time_kernel {
+    ROT_TIME_KERNEL_TRIWEIGHT = 0, /* (1 - (d/H)^2)^3, the default */
+    ROT_TIME_KERNEL_GAUSSIAN = 1,  /* exp(-d^2 / (2 sigma^2)), |d| <= H */
+    ROT_TIME_KERNEL_BOX = 2        /* 1 for |d| <= H */
+} rot_time_kernel;
+
+/* The number of time kernels: valid values are 0 .. COUNT - 1. */
+#define ROT_TIME_KERNEL_COUNT 3
+
+/* Options of the timed smoothers (rotations and poses, batch and
+ * streaming). Initialise with ROT_TIMED_OPTIONS_INIT or
+ * rot_timed_options_init(&opt, ROT_TIMED_OPTIONS_VERSION), then change
+ * fields. A zero-initialised struct (version 0) is refused with
+ * ROT_ENOTINIT. */
+#define ROT_TIMED_OPTIONS_VERSION 1
+
+typedef struct rot_timed_options {
+    unsigned int version;   /* ROT_TIMED_OPTIONS_VERSION (set by _init) */
+    rot_time_kernel kernel; /* default ROT_TIME_KERNEL_TRIWEIGHT */
+    double sigma;           /* GAUSSIAN: standard deviation in time units,
+                               finite and >= 0; 0 (default) means H/3.
+                               Must be 0 for the other kernels */
+    double max_gap;         /* time units, >= 0 or +INFINITY: windows never
+                               cross a step t[i+1] - t[i] > max_gap;
+                               0 (default) means no limit */
+    double tolerance;       /* KARCHER step tolerance, radians, > 0 (1e-14) */
+    int max_iterations;     /* KARCHER iteration cap per window, >= 1 (1000) */
+} rot_timed_options;
+
+/* The defaults, in field order. */
+#define ROT_TIMED_OPTIONS_INIT \
+    { ROT_TIMED_OPTIONS_VERSION, ROT_TIME_KERNEL_TRIWEIGHT, 0.0, 0.0, 1e-14, 1000 }
+
+/* Write the defaults of options version `version` (pass
+ * ROT_TIMED_OPTIONS_VERSION) into *opt, no more than that version's bytes.
+ * Errors: ROT_EINVAL (NULL opt, version 0 or newer than the library's). */
+ROT_API rot_status rot_timed_options_init(rot_timed_options *opt, unsigned int version);
+
+/* Smooth n timed rotations (see the rules above). opt and info may be
+ * NULL; out must not overlap t or in.
+ * Errors, with nothing written (out and info untouched): ROT_EINVAL (NULL
+ * t, in or out, n = 0 or n * sizeof(rot_quat) overflowing, bad method,
+ * half_width not > 0 or not finite, overlapping arrays, bad opt: version
+ * newer than the library's, bad kernel, sigma negative, non-finite, or
+ * non-zero for a kernel other than GAUSSIAN, max_gap negative or NaN,
+ * tolerance not > 0 or not finite, max_iterations < 1); ROT_ENOTINIT
+ * (opt->version 0); ROT_EDOM (a non-finite time, a time before its
+ * predecessor, a zero or non-finite sample); ROT_ENOMEM.
+ * Errors found at a window, with out[0 .. info->index - 1] written and the
+ * rest untouched: ROT_EDEGENERATE (window rule), ROT_ENOCONV (KARCHER did
+ * not converge; out[index] is NOT written). On success info->index = n and
+ * info->max_iterations is as for rot_smooth_ex. */
+ROT_API rot_status rot_smooth_timed(rot_smooth_method method, const double *t,
+                                    const rot_quat *in, size_t n, double half_width,
+                                    const rot_timed_options *opt, rot_quat *out,
+                                    rot_smooth_info *info);
+
+/* ---- Streaming timed smoother -------------------------------------------
+ * rot_smooth_timed one sample at a time. The output of sample k is due
+ * when a sample with time > t[k] + half_width has been pushed, or when a
+ * pushed sample starts a new segment (a step > max_gap: every pending
+ * output of the old segment is then due), and at flush. So one push may
+ * emit several outputs (or none). The outputs are bit-for-bit those of
+ * rot_smooth_timed on the whole sequence (same method, half-width and
+ * options), in sample order.
+ * Memory: a ring of `capacity` samples, allocated in _create; push and
+ * flush never allocate. The ring must hold every sample from the oldest
+ * sample still needed (t >= t[k] - H of the oldest pending k) to the
+ * newest: capacity >= the most samples in any time span of 2 H, plus one.
+ * A push that would need more is refused with ROT_ERANGE. */
+typedef struct rot_timed_smoother rot_timed_smoother;
+
+/* Create a timed smoother. method, half_width and opt (may be NULL) as
+ * rot_smooth_timed; capacity >= 1 samples (see above).
+ * Errors: ROT_EINVAL (NULL out, bad method, half_width or opt as
+ * rot_smooth_timed, capacity 0 or a ring whose byte count overflows
+ * size_t), ROT_ENOTINIT (opt->version 0), ROT_ENOMEM. *out is set only on
+ * success. */
+ROT_API rot_status rot_timed_smoother_create(rot_smooth_method method, double half_width,
+                                             size_t capacity, const rot_timed_options *opt,
+                                             rot_timed_smoother **out);
+
+/* Free a timed smoother (NULL is fine). */
+ROT_API void rot_timed_smoother_free(rot_timed_smoother *s);
+
+/* Push the next sample (t, q). The outputs that became due are written to
+ * out[0 .. *n_out - 1] (room for `capacity` rotations needed) and their
+ * times to t_out[0 .. *n_out - 1] (t_out may be NULL); the j-th output
+ * written since create/flush/reset is sample j.
+ * info (may be NULL): index = the last output sample written or failed,
+ * max_iterations = the most KARCHER iterations of a window so far.
+ * Errors: ROT_EINVAL (NULL s, q, out or n_out); ROT_EDOM (a non-finite t,
+ * a t before the previous sample's, a zero or non-finite q); ROT_ERANGE
+ * (the ring is full: capacity too small for this density of samples). On
+ * these the sample is NOT taken, nothing changes, and out, t_out, *n_out
+ * and info are untouched. Window errors as rot_smooth_timed
+ * (ROT_EDEGENERATE, ROT_ENOCONV): the sample IS taken; the outputs before
+ * the failing one are written and counted in *n_out, info->index names the
+ * failing sample, whose output is skipped; due outputs after it stay
+ * pending and come out at the next push or flush. */
+ROT_API rot_status rot_timed_smoother_push(rot_timed_smoother *s, double t, const rot_quat *q,
+                                           double *t_out, rot_quat *out, size_t *n_out,
+                                           rot_smooth_info *info);
+
+/* End the sequence: write every pending output (at most `capacity`) to
+ * out and t_out (may be NULL) and reset the smoother for a new sequence.
+ * On a window error the outputs before the failing one are written,
+ * *n_out counts them, info->index names the failing sample, and the
+ * smoother is reset all the same (on success info->index = the number of
+ * samples of the sequence).
+ * Errors: ROT_EINVAL (NULL s, n_out, or out when outputs are pending);
+ * window errors as rot_timed_smoother_push. */
+ROT_API rot_status rot_timed_smoother_flush(rot_timed_smoother *s, double *t_out, rot_quat *out,
+                                            size_t *n_out, rot_smooth_info *info);
+
+/* Forget all pushed samples. NULL is fine. */
+ROT_API void rot_timed_smoother_reset(rot_timed_smoother *s);
+
+/* ---- Exponential smoothing -----------------------------------------------
+ *
+ * The first-order low-pass filter of video-stabilisation tools, on SO(3),
+ * with a time constant tau (> 0, in the unit of t) and the actual time
+ * step of every sample:
+ *   f[0] = in[0],  f[k] = slerp(f[k-1], in[k], a_k),
+ *   a_k = 1 - exp(-(t[k] - t[k-1]) / tau)   (computed as -expm1(...)),
+ * slerp the shortest-path rot_slerp. A step > max_gap restarts the filter:
+ * f[k] = in[k] (the same segments as the timed smoothers). A repeated time
+ * (step 0) gives a_k = 0: that sample does not move the filter.
+ *   CAUSAL      out = f (the streaming filter, for live use; it lags the
+ *               input by about tau on a steady turn).
+ *   ZERO_PHASE  (default) f is filtered again backward in time within
+ *               each segment, b[last] = f[last],
+ *               b[k] = slerp(b[k+1], f[k], a_(k+1)), out = b: no lag on a
+ *               steady turn away from the segment ends, the squared
+ *               response of the causal filter. Batch only.
+ * The results are unit quaternions with the canonical sign (w >= 0).
+ * Cost: one slerp per sample and pass, no allocation. */
+typedef enum rot_exp_mode {
+    ROT_EXP_ZERO_PHASE = 0, /* forward then backward (default, batch) */
+    ROT_EXP_CAUSAL = 1      /* forward only (what the streaming filter gives) */
+} rot_exp_mode;
+
+/* The number of modes: valid values are 0 .. COUNT - 1. */
+#define ROT_EXP_MODE_COUNT 2
+
+/* Options of the exponential smoothers. Initialise with
+ * ROT_EXP_OPTIONS_INIT or rot_exp_options_init(&opt,
+ * ROT_EXP_OPTIONS_VERSION). A zero-initialised struct is refused with
+ * ROT_ENOTINIT. */
+#define ROT_EXP_OPTIONS_VERSION 1
+
+typedef struct rot_exp_options {
+    unsigned int version; /* ROT_EXP_OPTIONS_VERSION (set by _init) */
+    rot_exp_mode mode;    /* default ROT_EXP_ZERO_PHASE (the streaming
+                             filter is always causal and ignores it) */
+    double max_gap;       /* as rot_timed_options.max_gap (0: no limit) */
+} rot_exp_options;
+
+/* The defaults, in field order. */
+#define ROT_EXP_OPTIONS_INIT { ROT_EXP_OPTIONS_VERSION, ROT_EXP_ZERO_PHASE, 0.0 }
+
+/* Write the defaults of options version `version` into *opt.
+ * Errors: ROT_EINVAL (NULL opt, version 0 or newer than the library's). */
+ROT_API rot_status rot_exp_options_init(rot_exp_options *opt, unsigned int version);
+
+/* Exponential smoothing of n timed rotations (see above). opt may be NULL.
+ * out may be in (in place) but must not overlap t or partly overlap in.
+ * Errors, with nothing written: ROT_EINVAL (NULL t, in or out, n = 0 or
+ * too large, bad opt: version newer, bad mode, max_gap negative or NaN;
+ * partial overlap); ROT_ENOTINIT (opt->version 0); ROT_EDOM (tau not > 0
+ * or not finite, a non-finite time, a time before its predecessor, a zero
+ * or non-finite sample). */
+ROT_API rot_status rot_smooth_exp(const double *t, const rot_quat *in, size_t n, double tau,
+                                  const rot_exp_options *opt, rot_quat *out);
+
+/* The causal filter one sample at a time: each push returns f[k] at once,
+ * bit-for-bit rot_smooth_exp with ROT_EXP_CAUSAL on the same sequence. */
+typedef struct rot_exp_smoother rot_exp_smoother;
+
+/* Errors: ROT_EINVAL (NULL out, bad opt), ROT_ENOTINIT, ROT_EDOM (bad tau),
+ * ROT_ENOMEM. */
+ROT_API rot_status rot_exp_smoother_create(double tau, const rot_exp_options *opt,
+                                           rot_exp_smoother **out);
+ROT_API void rot_exp_smoother_free(rot_exp_smoother *s);
+/* Errors: ROT_EINVAL (NULL s, q or out); ROT_EDOM (non-finite t, t before
+ * the previous sample's, zero or non-finite q): nothing changes, out
+ * untouched. */
+ROT_API rot_status rot_exp_smoother_push(rot_exp_smoother *s, double t, const rot_quat *q,
+                                         rot_quat *out);
+/* Start a new sequence (the next push restarts the filter). NULL is fine. */
+ROT_API void rot_exp_smoother_reset(rot_exp_smoother *s);
+
+/* ---- Stabilisation with a bounded correction -----------------------------
+ *
+ * A stabilised video shows the frame rotated from the raw camera
+ * orientation raw[k] to the smoothed one; the crop limits that rotation to
+ * an angle theta_max. rot_stabilize_bound takes a smoothed path (from any
+ * smoother above) and returns the path closest to it that stays within
+ * theta_max of the raw path, blending toward the raw orientation smoothly
+ * where the bound is active:
+ *   v_k   = Log(raw[k]^-1 smooth[k])      (the wanted correction, body
+ *                                          frame of the raw camera)
+ *   c_k   = min(1, theta_max / |v_k|)     (the largest admissible fraction)
+ *   m_k   = min { c_j : |t[j] - t[k]| <= T }   (erosion over +-T)
+ *   l_k   = sum_j K(t[j] - t[k]) m_j / sum_j K(t[j] - t[k]), |t[j] - t[k]| <= T,
+ *           K the triweight kernel of half-width T   (smoothing of m)
+ *   out[k] = raw[k] Exp(l_k v_k),  correction[k] = Exp(l_k v_k).
+ * Every m_j in k's window is <= c_k (the erosion window of j contains k),
+ * so l_k <= c_k and the correction never exceeds theta_max: the computed
+ * rot_quat_distance(raw[k], out[k]) <= theta_max holds exactly (the
+ * fraction is shrunk by a few ulps where rounding would otherwise cross
+ * it). Where no sample within 2T needs limiting, l_k = 1 and out[k] =
+ * smooth[k] (bit for bit: the input rotation, normalised). The fraction
+ * changes over at least T on each side, so the blend adds no jitter of
+ * its own; T = transition (time units, >= 0; 0 gives the plain clamp
+ * l_k = c_k). The correction is the rotation from the raw to the output
+ * orientation in the raw camera's frame: out[k] = raw[k] correction[k];
+ * an image-warping tool applies its inverse to the raw frame's pixels.
+ */
+typedef struct rot_stabilize_info {
+    double max_correction; /* radians: the largest |Log(correction[k])| */
+    size_t index;          /* the sample where it occurs */
+    size_t n_limited;      /* samples with l_k < 1 */
+} rot_stabilize_info;
+
+/* Bound the correction of a smoothed path (see above). t: n non-decreasing
+ * finite times; raw, smooth: n rotations each (any norm, any sign);
+ * theta_max in radians, > 0 (values >= pi never bind); transition T >= 0.
+ * out (may be smooth, in place) and correction (n rotations, canonical
+ * sign) may each be NULL, not both; info may be NULL. O(n) time; allocates
+ * O(n) once.
+ * Errors, nothing written: ROT_EINVAL (NULL t, raw or smooth, both
+ * outputs NULL, n = 0 or too large, an output overlapping an input other
+ * than out == smooth, or out overlapping correction); ROT_EDOM (theta_max
+ * not > 0 or NaN, T negative or not finite, a non-finite time, a time
+ * before its predecessor, a zero or non-finite rotation); ROT_ENOMEM. */
+ROT_API rot_status rot_stabilize_bound(const double *t, const rot_quat *raw,
+                                       const rot_quat *smooth, size_t n, double theta_max,
+                                       double transition, rot_quat *out, rot_quat *correction,
+                                       rot_stabilize_info *info);
+
 
 /* ==== SECTION: SE(3) (src/se3.c, src/pose_curve.c, src/pose_smooth.c, src/cubic.c) ==== */
 
@@ -1530,6 +1811,51 @@ ROT_API rot_status rot_pose_smoother_flush(rot_pose_smoother *s, rot_pose *out, 
 /* Forget all pushed poses (start a new sequence without flushing). NULL is
  * fine. */
 ROT_API void rot_pose_smoother_reset(rot_pose_smoother *s);
+
+/* ---- Pose smoothing in time ------------------------------------------------
+ * rot_pose_smooth with time windows: the rotations by rot_smooth_timed
+ * (method, t, half_width, opt: every rule applies, segments and kernel
+ * included) and the body-point positions p_k = t_k + R(q_k) c by the same
+ * weights K(t[j] - t[k]) over the same window (relative to the centre, as
+ * rot_pose_smooth), out[k] = (q'_k, p'_k - R(q'_k) c). out may alias in.
+ * Errors: those of rot_smooth_timed, plus ROT_EDOM for a non-finite
+ * translation or body point; ROT_EINVAL for an n whose working copy
+ * overflows. */
+ROT_API rot_status rot_pose_smooth_timed(rot_smooth_method method, const double *t,
+                                         const rot_pose *in, size_t n, double half_width,
+                                         const rot_vec3 *body_point,
+                                         const rot_timed_options *opt, rot_pose *out,
+                                         rot_smooth_info *info);
+
+/* The streaming counterpart: rot_timed_smoother's rules (due outputs,
+ * capacity, errors, flush, reset) with poses; bit-for-bit
+ * rot_pose_smooth_timed. */
+typedef struct rot_pose_timed_smoother rot_pose_timed_smoother;
+
+ROT_API rot_status rot_pose_timed_smoother_create(rot_smooth_method method, double half_width,
+                                                  size_t capacity,
+                                                  const rot_timed_options *opt,
+                                                  const rot_vec3 *body_point,
+                                                  rot_pose_timed_smoother **out);
+ROT_API void rot_pose_timed_smoother_free(rot_pose_timed_smoother *s);
+ROT_API rot_status rot_pose_timed_smoother_push(rot_pose_timed_smoother *s, double t,
+                                                const rot_pose *pose, double *t_out,
+                                                rot_pose *out, size_t *n_out,
+                                                rot_smooth_info *info);
+ROT_API rot_status rot_pose_timed_smoother_flush(rot_pose_timed_smoother *s, double *t_out,
+                                                 rot_pose *out, size_t *n_out,
+                                                 rot_smooth_info *info);
+ROT_API void rot_pose_timed_smoother_reset(rot_pose_timed_smoother *s);
+
+/* Exponential smoothing of poses: the rotations by rot_smooth_exp and the
+ * body-point positions by the same first-order filter with the same a_k
+ * (p_f[k] = p_f[k-1] + a_k (p[k] - p_f[k-1]), backward likewise for
+ * ZERO_PHASE), out[k] = (q'_k, p'_k - R(q'_k) c). out may alias in.
+ * Errors: those of rot_smooth_exp, plus ROT_EDOM for a non-finite
+ * translation or body point. */
+ROT_API rot_status rot_pose_smooth_exp(const double *t, const rot_pose *in, size_t n, double tau,
+                                       const rot_vec3 *body_point, const rot_exp_options *opt,
+                                       rot_pose *out);
 
 /* Implementation notes (may change between versions).
  * A pose smoother holds a rot_smoother (see its memory) plus a ring of
