@@ -78,23 +78,60 @@ static const char usage_resample[] =
     "  -h, --help         this text\n";
 
 static const char usage_smooth[] =
-    "usage: rotkit smooth --width N [--method M] [--kernel K] [options] IN\n"
+    "usage: rotkit smooth (--width N | --window SECONDS | --method exp --tau SECONDS)\n"
+    "                     [options] IN\n"
     "\n"
-    "Smooth the rotations of IN with a sliding window of N samples centred on\n"
-    "each sample (the window is truncated at the ends and its weights\n"
-    "renormalised), and the positions with the same weights. The output has\n"
-    "the timestamps of the input. Streams: memory O(N), whatever the length.\n"
+    "Smooth the rotations of IN, and the positions with the same weights. The\n"
+    "output has the timestamps of the input. A window is centred on each sample,\n"
+    "truncated (and its weights renormalised) at the ends of the data and at\n"
+    "gaps: no window, and no exponential filter, crosses a step between two\n"
+    "samples longer than --max-gap.\n"
     "\n"
     "  --method M         quat (default: sign-aligned quaternion average) |\n"
-    "                     svd (chordal mean via SVD) | karcher (geodesic mean)\n"
-    "  --width N          window length in samples, odd, >= 1 (required)\n"
-    "  --kernel K         box (default) | binomial | gaussian\n"
-    "  --sigma S          gaussian standard deviation in samples (default N/6)\n"
+    "                     svd (chordal mean via SVD) | karcher (geodesic mean) |\n"
+    "                     exp (exponential smoothing with time constant --tau)\n"
+    "  --width N          window of N samples, odd, >= 1\n"
+    "  --window SECONDS   window of SECONDS in time (full width: the samples\n"
+    "                     within SECONDS/2 of each sample, each weighted at its\n"
+    "                     actual time offset, so uneven sampling is weighted\n"
+    "                     correctly); seconds for every format (EuRoC\n"
+    "                     nanoseconds are converted)\n"
+    "  --kernel K         with --width: box (default) | binomial | gaussian;\n"
+    "                     with --window: triweight (default: (1-(d/H)^2)^3,\n"
+    "                     H = SECONDS/2) | gaussian | box\n"
+    "  --sigma S          gaussian standard deviation: in SAMPLES with --width\n"
+    "                     (default N/6), in SECONDS with --window (default\n"
+    "                     SECONDS/6)\n"
+    "  --tau SECONDS      time constant of --method exp (per-sample factor\n"
+    "                     1 - exp(-dt/tau) for the actual step dt)\n"
+    "  --causal           --method exp forward in time only (the live filter;\n"
+    "                     lags by about tau); default forward then backward\n"
+    "                     (zero phase)\n"
+    "  --max-gap SECONDS  no window crosses a step longer than this; 'inf' for\n"
+    "                     no limit. Default: ten times the median step of the\n"
+    "                     first 4096 samples (a note on stderr says when it\n"
+    "                     splits the data)\n"
+    "  --max-correction DEG\n"
+    "                     keep every output rotation within DEG degrees of the\n"
+    "                     input's, blending toward the input where the bound is\n"
+    "                     active (over the window's half-width, tau, or for\n"
+    "                     --width (N-1)/2 median steps); the largest correction\n"
+    "                     is reported on stderr. Positions stay smoothed\n"
+    "  --correction       write the correction of each sample instead of the\n"
+    "                     smoothed pose: the smoothed pose in the raw camera's\n"
+    "                     frame, raw^-1 * smoothed (rotation: the correction\n"
+    "                     rotation, canonical sign w >= 0; position:\n"
+    "                     R_raw^T (p_smoothed - p_raw), the smoothed position\n"
+    "                     in the raw camera's axes)\n"
     "  --format FMT       input format: tum (default) | euroc | csv\n"
     "  --out-format FMT   output format (default: the input format)\n"
     "  --precision N      significant digits (default: shortest exact)\n"
     "  -o OUT             write OUT (replaced only if the run succeeds)\n"
-    "  -h, --help         this text\n";
+    "  -h, --help         this text\n"
+    "\n"
+    "Memory: --width and --window stream (memory grows with the most samples\n"
+    "in one window, not with the length of IN); --method exp and\n"
+    "--max-correction read the whole of IN first (about 150 bytes a line).\n";
 
 static const char usage_mean[] =
     "usage: rotkit mean [--method M] [options] IN\n"
@@ -108,7 +145,14 @@ static const char usage_mean[] =
     "  --out-format FMT   output format (default: the input format)\n"
     "  --precision N      significant digits (default: shortest exact)\n"
     "  -o OUT             write OUT (replaced only if the run succeeds)\n"
-    "  -h, --help         this text\n";
+    "  -h, --help         this text\n"
+    "\n"
+    "Memory: quat and svd stream in constant memory (quat reads IN a second\n"
+    "time when the rotations are not all within 90 degrees of the first one:\n"
+    "IN must then be a file, not a pipe); karcher and median read the whole\n"
+    "of IN (about 60 bytes a line). The karcher and median means need the\n"
+    "rotations within 90 degrees of their mean; quat and svd (the chordal\n"
+    "mean) are defined for any spread that has a unique answer.\n";
 
 /* ---- argument parsing ---------------------------------------------------- */
 
@@ -126,7 +170,13 @@ typedef struct args {
     const char *kernel;
     const char *sigma;
     const char *precision;
+    const char *window;
+    const char *max_gap;
+    const char *tau;
+    const char *max_correction;
     int omega;
+    int correction;
+    int causal;
     traj_format fmt, out_fmt, at_fmt;
     int have_out_fmt, have_at_fmt;
 } args;
@@ -145,7 +195,9 @@ static int accepts(const char *cmd, const char *opt)
     static const char *const common[] = {"format", "out-format", "precision", "o", "method", NULL};
     static const char *const resample[] = {"at", "rate", "outside", "omega", "end",
                                            "tangent", "at-format", NULL};
-    static const char *const smooth[] = {"width", "kernel", "sigma", NULL};
+    static const char *const smooth[] = {"width", "kernel", "sigma", "window", "max-gap",
+                                         "tau", "causal", "max-correction", "correction",
+                                         NULL};
     for (int i = 0; common[i]; i++)
         if (strcmp(opt, common[i]) == 0)
             return 1;
@@ -198,10 +250,15 @@ static int parse_args(int argc, char **argv, const char *help, args *a)
         }
         if (!accepts(a->cmd, name))
             return usage_error(a->cmd, "unknown option '%s'", arg);
-        if (strcmp(name, "omega") == 0) {
+        /* options without a value */
+        int *flag = strcmp(name, "omega") == 0        ? &a->omega
+                    : strcmp(name, "correction") == 0 ? &a->correction
+                    : strcmp(name, "causal") == 0     ? &a->causal
+                                                      : NULL;
+        if (flag) {
             if (val)
-                return usage_error(a->cmd, "--omega takes no value%s", "");
-            a->omega = 1;
+                return usage_error(a->cmd, "--%s takes no value", name);
+            *flag = 1;
             continue;
         }
         if (!val) {
@@ -231,6 +288,14 @@ static int parse_args(int argc, char **argv, const char *help, args *a)
             a->sigma = val;
         else if (strcmp(name, "precision") == 0)
             a->precision = val;
+        else if (strcmp(name, "window") == 0)
+            a->window = val;
+        else if (strcmp(name, "max-gap") == 0)
+            a->max_gap = val;
+        else if (strcmp(name, "tau") == 0)
+            a->tau = val;
+        else if (strcmp(name, "max-correction") == 0)
+            a->max_correction = val;
         else {
             traj_format f;
             if (traj_format_parse(val, &f) != 0)
@@ -510,180 +575,975 @@ static int parse_smooth_method(const char *s, rot_smooth_method *m)
     return 0;
 }
 
-#define TOKMAX 80
-
-/* The last `width` input samples: what an output needs besides its pose
- * (its timestamp text and line, and its input sign). */
-typedef struct ring {
-    size_t width;
-    rot_quat *q;
-    unsigned long *line;
-    char (*tok)[TOKMAX];
-} ring;
-
-static void smooth_emit(traj_writer *wr, const ring *rg, size_t j, rot_pose p)
+/* A finite number (quiet: the caller prints the one error line). */
+static int sm_number(const char *s, double *out)
 {
-    size_t slot = j % rg->width;
-    /* output sign follows the input sample (easier to compare) */
-    const rot_quat *in = &rg->q[slot];
-    rot_quat q = p.q;
-    if (q.x * in->x + q.y * in->y + q.z * in->z + q.w * in->w < 0) {
-        q.x = -q.x;
-        q.y = -q.y;
-        q.z = -q.z;
-        q.w = -q.w;
-    }
-    traj_write_sample(wr, rg->tok[slot], strlen(rg->tok[slot]), 0.0, &q, &p.t, NULL);
+    char *end;
+    errno = 0;
+    double x = strtod(s, &end);
+    if (end == s || *end != '\0' || !isfinite(x))
+        return -1;
+    *out = x;
+    return 0;
 }
 
-static int smooth_window_error(const args *a, const ring *rg, rot_status st, size_t j)
+/* A finite number > 0; with allow_inf also "inf" / "infinity" (+INFINITY). */
+static int sm_positive(const char *s, int allow_inf, double *out)
 {
-    const char *why = st == ROT_EDEGENERATE
-                          ? "the window spans too much rotation for a mean (use a smaller --width)"
-                      : st == ROT_ENOCONV ? "the Karcher iteration did not converge"
-                                          : rot_strerror(st);
-    const char *name = strcmp(a->in, "-") == 0 ? "<stdin>" : a->in;
-    fprintf(stderr, "%s smooth: %s:%lu: window around sample %zu (t = %s): %s\n", PROG, name,
-            rg->line[j % rg->width], j, rg->tok[j % rg->width], why);
+    if (allow_inf && (strcmp(s, "inf") == 0 || strcmp(s, "infinity") == 0)) {
+        *out = (double)INFINITY;
+        return 0;
+    }
+    double x;
+    if (sm_number(s, &x) != 0 || !(x > 0))
+        return -1;
+    *out = x;
+    return 0;
+}
+
+/* An odd integer >= 1 (quiet). */
+static int sm_odd_width(const char *s, size_t *out)
+{
+    char *end;
+    errno = 0;
+    if (s[0] < '0' || s[0] > '9')
+        return -1;
+    unsigned long long v = strtoull(s, &end, 10);
+    if (*end != '\0' || errno != 0 || v > SIZE_MAX / 64 || v % 2 == 0)
+        return -1;
+    *out = (size_t)v;
+    return 0;
+}
+
+#define TOKMAX 80
+/* Samples read before smoothing starts: the automatic --max-gap (ten times
+ * their median step) and the first ring size of the timed smoother come
+ * from them. */
+#define SM_READAHEAD 4096
+/* The most samples one --window may hold (the ring of the timed smoother
+ * doubles up to this as the data need it). */
+#define SM_MAXCAP ((size_t)1 << 24)
+
+/* Input samples lo .. hi-1 (absolute indices), sample i in slot i % cap:
+ * what an output needs besides its smoothed pose (time, raw pose,
+ * timestamp text and line), and what the timed smoother may need again
+ * when its ring grows. */
+typedef struct sm_store {
+    size_t cap, lo, hi;
+    double *t;
+    rot_pose *raw;
+    unsigned long *line;
+    char (*tok)[TOKMAX];
+} sm_store;
+
+static void store_free(sm_store *st)
+{
+    free(st->t);
+    free(st->raw);
+    free(st->line);
+    free(st->tok);
+    memset(st, 0, sizeof *st);
+}
+
+/* Room for `need` samples (the held ones keep their order). 0 or -1. */
+static int store_reserve(sm_store *st, size_t need)
+{
+    if (need <= st->cap)
+        return 0;
+    size_t cap = st->cap ? st->cap : 256;
+    while (cap < need) {
+        if (cap > SIZE_MAX / 2 / TOKMAX)
+            return -1;
+        cap *= 2;
+    }
+    sm_store n = {cap, st->lo, st->hi, malloc(cap * sizeof *n.t), malloc(cap * sizeof *n.raw),
+                  malloc(cap * sizeof *n.line), malloc(cap * sizeof *n.tok)};
+    if (!n.t || !n.raw || !n.line || !n.tok) {
+        store_free(&n);
+        return -1;
+    }
+    for (size_t i = st->lo; i < st->hi; i++) {
+        size_t a = i % st->cap, b = i % cap;
+        n.t[b] = st->t[a];
+        n.raw[b] = st->raw[a];
+        n.line[b] = st->line[a];
+        memcpy(n.tok[b], st->tok[a], TOKMAX);
+    }
+    store_free(st);
+    *st = n;
+    return 0;
+}
+
+typedef enum sm_mode { SM_WIDTH, SM_WINDOW, SM_EXP } sm_mode;
+
+typedef struct sm_run {
+    const args *a;
+    sm_mode mode;
+    rot_smooth_method method;
+    const char *method_name;
+    size_t width; /* --width */
+    double *w;
+    double half;  /* --window: H = SECONDS / 2 */
+    rot_timed_options topt;
+    double tau;   /* --method exp */
+    double max_gap; /* seconds; +INFINITY: none */
+    int gap_auto;
+    double median_dt; /* of the read-ahead (0: unknown) */
+    double theta;   /* --max-correction in radians; 0: none */
+    int keep_all;   /* the whole input is kept (exp, --max-correction) */
+    sm_store st;
+    const char *name; /* IN for messages */
+    size_t emitted; /* outputs done: samples 0 .. emitted-1 */
+    rot_pose *res;  /* keep_all: the smoothed poses */
+    size_t res_cap;
+    traj_writer *wr;
+    rot_pose_smoother *ps; /* --width */
+    rot_pose *flushbuf;
+    rot_pose_timed_smoother *ts; /* --window */
+    size_t tcap;   /* its ring */
+    size_t tbase;  /* absolute index of its first sample */
+    size_t tcount; /* outputs (written or failed) since it was created */
+    rot_pose *tout;
+    size_t ngaps;  /* steps longer than max_gap */
+    double gap_largest;
+    unsigned long gap_line; /* the line after the largest one */
+    double t_prev;  /* time of the sample fed last */
+} sm_run;
+
+static size_t slot_of(const sm_run *r, size_t i) { return i % r->st.cap; }
+
+static rot_quat quat_neg(rot_quat q)
+{
+    rot_quat m = {-q.x, -q.y, -q.z, -q.w};
+    return m;
+}
+
+/* The canonical sign: w > 0, or where w = 0 the first non-zero of x, y, z
+ * positive (as the library writes its means). */
+static rot_quat quat_canonical(rot_quat q)
+{
+    double lead = q.w != 0 ? q.w : q.x != 0 ? q.x : q.y != 0 ? q.y : q.z;
+    return lead < 0 ? quat_neg(q) : q;
+}
+
+/* Write output sample i: the smoothed pose p, or with --correction the
+ * pose raw^-1 p (corr, when given, is the correction rotation computed by
+ * rot_stabilize_bound). */
+static void sm_write(const sm_run *r, size_t i, rot_pose p, const rot_quat *corr)
+{
+    size_t slot = slot_of(r, i);
+    const rot_pose *raw = &r->st.raw[slot];
+    rot_quat q;
+    rot_vec3 pos;
+    if (r->a->correction) {
+        rot_quat rc;
+        rot_quat_conj(&raw->q, &rc);
+        if (corr)
+            q = *corr;
+        else
+            rot_quat_mul(&rc, &p.q, &q);
+        q = quat_canonical(q);
+        rot_vec3 d = {p.t.x - raw->t.x, p.t.y - raw->t.y, p.t.z - raw->t.z};
+        rot_quat_rotate(&rc, &d, &pos);
+    } else {
+        /* output sign follows the input sample (easier to compare) */
+        q = rot_quat_dot(&p.q, &raw->q) < 0 ? quat_neg(p.q) : p.q;
+        pos = p.t;
+    }
+    traj_write_sample(r->wr, r->st.tok[slot], strlen(r->st.tok[slot]), 0.0, &q, &pos, NULL);
+}
+
+/* Forget the samples no output or regrown ring can need any more. */
+static void sm_trim(sm_run *r)
+{
+    sm_store *st = &r->st;
+    if (r->keep_all)
+        return;
+    if (r->mode != SM_WINDOW) {
+        st->lo = r->emitted;
+        return;
+    }
+    /* The windows of pending outputs k >= emitted, and of later samples,
+     * only hold samples with t >= t_ref - H. */
+    if (st->hi == st->lo)
+        return;
+    double tref = r->emitted < st->hi ? st->t[slot_of(r, r->emitted)] : st->t[slot_of(r, st->hi - 1)];
+    while (st->lo < st->hi && st->lo < r->emitted && st->t[slot_of(r, st->lo)] < tref - r->half)
+        st->lo++;
+}
+
+/* The output of sample i (== r->emitted) is ready. 0, or -1 (no memory). */
+static int sm_output(sm_run *r, size_t i, rot_pose p)
+{
+    if (r->keep_all) {
+        if (i >= r->res_cap) {
+            size_t cap = r->res_cap ? 2 * r->res_cap : 4096;
+            while (cap <= i)
+                cap *= 2;
+            rot_pose *n = cap <= SIZE_MAX / sizeof *n ? realloc(r->res, cap * sizeof *n) : NULL;
+            if (!n)
+                return -1;
+            r->res = n;
+            r->res_cap = cap;
+        }
+        r->res[i] = p;
+    } else {
+        sm_write(r, i, p, NULL);
+    }
+    r->emitted = i + 1;
+    sm_trim(r);
+    return 0;
+}
+
+static int sm_oom(void)
+{
+    fprintf(stderr, "%s smooth: out of memory\n", PROG);
     return TRAJ_EXIT_FAIL;
+}
+
+/* A window (or the bound) failed at sample j. */
+static int sm_window_error(const sm_run *r, size_t j, rot_status st)
+{
+    const char *why =
+        st == ROT_EDEGENERATE
+            ? (r->mode == SM_WINDOW ? "the window spans too much rotation for a mean (use a shorter "
+                                      "--window)"
+                                    : "the window spans too much rotation for a mean (use a "
+                                      "smaller --width)")
+        : st == ROT_ENOCONV ? "the Karcher iteration did not converge"
+                            : rot_strerror(st);
+    size_t slot = slot_of(r, j);
+    fprintf(stderr, "%s smooth: %s:%lu: window around sample %zu (t = %s): %s\n", PROG, r->name,
+            r->st.line[slot], j, r->st.tok[slot], why);
+    return TRAJ_EXIT_FAIL;
+}
+
+/* Outputs out[0 .. n-1] of the timed smoother: absolute samples
+ * tbase + tcount, ...; those already written (before a regrowth) are
+ * skipped. */
+static int sm_timed_emit(sm_run *r, const rot_pose *out, size_t n)
+{
+    for (size_t m = 0; m < n; m++) {
+        size_t i = r->tbase + r->tcount++;
+        if (i < r->emitted)
+            continue;
+        if (sm_output(r, i, out[m]) != 0)
+            return sm_oom();
+    }
+    return 0;
+}
+
+static rot_status sm_timed_push_raw(sm_run *r, size_t i, size_t *n, rot_smooth_info *info)
+{
+    size_t slot = slot_of(r, i);
+    return rot_pose_timed_smoother_push(r->ts, r->st.t[slot], &r->st.raw[slot], NULL, r->tout, n,
+                                        info);
+}
+
+/* The ring of the timed smoother is full at sample i: double it. The new
+ * smoother gets the held samples again from the oldest one a pending
+ * window can contain (st.lo), which gives the pending outputs the same
+ * windows; the outputs it repeats are skipped. */
+static int sm_timed_grow(sm_run *r, size_t i)
+{
+    for (;;) {
+        if (r->tcap >= SM_MAXCAP) {
+            size_t slot = slot_of(r, i);
+            fprintf(stderr, "%s smooth: %s:%lu: more than %zu samples within %g s (one window): "
+                            "use a shorter --window\n",
+                    PROG, r->name, r->st.line[slot], r->tcap, 2 * r->half);
+            return TRAJ_EXIT_FAIL;
+        }
+        size_t cap = 2 * r->tcap;
+        rot_pose_timed_smoother *ns = NULL;
+        rot_pose *nout = malloc(cap * sizeof *nout);
+        rot_status st = nout ? rot_pose_timed_smoother_create(r->method, r->half, cap, &r->topt,
+                                                              NULL, &ns)
+                             : ROT_ENOMEM;
+        if (st != ROT_OK) {
+            free(nout);
+            return st == ROT_ENOMEM ? sm_oom() : lib_error("smooth", "timed smoother", st);
+        }
+        rot_pose_timed_smoother_free(r->ts);
+        free(r->tout);
+        r->ts = ns;
+        r->tout = nout;
+        r->tcap = cap;
+        r->tbase = r->st.lo;
+        r->tcount = 0;
+        int full = 0;
+        for (size_t j = r->st.lo; j < i && !full; j++) {
+            size_t n = 0;
+            rot_smooth_info info;
+            st = sm_timed_push_raw(r, j, &n, &info);
+            if (st == ROT_ERANGE) {
+                full = 1;
+                break;
+            }
+            int rc = sm_timed_emit(r, r->tout, n);
+            if (rc != 0)
+                return rc;
+            if (st != ROT_OK) {
+                size_t f = r->tbase + info.index;
+                if (f >= r->emitted)
+                    return sm_window_error(r, f, st);
+                r->tcount = info.index + 1; /* a repeated output failed: skip */
+            }
+        }
+        if (!full)
+            return 0;
+    }
+}
+
+/* Feed sample i (the newest in the store) to the smoother. */
+static int sm_feed(sm_run *r, size_t i)
+{
+    size_t slot = slot_of(r, i);
+    double step = r->st.t[slot] - r->t_prev;
+    r->t_prev = r->st.t[slot];
+    if (i > 0) {
+        if (step > r->max_gap) {
+            if (r->ngaps == 0 || step > r->gap_largest) {
+                r->gap_largest = step;
+                r->gap_line = r->st.line[slot];
+            }
+            r->ngaps++;
+            if (r->mode == SM_WIDTH) {
+                /* a new segment: the windows end here */
+                size_t n = 0;
+                rot_smooth_info info;
+                rot_status st = rot_pose_smoother_flush(r->ps, r->flushbuf, &n, &info);
+                for (size_t k = 0; k < n; k++)
+                    if (sm_output(r, r->emitted, r->flushbuf[k]) != 0)
+                        return sm_oom();
+                if (st != ROT_OK)
+                    return sm_window_error(r, r->emitted, st);
+            }
+        }
+    }
+    switch (r->mode) {
+    case SM_WIDTH: {
+        rot_pose out;
+        size_t n = 0;
+        rot_smooth_info info;
+        rot_status st = rot_pose_smoother_push(r->ps, &r->st.raw[slot], &out, &n, &info);
+        if (st != ROT_OK)
+            return sm_window_error(r, r->emitted, st);
+        if (n == 1 && sm_output(r, r->emitted, out) != 0)
+            return sm_oom();
+        return 0;
+    }
+    case SM_WINDOW:
+        for (;;) {
+            size_t n = 0;
+            rot_smooth_info info;
+            rot_status st = sm_timed_push_raw(r, i, &n, &info);
+            if (st == ROT_ERANGE) {
+                int rc = sm_timed_grow(r, i);
+                if (rc != 0)
+                    return rc;
+                continue;
+            }
+            int rc = sm_timed_emit(r, r->tout, n);
+            if (rc != 0)
+                return rc;
+            if (st != ROT_OK)
+                return sm_window_error(r, r->emitted, st);
+            return 0;
+        }
+    case SM_EXP:
+        return 0; /* the whole input is smoothed at the end */
+    }
+    return 0;
+}
+
+/* The end of the input: the pending outputs. */
+static int sm_finish(sm_run *r)
+{
+    size_t n = 0;
+    rot_smooth_info info;
+    rot_status st = ROT_OK;
+    switch (r->mode) {
+    case SM_WIDTH:
+        st = rot_pose_smoother_flush(r->ps, r->flushbuf, &n, &info);
+        for (size_t k = 0; k < n; k++)
+            if (sm_output(r, r->emitted, r->flushbuf[k]) != 0)
+                return sm_oom();
+        break;
+    case SM_WINDOW: {
+        st = rot_pose_timed_smoother_flush(r->ts, NULL, r->tout, &n, &info);
+        int rc = sm_timed_emit(r, r->tout, n);
+        if (rc != 0)
+            return rc;
+        break;
+    }
+    case SM_EXP: {
+        size_t nn = r->st.hi;
+        r->res = malloc(nn * sizeof *r->res);
+        if (!r->res)
+            return sm_oom();
+        rot_exp_options eo;
+        (void)rot_exp_options_init(&eo, ROT_EXP_OPTIONS_VERSION);
+        eo.mode = r->a->causal ? ROT_EXP_CAUSAL : ROT_EXP_ZERO_PHASE;
+        eo.max_gap = r->max_gap;
+        /* keep_all: sample i is in slot i, the arrays are contiguous */
+        st = rot_pose_smooth_exp(r->st.t, r->st.raw, nn, r->tau, NULL, &eo, r->res);
+        if (st != ROT_OK)
+            return lib_error("smooth", "exponential smoothing", st);
+        r->emitted = nn;
+        return 0;
+    }
+    }
+    if (st != ROT_OK)
+        return sm_window_error(r, r->emitted, st);
+    return 0;
+}
+
+/* --max-correction: bound the smoothed rotations (rot_stabilize_bound),
+ * report the largest correction, write everything. */
+static int sm_write_all(sm_run *r)
+{
+    size_t n = r->st.hi;
+    rot_quat *rq = NULL, *sq = NULL, *cq = NULL;
+    if (r->theta > 0) {
+        rq = malloc(n * sizeof *rq);
+        sq = malloc(n * sizeof *sq);
+        cq = r->a->correction ? malloc(n * sizeof *cq) : NULL;
+        if (!rq || !sq || (r->a->correction && !cq)) {
+            free(rq);
+            free(sq);
+            free(cq);
+            return sm_oom();
+        }
+        for (size_t i = 0; i < n; i++) {
+            rq[i] = r->st.raw[i].q;
+            sq[i] = r->res[i].q;
+        }
+        /* the transition: the window's half-width, tau, or for --width the
+         * half-width in median steps */
+        double T = r->mode == SM_WINDOW ? r->half
+                   : r->mode == SM_EXP  ? r->tau
+                                        : (double)(r->width / 2) * r->median_dt;
+        rot_stabilize_info info;
+        rot_status st = rot_stabilize_bound(r->st.t, rq, sq, n, r->theta, T, sq, cq, &info);
+        if (st != ROT_OK) {
+            free(rq);
+            free(sq);
+            free(cq);
+            return lib_error("smooth", "bounding the correction", st);
+        }
+        for (size_t i = 0; i < n; i++)
+            r->res[i].q = sq[i];
+        size_t k = info.index < n ? info.index : 0;
+        fprintf(stderr, "%s smooth: note: largest correction %.4g deg (--max-correction %.4g) at "
+                        "%s:%lu (t = %s); the bound limited %zu of %zu samples\n",
+                PROG, info.max_correction * (180.0 / 3.14159265358979323846),
+                r->theta * (180.0 / 3.14159265358979323846), r->name, r->st.line[k],
+                r->st.tok[k], info.n_limited, n);
+    }
+    for (size_t i = 0; i < n; i++)
+        sm_write(r, i, r->res[i], cq ? &cq[i] : NULL);
+    free(rq);
+    free(sq);
+    free(cq);
+    return 0;
+}
+
+static int cmp_double(const void *x, const void *y)
+{
+    double a = *(const double *)x, b = *(const double *)y;
+    return (a > b) - (a < b);
+}
+
+/* The median of the positive steps between the first SM_READAHEAD samples
+ * (ten times it is the automatic --max-gap; the same whether the input
+ * streams or is read whole); 0 when there is none. */
+static double sm_median_step(const sm_run *r)
+{
+    const sm_store *st = &r->st;
+    size_t end = st->hi - st->lo > SM_READAHEAD ? st->lo + SM_READAHEAD : st->hi;
+    if (end - st->lo < 2)
+        return 0;
+    double *d = malloc((end - st->lo - 1) * sizeof *d);
+    if (!d)
+        return 0;
+    size_t m = 0;
+    for (size_t i = st->lo + 1; i < end; i++) {
+        double s = st->t[slot_of(r, i)] - st->t[slot_of(r, i - 1)];
+        if (s > 0)
+            d[m++] = s;
+    }
+    double med = 0;
+    if (m > 0) {
+        qsort(d, m, sizeof *d, cmp_double);
+        med = m % 2 ? d[m / 2] : 0.5 * (d[m / 2 - 1] + d[m / 2]);
+    }
+    free(d);
+    return med;
+}
+
+/* The first ring of the timed smoother: twice the most read-ahead samples
+ * in any time span of 2 H, plus one (it doubles when later data are
+ * denser). */
+static size_t sm_first_capacity(const sm_run *r)
+{
+    const sm_store *st = &r->st;
+    size_t most = 1;
+    size_t j = st->lo;
+    for (size_t i = st->lo; i < st->hi; i++) {
+        while (st->t[slot_of(r, i)] - st->t[slot_of(r, j)] > 2 * r->half)
+            j++;
+        if (i - j + 1 > most)
+            most = i - j + 1;
+    }
+    size_t cap = 2 * (most + 1);
+    return cap < 64 ? 64 : cap > SM_MAXCAP ? SM_MAXCAP : cap;
 }
 
 static int cmd_smooth(const args *a)
 {
-    rot_smooth_method method = ROT_SMOOTH_QUAT;
-    if (a->method && parse_smooth_method(a->method, &method) != 0)
-        return usage_error(a->cmd, "unknown method '%s' (quat, svd, karcher)", a->method);
-    if (!a->width)
-        return usage_error(a->cmd, "--width N is required%s", "");
-    size_t width;
-    if (parse_size_arg(a->cmd, "--width", a->width, &width) != 0 || width % 2 == 0)
-        return usage_error(a->cmd, "--width must be an odd positive integer, got '%s'", a->width);
-    const char *kernel = a->kernel ? a->kernel : "box";
+    sm_run r;
+    memset(&r, 0, sizeof r);
+    r.a = a;
+    r.name = strcmp(a->in, "-") == 0 ? "<stdin>" : a->in;
+    r.method = ROT_SMOOTH_QUAT;
+    r.method_name = "quat";
+    int is_exp = a->method && strcmp(a->method, "exp") == 0;
+    if (a->method && !is_exp) {
+        if (parse_smooth_method(a->method, &r.method) != 0)
+            return usage_error(a->cmd, "unknown method '%s' (quat, svd, karcher, exp)", a->method);
+        r.method_name = a->method;
+    }
+    /* what to smooth with: exactly one of --width, --window, exp --tau */
+    if (is_exp) {
+        if (a->width || a->window)
+            return usage_error(a->cmd, "--method exp takes --tau SECONDS, not %s",
+                               a->width ? "--width" : "--window");
+        if (!a->tau)
+            return usage_error(a->cmd, "--method exp needs --tau SECONDS%s", "");
+        if (a->kernel || a->sigma)
+            return usage_error(a->cmd, "%s is for --width and --window, not --method exp",
+                               a->kernel ? "--kernel" : "--sigma");
+        if (sm_positive(a->tau, 0, &r.tau) != 0)
+            return usage_error(a->cmd, "--tau must be a positive number of seconds, got '%s'",
+                               a->tau);
+        r.mode = SM_EXP;
+    } else {
+        if (a->tau || a->causal)
+            return usage_error(a->cmd, "%s is for --method exp", a->tau ? "--tau" : "--causal");
+        if (!a->width && !a->window)
+            return usage_error(a->cmd, "give --width N (samples) or --window SECONDS (time)%s", "");
+        if (a->width && a->window)
+            return usage_error(a->cmd, "give one of --width N and --window SECONDS, not both%s", "");
+        r.mode = a->width ? SM_WIDTH : SM_WINDOW;
+    }
+    const char *kernel = a->kernel ? a->kernel : r.mode == SM_WINDOW ? "triweight" : "box";
     if (a->sigma && strcmp(kernel, "gaussian") != 0)
         return usage_error(a->cmd, "--sigma is only for --kernel gaussian%s", "");
-    double sigma = (double)width / 6.0;
-    if (a->sigma && (parse_double_arg(a->cmd, "--sigma", a->sigma, &sigma) != 0 || !(sigma > 0)))
-        return usage_error(a->cmd, "--sigma must be a positive number of samples, got '%s'", a->sigma);
+    double sigma = 0;
+    if (r.mode == SM_WIDTH) {
+        if (sm_odd_width(a->width, &r.width) != 0)
+            return usage_error(a->cmd, "--width must be an odd positive integer, got '%s'",
+                               a->width);
+        if (strcmp(kernel, "box") != 0 && strcmp(kernel, "binomial") != 0 &&
+            strcmp(kernel, "gaussian") != 0)
+            return usage_error(a->cmd, strcmp(kernel, "triweight") == 0
+                                           ? "kernel '%s' is for --window (with --width: box, "
+                                             "binomial, gaussian)"
+                                           : "unknown kernel '%s' (with --width: box, binomial, "
+                                             "gaussian)",
+                               kernel);
+        sigma = (double)r.width / 6.0;
+        if (a->sigma && sm_positive(a->sigma, 0, &sigma) != 0)
+            return usage_error(a->cmd, "--sigma must be a positive number of samples, got '%s'",
+                               a->sigma);
+    } else if (r.mode == SM_WINDOW) {
+        double win;
+        if (sm_positive(a->window, 0, &win) != 0)
+            return usage_error(a->cmd, "--window must be a positive number of seconds, got '%s'",
+                               a->window);
+        r.half = win / 2;
+        (void)rot_timed_options_init(&r.topt, ROT_TIMED_OPTIONS_VERSION);
+        if (strcmp(kernel, "triweight") == 0)
+            r.topt.kernel = ROT_TIME_KERNEL_TRIWEIGHT;
+        else if (strcmp(kernel, "gaussian") == 0)
+            r.topt.kernel = ROT_TIME_KERNEL_GAUSSIAN;
+        else if (strcmp(kernel, "box") == 0)
+            r.topt.kernel = ROT_TIME_KERNEL_BOX;
+        else
+            return usage_error(a->cmd, strcmp(kernel, "binomial") == 0
+                                           ? "kernel '%s' is for --width (with --window: "
+                                             "triweight, gaussian, box)"
+                                           : "unknown kernel '%s' (with --window: triweight, "
+                                             "gaussian, box)",
+                               kernel);
+        if (a->sigma && sm_positive(a->sigma, 0, &r.topt.sigma) != 0)
+            return usage_error(a->cmd, "--sigma must be a positive number of seconds, got '%s'",
+                               a->sigma);
+    }
+    r.max_gap = (double)INFINITY;
+    r.gap_auto = !a->max_gap;
+    if (a->max_gap && sm_positive(a->max_gap, 1, &r.max_gap) != 0)
+        return usage_error(a->cmd, "--max-gap must be a positive number of seconds or 'inf', got '%s'",
+                           a->max_gap);
+    if (a->max_correction) {
+        double deg;
+        if (sm_positive(a->max_correction, 0, &deg) != 0)
+            return usage_error(a->cmd,
+                               "--max-correction must be a positive number of degrees, got '%s'",
+                               a->max_correction);
+        r.theta = deg * (3.14159265358979323846 / 180.0);
+    }
     int precision;
     if (parse_precision(a, &precision) != 0)
         return TRAJ_EXIT_INPUT;
+    r.keep_all = r.mode == SM_EXP || r.theta > 0;
 
     int status = TRAJ_EXIT_OK;
-    double *w = malloc(width * sizeof *w);
-    ring rg;
-    rg.width = width;
-    rg.q = malloc(width * sizeof *rg.q);
-    rg.line = malloc(width * sizeof *rg.line);
-    rg.tok = malloc(width * sizeof *rg.tok);
-    rot_pose *flushed = malloc((width / 2 + 1) * sizeof *flushed);
-    rot_pose_smoother *sm = NULL;
     traj_reader rd;
     memset(&rd, 0, sizeof rd);
     outfile of;
     memset(&of, 0, sizeof of);
-    if (!w || !rg.q || !rg.line || !rg.tok || !flushed) {
-        fprintf(stderr, "%s smooth: out of memory (--width %zu)\n", PROG, width);
-        status = TRAJ_EXIT_FAIL;
-        goto done;
-    }
-    rot_status st;
-    if (strcmp(kernel, "box") == 0)
-        st = rot_smooth_kernel_box(width, w);
-    else if (strcmp(kernel, "binomial") == 0)
-        st = rot_smooth_kernel_binomial(width, w);
-    else if (strcmp(kernel, "gaussian") == 0)
-        st = rot_smooth_kernel_gaussian(width, sigma, w);
-    else {
-        status = usage_error(a->cmd, "unknown kernel '%s' (box, binomial, gaussian)", kernel);
-        goto done;
-    }
-    if (st != ROT_OK) {
-        status = lib_error(a->cmd, "kernel", st);
-        goto done;
-    }
-    /* the rotations and the positions of the body origin, with the same
-     * kernel (rotkit's streaming pose smoother) */
-    st = rot_pose_smoother_create(method, w, width, NULL, NULL, &sm);
-    if (st != ROT_OK) {
-        status = lib_error(a->cmd, "cannot create the smoother", st);
-        goto done;
-    }
+    traj_origin origin = {0};
+    traj_writer wr;
+    r.wr = &wr;
     if (traj_reader_open(&rd, PROG, a->in, a->fmt, 0) != 0) {
         status = TRAJ_EXIT_INPUT;
         goto done;
     }
-    if (outfile_open(&of, PROG, a->out) != 0) {
-        status = TRAJ_EXIT_FAIL;
-        goto done;
-    }
-    traj_origin origin = {0};
-    traj_writer wr;
-    traj_writer_init(&wr, of.f, a->fmt, a->out_fmt, 0, precision, &origin);
-    traj_write_header(&wr);
-    size_t pushed = 0, emitted = 0;
+    /* read ahead (everything when the whole input is needed) */
     traj_sample s;
     int got;
-    rot_smooth_info info;
-    while ((got = traj_reader_next(&rd, &s)) == 1) {
-        (void)traj_time_rel(&origin, a->fmt, &s);
-        if (s.toklen >= TOKMAX) {
-            fprintf(stderr, "%s smooth: %s:%lu: timestamp longer than %d characters\n", PROG,
-                    rd.name, s.line, TOKMAX - 1);
+    size_t fed = 0;
+    int started = 0;
+    for (;;) {
+        got = traj_reader_next(&rd, &s);
+        if (got == 1) {
+            if (s.toklen >= TOKMAX) {
+                fprintf(stderr, "%s smooth: %s:%lu: timestamp longer than %d characters\n", PROG,
+                        rd.name, s.line, TOKMAX - 1);
+                status = TRAJ_EXIT_INPUT;
+                goto done;
+            }
+            if (store_reserve(&r.st, r.st.hi - r.st.lo + 1) != 0) {
+                status = sm_oom();
+                goto done;
+            }
+            size_t slot = slot_of(&r, r.st.hi);
+            r.st.t[slot] = traj_time_rel(&origin, a->fmt, &s);
+            r.st.raw[slot].q = s.q;
+            r.st.raw[slot].t = s.p;
+            r.st.line[slot] = s.line;
+            memcpy(r.st.tok[slot], s.tok, s.toklen);
+            r.st.tok[slot][s.toklen] = '\0';
+            r.st.hi++;
+        } else if (got < 0) {
             status = TRAJ_EXIT_INPUT;
             goto done;
         }
-        size_t slot = pushed % width;
-        rg.q[slot] = s.q;
-        rg.line[slot] = s.line;
-        memcpy(rg.tok[slot], s.tok, s.toklen);
-        rg.tok[slot][s.toklen] = '\0';
-        rot_pose in = {s.q, s.p}, out;
-        size_t n_out = 0;
-        st = rot_pose_smoother_push(sm, &in, &out, &n_out, &info);
-        pushed++;
-        if (st != ROT_OK) {
-            status = smooth_window_error(a, &rg, st, emitted);
+        if (!started && (got == 0 || (!r.keep_all && r.st.hi >= SM_READAHEAD))) {
+            /* smoothing starts: the automatic max-gap, the smoother */
+            if (r.st.hi == 0) {
+                fprintf(stderr, "%s smooth: %s: no samples\n", PROG, rd.name);
+                status = TRAJ_EXIT_INPUT;
+                goto done;
+            }
+            r.median_dt = sm_median_step(&r);
+            if (r.gap_auto && r.median_dt > 0)
+                r.max_gap = 10 * r.median_dt;
+            rot_status st = ROT_OK;
+            if (r.mode == SM_WIDTH) {
+                r.w = malloc(r.width * sizeof *r.w);
+                r.flushbuf = malloc((r.width / 2 + 1) * sizeof *r.flushbuf);
+                if (!r.w || !r.flushbuf) {
+                    fprintf(stderr, "%s smooth: out of memory (--width %zu)\n", PROG, r.width);
+                    status = TRAJ_EXIT_FAIL;
+                    goto done;
+                }
+                if (strcmp(kernel, "box") == 0)
+                    st = rot_smooth_kernel_box(r.width, r.w);
+                else if (strcmp(kernel, "binomial") == 0)
+                    st = rot_smooth_kernel_binomial(r.width, r.w);
+                else
+                    st = rot_smooth_kernel_gaussian(r.width, sigma, r.w);
+                if (st != ROT_OK) {
+                    status = lib_error(a->cmd, "kernel", st);
+                    goto done;
+                }
+                /* the rotations and the positions of the body origin, with
+                 * the same kernel (rotkit's streaming pose smoother) */
+                st = rot_pose_smoother_create(r.method, r.w, r.width, NULL, NULL, &r.ps);
+            } else if (r.mode == SM_WINDOW) {
+                r.topt.max_gap = r.max_gap;
+                r.tcap = sm_first_capacity(&r);
+                r.tout = malloc(r.tcap * sizeof *r.tout);
+                st = r.tout ? rot_pose_timed_smoother_create(r.method, r.half, r.tcap, &r.topt,
+                                                             NULL, &r.ts)
+                            : ROT_ENOMEM;
+            }
+            if (st != ROT_OK) {
+                status = lib_error(a->cmd, "cannot create the smoother", st);
+                goto done;
+            }
+            if (!r.keep_all) {
+                if (outfile_open(&of, PROG, a->out) != 0) {
+                    status = TRAJ_EXIT_FAIL;
+                    goto done;
+                }
+                traj_writer_init(&wr, of.f, a->fmt, a->out_fmt, 0, precision, &origin);
+                traj_write_header(&wr);
+            }
+            started = 1;
+        }
+        if (started)
+            while (fed < r.st.hi) {
+                int rc = sm_feed(&r, fed++);
+                if (rc != 0) {
+                    status = rc;
+                    goto done;
+                }
+            }
+        if (got == 0)
+            break;
+    }
+    status = sm_finish(&r);
+    if (status != TRAJ_EXIT_OK)
+        goto done;
+    if (r.keep_all) {
+        if (outfile_open(&of, PROG, a->out) != 0) {
+            status = TRAJ_EXIT_FAIL;
             goto done;
         }
-        if (n_out == 1) {
-            smooth_emit(&wr, &rg, emitted, out);
-            emitted++;
-        }
+        traj_writer_init(&wr, of.f, a->fmt, a->out_fmt, 0, precision, &origin);
+        traj_write_header(&wr);
+        status = sm_write_all(&r);
+        if (status != TRAJ_EXIT_OK)
+            goto done;
     }
-    if (got < 0) {
-        status = TRAJ_EXIT_INPUT;
-        goto done;
-    }
-    if (pushed == 0) {
-        fprintf(stderr, "%s smooth: %s: no samples\n", PROG, rd.name);
-        status = TRAJ_EXIT_INPUT;
-        goto done;
-    }
-    size_t n_out = 0;
-    st = rot_pose_smoother_flush(sm, flushed, &n_out, &info);
-    for (size_t k = 0; k < n_out; k++, emitted++)
-        smooth_emit(&wr, &rg, emitted, flushed[k]);
-    if (st != ROT_OK) {
-        status = smooth_window_error(a, &rg, st, emitted);
-        goto done;
-    }
+    if (r.gap_auto && r.ngaps > 0)
+        fprintf(stderr, "%s smooth: note: %s: %zu gap%s longer than %.3g s (the automatic "
+                        "--max-gap: ten times the median step %.3g s; the largest, %.3g s, "
+                        "before line %lu): %s (--max-gap inf to smooth across)\n",
+                PROG, r.name, r.ngaps, r.ngaps == 1 ? "" : "s", r.max_gap, r.median_dt,
+                r.gap_largest, r.gap_line,
+                r.mode == SM_EXP ? "the filter restarts after each" : "no window crosses one");
     if (outfile_commit(&of) != 0)
         status = TRAJ_EXIT_FAIL;
 done:
     if (status != TRAJ_EXIT_OK)
         outfile_abort(&of);
     traj_reader_close(&rd);
-    rot_pose_smoother_free(sm);
-    free(w);
-    free(rg.q);
-    free(rg.line);
-    free(rg.tok);
-    free(flushed);
+    rot_pose_smoother_free(r.ps);
+    rot_pose_timed_smoother_free(r.ts);
+    free(r.w);
+    free(r.flushbuf);
+    free(r.tout);
+    free(r.res);
+    store_free(&r.st);
     return status;
 }
 
 
 /* ---- mean ------------------------------------------------------------------ */
+
+/* The library's one-pass test of the QUAT mean (rotkit.h, the
+ * implementation notes of rot_mean_ex): every sample within a rotation of
+ * pi/2 of the first one, |q_k . q_0| > cos(pi/4) + 1e-12. */
+#define MEAN_COS_ONE_PASS (0.70710678118654752440 + 1e-12)
+/* Sums are formed in blocks of this many samples, as the library forms
+ * them (so the streamed means agree with rot_mean to rounding). */
+#define MEAN_BLOCK 256
+
+/* What one pass over the input adds up. */
+typedef struct mean_acc {
+    size_t n;
+    double S[9], Sb[9]; /* sum R(q_k): total, current block */
+    double q[4], qb[4]; /* sum s_k q_k, s_k = sign(q_k . ref): total, block */
+    rot_quat ref;       /* pass 1: the first sample; pass 2: the eigenvector */
+    double cmin;        /* min |q_k . ref| */
+    rot_vec3 p;         /* sum of positions */
+    double t;           /* sum of times (seconds since the first sample) */
+} mean_acc;
+
+static void mean_add(mean_acc *m, const rot_quat *q, int pass2)
+{
+    if (m->n == 0 && !pass2)
+        m->ref = *q;
+    if (!pass2) {
+        rot_mat3 R;
+        rot_quat_to_mat3(q, &R);
+        for (int i = 0; i < 9; i++)
+            m->Sb[i] += R.m[i / 3][i % 3];
+    }
+    double d = rot_quat_dot(q, &m->ref);
+    double f = copysign(1.0, d);
+    m->qb[0] += f * q->x;
+    m->qb[1] += f * q->y;
+    m->qb[2] += f * q->z;
+    m->qb[3] += f * q->w;
+    m->cmin = fmin(m->cmin, fabs(d));
+    if (++m->n % MEAN_BLOCK == 0) {
+        for (int i = 0; i < 9; i++) {
+            m->S[i] += m->Sb[i];
+            m->Sb[i] = 0;
+        }
+        for (int i = 0; i < 4; i++) {
+            m->q[i] += m->qb[i];
+            m->qb[i] = 0;
+        }
+    }
+}
+
+static void mean_end_block(mean_acc *m)
+{
+    for (int i = 0; i < 9; i++) {
+        m->S[i] += m->Sb[i];
+        m->Sb[i] = 0;
+    }
+    for (int i = 0; i < 4; i++) {
+        m->q[i] += m->qb[i];
+        m->qb[i] = 0;
+    }
+}
+
+/* One pass over IN. 0, or an exit status (the message printed). */
+static int mean_pass(const args *a, traj_reader *rd, traj_origin *origin, mean_acc *m, int pass2)
+{
+    traj_sample s;
+    int got;
+    while ((got = traj_reader_next(rd, &s)) == 1) {
+        double t = traj_time_rel(origin, a->fmt, &s);
+        mean_add(m, &s.q, pass2);
+        if (!pass2) {
+            m->p.x += s.p.x;
+            m->p.y += s.p.y;
+            m->p.z += s.p.z;
+            m->t += t;
+        }
+    }
+    if (got < 0)
+        return TRAJ_EXIT_INPUT;
+    if (m->n == 0) {
+        fprintf(stderr, "%s mean: %s: no samples\n", PROG, rd->name);
+        return TRAJ_EXIT_INPUT;
+    }
+    mean_end_block(m);
+    return 0;
+}
+
+static int mean_not_unique(const args *a, const char *name, size_t n, const char *why)
+{
+    fprintf(stderr, "%s mean: %s: the %s mean of these %zu rotations is not unique (%s)\n", PROG,
+            name, a->method ? a->method : "karcher", n, why);
+    return TRAJ_EXIT_FAIL;
+}
+
+/* The chordal (SVD) mean of the accumulated S, with the library's rule:
+ * unique when s2 + d s3 > tol s1 (rotkit.h, "Degenerate input", SVD); for
+ * QUAT also the rule on Markley's matrix M, whose top eigenvalues are
+ * l1 = (n + s1 + s2 + d s3)/4 and l2 = l1 - (s2 + d s3)/2 (Davenport's
+ * K = 4 M - n I has the eigenvalues s1 + s2 + d s3, s1 - s2 - d s3, ...:
+ * Markley 1988), unique when l1 - l2 > tol l1. 0 or an exit status. */
+static int mean_chordal(const args *a, const char *name, const mean_acc *m, int quat_rule,
+                        rot_quat *out)
+{
+    rot_mat3 S, U, V, R;
+    for (int i = 0; i < 9; i++)
+        S.m[i / 3][i % 3] = m->S[i];
+    rot_vec3 sv;
+    if (rot_mat3_svd(&S, &U, &sv, &V) != ROT_OK)
+        return mean_not_unique(a, name, m->n, "no SVD of their matrix sum");
+    double d = rot_mat3_det(&U) * rot_mat3_det(&V) < 0 ? -1.0 : 1.0;
+    double gap = sv.y + d * sv.z;
+    double tol = ROT_MEAN_DEGENERATE_TOL;
+    int unique = quat_rule ? gap / 2 > tol * ((double)m->n + sv.x + gap) / 4 : gap > tol * sv.x;
+    if (!unique || rot_mat3_nearest_rotation(&S, &R) != ROT_OK)
+        return mean_not_unique(a, name, m->n, "they are spread too widely");
+    rot_quat q;
+    if (rot_quat_from_mat3(&R, &q) != ROT_OK)
+        return mean_not_unique(a, name, m->n, "they are spread too widely");
+    *out = quat_canonical(q);
+    return 0;
+}
+
+/* --method quat|svd in constant memory: one pass sums S = sum R(q_k) (SVD)
+ * and the quaternions aligned to the first sample (QUAT). When some sample
+ * lies pi/2 or more from the first, the QUAT signs come from Markley's
+ * eigenvector, which is the chordal mean's quaternion (rotkit.h, rot_mean_ex):
+ * a second pass over IN (a file, not a pipe) sums with those signs. */
+static int mean_stream(const args *a, int quat, rot_quat *q, rot_vec3 *p, double *t,
+                       traj_origin *origin)
+{
+    const char *name = strcmp(a->in, "-") == 0 ? "<stdin>" : a->in;
+    traj_reader rd;
+    if (traj_reader_open(&rd, PROG, a->in, a->fmt, 0) != 0)
+        return TRAJ_EXIT_INPUT;
+    mean_acc m;
+    memset(&m, 0, sizeof m);
+    m.cmin = 1;
+    int rc = mean_pass(a, &rd, origin, &m, 0);
+    if (rc != 0) {
+        traj_reader_close(&rd);
+        return rc;
+    }
+    double nn = (double)m.n;
+    *t = m.t / nn;
+    double inv = 1.0 / nn; /* as rot_pose_mean: the sum times 1/n */
+    p->x = m.p.x * inv;
+    p->y = m.p.y * inv;
+    p->z = m.p.z * inv;
+    if (!quat) {
+        traj_reader_close(&rd);
+        return mean_chordal(a, name, &m, 0, q);
+    }
+    rot_quat sum = {m.q[0], m.q[1], m.q[2], m.q[3]}, u;
+    if (m.cmin > MEAN_COS_ONE_PASS) {
+        traj_reader_close(&rd);
+        if (rot_quat_normalize(&sum, &u) != ROT_OK)
+            return mean_not_unique(a, name, m.n, "their aligned sum vanishes");
+        *q = quat_canonical(u);
+        return 0;
+    }
+    rot_quat e;
+    rc = mean_chordal(a, name, &m, 1, &e);
+    if (rc != 0) {
+        traj_reader_close(&rd);
+        return rc;
+    }
+    if (fseek(rd.f, 0, SEEK_SET) != 0) {
+        traj_reader_close(&rd);
+        fprintf(stderr, "%s mean: %s: the rotations are not all within 90 degrees of the first "
+                        "one, so --method quat reads the input twice, which a pipe cannot do: "
+                        "give a file, or use --method svd\n",
+                PROG, name);
+        return TRAJ_EXIT_INPUT;
+    }
+    traj_reader_close(&rd);
+    if (traj_reader_open(&rd, PROG, a->in, a->fmt, 0) != 0)
+        return TRAJ_EXIT_FAIL;
+    mean_acc m2;
+    memset(&m2, 0, sizeof m2);
+    m2.ref = e;
+    m2.cmin = 1;
+    traj_origin o2 = {0};
+    rc = mean_pass(a, &rd, &o2, &m2, 1);
+    traj_reader_close(&rd);
+    if (rc != 0)
+        return rc;
+    if (m2.n != m.n) {
+        fprintf(stderr, "%s mean: %s: changed between the two passes (%zu then %zu samples)\n",
+                PROG, name, m.n, m2.n);
+        return TRAJ_EXIT_FAIL;
+    }
+    /* a sample a half turn from e has no defined sign */
+    if (!(m2.cmin > ROT_MEAN_DEGENERATE_TOL))
+        return mean_not_unique(a, name, m.n, "a sample lies a half turn from the mean");
+    rot_quat s2 = {m2.q[0], m2.q[1], m2.q[2], m2.q[3]};
+    if (rot_quat_normalize(&s2, &u) != ROT_OK)
+        return mean_not_unique(a, name, m.n, "their aligned sum vanishes");
+    *q = quat_canonical(u);
+    return 0;
+}
 
 static int cmd_mean(const args *a)
 {
@@ -702,50 +1562,66 @@ static int cmd_mean(const args *a)
     int precision;
     if (parse_precision(a, &precision) != 0)
         return TRAJ_EXIT_INPUT;
+    const char *name = strcmp(a->in, "-") == 0 ? "<stdin>" : a->in;
     traj_origin origin = {0};
-    traj tr;
-    int rc = traj_read(PROG, a->in, a->fmt, 0, &origin, &tr);
-    if (rc != 0)
-        return rc == -1 ? TRAJ_EXIT_INPUT : TRAJ_EXIT_FAIL;
+    rot_quat q;
+    rot_vec3 p;
+    double tmean = 0;
     int status = TRAJ_EXIT_OK;
-    /* Decoupled mean pose (rotkit's SE(3) module): the rotation mean by the
-     * method, the plain mean of the positions. */
-    rot_pose mp;
-    rot_mean_info info = {0, 0};
-    rot_status st = rot_pose_mean(method, tr.pose, NULL, tr.n, NULL, NULL, &mp, &info);
-    if (st != ROT_OK) {
-        const char *name = strcmp(a->in, "-") == 0 ? "<stdin>" : a->in;
-        if (st == ROT_EDEGENERATE)
-            fprintf(stderr, "%s mean: %s: the %s mean of these %zu rotations is not unique "
-                            "(they are spread too widely): %s\n",
-                    PROG, name, a->method ? a->method : "karcher", tr.n, rot_strerror(st));
-        else if (st == ROT_ENOCONV)
-            fprintf(stderr, "%s mean: %s: the iteration did not converge after %d steps (last "
-                            "step %.3g rad)\n", PROG, name, info.iterations, info.final_step);
-        else
-            fprintf(stderr, "%s mean: %s: %s\n", PROG, name, rot_strerror(st));
-        traj_free(&tr);
-        return TRAJ_EXIT_FAIL;
+    switch (method) {
+    case ROT_MEAN_QUAT:
+    case ROT_MEAN_SVD: {
+        int rc = mean_stream(a, method == ROT_MEAN_QUAT, &q, &p, &tmean, &origin);
+        if (rc != 0)
+            return rc;
+        break;
     }
-    /* the mean time (seconds since the first sample) */
-    double tacc = 0;
-    for (size_t i = 0; i < tr.n; i++)
-        tacc += tr.t[i];
-    double nn = (double)tr.n;
-    rot_quat q = mp.q;
-    rot_vec3 p = mp.t;
+    case ROT_MEAN_KARCHER:
+    case ROT_MEAN_MEDIAN: {
+        /* iterative: the whole input in memory */
+        traj tr;
+        int rc = traj_read(PROG, a->in, a->fmt, 0, &origin, &tr);
+        if (rc != 0)
+            return rc == -1 ? TRAJ_EXIT_INPUT : TRAJ_EXIT_FAIL;
+        /* Decoupled mean pose (rotkit's SE(3) module): the rotation mean
+         * by the method, the plain mean of the positions. */
+        rot_pose mp;
+        rot_mean_info info = {0, 0};
+        rot_status st = rot_pose_mean(method, tr.pose, NULL, tr.n, NULL, NULL, &mp, &info);
+        if (st != ROT_OK) {
+            if (st == ROT_EDEGENERATE)
+                fprintf(stderr, "%s mean: %s: the %s mean of these %zu rotations is not unique "
+                                "(some lie 90 degrees or more from it); --method quat or "
+                                "--method svd average any spread\n",
+                        PROG, name, a->method ? a->method : "karcher", tr.n);
+            else if (st == ROT_ENOCONV)
+                fprintf(stderr, "%s mean: %s: the iteration did not converge after %d steps (last "
+                                "step %.3g rad)\n", PROG, name, info.iterations, info.final_step);
+            else
+                fprintf(stderr, "%s mean: %s: %s\n", PROG, name, rot_strerror(st));
+            traj_free(&tr);
+            return TRAJ_EXIT_FAIL;
+        }
+        /* the mean time (seconds since the first sample) */
+        double tacc = 0;
+        for (size_t i = 0; i < tr.n; i++)
+            tacc += tr.t[i];
+        tmean = tacc / (double)tr.n;
+        q = mp.q;
+        p = mp.t;
+        traj_free(&tr);
+        break;
+    }
+    }
     outfile of;
-    if (outfile_open(&of, PROG, a->out) != 0) {
-        traj_free(&tr);
+    if (outfile_open(&of, PROG, a->out) != 0)
         return TRAJ_EXIT_FAIL;
-    }
     traj_writer wr;
     traj_writer_init(&wr, of.f, a->fmt, a->out_fmt, 0, precision, &origin);
     traj_write_header(&wr);
-    traj_write_sample(&wr, NULL, 0, tacc / nn, &q, &p, NULL);
+    traj_write_sample(&wr, NULL, 0, tmean, &q, &p, NULL);
     if (outfile_commit(&of) != 0)
         status = TRAJ_EXIT_FAIL;
-    traj_free(&tr);
     return status;
 }
 
