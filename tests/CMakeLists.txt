@@ -76,7 +76,8 @@ foreach(t install_consumer abi_hygiene readme_snippets fastmath_refused subproje
   endif()
 endforeach()
 foreach(t cli_rotkit trajio_check example_core_tour example_stabilize
-          example_stabilize_noise example_keyframes)
+          example_stabilize_noise example_keyframes cli_smooth quickstart_clean
+          example_stabilize_euroc)
   if(TEST ${t})
     set_tests_properties(${t} PROPERTIES LABELS cli)
   endif()

@@ -17,8 +17,9 @@
  *       rot_pose_smooth_exp, zero phase
  *   cli_smooth_ref bound RAW OUT DEG
  *       exit 0 when every rotation of OUT is within DEG degrees of the
- *       same line's rotation of RAW (rot_quat_distance, no tolerance);
- *       prints the largest distance in degrees
+ *       same line's rotation of RAW (rot_quat_distance; 1e-15 rad for the
+ *       renormalisation of OUT as it is read back); prints the largest
+ *       distance in degrees
  * The smoothed quaternions take the sign of the input sample, as the
  * command writes them. Exit 0, or 2 on bad arguments or data. */
 #include <math.h>
@@ -155,7 +156,9 @@ int main(int argc, char **argv)
         for (size_t i = 0; i < n; i++) {
             double d = rot_quat_distance(&tr.pose[i].q, &sm.pose[i].q);
             worst = fmax(worst, d);
-            if (!(d <= theta))
+            /* reading OUT back normalised its quaternions again: a few
+             * ulps of each component, at most 1e-15 rad of angle */
+            if (!(d <= theta + 1e-15))
                 status = 1;
         }
         printf("%.17g\n", worst * (180.0 / PI));

@@ -11,20 +11,44 @@ if(ROTKIT_BUILD_EXAMPLES)
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:rotkit_cli>
             ${ROTKIT_DATA_FR1} ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
 
+  # smooth in seconds, across gaps, exp and the bounded correction, and the
+  # streaming mean, against the library's batch functions
+  # (tests/cli_smooth_test.sh; cli_smooth_ref prints the batch results).
+  add_executable(cli_smooth_ref ${CMAKE_CURRENT_SOURCE_DIR}/cli_smooth_ref.c)
+  rotkit_program(cli_smooth_ref)
+  target_link_libraries(cli_smooth_ref PRIVATE rotkit_exutil rotkit_static)
+  add_test(NAME cli_smooth
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_smooth_test.sh $<TARGET_FILE:rotkit_cli>
+            $<TARGET_FILE:cli_smooth_ref> ${ROTKIT_DATA_FR1}
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/fr1xyz_dups_gap.txt
+            ${CMAKE_CURRENT_BINARY_DIR}/cli_smooth_work)
+
+  # The README's Quick start demo writes no file outside build/.
+  add_test(NAME quickstart_clean
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_quickstart.sh ${PROJECT_SOURCE_DIR}/README.md
+            ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/quickstart_work)
+
   # Number printing and timestamp conversions of the trajectory writer.
   add_test(NAME trajio_check COMMAND trajio_check)
 
   # Smoke runs of the examples (each must exit 0 and write its plot).
   add_test(NAME example_core_tour COMMAND core_tour)
   add_test(NAME example_stabilize
-    COMMAND stabilize --out ${CMAKE_CURRENT_BINARY_DIR}/stabilize.svg)
+    COMMAND stabilize --plot ${CMAKE_CURRENT_BINARY_DIR}/stabilize.svg)
   set_tests_properties(example_stabilize PROPERTIES
     PASS_REGULAR_EXPRESSION "wrote the plot to .*stabilize.svg")
   add_test(NAME example_stabilize_noise
-    COMMAND stabilize --noise 0.5 --seed 3 --width 21 --kernel binomial
-            --out ${CMAKE_CURRENT_BINARY_DIR}/stabilize-noise.svg)
+    COMMAND stabilize --noise 0.5 --seed 3 --window 0.21 --kernel triweight --tau 0.03
+            --max-correction 0.6 --plot ${CMAKE_CURRENT_BINARY_DIR}/stabilize-noise.svg)
   set_tests_properties(example_stabilize_noise PROPERTIES
-    PASS_REGULAR_EXPRESSION "karcher +[0-9.]+ +[0-9.]+ +[0-9.]+ +[0-9.]+")
+    PASS_REGULAR_EXPRESSION "bounded +[0-9.]+ +[0-9.]+ +[0-9.]+ +0.60000 +[0-9.]+ +[0-9.]+")
+  # EuRoC input (nanoseconds: the windows are in seconds all the same), a
+  # given --max-gap, no plot
+  add_test(NAME example_stabilize_euroc
+    COMMAND sh -c "$<TARGET_FILE:rotkit_cli> smooth --width 1 --out-format euroc \"$1\" > \"$2\" && $<TARGET_FILE:stabilize> --format euroc --in \"$2\" --max-gap 0.05"
+            sh ${ROTKIT_DATA_FR1}/groundtruth.txt ${CMAKE_CURRENT_BINARY_DIR}/stabilize-gt.csv)
+  set_tests_properties(example_stabilize_euroc PROPERTIES
+    PASS_REGULAR_EXPRESSION "110 ms at t = 10.17 s")
   add_test(NAME example_keyframes
     COMMAND keyframes --out ${CMAKE_CURRENT_BINARY_DIR}/keyframes.svg)
   set_tests_properties(example_keyframes PROPERTIES

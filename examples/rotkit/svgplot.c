@@ -118,7 +118,9 @@ static void polyline(FILE *f, const frame *fr, const svg_series *s)
     fputs("\"/>\n", f);
 }
 
-int svg_write(FILE *f, const svg_plot *p)
+int svg_write(FILE *f, const svg_plot *p) { return svg_write_labelled(f, p, NULL); }
+
+int svg_write_labelled(FILE *f, const svg_plot *p, const char *vline_label)
 {
     int width = p->width > 0 ? p->width : 960;
     int ph = p->panel_height > 0 ? p->panel_height : 220;
@@ -190,9 +192,16 @@ int svg_write(FILE *f, const svg_plot *p)
         }
         for (size_t i = 0; i < pn->nvlines; i++) {
             double x = px(&fr, pn->vlines[i]);
-            if (x >= fr.x0 && x <= fr.x0 + fr.w)
+            if (x >= fr.x0 && x <= fr.x0 + fr.w) {
                 fprintf(f, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#999\" stroke-dasharray=\"2,3\"/>\n",
                         x, x, fr.y0, fr.y0 + fr.h);
+                if (vline_label) {
+                    fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" fill=\"#666\" font-size=\"10\">", x + 3,
+                            fr.y0 + 11);
+                    put_text(f, vline_label);
+                    fputs("</text>\n", f);
+                }
+            }
         }
         fprintf(f, "<g clip-path=\"url(#c%zu)\">\n", k);
         for (size_t s = 0; s < pn->nseries; s++)

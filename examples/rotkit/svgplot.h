@@ -40,4 +40,8 @@ typedef struct svg_plot {
  * spikes stay visible). Returns 0, or -1 on a write error. */
 int svg_write(FILE *f, const svg_plot *plot);
 
+/* svg_write, and vline_label (when not NULL) written beside each panel's
+ * vertical lines at the panel's top (e.g. "gap"). */
+int svg_write_labelled(FILE *f, const svg_plot *plot, const char *vline_label);
+
 #endif
