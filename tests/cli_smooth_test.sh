@@ -134,6 +134,14 @@ for m in "--window 0.5" "--method exp --tau 0.1" "--window 0.5 --max-correction 
     run "baddata_$i" 2 "$R" smooth $m nan.txt && expect_err "baddata_$i" "nan.txt:2:"
 done
 
+# a window spanning more than a half turn has no mean: exit 1, FILE:LINE
+for opt in "--window 300" "--width 201" "--method karcher --window 300" "--window 300 --max-correction 1"; do
+    i=$((i + 1))
+    # shellcheck disable=SC2086
+    run "spread_$i" 1 "$R" smooth $opt spin.txt && expect_err "spread_$i" "spin.txt:1: window around sample 0" &&
+        one_error "spread_$i"
+done
+
 # ---- --window: the library's rot_pose_smooth_timed, bit for bit --------------
 # (streaming with a ring that grows, batch in the reference; max-gap 0.05 s
 # gives the same segments as the automatic 10 x median step = 0.1 s)

@@ -131,7 +131,7 @@ static const char usage_smooth[] =
     "\n"
     "Memory: --width and --window stream (memory grows with the most samples\n"
     "in one window, not with the length of IN); --method exp and\n"
-    "--max-correction read the whole of IN first (about 150 bytes a line).\n";
+    "--max-correction read the whole of IN first (about 200 bytes a line).\n";
 
 static const char usage_mean[] =
     "usage: rotkit mean [--method M] [options] IN\n"
