@@ -389,7 +389,9 @@ int main(int argc, char **argv)
     else
         printf("gaps: %zu step%s longer than %.3g s (%s)%s; %s:\n", ngaps, ngaps == 1 ? "" : "s",
                list_gap, rule, ngaps > 1 ? ", largest first" : "",
-               isfinite(max_gap) ? "no window crosses them" : "--max-gap inf: windows cross them");
+               !isfinite(max_gap) ? "--max-gap inf: windows cross them"
+               : ngaps == 1       ? "no window crosses it"
+                                  : "no window crosses them");
     for (size_t g = 0; g < ngaps; g++)
         printf("  %8.0f ms at t = %.2f s\n", 1e3 * gaps[g].len, gaps[g].at);
     topt.max_gap = max_gap;
@@ -536,7 +538,11 @@ int main(int argc, char **argv)
                                                 1.4, 0};
                 ser[c][ns++] = (svg_series){"bound", "#000000", bx, by, 2, 1.0, 1};
             } else {
-                for (int s = 0; s < NSER; s++) {
+                /* drawn in this order: the dashed karcher on top lets quat
+                 * and svd (the same to 1e-4 deg) show through */
+                static const int order[NSER] = {S_RAW, S_BOUND, S_EXP, S_QUAT, S_SVD, S_KARCHER};
+                for (int o = 0; o < NSER; o++) {
+                    int s = order[o];
                     if (!ok[s])
                         continue;
                     const double *y = c < 3 ? rpy[s][c] : c == 3 ? jit[s] : rpy[s][zc];

@@ -189,7 +189,7 @@ done
 run exp 0 "$R" smooth --method exp --tau 0.05 dg.txt
 "$REF" exp 0.05 0.05 dg.txt > ref.txt
 same exp.out ref.txt && pass "exp = rot_pose_smooth_exp" || fail "exp = rot_pose_smooth_exp"
-expect_err exp "the filter restarts after each"
+expect_err exp "the filter restarts after them"
 run exp_causal 0 "$R" smooth --method exp --tau 0.05 --causal dg.txt
 cmp -s exp.out exp_causal.out && fail "--causal changes nothing" || pass "--causal is another filter"
 

@@ -1323,10 +1323,11 @@ static int cmd_smooth(const args *a)
     if (r.gap_auto && r.ngaps > 0)
         fprintf(stderr, "%s smooth: note: %s: %zu gap%s longer than %.3g s (the automatic "
                         "--max-gap: ten times the median step %.3g s; the largest, %.3g s, "
-                        "before line %lu): %s (--max-gap inf to smooth across)\n",
+                        "before line %lu): %s %s (--max-gap inf to smooth across)\n",
                 PROG, r.name, r.ngaps, r.ngaps == 1 ? "" : "s", r.max_gap, r.median_dt,
                 r.gap_largest, r.gap_line,
-                r.mode == SM_EXP ? "the filter restarts after each" : "no window crosses one");
+                r.mode == SM_EXP ? "the filter restarts after" : "no window crosses",
+                r.ngaps == 1 ? "it" : "them");
     if (outfile_commit(&of) != 0)
         status = TRAJ_EXIT_FAIL;
 done:
