@@ -37,9 +37,11 @@ set(ROTKIT_SOURCES
   src/se3.c
   src/slerp.c
   src/smooth.c
+  src/smooth_exp.c
   src/smooth_quat.c
   src/smooth_window.c
   src/so3.c
+  src/stabilize.c
   src/svd3.c
   # src/simd/*.c: not yet; list each file here when it is added.
 )

@@ -1,0 +1,315 @@
+/*
+ * smooth_exp.c -- exponential smoothing of timed rotations and poses: the
+ * first-order low-pass filter on SO(3) of video-stabilisation tools (as
+ * Gyroflow's "Plain 3D" smoother), causal (batch and streaming) and
+ * zero-phase (forward, then backward: batch).
+ *
+ * The filter is the discretisation of df/dt = (x - f)/tau over a step dt
+ * with the input held over the step, f <- f + (1 - exp(-dt/tau)) (x - f)
+ * (the exact solution of the ODE for a constant x; the first-order "exponential
+ * moving average" with a time constant), written on SO(3) as a geodesic step
+ * f <- slerp(f, x, a), a = 1 - exp(-dt/tau) = -expm1(-dt/tau) (expm1 keeps
+ * the digits of a when dt << tau). Zero phase: the same filter run again
+ * backward in time over the forward result (Gustafsson's forward-backward
+ * filtering, as scipy.signal.filtfilt), so the squared magnitude response
+ * and no lag.
+ *
+ * One step function (exp_step) serves the batch forward pass, the backward
+ * pass, the streaming filter and the pose filter, so the streaming outputs
+ * are bit for bit those of the batch CAUSAL mode.
+ */
+#include "internal.h"
+#include "options.h"
+
+/* ---- options --------------------------------------------------------------- */
+
+static const rot_exp_options exp_defaults = ROT_EXP_OPTIONS_INIT;
+/* sizes[v]: bytes of rot_exp_options at version v (sizes[0] unused) */
+static const size_t exp_options_sizes[] = {0, sizeof(rot_exp_options)};
+_Static_assert(sizeof exp_options_sizes / sizeof exp_options_sizes[0] ==
+                   ROT_EXP_OPTIONS_VERSION + 1,
+               "one size per rot_exp_options version");
+static const rot_i_options_layout exp_options_layout = {&exp_defaults, exp_options_sizes,
+                                                         ROT_EXP_OPTIONS_VERSION};
+
+/* The filter's parameters: the time constant and the largest step that
+ * does not restart the filter (+INFINITY for no limit). */
+typedef struct exp_params {
+    double tau;
+    double max_gap;
+    rot_exp_mode mode;
+} exp_params;
+
+/* Read and check the options (ROT_ENOTINIT, ROT_EINVAL). */
+static rot_status exp_read_options(const rot_exp_options *opt, exp_params *p)
+{
+    rot_exp_options o;
+    rot_status st = rot_i_options_read(opt, &o, &exp_options_layout);
+    if (st != ROT_OK)
+        return st;
+    if ((unsigned)o.mode >= (unsigned)ROT_EXP_MODE_COUNT)
+        return ROT_EINVAL;
+    if (!(o.max_gap >= 0.0)) /* negative or NaN */
+        return ROT_EINVAL;
+    p->mode = o.mode;
+    p->max_gap = o.max_gap == 0.0 ? (double)INFINITY : o.max_gap;
+    return ROT_OK;
+}
+
+static int exp_tau_ok(double tau)
+{
+    return tau > 0.0 && isfinite(tau);
+}
+
+rot_status rot_exp_options_init(rot_exp_options *opt, unsigned int version)
+{
+    return rot_i_options_init(opt, version, &exp_options_layout);
+}
+
+/* ---- the step -------------------------------------------------------------- */
+
+/* The gain of a step dt >= 0 within a segment, a = 1 - exp(-dt/tau) in
+ * [0, 1] (a = +0 for dt = 0: the sample does not move the filter; a = 1
+ * once exp(-dt/tau) rounds below half an ulp of 1). Returns 0 when the step
+ * is a gap (dt > max_gap): the filter restarts. */
+static inline int exp_gain(const exp_params *p, double dt, double *a)
+{
+    if (dt > p->max_gap)
+        return 0;
+    *a = -expm1(-dt / p->tau);
+    return 1;
+}
+
+/* One step of the filter: slerp(f, u, a) along the shortest path, with the
+ * canonical sign (w >= 0). f and u are unit (u normalised by the caller, f
+ * a previous output), so rot_slerp takes its libm-free fast path; a = 0
+ * gives f and a = 1 gives u bit for bit. */
+static inline rot_quat exp_step(rot_quat f, rot_quat u, double a)
+{
+    rot_quat r;
+    rot_slerp(&f, &u, a, &r);
+    return rot_i_quat_canonical(r);
+}
+
+/* The normalised sample (zero and non-finite samples were refused). */
+static inline rot_quat exp_unit(rot_quat q)
+{
+    rot_quat u = rot_i_quat(0.0, 0.0, 0.0, 1.0);
+    (void)rot_i_quat_normalize_near_unit(q, &u);
+    return u;
+}
+
+/* ---- argument checks ------------------------------------------------------- */
+
+/* [a, a + na) and [b, b + nb) share a byte. */
+static int exp_overlap(const void *a, size_t na, const void *b, size_t nb)
+{
+    uintptr_t a0 = (uintptr_t)a, a1 = a0 + na, b0 = (uintptr_t)b, b1 = b0 + nb;
+    return a0 < b1 && b0 < a1;
+}
+
+/* Times finite and non-decreasing. */
+static int exp_times_ok(const double *t, size_t n)
+{
+    for (size_t k = 0; k < n; k++) {
+        if (!isfinite(t[k]))
+            return 0;
+        if (k > 0 && t[k] < t[k - 1])
+            return 0;
+    }
+    return 1;
+}
+
+static int exp_quat_ok(const rot_quat *q)
+{
+    return rot_i_isfinite_quat(q) && !(q->x == 0.0 && q->y == 0.0 && q->z == 0.0 && q->w == 0.0);
+}
+
+/* ---- rotations, batch ------------------------------------------------------ */
+
+rot_status rot_smooth_exp(const double *t, const rot_quat *in, size_t n, double tau,
+                          const rot_exp_options *opt, rot_quat *out)
+{
+    if (!t || !in || !out || n == 0 || !rot_i_size_ok(n, sizeof(rot_quat)))
+        return ROT_EINVAL;
+    size_t qb = n * sizeof(rot_quat), tb = n * sizeof(double);
+    if ((out != in && exp_overlap(out, qb, in, qb)) || exp_overlap(out, qb, t, tb))
+        return ROT_EINVAL;
+    exp_params p;
+    rot_status st = exp_read_options(opt, &p);
+    if (st != ROT_OK)
+        return st;
+    if (!exp_tau_ok(tau))
+        return ROT_EDOM;
+    p.tau = tau;
+    if (!exp_times_ok(t, n))
+        return ROT_EDOM;
+    for (size_t k = 0; k < n; k++)
+        if (!exp_quat_ok(&in[k]))
+            return ROT_EDOM;
+    /* Forward: in[k] is read before out[k] is written (in place works). */
+    rot_quat f = rot_i_quat_canonical(exp_unit(in[0]));
+    out[0] = f;
+    for (size_t k = 1; k < n; k++) {
+        rot_quat u = exp_unit(in[k]);
+        double a;
+        f = exp_gain(&p, t[k] - t[k - 1], &a) ? exp_step(f, u, a) : rot_i_quat_canonical(u);
+        out[k] = f;
+    }
+    if (p.mode == ROT_EXP_CAUSAL)
+        return ROT_OK;
+    /* Backward over the forward result, restarting at every gap (where
+     * sample k ends its segment, b[k] = f[k]). */
+    rot_quat b = out[n - 1];
+    for (size_t k = n - 1; k-- > 0;) {
+        double a;
+        b = exp_gain(&p, t[k + 1] - t[k], &a) ? exp_step(b, out[k], a) : out[k];
+        out[k] = b;
+    }
+    return ROT_OK;
+}
+
+/* ---- rotations, streaming -------------------------------------------------- */
+
+struct rot_exp_smoother {
+    exp_params p;
+    rot_quat f;  /* the last output */
+    double t;    /* the last sample's time */
+    int started; /* a sample of this sequence was taken */
+};
+
+rot_status rot_exp_smoother_create(double tau, const rot_exp_options *opt,
+                                   rot_exp_smoother **out)
+{
+    if (!out)
+        return ROT_EINVAL;
+    exp_params p;
+    rot_status st = exp_read_options(opt, &p);
+    if (st != ROT_OK)
+        return st;
+    if (!exp_tau_ok(tau))
+        return ROT_EDOM;
+    p.tau = tau;
+    rot_exp_smoother *s = calloc(1, sizeof *s);
+    if (!s)
+        return ROT_ENOMEM;
+    s->p = p;
+    *out = s;
+    return ROT_OK;
+}
+
+void rot_exp_smoother_free(rot_exp_smoother *s)
+{
+    free(s);
+}
+
+void rot_exp_smoother_reset(rot_exp_smoother *s)
+{
+    if (s)
+        s->started = 0;
+}
+
+rot_status rot_exp_smoother_push(rot_exp_smoother *s, double t, const rot_quat *q, rot_quat *out)
+{
+    if (!s || !q || !out)
+        return ROT_EINVAL;
+    if (!isfinite(t) || (s->started && t < s->t) || !exp_quat_ok(q))
+        return ROT_EDOM;
+    rot_quat u = exp_unit(*q);
+    double a;
+    if (s->started && exp_gain(&s->p, t - s->t, &a))
+        s->f = exp_step(s->f, u, a);
+    else
+        s->f = rot_i_quat_canonical(u);
+    s->t = t;
+    s->started = 1;
+    *out = s->f;
+    return ROT_OK;
+}
+
+/* ---- poses ----------------------------------------------------------------- */
+
+/* The world position of the body point c (NULL: the origin) of a pose
+ * whose rotation is the unit u. */
+static inline rot_vec3 exp_body_point(rot_quat u, rot_vec3 t, const rot_vec3 *c)
+{
+    return c ? rot_i_add(t, rot_i_rotate(u, *c)) : t;
+}
+
+/* The scalar first-order step on each coordinate: p + a (x - p). */
+static inline rot_vec3 exp_step_vec(rot_vec3 p, rot_vec3 x, double a)
+{
+    return rot_i_vec3(p.x + a * (x.x - p.x), p.y + a * (x.y - p.y), p.z + a * (x.z - p.z));
+}
+
+rot_status rot_pose_smooth_exp(const double *t, const rot_pose *in, size_t n, double tau,
+                               const rot_vec3 *body_point, const rot_exp_options *opt,
+                               rot_pose *out)
+{
+    if (!t || !in || !out || n == 0 || !rot_i_size_ok(n, sizeof(rot_pose)))
+        return ROT_EINVAL;
+    size_t pb = n * sizeof(rot_pose), tb = n * sizeof(double);
+    if ((out != in && exp_overlap(out, pb, in, pb)) || exp_overlap(out, pb, t, tb))
+        return ROT_EINVAL;
+    exp_params p;
+    rot_status st = exp_read_options(opt, &p);
+    if (st != ROT_OK)
+        return st;
+    if (!exp_tau_ok(tau))
+        return ROT_EDOM;
+    p.tau = tau;
+    if (!exp_times_ok(t, n))
+        return ROT_EDOM;
+    if (body_point && !rot_i_isfinite_vec3(body_point))
+        return ROT_EDOM;
+    for (size_t k = 0; k < n; k++) {
+        if (!exp_quat_ok(&in[k].q) || !rot_i_isfinite_vec3(&in[k].t))
+            return ROT_EDOM;
+        /* the body point's position must not overflow */
+        rot_vec3 c = exp_body_point(exp_unit(in[k].q), in[k].t, body_point);
+        if (!rot_i_isfinite_vec3(&c))
+            return ROT_EDOM;
+    }
+    /* Forward: out[k] holds (f_k, position filter p_f[k]) until the end;
+     * in[k] is read before out[k] is written (out may alias in). */
+    rot_quat u = exp_unit(in[0].q);
+    rot_quat f = rot_i_quat_canonical(u);
+    rot_vec3 pf = exp_body_point(u, in[0].t, body_point);
+    out[0].q = f;
+    out[0].t = pf;
+    for (size_t k = 1; k < n; k++) {
+        u = exp_unit(in[k].q);
+        rot_vec3 x = exp_body_point(u, in[k].t, body_point);
+        double a;
+        if (exp_gain(&p, t[k] - t[k - 1], &a)) {
+            f = exp_step(f, u, a);
+            pf = exp_step_vec(pf, x, a);
+        } else {
+            f = rot_i_quat_canonical(u);
+            pf = x;
+        }
+        out[k].q = f;
+        out[k].t = pf;
+    }
+    if (p.mode == ROT_EXP_ZERO_PHASE) {
+        rot_quat b = out[n - 1].q;
+        rot_vec3 pbk = out[n - 1].t;
+        for (size_t k = n - 1; k-- > 0;) {
+            double a;
+            if (exp_gain(&p, t[k + 1] - t[k], &a)) {
+                b = exp_step(b, out[k].q, a);
+                pbk = exp_step_vec(pbk, out[k].t, a);
+            } else {
+                b = out[k].q;
+                pbk = out[k].t;
+            }
+            out[k].q = b;
+            out[k].t = pbk;
+        }
+    }
+    /* From the body point's smoothed position back to the pose's. */
+    if (body_point)
+        for (size_t k = 0; k < n; k++)
+            out[k].t = rot_i_sub(out[k].t, rot_i_rotate(out[k].q, *body_point));
+    return ROT_OK;
+}
