@@ -91,12 +91,18 @@ static inline rot_quat exp_step(rot_quat f, rot_quat u, double a)
     return rot_i_quat_canonical(r);
 }
 
-/* The normalised sample (zero and non-finite samples were refused). */
+/* A sample as the filter takes it: normalised, with the canonical sign.
+ * (Zero and non-finite samples were refused.) The sign changes no bit of a
+ * shortest-path slerp except at the tie f.u == 0, which canonical(q) =
+ * canonical(-q) settles alike for q and -q; and with f canonical too, f.u
+ * is >= 0 for nearly every step, so rot_slerp's shortest-path branch is
+ * predictable even when the recorded samples come with random signs (a
+ * mispredicted branch in the recurrence costs about a tenth of a step). */
 static inline rot_quat exp_unit(rot_quat q)
 {
     rot_quat u = rot_i_quat(0.0, 0.0, 0.0, 1.0);
     (void)rot_i_quat_normalize_near_unit(q, &u);
-    return u;
+    return rot_i_quat_canonical(u);
 }
 
 /* ---- argument checks ------------------------------------------------------- */
@@ -148,12 +154,12 @@ rot_status rot_smooth_exp(const double *t, const rot_quat *in, size_t n, double 
         if (!exp_quat_ok(&in[k]))
             return ROT_EDOM;
     /* Forward: in[k] is read before out[k] is written (in place works). */
-    rot_quat f = rot_i_quat_canonical(exp_unit(in[0]));
+    rot_quat f = exp_unit(in[0]);
     out[0] = f;
     for (size_t k = 1; k < n; k++) {
         rot_quat u = exp_unit(in[k]);
         double a;
-        f = exp_gain(&p, t[k] - t[k - 1], &a) ? exp_step(f, u, a) : rot_i_quat_canonical(u);
+        f = exp_gain(&p, t[k] - t[k - 1], &a) ? exp_step(f, u, a) : u;
         out[k] = f;
     }
     if (p.mode == ROT_EXP_CAUSAL)
@@ -220,7 +226,7 @@ rot_status rot_exp_smoother_push(rot_exp_smoother *s, double t, const rot_quat *
     if (s->started && exp_gain(&s->p, t - s->t, &a))
         s->f = exp_step(s->f, u, a);
     else
-        s->f = rot_i_quat_canonical(u);
+        s->f = u;
     s->t = t;
     s->started = 1;
     *out = s->f;
@@ -273,7 +279,7 @@ rot_status rot_pose_smooth_exp(const double *t, const rot_pose *in, size_t n, do
     /* Forward: out[k] holds (f_k, position filter p_f[k]) until the end;
      * in[k] is read before out[k] is written (out may alias in). */
     rot_quat u = exp_unit(in[0].q);
-    rot_quat f = rot_i_quat_canonical(u);
+    rot_quat f = u;
     rot_vec3 pf = exp_body_point(u, in[0].t, body_point);
     out[0].q = f;
     out[0].t = pf;
@@ -285,7 +291,7 @@ rot_status rot_pose_smooth_exp(const double *t, const rot_pose *in, size_t n, do
             f = exp_step(f, u, a);
             pf = exp_step_vec(pf, x, a);
         } else {
-            f = rot_i_quat_canonical(u);
+            f = u;
             pf = x;
         }
         out[k].q = f;

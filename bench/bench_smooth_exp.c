@@ -1,0 +1,198 @@
+/* bench_smooth_exp.c -- exponential smoothing (rot_smooth_exp, CAUSAL and
+ * ZERO_PHASE, and the streaming filter) and the bounded correction
+ * (rot_stabilize_bound) per sample, against rot_slerp per sample measured
+ * in the same run (the slerp of consecutive samples of the same
+ * trajectory, as the filter's step is). Trajectory: a random walk of 10^4
+ * samples (quick: 10^3) with noise and random signs, times either evenly
+ * spaced (k / 100) or jittered (steps 5 .. 15 ms). Target of issue 11:
+ * exponential smoothing at most 2x a slerp per sample. */
+#include "bench.h"
+#include "rotkit.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+typedef struct exp_data {
+    double *t;
+    rot_quat *in, *smooth, *out, *corr;
+    size_t n;
+    double tau;
+    rot_exp_options opt;
+    double theta_max, transition;
+    rot_exp_smoother *s;
+} exp_data;
+
+static void b_slerp_seq(void *a, size_t it)
+{
+    exp_data *d = a;
+    for (size_t r = 0; r < it; r++) {
+        for (size_t k = 1; k < d->n; k++)
+            rot_slerp(&d->in[k - 1], &d->in[k], 0.1, &d->out[k]);
+        bench_sink(d->out[d->n / 2].w);
+    }
+}
+
+/* The same slerps as a chain: each step's output is the next step's
+ * first input, f <- slerp(f, in[k], 0.1), as in the filter's recurrence
+ * (so the steps cannot overlap: latency rather than throughput). */
+static void b_slerp_chain(void *a, size_t it)
+{
+    exp_data *d = a;
+    for (size_t r = 0; r < it; r++) {
+        rot_quat f = d->in[0];
+        for (size_t k = 1; k < d->n; k++)
+            rot_slerp(&f, &d->in[k], 0.1, &f);
+        bench_sink(f.w);
+    }
+}
+
+static void b_expm1(void *a, size_t it)
+{
+    exp_data *d = a;
+    for (size_t r = 0; r < it; r++) {
+        double s = 0;
+        for (size_t k = 1; k < d->n; k++)
+            s += -expm1(-(d->t[k] - d->t[k - 1]) / d->tau);
+        bench_sink(s);
+    }
+}
+
+static void b_exp(void *a, size_t it)
+{
+    exp_data *d = a;
+    for (size_t r = 0; r < it; r++)
+        if (rot_smooth_exp(d->t, d->in, d->n, d->tau, &d->opt, d->out) == ROT_OK)
+            bench_sink(d->out[d->n / 2].w);
+}
+
+static void b_exp_stream(void *a, size_t it)
+{
+    exp_data *d = a;
+    for (size_t r = 0; r < it; r++) {
+        rot_exp_smoother_reset(d->s);
+        for (size_t k = 0; k < d->n; k++)
+            (void)rot_exp_smoother_push(d->s, d->t[k], &d->in[k], &d->out[k]);
+        bench_sink(d->out[d->n / 2].w);
+    }
+}
+
+static void b_stab(void *a, size_t it)
+{
+    exp_data *d = a;
+    for (size_t r = 0; r < it; r++) {
+        rot_stabilize_info info;
+        if (rot_stabilize_bound(d->t, d->in, d->smooth, d->n, d->theta_max, d->transition,
+                                d->out, d->corr, &info) == ROT_OK)
+            bench_sink(info.max_correction + (double)info.n_limited);
+    }
+}
+
+void bench_smooth_exp(bench_ctx *ctx);
+void bench_smooth_exp(bench_ctx *ctx)
+{
+    size_t n = ctx->quick ? 1000 : 10000;
+    exp_data d = {malloc(n * sizeof(double)), malloc(n * sizeof(rot_quat)),
+                  malloc(n * sizeof(rot_quat)), malloc(n * sizeof(rot_quat)),
+                  malloc(n * sizeof(rot_quat)), n, 0.2, ROT_EXP_OPTIONS_INIT, 0.0, 0.0, NULL};
+    double *t_even = malloc(n * sizeof(double));
+    if (!d.t || !d.in || !d.smooth || !d.out || !d.corr || !t_even ||
+        rot_exp_smoother_create(d.tau, NULL, &d.s) != ROT_OK) {
+        free(d.t);
+        free(d.in);
+        free(d.smooth);
+        free(d.out);
+        free(d.corr);
+        free(t_even);
+        return;
+    }
+    uint64_t st = 1234;
+    rot_quat walk = {0, 0, 0, 1};
+    double tt = 0.0;
+    for (size_t k = 0; k < n; k++) {
+        rot_vec3 v = {0.02 * (bench_uniform(&st) - 0.5), 0.02 * (bench_uniform(&st) - 0.5),
+                      0.02 * (bench_uniform(&st) - 0.5)};
+        rot_quat step;
+        rot_quat_from_rotvec(&v, &step);
+        rot_quat_mul(&walk, &step, &walk);
+        rot_vec3 e = {0.02 * (bench_uniform(&st) - 0.5), 0.02 * (bench_uniform(&st) - 0.5),
+                      0.02 * (bench_uniform(&st) - 0.5)};
+        rot_quat noise;
+        rot_quat_from_rotvec(&e, &noise);
+        rot_quat_mul(&walk, &noise, &d.in[k]);
+        /* unit samples: rot_slerp's fast path applies to the baseline */
+        (void)rot_quat_normalize(&walk, &walk);
+        (void)rot_quat_normalize(&d.in[k], &d.in[k]);
+        if (bench_uniform(&st) < 0.5) {
+            d.in[k].x = -d.in[k].x;
+            d.in[k].y = -d.in[k].y;
+            d.in[k].z = -d.in[k].z;
+            d.in[k].w = -d.in[k].w;
+        }
+        d.t[k] = tt;
+        tt += 0.005 + 0.01 * bench_uniform(&st);
+        t_even[k] = (double)k / 100.0;
+    }
+    const char *g = "smooth_exp";
+    double base = bench_time(ctx, b_slerp_seq, &d, (double)(n - 1));
+    bench_report(g, "rot_slerp, consecutive samples", base, NULL, 0, "baseline: per sample");
+    double chain = bench_time(ctx, b_slerp_chain, &d, (double)(n - 1));
+    bench_report(g, "rot_slerp, chained (f = slerp(f, in[k], 0.1))", chain, "rot_slerp", base,
+                 "baseline 2: per sample");
+    bench_report(g, "-expm1(-dt/tau) alone", bench_time(ctx, b_expm1, &d, (double)(n - 1)),
+                 "rot_slerp", base, "part of every step");
+    static const struct { rot_exp_mode mode; const char *name; } modes[2] = {
+        {ROT_EXP_CAUSAL, "CAUSAL"}, {ROT_EXP_ZERO_PHASE, "ZERO_PHASE"}};
+    double *times[2] = {d.t, t_even};
+    static const char *tnames[2] = {"jittered times", "even times"};
+    double *t_saved = d.t;
+    for (int ti = 0; ti < 2; ti++) {
+        d.t = times[ti];
+        for (int mi = 0; mi < 2; mi++) {
+            char name[96], note[96];
+            d.opt.mode = modes[mi].mode;
+            double ns = bench_time(ctx, b_exp, &d, (double)n);
+            snprintf(name, sizeof name, "rot_smooth_exp %s, %s", modes[mi].name, tnames[ti]);
+            snprintf(note, sizeof note, "target <= 2x slerp: %s",
+                     ns <= 2.0 * base ? "met" : "NOT met");
+            bench_report(g, name, ns, "rot_slerp", base, note);
+        }
+        char name[96];
+        snprintf(name, sizeof name, "rot_exp_smoother_push, %s", tnames[ti]);
+        bench_report(g, name, bench_time(ctx, b_exp_stream, &d, (double)n), "rot_slerp", base,
+                     NULL);
+    }
+    d.t = t_saved;
+    /* The bounded correction of the ZERO_PHASE result: a bound that never
+     * binds, and one that binds on part of the path, with T = 0 (plain
+     * clamp) and T = 0.1 (about 10 samples). */
+    d.opt.mode = ROT_EXP_ZERO_PHASE;
+    if (rot_smooth_exp(d.t, d.in, n, d.tau, &d.opt, d.smooth) == ROT_OK) {
+        static const struct { double theta, tr; const char *name; } cases[] = {
+            {0.5, 0.0, "bound never binds, T = 0"},
+            {0.5, 0.1, "bound never binds, T = 0.1 s"},
+            {0.012, 0.0, "bound binds often, T = 0"},
+            {0.012, 0.1, "bound binds often, T = 0.1 s"},
+        };
+        for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+            d.theta_max = cases[c].theta;
+            d.transition = cases[c].tr;
+            rot_stabilize_info info = {0, 0, 0};
+            (void)rot_stabilize_bound(d.t, d.in, d.smooth, n, d.theta_max, d.transition, d.out,
+                                      d.corr, &info);
+            char name[96], note[96];
+            snprintf(name, sizeof name, "rot_stabilize_bound, %s", cases[c].name);
+            snprintf(note, sizeof note, "%.0f%% of samples limited",
+                     100.0 * (double)info.n_limited / (double)n);
+            bench_report(g, name, bench_time(ctx, b_stab, &d, (double)n), "rot_slerp", base,
+                         note);
+        }
+    }
+    rot_exp_smoother_free(d.s);
+    free(d.t);
+    free(d.in);
+    free(d.smooth);
+    free(d.out);
+    free(d.corr);
+    free(t_even);
+}
