@@ -1321,7 +1321,10 @@ ROT_API void rot_timed_smoother_reset(rot_timed_smoother *s);
  *               b[k] = slerp(b[k+1], f[k], a_(k+1)), out = b: no lag on a
  *               steady turn away from the segment ends, the squared
  *               response of the causal filter. Batch only.
- * The results are unit quaternions with the canonical sign (w >= 0).
+ * Samples may have any non-zero norm and either sign: each is normalised
+ * first, and flipping the sign of any samples changes no bit of the
+ * result. The results are unit quaternions with the canonical sign
+ * (w >= 0).
  * Cost: one slerp per sample and pass, no allocation. */
 typedef enum rot_exp_mode {
     ROT_EXP_ZERO_PHASE = 0, /* forward then backward (default, batch) */
@@ -1378,6 +1381,23 @@ ROT_API rot_status rot_exp_smoother_push(rot_exp_smoother *s, double t, const ro
 /* Start a new sequence (the next push restarts the filter). NULL is fine. */
 ROT_API void rot_exp_smoother_reset(rot_exp_smoother *s);
 
+/* Implementation notes (may change between versions).
+ * One step function serves the batch forward and backward passes, the
+ * streaming filter and rot_pose_smooth_exp (so the streaming outputs are
+ * rot_smooth_exp CAUSAL's bit for bit, and the pose rotations
+ * rot_smooth_exp's): the sample normalised (near unit norm by the series
+ * of 1/sqrt(1 + e)) and given the canonical sign, a = -expm1(-dt/tau),
+ * rot_slerp (its libm-free fast path, both inputs being unit), the
+ * canonical sign. With the samples and the state both canonical, the
+ * shortest-path test of rot_slerp nearly always goes the same way, which
+ * keeps its branch predictable on recordings stored with random signs.
+ * The filter is a recurrence, each step waiting for the previous one, so a
+ * step costs a slerp's latency rather than its throughput: against
+ * independent rot_slerp calls (bench/bench_smooth_exp.c) CAUSAL costs
+ * about 1.7 and ZERO_PHASE about 3.3 of them per sample; against a chain
+ * of dependent rot_slerp calls about 1.25 and 2.4. The backward pass
+ * recomputes the gains rather than storing them (no allocation). */
+
 /* ---- Stabilisation with a bounded correction -----------------------------
  *
  * A stabilised video shows the frame rotated from the raw camera
@@ -1397,8 +1417,12 @@ ROT_API void rot_exp_smoother_reset(rot_exp_smoother *s);
  * so l_k <= c_k and the correction never exceeds theta_max: the computed
  * rot_quat_distance(raw[k], out[k]) <= theta_max holds exactly (the
  * fraction is shrunk by a few ulps where rounding would otherwise cross
- * it). Where no sample within 2T needs limiting, l_k = 1 and out[k] =
- * smooth[k] (bit for bit: the input rotation, normalised). The fraction
+ * it; should even l_k = 0, the normalised raw[k], be farther than
+ * theta_max by the rounding of a normalisation, about 1e-16 rad, out[k] is
+ * raw[k] as given, at distance exactly 0). Where no sample within 2T needs
+ * limiting, l_k = 1 and out[k] = smooth[k] (bit for bit: the input
+ * rotation, normalised as by rot_quat_normalize). out[k] has the sign of
+ * smooth[k] (q and -q being the same rotation). The fraction
  * changes over at least T on each side, so the blend adds no jitter of
  * its own; T = transition (time units, >= 0; 0 gives the plain clamp
  * l_k = c_k). The correction is the rotation from the raw to the output
@@ -1406,8 +1430,10 @@ ROT_API void rot_exp_smoother_reset(rot_exp_smoother *s);
  * an image-warping tool applies its inverse to the raw frame's pixels.
  */
 typedef struct rot_stabilize_info {
-    double max_correction; /* radians: the largest |Log(correction[k])| */
-    size_t index;          /* the sample where it occurs */
+    double max_correction; /* radians: the largest rot_quat_distance(raw[k],
+                              out[k]) (= |Log(correction[k])| to rounding),
+                              <= theta_max */
+    size_t index;          /* the first sample where it occurs */
     size_t n_limited;      /* samples with l_k < 1 */
 } rot_stabilize_info;
 
@@ -1415,8 +1441,9 @@ typedef struct rot_stabilize_info {
  * finite times; raw, smooth: n rotations each (any norm, any sign);
  * theta_max in radians, > 0 (values >= pi never bind); transition T >= 0.
  * out (may be smooth, in place) and correction (n rotations, canonical
- * sign) may each be NULL, not both; info may be NULL. O(n) time; allocates
- * O(n) once.
+ * sign) may each be NULL, not both; info may be NULL. Time O(n), plus
+ * the size of its window (the samples within T) for each sample whose
+ * window holds a limited one; allocates O(n) once.
  * Errors, nothing written: ROT_EINVAL (NULL t, raw or smooth, both
  * outputs NULL, n = 0 or too large, an output overlapping an input other
  * than out == smooth, or out overlapping correction); ROT_EDOM (theta_max
@@ -1426,6 +1453,16 @@ ROT_API rot_status rot_stabilize_bound(const double *t, const rot_quat *raw,
                                        const rot_quat *smooth, size_t n, double theta_max,
                                        double transition, rot_quat *out, rot_quat *correction,
                                        rot_stabilize_info *info);
+
+/* Implementation notes (may change between versions).
+ * Four passes: v_k and c_k; the erosion by a monotonic deque of indices
+ * (O(1) amortised per sample for the windows of uneven times); l_k, set to
+ * 1 without a sum where a prefix count of the samples with m_j < 1 says
+ * the window has none, else the triweight sum over the window; the
+ * outputs, each checked with rot_quat_distance and the fraction shrunk by
+ * a relative 4 eps, doubled at each retry, until the check passes (it
+ * fails by an ulp or so at some samples held at the bound). Working
+ * memory: 48 bytes per sample plus 8, in one allocation. */
 
 
 /* ==== SECTION: SE(3) (src/se3.c, src/pose_curve.c, src/pose_smooth.c, src/cubic.c) ==== */
@@ -1852,7 +1889,8 @@ ROT_API void rot_pose_timed_smoother_reset(rot_pose_timed_smoother *s);
  * (p_f[k] = p_f[k-1] + a_k (p[k] - p_f[k-1]), backward likewise for
  * ZERO_PHASE), out[k] = (q'_k, p'_k - R(q'_k) c). out may alias in.
  * Errors: those of rot_smooth_exp, plus ROT_EDOM for a non-finite
- * translation or body point. */
+ * translation or body point, or a body-point position t + R(q) c that
+ * overflows. */
 ROT_API rot_status rot_pose_smooth_exp(const double *t, const rot_pose *in, size_t n, double tau,
                                        const rot_vec3 *body_point, const rot_exp_options *opt,
                                        rot_pose *out);
