@@ -38,11 +38,11 @@ static void iir_ref(const double *t, const double *x, size_t n, double tau, doub
                     int zero_phase, long double *y)
 {
     int gaps = max_gap > 0.0 && isfinite(max_gap);
-    y[0] = x[0];
+    y[0] = (long double)x[0];
     for (size_t k = 1; k < n; k++) {
         long double dt = (long double)t[k] - (long double)t[k - 1];
         if (gaps && (double)(t[k] - t[k - 1]) > max_gap) {
-            y[k] = x[k];
+            y[k] = (long double)x[k];
             continue;
         }
         long double a = 1.0L - expl(-dt / (long double)tau);
@@ -184,8 +184,8 @@ START_TEST(test_steady_turn_lag)
     }
     rot_exp_options o = exp_opt(ROT_EXP_CAUSAL, 0.0);
     ck_assert_int_eq(rot_smooth_exp(t, in, N, tau, &o, out), ROT_OK);
-    long double one_minus_a = expl(-(long double)h / tau);
-    long double ess = (long double)omega * h / expm1l((long double)h / tau);
+    long double one_minus_a = expl(-(long double)h / (long double)tau);
+    long double ess = (long double)omega * (long double)h / expm1l((long double)h / (long double)tau);
     ck_assert_double_gt((double)ess, 0.9 * omega * tau);
     long double pw = 1.0L;
     double worst = 0.0, causal_mid = 0.0;
