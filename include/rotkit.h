@@ -1416,8 +1416,8 @@ ROT_API void rot_exp_smoother_reset(rot_exp_smoother *s);
  * Every m_j in k's window is <= c_k (the erosion window of j contains k),
  * so l_k <= c_k and the correction never exceeds theta_max: the computed
  * rot_quat_distance(raw[k], out[k]) <= theta_max holds exactly (the
- * fraction is shrunk by a few ulps where rounding would otherwise cross
- * it; should even l_k = 0, the normalised raw[k], be farther than
+ * fraction is shrunk by a few ulps where it would put the output within
+ * rounding of the bound; should even l_k = 0, the normalised raw[k], be farther than
  * theta_max by the rounding of a normalisation, about 1e-16 rad, out[k] is
  * raw[k] as given, at distance exactly 0). Where no sample within 2T needs
  * limiting, l_k = 1 and out[k] = smooth[k] (bit for bit: the input
@@ -1425,7 +1425,7 @@ ROT_API void rot_exp_smoother_reset(rot_exp_smoother *s);
  * smooth[k] (q and -q being the same rotation). The fraction
  * changes over at least T on each side, so the blend adds no jitter of
  * its own; T = transition (time units, >= 0; 0 gives the plain clamp
- * l_k = c_k). The correction is the rotation from the raw to the output
+ * l_k = c_k, to those ulps). The correction is the rotation from the raw to the output
  * orientation in the raw camera's frame: out[k] = raw[k] correction[k];
  * an image-warping tool applies its inverse to the raw frame's pixels.
  */
@@ -1459,9 +1459,12 @@ ROT_API rot_status rot_stabilize_bound(const double *t, const rot_quat *raw,
  * (O(1) amortised per sample for the windows of uneven times); l_k, set to
  * 1 without a sum where a prefix count of the samples with m_j < 1 says
  * the window has none, else the triweight sum over the window; the
- * outputs, each checked with rot_quat_distance and the fraction shrunk by
- * a relative 4 eps, doubled at each retry, until the check passes (it
- * fails by an ulp or so at some samples held at the bound). Working
+ * outputs. A fraction that would put the output within 8 DBL_EPSILON
+ * (absolute and relative) of the bound is lowered to that distance inside
+ * it, so that the rounding of the check rarely crosses it; each output is
+ * then checked with rot_quat_distance, and the fraction shrunk by a
+ * relative 4 eps, doubled at each retry, until the check passes (a retry
+ * is rare but for bounds near the rounding of a unit quaternion). Working
  * memory: 48 bytes per sample plus 8, in one allocation. */
 
 

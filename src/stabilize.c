@@ -199,6 +199,15 @@ rot_status rot_stabilize_bound(const double *t, const rot_quat *raw, const rot_q
          * or -smooth as the relative rotation's w is >= 0 or < 0. */
         double sg = rot_i_qmul(rot_i_qconj(r), s).w < 0.0 ? -1.0 : 1.0;
         double lk = l[k], dist;
+        /* At the bound (the plain clamp, or the smoothed fraction where it
+         * touches c_k), aim 8 eps inside it, absolute and relative, which
+         * the rounding of rot_quat_distance (at most 4 DBL_EPSILON
+         * absolute, see its accuracy) seldom crosses: the check below then
+         * rarely needs a second try. */
+        double a = rot_i_norm3(w.v[k]);
+        double inside = (theta_max - 8.0 * DBL_EPSILON * (1.0 + theta_max)) / a;
+        if (lk > inside && inside > 0.0)
+            lk = inside;
         if (lk == 1.0) {
             o = s; /* the smoothed rotation itself, bit for bit */
             e = rot_i_quat_exp(w.v[k]);

@@ -414,7 +414,7 @@ START_TEST(test_edge_bounds)
     rot_quat raw1 = rz(0.3), sm1 = rz(0.5);
     ck_assert_int_eq(rot_stabilize_bound(d.t, &raw1, &sm1, 1, 0.1, 1.0, &o, &c, &info), ROT_OK);
     ck_assert_double_le(rot_quat_distance(&raw1, &o), 0.1);
-    ck_assert_double_gt(rot_quat_distance(&raw1, &o), 0.1 - 1e-15);
+    ck_assert_double_gt(rot_quat_distance(&raw1, &o), 0.1 - 1e-13); /* held 8 eps inside */
     ck_assert_uint_eq(info.n_limited, 1);
     traj_free(&d);
 }
