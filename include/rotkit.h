@@ -1419,7 +1419,7 @@ ROT_API void rot_exp_smoother_reset(rot_exp_smoother *s);
  * fraction is shrunk by a few ulps where it would put the output within
  * rounding of the bound; should even l_k = 0, the normalised raw[k], be farther than
  * theta_max by the rounding of a normalisation, about 1e-16 rad, out[k] is
- * raw[k] as given, at distance exactly 0). Where no sample within 2T needs
+ * raw[k] as given, at distance exactly 0, with the sign below). Where no sample within 2T needs
  * limiting, l_k = 1 and out[k] = smooth[k] (bit for bit: the input
  * rotation, normalised as by rot_quat_normalize). out[k] has the sign of
  * smooth[k] (q and -q being the same rotation). The fraction

@@ -229,14 +229,16 @@ rot_status rot_stabilize_bound(const double *t, const rot_quat *raw, const rot_q
             }
             /* l = 0: the raw rotation, normalised; if even that is farther
              * than theta_max from raw (by the rounding of a normalisation,
-             * about 1e-16 rad), raw as given: at distance exactly 0, since
-             * both are normalised alike and conj(u) u is exactly the
-             * identity. */
+             * about 1e-16 rad), raw as given (with smooth's sign): at
+             * distance exactly 0, since both are normalised alike (the
+             * normalisation is odd in q) and the vector part of conj(u) u
+             * is exactly 0. */
             e = rot_i_quat(0.0, 0.0, 0.0, 1.0);
             o = rot_i_quat(sg * r.x, sg * r.y, sg * r.z, sg * r.w);
             dist = rot_quat_distance(&raw[k], &o);
             if (!(dist <= theta_max)) {
-                o = raw[k];
+                const rot_quat *q = &raw[k];
+                o = rot_i_quat(sg * q->x, sg * q->y, sg * q->z, sg * q->w);
                 dist = rot_quat_distance(&raw[k], &o);
             }
             break;

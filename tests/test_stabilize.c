@@ -364,6 +364,9 @@ START_TEST(test_edge_bounds)
     }
     /* tiny bounds still hold exactly (the rounding of a unit quaternion is
      * about 1e-16 rad) */
+    /* (the smoothed samples with signs unlike the raw ones') */
+    for (size_t k = 1; k < d.n; k += 2)
+        d.smooth[k] = qscale(d.smooth[k], -1.0);
     const double tiny[4] = {1e-9, 1e-14, 1e-17, 1e-300};
     for (int i = 0; i < 4; i++) {
         for (int ti = 0; ti < 2; ti++) {
@@ -371,8 +374,10 @@ START_TEST(test_edge_bounds)
             ck_assert_int_eq(rot_stabilize_bound(d.t, d.raw, d.smooth, d.n, tiny[i],
                                                  ti ? 0.05 : 0.0, d.out, d.corr, &info),
                              ROT_OK);
-            for (size_t k = 0; k < d.n; k++)
+            for (size_t k = 0; k < d.n; k++) {
                 ck_assert_double_le(rot_quat_distance(&d.raw[k], &d.out[k]), tiny[i]);
+                ck_assert_double_gt(rot_quat_dot(&d.smooth[k], &d.out[k]), 0.0);
+            }
             ck_assert_double_le(info.max_correction, tiny[i]);
             ck_assert_uint_eq(info.n_limited, d.n);
         }
