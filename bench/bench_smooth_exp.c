@@ -5,7 +5,10 @@
  * trajectory, as the filter's step is). Trajectory: a random walk of 10^4
  * samples (quick: 10^3) with noise and random signs, times either evenly
  * spaced (k / 100) or jittered (steps 5 .. 15 ms). Target of issue 11:
- * exponential smoothing at most 2x a slerp per sample. */
+ * exponential smoothing at most 2x a slerp per sample. The filter is a
+ * recurrence (each step needs the previous output), so its steps cannot
+ * overlap as independent slerps do: a second baseline chains the slerps
+ * the same way. */
 #include "bench.h"
 #include "rotkit.h"
 
@@ -156,6 +159,11 @@ void bench_smooth_exp(bench_ctx *ctx)
             snprintf(note, sizeof note, "target <= 2x slerp: %s",
                      ns <= 2.0 * base ? "met" : "NOT met");
             bench_report(g, name, ns, "rot_slerp", base, note);
+            if (ti == 0) {
+                snprintf(name, sizeof name, "  the same against chained slerps");
+                bench_report(g, name, ns, "rot_slerp chained", chain,
+                             "the recurrence waits for each step");
+            }
         }
         char name[96];
         snprintf(name, sizeof name, "rot_exp_smoother_push, %s", tnames[ti]);
