@@ -9,17 +9,17 @@
  *   l_k = sum_j K(t_j - t_k) m_j / sum_j K(t_j - t_k)       (triweight, |.| <= T)
  *   out_k = raw_k Exp(l_k v_k).
  *
- * This is the classical "erode, then blur" construction of a smooth lower
- * envelope (a grey-scale opening followed by a smoothing; Serra 1982 for
- * the morphology): the erosion makes room of T on each side of every
- * limited sample so that the blur cannot lift the fraction above the bound.
+ * The fraction is an erosion (grey-scale morphology, Serra 1982) followed
+ * by a smoothing: the erosion makes room of T on each side of every limited
+ * sample, so that the smoothing cannot lift the fraction above the bound.
  *
- * Passes, O(n) each apart from the blur:
+ * Passes, O(n) each apart from the smoothing:
  *   1. v_k and c_k;
- *   2. m_k by the monotonic deque (van Herk 1992 / Gil-Werman 1993 give
- *      O(1) per sample for fixed windows; the deque does the same for the
- *      variable windows of uneven times): indices in increasing time order
- *      with increasing c, front = the window's minimum;
+ *   2. m_k by the monotonic deque of indices (Lemire 2006, "Streaming
+ *      maximum-minimum filter using no more than three comparisons per
+ *      element"), which works as well for the variable windows of uneven
+ *      times: indices in increasing time order with increasing c, the front
+ *      the window's minimum;
  *   3. l_k: where no m_j < 1 is in k's window (a prefix count tells in
  *      O(1)), l_k = 1 exactly without a sum; elsewhere the triweight sum
  *      over the window, O(window);
