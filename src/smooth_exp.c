@@ -18,7 +18,7 @@
  * pass, the streaming filter and the pose filter, so the streaming outputs
  * are bit for bit those of the batch CAUSAL mode.
  */
-#include "internal.h"
+#include "input_checks.h"
 #include "options.h"
 
 /* ---- options --------------------------------------------------------------- */
@@ -105,32 +105,6 @@ static inline rot_quat exp_unit(rot_quat q)
     return rot_i_quat_canonical(u);
 }
 
-/* ---- argument checks ------------------------------------------------------- */
-
-/* [a, a + na) and [b, b + nb) share a byte. */
-static int exp_overlap(const void *a, size_t na, const void *b, size_t nb)
-{
-    uintptr_t a0 = (uintptr_t)a, a1 = a0 + na, b0 = (uintptr_t)b, b1 = b0 + nb;
-    return a0 < b1 && b0 < a1;
-}
-
-/* Times finite and non-decreasing. */
-static int exp_times_ok(const double *t, size_t n)
-{
-    for (size_t k = 0; k < n; k++) {
-        if (!isfinite(t[k]))
-            return 0;
-        if (k > 0 && t[k] < t[k - 1])
-            return 0;
-    }
-    return 1;
-}
-
-static int exp_quat_ok(const rot_quat *q)
-{
-    return rot_i_isfinite_quat(q) && !(q->x == 0.0 && q->y == 0.0 && q->z == 0.0 && q->w == 0.0);
-}
-
 /* ---- rotations, batch ------------------------------------------------------ */
 
 rot_status rot_smooth_exp(const double *t, const rot_quat *in, size_t n, double tau,
@@ -139,7 +113,8 @@ rot_status rot_smooth_exp(const double *t, const rot_quat *in, size_t n, double 
     if (!t || !in || !out || n == 0 || !rot_i_size_ok(n, sizeof(rot_quat)))
         return ROT_EINVAL;
     size_t qb = n * sizeof(rot_quat), tb = n * sizeof(double);
-    if ((out != in && exp_overlap(out, qb, in, qb)) || exp_overlap(out, qb, t, tb))
+    if ((out != in && rot_i_bytes_overlap(out, qb, in, qb)) ||
+        rot_i_bytes_overlap(out, qb, t, tb))
         return ROT_EINVAL;
     exp_params p;
     rot_status st = exp_read_options(opt, &p);
@@ -148,10 +123,10 @@ rot_status rot_smooth_exp(const double *t, const rot_quat *in, size_t n, double 
     if (!exp_tau_ok(tau))
         return ROT_EDOM;
     p.tau = tau;
-    if (!exp_times_ok(t, n))
+    if (!rot_i_times_ok(t, n))
         return ROT_EDOM;
     for (size_t k = 0; k < n; k++)
-        if (!exp_quat_ok(&in[k]))
+        if (!rot_i_quat_usable(&in[k]))
             return ROT_EDOM;
     /* Forward: in[k] is read before out[k] is written (in place works). */
     rot_quat f = exp_unit(in[0]);
@@ -219,7 +194,7 @@ rot_status rot_exp_smoother_push(rot_exp_smoother *s, double t, const rot_quat *
 {
     if (!s || !q || !out)
         return ROT_EINVAL;
-    if (!isfinite(t) || (s->started && t < s->t) || !exp_quat_ok(q))
+    if (!isfinite(t) || (s->started && t < s->t) || !rot_i_quat_usable(q))
         return ROT_EDOM;
     rot_quat u = exp_unit(*q);
     double a;
@@ -255,7 +230,8 @@ rot_status rot_pose_smooth_exp(const double *t, const rot_pose *in, size_t n, do
     if (!t || !in || !out || n == 0 || !rot_i_size_ok(n, sizeof(rot_pose)))
         return ROT_EINVAL;
     size_t pb = n * sizeof(rot_pose), tb = n * sizeof(double);
-    if ((out != in && exp_overlap(out, pb, in, pb)) || exp_overlap(out, pb, t, tb))
+    if ((out != in && rot_i_bytes_overlap(out, pb, in, pb)) ||
+        rot_i_bytes_overlap(out, pb, t, tb))
         return ROT_EINVAL;
     exp_params p;
     rot_status st = exp_read_options(opt, &p);
@@ -264,12 +240,12 @@ rot_status rot_pose_smooth_exp(const double *t, const rot_pose *in, size_t n, do
     if (!exp_tau_ok(tau))
         return ROT_EDOM;
     p.tau = tau;
-    if (!exp_times_ok(t, n))
+    if (!rot_i_times_ok(t, n))
         return ROT_EDOM;
     if (body_point && !rot_i_isfinite_vec3(body_point))
         return ROT_EDOM;
     for (size_t k = 0; k < n; k++) {
-        if (!exp_quat_ok(&in[k].q) || !rot_i_isfinite_vec3(&in[k].t))
+        if (!rot_i_quat_usable(&in[k].q) || !rot_i_isfinite_vec3(&in[k].t))
             return ROT_EDOM;
         /* the body point's position must not overflow */
         rot_vec3 c = exp_body_point(exp_unit(in[k].q), in[k].t, body_point);

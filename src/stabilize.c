@@ -26,19 +26,7 @@
  *   4. out_k and correction_k, with the bound checked in double and l_k
  *      shrunk where rounding would cross it.
  */
-#include "internal.h"
-
-/* [a, a + na) and [b, b + nb) share a byte. */
-static int stab_overlap(const void *a, size_t na, const void *b, size_t nb)
-{
-    uintptr_t a0 = (uintptr_t)a, a1 = a0 + na, b0 = (uintptr_t)b, b1 = b0 + nb;
-    return a0 < b1 && b0 < a1;
-}
-
-static int stab_quat_ok(const rot_quat *q)
-{
-    return rot_i_isfinite_quat(q) && !(q->x == 0.0 && q->y == 0.0 && q->z == 0.0 && q->w == 0.0);
-}
+#include "input_checks.h"
 
 /* q normalised (rot_quat_normalize's bits; q was checked non-zero and
  * finite). */
@@ -142,21 +130,21 @@ rot_status rot_stabilize_bound(const double *t, const rot_quat *raw, const rot_q
         n * STAB_BYTES_PER_SAMPLE > SIZE_MAX - sizeof(size_t))
         return ROT_EINVAL;
     size_t qb = n * sizeof(rot_quat), tb = n * sizeof(double);
-    if (out && ((out != smooth && stab_overlap(out, qb, smooth, qb)) ||
-                stab_overlap(out, qb, raw, qb) || stab_overlap(out, qb, t, tb)))
+    if (out && ((out != smooth && rot_i_bytes_overlap(out, qb, smooth, qb)) ||
+                rot_i_bytes_overlap(out, qb, raw, qb) || rot_i_bytes_overlap(out, qb, t, tb)))
         return ROT_EINVAL;
-    if (correction &&
-        (stab_overlap(correction, qb, smooth, qb) || stab_overlap(correction, qb, raw, qb) ||
-         stab_overlap(correction, qb, t, tb) || (out && stab_overlap(correction, qb, out, qb))))
+    if (correction && (rot_i_bytes_overlap(correction, qb, smooth, qb) ||
+                       rot_i_bytes_overlap(correction, qb, raw, qb) ||
+                       rot_i_bytes_overlap(correction, qb, t, tb) ||
+                       (out && rot_i_bytes_overlap(correction, qb, out, qb))))
         return ROT_EINVAL;
     if (!(theta_max > 0.0) || !(transition >= 0.0) || !isfinite(transition))
         return ROT_EDOM;
-    for (size_t k = 0; k < n; k++) {
-        if (!isfinite(t[k]) || (k > 0 && t[k] < t[k - 1]))
+    if (!rot_i_times_ok(t, n))
+        return ROT_EDOM;
+    for (size_t k = 0; k < n; k++)
+        if (!rot_i_quat_usable(&raw[k]) || !rot_i_quat_usable(&smooth[k]))
             return ROT_EDOM;
-        if (!stab_quat_ok(&raw[k]) || !stab_quat_ok(&smooth[k]))
-            return ROT_EDOM;
-    }
     unsigned char *buf = malloc(n * STAB_BYTES_PER_SAMPLE + sizeof(size_t));
     if (!buf)
         return ROT_ENOMEM;

@@ -185,7 +185,8 @@ START_TEST(test_steady_turn_lag)
     rot_exp_options o = exp_opt(ROT_EXP_CAUSAL, 0.0);
     ck_assert_int_eq(rot_smooth_exp(t, in, N, tau, &o, out), ROT_OK);
     long double one_minus_a = expl(-(long double)h / (long double)tau);
-    long double ess = (long double)omega * (long double)h / expm1l((long double)h / (long double)tau);
+    long double ess =
+        (long double)omega * (long double)h / expm1l((long double)h / (long double)tau);
     ck_assert_double_gt((double)ess, 0.9 * omega * tau);
     long double pw = 1.0L;
     double worst = 0.0, causal_mid = 0.0;
