@@ -33,11 +33,13 @@ set(ROTKIT_SOURCES
   src/options.c
   src/pose_curve.c
   src/pose_smooth.c
+  src/pose_smooth_timed.c
   src/quat.c
   src/se3.c
   src/slerp.c
   src/smooth.c
   src/smooth_quat.c
+  src/smooth_timed.c
   src/smooth_window.c
   src/so3.c
   src/svd3.c

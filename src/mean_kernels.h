@@ -152,6 +152,10 @@ rot_status rot_i_smooth_quat_chain(const rot_quat *in, size_t n, const double *w
                                    rot_quat *out, size_t *index);
 /* rot_smooth_ex takes rot_i_smooth_quat_chain up to width 2 ROT_I_CHAIN_H + 1. */
 #define ROT_I_CHAIN_H 15
+/* src/smooth.c: the row of a smoothing method (NULL for a bad value); no
+ * sample zero or non-finite (the samples rot_i_quat_normalize refuses) */
+const rot_i_mean_method *rot_i_smooth_row(rot_smooth_method method);
+int rot_i_samples_ok(const rot_quat *in, size_t n);
 /* src/smooth_window.c */
 rot_status rot_i_window_svd(const rot_quat *q, const double *w, size_t n,
                             const rot_i_mean_params *p, rot_quat *out, rot_mean_info *info);

@@ -9,16 +9,11 @@
  *   p'_k = p_k + sum_j w_j (p_{k+j-h} - p_k) / sum_j w_j,
  * the weighted mean written relative to the centre sample so that
  * positions far from the origin keep their digits. One function
- * (ps_window_add) accumulates the sums for both smoothers in the same
- * order, which is what makes them bit-identical.
+ * (rot_i_pose_window_add) accumulates the sums for both smoothers in the same
+ * order, which is what makes them bit-identical (src/pose_window.h, shared
+ * with the timed pose smoothers).
  */
-#include "internal.h"
-
-/* World position of the body point c of a pose with unit quaternion u. */
-static rot_vec3 ps_body_point(rot_quat u, rot_vec3 t, const rot_vec3 *c)
-{
-    return c ? rot_i_add(t, rot_i_rotate(u, *c)) : t;
-}
+#include "pose_window.h"
 
 /* The largest of the (validated: finite, >= 0) kernel weights. The
  * positions use the kernel as given, or when it is extreme (see
@@ -30,35 +25,6 @@ static double ps_wmax(const double *w, size_t width)
     for (size_t j = 0; j < width; j++)
         wmax = fmax(wmax, w[j]);
     return wmax;
-}
-
-/* Add m samples p[0..m-1] with kernel weights w[0..m-1] (NULL: all 1),
- * relative to the centre c, to the sums acc and ws (in this order). */
-static void ps_window_add(const rot_vec3 *p, const double *w, size_t m, rot_vec3 c,
-                          rot_vec3 *acc, double *ws)
-{
-    rot_vec3 a = *acc;
-    double s = *ws;
-    for (size_t i = 0; i < m; i++) {
-        double wi = w ? w[i] : 1.0;
-        a.x += wi * (p[i].x - c.x);
-        a.y += wi * (p[i].y - c.y);
-        a.z += wi * (p[i].z - c.z);
-        s += wi;
-    }
-    *acc = a;
-    *ws = s;
-}
-
-/* The smoothed pose from the window sums: (q', c + acc/ws - R(q') b). */
-static rot_pose ps_finish(rot_quat q, rot_vec3 c, rot_vec3 acc, double ws,
-                          const rot_vec3 *body_point)
-{
-    rot_pose r;
-    rot_vec3 s = rot_i_vec3(c.x + acc.x / ws, c.y + acc.y / ws, c.z + acc.z / ws);
-    r.q = q;
-    r.t = body_point ? rot_i_sub(s, rot_i_rotate(q, *body_point)) : s;
-    return r;
 }
 
 /* ---- batch ---------------------------------------------------------------- */
@@ -116,7 +82,7 @@ rot_status rot_pose_smooth(rot_smooth_method method, const rot_pose *in, size_t 
             free(buf);
             return ROT_EDOM;
         }
-        p[k] = ps_body_point(u, in[k].t, body_point);
+        p[k] = rot_i_pose_body_point(u, in[k].t, body_point);
         if (!rot_i_isfinite_vec3(&p[k])) {
             free(wbuf);
             free(buf);
@@ -133,9 +99,10 @@ rot_status rot_pose_smooth(rot_smooth_method method, const rot_pose *in, size_t 
         size_t hi = (n - 1 - k < h) ? n - 1 : k + h;
         rot_vec3 acc = rot_i_vec3(0.0, 0.0, 0.0);
         double ws = 0.0;
-        ps_window_add(p + lo, w ? w + (lo + h - k) : NULL, hi - lo + 1, p[k], &acc, &ws);
+        rot_i_pose_window_add(p + lo, w ? w + (lo + h - k) : NULL, hi - lo + 1, p[k], &acc,
+                              &ws);
         /* ws > 0: rot_smooth_ex refuses windows of zero weight. */
-        tout[k] = ps_finish(qout[k], p[k], acc, ws, body_point).t;
+        tout[k] = rot_i_pose_finish(qout[k], p[k], acc, ws, body_point).t;
     }
     for (size_t k = 0; k < n; k++) {
         out[k].q = qout[k];
@@ -247,10 +214,11 @@ static rot_pose ps_output(const rot_pose_smoother *s, size_t j, size_t total, ro
         size_t slot = i % W, run = W - slot;
         if (run > hi - i + 1)
             run = hi - i + 1;
-        ps_window_add(s->p + slot, s->w ? s->w + (i + h - j) : NULL, run, c, &acc, &ws);
+        rot_i_pose_window_add(s->p + slot, s->w ? s->w + (i + h - j) : NULL, run, c, &acc,
+                              &ws);
         i += run;
     }
-    return ps_finish(q, c, acc, ws, s->has_body_point ? &s->body_point : NULL);
+    return rot_i_pose_finish(q, c, acc, ws, s->has_body_point ? &s->body_point : NULL);
 }
 
 rot_status rot_pose_smoother_push(rot_pose_smoother *s, const rot_pose *pose, rot_pose *out,
@@ -263,7 +231,7 @@ rot_status rot_pose_smoother_push(rot_pose_smoother *s, const rot_pose *pose, ro
     rot_quat u;
     if (!rot_i_isfinite_vec3(&pose->t) || !rot_i_quat_normalize(pose->q, &u))
         return ROT_EDOM;
-    rot_vec3 p = ps_body_point(u, pose->t, s->has_body_point ? &s->body_point : NULL);
+    rot_vec3 p = rot_i_pose_body_point(u, pose->t, s->has_body_point ? &s->body_point : NULL);
     if (!rot_i_isfinite_vec3(&p))
         return ROT_EDOM;
     rot_quat q;
@@ -353,7 +321,7 @@ rot_status rot_pose_mean(rot_mean_method method, const rot_pose *poses, const do
             continue;
         rot_quat u = rot_i_quat(0.0, 0.0, 0.0, 1.0);
         (void)rot_i_quat_normalize(q[k], &u); /* checked by rot_mean_ex */
-        s = rot_i_add(s, rot_i_scale(ps_body_point(u, poses[k].t, body_point), w));
+        s = rot_i_add(s, rot_i_scale(rot_i_pose_body_point(u, poses[k].t, body_point), w));
         ws += w;
     }
     free(q);

@@ -159,7 +159,7 @@ static rot_status read_options(const rot_smooth_options *opt, double *tol, int *
  * refuses). A squared norm in the safe range says so for most samples in
  * one branch-free pass, two samples at a time (a NaN fails both
  * comparisons); otherwise each sample is looked at. */
-static int samples_ok(const rot_quat *in, size_t n)
+int rot_i_samples_ok(const rot_quat *in, size_t n)
 {
     const rot_i_d2 lo = rot_i_d2_splat(ROT_SAFE_SQ_MIN), hi = rot_i_d2_splat(ROT_SAFE_SQ_MAX);
     rot_i_m2 good = rot_i_m2_true();
@@ -188,7 +188,7 @@ static int samples_ok(const rot_quat *in, size_t n)
 }
 
 /* The table row of a smoothing method, or NULL for a bad value. */
-static const rot_i_mean_method *smooth_row(rot_smooth_method method)
+const rot_i_mean_method *rot_i_smooth_row(rot_smooth_method method)
 {
     if ((unsigned)method >= (unsigned)ROT_SMOOTH_METHOD_COUNT)
         return NULL;
@@ -213,7 +213,7 @@ rot_status rot_smooth_ex(rot_smooth_method method, const rot_quat *in, size_t n,
                          const double *weights, size_t width, const rot_smooth_options *opt,
                          rot_quat *out, rot_smooth_info *info)
 {
-    const rot_i_mean_method *row = smooth_row(method);
+    const rot_i_mean_method *row = rot_i_smooth_row(method);
     if (!in || !out || n == 0 || !row || !rot_i_size_ok(n, sizeof *in))
         return ROT_EINVAL;
     uintptr_t a0 = (uintptr_t)in, a1 = a0 + n * sizeof *in;
@@ -229,7 +229,7 @@ rot_status rot_smooth_ex(rot_smooth_method method, const rot_quat *in, size_t n,
     st = check_kernel(weights, width, 0, &wmax);
     if (st != ROT_OK)
         return st;
-    if (!samples_ok(in, n))
+    if (!rot_i_samples_ok(in, n))
         return ROT_EDOM;
     /* A box wider than 2n - 1 has the same (fully truncated) windows as
      * one of 2n - 1. */
@@ -366,7 +366,7 @@ rot_status rot_smooth_kernel_gaussian(size_t width, double sigma, double *weight
 rot_status rot_smoother_create(rot_smooth_method method, const double *weights, size_t width,
                                const rot_smooth_options *opt, rot_smoother **out)
 {
-    const rot_i_mean_method *row = smooth_row(method);
+    const rot_i_mean_method *row = rot_i_smooth_row(method);
     if (!out || !row)
         return ROT_EINVAL;
     double tol;

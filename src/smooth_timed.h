@@ -1,0 +1,122 @@
+/*
+ * smooth_timed.h -- the engine of the timed smoothers (not installed):
+ * rot_smooth_timed, rot_timed_smoother_*, rot_pose_smooth_timed and
+ * rot_pose_timed_smoother_* all run it, so the batch and the streaming
+ * results are the same bits.
+ *
+ * The engine is a ring of `cap` slots, each sample stored twice (slot
+ * i % cap and i % cap + cap) so that every window is one contiguous run:
+ * its normalised rotation, its time (and for poses its body-point
+ * position), and once the index of the first sample of its segment. A
+ * sample is stored first; then every pending output whose window the new
+ * sample closes (its time is past t[k] + H, or it starts a segment) is
+ * evaluated: the kernel weights of the window's time offsets go into a
+ * scratch array of cap doubles, and the row's window kernel
+ * (mean_kernels.h) computes the mean. The ring holds the samples from the
+ * start of the oldest pending output's window to the newest sample.
+ */
+#ifndef ROTKIT_SMOOTH_TIMED_H
+#define ROTKIT_SMOOTH_TIMED_H
+
+#include "mean_kernels.h"
+
+typedef struct rot_i_timed_cfg {
+    const rot_i_mean_method *row;
+    rot_time_kernel kernel;
+    double h;     /* the half-width H */
+    double scale; /* TRIWEIGHT: H, GAUSSIAN: sigma (the divisor of d) */
+    double gap;   /* windows never cross a step > gap (+INFINITY: none) */
+    double tol;   /* KARCHER */
+    int max_iter; /* KARCHER */
+} rot_i_timed_cfg;
+
+/* Check method, half_width and opt (ROT_EINVAL / ROT_ENOTINIT as
+ * documented for rot_smooth_timed) and fill *cfg. */
+rot_status rot_i_timed_config(rot_smooth_method method, double half_width,
+                              const rot_timed_options *opt, rot_i_timed_cfg *cfg);
+
+typedef struct rot_i_timed {
+    rot_i_timed_cfg c;
+    size_t cap;
+    rot_quat *q;                /* 2 cap normalised samples */
+    double *t;                  /* 2 cap times */
+    rot_vec3 *p;                /* 2 cap body-point positions, or NULL */
+    size_t *seg;                /* cap: first sample of each sample's segment */
+    double *w;                  /* cap: weights of the window being evaluated */
+    const rot_vec3 *body_point; /* poses: NULL (origin) or &bp */
+    rot_vec3 bp;
+    /* the sequence */
+    size_t pushed;          /* samples stored */
+    size_t emitted;         /* outputs produced or skipped */
+    size_t head;            /* slot of sample `pushed` */
+    size_t e_slot;          /* slot of sample `emitted` */
+    size_t lo, lo_slot;     /* start of the window of output `emitted`
+                               (while nothing is pending: a lower bound) */
+    size_t hi, hi_slot;     /* end of the last window evaluated */
+    size_t cur_seg;         /* first sample of the newest sample's segment */
+    double t_last;          /* the newest sample's time */
+    int max_seen;           /* the most KARCHER iterations of a window */
+} rot_i_timed;
+
+/* Bytes of the arrays of a ring of cap slots (with positions or not), 0 if
+ * that count overflows size_t. */
+size_t rot_i_timed_bytes(size_t cap, int positions);
+
+/* Set up *s on mem (rot_i_timed_bytes(cap, positions) bytes, aligned for
+ * doubles) with the configuration c; an empty sequence. */
+void rot_i_timed_init(rot_i_timed *s, const rot_i_timed_cfg *c, size_t cap, int positions,
+                      void *mem);
+
+/* Start a new sequence. */
+void rot_i_timed_reset(rot_i_timed *s);
+
+/* Whether a sample at time t (finite, >= the newest) can be stored:
+ * ROT_ERANGE when the ring would have to hold more than cap samples. On
+ * ROT_OK, *lo and *lo_slot are for rot_i_timed_store. Changes nothing. */
+rot_status rot_i_timed_room(const rot_i_timed *s, double t, size_t *lo, size_t *lo_slot);
+
+/* Store the sample (t, u normalised, position p for poses) after
+ * rot_i_timed_room said ROT_OK with *lo, *lo_slot. */
+void rot_i_timed_store(rot_i_timed *s, double t, rot_quat u, rot_vec3 p, size_t lo,
+                       size_t lo_slot);
+
+/* Evaluate the due outputs (all pending ones if `all`), in order, into
+ * qo[*count ..] (rotations) or po[*count ..] (poses: s->p set) and their
+ * times into to[*count ..] (may be NULL), *count counting them. On a window
+ * error that output is skipped, the evaluation stops, and the error is
+ * returned. *index: the last output evaluated (written or failed);
+ * untouched if there was none. */
+rot_status rot_i_timed_emit(rot_i_timed *s, int all, rot_quat *qo, rot_pose *po, double *to,
+                            size_t *count, size_t *index);
+
+/* Whether the times t[0..n-1] are finite and non-decreasing. */
+int rot_i_timed_times_ok(const double *t, size_t n);
+
+/* The ring capacity rot_smooth_timed needs for t[0..n-1]: the largest
+ * window plus one (at most n). */
+size_t rot_i_timed_batch_cap(const rot_i_timed_cfg *c, const double *t, size_t n);
+
+/* The pose checks: a finite translation, a non-zero finite quaternion
+ * (normalised into *u), a finite body-point position (into *p). */
+int rot_i_timed_pose_ok(const rot_pose *pose, const rot_vec3 *body_point, rot_quat *u,
+                        rot_vec3 *p);
+
+/* The whole batch call on checked arguments: rotations qin (or poses pin
+ * with the body point) at times t[0..n-1] into qo (or po); info as
+ * rot_smooth_timed. ROT_ENOMEM or the first window error. */
+rot_status rot_i_timed_batch(const rot_i_timed_cfg *c, const double *t, const rot_quat *qin,
+                             const rot_pose *pin, size_t n, const rot_vec3 *body_point,
+                             rot_quat *qo, rot_pose *po, rot_smooth_info *info);
+
+/* A streaming push of a checked sample (u normalised, p its position) and
+ * a flush, with the rules of rot_timed_smoother_push / _flush, into qo (or
+ * po for poses). */
+rot_status rot_i_timed_push(rot_i_timed *e, double t, rot_quat u, rot_vec3 p, double *t_out,
+                            rot_quat *qo, rot_pose *po, size_t *n_out, rot_smooth_info *info);
+rot_status rot_i_timed_flush(rot_i_timed *e, double *t_out, rot_quat *qo, rot_pose *po,
+                             size_t *n_out, rot_smooth_info *info);
+
+/* Whether the byte ranges [a, a + na) and [b, b + nb) overlap. */
+int rot_i_overlaps(const void *a, size_t na, const void *b, size_t nb);
+
+#endif /* ROTKIT_SMOOTH_TIMED_H */
