@@ -55,7 +55,7 @@ rot_status rot_pose_timed_smoother_create(rot_smooth_method method, double half_
     rot_status st = rot_i_timed_config(method, half_width, opt, &cfg);
     if (st != ROT_OK)
         return st;
-    size_t bytes = rot_i_timed_bytes(capacity, 1);
+    size_t bytes = rot_i_timed_bytes(&cfg, capacity, 1);
     if (capacity == 0 || bytes == 0 || bytes > SIZE_MAX - POSE_TIMED_HEAD)
         return ROT_EINVAL;
     if (body_point && !rot_i_isfinite_vec3(body_point))

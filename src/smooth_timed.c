@@ -15,6 +15,7 @@
 
 #include "options.h"
 #include "pose_window.h"
+#include "simd/quat4.h"
 
 /* ---- options ---------------------------------------------------------- */
 
@@ -57,6 +58,11 @@ rot_status rot_i_timed_config(rot_smooth_method method, double half_width,
     cfg->scale = half_width;
     if (o.kernel == ROT_TIME_KERNEL_GAUSSIAN)
         cfg->scale = o.sigma > 0.0 ? o.sigma : half_width / 3.0;
+    /* d * (1/scale) instead of d / scale where 1/scale is finite: within
+     * an ulp, and a division less per weight */
+    cfg->inv = 1.0 / cfg->scale;
+    if (!isfinite(cfg->inv))
+        cfg->inv = 0.0;
     cfg->gap = o.max_gap > 0.0 ? o.max_gap : (double)INFINITY;
     cfg->tol = o.tolerance;
     cfg->max_iter = o.max_iterations;
@@ -67,21 +73,29 @@ rot_status rot_i_timed_config(rot_smooth_method method, double half_width,
  * K(d) at a time offset |d| <= H; K(0) = 1 exactly, so every weight is in
  * [0, 1] and the largest weight of a window (its centre's) is 1: no window
  * needs the scaled copy of extreme weights (rot_i_weights_need_scaling
- * only fires for a largest weight outside [2^-500, 2^500]); weights that
- * underflow far from the centre are negligible next to it. d/scale is a
- * correctly rounded division, so |d| <= H gives |u| <= 1 and a weight
- * >= 0, and it stays finite for any H or sigma > 0 (even subnormal).
- * Gaussian: exp(-x^2/2) with x = d/sigma, as rot_smooth_kernel_gaussian. */
+ * fires only for a largest weight outside [2^-500, 2^500]), and weights
+ * that underflow far from the centre are negligible next to it (rot_mean_ex
+ * of the same weights does not scale them either). u = d/scale is taken as
+ * d * (1/scale) (within an ulp of the quotient; the quotient itself where
+ * 1/scale overflows, a subnormal H or sigma), so |u| may exceed 1 by an
+ * ulp at |d| = H: the triweight's 1 - u^2 is clamped at 0. Gaussian:
+ * exp(-u^2/2), as rot_smooth_kernel_gaussian. */
+static inline double kernel_u(const rot_i_timed_cfg *c, double d)
+{
+    return c->inv != 0.0 ? d * c->inv : d / c->scale;
+}
+
 static inline double kernel_weight(const rot_i_timed_cfg *c, double d)
 {
     switch (c->kernel) {
     case ROT_TIME_KERNEL_TRIWEIGHT: {
-        double u = d / c->scale, v = 1.0 - u * u;
+        double u = kernel_u(c, d), v = 1.0 - u * u;
+        v = v > 0.0 ? v : 0.0;
         return v * v * v;
     }
     case ROT_TIME_KERNEL_GAUSSIAN: {
-        double x = d / c->scale;
-        return exp(-0.5 * x * x);
+        double u = kernel_u(c, d);
+        return exp(-0.5 * u * u);
     }
     case ROT_TIME_KERNEL_BOX:
         return 1.0;
@@ -96,17 +110,20 @@ static inline size_t next_slot(const rot_i_timed *s, size_t slot)
     return slot + 1 == s->cap ? 0 : slot + 1;
 }
 
-/* Per slot: the rotation and the time twice, the segment start and the
- * weight once (and the position twice). */
-static size_t slot_bytes(int positions)
+static int chained_row(const rot_i_timed_cfg *c)
 {
-    size_t b = 2 * sizeof(rot_quat) + 2 * sizeof(double) + sizeof(size_t) + sizeof(double);
-    return positions ? b + 2 * sizeof(rot_vec3) : b;
+    return (c->row->flags & ROT_I_MEAN_SIGN_CHAIN) != 0;
 }
 
-size_t rot_i_timed_bytes(size_t cap, int positions)
+/* Per slot: the rotation and the time twice, the weight once; SIGN_CHAIN
+ * rows the link twice and the sign once; poses the position twice. */
+size_t rot_i_timed_bytes(const rot_i_timed_cfg *c, size_t cap, int positions)
 {
-    size_t b = slot_bytes(positions);
+    size_t b = 2 * sizeof(rot_quat) + 2 * sizeof(double) + sizeof(double);
+    if (chained_row(c))
+        b += 2 * sizeof(double) + sizeof(uint64_t);
+    if (positions)
+        b += 2 * sizeof(rot_vec3);
     return rot_i_size_ok(cap, b) ? cap * b : 0;
 }
 
@@ -122,11 +139,17 @@ void rot_i_timed_init(rot_i_timed *s, const rot_i_timed_cfg *c, size_t cap, int 
     m += 2 * cap * sizeof(rot_quat);
     s->t = (double *)(void *)m;
     m += 2 * cap * sizeof(double);
-    s->seg = (size_t *)(void *)m;
-    m += cap * sizeof(size_t);
     s->w = (double *)(void *)m;
     m += cap * sizeof(double);
+    if (chained_row(c)) {
+        s->link = (double *)(void *)m;
+        m += 2 * cap * sizeof(double);
+        s->sig = (uint64_t *)(void *)m;
+        m += cap * sizeof(uint64_t);
+    }
     s->p = positions ? (rot_vec3 *)(void *)m : NULL;
+    s->chain_h = 0;
+    s->chain_t = rot_i_chain_threshold(0);
     rot_i_timed_reset(s);
 }
 
@@ -139,7 +162,6 @@ void rot_i_timed_reset(rot_i_timed *s)
     s->lo = 0;
     s->lo_slot = 0;
     s->hi = 0;
-    s->hi_slot = 0;
     s->cur_seg = 0;
     s->t_last = 0.0;
     s->max_seen = 0;
@@ -175,11 +197,25 @@ void rot_i_timed_store(rot_i_timed *s, double t, rot_quat u, rot_vec3 p, size_t 
     size_t slot = s->head, cap = s->cap;
     if (s->pushed == 0 || t - s->t_last > s->c.gap)
         s->cur_seg = s->pushed;
+    if (s->sig) {
+        /* v_i = s_i u_i, s_i = sign(u_i . v_(i-1)) (s_0 = +1): as the
+         * streaming rot_smoother stores them (src/smooth.c) */
+        uint64_t si = 0;
+        double link = 0.0;
+        if (s->pushed > 0) {
+            double d = rot_i_qdot(u, s->q[slot == 0 ? cap - 1 : slot - 1]);
+            si = rot_i_sign_bit(d);
+            link = fabs(d);
+        }
+        u = rot_i_q4_quat(rot_i_q4_flip(rot_i_q4_load(&u), si));
+        s->sig[slot] = si;
+        s->link[slot] = link;
+        s->link[slot + cap] = link;
+    }
     s->q[slot] = u;
     s->q[slot + cap] = u;
     s->t[slot] = t;
     s->t[slot + cap] = t;
-    s->seg[slot] = s->cur_seg;
     if (s->p) {
         s->p[slot] = p;
         s->p[slot + cap] = p;
@@ -191,41 +227,102 @@ void rot_i_timed_store(rot_i_timed *s, double t, rot_quat u, rot_vec3 p, size_t 
     s->t_last = t;
 }
 
-/* The mean of the window of m samples from slot ls whose centre is at
- * offset ci, into *qo (and the pose *po when there are positions): the
- * kernel weights of the time offsets t[j] - t[centre], their sum, the
- * row's window kernel. The one evaluation of every timed smoother. */
-static rot_status window_eval(rot_i_timed *s, size_t ls, size_t m, size_t ci, rot_quat *qo,
-                              rot_pose *po)
+/* ---- the window ------------------------------------------------------------ */
+
+/* w[j] = K(tw[j] - tc), j < m. The triweight two weights at a time in
+ * the lanes of a pair (simd/quat4.h: the same IEEE operations as
+ * kernel_weight, so the same bits). */
+static void kernel_weights(const rot_i_timed_cfg *c, const double *tw, size_t m, double tc,
+                           double *w)
 {
-    const double *tw = s->t + ls;
-    const double tc = tw[ci];
-    double *w = NULL;
-    rot_i_mean_params p = {(double)m, s->c.tol, s->c.max_iter, NULL, ci, 0, 0, NULL};
-    if (s->c.kernel != ROT_TIME_KERNEL_BOX) {
-        w = s->w;
-        for (size_t j = 0; j < m; j++)
-            w[j] = kernel_weight(&s->c, tw[j] - tc);
-        /* w[ci] = 1: the sum is >= 1 */
-        (void)rot_i_window_wsum(w, m, &p.wsum);
+    if (c->kernel == ROT_TIME_KERNEL_TRIWEIGHT && c->inv != 0.0) {
+        const rot_i_d2 vi = rot_i_d2_splat(c->inv), vc = rot_i_d2_splat(tc);
+        const rot_i_d2 one = rot_i_d2_splat(1.0), zero = rot_i_d2_splat(0.0);
+        size_t j = 0;
+        for (; j + 1 < m; j += 2) {
+            rot_i_d2 u = rot_i_d2_mul(rot_i_d2_sub(rot_i_d2_set(tw[j], tw[j + 1]), vc), vi);
+            rot_i_d2 v = rot_i_d2_sub(one, rot_i_d2_mul(u, u));
+            v = rot_i_d2_select(rot_i_d2_gt(v, zero), v, zero);
+            v = rot_i_d2_mul(rot_i_d2_mul(v, v), v);
+            w[j] = rot_i_d2_lane0(v);
+            w[j + 1] = rot_i_d2_lane1(v);
+        }
+        for (; j < m; j++)
+            w[j] = kernel_weight(c, tw[j] - tc);
+        return;
+    }
+    for (size_t j = 0; j < m; j++)
+        w[j] = kernel_weight(c, tw[j] - tc);
+}
+
+/* The one window evaluation of every timed smoother: the m normalised
+ * samples q[0..m-1] (SIGN_CHAIN rows: stored as v_j = s_j u_j, the
+ * centre's sign csign) at times tw[0..m-1], centre at ci; the kernel
+ * weights of the time offsets tw[j] - tw[ci] into w (scratch of m
+ * doubles), then the row's window kernel. `chained` (SIGN_CHAIN rows
+ * only): the caller has checked that every link of the window passes the
+ * chain test of the most links between the centre and a sample, so the
+ * window may be summed without dot products (the same bits as the centre
+ * alignment, see src/smooth_quat.c): whether it is set changes no result.
+ * Poses: the positions pw[0..m-1] by the same weights relative to the
+ * centre (src/pose_window.h) into *po, else the rotation into *qo. A pure
+ * function of the window's contents: batch and streaming give the same
+ * bits. */
+static rot_status timed_window(const rot_i_timed_cfg *c, const rot_quat *q, const double *tw,
+                               const rot_vec3 *pw, size_t m, size_t ci, uint64_t csign,
+                               int chained, double *w, const rot_vec3 *bp, rot_quat *qo,
+                               rot_pose *po, int *max_seen)
+{
+    rot_i_mean_params p = {(double)m, c->tol, c->max_iter, NULL, ci, csign, chained, NULL};
+    const double *wk = NULL; /* the box: all 1 */
+    if (c->kernel != ROT_TIME_KERNEL_BOX) {
+        kernel_weights(c, tw, m, tw[ci], w);
+        wk = w;
+        /* w[ci] = K(0) = 1: the sum is >= 1 (a chained window needs none) */
+        if (!chained)
+            (void)rot_i_window_wsum(w, m, &p.wsum);
     }
     rot_mean_info info = {0, 0.0};
     rot_quat r;
-    rot_status st = s->c.row->window(s->q + ls, w, m, &p, &r, &info);
-    if (info.iterations > s->max_seen)
-        s->max_seen = info.iterations;
+    rot_status st = c->row->window(q, wk, m, &p, &r, &info);
+    if (info.iterations > *max_seen)
+        *max_seen = info.iterations;
     if (st != ROT_OK)
         return st;
-    if (!s->p) {
+    if (!pw) {
         *qo = r;
         return ROT_OK;
     }
-    const rot_vec3 *pw = s->p + ls;
     rot_vec3 acc = rot_i_vec3(0.0, 0.0, 0.0);
     double ws = 0.0;
-    rot_i_pose_window_add(pw, w, m, pw[ci], &acc, &ws);
-    *po = rot_i_pose_finish(r, pw[ci], acc, ws, s->body_point);
+    rot_i_pose_window_add(pw, wk, m, pw[ci], &acc, &ws);
+    *po = rot_i_pose_finish(r, pw[ci], acc, ws, bp);
     return ROT_OK;
+}
+
+/* The streaming ring's window of m samples from slot ls, centre at offset
+ * ci in slot cs. The chain test: the weakest link of the window against
+ * the threshold of h = max(ci, m - 1 - ci) links. */
+static rot_status window_eval(rot_i_timed *s, size_t ls, size_t m, size_t ci, size_t cs,
+                              rot_quat *qo, rot_pose *po)
+{
+    uint64_t csign = 0;
+    int chained = 0;
+    if (s->sig) {
+        size_t h = ci > m - 1 - ci ? ci : m - 1 - ci;
+        if (h != s->chain_h) {
+            s->chain_h = h;
+            s->chain_t = rot_i_chain_threshold(h);
+        }
+        const double *lk = s->link + ls;
+        double weakest = 2.0; /* links are <= 1 + rounding */
+        for (size_t j = 1; j < m; j++)
+            weakest = lk[j] < weakest ? lk[j] : weakest;
+        csign = s->sig[cs];
+        chained = weakest > s->chain_t;
+    }
+    return timed_window(&s->c, s->q + ls, s->t + ls, s->p ? s->p + ls : NULL, m, ci, csign,
+                        chained, s->w, s->body_point, qo, po, &s->max_seen);
 }
 
 rot_status rot_i_timed_emit(rot_i_timed *s, int all, rot_quat *qo, rot_pose *po, double *to,
@@ -237,24 +334,23 @@ rot_status rot_i_timed_emit(rot_i_timed *s, int all, rot_quat *qo, rot_pose *po,
     while (s->emitted < s->pushed) {
         size_t k = s->emitted, ks = s->e_slot;
         const double tk = s->t[ks];
-        const size_t segk = s->seg[ks];
-        /* due: the newest sample is outside k's window */
-        if (!all && segk == s->cur_seg && !(s->t_last - tk > h))
+        /* due: the newest sample is outside k's window (in a later
+         * segment, or past t[k] + H) */
+        if (!all && k >= s->cur_seg && !(s->t_last - tk > h))
             break;
-        /* the window's end: the last sample of k's segment within H (hi
-         * >= k is in k's segment: it ended an earlier window of it) */
-        if (s->hi < k) {
+        /* the window's end: the last sample of k's segment within H. An
+         * hi >= k is in k's segment (it ended an earlier window of it);
+         * the window lo .. hi is one run of the doubled ring from lo_slot. */
+        if (s->hi < k)
             s->hi = k;
-            s->hi_slot = ks;
-        }
+        const double *tw = s->t + s->lo_slot; /* tw[j - lo]: the time of sample j */
         while (s->hi + 1 < s->pushed) {
-            size_t ns = next_slot(s, s->hi_slot);
-            if (s->seg[ns] != segk || !(s->t[ns] - tk <= h))
+            double tn = tw[s->hi + 1 - s->lo];
+            if (tn - tw[s->hi - s->lo] > s->c.gap || !(tn - tk <= h))
                 break;
             s->hi++;
-            s->hi_slot = ns;
         }
-        st = window_eval(s, s->lo_slot, s->hi - s->lo + 1, k - s->lo, qo ? &qo[n] : NULL,
+        st = window_eval(s, s->lo_slot, s->hi - s->lo + 1, k - s->lo, ks, qo ? &qo[n] : NULL,
                          po ? &po[n] : NULL);
         *index = k;
         s->emitted = k + 1;
@@ -263,8 +359,11 @@ rot_status rot_i_timed_emit(rot_i_timed *s, int all, rot_quat *qo, rot_pose *po,
             /* the next output's window start (all of lo .. emitted are in
              * the ring) */
             const double te = s->t[s->e_slot];
-            const size_t sege = s->seg[s->e_slot];
-            while (s->lo < sege || te - s->t[s->lo_slot] > h) {
+            if (te - tk > s->c.gap) { /* it starts a segment */
+                s->lo = s->emitted;
+                s->lo_slot = s->e_slot;
+            }
+            while (te - s->t[s->lo_slot] > h) {
                 s->lo++;
                 s->lo_slot = next_slot(s, s->lo_slot);
             }
@@ -287,66 +386,145 @@ int rot_i_timed_times_ok(const double *t, size_t n)
     return 1;
 }
 
-size_t rot_i_timed_batch_cap(const rot_i_timed_cfg *c, const double *t, size_t n)
+/* The largest window and the most links between a window's centre and
+ * its ends, counted as if there were no gaps (upper bounds), by two
+ * pointers that only move forward. */
+static void batch_sizes(const rot_i_timed_cfg *c, const double *t, size_t n, size_t *big,
+                        size_t *hmax)
 {
-    /* two pointers over the windows: lo and hi only move forward */
-    size_t lo = 0, hi = 0, big = 1;
+    size_t lo = 0, hi = 0, b = 1, hm = 0;
+    const double h = c->h;
     for (size_t k = 0; k < n; k++) {
-        if (k > 0 && t[k] - t[k - 1] > c->gap)
-            lo = k;
-        if (hi < k)
-            hi = k;
-        while (hi + 1 < n && !(t[hi + 1] - t[hi] > c->gap) && t[hi + 1] - t[k] <= c->h)
+        while (hi + 1 < n && t[hi + 1] - t[k] <= h)
             hi++;
-        while (t[k] - t[lo] > c->h)
+        while (t[k] - t[lo] > h)
             lo++;
-        if (hi - lo + 1 > big)
-            big = hi - lo + 1;
+        b = hi - lo + 1 > b ? hi - lo + 1 : b;
+        hm = k - lo > hm ? k - lo : hm;
+        hm = hi - k > hm ? hi - k : hm;
     }
-    return big < n ? big + 1 : n;
+    *big = b;
+    *hmax = hm;
 }
 
-/* ---- the calls, rotations and poses alike --------------------------------- */
+/* ---- the batch loop -------------------------------------------------------
+ * rot_smooth_timed and rot_pose_smooth_timed: the times are read where
+ * they are; the normalised samples (and positions) go block by block into
+ * a linear buffer that keeps, in front, the samples from the start of the
+ * oldest open window (at most the largest window), so every window is one
+ * contiguous run; each window is evaluated by timed_window once the sample
+ * after its end is buffered (or the data end). The chain test of QUAT uses
+ * one threshold, that of the most links any window has (hmax), and the
+ * index of the last link that fails it as of each sample: a window is
+ * chained when no link after its first sample fails. */
+#define TIMED_BLOCK 256
 
 rot_status rot_i_timed_batch(const rot_i_timed_cfg *c, const double *t, const rot_quat *qin,
                              const rot_pose *pin, size_t n, const rot_vec3 *body_point,
                              rot_quat *qo, rot_pose *po, rot_smooth_info *info)
 {
-    size_t cap = rot_i_timed_batch_cap(c, t, n);
-    size_t bytes = rot_i_timed_bytes(cap, pin != NULL);
-    if (bytes == 0) /* a working ring larger than memory: not for real inputs */
-        return ROT_EINVAL;
-    void *mem = malloc(bytes);
+    size_t big, hmax;
+    batch_sizes(c, t, n, &big, &hmax);
+    size_t cap = n - big > TIMED_BLOCK ? big + TIMED_BLOCK : n;
+    int chain = chained_row(c), poses = pin != NULL;
+    /* per buffered sample: the rotation, (chain) the last failing link and
+     * the sign, (poses) the position; and big weights */
+    size_t per = sizeof(rot_quat) + (chain ? sizeof(size_t) + sizeof(uint64_t) : 0) +
+                 (poses ? sizeof(rot_vec3) : 0);
+    if (!rot_i_size_ok(cap, per) || cap * per > SIZE_MAX - big * sizeof(double))
+        return ROT_EINVAL; /* a buffer larger than memory: not for real inputs */
+    unsigned char *mem = malloc(cap * per + big * sizeof(double));
     if (!mem)
         return ROT_ENOMEM;
-    rot_i_timed s;
-    rot_i_timed_init(&s, c, cap, pin != NULL, mem);
-    if (body_point) {
-        s.bp = *body_point;
-        s.body_point = &s.bp;
+    rot_quat *v = (rot_quat *)(void *)mem;
+    unsigned char *m = mem + cap * sizeof(rot_quat);
+    size_t *lb = NULL;
+    uint64_t *sg = NULL;
+    rot_vec3 *pv = NULL;
+    if (chain) {
+        lb = (size_t *)(void *)m;
+        m += cap * sizeof(size_t);
+        sg = (uint64_t *)(void *)m;
+        m += cap * sizeof(uint64_t);
     }
-    /* out[k] is written once sample k has been read (so po may be pin) */
+    if (poses) {
+        pv = (rot_vec3 *)(void *)m;
+        m += cap * sizeof(rot_vec3);
+    }
+    double *w = (double *)(void *)m;
+    const double thr = rot_i_chain_threshold(hmax), h = c->h, gap = c->gap;
+    size_t base = 0, len = 0, next = 0; /* buffer: samples base .. next - 1 */
+    size_t k = 0, lo = 0, hi = 0, lo_for = 0, last_bad = 0;
+    int max_seen = 0;
     rot_status st = ROT_OK;
-    size_t done = 0, index = 0;
-    for (size_t i = 0; i < n && st == ROT_OK; i++) {
-        size_t lo, ls;
-        st = rot_i_timed_room(&s, t[i], &lo, &ls);
-        if (st != ROT_OK)
-            break; /* not reached: cap is enough */
-        rot_quat u = {0, 0, 0, 1};
-        rot_vec3 p = {0, 0, 0};
-        if (pin)
-            (void)rot_i_timed_pose_ok(&pin[i], s.body_point, &u, &p);
-        else
-            (void)rot_i_quat_normalize_near_unit(qin[i], &u);
-        rot_i_timed_store(&s, t[i], u, p, lo, ls);
-        st = rot_i_timed_emit(&s, 0, qo, po, NULL, &done, &index);
+    while (k < n && st == ROT_OK) {
+        /* keep the samples from lo (the start of output k's window, or a
+         * lower bound of it), and at least the last one (the chain link) */
+        size_t keep = next > 0 && lo > next - 1 ? next - 1 : lo;
+        if (keep > base) {
+            size_t drop = keep - base;
+            len -= drop;
+            memmove(v, v + drop, len * sizeof *v);
+            if (chain) {
+                memmove(lb, lb + drop, len * sizeof *lb);
+                memmove(sg, sg + drop, len * sizeof *sg);
+            }
+            if (poses)
+                memmove(pv, pv + drop, len * sizeof *pv);
+            base = keep;
+        }
+        size_t end = n - next > cap - len ? next + (cap - len) : n;
+        for (; next < end; next++, len++) {
+            rot_quat u = {0, 0, 0, 1};
+            rot_vec3 p = {0, 0, 0};
+            if (poses) {
+                (void)rot_i_timed_pose_ok(&pin[next], body_point, &u, &p);
+                pv[len] = p;
+            } else {
+                (void)rot_i_quat_normalize_near_unit(qin[next], &u);
+            }
+            if (chain) {
+                /* v_i = s_i u_i, s_i = sign(u_i . v_(i-1)), as the ring */
+                uint64_t si = 0;
+                if (next > 0) {
+                    double d = rot_i_qdot(u, v[len - 1]);
+                    si = rot_i_sign_bit(d);
+                    last_bad = fabs(d) > thr ? last_bad : next;
+                    u = rot_i_q4_quat(rot_i_q4_flip(rot_i_q4_load(&u), si));
+                }
+                sg[len] = si;
+                lb[len] = last_bad;
+            }
+            v[len] = u;
+        }
+        /* the windows that end before the last buffered sample (or at the
+         * data end) */
+        while (k < next) {
+            if (lo_for != k) { /* output k's window start */
+                if (t[k] - t[k - 1] > gap)
+                    lo = k;
+                while (t[k] - t[lo] > h)
+                    lo++;
+                lo_for = k;
+            }
+            if (hi < k)
+                hi = k;
+            while (hi + 1 < next && !(t[hi + 1] - t[hi] > gap) && t[hi + 1] - t[k] <= h)
+                hi++;
+            if (hi + 1 == next && next < n)
+                break; /* it may go on past the buffer */
+            size_t mm = hi - lo + 1, b0 = lo - base;
+            st = timed_window(c, v + b0, t + lo, poses ? pv + b0 : NULL, mm, k - lo,
+                              chain ? sg[k - base] : 0, chain && lb[hi - base] <= lo, w,
+                              body_point, qo ? &qo[k] : NULL, po ? &po[k] : NULL, &max_seen);
+            if (st != ROT_OK)
+                break;
+            k++;
+        }
     }
-    if (st == ROT_OK)
-        st = rot_i_timed_emit(&s, 1, qo, po, NULL, &done, &index);
     if (info) {
-        info->index = st == ROT_OK ? n : index;
-        info->max_iterations = s.max_seen;
+        info->index = st == ROT_OK ? n : k;
+        info->max_iterations = max_seen;
     }
     free(mem);
     return st;
@@ -438,7 +616,7 @@ rot_status rot_timed_smoother_create(rot_smooth_method method, double half_width
     rot_status st = rot_i_timed_config(method, half_width, opt, &cfg);
     if (st != ROT_OK)
         return st;
-    size_t bytes = rot_i_timed_bytes(capacity, 0);
+    size_t bytes = rot_i_timed_bytes(&cfg, capacity, 0);
     if (capacity == 0 || bytes == 0 || bytes > SIZE_MAX - TIMED_HEAD)
         return ROT_EINVAL;
     unsigned char *m = malloc(TIMED_HEAD + bytes);

@@ -6,8 +6,8 @@
  *
  * The engine is a ring of `cap` slots, each sample stored twice (slot
  * i % cap and i % cap + cap) so that every window is one contiguous run:
- * its normalised rotation, its time (and for poses its body-point
- * position), and once the index of the first sample of its segment. A
+ * its normalised rotation and its time (and for poses its body-point
+ * position). A
  * sample is stored first; then every pending output whose window the new
  * sample closes (its time is past t[k] + H, or it starts a segment) is
  * evaluated: the kernel weights of the window's time offsets go into a
@@ -25,6 +25,7 @@ typedef struct rot_i_timed_cfg {
     rot_time_kernel kernel;
     double h;     /* the half-width H */
     double scale; /* TRIWEIGHT: H, GAUSSIAN: sigma (the divisor of d) */
+    double inv;   /* 1 / scale, or 0 where that overflows (then d / scale) */
     double gap;   /* windows never cross a step > gap (+INFINITY: none) */
     double tol;   /* KARCHER */
     int max_iter; /* KARCHER */
@@ -38,10 +39,12 @@ rot_status rot_i_timed_config(rot_smooth_method method, double half_width,
 typedef struct rot_i_timed {
     rot_i_timed_cfg c;
     size_t cap;
-    rot_quat *q;                /* 2 cap normalised samples */
+    rot_quat *q;                /* 2 cap normalised samples (SIGN_CHAIN rows:
+                                   v_i = s_i u_i, see src/smooth_quat.c) */
     double *t;                  /* 2 cap times */
+    double *link;               /* SIGN_CHAIN: 2 cap |u_i . v_(i-1)| */
+    uint64_t *sig;              /* SIGN_CHAIN: cap chain signs s_i */
     rot_vec3 *p;                /* 2 cap body-point positions, or NULL */
-    size_t *seg;                /* cap: first sample of each sample's segment */
     double *w;                  /* cap: weights of the window being evaluated */
     const rot_vec3 *body_point; /* poses: NULL (origin) or &bp */
     rot_vec3 bp;
@@ -52,18 +55,20 @@ typedef struct rot_i_timed {
     size_t e_slot;          /* slot of sample `emitted` */
     size_t lo, lo_slot;     /* start of the window of output `emitted`
                                (while nothing is pending: a lower bound) */
-    size_t hi, hi_slot;     /* end of the last window evaluated */
+    size_t hi;              /* end of the last window evaluated */
     size_t cur_seg;         /* first sample of the newest sample's segment */
     double t_last;          /* the newest sample's time */
     int max_seen;           /* the most KARCHER iterations of a window */
+    size_t chain_h;         /* SIGN_CHAIN: the h of chain_t */
+    double chain_t;         /* SIGN_CHAIN: rot_i_chain_threshold(chain_h) */
 } rot_i_timed;
 
-/* Bytes of the arrays of a ring of cap slots (with positions or not), 0 if
- * that count overflows size_t. */
-size_t rot_i_timed_bytes(size_t cap, int positions);
+/* Bytes of the arrays of a ring of cap slots for c's method (with
+ * positions or not), 0 if that count overflows size_t. */
+size_t rot_i_timed_bytes(const rot_i_timed_cfg *c, size_t cap, int positions);
 
-/* Set up *s on mem (rot_i_timed_bytes(cap, positions) bytes, aligned for
- * doubles) with the configuration c; an empty sequence. */
+/* Set up *s on mem (rot_i_timed_bytes(c, cap, positions) bytes, aligned
+ * for doubles) with the configuration c; an empty sequence. */
 void rot_i_timed_init(rot_i_timed *s, const rot_i_timed_cfg *c, size_t cap, int positions,
                       void *mem);
 
@@ -91,10 +96,6 @@ rot_status rot_i_timed_emit(rot_i_timed *s, int all, rot_quat *qo, rot_pose *po,
 
 /* Whether the times t[0..n-1] are finite and non-decreasing. */
 int rot_i_timed_times_ok(const double *t, size_t n);
-
-/* The ring capacity rot_smooth_timed needs for t[0..n-1]: the largest
- * window plus one (at most n). */
-size_t rot_i_timed_batch_cap(const rot_i_timed_cfg *c, const double *t, size_t n);
 
 /* The pose checks: a finite translation, a non-zero finite quaternion
  * (normalised into *u), a finite body-point position (into *p). */
