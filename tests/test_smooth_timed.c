@@ -9,23 +9,16 @@
  * duplicates and gaps (the issue's "done when"), batch = streaming bit for
  * bit, the documented capacity rule, every error of the contract and the
  * window errors. */
-#include "testutil.h"
+#include "contract_util.h" /* first: it sets _GNU_SOURCE */
 
 #include "internal.h"
 
 #include "testutil_case.h"
 
-#include <float.h>
-
 static const rot_smooth_method ALL[3] = {ROT_SMOOTH_QUAT, ROT_SMOOTH_SVD, ROT_SMOOTH_KARCHER};
 static const char *const MNAME[3] = {"QUAT", "SVD", "KARCHER"};
 static const rot_time_kernel KERNELS[3] = {ROT_TIME_KERNEL_TRIWEIGHT, ROT_TIME_KERNEL_GAUSSIAN,
                                            ROT_TIME_KERNEL_BOX};
-
-static rot_quat rz(double a)
-{
-    return rot_i_quat(0.0, 0.0, sin(0.5 * a), cos(0.5 * a));
-}
 
 static rot_quat qmul(rot_quat a, rot_quat b)
 {
@@ -420,12 +413,539 @@ START_TEST(test_batch_equals_stream)
 }
 END_TEST
 
+/* ---- segments and gaps ------------------------------------------------------
+ * Windows never cross a step > max_gap: the whole sequence smoothed at
+ * once equals each segment smoothed alone (bit for bit, also for poses),
+ * so a sample beyond a gap changes nothing on this side; a step of exactly
+ * max_gap does not split; max_gap 0 and +INFINITY do not split at all; a
+ * segment of one sample returns that sample. */
+START_TEST(test_gaps_split_segments)
+{
+    enum { N = 300 };
+    t_rng r = {5};
+    rot_quat in[N], whole[N], part[N];
+    rot_pose pin[N], pwhole[N], ppart[N];
+    double t[N];
+    const double dt = 0.01, gap = 0.05, H = 0.045;
+    uneven_times(&r, t, N, dt, 0.03);
+    walk(&r, in, N, 0.03);
+    for (int k = 0; k < N; k++) {
+        pin[k].q = in[k];
+        pin[k].t = V(sin(0.05 * k), 0.3 * k * dt, 1.0);
+    }
+    int segments = 0, singles = 0;
+    for (int m = 0; m < 3; m++)
+        for (int ki = 0; ki < 3; ki++) {
+            rot_timed_options o = topt(KERNELS[ki], 0.0, gap);
+            ck_assert_int_eq(rot_smooth_timed(ALL[m], t, in, N, H, &o, whole, NULL), ROT_OK);
+            ck_assert_int_eq(rot_pose_smooth_timed(ALL[m], t, pin, N, H, NULL, &o, pwhole, NULL),
+                             ROT_OK);
+            size_t a = 0;
+            while (a < N) {
+                size_t b = a + 1;
+                while (b < N && !(t[b] - t[b - 1] > gap))
+                    b++;
+                /* [a, b) is a segment (found here from the rule) */
+                ck_assert_int_eq(rot_smooth_timed(ALL[m], t + a, in + a, b - a, H, &o, part, NULL),
+                                 ROT_OK);
+                ck_assert(memcmp(part, whole + a, (b - a) * sizeof *part) == 0);
+                ck_assert_int_eq(
+                    rot_pose_smooth_timed(ALL[m], t + a, pin + a, b - a, H, NULL, &o, ppart, NULL),
+                    ROT_OK);
+                ck_assert(memcmp(ppart, pwhole + a, (b - a) * sizeof *ppart) == 0);
+                if (b - a == 1) {
+                    /* alone: the sample itself (normalised; canonical for QUAT) */
+                    rot_quat u = in[a];
+                    double nn = sqrt(u.x * u.x + u.y * u.y + u.z * u.z + u.w * u.w);
+                    u = Q(u.x / nn, u.y / nn, u.z / nn, u.w / nn);
+                    ck_assert_double_le(t_quat_diff(&whole[a], &u), 2 * DBL_EPSILON);
+                    if (ALL[m] == ROT_SMOOTH_QUAT)
+                        ck_assert(whole[a].w >= 0.0);
+                    ck_assert_double_le(t_vec_diff(&pwhole[a].t, &pin[a].t), 0.0);
+                    singles++;
+                }
+                segments++;
+                a = b;
+            }
+        }
+    ck_assert_int_gt(segments, 9 * 5);
+    ck_assert_int_gt(singles, 0);
+
+    /* a step of exactly max_gap does not split, one ulp more does: times
+     * k/8 (exact), max_gap 1/8 */
+    double te[40];
+    for (int k = 0; k < 40; k++)
+        te[k] = (double)k / 8.0;
+    rot_quat x[40], y[40];
+    rot_timed_options o = topt(ROT_TIME_KERNEL_TRIWEIGHT, 0.0, 0.125);
+    rot_timed_options onone = topt(ROT_TIME_KERNEL_TRIWEIGHT, 0.0, 0.0);
+    rot_timed_options oinf = topt(ROT_TIME_KERNEL_TRIWEIGHT, 0.0, (double)INFINITY);
+    rot_timed_options osplit = topt(ROT_TIME_KERNEL_TRIWEIGHT, 0.0, nextafter(0.125, 0.0));
+    for (int m = 0; m < 3; m++) {
+        ck_assert_int_eq(rot_smooth_timed(ALL[m], te, in, 40, 0.5, &o, x, NULL), ROT_OK);
+        ck_assert_int_eq(rot_smooth_timed(ALL[m], te, in, 40, 0.5, &onone, y, NULL), ROT_OK);
+        ck_assert(memcmp(x, y, sizeof x) == 0);
+        ck_assert_int_eq(rot_smooth_timed(ALL[m], te, in, 40, 0.5, &oinf, y, NULL), ROT_OK);
+        ck_assert(memcmp(x, y, sizeof x) == 0);
+        /* every step splits: each sample alone */
+        ck_assert_int_eq(rot_smooth_timed(ALL[m], te, in, 40, 0.5, &osplit, y, NULL), ROT_OK);
+        for (int k = 0; k < 40; k++) {
+            rot_quat z;
+            ck_assert_int_eq(rot_smooth_ex(ALL[m], &in[k], 1, NULL, 1, NULL, &z, NULL), ROT_OK);
+            ck_assert(memcmp(&y[k], &z, sizeof z) == 0);
+        }
+    }
+}
+END_TEST
+
+/* ---- the recorded trajectory (the issue's "done when") ---------------------------
+ * tests/data/fr1xyz_dups_gap.txt: TUM fr1/xyz ground truth (TUM format
+ * t tx ty tz qx qy qz qw) with 19 repeated lines, a 1 s cut-out and the
+ * recording's own 110 ms gap. Smoothed in seconds (Gaussian, H = 75 ms,
+ * about the sample window of width 15 at 100 Hz) with max_gap = 50 ms, and
+ * by sample count (rot_pose_smooth, width 15, Gaussian kernel of sigma
+ * 7/3 samples). The move of a pose is its change by the smoother; "near a
+ * gap" means within H of a sample next to a step > max_gap (where a sample
+ * window would reach across).
+ *   Rotations: the largest move near a gap is not larger than elsewhere.
+ *   Positions: at a segment end the window is one-sided (the truncated and
+ *   renormalised window of the contract), so on a moving camera its mean
+ *   lies at the window's mean time tbar_k = sum w t / sum w rather than at
+ *   t_k (the first sample after the 1 s cut-out moves at 0.24 m/s and lags
+ *   by about 20 ms: 5.8 mm, against 4.8 mm at most elsewhere). The move is
+ *   therefore measured against the raw trajectory at tbar_k (linear
+ *   interpolation between the raw positions, tbar_k = t_k for a symmetric
+ *   window), for every sample alike; near a gap it is then not larger than
+ *   elsewhere. The raw moves are printed as well.
+ *   By sample count the windows reach across the gaps: positions near a gap
+ *   move more than ten times as much as elsewhere (and as in time). */
+static size_t read_tum(const char *path, double **t_out, rot_pose **p_out)
+{
+    FILE *f = fopen(path, "r");
+    ck_assert_ptr_nonnull(f);
+    size_t cap = 4096, n = 0;
+    double *t = malloc(cap * sizeof *t);
+    rot_pose *p = malloc(cap * sizeof *p);
+    ck_assert(t && p);
+    char line[512];
+    double t0 = 0.0;
+    while (fgets(line, sizeof line, f)) {
+        double v[8];
+        if (line[0] == '#' ||
+            sscanf(line, "%lf %lf %lf %lf %lf %lf %lf %lf", &v[0], &v[1], &v[2], &v[3], &v[4],
+                   &v[5], &v[6], &v[7]) != 8)
+            continue;
+        ck_assert_uint_lt(n, cap);
+        if (n == 0)
+            t0 = v[0];
+        t[n] = v[0] - t0; /* exact: both are multiples of the same ulp */
+        p[n].t = V(v[1], v[2], v[3]);
+        p[n].q = Q(v[4], v[5], v[6], v[7]);
+        n++;
+    }
+    fclose(f);
+    *t_out = t;
+    *p_out = p;
+    return n;
+}
+
+START_TEST(test_recorded_gaps_done_when)
+{
+    double *t;
+    rot_pose *in;
+    size_t n = read_tum(ROT_TEST_DATA "/fr1xyz_dups_gap.txt", &t, &in);
+    ck_assert_uint_gt(n, 2900);
+    const double H = 0.075, gap = 0.05, sigma = H / 3.0;
+    int dups = 0, gaps = 0;
+    for (size_t k = 1; k < n; k++) {
+        dups += t[k] == t[k - 1];
+        gaps += t[k] - t[k - 1] > gap;
+    }
+    ck_assert_int_eq(dups, 19);
+    ck_assert_int_eq(gaps, 2);
+    unsigned char *near = calloc(n, 1);
+    ck_assert_ptr_nonnull(near);
+    for (size_t j = 0; j + 1 < n; j++)
+        if (t[j + 1] - t[j] > gap)
+            for (size_t k = 0; k < n; k++)
+                if (fabs(t[k] - t[j]) <= H || fabs(t[k] - t[j + 1]) <= H)
+                    near[k] = 1;
+    rot_pose *out = malloc(n * sizeof *out), *cnt = malloc(n * sizeof *cnt);
+    ck_assert(out && cnt);
+    double kern[15];
+    ck_assert_int_eq(rot_smooth_kernel_gaussian(15, 7.0 / 3.0, kern), ROT_OK);
+    for (int m = 0; m < 3; m++) {
+        rot_timed_options o = topt(ROT_TIME_KERNEL_GAUSSIAN, 0.0, gap);
+        ck_assert_int_eq(rot_pose_smooth_timed(ALL[m], t, in, n, H, NULL, &o, out, NULL), ROT_OK);
+        ck_assert_int_eq(rot_pose_smooth(ALL[m], in, n, kern, 15, NULL, NULL, cnt, NULL), ROT_OK);
+        /* [near][0: rotation, 1: position raw, 2: position at tbar] */
+        double tm[2][3] = {{0}}, cm[2][3] = {{0}};
+        for (size_t k = 0; k < n; k++) {
+            /* tbar_k from the header's kernel over k's window (found here) */
+            double sw = 0.0, swd = 0.0;
+            for (size_t j = k; j-- > 0 && !(t[j + 1] - t[j] > gap) && t[k] - t[j] <= H;) {
+                double wj = ref_kernel(ROT_TIME_KERNEL_GAUSSIAN, t[j] - t[k], H, sigma);
+                sw += wj;
+                swd += wj * (t[j] - t[k]);
+            }
+            for (size_t j = k; j < n && (j == k || !(t[j] - t[j - 1] > gap)) && t[j] - t[k] <= H;
+                 j++) {
+                double wj = ref_kernel(ROT_TIME_KERNEL_GAUSSIAN, t[j] - t[k], H, sigma);
+                sw += wj;
+                swd += wj * (t[j] - t[k]);
+            }
+            double tb = t[k] + swd / sw;
+            /* the raw position at tbar: between the samples around it (in
+             * k's segment: tbar is within its window) */
+            size_t j = k;
+            while (j > 0 && t[j] > tb)
+                j--;
+            while (j + 1 < n && t[j + 1] <= tb)
+                j++;
+            rot_vec3 pr = in[j].t;
+            if (j + 1 < n && t[j + 1] > tb && !(t[j + 1] - t[j] > gap)) {
+                double f = (tb - t[j]) / (t[j + 1] - t[j]);
+                pr = V(pr.x + f * (in[j + 1].t.x - pr.x), pr.y + f * (in[j + 1].t.y - pr.y),
+                       pr.z + f * (in[j + 1].t.z - pr.z));
+            }
+            int nr = near[k];
+            rot_vec3 d = V(out[k].t.x - in[k].t.x, out[k].t.y - in[k].t.y, out[k].t.z - in[k].t.z);
+            rot_vec3 db = V(out[k].t.x - pr.x, out[k].t.y - pr.y, out[k].t.z - pr.z);
+            rot_vec3 dc = V(cnt[k].t.x - in[k].t.x, cnt[k].t.y - in[k].t.y, cnt[k].t.z - in[k].t.z);
+            tm[nr][0] = fmax(tm[nr][0], qdist(out[k].q, in[k].q));
+            tm[nr][1] = fmax(tm[nr][1], t_vnorm(&d));
+            tm[nr][2] = fmax(tm[nr][2], t_vnorm(&db));
+            cm[nr][0] = fmax(cm[nr][0], qdist(cnt[k].q, in[k].q));
+            cm[nr][1] = fmax(cm[nr][1], t_vnorm(&dc));
+        }
+        const double deg = 180.0 / T_PI;
+        printf("fr1/xyz %s, largest move near a gap / elsewhere:\n"
+               "  in time:      %.3f / %.3f deg, %.1f / %.1f mm (%.1f / %.1f mm at tbar)\n"
+               "  sample count: %.3f / %.3f deg, %.1f / %.1f mm\n",
+               MNAME[m], tm[1][0] * deg, tm[0][0] * deg, 1e3 * tm[1][1], 1e3 * tm[0][1],
+               1e3 * tm[1][2], 1e3 * tm[0][2], cm[1][0] * deg, cm[0][0] * deg, 1e3 * cm[1][1],
+               1e3 * cm[0][1]);
+        ck_assert_double_le(tm[1][0], tm[0][0]);
+        ck_assert_double_le(tm[1][2], tm[0][2]);
+        ck_assert_double_gt(cm[1][0], tm[1][0]);
+        ck_assert_double_gt(cm[1][1], 10.0 * cm[0][1]);
+        ck_assert_double_gt(cm[1][1], 10.0 * tm[1][1]);
+    }
+    free(near);
+    free(out);
+    free(cnt);
+    free(t);
+    free(in);
+}
+END_TEST
+
+/* ---- tiny weights ------------------------------------------------------------
+ * A Gaussian much narrower than H: weights from 1 (the centre) down
+ * through 1e-22, 1e-300, subnormals and 0. The largest weight of every
+ * window is K(0) = 1, so no window needs the scaled copy of extreme
+ * weights: the result is rot_mean_ex's of the same weights (which does
+ * not scale them either, its largest being 1), to its rounding. */
+START_TEST(test_tiny_gaussian_weights)
+{
+    enum { N = 60 };
+    t_rng r = {3};
+    rot_quat in[N], out[N];
+    double t[N];
+    walk(&r, in, N, 0.05);
+    for (int k = 0; k < N; k++)
+        t[k] = 0.01 * k + 0.004 * t_rng_uniform(&r);
+    const double H = 0.1, sigma = 0.001;
+    int tiny = 0, subnormal = 0;
+    for (int m = 0; m < 3; m++) {
+        rot_timed_options o = topt(ROT_TIME_KERNEL_GAUSSIAN, sigma, 0.0);
+        ck_assert_int_eq(rot_smooth_timed(ALL[m], t, in, N, H, &o, out, NULL), ROT_OK);
+        for (int k = 0; k < N; k++) {
+            rot_quat win[N];
+            double w[N];
+            size_t c = 0;
+            for (int j = 0; j < N; j++) {
+                double d = t[j] - t[k];
+                if (fabs(d) <= H) {
+                    win[c] = in[j];
+                    w[c] = ref_kernel(ROT_TIME_KERNEL_GAUSSIAN, d, H, sigma);
+                    tiny += w[c] > 0.0 && w[c] < 1e-200;
+                    subnormal += w[c] > 0.0 && w[c] < DBL_MIN;
+                    c++;
+                }
+            }
+            rot_quat ref;
+            ck_assert_int_eq(rot_mean_ex((rot_mean_method)ALL[m], win, w, c, NULL, &ref, NULL),
+                             ROT_OK);
+            double tol = ALL[m] == ROT_SMOOTH_KARCHER ? 1e-14 + 8 * DBL_EPSILON : 8 * DBL_EPSILON;
+            ck_assert_double_le(t_quat_diff(&out[k], &ref), tol);
+        }
+    }
+    ck_assert_int_gt(tiny, 0);
+    ck_assert_int_gt(subnormal, 0);
+}
+END_TEST
+
+/* ---- streaming: sequences, flush, reset --------------------------------------- */
+
+START_TEST(test_stream_sequences)
+{
+    enum { N = 150 };
+    t_rng r = {17};
+    rot_quat in[N], a[N], b[N], buf[64];
+    rot_pose pin[N], pa[N], pbuf[64];
+    double t[N], tb[64];
+    uneven_times(&r, t, N, 0.01, 0.02);
+    walk(&r, in, N, 0.02);
+    for (int k = 0; k < N; k++) {
+        pin[k].q = in[k];
+        pin[k].t = V(0.01 * k, 1.0, -2.0);
+    }
+    const double H = 0.04;
+    rot_timed_options o = topt(ROT_TIME_KERNEL_TRIWEIGHT, 0.0, 0.05);
+    for (int m = 0; m < 3; m++) {
+        rot_timed_smoother *s;
+        rot_pose_timed_smoother *ps;
+        ck_assert_int_eq(rot_timed_smoother_create(ALL[m], H, 64, &o, &s), ROT_OK);
+        ck_assert_int_eq(rot_pose_timed_smoother_create(ALL[m], H, 64, &o, NULL, &ps), ROT_OK);
+        /* three sequences: [0, 50) then flush; [50, 80) then reset (its
+         * outputs dropped); [80, N) then flush, with t_out NULL */
+        size_t got = 0, pgot = 0, c;
+        for (int k = 0; k < N; k++) {
+            if (k == 80) {
+                rot_timed_smoother_reset(s);
+                rot_pose_timed_smoother_reset(ps);
+                got = pgot = 80;
+            }
+            ck_assert_int_eq(rot_timed_smoother_push(s, t[k], &in[k], k < 50 ? tb : NULL, buf, &c,
+                                                     NULL),
+                             ROT_OK);
+            memcpy(b + got, buf, c * sizeof *buf);
+            got += c;
+            ck_assert_int_eq(rot_pose_timed_smoother_push(ps, t[k], &pin[k], NULL, pbuf, &c, NULL),
+                             ROT_OK);
+            memcpy(pa + pgot, pbuf, c * sizeof *pbuf);
+            pgot += c;
+            if (k == 49) {
+                rot_smooth_info info = {0, 0};
+                ck_assert_int_eq(rot_timed_smoother_flush(s, tb, buf, &c, &info), ROT_OK);
+                ck_assert_uint_eq(info.index, 50);
+                memcpy(b + got, buf, c * sizeof *buf);
+                got += c;
+                ck_assert_uint_eq(got, 50);
+                ck_assert_int_eq(rot_pose_timed_smoother_flush(ps, NULL, pbuf, &c, &info),
+                                 ROT_OK);
+                memcpy(pa + pgot, pbuf, c * sizeof *pbuf);
+                pgot += c;
+            }
+        }
+        rot_smooth_info info = {0, 0};
+        ck_assert_int_eq(rot_timed_smoother_flush(s, NULL, buf, &c, &info), ROT_OK);
+        ck_assert_uint_eq(info.index, N - 80);
+        memcpy(b + got, buf, c * sizeof *buf);
+        got += c;
+        ck_assert_uint_eq(got, N);
+        ck_assert_int_eq(rot_pose_timed_smoother_flush(ps, NULL, pbuf, &c, NULL), ROT_OK);
+        memcpy(pa + pgot, pbuf, c * sizeof *pbuf);
+        pgot += c;
+        ck_assert_uint_eq(pgot, N);
+        /* flush of an empty smoother: nothing, out may be NULL */
+        ck_assert_int_eq(rot_timed_smoother_flush(s, NULL, NULL, &c, &info), ROT_OK);
+        ck_assert_uint_eq(c, 0);
+        ck_assert_uint_eq(info.index, 0);
+        ck_assert_int_eq(rot_pose_timed_smoother_flush(ps, NULL, NULL, &c, NULL), ROT_OK);
+        ck_assert_uint_eq(c, 0);
+        /* the sequences as batches */
+        ck_assert_int_eq(rot_smooth_timed(ALL[m], t, in, 50, H, &o, a, NULL), ROT_OK);
+        ck_assert_int_eq(rot_smooth_timed(ALL[m], t + 80, in + 80, N - 80, H, &o, a + 80, NULL),
+                         ROT_OK);
+        ck_assert(memcmp(a, b, 50 * sizeof *a) == 0);
+        ck_assert(memcmp(a + 80, b + 80, (N - 80) * sizeof *a) == 0);
+        rot_pose pref[N];
+        ck_assert_int_eq(rot_pose_smooth_timed(ALL[m], t, pin, 50, H, NULL, &o, pref, NULL),
+                         ROT_OK);
+        ck_assert_int_eq(rot_pose_smooth_timed(ALL[m], t + 80, pin + 80, N - 80, H, NULL, &o,
+                                               pref + 80, NULL),
+                         ROT_OK);
+        ck_assert(memcmp(pref, pa, 50 * sizeof *pa) == 0);
+        ck_assert(memcmp(pref + 80, pa + 80, (N - 80) * sizeof *pa) == 0);
+        rot_timed_smoother_free(s);
+        rot_pose_timed_smoother_free(ps);
+    }
+    rot_timed_smoother_free(NULL);
+    rot_timed_smoother_reset(NULL);
+    rot_pose_timed_smoother_free(NULL);
+    rot_pose_timed_smoother_reset(NULL);
+}
+END_TEST
+
+/* ---- window errors -------------------------------------------------------------
+ * Times 0 .. 10 (step 1) and 100, H = 2, triweight, max_gap 5: samples
+ * 0 .. 9 and 11 are the identity, sample 10 a half turn about z (pi from
+ * the others). A window holding both with non-zero weight breaks the
+ * window rule: output 8's window reaches sample 10 at |d| = H, weight 0,
+ * so it is fine; output 9 (weight 27/64 on sample 10) fails; so does 10;
+ * 11 (alone after the gap) is fine. */
+static void window_error_data(double *t, rot_quat *q, rot_pose *p)
+{
+    for (int k = 0; k < 12; k++) {
+        t[k] = k < 11 ? (double)k : 100.0;
+        q[k] = k == 10 ? Q(0.0, 0.0, 1.0, 0.0) : Q(0.0, 0.0, 0.0, 1.0);
+        p[k].q = q[k];
+        p[k].t = V((double)k, 0.0, 0.0);
+    }
+}
+
+START_TEST(test_window_errors)
+{
+    double t[12];
+    rot_quat q[12], out[12], ref[12];
+    rot_pose p[12], pout[12];
+    window_error_data(t, q, p);
+    rot_timed_options o = topt(ROT_TIME_KERNEL_TRIWEIGHT, 0.0, 5.0);
+    for (int m = 0; m < 3; m++) {
+        /* batch: out[0 .. 8] written, the rest untouched, index 9 */
+        sent(out, sizeof out);
+        rot_smooth_info info = {77, 77};
+        ck_assert_int_eq(rot_smooth_timed(ALL[m], t, q, 12, 2.0, &o, out, &info), ROT_EDEGENERATE);
+        ck_assert_uint_eq(info.index, 9);
+        ck_assert(is_sent(out + 9, 3 * sizeof *out));
+        for (int k = 0; k < 9; k++)
+            ck_assert_double_le(t_quat_diff(&out[k], &q[0]), 2 * DBL_EPSILON);
+        memcpy(ref, out, sizeof ref);
+        sent(pout, sizeof pout);
+        info.index = 77;
+        ck_assert_int_eq(rot_pose_smooth_timed(ALL[m], t, p, 12, 2.0, NULL, &o, pout, &info),
+                         ROT_EDEGENERATE);
+        ck_assert_uint_eq(info.index, 9);
+        ck_assert(is_sent(pout + 9, 3 * sizeof *pout));
+        for (int k = 0; k < 9; k++)
+            ck_assert(memcmp(&pout[k].q, &ref[k], sizeof ref[k]) == 0);
+        /* in place: the same outputs */
+        rot_pose pin[12];
+        memcpy(pin, p, sizeof pin);
+        ck_assert_int_eq(rot_pose_smooth_timed(ALL[m], t, pin, 12, 2.0, NULL, &o, pin, &info),
+                         ROT_EDEGENERATE);
+        ck_assert(memcmp(pin, pout, 9 * sizeof *pin) == 0);
+        ck_assert(memcmp(pin + 9, p + 9, 3 * sizeof *pin) == 0);
+
+        /* streaming, capacity 8 */
+        rot_timed_smoother *s;
+        ck_assert_int_eq(rot_timed_smoother_create(ALL[m], 2.0, 8, &o, &s), ROT_OK);
+        rot_quat buf[8];
+        double tb[8];
+        size_t c, got = 0;
+        for (int k = 0; k < 11; k++) {
+            ck_assert_int_eq(rot_timed_smoother_push(s, t[k], &q[k], tb, buf, &c, &info), ROT_OK);
+            memcpy(out + got, buf, c * sizeof *buf);
+            got += c;
+        }
+        ck_assert_uint_eq(got, 8); /* outputs 0 .. 7 */
+        /* the push after the gap makes 8, 9, 10 due: 8 is written, 9
+         * fails, 10 stays pending */
+        sent(buf, sizeof buf);
+        sent(tb, sizeof tb);
+        info.index = 77;
+        ck_assert_int_eq(rot_timed_smoother_push(s, t[11], &q[11], tb, buf, &c, &info),
+                         ROT_EDEGENERATE);
+        ck_assert_uint_eq(c, 1);
+        ck_assert_uint_eq(info.index, 9);
+        ck_assert_double_eq(tb[0], t[8]);
+        ck_assert(is_sent(buf + 1, sizeof buf - sizeof buf[0]));
+        memcpy(out + got, buf, sizeof buf[0]);
+        got++;
+        ck_assert(memcmp(out, ref, 9 * sizeof *out) == 0);
+        /* the next push: 10 (due) fails, nothing written; 11 pending */
+        rot_quat id = Q(0.0, 0.0, 0.0, 1.0);
+        ck_assert_int_eq(rot_timed_smoother_push(s, 101.0, &id, tb, buf, &c, &info),
+                         ROT_EDEGENERATE);
+        ck_assert_uint_eq(c, 0);
+        ck_assert_uint_eq(info.index, 10);
+        /* flush: 11 and 12 */
+        ck_assert_int_eq(rot_timed_smoother_flush(s, tb, buf, &c, &info), ROT_OK);
+        ck_assert_uint_eq(c, 2);
+        ck_assert_uint_eq(info.index, 13);
+        ck_assert_double_eq(tb[0], 100.0);
+        ck_assert_double_eq(tb[1], 101.0);
+        ck_assert_double_le(t_quat_diff(&buf[0], &id), 2 * DBL_EPSILON);
+        /* a failure inside flush: the outputs before it, then reset */
+        for (int k = 0; k < 11; k++)
+            ck_assert_int_eq(rot_timed_smoother_push(s, t[k], &q[k], tb, buf, &c, &info), ROT_OK);
+        sent(buf, sizeof buf);
+        ck_assert_int_eq(rot_timed_smoother_flush(s, tb, buf, &c, &info), ROT_EDEGENERATE);
+        ck_assert_uint_eq(c, 1); /* output 8 */
+        ck_assert_uint_eq(info.index, 9);
+        ck_assert(memcmp(&buf[0], &ref[8], sizeof buf[0]) == 0);
+        ck_assert_int_eq(rot_timed_smoother_flush(s, tb, buf, &c, &info), ROT_OK);
+        ck_assert_uint_eq(c, 0); /* reset */
+        rot_timed_smoother_free(s);
+
+        /* the pose smoother: the same rules */
+        rot_pose_timed_smoother *ps;
+        ck_assert_int_eq(rot_pose_timed_smoother_create(ALL[m], 2.0, 8, &o, NULL, &ps), ROT_OK);
+        rot_pose pb[8];
+        got = 0;
+        for (int k = 0; k < 11; k++) {
+            ck_assert_int_eq(rot_pose_timed_smoother_push(ps, t[k], &p[k], tb, pb, &c, &info),
+                             ROT_OK);
+            got += c;
+        }
+        ck_assert_uint_eq(got, 8);
+        ck_assert_int_eq(rot_pose_timed_smoother_push(ps, t[11], &p[11], tb, pb, &c, &info),
+                         ROT_EDEGENERATE);
+        ck_assert_uint_eq(c, 1);
+        ck_assert_uint_eq(info.index, 9);
+        ck_assert(memcmp(&pb[0], &pout[8], sizeof pb[0]) == 0);
+        ck_assert_int_eq(rot_pose_timed_smoother_flush(ps, tb, pb, &c, &info), ROT_EDEGENERATE);
+        ck_assert_uint_eq(c, 0);
+        ck_assert_uint_eq(info.index, 10);
+        rot_pose_timed_smoother_free(ps);
+    }
+}
+END_TEST
+
+/* KARCHER's iteration cap: ROT_ENOCONV at the first window that needs more,
+ * out[index] not written; info->max_iterations the most a window used. */
+START_TEST(test_karcher_no_convergence)
+{
+    enum { N = 30 };
+    double t[N];
+    rot_quat q[N], out[N];
+    for (int k = 0; k < N; k++) {
+        t[k] = (double)k;
+        /* identical samples (converged at once), then a wobbling turn */
+        rot_vec3 v = V(0.0, 0.0, 0.0);
+        if (k >= 15)
+            v = V(0.05 * (k - 14), 0.03 * sin(1.0 * k), 0.02 * cos(3.0 * k));
+        rot_quat_from_rotvec(&v, &q[k]);
+    }
+    rot_timed_options o = topt(ROT_TIME_KERNEL_BOX, 0.0, 0.0);
+    o.max_iterations = 1;
+    sent(out, sizeof out);
+    rot_smooth_info info = {77, 77};
+    rot_status st = rot_smooth_timed(ROT_SMOOTH_KARCHER, t, q, N, 2.0, &o, out, &info);
+    ck_assert_int_eq(st, ROT_ENOCONV);
+    ck_assert_uint_ge(info.index, 12);
+    ck_assert_uint_le(info.index, 13);
+    ck_assert(is_sent(out + info.index, (N - info.index) * sizeof *out));
+    ck_assert_int_le(info.max_iterations, 1);
+    o.max_iterations = 1000;
+    ck_assert_int_eq(rot_smooth_timed(ROT_SMOOTH_KARCHER, t, q, N, 2.0, &o, out, &info), ROT_OK);
+    ck_assert_uint_eq(info.index, N);
+    ck_assert_int_gt(info.max_iterations, 1);
+}
+END_TEST
 static Suite *suite(void)
 {
     Suite *s = suite_create("smooth_timed");
     ADD_CASE(s, test_even_spacing_equals_sample_window);
     ADD_CASE_T(s, test_uneven_equals_window_mean, 60);
     ADD_CASE_T(s, test_batch_equals_stream, 120);
+    ADD_CASE(s, test_gaps_split_segments);
+    ADD_CASE_T(s, test_recorded_gaps_done_when, 120);
+    ADD_CASE(s, test_tiny_gaussian_weights);
+    ADD_CASE(s, test_stream_sequences);
+    ADD_CASE(s, test_window_errors);
+    ADD_CASE(s, test_karcher_no_convergence);
     return s;
 }
 
