@@ -934,6 +934,557 @@ START_TEST(test_karcher_no_convergence)
     ck_assert_int_gt(info.max_iterations, 1);
 }
 END_TEST
+/* ---- bad input: every error of the contract ---------------------------------------
+ * Outputs and info are pre-filled with a sentinel and must be untouched;
+ * inputs are compared with a copy. */
+
+/* The option fields that must be refused with ROT_EINVAL (bad opt). */
+static int bad_options(int i, rot_timed_options *o)
+{
+    *o = topt(ROT_TIME_KERNEL_TRIWEIGHT, 0.0, 0.0);
+    switch (i) {
+    case 0:
+        o->version = ROT_TIMED_OPTIONS_VERSION + 1;
+        return 1;
+    case 1:
+        o->kernel = (rot_time_kernel)ROT_TIME_KERNEL_COUNT;
+        return 1;
+    case 2:
+        o->kernel = (rot_time_kernel)-1;
+        return 1;
+    case 3:
+    case 4:
+    case 5:
+    case 6:
+        o->kernel = ROT_TIME_KERNEL_GAUSSIAN;
+        o->sigma = i == 3 ? -1.0 : i == 4 ? D_NAN : i == 5 ? D_INF : -D_SUB;
+        return 1;
+    case 7:
+        o->sigma = 0.5; /* sigma with the triweight */
+        return 1;
+    case 8:
+        o->kernel = ROT_TIME_KERNEL_BOX;
+        o->sigma = 0.5;
+        return 1;
+    case 9:
+    case 10:
+    case 11:
+        o->max_gap = i == 9 ? -1.0 : i == 10 ? D_NAN : -D_INF;
+        return 1;
+    case 12:
+    case 13:
+    case 14:
+    case 15:
+        o->tolerance = i == 12 ? 0.0 : i == 13 ? -1e-14 : i == 14 ? D_NAN : D_INF;
+        return 1;
+    case 16:
+    case 17:
+        o->max_iterations = i == 16 ? 0 : -3;
+        return 1;
+    default:
+        return 0;
+    }
+}
+
+/* rot_smooth_timed and rot_pose_smooth_timed on (t, q) with the expected
+ * status: nothing written (out, info), inputs unchanged. */
+static void expect_batch(rot_status want, rot_smooth_method m, const double *t,
+                         const rot_quat *q, size_t n, double H, const rot_timed_options *o,
+                         const char *what)
+{
+    rot_quat out[16];
+    rot_pose pin[16], pout[16];
+    double tc[16];
+    rot_quat qc_[16];
+    ck_assert_uint_le(n, 16);
+    for (size_t k = 0; k < n; k++) {
+        pin[k].q = q[k];
+        pin[k].t = V(0.1 * (double)k, 0.0, 1.0);
+    }
+    memcpy(tc, t, n * sizeof *t);
+    memcpy(qc_, q, n * sizeof *q);
+    rot_smooth_info info;
+    sent(out, sizeof out);
+    sent(&info, sizeof info);
+    rot_status st = rot_smooth_timed(m, t, q, n, H, o, out, &info);
+    ck_assert_msg(st == want, "%s: rot_smooth_timed %d, expected %d", what, st, want);
+    ck_assert_msg(is_sent(out, sizeof out) && SENT_OK(info), "%s: output written", what);
+    sent(pout, sizeof pout);
+    st = rot_pose_smooth_timed(m, t, pin, n, H, NULL, o, pout, &info);
+    ck_assert_msg(st == want, "%s: rot_pose_smooth_timed %d, expected %d", what, st, want);
+    ck_assert_msg(is_sent(pout, sizeof pout) && SENT_OK(info), "%s: pose output written", what);
+    ck_assert(memcmp(tc, t, n * sizeof *t) == 0 && memcmp(qc_, q, n * sizeof *q) == 0);
+}
+
+START_TEST(test_errors_batch)
+{
+    enum { N = 8 };
+    double t[N];
+    rot_quat q[N];
+    for (int k = 0; k < N; k++) {
+        t[k] = 0.1 * k;
+        q[k] = rz(0.05 * k);
+    }
+    rot_quat out[N];
+    rot_pose pin[N], pout[N];
+    for (int k = 0; k < N; k++) {
+        pin[k].q = q[k];
+        pin[k].t = V(0.0, 0.0, 0.0);
+    }
+    rot_smooth_info info;
+    for (int m = 0; m < 3; m++) {
+        rot_smooth_method me = ALL[m];
+        /* ROT_EINVAL: NULL, n = 0, method, half-width */
+        sent(out, sizeof out);
+        sent(pout, sizeof pout);
+        ck_assert_int_eq(rot_smooth_timed(me, NULL, q, N, 0.2, NULL, out, &info), ROT_EINVAL);
+        ck_assert_int_eq(rot_smooth_timed(me, t, NULL, N, 0.2, NULL, out, &info), ROT_EINVAL);
+        ck_assert_int_eq(rot_smooth_timed(me, t, q, N, 0.2, NULL, NULL, &info), ROT_EINVAL);
+        ck_assert_int_eq(rot_pose_smooth_timed(me, NULL, pin, N, 0.2, NULL, NULL, pout, &info),
+                         ROT_EINVAL);
+        ck_assert_int_eq(rot_pose_smooth_timed(me, t, NULL, N, 0.2, NULL, NULL, pout, &info),
+                         ROT_EINVAL);
+        ck_assert_int_eq(rot_pose_smooth_timed(me, t, pin, N, 0.2, NULL, NULL, NULL, &info),
+                         ROT_EINVAL);
+        ck_assert(is_sent(out, sizeof out) && is_sent(pout, sizeof pout));
+        expect_batch(ROT_EINVAL, me, t, q, 0, 0.2, NULL, "n = 0");
+        const double badh[5] = {0.0, -0.1, D_NAN, D_INF, -D_INF};
+        for (int i = 0; i < 5; i++)
+            expect_batch(ROT_EINVAL, me, t, q, N, badh[i], NULL, "half-width");
+        /* bad option fields, and the newer version */
+        rot_timed_options o;
+        for (int i = 0; bad_options(i, &o); i++) {
+            char what[64];
+            snprintf(what, sizeof what, "bad option %d", i);
+            expect_batch(ROT_EINVAL, me, t, q, N, 0.2, &o, what);
+        }
+        /* ROT_ENOTINIT: a zero-initialised struct */
+        rot_timed_options z;
+        memset(&z, 0, sizeof z);
+        expect_batch(ROT_ENOTINIT, me, t, q, N, 0.2, &z, "version 0");
+        /* ROT_EDOM: times (NaN, Inf, before the predecessor), samples (zero,
+         * NaN, Inf) at several positions */
+        for (int pos = 0; pos < N; pos += 3) {
+            for (int b = 0; b < 3; b++) {
+                double tb[N];
+                memcpy(tb, t, sizeof tb);
+                tb[pos] = BAD[b];
+                expect_batch(ROT_EDOM, me, tb, q, N, 0.2, NULL, "bad time");
+                rot_quat qb[N];
+                for (int c = 0; c < 4; c++) {
+                    memcpy(qb, q, sizeof qb);
+                    *qc(&qb[pos], c) = BAD[b];
+                    expect_batch(ROT_EDOM, me, t, qb, N, 0.2, NULL, "bad sample");
+                }
+            }
+            if (pos > 0) {
+                double tb[N];
+                memcpy(tb, t, sizeof tb);
+                tb[pos] = nextafter(tb[pos - 1], -1.0);
+                expect_batch(ROT_EDOM, me, tb, q, N, 0.2, NULL, "time before its predecessor");
+            }
+            rot_quat qb[N];
+            memcpy(qb, q, sizeof qb);
+            qb[pos] = Q(0.0, 0.0, 0.0, 0.0);
+            expect_batch(ROT_EDOM, me, t, qb, N, 0.2, NULL, "zero sample");
+        }
+        /* precedence: a bad argument before bad data */
+        double tn[N];
+        memcpy(tn, t, sizeof tn);
+        tn[2] = D_NAN;
+        expect_batch(ROT_EINVAL, me, tn, q, N, -1.0, NULL, "bad half-width and a NaN time");
+        /* repeated times and +INFINITY max_gap are fine */
+        double tr[N];
+        memcpy(tr, t, sizeof tr);
+        tr[3] = tr[2];
+        o = topt(ROT_TIME_KERNEL_GAUSSIAN, 0.0, D_INF);
+        ck_assert_int_eq(rot_smooth_timed(me, tr, q, N, 0.2, &o, out, &info), ROT_OK);
+        ck_assert_uint_eq(info.index, N);
+        /* overlapping arrays: out over in, out over t (rotations); poses:
+         * out == in is fine, any other overlap with in or t is not */
+        rot_quat big[2 * N];
+        memcpy(big, q, sizeof q);
+        sent(big + N, N * sizeof *big);
+        ck_assert_int_eq(rot_smooth_timed(me, t, big, N, 0.2, NULL, big + 1, &info), ROT_EINVAL);
+        ck_assert_int_eq(rot_smooth_timed(me, t, big, N, 0.2, NULL, big, &info), ROT_EINVAL);
+        ck_assert(memcmp(big, q, sizeof q) == 0 && is_sent(big + N, N * sizeof *big));
+        rot_quat tq[N];
+        double *tt = (double *)(void *)tq; /* t inside out's bytes */
+        memcpy(tt, t, sizeof t);
+        ck_assert_int_eq(rot_smooth_timed(me, tt, q, N, 0.2, NULL, tq, &info), ROT_EINVAL);
+        ck_assert(memcmp(tt, t, sizeof t) == 0);
+        rot_pose pbig[2 * N];
+        memcpy(pbig, pin, sizeof pin);
+        ck_assert_int_eq(rot_pose_smooth_timed(me, t, pbig, N, 0.2, NULL, NULL, pbig + 1, &info),
+                         ROT_EINVAL);
+        ck_assert(memcmp(pbig, pin, sizeof pin) == 0);
+        rot_pose tp[N];
+        tt = (double *)(void *)tp;
+        memcpy(tt, t, sizeof t);
+        ck_assert_int_eq(rot_pose_smooth_timed(me, tt, pin, N, 0.2, NULL, NULL, tp, &info),
+                         ROT_EINVAL);
+        /* poses: ROT_EDOM for a non-finite translation, body point or
+         * body-point position (t + R(q) c overflowing) */
+        const rot_vec3 bp_bad = V(0.0, D_NAN, 0.0), bp_big = V(DBL_MAX, 0.0, 0.0);
+        sent(pout, sizeof pout);
+        sent(&info, sizeof info);
+        ck_assert_int_eq(rot_pose_smooth_timed(me, t, pin, N, 0.2, &bp_bad, NULL, pout, &info),
+                         ROT_EDOM);
+        for (int b = 0; b < 3; b++)
+            for (int c = 0; c < 3; c++) {
+                rot_pose pb[N];
+                memcpy(pb, pin, sizeof pb);
+                *vc(&pb[5].t, c) = BAD[b];
+                ck_assert_int_eq(rot_pose_smooth_timed(me, t, pb, N, 0.2, NULL, NULL, pout, &info),
+                                 ROT_EDOM);
+            }
+        rot_pose pf[N];
+        memcpy(pf, pin, sizeof pf);
+        pf[4].t = V(DBL_MAX, 0.0, 0.0);
+        ck_assert_int_eq(rot_pose_smooth_timed(me, t, pf, N, 0.2, &bp_big, NULL, pout, &info),
+                         ROT_EDOM);
+        ck_assert(is_sent(pout, sizeof pout) && SENT_OK(info));
+        /* out == in: the same as out of place */
+        rot_pose pa[N];
+        ck_assert_int_eq(rot_pose_smooth_timed(me, t, pin, N, 0.2, NULL, NULL, pa, &info), ROT_OK);
+        memcpy(pf, pin, sizeof pf);
+        ck_assert_int_eq(rot_pose_smooth_timed(me, t, pf, N, 0.2, NULL, NULL, pf, &info), ROT_OK);
+        ck_assert(memcmp(pf, pa, sizeof pa) == 0);
+    }
+    ck_assert_int_eq(rot_smooth_timed((rot_smooth_method)ROT_SMOOTH_METHOD_COUNT, t, q, N, 0.2,
+                                      NULL, out, &info),
+                     ROT_EINVAL);
+    ck_assert_int_eq(rot_smooth_timed((rot_smooth_method)-1, t, q, N, 0.2, NULL, out, &info),
+                     ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_smooth_timed((rot_smooth_method)ROT_SMOOTH_METHOD_COUNT, t, pin, N,
+                                           0.2, NULL, NULL, pout, &info),
+                     ROT_EINVAL);
+}
+END_TEST
+
+/* Huge counts with a small valid array: ROT_EINVAL before any array is
+ * read past its end, no allocation (forked child, guard page). */
+static int child_timed_n(size_t n)
+{
+    small_in s;
+    if (!small_alloc(&s))
+        return 0;
+    int ok = 1;
+    rot_smooth_info info;
+    for (int m = 0; m < 3; m++) {
+        sent(&info, sizeof info);
+        rot_status st = rot_smooth_timed(ALL[m], s.t, s.q, n, 1.0, NULL, s.out, &info);
+        if (st != ROT_EINVAL || !is_sent(s.out, 3 * sizeof(rot_quat)) || !SENT_OK(info)) {
+            fprintf(stderr, "rot_smooth_timed method %d n = %zu: status %d\n", m, n, st);
+            ok = 0;
+        }
+    }
+    return ok;
+}
+
+static int child_pose_timed_n(size_t n)
+{
+    small_in s;
+    if (!small_alloc(&s))
+        return 0;
+    int ok = 1;
+    rot_pose out[3];
+    sent(out, sizeof out);
+    for (int m = 0; m < 3; m++) {
+        rot_status st = rot_pose_smooth_timed(ALL[m], s.t, s.pose, n, 1.0, NULL, NULL, out, NULL);
+        if (st != ROT_EINVAL || !is_sent(out, sizeof out)) {
+            fprintf(stderr, "rot_pose_smooth_timed method %d n = %zu: status %d\n", m, n, st);
+            ok = 0;
+        }
+    }
+    return ok;
+}
+
+START_TEST(test_huge_counts)
+{
+    CHECK_HUGE(child_timed_n, sizeof(rot_quat));
+    CHECK_HUGE(child_pose_timed_n, sizeof(rot_pose));
+}
+END_TEST
+
+START_TEST(test_errors_stream)
+{
+    rot_timed_smoother *s = (rot_timed_smoother *)&s, *keep = s;
+    rot_pose_timed_smoother *ps = (rot_pose_timed_smoother *)&ps, *pkeep = ps;
+    const rot_vec3 bp_nan = V(D_NAN, 0.0, 0.0);
+    for (int m = 0; m < 3; m++) {
+        rot_smooth_method me = ALL[m];
+        /* create: ROT_EINVAL, ROT_ENOTINIT, ROT_EDOM (pose body point);
+         * *out untouched */
+        ck_assert_int_eq(rot_timed_smoother_create(me, 0.1, 8, NULL, NULL), ROT_EINVAL);
+        ck_assert_int_eq(rot_pose_timed_smoother_create(me, 0.1, 8, NULL, NULL, NULL), ROT_EINVAL);
+        const double badh[5] = {0.0, -0.1, D_NAN, D_INF, -D_INF};
+        for (int i = 0; i < 5; i++) {
+            ck_assert_int_eq(rot_timed_smoother_create(me, badh[i], 8, NULL, &s), ROT_EINVAL);
+            ck_assert_int_eq(rot_pose_timed_smoother_create(me, badh[i], 8, NULL, NULL, &ps),
+                             ROT_EINVAL);
+        }
+        /* capacity 0, and rings whose byte count overflows size_t */
+        const size_t badc[3] = {0, SIZE_MAX, SIZE_MAX / 64};
+        for (int i = 0; i < 3; i++) {
+            ck_assert_int_eq(rot_timed_smoother_create(me, 0.1, badc[i], NULL, &s), ROT_EINVAL);
+            ck_assert_int_eq(rot_pose_timed_smoother_create(me, 0.1, badc[i], NULL, NULL, &ps),
+                             ROT_EINVAL);
+        }
+        rot_timed_options o;
+        for (int i = 0; bad_options(i, &o); i++) {
+            ck_assert_int_eq(rot_timed_smoother_create(me, 0.1, 8, &o, &s), ROT_EINVAL);
+            ck_assert_int_eq(rot_pose_timed_smoother_create(me, 0.1, 8, &o, NULL, &ps),
+                             ROT_EINVAL);
+        }
+        rot_timed_options z;
+        memset(&z, 0, sizeof z);
+        ck_assert_int_eq(rot_timed_smoother_create(me, 0.1, 8, &z, &s), ROT_ENOTINIT);
+        ck_assert_int_eq(rot_pose_timed_smoother_create(me, 0.1, 8, &z, NULL, &ps), ROT_ENOTINIT);
+        ck_assert_int_eq(rot_pose_timed_smoother_create(me, 0.1, 8, NULL, &bp_nan, &ps),
+                         ROT_EDOM);
+        ck_assert_ptr_eq(s, keep);
+        ck_assert_ptr_eq(ps, pkeep);
+    }
+    ck_assert_int_eq(rot_timed_smoother_create((rot_smooth_method)3, 0.1, 8, NULL, &s),
+                     ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_timed_smoother_create((rot_smooth_method)3, 0.1, 8, NULL, NULL, &ps),
+                     ROT_EINVAL);
+    ck_assert_ptr_eq(s, keep);
+    ck_assert_ptr_eq(ps, pkeep);
+
+    /* push and flush. Times 0, 0.1, ... with H = 0.15: capacity 3 holds
+     * every window (3 samples) but not four samples within 2H, which a
+     * repeated time asks for. */
+    for (int m = 0; m < 3; m++) {
+        rot_smooth_method me = ALL[m];
+        ck_assert_int_eq(rot_timed_smoother_create(me, 0.15, 3, NULL, &s), ROT_OK);
+        ck_assert_int_eq(rot_pose_timed_smoother_create(me, 0.15, 3, NULL, NULL, &ps), ROT_OK);
+        rot_quat q = rz(0.1), out[3], outc[3];
+        rot_pose p = {rz(0.1), {1.0, 2.0, 3.0}}, pout[3], poutc[3];
+        double to[3], toc[3];
+        size_t c = 77, cc = 77;
+        rot_smooth_info info, infoc;
+        sent(out, sizeof out);
+        sent(pout, sizeof pout);
+        sent(to, sizeof to);
+        sent(&info, sizeof info);
+        memcpy(outc, out, sizeof out);
+        memcpy(poutc, pout, sizeof pout);
+        memcpy(toc, to, sizeof to);
+        memcpy(&infoc, &info, sizeof info);
+#define UNTOUCHED()                                                                          \
+    ck_assert(memcmp(out, outc, sizeof out) == 0 && memcmp(pout, poutc, sizeof pout) == 0 && \
+              memcmp(to, toc, sizeof to) == 0 && memcmp(&info, &infoc, sizeof info) == 0 && \
+              c == cc)
+        ck_assert_int_eq(rot_timed_smoother_push(NULL, 0.0, &q, to, out, &c, &info), ROT_EINVAL);
+        ck_assert_int_eq(rot_timed_smoother_push(s, 0.0, NULL, to, out, &c, &info), ROT_EINVAL);
+        ck_assert_int_eq(rot_timed_smoother_push(s, 0.0, &q, to, NULL, &c, &info), ROT_EINVAL);
+        ck_assert_int_eq(rot_timed_smoother_push(s, 0.0, &q, to, out, NULL, &info), ROT_EINVAL);
+        ck_assert_int_eq(rot_pose_timed_smoother_push(NULL, 0.0, &p, to, pout, &c, &info),
+                         ROT_EINVAL);
+        ck_assert_int_eq(rot_pose_timed_smoother_push(ps, 0.0, NULL, to, pout, &c, &info),
+                         ROT_EINVAL);
+        ck_assert_int_eq(rot_pose_timed_smoother_push(ps, 0.0, &p, to, NULL, &c, &info),
+                         ROT_EINVAL);
+        ck_assert_int_eq(rot_pose_timed_smoother_push(ps, 0.0, &p, to, pout, NULL, &info),
+                         ROT_EINVAL);
+        UNTOUCHED();
+        /* the accepted sequence, with refused pushes in between that
+         * must change nothing */
+        const double ts[7] = {0.0, 0.1, 0.2, 0.2, 0.3, 0.4, 0.5};
+        rot_quat qs[7];
+        rot_pose pss[7];
+        for (int k = 0; k < 7; k++) {
+            qs[k] = rz(0.1 * k);
+            pss[k].q = qs[k];
+            pss[k].t = V(0.1 * k, 0.0, 0.0);
+        }
+        rot_quat got[7];
+        rot_pose pgot[7];
+        size_t ng = 0, npg = 0, erange = 0;
+        for (int k = 0; k < 7; k++) {
+            /* EDOM: a bad time (NaN, Inf, before the last), a zero or
+             * non-finite sample; poses also a non-finite translation */
+            for (int b = 0; b < 3; b++) {
+                ck_assert_int_eq(rot_timed_smoother_push(s, BAD[b], &qs[k], to, out, &c, &info),
+                                 ROT_EDOM);
+                ck_assert_int_eq(rot_pose_timed_smoother_push(ps, BAD[b], &pss[k], to, pout, &c,
+                                                              &info),
+                                 ROT_EDOM);
+                rot_quat qb = qs[k];
+                *qc(&qb, b) = BAD[b];
+                ck_assert_int_eq(rot_timed_smoother_push(s, ts[k], &qb, to, out, &c, &info),
+                                 ROT_EDOM);
+                rot_pose pb = pss[k];
+                *vc(&pb.t, b) = BAD[b];
+                ck_assert_int_eq(rot_pose_timed_smoother_push(ps, ts[k], &pb, to, pout, &c, &info),
+                                 ROT_EDOM);
+                pb = pss[k];
+                pb.q = qb;
+                ck_assert_int_eq(rot_pose_timed_smoother_push(ps, ts[k], &pb, to, pout, &c, &info),
+                                 ROT_EDOM);
+            }
+            rot_quat zq = Q(0.0, 0.0, 0.0, 0.0);
+            ck_assert_int_eq(rot_timed_smoother_push(s, ts[k], &zq, to, out, &c, &info),
+                             ROT_EDOM);
+            if (k > 0) {
+                double before = nextafter(ts[k - 1], -1.0);
+                ck_assert_int_eq(rot_timed_smoother_push(s, before, &qs[k], to, out, &c, &info),
+                                 ROT_EDOM);
+                ck_assert_int_eq(
+                    rot_pose_timed_smoother_push(ps, before, &pss[k], to, pout, &c, &info),
+                    ROT_EDOM);
+            }
+            UNTOUCHED();
+            size_t pc = 77;
+            rot_status st = rot_timed_smoother_push(s, ts[k], &qs[k], to, out, &c, &info);
+            if (st == ROT_ERANGE)
+                UNTOUCHED();
+            rot_status pst = rot_pose_timed_smoother_push(ps, ts[k], &pss[k], to, pout, &pc, &info);
+            ck_assert_int_eq(st, pst);
+            if (st == ROT_ERANGE) {
+                /* refused (the pending windows from 0.0 plus this sample
+                 * are 4 samples): nothing changed, and the sample is not
+                 * taken: flush gives the outputs of samples 0 .. 2 */
+                UNTOUCHED();
+                erange++;
+                ck_assert_int_eq(k, 3);
+                size_t nf = 0;
+                ck_assert_int_eq(rot_timed_smoother_flush(s, to, got + ng, &nf, &info), ROT_OK);
+                ck_assert_uint_eq(info.index, 3);
+                ng += nf;
+                ck_assert_int_eq(rot_pose_timed_smoother_flush(ps, to, pgot + npg, &nf, &info),
+                                 ROT_OK);
+                npg += nf;
+                break;
+            }
+            ck_assert_int_eq(st, ROT_OK);
+            ck_assert_uint_eq(c, pc);
+            memcpy(got + ng, out, c * sizeof *out);
+            ng += c;
+            memcpy(pgot + npg, pout, pc * sizeof *pout);
+            npg += pc;
+            sent(out, sizeof out);
+            sent(pout, sizeof pout);
+            sent(to, sizeof to);
+            sent(&info, sizeof info);
+            memcpy(outc, out, sizeof out);
+            memcpy(poutc, pout, sizeof pout);
+            memcpy(toc, to, sizeof to);
+            memcpy(&infoc, &info, sizeof info);
+            cc = c;
+        }
+        ck_assert_uint_eq(erange, 1);
+        ck_assert_uint_eq(ng, 3);
+        ck_assert_uint_eq(npg, 3);
+        rot_quat ref[3];
+        rot_pose pref[3];
+        ck_assert_int_eq(rot_smooth_timed(me, ts, qs, 3, 0.15, NULL, ref, NULL), ROT_OK);
+        ck_assert_int_eq(rot_pose_smooth_timed(me, ts, pss, 3, 0.15, NULL, NULL, pref, NULL),
+                         ROT_OK);
+        ck_assert(memcmp(ref, got, sizeof ref) == 0);
+        ck_assert(memcmp(pref, pgot, sizeof pref) == 0);
+        /* flush: ROT_EINVAL for NULL s or n_out, and for NULL out while
+         * outputs are pending (nothing changes: a flush with out after it
+         * writes them) */
+        ck_assert_int_eq(rot_timed_smoother_flush(NULL, to, out, &c, &info), ROT_EINVAL);
+        ck_assert_int_eq(rot_timed_smoother_flush(s, to, out, NULL, &info), ROT_EINVAL);
+        ck_assert_int_eq(rot_pose_timed_smoother_flush(NULL, to, pout, &c, &info), ROT_EINVAL);
+        ck_assert_int_eq(rot_pose_timed_smoother_flush(ps, to, pout, NULL, &info), ROT_EINVAL);
+        ck_assert_int_eq(rot_timed_smoother_push(s, 0.0, &qs[0], to, out, &c, &info), ROT_OK);
+        ck_assert_int_eq(rot_pose_timed_smoother_push(ps, 0.0, &pss[0], to, pout, &c, &info),
+                         ROT_OK);
+        ck_assert_uint_eq(c, 0);
+        c = 77;
+        ck_assert_int_eq(rot_timed_smoother_flush(s, to, NULL, &c, &info), ROT_EINVAL);
+        ck_assert_int_eq(rot_pose_timed_smoother_flush(ps, to, NULL, &c, &info), ROT_EINVAL);
+        ck_assert_uint_eq(c, 77);
+        ck_assert_int_eq(rot_timed_smoother_flush(s, to, out, &c, &info), ROT_OK);
+        ck_assert_uint_eq(c, 1);
+        ck_assert_int_eq(rot_pose_timed_smoother_flush(ps, to, pout, &c, &info), ROT_OK);
+        ck_assert_uint_eq(c, 1);
+        rot_timed_smoother_free(s);
+        rot_pose_timed_smoother_free(ps);
+        s = keep;
+        ps = pkeep;
+#undef UNTOUCHED
+    }
+    /* a body-point position that overflows: EDOM at the push */
+    const rot_vec3 bp = V(DBL_MAX, 0.0, 0.0);
+    ck_assert_int_eq(rot_pose_timed_smoother_create(ROT_SMOOTH_QUAT, 0.1, 4, NULL, &bp, &ps),
+                     ROT_OK);
+    rot_pose big = {Q(0.0, 0.0, 0.0, 1.0), {DBL_MAX, 0.0, 0.0}}, pout[4];
+    size_t c = 77;
+    sent(pout, sizeof pout);
+    ck_assert_int_eq(rot_pose_timed_smoother_push(ps, 0.0, &big, NULL, pout, &c, NULL), ROT_EDOM);
+    ck_assert_uint_eq(c, 77);
+    ck_assert(is_sent(pout, sizeof pout));
+    rot_pose_timed_smoother_free(ps);
+}
+END_TEST
+
+/* ---- the options scheme ------------------------------------------------------ */
+
+START_TEST(test_options_scheme)
+{
+    static const rot_timed_options init = ROT_TIMED_OPTIONS_INIT;
+    rot_timed_options o;
+    memset(&o, 0xab, sizeof o);
+    ck_assert_int_eq(rot_timed_options_init(&o, ROT_TIMED_OPTIONS_VERSION), ROT_OK);
+    ck_assert(memcmp(&o, &init, sizeof o) == 0);
+    /* the documented defaults */
+    ck_assert_uint_eq(o.version, ROT_TIMED_OPTIONS_VERSION);
+    ck_assert_int_eq(o.kernel, ROT_TIME_KERNEL_TRIWEIGHT);
+    ck_assert_double_eq(o.sigma, 0.0);
+    ck_assert_double_eq(o.max_gap, 0.0);
+    ck_assert_double_eq(o.tolerance, 1e-14);
+    ck_assert_int_eq(o.max_iterations, 1000);
+    ck_assert_int_eq(ROT_TIME_KERNEL_TRIWEIGHT, 0);
+    ck_assert_int_eq(ROT_TIME_KERNEL_GAUSSIAN, 1);
+    ck_assert_int_eq(ROT_TIME_KERNEL_BOX, 2);
+    ck_assert_int_eq(ROT_TIME_KERNEL_COUNT, 3);
+    /* init: NULL, version 0, a newer version: ROT_EINVAL, nothing written;
+     * the current version writes no byte past its size */
+    ck_assert_int_eq(rot_timed_options_init(NULL, ROT_TIMED_OPTIONS_VERSION), ROT_EINVAL);
+    unsigned char buf[sizeof(rot_timed_options) + 64];
+    memset(buf, 0x5c, sizeof buf);
+    ck_assert_int_eq(rot_timed_options_init((rot_timed_options *)(void *)buf, 0), ROT_EINVAL);
+    ck_assert_int_eq(rot_timed_options_init((rot_timed_options *)(void *)buf,
+                                            ROT_TIMED_OPTIONS_VERSION + 1),
+                     ROT_EINVAL);
+    for (size_t i = 0; i < sizeof buf; i++)
+        ck_assert_uint_eq(buf[i], 0x5c);
+    ck_assert_int_eq(rot_timed_options_init((rot_timed_options *)(void *)buf,
+                                            ROT_TIMED_OPTIONS_VERSION),
+                     ROT_OK);
+    ck_assert(memcmp(buf, &init, sizeof init) == 0);
+    for (size_t i = sizeof(rot_timed_options); i < sizeof buf; i++)
+        ck_assert_uint_eq(buf[i], 0x5c);
+    /* NULL options = the defaults = the macro's struct (same outputs) */
+    enum { N = 40 };
+    double t[N];
+    rot_quat in[N], a[N], b[N];
+    t_rng r = {4};
+    walk(&r, in, N, 0.03);
+    for (int k = 0; k < N; k++)
+        t[k] = 0.01 * k + 0.003 * t_rng_uniform(&r);
+    for (int m = 0; m < 3; m++) {
+        rot_timed_options d = ROT_TIMED_OPTIONS_INIT;
+        ck_assert_int_eq(rot_smooth_timed(ALL[m], t, in, N, 0.05, &d, a, NULL), ROT_OK);
+        ck_assert_int_eq(rot_smooth_timed(ALL[m], t, in, N, 0.05, NULL, b, NULL), ROT_OK);
+        ck_assert(memcmp(a, b, sizeof a) == 0);
+        /* the default kernel is the triweight */
+        d.kernel = ROT_TIME_KERNEL_GAUSSIAN;
+        ck_assert_int_eq(rot_smooth_timed(ALL[m], t, in, N, 0.05, &d, a, NULL), ROT_OK);
+        ck_assert(memcmp(a, b, sizeof a) != 0);
+        /* sigma 0 = H/3 */
+        d.sigma = 0.05 / 3.0;
+        ck_assert_int_eq(rot_smooth_timed(ALL[m], t, in, N, 0.05, &d, b, NULL), ROT_OK);
+        ck_assert(memcmp(a, b, sizeof a) == 0);
+    }
+}
+END_TEST
 static Suite *suite(void)
 {
     Suite *s = suite_create("smooth_timed");
@@ -946,6 +1497,10 @@ static Suite *suite(void)
     ADD_CASE(s, test_stream_sequences);
     ADD_CASE(s, test_window_errors);
     ADD_CASE(s, test_karcher_no_convergence);
+    ADD_CASE(s, test_errors_batch);
+    ADD_CASE_T(s, test_huge_counts, 60);
+    ADD_CASE(s, test_errors_stream);
+    ADD_CASE(s, test_options_scheme);
     return s;
 }
 
