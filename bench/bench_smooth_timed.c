@@ -5,8 +5,11 @@
  * (every window 15 samples) against rot_smooth_ex with the width-15
  * Gaussian kernel of sigma 7/3 samples, for QUAT, SVD and KARCHER; also the
  * triweight and box kernels, the streaming smoother, and times with a
- * random jitter (uneven sampling). Target of issue 11: timed <= 1.5x the
- * sample window. */
+ * random jitter (uneven sampling: no time offset repeats, so every
+ * Gaussian weight is an exp() call; on the grid the offsets repeat and the
+ * weights come from the memo of src/smooth_timed.c), and 15 bare exp()
+ * calls per sample for scale. Target of issue 11: timed <= 1.5x the sample
+ * window. */
 #include "bench.h"
 #include "rotkit.h"
 
@@ -40,6 +43,22 @@ static void b_timed(void *a, size_t it)
         if (rot_smooth_timed(d->method, d->t, d->in, d->n, d->h, &d->opt, d->out, NULL) ==
             ROT_OK)
             bench_sink(d->out[d->n / 2].w);
+}
+
+/* The floor of a Gaussian window whose offsets never repeat: 15 exp()
+ * calls per output (jittered offsets). */
+static void b_exp15(void *a, size_t it)
+{
+    timed_data *d = a;
+    for (size_t r = 0; r < it; r++) {
+        double acc = 0.0;
+        for (size_t k = 7; k + 8 < d->n; k++)
+            for (size_t j = k - 7; j <= k + 7; j++) {
+                double u = (d->t[j] - d->t[k]) / d->opt.sigma;
+                acc += exp(-0.5 * u * u);
+            }
+        bench_sink(acc);
+    }
 }
 
 static void b_timed_stream(void *a, size_t it)
@@ -156,6 +175,11 @@ void bench_smooth_timed(bench_ctx *ctx)
         snprintf(name, sizeof name, "rot_smooth_timed %s gaussian, jittered times",
                  methods[mi].name);
         bench_report(g, name, ns, base_name, base, NULL);
+        if (mi == 0) {
+            ns = bench_time(ctx, b_exp15, &d, (double)n);
+            bench_report(g, "15 exp() per sample (Gaussian weights, offsets not repeating)", ns,
+                         base_name, base, "the floor of the row above");
+        }
     }
     free(d.in);
     free(d.out);

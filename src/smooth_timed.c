@@ -103,6 +103,29 @@ static inline double kernel_weight(const rot_i_timed_cfg *c, double d)
     return 1.0; /* not reached: the kernel was checked */
 }
 
+static void memo_init(rot_i_timed_memo *mo)
+{
+    for (size_t i = 0; i < ROT_I_TIMED_MEMO; i++) {
+        mo->key[i] = UINT64_MAX; /* a NaN with the sign bit: never |d| */
+        mo->val[i] = 0.0;
+    }
+}
+
+/* The Gaussian weight of offset d through the memo. */
+static inline double gaussian_memo(const rot_i_timed_cfg *c, rot_i_timed_memo *mo, double d)
+{
+    double a = fabs(d);
+    uint64_t b;
+    memcpy(&b, &a, sizeof b);
+    size_t i = (size_t)((b * UINT64_C(0x9E3779B97F4A7C15)) >> 56) & (ROT_I_TIMED_MEMO - 1);
+    if (mo->key[i] == b)
+        return mo->val[i];
+    double v = kernel_weight(c, a); /* K(|d|) = K(d) bit for bit */
+    mo->key[i] = b;
+    mo->val[i] = v;
+    return v;
+}
+
 /* ---- the engine ---------------------------------------------------------- */
 
 static inline size_t next_slot(const rot_i_timed *s, size_t slot)
@@ -150,6 +173,7 @@ void rot_i_timed_init(rot_i_timed *s, const rot_i_timed_cfg *c, size_t cap, int 
     s->p = positions ? (rot_vec3 *)(void *)m : NULL;
     s->chain_h = 0;
     s->chain_t = rot_i_chain_threshold(0);
+    memo_init(&s->memo);
     rot_i_timed_reset(s);
 }
 
@@ -231,9 +255,9 @@ void rot_i_timed_store(rot_i_timed *s, double t, rot_quat u, rot_vec3 p, size_t 
 
 /* w[j] = K(tw[j] - tc), j < m. The triweight two weights at a time in
  * the lanes of a pair (simd/quat4.h: the same IEEE operations as
- * kernel_weight, so the same bits). */
-static void kernel_weights(const rot_i_timed_cfg *c, const double *tw, size_t m, double tc,
-                           double *w)
+ * kernel_weight, so the same bits); the Gaussian through the memo. */
+static void kernel_weights(const rot_i_timed_cfg *c, rot_i_timed_memo *mo, const double *tw,
+                           size_t m, double tc, double *w)
 {
     if (c->kernel == ROT_TIME_KERNEL_TRIWEIGHT && c->inv != 0.0) {
         const rot_i_d2 vi = rot_i_d2_splat(c->inv), vc = rot_i_d2_splat(tc);
@@ -249,6 +273,11 @@ static void kernel_weights(const rot_i_timed_cfg *c, const double *tw, size_t m,
         }
         for (; j < m; j++)
             w[j] = kernel_weight(c, tw[j] - tc);
+        return;
+    }
+    if (c->kernel == ROT_TIME_KERNEL_GAUSSIAN) {
+        for (size_t j = 0; j < m; j++)
+            w[j] = gaussian_memo(c, mo, tw[j] - tc);
         return;
     }
     for (size_t j = 0; j < m; j++)
@@ -268,21 +297,24 @@ static void kernel_weights(const rot_i_timed_cfg *c, const double *tw, size_t m,
  * centre (src/pose_window.h) into *po, else the rotation into *qo. A pure
  * function of the window's contents: batch and streaming give the same
  * bits. */
-static rot_status timed_window(const rot_i_timed_cfg *c, const rot_quat *q, const double *tw,
-                               const rot_vec3 *pw, size_t m, size_t ci, uint64_t csign,
-                               int chained, double *w, const rot_vec3 *bp, rot_quat *qo,
-                               rot_pose *po, int *max_seen)
+static rot_status timed_window(const rot_i_timed_cfg *c, rot_i_timed_memo *mo,
+                               const rot_quat *q, const double *tw, const rot_vec3 *pw,
+                               size_t m, size_t ci, uint64_t csign,
+                               int chained, double *w, const rot_vec3 *bp, rot_i_defer *defer,
+                               rot_quat *qo, rot_pose *po, int *max_seen)
 {
-    rot_i_mean_params p = {(double)m, c->tol, c->max_iter, NULL, ci, csign, chained, NULL};
+    rot_i_mean_params p = {(double)m, c->tol, c->max_iter, NULL, ci, csign, chained, defer};
     const double *wk = NULL; /* the box: all 1 */
     if (c->kernel != ROT_TIME_KERNEL_BOX) {
-        kernel_weights(c, tw, m, tw[ci], w);
+        kernel_weights(c, mo, tw, m, tw[ci], w);
         wk = w;
         /* w[ci] = K(0) = 1: the sum is >= 1 (a chained window needs none) */
         if (!chained)
             (void)rot_i_window_wsum(w, m, &p.wsum);
     }
     rot_mean_info info = {0, 0.0};
+    if (defer) /* QUAT rotations: written (or deferred) on success only */
+        return c->row->window(q, wk, m, &p, qo, &info);
     rot_quat r;
     rot_status st = c->row->window(q, wk, m, &p, &r, &info);
     if (info.iterations > *max_seen)
@@ -321,8 +353,8 @@ static rot_status window_eval(rot_i_timed *s, size_t ls, size_t m, size_t ci, si
         csign = s->sig[cs];
         chained = weakest > s->chain_t;
     }
-    return timed_window(&s->c, s->q + ls, s->t + ls, s->p ? s->p + ls : NULL, m, ci, csign,
-                        chained, s->w, s->body_point, qo, po, &s->max_seen);
+    return timed_window(&s->c, &s->memo, s->q + ls, s->t + ls, s->p ? s->p + ls : NULL, m, ci,
+                        csign, chained, s->w, s->body_point, NULL, qo, po, &s->max_seen);
 }
 
 rot_status rot_i_timed_emit(rot_i_timed *s, int all, rot_quat *qo, rot_pose *po, double *to,
@@ -456,6 +488,11 @@ rot_status rot_i_timed_batch(const rot_i_timed_cfg *c, const double *t, const ro
     size_t base = 0, len = 0, next = 0; /* buffer: samples base .. next - 1 */
     size_t k = 0, lo = 0, hi = 0, lo_for = 0, last_bad = 0;
     int max_seen = 0;
+    rot_i_timed_memo memo;
+    memo_init(&memo);
+    /* QUAT rotations: renormalisations batched (rot_i_defer, the same bits) */
+    rot_i_defer dbuf, *defer = chain && qo ? &dbuf : NULL;
+    dbuf.n = 0;
     rot_status st = ROT_OK;
     while (k < n && st == ROT_OK) {
         /* keep the samples from lo (the start of output k's window, or a
@@ -514,14 +551,17 @@ rot_status rot_i_timed_batch(const rot_i_timed_cfg *c, const double *t, const ro
             if (hi + 1 == next && next < n)
                 break; /* it may go on past the buffer */
             size_t mm = hi - lo + 1, b0 = lo - base;
-            st = timed_window(c, v + b0, t + lo, poses ? pv + b0 : NULL, mm, k - lo,
+            st = timed_window(c, &memo, v + b0, t + lo, poses ? pv + b0 : NULL, mm, k - lo,
                               chain ? sg[k - base] : 0, chain && lb[hi - base] <= lo, w,
-                              body_point, qo ? &qo[k] : NULL, po ? &po[k] : NULL, &max_seen);
+                              body_point, defer, qo ? &qo[k] : NULL, po ? &po[k] : NULL,
+                              &max_seen);
             if (st != ROT_OK)
                 break;
             k++;
         }
     }
+    if (defer)
+        rot_i_defer_flush(defer); /* the windows before k */
     if (info) {
         info->index = st == ROT_OK ? n : k;
         info->max_iterations = max_seen;

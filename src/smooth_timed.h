@@ -36,8 +36,22 @@ typedef struct rot_i_timed_cfg {
 rot_status rot_i_timed_config(rot_smooth_method method, double half_width,
                               const rot_timed_options *opt, rot_i_timed_cfg *cfg);
 
+/* GAUSSIAN: the weights of recent time offsets, K(d) by the bits of |d|
+ * (K is even and a pure function of d, so a weight found here has the bits
+ * it would be computed with). Evenly sampled recordings repeat their
+ * offsets exactly (times on a clock grid, or far from 0 where a double's
+ * spacing quantises them), which saves most exp calls; an offset not
+ * found costs a table probe more. Keys start as a pattern no |d| has. */
+#define ROT_I_TIMED_MEMO 256 /* a power of two */
+
+typedef struct rot_i_timed_memo {
+    uint64_t key[ROT_I_TIMED_MEMO];
+    double val[ROT_I_TIMED_MEMO];
+} rot_i_timed_memo;
+
 typedef struct rot_i_timed {
     rot_i_timed_cfg c;
+    rot_i_timed_memo memo; /* GAUSSIAN weights */
     size_t cap;
     rot_quat *q;                /* 2 cap normalised samples (SIGN_CHAIN rows:
                                    v_i = s_i u_i, see src/smooth_quat.c) */
