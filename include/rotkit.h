@@ -1276,7 +1276,8 @@ ROT_API void rot_timed_smoother_free(rot_timed_smoother *s);
  * times to t_out[0 .. *n_out - 1] (t_out may be NULL); the j-th output
  * written since create/flush/reset is sample j.
  * info (may be NULL): index = the last output sample written or failed,
- * max_iterations = the most KARCHER iterations of a window so far.
+ * max_iterations = the most KARCHER iterations of a window so far (info is
+ * untouched when no output was due).
  * Errors: ROT_EINVAL (NULL s, q, out or n_out); ROT_EDOM (a non-finite t,
  * a t before the previous sample's, a zero or non-finite q); ROT_ERANGE
  * (the ring is full: capacity too small for this density of samples). On
@@ -1303,6 +1304,35 @@ ROT_API rot_status rot_timed_smoother_flush(rot_timed_smoother *s, double *t_out
 
 /* Forget all pushed samples. NULL is fine. */
 ROT_API void rot_timed_smoother_reset(rot_timed_smoother *s);
+
+/* Implementation notes (may change between versions).
+ * One engine (src/smooth_timed.c) runs every timed smoother, rotations
+ * and poses, and one function evaluates every window: the kernel weights
+ * of the window's time offsets go into a scratch array (as large as the
+ * largest window: the ring's capacity when streaming), then the method's
+ * window kernel of rot_smooth_ex runs on the window's normalised samples.
+ * The same window gives the same bits whichever smoother asked.
+ *   - rot_smooth_timed reads the times where they are and normalises the
+ *     samples block by block (256 at a time) into a buffer that keeps, in
+ *     front, the samples of the oldest window not yet evaluated, so that
+ *     every window is one contiguous run. The buffer holds the largest
+ *     window (counted as if there were no gaps) plus a block, 32 bytes per
+ *     sample (48 for QUAT, which keeps chain signs too; 24 more for pose
+ *     positions), in one allocation per call.
+ *   - The streaming smoothers keep a ring of `capacity` slots, each sample
+ *     stored twice (slots i % capacity and i % capacity + capacity) so
+ *     that every window is one contiguous run: 88 bytes per slot (112 for
+ *     QUAT, 48 more for poses), and 4 KB for the memo below, allocated in
+ *     _create.
+ *   - QUAT: the samples are stored with chained signs as by rot_smoother,
+ *     and a window whose every link passes the chain test of its most
+ *     links from the centre is summed without dot products (the same bits
+ *     as the centre alignment).
+ *   - GAUSSIAN: the weights of recent time offsets are kept by the bits of
+ *     |d| (256 entries). Evenly sampled times repeat their offsets exactly,
+ *     which saves most exp calls; uneven times pay one exp per weight.
+ *   - Poses: the position sums of rot_pose_smooth (one function for every
+ *     pose smoother) with the window's weights. */
 
 /* ---- Exponential smoothing -----------------------------------------------
  *
@@ -1817,10 +1847,11 @@ ROT_API void rot_pose_smoother_reset(rot_pose_smoother *s);
  * (method, t, half_width, opt: every rule applies, segments and kernel
  * included) and the body-point positions p_k = t_k + R(q_k) c by the same
  * weights K(t[j] - t[k]) over the same window (relative to the centre, as
- * rot_pose_smooth), out[k] = (q'_k, p'_k - R(q'_k) c). out may alias in.
+ * rot_pose_smooth), out[k] = (q'_k, p'_k - R(q'_k) c). out may be in (out
+ * == in; no other overlap with in or t).
  * Errors: those of rot_smooth_timed, plus ROT_EDOM for a non-finite
- * translation or body point; ROT_EINVAL for an n whose working copy
- * overflows. */
+ * translation or body point, or a body-point position t + R(q) c that
+ * overflows; ROT_EINVAL for an n whose working copy overflows. */
 ROT_API rot_status rot_pose_smooth_timed(rot_smooth_method method, const double *t,
                                          const rot_pose *in, size_t n, double half_width,
                                          const rot_vec3 *body_point,
@@ -1829,7 +1860,9 @@ ROT_API rot_status rot_pose_smooth_timed(rot_smooth_method method, const double 
 
 /* The streaming counterpart: rot_timed_smoother's rules (due outputs,
  * capacity, errors, flush, reset) with poses; bit-for-bit
- * rot_pose_smooth_timed. */
+ * rot_pose_smooth_timed. body_point is copied (NULL = the origin); create
+ * also returns ROT_EDOM for a non-finite body point, push ROT_EDOM for a
+ * non-finite translation or a body-point position that overflows. */
 typedef struct rot_pose_timed_smoother rot_pose_timed_smoother;
 
 ROT_API rot_status rot_pose_timed_smoother_create(rot_smooth_method method, double half_width,

@@ -7,9 +7,12 @@
  * A window is the run of samples of one segment within H of its centre,
  * weighted by the kernel of the time offset; its mean is that of the
  * method's row in the method table (the window kernels of rot_smooth_ex).
- * rot_smooth_timed runs the streaming engine over the whole sequence with a
- * ring just large enough (the largest window plus one sample), so the
- * streaming outputs are its outputs bit for bit.
+ * The streaming smoothers keep the samples in a ring (smooth_timed.h);
+ * rot_smooth_timed reads the times in place and keeps the normalised
+ * samples in a block buffer (see the batch loop below). Both hand every
+ * window, as one contiguous run, to timed_window, a pure function of the
+ * window's samples and times: so the streaming outputs are the batch
+ * outputs bit for bit.
  */
 #include "smooth_timed.h"
 

@@ -1,19 +1,20 @@
 /*
  * smooth_timed.h -- the engine of the timed smoothers (not installed):
  * rot_smooth_timed, rot_timed_smoother_*, rot_pose_smooth_timed and
- * rot_pose_timed_smoother_* all run it, so the batch and the streaming
- * results are the same bits.
+ * rot_pose_timed_smoother_* all run it and evaluate their windows by one
+ * function, so the batch and the streaming results are the same bits.
  *
- * The engine is a ring of `cap` slots, each sample stored twice (slot
- * i % cap and i % cap + cap) so that every window is one contiguous run:
- * its normalised rotation and its time (and for poses its body-point
- * position). A
- * sample is stored first; then every pending output whose window the new
- * sample closes (its time is past t[k] + H, or it starts a segment) is
- * evaluated: the kernel weights of the window's time offsets go into a
- * scratch array of cap doubles, and the row's window kernel
- * (mean_kernels.h) computes the mean. The ring holds the samples from the
- * start of the oldest pending output's window to the newest sample.
+ * The streaming engine is a ring of `cap` slots, each sample stored twice
+ * (slot i % cap and i % cap + cap) so that every window is one contiguous
+ * run: its normalised rotation and its time (QUAT: its chain link and
+ * sign; poses: its body-point position). A sample is stored first; then
+ * every pending output whose window the new sample closes (its time is
+ * past t[k] + H, or it starts a segment) is evaluated: the kernel weights
+ * of the window's time offsets go into a scratch array of cap doubles, and
+ * the row's window kernel (mean_kernels.h) computes the mean. The ring
+ * holds the samples from the start of the oldest pending output's window
+ * to the newest sample. The batch loop (rot_i_timed_batch) keeps a linear
+ * block buffer instead and reads the times where they are.
  */
 #ifndef ROTKIT_SMOOTH_TIMED_H
 #define ROTKIT_SMOOTH_TIMED_H
