@@ -52,7 +52,7 @@ static double ref_kernel(rot_time_kernel k, double d, double H, double sigma)
     case ROT_TIME_KERNEL_BOX:
         return 1.0;
     }
-    return NAN;
+    return (double)NAN;
 }
 
 static rot_timed_options topt(rot_time_kernel k, double sigma, double max_gap)
