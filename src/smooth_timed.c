@@ -61,10 +61,10 @@ rot_status rot_i_timed_config(rot_smooth_method method, double half_width,
     cfg->scale = half_width;
     if (o.kernel == ROT_TIME_KERNEL_GAUSSIAN)
         cfg->scale = o.sigma > 0.0 ? o.sigma : half_width / 3.0;
-    /* d * (1/scale) instead of d / scale where 1/scale is finite: within
-     * an ulp, and a division less per weight */
+    /* d * (1/scale) instead of d / scale where 1/scale is a normal
+     * number: within an ulp, and a division less per weight */
     cfg->inv = 1.0 / cfg->scale;
-    if (!isfinite(cfg->inv))
+    if (!isfinite(cfg->inv) || cfg->inv < DBL_MIN)
         cfg->inv = 0.0;
     cfg->gap = o.max_gap > 0.0 ? o.max_gap : (double)INFINITY;
     cfg->tol = o.tolerance;
@@ -80,9 +80,9 @@ rot_status rot_i_timed_config(rot_smooth_method method, double half_width,
  * that underflow far from the centre are negligible next to it (rot_mean_ex
  * of the same weights does not scale them either). u = d/scale is taken as
  * d * (1/scale) (within an ulp of the quotient; the quotient itself where
- * 1/scale overflows, a subnormal H or sigma), so |u| may exceed 1 by an
- * ulp at |d| = H: the triweight's 1 - u^2 is clamped at 0. Gaussian:
- * exp(-u^2/2), as rot_smooth_kernel_gaussian. */
+ * 1/scale is not a normal number: H or sigma subnormal or above 2^1022),
+ * so |u| may exceed 1 by an ulp at |d| = H: the triweight's 1 - u^2 is
+ * clamped at 0. Gaussian: exp(-u^2/2), as rot_smooth_kernel_gaussian. */
 static inline double kernel_u(const rot_i_timed_cfg *c, double d)
 {
     return c->inv != 0.0 ? d * c->inv : d / c->scale;

@@ -685,6 +685,62 @@ START_TEST(test_tiny_gaussian_weights)
 }
 END_TEST
 
+/* Extreme half-widths and sigmas (any finite value > 0 is valid): a
+ * subnormal H (windows of repeated times only), a huge H (one window of
+ * every sample), subnormal and huge sigma; each output against rot_mean_ex
+ * of the window with the weights computed here. */
+START_TEST(test_extreme_scales)
+{
+    enum { N = 12 };
+    double t[N];
+    rot_quat in[N], out[N];
+    t_rng r = {21};
+    walk(&r, in, N, 0.05);
+    for (int k = 0; k < N; k++)
+        t[k] = 0.25 * (k / 2); /* pairs of repeated times */
+    const struct { rot_time_kernel k; double H, sigma; } cases[] = {
+        {ROT_TIME_KERNEL_TRIWEIGHT, D_SUB, 0.0},   {ROT_TIME_KERNEL_TRIWEIGHT, 1e-310, 0.0},
+        {ROT_TIME_KERNEL_TRIWEIGHT, DBL_MAX, 0.0}, {ROT_TIME_KERNEL_TRIWEIGHT, 1e300, 0.0},
+        {ROT_TIME_KERNEL_GAUSSIAN, 1.0, D_SUB},    {ROT_TIME_KERNEL_GAUSSIAN, 1.0, 1e-300},
+        {ROT_TIME_KERNEL_GAUSSIAN, DBL_MAX, 0.0},  {ROT_TIME_KERNEL_GAUSSIAN, 1.0, DBL_MAX},
+        {ROT_TIME_KERNEL_BOX, D_SUB, 0.0},         {ROT_TIME_KERNEL_BOX, DBL_MAX, 0.0},
+    };
+    for (size_t ci = 0; ci < sizeof cases / sizeof cases[0]; ci++)
+        for (int m = 0; m < 3; m++) {
+            rot_timed_options o = topt(cases[ci].k, cases[ci].sigma, 0.0);
+            ck_assert_int_eq(rot_smooth_timed(ALL[m], t, in, N, cases[ci].H, &o, out, NULL),
+                             ROT_OK);
+            for (int k = 0; k < N; k++) {
+                rot_quat win[N];
+                double w[N];
+                size_t c = 0;
+                for (int j = 0; j < N; j++) {
+                    double d = t[j] - t[k];
+                    if (fabs(d) <= cases[ci].H) {
+                        win[c] = in[j];
+                        /* the header's formulas, with the quotients taken
+                         * as such (d/H, d/sigma: no overflowing squares) */
+                        double u = d / (cases[ci].k == ROT_TIME_KERNEL_GAUSSIAN
+                                            ? (cases[ci].sigma > 0.0 ? cases[ci].sigma
+                                                                     : cases[ci].H / 3.0)
+                                            : cases[ci].H);
+                        w[c++] = cases[ci].k == ROT_TIME_KERNEL_BOX        ? 1.0
+                                 : cases[ci].k == ROT_TIME_KERNEL_GAUSSIAN ? exp(-0.5 * u * u)
+                                                                           : pow(1.0 - u * u, 3.0);
+                    }
+                }
+                rot_quat ref;
+                ck_assert_int_eq(
+                    rot_mean_ex((rot_mean_method)ALL[m], win, w, c, NULL, &ref, NULL), ROT_OK);
+                double tol = ALL[m] == ROT_SMOOTH_KARCHER ? 1e-14 + 8 * DBL_EPSILON
+                                                          : 8 * DBL_EPSILON;
+                ck_assert_msg(t_quat_diff(&out[k], &ref) <= tol, "case %zu %s k %d: %g", ci,
+                              MNAME[m], k, t_quat_diff(&out[k], &ref));
+            }
+        }
+}
+END_TEST
+
 /* ---- streaming: sequences, flush, reset --------------------------------------- */
 
 START_TEST(test_stream_sequences)
@@ -1494,6 +1550,7 @@ static Suite *suite(void)
     ADD_CASE(s, test_gaps_split_segments);
     ADD_CASE_T(s, test_recorded_gaps_done_when, 120);
     ADD_CASE(s, test_tiny_gaussian_weights);
+    ADD_CASE(s, test_extreme_scales);
     ADD_CASE(s, test_stream_sequences);
     ADD_CASE(s, test_window_errors);
     ADD_CASE(s, test_karcher_no_convergence);
