@@ -49,7 +49,7 @@ typedef struct rot_i_mean_params {
                               test (sign-chained rings only) */
     rot_i_defer *defer;    /* NULL, or where a kernel may leave a sum whose
                               canonical renormalisation is all that is left
-                              (rot_smooth_ex only) */
+                              (rot_smooth_ex and rot_smooth_timed) */
 } rot_i_mean_params;
 
 /* On ROT_OK (and ROT_ENOCONV) *out is written; info (never NULL for the
