@@ -1,0 +1,705 @@
+/*
+ * smooth_timed.c -- smoothing in time: the options, the engine shared by
+ * every timed smoother (see smooth_timed.h), rot_smooth_timed and the
+ * streaming rot_timed_smoother_*. The pose versions are in
+ * src/pose_smooth_timed.c.
+ *
+ * A window is the run of samples of one segment within H of its centre,
+ * weighted by the kernel of the time offset; its mean is that of the
+ * method's row in the method table (the window kernels of rot_smooth_ex).
+ * The streaming smoothers keep the samples in a ring (smooth_timed.h);
+ * rot_smooth_timed reads the times in place and keeps the normalised
+ * samples in a block buffer (see the batch loop below). Both hand every
+ * window, as one contiguous run, to timed_window, a pure function of the
+ * window's samples and times: so the streaming outputs are the batch
+ * outputs bit for bit.
+ */
+#include "smooth_timed.h"
+
+#include "options.h"
+#include "pose_window.h"
+#include "simd/quat4.h"
+
+/* ---- options ---------------------------------------------------------- */
+
+static const rot_timed_options timed_defaults = ROT_TIMED_OPTIONS_INIT;
+/* sizes[v]: bytes of rot_timed_options at version v (sizes[0] unused) */
+static const size_t timed_options_sizes[] = {0, sizeof(rot_timed_options)};
+_Static_assert(sizeof timed_options_sizes / sizeof timed_options_sizes[0] ==
+                   ROT_TIMED_OPTIONS_VERSION + 1,
+               "one size per rot_timed_options version");
+static const rot_i_options_layout timed_options_layout = {
+    &timed_defaults, timed_options_sizes, ROT_TIMED_OPTIONS_VERSION};
+
+rot_status rot_timed_options_init(rot_timed_options *opt, unsigned int version)
+{
+    return rot_i_options_init(opt, version, &timed_options_layout);
+}
+
+rot_status rot_i_timed_config(rot_smooth_method method, double half_width,
+                              const rot_timed_options *opt, rot_i_timed_cfg *cfg)
+{
+    const rot_i_mean_method *row = rot_i_smooth_row(method);
+    if (!row || !(half_width > 0.0) || !isfinite(half_width))
+        return ROT_EINVAL;
+    rot_timed_options o;
+    rot_status st = rot_i_options_read(opt, &o, &timed_options_layout);
+    if (st != ROT_OK)
+        return st;
+    if ((unsigned)o.kernel >= (unsigned)ROT_TIME_KERNEL_COUNT)
+        return ROT_EINVAL;
+    if (!(o.sigma >= 0.0) || !isfinite(o.sigma) ||
+        (o.sigma != 0.0 && o.kernel != ROT_TIME_KERNEL_GAUSSIAN))
+        return ROT_EINVAL;
+    if (!(o.max_gap >= 0.0)) /* negative or NaN; +INFINITY is fine */
+        return ROT_EINVAL;
+    if (!(o.tolerance > 0.0) || !isfinite(o.tolerance) || o.max_iterations < 1)
+        return ROT_EINVAL;
+    cfg->row = row;
+    cfg->kernel = o.kernel;
+    cfg->h = half_width;
+    cfg->scale = half_width;
+    if (o.kernel == ROT_TIME_KERNEL_GAUSSIAN)
+        cfg->scale = o.sigma > 0.0 ? o.sigma : half_width / 3.0;
+    /* d * (1/scale) instead of d / scale where 1/scale is a normal
+     * number: within an ulp, and a division less per weight */
+    cfg->inv = 1.0 / cfg->scale;
+    if (!isfinite(cfg->inv) || cfg->inv < DBL_MIN)
+        cfg->inv = 0.0;
+    cfg->gap = o.max_gap > 0.0 ? o.max_gap : (double)INFINITY;
+    cfg->tol = o.tolerance;
+    cfg->max_iter = o.max_iterations;
+    return ROT_OK;
+}
+
+/* ---- the kernel ----------------------------------------------------------
+ * K(d) at a time offset |d| <= H; K(0) = 1 exactly, so every weight is in
+ * [0, 1] and the largest weight of a window (its centre's) is 1: no window
+ * needs the scaled copy of extreme weights (rot_i_weights_need_scaling
+ * fires only for a largest weight outside [2^-500, 2^500]), and weights
+ * that underflow far from the centre are negligible next to it (rot_mean_ex
+ * of the same weights does not scale them either). u = d/scale is taken as
+ * d * (1/scale) (within an ulp of the quotient; the quotient itself where
+ * 1/scale is not a normal number: H or sigma subnormal or above 2^1022),
+ * so |u| may exceed 1 by an ulp at |d| = H: the triweight's 1 - u^2 is
+ * clamped at 0. Gaussian: exp(-u^2/2), as rot_smooth_kernel_gaussian. */
+static inline double kernel_u(const rot_i_timed_cfg *c, double d)
+{
+    return c->inv != 0.0 ? d * c->inv : d / c->scale;
+}
+
+static inline double kernel_weight(const rot_i_timed_cfg *c, double d)
+{
+    switch (c->kernel) {
+    case ROT_TIME_KERNEL_TRIWEIGHT: {
+        double u = kernel_u(c, d), v = 1.0 - u * u;
+        v = v > 0.0 ? v : 0.0;
+        return v * v * v;
+    }
+    case ROT_TIME_KERNEL_GAUSSIAN: {
+        double u = kernel_u(c, d);
+        return exp(-0.5 * u * u);
+    }
+    case ROT_TIME_KERNEL_BOX:
+        return 1.0;
+    }
+    return 1.0; /* not reached: the kernel was checked */
+}
+
+static void memo_init(rot_i_timed_memo *mo)
+{
+    for (size_t i = 0; i < ROT_I_TIMED_MEMO; i++) {
+        mo->key[i] = UINT64_MAX; /* a NaN with the sign bit: never |d| */
+        mo->val[i] = 0.0;
+    }
+}
+
+/* The Gaussian weight of offset d through the memo. */
+static inline double gaussian_memo(const rot_i_timed_cfg *c, rot_i_timed_memo *mo, double d)
+{
+    double a = fabs(d);
+    uint64_t b;
+    memcpy(&b, &a, sizeof b);
+    size_t i = (size_t)((b * UINT64_C(0x9E3779B97F4A7C15)) >> 56) & (ROT_I_TIMED_MEMO - 1);
+    if (mo->key[i] == b)
+        return mo->val[i];
+    double v = kernel_weight(c, a); /* K(|d|) = K(d) bit for bit */
+    mo->key[i] = b;
+    mo->val[i] = v;
+    return v;
+}
+
+/* ---- the engine ---------------------------------------------------------- */
+
+static inline size_t next_slot(const rot_i_timed *s, size_t slot)
+{
+    return slot + 1 == s->cap ? 0 : slot + 1;
+}
+
+static int chained_row(const rot_i_timed_cfg *c)
+{
+    return (c->row->flags & ROT_I_MEAN_SIGN_CHAIN) != 0;
+}
+
+/* Per slot: the rotation and the time twice, the weight once; SIGN_CHAIN
+ * rows the link twice and the sign once; poses the position twice. */
+size_t rot_i_timed_bytes(const rot_i_timed_cfg *c, size_t cap, int positions)
+{
+    size_t b = 2 * sizeof(rot_quat) + 2 * sizeof(double) + sizeof(double);
+    if (chained_row(c))
+        b += 2 * sizeof(double) + sizeof(uint64_t);
+    if (positions)
+        b += 2 * sizeof(rot_vec3);
+    return rot_i_size_ok(cap, b) ? cap * b : 0;
+}
+
+void rot_i_timed_init(rot_i_timed *s, const rot_i_timed_cfg *c, size_t cap, int positions,
+                      void *mem)
+{
+    /* every array is made of 8-byte elements, so each stays aligned */
+    unsigned char *m = mem;
+    memset(s, 0, sizeof *s);
+    s->c = *c;
+    s->cap = cap;
+    s->q = (rot_quat *)(void *)m;
+    m += 2 * cap * sizeof(rot_quat);
+    s->t = (double *)(void *)m;
+    m += 2 * cap * sizeof(double);
+    s->w = (double *)(void *)m;
+    m += cap * sizeof(double);
+    if (chained_row(c)) {
+        s->link = (double *)(void *)m;
+        m += 2 * cap * sizeof(double);
+        s->sig = (uint64_t *)(void *)m;
+        m += cap * sizeof(uint64_t);
+    }
+    s->p = positions ? (rot_vec3 *)(void *)m : NULL;
+    s->chain_h = 0;
+    s->chain_t = rot_i_chain_threshold(0);
+    memo_init(&s->memo);
+    rot_i_timed_reset(s);
+}
+
+void rot_i_timed_reset(rot_i_timed *s)
+{
+    s->pushed = 0;
+    s->emitted = 0;
+    s->head = 0;
+    s->e_slot = 0;
+    s->lo = 0;
+    s->lo_slot = 0;
+    s->hi = 0;
+    s->cur_seg = 0;
+    s->t_last = 0.0;
+    s->max_seen = 0;
+}
+
+rot_status rot_i_timed_room(const rot_i_timed *s, double t, size_t *lo, size_t *lo_slot)
+{
+    size_t l = s->lo, ls = s->lo_slot;
+    if (s->pushed == 0 || (s->emitted == s->pushed && t - s->t_last > s->c.gap)) {
+        /* the new sample starts a sequence, or a segment with nothing
+         * pending: its window starts at itself */
+        l = s->pushed;
+        ls = s->head;
+    } else if (s->emitted == s->pushed) {
+        /* nothing pending: the new sample's window starts at the first
+         * sample of its segment within H of it */
+        while (l < s->pushed && (l < s->cur_seg || t - s->t[ls] > s->c.h)) {
+            l++;
+            ls = next_slot(s, ls);
+        }
+    }
+    /* otherwise the oldest pending output's window start */
+    if (s->pushed + 1 - l > s->cap)
+        return ROT_ERANGE;
+    *lo = l;
+    *lo_slot = ls;
+    return ROT_OK;
+}
+
+void rot_i_timed_store(rot_i_timed *s, double t, rot_quat u, rot_vec3 p, size_t lo,
+                       size_t lo_slot)
+{
+    size_t slot = s->head, cap = s->cap;
+    if (s->pushed == 0 || t - s->t_last > s->c.gap)
+        s->cur_seg = s->pushed;
+    if (s->sig) {
+        /* v_i = s_i u_i, s_i = sign(u_i . v_(i-1)) (s_0 = +1): as the
+         * streaming rot_smoother stores them (src/smooth.c) */
+        uint64_t si = 0;
+        double link = 0.0;
+        if (s->pushed > 0) {
+            double d = rot_i_qdot(u, s->q[slot == 0 ? cap - 1 : slot - 1]);
+            si = rot_i_sign_bit(d);
+            link = fabs(d);
+        }
+        u = rot_i_q4_quat(rot_i_q4_flip(rot_i_q4_load(&u), si));
+        s->sig[slot] = si;
+        s->link[slot] = link;
+        s->link[slot + cap] = link;
+    }
+    s->q[slot] = u;
+    s->q[slot + cap] = u;
+    s->t[slot] = t;
+    s->t[slot + cap] = t;
+    if (s->p) {
+        s->p[slot] = p;
+        s->p[slot + cap] = p;
+    }
+    s->lo = lo;
+    s->lo_slot = lo_slot;
+    s->head = next_slot(s, slot);
+    s->pushed++;
+    s->t_last = t;
+}
+
+/* ---- the window ------------------------------------------------------------ */
+
+/* w[j] = K(tw[j] - tc), j < m. The triweight two weights at a time in
+ * the lanes of a pair (simd/quat4.h: the same IEEE operations as
+ * kernel_weight, so the same bits); the Gaussian through the memo. */
+static void kernel_weights(const rot_i_timed_cfg *c, rot_i_timed_memo *mo, const double *tw,
+                           size_t m, double tc, double *w)
+{
+    if (c->kernel == ROT_TIME_KERNEL_TRIWEIGHT && c->inv != 0.0) {
+        const rot_i_d2 vi = rot_i_d2_splat(c->inv), vc = rot_i_d2_splat(tc);
+        const rot_i_d2 one = rot_i_d2_splat(1.0), zero = rot_i_d2_splat(0.0);
+        size_t j = 0;
+        for (; j + 1 < m; j += 2) {
+            rot_i_d2 u = rot_i_d2_mul(rot_i_d2_sub(rot_i_d2_set(tw[j], tw[j + 1]), vc), vi);
+            rot_i_d2 v = rot_i_d2_sub(one, rot_i_d2_mul(u, u));
+            v = rot_i_d2_select(rot_i_d2_gt(v, zero), v, zero);
+            v = rot_i_d2_mul(rot_i_d2_mul(v, v), v);
+            w[j] = rot_i_d2_lane0(v);
+            w[j + 1] = rot_i_d2_lane1(v);
+        }
+        for (; j < m; j++)
+            w[j] = kernel_weight(c, tw[j] - tc);
+        return;
+    }
+    if (c->kernel == ROT_TIME_KERNEL_GAUSSIAN) {
+        for (size_t j = 0; j < m; j++)
+            w[j] = gaussian_memo(c, mo, tw[j] - tc);
+        return;
+    }
+    for (size_t j = 0; j < m; j++)
+        w[j] = kernel_weight(c, tw[j] - tc);
+}
+
+/* The one window evaluation of every timed smoother: the m normalised
+ * samples q[0..m-1] (SIGN_CHAIN rows: stored as v_j = s_j u_j, the
+ * centre's sign csign) at times tw[0..m-1], centre at ci; the kernel
+ * weights of the time offsets tw[j] - tw[ci] into w (scratch of m
+ * doubles), then the row's window kernel. `chained` (SIGN_CHAIN rows
+ * only): the caller has checked that every link of the window passes the
+ * chain test of the most links between the centre and a sample, so the
+ * window may be summed without dot products (the same bits as the centre
+ * alignment, see src/smooth_quat.c): whether it is set changes no result.
+ * Poses: the positions pw[0..m-1] by the same weights relative to the
+ * centre (src/pose_window.h) into *po, else the rotation into *qo. A pure
+ * function of the window's contents: batch and streaming give the same
+ * bits. */
+static rot_status timed_window(const rot_i_timed_cfg *c, rot_i_timed_memo *mo,
+                               const rot_quat *q, const double *tw, const rot_vec3 *pw,
+                               size_t m, size_t ci, uint64_t csign,
+                               int chained, double *w, const rot_vec3 *bp, rot_i_defer *defer,
+                               rot_quat *qo, rot_pose *po, int *max_seen)
+{
+    rot_i_mean_params p = {(double)m, c->tol, c->max_iter, NULL, ci, csign, chained, defer};
+    const double *wk = NULL; /* the box: all 1 */
+    if (c->kernel != ROT_TIME_KERNEL_BOX) {
+        kernel_weights(c, mo, tw, m, tw[ci], w);
+        wk = w;
+        /* w[ci] = K(0) = 1: the sum is >= 1 (a chained window needs none) */
+        if (!chained)
+            (void)rot_i_window_wsum(w, m, &p.wsum);
+    }
+    rot_mean_info info = {0, 0.0};
+    if (defer) /* QUAT rotations: written (or deferred) on success only */
+        return c->row->window(q, wk, m, &p, qo, &info);
+    rot_quat r;
+    rot_status st = c->row->window(q, wk, m, &p, &r, &info);
+    if (info.iterations > *max_seen)
+        *max_seen = info.iterations;
+    if (st != ROT_OK)
+        return st;
+    if (!pw) {
+        *qo = r;
+        return ROT_OK;
+    }
+    rot_vec3 acc = rot_i_vec3(0.0, 0.0, 0.0);
+    double ws = 0.0;
+    rot_i_pose_window_add(pw, wk, m, pw[ci], &acc, &ws);
+    *po = rot_i_pose_finish(r, pw[ci], acc, ws, bp);
+    return ROT_OK;
+}
+
+/* The streaming ring's window of m samples from slot ls, centre at offset
+ * ci in slot cs. The chain test: the weakest link of the window against
+ * the threshold of h = max(ci, m - 1 - ci) links. */
+static rot_status window_eval(rot_i_timed *s, size_t ls, size_t m, size_t ci, size_t cs,
+                              rot_quat *qo, rot_pose *po)
+{
+    uint64_t csign = 0;
+    int chained = 0;
+    if (s->sig) {
+        size_t h = ci > m - 1 - ci ? ci : m - 1 - ci;
+        if (h != s->chain_h) {
+            s->chain_h = h;
+            s->chain_t = rot_i_chain_threshold(h);
+        }
+        const double *lk = s->link + ls;
+        double weakest = 2.0; /* links are <= 1 + rounding */
+        for (size_t j = 1; j < m; j++)
+            weakest = lk[j] < weakest ? lk[j] : weakest;
+        csign = s->sig[cs];
+        chained = weakest > s->chain_t;
+    }
+    return timed_window(&s->c, &s->memo, s->q + ls, s->t + ls, s->p ? s->p + ls : NULL, m, ci,
+                        csign, chained, s->w, s->body_point, NULL, qo, po, &s->max_seen);
+}
+
+rot_status rot_i_timed_emit(rot_i_timed *s, int all, rot_quat *qo, rot_pose *po, double *to,
+                            size_t *count, size_t *index)
+{
+    const double h = s->c.h;
+    size_t n = *count;
+    rot_status st = ROT_OK;
+    while (s->emitted < s->pushed) {
+        size_t k = s->emitted, ks = s->e_slot;
+        const double tk = s->t[ks];
+        /* due: the newest sample is outside k's window (in a later
+         * segment, or past t[k] + H) */
+        if (!all && k >= s->cur_seg && !(s->t_last - tk > h))
+            break;
+        /* the window's end: the last sample of k's segment within H. An
+         * hi >= k is in k's segment (it ended an earlier window of it);
+         * the window lo .. hi is one run of the doubled ring from lo_slot. */
+        if (s->hi < k)
+            s->hi = k;
+        const double *tw = s->t + s->lo_slot; /* tw[j - lo]: the time of sample j */
+        while (s->hi + 1 < s->pushed) {
+            double tn = tw[s->hi + 1 - s->lo];
+            if (tn - tw[s->hi - s->lo] > s->c.gap || !(tn - tk <= h))
+                break;
+            s->hi++;
+        }
+        st = window_eval(s, s->lo_slot, s->hi - s->lo + 1, k - s->lo, ks, qo ? &qo[n] : NULL,
+                         po ? &po[n] : NULL);
+        *index = k;
+        s->emitted = k + 1;
+        s->e_slot = next_slot(s, ks);
+        if (s->emitted < s->pushed) {
+            /* the next output's window start (all of lo .. emitted are in
+             * the ring) */
+            const double te = s->t[s->e_slot];
+            if (te - tk > s->c.gap) { /* it starts a segment */
+                s->lo = s->emitted;
+                s->lo_slot = s->e_slot;
+            }
+            while (te - s->t[s->lo_slot] > h) {
+                s->lo++;
+                s->lo_slot = next_slot(s, s->lo_slot);
+            }
+        }
+        if (st != ROT_OK)
+            break;
+        if (to)
+            to[n] = tk;
+        n++;
+    }
+    *count = n;
+    return st;
+}
+
+int rot_i_timed_times_ok(const double *t, size_t n)
+{
+    for (size_t k = 0; k < n; k++)
+        if (!isfinite(t[k]) || (k > 0 && t[k] < t[k - 1]))
+            return 0;
+    return 1;
+}
+
+/* The largest window and the most links between a window's centre and
+ * its ends, counted as if there were no gaps (upper bounds), by two
+ * pointers that only move forward. */
+static void batch_sizes(const rot_i_timed_cfg *c, const double *t, size_t n, size_t *big,
+                        size_t *hmax)
+{
+    size_t lo = 0, hi = 0, b = 1, hm = 0;
+    const double h = c->h;
+    for (size_t k = 0; k < n; k++) {
+        while (hi + 1 < n && t[hi + 1] - t[k] <= h)
+            hi++;
+        while (t[k] - t[lo] > h)
+            lo++;
+        b = hi - lo + 1 > b ? hi - lo + 1 : b;
+        hm = k - lo > hm ? k - lo : hm;
+        hm = hi - k > hm ? hi - k : hm;
+    }
+    *big = b;
+    *hmax = hm;
+}
+
+/* ---- the batch loop -------------------------------------------------------
+ * rot_smooth_timed and rot_pose_smooth_timed: the times are read where
+ * they are; the normalised samples (and positions) go block by block into
+ * a linear buffer that keeps, in front, the samples from the start of the
+ * oldest open window (at most the largest window), so every window is one
+ * contiguous run; each window is evaluated by timed_window once the sample
+ * after its end is buffered (or the data end). The chain test of QUAT uses
+ * one threshold, that of the most links any window has (hmax), and the
+ * index of the last link that fails it as of each sample: a window is
+ * chained when no link after its first sample fails. */
+#define TIMED_BLOCK 256
+
+rot_status rot_i_timed_batch(const rot_i_timed_cfg *c, const double *t, const rot_quat *qin,
+                             const rot_pose *pin, size_t n, const rot_vec3 *body_point,
+                             rot_quat *qo, rot_pose *po, rot_smooth_info *info)
+{
+    size_t big, hmax;
+    batch_sizes(c, t, n, &big, &hmax);
+    size_t cap = n - big > TIMED_BLOCK ? big + TIMED_BLOCK : n;
+    int chain = chained_row(c), poses = pin != NULL;
+    /* per buffered sample: the rotation, (chain) the last failing link and
+     * the sign, (poses) the position; and big weights */
+    size_t per = sizeof(rot_quat) + (chain ? sizeof(size_t) + sizeof(uint64_t) : 0) +
+                 (poses ? sizeof(rot_vec3) : 0);
+    if (!rot_i_size_ok(cap, per) || cap * per > SIZE_MAX - big * sizeof(double))
+        return ROT_EINVAL; /* a buffer larger than memory: not for real inputs */
+    unsigned char *mem = malloc(cap * per + big * sizeof(double));
+    if (!mem)
+        return ROT_ENOMEM;
+    rot_quat *v = (rot_quat *)(void *)mem;
+    unsigned char *m = mem + cap * sizeof(rot_quat);
+    size_t *lb = NULL;
+    uint64_t *sg = NULL;
+    rot_vec3 *pv = NULL;
+    if (chain) {
+        lb = (size_t *)(void *)m;
+        m += cap * sizeof(size_t);
+        sg = (uint64_t *)(void *)m;
+        m += cap * sizeof(uint64_t);
+    }
+    if (poses) {
+        pv = (rot_vec3 *)(void *)m;
+        m += cap * sizeof(rot_vec3);
+    }
+    double *w = (double *)(void *)m;
+    const double thr = rot_i_chain_threshold(hmax), h = c->h, gap = c->gap;
+    size_t base = 0, len = 0, next = 0; /* buffer: samples base .. next - 1 */
+    size_t k = 0, lo = 0, hi = 0, lo_for = 0, last_bad = 0;
+    int max_seen = 0;
+    rot_i_timed_memo memo;
+    memo_init(&memo);
+    /* QUAT rotations: renormalisations batched (rot_i_defer, the same bits) */
+    rot_i_defer dbuf, *defer = chain && qo ? &dbuf : NULL;
+    dbuf.n = 0;
+    rot_status st = ROT_OK;
+    while (k < n && st == ROT_OK) {
+        /* keep the samples from lo (the start of output k's window, or a
+         * lower bound of it), and at least the last one (the chain link) */
+        size_t keep = next > 0 && lo > next - 1 ? next - 1 : lo;
+        if (keep > base) {
+            size_t drop = keep - base;
+            len -= drop;
+            memmove(v, v + drop, len * sizeof *v);
+            if (chain) {
+                memmove(lb, lb + drop, len * sizeof *lb);
+                memmove(sg, sg + drop, len * sizeof *sg);
+            }
+            if (poses)
+                memmove(pv, pv + drop, len * sizeof *pv);
+            base = keep;
+        }
+        size_t end = n - next > cap - len ? next + (cap - len) : n;
+        for (; next < end; next++, len++) {
+            rot_quat u = {0, 0, 0, 1};
+            rot_vec3 p = {0, 0, 0};
+            if (poses) {
+                (void)rot_i_timed_pose_ok(&pin[next], body_point, &u, &p);
+                pv[len] = p;
+            } else {
+                (void)rot_i_quat_normalize_near_unit(qin[next], &u);
+            }
+            if (chain) {
+                /* v_i = s_i u_i, s_i = sign(u_i . v_(i-1)), as the ring */
+                uint64_t si = 0;
+                if (next > 0) {
+                    double d = rot_i_qdot(u, v[len - 1]);
+                    si = rot_i_sign_bit(d);
+                    last_bad = fabs(d) > thr ? last_bad : next;
+                    u = rot_i_q4_quat(rot_i_q4_flip(rot_i_q4_load(&u), si));
+                }
+                sg[len] = si;
+                lb[len] = last_bad;
+            }
+            v[len] = u;
+        }
+        /* the windows that end before the last buffered sample (or at the
+         * data end) */
+        while (k < next) {
+            if (lo_for != k) { /* output k's window start */
+                if (t[k] - t[k - 1] > gap)
+                    lo = k;
+                while (t[k] - t[lo] > h)
+                    lo++;
+                lo_for = k;
+            }
+            if (hi < k)
+                hi = k;
+            while (hi + 1 < next && !(t[hi + 1] - t[hi] > gap) && t[hi + 1] - t[k] <= h)
+                hi++;
+            if (hi + 1 == next && next < n)
+                break; /* it may go on past the buffer */
+            size_t mm = hi - lo + 1, b0 = lo - base;
+            st = timed_window(c, &memo, v + b0, t + lo, poses ? pv + b0 : NULL, mm, k - lo,
+                              chain ? sg[k - base] : 0, chain && lb[hi - base] <= lo, w,
+                              body_point, defer, qo ? &qo[k] : NULL, po ? &po[k] : NULL,
+                              &max_seen);
+            if (st != ROT_OK)
+                break;
+            k++;
+        }
+    }
+    if (defer)
+        rot_i_defer_flush(defer); /* the windows before k */
+    if (info) {
+        info->index = st == ROT_OK ? n : k;
+        info->max_iterations = max_seen;
+    }
+    free(mem);
+    return st;
+}
+
+int rot_i_timed_pose_ok(const rot_pose *pose, const rot_vec3 *body_point, rot_quat *u,
+                        rot_vec3 *p)
+{
+    if (!rot_i_isfinite_vec3(&pose->t) || !rot_i_quat_normalize_near_unit(pose->q, u))
+        return 0;
+    *p = rot_i_pose_body_point(*u, pose->t, body_point);
+    return rot_i_isfinite_vec3(p);
+}
+
+rot_status rot_i_timed_push(rot_i_timed *e, double t, rot_quat u, rot_vec3 p, double *t_out,
+                            rot_quat *qo, rot_pose *po, size_t *n_out, rot_smooth_info *info)
+{
+    size_t lo, ls;
+    rot_status st = rot_i_timed_room(e, t, &lo, &ls);
+    if (st != ROT_OK)
+        return st;
+    rot_i_timed_store(e, t, u, p, lo, ls);
+    size_t count = 0, index = SIZE_MAX;
+    st = rot_i_timed_emit(e, 0, qo, po, t_out, &count, &index);
+    *n_out = count;
+    if (info && index != SIZE_MAX) {
+        info->index = index;
+        info->max_iterations = e->max_seen;
+    }
+    return st;
+}
+
+rot_status rot_i_timed_flush(rot_i_timed *e, double *t_out, rot_quat *qo, rot_pose *po,
+                             size_t *n_out, rot_smooth_info *info)
+{
+    size_t count = 0, index = 0;
+    rot_status st = rot_i_timed_emit(e, 1, qo, po, t_out, &count, &index);
+    *n_out = count;
+    if (info) {
+        info->index = st == ROT_OK ? e->pushed : index;
+        info->max_iterations = e->max_seen;
+    }
+    rot_i_timed_reset(e);
+    return st;
+}
+
+int rot_i_overlaps(const void *a, size_t na, const void *b, size_t nb)
+{
+    uintptr_t a0 = (uintptr_t)a, a1 = a0 + na, b0 = (uintptr_t)b, b1 = b0 + nb;
+    return a0 < b1 && b0 < a1;
+}
+
+/* ---- rot_smooth_timed ---------------------------------------------------- */
+
+rot_status rot_smooth_timed(rot_smooth_method method, const double *t, const rot_quat *in,
+                            size_t n, double half_width, const rot_timed_options *opt,
+                            rot_quat *out, rot_smooth_info *info)
+{
+    if (!t || !in || !out || n == 0 || !rot_i_size_ok(n, sizeof *in))
+        return ROT_EINVAL;
+    if (rot_i_overlaps(out, n * sizeof *out, in, n * sizeof *in) ||
+        rot_i_overlaps(out, n * sizeof *out, t, n * sizeof *t))
+        return ROT_EINVAL;
+    rot_i_timed_cfg cfg;
+    rot_status st = rot_i_timed_config(method, half_width, opt, &cfg);
+    if (st != ROT_OK)
+        return st;
+    if (!rot_i_timed_times_ok(t, n) || !rot_i_samples_ok(in, n))
+        return ROT_EDOM;
+    return rot_i_timed_batch(&cfg, t, in, NULL, n, NULL, out, NULL, info);
+}
+
+/* ---- streaming ------------------------------------------------------------ */
+
+struct rot_timed_smoother {
+    rot_i_timed e;
+};
+
+/* The header rounded up so the arrays behind it are aligned for doubles. */
+#define TIMED_HEAD ((sizeof(rot_timed_smoother) + 15) / 16 * 16)
+
+rot_status rot_timed_smoother_create(rot_smooth_method method, double half_width,
+                                     size_t capacity, const rot_timed_options *opt,
+                                     rot_timed_smoother **out)
+{
+    if (!out)
+        return ROT_EINVAL;
+    rot_i_timed_cfg cfg;
+    rot_status st = rot_i_timed_config(method, half_width, opt, &cfg);
+    if (st != ROT_OK)
+        return st;
+    size_t bytes = rot_i_timed_bytes(&cfg, capacity, 0);
+    if (capacity == 0 || bytes == 0 || bytes > SIZE_MAX - TIMED_HEAD)
+        return ROT_EINVAL;
+    unsigned char *m = malloc(TIMED_HEAD + bytes);
+    if (!m)
+        return ROT_ENOMEM;
+    rot_timed_smoother *s = (rot_timed_smoother *)(void *)m;
+    rot_i_timed_init(&s->e, &cfg, capacity, 0, m + TIMED_HEAD);
+    *out = s;
+    return ROT_OK;
+}
+
+void rot_timed_smoother_free(rot_timed_smoother *s)
+{
+    free(s);
+}
+
+void rot_timed_smoother_reset(rot_timed_smoother *s)
+{
+    if (s)
+        rot_i_timed_reset(&s->e);
+}
+
+rot_status rot_timed_smoother_push(rot_timed_smoother *s, double t, const rot_quat *q,
+                                   double *t_out, rot_quat *out, size_t *n_out,
+                                   rot_smooth_info *info)
+{
+    if (!s || !q || !out || !n_out)
+        return ROT_EINVAL;
+    rot_quat u;
+    if (!isfinite(t) || (s->e.pushed > 0 && t < s->e.t_last) ||
+        !rot_i_quat_normalize_near_unit(*q, &u))
+        return ROT_EDOM;
+    const rot_vec3 zero = {0.0, 0.0, 0.0};
+    return rot_i_timed_push(&s->e, t, u, zero, t_out, out, NULL, n_out, info);
+}
+
+rot_status rot_timed_smoother_flush(rot_timed_smoother *s, double *t_out, rot_quat *out,
+                                    size_t *n_out, rot_smooth_info *info)
+{
+    if (!s || !n_out || (s->e.emitted < s->e.pushed && !out))
+        return ROT_EINVAL;
+    return rot_i_timed_flush(&s->e, t_out, out, NULL, n_out, info);
+}
