@@ -33,13 +33,17 @@ set(ROTKIT_SOURCES
   src/options.c
   src/pose_curve.c
   src/pose_smooth.c
+  src/pose_smooth_timed.c
   src/quat.c
   src/se3.c
   src/slerp.c
   src/smooth.c
+  src/smooth_exp.c
   src/smooth_quat.c
+  src/smooth_timed.c
   src/smooth_window.c
   src/so3.c
+  src/stabilize.c
   src/svd3.c
   # src/simd/*.c: not yet; list each file here when it is added.
 )
