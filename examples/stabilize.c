@@ -562,7 +562,7 @@ int main(int argc, char **argv)
                  "Camera orientation, raw and smoothed (%.3g s %s window, exp tau %.3g s, "
                  "bound %.3g deg)%s",
                  window, kernel, tau, bound_deg, noise_deg > 0 ? ", with added noise" : "");
-        svg_plot plot = {title, "time (s); dotted lines: gaps, which no window crosses", panels,
+        svg_plot plot = {title, "time (s); dotted lines: gaps (no window crosses them, no jitter is measured across them)", panels,
                          n >= 3 ? NPANEL : NPANEL - 1, 960, 150, 0, 0};
         outfile of;
         if (outfile_open(&of, PROG, plot_path) != 0) {
