@@ -39,9 +39,11 @@ static inline rot_quat stab_unit(rot_quat q)
 
 /* Triweight kernel of half-width T at offset d, |d| <= T: (1 - (d/T)^2)^3
  * (the kernel of the timed smoothers' default). */
-static inline double stab_kernel(double d, double inv_t)
+static inline double stab_kernel(double d, double tr, double inv_t)
 {
-    double u = d * inv_t, e = 1.0 - u * u;
+    /* d * (1/T), or the quotient itself where 1/T is not a normal number
+     * (T subnormal: 1/T = inf, and 0 * inf would be NaN at d = 0) */
+    double u = inv_t != 0.0 ? d * inv_t : d / tr, e = 1.0 - u * u;
     return e > 0.0 ? e * e * e : 0.0;
 }
 
@@ -86,6 +88,8 @@ static void stab_blur(const double *t, const double *m, size_t n, double tr, siz
     for (size_t j = 0; j < n; j++)
         cnt[j + 1] = cnt[j] + (m[j] < 1.0);
     double inv_t = 1.0 / tr;
+    if (!(inv_t >= DBL_MIN && inv_t <= DBL_MAX))
+        inv_t = 0.0; /* see stab_kernel */
     size_t lo = 0, hi = 0; /* k's window is [lo, hi) */
     for (size_t k = 0; k < n; k++) {
         while (t[k] - t[lo] > tr)
@@ -98,7 +102,7 @@ static void stab_blur(const double *t, const double *m, size_t n, double tr, siz
         }
         double s = 0.0, ws = 0.0;
         for (size_t j = lo; j < hi; j++) {
-            double w = stab_kernel(t[j] - t[k], inv_t);
+            double w = stab_kernel(t[j] - t[k], tr, inv_t);
             s += w * m[j];
             ws += w;
         }

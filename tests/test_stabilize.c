@@ -414,6 +414,20 @@ START_TEST(test_edge_bounds)
     run_checks(&d, 0.5, 0.0, &cs);
     run_checks(&d, 0.5, 0.1, &cs);
     ck_assert_uint_eq(cs.limited, d.n);
+    /* extreme transitions: subnormal (1/T overflows: the kernel must not
+     * see 0 * inf at d = 0) and huge T; the bound still holds and the
+     * results are finite (a fuzz input once gave NaN corrections here) */
+    const double trs[3] = {1e-320, 5e-324, 1e300};
+    for (int i = 0; i < 3; i++) {
+        ck_assert_int_eq(rot_stabilize_bound(d.t, d.raw, d.smooth, d.n, 0.2, trs[i], d.out,
+                                             d.corr, &info),
+                         ROT_OK);
+        for (size_t k = 0; k < d.n; k++) {
+            ck_assert(isfinite(d.corr[k].x) && isfinite(d.corr[k].y) &&
+                      isfinite(d.corr[k].z) && isfinite(d.corr[k].w));
+            ck_assert_double_le(rot_quat_distance(&d.raw[k], &d.out[k]), 0.2);
+        }
+    }
     /* one sample */
     rot_quat o, c;
     rot_quat raw1 = rz(0.3), sm1 = rz(0.5);
