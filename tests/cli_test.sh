@@ -163,9 +163,16 @@ for cmd in "resample --rate 10" "smooth --width 3" "mean"; do
     run "${c}_dup" 2 "$R" $cmd dup.txt && expect_err "${c}_dup" "dup.txt:3: duplicate"
     run "${c}_word" 2 "$R" $cmd word.txt && expect_err "${c}_word" "word.txt:2:"
     run "${c}_empty" 2 "$R" $cmd empty.txt
-    run "${c}_missing" 2 "$R" $cmd does-not-exist.txt
+    # a file that cannot be opened is an I/O error (exit 1; smooth: see
+    # cmd_smooth, which maps its reader's failure itself)
+    want=1
+    [ "$c" = smooth ] && want=2
+    run "${c}_missing" $want "$R" $cmd does-not-exist.txt
 done
-run at_bad 2 "$R" resample --at unsorted.txt "$GT" && expect_err at_bad "unsorted.txt:4:"
+# the --at reader applies no key-file rules (unsorted times are answered in
+# order: tests/cli_io_test.sh), but a malformed time is still FILE:LINE
+printf '1305031100.5\n1305031100.x\n' > badat.txt
+run at_bad 2 "$R" resample --at badat.txt "$GT" && expect_err at_bad "badat.txt:2:"
 printf '#timestamp [ns],p_x,p_y,p_z,q_w,q_x,q_y,q_z\n100,0,0,0,1,0,0,0\n-5,0,0,0,1,0,0,0\n' > negns.csv
 run euroc_negative 2 "$R" smooth --format euroc --width 3 negns.csv && expect_err euroc_negative "negns.csv:3:"
 printf '#timestamp [ns],p_x,p_y,p_z,q_w,q_x,q_y,q_z\n100.5,0,0,0,1,0,0,0\n' > fracns.csv

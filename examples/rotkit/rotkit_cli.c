@@ -8,12 +8,15 @@
  * Exit status: 0 success; 1 I/O error or the library refused the data (the
  * message says why); 2 usage error or malformed input (the message names the
  * file and line). */
+#define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+#include <unistd.h>
 
 #include "outfile.h"
 #include "rotkit.h"
@@ -36,10 +39,12 @@ static const char usage_main[] =
     "  help CMD   the options of CMD (same as: rotkit CMD --help)\n"
     "\n"
     "IN is a trajectory file, '-' for standard input. Formats (--format):\n"
-    "  tum    'timestamp tx ty tz qx qy qz qw', whitespace separated (default)\n"
+    "  tum    'timestamp tx ty tz qx qy qz qw', whitespace separated (default;\n"
+    "         further columns ignored)\n"
     "  euroc  '#timestamp [ns], p_x, p_y, p_z, q_w, q_x, q_y, q_z, ...' (EuRoC\n"
     "         ground truth; further columns ignored)\n"
-    "  csv    't,qx,qy,qz,qw' with an optional header line\n"
+    "  csv    't,qx,qy,qz,qw'; a header line names the columns in any order\n"
+    "         (t|time|timestamp, qx qy qz qw, optionally x y z|tx ty tz|p_x p_y p_z)\n"
     "Lines starting with '#' are comments. Quaternions are normalised; q and\n"
     "-q are the same rotation.\n"
     "\n"
@@ -58,23 +63,33 @@ static const char usage_resample[] =
     "                     squad are C1, slerp C0; spline-recursive is the\n"
     "                     paper's unstable recursion, for a few keys only)\n"
     "  --at FILE          evaluate at the timestamps in the first column of FILE\n"
-    "                     (e.g. a ground-truth file as it is; '-' for stdin)\n"
-    "  --rate HZ          evaluate at t0, t0 + 1/HZ, ... up to the last key\n"
+    "                     (e.g. a ground-truth file as it is; '-' for stdin), in\n"
+    "                     the file's order (repeated and unsorted times are fine)\n"
+    "  --rate HZ          evaluate at t0, t0 + 1/HZ, ... up to the last key (exact\n"
+    "                     decimal times when 1/HZ is a whole number of ns)\n"
     "  --outside POLICY   times of --at outside the key range: drop (default;\n"
     "                     a note says how many), clamp (hold the end pose), or\n"
-    "                     error (exit 2)\n"
+    "                     error (exit 2); no time inside at all is an error\n"
+    "  --max-gap S        invent no samples inside a key step longer than S\n"
+    "                     seconds (they are dropped, with a note); 'inf' fills\n"
+    "                     every gap; default: ten times the median key spacing\n"
+    "  --duplicates P     key lines with a repeated timestamp: error (default) |\n"
+    "                     first | last | mean (the average pose)\n"
+    "  --force            write more than 10^8 samples\n"
     "  --omega            append body angular velocity columns wx wy wz (rad/s)\n"
     "  --end END          natural (default) | periodic (closed loop: the last\n"
     "                     pose must equal the first, rotation and position)\n"
     "  --tangent RULE     bezier/squad tangents: catmull-rom (default, C1 for\n"
     "                     any knot spacing) | shoemake (C1 only for uniform knots)\n"
     "  --format FMT       input format: tum (default) | euroc | csv\n"
-    "  --at-format FMT    format of the --at file (default: --format)\n"
+    "  --at-format FMT    format of the --at file (default: --format); seconds\n"
+    "                     and nanoseconds mix: times are converted exactly\n"
     "  --out-format FMT   output format (default: the input format)\n"
     "  --precision N      print numbers with N significant digits (default:\n"
     "                     the fewest digits that read back exactly)\n"
-    "  -o OUT             write OUT (replaced only if the run succeeds);\n"
-    "                     default standard output\n"
+    "  -o OUT             write OUT (a regular file is replaced only if the run\n"
+    "                     succeeds; a device, FIFO or /dev/stdout is written\n"
+    "                     directly); default standard output\n"
     "  -h, --help         this text\n";
 
 static const char usage_smooth[] =
@@ -126,16 +141,20 @@ typedef struct args {
     const char *kernel;
     const char *sigma;
     const char *precision;
+    const char *duplicates;
+    const char *max_gap;
     int omega;
+    int force;
     traj_format fmt, out_fmt, at_fmt;
     int have_out_fmt, have_at_fmt;
 } args;
 
+/* One line: the mistake, and where to read about it. */
 static int usage_error(const char *cmd, const char *fmt, const char *what)
 {
     fprintf(stderr, "%s%s%s: ", PROG, cmd ? " " : "", cmd ? cmd : "");
     fprintf(stderr, fmt, what);
-    fprintf(stderr, "\n(see: rotkit %s%s--help)\n", cmd ? cmd : "", cmd ? " " : "");
+    fprintf(stderr, " (see: rotkit %s%s--help)\n", cmd ? cmd : "", cmd ? " " : "");
     return TRAJ_EXIT_INPUT;
 }
 
@@ -143,9 +162,12 @@ static int usage_error(const char *cmd, const char *fmt, const char *what)
 static int accepts(const char *cmd, const char *opt)
 {
     static const char *const common[] = {"format", "out-format", "precision", "o", "method", NULL};
-    static const char *const resample[] = {"at", "rate", "outside", "omega", "end",
-                                           "tangent", "at-format", NULL};
-    static const char *const smooth[] = {"width", "kernel", "sigma", NULL};
+    static const char *const resample[] = {"at",      "rate",       "outside",
+                                           "omega",   "end",        "tangent",
+                                           "at-format", "duplicates", "max-gap",
+                                           "force",   NULL};
+    static const char *const smooth[] = {"width", "kernel", "sigma", "duplicates", "max-gap",
+                                         NULL};
     for (int i = 0; common[i]; i++)
         if (strcmp(opt, common[i]) == 0)
             return 1;
@@ -198,10 +220,13 @@ static int parse_args(int argc, char **argv, const char *help, args *a)
         }
         if (!accepts(a->cmd, name))
             return usage_error(a->cmd, "unknown option '%s'", arg);
-        if (strcmp(name, "omega") == 0) {
+        if (strcmp(name, "omega") == 0 || strcmp(name, "force") == 0) {
             if (val)
-                return usage_error(a->cmd, "--omega takes no value%s", "");
-            a->omega = 1;
+                return usage_error(a->cmd, "--%s takes no value", name);
+            if (name[0] == 'o')
+                a->omega = 1;
+            else
+                a->force = 1;
             continue;
         }
         if (!val) {
@@ -231,6 +256,10 @@ static int parse_args(int argc, char **argv, const char *help, args *a)
             a->sigma = val;
         else if (strcmp(name, "precision") == 0)
             a->precision = val;
+        else if (strcmp(name, "duplicates") == 0)
+            a->duplicates = val;
+        else if (strcmp(name, "max-gap") == 0)
+            a->max_gap = val;
         else {
             traj_format f;
             if (traj_format_parse(val, &f) != 0)
@@ -255,28 +284,31 @@ static int parse_args(int argc, char **argv, const char *help, args *a)
     return 0;
 }
 
+/* The number parsers print nothing: the caller prints the one message
+ * (what the option needs, and what it got). */
 static int parse_double_arg(const char *cmd, const char *opt, const char *s, double *out)
 {
+    (void)cmd;
+    (void)opt;
     char *end;
     errno = 0;
     double x = strtod(s, &end);
-    if (end == s || *end != '\0' || !isfinite(x)) {
-        fprintf(stderr, "%s %s: %s expects a finite number, got '%s'\n", PROG, cmd, opt, s);
+    if (end == s || *end != '\0' || !isfinite(x))
         return -1;
-    }
     *out = x;
     return 0;
 }
 
 static int parse_size_arg(const char *cmd, const char *opt, const char *s, size_t *out)
 {
+    (void)cmd;
+    (void)opt;
     char *end;
     errno = 0;
     unsigned long long v = strtoull(s, &end, 10);
-    if (end == s || *end != '\0' || errno != 0 || s[0] == '-' || v > SIZE_MAX / 64) {
-        fprintf(stderr, "%s %s: %s expects a positive integer, got '%s'\n", PROG, cmd, opt, s);
+    if (end == s || *end != '\0' || errno != 0 || s[0] == '-' || s[0] == '+' ||
+        v > SIZE_MAX / 64)
         return -1;
-    }
     *out = (size_t)v;
     return 0;
 }
@@ -288,7 +320,7 @@ static int parse_precision(const args *a, int *out)
         return 0;
     size_t p;
     if (parse_size_arg(a->cmd, "--precision", a->precision, &p) != 0 || p < 1 || p > 17) {
-        fprintf(stderr, "%s %s: --precision must be 1..17\n", PROG, a->cmd);
+        usage_error(a->cmd, "--precision must be an integer 1..17, got '%s'", a->precision);
         return -1;
     }
     *out = (int)p;
@@ -299,6 +331,107 @@ static int lib_error(const char *cmd, const char *what, rot_status st)
 {
     fprintf(stderr, "%s %s: %s: %s\n", PROG, cmd, what, rot_strerror(st));
     return TRAJ_EXIT_FAIL;
+}
+
+/* --duplicates (key files of resample and smooth): 0, or the exit status
+ * after the message. */
+static int parse_duplicates(const args *a, traj_dup_policy *out)
+{
+    *out = TRAJ_DUP_ERROR;
+    if (a->duplicates && traj_dup_policy_parse(a->duplicates, out) != 0)
+        return usage_error(a->cmd, "unknown --duplicates policy '%s' (error, first, last, mean)",
+                           a->duplicates);
+    return 0;
+}
+
+/* --max-gap SECONDS | inf | auto: 0, or the exit status after the
+ * message. *automatic: not given or "auto" (then *out is unset: the caller
+ * computes traj_auto_max_gap of its times). */
+static int parse_max_gap(const args *a, double *out, int *automatic)
+{
+    *automatic = !a->max_gap || strcmp(a->max_gap, "auto") == 0;
+    if (*automatic)
+        return 0;
+    if (strcmp(a->max_gap, "inf") == 0 || strcmp(a->max_gap, "infinity") == 0) {
+        *out = INFINITY;
+        return 0;
+    }
+    double g;
+    if (parse_double_arg(a->cmd, "--max-gap", a->max_gap, &g) != 0 || !(g > 0))
+        return usage_error(a->cmd, "--max-gap must be a positive number of seconds, 'inf' or "
+                                   "'auto', got '%s'", a->max_gap);
+    *out = g;
+    return 0;
+}
+
+/* The exit status for a traj_read failure (-1 bad input, -2 I/O). */
+static int read_status(int rc) { return rc == -1 ? TRAJ_EXIT_INPUT : TRAJ_EXIT_FAIL; }
+
+/* A progress line on stderr, rewritten in place (\r), when stderr is a
+ * terminal and the job has run for more than a second. */
+typedef struct progress {
+    int tty, shown;
+    double start, last;
+    const char *cmd;
+} progress;
+
+static double now_s(void)
+{
+    struct timespec ts;
+    if (clock_gettime(CLOCK_MONOTONIC, &ts) != 0)
+        return 0;
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void progress_init(progress *p, const char *cmd)
+{
+    memset(p, 0, sizeof *p);
+    p->cmd = cmd;
+    p->tty = isatty(STDERR_FILENO);
+    if (p->tty)
+        p->start = p->last = now_s();
+}
+
+/* done of total samples (total 0: unknown) */
+static void progress_update(progress *p, size_t done, size_t total)
+{
+    if (!p->tty)
+        return;
+    double t = now_s();
+    if (t - p->start < 1.0 || (p->shown && t - p->last < 0.2))
+        return;
+    p->last = t;
+    p->shown = 1;
+    if (total)
+        fprintf(stderr, "\r%s %s: %zu of %zu samples (%.0f%%) ", PROG, p->cmd, done, total,
+                100.0 * (double)done / (double)total);
+    else
+        fprintf(stderr, "\r%s %s: %zu samples ", PROG, p->cmd, done);
+    fflush(stderr);
+}
+
+static void progress_end(progress *p, size_t done)
+{
+    if (p->shown)
+        fprintf(stderr, "\r%s %s: %zu samples, %.1f s%20s\n", PROG, p->cmd, done,
+                now_s() - p->start, "");
+    p->shown = 0;
+}
+
+/* A count the way a person writes it: 123456, or 2e9 / 2.5e9 above 10^6. */
+static void fmt_count(char *buf, size_t size, double x)
+{
+    if (x < 1e6) {
+        snprintf(buf, size, "%.0f", x);
+        return;
+    }
+    int e = (int)floor(log10(x));
+    double m = x / pow(10.0, e);
+    if (m >= 9.995) {
+        m /= 10;
+        e++;
+    }
+    snprintf(buf, size, "%.3ge%d", m, e);
 }
 
 /* ---- resample ------------------------------------------------------------ */
@@ -318,6 +451,46 @@ static int parse_kind(const char *s, rot_curve_kind *k)
 }
 
 #define CHUNK 4096
+
+/* More samples than this are refused without --force (a rate in the wrong
+ * unit would otherwise fill the disk). */
+#define RESAMPLE_CAP 1e8
+
+/* The key step containing x: i with t[i] <= x < t[i+1] (n - 1 for x at or
+ * after the last key, 0 before the first). hint: the previous answer
+ * (checked first: increasing runs cost O(1) each). */
+static size_t key_step(const double *t, size_t n, double x, size_t hint)
+{
+    if (hint + 1 < n && t[hint] <= x && x < t[hint + 1])
+        return hint;
+    if (hint + 2 < n && t[hint + 1] <= x && x < t[hint + 2])
+        return hint + 1;
+    if (n < 2 || x < t[1])
+        return 0;
+    size_t lo = 1, hi = n; /* t[lo] <= x; answer in [lo, hi) */
+    while (hi - lo > 1) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (t[mid] <= x)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+/* x is strictly inside a key step longer than max_gap. */
+static int in_gap(const traj *k, double x, double max_gap, size_t *hint)
+{
+    size_t i = key_step(k->t, k->n, x, *hint);
+    *hint = i;
+    return i + 1 < k->n && x > k->t[i] && k->t[i + 1] - k->t[i] > max_gap;
+}
+
+/* A time as a person reads it (absolute, shortest digits). */
+static void fmt_abs(char *buf, size_t size, const traj_origin *o, double rel)
+{
+    traj_format_double(buf, size, o->s + rel);
+}
 
 static int cmd_resample(const args *a)
 {
@@ -363,66 +536,116 @@ static int cmd_resample(const args *a)
     int precision;
     if (parse_precision(a, &precision) != 0)
         return TRAJ_EXIT_INPUT;
+    traj_dup_policy dup;
+    int rc = parse_duplicates(a, &dup);
+    if (rc != 0)
+        return rc;
+    double max_gap = INFINITY;
+    int gap_auto;
+    rc = parse_max_gap(a, &max_gap, &gap_auto);
+    if (rc != 0)
+        return rc;
     if (a->at && strcmp(a->at, "-") == 0 && strcmp(a->in, "-") == 0)
         return usage_error(a->cmd, "IN and --at cannot both be standard input%s", "");
+    const char *in_name = strcmp(a->in, "-") == 0 ? "<stdin>" : a->in;
+    const char *at_name = a->at && strcmp(a->at, "-") == 0 ? "<stdin>" : a->at;
 
     traj_origin origin = {0};
     traj keys, at;
     memset(&at, 0, sizeof at);
-    int rc = traj_read(PROG, a->in, a->fmt, 0, &origin, &keys);
+    rc = traj_read_dup(PROG, a->in, a->fmt, 0, dup, &origin, &keys);
     if (rc != 0)
-        return rc == -1 ? TRAJ_EXIT_INPUT : TRAJ_EXIT_FAIL;
+        return read_status(rc);
     if (a->at) {
-        if (traj_format_is_ns(a->at_fmt) != traj_format_is_ns(a->fmt)) {
-            traj_free(&keys);
-            return usage_error(a->cmd, "--at-format must have the same time unit as --format%s", "");
-        }
+        /* query times: any order, repeats allowed, either unit (converted
+         * exactly to the keys' unit by traj_time_rel) */
         rc = traj_read(PROG, a->at, a->at_fmt, TRAJ_TIMES_ONLY | TRAJ_KEEP_TOKENS, &origin, &at);
         if (rc != 0) {
             traj_free(&keys);
-            return rc == -1 ? TRAJ_EXIT_INPUT : TRAJ_EXIT_FAIL;
+            return read_status(rc);
         }
     }
     double T0 = keys.t[0], T1 = keys.t[keys.n - 1];
-    size_t nout, first = 0;
+    size_t nout = 0, ntimes = 0;
     int status = TRAJ_EXIT_OK;
     rot_pose_curve *curve = NULL;
     rot_pose *poses = NULL;
     rot_vec3 *w = NULL;
     double *tt = NULL;
+    size_t *src = NULL;
     outfile of;
     memset(&of, 0, sizeof of);
+    traj_grid grid;
+    int exact_grid = 0;
+    char b1[40], b2[40], b3[40], b4[40];
+    if (gap_auto && traj_auto_max_gap(keys.t, keys.n, &max_gap) != 0) {
+        fprintf(stderr, "%s resample: out of memory\n", PROG);
+        status = TRAJ_EXIT_FAIL;
+        goto done;
+    }
     if (a->at) {
-        size_t lo = 0, hi = at.n;
-        while (lo < at.n && at.t[lo] < T0)
-            lo++;
-        while (hi > lo && at.t[hi - 1] > T1)
-            hi--;
-        size_t dropped = at.n - (hi - lo);
+        size_t inside = 0;
+        double lo = at.t[0], hi = at.t[0];
+        for (size_t i = 0; i < at.n; i++) {
+            double t = at.t[i];
+            inside += t >= T0 && t <= T1;
+            lo = t < lo ? t : lo;
+            hi = t > hi ? t : hi;
+        }
+        if (inside == 0) {
+            fmt_abs(b1, sizeof b1, &origin, lo);
+            fmt_abs(b2, sizeof b2, &origin, hi);
+            fmt_abs(b3, sizeof b3, &origin, T0);
+            fmt_abs(b4, sizeof b4, &origin, T1);
+            /* a factor of about 10^9 between the two: seconds against
+             * nanoseconds */
+            double ma = fabs(origin.s + 0.5 * (lo + hi)), mk = fabs(origin.s + 0.5 * (T0 + T1));
+            double r = ma > 0 && mk > 0 ? fabs(log10(ma / mk)) : 0;
+            const char *hint = r > 7.5 && r < 10.5
+                                   ? "; they differ by a factor of about 10^9: is one file in "
+                                     "nanoseconds and the other in seconds? (--format/--at-format "
+                                     "euroc reads nanoseconds, tum and csv seconds)"
+                                   : "";
+            fprintf(stderr, "%s resample: none of the %zu times of %s (%s to %s) is inside the "
+                            "key range of %s (%s to %s)%s\n",
+                    PROG, at.n, at_name, b1, b2, in_name, b3, b4, hint);
+            status = TRAJ_EXIT_INPUT;
+            goto done;
+        }
+        size_t dropped = at.n - inside;
         if (dropped && outside == OUT_ERROR) {
             fprintf(stderr, "%s resample: %s: %zu of %zu times are outside the key range of %s "
-                            "(--outside error)\n", PROG, a->at, dropped, at.n, a->in);
+                            "(--outside error)\n", PROG, at_name, dropped, at.n, in_name);
             status = TRAJ_EXIT_INPUT;
             goto done;
         }
-        if (outside == OUT_DROP) {
-            if (dropped)
-                fprintf(stderr, "%s resample: note: dropped %zu of %zu times of %s outside the "
-                                "key range of %s (use --outside clamp to keep them)\n",
-                        PROG, dropped, at.n, a->at, a->in);
-            first = lo;
-            nout = hi - lo;
-        } else {
-            nout = at.n;
-        }
+        if (outside == OUT_DROP && dropped)
+            fprintf(stderr, "%s resample: note: dropped %zu of %zu times of %s outside the "
+                            "key range of %s (use --outside clamp to keep them)\n",
+                    PROG, dropped, at.n, at_name, in_name);
+        ntimes = at.n;
     } else {
         double nn = floor((T1 - T0) * rate * (1.0 + 1e-12)) + 1.0;
-        if (nn > 1e10) {
-            fprintf(stderr, "%s resample: --rate %s gives %.0f samples: too many\n", PROG, a->rate, nn);
+        if (traj_grid_init(&grid, &origin, a->rate) == 0 && keys.ns_last_exact) {
+            exact_grid = 1;
+            nn = (double)traj_grid_count(&grid, keys.ns_last);
+        }
+        if (nn > RESAMPLE_CAP && !a->force) {
+            fmt_count(b1, sizeof b1, nn);
+            fprintf(stderr, "%s resample: --rate %s on %.3g s of %s would write %s samples "
+                            "(more than 1e8: --force to write them); is the rate in Hz?\n",
+                    PROG, a->rate, T1 - T0, in_name, b1);
             status = TRAJ_EXIT_INPUT;
             goto done;
         }
-        nout = (size_t)nn;
+        if (nn > 9007199254740992.0 || nn > (double)(SIZE_MAX / 2)) {
+            fmt_count(b1, sizeof b1, nn);
+            fprintf(stderr, "%s resample: --rate %s on %.3g s would write %s samples: too many\n",
+                    PROG, a->rate, T1 - T0, b1);
+            status = TRAJ_EXIT_INPUT;
+            goto done;
+        }
+        ntimes = (size_t)nn;
     }
     /* A decoupled pose curve (rotkit's SE(3) module): the rotation follows
      * the chosen kind, the position of the body origin a linear (slerp) or
@@ -436,7 +659,7 @@ static int cmd_resample(const args *a)
     if (st != ROT_OK) {
         char what[160];
         snprintf(what, sizeof what, "cannot build the %s curve through the %zu poses of %s",
-                 a->method ? a->method : "spline", keys.n, a->in);
+                 a->method ? a->method : "spline", keys.n, in_name);
         status = lib_error(a->cmd, what, st);
         if (kind == ROT_CURVE_SPLINE_RECURSIVE && st == ROT_ERANGE)
             fprintf(stderr, "(the Park-Ravani recursion diverges after a few keys; use --method spline)\n");
@@ -448,7 +671,8 @@ static int cmd_resample(const args *a)
     poses = malloc(CHUNK * sizeof *poses);
     w = malloc(CHUNK * sizeof *w);
     tt = malloc(CHUNK * sizeof *tt);
-    if (!poses || !w || !tt) {
+    src = malloc(CHUNK * sizeof *src);
+    if (!poses || !w || !tt || !src) {
         fprintf(stderr, "%s resample: out of memory\n", PROG);
         status = TRAJ_EXIT_FAIL;
         goto done;
@@ -458,28 +682,88 @@ static int cmd_resample(const args *a)
         goto done;
     }
     traj_writer wr;
-    traj_writer_init(&wr, of.f, a->fmt, a->out_fmt, a->omega, precision, &origin);
+    /* the timestamp texts: those of the --at file, or of the grid (in the
+     * keys' unit) */
+    traj_writer_init(&wr, of.f, a->at ? a->at_fmt : a->fmt, a->out_fmt, a->omega, precision,
+                     &origin);
     traj_write_header(&wr);
-    for (size_t k0 = 0; k0 < nout; k0 += CHUNK) {
-        size_t m = nout - k0 < CHUNK ? nout - k0 : CHUNK;
-        for (size_t j = 0; j < m; j++) {
-            double t = a->at ? at.t[first + k0 + j] : (double)(k0 + j) / rate;
-            if (!a->at && t > T1 - T0)
-                t = T1 - T0; /* rounding of the last sample */
-            if (!a->at)
+    progress pg;
+    progress_init(&pg, a->cmd);
+    size_t in_gaps = 0, hint = 0;
+    size_t k = 0;
+    while (k < ntimes) {
+        /* the next chunk of kept times */
+        size_t m = 0;
+        for (; k < ntimes && m < CHUNK; k++) {
+            double t;
+            if (a->at) {
+                t = at.t[k];
+                if (t < T0 || t > T1) {
+                    if (outside == OUT_DROP)
+                        continue;
+                } else if (in_gap(&keys, t, max_gap, &hint)) {
+                    in_gaps++;
+                    continue;
+                }
+            } else {
+                t = (double)k / rate;
+                if (t > T1 - T0)
+                    t = T1 - T0; /* rounding of the last sample */
                 t += T0;
-            tt[j] = t;
+                if (in_gap(&keys, t, max_gap, &hint)) {
+                    in_gaps++;
+                    continue;
+                }
+            }
+            tt[m] = t;
+            src[m] = k;
+            m++;
         }
+        if (m == 0)
+            continue;
         st = rot_pose_curve_eval_n(curve, tt, m, poses, NULL, a->omega ? w : NULL);
         if (st != ROT_OK) {
             status = lib_error(a->cmd, "curve evaluation failed", st);
             goto done;
         }
         for (size_t j = 0; j < m; j++) {
-            const char *tok = a->at ? traj_token(&at, first + k0 + j) : NULL;
-            traj_write_sample(&wr, tok, tok ? strlen(tok) : 0, tt[j], &poses[j].q,
-                              &poses[j].t, &w[j]);
+            const char *tok = NULL;
+            size_t toklen = 0;
+            char gbuf[64];
+            if (a->at) {
+                tok = traj_token(&at, src[j]);
+                toklen = strlen(tok);
+            } else if (exact_grid) {
+                int l = traj_grid_text(&grid, src[j], gbuf, sizeof gbuf);
+                if (l > 0) {
+                    tok = gbuf;
+                    toklen = (size_t)l;
+                }
+            }
+            traj_write_sample(&wr, tok, toklen, tt[j], &poses[j].q, &poses[j].t, &w[j]);
         }
+        nout += m;
+        if (ferror(of.f))
+            break; /* reported by outfile_commit */
+        progress_update(&pg, k, ntimes);
+    }
+    progress_end(&pg, nout);
+    if (in_gaps) {
+        size_t ngaps = 0, big = 0;
+        for (size_t i = 0; i + 1 < keys.n; i++)
+            if (keys.t[i + 1] - keys.t[i] > max_gap) {
+                if (ngaps == 0 || keys.t[i + 1] - keys.t[i] > keys.t[big + 1] - keys.t[big])
+                    big = i;
+                ngaps++;
+            }
+        fmt_abs(b2, sizeof b2, &origin, keys.t[big]);
+        fprintf(stderr, "%s resample: note: dropped %zu of %zu times inside %zu gap%s of %s "
+                        "longer than %.3g s (%s; the longest %.3g s, after t = %s); --max-gap "
+                        "inf fills them\n",
+                PROG, in_gaps, ntimes, ngaps, ngaps > 1 ? "s" : "", in_name, max_gap,
+                gap_auto ? "the automatic --max-gap: 10 x the median key spacing"
+                         : "--max-gap",
+                keys.t[big + 1] - keys.t[big], b2);
     }
     if (outfile_commit(&of) != 0)
         status = TRAJ_EXIT_FAIL;
@@ -489,6 +773,7 @@ done:
     free(poses);
     free(w);
     free(tt);
+    free(src);
     rot_pose_curve_free(curve);
     traj_free(&keys);
     traj_free(&at);

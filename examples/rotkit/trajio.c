@@ -37,8 +37,12 @@ int traj_format_is_ns(traj_format f) { return f == TRAJ_EUROC; }
 
 /* Decimal text [+-]digits[.digits][(e|E)[+-]digits] to integer nanoseconds,
  * rounded half to even. Returns 0, or -1 if the text is not of that form or
- * the value does not fit in a long long. */
-static int sec_text_to_ns(const char *s, size_t len, long long *out)
+ * the value does not fit in a long long. When not NULL, *exact is 1 if no
+ * non-zero digit was rounded off, and *decimals the number of decimals of
+ * the text as written (fraction digits minus the exponent, >= 0; trailing
+ * zeros count: "1.50" has 2). */
+static int sec_text_to_ns_ex(const char *s, size_t len, long long *out, int *exact,
+                             int *decimals)
 {
     size_t i = 0;
     int neg = 0;
@@ -46,12 +50,14 @@ static int sec_text_to_ns(const char *s, size_t len, long long *out)
         neg = s[i++] == '-';
     char dig[64];
     size_t nd = 0;
-    long exp10 = 0;
+    long exp10 = 0, frac = 0;
     int any = 0, dot = 0;
     for (; i < len; i++) {
         char c = s[i];
         if (c >= '0' && c <= '9') {
             any = 1;
+            if (dot)
+                frac++;
             if (nd == 0 && c == '0') {
                 if (dot)
                     exp10--;
@@ -70,14 +76,14 @@ static int sec_text_to_ns(const char *s, size_t len, long long *out)
     }
     if (!any)
         return -1;
+    long e = 0;
+    int eneg = 0;
     if (i < len) {
         if (s[i] != 'e' && s[i] != 'E')
             return -1;
         i++;
-        int eneg = 0;
         if (i < len && (s[i] == '+' || s[i] == '-'))
             eneg = s[i++] == '-';
-        long e = 0;
         int edig = 0;
         for (; i < len && s[i] >= '0' && s[i] <= '9'; i++, edig = 1) {
             if (e > 100000)
@@ -88,40 +94,52 @@ static int sec_text_to_ns(const char *s, size_t len, long long *out)
             return -1;
         exp10 += eneg ? -e : e;
     }
+    long decs = frac - (eneg ? -e : e);
     /* value = dig * 10^exp10 seconds = dig * 10^(exp10 + 9) ns */
     long shift = exp10 + 9;
     long keep_l = (long)nd + (shift < 0 ? shift : 0);
-    if (keep_l < 0) { /* below 0.1 ns: rounds to 0 */
-        *out = 0;
-        return 0;
-    }
-    size_t keep = (size_t)keep_l;
+    int ex = 1;
     long long v = 0;
-    for (size_t k = 0; k < keep; k++) {
-        int d = dig[k] - '0';
-        if (v > (LLONG_MAX - d) / 10)
-            return -1;
-        v = v * 10 + d;
-    }
-    if (shift > 0) {
-        for (long k = 0; k < shift; k++) {
-            if (v > LLONG_MAX / 10)
+    if (keep_l < 0) { /* below 0.1 ns: rounds to 0 */
+        ex = nd == 0;
+    } else {
+        size_t keep = (size_t)keep_l;
+        for (size_t k = 0; k < keep; k++) {
+            int d = dig[k] - '0';
+            if (v > (LLONG_MAX - d) / 10)
                 return -1;
-            v *= 10;
+            v = v * 10 + d;
         }
-    } else if (keep < nd) { /* round half to even on the dropped digits */
-        int first = dig[keep] - '0';
-        int rest = 0;
-        for (size_t k = keep + 1; k < nd; k++)
-            rest |= dig[k] != '0';
-        if (first > 5 || (first == 5 && (rest || (v & 1)))) {
-            if (v == LLONG_MAX)
-                return -1;
-            v++;
+        if (shift > 0) {
+            for (long k = 0; k < shift; k++) {
+                if (v > LLONG_MAX / 10)
+                    return -1;
+                v *= 10;
+            }
+        } else if (keep < nd) { /* round half to even on the dropped digits */
+            int first = dig[keep] - '0';
+            int rest = 0;
+            for (size_t k = keep + 1; k < nd; k++)
+                rest |= dig[k] != '0';
+            ex = first == 0 && !rest;
+            if (first > 5 || (first == 5 && (rest || (v & 1)))) {
+                if (v == LLONG_MAX)
+                    return -1;
+                v++;
+            }
         }
     }
     *out = neg ? -v : v;
+    if (exact)
+        *exact = ex;
+    if (decimals)
+        *decimals = decs > 0 ? (decs > 1000 ? 1000 : (int)decs) : 0;
     return 0;
+}
+
+static int sec_text_to_ns(const char *s, size_t len, long long *out)
+{
+    return sec_text_to_ns_ex(s, len, out, NULL, NULL);
 }
 
 /* Integer nanoseconds as exact decimal seconds, trailing zeros dropped. */
@@ -277,14 +295,44 @@ void traj_format_double(char *buf, size_t size, double x)
 
 /* ---- reader ------------------------------------------------------------ */
 
-static void rerr(const traj_reader *r, const char *fmt, ...)
+int traj_dup_policy_parse(const char *s, traj_dup_policy *out)
+{
+    static const char *const names[] = {"error", "first", "last", "mean"};
+    for (int i = 0; i < 4; i++)
+        if (strcmp(s, names[i]) == 0) {
+            *out = (traj_dup_policy)i;
+            return 0;
+        }
+    return -1;
+}
+
+const char *traj_dup_policy_name(traj_dup_policy p)
+{
+    switch (p) {
+    case TRAJ_DUP_ERROR: return "error";
+    case TRAJ_DUP_FIRST: return "first";
+    case TRAJ_DUP_LAST: return "last";
+    case TRAJ_DUP_MEAN: return "mean";
+    }
+    return "?";
+}
+
+static void rerr_at(const traj_reader *r, unsigned long line, const char *fmt, ...)
 {
     va_list ap;
-    fprintf(stderr, "%s: %s:%lu: ", r->prog, r->name, r->line);
+    fprintf(stderr, "%s: %s:%lu: ", r->prog, r->name, line);
     va_start(ap, fmt);
     vfprintf(stderr, fmt, ap);
     va_end(ap);
     fputc('\n', stderr);
+}
+
+#define rerr(r, ...) rerr_at((r), (r)->line, __VA_ARGS__)
+
+static void oom(traj_reader *r)
+{
+    fprintf(stderr, "%s: %s: out of memory\n", r->prog, r->name);
+    r->io_error = 1;
 }
 
 int traj_reader_open(traj_reader *r, const char *prog, const char *path,
@@ -302,11 +350,19 @@ int traj_reader_open(traj_reader *r, const char *prog, const char *path,
         r->name = path;
         if (!r->f) {
             fprintf(stderr, "%s: cannot open %s: %s\n", prog, path, strerror(errno));
+            r->io_error = 1;
             return -1;
         }
         r->close_f = 1;
     }
     return 0;
+}
+
+void traj_reader_set_duplicates(traj_reader *r, traj_dup_policy dup) { r->dup = dup; }
+
+int traj_reader_exit_status(const traj_reader *r)
+{
+    return r->io_error ? TRAJ_EXIT_FAIL : TRAJ_EXIT_INPUT;
 }
 
 void traj_reader_close(traj_reader *r)
@@ -316,6 +372,11 @@ void traj_reader_close(traj_reader *r)
     r->f = NULL;
     free(r->buf);
     r->buf = NULL;
+    free(r->tokb[0]);
+    free(r->tokb[1]);
+    r->tokb[0] = r->tokb[1] = NULL;
+    free(r->grp);
+    r->grp = NULL;
 }
 
 /* Reads one line into r->buf without its end-of-line. 1 = line, 0 = EOF,
@@ -326,7 +387,7 @@ static int read_line(traj_reader *r, size_t *len)
         r->cap = 256;
         r->buf = malloc(r->cap);
         if (!r->buf) {
-            fprintf(stderr, "%s: out of memory\n", r->prog);
+            oom(r);
             return -1;
         }
     }
@@ -335,6 +396,7 @@ static int read_line(traj_reader *r, size_t *len)
         if (!fgets(r->buf + n, (int)(r->cap - n > INT_MAX ? INT_MAX : r->cap - n), r->f)) {
             if (ferror(r->f)) {
                 fprintf(stderr, "%s: %s: read error: %s\n", r->prog, r->name, strerror(errno));
+                r->io_error = 1;
                 return -1;
             }
             if (n == 0)
@@ -353,7 +415,7 @@ static int read_line(traj_reader *r, size_t *len)
         }
         char *nb = realloc(r->buf, r->cap * 2);
         if (!nb) {
-            fprintf(stderr, "%s: out of memory\n", r->prog);
+            oom(r);
             return -1;
         }
         r->buf = nb;
@@ -479,9 +541,136 @@ static int check_number(traj_reader *r, const field *f, const char *what, double
     return 0;
 }
 
-int traj_reader_next(traj_reader *r, traj_sample *s)
+/* ---- CSV header ---- */
+
+/* Column roles of a CSV header: 0 time, 1..4 qx qy qz qw, 5..7 x y z. */
+enum { COL_T = 0, COL_QX, COL_QY, COL_QZ, COL_QW, COL_X, COL_Y, COL_Z, NCOL_ROLES };
+
+static const char *const col_role_name[NCOL_ROLES] = {"t", "qx", "qy", "qz", "qw",
+                                                      "x", "y", "z"};
+
+/* The role of a header name (-1: not one rotkit reads). */
+static int col_role(const field *f)
+{
+    static const struct { const char *name; int role; } names[] = {
+        {"t", COL_T},    {"time", COL_T},  {"timestamp", COL_T}, {"qx", COL_QX},
+        {"q_x", COL_QX}, {"qy", COL_QY},   {"q_y", COL_QY},      {"qz", COL_QZ},
+        {"q_z", COL_QZ}, {"qw", COL_QW},   {"q_w", COL_QW},      {"x", COL_X},
+        {"tx", COL_X},   {"px", COL_X},    {"p_x", COL_X},       {"y", COL_Y},
+        {"ty", COL_Y},   {"py", COL_Y},    {"p_y", COL_Y},       {"z", COL_Z},
+        {"tz", COL_Z},   {"pz", COL_Z},    {"p_z", COL_Z}};
+    const char *s = f->s;
+    size_t len = f->len;
+    if (len >= 2 && s[0] == '"' && s[len - 1] == '"') {
+        s++;
+        len -= 2;
+        while (len > 0 && is_ws(*s)) {
+            s++;
+            len--;
+        }
+        while (len > 0 && is_ws(s[len - 1]))
+            len--;
+    }
+    char low[16];
+    if (len == 0 || len >= sizeof low)
+        return -1;
+    for (size_t i = 0; i < len; i++) {
+        char c = s[i];
+        low[i] = (char)(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
+    }
+    low[len] = '\0';
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
+        if (strcmp(low, names[i].name) == 0)
+            return names[i].role;
+    return -1;
+}
+
+#define CSV_EXPECTED                                                                     \
+    "t (or time, timestamp), qx, qy, qz, qw (or q_x ... q_w; any order), optionally x, " \
+    "y, z (or tx ty tz, px py pz, p_x p_y p_z)"
+
+/* Maps the header line's nf fields f (the line: line[0..len-1]) to columns. times_only: only the time
+ * column is looked for (its absence is not an error: the first column is
+ * read). 0, or -1 after a message. */
+static int csv_header(traj_reader *r, const field *f, size_t nf, const char *line, size_t len)
+{
+    int col[NCOL_ROLES];
+    for (int k = 0; k < NCOL_ROLES; k++)
+        col[k] = -1;
+    if (nf > MAX_FIELDS) {
+        if (r->times_only)
+            nf = MAX_FIELDS;
+        else {
+            rerr(r, "CSV header with more than %d columns", MAX_FIELDS);
+            return -1;
+        }
+    }
+    size_t ignored = 0;
+    char ign[120];
+    size_t ign_len = 0;
+    ign[0] = '\0';
+    for (size_t i = 0; i < nf; i++) {
+        int role = col_role(&f[i]);
+        if (role < 0) {
+            if (ign_len < 80) {
+                int w = snprintf(ign + ign_len, sizeof ign - ign_len, "%s'%.*s'",
+                                 ignored ? ", " : "", (int)(f[i].len > 20 ? 20 : f[i].len),
+                                 f[i].s);
+                ign_len += w > 0 ? (size_t)w : 0;
+                if (ign_len >= sizeof ign)
+                    ign_len = sizeof ign - 1;
+            }
+            ignored++;
+            continue;
+        }
+        if (col[role] >= 0) {
+            if (r->times_only && role != COL_T)
+                continue;
+            rerr(r, "CSV header names the column %s twice (columns %d and %zu)",
+                 col_role_name[role], col[role] + 1, i + 1);
+            return -1;
+        }
+        col[role] = (int)i;
+    }
+    r->hdr_line = r->line;
+    r->hdr_ncols = nf;
+    r->col_t = col[COL_T] >= 0 ? col[COL_T] : 0;
+    if (r->times_only)
+        return 0;
+    int missing = col[COL_T] < 0 || col[COL_QX] < 0 || col[COL_QY] < 0 || col[COL_QZ] < 0 ||
+                  col[COL_QW] < 0;
+    int npos = (col[COL_X] >= 0) + (col[COL_Y] >= 0) + (col[COL_Z] >= 0);
+    if (missing || (npos != 0 && npos != 3)) {
+        char miss[64];
+        size_t ml = 0;
+        miss[0] = '\0';
+        for (int k = 0; k < NCOL_ROLES; k++) {
+            int need = k <= COL_QW || npos != 0;
+            if (need && col[k] < 0)
+                ml += (size_t)snprintf(miss + ml, sizeof miss - ml, "%s%s", ml ? " " : "",
+                                       col_role_name[k]);
+        }
+        rerr(r, "CSV header '%.*s' lacks %s; expected the columns " CSV_EXPECTED,
+             (int)(len > 200 ? 200 : len), line, miss);
+        return -1;
+    }
+    for (int k = 0; k < 4; k++)
+        r->col_q[k] = col[COL_QX + k];
+    for (int k = 0; k < 3; k++)
+        r->col_p[k] = npos ? col[COL_X + k] : -1;
+    if (ignored)
+        fprintf(stderr, "%s: note: %s:%lu: %zu CSV column%s ignored: %s%s\n", r->prog, r->name,
+                r->line, ignored, ignored > 1 ? "s" : "", ign, ign_len >= 80 ? ", ..." : "");
+    return 0;
+}
+
+/* One data line as read, with the ordering rules of key files. *dup: the
+ * time equals the previous sample's (only without TRAJ_DUP_ERROR: with it,
+ * that is an error). */
+static int raw_next(traj_reader *r, traj_sample *s, int *dup)
 {
     field f[MAX_FIELDS];
+    *dup = 0;
     for (;;) {
         size_t len;
         int got = read_line(r, &len);
@@ -493,101 +682,140 @@ int traj_reader_next(traj_reader *r, traj_sample *s)
             i++;
         if (i == len || b[i] == '#')
             continue;
-        char sep = 0;
-        if (r->times_only) {
+        size_t nf;
+        if (r->times_only && r->fmt != TRAJ_CSV) {
             /* first field up to whitespace or a comma */
             size_t e = i;
             while (e < len && !is_ws(b[e]) && b[e] != ',')
                 e++;
             f[0] = (field){b + i, e - i};
+            nf = 1;
         } else {
-            sep = r->fmt == TRAJ_TUM ? 0 : ',';
+            nf = split(b, len, r->fmt == TRAJ_TUM ? 0 : ',', f);
         }
-        size_t nf = r->times_only ? 1 : split(b, len, sep, f);
         /* A CSV header (or a header of a --at file): a first data line whose
          * first field is not a number. */
         if (!r->seen_data && (r->fmt == TRAJ_CSV || r->times_only) && nf > 0 &&
             !numeric_field(&f[0])) {
             r->seen_data = 1;
+            if (r->fmt == TRAJ_CSV && csv_header(r, f, nf, b + i, len - i) != 0)
+                return -1;
             continue;
         }
         r->seen_data = 1;
         memset(s, 0, sizeof *s);
         s->line = r->line;
-        if (!r->times_only) {
-            size_t need = r->fmt == TRAJ_CSV ? 5 : 8;
+        size_t tcol = 0;
+        if (r->times_only) {
+            if (r->hdr_ncols) {
+                tcol = (size_t)r->col_t;
+                if (nf <= tcol) {
+                    rerr(r, "no field %zu (the time column of the header on line %lu)",
+                         tcol + 1, r->hdr_line);
+                    return -1;
+                }
+            }
+        } else {
+            size_t need = r->fmt == TRAJ_CSV ? (r->hdr_ncols ? r->hdr_ncols : 5) : 8;
             const char *layout = r->fmt == TRAJ_TUM   ? "timestamp tx ty tz qx qy qz qw"
                                  : r->fmt == TRAJ_CSV ? "t,qx,qy,qz,qw"
                                                       : "timestamp_ns,p_x,p_y,p_z,q_w,q_x,q_y,q_z,...";
-            int bad = r->fmt == TRAJ_EUROC ? nf < need : nf != need;
+            int bad = r->fmt == TRAJ_CSV ? nf != need : nf < need;
             if (bad) {
                 const char *hint = "";
                 if (r->fmt == TRAJ_TUM && memchr(b, ',', len))
                     hint = " (comma-separated: try --format euroc or --format csv)";
-                if (nf > MAX_FIELDS)
+                if (r->fmt == TRAJ_CSV && r->hdr_ncols) {
+                    if (nf > MAX_FIELDS)
+                        rerr(r, "expected %zu fields (as the header on line %lu), found more",
+                             need, r->hdr_line);
+                    else
+                        rerr(r, "expected %zu fields (as the header on line %lu), found %zu",
+                             need, r->hdr_line, nf);
+                } else if (nf > MAX_FIELDS)
                     rerr(r, "expected %zu fields (%s), found more than %d%s", need, layout,
                          MAX_FIELDS, hint);
                 else
                     rerr(r, "expected %s%zu fields (%s), found %zu%s",
-                         r->fmt == TRAJ_EUROC ? "at least " : "", need, layout, nf, hint);
+                         r->fmt == TRAJ_CSV ? "" : "at least ", need, layout, nf, hint);
                 return -1;
             }
+            if (r->fmt == TRAJ_TUM && nf > need && !r->noted_extra) {
+                r->noted_extra = 1;
+                fprintf(stderr, "%s: note: %s:%lu: %s%zu columns: only the first 8 (%s) are "
+                                "read, further columns are ignored\n",
+                        r->prog, r->name, r->line, nf > MAX_FIELDS ? "more than " : "",
+                        nf > MAX_FIELDS ? (size_t)MAX_FIELDS : nf, layout);
+            }
+            if (r->fmt == TRAJ_CSV && r->hdr_ncols)
+                tcol = (size_t)r->col_t;
         }
         /* timestamp */
-        s->tok = f[0].s;
-        s->toklen = f[0].len;
+        const field *ft = &f[tcol];
+        s->tok = ft->s;
+        s->toklen = ft->len;
         if (r->fmt == TRAJ_EUROC) {
-            if (parse_ns(&f[0], &s->t_ns) != 0) {
+            if (parse_ns(ft, &s->t_ns) != 0) {
                 rerr(r, "timestamp is not a non-negative integer number of nanoseconds: '%.*s'",
-                     (int)(f[0].len > 40 ? 40 : f[0].len), f[0].s);
+                     (int)(ft->len > 40 ? 40 : ft->len), ft->s);
                 return -1;
             }
             s->t_s = (double)s->t_ns * 1e-9;
-        } else if (check_number(r, &f[0], "timestamp", &s->t_s) != 0) {
+        } else if (check_number(r, ft, "timestamp", &s->t_s) != 0) {
             return -1;
         }
+        if (r->times_only)
+            return 1;
         if (r->have_prev) {
-            int dup = r->fmt == TRAJ_EUROC ? s->t_ns == r->prev_ns : s->t_s == r->prev_s;
+            int same = r->fmt == TRAJ_EUROC ? s->t_ns == r->prev_ns : s->t_s == r->prev_s;
             int back = r->fmt == TRAJ_EUROC ? s->t_ns < r->prev_ns : s->t_s < r->prev_s;
-            if (dup) {
-                rerr(r, "duplicate timestamp %.*s (also on line %lu)", (int)f[0].len, f[0].s,
-                     r->prev_line);
+            if (same && r->dup == TRAJ_DUP_ERROR) {
+                rerr(r, "duplicate timestamp %.*s (also on %s:%lu); --duplicates first, "
+                        "last or mean keeps one pose per time",
+                     (int)(ft->len > 40 ? 40 : ft->len), ft->s, r->name, r->prev_line);
                 return -1;
             }
             if (back) {
                 rerr(r, "timestamps not increasing: %.*s comes after a later one (line %lu)",
-                     (int)f[0].len, f[0].s, r->prev_line);
+                     (int)(ft->len > 40 ? 40 : ft->len), ft->s, r->prev_line);
                 return -1;
             }
+            *dup = same;
         }
         r->have_prev = 1;
         r->prev_s = s->t_s;
         r->prev_ns = s->t_ns;
         r->prev_line = r->line;
-        if (r->times_only)
-            return 1;
         double v[7];
         static const char *const names_tum[7] = {"tx", "ty", "tz", "qx", "qy", "qz", "qw"};
         static const char *const names_euroc[7] = {"p_x", "p_y", "p_z", "q_w",
                                                    "q_x", "q_y", "q_z"};
-        static const char *const names_csv[4] = {"qx", "qy", "qz", "qw"};
-        size_t nv = r->fmt == TRAJ_CSV ? 4 : 7;
-        for (size_t k = 0; k < nv; k++) {
-            const char *nm = r->fmt == TRAJ_TUM     ? names_tum[k]
-                             : r->fmt == TRAJ_EUROC ? names_euroc[k]
-                                                    : names_csv[k];
-            if (check_number(r, &f[k + 1], nm, &v[k]) != 0)
-                return -1;
-        }
         rot_quat q;
-        if (r->fmt == TRAJ_TUM) {
-            s->p = (rot_vec3){v[0], v[1], v[2]};
-            q = (rot_quat){v[3], v[4], v[5], v[6]};
-        } else if (r->fmt == TRAJ_EUROC) {
-            s->p = (rot_vec3){v[0], v[1], v[2]};
-            q = (rot_quat){v[4], v[5], v[6], v[3]};
-        } else {
+        if (r->fmt == TRAJ_CSV) {
+            /* columns: the header's, or t,qx,qy,qz,qw */
+            for (int k = 0; k < 4; k++) {
+                size_t c = r->hdr_ncols ? (size_t)r->col_q[k] : (size_t)(k + 1);
+                if (check_number(r, &f[c], col_role_name[COL_QX + k], &v[k]) != 0)
+                    return -1;
+            }
             q = (rot_quat){v[0], v[1], v[2], v[3]};
+            if (r->hdr_ncols && r->col_p[0] >= 0) {
+                for (int k = 0; k < 3; k++)
+                    if (check_number(r, &f[r->col_p[k]], col_role_name[COL_X + k], &v[4 + k]) != 0)
+                        return -1;
+                s->p = (rot_vec3){v[4], v[5], v[6]};
+            }
+        } else {
+            for (size_t k = 0; k < 7; k++) {
+                const char *nm = r->fmt == TRAJ_TUM ? names_tum[k] : names_euroc[k];
+                if (check_number(r, &f[k + 1], nm, &v[k]) != 0)
+                    return -1;
+            }
+            s->p = (rot_vec3){v[0], v[1], v[2]};
+            if (r->fmt == TRAJ_TUM)
+                q = (rot_quat){v[3], v[4], v[5], v[6]};
+            else
+                q = (rot_quat){v[4], v[5], v[6], v[3]};
         }
         if (rot_quat_normalize(&q, &s->q) != ROT_OK) {
             rerr(r, "zero quaternion (not a rotation)");
@@ -597,21 +825,166 @@ int traj_reader_next(traj_reader *r, traj_sample *s)
     }
 }
 
+/* Copies the timestamp text of s into token slot k; s->tok then points
+ * there. */
+static int keep_token(traj_reader *r, int k, traj_sample *s)
+{
+    if (s->toklen + 1 > r->tokcap[k]) {
+        size_t nc = r->tokcap[k] ? r->tokcap[k] : 64;
+        while (nc < s->toklen + 1)
+            nc *= 2;
+        char *nb = realloc(r->tokb[k], nc);
+        if (!nb) {
+            oom(r);
+            return -1;
+        }
+        r->tokb[k] = nb;
+        r->tokcap[k] = nc;
+    }
+    memcpy(r->tokb[k], s->tok, s->toklen);
+    r->tokb[k][s->toklen] = '\0';
+    s->tok = r->tokb[k];
+    return 0;
+}
+
+static int group_push(traj_reader *r, const traj_sample *s)
+{
+    if (r->grp_n == r->grp_cap) {
+        size_t nc = r->grp_cap ? r->grp_cap * 2 : 8;
+        rot_pose *ng = realloc(r->grp, nc * sizeof *ng);
+        if (!ng) {
+            oom(r);
+            return -1;
+        }
+        r->grp = ng;
+        r->grp_cap = nc;
+    }
+    r->grp[r->grp_n++] = (rot_pose){s->q, s->p};
+    return 0;
+}
+
+static void note_merged(const traj_reader *r)
+{
+    if (r->merged)
+        fprintf(stderr, "%s: note: %s: %lu line%s with a repeated timestamp merged "
+                        "(--duplicates %s; the first at line %lu)\n",
+                r->prog, r->name, r->merged, r->merged > 1 ? "s" : "",
+                traj_dup_policy_name(r->dup), r->first_merged_line);
+}
+
+int traj_reader_next(traj_reader *r, traj_sample *s)
+{
+    int dup;
+    if (r->times_only || r->dup == TRAJ_DUP_ERROR)
+        return raw_next(r, s, &dup);
+    /* a run of equal times: the first sample (held back from the previous
+     * call, or read now) and those after it */
+    traj_sample cur;
+    int slot;
+    if (r->have_pend) {
+        cur = r->pend;
+        slot = r->pend_slot;
+        r->have_pend = 0;
+    } else {
+        if (r->eof)
+            return 0;
+        int got = raw_next(r, &cur, &dup);
+        if (got <= 0) {
+            if (got == 0) {
+                r->eof = 1;
+                note_merged(r);
+            }
+            return got;
+        }
+        slot = 0;
+        if (keep_token(r, slot, &cur) != 0)
+            return -1;
+    }
+    r->grp_n = 0;
+    if (r->dup == TRAJ_DUP_MEAN && group_push(r, &cur) != 0)
+        return -1;
+    for (;;) {
+        traj_sample nx;
+        int got = raw_next(r, &nx, &dup);
+        if (got < 0)
+            return -1;
+        if (got == 0) {
+            r->eof = 1;
+            note_merged(r);
+            break;
+        }
+        if (!dup) {
+            r->pend_slot = 1 - slot;
+            if (keep_token(r, r->pend_slot, &nx) != 0)
+                return -1;
+            r->pend = nx;
+            r->have_pend = 1;
+            break;
+        }
+        if (r->merged++ == 0)
+            r->first_merged_line = nx.line;
+        if (r->dup == TRAJ_DUP_LAST) {
+            if (keep_token(r, slot, &nx) != 0)
+                return -1;
+            cur = nx;
+        } else if (r->dup == TRAJ_DUP_MEAN && group_push(r, &nx) != 0) {
+            return -1;
+        }
+    }
+    if (r->dup == TRAJ_DUP_MEAN && r->grp_n > 1) {
+        rot_pose m;
+        rot_status st = rot_pose_mean(ROT_MEAN_QUAT, r->grp, NULL, r->grp_n, NULL, NULL, &m, NULL);
+        if (st != ROT_OK) {
+            if (st == ROT_ENOMEM)
+                oom(r);
+            else
+                rerr_at(r, cur.line, "cannot average the %zu poses at time %s (%s); use "
+                                     "--duplicates first or last",
+                        r->grp_n, cur.tok, rot_strerror(st));
+            return -1;
+        }
+        cur.q = m.q;
+        cur.p = m.t;
+    }
+    *s = cur;
+    return 1;
+}
+
 double traj_time_rel(traj_origin *o, traj_format fmt, const traj_sample *s)
 {
+    int in_ns = traj_format_is_ns(fmt);
     if (!o->set) {
         o->set = 1;
-        if (traj_format_is_ns(fmt)) {
+        o->is_ns = in_ns;
+        if (in_ns) {
             o->ns = s->t_ns;
             o->s = s->t_s;
             o->ns_ok = 1;
+            o->ns_exact = 1;
+            o->decimals = 0;
         } else {
+            int exact = 0, dec = 0;
             o->s = s->t_s;
-            o->ns_ok = sec_text_to_ns(s->tok, s->toklen, &o->ns) == 0;
+            o->ns_ok = sec_text_to_ns_ex(s->tok, s->toklen, &o->ns, &exact, &dec) == 0;
+            o->ns_exact = o->ns_ok && exact;
+            o->decimals = o->ns_ok ? dec : 0;
         }
     }
-    if (traj_format_is_ns(fmt))
-        return (double)(s->t_ns - o->ns) * 1e-9;
+    if (o->is_ns) {
+        long long ns;
+        if (in_ns)
+            ns = s->t_ns;
+        else if (sec_text_to_ns(s->tok, s->toklen, &ns) != 0)
+            return s->t_s - o->s;
+        if ((o->ns > 0 && ns < LLONG_MIN + o->ns) || (o->ns < 0 && ns > LLONG_MAX + o->ns))
+            return (double)ns * 1e-9 - o->s;
+        return (double)(ns - o->ns) * 1e-9;
+    }
+    if (in_ns) { /* to seconds text, then as a TUM reader reads it */
+        char buf[40];
+        ns_to_sec_text(s->t_ns, buf, sizeof buf);
+        return strtod(buf, NULL) - o->s;
+    }
     return s->t_s - o->s;
 }
 
@@ -643,15 +1016,24 @@ static int traj_grow(traj *t, unsigned flags)
 int traj_read(const char *prog, const char *path, traj_format fmt, unsigned flags,
               traj_origin *origin, traj *out)
 {
+    return traj_read_dup(prog, path, fmt, flags, TRAJ_DUP_ERROR, origin, out);
+}
+
+int traj_read_dup(const char *prog, const char *path, traj_format fmt, unsigned flags,
+                  traj_dup_policy dup, traj_origin *origin, traj *out)
+{
     traj t;
     memset(&t, 0, sizeof t);
     t.fmt = fmt;
     traj_reader r;
     if (traj_reader_open(&r, prog, path, fmt, (flags & TRAJ_TIMES_ONLY) != 0) != 0)
-        return -1;
+        return -2;
+    traj_reader_set_duplicates(&r, dup);
     int rc = 0;
     traj_sample s;
     int got;
+    char last[64];
+    size_t last_len = 0;
     while ((got = traj_reader_next(&r, &s)) == 1) {
         if (t.n == t.cap && traj_grow(&t, flags) != 0) {
             rc = -2;
@@ -661,6 +1043,12 @@ int traj_read(const char *prog, const char *path, traj_format fmt, unsigned flag
         if (!(flags & TRAJ_TIMES_ONLY)) {
             t.pose[t.n].q = s.q;
             t.pose[t.n].t = s.p;
+        }
+        if (traj_format_is_ns(fmt)) {
+            t.ns_last = s.t_ns;
+        } else {
+            last_len = s.toklen < sizeof last ? s.toklen : 0;
+            memcpy(last, s.tok, last_len);
         }
         if (flags & TRAJ_KEEP_TOKENS) {
             if (t.tok_len + s.toklen + 1 > t.tok_cap) {
@@ -685,7 +1073,7 @@ int traj_read(const char *prog, const char *path, traj_format fmt, unsigned flag
     if (rc == -2)
         fprintf(stderr, "%s: %s: out of memory after %zu samples\n", prog, r.name, t.n);
     else if (got < 0)
-        rc = -1;
+        rc = r.io_error ? -2 : -1;
     else if (t.n == 0) {
         fprintf(stderr, "%s: %s: no samples\n", prog, r.name);
         rc = -1;
@@ -694,6 +1082,14 @@ int traj_read(const char *prog, const char *path, traj_format fmt, unsigned flag
     if (rc != 0) {
         traj_free(&t);
         return rc;
+    }
+    if (traj_format_is_ns(fmt)) {
+        t.ns_last_exact = 1;
+    } else {
+        int exact = 0;
+        t.ns_last_exact = last_len > 0 &&
+                          sec_text_to_ns_ex(last, last_len, &t.ns_last, &exact, NULL) == 0 &&
+                          exact;
     }
     /* shrink to fit (a failed shrink keeps the larger block) */
     double *nt = realloc(t.t, t.n * sizeof *nt);
@@ -729,6 +1125,138 @@ void traj_free(traj *t)
 const char *traj_token(const traj *t, size_t i)
 {
     return t->tok ? t->tok + t->tok_off[i] : NULL;
+}
+
+/* ---- gaps ------------------------------------------------------------- */
+
+/* The k-th smallest of x[0..n-1] (0-based, k < n), reordering x
+ * (Hoare's quickselect with a median-of-three pivot: expected O(n)). */
+static double select_kth(double *x, size_t n, size_t k)
+{
+    size_t lo = 0, hi = n - 1;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        double a = x[lo], b = x[mid], c = x[hi];
+        double pivot = a < b ? (b < c ? b : (a < c ? c : a)) : (a < c ? a : (b < c ? c : b));
+        size_t i = lo, j = hi;
+        for (;;) {
+            while (x[i] < pivot)
+                i++;
+            while (x[j] > pivot)
+                j--;
+            if (i >= j)
+                break;
+            double tmp = x[i];
+            x[i] = x[j];
+            x[j] = tmp;
+            i++;
+            j--;
+        }
+        /* x[lo..j] <= pivot <= x[j+1..hi] */
+        if (k <= j)
+            hi = j;
+        else
+            lo = j + 1;
+    }
+    return x[k];
+}
+
+int traj_auto_max_gap(const double *t, size_t n, double *out)
+{
+    size_t m = 0;
+    for (size_t i = 0; i + 1 < n; i++)
+        m += t[i + 1] - t[i] > 0;
+    if (m == 0) {
+        *out = INFINITY;
+        return 0;
+    }
+    double *d = malloc(m * sizeof *d);
+    if (!d)
+        return -1;
+    m = 0;
+    for (size_t i = 0; i + 1 < n; i++)
+        if (t[i + 1] - t[i] > 0)
+            d[m++] = t[i + 1] - t[i];
+    double med = select_kth(d, m, m / 2);
+    if (m % 2 == 0) { /* the lower middle: the largest of x[0 .. m/2 - 1] */
+        double lo = d[0];
+        for (size_t i = 1; i < m / 2; i++)
+            if (d[i] > lo)
+                lo = d[i];
+        med = 0.5 * (med + lo);
+    }
+    free(d);
+    *out = TRAJ_AUTO_GAP_FACTOR * med;
+    return 0;
+}
+
+/* ---- exact decimal grid ------------------------------------------------ */
+
+int traj_grid_init(traj_grid *g, const traj_origin *o, const char *rate_text)
+{
+    if (!o->set || !o->ns_ok || !o->ns_exact)
+        return -1;
+    /* rate * 1e9 exactly, then 1/rate = 1e18 / (rate * 1e9) ns must be whole */
+    long long rate_n;
+    int exact = 0;
+    if (sec_text_to_ns_ex(rate_text, strlen(rate_text), &rate_n, &exact, NULL) != 0 ||
+        !exact || rate_n <= 0)
+        return -1;
+    const long long e18 = 1000000000000000000ll;
+    if (e18 % rate_n != 0)
+        return -1;
+    g->t0_ns = o->ns;
+    g->step_ns = e18 / rate_n;
+    g->is_ns = o->is_ns;
+    int sd = 9;
+    for (long long v = g->step_ns; sd > 0 && v % 10 == 0; v /= 10)
+        sd--;
+    g->decimals = o->decimals > sd ? o->decimals : sd;
+    if (g->decimals > 30)
+        g->decimals = 30;
+    return 0;
+}
+
+unsigned long long traj_grid_count(const traj_grid *g, long long last_ns)
+{
+    if (last_ns < g->t0_ns)
+        return 0;
+    /* the difference of two long longs fits in an unsigned long long */
+    unsigned long long span = (unsigned long long)last_ns - (unsigned long long)g->t0_ns;
+    return span / (unsigned long long)g->step_ns + 1;
+}
+
+int traj_grid_text(const traj_grid *g, unsigned long long k, char *buf, size_t size)
+{
+    if (k > (unsigned long long)LLONG_MAX / (unsigned long long)g->step_ns)
+        return -1;
+    long long d = (long long)k * g->step_ns;
+    if (g->t0_ns > 0 && d > LLONG_MAX - g->t0_ns)
+        return -1;
+    long long v = g->t0_ns + d;
+    int n;
+    if (g->is_ns) {
+        n = snprintf(buf, size, "%lld", v);
+    } else {
+        unsigned long long u = v < 0 ? 0ull - (unsigned long long)v : (unsigned long long)v;
+        unsigned long long ip = u / 1000000000ull, fp = u % 1000000000ull;
+        const char *sign = v < 0 ? "-" : "";
+        if (g->decimals == 0) {
+            n = snprintf(buf, size, "%s%llu", sign, ip);
+        } else {
+            char frac[48];
+            snprintf(frac, sizeof frac, "%09llu", fp);
+            int dd = g->decimals;
+            if (dd < 9)
+                frac[dd] = '\0';
+            else
+                for (int i = 9; i < dd; i++)
+                    frac[i] = '0';
+            frac[dd] = '\0';
+            n = snprintf(buf, size, "%s%llu.%s", sign, ip, frac);
+        }
+    }
+    return n < 0 || (size_t)n >= size ? -1 : n;
 }
 
 /* ---- writer ------------------------------------------------------------ */
