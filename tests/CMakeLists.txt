@@ -75,7 +75,7 @@ foreach(t install_consumer abi_hygiene readme_snippets fastmath_refused subproje
     set_tests_properties(${t} PROPERTIES LABELS build)
   endif()
 endforeach()
-foreach(t cli_rotkit trajio_check example_core_tour example_stabilize
+foreach(t cli_rotkit cli_io trajio_check example_core_tour example_stabilize
           example_stabilize_noise example_keyframes)
   if(TEST ${t})
     set_tests_properties(${t} PROPERTIES LABELS cli)

@@ -11,6 +11,14 @@ if(ROTKIT_BUILD_EXAMPLES)
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:rotkit_cli>
             ${ROTKIT_DATA_FR1} ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
 
+  # File handling and resample on recorded files with duplicates and gaps
+  # (tests/cli_io_test.sh: -o targets and signals, --at, --duplicates,
+  # --max-gap, CSV headers, exact --rate times, exit codes).
+  add_test(NAME cli_io
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_io_test.sh $<TARGET_FILE:rotkit_cli>
+            ${ROTKIT_DATA_FR1} ${CMAKE_CURRENT_SOURCE_DIR}/data
+            ${CMAKE_CURRENT_BINARY_DIR}/cli_io_work)
+
   # Number printing and timestamp conversions of the trajectory writer.
   add_test(NAME trajio_check COMMAND trajio_check)
 

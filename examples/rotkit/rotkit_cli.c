@@ -10,6 +10,7 @@
  * file and line). */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -478,12 +479,18 @@ static size_t key_step(const double *t, size_t n, double x, size_t hint)
     return lo;
 }
 
-/* x is strictly inside a key step longer than max_gap. */
-static int in_gap(const traj *k, double x, double max_gap, size_t *hint)
+/* x is strictly inside a key step longer than max_gap. A time within a few
+ * rounding errors of a key (the times are doubles of absolute times near
+ * origin_s, e.g. 1.3e9 s, whose spacing is 2.4e-7 s) is that key, not in
+ * the step: tol = 4 eps (|origin_s| + |x|). */
+static int in_gap(const traj *k, double x, double max_gap, double origin_s, size_t *hint)
 {
     size_t i = key_step(k->t, k->n, x, *hint);
     *hint = i;
-    return i + 1 < k->n && x > k->t[i] && k->t[i + 1] - k->t[i] > max_gap;
+    if (i + 1 >= k->n || !(k->t[i + 1] - k->t[i] > max_gap))
+        return 0;
+    double tol = 4 * DBL_EPSILON * (fabs(origin_s) + fabs(x));
+    return x > k->t[i] + tol && x < k->t[i + 1] - tol;
 }
 
 /* A time as a person reads it (absolute, shortest digits). */
@@ -701,7 +708,7 @@ static int cmd_resample(const args *a)
                 if (t < T0 || t > T1) {
                     if (outside == OUT_DROP)
                         continue;
-                } else if (in_gap(&keys, t, max_gap, &hint)) {
+                } else if (in_gap(&keys, t, max_gap, origin.s, &hint)) {
                     in_gaps++;
                     continue;
                 }
@@ -710,7 +717,7 @@ static int cmd_resample(const args *a)
                 if (t > T1 - T0)
                     t = T1 - T0; /* rounding of the last sample */
                 t += T0;
-                if (in_gap(&keys, t, max_gap, &hint)) {
+                if (in_gap(&keys, t, max_gap, origin.s, &hint)) {
                     in_gaps++;
                     continue;
                 }

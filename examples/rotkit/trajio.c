@@ -756,8 +756,13 @@ static int raw_next(traj_reader *r, traj_sample *s, int *dup)
         s->toklen = ft->len;
         if (r->fmt == TRAJ_EUROC) {
             if (parse_ns(ft, &s->t_ns) != 0) {
-                rerr(r, "timestamp is not a non-negative integer number of nanoseconds: '%.*s'",
-                     (int)(ft->len > 40 ? 40 : ft->len), ft->s);
+                double x;
+                rerr(r, "timestamp is not a non-negative integer number of nanoseconds: "
+                        "'%.*s'%s",
+                     (int)(ft->len > 40 ? 40 : ft->len), ft->s,
+                     parse_double(ft, &x) == 0 ? " (seconds? the tum and csv formats read "
+                                                 "seconds)"
+                                               : "");
                 return -1;
             }
             s->t_s = (double)s->t_ns * 1e-9;
