@@ -354,7 +354,7 @@ static int parse_max_gap(const args *a, double *out, int *automatic)
     if (*automatic)
         return 0;
     if (strcmp(a->max_gap, "inf") == 0 || strcmp(a->max_gap, "infinity") == 0) {
-        *out = INFINITY;
+        *out = (double)INFINITY;
         return 0;
     }
     double g;
@@ -547,7 +547,7 @@ static int cmd_resample(const args *a)
     int rc = parse_duplicates(a, &dup);
     if (rc != 0)
         return rc;
-    double max_gap = INFINITY;
+    double max_gap = (double)INFINITY;
     int gap_auto;
     rc = parse_max_gap(a, &max_gap, &gap_auto);
     if (rc != 0)
@@ -664,15 +664,16 @@ static int cmd_resample(const args *a)
                                                : ROT_POSE_TRANSLATION_SPLINE;
     rot_status st = rot_pose_curve_create_ex(kind, keys.t, keys.pose, keys.n, &popt, &curve);
     if (st != ROT_OK) {
-        char what[160];
-        snprintf(what, sizeof what, "cannot build the %s curve through the %zu poses of %s",
-                 a->method ? a->method : "spline", keys.n, in_name);
-        status = lib_error(a->cmd, what, st);
+        const char *hint = "";
         if (kind == ROT_CURVE_SPLINE_RECURSIVE && st == ROT_ERANGE)
-            fprintf(stderr, "(the Park-Ravani recursion diverges after a few keys; use --method spline)\n");
-        if (opt.end == ROT_CURVE_END_PERIODIC && st == ROT_EDOM)
-            fprintf(stderr, "(--end periodic needs the last pose equal to the first, rotation "
-                            "and position)\n");
+            hint = " (the Park-Ravani recursion diverges after a few keys; use --method spline)";
+        else if (opt.end == ROT_CURVE_END_PERIODIC && st == ROT_EDOM)
+            hint = " (--end periodic needs the last pose equal to the first, rotation and "
+                   "position)";
+        fprintf(stderr, "%s resample: cannot build the %s curve through the %zu poses of %s: "
+                        "%s%s\n",
+                PROG, a->method ? a->method : "spline", keys.n, in_name, rot_strerror(st), hint);
+        status = TRAJ_EXIT_FAIL;
         goto done;
     }
     poses = malloc(CHUNK * sizeof *poses);

@@ -1172,7 +1172,7 @@ int traj_auto_max_gap(const double *t, size_t n, double *out)
     for (size_t i = 0; i + 1 < n; i++)
         m += t[i + 1] - t[i] > 0;
     if (m == 0) {
-        *out = INFINITY;
+        *out = (double)INFINITY;
         return 0;
     }
     double *d = malloc(m * sizeof *d);
