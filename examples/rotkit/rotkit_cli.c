@@ -307,8 +307,7 @@ static int parse_size_arg(const char *cmd, const char *opt, const char *s, size_
     char *end;
     errno = 0;
     unsigned long long v = strtoull(s, &end, 10);
-    if (end == s || *end != '\0' || errno != 0 || s[0] == '-' || s[0] == '+' ||
-        v > SIZE_MAX / 64)
+    if (end == s || *end != '\0' || errno != 0 || s[0] == '-' || v > SIZE_MAX / 64)
         return -1;
     *out = (size_t)v;
     return 0;
