@@ -179,6 +179,20 @@ awk '!/^#/ { $1 = sprintf("%.6f", $1) } { print }' euroc_window.out > b.txt
 # times are exact: the weights differ by ~2e-7 / 0.075 s relative)
 same a.txt b.txt 1e-6 && pass "euroc ns = tum s windows" || fail "euroc ns = tum s windows"
 
+# the file as recorded, with its repeated lines: refused by default (both
+# lines and the option named), --duplicates first = the deduplicated copy
+run dups_refused 2 "$R" smooth --window 0.15 "$DG" && expect_err dups_refused "--duplicates" && one_error dups_refused
+run dups_first 0 "$R" smooth --window 0.15 --duplicates first "$DG"
+cmp -s dups_first.out window_quat_triweight.out && pass "dups_first = the deduplicated copy" ||
+    fail "dups_first = the deduplicated copy"
+for p in last mean; do
+    run "dups_$p" 0 "$R" smooth --window 0.15 --duplicates "$p" "$DG"
+    [ "$(grep -c -v '^#' "dups_$p.out")" -eq "$(grep -c -v '^#' dg.txt)" ] && pass "dups_$p: one pose per time" ||
+        fail "dups_$p: one pose per time"
+done
+run gap_auto_word 0 "$R" smooth --window 0.15 --max-gap auto dg.txt
+cmp -s gap_auto_word.out window_quat_triweight.out && pass "--max-gap auto = the default" || fail "--max-gap auto = the default"
+
 # ---- --width and exp: the library's batch functions on each segment ----------
 for k in box binomial gaussian; do
     run "width_$k" 0 "$R" smooth --width 15 --kernel "$k" dg.txt
@@ -318,6 +332,10 @@ for m in quat svd; do
     run "mean_${m}_halfturn" 1 "$R" mean --method "$m" halfturn.txt && expect_err "mean_${m}_halfturn" "not unique"
 done
 run mean_empty 2 "$R" mean --method svd nan.txt && expect_err mean_empty "nan.txt:2:"
+for m in quat svd; do
+    run "mean_${m}_missing" 1 "$R" mean --method "$m" does-not-exist.txt && one_error "mean_${m}_missing"
+done
+run smooth_missing 1 "$R" smooth --window 0.1 does-not-exist.txt && one_error smooth_missing
 
 echo
 if [ "$fails" -ne 0 ]; then
