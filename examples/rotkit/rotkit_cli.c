@@ -2,7 +2,7 @@
  * trajectories (TUM, EuRoC CSV, plain CSV) with the rotkit library.
  *
  *   rotkit resample --method KIND (--at FILE | --rate HZ) [-o OUT] IN
- *   rotkit smooth   --method quat|svd|karcher --width N [--kernel K] [-o OUT] IN
+ *   rotkit smooth   (--width N | --window S | --method exp --tau S) [options] IN
  *   rotkit mean     --method karcher|quat|svd|median [-o OUT] IN
  *
  * Exit status: 0 success; 1 I/O error or the library refused the data (the
@@ -124,9 +124,11 @@ static const char usage_smooth[] =
     "                     lags by about tau); default forward then backward\n"
     "                     (zero phase)\n"
     "  --max-gap SECONDS  no window crosses a step longer than this; 'inf' for\n"
-    "                     no limit. Default: ten times the median step of the\n"
-    "                     first 4096 samples (a note on stderr says when it\n"
-    "                     splits the data)\n"
+    "                     no limit. Default ('auto'): ten times the median step\n"
+    "                     of the first 4096 samples (a note on stderr says when\n"
+    "                     it splits the data)\n"
+    "  --duplicates P     lines with a repeated timestamp: error (default) |\n"
+    "                     first | last | mean (the average pose)\n"
     "  --max-correction DEG\n"
     "                     keep every output rotation within DEG degrees of the\n"
     "                     input's, blending toward the input where the bound is\n"
