@@ -165,9 +165,11 @@ same window_sigma.out window_quat_gaussian.out 1e-14 && pass "--sigma 0.025 s = 
 run window_stdin 0 sh -c "cat dg.txt | '$R' smooth --window 0.15 -"
 cmp -s window_stdin.out window_quat_triweight.out && pass "window_stdin = file" || fail "window_stdin = file"
 # the ring grows when the data get denser (100 Hz, then 2000 Hz)
-for m in quat karcher; do
-    run "dense_$m" 0 "$R" smooth --method "$m" --window 0.15 --max-gap inf dense.txt
-    "$REF" timed "$m" triweight 0.075 inf dense.txt > ref.txt
+for mk in quat:triweight svd:gaussian karcher:box; do
+    m=${mk%%:*}
+    k=${mk#*:}
+    run "dense_$m" 0 "$R" smooth --method "$m" --window 0.15 --kernel "$k" --max-gap inf dense.txt
+    "$REF" timed "$m" "$k" 0.075 inf dense.txt > ref.txt
     same "dense_$m.out" ref.txt && pass "dense_$m = rot_pose_smooth_timed" || fail "dense_$m = rot_pose_smooth_timed"
 done
 # seconds for every format: EuRoC nanoseconds give the same windows
