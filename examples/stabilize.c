@@ -21,7 +21,7 @@
  * t_{k-1} .. t_{k+1} spans a gap (the neighbours are then not a sampling
  * step apart).
  *
- * usage: stabilize [--in FILE] [--format tum|euroc|csv] [--plot SVG]
+ * usage: stabilize [--in FILE] [--format tum|euroc|csv] [--duplicates P] [--plot SVG]
  *                  [--window SECONDS] [--kernel triweight|gaussian|box]
  *                  [--max-gap SECONDS|inf] [--tau SECONDS]
  *                  [--max-correction DEG] [--noise DEG] [--seed S] */
@@ -54,6 +54,8 @@ static const char usage[] =
     "  --in FILE          trajectory (default: the recorded TUM fr1/xyz ground\n"
     "                     truth, " ROT_EXAMPLE_DATA "/tum-fr1-xyz/groundtruth.txt)\n"
     "  --format FMT       tum (default) | euroc | csv\n"
+    "  --duplicates P     lines with a repeated timestamp: error (default) |\n"
+    "                     first | last | mean\n"
     "  --window SECONDS   full width of the time window (default 0.15)\n"
     "  --kernel K         gaussian (default, sigma = SECONDS/6) | triweight |\n"
     "                     box\n"
@@ -247,6 +249,7 @@ int main(int argc, char **argv)
     const char *plot_path = NULL;
     const char *kernel = "gaussian";
     traj_format fmt = TRAJ_TUM;
+    traj_dup_policy dup = TRAJ_DUP_ERROR;
     double window = 0.15, tau = 0.02, bound_deg = 0.4, max_gap = 0;
     int gap_auto = 1;
     double noise_deg = 0;
@@ -271,6 +274,14 @@ int main(int argc, char **argv)
                 return 2;
             if (traj_format_parse(v, &fmt) != 0) {
                 fprintf(stderr, "%s: unknown format '%s'\n", PROG, v);
+                return 2;
+            }
+        } else if (opt_is(a, "--duplicates")) {
+            if (next_arg(argc, argv, &i, &v))
+                return 2;
+            if (traj_dup_policy_parse(v, &dup) != 0) {
+                fprintf(stderr, "%s: unknown --duplicates policy '%s' (error, first, last, mean)\n",
+                        PROG, v);
                 return 2;
             }
         } else if (opt_is(a, "--window")) {
@@ -323,7 +334,7 @@ int main(int argc, char **argv)
 
     traj_origin origin = {0};
     traj tr;
-    int rc = traj_read(PROG, in, fmt, 0, &origin, &tr);
+    int rc = traj_read_dup(PROG, in, fmt, 0, dup, &origin, &tr);
     if (rc != 0)
         return rc == -1 ? 2 : 1;
     size_t n = tr.n;

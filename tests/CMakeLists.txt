@@ -77,7 +77,7 @@ foreach(t install_consumer abi_hygiene readme_snippets fastmath_refused subproje
 endforeach()
 foreach(t cli_rotkit cli_io trajio_check example_core_tour example_stabilize
           example_stabilize_noise example_keyframes cli_smooth quickstart_clean
-          example_stabilize_euroc)
+          example_stabilize_euroc example_stabilize_gaps)
   if(TEST ${t})
     set_tests_properties(${t} PROPERTIES LABELS cli)
   endif()

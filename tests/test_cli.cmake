@@ -57,6 +57,12 @@ if(ROTKIT_BUILD_EXAMPLES)
             sh ${ROTKIT_DATA_FR1}/groundtruth.txt ${CMAKE_CURRENT_BINARY_DIR}/stabilize-gt.csv)
   set_tests_properties(example_stabilize_euroc PROPERTIES
     PASS_REGULAR_EXPRESSION "110 ms at t = 10.17 s")
+  # every gap, largest first, on the recorded file with repeated lines and
+  # a 1 s cut-out
+  add_test(NAME example_stabilize_gaps
+    COMMAND stabilize --in ${CMAKE_CURRENT_SOURCE_DIR}/data/fr1xyz_dups_gap.txt --duplicates first)
+  set_tests_properties(example_stabilize_gaps PROPERTIES
+    PASS_REGULAR_EXPRESSION "2 steps longer than 0.1 s.*largest first.*\n +1010 ms at t = 20.00 s\n +110 ms at t = 10.17 s\n")
   add_test(NAME example_keyframes
     COMMAND keyframes --out ${CMAKE_CURRENT_BINARY_DIR}/keyframes.svg)
   set_tests_properties(example_keyframes PROPERTIES
