@@ -1053,11 +1053,13 @@ static void sm_trim(sm_run *r)
         return;
     }
     /* The windows of pending outputs k >= emitted, and of later samples,
-     * only hold samples with t >= t_ref - H. */
+     * only hold samples with t >= t_ref - H; those kept back to t_ref - 2 H
+     * leave a margin for how the library rounds |t_j - t_k| <= H (more
+     * samples than needed are harmless: their outputs are skipped). */
     if (st->hi == st->lo)
         return;
     double tref = r->emitted < st->hi ? st->t[slot_of(r, r->emitted)] : st->t[slot_of(r, st->hi - 1)];
-    while (st->lo < st->hi && st->lo < r->emitted && st->t[slot_of(r, st->lo)] < tref - r->half)
+    while (st->lo < st->hi && st->lo < r->emitted && st->t[slot_of(r, st->lo)] < tref - 2 * r->half)
         st->lo++;
 }
 
