@@ -168,7 +168,7 @@ static const char usage_mean[] =
     "Memory: quat and svd stream in constant memory (quat reads IN a second\n"
     "time when the rotations are not all within 90 degrees of the first one:\n"
     "IN must then be a file, not a pipe); karcher and median read the whole\n"
-    "of IN (about 60 bytes a line). The karcher and median means need the\n"
+    "of IN (about 100 bytes a line). The karcher and median means need the\n"
     "rotations within 90 degrees of their mean; quat and svd (the chordal\n"
     "mean) are defined for any spread that has a unique answer.\n";
 
@@ -864,27 +864,12 @@ static int parse_smooth_method(const char *s, rot_smooth_method *m)
     return 0;
 }
 
-/* A finite number (quiet: the caller prints the one error line). */
-static int sm_number(const char *s, double *out)
+/* A finite number > 0 (quiet, as the parsers above: the caller prints the
+ * one error line). */
+static int sm_positive(const char *s, double *out)
 {
-    char *end;
-    errno = 0;
-    double x = strtod(s, &end);
-    if (end == s || *end != '\0' || !isfinite(x))
-        return -1;
-    *out = x;
-    return 0;
-}
-
-/* A finite number > 0; with allow_inf also "inf" / "infinity" (+INFINITY). */
-static int sm_positive(const char *s, int allow_inf, double *out)
-{
-    if (allow_inf && (strcmp(s, "inf") == 0 || strcmp(s, "infinity") == 0)) {
-        *out = (double)INFINITY;
-        return 0;
-    }
     double x;
-    if (sm_number(s, &x) != 0 || !(x > 0))
+    if (parse_double_arg(NULL, NULL, s, &x) != 0 || !(x > 0))
         return -1;
     *out = x;
     return 0;
@@ -893,14 +878,10 @@ static int sm_positive(const char *s, int allow_inf, double *out)
 /* An odd integer >= 1 (quiet). */
 static int sm_odd_width(const char *s, size_t *out)
 {
-    char *end;
-    errno = 0;
-    if (s[0] < '0' || s[0] > '9')
+    size_t v;
+    if (parse_size_arg(NULL, NULL, s, &v) != 0 || v % 2 == 0)
         return -1;
-    unsigned long long v = strtoull(s, &end, 10);
-    if (*end != '\0' || errno != 0 || v > SIZE_MAX / 64 || v % 2 == 0)
-        return -1;
-    *out = (size_t)v;
+    *out = v;
     return 0;
 }
 
@@ -1382,7 +1363,7 @@ static int cmd_smooth(const args *a)
         if (a->kernel || a->sigma)
             return usage_error(a->cmd, "%s is for --width and --window, not --method exp",
                                a->kernel ? "--kernel" : "--sigma");
-        if (sm_positive(a->tau, 0, &r.tau) != 0)
+        if (sm_positive(a->tau, &r.tau) != 0)
             return usage_error(a->cmd, "--tau must be a positive number of seconds, got '%s'",
                                a->tau);
         r.mode = SM_EXP;
@@ -1412,12 +1393,12 @@ static int cmd_smooth(const args *a)
                                              "gaussian)",
                                kernel);
         sigma = (double)r.width / 6.0;
-        if (a->sigma && sm_positive(a->sigma, 0, &sigma) != 0)
+        if (a->sigma && sm_positive(a->sigma, &sigma) != 0)
             return usage_error(a->cmd, "--sigma must be a positive number of samples, got '%s'",
                                a->sigma);
     } else if (r.mode == SM_WINDOW) {
         double win;
-        if (sm_positive(a->window, 0, &win) != 0)
+        if (sm_positive(a->window, &win) != 0)
             return usage_error(a->cmd, "--window must be a positive number of seconds, got '%s'",
                                a->window);
         r.half = win / 2;
@@ -1435,7 +1416,7 @@ static int cmd_smooth(const args *a)
                                            : "unknown kernel '%s' (with --window: triweight, "
                                              "gaussian, box)",
                                kernel);
-        if (a->sigma && sm_positive(a->sigma, 0, &r.topt.sigma) != 0)
+        if (a->sigma && sm_positive(a->sigma, &r.topt.sigma) != 0)
             return usage_error(a->cmd, "--sigma must be a positive number of seconds, got '%s'",
                                a->sigma);
     }
@@ -1449,7 +1430,7 @@ static int cmd_smooth(const args *a)
         return rc;
     if (a->max_correction) {
         double deg;
-        if (sm_positive(a->max_correction, 0, &deg) != 0)
+        if (sm_positive(a->max_correction, &deg) != 0)
             return usage_error(a->cmd,
                                "--max-correction must be a positive number of degrees, got '%s'",
                                a->max_correction);
