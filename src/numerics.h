@@ -606,4 +606,45 @@ static inline rot_quat rot_i_slerp_no_flip(rot_quat a, rot_quat b, double t)
     return rot_i_slerp_arc(a, b, t);
 }
 
+/* ---- Slerp weights of nearby rotations ---------------------------------
+ * For unit a, b at 4-D angle W (b on a's side, a.b > 0) the slerp weights
+ *   w_a = sin((1 - t) W)/sin W,  w_b = sin(t W)/sin W,
+ * as series in m = |b - a|^2 = 4 sin^2(W/2): Gauss' hypergeometric
+ * function at s = sin^2(W/2) (Abramowitz & Stegun 15.1.16 with a = 1 + t,
+ * z = W/2),
+ *   sin(t W)/sin W = t F(1 + t, 1 - t; 3/2; s) = sum_k d_k(t) m^k,
+ *   d_0 = t,  d_(k+1) = d_k ((k+1)^2 - t^2) / ((k+1) (4k + 6)),
+ * and w_a the same with 1 - t. The coefficients are exact functions of t
+ * (no fit) and positive for 0 <= t <= 1, so no term cancels, and the ratio
+ * of consecutive terms of F is below s: the sum to k = 7 misses less than
+ * c_8 s^8/(1 - s) of F (c_8 = 8!/(3/2)_8 = 0.2995, the t = 0 coefficient,
+ * the largest), below 4.2e-18 relative for m <= ROT_I_SLERP_NEAR_M = 1/32
+ * (a rotation angle 4 asin(sqrt(m)/2) of 0.354 rad, 20.3 degrees; mpmath
+ * gives 4.17e-18 as the largest truncation over t). Eight terms by
+ * Estrin's scheme: a dependency depth of three multiply-adds in m after
+ * m^2, no square root, no division, no libm call, so a recurrence of
+ * slerps between close rotations (the exponential smoother) waits for
+ * about a third of the latency of the general slerp; the coefficients
+ * depend on t alone and are computed beside the recurrence. t = 0 gives
+ * exactly (1, 0) and t = 1 exactly (0, 1). For 0 <= m <=
+ * ROT_I_SLERP_NEAR_M and 0 <= t <= 1; test_smooth_exp checks it against
+ * mpmath (within about an ulp). */
+#define ROT_I_SLERP_NEAR_M 0.03125
+
+static inline void rot_i_slerp_near_weights(double m, double t, double *wa, double *wb)
+{
+    double u = 1.0 - t, tt = t * t, uu = u * u;
+    double b0 = t, b1 = b0 * ((1.0 - tt) * (1.0 / 6.0)), b2 = b1 * ((4.0 - tt) * (1.0 / 20.0)),
+           b3 = b2 * ((9.0 - tt) * (1.0 / 42.0)), b4 = b3 * ((16.0 - tt) * (1.0 / 72.0)),
+           b5 = b4 * ((25.0 - tt) * (1.0 / 110.0)), b6 = b5 * ((36.0 - tt) * (1.0 / 156.0)),
+           b7 = b6 * ((49.0 - tt) * (1.0 / 210.0));
+    double a0 = u, a1 = a0 * ((1.0 - uu) * (1.0 / 6.0)), a2 = a1 * ((4.0 - uu) * (1.0 / 20.0)),
+           a3 = a2 * ((9.0 - uu) * (1.0 / 42.0)), a4 = a3 * ((16.0 - uu) * (1.0 / 72.0)),
+           a5 = a4 * ((25.0 - uu) * (1.0 / 110.0)), a6 = a5 * ((36.0 - uu) * (1.0 / 156.0)),
+           a7 = a6 * ((49.0 - uu) * (1.0 / 210.0));
+    double m2 = m * m, m4 = m2 * m2;
+    *wb = ((b0 + b1 * m) + (b2 + b3 * m) * m2) + ((b4 + b5 * m) + (b6 + b7 * m) * m2) * m4;
+    *wa = ((a0 + a1 * m) + (a2 + a3 * m) * m2) + ((a4 + a5 * m) + (a6 + a7 * m) * m2) * m4;
+}
+
 #endif /* ROTKIT_NUMERICS_H */

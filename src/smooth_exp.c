@@ -81,14 +81,39 @@ static inline int exp_gain(const exp_params *p, double dt, double *a)
 }
 
 /* One step of the filter: slerp(f, u, a) along the shortest path, with the
- * canonical sign (w >= 0). f and u are unit (u normalised by the caller, f
- * a previous output), so rot_slerp takes its libm-free fast path; a = 0
- * gives f and a = 1 gives u bit for bit. */
+ * canonical sign (w >= 0). f and u are unit and canonical (u normalised by
+ * exp_unit, f a previous output); a is in [0, 1]. a = 0 gives f and a = 1
+ * gives u bit for bit.
+ *
+ * The filter is a recurrence, so what a step costs is the latency from f
+ * to the next f. When f and u are close (m = |u - f|^2 <=
+ * ROT_I_SLERP_NEAR_M, a rotation of up to 20 degrees between the state
+ * and the sample: the filter's usual case) the weights come from
+ * rot_i_slerp_near_weights, whose coefficients depend on a alone (off the
+ * chain); on the chain are m, three multiply-adds, the weighted sum and one
+ * Newton step for 1/|o| (|o|^2 = 1 + e with |e| of a few eps: (3 - |o|^2)/2
+ * errs by (3/8) e^2), with the canonical sign folded into that factor
+ * (sign(o) = sign(k o) for k > 0, and scaling by -1/2 is exact, so this is
+ * rot_i_quat_canonical of the normalised o bit for bit). Farther apart,
+ * or with u nearer -f, rot_slerp (its libm-free fast path). */
 static inline rot_quat exp_step(rot_quat f, rot_quat u, double a)
 {
-    rot_quat r;
-    rot_slerp(&f, &u, a, &r);
-    return rot_i_quat_canonical(r);
+    if (!(a > 0.0 && a < 1.0))
+        return a > 0.0 ? u : f;
+    rot_quat d = rot_i_quat(u.x - f.x, u.y - f.y, u.z - f.z, u.w - f.w);
+    double m = (d.x * d.x + d.y * d.y) + (d.z * d.z + d.w * d.w);
+    if (!(m <= ROT_I_SLERP_NEAR_M)) {
+        rot_quat r;
+        rot_slerp(&f, &u, a, &r);
+        return rot_i_quat_canonical(r);
+    }
+    double wa, wb;
+    rot_i_slerp_near_weights(m, a, &wa, &wb);
+    rot_quat o = rot_i_quat(wa * f.x + wb * u.x, wa * f.y + wb * u.y, wa * f.z + wb * u.z,
+                            wa * f.w + wb * u.w);
+    double n2 = (o.x * o.x + o.y * o.y) + (o.z * o.z + o.w * o.w);
+    double k = (0.5 * rot_i_canon_sign(o)) * (3.0 - n2);
+    return rot_i_quat(o.x * k, o.y * k, o.z * k, o.w * k);
 }
 
 /* A sample as the filter takes it: normalised, with the canonical sign.
