@@ -8,7 +8,12 @@
  * exponential smoothing at most 2x a slerp per sample. The filter is a
  * recurrence (each step needs the previous output), so its steps cannot
  * overlap as independent slerps do: a second baseline chains the slerps
- * the same way. */
+ * the same way. On a shared machine the load drifts between rows, so the
+ * ratios of the filter's rows are paired: the baseline is timed right
+ * before each timing of the row, and the ratio is the median of the
+ * ctx->runs per-pair ratios. A last row times the filter on a fast turn,
+ * where state and sample are farther apart than the close-pair series of
+ * the step covers (rot_slerp's general path then). */
 #include "bench.h"
 #include "rotkit.h"
 
@@ -91,6 +96,52 @@ static void b_stab(void *a, size_t it)
     }
 }
 
+/* Iterations of fn lasting at least ctx->min_time. */
+static size_t calibrate(const bench_ctx *ctx, void (*fn)(void *, size_t), void *arg)
+{
+    size_t iters = 1;
+    for (;;) {
+        double t0 = bench_now();
+        fn(arg, iters);
+        double dt = bench_now() - t0;
+        if (dt >= ctx->min_time || iters > ((size_t)1 << 40))
+            return iters;
+        iters = dt <= 0 ? iters * 10
+                        : (size_t)((double)iters * fmin(10.0, 1.2 * ctx->min_time / dt)) + 1;
+    }
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* fn timed ctx->runs times, each right after a timing of the baseline
+ * base: *ns is the median ns per op of fn, and the return value the median
+ * of the per-pair ratios. */
+static double paired_ratio(const bench_ctx *ctx, void (*fn)(void *, size_t), double ops,
+                           void (*base)(void *, size_t), double base_ops, void *arg, double *ns)
+{
+    size_t it = calibrate(ctx, fn, arg), ib = calibrate(ctx, base, arg);
+    double t[64], r[64];
+    int runs = ctx->runs < 64 ? ctx->runs : 64;
+    for (int k = 0; k < runs; k++) {
+        double t0 = bench_now();
+        base(arg, ib);
+        double t1 = bench_now();
+        fn(arg, it);
+        double t2 = bench_now();
+        double b = (t1 - t0) / ((double)ib * base_ops), f = (t2 - t1) / ((double)it * ops);
+        t[k] = f * 1e9;
+        r[k] = f / b;
+    }
+    qsort(t, (size_t)runs, sizeof t[0], cmp_double);
+    qsort(r, (size_t)runs, sizeof r[0], cmp_double);
+    *ns = t[runs / 2];
+    return r[runs / 2];
+}
+
 void bench_smooth_exp(bench_ctx *ctx);
 void bench_smooth_exp(bench_ctx *ctx)
 {
@@ -99,7 +150,8 @@ void bench_smooth_exp(bench_ctx *ctx)
                   malloc(n * sizeof(rot_quat)), malloc(n * sizeof(rot_quat)),
                   malloc(n * sizeof(rot_quat)), n, 0.2, ROT_EXP_OPTIONS_INIT, 0.0, 0.0, NULL};
     double *t_even = malloc(n * sizeof(double));
-    if (!d.t || !d.in || !d.smooth || !d.out || !d.corr || !t_even ||
+    rot_quat *fast = malloc(n * sizeof(rot_quat));
+    if (!d.t || !d.in || !d.smooth || !d.out || !d.corr || !t_even || !fast ||
         rot_exp_smoother_create(d.tau, NULL, &d.s) != ROT_OK) {
         free(d.t);
         free(d.in);
@@ -107,6 +159,7 @@ void bench_smooth_exp(bench_ctx *ctx)
         free(d.out);
         free(d.corr);
         free(t_even);
+        free(fast);
         return;
     }
     uint64_t st = 1234;
@@ -135,6 +188,12 @@ void bench_smooth_exp(bench_ctx *ctx)
         d.t[k] = tt;
         tt += 0.005 + 0.01 * bench_uniform(&st);
         t_even[k] = (double)k / 100.0;
+        /* the same on a fast turn, 3 rad/s about z: the causal filter
+         * lags by about 3 tau = 0.6 rad */
+        rot_vec3 turn = {0.0, 0.0, 3.0 * d.t[k]};
+        rot_quat tq;
+        rot_quat_from_rotvec(&turn, &tq);
+        rot_quat_mul(&tq, &d.in[k], &fast[k]);
     }
     const char *g = "smooth_exp";
     double base = bench_time(ctx, b_slerp_seq, &d, (double)(n - 1));
@@ -154,23 +213,40 @@ void bench_smooth_exp(bench_ctx *ctx)
         for (int mi = 0; mi < 2; mi++) {
             char name[96], note[96];
             d.opt.mode = modes[mi].mode;
-            double ns = bench_time(ctx, b_exp, &d, (double)n);
+            double ns;
+            double ratio = paired_ratio(ctx, b_exp, (double)n, b_slerp_seq, (double)(n - 1), &d,
+                                        &ns);
             snprintf(name, sizeof name, "rot_smooth_exp %s, %s", modes[mi].name, tnames[ti]);
-            snprintf(note, sizeof note, "target <= 2x slerp: %s",
-                     ns <= 2.0 * base ? "met" : "NOT met");
-            bench_report(g, name, ns, "rot_slerp", base, note);
+            snprintf(note, sizeof note, "paired; target <= 2x slerp: %s",
+                     ratio <= 2.0 ? "met" : "NOT met");
+            bench_report(g, name, ns, "rot_slerp", ns / ratio, note);
             if (ti == 0) {
+                ratio = paired_ratio(ctx, b_exp, (double)n, b_slerp_chain, (double)(n - 1), &d,
+                                     &ns);
                 snprintf(name, sizeof name, "  the same against chained slerps");
-                bench_report(g, name, ns, "rot_slerp chained", chain,
-                             "the recurrence waits for each step");
+                bench_report(g, name, ns, "rot_slerp chained", ns / ratio,
+                             "paired; the recurrence waits for each step");
             }
         }
         char name[96];
+        double ns;
+        double ratio = paired_ratio(ctx, b_exp_stream, (double)n, b_slerp_seq, (double)(n - 1),
+                                    &d, &ns);
         snprintf(name, sizeof name, "rot_exp_smoother_push, %s", tnames[ti]);
-        bench_report(g, name, bench_time(ctx, b_exp_stream, &d, (double)n), "rot_slerp", base,
-                     NULL);
+        bench_report(g, name, ns, "rot_slerp", ns / ratio, "paired");
     }
     d.t = t_saved;
+    {
+        rot_quat *in_saved = d.in;
+        d.in = fast;
+        d.opt.mode = ROT_EXP_ZERO_PHASE;
+        double ns;
+        double ratio =
+            paired_ratio(ctx, b_exp, (double)n, b_slerp_seq, (double)(n - 1), &d, &ns);
+        bench_report(g, "rot_smooth_exp ZERO_PHASE, fast turn (lag 0.6 rad)", ns, "rot_slerp",
+                     ns / ratio, "paired; steps beyond 20 deg: rot_slerp's path");
+        d.in = in_saved;
+    }
     /* The bounded correction of the ZERO_PHASE result: a bound that never
      * binds, and one that binds on part of the path, with T = 0 (plain
      * clamp) and T = 0.1 (about 10 samples). */
@@ -203,4 +279,5 @@ void bench_smooth_exp(bench_ctx *ctx)
     free(d.out);
     free(d.corr);
     free(t_even);
+    free(fast);
 }

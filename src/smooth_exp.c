@@ -80,6 +80,23 @@ static inline int exp_gain(const exp_params *p, double dt, double *a)
     return 1;
 }
 
+/* The gains of the steps into samples k .. k + m - 1 (g[i]: from t[k + i - 1]
+ * to t[k + i]), -1 where the step is a gap (the filter restarts). The batch
+ * passes take them a block ahead of the recurrence, in a loop of their own:
+ * the expm1 calls and divisions then overlap each other instead of waiting
+ * in the recurrence loop for the out-of-order window to reach them (about
+ * 0.2 of a slerp per sample and pass measured). The values are those
+ * exp_gain gives the streaming filter. */
+enum { EXP_BLOCK = 64 };
+
+static void exp_gains(const exp_params *p, const double *t, size_t k, size_t m, double *g)
+{
+    for (size_t i = 0; i < m; i++) {
+        double a;
+        g[i] = exp_gain(p, t[k + i] - t[k + i - 1], &a) ? a : -1.0;
+    }
+}
+
 /* One step of the filter: slerp(f, u, a) along the shortest path, with the
  * canonical sign (w >= 0). f and u are unit and canonical (u normalised by
  * exp_unit, f a previous output); a is in [0, 1]. a = 0 gives f and a = 1
@@ -154,23 +171,32 @@ rot_status rot_smooth_exp(const double *t, const rot_quat *in, size_t n, double 
         if (!rot_i_quat_usable(&in[k]))
             return ROT_EDOM;
     /* Forward: in[k] is read before out[k] is written (in place works). */
+    double g[EXP_BLOCK];
     rot_quat f = exp_unit(in[0]);
     out[0] = f;
-    for (size_t k = 1; k < n; k++) {
-        rot_quat u = exp_unit(in[k]);
-        double a;
-        f = exp_gain(&p, t[k] - t[k - 1], &a) ? exp_step(f, u, a) : u;
-        out[k] = f;
+    for (size_t k0 = 1; k0 < n; k0 += EXP_BLOCK) {
+        size_t m = n - k0 < EXP_BLOCK ? n - k0 : EXP_BLOCK;
+        exp_gains(&p, t, k0, m, g);
+        for (size_t i = 0; i < m; i++) {
+            rot_quat u = exp_unit(in[k0 + i]);
+            f = g[i] >= 0.0 ? exp_step(f, u, g[i]) : u;
+            out[k0 + i] = f;
+        }
     }
     if (p.mode == ROT_EXP_CAUSAL)
         return ROT_OK;
     /* Backward over the forward result, restarting at every gap (where
-     * sample k ends its segment, b[k] = f[k]). */
+     * sample k ends its segment, b[k] = f[k]): k = hi - 1 down to lo in
+     * blocks, g[i] the gain of the step from t[lo + i] to t[lo + i + 1]. */
     rot_quat b = out[n - 1];
-    for (size_t k = n - 1; k-- > 0;) {
-        double a;
-        b = exp_gain(&p, t[k + 1] - t[k], &a) ? exp_step(b, out[k], a) : out[k];
-        out[k] = b;
+    for (size_t hi = n - 1; hi > 0;) {
+        size_t m = hi < EXP_BLOCK ? hi : EXP_BLOCK, lo = hi - m;
+        exp_gains(&p, t, lo + 1, m, g);
+        for (size_t i = m; i-- > 0;) {
+            b = g[i] >= 0.0 ? exp_step(b, out[lo + i], g[i]) : out[lo + i];
+            out[lo + i] = b;
+        }
+        hi = lo;
     }
     return ROT_OK;
 }
