@@ -1387,16 +1387,28 @@ ROT_API void rot_exp_smoother_reset(rot_exp_smoother *s);
  * rot_smooth_exp CAUSAL's bit for bit, and the pose rotations
  * rot_smooth_exp's): the sample normalised (near unit norm by the series
  * of 1/sqrt(1 + e)) and given the canonical sign, a = -expm1(-dt/tau),
- * rot_slerp (its libm-free fast path, both inputs being unit), the
- * canonical sign. With the samples and the state both canonical, the
- * shortest-path test of rot_slerp nearly always goes the same way, which
- * keeps its branch predictable on recordings stored with random signs.
- * The filter is a recurrence, each step waiting for the previous one, so a
- * step costs a slerp's latency rather than its throughput: against
- * independent rot_slerp calls (bench/bench_smooth_exp.c) CAUSAL costs
- * about 1.7 and ZERO_PHASE about 3.3 of them per sample; against a chain
- * of dependent rot_slerp calls about 1.25 and 2.4. The backward pass
- * recomputes the gains rather than storing them (no allocation). */
+ * the slerp, the canonical sign; a = 0 returns the state and a = 1 the
+ * sample bit for bit. The filter is a recurrence, each step waiting for
+ * the previous one, so a step costs its latency. When the state f and the
+ * sample u are close, m = |u - f|^2 <= 1/32 (a rotation of up to 20.3
+ * degrees between them: the filter's usual case; on TUM fr1/xyz with tau
+ * from 0.1 to 2 s every step of both passes), the step is
+ *   o = w_a f + w_b u,  w_b = sin(a W)/sin W = a F(1 + a, 1 - a; 3/2; m/4)
+ * (W the angle of f and u as 4-vectors, F Gauss' hypergeometric function,
+ * Abramowitz & Stegun 15.1.16), w_a the same with 1 - a, each summed to
+ * m^7 (truncation below 4.2e-18 relative; the coefficients are exact
+ * products in a, computed beside the recurrence), then one Newton step
+ * for 1/|o| with the canonical sign folded in: no square root, division
+ * or libm call waits for the previous step. Farther apart (or with u
+ * nearer -f), rot_slerp. Measured: the weights within 1.5 eps of mpmath
+ * (relative), a step within 0.9 eps per component of a long-double slerp
+ * (rot_slerp: 0.93 eps), norms within 1 eps. The batch passes compute the
+ * gains a block of 64 steps ahead of the recurrence (a stack array; the
+ * backward pass recomputes them rather than storing them: no allocation).
+ * Against independent rot_slerp calls (bench/bench_smooth_exp.c, paired
+ * timings) CAUSAL costs about 0.9 of them per sample, ZERO_PHASE about 1.6
+ * and the streaming push about 1.1; a fast turn whose lag exceeds 20
+ * degrees takes rot_slerp's path in every step (ZERO_PHASE about 3.4). */
 
 /* ---- Stabilisation with a bounded correction -----------------------------
  *

@@ -322,6 +322,11 @@ START_TEST(test_gain_extremes)
     for (int k = 0; k < 4; k++) {
         ck_assert(canonical(out[k]));
         ck_assert_double_le(t_quat_diff(&out[k], &unit[k]), 2 * DBL_EPSILON);
+        /* a = 1 exactly: the step gives the sample as the filter takes it
+         * (a one-sample call) bit for bit */
+        rot_quat u;
+        ck_assert_int_eq(rot_smooth_exp(t + k, in + k, 1, 1e-3, &o, &u), ROT_OK);
+        ck_assert(memcmp(&u, &out[k], sizeof u) == 0);
     }
     ck_assert_int_eq(rot_smooth_exp(t, in, 4, 1e300, &o, out), ROT_OK);
     for (int k = 0; k < 4; k++)
