@@ -644,6 +644,8 @@ END_TEST
  * long-double transcription of the sine weights. */
 START_TEST(test_near_weights_dense)
 {
+    if (LDBL_MANT_DIG < 64) /* the reference needs more digits than a double */
+        return;
     t_rng r = {81};
     double worst_a = 0.0, worst_b = 0.0;
     for (int i = 0; i < 200000; i++) {
@@ -709,6 +711,8 @@ static void slerp_ref(rot_quat f, rot_quat u, double a, long double o[4])
  * from 1e-9 to 1. */
 START_TEST(test_step_accuracy)
 {
+    if (LDBL_MANT_DIG < 64) /* the reference needs more digits than a double */
+        return;
     t_rng r = {91};
     double worst[2] = {0.0, 0.0}, worst_norm = 0.0;
     int count[2] = {0, 0};
