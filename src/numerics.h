@@ -612,23 +612,25 @@ static inline rot_quat rot_i_slerp_no_flip(rot_quat a, rot_quat b, double t)
  * as series in m = |b - a|^2 = 4 sin^2(W/2): Gauss' hypergeometric
  * function at s = sin^2(W/2) (Abramowitz & Stegun 15.1.16 with a = 1 + t,
  * z = W/2),
- *   sin(t W)/sin W = t F(1 + t, 1 - t; 3/2; s) = sum_k d_k(t) m^k,
+ *   sin(t W)/sin W = t F(1 + t, 1 - t; 3/2; s) = t sum_k c_k(t) s^k
+ *                  = sum_k d_k(t) m^k,
+ *   c_k = (1 + t)_k (1 - t)_k / ((3/2)_k k!),  d_k = t c_k / 4^k,
  *   d_0 = t,  d_(k+1) = d_k ((k+1)^2 - t^2) / ((k+1) (4k + 6)),
  * and w_a the same with 1 - t. The coefficients are exact functions of t
  * (no fit) and positive for 0 <= t <= 1, so no term cancels, and the ratio
  * of consecutive terms of F is below s: the sum to k = 7 misses less than
- * c_8 s^8/(1 - s) of F (c_8 = 8!/(3/2)_8 = 0.2995, the t = 0 coefficient,
- * the largest), below 4.2e-18 relative for m <= ROT_I_SLERP_NEAR_M = 1/32
- * (a rotation angle 4 asin(sqrt(m)/2) of 0.354 rad, 20.3 degrees; mpmath
- * gives 4.17e-18 as the largest truncation over t). Eight terms by
- * Estrin's scheme: a dependency depth of three multiply-adds in m after
- * m^2, no square root, no division, no libm call, so a recurrence of
- * slerps between close rotations (the exponential smoother) waits for
- * about a third of the latency of the general slerp; the coefficients
- * depend on t alone and are computed beside the recurrence. t = 0 gives
- * exactly (1, 0) and t = 1 exactly (0, 1). For 0 <= m <=
- * ROT_I_SLERP_NEAR_M and 0 <= t <= 1; test_smooth_exp checks it against
- * mpmath (within about an ulp). */
+ * c_8 s^8/(1 - s) of F (c_8(t) <= c_8(0) = 8!/(3/2)_8 = 0.2995), below
+ * 4.2e-18 relative for m <= ROT_I_SLERP_NEAR_M = 1/32 (a rotation angle
+ * 4 asin(sqrt(m)/2) of 0.354 rad, 20.3 degrees; mpmath gives 4.17e-18 as
+ * the largest truncation over t). Eight terms by Estrin's scheme: a
+ * dependency depth of three multiply-adds in m after m^2, no square root,
+ * no division, no libm call, so a recurrence of slerps between close
+ * rotations (the exponential smoother) waits for less than half the
+ * latency of the general slerp; the coefficients depend on t alone and
+ * are computed beside the recurrence. t = 0 gives exactly (1, 0) and
+ * t = 1 exactly (0, 1). For 0 <= m <= ROT_I_SLERP_NEAR_M and
+ * 0 <= t <= 1; test_smooth_exp checks it against mpmath and a long-double
+ * transcription (within 1.5 eps relative, measured). */
 #define ROT_I_SLERP_NEAR_M 0.03125
 
 static inline void rot_i_slerp_near_weights(double m, double t, double *wa, double *wb)
