@@ -1897,10 +1897,22 @@ ROT_API void rot_pose_smoother_reset(rot_pose_smoother *s);
 /* ---- Pose smoothing in time ------------------------------------------------
  * rot_pose_smooth with time windows: the rotations by rot_smooth_timed
  * (method, t, half_width, opt: every rule applies, segments and kernel
- * included) and the body-point positions p_k = t_k + R(q_k) c by the same
- * weights K(t[j] - t[k]) over the same window (relative to the centre, as
- * rot_pose_smooth), out[k] = (q'_k, p'_k - R(q'_k) c). out may be in (out
- * == in; no other overlap with in or t).
+ * included) and the body-point positions p_j = t_j + R(q_j) c by the local
+ * linear fit with the same weights w_j = K(d_j), d_j = t[j] - t[k], over
+ * the same window: the weighted least-squares line a + b d through
+ * (d_j, p_j), evaluated at d = 0,
+ *   p'_k = pbar - b dbar,  pbar = sum w_j p_j / W,  dbar = sum w_j d_j / W,
+ *   b = sum w_j (d_j - dbar)(p_j - pbar) / sum w_j (d_j - dbar)^2
+ * (Fan and Gijbels 1996, the local linear estimator; sums relative to the
+ * centre sample, so positions far from the origin keep their digits), and
+ * p'_k = pbar where all d_j are equal. Where the window is balanced in time
+ * (dbar = 0: a full window on even times) this is the weighted mean pbar
+ * of rot_pose_smooth; where it is not (a window cut by a gap or an end of
+ * the sequence, uneven sampling) it has no lag: the weighted mean of a
+ * one-sided window trails a path moving at speed v by about v |dbar|,
+ * which next to a gap would move the poses more than anywhere else.
+ * out[k] = (q'_k, p'_k - R(q'_k) c). out may be in (out == in; no other
+ * overlap with in or t).
  * Errors: those of rot_smooth_timed, plus ROT_EDOM for a non-finite
  * translation or body point, or a body-point position t + R(q) c that
  * overflows; ROT_EINVAL for an n whose working copy overflows. */

@@ -331,7 +331,8 @@ static rot_status timed_window(const rot_i_timed_cfg *c, rot_i_timed_memo *mo,
     rot_vec3 acc = rot_i_vec3(0.0, 0.0, 0.0);
     double ws = 0.0;
     rot_i_pose_window_add(pw, wk, m, pw[ci], &acc, &ws);
-    *po = rot_i_pose_finish(r, pw[ci], acc, ws, bp);
+    *po = rot_i_pose_finish_rel(r, pw[ci], rot_i_pose_local_linear(pw, tw, wk, m, ci, acc, ws),
+                                bp);
     return ROT_OK;
 }
 

@@ -244,6 +244,12 @@ for opt in "--window 0.15" "--window 0.5" "--width 15 --kernel gaussian" "--widt
     echo "     $opt: beside the gap $1 deg, $2 m; elsewhere $3 deg, $4 m"
     awk -v a="$1" -v b="$3" 'BEGIN { exit !(a <= b) }' && pass "gap$tag: rotations beside the gap move no more than elsewhere" ||
         fail "gap$tag: rotations beside the gap move more than elsewhere"
+    # positions too where the window is in time (the local linear fit has no
+    # lag at a window cut by the gap; the sample-count mean does lag)
+    case $opt in --window*)
+        awk -v a="$2" -v b="$4" 'BEGIN { exit !(a <= b) }' && pass "gap$tag: positions beside the gap move no more than elsewhere" ||
+            fail "gap$tag: positions beside the gap move more than elsewhere" ;;
+    esac
 done
 # the sample-count window that crosses the gap (--max-gap inf) does move the
 # poses beside it: the measure above sees the crossing

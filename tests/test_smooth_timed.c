@@ -191,6 +191,72 @@ START_TEST(test_uneven_equals_window_mean)
 }
 END_TEST
 
+/* Positions of the timed pose smoother on uneven times with gaps: the
+ * local linear fit of the header, transcribed here independently as the
+ * 2x2 normal equations of the weighted line a + b d over k's window,
+ * solved in long double (Cramer's rule), evaluated at d = 0. */
+START_TEST(test_pose_positions_local_linear)
+{
+    enum { N = 300 };
+    t_rng r = {71};
+    rot_quat q[N];
+    rot_pose in[N], out[N];
+    double t[N];
+    walk(&r, q, N, 0.02);
+    double tt = 1000.0, x = 0, y = 0, z = 0;
+    for (int k = 0; k < N; k++) {
+        t[k] = tt;
+        double u = t_rng_uniform(&r);
+        tt += u < 0.05 ? 0.0 : u > 0.97 ? 0.5 : -0.01 * log(1.0 - t_rng_uniform(&r));
+        x += 0.01 + 0.002 * t_rng_normal(&r);
+        y += 0.002 * t_rng_normal(&r);
+        z -= 0.003 + 0.002 * t_rng_normal(&r);
+        in[k].q = q[k];
+        in[k].t = V(x, y, z);
+    }
+    const double H = 0.05, gap = 0.2;
+    double worst = 0.0;
+    for (int ki = 0; ki < 3; ki++) {
+        rot_timed_options o = topt(KERNELS[ki], 0.0, gap);
+        ck_assert_int_eq(rot_pose_smooth_timed(ROT_SMOOTH_QUAT, t, in, N, H, NULL, &o, out, NULL),
+                         ROT_OK);
+        for (int k = 0; k < N; k++) {
+            long double s0 = 0, s1 = 0, s2 = 0, p0[3] = {0}, p1[3] = {0};
+            for (int j = 0; j < N; j++) {
+                int same = 1; /* no step > gap between j and k */
+                for (int i = (j < k ? j : k); i < (j < k ? k : j); i++)
+                    same &= !(t[i + 1] - t[i] > gap);
+                double dd = t[j] - t[k];
+                if (!same || fabs(dd) > H)
+                    continue;
+                long double d = (long double)dd;
+                long double w = (long double)ref_kernel(KERNELS[ki], dd, H, 0.0);
+                long double pj[3] = {(long double)in[j].t.x, (long double)in[j].t.y,
+                                     (long double)in[j].t.z};
+                s0 += w;
+                s1 += w * d;
+                s2 += w * d * d;
+                for (int c = 0; c < 3; c++) {
+                    p0[c] += w * pj[c];
+                    p1[c] += w * d * pj[c];
+                }
+            }
+            long double det = s0 * s2 - s1 * s1;
+            double ref[3];
+            for (int c = 0; c < 3; c++)
+                ref[c] = det > 1e-30L * s0 * s2 ? (double)((s2 * p0[c] - s1 * p1[c]) / det)
+                                                : (double)(p0[c] / s0);
+            double e = fmax(fmax(fabs(out[k].t.x - ref[0]), fabs(out[k].t.y - ref[1])),
+                            fabs(out[k].t.z - ref[2]));
+            worst = fmax(worst, e);
+            ck_assert_msg(e <= 1e-12, "kernel %d k %d: %g", ki, k, e);
+        }
+    }
+    printf("timed pose positions vs the local linear fit: %.2g m (positions ~%.1f m)\n", worst,
+           fabs(x) + fabs(z));
+}
+END_TEST
+
 /* ---- the documented capacity rule ---------------------------------------------
  * The streaming ring holds every sample from the start of the oldest
  * pending output's window to the newest sample. Before sample i is
@@ -555,7 +621,7 @@ START_TEST(test_recorded_gaps_done_when)
     rot_pose *in;
     size_t n = read_tum(ROT_TEST_DATA "/fr1xyz_dups_gap.txt", &t, &in);
     ck_assert_uint_gt(n, 2900);
-    const double H = 0.075, gap = 0.05, sigma = H / 3.0;
+    const double H = 0.075, gap = 0.05;
     int dups = 0, gaps = 0;
     for (size_t k = 1; k < n; k++) {
         dups += t[k] == t[k - 1];
@@ -578,55 +644,28 @@ START_TEST(test_recorded_gaps_done_when)
         rot_timed_options o = topt(ROT_TIME_KERNEL_GAUSSIAN, 0.0, gap);
         ck_assert_int_eq(rot_pose_smooth_timed(ALL[m], t, in, n, H, NULL, &o, out, NULL), ROT_OK);
         ck_assert_int_eq(rot_pose_smooth(ALL[m], in, n, kern, 15, NULL, NULL, cnt, NULL), ROT_OK);
-        /* [near][0: rotation, 1: position raw, 2: position at tbar] */
-        double tm[2][3] = {{0}}, cm[2][3] = {{0}};
+        /* [near][0: rotation, 1: position] */
+        double tm[2][2] = {{0}}, cm[2][2] = {{0}};
         for (size_t k = 0; k < n; k++) {
-            /* tbar_k from the header's kernel over k's window (found here) */
-            double sw = 0.0, swd = 0.0;
-            for (size_t j = k; j-- > 0 && !(t[j + 1] - t[j] > gap) && t[k] - t[j] <= H;) {
-                double wj = ref_kernel(ROT_TIME_KERNEL_GAUSSIAN, t[j] - t[k], H, sigma);
-                sw += wj;
-                swd += wj * (t[j] - t[k]);
-            }
-            for (size_t j = k; j < n && (j == k || !(t[j] - t[j - 1] > gap)) && t[j] - t[k] <= H;
-                 j++) {
-                double wj = ref_kernel(ROT_TIME_KERNEL_GAUSSIAN, t[j] - t[k], H, sigma);
-                sw += wj;
-                swd += wj * (t[j] - t[k]);
-            }
-            double tb = t[k] + swd / sw;
-            /* the raw position at tbar: between the samples around it (in
-             * k's segment: tbar is within its window) */
-            size_t j = k;
-            while (j > 0 && t[j] > tb)
-                j--;
-            while (j + 1 < n && t[j + 1] <= tb)
-                j++;
-            rot_vec3 pr = in[j].t;
-            if (j + 1 < n && t[j + 1] > tb && !(t[j + 1] - t[j] > gap)) {
-                double f = (tb - t[j]) / (t[j + 1] - t[j]);
-                pr = V(pr.x + f * (in[j + 1].t.x - pr.x), pr.y + f * (in[j + 1].t.y - pr.y),
-                       pr.z + f * (in[j + 1].t.z - pr.z));
-            }
             int nr = near[k];
             rot_vec3 d = V(out[k].t.x - in[k].t.x, out[k].t.y - in[k].t.y, out[k].t.z - in[k].t.z);
-            rot_vec3 db = V(out[k].t.x - pr.x, out[k].t.y - pr.y, out[k].t.z - pr.z);
             rot_vec3 dc = V(cnt[k].t.x - in[k].t.x, cnt[k].t.y - in[k].t.y, cnt[k].t.z - in[k].t.z);
             tm[nr][0] = fmax(tm[nr][0], qdist(out[k].q, in[k].q));
             tm[nr][1] = fmax(tm[nr][1], t_vnorm(&d));
-            tm[nr][2] = fmax(tm[nr][2], t_vnorm(&db));
             cm[nr][0] = fmax(cm[nr][0], qdist(cnt[k].q, in[k].q));
             cm[nr][1] = fmax(cm[nr][1], t_vnorm(&dc));
         }
         const double deg = 180.0 / T_PI;
         printf("fr1/xyz %s, largest move near a gap / elsewhere:\n"
-               "  in time:      %.3f / %.3f deg, %.1f / %.1f mm (%.1f / %.1f mm at tbar)\n"
+               "  in time:      %.3f / %.3f deg, %.2f / %.2f mm\n"
                "  sample count: %.3f / %.3f deg, %.1f / %.1f mm\n",
                MNAME[m], tm[1][0] * deg, tm[0][0] * deg, 1e3 * tm[1][1], 1e3 * tm[0][1],
-               1e3 * tm[1][2], 1e3 * tm[0][2], cm[1][0] * deg, cm[0][0] * deg, 1e3 * cm[1][1],
-               1e3 * cm[0][1]);
+               cm[1][0] * deg, cm[0][0] * deg, 1e3 * cm[1][1], 1e3 * cm[0][1]);
+        /* the issue's "done when": no pose next to a gap moves more than
+         * poses elsewhere, rotation and position (positions by the local
+         * linear fit, which has no lag at the truncated windows) */
         ck_assert_double_le(tm[1][0], tm[0][0]);
-        ck_assert_double_le(tm[1][2], tm[0][2]);
+        ck_assert_double_le(tm[1][1], tm[0][1]);
         ck_assert_double_gt(cm[1][0], tm[1][0]);
         ck_assert_double_gt(cm[1][1], 10.0 * cm[0][1]);
         ck_assert_double_gt(cm[1][1], 10.0 * tm[1][1]);
@@ -1552,6 +1591,7 @@ static Suite *suite(void)
     ADD_CASE(s, test_tiny_gaussian_weights);
     ADD_CASE(s, test_extreme_scales);
     ADD_CASE(s, test_stream_sequences);
+    ADD_CASE(s, test_pose_positions_local_linear);
     ADD_CASE(s, test_window_errors);
     ADD_CASE(s, test_karcher_no_convergence);
     ADD_CASE(s, test_errors_batch);
