@@ -149,24 +149,38 @@ static inline rot_quat exp_unit(rot_quat q)
 
 /* ---- rotations, batch ------------------------------------------------------ */
 
-rot_status rot_smooth_exp(const double *t, const rot_quat *in, size_t n, double tau,
-                          const rot_exp_options *opt, rot_quat *out)
+/* The checks both batch calls share, in the documented order: NULL t, n
+ * = 0 or too large, out overlapping in (other than out == in) or t:
+ * ROT_EINVAL; the options (ROT_ENOTINIT / ROT_EINVAL); tau, then the
+ * times: ROT_EDOM. On success *p holds the options and tau. `elem` is
+ * the size of one sample of in and out (a rotation or a pose). */
+static rot_status exp_check_batch(const double *t, const void *in, const void *out, size_t n,
+                                  size_t elem, double tau, const rot_exp_options *opt,
+                                  exp_params *p)
 {
-    if (!t || !in || !out || n == 0 || !rot_i_size_ok(n, sizeof(rot_quat)))
+    if (!t || n == 0 || !rot_i_size_ok(n, elem))
         return ROT_EINVAL;
-    size_t qb = n * sizeof(rot_quat), tb = n * sizeof(double);
-    if ((out != in && rot_i_bytes_overlap(out, qb, in, qb)) ||
-        rot_i_bytes_overlap(out, qb, t, tb))
+    size_t ob = n * elem, tb = n * sizeof(double);
+    if ((out != in && rot_i_bytes_overlap(out, ob, in, ob)) || rot_i_bytes_overlap(out, ob, t, tb))
         return ROT_EINVAL;
-    exp_params p;
-    rot_status st = exp_read_options(opt, &p);
+    rot_status st = exp_read_options(opt, p);
     if (st != ROT_OK)
         return st;
     if (!exp_tau_ok(tau))
         return ROT_EDOM;
-    p.tau = tau;
-    if (!rot_i_times_ok(t, n))
-        return ROT_EDOM;
+    p->tau = tau;
+    return rot_i_times_ok(t, n) ? ROT_OK : ROT_EDOM;
+}
+
+rot_status rot_smooth_exp(const double *t, const rot_quat *in, size_t n, double tau,
+                          const rot_exp_options *opt, rot_quat *out)
+{
+    if (!in || !out)
+        return ROT_EINVAL;
+    exp_params p;
+    rot_status st = exp_check_batch(t, in, out, n, sizeof *in, tau, opt, &p);
+    if (st != ROT_OK)
+        return st;
     for (size_t k = 0; k < n; k++)
         if (!rot_i_quat_usable(&in[k]))
             return ROT_EDOM;
@@ -278,21 +292,12 @@ rot_status rot_pose_smooth_exp(const double *t, const rot_pose *in, size_t n, do
                                const rot_vec3 *body_point, const rot_exp_options *opt,
                                rot_pose *out)
 {
-    if (!t || !in || !out || n == 0 || !rot_i_size_ok(n, sizeof(rot_pose)))
-        return ROT_EINVAL;
-    size_t pb = n * sizeof(rot_pose), tb = n * sizeof(double);
-    if ((out != in && rot_i_bytes_overlap(out, pb, in, pb)) ||
-        rot_i_bytes_overlap(out, pb, t, tb))
+    if (!in || !out)
         return ROT_EINVAL;
     exp_params p;
-    rot_status st = exp_read_options(opt, &p);
+    rot_status st = exp_check_batch(t, in, out, n, sizeof *in, tau, opt, &p);
     if (st != ROT_OK)
         return st;
-    if (!exp_tau_ok(tau))
-        return ROT_EDOM;
-    p.tau = tau;
-    if (!rot_i_times_ok(t, n))
-        return ROT_EDOM;
     if (body_point && !rot_i_isfinite_vec3(body_point))
         return ROT_EDOM;
     for (size_t k = 0; k < n; k++) {
