@@ -26,13 +26,16 @@ run() {
 }
 # a short piece of the recorded data keeps the slow karcher runs quick
 head -n 400 "$data/groundtruth.txt" > "$tmp/short.txt"
+# query times inside the keyframes' range (they start 11.4 s into the
+# recording; a query file with no time inside the key range is refused)
+sed -n '1300,1700p' "$data/groundtruth.txt" > "$tmp/mid.txt"
 run "$B/examples/core_tour"
 run "$B/examples/stabilize" --in "$tmp/short.txt" --out "$tmp/s.svg"
 run "$B/examples/keyframes" --out "$tmp/k.svg"
 for m in slerp bezier squad spline; do
     run "$B/examples/rotkit" resample --method $m --rate 50 --omega -o "$tmp/r-$m.txt" "$data/orb-keyframes.txt"
 done
-run "$B/examples/rotkit" resample --method spline --at "$tmp/short.txt" -o "$tmp/r-at.txt" "$data/orb-keyframes.txt"
+run "$B/examples/rotkit" resample --method spline --at "$tmp/mid.txt" -o "$tmp/r-at.txt" "$data/orb-keyframes.txt"
 for m in quat svd karcher; do
     run "$B/examples/rotkit" smooth --method $m --width 9 --kernel gaussian -o "$tmp/s-$m.txt" "$tmp/short.txt"
 done
