@@ -658,12 +658,13 @@ START_TEST(test_near_weights_dense)
         double wa, wb;
         rot_i_slerp_near_weights(m, t, &wa, &wb);
         long double W = 2.0L * asinl(sqrtl((long double)m) / 2.0L), sw = sinl(W);
-        long double ra = m > 0.0 ? sinl((1.0L - t) * W) / sw : 1.0L - t;
-        long double rb = m > 0.0 ? sinl(t * W) / sw : (long double)t;
+        long double tl = (long double)t;
+        long double ra = m > 0.0 ? sinl((1.0L - tl) * W) / sw : 1.0L - tl;
+        long double rb = m > 0.0 ? sinl(tl * W) / sw : tl;
         if (t < 1.0)
-            worst_a = fmax(worst_a, (double)(fabsl(wa - ra) / ra) / DBL_EPSILON);
+            worst_a = fmax(worst_a, (double)(fabsl((long double)wa - ra) / ra) / DBL_EPSILON);
         if (t > 0.0)
-            worst_b = fmax(worst_b, (double)(fabsl(wb - rb) / rb) / DBL_EPSILON);
+            worst_b = fmax(worst_b, (double)(fabsl((long double)wb - rb) / rb) / DBL_EPSILON);
     }
     /* measured 1.45 and 1.44 */
     ck_assert_msg(worst_a <= 2.0 && worst_b <= 2.0, "w_a %g eps, w_b %g eps", worst_a, worst_b);
@@ -675,7 +676,10 @@ END_TEST
  * on the inputs normalised in long double). */
 static void slerp_ref(rot_quat f, rot_quat u, double a, long double o[4])
 {
-    long double fv[4] = {f.x, f.y, f.z, f.w}, uv[4] = {u.x, u.y, u.z, u.w};
+    long double fv[4] = {(long double)f.x, (long double)f.y, (long double)f.z,
+                         (long double)f.w};
+    long double uv[4] = {(long double)u.x, (long double)u.y, (long double)u.z,
+                         (long double)u.w};
     long double nf = 0, nu = 0, dot = 0;
     for (int i = 0; i < 4; i++) {
         nf += fv[i] * fv[i];
@@ -695,8 +699,9 @@ static void slerp_ref(rot_quat f, rot_quat u, double a, long double o[4])
         ns += (uv[i] + fv[i]) * (uv[i] + fv[i]);
     }
     long double W = 2.0L * atan2l(sqrtl(nd), sqrtl(ns)), sw = sinl(W);
-    long double wa = W > 0 ? sinl((1.0L - a) * W) / sw : 1.0L - a;
-    long double wb = W > 0 ? sinl(a * W) / sw : (long double)a;
+    long double al = (long double)a;
+    long double wa = W > 0 ? sinl((1.0L - al) * W) / sw : 1.0L - al;
+    long double wb = W > 0 ? sinl(al * W) / sw : al;
     for (int i = 0; i < 4; i++)
         o[i] = wa * fv[i] + wb * uv[i];
     if (o[3] < 0)
@@ -744,7 +749,7 @@ START_TEST(test_step_accuracy)
         slerp_ref(f, u, a, ref);
         double got[4] = {out[1].x, out[1].y, out[1].z, out[1].w}, e = 0.0;
         for (int c = 0; c < 4; c++)
-            e = fmax(e, (double)fabsl(got[c] - ref[c]));
+            e = fmax(e, (double)fabsl((long double)got[c] - ref[c]));
         double ux = u.x - f.x, uy = u.y - f.y, uz = u.z - f.z, uw = u.w - f.w;
         int near = (ux * ux + uy * uy) + (uz * uz + uw * uw) <= ROT_I_SLERP_NEAR_M;
         worst[near] = fmax(worst[near], e / DBL_EPSILON);
