@@ -72,6 +72,183 @@ rot_status rot_i_timed_config(rot_smooth_method method, double half_width,
     return ROT_OK;
 }
 
+/* ---- the exponential of the Gaussian kernel --------------------------------
+ * exp(x) for x <= 0, within 1 ulp (measured against mpmath: below 0.54
+ * ulp where exp(x) is a normal number, below 0.76 of the subnormal spacing
+ * below that), in a form that takes two arguments at once in the lanes of
+ * a pair: libm's exp, one call per weight, dominated the Gaussian windows
+ * of uneven times. Tang's table-driven method (P. T. P. Tang,
+ * "Table-driven implementation of the exponential function in IEEE
+ * floating-point arithmetic", ACM TOMS 15(2), 1989) with N = 64:
+ *   x = (k N + j) ln2 / N + r,   |r| <= ln2 / (2 N),   0 <= j < N,
+ *   exp(x) = 2^k 2^(j/N) exp(r).
+ * kd = k N + j = round(x N / ln2) by adding and subtracting 1.5 * 2^52
+ * (|kd| < 2^17); r = (x - kd L1) - kd L2 with L1 = ln2/N to 36 bits, so
+ * that kd L1 is exact and x - kd L1 too (Sterbenz); 2^(j/N) = T (1 + t),
+ * T rounded to double and t the rest (table below, mpmath at 300 bits);
+ * exp(r) - 1 ~ p = r + r^2 (c2 + c3 r + r^2 (c4 + c5 r)), error below
+ * 2^-57.6 on |r| <= ln2/128 (c2..c5: mpmath.chebyfit of (exp(r) - 1 - r)/r^2
+ * on that interval, degree 3, 200 bits, rounded to double; the error of
+ * the rounded polynomial measured in mpmath at 4001 points). Result
+ * s + s (t + p), s = 2^k T: 0.5 ulp from the last addition, the rest (t p
+ * dropped, the polynomial, the products) below 0.04 ulp. Below x = -700,
+ * where s (t + p) could be subnormal, the sum is taken 2^64 times larger
+ * and scaled back (exact for normal results, one rounding into the
+ * subnormals); below -745.2 exp(x) < 2^-1075 rounds to 0. Every step is one
+ * IEEE operation in a fixed order, so the lanes of a pair (simd/quat4.h)
+ * and the scalar code give the same bits. */
+#define TEXP_N 64
+#define TEXP_SHIFT 0x1.8p52               /* round to integer by adding it */
+#define TEXP_INVL 0x1.71547652b82fep+6    /* N / ln2 */
+#define TEXP_L1 0x1.62e42fefa0000p-7      /* ln2 / N, 36 bits */
+#define TEXP_L2 0x1.cf79abc9e3b3ap-46     /* ln2 / N - L1 */
+#define TEXP_C2 0x1.ffffffffff57fp-2
+#define TEXP_C3 0x1.5555555555255p-3
+#define TEXP_C4 0x1.55556b3307c9bp-5
+#define TEXP_C5 0x1.11111d8fc019ap-7
+#define TEXP_FAST_MIN (-700.0)           /* above: s (t + p) is normal */
+#define TEXP_ZERO_BELOW (-745.2)          /* exp(-745.2) < 2^-1075 */
+
+/* {T, t}: 2^(j/64) = T (1 + t), T rounded to nearest (mpmath, 300 bits) */
+static const double texp_tab[TEXP_N][2] = {
+    {0x1.0000000000000p+0, 0x0.0p+0},
+    {0x1.02c9a3e778061p+0, -0x1.160139cd8dc5dp-56},
+    {0x1.059b0d3158574p+0, 0x1.cd2523567f613p-55},
+    {0x1.0874518759bc8p+0, 0x1.0f74e61e6c861p-57},
+    {0x1.0b5586cf9890fp+0, 0x1.79aa65d837b6dp-54},
+    {0x1.0e3ec32d3d1a2p+0, 0x1.ebe3d702f9cd1p-60},
+    {0x1.11301d0125b51p+0, -0x1.556522a2fbd0ep-54},
+    {0x1.1429aaea92de0p+0, -0x1.1c923b9d5f416p-54},
+    {0x1.172b83c7d517bp+0, -0x1.01b15eaa59348p-55},
+    {0x1.1a35beb6fcb75p+0, 0x1.b898c3f1353bfp-55},
+    {0x1.1d4873168b9aap+0, 0x1.aecf73e3a2f60p-54},
+    {0x1.2063b88628cd6p+0, 0x1.a6f4144a6c38dp-55},
+    {0x1.2387a6e756238p+0, 0x1.68efde3a8a894p-54},
+    {0x1.26b4565e27cddp+0, 0x1.0472b981fe7f2p-55},
+    {0x1.29e9df51fdee1p+0, 0x1.2f7e16d09ab31p-55},
+    {0x1.2d285a6e4030bp+0, 0x1.b3782720c0ab4p-55},
+    {0x1.306fe0a31b715p+0, 0x1.34d754db0abb6p-55},
+    {0x1.33c08b26416ffp+0, 0x1.fdd395dd3f84ap-55},
+    {0x1.371a7373aa9cbp+0, -0x1.24aedcc4b5068p-54},
+    {0x1.3a7db34e59ff7p+0, -0x1.1d1e83e9436d2p-56},
+    {0x1.3dea64c123422p+0, 0x1.59f48a72a4c6dp-55},
+    {0x1.4160a21f72e2ap+0, -0x1.8a78f4817895bp-58},
+    {0x1.44e086061892dp+0, 0x1.363ed60c2ac11p-59},
+    {0x1.486a2b5c13cd0p+0, 0x1.ecce1daa10379p-57},
+    {0x1.4bfdad5362a27p+0, 0x1.690cebb7aafb0p-56},
+    {0x1.4f9b2769d2ca7p+0, -0x1.f94340071a38ep-55},
+    {0x1.5342b569d4f82p+0, -0x1.8dec6bd0f385fp-56},
+    {0x1.56f4736b527dap+0, 0x1.3350518fdd78ep-54},
+    {0x1.5ab07dd485429p+0, 0x1.063e1e21c5409p-54},
+    {0x1.5e76f15ad2148p+0, 0x1.432e62b64c035p-54},
+    {0x1.6247eb03a5585p+0, -0x1.c33c53bef4da8p-55},
+    {0x1.6623882552225p+0, -0x1.3cedd78565858p-54},
+    {0x1.6a09e667f3bcdp+0, -0x1.3b3efbf5e2228p-54},
+    {0x1.6dfb23c651a2fp+0, -0x1.367efb86da9eep-57},
+    {0x1.71f75e8ec5f74p+0, -0x1.81f647e5a3ecfp-56},
+    {0x1.75feb564267c9p+0, -0x1.619321e55e68ap-55},
+    {0x1.7a11473eb0187p+0, -0x1.b32dcb94da51dp-56},
+    {0x1.7e2f336cf4e62p+0, 0x1.5ebe1abd66c55p-57},
+    {0x1.82589994cce13p+0, -0x1.369b6f13b3734p-54},
+    {0x1.868d99b4492edp+0, -0x1.4d450d872576ep-54},
+    {0x1.8ace5422aa0dbp+0, 0x1.db72fc1f0eab4p-55},
+    {0x1.8f1ae99157736p+0, 0x1.bf68359f35f44p-56},
+    {0x1.93737b0cdc5e5p+0, -0x1.da9b88b6c1e29p-58},
+    {0x1.97d829fde4e50p+0, -0x1.2434322f4f9aap-54},
+    {0x1.9c49182a3f090p+0, 0x1.1affc2b91ce27p-56},
+    {0x1.a0c667b5de565p+0, -0x1.7c50422622263p-55},
+    {0x1.a5503b23e255dp+0, -0x1.1bbd1d3bcbb15p-54},
+    {0x1.a9e6b5579fdbfp+0, 0x1.469846e735ab3p-55},
+    {0x1.ae89f995ad3adp+0, 0x1.c1a7792cb3387p-55},
+    {0x1.b33a2b84f15fbp+0, -0x1.5c3d956dcaebap-58},
+    {0x1.b7f76f2fb5e47p+0, -0x1.8d6f438ad9334p-57},
+    {0x1.bcc1e904bc1d2p+0, 0x1.4ffd70a5fddcdp-56},
+    {0x1.c199bdd85529cp+0, 0x1.36eae30af0cb3p-56},
+    {0x1.c67f12e57d14bp+0, 0x1.4e08fd10959acp-55},
+    {0x1.cb720dcef9069p+0, 0x1.76b2c6c921968p-57},
+    {0x1.d072d4a07897cp+0, -0x1.fad5d3ffffa6fp-55},
+    {0x1.d5818dcfba487p+0, 0x1.4a385a63d07a7p-56},
+    {0x1.da9e603db3285p+0, 0x1.e5a50d5c192acp-55},
+    {0x1.dfc97337b9b5fp+0, -0x1.2d52107b43e1fp-55},
+    {0x1.e502ee78b3ff6p+0, 0x1.4b604603a88d3p-56},
+    {0x1.ea4afa2a490dap+0, -0x1.ff7128fd391f0p-55},
+    {0x1.efa1bee615a27p+0, 0x1.ec3bc41aa2008p-55},
+    {0x1.f50765b6e4540p+0, 0x1.a64a931d185eep-55},
+    {0x1.fa7c1819e90d8p+0, 0x1.7893b4d91cd9dp-56},
+};
+
+static inline uint64_t texp_bits(double x)
+{
+    uint64_t b;
+    memcpy(&b, &x, sizeof b);
+    return b;
+}
+
+static inline double texp_double(uint64_t b)
+{
+    double x;
+    memcpy(&x, &b, sizeof x);
+    return x;
+}
+
+/* s = 2^(k + e) T and t of the table row j, from the bits b of
+ * x N/ln2 + SHIFT (b = bits(SHIFT) + k N + j): j = b mod N, and
+ * k = floor(b / N) - bits(SHIFT) / N, whose multiple of 2^52 is added to
+ * T's exponent field (mod 2^64: bits(SHIFT) / N * 2^52 is 0 mod 2^64). */
+static inline double texp_scale(uint64_t b, uint64_t e, double *tail)
+{
+    size_t j = (size_t)(b & (TEXP_N - 1));
+    *tail = texp_tab[j][1];
+    return texp_double(texp_bits(texp_tab[j][0]) + (((b >> 6) + e) << 52));
+}
+
+/* p = exp(r) - 1 by the polynomial, in the order the pair code uses */
+static inline double texp_poly(double r)
+{
+    double r2 = r * r;
+    double a = TEXP_C2 + r * TEXP_C3, b = TEXP_C4 + r * TEXP_C5;
+    return r + r2 * (a + r2 * b);
+}
+
+/* exp(x), x <= 0 (or NaN: returned). */
+double rot_i_timed_exp(double x)
+{
+    if (!(x >= TEXP_ZERO_BELOW))
+        return isnan(x) ? x : 0.0; /* NaN, or below 2^-1075: 0 */
+    double ks = x * TEXP_INVL + TEXP_SHIFT;
+    double kd = ks - TEXP_SHIFT;
+    double r = (x - kd * TEXP_L1) - kd * TEXP_L2;
+    double p = texp_poly(r), t;
+    if (x >= TEXP_FAST_MIN) {
+        double s = texp_scale(texp_bits(ks), 0, &t);
+        return s + s * (t + p);
+    }
+    double s = texp_scale(texp_bits(ks), 64, &t); /* 2^64 too large */
+    return (s + s * (t + p)) * 0x1p-64;
+}
+
+/* rot_i_timed_exp of both lanes, x <= 0. */
+static inline rot_i_d2 texp_pair(rot_i_d2 x)
+{
+    if (!rot_i_m2_all(rot_i_d2_le(rot_i_d2_splat(TEXP_FAST_MIN), x)))
+        return rot_i_d2_set(rot_i_timed_exp(rot_i_d2_lane0(x)),
+                            rot_i_timed_exp(rot_i_d2_lane1(x)));
+    const rot_i_d2 shift = rot_i_d2_splat(TEXP_SHIFT);
+    rot_i_d2 ks = rot_i_d2_add(rot_i_d2_mul(x, rot_i_d2_splat(TEXP_INVL)), shift);
+    rot_i_d2 kd = rot_i_d2_sub(ks, shift);
+    rot_i_d2 r = rot_i_d2_sub(rot_i_d2_sub(x, rot_i_d2_mul(kd, rot_i_d2_splat(TEXP_L1))),
+                              rot_i_d2_mul(kd, rot_i_d2_splat(TEXP_L2)));
+    rot_i_d2 r2 = rot_i_d2_mul(r, r);
+    rot_i_d2 a = rot_i_d2_add(rot_i_d2_splat(TEXP_C2), rot_i_d2_mul(r, rot_i_d2_splat(TEXP_C3)));
+    rot_i_d2 b = rot_i_d2_add(rot_i_d2_splat(TEXP_C4), rot_i_d2_mul(r, rot_i_d2_splat(TEXP_C5)));
+    rot_i_d2 p = rot_i_d2_add(r, rot_i_d2_mul(r2, rot_i_d2_add(a, rot_i_d2_mul(r2, b))));
+    double t0, t1;
+    double s0 = texp_scale(texp_bits(rot_i_d2_lane0(ks)), 0, &t0);
+    double s1 = texp_scale(texp_bits(rot_i_d2_lane1(ks)), 0, &t1);
+    rot_i_d2 s = rot_i_d2_set(s0, s1);
+    return rot_i_d2_add(s, rot_i_d2_mul(s, rot_i_d2_add(rot_i_d2_set(t0, t1), p)));
+}
+
 /* ---- the kernel ----------------------------------------------------------
  * K(d) at a time offset |d| <= H; K(0) = 1 exactly, so every weight is in
  * [0, 1] and the largest weight of a window (its centre's) is 1: no window
@@ -98,7 +275,7 @@ static inline double kernel_weight(const rot_i_timed_cfg *c, double d)
     }
     case ROT_TIME_KERNEL_GAUSSIAN: {
         double u = kernel_u(c, d);
-        return exp(-0.5 * u * u);
+        return rot_i_timed_exp(-0.5 * u * u);
     }
     case ROT_TIME_KERNEL_BOX:
         return 1.0;
@@ -114,19 +291,48 @@ static void memo_init(rot_i_timed_memo *mo)
     }
 }
 
-/* The Gaussian weight of offset d through the memo. */
-static inline double gaussian_memo(const rot_i_timed_cfg *c, rot_i_timed_memo *mo, double d)
+static inline size_t memo_slot(uint64_t b)
 {
-    double a = fabs(d);
-    uint64_t b;
-    memcpy(&b, &a, sizeof b);
-    size_t i = (size_t)((b * UINT64_C(0x9E3779B97F4A7C15)) >> 56) & (ROT_I_TIMED_MEMO - 1);
-    if (mo->key[i] == b)
-        return mo->val[i];
-    double v = kernel_weight(c, a); /* K(|d|) = K(d) bit for bit */
-    mo->key[i] = b;
-    mo->val[i] = v;
-    return v;
+    return (size_t)((b * UINT64_C(0x9E3779B97F4A7C15)) >> 56) & (ROT_I_TIMED_MEMO - 1);
+}
+
+/* The Gaussian weights w[j] = K(tw[j] - tc) of the nm offsets j = miss[..]
+ * that the memo did not have, two at a time (kernel_weight's operations in
+ * the lanes of a pair: the same bits), into w and the memo. */
+#define GAUSS_CHUNK 32
+
+static void gaussian_misses(const rot_i_timed_cfg *c, rot_i_timed_memo *mo, const double *tw,
+                            double tc, const size_t *miss, size_t nm, double *w)
+{
+    size_t q = 0;
+    const rot_i_d2 half = rot_i_d2_splat(-0.5);
+    for (; q + 1 < nm; q += 2) {
+        size_t j0 = miss[q], j1 = miss[q + 1];
+        double a0 = fabs(tw[j0] - tc), a1 = fabs(tw[j1] - tc); /* K(|d|) = K(d) */
+        rot_i_d2 d = rot_i_d2_set(a0, a1), u;
+        if (c->inv != 0.0)
+            u = rot_i_d2_mul(d, rot_i_d2_splat(c->inv));
+        else
+            u = rot_i_d2_div(d, rot_i_d2_splat(c->scale));
+        rot_i_d2 e = texp_pair(rot_i_d2_mul(rot_i_d2_mul(half, u), u));
+        w[j0] = rot_i_d2_lane0(e);
+        w[j1] = rot_i_d2_lane1(e);
+        uint64_t b0 = texp_bits(a0), b1 = texp_bits(a1);
+        size_t i0 = memo_slot(b0), i1 = memo_slot(b1);
+        mo->key[i0] = b0;
+        mo->val[i0] = w[j0];
+        mo->key[i1] = b1;
+        mo->val[i1] = w[j1];
+    }
+    if (q < nm) {
+        size_t j = miss[q];
+        double a = fabs(tw[j] - tc);
+        uint64_t b = texp_bits(a);
+        size_t i = memo_slot(b);
+        w[j] = kernel_weight(c, a);
+        mo->key[i] = b;
+        mo->val[i] = w[j];
+    }
 }
 
 /* ---- the engine ---------------------------------------------------------- */
@@ -279,8 +485,21 @@ static void kernel_weights(const rot_i_timed_cfg *c, rot_i_timed_memo *mo, const
         return;
     }
     if (c->kernel == ROT_TIME_KERNEL_GAUSSIAN) {
-        for (size_t j = 0; j < m; j++)
-            w[j] = gaussian_memo(c, mo, tw[j] - tc);
+        size_t miss[GAUSS_CHUNK], nm = 0;
+        for (size_t j = 0; j < m; j++) {
+            uint64_t b = texp_bits(fabs(tw[j] - tc));
+            size_t i = memo_slot(b);
+            if (mo->key[i] == b) {
+                w[j] = mo->val[i];
+                continue;
+            }
+            miss[nm++] = j;
+            if (nm == GAUSS_CHUNK) {
+                gaussian_misses(c, mo, tw, tc, miss, nm, w);
+                nm = 0;
+            }
+        }
+        gaussian_misses(c, mo, tw, tc, miss, nm, w);
         return;
     }
     for (size_t j = 0; j < m; j++)

@@ -132,6 +132,10 @@ rot_status rot_i_timed_push(rot_i_timed *e, double t, rot_quat u, rot_vec3 p, do
 rot_status rot_i_timed_flush(rot_i_timed *e, double *t_out, rot_quat *qo, rot_pose *po,
                              size_t *n_out, rot_smooth_info *info);
 
+/* exp(x) for x <= 0 within 1 ulp (NaN: returned), the exponential of the
+ * Gaussian kernel (src/smooth_timed.c). */
+double rot_i_timed_exp(double x);
+
 /* Whether the byte ranges [a, a + na) and [b, b + nb) overlap. */
 int rot_i_overlaps(const void *a, size_t na, const void *b, size_t nb);
 
