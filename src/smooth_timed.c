@@ -640,47 +640,419 @@ int rot_i_timed_times_ok(const double *t, size_t n)
     return 1;
 }
 
-/* The largest window and the most links between a window's centre and
- * its ends, counted as if there were no gaps (upper bounds), by two
- * pointers that only move forward. */
-static void batch_sizes(const rot_i_timed_cfg *c, const double *t, size_t n, size_t *big,
-                        size_t *hmax)
+/* The most samples after a sample within H of it (the most links between
+ * a window's centre and its ends, counted as if there were no gaps; by
+ * symmetry also the most before it): one pointer that only grows. */
+static size_t batch_hmax(const rot_i_timed_cfg *c, const double *t, size_t n)
 {
-    size_t lo = 0, hi = 0, b = 1, hm = 0;
-    const double h = c->h;
-    for (size_t k = 0; k < n; k++) {
-        while (hi + 1 < n && t[hi + 1] - t[k] <= h)
-            hi++;
-        while (t[k] - t[lo] > h)
-            lo++;
-        b = hi - lo + 1 > b ? hi - lo + 1 : b;
-        hm = k - lo > hm ? k - lo : hm;
-        hm = hi - k > hm ? hi - k : hm;
-    }
-    *big = b;
-    *hmax = hm;
+    size_t f = 0;
+    for (size_t k = 0; k + f + 1 < n; k++)
+        while (k + f + 1 < n && t[k + f + 1] - t[k] <= c->h)
+            f++;
+    return f;
 }
 
-/* ---- the batch loop -------------------------------------------------------
- * rot_smooth_timed and rot_pose_smooth_timed: the times are read where
- * they are; the normalised samples (and positions) go block by block into
- * a linear buffer that keeps, in front, the samples from the start of the
- * oldest open window (at most the largest window), so every window is one
- * contiguous run; each window is evaluated by timed_window once the sample
- * after its end is buffered (or the data end). The chain test of QUAT uses
- * one threshold, that of the most links any window has (hmax), and the
- * index of the last link that fails it as of each sample: a window is
- * chained when no link after its first sample fails. */
+/* ---- the QUAT batch loop ----------------------------------------------------
+ * rot_smooth_timed for QUAT when no window has more than TIMED_ROW_MAX
+ * samples on either side of its centre. The samples are normalised (two
+ * at a time: rot_i_quat_normalize_near_unit's operations in the lanes of a
+ * pair, as rot_i_smooth_quat_chain does) and sign-chained block by block
+ * into a linear buffer, and the chained windows are summed here, two at a
+ * time (two independent chains of additions), rather than through
+ * timed_window. The weights of each pair of samples are computed once: K
+ * is even bit for bit (fl(t_j - t_k) = -fl(t_k - t_j), and u^2 drops the
+ * sign), so sample j's weight in k's window is k's weight in j's window.
+ * Each output k has a row of S >= 2 hmax + 1 weights in a ring of rr rows
+ * (powers of two, rr >= hmax + 2): column hmax + d is the weight of sample
+ * k + d. Output k computes K(t[k + i] - t[k]), i = 1 .. f (f = hi - k, hi
+ * the end of k's window), into columns hmax + i of its row, and copies each
+ * into column hmax - i of row k + i: a sample j < k of k's window has
+ * t[k] - t[j] <= H in k's segment, so k is in j's window and j has written
+ * that weight. Column hmax is K(0) = 1. A ring row is rewritten only by the
+ * outputs from k + rr - hmax >= k + 2 on, after k's sum. The sum is that
+ * of rot_i_window_quat's chained path (chain_sum in src/smooth_quat.c,
+ * which the streaming smoother runs), w_0 v_0 then + w_j v_j in sample
+ * order by rot_i_q4_madd (the box: + v_j), then the centre's chain sign and
+ * the renormalisation of rot_i_defer: each output has the bits
+ * timed_window gives it. Windows that are not chained go to timed_window. */
 #define TIMED_BLOCK 256
+#define TIMED_ROW_MAX 64
 
+/* GAUSSIAN rows: per entry i the last two offsets seen there and their
+ * weights (on a clock grid the offset i dt takes two values, rounded up
+ * or down), compared two entries at a time in the lanes of a pair; the
+ * weights of offsets not found are computed two at a time. While most
+ * offsets are new (uneven times) the cache is skipped for a while. None
+ * of this changes a bit of any weight: K is a pure function of d. */
+typedef struct gauss_rows {
+    double *k0, *k1, *v0, *v1; /* hmax + 1 each: offsets (NaN: none), weights */
+    unsigned rows, misses;     /* rows and missed pairs since the last check */
+    unsigned skip;             /* rows left to compute without the cache */
+} gauss_rows;
+
+static inline rot_i_m2 d2_eq(rot_i_d2 a, rot_i_d2 b)
+{
+    return rot_i_m2_and(rot_i_d2_le(a, b), rot_i_d2_le(b, a));
+}
+
+/* K of two offsets d >= 0 in the lanes: kernel_weight's operations */
+static inline rot_i_d2 gauss_pair(const rot_i_timed_cfg *c, rot_i_d2 d)
+{
+    rot_i_d2 u = c->inv != 0.0 ? rot_i_d2_mul(d, rot_i_d2_splat(c->inv))
+                               : rot_i_d2_div(d, rot_i_d2_splat(c->scale));
+    return texp_pair(rot_i_d2_mul(rot_i_d2_mul(rot_i_d2_splat(-0.5), u), u));
+}
+
+/* entry i of the cache after a miss with offset d, weight w */
+static inline void gauss_put(gauss_rows *g, size_t i, double d, double w)
+{
+    if (d == g->k0[i] || d == g->k1[i])
+        return;
+    g->k1[i] = g->k0[i];
+    g->v1[i] = g->v0[i];
+    g->k0[i] = d;
+    g->v0[i] = w;
+}
+
+/* out[i] = K(tk[i + 1] - tk[0]), i < f */
+static void gauss_row(const rot_i_timed_cfg *c, gauss_rows *g, const double *tk, size_t f,
+                      double *out)
+{
+    const rot_i_d2 tc = rot_i_d2_splat(tk[0]);
+    size_t i = 0;
+    if (g->skip > 0) {
+        g->skip--;
+        for (; i + 1 < f; i += 2) {
+            rot_i_d2 w = gauss_pair(c, rot_i_d2_sub(rot_i_d2_set(tk[i + 1], tk[i + 2]), tc));
+            out[i] = rot_i_d2_lane0(w);
+            out[i + 1] = rot_i_d2_lane1(w);
+        }
+    } else {
+        for (; i + 1 < f; i += 2) {
+            rot_i_d2 d = rot_i_d2_sub(rot_i_d2_set(tk[i + 1], tk[i + 2]), tc);
+            rot_i_d2 k0 = rot_i_d2_set(g->k0[i], g->k0[i + 1]);
+            rot_i_d2 k1 = rot_i_d2_set(g->k1[i], g->k1[i + 1]);
+            rot_i_m2 e0 = d2_eq(d, k0);
+            rot_i_d2 x = rot_i_d2_select(e0, k1, d); /* == k1: found in k0 or k1 */
+            rot_i_d2 w;
+            if (rot_i_m2_all(d2_eq(x, k1))) {
+                w = rot_i_d2_select(e0, rot_i_d2_set(g->v0[i], g->v0[i + 1]),
+                                    rot_i_d2_set(g->v1[i], g->v1[i + 1]));
+            } else {
+                w = gauss_pair(c, d);
+                gauss_put(g, i, rot_i_d2_lane0(d), rot_i_d2_lane0(w));
+                gauss_put(g, i + 1, rot_i_d2_lane1(d), rot_i_d2_lane1(w));
+                g->misses++;
+            }
+            out[i] = rot_i_d2_lane0(w);
+            out[i + 1] = rot_i_d2_lane1(w);
+        }
+        /* more than half the rows' pairs missed: 64 rows without */
+        if (++g->rows == 64) {
+            if (2 * g->misses > g->rows * (unsigned)(f / 2))
+                g->skip = 64;
+            g->rows = 0;
+            g->misses = 0;
+        }
+    }
+    if (i < f) {
+        double d = tk[i + 1] - tk[0];
+        if (d == g->k0[i]) {
+            out[i] = g->v0[i];
+        } else if (d == g->k1[i]) {
+            out[i] = g->v1[i];
+        } else {
+            out[i] = kernel_weight(c, d);
+            gauss_put(g, i, d, out[i]);
+        }
+    }
+}
+
+/* The last sample of the segment that starts at k. */
+static size_t segment_end(const double *t, size_t n, size_t k, double gap)
+{
+    while (k + 1 < n && !(t[k + 1] - t[k] > gap))
+        k++;
+    return k;
+}
+
+static inline void defer_sum(rot_i_defer *d, rot_i_q4 sum, uint64_t csign, rot_quat *out)
+{
+    d->sum[d->n] = rot_i_q4_quat(rot_i_q4_unflip(sum, csign));
+    d->dst[d->n] = out;
+    if (++d->n == ROT_I_DEFER_CAP)
+        rot_i_defer_flush(d);
+}
+
+/* A chained window: samples v[0 .. m-1] (buffered), weights w[0 .. m-1]
+ * (NULL: the box), the centre's sign. */
+typedef struct quat_win {
+    const rot_quat *v;
+    const double *w;
+    size_t m;
+    uint64_t sign;
+    rot_quat *out;
+} quat_win;
+
+/* chain_sum's arithmetic; boxed is a constant at each call */
+static inline void win_sum1(const quat_win *a, rot_i_defer *d, int boxed)
+{
+    rot_i_q4 s = rot_i_q4_load(&a->v[0]);
+    if (!boxed)
+        s = rot_i_q4_scale(s, a->w[0]);
+    for (size_t j = 1; j < a->m; j++)
+        s = boxed ? rot_i_q4_add(s, rot_i_q4_load(&a->v[j]))
+                  : rot_i_q4_madd(s, a->w[j], rot_i_q4_load(&a->v[j]));
+    defer_sum(d, s, a->sign, a->out);
+}
+
+/* two windows' sums side by side (each in its own order) */
+static inline void win_sum2(const quat_win *a, const quat_win *b, rot_i_defer *d, int boxed)
+{
+    rot_i_q4 sa = rot_i_q4_load(&a->v[0]), sb = rot_i_q4_load(&b->v[0]);
+    if (!boxed) {
+        sa = rot_i_q4_scale(sa, a->w[0]);
+        sb = rot_i_q4_scale(sb, b->w[0]);
+    }
+    size_t m = a->m < b->m ? a->m : b->m, j = 1;
+    for (; j < m; j++) {
+        if (boxed) {
+            sa = rot_i_q4_add(sa, rot_i_q4_load(&a->v[j]));
+            sb = rot_i_q4_add(sb, rot_i_q4_load(&b->v[j]));
+        } else {
+            sa = rot_i_q4_madd(sa, a->w[j], rot_i_q4_load(&a->v[j]));
+            sb = rot_i_q4_madd(sb, b->w[j], rot_i_q4_load(&b->v[j]));
+        }
+    }
+    for (size_t i = j; i < a->m; i++)
+        sa = boxed ? rot_i_q4_add(sa, rot_i_q4_load(&a->v[i]))
+                   : rot_i_q4_madd(sa, a->w[i], rot_i_q4_load(&a->v[i]));
+    for (size_t i = j; i < b->m; i++)
+        sb = boxed ? rot_i_q4_add(sb, rot_i_q4_load(&b->v[i]))
+                   : rot_i_q4_madd(sb, b->w[i], rot_i_q4_load(&b->v[i]));
+    defer_sum(d, sa, a->sign, a->out);
+    defer_sum(d, sb, b->sign, b->out);
+}
+
+static void win_flush(quat_win *pend, int *have, rot_i_defer *d)
+{
+    if (*have) {
+        if (pend->w)
+            win_sum1(pend, d, 0);
+        else
+            win_sum1(pend, d, 1);
+    }
+    *have = 0;
+}
+
+static void win_add(quat_win *pend, int *have, const quat_win *x, rot_i_defer *d)
+{
+    if (!*have) {
+        *pend = *x;
+        *have = 1;
+        return;
+    }
+    if (x->w)
+        win_sum2(pend, x, d, 0);
+    else
+        win_sum2(pend, x, d, 1);
+    *have = 0;
+}
+
+/* Chain state of the fill: u_(i-1), s_(i-1), the last failing link. */
+typedef struct quat_chain {
+    rot_i_q4 up;
+    uint64_t s;
+    size_t last_bad;
+    double thr;
+} quat_chain;
+
+/* Sample i (normalised: u) into the chain at v, sg, lb: s_i = s_(i-1)
+ * xor sign(u_i . u_(i-1)) (the same sign as that of u_i . v_(i-1), but a
+ * chain of XORs rather than of dot products; a link with a dot product
+ * near 0 fails the test, so which sign it gets does not matter). */
+static inline void chain_put(quat_chain *ch, rot_i_q4 u, size_t i, rot_quat *v, uint64_t *sg,
+                             size_t *lb)
+{
+    if (i > 0) {
+        double r = rot_i_q4_dot(u, ch->up);
+        ch->s ^= rot_i_sign_bit(r);
+        ch->last_bad = fabs(r) > ch->thr ? ch->last_bad : i;
+    }
+    rot_i_q4_store(v, rot_i_q4_flip(u, ch->s));
+    *sg = ch->s;
+    *lb = ch->last_bad;
+    ch->up = u;
+}
+
+static rot_status timed_batch_quat(const rot_i_timed_cfg *c, const double *t,
+                                   const rot_quat *qin, size_t n, size_t hmax, rot_quat *qo,
+                                   rot_smooth_info *info)
+{
+    const int weighted = c->kernel != ROT_TIME_KERNEL_BOX;
+    const int gauss = c->kernel == ROT_TIME_KERNEL_GAUSSIAN;
+    size_t big = 2 * hmax + 1 < n ? 2 * hmax + 1 : n;
+    size_t cap = n - big > TIMED_BLOCK ? big + TIMED_BLOCK : n;
+    size_t cols = 1, rr = 2;
+    while (cols < 2 * hmax + 1)
+        cols *= 2;
+    while (rr < hmax + 2)
+        rr *= 2;
+    const size_t rmask = rr * cols - 1; /* rr cols <= 2^15 */
+    size_t nw = big + (weighted ? rr * cols : 0) + (gauss ? 4 * (hmax + 1) : 0);
+    /* per buffered sample: the rotation, the last failing link, the sign */
+    unsigned char *mem = malloc(cap * (sizeof(rot_quat) + sizeof(size_t) + sizeof(uint64_t)) +
+                                nw * sizeof(double));
+    if (!mem)
+        return ROT_ENOMEM;
+    rot_quat *v = (rot_quat *)(void *)mem;
+    size_t *lb = (size_t *)(void *)(mem + cap * sizeof(rot_quat));
+    uint64_t *sg = (uint64_t *)(void *)(lb + cap);
+    double *w = (double *)(void *)(sg + cap); /* big: timed_window's scratch */
+    double *ring = w + big;
+    gauss_rows g = {NULL, NULL, NULL, NULL, 0, 0, 0};
+    if (weighted)
+        for (size_t i = 0; i < rr * cols; i++)
+            ring[i] = (i & (cols - 1)) == hmax ? 1.0 : 0.0; /* column hmax: K(0) */
+    if (gauss) {
+        g.k0 = ring + rr * cols;
+        g.k1 = g.k0 + hmax + 1;
+        g.v0 = g.k1 + hmax + 1;
+        g.v1 = g.v0 + hmax + 1;
+        for (size_t i = 0; i <= hmax; i++)
+            g.k0[i] = g.k1[i] = g.v0[i] = g.v1[i] = ROT_NAN;
+    }
+    const double h = c->h, gap = c->gap;
+    quat_chain ch = {rot_i_q4_zero(), 0, 0, rot_i_chain_threshold(hmax)};
+    size_t base = 0, len = 0, next = 0; /* buffer: samples base .. next - 1 */
+    size_t k = 0, lo = 0, hi = 0, seg_end = segment_end(t, n, 0, gap);
+    int max_seen = 0, have = 0;
+    quat_win pend;
+    memset(&pend, 0, sizeof pend);
+    rot_i_timed_memo memo; /* timed_window's */
+    memo_init(&memo);
+    rot_i_defer defer;
+    defer.n = 0;
+    const rot_i_d2 one = rot_i_d2_splat(1.0), lim = rot_i_d2_splat(0x1p-20);
+    const rot_i_d2 half = rot_i_d2_splat(0.5), c38 = rot_i_d2_splat(0.375);
+    rot_status st = ROT_OK;
+    while (k < n && st == ROT_OK) {
+        /* keep the samples from lo on */
+        if (lo > base) {
+            size_t drop = lo - base;
+            len -= drop;
+            memmove(v, v + drop, len * sizeof *v);
+            memmove(lb, lb + drop, len * sizeof *lb);
+            memmove(sg, sg + drop, len * sizeof *sg);
+            base = lo;
+        }
+        size_t end = n - next > cap - len ? next + (cap - len) : n;
+        /* two at a time: |q|^2 - 1 and the series for 1/|q| of
+         * rot_i_quat_normalize_near_unit in the lanes (the same operations
+         * in the same order); samples further from unit one at a time */
+        while (next < end) {
+            if (next + 1 < end) {
+                const rot_quat *qa = &qin[next], *qb = &qin[next + 1];
+                rot_i_d2 x = rot_i_d2_set(qa->x, qb->x), y = rot_i_d2_set(qa->y, qb->y);
+                rot_i_d2 z = rot_i_d2_set(qa->z, qb->z), ww = rot_i_d2_set(qa->w, qb->w);
+                rot_i_d2 e = rot_i_d2_sub(
+                    rot_i_d2_add(rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(x, x), rot_i_d2_mul(y, y)),
+                                              rot_i_d2_mul(z, z)),
+                                 rot_i_d2_mul(ww, ww)),
+                    one);
+                if (rot_i_m2_all(rot_i_d2_le(rot_i_d2_abs(e), lim))) {
+                    rot_i_d2 inv = rot_i_d2_sub(
+                        one, rot_i_d2_mul(e, rot_i_d2_sub(half, rot_i_d2_mul(c38, e))));
+                    chain_put(&ch, rot_i_q4_scale(rot_i_q4_load(qa), rot_i_d2_lane0(inv)), next,
+                              v + len, sg + len, lb + len);
+                    chain_put(&ch, rot_i_q4_scale(rot_i_q4_load(qb), rot_i_d2_lane1(inv)),
+                              next + 1, v + len + 1, sg + len + 1, lb + len + 1);
+                    next += 2;
+                    len += 2;
+                    continue;
+                }
+            }
+            rot_quat u = {0, 0, 0, 1};
+            (void)rot_i_quat_normalize_near_unit(qin[next], &u);
+            chain_put(&ch, rot_i_q4_load(&u), next, v + len, sg + len, lb + len);
+            next++;
+            len++;
+        }
+        while (k < next) {
+            if (k > seg_end) { /* k starts a segment: find its end */
+                lo = k;
+                seg_end = segment_end(t, n, k, gap);
+            }
+            const double tk = t[k];
+            while (tk - t[lo] > h)
+                lo++;
+            if (hi < k)
+                hi = k;
+            size_t hlim = seg_end < next - 1 ? seg_end : next - 1;
+            while (hi < hlim && t[hi + 1] - tk <= h)
+                hi++;
+            if (hi == next - 1 && hi < seg_end)
+                break; /* it may go on past the buffer */
+            const size_t ci = k - lo, f = hi - k;
+            double *row = ring + (k & (rr - 1)) * cols; /* row k: column hmax + d */
+            if (weighted && f > 0) {
+                double *fw = row + hmax + 1;
+                if (gauss)
+                    gauss_row(c, &g, t + k, f, fw);
+                else
+                    kernel_weights(c, NULL, t + k + 1, f, tk, fw);
+                size_t p = (k * cols + hmax) & rmask;
+                for (size_t i = 0; i < f; i++) {
+                    p = (p + cols - 1) & rmask; /* row k + i + 1, column hmax - i - 1 */
+                    ring[p] = fw[i];
+                }
+            }
+            if (lb[hi - base] > lo) { /* not chained */
+                win_flush(&pend, &have, &defer); /* pending: k - 1 only (its ring row) */
+                st = timed_window(c, &memo, v + (lo - base), t + lo, NULL, hi - lo + 1, ci,
+                                  sg[k - base], 0, w, NULL, &defer, &qo[k], NULL, &max_seen);
+                if (st != ROT_OK)
+                    break;
+            } else {
+                quat_win x = {v + (lo - base), weighted ? row + hmax - ci : NULL, hi - lo + 1,
+                              sg[k - base], &qo[k]};
+                win_add(&pend, &have, &x, &defer);
+            }
+            k++;
+        }
+        win_flush(&pend, &have, &defer); /* before the buffer moves */
+    }
+    rot_i_defer_flush(&defer); /* the windows before k */
+    if (info) {
+        info->index = st == ROT_OK ? n : k;
+        info->max_iterations = max_seen;
+    }
+    free(mem);
+    return st;
+}
+
+/* ---- the general batch loop ------------------------------------------------
+ * rot_smooth_timed (other methods, and QUAT with wider windows) and
+ * rot_pose_smooth_timed: the times are read where they are; the normalised
+ * samples (and positions) go block by block into a linear buffer that
+ * keeps, in front, the samples from the start of the oldest open window
+ * (at most the largest window), so every window is one contiguous run;
+ * each window is evaluated by timed_window once the sample after its end
+ * is buffered (or the data end). The chain test of QUAT uses one
+ * threshold, that of the most links any window has (hmax), and the index
+ * of the last link that fails it as of each sample: a window is chained
+ * when no link after its first sample fails. */
 rot_status rot_i_timed_batch(const rot_i_timed_cfg *c, const double *t, const rot_quat *qin,
                              const rot_pose *pin, size_t n, const rot_vec3 *body_point,
                              rot_quat *qo, rot_pose *po, rot_smooth_info *info)
 {
-    size_t big, hmax;
-    batch_sizes(c, t, n, &big, &hmax);
-    size_t cap = n - big > TIMED_BLOCK ? big + TIMED_BLOCK : n;
+    size_t hmax = batch_hmax(c, t, n);
     int chain = chained_row(c), poses = pin != NULL;
+    if (chain && qo && hmax <= TIMED_ROW_MAX)
+        return timed_batch_quat(c, t, qin, n, hmax, qo, info);
+    /* the largest window: at most 2 hmax + 1 samples */
+    size_t big = hmax < (n - 1) / 2 ? 2 * hmax + 1 : n;
+    size_t cap = n - big > TIMED_BLOCK ? big + TIMED_BLOCK : n;
     /* per buffered sample: the rotation, (chain) the last failing link and
      * the sign, (poses) the position; and big weights */
     size_t per = sizeof(rot_quat) + (chain ? sizeof(size_t) + sizeof(uint64_t) : 0) +
