@@ -768,6 +768,31 @@ static void gauss_row(const rot_i_timed_cfg *c, gauss_rows *g, const double *tk,
     }
 }
 
+/* TRIWEIGHT row (c->inv != 0): fw[i] = K(tk[i + 1] - tk[0]), i < f, each
+ * also into ring[p_i], p_i = p + (i + 1) step modulo rmask + 1: kernel_weights'
+ * pair operations (the last lane of an odd f repeats the one before). */
+static inline void tri_row(const rot_i_timed_cfg *c, const double *tk, size_t f, double *fw,
+                           double *ring, size_t p, size_t step, size_t rmask)
+{
+    const rot_i_d2 vi = rot_i_d2_splat(c->inv), tc = rot_i_d2_splat(tk[0]);
+    const rot_i_d2 one = rot_i_d2_splat(1.0), zero = rot_i_d2_splat(0.0);
+    for (size_t i = 0; i < f; i += 2) {
+        double b = i + 1 < f ? tk[i + 2] : tk[i + 1];
+        rot_i_d2 u = rot_i_d2_mul(rot_i_d2_sub(rot_i_d2_set(tk[i + 1], b), tc), vi);
+        rot_i_d2 v = rot_i_d2_sub(one, rot_i_d2_mul(u, u));
+        v = rot_i_d2_select(rot_i_d2_gt(v, zero), v, zero);
+        v = rot_i_d2_mul(rot_i_d2_mul(v, v), v);
+        fw[i] = rot_i_d2_lane0(v);
+        p = (p + step) & rmask;
+        ring[p] = fw[i];
+        if (i + 1 < f) {
+            fw[i + 1] = rot_i_d2_lane1(v);
+            p = (p + step) & rmask;
+            ring[p] = fw[i + 1];
+        }
+    }
+}
+
 /* The last sample of the segment that starts at k. */
 static size_t segment_end(const double *t, size_t n, size_t k, double gap)
 {
@@ -830,8 +855,28 @@ static inline void win_sum2(const quat_win *a, const quat_win *b, rot_i_defer *d
     for (size_t i = j; i < b->m; i++)
         sb = boxed ? rot_i_q4_add(sb, rot_i_q4_load(&b->v[i]))
                    : rot_i_q4_madd(sb, b->w[i], rot_i_q4_load(&b->v[i]));
-    defer_sum(d, sa, a->sign, a->out);
-    defer_sum(d, sb, b->sign, b->out);
+    sa = rot_i_q4_unflip(sa, a->sign);
+    sb = rot_i_q4_unflip(sb, b->sign);
+    /* normalize_canonical of both (src/smooth_quat.c) in the lanes of a
+     * pair, as its normalize_pair: |sum| in rot_i_qdot's order, then
+     * sum (1/|sum|) with the sign of w (the same operations, so the same
+     * bits); sums outside the safe range or with w = 0 take rot_i_defer */
+    rot_i_d2 x, y, z, ww;
+    rot_i_q4_transpose2(sa, sb, &x, &y, &z, &ww);
+    rot_i_d2 s2 = rot_i_d2_add(
+        rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(x, x), rot_i_d2_mul(y, y)), rot_i_d2_mul(z, z)),
+        rot_i_d2_mul(ww, ww));
+    rot_i_m2 ok = rot_i_m2_and(rot_i_d2_gt(s2, rot_i_d2_splat(ROT_SAFE_SQ_MIN)),
+                               rot_i_d2_lt(s2, rot_i_d2_splat(ROT_SAFE_SQ_MAX)));
+    if (rot_i_m2_all(ok) && rot_i_d2_lane0(ww) != 0.0 && rot_i_d2_lane1(ww) != 0.0) {
+        rot_i_d2 k = rot_i_d2_xorsign(
+            rot_i_d2_div(rot_i_d2_splat(1.0), rot_i_d2_sqrt(s2)), ww); /* copysign */
+        rot_i_q4_store(a->out, rot_i_q4_scale(sa, rot_i_d2_lane0(k)));
+        rot_i_q4_store(b->out, rot_i_q4_scale(sb, rot_i_d2_lane1(k)));
+        return;
+    }
+    defer_sum(d, sa, 0, a->out);
+    defer_sum(d, sb, 0, b->out);
 }
 
 static void win_flush(quat_win *pend, int *have, rot_i_defer *d)
@@ -891,6 +936,7 @@ static rot_status timed_batch_quat(const rot_i_timed_cfg *c, const double *t,
 {
     const int weighted = c->kernel != ROT_TIME_KERNEL_BOX;
     const int gauss = c->kernel == ROT_TIME_KERNEL_GAUSSIAN;
+    const int tri = c->kernel == ROT_TIME_KERNEL_TRIWEIGHT && c->inv != 0.0;
     size_t big = 2 * hmax + 1 < n ? 2 * hmax + 1 : n;
     size_t cap = n - big > TIMED_BLOCK ? big + TIMED_BLOCK : n;
     size_t cols = 1, rr = 2;
@@ -997,14 +1043,18 @@ static rot_status timed_batch_quat(const rot_i_timed_cfg *c, const double *t,
             double *row = ring + (k & (rr - 1)) * cols; /* row k: column hmax + d */
             if (weighted && f > 0) {
                 double *fw = row + hmax + 1;
-                if (gauss)
-                    gauss_row(c, &g, t + k, f, fw);
-                else
-                    kernel_weights(c, NULL, t + k + 1, f, tk, fw);
                 size_t p = (k * cols + hmax) & rmask;
-                for (size_t i = 0; i < f; i++) {
-                    p = (p + cols - 1) & rmask; /* row k + i + 1, column hmax - i - 1 */
-                    ring[p] = fw[i];
+                if (tri) {
+                    tri_row(c, t + k, f, fw, ring, p, cols - 1, rmask);
+                } else {
+                    if (gauss)
+                        gauss_row(c, &g, t + k, f, fw);
+                    else
+                        kernel_weights(c, NULL, t + k + 1, f, tk, fw);
+                    for (size_t i = 0; i < f; i++) {
+                        p = (p + cols - 1) & rmask; /* row k + i + 1, column hmax - i - 1 */
+                        ring[p] = fw[i];
+                    }
                 }
             }
             if (lb[hi - base] > lo) { /* not chained */
