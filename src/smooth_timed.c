@@ -793,12 +793,56 @@ static inline void tri_row(const rot_i_timed_cfg *c, const double *tk, size_t f,
     }
 }
 
-/* The last sample of the segment that starts at k. */
-static size_t segment_end(const double *t, size_t n, size_t k, double gap)
+/* The last sample of the segment that starts at k, and whether the
+ * segment is evenly sampled in the sense of the even cache (below): more
+ * than one sample, all in one binade (so that every difference of two is
+ * exact), every step dmin or dmin + one ulp of that binade. */
+static size_t segment_scan(const double *t, size_t n, size_t k, double gap, int *even,
+                           double *dmin)
 {
-    while (k + 1 < n && !(t[k + 1] - t[k] > gap))
-        k++;
-    return k;
+    size_t e = k;
+    double lo = (double)INFINITY, hi = 0.0;
+    while (e + 1 < n) {
+        double d = t[e + 1] - t[e];
+        if (d > gap)
+            break;
+        lo = d < lo ? d : lo;
+        hi = d > hi ? d : hi;
+        e++;
+    }
+    *even = 0;
+    *dmin = lo;
+    if (e > k && t[k] != 0.0 && t[e] != 0.0 && (t[k] > 0.0) == (t[e] > 0.0)) {
+        int ea, eb;
+        (void)frexp(t[k], &ea);
+        (void)frexp(t[e], &eb);
+        *even = ea == eb && hi - lo <= ldexp(1.0, ea - 53); /* exact: multiples of it */
+    }
+    return e;
+}
+
+/* The even cache: in an evenly sampled segment (segment_scan) the time
+ * offsets of a window are sums of its steps, exactly, and each step is
+ * dmin or dmin + u: so they are a function of the window's shape (m, ci)
+ * and the bit mask of its steps that are not dmin, a key of m - 1 <= 62
+ * bits (hmax <= EVEN_HMAX). The weights of every key met are kept (a
+ * 64-slot table, found by a hash of the key, checked in full), so an
+ * evenly sampled recording computes a few dozen weight vectors in all. A
+ * weight kept here has the bits it would be computed with: K is a pure
+ * function of d. */
+#define EVEN_HMAX 31
+#define EVEN_SETS 32 /* of two slots */
+
+typedef struct even_cache {
+    uint64_t key[2 * EVEN_SETS];
+    uint32_t shape[2 * EVEN_SETS]; /* m << 8 | ci; 0: empty */
+    unsigned char victim[EVEN_SETS];
+    double *w;                     /* 2 EVEN_SETS rows of 2 EVEN_HMAX + 1 */
+} even_cache;
+
+static inline size_t even_set(uint64_t key, uint32_t shape)
+{
+    return (size_t)(((key ^ ((uint64_t)shape << 40)) * UINT64_C(0x9E3779B97F4A7C15)) >> 59);
 }
 
 static inline void defer_sum(rot_i_defer *d, rot_i_q4 sum, uint64_t csign, rot_quat *out)
@@ -930,69 +974,227 @@ static inline void chain_put(quat_chain *ch, rot_i_q4 u, size_t i, rot_quat *v, 
     ch->up = u;
 }
 
+/* The state of the QUAT batch loop. */
+typedef struct quat_batch {
+    const rot_i_timed_cfg *c;
+    const double *t;
+    size_t n, hmax;
+    rot_quat *qo;
+    rot_quat *v; /* buffer: samples base .. next - 1 (v_i), their signs and
+                    last failing links */
+    uint64_t *sg;
+    size_t *lb;
+    size_t base, next;
+    size_t k, lo, hi, seg_end; /* output k's window lo .. hi, its segment's end */
+    int need_more;             /* k's window may go on past the buffer */
+    double *w;                 /* timed_window's scratch */
+    rot_i_timed_memo memo;     /* timed_window's */
+    rot_i_defer defer;
+    int max_seen, have;
+    quat_win pend;             /* a chained window waiting for a partner */
+    int weighted, gauss, tri;
+    double *ring; /* rows */
+    size_t rr, cols, rmask;
+    gauss_rows g;
+    even_cache ec; /* even segments */
+    uint64_t steps;
+    double dmin;
+} quat_batch;
+
+/* output k's window that is not chained: timed_window */
+static rot_status quat_general(quat_batch *b, size_t m, size_t ci)
+{
+    win_flush(&b->pend, &b->have, &b->defer); /* pending: k - 1 only (its ring row) */
+    return timed_window(b->c, &b->memo, b->v + (b->lo - b->base), b->t + b->lo, NULL, m, ci,
+                        b->sg[b->k - b->base], 0, b->w, NULL, &b->defer, &b->qo[b->k], NULL,
+                        &b->max_seen);
+}
+
+/* The windows of an even segment in the buffer, weights from the even
+ * cache; the step bits are those of the steps up to hi. */
+static rot_status even_run(quat_batch *b)
+{
+    const double *t = b->t, h = b->c->h, dmin = b->dmin;
+    const size_t seg_end = b->seg_end, last = b->next - 1;
+    const size_t hlim = seg_end < last ? seg_end : last;
+    size_t k = b->k, lo = b->lo, hi = b->hi;
+    uint64_t steps = b->steps;
+    rot_status st = ROT_OK;
+    while (k <= hlim) {
+        const double tk = t[k];
+        while (tk - t[lo] > h)
+            lo++;
+        while (hi < hlim && t[hi + 1] - tk <= h) {
+            steps = steps << 1 | (uint64_t)(t[hi + 1] - t[hi] != dmin);
+            hi++;
+        }
+        if (hi == last && hi < seg_end) {
+            b->need_more = 1;
+            break;
+        }
+        const size_t m = hi - lo + 1, ci = k - lo;
+        b->k = k;
+        b->lo = lo;
+        if (b->lb[hi - b->base] > lo) {
+            st = quat_general(b, m, ci);
+            if (st != ROT_OK)
+                break;
+            k++;
+            continue;
+        }
+        uint64_t key = steps & (((uint64_t)1 << (m - 1)) - 1);
+        uint32_t shape = (uint32_t)(m << 8 | ci);
+        size_t set = even_set(key, shape), i = 2 * set;
+        if (b->ec.key[i] != key || b->ec.shape[i] != shape) {
+            i++;
+            if (b->ec.key[i] != key || b->ec.shape[i] != shape) {
+                /* not kept: into the set's older slot */
+                i = 2 * set + b->ec.victim[set];
+                b->ec.victim[set] ^= 1;
+                win_flush(&b->pend, &b->have, &b->defer); /* it may use slot i */
+                kernel_weights(b->c, &b->memo, t + lo, m, tk,
+                               b->ec.w + i * (2 * EVEN_HMAX + 1));
+                b->ec.key[i] = key;
+                b->ec.shape[i] = shape;
+            }
+        }
+        quat_win x = {b->v + (lo - b->base), b->ec.w + i * (2 * EVEN_HMAX + 1), m,
+                      b->sg[k - b->base], &b->qo[k]};
+        win_add(&b->pend, &b->have, &x, &b->defer);
+        k++;
+    }
+    b->k = k;
+    b->lo = lo;
+    b->hi = hi;
+    b->steps = steps;
+    return st;
+}
+
+/* The windows of any other segment in the buffer: rows (weighted
+ * kernels) or none (the box). */
+static rot_status rows_run(quat_batch *b)
+{
+    const rot_i_timed_cfg *c = b->c;
+    const double *t = b->t, h = c->h;
+    const size_t seg_end = b->seg_end, last = b->next - 1, hmax = b->hmax;
+    const size_t hlim = seg_end < last ? seg_end : last;
+    const size_t cols = b->cols, rmask = b->rmask, rr = b->rr;
+    double *ring = b->ring;
+    size_t k = b->k, lo = b->lo, hi = b->hi;
+    rot_status st = ROT_OK;
+    while (k <= hlim) {
+        const double tk = t[k];
+        while (tk - t[lo] > h)
+            lo++;
+        while (hi < hlim && t[hi + 1] - tk <= h)
+            hi++;
+        if (hi == last && hi < seg_end) {
+            b->need_more = 1;
+            break;
+        }
+        const size_t m = hi - lo + 1, ci = k - lo, f = hi - k;
+        double *row = ring + (k & (rr - 1)) * cols; /* row k: column hmax + d */
+        if (b->weighted && f > 0) {
+            double *fw = row + hmax + 1;
+            size_t p = (k * cols + hmax) & rmask;
+            if (b->tri) {
+                tri_row(c, t + k, f, fw, ring, p, cols - 1, rmask);
+            } else {
+                if (b->gauss)
+                    gauss_row(c, &b->g, t + k, f, fw);
+                else
+                    kernel_weights(c, NULL, t + k + 1, f, tk, fw);
+                for (size_t i = 0; i < f; i++) {
+                    p = (p + cols - 1) & rmask; /* row k + i + 1, column hmax - i - 1 */
+                    ring[p] = fw[i];
+                }
+            }
+        }
+        b->k = k;
+        b->lo = lo;
+        if (b->lb[hi - b->base] > lo) {
+            st = quat_general(b, m, ci);
+            if (st != ROT_OK)
+                break;
+        } else {
+            quat_win x = {b->v + (lo - b->base), b->weighted ? row + hmax - ci : NULL, m,
+                          b->sg[k - b->base], &b->qo[k]};
+            win_add(&b->pend, &b->have, &x, &b->defer);
+        }
+        k++;
+    }
+    b->k = k;
+    b->lo = lo;
+    b->hi = hi;
+    return st;
+}
+
 static rot_status timed_batch_quat(const rot_i_timed_cfg *c, const double *t,
                                    const rot_quat *qin, size_t n, size_t hmax, rot_quat *qo,
                                    rot_smooth_info *info)
 {
-    const int weighted = c->kernel != ROT_TIME_KERNEL_BOX;
-    const int gauss = c->kernel == ROT_TIME_KERNEL_GAUSSIAN;
-    const int tri = c->kernel == ROT_TIME_KERNEL_TRIWEIGHT && c->inv != 0.0;
+    quat_batch b;
+    memset(&b, 0, sizeof b);
+    b.c = c;
+    b.t = t;
+    b.n = n;
+    b.hmax = hmax;
+    b.qo = qo;
+    b.weighted = c->kernel != ROT_TIME_KERNEL_BOX;
+    b.gauss = c->kernel == ROT_TIME_KERNEL_GAUSSIAN;
+    b.tri = c->kernel == ROT_TIME_KERNEL_TRIWEIGHT && c->inv != 0.0;
+    const int even_ok = b.weighted && hmax <= EVEN_HMAX;
     size_t big = 2 * hmax + 1 < n ? 2 * hmax + 1 : n;
     size_t cap = n - big > TIMED_BLOCK ? big + TIMED_BLOCK : n;
-    size_t cols = 1, rr = 2;
-    while (cols < 2 * hmax + 1)
-        cols *= 2;
-    while (rr < hmax + 2)
-        rr *= 2;
-    const size_t rmask = rr * cols - 1; /* rr cols <= 2^15 */
-    size_t nw = big + (weighted ? rr * cols : 0) + (gauss ? 4 * (hmax + 1) : 0);
+    b.cols = 1;
+    b.rr = 2;
+    while (b.cols < 2 * hmax + 1)
+        b.cols *= 2;
+    while (b.rr < hmax + 2)
+        b.rr *= 2;
+    b.rmask = b.rr * b.cols - 1; /* rr cols <= 2^15 */
+    size_t nring = b.weighted ? b.rr * b.cols : 0, ngauss = b.gauss ? 4 * (hmax + 1) : 0;
+    size_t neven = even_ok ? 2 * EVEN_SETS * (2 * EVEN_HMAX + 1) : 0;
     /* per buffered sample: the rotation, the last failing link, the sign */
     unsigned char *mem = malloc(cap * (sizeof(rot_quat) + sizeof(size_t) + sizeof(uint64_t)) +
-                                nw * sizeof(double));
+                                (big + nring + ngauss + neven) * sizeof(double));
     if (!mem)
         return ROT_ENOMEM;
-    rot_quat *v = (rot_quat *)(void *)mem;
-    size_t *lb = (size_t *)(void *)(mem + cap * sizeof(rot_quat));
-    uint64_t *sg = (uint64_t *)(void *)(lb + cap);
-    double *w = (double *)(void *)(sg + cap); /* big: timed_window's scratch */
-    double *ring = w + big;
-    gauss_rows g = {NULL, NULL, NULL, NULL, 0, 0, 0};
-    if (weighted)
-        for (size_t i = 0; i < rr * cols; i++)
-            ring[i] = (i & (cols - 1)) == hmax ? 1.0 : 0.0; /* column hmax: K(0) */
-    if (gauss) {
-        g.k0 = ring + rr * cols;
-        g.k1 = g.k0 + hmax + 1;
-        g.v0 = g.k1 + hmax + 1;
-        g.v1 = g.v0 + hmax + 1;
+    b.v = (rot_quat *)(void *)mem;
+    b.lb = (size_t *)(void *)(mem + cap * sizeof(rot_quat));
+    b.sg = (uint64_t *)(void *)(b.lb + cap);
+    b.w = (double *)(void *)(b.sg + cap);
+    b.ring = b.w + big;
+    for (size_t i = 0; i < nring; i++)
+        b.ring[i] = (i & (b.cols - 1)) == hmax ? 1.0 : 0.0; /* column hmax: K(0) */
+    if (b.gauss) {
+        b.g.k0 = b.ring + nring;
+        b.g.k1 = b.g.k0 + hmax + 1;
+        b.g.v0 = b.g.k1 + hmax + 1;
+        b.g.v1 = b.g.v0 + hmax + 1;
         for (size_t i = 0; i <= hmax; i++)
-            g.k0[i] = g.k1[i] = g.v0[i] = g.v1[i] = ROT_NAN;
+            b.g.k0[i] = b.g.k1[i] = b.g.v0[i] = b.g.v1[i] = ROT_NAN;
     }
-    const double h = c->h, gap = c->gap;
+    b.ec.w = b.ring + nring + ngauss;
+    memo_init(&b.memo);
     quat_chain ch = {rot_i_q4_zero(), 0, 0, rot_i_chain_threshold(hmax)};
-    size_t base = 0, len = 0, next = 0; /* buffer: samples base .. next - 1 */
-    size_t k = 0, lo = 0, hi = 0, seg_end = segment_end(t, n, 0, gap);
-    int max_seen = 0, have = 0;
-    quat_win pend;
-    memset(&pend, 0, sizeof pend);
-    rot_i_timed_memo memo; /* timed_window's */
-    memo_init(&memo);
-    rot_i_defer defer;
-    defer.n = 0;
     const rot_i_d2 one = rot_i_d2_splat(1.0), lim = rot_i_d2_splat(0x1p-20);
     const rot_i_d2 half = rot_i_d2_splat(0.5), c38 = rot_i_d2_splat(0.375);
+    size_t len = 0;
+    int even = 0;
+    b.seg_end = SIZE_MAX;
     rot_status st = ROT_OK;
-    while (k < n && st == ROT_OK) {
+    while (b.k < n && st == ROT_OK) {
         /* keep the samples from lo on */
-        if (lo > base) {
-            size_t drop = lo - base;
+        if (b.lo > b.base) {
+            size_t drop = b.lo - b.base;
             len -= drop;
-            memmove(v, v + drop, len * sizeof *v);
-            memmove(lb, lb + drop, len * sizeof *lb);
-            memmove(sg, sg + drop, len * sizeof *sg);
-            base = lo;
+            memmove(b.v, b.v + drop, len * sizeof *b.v);
+            memmove(b.lb, b.lb + drop, len * sizeof *b.lb);
+            memmove(b.sg, b.sg + drop, len * sizeof *b.sg);
+            b.base = b.lo;
         }
-        size_t end = n - next > cap - len ? next + (cap - len) : n;
+        size_t next = b.next, end = n - next > cap - len ? next + (cap - len) : n;
         /* two at a time: |q|^2 - 1 and the series for 1/|q| of
          * rot_i_quat_normalize_near_unit in the lanes (the same operations
          * in the same order); samples further from unit one at a time */
@@ -1010,9 +1212,9 @@ static rot_status timed_batch_quat(const rot_i_timed_cfg *c, const double *t,
                     rot_i_d2 inv = rot_i_d2_sub(
                         one, rot_i_d2_mul(e, rot_i_d2_sub(half, rot_i_d2_mul(c38, e))));
                     chain_put(&ch, rot_i_q4_scale(rot_i_q4_load(qa), rot_i_d2_lane0(inv)), next,
-                              v + len, sg + len, lb + len);
+                              b.v + len, b.sg + len, b.lb + len);
                     chain_put(&ch, rot_i_q4_scale(rot_i_q4_load(qb), rot_i_d2_lane1(inv)),
-                              next + 1, v + len + 1, sg + len + 1, lb + len + 1);
+                              next + 1, b.v + len + 1, b.sg + len + 1, b.lb + len + 1);
                     next += 2;
                     len += 2;
                     continue;
@@ -1020,62 +1222,31 @@ static rot_status timed_batch_quat(const rot_i_timed_cfg *c, const double *t,
             }
             rot_quat u = {0, 0, 0, 1};
             (void)rot_i_quat_normalize_near_unit(qin[next], &u);
-            chain_put(&ch, rot_i_q4_load(&u), next, v + len, sg + len, lb + len);
+            chain_put(&ch, rot_i_q4_load(&u), next, b.v + len, b.sg + len, b.lb + len);
             next++;
             len++;
         }
-        while (k < next) {
-            if (k > seg_end) { /* k starts a segment: find its end */
-                lo = k;
-                seg_end = segment_end(t, n, k, gap);
-            }
-            const double tk = t[k];
-            while (tk - t[lo] > h)
-                lo++;
-            if (hi < k)
-                hi = k;
-            size_t hlim = seg_end < next - 1 ? seg_end : next - 1;
-            while (hi < hlim && t[hi + 1] - tk <= h)
-                hi++;
-            if (hi == next - 1 && hi < seg_end)
-                break; /* it may go on past the buffer */
-            const size_t ci = k - lo, f = hi - k;
-            double *row = ring + (k & (rr - 1)) * cols; /* row k: column hmax + d */
-            if (weighted && f > 0) {
-                double *fw = row + hmax + 1;
-                size_t p = (k * cols + hmax) & rmask;
-                if (tri) {
-                    tri_row(c, t + k, f, fw, ring, p, cols - 1, rmask);
-                } else {
-                    if (gauss)
-                        gauss_row(c, &g, t + k, f, fw);
-                    else
-                        kernel_weights(c, NULL, t + k + 1, f, tk, fw);
-                    for (size_t i = 0; i < f; i++) {
-                        p = (p + cols - 1) & rmask; /* row k + i + 1, column hmax - i - 1 */
-                        ring[p] = fw[i];
-                    }
+        b.next = next;
+        b.need_more = 0;
+        while (b.k < next && !b.need_more && st == ROT_OK) {
+            if (b.seg_end == SIZE_MAX || b.k > b.seg_end) { /* k starts a segment */
+                b.lo = b.hi = b.k;
+                b.seg_end = segment_scan(t, n, b.k, c->gap, &even, &b.dmin);
+                even = even && even_ok;
+                if (even) {
+                    win_flush(&b.pend, &b.have, &b.defer); /* it may use a slot */
+                    memset(b.ec.shape, 0, sizeof b.ec.shape);
+                    b.steps = 0;
                 }
             }
-            if (lb[hi - base] > lo) { /* not chained */
-                win_flush(&pend, &have, &defer); /* pending: k - 1 only (its ring row) */
-                st = timed_window(c, &memo, v + (lo - base), t + lo, NULL, hi - lo + 1, ci,
-                                  sg[k - base], 0, w, NULL, &defer, &qo[k], NULL, &max_seen);
-                if (st != ROT_OK)
-                    break;
-            } else {
-                quat_win x = {v + (lo - base), weighted ? row + hmax - ci : NULL, hi - lo + 1,
-                              sg[k - base], &qo[k]};
-                win_add(&pend, &have, &x, &defer);
-            }
-            k++;
+            st = even ? even_run(&b) : rows_run(&b);
         }
-        win_flush(&pend, &have, &defer); /* before the buffer moves */
+        win_flush(&b.pend, &b.have, &b.defer); /* before the buffer moves */
     }
-    rot_i_defer_flush(&defer); /* the windows before k */
+    rot_i_defer_flush(&b.defer); /* the windows before k */
     if (info) {
-        info->index = st == ROT_OK ? n : k;
-        info->max_iterations = max_seen;
+        info->index = st == ROT_OK ? n : b.k;
+        info->max_iterations = b.max_seen;
     }
     free(mem);
     return st;
