@@ -296,6 +296,17 @@ static inline size_t memo_slot(uint64_t b)
     return (size_t)((b * UINT64_C(0x9E3779B97F4A7C15)) >> 56) & (ROT_I_TIMED_MEMO - 1);
 }
 
+/* K of two offsets d >= 0 in the lanes: kernel_weight's operations */
+static inline rot_i_d2 gauss_pair(const rot_i_timed_cfg *c, rot_i_d2 d)
+{
+    rot_i_d2 u;
+    if (c->inv != 0.0)
+        u = rot_i_d2_mul(d, rot_i_d2_splat(c->inv));
+    else /* H or sigma extreme: the quotient */
+        u = rot_i_d2_set(kernel_u(c, rot_i_d2_lane0(d)), kernel_u(c, rot_i_d2_lane1(d)));
+    return texp_pair(rot_i_d2_mul(rot_i_d2_mul(rot_i_d2_splat(-0.5), u), u));
+}
+
 /* The Gaussian weights w[j] = K(tw[j] - tc) of the nm offsets j = miss[..]
  * that the memo did not have, two at a time (kernel_weight's operations in
  * the lanes of a pair: the same bits), into w and the memo. */
@@ -305,16 +316,10 @@ static void gaussian_misses(const rot_i_timed_cfg *c, rot_i_timed_memo *mo, cons
                             double tc, const size_t *miss, size_t nm, double *w)
 {
     size_t q = 0;
-    const rot_i_d2 half = rot_i_d2_splat(-0.5);
     for (; q + 1 < nm; q += 2) {
         size_t j0 = miss[q], j1 = miss[q + 1];
         double a0 = fabs(tw[j0] - tc), a1 = fabs(tw[j1] - tc); /* K(|d|) = K(d) */
-        rot_i_d2 d = rot_i_d2_set(a0, a1), u;
-        if (c->inv != 0.0)
-            u = rot_i_d2_mul(d, rot_i_d2_splat(c->inv));
-        else
-            u = rot_i_d2_div(d, rot_i_d2_splat(c->scale));
-        rot_i_d2 e = texp_pair(rot_i_d2_mul(rot_i_d2_mul(half, u), u));
+        rot_i_d2 e = gauss_pair(c, rot_i_d2_set(a0, a1));
         w[j0] = rot_i_d2_lane0(e);
         w[j1] = rot_i_d2_lane1(e);
         uint64_t b0 = texp_bits(a0), b1 = texp_bits(a1);
@@ -643,6 +648,22 @@ int rot_i_timed_times_ok(const double *t, size_t n)
 /* The most samples after a sample within H of it (the most links between
  * a window's centre and its ends, counted as if there were no gaps; by
  * symmetry also the most before it): one pointer that only grows. */
+/* rot_i_timed_times_ok and batch_hmax in one pass: 0 for bad times, else
+ * 1 and *hmax. (The pointer may read a time not checked yet: a bad time
+ * only ends the call.) */
+static int times_hmax(const double *t, size_t n, double h, size_t *hmax)
+{
+    size_t f = 0;
+    for (size_t k = 0; k < n; k++) {
+        if (!isfinite(t[k]) || (k > 0 && t[k] < t[k - 1]))
+            return 0;
+        while (k + f + 1 < n && t[k + f + 1] - t[k] <= h)
+            f++;
+    }
+    *hmax = f;
+    return 1;
+}
+
 static size_t batch_hmax(const rot_i_timed_cfg *c, const double *t, size_t n)
 {
     size_t f = 0;
@@ -686,21 +707,13 @@ static size_t batch_hmax(const rot_i_timed_cfg *c, const double *t, size_t n)
  * of this changes a bit of any weight: K is a pure function of d. */
 typedef struct gauss_rows {
     double *k0, *k1, *v0, *v1; /* hmax + 1 each: offsets (NaN: none), weights */
-    unsigned rows, misses;     /* rows and missed pairs since the last check */
-    unsigned skip;             /* rows left to compute without the cache */
+    unsigned rows, pairs, misses; /* rows, pairs and missed pairs since the last check */
+    unsigned skip, backoff;       /* rows left to compute without the cache */
 } gauss_rows;
 
 static inline rot_i_m2 d2_eq(rot_i_d2 a, rot_i_d2 b)
 {
     return rot_i_m2_and(rot_i_d2_le(a, b), rot_i_d2_le(b, a));
-}
-
-/* K of two offsets d >= 0 in the lanes: kernel_weight's operations */
-static inline rot_i_d2 gauss_pair(const rot_i_timed_cfg *c, rot_i_d2 d)
-{
-    rot_i_d2 u = c->inv != 0.0 ? rot_i_d2_mul(d, rot_i_d2_splat(c->inv))
-                               : rot_i_d2_div(d, rot_i_d2_splat(c->scale));
-    return texp_pair(rot_i_d2_mul(rot_i_d2_mul(rot_i_d2_splat(-0.5), u), u));
 }
 
 /* entry i of the cache after a miss with offset d, weight w */
@@ -714,57 +727,62 @@ static inline void gauss_put(gauss_rows *g, size_t i, double d, double w)
     g->v0[i] = w;
 }
 
-/* out[i] = K(tk[i + 1] - tk[0]), i < f */
+/* GAUSSIAN row: fw[i] = K(tk[i + 1] - tk[0]), i < f, each also into
+ * ring[p_i] as tri_row does; two at a time (the last lane of an odd f
+ * repeats the one before), through the cache unless it is being skipped. */
 static void gauss_row(const rot_i_timed_cfg *c, gauss_rows *g, const double *tk, size_t f,
-                      double *out)
+                      double *fw, double *ring, size_t p, size_t step, size_t rmask)
 {
     const rot_i_d2 tc = rot_i_d2_splat(tk[0]);
-    size_t i = 0;
-    if (g->skip > 0) {
+    const int cached = g->skip == 0;
+    unsigned missed = 0;
+    if (!cached)
         g->skip--;
-        for (; i + 1 < f; i += 2) {
-            rot_i_d2 w = gauss_pair(c, rot_i_d2_sub(rot_i_d2_set(tk[i + 1], tk[i + 2]), tc));
-            out[i] = rot_i_d2_lane0(w);
-            out[i + 1] = rot_i_d2_lane1(w);
-        }
-    } else {
-        for (; i + 1 < f; i += 2) {
-            rot_i_d2 d = rot_i_d2_sub(rot_i_d2_set(tk[i + 1], tk[i + 2]), tc);
-            rot_i_d2 k0 = rot_i_d2_set(g->k0[i], g->k0[i + 1]);
-            rot_i_d2 k1 = rot_i_d2_set(g->k1[i], g->k1[i + 1]);
+    for (size_t i = 0; i < f; i += 2) {
+        const int two = i + 1 < f;
+        size_t i1 = two ? i + 1 : i;
+        rot_i_d2 d = rot_i_d2_sub(rot_i_d2_set(tk[i + 1], tk[i1 + 1]), tc), w;
+        if (cached) {
+            rot_i_d2 k0 = rot_i_d2_set(g->k0[i], g->k0[i1]);
+            rot_i_d2 k1 = rot_i_d2_set(g->k1[i], g->k1[i1]);
             rot_i_m2 e0 = d2_eq(d, k0);
             rot_i_d2 x = rot_i_d2_select(e0, k1, d); /* == k1: found in k0 or k1 */
-            rot_i_d2 w;
             if (rot_i_m2_all(d2_eq(x, k1))) {
-                w = rot_i_d2_select(e0, rot_i_d2_set(g->v0[i], g->v0[i + 1]),
-                                    rot_i_d2_set(g->v1[i], g->v1[i + 1]));
+                w = rot_i_d2_select(e0, rot_i_d2_set(g->v0[i], g->v0[i1]),
+                                    rot_i_d2_set(g->v1[i], g->v1[i1]));
             } else {
                 w = gauss_pair(c, d);
                 gauss_put(g, i, rot_i_d2_lane0(d), rot_i_d2_lane0(w));
-                gauss_put(g, i + 1, rot_i_d2_lane1(d), rot_i_d2_lane1(w));
-                g->misses++;
+                if (two)
+                    gauss_put(g, i1, rot_i_d2_lane1(d), rot_i_d2_lane1(w));
+                missed++;
             }
-            out[i] = rot_i_d2_lane0(w);
-            out[i + 1] = rot_i_d2_lane1(w);
+        } else {
+            w = gauss_pair(c, d);
         }
-        /* more than half the rows' pairs missed: 64 rows without */
-        if (++g->rows == 64) {
-            if (2 * g->misses > g->rows * (unsigned)(f / 2))
-                g->skip = 64;
-            g->rows = 0;
-            g->misses = 0;
+        fw[i] = rot_i_d2_lane0(w);
+        p = (p + step) & rmask;
+        ring[p] = fw[i];
+        if (two) {
+            fw[i1] = rot_i_d2_lane1(w);
+            p = (p + step) & rmask;
+            ring[p] = fw[i1];
         }
     }
-    if (i < f) {
-        double d = tk[i + 1] - tk[0];
-        if (d == g->k0[i]) {
-            out[i] = g->v0[i];
-        } else if (d == g->k1[i]) {
-            out[i] = g->v1[i];
+    if (!cached)
+        return;
+    /* 32 rows with more than half of their pairs missed: skip the cache
+     * for 32 rows, twice as many each time it fails again (up to 4096) */
+    g->pairs += (unsigned)(f + 1) / 2;
+    g->misses += missed;
+    if (++g->rows == 32) {
+        if (2 * g->misses > g->pairs) {
+            g->backoff = g->backoff ? (g->backoff < 4096 ? 2 * g->backoff : 4096) : 32;
+            g->skip = g->backoff;
         } else {
-            out[i] = kernel_weight(c, d);
-            gauss_put(g, i, d, out[i]);
+            g->backoff = 0;
         }
+        g->rows = g->pairs = g->misses = 0;
     }
 }
 
@@ -990,8 +1008,7 @@ typedef struct quat_batch {
     double *w;                 /* timed_window's scratch */
     rot_i_timed_memo memo;     /* timed_window's */
     rot_i_defer defer;
-    int max_seen, have;
-    quat_win pend;             /* a chained window waiting for a partner */
+    int max_seen;
     int weighted, gauss, tri;
     double *ring; /* rows */
     size_t rr, cols, rmask;
@@ -1004,7 +1021,6 @@ typedef struct quat_batch {
 /* output k's window that is not chained: timed_window */
 static rot_status quat_general(quat_batch *b, size_t m, size_t ci)
 {
-    win_flush(&b->pend, &b->have, &b->defer); /* pending: k - 1 only (its ring row) */
     return timed_window(b->c, &b->memo, b->v + (b->lo - b->base), b->t + b->lo, NULL, m, ci,
                         b->sg[b->k - b->base], 0, b->w, NULL, &b->defer, &b->qo[b->k], NULL,
                         &b->max_seen);
@@ -1019,6 +1035,8 @@ static rot_status even_run(quat_batch *b)
     const size_t hlim = seg_end < last ? seg_end : last;
     size_t k = b->k, lo = b->lo, hi = b->hi;
     uint64_t steps = b->steps;
+    quat_win pend; /* a chained window waiting for a partner (k - 1) */
+    int have = 0;
     rot_status st = ROT_OK;
     while (k <= hlim) {
         const double tk = t[k];
@@ -1033,9 +1051,10 @@ static rot_status even_run(quat_batch *b)
             break;
         }
         const size_t m = hi - lo + 1, ci = k - lo;
-        b->k = k;
-        b->lo = lo;
         if (b->lb[hi - b->base] > lo) {
+            win_flush(&pend, &have, &b->defer);
+            b->k = k;
+            b->lo = lo;
             st = quat_general(b, m, ci);
             if (st != ROT_OK)
                 break;
@@ -1051,7 +1070,7 @@ static rot_status even_run(quat_batch *b)
                 /* not kept: into the set's older slot */
                 i = 2 * set + b->ec.victim[set];
                 b->ec.victim[set] ^= 1;
-                win_flush(&b->pend, &b->have, &b->defer); /* it may use slot i */
+                win_flush(&pend, &have, &b->defer); /* it may use slot i */
                 kernel_weights(b->c, &b->memo, t + lo, m, tk,
                                b->ec.w + i * (2 * EVEN_HMAX + 1));
                 b->ec.key[i] = key;
@@ -1060,9 +1079,16 @@ static rot_status even_run(quat_batch *b)
         }
         quat_win x = {b->v + (lo - b->base), b->ec.w + i * (2 * EVEN_HMAX + 1), m,
                       b->sg[k - b->base], &b->qo[k]};
-        win_add(&b->pend, &b->have, &x, &b->defer);
+        if (have) {
+            win_sum2(&pend, &x, &b->defer, 0);
+            have = 0;
+        } else {
+            pend = x;
+            have = 1;
+        }
         k++;
     }
+    win_flush(&pend, &have, &b->defer);
     b->k = k;
     b->lo = lo;
     b->hi = hi;
@@ -1081,6 +1107,8 @@ static rot_status rows_run(quat_batch *b)
     const size_t cols = b->cols, rmask = b->rmask, rr = b->rr;
     double *ring = b->ring;
     size_t k = b->k, lo = b->lo, hi = b->hi;
+    quat_win pend; /* a chained window waiting for a partner (k - 1: its ring row) */
+    int have = 0;
     rot_status st = ROT_OK;
     while (k <= hlim) {
         const double tk = t[k];
@@ -1100,29 +1128,32 @@ static rot_status rows_run(quat_batch *b)
             if (b->tri) {
                 tri_row(c, t + k, f, fw, ring, p, cols - 1, rmask);
             } else {
-                if (b->gauss)
-                    gauss_row(c, &b->g, t + k, f, fw);
-                else
+                if (b->gauss) {
+                    gauss_row(c, &b->g, t + k, f, fw, ring, p, cols - 1, rmask);
+                } else {
                     kernel_weights(c, NULL, t + k + 1, f, tk, fw);
-                for (size_t i = 0; i < f; i++) {
-                    p = (p + cols - 1) & rmask; /* row k + i + 1, column hmax - i - 1 */
-                    ring[p] = fw[i];
+                    for (size_t i = 0; i < f; i++) {
+                        p = (p + cols - 1) & rmask; /* row k + i + 1, column hmax - i - 1 */
+                        ring[p] = fw[i];
+                    }
                 }
             }
         }
-        b->k = k;
-        b->lo = lo;
         if (b->lb[hi - b->base] > lo) {
+            win_flush(&pend, &have, &b->defer);
+            b->k = k;
+            b->lo = lo;
             st = quat_general(b, m, ci);
             if (st != ROT_OK)
                 break;
         } else {
             quat_win x = {b->v + (lo - b->base), b->weighted ? row + hmax - ci : NULL, m,
                           b->sg[k - b->base], &b->qo[k]};
-            win_add(&b->pend, &b->have, &x, &b->defer);
+            win_add(&pend, &have, &x, &b->defer);
         }
         k++;
     }
+    win_flush(&pend, &have, &b->defer);
     b->k = k;
     b->lo = lo;
     b->hi = hi;
@@ -1234,14 +1265,12 @@ static rot_status timed_batch_quat(const rot_i_timed_cfg *c, const double *t,
                 b.seg_end = segment_scan(t, n, b.k, c->gap, &even, &b.dmin);
                 even = even && even_ok;
                 if (even) {
-                    win_flush(&b.pend, &b.have, &b.defer); /* it may use a slot */
                     memset(b.ec.shape, 0, sizeof b.ec.shape);
                     b.steps = 0;
                 }
             }
             st = even ? even_run(&b) : rows_run(&b);
         }
-        win_flush(&b.pend, &b.have, &b.defer); /* before the buffer moves */
     }
     rot_i_defer_flush(&b.defer); /* the windows before k */
     if (info) {
@@ -1263,11 +1292,11 @@ static rot_status timed_batch_quat(const rot_i_timed_cfg *c, const double *t,
  * threshold, that of the most links any window has (hmax), and the index
  * of the last link that fails it as of each sample: a window is chained
  * when no link after its first sample fails. */
-rot_status rot_i_timed_batch(const rot_i_timed_cfg *c, const double *t, const rot_quat *qin,
-                             const rot_pose *pin, size_t n, const rot_vec3 *body_point,
-                             rot_quat *qo, rot_pose *po, rot_smooth_info *info)
+static rot_status timed_batch(const rot_i_timed_cfg *c, const double *t, const rot_quat *qin,
+                              const rot_pose *pin, size_t n, size_t hmax,
+                              const rot_vec3 *body_point, rot_quat *qo, rot_pose *po,
+                              rot_smooth_info *info)
 {
-    size_t hmax = batch_hmax(c, t, n);
     int chain = chained_row(c), poses = pin != NULL;
     if (chain && qo && hmax <= TIMED_ROW_MAX)
         return timed_batch_quat(c, t, qin, n, hmax, qo, info);
@@ -1385,6 +1414,13 @@ rot_status rot_i_timed_batch(const rot_i_timed_cfg *c, const double *t, const ro
     return st;
 }
 
+rot_status rot_i_timed_batch(const rot_i_timed_cfg *c, const double *t, const rot_quat *qin,
+                             const rot_pose *pin, size_t n, const rot_vec3 *body_point,
+                             rot_quat *qo, rot_pose *po, rot_smooth_info *info)
+{
+    return timed_batch(c, t, qin, pin, n, batch_hmax(c, t, n), body_point, qo, po, info);
+}
+
 int rot_i_timed_pose_ok(const rot_pose *pose, const rot_vec3 *body_point, rot_quat *u,
                         rot_vec3 *p)
 {
@@ -1447,9 +1483,10 @@ rot_status rot_smooth_timed(rot_smooth_method method, const double *t, const rot
     rot_status st = rot_i_timed_config(method, half_width, opt, &cfg);
     if (st != ROT_OK)
         return st;
-    if (!rot_i_timed_times_ok(t, n) || !rot_i_samples_ok(in, n))
+    size_t hmax;
+    if (!times_hmax(t, n, cfg.h, &hmax) || !rot_i_samples_ok(in, n))
         return ROT_EDOM;
-    return rot_i_timed_batch(&cfg, t, in, NULL, n, NULL, out, NULL, info);
+    return timed_batch(&cfg, t, in, NULL, n, hmax, NULL, out, NULL, info);
 }
 
 /* ---- streaming ------------------------------------------------------------ */
