@@ -648,29 +648,41 @@ int rot_i_timed_times_ok(const double *t, size_t n)
 /* The most samples after a sample within H of it (the most links between
  * a window's centre and its ends, counted as if there were no gaps; by
  * symmetry also the most before it): one pointer that only grows. */
-/* rot_i_timed_times_ok and batch_hmax in one pass: 0 for bad times, else
- * 1 and *hmax. (The pointer may read a time not checked yet: a bad time
- * only ends the call.) */
-static int times_hmax(const double *t, size_t n, double h, size_t *hmax)
+/* What the batch loops need to know of the times before they start: the
+ * most samples after a sample within H of it (hmax: the most links between
+ * a window's centre and its ends, counted as if there were no gaps; by
+ * symmetry also the most before it), whether any step exceeds max_gap, and
+ * the smallest and largest step. */
+typedef struct timed_scan {
+    size_t hmax;
+    int gaps;
+    double dmin, dmax;
+} timed_scan;
+
+/* rot_i_timed_times_ok and the scan in one pass (the hmax pointer only
+ * grows and may read a time not checked yet: a bad time ends the call
+ * anyway): 0 for bad times. */
+static int times_scan(const rot_i_timed_cfg *c, const double *t, size_t n, timed_scan *sc)
 {
     size_t f = 0;
-    for (size_t k = 0; k < n; k++) {
-        if (!isfinite(t[k]) || (k > 0 && t[k] < t[k - 1]))
+    double lo = (double)INFINITY, hi = 0.0;
+    const double h = c->h;
+    if (!isfinite(t[0]))
+        return 0;
+    for (size_t k = 1; k < n; k++) {
+        double d = t[k] - t[k - 1];
+        if (!isfinite(t[k]) || !(d >= 0.0))
             return 0;
-        while (k + f + 1 < n && t[k + f + 1] - t[k] <= h)
+        lo = d < lo ? d : lo;
+        hi = d > hi ? d : hi;
+        while (f < k && t[k] - t[k - 1 - f] <= h) /* hmax: k - 1 - f .. k within H */
             f++;
     }
-    *hmax = f;
+    sc->hmax = f;
+    sc->dmin = lo;
+    sc->dmax = hi;
+    sc->gaps = hi > c->gap;
     return 1;
-}
-
-static size_t batch_hmax(const rot_i_timed_cfg *c, const double *t, size_t n)
-{
-    size_t f = 0;
-    for (size_t k = 0; k + f + 1 < n; k++)
-        while (k + f + 1 < n && t[k + f + 1] - t[k] <= c->h)
-            f++;
-    return f;
 }
 
 /* ---- the QUAT batch loop ----------------------------------------------------
@@ -811,12 +823,24 @@ static inline void tri_row(const rot_i_timed_cfg *c, const double *tk, size_t f,
     }
 }
 
-/* The last sample of the segment that starts at k, and whether the
- * segment is evenly sampled in the sense of the even cache (below): more
- * than one sample, all in one binade (so that every difference of two is
- * exact), every step dmin or dmin + one ulp of that binade. */
+/* Whether the segment k .. e (steps dmin .. dmax) is evenly sampled in
+ * the sense of the even cache (below): more than one sample, all in one
+ * binade (so that every difference of two is exact), every step dmin or
+ * dmin + one ulp of that binade. */
+static int segment_even(const double *t, size_t k, size_t e, double dmin, double dmax)
+{
+    if (e == k || t[k] == 0.0 || t[e] == 0.0 || (t[k] > 0.0) != (t[e] > 0.0))
+        return 0;
+    int ea, eb;
+    (void)frexp(t[k], &ea);
+    (void)frexp(t[e], &eb);
+    return ea == eb && dmax - dmin <= ldexp(1.0, ea - 53); /* exact: multiples of it */
+}
+
+/* The last sample of the segment that starts at k, whether it is even,
+ * its smallest and largest step. */
 static size_t segment_scan(const double *t, size_t n, size_t k, double gap, int *even,
-                           double *dmin)
+                           double *dmin, double *dmax)
 {
     size_t e = k;
     double lo = (double)INFINITY, hi = 0.0;
@@ -828,14 +852,9 @@ static size_t segment_scan(const double *t, size_t n, size_t k, double gap, int 
         hi = d > hi ? d : hi;
         e++;
     }
-    *even = 0;
+    *even = segment_even(t, k, e, lo, hi);
     *dmin = lo;
-    if (e > k && t[k] != 0.0 && t[e] != 0.0 && (t[k] > 0.0) == (t[e] > 0.0)) {
-        int ea, eb;
-        (void)frexp(t[k], &ea);
-        (void)frexp(t[e], &eb);
-        *even = ea == eb && hi - lo <= ldexp(1.0, ea - 53); /* exact: multiples of it */
-    }
+    *dmax = hi;
     return e;
 }
 
@@ -1016,7 +1035,29 @@ typedef struct quat_batch {
     even_cache ec; /* even segments */
     uint64_t steps;
     double dmin;
+    size_t seg_start, fixed; /* fixed: windows of k - fixed + 1 .. k + fixed - 1 */
 } quat_batch;
+
+/* An even segment's windows without a search: 1 + the i such that every
+ * offset of i steps is <= H and every offset of i + 1 steps is > H (0 if
+ * there is none, or it is above hmax). An offset of i steps is exactly a
+ * sum of i steps, between i dmin and i dmax; those products are rounded,
+ * so they are taken with a margin of 2^-49 (offsets that close to H are
+ * left to the search). */
+static size_t even_fixed(double h, double dmin, double dmax, size_t hmax)
+{
+    if (!(dmin > 0.0))
+        return 0;
+    const double up = 1.0 + 0x1p-49, down = 1.0 - 0x1p-49;
+    for (size_t i = 0; i <= hmax; i++) {
+        double di = (double)i, dn = (double)(i + 1);
+        if (di * dmax * up <= h && dn * dmin * down > h)
+            return i + 1;
+        if (dn * dmin * down > h)
+            break;
+    }
+    return 0;
+}
 
 /* output k's window that is not chained: timed_window */
 static rot_status quat_general(quat_batch *b, size_t m, size_t ci)
@@ -1038,17 +1079,29 @@ static rot_status even_run(quat_batch *b)
     quat_win pend; /* a chained window waiting for a partner (k - 1) */
     int have = 0;
     rot_status st = ROT_OK;
+    const size_t fx = b->fixed, seg_start = b->seg_start;
     while (k <= hlim) {
         const double tk = t[k];
-        while (tk - t[lo] > h)
-            lo++;
-        while (hi < hlim && t[hi + 1] - tk <= h) {
-            steps = steps << 1 | (uint64_t)(t[hi + 1] - t[hi] != dmin);
-            hi++;
-        }
-        if (hi == last && hi < seg_end) {
-            b->need_more = 1;
-            break;
+        if (fx) { /* lo, hi: as the search would find them */
+            size_t r = fx - 1, e = seg_end - k > r ? k + r : seg_end;
+            lo = k - seg_start > r ? k - r : seg_start;
+            if (e > last) {
+                b->need_more = 1;
+                break;
+            }
+            for (; hi < e; hi++)
+                steps = steps << 1 | (uint64_t)(t[hi + 1] - t[hi] != dmin);
+        } else {
+            while (tk - t[lo] > h)
+                lo++;
+            while (hi < hlim && t[hi + 1] - tk <= h) {
+                steps = steps << 1 | (uint64_t)(t[hi + 1] - t[hi] != dmin);
+                hi++;
+            }
+            if (hi == last && hi < seg_end) {
+                b->need_more = 1;
+                break;
+            }
         }
         const size_t m = hi - lo + 1, ci = k - lo;
         if (b->lb[hi - b->base] > lo) {
@@ -1161,9 +1214,10 @@ static rot_status rows_run(quat_batch *b)
 }
 
 static rot_status timed_batch_quat(const rot_i_timed_cfg *c, const double *t,
-                                   const rot_quat *qin, size_t n, size_t hmax, rot_quat *qo,
-                                   rot_smooth_info *info)
+                                   const rot_quat *qin, size_t n, const timed_scan *sc,
+                                   rot_quat *qo, rot_smooth_info *info)
 {
+    const size_t hmax = sc->hmax;
     quat_batch b;
     memset(&b, 0, sizeof b);
     b.c = c;
@@ -1261,8 +1315,17 @@ static rot_status timed_batch_quat(const rot_i_timed_cfg *c, const double *t,
         b.need_more = 0;
         while (b.k < next && !b.need_more && st == ROT_OK) {
             if (b.seg_end == SIZE_MAX || b.k > b.seg_end) { /* k starts a segment */
-                b.lo = b.hi = b.k;
-                b.seg_end = segment_scan(t, n, b.k, c->gap, &even, &b.dmin);
+                b.lo = b.hi = b.seg_start = b.k;
+                double dmax;
+                if (sc->gaps) {
+                    b.seg_end = segment_scan(t, n, b.k, c->gap, &even, &b.dmin, &dmax);
+                } else { /* one segment: the scan's steps */
+                    b.seg_end = n - 1;
+                    even = segment_even(t, 0, n - 1, sc->dmin, sc->dmax);
+                    b.dmin = sc->dmin;
+                    dmax = sc->dmax;
+                }
+                b.fixed = even ? even_fixed(c->h, b.dmin, dmax, hmax) : 0;
                 even = even && even_ok;
                 if (even) {
                     memset(b.ec.shape, 0, sizeof b.ec.shape);
@@ -1293,13 +1356,14 @@ static rot_status timed_batch_quat(const rot_i_timed_cfg *c, const double *t,
  * of the last link that fails it as of each sample: a window is chained
  * when no link after its first sample fails. */
 static rot_status timed_batch(const rot_i_timed_cfg *c, const double *t, const rot_quat *qin,
-                              const rot_pose *pin, size_t n, size_t hmax,
+                              const rot_pose *pin, size_t n, const timed_scan *sc,
                               const rot_vec3 *body_point, rot_quat *qo, rot_pose *po,
                               rot_smooth_info *info)
 {
     int chain = chained_row(c), poses = pin != NULL;
+    const size_t hmax = sc->hmax;
     if (chain && qo && hmax <= TIMED_ROW_MAX)
-        return timed_batch_quat(c, t, qin, n, hmax, qo, info);
+        return timed_batch_quat(c, t, qin, n, sc, qo, info);
     /* the largest window: at most 2 hmax + 1 samples */
     size_t big = hmax < (n - 1) / 2 ? 2 * hmax + 1 : n;
     size_t cap = n - big > TIMED_BLOCK ? big + TIMED_BLOCK : n;
@@ -1418,7 +1482,9 @@ rot_status rot_i_timed_batch(const rot_i_timed_cfg *c, const double *t, const ro
                              const rot_pose *pin, size_t n, const rot_vec3 *body_point,
                              rot_quat *qo, rot_pose *po, rot_smooth_info *info)
 {
-    return timed_batch(c, t, qin, pin, n, batch_hmax(c, t, n), body_point, qo, po, info);
+    timed_scan sc;
+    (void)times_scan(c, t, n, &sc); /* the times were checked */
+    return timed_batch(c, t, qin, pin, n, &sc, body_point, qo, po, info);
 }
 
 int rot_i_timed_pose_ok(const rot_pose *pose, const rot_vec3 *body_point, rot_quat *u,
@@ -1483,10 +1549,10 @@ rot_status rot_smooth_timed(rot_smooth_method method, const double *t, const rot
     rot_status st = rot_i_timed_config(method, half_width, opt, &cfg);
     if (st != ROT_OK)
         return st;
-    size_t hmax;
-    if (!times_hmax(t, n, cfg.h, &hmax) || !rot_i_samples_ok(in, n))
+    timed_scan sc;
+    if (!times_scan(&cfg, t, n, &sc) || !rot_i_samples_ok(in, n))
         return ROT_EDOM;
-    return timed_batch(&cfg, t, in, NULL, n, hmax, NULL, out, NULL, info);
+    return timed_batch(&cfg, t, in, NULL, n, &sc, NULL, out, NULL, info);
 }
 
 /* ---- streaming ------------------------------------------------------------ */
