@@ -746,31 +746,40 @@ static void gauss_row(const rot_i_timed_cfg *c, gauss_rows *g, const double *tk,
                       double *fw, double *ring, size_t p, size_t step, size_t rmask)
 {
     const rot_i_d2 tc = rot_i_d2_splat(tk[0]);
-    const int cached = g->skip == 0;
-    unsigned missed = 0;
-    if (!cached)
+    if (g->skip > 0) { /* the loop below without the cache */
         g->skip--;
+        for (size_t i = 0; i < f; i += 2) {
+            double b = i + 1 < f ? tk[i + 2] : tk[i + 1];
+            rot_i_d2 w = gauss_pair(c, rot_i_d2_sub(rot_i_d2_set(tk[i + 1], b), tc));
+            fw[i] = rot_i_d2_lane0(w);
+            p = (p + step) & rmask;
+            ring[p] = fw[i];
+            if (i + 1 < f) {
+                fw[i + 1] = rot_i_d2_lane1(w);
+                p = (p + step) & rmask;
+                ring[p] = fw[i + 1];
+            }
+        }
+        return;
+    }
+    unsigned missed = 0;
     for (size_t i = 0; i < f; i += 2) {
         const int two = i + 1 < f;
         size_t i1 = two ? i + 1 : i;
         rot_i_d2 d = rot_i_d2_sub(rot_i_d2_set(tk[i + 1], tk[i1 + 1]), tc), w;
-        if (cached) {
-            rot_i_d2 k0 = rot_i_d2_set(g->k0[i], g->k0[i1]);
-            rot_i_d2 k1 = rot_i_d2_set(g->k1[i], g->k1[i1]);
-            rot_i_m2 e0 = d2_eq(d, k0);
-            rot_i_d2 x = rot_i_d2_select(e0, k1, d); /* == k1: found in k0 or k1 */
-            if (rot_i_m2_all(d2_eq(x, k1))) {
-                w = rot_i_d2_select(e0, rot_i_d2_set(g->v0[i], g->v0[i1]),
-                                    rot_i_d2_set(g->v1[i], g->v1[i1]));
-            } else {
-                w = gauss_pair(c, d);
-                gauss_put(g, i, rot_i_d2_lane0(d), rot_i_d2_lane0(w));
-                if (two)
-                    gauss_put(g, i1, rot_i_d2_lane1(d), rot_i_d2_lane1(w));
-                missed++;
-            }
+        rot_i_d2 k0 = rot_i_d2_set(g->k0[i], g->k0[i1]);
+        rot_i_d2 k1 = rot_i_d2_set(g->k1[i], g->k1[i1]);
+        rot_i_m2 e0 = d2_eq(d, k0);
+        rot_i_d2 x = rot_i_d2_select(e0, k1, d); /* == k1: found in k0 or k1 */
+        if (rot_i_m2_all(d2_eq(x, k1))) {
+            w = rot_i_d2_select(e0, rot_i_d2_set(g->v0[i], g->v0[i1]),
+                                rot_i_d2_set(g->v1[i], g->v1[i1]));
         } else {
             w = gauss_pair(c, d);
+            gauss_put(g, i, rot_i_d2_lane0(d), rot_i_d2_lane0(w));
+            if (two)
+                gauss_put(g, i1, rot_i_d2_lane1(d), rot_i_d2_lane1(w));
+            missed++;
         }
         fw[i] = rot_i_d2_lane0(w);
         p = (p + step) & rmask;
@@ -781,8 +790,6 @@ static void gauss_row(const rot_i_timed_cfg *c, gauss_rows *g, const double *tk,
             ring[p] = fw[i1];
         }
     }
-    if (!cached)
-        return;
     /* 32 rows with more than half of their pairs missed: skip the cache
      * for 32 rows, twice as many each time it fails again (up to 4096) */
     g->pairs += (unsigned)(f + 1) / 2;
