@@ -746,11 +746,15 @@ static void gauss_row(const rot_i_timed_cfg *c, gauss_rows *g, const double *tk,
                       double *fw, double *ring, size_t p, size_t step, size_t rmask)
 {
     const rot_i_d2 tc = rot_i_d2_splat(tk[0]);
-    if (g->skip > 0) { /* the loop below without the cache */
+    if (g->skip > 0 && c->inv != 0.0) { /* the loop below without the cache */
         g->skip--;
+        /* gauss_pair with 1/scale kept (the stores could alias c->inv for
+         * all the compiler knows) */
+        const rot_i_d2 vi = rot_i_d2_splat(c->inv), mh = rot_i_d2_splat(-0.5);
         for (size_t i = 0; i < f; i += 2) {
             double b = i + 1 < f ? tk[i + 2] : tk[i + 1];
-            rot_i_d2 w = gauss_pair(c, rot_i_d2_sub(rot_i_d2_set(tk[i + 1], b), tc));
+            rot_i_d2 u = rot_i_d2_mul(rot_i_d2_sub(rot_i_d2_set(tk[i + 1], b), tc), vi);
+            rot_i_d2 w = texp_pair(rot_i_d2_mul(rot_i_d2_mul(mh, u), u));
             fw[i] = rot_i_d2_lane0(w);
             p = (p + step) & rmask;
             ring[p] = fw[i];
