@@ -249,6 +249,13 @@ static inline rot_i_d2 texp_pair(rot_i_d2 x)
     return rot_i_d2_add(s, rot_i_d2_mul(s, rot_i_d2_add(rot_i_d2_set(t0, t1), p)));
 }
 
+void rot_i_timed_exp2(const double x[2], double y[2])
+{
+    rot_i_d2 r = texp_pair(rot_i_d2_set(x[0], x[1]));
+    y[0] = rot_i_d2_lane0(r);
+    y[1] = rot_i_d2_lane1(r);
+}
+
 /* ---- the kernel ----------------------------------------------------------
  * K(d) at a time offset |d| <= H; K(0) = 1 exactly, so every weight is in
  * [0, 1] and the largest weight of a window (its centre's) is 1: no window

@@ -133,8 +133,11 @@ rot_status rot_i_timed_flush(rot_i_timed *e, double *t_out, rot_quat *qo, rot_po
                              size_t *n_out, rot_smooth_info *info);
 
 /* exp(x) for x <= 0 within 1 ulp (NaN: returned), the exponential of the
- * Gaussian kernel (src/smooth_timed.c). */
+ * Gaussian kernel (src/smooth_timed.c); and two at once by the lanes of a
+ * pair, as the smoothers compute most weights (the same bits: the tests
+ * compare them). */
 double rot_i_timed_exp(double x);
+void rot_i_timed_exp2(const double x[2], double y[2]);
 
 /* Whether the byte ranges [a, a + na) and [b, b + nb) overlap. */
 int rot_i_overlaps(const void *a, size_t na, const void *b, size_t nb);

@@ -12,6 +12,7 @@
 #include "contract_util.h" /* first: it sets _GNU_SOURCE */
 
 #include "internal.h"
+#include "smooth_timed.h"
 
 #include "testutil_case.h"
 
@@ -1541,6 +1542,360 @@ START_TEST(test_options_scheme)
     }
 }
 END_TEST
+/* ---- the Gaussian kernel's exponential ------------------------------------------
+ * rot_i_timed_exp (src/smooth_timed.c) is the library's own exp: within 1
+ * ulp (the header's notes). Against mpmath (300 bits, the table below,
+ * made by an mpmath script: hard cases of the range reduction, the ends of
+ * its fast range, the subnormal results, random arguments): at most 0.55
+ * ulp where exp(x) is normal, the correctly rounded subnormal or a
+ * neighbour below that; against libm over the whole range: the same double
+ * or a neighbour; the pair path (rot_i_timed_exp2) the same bits as the
+ * scalar one; exp(+-0) = 1 exactly (K(0) = 1), 0 below the subnormals. */
+/* x, exp(x) = hi + lo (mpmath, 300 bits) */
+static const double EXP_REF[][3] = {
+    {0x0.0p+0, 0x1.0000000000000p+0, 0x0.0p+0},
+    {-0x0.0p+0, 0x1.0000000000000p+0, 0x0.0p+0},
+    {-0x0.0000000000001p-1022, 0x1.0000000000000p+0, 0x0.0p+0},
+    {-0x1.0000000000000p-60, 0x1.0000000000000p+0, -0x1.0000000000000p-60},
+    {-0x1.0000000000000p-54, 0x1.0000000000000p+0, -0x1.0000000000000p-54},
+    {-0x1.0000000000000p-53, 0x1.fffffffffffffp-1, 0x1.0000000000000p-107},
+    {-0x1.56e1fc2f8f359p-997, 0x1.0000000000000p+0, 0x0.0p+0},
+    {-0x1.70ef54646d497p-57, 0x1.0000000000000p+0, -0x1.70ef54646d497p-57},
+    {-0x1.b7cdfd9d7bdbbp-34, 0x1.ffffffff24190p-1, 0x1.31714b6a191dcp-57},
+    {-0x1.9310c1fb19e58p+2, 0x1.e263a85c1482fp-10, -0x1.dcc8a01f198b5p-64},
+    {-0x1.61aef7ae5dd7cp+9, 0x1.665a0f294ff2bp-1021, -0x0.0000000000001p-1022},
+    {-0x1.623b7d57e9a9dp+9, 0x0.ef16a076ff26bp-1022, 0x0.0p+0},
+    {-0x1.5e00000000000p+9, 0x1.14f2b0fb9307fp-1010, 0x0.00000000000acp-1022},
+    {-0x1.5dfffffffffffp+9, 0x1.14f2b0fb932a9p-1010, -0x0.00000000000fep-1022},
+    {-0x1.5e00000000001p+9, 0x1.14f2b0fb92e55p-1010, 0x0.0000000000256p-1022},
+    {-0x1.6200000000000p+9, 0x1.7c8ab2288c9abp-1022, 0x0.0p+0},
+    {-0x1.6232bdd7abcd2p+9, 0x1.000000000007cp-1022, -0x0.0p+0},
+    {-0x1.6232bdd7abcd3p+9, 0x0.ffffffffffe7cp-1022, -0x0.0p+0},
+    {-0x1.6280000000000p+9, 0x0.8bfe55de02338p-1022, 0x0.0p+0},
+    {-0x1.6800000000000p+9, 0x0.0000993b4dc95p-1022, 0x0.0p+0},
+    {-0x1.7200000000000p+9, 0x0.0000000000055p-1022, -0x0.0p+0},
+    {-0x1.74385446d71c3p+9, 0x0.0000000000001p-1022, 0x0.0p+0},
+    {-0x1.7480000000000p+9, 0x0.0000000000001p-1022, -0x0.0p+0},
+    {-0x1.74910d52d3051p+9, 0x0.0000000000001p-1022, -0x0.0p+0},
+    {-0x1.74910d52d3052p+9, 0x0.0p+0, 0x0.0p+0},
+    {-0x1.7499999999999p+9, 0x0.0p+0, 0x0.0p+0},
+    {-0x1.2000000000000p+2, 0x1.6c0504695c417p-7, 0x1.e90d1f9ce8f2cp-62},
+    {-0x1.0000000000000p-1, 0x1.368b2fc6f960ap-1, -0x1.85314b9559e64p-61},
+    {-0x1.0000000000000p+0, 0x1.78b56362cef38p-2, -0x1.ca8a4270fadf5p-57},
+    {-0x1.0000000000000p+1, 0x1.152aaa3bf81ccp-3, -0x1.809224547b4bfp-57},
+    {-0x1.8000000000000p+1, 0x1.97db0ccceb0afp-5, -0x1.b5becfe6e37bfp-60},
+    {-0x1.62e42fefa39efp-1, 0x1.0000000000000p-1, 0x1.abc9e3b39803fp-57},
+    {-0x1.62e42fefa39efp-8, 0x1.fd3c22b8f71f1p-1, 0x1.3c031d02a5050p-58},
+    {-0x1.62e42fefa39efp-7, 0x1.fa7c1819e90d8p-1, 0x1.7b21f80e9c2fdp-56},
+    {-0x1.8000000000000p+3, 0x1.9c54c3b43bc8bp-18, -0x1.cde27c98071b8p-75},
+    {-0x1.9000000000000p+6, 0x1.a8c1f14e2af5dp-145, -0x1.43089bb228e2cp-199},
+    {-0x1.62e42fefa39efp+8, 0x1.0000000000035p-512, 0x1.e4f1d9cc035efp-566},
+    {-0x1.0a2b23f3bab73p-6, 0x1.f7bfdad9cbe14p-1, -0x1.cee37e29612f0p-55},
+    {-0x1.0a2b23f3bab74p-6, 0x1.f7bfdad9cbe14p-1, -0x1.ee5f7bd6fded1p-55},
+    {-0x1.0a2b23f3bab72p-6, 0x1.f7bfdad9cbe14p-1, -0x1.af67807bc470ep-55},
+    {-0x1.bb9d3beb8c86bp-6, 0x1.f252b376bba97p-1, 0x1.3a72df79c525dp-55},
+    {-0x1.bb9d3beb8c86dp-6, 0x1.f252b376bba97p-1, 0x1.f8511215db615p-56},
+    {-0x1.bb9d3beb8c869p-6, 0x1.f252b376bba97p-1, 0x1.78bd35e89c9b0p-55},
+    {-0x1.3687a9f1af2b1p-5, 0x1.ecf482d8e67f1p-1, -0x1.b648471f4b312p-55},
+    {-0x1.3687a9f1af2b2p-5, 0x1.ecf482d8e67f1p-1, -0x1.f3e6d77a68010p-55},
+    {-0x1.3687a9f1af2b0p-5, 0x1.ecf482d8e67f1p-1, -0x1.78a9b6c42e614p-55},
+    {-0x1.8429946e1af5ep-3, 0x1.a799e1330b358p-1, 0x1.6f59c31d8cff7p-55},
+    {-0x1.8429946e1af60p-3, 0x1.a799e1330b358p-1, -0x1.c200f0abf1b06p-58},
+    {-0x1.8429946e1af5cp-3, 0x1.a799e1330b359p-1, -0x1.d218b75ecf960p-56},
+    {-0x1.601e678fc457bp-1, 0x1.0163da9fb3336p-1, -0x1.9adecc073e291p-55},
+    {-0x1.601e678fc457cp-1, 0x1.0163da9fb3335p-1, 0x1.8965fae56dc12p-57},
+    {-0x1.601e678fc457ap-1, 0x1.0163da9fb3336p-1, 0x1.9fa3a4e0a0f6cp-57},
+    {-0x1.65a9f84f82e63p-1, 0x1.fd3c22b8f71f1p-2, 0x1.d3e690b025963p-58},
+    {-0x1.65a9f84f82e64p-1, 0x1.fd3c22b8f71f0p-2, 0x1.ea057ae86c9dep-58},
+    {-0x1.65a9f84f82e62p-1, 0x1.fd3c22b8f71f2p-2, 0x1.bdc7a677de8f0p-58},
+    {-0x1.6b35890f4174bp-1, 0x1.f7bfdad9cbe13p-2, 0x1.6a4331f4d1843p-56},
+    {-0x1.6b35890f4174cp-1, 0x1.f7bfdad9cbe12p-2, 0x1.7ac37c4139c1dp-56},
+    {-0x1.6b35890f4174ap-1, 0x1.f7bfdad9cbe14p-2, 0x1.59c2e7a86946bp-56},
+    {-0x1.15f3b78b2fa60p+1, 0x1.d2f87080d89f1p-4, -0x1.030c8f91a599ap-63},
+    {-0x1.15f3b78b2fa61p+1, 0x1.d2f87080d89edp-4, 0x1.6024177caddbap-58},
+    {-0x1.15f3b78b2fa5fp+1, 0x1.d2f87080d89f5p-4, -0x1.7054e075c8336p-58},
+    {-0x1.5abf335603bdbp+3, 0x1.4a32af0d7d3ddp-16, -0x1.a288ebbd82e00p-71},
+    {-0x1.5abf335603bdcp+3, 0x1.4a32af0d7d3d2p-16, 0x1.e865a87196e0cp-70},
+    {-0x1.5abf335603bdap+3, 0x1.4a32af0d7d3e7p-16, 0x1.d445af43994fap-72},
+    {-0x1.b142a3a586b8ap+5, 0x1.d2f87080d8a04p-79, -0x1.4661606584006p-134},
+    {-0x1.b142a3a586b8cp+5, 0x1.d2f87080d898fp-79, 0x1.917b3bd285a13p-135},
+    {-0x1.b142a3a586b88p+5, 0x1.d2f87080d8a79p-79, -0x1.aac02f5a1e1cdp-133},
+    {-0x1.44eb0c47355c5p+8, 0x1.2ecafa93e2edep-469, 0x1.2458e41c1ad78p-526},
+    {-0x1.44eb0c47355c6p+8, 0x1.2ecafa93e2dafp-469, 0x1.f14199efe3641p-524},
+    {-0x1.44eb0c47355c4p+8, 0x1.2ecafa93e300dp-469, -0x1.5f1527e13e92dp-524},
+    {-0x1.5ffdd39d5dd83p+9, 0x1.4a32af0d7d3edp-1016, -0x0.000000000000ap-1022},
+    {-0x1.5ffdd39d5dd84p+9, 0x1.4a32af0d7d158p-1016, 0x0.000000000001dp-1022},
+    {-0x1.5ffdd39d5dd82p+9, 0x1.4a32af0d7d681p-1016, 0x0.000000000000fp-1022},
+    {-0x1.c4f569f83c472p+8, 0x1.6ec9d9504eddfp-654, 0x1.09790a0cd8a6ep-713},
+    {-0x1.1f3d96f659183p+9, 0x1.25d5edb0645c5p-829, 0x1.85c99ad96a001p-883},
+    {-0x1.81c9dd07468b0p+7, 0x1.a376a4550cc64p-279, 0x1.23d845b3ce88ep-333},
+    {-0x1.bea4ca9404194p+6, 0x1.e0258dc5255b8p-162, -0x1.058b5251423c7p-216},
+    {-0x1.0b9e130daa945p+9, 0x1.c3b01d296d876p-773, 0x1.6abc50af9d1e4p-827},
+    {-0x1.424ce79f53be0p+9, 0x1.06c2460f6b0c6p-930, 0x1.4f2512a3f9957p-984},
+    {-0x1.f2c5b2af64ad1p+7, 0x1.287ef6a1cff18p-360, 0x1.952680eb7995cp-414},
+    {-0x1.592dd9c2b28bcp+7, 0x1.010cfb9f04726p-249, -0x1.bd64f7aadf287p-303},
+    {-0x1.f93eb60f17a14p+8, 0x1.0fa5d9c4559aep-729, 0x1.4d39ad1c3fa75p-783},
+    {-0x1.4fd10d378780dp+9, 0x1.06d9553dc1e75p-969, -0x0.0289065275c11p-1022},
+    {-0x1.72677f92e7e6dp+6, 0x1.52f0fb7ce7cd1p-134, 0x1.c2cbbaa7844f4p-191},
+    {-0x1.29b49fb2882f4p+5, 0x1.3df61de151449p-54, -0x1.887f441f6bfdep-109},
+    {-0x1.0ae037a0e85a6p+8, 0x1.f8c9f5296c2edp-386, 0x1.d1913e0a59435p-441},
+    {-0x1.be4b61d76b360p+7, 0x1.0c18233da52b8p-322, 0x1.090cc27490a0fp-377},
+    {-0x1.c06939014aa7cp+8, 0x1.0e874716b6db7p-647, 0x1.8594b10deb32cp-701},
+    {-0x1.0ec55b328ba28p+7, 0x1.9a2aa68c5f022p-196, -0x1.0a9b129cb703dp-251},
+    {-0x1.71d5793ce8acap+4, 0x1.92727e5b5f5acp-34, -0x1.7602be40f6683p-88},
+    {-0x1.e6ebdc88eb69ep+7, 0x1.b1af5138b1df4p-352, -0x1.4ac66c5151f0ep-407},
+    {-0x1.5e1d398bc34ebp+7, 0x1.5cbe22f1c1e4fp-253, 0x1.4de8852d80f26p-307},
+    {-0x1.c0c1f2874a4d1p+7, 0x1.38f490ba43f1ep-324, 0x1.34790fc873a6ap-379},
+    {-0x1.355003bfc4173p+8, 0x1.b06cea7b19d79p-447, -0x1.f49f08ec49468p-501},
+    {-0x1.39253ca309cf6p+7, 0x1.14ea56e9515d4p-226, 0x1.7980ba43cb14ep-281},
+    {-0x1.6ad2ae7d94c36p+9, 0x0.0000008a8aebbp-1022, -0x0.0p+0},
+    {-0x1.cf5e81ff28e35p+8, 0x1.69efded484979p-669, 0x1.1e2b0b4b3ae57p-725},
+    {-0x1.10105acc74b46p+9, 0x1.fc4f37e9263c7p-786, -0x1.17548a1b5f142p-840},
+    {-0x1.170161f51503dp+8, 0x1.652066b920eaep-403, 0x1.4f20d59a22546p-458},
+    {-0x1.5c9234cf13a60p+9, 0x1.2d9219805f2f0p-1006, 0x0.00000000040c3p-1022},
+    {-0x1.38e5800da863ep+9, 0x1.2054e1f2aee96p-903, -0x1.b0918a673c06cp-957},
+    {-0x1.6f81f0b1a4e76p+7, 0x1.dd7ccd5cb0099p-266, 0x1.69571e9f3929ap-322},
+    {-0x1.08dcfc0ecc1f9p+9, 0x1.b36d72b22e57fp-765, -0x1.2f5c35e4c320fp-820},
+    {-0x1.602292c09220ap+9, 0x1.ef980068d7b4bp-1017, -0x0.0000000000002p-1022},
+    {-0x1.a9d2e54f20453p+8, 0x1.9636fb2a96d1fp-615, -0x1.1c06114ca4352p-671},
+    {-0x1.13ffe2090697dp+8, 0x1.c2f39319befa7p-399, -0x1.0099cd3139aafp-453},
+    {-0x1.18ff54572e939p+8, 0x1.85c4a545a3c5dp-406, -0x1.727fb22de5dadp-462},
+    {-0x1.36bae31e2cb25p+9, 0x1.57242c521f29ep-897, 0x1.338500cecc21ep-952},
+    {-0x1.8e194e762c57bp+8, 0x1.95d6652d8d2a2p-575, -0x1.d054cfe6a9bfbp-633},
+    {-0x1.5c6fc091e398bp+9, 0x1.8ab856488734cp-1006, 0x0.0000000006adap-1022},
+    {-0x1.ff955ef00f967p+8, 0x1.eb80422775380p-739, 0x1.0ac57e5080416p-793},
+    {-0x1.30dd88e000d61p+9, 0x1.450af2541a1b1p-880, 0x1.4824979a08458p-938},
+    {-0x1.f02962162378bp+8, 0x1.240b5cd28b1d6p-716, -0x1.02a789a7cedf1p-771},
+    {-0x1.184d62a4c4405p+8, 0x1.86871d6db434bp-405, 0x1.4c0118ea86940p-459},
+    {-0x1.ea5364d7ef755p+7, 0x1.3c35478729135p-354, -0x1.0ea07afde74a0p-408},
+    {-0x1.65592a3f36638p+9, 0x0.0078526fe4af7p-1022, -0x0.0p+0},
+    {-0x1.0463592f637b4p+9, 0x1.99cfd1a453932p-752, 0x1.a97ffbf30e327p-806},
+    {-0x1.2eb4ee900f213p+8, 0x1.383a1631b3421p-437, 0x1.d9bbf16900471p-491},
+    {-0x1.1c2839508d6e4p+6, 0x1.6d0ed0ee1ee64p-103, -0x1.3f25cdb416b17p-162},
+    {-0x1.355204a006bf1p+8, 0x1.ad0df763f328cp-447, -0x1.696252db89360p-503},
+    {-0x1.0b29b7bc8141ap+9, 0x1.1843b95a51ad6p-771, 0x1.001000f46d8d8p-825},
+    {-0x1.d199faf152325p-40, 0x1.fffffffffc5cdp-1, -0x1.faf1508ae7a0ep-56},
+    {-0x1.4bc4fba9050fbp-5, 0x1.ebadbe43b0291p-1, -0x1.282f5fb5ed63cp-56},
+    {-0x1.43caae7640efdp-53, 0x1.fffffffffffffp-1, -0x1.0f2ab9d903bf2p-55},
+    {-0x1.0171bb712f623p-22, 0x1.fffff7f47234ap-1, 0x1.3769b47ebf35ep-55},
+    {-0x1.10e27247f937cp-17, 0x1.fffeef1dd6708p-1, -0x1.d659ecc7a16dfp-55},
+    {-0x1.e599f16d809d6p-57, 0x1.0000000000000p+0, -0x1.e599f16d809d6p-57},
+    {-0x1.886056b6ee7f3p-19, 0x1.ffff9de7f3b7ep-1, 0x1.f760a1e125151p-59},
+    {-0x1.27fb31f4e5171p-18, 0x1.ffff6c027c68ep-1, -0x1.984e94f721d23p-55},
+    {-0x1.f4184e67959f7p-16, 0x1.fffc17d3341d5p-1, -0x1.67b2985f26d84p-56},
+    {-0x1.b3416f3585e88p-15, 0x1.fff93305d33a9p-1, -0x1.560762529db32p-60},
+    {-0x1.2eea79db3dea7p-16, 0x1.fffda22c72b70p-1, 0x1.440bac6f84eb5p-55},
+    {-0x1.59a71ef3b8e60p+1, 0x1.132904176eaccp-4, -0x1.75b50482a6e38p-58},
+    {-0x1.63c270aaaebcep-3, 0x1.ae5b430e2a961p-1, 0x1.7ff2582bb82bfp-55},
+    {-0x1.0c9c1ed578359p-39, 0x1.fffffffffbcd9p-1, -0x1.ed5771bb8c03bp-59},
+    {-0x1.1b34e99f953b7p-26, 0x1.ffffff72658b4p-1, 0x1.e5215ecd7e776p-56},
+    {-0x1.cf6d86ba2fb0ep-1, 0x1.9e322d96fd3dbp-2, 0x1.54aedc4614eb4p-56},
+    {-0x1.901785087e2dep-45, 0x1.ffffffffffe70p-1, -0x1.785087e241adap-57},
+    {-0x1.8f534071ff52ep-38, 0x1.fffffffff3856p-1, 0x1.7f1c0b15d277ep-55},
+    {-0x1.8bc32044710c4p-12, 0x1.ffce89ffb7782p-1, -0x1.48d64c2da6f4fp-55},
+    {-0x1.af4c78af33e39p-15, 0x1.fff942d977c0cp-1, 0x1.31c11c8a3ad41p-55},
+    {-0x1.c83d8291a4b62p-34, 0x1.ffffffff1be14p-1, -0x1.489f895d01222p-57},
+    {-0x1.d45dcc55ca9a9p-58, 0x1.0000000000000p+0, -0x1.d45dcc55ca9a9p-58},
+    {-0x1.3b40d674c8387p-12, 0x1.ffd899696011ap-1, -0x1.abb949ccd201fp-55},
+    {-0x1.9e462b32eff23p-3, 0x1.a23c0a254249fp-1, 0x1.cf508f59948dap-56},
+};
+
+static uint64_t bits_of(double x)
+{
+    uint64_t b;
+    memcpy(&b, &x, sizeof b);
+    return b;
+}
+
+START_TEST(test_gaussian_exp)
+{
+    double worst = 0.0;
+    for (size_t i = 0; i < sizeof EXP_REF / sizeof EXP_REF[0]; i++) {
+        double x = EXP_REF[i][0], hi = EXP_REF[i][1], lo = EXP_REF[i][2];
+        double y = rot_i_timed_exp(x);
+        if (hi >= DBL_MIN) {
+            double ulp = ldexp(1.0, ilogb(hi) - 52);
+            double e = fabs((y - hi) - lo) / ulp; /* y - hi: exact (neighbours) */
+            worst = fmax(worst, e);
+            ck_assert_msg(e <= 0.55, "exp(%a) = %a: %g ulp", x, y, e);
+        } else {
+            ck_assert_msg(fabs(y - hi) <= D_SUB, "exp(%a) = %a, not %a", x, y, hi);
+        }
+    }
+    printf("own exp vs mpmath: %.3f ulp at most (%zu points)\n", worst,
+           sizeof EXP_REF / sizeof EXP_REF[0]);
+    t_rng r = {77};
+    long differ = 0;
+    for (int i = 0; i < 300000; i++) {
+        double x;
+        switch (i % 4) {
+        case 0:
+            x = -745.2 * t_rng_uniform(&r);
+            break;
+        case 1:
+            x = -ldexp(1.0 + t_rng_uniform(&r), -(int)(64.0 * t_rng_uniform(&r)));
+            break;
+        case 2:
+            x = -700.0 + 0.01 * (t_rng_uniform(&r) - 0.5); /* the fast range's end */
+            break;
+        default:
+            x = -708.0 - 37.2 * t_rng_uniform(&r); /* subnormal results */
+            break;
+        }
+        double y = rot_i_timed_exp(x), z = exp(x);
+        uint64_t a = bits_of(y), b = bits_of(z);
+        ck_assert_msg(a - b + 1 <= 2, "exp(%a): %a, libm %a", x, y, z); /* |a - b| <= 1 */
+        differ += a != b;
+        double xs[2] = {x, -10.0 * t_rng_uniform(&r)}, ys[2];
+        rot_i_timed_exp2(xs, ys);
+        ck_assert(bits_of(ys[0]) == a);
+        ck_assert(bits_of(ys[1]) == bits_of(rot_i_timed_exp(xs[1])));
+    }
+    printf("own exp vs libm: %ld of 300000 differ by one ulp\n", differ);
+    ck_assert(rot_i_timed_exp(0.0) == 1.0 && rot_i_timed_exp(-0.0) == 1.0);
+    ck_assert(rot_i_timed_exp(-745.21) == 0.0 && rot_i_timed_exp(-D_INF) == 0.0);
+    ck_assert(isnan(rot_i_timed_exp(D_NAN)));
+}
+END_TEST
+
+/* ---- the QUAT batch loop's paths ----------------------------------------------
+ * rot_smooth_timed for QUAT has a loop of its own (src/smooth_timed.c):
+ * evenly sampled segments take window weights from a cache keyed by the
+ * window's steps (and, where the bounds are certain, no search), other
+ * segments weights computed once per pair of samples into rows; windows
+ * whose links fail the chain test go through the common window. Each is
+ * checked here against the streaming smoother (bit for bit) and, where no
+ * outliers are mixed in, against rot_mean_ex of the window found here with
+ * the weights computed here (8 DBL_EPSILON, as test_uneven_equals_window_mean),
+ * on: a 100 Hz grid at a recording's epoch (the bench's) with H = 7.5 dt
+ * (certain bounds) and 7 dt (offsets at H within an ulp: searched), the
+ * grid cut into segments of many lengths by gaps (many window shapes in
+ * the cache), the limits of the cache (hmax 31, 32) and of the loop (64,
+ * 65), jittered times (the Gaussian cache skipped and retried), repeated
+ * times, times from 0 (offsets repeat, but not in one binade), outliers
+ * that break the chain, and a subnormal H or sigma (the quotients). */
+typedef struct path_case {
+    const char *name;
+    double t0, jitter, hsteps, gap_every, repeat, outliers;
+    size_t n;
+    int extreme; /* 1: H subnormal, pairs of repeated times; 2: sigma subnormal */
+} path_case;
+
+/* ref_kernel with the quotients taken as such (d/H, d/sigma): no square
+ * that underflows for a subnormal H or sigma (as test_extreme_scales) */
+static double ref_kernel_q(rot_time_kernel k, double d, double H, double sigma)
+{
+    double u = d / (k == ROT_TIME_KERNEL_GAUSSIAN ? (sigma > 0.0 ? sigma : H / 3.0) : H);
+    return k == ROT_TIME_KERNEL_BOX        ? 1.0
+           : k == ROT_TIME_KERNEL_GAUSSIAN ? exp(-0.5 * u * u)
+                                           : pow(1.0 - u * u, 3.0);
+}
+
+static void path_times(t_rng *r, const path_case *pc, double dt, double *t)
+{
+    double base = pc->t0;
+    for (size_t k = 0; k < pc->n; k++) {
+        if (pc->extreme == 1) {
+            t[k] = 0.25 * (double)(k / 2);
+            continue;
+        }
+        if (pc->gap_every > 0.0 && k > 0 && t_rng_uniform(r) < 1.0 / pc->gap_every)
+            base += 1.0; /* a gap (max_gap 0.1 s) */
+        t[k] = base + (double)k * dt + pc->jitter * dt * (t_rng_uniform(r) - 0.5);
+        if (k > 0 && (t[k] < t[k - 1] || t_rng_uniform(r) < pc->repeat))
+            t[k] = t[k - 1];
+    }
+}
+
+START_TEST(test_quat_batch_paths)
+{
+    static const path_case cases[] = {
+        {"grid 7.5 dt", 1305031102.175304, 0.0, 7.5, 0.0, 0.0, 0.0, 3000, 0},
+        {"grid 7 dt", 1305031102.175304, 0.0, 7.0, 0.0, 0.0, 0.0, 3000, 0},
+        {"grid, gaps", 1403636579.763555, 0.0, 5.5, 60.0, 0.0, 0.0, 3000, 0},
+        {"grid hmax 31", 1305031102.175304, 0.0, 31.5, 0.0, 0.0, 0.0, 1500, 0},
+        {"grid hmax 32", 1305031102.175304, 0.0, 32.5, 0.0, 0.0, 0.0, 1500, 0},
+        {"grid hmax 64", 1305031102.175304, 0.0, 64.5, 0.0, 0.0, 0.0, 1200, 0},
+        {"grid hmax 65", 1305031102.175304, 0.0, 65.5, 0.0, 0.0, 0.0, 1200, 0},
+        {"jittered", 1305031102.175304, 0.8, 7.5, 0.0, 0.0, 0.0, 6000, 0},
+        {"jittered, gaps, repeats", 1305031102.175304, 0.8, 5.0, 80.0, 0.1, 0.0, 3000, 0},
+        {"from 0", 0.0, 0.0, 6.5, 0.0, 0.0, 0.0, 3000, 0},
+        {"grid, outliers", 1305031102.175304, 0.0, 7.5, 0.0, 0.0, 0.01, 3000, 0},
+        {"jittered, outliers", 1305031102.175304, 0.8, 7.5, 0.0, 0.0, 0.01, 3000, 0},
+        {"H subnormal", 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 600, 1},
+        {"sigma subnormal", 1305031102.175304, 0.8, 4.5, 0.0, 0.0, 0.0, 1000, 2},
+    };
+    const double dt = 0.01;
+    t_rng r = {2024};
+    for (size_t ci = 0; ci < sizeof cases / sizeof cases[0]; ci++) {
+        const path_case *pc = &cases[ci];
+        size_t n = pc->n;
+        double *t = malloc(n * sizeof *t), *tout = malloc(n * sizeof *tout);
+        rot_quat *in = malloc(n * sizeof *in), *a = malloc(n * sizeof *a),
+                 *b = malloc(n * sizeof *b);
+        ck_assert(t && tout && in && a && b);
+        path_times(&r, pc, dt, t);
+        walk(&r, in, n, 0.02);
+        for (size_t k = 0; k < n; k++)
+            if (t_rng_uniform(&r) < pc->outliers) {
+                rot_vec3 v = {1.0, -0.4, 0.3};
+                rot_quat j;
+                rot_quat_from_rotvec(&v, &j);
+                in[k] = qmul(in[k], j);
+            }
+        double H = pc->extreme == 1 ? 1e-310 : pc->hsteps * dt;
+        double gap = pc->gap_every > 0.0 ? 0.1 : 0.0;
+        for (int ki = 0; ki < 3; ki++) {
+            if (pc->extreme == 2 && KERNELS[ki] != ROT_TIME_KERNEL_GAUSSIAN)
+                continue;
+            double sigma = pc->extreme == 2 ? 1e-310 : 0.0;
+            rot_timed_options o = topt(KERNELS[ki], sigma, gap);
+            ck_assert_int_eq(rot_smooth_timed(ROT_SMOOTH_QUAT, t, in, n, H, &o, a, NULL),
+                             ROT_OK);
+            stream_run sr = run_rot_stream(ROT_SMOOTH_QUAT, t, in, n, H, &o,
+                                           most_in_span(t, n, H) + 1, b, tout);
+            ck_assert(!sr.erange);
+            ck_assert_uint_eq(sr.got, n);
+            ck_assert_msg(memcmp(a, b, n * sizeof *a) == 0, "%s kernel %d: stream != batch",
+                          pc->name, ki);
+            if (pc->outliers > 0.0)
+                continue;
+            double worst = 0.0;
+            for (size_t k = 0; k < n; k += 5) {
+                size_t c = 0, lo = k;
+                while (lo > 0 && same_segment(t, lo - 1, k, gap > 0.0 ? gap : D_INF) &&
+                       t[k] - t[lo - 1] <= H)
+                    lo--;
+                rot_quat win[160];
+                double w[160];
+                for (size_t j = lo; j < n && t[j] - t[k] <= H; j++) {
+                    if (!same_segment(t, k, j, gap > 0.0 ? gap : D_INF))
+                        break;
+                    ck_assert_uint_lt(c, 160);
+                    win[c] = in[j];
+                    w[c++] = ref_kernel_q(KERNELS[ki], t[j] - t[k], H, sigma);
+                }
+                rot_quat ref;
+                rot_status ms = rot_mean_ex(ROT_MEAN_QUAT, win, w, c, NULL, &ref, NULL);
+                ck_assert_msg(ms == ROT_OK, "%s kernel %d k %zu: rot_mean_ex %d (window %zu)", pc->name, ki, k, ms, c);
+                double e = t_quat_diff(&a[k], &ref);
+                worst = fmax(worst, e);
+                ck_assert_msg(e <= 8 * DBL_EPSILON, "%s kernel %d k %zu (window %zu): %g",
+                              pc->name, ki, k, c, e);
+            }
+            if (ki == 1)
+                printf("QUAT batch, %s: vs rot_mean_ex %.2g eps\n", pc->name,
+                       worst / DBL_EPSILON);
+        }
+        free(t);
+        free(tout);
+        free(in);
+        free(a);
+        free(b);
+    }
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("smooth_timed");
@@ -1558,6 +1913,8 @@ static Suite *suite(void)
     ADD_CASE_T(s, test_huge_counts, 60);
     ADD_CASE(s, test_errors_stream);
     ADD_CASE(s, test_options_scheme);
+    ADD_CASE_T(s, test_gaussian_exp, 60);
+    ADD_CASE_T(s, test_quat_batch_paths, 300);
     return s;
 }
 
