@@ -1307,30 +1307,56 @@ ROT_API void rot_timed_smoother_reset(rot_timed_smoother *s);
 
 /* Implementation notes (may change between versions).
  * One engine (src/smooth_timed.c) runs every timed smoother, rotations
- * and poses, and one function evaluates every window: the kernel weights
+ * and poses, and one function evaluates their windows: the kernel weights
  * of the window's time offsets go into a scratch array (as large as the
  * largest window: the ring's capacity when streaming), then the method's
  * window kernel of rot_smooth_ex runs on the window's normalised samples.
- * The same window gives the same bits whichever smoother asked.
- *   - rot_smooth_timed reads the times where they are and normalises the
- *     samples block by block (256 at a time) into a buffer that keeps, in
- *     front, the samples of the oldest window not yet evaluated, so that
- *     every window is one contiguous run. The buffer holds the largest
- *     window (counted as if there were no gaps) plus a block, 32 bytes per
- *     sample (48 for QUAT, which keeps chain signs too; 24 more for pose
- *     positions), in one allocation per call.
+ * rot_smooth_timed for QUAT has a faster loop of its own with the same
+ * results bit for bit (tested against the streaming smoother).
+ *   - rot_smooth_timed reads the times where they are (checked, and the
+ *     largest window found, in one pass) and normalises the samples block
+ *     by block (256 at a time) into a buffer that keeps, in front, the
+ *     samples of the oldest window not yet evaluated, so that every window
+ *     is one contiguous run. The buffer holds the largest window (counted
+ *     as if there were no gaps) plus a block, 32 bytes per sample (48 for
+ *     QUAT, which keeps chain signs too; 24 more for pose positions), in
+ *     one allocation per call.
+ *   - QUAT rotations, windows of at most 64 samples on either side of the
+ *     centre: the samples are normalised two at a time and sign-chained;
+ *     a window whose every link passes the chain test is summed without
+ *     dot products, two windows at a time, as the window kernel sums it
+ *     (the others go to the common window function). Weights: in an evenly
+ *     sampled segment (all its times in one binade, every step the
+ *     smallest or one ulp more: a clock grid away from 0) a window's
+ *     offsets are fixed by its size, its centre and which of its steps are
+ *     the longer ones, so its weights are computed once per such pattern
+ *     (a table of 64 windows, 32 KB, for windows of at most 31 samples on
+ *     a side), and its bounds follow from the steps without a search where
+ *     they are certain; elsewhere each pair of samples within H is weighted
+ *     once (K is even) into rows kept in a ring of R C doubles (R, C the
+ *     powers of two at least h + 2 and 2 h + 1, h the most samples on one
+ *     side of a centre: 2 KB for windows of 15 samples, 256 KB at most).
+ *     All in the one allocation of the call.
  *   - The streaming smoothers keep a ring of `capacity` slots, each sample
  *     stored twice (slots i % capacity and i % capacity + capacity) so
  *     that every window is one contiguous run: 88 bytes per slot (112 for
  *     QUAT, 48 more for poses), and 4 KB for the memo below, allocated in
- *     _create.
- *   - QUAT: the samples are stored with chained signs as by rot_smoother,
- *     and a window whose every link passes the chain test of its most
- *     links from the centre is summed without dot products (the same bits
- *     as the centre alignment).
- *   - GAUSSIAN: the weights of recent time offsets are kept by the bits of
- *     |d| (256 entries). Evenly sampled times repeat their offsets exactly,
- *     which saves most exp calls; uneven times pay one exp per weight.
+ *     _create. QUAT samples are stored with chained signs as by
+ *     rot_smoother, and a window whose every link passes the chain test of
+ *     its most links from the centre is summed without dot products (the
+ *     same bits as the centre alignment).
+ *   - GAUSSIAN: the exponential is the library's own (Tang's table-driven
+ *     method, two arguments at a time in SIMD lanes), within 1 ulp of the
+ *     exact exponential of its argument (measured: 0.54 ulp; below the
+ *     normal range 0.76 of the subnormal spacing; it may differ from the C
+ *     library's exp in the last bit): each weight is exp(-u^2/2), u =
+ *     d/sigma in double precision, to within an ulp, the same bits in
+ *     every build (and no call to the C library's exp, whose last bit
+ *     varies between C libraries). The
+ *     streaming smoothers and the other methods keep the weights of recent
+ *     offsets by the bits of |d| (256 entries); rot_smooth_timed's QUAT
+ *     rows keep the last two offsets of each row entry (a clock grid
+ *     repeats them), skipped while they miss (uneven times).
  *   - Poses: the position sums of rot_pose_smooth (one function for every
  *     pose smoother) with the window's weights. */
 
