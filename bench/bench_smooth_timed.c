@@ -1,15 +1,17 @@
 /* bench_smooth_timed.c -- smoothing in time against smoothing by sample
  * count at the same width, per sample, on the noisy random walk of
- * bench_smooth.c (10^4 samples; quick: 10^3) sampled evenly at 100 Hz:
- * rot_smooth_timed with a Gaussian of sigma = 7/3 dt cut at H = 7.5 dt
- * (every window 15 samples) against rot_smooth_ex with the width-15
- * Gaussian kernel of sigma 7/3 samples, for QUAT, SVD and KARCHER; also the
- * triweight and box kernels, the streaming smoother, and times with a
- * random jitter (uneven sampling: no time offset repeats, so every
- * Gaussian weight is an exp() call; on the grid the offsets repeat and the
- * weights come from the memo of src/smooth_timed.c), and 15 bare exp()
- * calls per sample for scale. Target of issue 11: timed <= 1.5x the sample
- * window. */
+ * bench_smooth.c (10^4 samples; quick: 10^3) sampled evenly at 100 Hz
+ * from a recording's epoch: rot_smooth_timed with a Gaussian of sigma =
+ * 7/3 dt cut at H = 7.5 dt (every window 15 samples) against rot_smooth_ex
+ * with the width-15 Gaussian kernel of sigma 7/3 samples, for QUAT, SVD
+ * and KARCHER; also the triweight and box kernels, the streaming smoother,
+ * and times with a random jitter (uneven sampling: no time offset repeats,
+ * so every weight is computed: for the Gaussian one exponential per pair
+ * of samples, the library's own, two at a time; on the grid the offsets
+ * repeat and QUAT's weights come from the even-segment table of
+ * src/smooth_timed.c), and 15 C-library exp() calls per sample for scale
+ * (what one exp per weight costs). Target of issue 11: timed <= 1.5x the
+ * sample window. */
 #include "bench.h"
 #include "rotkit.h"
 
@@ -45,8 +47,8 @@ static void b_timed(void *a, size_t it)
             bench_sink(d->out[d->n / 2].w);
 }
 
-/* The floor of a Gaussian window whose offsets never repeat: 15 exp()
- * calls per output (jittered offsets). */
+/* One C-library exp() per weight of a Gaussian window whose offsets never
+ * repeat: 15 calls per output (jittered offsets), for scale. */
 static void b_exp15(void *a, size_t it)
 {
     timed_data *d = a;
@@ -143,11 +145,13 @@ void bench_smooth_timed(bench_ctx *ctx)
         d.opt.kernel = ROT_TIME_KERNEL_TRIWEIGHT;
         ns = bench_time(ctx, b_timed, &d, (double)n);
         snprintf(name, sizeof name, "rot_smooth_timed %s triweight H 7.5 dt", methods[mi].name);
-        bench_report(g, name, ns, base_name, base, NULL);
+        snprintf(note, sizeof note, "target <= 1.5x: %.2fx", ns / base);
+        bench_report(g, name, ns, base_name, base, note);
         d.opt.kernel = ROT_TIME_KERNEL_BOX;
         ns = bench_time(ctx, b_timed, &d, (double)n);
         snprintf(name, sizeof name, "rot_smooth_timed %s box H 7.5 dt", methods[mi].name);
-        bench_report(g, name, ns, base_name, base, NULL);
+        snprintf(note, sizeof note, "target <= 1.5x: %.2fx", ns / base);
+        bench_report(g, name, ns, base_name, base, note);
         d.opt.kernel = ROT_TIME_KERNEL_GAUSSIAN;
         d.opt.sigma = 7.0 / 3.0 * dt;
         if (rot_timed_smoother_create(d.method, d.h, 17, &d.opt, &d.s) == ROT_OK) {
@@ -176,9 +180,16 @@ void bench_smooth_timed(bench_ctx *ctx)
                  methods[mi].name);
         bench_report(g, name, ns, base_name, base, NULL);
         if (mi == 0) {
+            d.opt.kernel = ROT_TIME_KERNEL_TRIWEIGHT;
+            d.opt.sigma = 0.0;
+            ns = bench_time(ctx, b_timed, &d, (double)n);
+            bench_report(g, "rot_smooth_timed QUAT triweight, jittered times", ns, base_name,
+                         base, NULL);
+            d.opt.kernel = ROT_TIME_KERNEL_GAUSSIAN;
+            d.opt.sigma = 7.0 / 3.0 * dt;
             ns = bench_time(ctx, b_exp15, &d, (double)n);
-            bench_report(g, "15 exp() per sample (Gaussian weights, offsets not repeating)", ns,
-                         base_name, base, "the floor of the row above");
+            bench_report(g, "15 C-library exp() per sample (one per Gaussian weight)", ns,
+                         base_name, base, "for scale: not what the smoother calls");
         }
     }
     free(d.in);
