@@ -9,10 +9,16 @@
  * method's row in the method table (the window kernels of rot_smooth_ex).
  * The streaming smoothers keep the samples in a ring (smooth_timed.h);
  * rot_smooth_timed reads the times in place and keeps the normalised
- * samples in a block buffer (see the batch loop below). Both hand every
+ * samples in a block buffer (see the batch loops below). Both hand every
  * window, as one contiguous run, to timed_window, a pure function of the
  * window's samples and times: so the streaming outputs are the batch
- * outputs bit for bit.
+ * outputs bit for bit. rot_smooth_timed for QUAT has a loop of its own
+ * (the QUAT batch loop below) that sums the chained windows itself, with
+ * timed_window's arithmetic, and its weights from an even-segment table
+ * or from rows (each pair of samples weighted once): K is a pure function
+ * of the offset, so a weight found there has the bits timed_window would
+ * compute, and the outputs are still those bits (the tests compare the
+ * two smoothers on every path).
  */
 #include "smooth_timed.h"
 
@@ -266,7 +272,8 @@ void rot_i_timed_exp2(const double x[2], double y[2])
  * d * (1/scale) (within an ulp of the quotient; the quotient itself where
  * 1/scale is not a normal number: H or sigma subnormal or above 2^1022),
  * so |u| may exceed 1 by an ulp at |d| = H: the triweight's 1 - u^2 is
- * clamped at 0. Gaussian: exp(-u^2/2), as rot_smooth_kernel_gaussian. */
+ * clamped at 0. Gaussian: exp(-u^2/2) by rot_i_timed_exp (within an ulp
+ * of exp; rot_smooth_kernel_gaussian's weights use the C library's). */
 static inline double kernel_u(const rot_i_timed_cfg *c, double d)
 {
     return c->inv != 0.0 ? d * c->inv : d / c->scale;
@@ -476,7 +483,8 @@ void rot_i_timed_store(rot_i_timed *s, double t, rot_quat u, rot_vec3 p, size_t 
 
 /* w[j] = K(tw[j] - tc), j < m. The triweight two weights at a time in
  * the lanes of a pair (simd/quat4.h: the same IEEE operations as
- * kernel_weight, so the same bits); the Gaussian through the memo. */
+ * kernel_weight, so the same bits); the Gaussian through the memo, the
+ * offsets it does not have two at a time (gaussian_misses). */
 static void kernel_weights(const rot_i_timed_cfg *c, rot_i_timed_memo *mo, const double *tw,
                            size_t m, double tc, double *w)
 {
@@ -709,7 +717,10 @@ static int times_scan(const rot_i_timed_cfg *c, const double *t, size_t n, timed
  * into column hmax - i of row k + i: a sample j < k of k's window has
  * t[k] - t[j] <= H in k's segment, so k is in j's window and j has written
  * that weight. Column hmax is K(0) = 1. A ring row is rewritten only by the
- * outputs from k + rr - hmax >= k + 2 on, after k's sum. The sum is that
+ * outputs from k + rr - hmax >= k + 2 on, after k's sum (a window waits
+ * for its partner only while that is the next output). In an evenly
+ * sampled segment the weights come from the even cache instead (below),
+ * and no rows are kept. The sum is that
  * of rot_i_window_quat's chained path (chain_sum in src/smooth_quat.c,
  * which the streaming smoother runs), w_0 v_0 then + w_j v_j in sample
  * order by rot_i_q4_madd (the box: + v_j), then the centre's chain sign and

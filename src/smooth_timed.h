@@ -13,8 +13,9 @@
  * of the window's time offsets go into a scratch array of cap doubles, and
  * the row's window kernel (mean_kernels.h) computes the mean. The ring
  * holds the samples from the start of the oldest pending output's window
- * to the newest sample. The batch loop (rot_i_timed_batch) keeps a linear
- * block buffer instead and reads the times where they are.
+ * to the newest sample. The batch loops (rot_i_timed_batch, and
+ * rot_smooth_timed's own for QUAT) keep a linear block buffer instead and
+ * read the times where they are.
  */
 #ifndef ROTKIT_SMOOTH_TIMED_H
 #define ROTKIT_SMOOTH_TIMED_H
