@@ -950,6 +950,12 @@ static inline void win_sum2(const quat_win *a, const quat_win *b, rot_i_defer *d
         sb = rot_i_q4_scale(sb, b->w[0]);
     }
     size_t m = a->m < b->m ? a->m : b->m, j = 1;
+    if (!boxed && a->w == b->w) /* the same weights (an even segment's table) */
+        for (; j < m; j++) {
+            const double wj = a->w[j];
+            sa = rot_i_q4_madd(sa, wj, rot_i_q4_load(&a->v[j]));
+            sb = rot_i_q4_madd(sb, wj, rot_i_q4_load(&b->v[j]));
+        }
     for (; j < m; j++) {
         if (boxed) {
             sa = rot_i_q4_add(sa, rot_i_q4_load(&a->v[j]));
