@@ -1104,6 +1104,100 @@ static rot_status quat_general(quat_batch *b, size_t m, size_t ci)
 
 /* The windows of an even segment in the buffer, weights from the even
  * cache; the step bits are those of the steps up to hi. */
+/* The weights of an even window (key, shape) from the cache, computed
+ * into the set's older slot (not `keep`, a slot still in use) if it is not
+ * kept there. */
+static inline const double *even_weights(quat_batch *b, uint64_t key, uint32_t shape,
+                                         const double *tw, size_t m, double tc, size_t keep,
+                                         size_t *slot)
+{
+    size_t set = even_set(key, shape), i = 2 * set;
+    if (b->ec.key[i] != key || b->ec.shape[i] != shape) {
+        i++;
+        if (b->ec.key[i] != key || b->ec.shape[i] != shape) {
+            i = 2 * set + b->ec.victim[set];
+            if (i == keep)
+                i ^= 1;
+            b->ec.victim[set] = (unsigned char)((i & 1) ^ 1);
+            kernel_weights(b->c, &b->memo, tw, m, tc, b->ec.w + i * (2 * EVEN_HMAX + 1));
+            b->ec.key[i] = key;
+            b->ec.shape[i] = shape;
+        }
+    }
+    *slot = i;
+    return b->ec.w + i * (2 * EVEN_HMAX + 1);
+}
+
+/* even_run when the bounds are certain (b->fixed): windows k - r .. k + r
+ * clamped to the segment. Away from the segment's ends the windows of k
+ * and k + 1 are taken together (their step bits are those up to k + 1 + r
+ * and the same shifted by one); the others, and windows whose links fail,
+ * one at a time. */
+static rot_status even_fixed_run(quat_batch *b)
+{
+    const double *t = b->t, dmin = b->dmin;
+    const size_t seg_end = b->seg_end, last = b->next - 1, base = b->base;
+    const size_t seg_start = b->seg_start, r = b->fixed - 1, m = 2 * r + 1;
+    const size_t hlim = seg_end < last ? seg_end : last;
+    const uint32_t full = (uint32_t)(m << 8 | r);
+    const uint64_t fmask = ((uint64_t)1 << (m - 1)) - 1;
+    const size_t *lb = b->lb;
+    size_t k = b->k, hi = b->hi;
+    uint64_t steps = b->steps;
+    rot_status st = ROT_OK;
+    while (k <= hlim) {
+        while (k >= seg_start + r && k + 1 + r <= hlim) { /* interior pairs */
+            for (; hi < k + 1 + r; hi++)
+                steps = steps << 1 | (uint64_t)(t[hi + 1] - t[hi] != dmin);
+            if (lb[k + r - base] > k - r || lb[k + 1 + r - base] > k + 1 - r)
+                break;
+            size_t ia, ib;
+            const double *wa = even_weights(b, (steps >> 1) & fmask, full, t + (k - r), m, t[k],
+                                            SIZE_MAX, &ia);
+            const double *wb = even_weights(b, steps & fmask, full, t + (k + 1 - r), m, t[k + 1],
+                                            ia, &ib);
+            const quat_win xa = {b->v + (k - r - base), wa, m, b->sg[k - base], &b->qo[k]};
+            const quat_win xb = {b->v + (k + 1 - r - base), wb, m, b->sg[k + 1 - base],
+                                 &b->qo[k + 1]};
+            win_sum2(&xa, &xb, &b->defer, 0);
+            k += 2;
+        }
+        if (k > hlim)
+            break;
+        /* one window alone */
+        size_t lo = k - seg_start > r ? k - r : seg_start, e = seg_end - k > r ? k + r : seg_end;
+        if (e > last) {
+            b->need_more = 1;
+            break;
+        }
+        for (; hi < e; hi++)
+            steps = steps << 1 | (uint64_t)(t[hi + 1] - t[hi] != dmin);
+        /* the steps after e (a pair's) are not this window's */
+        const size_t mm = e - lo + 1, ci = k - lo;
+        b->k = k;
+        b->lo = lo;
+        if (lb[e - base] > lo) {
+            st = quat_general(b, mm, ci);
+            if (st != ROT_OK)
+                break;
+        } else {
+            size_t ia;
+            uint64_t key = (steps >> (hi - e)) & (((uint64_t)1 << (mm - 1)) - 1);
+            const quat_win x = {b->v + (lo - base),
+                                even_weights(b, key, (uint32_t)(mm << 8 | ci), t + lo, mm, t[k],
+                                             SIZE_MAX, &ia),
+                                mm, b->sg[k - base], &b->qo[k]};
+            win_sum1(&x, &b->defer, 0);
+        }
+        k++;
+    }
+    b->k = k;
+    b->lo = k - seg_start > r ? k - r : seg_start;
+    b->hi = hi;
+    b->steps = steps;
+    return st;
+}
+
 static rot_status even_run(quat_batch *b)
 {
     const double *t = b->t, h = b->c->h, dmin = b->dmin;
@@ -1367,7 +1461,7 @@ static rot_status timed_batch_quat(const rot_i_timed_cfg *c, const double *t,
                     b.steps = 0;
                 }
             }
-            st = even ? even_run(&b) : rows_run(&b);
+            st = !even ? rows_run(&b) : b.fixed ? even_fixed_run(&b) : even_run(&b);
         }
     }
     rot_i_defer_flush(&b.defer); /* the windows before k */

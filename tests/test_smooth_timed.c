@@ -1773,12 +1773,16 @@ END_TEST
  * the cache), the limits of the cache (hmax 31, 32) and of the loop (64,
  * 65), jittered times (the Gaussian cache skipped and retried), repeated
  * times, times from 0 (offsets repeat, but not in one binade), outliers
- * that break the chain, and a subnormal H or sigma (the quotients). */
+ * that break the chain, a grid whose steps are an ulp longer at random
+ * (a new weight pattern at almost every window: the table's replacement)
+ * and a subnormal H or sigma (the quotients). */
 typedef struct path_case {
     const char *name;
     double t0, jitter, hsteps, gap_every, repeat, outliers;
     size_t n;
-    int extreme; /* 1: H subnormal, pairs of repeated times; 2: sigma subnormal */
+    int extreme; /* 1: H subnormal, pairs of repeated times; 2: sigma subnormal;
+                    3: a grid whose steps are one ulp longer at random (every
+                    window a new pattern for the table) */
 } path_case;
 
 /* ref_kernel with the quotients taken as such (d/H, d/sigma): no square
@@ -1797,6 +1801,11 @@ static void path_times(t_rng *r, const path_case *pc, double dt, double *t)
     for (size_t k = 0; k < pc->n; k++) {
         if (pc->extreme == 1) {
             t[k] = 0.25 * (double)(k / 2);
+            continue;
+        }
+        if (pc->extreme == 3) { /* in [2^30, 2^31): steps of 41943 or 41944 ulps */
+            const double u = 0x1p-22;
+            t[k] = k == 0 ? pc->t0 : t[k - 1] + (41943.0 + (t_rng_uniform(r) < 0.5)) * u;
             continue;
         }
         if (pc->gap_every > 0.0 && k > 0 && t_rng_uniform(r) < 1.0 / pc->gap_every)
@@ -1822,6 +1831,8 @@ START_TEST(test_quat_batch_paths)
         {"from 0", 0.0, 0.0, 6.5, 0.0, 0.0, 0.0, 3000, 0},
         {"grid, outliers", 1305031102.175304, 0.0, 7.5, 0.0, 0.0, 0.01, 3000, 0},
         {"jittered, outliers", 1305031102.175304, 0.8, 7.5, 0.0, 0.0, 0.01, 3000, 0},
+        {"grid, random ulps", 1305031102.175304, 0.0, 7.5, 0.0, 0.0, 0.0, 3000, 3},
+        {"grid, random ulps, 4.5 dt", 1305031102.175304, 0.0, 4.5, 0.0, 0.0, 0.02, 3000, 3},
         {"H subnormal", 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 600, 1},
         {"sigma subnormal", 1305031102.175304, 0.8, 4.5, 0.0, 0.0, 0.0, 1000, 2},
     };
