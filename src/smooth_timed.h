@@ -13,8 +13,9 @@
  * of the window's time offsets go into a scratch array of cap doubles, and
  * the row's window kernel (mean_kernels.h) computes the mean. The ring
  * holds the samples from the start of the oldest pending output's window
- * to the newest sample. The batch loop (rot_i_timed_batch) keeps a linear
- * block buffer instead and reads the times where they are.
+ * to the newest sample. The batch loops (rot_i_timed_batch, and
+ * rot_smooth_timed's own for QUAT) keep a linear block buffer instead and
+ * read the times where they are.
  */
 #ifndef ROTKIT_SMOOTH_TIMED_H
 #define ROTKIT_SMOOTH_TIMED_H
@@ -131,6 +132,13 @@ rot_status rot_i_timed_push(rot_i_timed *e, double t, rot_quat u, rot_vec3 p, do
                             rot_quat *qo, rot_pose *po, size_t *n_out, rot_smooth_info *info);
 rot_status rot_i_timed_flush(rot_i_timed *e, double *t_out, rot_quat *qo, rot_pose *po,
                              size_t *n_out, rot_smooth_info *info);
+
+/* exp(x) for x <= 0 within 1 ulp (NaN: returned), the exponential of the
+ * Gaussian kernel (src/smooth_timed.c); and two at once by the lanes of a
+ * pair, as the smoothers compute most weights (the same bits: the tests
+ * compare them). */
+double rot_i_timed_exp(double x);
+void rot_i_timed_exp2(const double x[2], double y[2]);
 
 /* Whether the byte ranges [a, a + na) and [b, b + nb) overlap. */
 int rot_i_overlaps(const void *a, size_t na, const void *b, size_t nb);
