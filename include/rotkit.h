@@ -1206,7 +1206,8 @@ typedef struct rot_timed_options {
     unsigned int version;   /* ROT_TIMED_OPTIONS_VERSION (set by _init) */
     rot_time_kernel kernel; /* default ROT_TIME_KERNEL_TRIWEIGHT */
     double sigma;           /* GAUSSIAN: standard deviation in time units,
-                               finite and >= 0; 0 (default) means H/3.
+                               finite and >= 0; 0 (default) means H/3
+                               (at least the smallest positive double).
                                Must be 0 for the other kernels */
     double max_gap;         /* time units, >= 0 or +INFINITY: windows never
                                cross a step t[i+1] - t[i] > max_gap;

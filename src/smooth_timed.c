@@ -67,6 +67,10 @@ rot_status rot_i_timed_config(rot_smooth_method method, double half_width,
     cfg->scale = half_width;
     if (o.kernel == ROT_TIME_KERNEL_GAUSSIAN)
         cfg->scale = o.sigma > 0.0 ? o.sigma : half_width / 3.0;
+    /* H/3 underflows to 0 for H below 3 x 2^-1074: then sigma is the
+     * smallest positive double (a zero scale would make K(0) = exp(-0/0)) */
+    if (!(cfg->scale > 0.0))
+        cfg->scale = DBL_TRUE_MIN;
     /* d * (1/scale) instead of d / scale where 1/scale is a normal
      * number: within an ulp, and a division less per weight */
     cfg->inv = 1.0 / cfg->scale;
