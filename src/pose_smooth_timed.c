@@ -17,14 +17,14 @@ rot_status rot_pose_smooth_timed(rot_smooth_method method, const double *t, cons
     if (!t || !in || !out || n == 0 || !rot_i_size_ok(n, sizeof *in))
         return ROT_EINVAL;
     /* out may be in; no other overlap */
-    if (rot_i_overlaps(out, n * sizeof *out, t, n * sizeof *t) ||
-        (out != in && rot_i_overlaps(out, n * sizeof *out, in, n * sizeof *in)))
+    if (rot_i_bytes_overlap(out, n * sizeof *out, t, n * sizeof *t) ||
+        (out != in && rot_i_bytes_overlap(out, n * sizeof *out, in, n * sizeof *in)))
         return ROT_EINVAL;
     rot_i_timed_cfg cfg;
     rot_status st = rot_i_timed_config(method, half_width, opt, &cfg);
     if (st != ROT_OK)
         return st;
-    if ((body_point && !rot_i_isfinite_vec3(body_point)) || !rot_i_timed_times_ok(t, n))
+    if ((body_point && !rot_i_isfinite_vec3(body_point)) || !rot_i_times_ok(t, n))
         return ROT_EDOM;
     for (size_t k = 0; k < n; k++) {
         rot_quat u;

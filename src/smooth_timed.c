@@ -657,14 +657,6 @@ rot_status rot_i_timed_emit(rot_i_timed *s, int all, rot_quat *qo, rot_pose *po,
     return st;
 }
 
-int rot_i_timed_times_ok(const double *t, size_t n)
-{
-    for (size_t k = 0; k < n; k++)
-        if (!isfinite(t[k]) || (k > 0 && t[k] < t[k - 1]))
-            return 0;
-    return 1;
-}
-
 /* The most samples after a sample within H of it (the most links between
  * a window's centre and its ends, counted as if there were no gaps; by
  * symmetry also the most before it): one pointer that only grows. */
@@ -679,7 +671,7 @@ typedef struct timed_scan {
     double dmin, dmax;
 } timed_scan;
 
-/* rot_i_timed_times_ok and the scan in one pass (the hmax pointer only
+/* rot_i_times_ok and the scan in one pass (the hmax pointer only
  * grows and may read a time not checked yet: a bad time ends the call
  * anyway): 0 for bad times. */
 static int times_scan(const rot_i_timed_cfg *c, const double *t, size_t n, timed_scan *sc)
@@ -1662,12 +1654,6 @@ rot_status rot_i_timed_flush(rot_i_timed *e, double *t_out, rot_quat *qo, rot_po
     return st;
 }
 
-int rot_i_overlaps(const void *a, size_t na, const void *b, size_t nb)
-{
-    uintptr_t a0 = (uintptr_t)a, a1 = a0 + na, b0 = (uintptr_t)b, b1 = b0 + nb;
-    return a0 < b1 && b0 < a1;
-}
-
 /* ---- rot_smooth_timed ---------------------------------------------------- */
 
 rot_status rot_smooth_timed(rot_smooth_method method, const double *t, const rot_quat *in,
@@ -1676,8 +1662,8 @@ rot_status rot_smooth_timed(rot_smooth_method method, const double *t, const rot
 {
     if (!t || !in || !out || n == 0 || !rot_i_size_ok(n, sizeof *in))
         return ROT_EINVAL;
-    if (rot_i_overlaps(out, n * sizeof *out, in, n * sizeof *in) ||
-        rot_i_overlaps(out, n * sizeof *out, t, n * sizeof *t))
+    if (rot_i_bytes_overlap(out, n * sizeof *out, in, n * sizeof *in) ||
+        rot_i_bytes_overlap(out, n * sizeof *out, t, n * sizeof *t))
         return ROT_EINVAL;
     rot_i_timed_cfg cfg;
     rot_status st = rot_i_timed_config(method, half_width, opt, &cfg);

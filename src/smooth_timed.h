@@ -20,6 +20,7 @@
 #ifndef ROTKIT_SMOOTH_TIMED_H
 #define ROTKIT_SMOOTH_TIMED_H
 
+#include "input_checks.h" /* rot_i_times_ok, rot_i_bytes_overlap */
 #include "mean_kernels.h"
 
 typedef struct rot_i_timed_cfg {
@@ -110,9 +111,6 @@ void rot_i_timed_store(rot_i_timed *s, double t, rot_quat u, rot_vec3 p, size_t 
 rot_status rot_i_timed_emit(rot_i_timed *s, int all, rot_quat *qo, rot_pose *po, double *to,
                             size_t *count, size_t *index);
 
-/* Whether the times t[0..n-1] are finite and non-decreasing. */
-int rot_i_timed_times_ok(const double *t, size_t n);
-
 /* The pose checks: a finite translation, a non-zero finite quaternion
  * (normalised into *u), a finite body-point position (into *p). */
 int rot_i_timed_pose_ok(const rot_pose *pose, const rot_vec3 *body_point, rot_quat *u,
@@ -139,8 +137,5 @@ rot_status rot_i_timed_flush(rot_i_timed *e, double *t_out, rot_quat *qo, rot_po
  * compare them). */
 double rot_i_timed_exp(double x);
 void rot_i_timed_exp2(const double x[2], double y[2]);
-
-/* Whether the byte ranges [a, a + na) and [b, b + nb) overlap. */
-int rot_i_overlaps(const void *a, size_t na, const void *b, size_t nb);
 
 #endif /* ROTKIT_SMOOTH_TIMED_H */
