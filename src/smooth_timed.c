@@ -310,6 +310,22 @@ static inline size_t memo_slot(uint64_t b)
     return (size_t)((b * UINT64_C(0x9E3779B97F4A7C15)) >> 56) & (ROT_I_TIMED_MEMO - 1);
 }
 
+/* kernel_weight's triweight and Gaussian of u = d/scale in the lanes of a
+ * pair: the same operations in the same order, so the same bits (the one
+ * copy of each for every pair loop below). */
+static inline rot_i_d2 tri_of_u(rot_i_d2 u)
+{
+    const rot_i_d2 zero = rot_i_d2_splat(0.0);
+    rot_i_d2 v = rot_i_d2_sub(rot_i_d2_splat(1.0), rot_i_d2_mul(u, u));
+    v = rot_i_d2_select(rot_i_d2_gt(v, zero), v, zero);
+    return rot_i_d2_mul(rot_i_d2_mul(v, v), v);
+}
+
+static inline rot_i_d2 gauss_of_u(rot_i_d2 u)
+{
+    return texp_pair(rot_i_d2_mul(rot_i_d2_mul(rot_i_d2_splat(-0.5), u), u));
+}
+
 /* K of two offsets d >= 0 in the lanes: kernel_weight's operations */
 static inline rot_i_d2 gauss_pair(const rot_i_timed_cfg *c, rot_i_d2 d)
 {
@@ -318,7 +334,7 @@ static inline rot_i_d2 gauss_pair(const rot_i_timed_cfg *c, rot_i_d2 d)
         u = rot_i_d2_mul(d, rot_i_d2_splat(c->inv));
     else /* H or sigma extreme: the quotient */
         u = rot_i_d2_set(kernel_u(c, rot_i_d2_lane0(d)), kernel_u(c, rot_i_d2_lane1(d)));
-    return texp_pair(rot_i_d2_mul(rot_i_d2_mul(rot_i_d2_splat(-0.5), u), u));
+    return gauss_of_u(u);
 }
 
 /* The Gaussian weights w[j] = K(tw[j] - tc) of the nm offsets j = miss[..]
@@ -490,13 +506,10 @@ static void kernel_weights(const rot_i_timed_cfg *c, rot_i_timed_memo *mo, const
 {
     if (c->kernel == ROT_TIME_KERNEL_TRIWEIGHT && c->inv != 0.0) {
         const rot_i_d2 vi = rot_i_d2_splat(c->inv), vc = rot_i_d2_splat(tc);
-        const rot_i_d2 one = rot_i_d2_splat(1.0), zero = rot_i_d2_splat(0.0);
         size_t j = 0;
         for (; j + 1 < m; j += 2) {
             rot_i_d2 u = rot_i_d2_mul(rot_i_d2_sub(rot_i_d2_set(tw[j], tw[j + 1]), vc), vi);
-            rot_i_d2 v = rot_i_d2_sub(one, rot_i_d2_mul(u, u));
-            v = rot_i_d2_select(rot_i_d2_gt(v, zero), v, zero);
-            v = rot_i_d2_mul(rot_i_d2_mul(v, v), v);
+            rot_i_d2 v = tri_of_u(u);
             w[j] = rot_i_d2_lane0(v);
             w[j + 1] = rot_i_d2_lane1(v);
         }
@@ -766,13 +779,13 @@ static void gauss_row(const rot_i_timed_cfg *c, gauss_rows *g, const double *tk,
     const rot_i_d2 tc = rot_i_d2_splat(tk[0]);
     if (g->skip > 0 && c->inv != 0.0) { /* the loop below without the cache */
         g->skip--;
-        /* gauss_pair with 1/scale kept (the stores could alias c->inv for
-         * all the compiler knows) */
-        const rot_i_d2 vi = rot_i_d2_splat(c->inv), mh = rot_i_d2_splat(-0.5);
+        /* gauss_pair with 1/scale kept out of the loop (the stores could
+         * alias c->inv for all the compiler knows) */
+        const rot_i_d2 vi = rot_i_d2_splat(c->inv);
         for (size_t i = 0; i < f; i += 2) {
             double b = i + 1 < f ? tk[i + 2] : tk[i + 1];
             rot_i_d2 u = rot_i_d2_mul(rot_i_d2_sub(rot_i_d2_set(tk[i + 1], b), tc), vi);
-            rot_i_d2 w = texp_pair(rot_i_d2_mul(rot_i_d2_mul(mh, u), u));
+            rot_i_d2 w = gauss_of_u(u);
             fw[i] = rot_i_d2_lane0(w);
             p = (p + step) & rmask;
             ring[p] = fw[i];
@@ -834,13 +847,9 @@ static inline void tri_row(const rot_i_timed_cfg *c, const double *tk, size_t f,
                            double *ring, size_t p, size_t step, size_t rmask)
 {
     const rot_i_d2 vi = rot_i_d2_splat(c->inv), tc = rot_i_d2_splat(tk[0]);
-    const rot_i_d2 one = rot_i_d2_splat(1.0), zero = rot_i_d2_splat(0.0);
     for (size_t i = 0; i < f; i += 2) {
         double b = i + 1 < f ? tk[i + 2] : tk[i + 1];
-        rot_i_d2 u = rot_i_d2_mul(rot_i_d2_sub(rot_i_d2_set(tk[i + 1], b), tc), vi);
-        rot_i_d2 v = rot_i_d2_sub(one, rot_i_d2_mul(u, u));
-        v = rot_i_d2_select(rot_i_d2_gt(v, zero), v, zero);
-        v = rot_i_d2_mul(rot_i_d2_mul(v, v), v);
+        rot_i_d2 v = tri_of_u(rot_i_d2_mul(rot_i_d2_sub(rot_i_d2_set(tk[i + 1], b), tc), vi));
         fw[i] = rot_i_d2_lane0(v);
         p = (p + step) & rmask;
         ring[p] = fw[i];
