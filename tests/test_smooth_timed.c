@@ -1888,7 +1888,8 @@ START_TEST(test_quat_batch_paths)
                 }
                 rot_quat ref;
                 rot_status ms = rot_mean_ex(ROT_MEAN_QUAT, win, w, c, NULL, &ref, NULL);
-                ck_assert_msg(ms == ROT_OK, "%s kernel %d k %zu: rot_mean_ex %d (window %zu)", pc->name, ki, k, ms, c);
+                ck_assert_msg(ms == ROT_OK, "%s kernel %d k %zu: rot_mean_ex %d (window %zu)",
+                              pc->name, ki, k, ms, c);
                 double e = t_quat_diff(&a[k], &ref);
                 worst = fmax(worst, e);
                 ck_assert_msg(e <= 8 * DBL_EPSILON, "%s kernel %d k %zu (window %zu): %g",
