@@ -11,7 +11,8 @@
  * repeat and QUAT's weights come from the even-segment table of
  * src/smooth_timed.c), and 15 C-library exp() calls per sample for scale
  * (what one exp per weight costs). Target of issue 11: timed <= 1.5x the
- * sample window. */
+ * sample window. Each ratio is against the baseline timed right before and
+ * after its row (see timed_row). */
 #include "bench.h"
 #include "rotkit.h"
 
@@ -78,6 +79,20 @@ static void b_timed_stream(void *a, size_t it)
     }
 }
 
+/* The ns of fn per sample, and in *base the baseline (rot_smooth_ex of the
+ * same method) timed right before and right after it, averaged: on a
+ * shared machine a ratio of neighbouring measurements drifts much less
+ * than one against a baseline timed rows earlier. */
+static double timed_row(const bench_ctx *ctx, void (*fn)(void *, size_t), timed_data *d,
+                        double *base)
+{
+    double b0 = bench_time(ctx, b_sample_window, d, (double)d->n);
+    double ns = bench_time(ctx, fn, d, (double)d->n);
+    double b1 = bench_time(ctx, b_sample_window, d, (double)d->n);
+    *base = 0.5 * (b0 + b1);
+    return ns;
+}
+
 void bench_smooth_timed(bench_ctx *ctx);
 void bench_smooth_timed(bench_ctx *ctx)
 {
@@ -136,26 +151,26 @@ void bench_smooth_timed(bench_ctx *ctx)
         bench_report(g, name, base, NULL, 0, "baseline: per sample");
         d.opt.kernel = ROT_TIME_KERNEL_GAUSSIAN;
         d.opt.sigma = 7.0 / 3.0 * dt;
-        double ns = bench_time(ctx, b_timed, &d, (double)n);
+        double ns = timed_row(ctx, b_timed, &d, &base);
         snprintf(name, sizeof name, "rot_smooth_timed %s gaussian H 7.5 dt (15 samples)",
                  methods[mi].name);
         snprintf(note, sizeof note, "target <= 1.5x: %.2fx", ns / base);
         bench_report(g, name, ns, base_name, base, note);
         d.opt.sigma = 0.0;
         d.opt.kernel = ROT_TIME_KERNEL_TRIWEIGHT;
-        ns = bench_time(ctx, b_timed, &d, (double)n);
+        ns = timed_row(ctx, b_timed, &d, &base);
         snprintf(name, sizeof name, "rot_smooth_timed %s triweight H 7.5 dt", methods[mi].name);
         snprintf(note, sizeof note, "target <= 1.5x: %.2fx", ns / base);
         bench_report(g, name, ns, base_name, base, note);
         d.opt.kernel = ROT_TIME_KERNEL_BOX;
-        ns = bench_time(ctx, b_timed, &d, (double)n);
+        ns = timed_row(ctx, b_timed, &d, &base);
         snprintf(name, sizeof name, "rot_smooth_timed %s box H 7.5 dt", methods[mi].name);
         snprintf(note, sizeof note, "target <= 1.5x: %.2fx", ns / base);
         bench_report(g, name, ns, base_name, base, note);
         d.opt.kernel = ROT_TIME_KERNEL_GAUSSIAN;
         d.opt.sigma = 7.0 / 3.0 * dt;
         if (rot_timed_smoother_create(d.method, d.h, 17, &d.opt, &d.s) == ROT_OK) {
-            ns = bench_time(ctx, b_timed_stream, &d, (double)n);
+            ns = timed_row(ctx, b_timed_stream, &d, &base);
             snprintf(name, sizeof name, "rot_timed_smoother_push %s gaussian H 7.5 dt",
                      methods[mi].name);
             bench_report(g, name, ns, base_name, base, NULL);
@@ -171,23 +186,23 @@ void bench_smooth_timed(bench_ctx *ctx)
     for (int mi = 0; mi < 3; mi++) {
         char name[128], base_name[64];
         d.method = methods[mi].m;
-        double base = bench_time(ctx, b_sample_window, &d, (double)n);
+        double base = 0.0;
         snprintf(base_name, sizeof base_name, "rot_smooth_ex %s w=15", methods[mi].name);
         d.opt.kernel = ROT_TIME_KERNEL_GAUSSIAN;
         d.opt.sigma = 7.0 / 3.0 * dt;
-        double ns = bench_time(ctx, b_timed, &d, (double)n);
+        double ns = timed_row(ctx, b_timed, &d, &base);
         snprintf(name, sizeof name, "rot_smooth_timed %s gaussian, jittered times",
                  methods[mi].name);
         bench_report(g, name, ns, base_name, base, NULL);
         if (mi == 0) {
             d.opt.kernel = ROT_TIME_KERNEL_TRIWEIGHT;
             d.opt.sigma = 0.0;
-            ns = bench_time(ctx, b_timed, &d, (double)n);
+            ns = timed_row(ctx, b_timed, &d, &base);
             bench_report(g, "rot_smooth_timed QUAT triweight, jittered times", ns, base_name,
                          base, NULL);
             d.opt.kernel = ROT_TIME_KERNEL_GAUSSIAN;
             d.opt.sigma = 7.0 / 3.0 * dt;
-            ns = bench_time(ctx, b_exp15, &d, (double)n);
+            ns = timed_row(ctx, b_exp15, &d, &base);
             bench_report(g, "15 C-library exp() per sample (one per Gaussian weight)", ns,
                          base_name, base, "for scale: not what the smoother calls");
         }
