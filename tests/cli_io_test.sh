@@ -25,14 +25,13 @@ D=$(abs "$D")
 TD=$(abs "$TD")
 rm -rf "$W"
 mkdir -p "$W" || exit 1
+# (sourced before the cd: $0 may be a relative path)
+. "$(dirname "$0")/cli_lib.sh" # fails, pass, fail, run, expect_err
 cd "$W" || exit 1
 GT=$D/groundtruth.txt
 EST=$D/rgbdslam-estimate.txt
 ORB=$D/orb-keyframes.txt
 DUPS=$TD/fr1xyz_dups_gap.txt
-fails=0
-pass() { echo "ok   $1"; }
-fail() { echo "FAIL $1"; fails=$((fails + 1)); }
 check() { # check NAME CONDITION-COMMAND...
     name=$1
     shift
@@ -41,28 +40,6 @@ check() { # check NAME CONDITION-COMMAND...
 
 datalines() { grep -v '^[[:space:]]*#' "$1" | grep -c -v '^[[:space:]]*$'; }
 
-# run NAME EXPECTED_STATUS CMD...: stdout in NAME.out, stderr in NAME.err
-run() {
-    name=$1
-    want=$2
-    shift 2
-    "$@" >"$name.out" 2>"$name.err"
-    got=$?
-    if [ "$got" -eq "$want" ]; then
-        pass "$name (exit $got)"
-        return 0
-    fi
-    fail "$name: exit $got, expected $want"
-    sed 's/^/     | /' "$name.err" | head -5
-    return 1
-}
-
-expect_err() {
-    if grep -F -q -- "$2" "$1.err"; then pass "$1 says '$2'"; else
-        fail "$1: stderr lacks '$2'"
-        sed 's/^/     | /' "$1.err" | head -5
-    fi
-}
 expect_no_err() {
     if grep -F -q -- "$2" "$1.err"; then
         fail "$1: stderr has '$2'"

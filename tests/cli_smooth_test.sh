@@ -18,38 +18,14 @@ DG=$4
 W=$5
 rm -rf "$W"
 mkdir -p "$W" || exit 1
+# (sourced before the cd: $0 may be a relative path)
+. "$(dirname "$0")/cli_lib.sh" # fails, pass, fail, run, expect_err
 cd "$W" || exit 1
 GT=$D/groundtruth.txt
 ORB=$D/orb-keyframes.txt
 EST=$D/rgbdslam-estimate.txt
-fails=0
-pass() { echo "ok   $1"; }
-fail() { echo "FAIL $1"; fails=$((fails + 1)); }
 check() { if [ "$2" -eq 0 ]; then pass "$1"; else fail "$1"; fi; }
 
-# run NAME EXPECTED_STATUS CMD...: stdout in NAME.out, stderr in NAME.err
-run() {
-    name=$1
-    want=$2
-    shift 2
-    "$@" >"$name.out" 2>"$name.err"
-    got=$?
-    if [ "$got" -eq "$want" ]; then
-        pass "$name (exit $got)"
-        return 0
-    fi
-    fail "$name: exit $got, expected $want"
-    sed 's/^/     | /' "$name.err" | head -5
-    return 1
-}
-
-# expect_err NAME PATTERN: NAME.err contains PATTERN (a fixed string)
-expect_err() {
-    if grep -F -q -- "$2" "$1.err"; then pass "$1 says '$2'"; else
-        fail "$1: stderr lacks '$2'"
-        sed 's/^/     | /' "$1.err" | head -5
-    fi
-}
 
 # one_error NAME: exactly one line of NAME.err is a message of the command
 one_error() {

@@ -11,41 +11,16 @@ D=$2
 W=$3
 rm -rf "$W"
 mkdir -p "$W" || exit 1
+# (sourced before the cd: $0 may be a relative path)
+. "$(dirname "$0")/cli_lib.sh" # fails, pass, fail, run, expect_err
 cd "$W" || exit 1
 GT=$D/groundtruth.txt
 ORB=$D/orb-keyframes.txt
 EST=$D/rgbdslam-estimate.txt
-fails=0
-pass() { echo "ok   $1"; }
-fail() { echo "FAIL $1"; fails=$((fails + 1)); }
 
 # data lines of a trajectory file (no comments, no blank lines)
 datalines() { grep -v '^[[:space:]]*#' "$1" | grep -c -v '^[[:space:]]*$'; }
 
-# run NAME EXPECTED_STATUS CMD...: runs CMD with stdout in NAME.out and stderr
-# in NAME.err, checks the exit status.
-run() {
-    name=$1
-    want=$2
-    shift 2
-    "$@" >"$name.out" 2>"$name.err"
-    got=$?
-    if [ "$got" -eq "$want" ]; then
-        pass "$name (exit $got)"
-        return 0
-    fi
-    fail "$name: exit $got, expected $want"
-    sed 's/^/     | /' "$name.err" | head -5
-    return 1
-}
-
-# expect_err NAME PATTERN: NAME.err contains PATTERN (a fixed string)
-expect_err() {
-    if grep -F -q -- "$2" "$1.err"; then pass "$1 says '$2'"; else
-        fail "$1: stderr lacks '$2'"
-        sed 's/^/     | /' "$1.err" | head -5
-    fi
-}
 
 # ---- --help ------------------------------------------------------------
 run help_main 0 "$R" --help && grep -q 'usage: rotkit' help_main.out && pass "help_main text"
