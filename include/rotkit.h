@@ -249,6 +249,10 @@ ROT_API rot_status rot_quat_from_mat3(const rot_mat3 *m, rot_quat *out);
  * be unit (each is normalised). A zero or non-finite input gives NaN. */
 ROT_API double rot_quat_distance(const rot_quat *a, const rot_quat *b);
 
+/* ---- [issue 12 WP-D: rotation tools go here: ROT_PI, ROT_QUAT_IDENTITY,
+ * rot_quat_from_two_vectors, rot_quat_pow, rot_quat_swing_twist, rot_nlerp,
+ * random rotation, integration of body rates] ---- */
+
 /* ==== SECTION: core: SO(3) matrices, exp/log and Jacobians (src/so3.c) ==== */
 
 /* out = I. */
@@ -449,6 +453,8 @@ ROT_API rot_status rot_slerp_n(const rot_quat *a, const rot_quat *b, const doubl
  * library (src/numerics.h), the curves' Bezier and squad constructions
  * included. */
 
+/* ---- [issue 12 WP-C: float32 and strided batch slerp go here] ---- */
+
 /* ---- Curves through key rotations ----------------------------------------
  *
  * A curve passes through keys q_0 .. q_{n-1} at strictly increasing times
@@ -488,11 +494,14 @@ typedef enum rot_curve_kind {  /* values 0 .. ROT_CURVE_KIND_COUNT - 1 in this o
     ROT_CURVE_BEZIER,           /* Shoemake 1985 cubic Bezier, De Casteljau with slerp, C1 control points */
     ROT_CURVE_SQUAD,            /* Shoemake 1987 squad, C1 */
     ROT_CURVE_SPLINE,           /* Park-Ravani cubic, globally solved natural C2 spline (default choice) */
-    ROT_CURVE_SPLINE_RECURSIVE  /* Park-Ravani's own recursion, b0 = c0 = 0 */
+    ROT_CURVE_SPLINE_RECURSIVE, /* Park-Ravani's own recursion, b0 = c0 = 0 */
+    ROT_CURVE_STEP,             /* the last key at or before t: piecewise constant */
+    ROT_CURVE_HERMITE,          /* user rates at the keys (rot_curve_create_hermite) */
+    ROT_CURVE_GLTF_CUBICSPLINE  /* glTF 2.0 CUBICSPLINE sampler (rot_curve_create_gltf) */
 } rot_curve_kind;
 
 /* Number of curve kinds: valid kinds are 0 .. ROT_CURVE_KIND_COUNT - 1. */
-#define ROT_CURVE_KIND_COUNT 5
+#define ROT_CURVE_KIND_COUNT 8
 
 /* End conditions (rot_curve_options.end).
  *   NATURAL  SPLINE: alpha = 0 at t_0 and t_{n-1} (the default).
@@ -531,7 +540,9 @@ typedef enum rot_curve_end {
  *                compatibility with other libraries). */
 typedef enum rot_curve_tangent {
     ROT_CURVE_TANGENT_CATMULL_ROM = 0,
-    ROT_CURVE_TANGENT_SHOEMAKE = 1
+    ROT_CURVE_TANGENT_SHOEMAKE = 1,
+    ROT_CURVE_TANGENT_TCB = 2      /* Kochanek-Bartels (1984): tension,
+                                      continuity, bias (rot_curve_options) */
 } rot_curve_tangent;
 
 /* Evaluation outside [t_0, t_{n-1}].
@@ -549,7 +560,8 @@ typedef enum rot_curve_tangent {
 typedef enum rot_curve_extrapolate {
     ROT_CURVE_EXTRAPOLATE_CLAMP = 0,
     ROT_CURVE_EXTRAPOLATE_EXTEND = 1,
-    ROT_CURVE_EXTRAPOLATE_ERROR = 2
+    ROT_CURVE_EXTRAPOLATE_ERROR = 2,
+    ROT_CURVE_EXTRAPOLATE_LOOP = 3   /* t wrapped into [t_0, t_{n-1}) */
 } rot_curve_extrapolate;
 
 #define ROT_CURVE_EXTEND_MAX 1e6
@@ -559,7 +571,7 @@ typedef enum rot_curve_extrapolate {
  * refused with ROT_ERANGE. */
 #define ROT_CURVE_MIN_SPACING 1e-150
 
-#define ROT_CURVE_OPTIONS_VERSION 1
+#define ROT_CURVE_OPTIONS_VERSION 2
 
 /* Options of rot_curve_create_ex. Initialise with ROT_CURVE_OPTIONS_INIT or
  * rot_curve_options_init(&opt, ROT_CURVE_OPTIONS_VERSION) before setting
@@ -571,11 +583,23 @@ typedef struct rot_curve_options {
     rot_vec3 omega_start, omega_end;   /* for CLAMPED; zero */
     rot_curve_tangent tangent;         /* ROT_CURVE_TANGENT_CATMULL_ROM */
     rot_curve_extrapolate extrapolate; /* ROT_CURVE_EXTRAPOLATE_CLAMP */
+    /* version 2 */
+    double periodic_tolerance;         /* PERIODIC closure tolerance (rad),
+                                          finite and >= 0:
+                                          ROT_CURVE_PERIODIC_TOLERANCE */
+    double tension, continuity, bias;  /* ROT_CURVE_TANGENT_TCB, each in
+                                          [-1, 1]: 0, 0, 0 */
+    const double *tcb;                 /* NULL, or 3 n values (tension,
+                                          continuity, bias of key k at
+                                          tcb[3k..3k+2]) that replace the
+                                          three above per key; read during
+                                          creation only: NULL */
 } rot_curve_options;
 
 #define ROT_CURVE_OPTIONS_INIT                                                               \
     { ROT_CURVE_OPTIONS_VERSION, ROT_CURVE_END_NATURAL, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, \
-      ROT_CURVE_TANGENT_CATMULL_ROM, ROT_CURVE_EXTRAPOLATE_CLAMP }
+      ROT_CURVE_TANGENT_CATMULL_ROM, ROT_CURVE_EXTRAPOLATE_CLAMP,                          \
+      ROT_CURVE_PERIODIC_TOLERANCE, 0.0, 0.0, 0.0, NULL }
 
 /* Write the defaults of the given version into *opt (version set), no more
  * than that version's bytes of the struct.
@@ -694,6 +718,12 @@ ROT_API void rot_curve_domain(const rot_curve *curve, double *t0, double *t1);
 /* Bytes of memory the curve holds (header plus per-key storage); 0 for
  * NULL. */
 ROT_API size_t rot_curve_memory(const rot_curve *curve);
+
+/* ---- [issue 12 WP-A: rot_curve_create_hermite, rot_curve_tangents go here] ---- */
+
+/* ---- [issue 12 WP-B: STEP notes, rot_gltf_interpolation, rot_curve_create_gltf go here] ---- */
+
+/* ---- [issue 12 WP-C: many curves at one time, float32 curve entry points go here] ---- */
 
 /* Implementation notes (may change between versions).
  * Storage: one allocation per curve: a header (80 bytes), then per key the
@@ -1714,7 +1744,7 @@ typedef enum rot_pose_translation {
 /* The number of translation rules (valid values are 0 .. COUNT - 1). */
 #define ROT_POSE_TRANSLATION_COUNT 4
 
-#define ROT_POSE_CURVE_OPTIONS_VERSION 1
+#define ROT_POSE_CURVE_OPTIONS_VERSION 2
 
 /* Options of rot_pose_curve_create_ex. Initialise with
  * ROT_POSE_CURVE_OPTIONS_INIT or rot_pose_curve_options_init(&opt,

@@ -22,6 +22,10 @@ static const rot_i_curve_kind *const kind_table[] = {
     [ROT_CURVE_SQUAD] = &rot_i_curve_squad,
     [ROT_CURVE_SPLINE] = &rot_i_curve_spline,
     [ROT_CURVE_SPLINE_RECURSIVE] = &rot_i_curve_spline_recursive,
+    /* issue 12: rows to come (NULL: refused with ROT_EINVAL until then) */
+    [ROT_CURVE_STEP] = NULL,
+    [ROT_CURVE_HERMITE] = NULL,
+    [ROT_CURVE_GLTF_CUBICSPLINE] = NULL,
 };
 _Static_assert(sizeof kind_table / sizeof kind_table[0] == ROT_CURVE_KIND_COUNT,
                "one row of kind_table per rot_curve_kind (ROT_CURVE_KIND_COUNT)");
@@ -124,7 +128,8 @@ rot_status rot_curve_eval_n(const rot_curve *curve, const double *t, size_t n, r
 
 static const rot_curve_options curve_defaults = ROT_CURVE_OPTIONS_INIT;
 /* sizes[v]: bytes of rot_curve_options at version v (sizes[0] unused) */
-static const size_t curve_options_sizes[] = {0, sizeof(rot_curve_options)};
+static const size_t curve_options_sizes[] = {0, offsetof(rot_curve_options, periodic_tolerance),
+                                             sizeof(rot_curve_options)};
 _Static_assert(sizeof curve_options_sizes / sizeof curve_options_sizes[0] ==
                    ROT_CURVE_OPTIONS_VERSION + 1,
                "one size per options version");
@@ -134,6 +139,11 @@ static const rot_i_options_layout curve_options_layout = {&curve_defaults, curve
 rot_status rot_curve_options_init(rot_curve_options *opt, unsigned int version)
 {
     return rot_i_options_init(opt, version, &curve_options_layout);
+}
+
+rot_status rot_i_curve_options_copy(const rot_curve_options *in, rot_curve_options *out)
+{
+    return rot_i_options_read(in, out, &curve_options_layout);
 }
 
 static int end_valid(rot_curve_end e)
@@ -152,6 +162,7 @@ static int tangent_valid(rot_curve_tangent t)
     switch (t) {
     case ROT_CURVE_TANGENT_CATMULL_ROM:
     case ROT_CURVE_TANGENT_SHOEMAKE:
+    case ROT_CURVE_TANGENT_TCB:
         return 1;
     }
     return 0;
@@ -163,6 +174,7 @@ static int extrapolate_valid(rot_curve_extrapolate x)
     case ROT_CURVE_EXTRAPOLATE_CLAMP:
     case ROT_CURVE_EXTRAPOLATE_EXTEND:
     case ROT_CURVE_EXTRAPOLATE_ERROR:
+    case ROT_CURVE_EXTRAPOLATE_LOOP:
         return 1;
     }
     return 0;
@@ -175,6 +187,10 @@ rot_status rot_i_curve_options_check(const rot_curve_options *o)
     if (o->version > ROT_CURVE_OPTIONS_VERSION || !end_valid(o->end) ||
         !tangent_valid(o->tangent) || !extrapolate_valid(o->extrapolate))
         return ROT_EINVAL;
+    /* version 2 fields (a version-1 caller's copy holds their defaults) */
+    if (!(o->periodic_tolerance >= 0.0) || !isfinite(o->periodic_tolerance) ||
+        !(fabs(o->tension) <= 1.0) || !(fabs(o->continuity) <= 1.0) || !(fabs(o->bias) <= 1.0))
+        return ROT_EDOM;
     return ROT_OK;
 }
 
@@ -275,7 +291,7 @@ rot_status rot_i_curve_create(rot_curve_kind kind, const double *times, const ro
     }
     rot_status st = ROT_OK;
     if (o.end == ROT_CURVE_END_PERIODIC && rot_quat_distance(&c->q[0], &c->q[n - 1]) >
-                                               ROT_CURVE_PERIODIC_TOLERANCE)
+                                               o.periodic_tolerance)
         st = ROT_EDOM;
     if (st == ROT_OK && n > 1)
         st = ops->build(c, &o, phi, work + 3 * n, key_data);

@@ -118,6 +118,11 @@ const rot_i_curve_kind *rot_i_curve_kind_row(rot_curve_kind kind);
  * creator's. */
 rot_status rot_i_curve_options_check(const rot_curve_options *o);
 
+/* A caller's rotation options of any version (not NULL) in today's layout
+ * (rot_i_options_read with the curve layout: defaults for the fields its
+ * version lacks): ROT_ENOTINIT for version 0, ROT_EINVAL for a newer one. */
+rot_status rot_i_curve_options_copy(const rot_curve_options *in, rot_curve_options *out);
+
 /* Creation with per-key data (the public rot_curve_create_ex passes NULL;
  * rot_curve_create_hermite of issue 12 will pass its tangents): key_data
  * holds n * key_doubles doubles of the row, copied into the curve. */

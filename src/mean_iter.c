@@ -23,9 +23,15 @@
 /* ---- KARCHER ------------------------------------------------------------- */
 
 /* Log of p (of any sign and scale) for the iteration loops: numerics.h's
- * one Log, and |Log|^2 in *t2. */
+ * one Log, and |Log|^2 in *t2. At exactly a half turn (p.w == 0) phi and
+ * -phi are both logs and rot_i_quat_log follows the sign of p; the
+ * canonical sign makes the choice one of the rotation, so that a sample
+ * exactly pi from the estimate pulls the same way whichever sign it (or
+ * the estimate) has: the iterations stay sign-invariant step by step. */
 static inline rot_vec3 log_t2(rot_quat p, double *t2)
 {
+    if (p.w == 0.0)
+        p = rot_i_quat_canonical(p);
     rot_vec3 v = rot_i_quat_log(p);
     *t2 = v.x * v.x + v.y * v.y + v.z * v.z;
     return v;

@@ -53,22 +53,94 @@ struct rot_pose_curve {
 /* ---- options --------------------------------------------------------------- */
 
 static const rot_pose_curve_options pc_defaults = ROT_POSE_CURVE_OPTIONS_INIT;
-/* sizes[v]: bytes of rot_pose_curve_options at version v (sizes[0] unused) */
-static const size_t pc_options_sizes[] = {0, sizeof(rot_pose_curve_options)};
+/* sizes[v]: bytes of rot_pose_curve_options at version v (sizes[0] unused).
+ * Version 1 embedded a version-1 rot_curve_options (its first
+ * offsetof(rot_curve_options, periodic_tolerance) bytes, padded), so the
+ * fields after `rotation` sat elsewhere: pc_options_read converts it. */
+typedef struct pc_rotation_v1 {
+    unsigned int version;
+    rot_curve_end end;
+    rot_vec3 omega_start, omega_end;
+    rot_curve_tangent tangent;
+    rot_curve_extrapolate extrapolate;
+} pc_rotation_v1;
+typedef struct pc_options_v1 {
+    unsigned int version;
+    rot_pose_mode mode;
+    rot_pose_translation translation;
+    rot_vec3 body_point;
+    pc_rotation_v1 rotation;
+    rot_vec3 velocity_start, velocity_end;
+} pc_options_v1;
+_Static_assert(sizeof(pc_rotation_v1) == offsetof(rot_curve_options, periodic_tolerance),
+               "the version-1 rotation options are the prefix of today's");
+static const size_t pc_options_sizes[] = {0, sizeof(pc_options_v1),
+                                          sizeof(rot_pose_curve_options)};
 _Static_assert(sizeof pc_options_sizes / sizeof pc_options_sizes[0] ==
                    ROT_POSE_CURVE_OPTIONS_VERSION + 1,
                "one size per options version");
 static const rot_i_options_layout pc_options_layout = {&pc_defaults, pc_options_sizes,
                                                        ROT_POSE_CURVE_OPTIONS_VERSION};
-/* The prefix copy of rot_i_options_read (a version-v struct is its first
- * sizes[v] bytes) holds only while the embedded rot_curve_options keeps its
- * version-1 layout: once it grows, the pose options' later fields move. */
-_Static_assert(ROT_CURVE_OPTIONS_VERSION == 1,
-               "rot_curve_options grew: bump ROT_POSE_CURVE_OPTIONS_VERSION and convert older "
-               "pose options field by field (a prefix copy no longer matches)");
+_Static_assert(ROT_CURVE_OPTIONS_VERSION == 2 && ROT_POSE_CURVE_OPTIONS_VERSION == 2,
+               "rot_curve_options grew again: bump ROT_POSE_CURVE_OPTIONS_VERSION and "
+               "convert the older pose options field by field in pc_options_read");
+
+/* The caller's pose options in today's layout (defaults for what its version
+ * lacks). The embedded rotation options are read by their own version
+ * through curve.c's layout (rot_curve_options_init semantics): a version-1
+ * pose struct carries version-1 rotation options; a version-2 one any
+ * rotation version (version 0 there stays 0 and is refused later). */
+static rot_status pc_options_read(const rot_pose_curve_options *opt,
+                                  rot_pose_curve_options *o)
+{
+    *o = pc_defaults;
+    if (!opt)
+        return ROT_OK;
+    unsigned int version;
+    memcpy(&version, opt, sizeof version);
+    if (version == 0)
+        return ROT_ENOTINIT;
+    if (version > ROT_POSE_CURVE_OPTIONS_VERSION)
+        return ROT_EINVAL;
+    rot_curve_options rot_in;
+    if (version == 1) {
+        pc_options_v1 v1;
+        memcpy(&v1, opt, sizeof v1);
+        o->mode = v1.mode;
+        o->translation = v1.translation;
+        o->body_point = v1.body_point;
+        o->velocity_start = v1.velocity_start;
+        o->velocity_end = v1.velocity_end;
+        memset(&rot_in, 0, sizeof rot_in);
+        memcpy(&rot_in, &v1.rotation, sizeof v1.rotation);
+    } else {
+        *o = *opt;
+        rot_in = opt->rotation;
+    }
+    o->version = ROT_POSE_CURVE_OPTIONS_VERSION;
+    if (rot_in.version == 0 || rot_in.version > ROT_CURVE_OPTIONS_VERSION) {
+        o->rotation = rot_in; /* refused by the validator */
+        return ROT_OK;
+    }
+    return rot_i_curve_options_copy(&rot_in, &o->rotation);
+}
 
 rot_status rot_pose_curve_options_init(rot_pose_curve_options *opt, unsigned int version)
 {
+    if (opt && version == 1) { /* the version-1 layout (see pc_options_v1) */
+        pc_options_v1 v1;
+        memset(&v1, 0, sizeof v1);
+        v1.version = 1;
+        v1.mode = pc_defaults.mode;
+        v1.translation = pc_defaults.translation;
+        v1.body_point = pc_defaults.body_point;
+        memcpy(&v1.rotation, &pc_defaults.rotation, sizeof v1.rotation);
+        v1.rotation.version = 1;
+        v1.velocity_start = pc_defaults.velocity_start;
+        v1.velocity_end = pc_defaults.velocity_end;
+        memcpy(opt, &v1, sizeof v1);
+        return ROT_OK;
+    }
     return rot_i_options_init(opt, version, &pc_options_layout);
 }
 
@@ -225,7 +297,7 @@ rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
     if (!row)
         return ROT_EINVAL;
     rot_pose_curve_options o;
-    rot_status st = rot_i_options_read(opt, &o, &pc_options_layout);
+    rot_status st = pc_options_read(opt, &o);
     if (st != ROT_OK)
         return st;
     /* the embedded rotation options too: version 0 (a struct set up by
@@ -310,7 +382,7 @@ rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
             pmax = fmax(pmax, rot_i_norm3(pos[k]));
     }
     if (periodic && rot_i_norm3(rot_i_sub(pos[n - 1], pos[0])) >
-                        ROT_CURVE_PERIODIC_TOLERANCE * fmax(1.0, pmax))
+                        o.rotation.periodic_tolerance * fmax(1.0, pmax))
         return pc_fail(c, scratch, ROT_EDOM);
     /* Clamped end velocities are those of the pose translation; the body
      * point moves at v + R(q) (omega x c) (omega in the body). */

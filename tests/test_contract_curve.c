@@ -46,7 +46,7 @@ START_TEST(test_curve_create_args)
         ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
         o.version = 0;
         ck_assert_int_eq(rot_curve_create_ex(kind, t, q, NK, &o, &c), ROT_ENOTINIT);
-        const int bad_end[2] = {-1, 3}, bad_tan[2] = {-1, 2}, bad_ext[2] = {-1, 3};
+        const int bad_end[2] = {-1, 3}, bad_tan[2] = {-1, 3}, bad_ext[2] = {-1, 4};
         for (int j = 0; j < 2; j++) {
             ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
             o.end = (rot_curve_end)bad_end[j];

@@ -14,6 +14,19 @@
 #include "internal.h"
 #include "curve_kind.h"
 
+/* The loops over "every kind" run over the kinds that rot_curve_create
+ * builds from keys alone and that are continuous: STEP (piecewise
+ * constant), HERMITE and GLTF_CUBICSPLINE (per-key data through their own
+ * creators) have tests of their own. */
+static int kind_from_keys(int k)
+{
+    return k != ROT_CURVE_STEP && k != ROT_CURVE_HERMITE && k != ROT_CURVE_GLTF_CUBICSPLINE;
+}
+#define FOR_KEY_KINDS(k)                          \
+    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) \
+        if (!kind_from_keys(k)) {                  \
+        } else
+
 #define NK_MAX 64
 
 /* rot_curve_eval_n against rot_curve_eval where eval_n takes its uniform-run
@@ -239,7 +252,7 @@ START_TEST(test_continuity_all_kinds)
     for (int trial = 0; trial < 6; trial++) {
         size_t n = 3 + (size_t)(t_rng_uniform(&r) * 10);
         make_keys(&r, n, 1.5, 10.0, t, q);
-        for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+        FOR_KEY_KINDS(k) {
             size_t nn = n;
             double tr[NK_MAX];
             memcpy(tr, t, n * sizeof *t);
@@ -291,7 +304,7 @@ START_TEST(test_fd_inside_segments)
     rot_quat q[NK_MAX];
     size_t n = 8;
     make_keys(&r, n, 2.0, 30.0, t, q);
-    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+    FOR_KEY_KINDS(k) {
         size_t nn = KIND(k) == ROT_CURVE_SPLINE_RECURSIVE ? 4 : n;
         rot_curve *c = make_curve(KIND(k), t, q, nn, NULL);
         for (int s = 0; s < 40; s++) {
@@ -485,7 +498,7 @@ START_TEST(test_spline_two_keys_is_slerp)
     for (int trial = 0; trial < 20; trial++) {
         double t[2] = {1.0, 1.0 + 0.01 + 10 * t_rng_uniform(&r)};
         rot_quat q[2] = {t_rng_quat(&r), t_rng_quat(&r)};
-        for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+        FOR_KEY_KINDS(k) {
             if (KIND(k) == ROT_CURVE_SPLINE_RECURSIVE)
                 continue; /* the recursion starts at rest: not slerp */
             rot_curve *c = make_curve(KIND(k), t, q, 2, NULL);
@@ -763,7 +776,7 @@ START_TEST(test_sign_invariance)
             p[i].x = -p[i].x; p[i].y = -p[i].y; p[i].z = -p[i].z; p[i].w = -p[i].w;
         }
     }
-    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+    FOR_KEY_KINDS(k) {
         size_t nn = KIND(k) == ROT_CURVE_SPLINE_RECURSIVE ? 4 : n;
         rot_curve *a = make_curve(KIND(k), t, q, nn, NULL), *b = make_curve(KIND(k), t, p, nn, NULL);
         for (int s = 0; s <= 50; s++) {
@@ -789,7 +802,7 @@ START_TEST(test_single_key_and_extrapolation)
     make_keys(&r, n, 1.0, 3.0, t, q);
     rot_curve_options o;
     ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
-    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+    FOR_KEY_KINDS(k) {
         /* n = 1: constant */
         rot_curve *c = make_curve(KIND(k), t, q, 1, NULL);
         rot_quat qq;
@@ -862,7 +875,7 @@ START_TEST(test_eval_n_matches_eval)
     rot_quat *qs = malloc(M * sizeof *qs);
     rot_vec3 *ws = malloc(M * sizeof *ws), *as = malloc(M * sizeof *as);
     ck_assert(ts && qs && ws && as);
-    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+    FOR_KEY_KINDS(k) {
         size_t nn = KIND(k) == ROT_CURVE_SPLINE_RECURSIVE ? 5 : n;
         rot_curve *c = make_curve(KIND(k), t, q, nn, NULL);
         double span = t[nn - 1] - t[0];
@@ -1119,7 +1132,7 @@ START_TEST(test_bad_input)
     ck_assert_int_eq(rot_curve_create((rot_curve_kind)5, t, q, 4, &c), ROT_EINVAL);
     ck_assert_int_eq(rot_curve_create((rot_curve_kind)-1, t, q, 4, &c), ROT_EINVAL);
     ck_assert_ptr_eq(c, sentinel);
-    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+    FOR_KEY_KINDS(k) {
         double tb[4];
         rot_quat qb[4];
         /* NaN, Inf, unsorted, duplicate times */
@@ -1174,11 +1187,11 @@ START_TEST(test_bad_input)
     ck_assert_int_eq(rot_curve_eval_n(c, t, SIZE_MAX / 16, &qq, NULL, NULL), ROT_EINVAL);
     rot_curve_free(c);
     rot_curve *c2 = sentinel;
-    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++)
+    FOR_KEY_KINDS(k)
         ck_assert_int_eq(rot_curve_create(KIND(k), t, q, SIZE_MAX / 16, &c2), ROT_EINVAL);
     /* a spacing below ROT_CURVE_MIN_SPACING, or rates that overflow */
     double ts[3] = {0.0, 1e-200, 1.0}, tsub[3] = {0.0, 4.9e-324, 1.0};
-    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+    FOR_KEY_KINDS(k) {
         ck_assert_int_eq(rot_curve_create(KIND(k), ts, q, 3, &c2), ROT_ERANGE);
         ck_assert_int_eq(rot_curve_create(KIND(k), tsub, q, 3, &c2), ROT_ERANGE);
     }
@@ -1186,7 +1199,7 @@ START_TEST(test_bad_input)
     /* EXTEND is bounded by ROT_CURVE_EXTEND_MAX end-segment lengths */
     ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
     o.extrapolate = ROT_CURVE_EXTRAPOLATE_EXTEND;
-    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+    FOR_KEY_KINDS(k) {
         ck_assert_int_eq(rot_curve_create_ex(KIND(k), t, q, 4, &o, &c2), ROT_OK);
         rot_vec3 a;
         ck_assert_int_eq(rot_curve_eval(c2, 3.0 + 0.9 * ROT_CURVE_EXTEND_MAX, &qq, &w, &a), ROT_OK);
@@ -1220,7 +1233,7 @@ START_TEST(test_memory_per_key)
         t[i] = 0.01 * (double)i;
         q[i] = qexp(vlin(0.01 * (double)i, (rot_vec3){0.3, 0.4, 0.5}, 0.0, (rot_vec3){0, 0, 0}));
     }
-    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+    FOR_KEY_KINDS(k) {
         if (KIND(k) == ROT_CURVE_SPLINE_RECURSIVE)
             continue; /* diverges over 1000 keys; the storage of SPLINE */
         rot_curve *c = make_curve(KIND(k), t, q, N, NULL);
@@ -1243,7 +1256,7 @@ START_TEST(test_kind_table_complete)
     rot_quat q[4];
     t_rng r = {31};
     make_keys(&r, 4, 0.8, 2.0, t, q);
-    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+    FOR_KEY_KINDS(k) {
         rot_curve *c = make_curve(KIND(k), t, q, 4, NULL);
         ck_assert_int_eq(rot_curve_get_kind(c), KIND(k));
         ck_assert_uint_eq(rot_curve_key_count(c), 4);
@@ -1261,7 +1274,7 @@ START_TEST(test_kind_table_complete)
      * refused; n = keys_per_segment and n = 1 are curves). */
     static const char *const user_names[5] = {"slerp", "bezier", "squad", "spline",
                                               "spline-recursive"};
-    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+    FOR_KEY_KINDS(k) {
         const rot_i_curve_kind *row = rot_i_curve_kind_row(KIND(k));
         ck_assert_ptr_nonnull(row);
         ck_assert_int_eq(row->kind, KIND(k));
@@ -1317,9 +1330,9 @@ START_TEST(test_curve_options_check)
     want[2] = ROT_EINVAL;
     bad[3].end = (rot_curve_end)-1;
     want[3] = ROT_EINVAL;
-    bad[4].tangent = (rot_curve_tangent)2;
+    bad[4].tangent = (rot_curve_tangent)3;
     want[4] = ROT_EINVAL;
-    bad[5].extrapolate = (rot_curve_extrapolate)3;
+    bad[5].extrapolate = (rot_curve_extrapolate)4;
     want[5] = ROT_EINVAL;
     bad[6].extrapolate = (rot_curve_extrapolate)-7;
     want[6] = ROT_EINVAL;
@@ -1330,7 +1343,7 @@ START_TEST(test_curve_options_check)
         if (want[i] == ROT_OK)
             continue;
         rot_curve *sentinel = (rot_curve *)(uintptr_t)0x1234, *c = sentinel;
-        for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++)
+        FOR_KEY_KINDS(k)
             ck_assert_int_eq(rot_curve_create_ex(KIND(k), t, q, 4, &bad[i], &c), want[i]);
         ck_assert_ptr_eq(c, sentinel);
     }
@@ -1480,14 +1493,14 @@ START_TEST(test_options_zero_refused)
     rot_curve_options o;
     memset(&o, 0, sizeof o);
     rot_curve *sentinel = (rot_curve *)(uintptr_t)0x4321, *c = sentinel;
-    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++)
+    FOR_KEY_KINDS(k)
         ck_assert_int_eq(rot_curve_create_ex(KIND(k), t, q, 4, &o, &c), ROT_ENOTINIT);
     ck_assert_ptr_eq(c, sentinel);
     ck_assert_str_ne(rot_strerror(ROT_ENOTINIT), rot_strerror(ROT_EINVAL));
     /* a version newer than the library's */
     ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
     o.version = ROT_CURVE_OPTIONS_VERSION + 1;
-    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++)
+    FOR_KEY_KINDS(k)
         ck_assert_int_eq(rot_curve_create_ex(KIND(k), t, q, 4, &o, &c), ROT_EINVAL);
     ck_assert_ptr_eq(c, sentinel);
 }
@@ -1544,7 +1557,7 @@ START_TEST(test_identical_keys_exactly_constant)
                 rot_curve_options o = ROT_CURVE_OPTIONS_INIT;
                 o.extrapolate = ext ? ROT_CURVE_EXTRAPOLATE_EXTEND : ROT_CURVE_EXTRAPOLATE_CLAMP;
                 double h0 = t[1] - t[0], h1 = t[n - 1] - t[n - 2];
-                for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+                FOR_KEY_KINDS(k) {
                     rot_curve *c = make_curve(KIND(k), t, q, n, &o);
                     double ts[M];
                     for (int j = 0; j < M; j++) /* sorted: beyond both ends and inside */
@@ -1603,7 +1616,7 @@ START_TEST(test_identical_keys_end_conditions)
             rot_curve_options o = ROT_CURVE_OPTIONS_INIT;
             o.end = e ? ROT_CURVE_END_PERIODIC : ROT_CURVE_END_CLAMPED;
             o.extrapolate = ROT_CURVE_EXTRAPOLATE_EXTEND;
-            for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) {
+            FOR_KEY_KINDS(k) {
                 rot_curve *c = make_curve(KIND(k), t, q, 7, &o);
                 for (int j = -20; j <= 120; j++)
                     assert_exact_constant(c, &qn, t[0] + (t[6] - t[0]) * j / 100.0,

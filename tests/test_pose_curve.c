@@ -12,6 +12,19 @@
 
 #include "testutil_case.h"
 
+/* The loops over "every kind" run over the kinds that rot_curve_create
+ * builds from keys alone and that are continuous: STEP (piecewise
+ * constant), HERMITE and GLTF_CUBICSPLINE (per-key data through their own
+ * creators) have tests of their own. */
+static int kind_from_keys(int k)
+{
+    return k != ROT_CURVE_STEP && k != ROT_CURVE_HERMITE && k != ROT_CURVE_GLTF_CUBICSPLINE;
+}
+#define FOR_KEY_KINDS(k)                          \
+    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) \
+        if (!kind_from_keys(k)) {                  \
+        } else
+
 #define EPS 2.220446049250313e-16
 
 static const rot_curve_kind KINDS[5] = {ROT_CURVE_SLERP, ROT_CURVE_BEZIER, ROT_CURVE_SQUAD,
@@ -1553,10 +1566,10 @@ static void tr_keys(rot_pose *k)
  * rule); every rule works with every kind. */
 START_TEST(test_translation_auto_table)
 {
-    static const rot_pose_translation want[5] = {
+    static const rot_pose_translation want[ROT_CURVE_KIND_COUNT] = {
         ROT_POSE_TRANSLATION_LINEAR, ROT_POSE_TRANSLATION_HERMITE, ROT_POSE_TRANSLATION_HERMITE,
         ROT_POSE_TRANSLATION_SPLINE, ROT_POSE_TRANSLATION_SPLINE};
-    ck_assert_int_eq(ROT_CURVE_KIND_COUNT, 5); /* one row above per kind */
+    ck_assert_int_eq(ROT_CURVE_KIND_COUNT, 8); /* the new kinds: tests of their own */
     rot_pose k[TR_N];
     tr_keys(k);
     for (int i = 0; i < TR_N; i++) /* rotations too, so the kinds differ */
@@ -1565,7 +1578,7 @@ START_TEST(test_translation_auto_table)
     double ts[M];
     for (int j = 0; j < M; j++)
         ts[j] = -0.5 + 5.0 * j / (M - 1.0);
-    for (int kind = 0; kind < ROT_CURVE_KIND_COUNT; kind++) {
+    FOR_KEY_KINDS(kind) {
         size_t n = kind == ROT_CURVE_SPLINE_RECURSIVE ? 4 : TR_N;
         rot_pose_curve *a = make_tr_curve((rot_curve_kind)kind, ROT_POSE_TRANSLATION_AUTO, TR_T,
                                           k, n);
@@ -1702,7 +1715,7 @@ START_TEST(test_identical_keys_constant)
     double ts[M];
     for (int j = 0; j < M; j++)
         ts[j] = -1.0 + 5.5 * j / (M - 1.0);
-    for (int kind = 0; kind < ROT_CURVE_KIND_COUNT; kind++)
+    FOR_KEY_KINDS(kind)
         for (int mode = 0; mode < 2; mode++)
             for (int tr = 0; tr < ROT_POSE_TRANSLATION_COUNT; tr++)
                 for (int ext = 0; ext < 2; ext++) {
@@ -1758,11 +1771,11 @@ START_TEST(test_rotation_options_as_curve)
     bad[1].version = ROT_CURVE_OPTIONS_VERSION + 1;
     bad[2].end = (rot_curve_end)3;
     bad[3].end = (rot_curve_end)-1;
-    bad[4].tangent = (rot_curve_tangent)2;
-    bad[5].extrapolate = (rot_curve_extrapolate)3;
+    bad[4].tangent = (rot_curve_tangent)3;
+    bad[5].extrapolate = (rot_curve_extrapolate)4;
     bad[6].extrapolate = (rot_curve_extrapolate)-2;
     for (int i = 0; i < NB; i++)
-        for (int kind = 0; kind < ROT_CURVE_KIND_COUNT; kind++) {
+        FOR_KEY_KINDS(kind) {
             rot_curve *const CS = (rot_curve *)(uintptr_t)0x55;
             rot_curve *rc = CS;
             rot_status want = rot_curve_create_ex((rot_curve_kind)kind, t, q, N, &bad[i], &rc);
