@@ -553,7 +553,11 @@ typedef enum rot_curve_tangent {
  *           polynomial, so the curve is as smooth as inside at t_0, t_{n-1}.
  *           Up to ROT_CURVE_EXTEND_MAX end-segment lengths beyond the
  *           domain; further out evaluation returns ROT_ERANGE (a cubic
- *           continued that far is meaningless and would overflow).
+ *           continued that far is meaningless and would overflow). With
+ *           extreme rates (a continued formula that overflows nearer, e.g.
+ *           clamped rates of 1e300 rad per time unit) the reach is
+ *           shortened at creation to where the rotation and both rates are
+ *           still finite, and ROT_ERANGE starts there.
  *   ERROR   rot_curve_eval returns ROT_EDOM (outputs untouched).
  * A curve of one key is constant (q_0, omega = alpha = 0) under CLAMP and
  * EXTEND; under ERROR every t other than t_0 is refused. */

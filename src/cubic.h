@@ -99,20 +99,23 @@ static inline rot_vec3 rot_i_cubic_value_linear(const rot_i_cubic_knot *k, doubl
     return r;
 }
 
+/* dp/du and d2p/du2. The constant factors multiply the coefficient, not u:
+ * 3 u can overflow where u c_2 does not (u near DBL_MAX with c_2 = 0 gave
+ * inf * 0 = NaN). */
 static inline rot_vec3 rot_i_cubic_velocity(const rot_i_cubic_knot *k, double u)
 {
     const rot_vec3 *c = k->c;
-    rot_vec3 r = {c[0].x + u * (2.0 * c[1].x + 3.0 * u * c[2].x),
-                  c[0].y + u * (2.0 * c[1].y + 3.0 * u * c[2].y),
-                  c[0].z + u * (2.0 * c[1].z + 3.0 * u * c[2].z)};
+    rot_vec3 r = {c[0].x + u * (2.0 * c[1].x + u * (3.0 * c[2].x)),
+                  c[0].y + u * (2.0 * c[1].y + u * (3.0 * c[2].y)),
+                  c[0].z + u * (2.0 * c[1].z + u * (3.0 * c[2].z))};
     return r;
 }
 
 static inline rot_vec3 rot_i_cubic_acceleration(const rot_i_cubic_knot *k, double u)
 {
     const rot_vec3 *c = k->c;
-    rot_vec3 r = {2.0 * c[1].x + 6.0 * u * c[2].x, 2.0 * c[1].y + 6.0 * u * c[2].y,
-                  2.0 * c[1].z + 6.0 * u * c[2].z};
+    rot_vec3 r = {2.0 * c[1].x + u * (6.0 * c[2].x), 2.0 * c[1].y + u * (6.0 * c[2].y),
+                  2.0 * c[1].z + u * (6.0 * c[2].z)};
     return r;
 }
 

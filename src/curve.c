@@ -206,6 +206,32 @@ rot_status rot_curve_create_ex(rot_curve_kind kind, const double *times, const r
     return rot_i_curve_create(kind, times, keys, NULL, n, opt, out);
 }
 
+/* EXTEND continues an end segment's formula for up to ROT_CURVE_EXTEND_MAX
+ * segment lengths. With extreme rates (e.g. clamped rates of 1e300 rad/s)
+ * the continued cubic overflows long before that, and inf - inf would give
+ * NaN rotations: probe the reach (the value and both rates), halving it
+ * until everything is finite, and keep that reach (ROT_ERANGE beyond).
+ * The formulas grow monotonically with |tau| far out, so a finite probe
+ * means finite evaluation everywhere nearer. */
+static void limit_extension(rot_curve *c, int side)
+{
+    size_t n = c->k.n, seg = side ? n - 2 : 0;
+    double h = c->k.t[seg + 1] - c->k.t[seg];
+    double d = ROT_CURVE_EXTEND_MAX;
+    for (int i = 0; i < 64; i++, d *= 0.5) {
+        rot_quat q;
+        rot_vec3 w, a;
+        c->ops->eval(c, seg, side ? 1.0 + d : -d, h, &q, &w, &a);
+        if (isfinite(q.x + q.y + q.z + q.w) && isfinite(w.x + w.y + w.z) &&
+            isfinite(a.x + a.y + a.z)) {
+            if (d < ROT_CURVE_EXTEND_MAX)
+                rot_i_knots_limit_extension(&c->k, side, d);
+            return;
+        }
+    }
+    rot_i_knots_limit_extension(&c->k, side, 0.0);
+}
+
 rot_status rot_i_curve_create(rot_curve_kind kind, const double *times, const rot_quat *keys,
                               const double *key_data, size_t n, const rot_curve_options *opt,
                               rot_curve **out)
@@ -307,6 +333,10 @@ rot_status rot_i_curve_create(rot_curve_kind kind, const double *times, const ro
     if (st != ROT_OK) {
         free(mem);
         return st;
+    }
+    if (n > 1 && o.extrapolate == ROT_CURVE_EXTRAPOLATE_EXTEND) {
+        limit_extension(c, 0);
+        limit_extension(c, 1);
     }
     *out = c;
     return ROT_OK;

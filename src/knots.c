@@ -43,6 +43,7 @@ static void build_bucket_index(rot_i_knots *k)
     if (!(isfinite(span) && isfinite(k->bucket_scale) && k->bucket_scale > 0.0)) {
         /* span overflows: one bucket holding everything (plain search) */
         k->bucket_scale = 0.0;
+    k->extend_max[0] = k->extend_max[1] = ROT_CURVE_EXTEND_MAX;
         k->bucket[0] = 0;
         for (size_t j = 1; j <= nb; j++)
             k->bucket[j] = n - 2;
@@ -66,6 +67,7 @@ void rot_i_knots_init(rot_i_knots *k, const double *times, size_t n,
     k->n = n;
     k->extrapolate = extrapolate;
     k->bucket_scale = 0.0;
+    k->extend_max[0] = k->extend_max[1] = ROT_CURVE_EXTEND_MAX;
     k->bucket = n > 1 ? (size_t *)(void *)(t + n) : NULL;
     if (n > 1)
         build_bucket_index(k);
@@ -85,7 +87,7 @@ rot_status rot_i_knots_time_ok(const rot_i_knots *k, double t)
     if (k->extrapolate == ROT_CURVE_EXTRAPOLATE_EXTEND && n > 1) {
         double h = t < t0 ? tk[1] - t0 : t1 - tk[n - 2];
         double d = t < t0 ? t0 - t : t - t1;
-        if (!(d <= ROT_CURVE_EXTEND_MAX * h))
+        if (!(d <= k->extend_max[t < t0 ? 0 : 1] * h))
             return ROT_ERANGE;
     }
     return ROT_OK;

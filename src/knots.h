@@ -40,6 +40,11 @@ typedef struct rot_i_knots {
     size_t n;              /* knots, >= 1 */
     double bucket_scale;   /* (n - 1) / (t_{n-1} - t_0), 0 if that overflows */
     rot_curve_extrapolate extrapolate;
+    double extend_max[2];  /* EXTEND's reach before t_0 [0] and after
+                              t_{n-1} [1], in end-segment lengths:
+                              ROT_CURVE_EXTEND_MAX, or less where the owner
+                              found its continued formula to overflow
+                              (rot_i_knots_limit_extension) */
 } rot_i_knots;
 
 /* Where a time falls (rot_i_knots_locate).
@@ -74,6 +79,14 @@ rot_status rot_i_knots_check(const double *times, size_t n);
  * (a valid enum value: the caller validates). Cannot fail. */
 void rot_i_knots_init(rot_i_knots *k, const double *times, size_t n,
                       rot_curve_extrapolate extrapolate, void *memory);
+
+/* Lower EXTEND's reach at one end (side 0: before t_0, 1: after t_{n-1})
+ * to `lengths` end-segment lengths (0 <= lengths <= ROT_CURVE_EXTEND_MAX):
+ * beyond it rot_i_knots_time_ok refuses with ROT_ERANGE. */
+static inline void rot_i_knots_limit_extension(rot_i_knots *k, int side, double lengths)
+{
+    k->extend_max[side] = lengths;
+}
 
 static inline double rot_i_knots_t0(const rot_i_knots *k) { return k->t[0]; }
 static inline double rot_i_knots_t1(const rot_i_knots *k) { return k->t[k->n - 1]; }

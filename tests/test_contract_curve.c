@@ -456,6 +456,58 @@ START_TEST(test_curve_huge_eval_n)
 }
 END_TEST
 
+/* EXTEND with absurd clamped rates (1e154 and 1e304 rad per time unit, the
+ * fuzzer's find): the continued cubic overflows long before
+ * ROT_CURVE_EXTEND_MAX lengths. Wherever eval returns ROT_OK the rotation is
+ * unit; beyond the reach it is ROT_ERANGE with outputs untouched, never a
+ * NaN rotation. eval_n refuses the same times. */
+START_TEST(test_curve_extend_overflow)
+{
+    const double t[3] = {9.0926826211441961e-304, 3.125e-05, 0.06253125};
+    rot_quat q[3];
+    for (int i = 0; i < 3; i++)
+        q[i] = (rot_quat){0.0711144211259522, 0.0545440705723323, 0.0766378713104922,
+                          -0.99302281955366845};
+    rot_curve_options o = ROT_CURVE_OPTIONS_INIT;
+    o.end = ROT_CURVE_END_CLAMPED;
+    o.extrapolate = ROT_CURVE_EXTRAPOLATE_EXTEND;
+    o.omega_start = (rot_vec3){-2.68156e+154, 1.43299e-279, 3.22571e-319};
+    o.omega_end = (rot_vec3){7.74518e-121, 2.11992e-314, -3.58205e+304};
+    const rot_curve_kind kinds[3] = {ROT_CURVE_SPLINE, ROT_CURVE_BEZIER, ROT_CURVE_SQUAD};
+    int refused = 0;
+    for (int k = 0; k < 3; k++) {
+        rot_curve *c = NULL;
+        rot_status st = rot_curve_create_ex(kinds[k], t, q, 3, &o, &c);
+        if (st != ROT_OK) {
+            ck_assert_int_eq(st, ROT_ERANGE);
+            continue;
+        }
+        for (int j = -40; j <= 40; j++) {
+            double tt = j < 0 ? t[0] - ldexp(1.0, -j) * 1e-6 : t[2] + ldexp(1.0, j) * 1e-6;
+            rot_quat r;
+            rot_vec3 w, a;
+            sent(&r, sizeof r);
+            sent(&w, sizeof w);
+            sent(&a, sizeof a);
+            st = rot_curve_eval(c, tt, &r, &w, &a);
+            rot_quat rn;
+            sent(&rn, sizeof rn);
+            rot_status stn = rot_curve_eval_n(c, &tt, 1, &rn, NULL, NULL);
+            ck_assert_int_eq(stn, st);
+            if (st == ROT_OK) {
+                ck_assert(unit_q(r) && unit_q(rn));
+            } else {
+                ck_assert_int_eq(st, ROT_ERANGE);
+                ck_assert(SENT_OK(r) && SENT_OK(w) && SENT_OK(a) && SENT_OK(rn));
+                refused++;
+            }
+        }
+        rot_curve_free(c);
+    }
+    ck_assert_int_gt(refused, 0);
+}
+END_TEST
+
 /* ======================================================================
  * Suite
  * ==================================================================== */
@@ -464,6 +516,7 @@ static Suite *contract_curve_suite(void)
 {
     Suite *s = suite_create("contract_curve");
     ADD_CASE_T(s, test_curve_create_args, 120);
+    ADD_CASE_T(s, test_curve_extend_overflow, 120);
     ADD_CASE_T(s, test_curve_create_times, 120);
     ADD_CASE_T(s, test_curve_create_keys, 120);
     ADD_CASE_T(s, test_curve_create_end_conditions, 120);

@@ -1747,6 +1747,38 @@ START_TEST(test_identical_keys_constant)
 }
 END_TEST
 
+/* The same at a span near DBL_MAX (times -1.0e308, -5e-169, 0.34375; the
+ * fuzzer's find): dp/du of the translation once computed 3 u c_2 with
+ * 3 u = inf and c_2 = 0, a NaN velocity for keys that do not move. */
+START_TEST(test_identical_keys_huge_span)
+{
+    const double t[3] = {-1.0252177758961656e+308, -5.2580733389667059e-169, 0.34375};
+    rot_pose k[3];
+    for (int i = 0; i < 3; i++) {
+        k[i].q = quat_aa(v3(1, -0.3, -0.2), 0.26);
+        k[i].t = v3(-1.488991131807277, -1.2422000839786864, 4.4552261857028918e-313);
+    }
+    const double ts[4] = {-2.5328909757434684e+307, -1e300, -1.0, 0.2};
+    for (int tr = 0; tr < ROT_POSE_TRANSLATION_COUNT; tr++) {
+        rot_pose_curve_options o = ROT_POSE_CURVE_OPTIONS_INIT;
+        o.translation = (rot_pose_translation)tr;
+        o.body_point = v3(0.5, -0.25, 1.0);
+        rot_pose_curve *pc = NULL;
+        ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SPLINE_RECURSIVE, t, k, 3, &o, &pc),
+                         ROT_OK);
+        for (int j = 0; j < 4; j++) {
+            rot_pose p;
+            rot_vec3 v, w;
+            ck_assert_int_eq(rot_pose_curve_eval(pc, ts[j], &p, &v, &w), ROT_OK);
+            ck_assert_msg(v.x == 0.0 && v.y == 0.0 && v.z == 0.0, "rule %d t %g: v %g %g %g", tr,
+                          ts[j], v.x, v.y, v.z);
+            ck_assert(w.x == 0.0 && w.y == 0.0 && w.z == 0.0);
+        }
+        rot_pose_curve_free(pc);
+    }
+}
+END_TEST
+
 /* ---- the options scheme --------------------------------------------------- */
 
 /* The embedded rotation options are validated by the rotation curve's own
@@ -1894,6 +1926,7 @@ static Suite *pose_curve_suite(void)
     ADD_CASE_T(s, test_translation_linear_closed_form, 120);
     ADD_CASE_T(s, test_translation_spline_c2_hermite_c1, 120);
     ADD_CASE_T(s, test_identical_keys_constant, 120);
+    ADD_CASE_T(s, test_identical_keys_huge_span, 120);
     ADD_CASE_T(s, test_pose_curve_options_scheme, 120);
     ADD_CASE_T(s, test_rotation_options_as_curve, 120);
     return s;
