@@ -36,6 +36,7 @@ set(ROTKIT_SOURCES
   src/pose_smooth.c
   src/pose_smooth_timed.c
   src/quat.c
+  src/rotation_tools.c
   src/se3.c
   src/slerp.c
   src/smooth.c

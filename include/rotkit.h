@@ -249,9 +249,171 @@ ROT_API rot_status rot_quat_from_mat3(const rot_mat3 *m, rot_quat *out);
  * be unit (each is normalised). A zero or non-finite input gives NaN. */
 ROT_API double rot_quat_distance(const rot_quat *a, const rot_quat *b);
 
-/* ---- [issue 12 WP-D: rotation tools go here: ROT_PI, ROT_QUAT_IDENTITY,
- * rot_quat_from_two_vectors, rot_quat_pow, rot_quat_swing_twist, rot_nlerp,
- * random rotation, integration of body rates] ---- */
+/* ---- Rotation tools (src/rotation_tools.c) ---------------------------------
+ * Constants, the rotation between two directions, powers, swing-twist,
+ * nlerp, uniform random rotations and the integration of body angular
+ * rates. Conventions as at the top of this header: rot_quat is
+ * {x, y, z, w}; body rates as everywhere in rotkit, dR/dt = R [omega]x,
+ * i.e. dq/dt = q (omega, 0) / 2 (omega in the moving frame, the rotation
+ * right-multiplied). */
+
+/* pi to the precision of a double (strict C11 has no M_PI). */
+#define ROT_PI 3.14159265358979323846
+
+/* Initialiser of the identity rotation, for declarations:
+ *   rot_quat q = ROT_QUAT_IDENTITY;
+ * rot_quat is {x, y, z, w}, so this is {0, 0, 0, 1}. Beware: {1, 0, 0, 0}
+ * (the scalar-first habit) is the rotation by pi about x, NOT the
+ * identity. */
+#define ROT_QUAT_IDENTITY {0.0, 0.0, 0.0, 1.0}
+
+/* The shortest rotation taking the direction of `from` to the direction of
+ * `to`: with f = from/|from| and g = to/|to|, the rotation by the angle
+ * theta in [0, pi] between f and g about the axis f x g, so that
+ * R(out) f = g. Any non-zero finite lengths (each vector is rescaled by a
+ * power of two, then normalised: 1e-300 .. 1e300 and subnormal work).
+ * The result is unit with w >= 0.
+ * Edges: parallel directions (f == g in double) give exactly the identity
+ * (0, 0, 0, 1). Antiparallel ones (f == -g in double) give the rotation by
+ * pi about n = f x e_k / |f x e_k|, e_k the coordinate axis along which f
+ * has its smallest component in absolute value (the first one on ties):
+ * out = (n, 0) exactly as computed. E.g. from = (1, 0, 0), to = (-1, 0, 0):
+ * e_k = y, n = (0, 0, 1), out = (0, 0, 1, 0).
+ * Accuracy: backward stable at every angle (no catastrophic cancellation
+ * near 0 or near pi): |R(out) f - g| <= 6 DBL_EPSILON, w and |vec| within
+ * 4 DBL_EPSILON of cos(theta/2) and sin(theta/2), and when f and g are
+ * exact in double (e.g. unit inputs) tiny angles keep full relative
+ * accuracy (tests/test_rotation_tools.c: closed forms and double-double
+ * references, angles 1e-15 and pi - 1e-15, scales 2^-900 .. 2^900 and
+ * DBL_MAX/subnormal). Near antiparallel directions the axis is
+ * ill-conditioned, as the problem is: a change d in g turns it by about
+ * |d|/(pi - theta).
+ * Errors: ROT_EINVAL for NULL; ROT_EDOM for a zero or non-finite vector
+ * (out untouched). */
+ROT_API rot_status rot_quat_from_two_vectors(const rot_vec3 *from, const rot_vec3 *to,
+                                             rot_quat *out);
+
+/* Power q^t = Exp(t Log(q)) for any finite real t, along the SHORTEST path:
+ * Log(q) is the rotation vector of q with |Log| in [0, pi] (q and -q give
+ * the same result), so for t in [0, 1] out moves from the identity to q by
+ * the short way, and out is the rotation by t theta (theta in [0, pi] the
+ * angle of q) about q's axis; |t| > 1 goes on past q at the same rate.
+ * Same rules as rot_slerp(identity, q, t) (it is that curve):
+ * - exactly pi (w == 0): both ways are equally short; the tie is broken by
+ *   NOT flipping q: out turns about +vec(q) (so q and -q then give
+ *   different powers, as rot_slerp does at a.b == 0);
+ * - t = 0 gives exactly the identity; t = 1 gives q normalised, with
+ *   w >= 0, to rounding;
+ * - q need not be unit (it is normalised; any scale); out is unit;
+ * - a zero or non-finite q, or a non-finite t, gives an all-NaN out.
+ * Accuracy: within 4 DBL_EPSILON per component for |t| <= 1, and |t| times
+ * that beyond (the rounding of q's angle is scaled by t); relative-accurate
+ * at tiny angles. out may alias q. */
+ROT_API void rot_quat_pow(const rot_quat *q, double t, rot_quat *out);
+
+/* Swing-twist decomposition about `axis`: q = swing * twist (as a
+ * quaternion product, exactly up to rounding; twist is applied first),
+ * with twist a rotation about axis and swing a rotation about an axis
+ * perpendicular to it. With u = axis/|axis| and q normalised to (v, w):
+ *   twist = ((v.u) u, w) / |((v.u) u, w)|,   swing = q twist^*.
+ * The twist angle 2 atan2(v.u, w) is the part of q about u (Dobrowolski
+ * 2015, "Swing-twist decomposition in Clifford algebra"). swing has
+ * w >= 0 (its angle is in [0, pi]); twist carries the sign of q (its w has
+ * the sign of q's w), so the product gives q itself, not -q.
+ * Undefined twist: when v.u == 0 and w == 0 (q is a rotation by pi about
+ * an axis perpendicular to u; every split is then as valid), twist is the
+ * identity and swing is q normalised. Close to that case the split is
+ * ill-conditioned, but defined: the errors of swing and twist are a few
+ * DBL_EPSILON divided by |(v.u, w)| = cos(swing angle / 2).
+ * axis: any non-zero finite vector (normalised here; any scale). q: any
+ * non-zero finite quaternion (normalised here).
+ * swing or twist may be NULL (that output is not written), not both.
+ * The outputs may alias q.
+ * Errors: ROT_EINVAL for a NULL q or axis or both outputs NULL; ROT_EDOM
+ * for a zero or non-finite q or axis (outputs untouched). */
+ROT_API rot_status rot_quat_swing_twist(const rot_quat *q, const rot_vec3 *axis,
+                                        rot_quat *swing, rot_quat *twist);
+
+/* Normalised linear interpolation along the shortest path:
+ *   out = ((1 - t) a + t b') / |(1 - t) a + t b'|,  b' = -b if a.b < 0
+ * else b (the tie at a.b == 0 keeps b, as rot_slerp). Inputs are
+ * normalised first, like rot_slerp's (unit inputs are used as given, so
+ * t = 0 and t = 1 give a and b' bit for bit); the output is unit. Any
+ * finite t (outside [0, 1] out stays on the same great circle, but
+ * slows down: it tends to the direction of b' - a as t grows). A zero or
+ * non-finite input, or a non-finite t, gives an all-NaN out. out may alias
+ * a or b.
+ * Error against slerp: nlerp traces the same great arc as
+ * rot_slerp(a, b, t), only at a different rate. For t in [0, 1] the
+ * rotation angle between rot_nlerp(a, b, t) and rot_slerp(a, b, t) is at
+ * most
+ *   E(theta) = 2 |t* W - atan2(t* sin W, 1 - t* (1 - cos W))|,
+ *   W = theta/2,  t* = 1/2 - sqrt(1/4 - (1 - sin(W)/W) / (2 (1 - cos W))),
+ * theta in [0, pi] the angle between a and b; the maximum is reached at
+ * t* and 1 - t* (and the error is 0 at t = 0, 1/2, 1). For small theta
+ * E(theta) ~ sqrt(3) theta^3 / 432 (t* -> (3 - sqrt 3)/6). Values:
+ *   theta  10 deg: 2.13e-5 rad   45 deg: 1.96e-3   90 deg: 1.60e-2
+ *          180 deg: 0.142 rad (8.15 deg).
+ * (tests/test_rotation_tools.c checks E against rot_slerp numerically.) */
+ROT_API void rot_nlerp(const rot_quat *a, const rot_quat *b, double t, rot_quat *out);
+
+/* A uniformly distributed rotation (the Haar measure on SO(3)) from three
+ * independent uniforms in [0, 1) (Shoemake 1992, "Uniform random
+ * rotations", Graphics Gems III, pp. 124-132):
+ *   r1 = sqrt(1 - u1), r2 = sqrt(u1), a1 = 2 pi u2, a2 = 2 pi u3,
+ *   out = (r1 sin a1, r1 cos a1, r2 sin a2, r2 cos a2)   ({x, y, z, w}).
+ * The map has a constant volume element (2 pi^2, the area of S^3) so equal
+ * volumes of [0, 1)^3 map to equal volumes of rotations; both signs of w
+ * occur. u = 1 is accepted too (the closed interval [0, 1]; it gives the
+ * same point as u = 0 for u2 and u3).
+ * Errors: ROT_EINVAL for a NULL out; ROT_EDOM when a u is NaN or outside
+ * [0, 1] (out untouched). */
+ROT_API rot_status rot_quat_random(double u1, double u2, double u3, rot_quat *out);
+
+/* Integration of a constant body angular velocity omega (rad per time
+ * unit) over dt (any finite sign): out = q Exp(omega dt), the exact
+ * solution of dq/dt = q (omega, 0)/2 (dR/dt = R [omega]x). q need not be
+ * unit (normalised here); out is unit.
+ * Errors: ROT_EINVAL for NULL; ROT_EDOM for a zero or non-finite q, or a
+ * non-finite omega or dt; ROT_ERANGE when omega dt overflows (out
+ * untouched on every error). out may alias q. */
+ROT_API rot_status rot_quat_integrate(const rot_quat *q, const rot_vec3 *omega, double dt,
+                                      rot_quat *out);
+
+/* Integration over one step dt of a body rate sampled at its ends, omega0
+ * at the start and omega1 at the end: the fourth-order Magnus rule
+ *   out = q Exp(dt (omega0 + omega1)/2 + dt^2/12 (omega0 x omega1)).
+ * Derivation: for dR/dt = R A(t) (body frame, right-multiplied), Z = R^-1
+ * solves dZ/dt = -A Z, whose Magnus series (Magnus 1954; Iserles and
+ * Norsett 1999) for A linear in t over the step has second term
+ * (dt^2/12) [A1, A0]; inverting flips the sign of the first term only, so
+ * R(dt) = R(0) exp(dt (A0 + A1)/2 + dt^2/12 [A0, A1]), and [[a]x, [b]x] =
+ * [a x b]x. (For the world-frame convention, dR/dt = [omega]x R, the
+ * commutator term has the opposite sign.)
+ * Order: when omega varies linearly over the step (the usual model for
+ * samples at the ends, e.g. IMU rates), the local error is O(dt^5), so
+ * fourth order over many steps (the Magnus terms left out are all
+ * O(dt^5) for a linear A); measured by
+ * tests/test_rotation_tools.c (error ratio 16 per halving of dt). For a
+ * general smooth omega(t) no rule that sees only the end rates beats the
+ * trapezoid quadrature of omega: local O(dt^3), second order (ratio 4),
+ * with the commutator term still removing the coning error of the plain
+ * trapezoid rule. omega0 == omega1 gives rot_quat_integrate exactly.
+ * Errors and aliasing as rot_quat_integrate (ROT_ERANGE when the rotation
+ * vector of the step overflows). */
+ROT_API rot_status rot_quat_integrate2(const rot_quat *q, const rot_vec3 *omega0,
+                                       const rot_vec3 *omega1, double dt, rot_quat *out);
+
+/* Implementation notes (may change between versions).
+ * rot_quat_from_two_vectors: with h = f + g and d = g - f, for theta <=
+ * pi/2 (|d| <= |h|) out is proportional to (f x d, 2 - |d|^2/2) and past
+ * it to (f x h/|h|, |h|/2) (both equal (f x g, 1 + f.g) up to a positive
+ * factor; f x d and f x h lose nothing to cancellation, and h/|h| is
+ * formed scale-safely, so nothing underflows within a hair of pi).
+ * rot_quat_pow is rot_i_quat_exp(t rot_i_quat_log(q)) (numerics.h), with
+ * the tie at w == 0 taken from Log's sign rule. rot_nlerp scales its two
+ * weights by the larger of |1 - t| and |t| when that exceeds 1, so huge t
+ * cannot overflow. */
 
 /* ==== SECTION: core: SO(3) matrices, exp/log and Jacobians (src/so3.c) ==== */
 

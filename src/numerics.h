@@ -21,7 +21,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define ROT_PI 3.14159265358979323846
+/* ROT_PI is public (rotkit.h). */
 /* ROT_NAN is a float expression; this spares -Wdouble-promotion everywhere. */
 #define ROT_NAN ((double)NAN)
 
