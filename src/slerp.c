@@ -74,21 +74,63 @@ static inline double slerp_poly_F(double y)
     return (f0 + f1 * y4) + f2 * y8;
 }
 
-/* Returns 1 and writes *out when the fast path applies: both inputs unit to
- * within 8 eps in |q|^2 and 0 < t < 1 (NaN fails every comparison and goes
- * to the general path, as do the endpoints, which are returned exactly). */
+/* sin(sqrt z)/sqrt z for 0 <= z <= 4 ROT_HALF_PI_SQ (arguments up to pi,
+ * reached when t is outside [0, 1]): the table directly up to (pi/2)^2,
+ * beyond it the double-angle identity sinc(2x) = sinc(x) cos(x) on z/4
+ * (both factors from the table, about 1.5 ulp; near x = pi the value is
+ * small and its error absolute, about an ulp of 1, which is what the
+ * weighted sum below needs). */
+static inline double slerp_sinc_z2(double z)
+{
+    if (z <= ROT_HALF_PI_SQ)
+        return rot_i_sinc_z(z);
+    double h = 0.25 * z;
+    return rot_i_sinc_z(h) * rot_i_cos_z(h);
+}
+
+/* An input of the fast path: used as given when unit to within 8 eps in
+ * |q|^2 (as slerp_unit, so unit inputs keep their bits), else normalised
+ * (numerics.h's near-unit series for | |q|^2 - 1 | <= 2^-20, which covers
+ * every float32 quaternion that is unit to float precision; the exact
+ * division beyond). Returns 0 for a zero or non-finite q. */
+static inline int slerp_fast_unit(rot_quat *q)
+{
+    double s = rot_i_qdot(*q, *q);
+    if (fabs(s - 1.0) <= 8.0 * DBL_EPSILON)
+        return 1;
+    if (!rot_i_isfinite_quat(q))
+        return 0;
+    return rot_i_quat_normalize_near_unit(*q, q);
+}
+
+/* Returns 1 and writes *out when the fast path applies: finite non-zero
+ * inputs (normalised by slerp_fast_unit) and SLERP_FAST_TMIN <= t <=
+ * SLERP_FAST_TMAX other than 0 and 1 (NaN fails every comparison and goes
+ * to the general path, as do the endpoints, which are returned exactly).
+ * For t outside [0, 1] the same weights hold (Shoemake's formula is the
+ * great circle for every t): w_b = sin(t Omega)/sin(Omega) = t S(t^2
+ * Omega^2) Omega/sin(Omega), with |t Omega| and |(1 - t) Omega| at most
+ * pi for t in [-1, 2] (Omega <= pi/2 after the flip), where slerp_sinc_z2
+ * holds. The weights then reach |t| + 1 in size and the sum cancels to a
+ * unit result: its error is about |t| + 1 ulps, as for the exp form. */
+#define SLERP_FAST_TMIN (-1.0)
+#define SLERP_FAST_TMAX 2.0
+
 static inline int slerp_fast(const rot_quat *pa, const rot_quat *pb, double t, rot_quat *out)
 {
     rot_quat a = *pa, b = *pb;
-    double sa = rot_i_qdot(a, a), sb = rot_i_qdot(b, b);
-    if (!(fabs(sa - 1.0) <= 8.0 * DBL_EPSILON && fabs(sb - 1.0) <= 8.0 * DBL_EPSILON &&
-          t > 0.0 && t < 1.0))
+    if (!(t >= SLERP_FAST_TMIN && t <= SLERP_FAST_TMAX && t != 0.0 && t != 1.0) ||
+        !slerp_fast_unit(&a) || !slerp_fast_unit(&b))
         return 0;
     double sg = rot_i_qdot(a, b) < 0.0 ? -1.0 : 1.0; /* tie at 0: keep b */
     b = rot_i_quat(sg * b.x, sg * b.y, sg * b.z, sg * b.w);
     double dx = b.x - a.x, dy = b.y - a.y, dz = b.z - a.z, dw = b.w - a.w;
     double px = b.x + a.x, py = b.y + a.y, pz = b.z + a.z, pw = b.w + a.w;
     double nd2 = dx * dx + dy * dy + dz * dz + dw * dw;
+    if (nd2 == 0.0) { /* a = b (up to sign): a for every t, exactly */
+        *out = a;
+        return 1;
+    }
     double ns2 = px * px + py * py + pz * pz + pw * pw;
     double ns = sqrt(ns2), g = 2.0 + ns;
     double r = 1.0 / (g * ns);     /* 1/((2 + ns) ns) */
@@ -96,9 +138,17 @@ static inline int slerp_fast(const rot_quat *pa, const rot_quat *pb, double t, r
     double y4 = nd2 * gi * gi;     /* tan^2(Omega/4) */
     double f = slerp_poly_F(y4);
     double om2 = 16.0 * y4 * f * f, k8 = 8.0 * f * r; /* Omega^2, Omega/sin(Omega) */
-    double u = 1.0 - t;
-    double wb = t * rot_i_sinc_z(t * t * om2) * k8;
-    double wa = u * rot_i_sinc_z(u * u * om2) * k8;
+    double u = 1.0 - t, zb = t * t * om2, za = u * u * om2;
+    double sb, sa;
+    if (t > 0.0 && t < 1.0) { /* both arguments within pi/2 */
+        sb = rot_i_sinc_z(zb);
+        sa = rot_i_sinc_z(za);
+    } else {
+        sb = slerp_sinc_z2(zb);
+        sa = slerp_sinc_z2(za);
+    }
+    double wb = t * sb * k8;
+    double wa = u * sa * k8;
     rot_quat o = rot_i_quat(wa * a.x + wb * b.x, wa * a.y + wb * b.y, wa * a.z + wb * b.z,
                             wa * a.w + wb * b.w);
     /* |o|^2 = 1 + d with |d| of a few eps: one Newton step for 1/|o|,
