@@ -22,6 +22,7 @@ project(rotkit VERSION 0.2.1 DESCRIPTION "Interpolation and smoothing of 3-D rot
 set(ROTKIT_SOURCES
   src/curve.c
   src/curve_bezier.c
+  src/curve_many.c
   src/curve_slerp.c
   src/curve_spline.c
   src/cubic.c

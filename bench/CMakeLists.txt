@@ -29,7 +29,7 @@ if(ROTKIT_BENCH_COMPARE)
     enable_language(CXX)
     # Its own object library: the project's C warning flags do not apply to
     # C++, and Eigen's headers are not ours to keep warning-free.
-    add_library(rotkit_bench_eigen OBJECT eigen_slerp.cpp)
+    add_library(rotkit_bench_eigen OBJECT eigen_slerp.cpp eigen_many.cpp)
     target_link_libraries(rotkit_bench_eigen PRIVATE Eigen3::Eigen)
     set_target_properties(rotkit_bench_eigen PROPERTIES CXX_STANDARD 14)
     target_sources(rotkit_bench PRIVATE $<TARGET_OBJECTS:rotkit_bench_eigen>)

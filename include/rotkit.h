@@ -444,16 +444,53 @@ ROT_API rot_status rot_slerp_n(const rot_quat *a, const rot_quat *b, const doubl
  * Omega = 2 atan2(|b - a|, |b + a|) (half the rotation angle between a and
  * b, accurate at every angle unlike acos(a.b)) and sinc-ratio weights
  * w_a = (1-t) sinc((1-t) Omega) / sinc(Omega), w_b = t sinc(t Omega) /
- * sinc(Omega), exact at Omega = 0. For unit inputs and 0 < t < 1, rot_slerp
- * takes the weights from polynomial approximations of atan and sinc in
- * squared quantities (errors below 1.3e-18 relative), without libm calls.
- * Past Omega = pi/2 (only without the flip) and for t outside [0, 1] the arc
- * is computed as a exp(t step), step the rotation vector of the arc. One
+ * sinc(Omega), exact at Omega = 0. For finite non-zero inputs and t in
+ * [-1, 2] other than 0 and 1, rot_slerp takes the weights from polynomial
+ * approximations of atan and sinc in squared quantities (errors below
+ * 1.3e-18 relative), without libm calls; inputs that are not unit to 8 eps
+ * (float32 data, for one) are normalised first by a series (see the notes
+ * of rot_slerp_n_f32 below for what stays on the slower path). Past
+ * Omega = pi/2 (only without the flip) and for t outside [-1, 2] (and
+ * without the flip, outside [0, 1]) the arc is computed as a exp(t step),
+ * step the rotation vector of the arc. One
  * implementation of the arc and of its near-antipodal rule serves the whole
  * library (src/numerics.h), the curves' Bezier and squad constructions
  * included. */
 
-/* ---- [issue 12 WP-C: float32 and strided batch slerp go here] ---- */
+/* ---- float32 batch slerp -------------------------------------------------
+ *
+ * For quaternion arrays stored as float (glTF buffers, glm/cglm data):
+ * a[4i .. 4i+3], b[...] and out[...] are (x, y, z, w) floats, t[i] a float.
+ * Double inside: out[i] is the float rounding (round to nearest) of
+ * rot_slerp on the inputs widened to double (exact), bit for bit; so each
+ * component is within half a float ulp (plus rot_slerp's 2 double ulps) of
+ * the slerp of the float inputs normalised. Float inputs that are unit to
+ * float precision (| |q|^2 - 1 | about 1e-7) are normalised by rot_slerp's
+ * fast path (see the notes below): no slower path for them. out may alias
+ * a or b (element by element). n = 0 is a no-op (NULLs allowed).
+ * Errors: ROT_EINVAL for a NULL array with n > 0, or an n for which
+ * n * sizeof(rot_quat) overflows size_t (nothing is read or written then).
+ * Non-finite values are not an error: NaN elements as in rot_slerp. */
+ROT_API rot_status rot_slerp_n_f32(const float *a, const float *b, const float *t, size_t n,
+                                   float *out);
+
+/* Implementation notes (may change between versions).
+ * rot_slerp's fast path (no libm call: one sqrt, one division and
+ * polynomials) takes every finite, non-zero input and every t in [-1, 2]
+ * other than 0 and 1. Inputs unit to within 8 eps in |q|^2 are used as
+ * given (unit inputs keep their exact endpoints and their bits); others are
+ * normalised first, by the series 1/sqrt(1 + e) = 1 - e/2 + 3e^2/8 for
+ * | |q|^2 - 1 | <= 2^-20 (every float32 quaternion unit to float
+ * precision: about 1 ns more than unit double input), by a division
+ * beyond. Outside [0, 1] the same sine weights are used (Shoemake's formula
+ * is the whole great circle), with sinc(2x) = sinc(x) cos(x) for arguments
+ * past pi/2. What remains on the general path (libm's atan2 and sin, about
+ * 3x the fast path's cost): t outside [-1, 2] (computed as a exp(t step)
+ * for accuracy at large |t|), the endpoints t = 0 and t = 1 (cheap: a
+ * normalisation at most), rot_slerp_no_flip, and NaN / zero inputs.
+ * Measured with bench/bench_many.c (module many; ratios in one run): see
+ * the report of issue 12. rot_slerp_n_f32 costs the widening and rounding
+ * of the values on top of rot_slerp_n. */
 
 /* ---- Curves through key rotations ----------------------------------------
  *
@@ -723,7 +760,104 @@ ROT_API size_t rot_curve_memory(const rot_curve *curve);
 
 /* ---- [issue 12 WP-B: STEP notes, rot_gltf_interpolation, rot_curve_create_gltf go here] ---- */
 
-/* ---- [issue 12 WP-C: many curves at one time, float32 curve entry points go here] ---- */
+/* ---- Many curves at one time, strided and float32 entry points ---------
+ *
+ * The hot path of an animation engine: every bone's curve at one time t.
+ *
+ * Evaluate k curves (any kinds, each with its own knots, domain and
+ * extrapolation) at one time t: the rotation of curves[i] to
+ * (rot_quat *)((char *)q + i * q_stride) and, when omega is not NULL, its
+ * body rate to (rot_vec3 *)((char *)omega + i * omega_stride), so results
+ * land in the caller's own structs (e.g. q_stride = omega_stride =
+ * sizeof(struct bone)). Strides are in bytes.
+ * Results: bit for bit those of rot_curve_eval(curves[i], t, &q, omega ?
+ * &w : NULL, NULL), for every kind, with or without cursors.
+ * cursor: NULL, or k caller-owned entries, one per curve, that cache the
+ * curve's segment between calls (read and written; any initial value is
+ * valid, 0 is a fine start; a stale or garbage entry only costs a lookup).
+ * With the cursors, monotone playback (t increasing from call to call)
+ * finds each segment without a search; they are updated when t lies in
+ * [t_0, t_{n-1}) of their curve and left alone otherwise. Does not
+ * allocate. The outputs of different curves (and q and omega) must not
+ * overlap; curves may repeat.
+ * Strides: at least the element (sizeof(rot_quat), sizeof(rot_vec3)) and a
+ * multiple of its alignment (_Alignof(double)), with q and omega aligned
+ * as well; 0 or a smaller stride (which would overlap elements) and
+ * misaligned strides or pointers are refused. omega_stride is ignored when
+ * omega is NULL.
+ * k = 0 is a no-op (NULLs allowed).
+ * Errors (every check on every curve is made before anything is written:
+ * on error q, omega and cursor are untouched): ROT_EINVAL for a NULL
+ * curves or q with k > 0, a NULL curves[i], a bad stride or alignment, or
+ * (k - 1) strides plus one element overflowing size_t; then, in the order
+ * of the curves, the first refusal of t by a curve: ROT_EDOM / ROT_ERANGE
+ * exactly when rot_curve_eval would refuse it (non-finite t, t outside the
+ * domain under ERROR, beyond ROT_CURVE_EXTEND_MAX under EXTEND). */
+ROT_API rot_status rot_curve_eval_many(const rot_curve *const *curves, size_t k, double t,
+                                       size_t *cursor, rot_quat *q, size_t q_stride,
+                                       rot_vec3 *omega, size_t omega_stride);
+
+/* As rot_curve_eval_many, with float results: q points at 4 floats
+ * (x, y, z, w) and omega at 3 per curve, strides in bytes (at least 16
+ * and 12, multiples of _Alignof(float), pointers aligned). Each component
+ * is the float rounding of rot_curve_eval_many's double result, bit for
+ * bit (a rate beyond FLT_MAX becomes +-Inf, as the rounding does). Errors
+ * and the cursor as rot_curve_eval_many. */
+ROT_API rot_status rot_curve_eval_many_f32(const rot_curve *const *curves, size_t k, double t,
+                                           size_t *cursor, float *q, size_t q_stride,
+                                           float *omega, size_t omega_stride);
+
+/* rot_curve_eval_n with strided outputs: sample i to (char *)q + i *
+ * q_stride (and omega, alpha when not NULL, with their strides), bytes;
+ * the same stride rules as rot_curve_eval_many (alpha_stride like
+ * omega_stride). Results bit for bit those of rot_curve_eval_n on the same
+ * times. Does not allocate. n = 0 is a no-op.
+ * Errors: as rot_curve_eval_n, plus ROT_EINVAL for a bad stride or
+ * alignment; all times are checked first and nothing is written on
+ * error. */
+ROT_API rot_status rot_curve_eval_n_strided(const rot_curve *curve, const double *t, size_t n,
+                                            rot_quat *q, size_t q_stride, rot_vec3 *omega,
+                                            size_t omega_stride, rot_vec3 *alpha,
+                                            size_t alpha_stride);
+
+/* rot_curve_eval_n over float data: n float times in, q as 4 n floats
+ * (x, y, z, w) and omega, alpha (when not NULL) as 3 n floats out. Double
+ * inside: each component is the float rounding of rot_curve_eval_n on the
+ * times widened to double (exact), bit for bit (so within half a float ulp
+ * of the double result; rates beyond FLT_MAX become +-Inf). Does not
+ * allocate. n = 0 is a no-op.
+ * Errors: as rot_curve_eval_n (ROT_EINVAL for NULL curve, t or q with
+ * n > 0, or n * sizeof(rot_quat) overflowing size_t; ROT_EDOM / ROT_ERANGE
+ * for a time rot_curve_eval would refuse); all times are checked first and
+ * nothing is written on error. */
+ROT_API rot_status rot_curve_eval_n_f32(const rot_curve *curve, const float *t, size_t n,
+                                        float *q, float *omega, float *alpha);
+
+/* rot_curve_create_ex over float data (a glTF sampler's input and output
+ * accessors, glm/cglm arrays): n float times and 4 n floats of keys
+ * (x, y, z, w). They are widened to double (exact) and the curve is the one
+ * rot_curve_create_ex builds from the widened arrays, bit for bit (same
+ * kinds, options, precision: double inside). Keys unit to float precision
+ * are normalised like any other key. Allocates a temporary copy of 40 bytes
+ * per key, freed before returning.
+ * Errors: as rot_curve_create_ex (ROT_EINVAL for NULL pointers, n = 0, a
+ * kind that needs per-key data, e.g. HERMITE, ...), ROT_EINVAL also when
+ * 40 n overflows size_t; ROT_ENOMEM when the copy cannot be allocated.
+ * *out is written only on success. */
+ROT_API rot_status rot_curve_create_f32(rot_curve_kind kind, const float *times,
+                                        const float *keys, size_t n,
+                                        const rot_curve_options *opt, rot_curve **out);
+
+/* Implementation notes (may change between versions).
+ * rot_curve_eval_many: inside [t_0, t_{n-1}) the cursor's segment is used
+ * when it holds t, else the next one, else the time index (as
+ * rot_curve_eval); then the kind's own evaluation. At the end knot,
+ * outside the domain and for one-key curves it calls rot_curve_eval.
+ * rot_curve_eval_n_strided and rot_curve_eval_n_f32 run rot_curve_eval_n
+ * on blocks of 64 samples (its runs restart at the multiples of 64 of the
+ * call, so the blocks give the same results) into stack buffers and copy
+ * them out. Measured (bench/bench_many.c, module many, ratios in one run):
+ * see the report of issue 12. */
 
 /* Implementation notes (may change between versions).
  * Storage: one allocation per curve: a header (80 bytes), then per key the

@@ -221,3 +221,30 @@ rot_status rot_slerp_n(const rot_quat *a, const rot_quat *b, const double *t, si
             slerp_impl(&a[i], &b[i], t[i], 1, &out[i]);
     return ROT_OK;
 }
+
+/* float32 data: each quaternion widened to double (exact), the double
+ * kernel, the result rounded to float. */
+static inline rot_quat slerp_widen(const float *p)
+{
+    return rot_i_quat((double)p[0], (double)p[1], (double)p[2], (double)p[3]);
+}
+
+rot_status rot_slerp_n_f32(const float *a, const float *b, const float *t, size_t n, float *out)
+{
+    if (n == 0)
+        return ROT_OK;
+    if (!a || !b || !t || !out || !rot_i_size_ok(n, sizeof(rot_quat)))
+        return ROT_EINVAL;
+    for (size_t i = 0; i < n; i++) {
+        rot_quat qa = slerp_widen(a + 4 * i), qb = slerp_widen(b + 4 * i), o;
+        double ti = (double)t[i];
+        if (!slerp_fast(&qa, &qb, ti, &o))
+            slerp_impl(&qa, &qb, ti, 1, &o);
+        float *po = out + 4 * i;
+        po[0] = (float)o.x;
+        po[1] = (float)o.y;
+        po[2] = (float)o.z;
+        po[3] = (float)o.w;
+    }
+    return ROT_OK;
+}
