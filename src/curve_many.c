@@ -185,20 +185,26 @@ rot_status rot_curve_eval_n_strided(const rot_curve *curve, const double *t, siz
     return ROT_OK;
 }
 
-static void widen_times(const float *t, size_t m, double *out)
+_Static_assert(sizeof(rot_quat) == 4 * sizeof(double) && sizeof(rot_vec3) == 3 * sizeof(double),
+              "rot_quat and rot_vec3 are plain arrays of doubles");
+
+/* Flat conversion loops (the compiler may vectorise them). */
+static void widen(const float *in, size_t m, double *out)
 {
     for (size_t j = 0; j < m; j++)
-        out[j] = (double)t[j];
+        out[j] = (double)in[j];
 }
 
-static void narrow_vec3(const rot_vec3 *v, size_t m, float *out)
+static void narrow(const double *in, size_t m, float *out)
 {
-    for (size_t j = 0; j < m; j++) {
-        out[3 * j] = (float)v[j].x;
-        out[3 * j + 1] = (float)v[j].y;
-        out[3 * j + 2] = (float)v[j].z;
-    }
+    for (size_t j = 0; j < m; j++)
+        out[j] = (float)in[j];
 }
+
+/* Blocks of the float eval_n: a multiple of ROT_I_CURVE_RUN_BLOCK (so the
+ * runs are those of one call), large enough that the call per block is
+ * amortised; 256 samples take 20 KB of stack. */
+#define F32_BLOCK (4 * ROT_I_CURVE_RUN_BLOCK)
 
 rot_status rot_curve_eval_n_f32(const rot_curve *curve, const float *t, size_t n, float *q,
                                 float *omega, float *alpha)
@@ -207,31 +213,34 @@ rot_status rot_curve_eval_n_f32(const rot_curve *curve, const float *t, size_t n
         return ROT_OK;
     if (!curve || !t || !q || !rot_i_size_ok(n, sizeof(rot_quat)))
         return ROT_EINVAL;
-    double ts[BLOCK];
-    for (size_t k0 = 0; k0 < n; k0 += BLOCK) { /* every time first */
-        size_t m = n - k0 < BLOCK ? n - k0 : BLOCK;
-        widen_times(t + k0, m, ts);
-        rot_status st = rot_i_knots_check_n(&curve->k, ts, m);
-        if (st != ROT_OK)
-            return st;
+    /* every time first: inside the domain in one pass, the rest through
+     * the policy (the first refusal in order) */
+    const rot_i_knots *kn = &curve->k;
+    double lo = kn->t[0], hi = kn->t[kn->n - 1];
+    int outside = 0;
+    for (size_t j = 0; j < n; j++) {
+        double x = (double)t[j];
+        outside |= !(x >= lo && x <= hi);
     }
-    rot_quat qs[BLOCK];
-    rot_vec3 ws[BLOCK], as[BLOCK];
-    for (size_t k0 = 0; k0 < n; k0 += BLOCK) {
-        size_t m = n - k0 < BLOCK ? n - k0 : BLOCK;
-        widen_times(t + k0, m, ts);
-        (void)rot_curve_eval_n(curve, ts, m, qs, omega ? ws : NULL, alpha ? as : NULL);
-        float *qo = q + 4 * k0;
-        for (size_t j = 0; j < m; j++) {
-            qo[4 * j] = (float)qs[j].x;
-            qo[4 * j + 1] = (float)qs[j].y;
-            qo[4 * j + 2] = (float)qs[j].z;
-            qo[4 * j + 3] = (float)qs[j].w;
+    if (outside) {
+        for (size_t j = 0; j < n; j++) {
+            rot_status st = rot_i_knots_time_ok(kn, (double)t[j]);
+            if (st != ROT_OK)
+                return st;
         }
+    }
+    double ts[F32_BLOCK];
+    rot_quat qs[F32_BLOCK];
+    rot_vec3 ws[F32_BLOCK], as[F32_BLOCK];
+    for (size_t k0 = 0; k0 < n; k0 += F32_BLOCK) {
+        size_t m = n - k0 < F32_BLOCK ? n - k0 : F32_BLOCK;
+        widen(t + k0, m, ts);
+        (void)rot_curve_eval_n(curve, ts, m, qs, omega ? ws : NULL, alpha ? as : NULL);
+        narrow((const double *)(const void *)qs, 4 * m, q + 4 * k0);
         if (omega)
-            narrow_vec3(ws, m, omega + 3 * k0);
+            narrow((const double *)(const void *)ws, 3 * m, omega + 3 * k0);
         if (alpha)
-            narrow_vec3(as, m, alpha + 3 * k0);
+            narrow((const double *)(const void *)as, 3 * m, alpha + 3 * k0);
     }
     return ROT_OK;
 }

@@ -172,6 +172,10 @@ static void slerp_impl(const rot_quat *pa, const rot_quat *pb, double t, int sho
     }
     if (shortest && rot_i_qdot(a, b) < 0.0) /* tie-break at a.b == 0: keep b */
         b = rot_i_qneg(b);
+    if (a.x == b.x && a.y == b.y && a.z == b.z && a.w == b.w) {
+        *out = a; /* a = b: a for every t, exactly (the exp form would round it) */
+        return;
+    }
     *out = shortest ? rot_i_slerp_arc(a, b, t) : rot_i_slerp_no_flip(a, b, t);
 }
 
