@@ -210,6 +210,17 @@ static void b_slerp_n(void *arg, size_t it)
     bench_sink(s);
 }
 
+static void b_slerp_n_same(void *arg, size_t it) /* the float data held in doubles */
+{
+    pair_data *d = arg;
+    double s = 0;
+    for (size_t k = 0; k < it; k++) {
+        (void)rot_slerp_n(d->af, d->bf, d->t, PAIRS, d->o);
+        s += d->o[k % PAIRS].w;
+    }
+    bench_sink(s);
+}
+
 static void b_slerp_n_f32(void *arg, size_t it)
 {
     pair_data *d = arg;
@@ -267,10 +278,13 @@ static void bench_slerp_f32_rows(bench_ctx *ctx)
     double outside = bench_time(ctx, b_slerp, d, PAIRS);
     double n64 = bench_time(ctx, b_slerp_n, d, PAIRS);
     double n32 = bench_time(ctx, b_slerp_n_f32, d, PAIRS);
+    double nsame = bench_time(ctx, b_slerp_n_same, d, PAIRS);
     bench_report(g, "rot_slerp, unit double inputs, t in (0, 1)", unit, NULL, 0, NULL);
     bench_report(g, "rot_slerp, float-rounded inputs", flt, "unit inputs", unit, NULL);
     bench_report(g, "rot_slerp, t in [-0.5, 1.5]", outside, "t in (0, 1)", unit, NULL);
-    bench_report(g, "rot_slerp_n_f32", n32, "rot_slerp_n", n64, "target <= 1.1");
+    bench_report(g, "rot_slerp_n_f32", n32, "rot_slerp_n (unit doubles)", n64, "target <= 1.1");
+    bench_report(g, "rot_slerp_n_f32 vs same data in double", n32, "rot_slerp_n (float data)", nsame,
+                 "target <= 1.1");
 #ifdef ROTKIT_BENCH_EIGEN
     double eig = bench_time(ctx, b_eigen_slerp, d, PAIRS);
     bench_report(g, "Eigen slerp, random pairs", eig, NULL, 0, "baseline");

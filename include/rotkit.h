@@ -488,9 +488,12 @@ ROT_API rot_status rot_slerp_n_f32(const float *a, const float *b, const float *
  * 3x the fast path's cost): t outside [-1, 2] (computed as a exp(t step)
  * for accuracy at large |t|), the endpoints t = 0 and t = 1 (cheap: a
  * normalisation at most), rot_slerp_no_flip, and NaN / zero inputs.
- * Measured with bench/bench_many.c (module many; ratios in one run): see
- * the report of issue 12. rot_slerp_n_f32 costs the widening and rounding
- * of the values on top of rot_slerp_n. */
+ * Measured (bench/bench_many.c, module many, and min-of-21 loops; a
+ * shared, noisy machine): float-rounded inputs 1.25-1.4x unit double
+ * inputs (before: 3.4x, on the general path), t in [-0.5, 1.5] 0.8-1.0x
+ * t in (0, 1) (before: 3x). rot_slerp_n_f32 is 0.92-1.02x rot_slerp_n on
+ * the same float data held in doubles, 1.2-1.3x rot_slerp_n on unit
+ * doubles (the normalisation of both inputs). */
 
 /* ---- Curves through key rotations ----------------------------------------
  *
@@ -856,8 +859,14 @@ ROT_API rot_status rot_curve_create_f32(rot_curve_kind kind, const float *times,
  * rot_curve_eval_n_strided and rot_curve_eval_n_f32 run rot_curve_eval_n
  * on blocks of 64 samples (its runs restart at the multiples of 64 of the
  * call, so the blocks give the same results) into stack buffers and copy
- * them out. Measured (bench/bench_many.c, module many, ratios in one run):
- * see the report of issue 12. */
+ * them out (rot_curve_eval_n_f32: blocks of 256, times and results
+ * converted by flat loops). Measured (bench/bench_many.c, module many, 100
+ * curves of 40 keys, 600 frames; a shared, noisy machine): eval_many with
+ * cursors 0.15-0.6x a cached-segment Eigen Quaterniond::slerp loop over the
+ * same keys (SLERP), 0.5x (SPLINE values); without cursors about a
+ * rot_curve_eval loop. rot_curve_eval_n_f32 against rot_curve_eval_n:
+ * 1.05-1.1x (SPLINE), 1.13-1.3x (SLERP, whose own batch path is about
+ * 10 ns a sample, so the conversions and the copy show). */
 
 /* Implementation notes (may change between versions).
  * Storage: one allocation per curve: a header (80 bytes), then per key the

@@ -130,7 +130,7 @@ START_TEST(test_many_equals_eval)
         /* exactly at every knot of every curve, and just below it */
         for (size_t j = 0; j < n_knot_times; j++) {
             check_at(c, nc, knot_times[j], cur, omega);
-            check_at(c, nc, nextafter(knot_times[j], -INFINITY), cur, omega);
+            check_at(c, nc, nextafter(knot_times[j], -(double)INFINITY), cur, omega);
             check_at(c, nc, knot_times[j], cur, omega);
         }
         for (int i = 0; i < nc; i++) {
@@ -138,8 +138,8 @@ START_TEST(test_many_equals_eval)
             rot_curve_domain(c[i], &t0, &t1);
             check_at(c, nc, t0, cur, omega);
             check_at(c, nc, t1, cur, omega);
-            check_at(c, nc, nextafter(t1, -INFINITY), cur, omega);
-            check_at(c, nc, nextafter(t0, -INFINITY), cur, omega);
+            check_at(c, nc, nextafter(t1, -(double)INFINITY), cur, omega);
+            check_at(c, nc, nextafter(t0, -(double)INFINITY), cur, omega);
         }
     }
     /* a curve may repeat in the list */

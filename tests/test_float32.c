@@ -194,7 +194,7 @@ START_TEST(test_slerp_outside_unit_interval)
         if (i % 50 == 0) {
             for (int e = 0; e < 2; e++) { /* either side of -1 and of 2 */
                 rot_slerp(&a, &b, ends[e], &o);
-                rot_slerp(&a, &b, nextafter(ends[e], e ? INFINITY : -INFINITY), &o2);
+                rot_slerp(&a, &b, nextafter(ends[e], e ? (double)INFINITY : -(double)INFINITY), &o2);
                 ck_assert(t_quat_diff(&o, &o2) <= 16.0 * DBL_EPSILON);
             }
         }
