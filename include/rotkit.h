@@ -481,7 +481,7 @@ ROT_API rot_status rot_slerp_n(const rot_quat *a, const rot_quat *b, const doubl
  * EXTEND: q is the normalised key (rot_quat_normalize, bit for bit, up to
  * sign) and omega = alpha = 0 exactly, through rot_curve_eval and
  * rot_curve_eval_n.
- * Memory: at most 120 bytes per key plus a constant header (see
+ * Memory: at most 120 bytes per key (168 for HERMITE) plus a constant header (see
  * rot_curve_memory); construction also uses a temporary work area of at most
  * 224 bytes per key, freed before returning.
  * A curve does not change after creation: any number of threads may
@@ -491,12 +491,12 @@ typedef struct rot_curve rot_curve;
 
 typedef enum rot_curve_kind {  /* values 0 .. ROT_CURVE_KIND_COUNT - 1 in this order */
     ROT_CURVE_SLERP,            /* piecewise slerp: C0 */
-    ROT_CURVE_BEZIER,           /* Shoemake 1985 cubic Bezier, De Casteljau with slerp, C1 control points */
-    ROT_CURVE_SQUAD,            /* Shoemake 1987 squad, C1 */
+    ROT_CURVE_BEZIER,           /* cumulative cubic Bezier on Shoemake's control points (Kim-Kim-Shin 1995), C1 */
+    ROT_CURVE_SQUAD,            /* Shoemake 1987 squad with rotation-vector offsets, C1 */
     ROT_CURVE_SPLINE,           /* Park-Ravani cubic, globally solved natural C2 spline (default choice) */
     ROT_CURVE_SPLINE_RECURSIVE, /* Park-Ravani's own recursion, b0 = c0 = 0 */
     ROT_CURVE_STEP,             /* the last key at or before t: piecewise constant */
-    ROT_CURVE_HERMITE,          /* user rates at the keys (rot_curve_create_hermite) */
+    ROT_CURVE_HERMITE,          /* user rates at the keys (rot_curve_create_hermite): BEZIER's segments */
     ROT_CURVE_GLTF_CUBICSPLINE  /* glTF 2.0 CUBICSPLINE sampler (rot_curve_create_gltf) */
 } rot_curve_kind;
 
@@ -505,9 +505,11 @@ typedef enum rot_curve_kind {  /* values 0 .. ROT_CURVE_KIND_COUNT - 1 in this o
 
 /* End conditions (rot_curve_options.end).
  *   NATURAL  SPLINE: alpha = 0 at t_0 and t_{n-1} (the default).
- *            BEZIER/SQUAD: end tangents omega_0 = (3 phi_1/h_1 - omega_1)/2
- *            and omega_{n-1} = (3 phi_{n-1}/h_{n-1} - omega_{n-2})/2 (the
- *            Euclidean natural-end rule for a cubic Hermite segment).
+ *            BEZIER/SQUAD: end rates omega_0 = (3 phi_1/h_1 - omega_1^in)/2
+ *            and omega_{n-1} = (3 phi_{n-1}/h_{n-1} - omega_{n-2}^out)/2
+ *            (the Euclidean natural-end rule for a cubic Hermite segment,
+ *            with the rate at the segment's other end); n = 2: phi_1/h_1
+ *            at both ends.
  *   CLAMPED  omega(t_0) = omega_start and omega(t_{n-1}) = omega_end (body
  *            rates); SPLINE, BEZIER and SQUAD.
  *   PERIODIC closed loop: keys[n-1] must be the same rotation as keys[0]
@@ -524,20 +526,42 @@ typedef enum rot_curve_end {
 
 #define ROT_CURVE_PERIODIC_TOLERANCE 1e-9
 
-/* Tangent rule of BEZIER and SQUAD at interior keys (body rate omega_k).
- *   CATMULL_ROM  the non-uniform Catmull-Rom tangent (default)
- *                omega_k = (h_{k+1} phi_k / h_k + h_k phi_{k+1} / h_{k+1})
- *                          / (h_k + h_{k+1}),
- *                used with time-corrected control points on both sides, so
- *                the curves are C1 in t for any knot spacing.
- *   SHOEMAKE     Shoemake's original uniform rules, which ignore the
- *                times: tangent (phi_k + phi_{k+1})/2 per segment in tau
- *                units (for squad this is exactly Shoemake's s_k = q_k exp(
- *                -(log(q_k^-1 q_{k+1}) + log(q_k^-1 q_{k-1}))/4); for Bezier
- *                it is the rotation-vector form of his bisect(double(q_{k-1},
- *                q_k), q_{k+1}) construction with the control points at one
- *                third). C1 in t only for uniform knot spacing (kept for
- *                compatibility with other libraries). */
+/* Tangent rule of BEZIER and SQUAD: the body rates omega_k^in (arriving at
+ * key k) and omega_k^out (leaving it) at interior keys, per time unit
+ * (rot_curve_tangents returns them). phi_k, h_k: the step and length of
+ * the segment ending at key k.
+ *   CATMULL_ROM  the non-uniform Catmull-Rom rate (default)
+ *                omega_k^in = omega_k^out = (h_{k+1} phi_k / h_k +
+ *                                  h_k phi_{k+1} / h_{k+1}) / (h_k + h_{k+1}):
+ *                C1 in t for any knot spacing.
+ *   SHOEMAKE     Shoemake's original uniform rule, which ignores the times:
+ *                the tangent (phi_k + phi_{k+1})/2 per unit of each side's
+ *                segment parameter, omega_k^in = (phi_k + phi_{k+1})/(2 h_k),
+ *                omega_k^out = (phi_k + phi_{k+1})/(2 h_{k+1}) (for squad on
+ *                uniform knots Shoemake's s_k = q_k exp(-(log(q_k^-1 q_{k+1})
+ *                + log(q_k^-1 q_{k-1}))/4); for Bezier the rotation-vector
+ *                form of his bisect(double(q_{k-1}, q_k), q_{k+1}) with the
+ *                control points at one third). C1 in t only for uniform knot
+ *                spacing (kept for compatibility with other libraries).
+ *   TCB          Kochanek and Bartels (1984, eqs. 8-9: the source and
+ *                destination derivatives, with their adjustment for unequal
+ *                intervals, the factors 2 N_i/(N_{i-1} + N_i)), in rate
+ *                form with key k's tension t, continuity c, bias b
+ *                (rot_curve_options.tension/continuity/bias, or per key
+ *                rot_curve_options.tcb):
+ *                  omega_k^out = (1-t) [(1+c)(1+b) phi_k + (1-c)(1-b) phi_{k+1}]
+ *                                / (h_k + h_{k+1}),
+ *                  omega_k^in  = (1-t) [(1-c)(1+b) phi_k + (1+c)(1-b) phi_{k+1}]
+ *                                / (h_k + h_{k+1}).
+ *                t = c = b = 0 gives (phi_k + phi_{k+1})/(h_k + h_{k+1})
+ *                (Catmull-Rom on uniform knots); t = 1 stops at the key;
+ *                c != 0 makes omega^in != omega^out, so the curve is only
+ *                C0 at such keys (C1 where c = 0); b > 0 weights the step
+ *                before the key. Per-key values must be finite and in
+ *                [-1, 1] (else ROT_EDOM from creation).
+ * End keys follow rot_curve_end for every rule (PERIODIC: key 0 = key n-1
+ * is an interior key between phi_{n-1} and phi_1, with key 0's TCB
+ * values). */
 typedef enum rot_curve_tangent {
     ROT_CURVE_TANGENT_CATMULL_ROM = 0,
     ROT_CURVE_TANGENT_SHOEMAKE = 1,
@@ -619,21 +643,39 @@ ROT_API rot_status rot_curve_options_init(rot_curve_options *opt, unsigned int v
  * joining keys k-1 and k (step phi_k, length h_k, tau in [0, 1]):
  *   SLERP             R(t) = R_{k-1} exp(tau [phi_k]x): C0, omega constant
  *                     on each segment, alpha = 0.
- *   BEZIER            Shoemake (1985) cubic Bezier through De Casteljau's
- *                     construction with slerp on control points q_{k-1},
- *                     q_{k-1} exp(h_k omega_{k-1}/3), q_k exp(-h_k omega_k/3),
- *                     q_k (tangents omega_k: rot_curve_tangent): C1.
- *   SQUAD             Shoemake (1987): slerp(slerp(q_{k-1}, q_k, tau),
- *                     slerp(s_{k-1}^+, s_k^-, tau), 2 tau (1 - tau)) with
- *                     s_j^+ = q_j exp((h_{j+1} omega_j - phi_{j+1})/2),
- *                     s_j^- = q_j exp((phi_j - h_j omega_j)/2) (equal for
- *                     uniform knots, giving Shoemake's s_j): C1.
- *                     The slerps of BEZIER and SQUAD do not flip signs: each
- *                     follows the arc between its control points as given
- *                     (rot_slerp_no_flip's arc, also for points within
- *                     2e-10 rad of antipodal, e.g. a half-turn step with
- *                     zero clamped rates: there omega and alpha hold that
- *                     arc's axis fixed and stay finite).
+ *   BEZIER            the cumulative cubic Bezier on SO(3) (Kim, Kim and
+ *                     Shin, SIGGRAPH 1995, eq. 9 with the cumulative
+ *                     Bernstein basis) on Shoemake's (1985) control points
+ *                     q_{k-1}, q_{k-1} Exp(v1), q_k Exp(-v3), q_k:
+ *                       R(t) = q_{k-1} Exp(b1 v1) Exp(b2 v2) Exp(b3 v3),
+ *                       b1 = 1 - (1 - tau)^3, b2 = 3 tau^2 - 2 tau^3,
+ *                       b3 = tau^3, v1 = h_k omega_{k-1}^out / 3,
+ *                       v3 = h_k omega_k^in / 3 (rotation vectors of any
+ *                       size), v2 = the arc from q_{k-1} Exp(v1) to
+ *                       q_k Exp(-v3) (|v2| <= 2 pi, no sign flip, so
+ *                       R(t_k) = q_k with its sign);
+ *                     omega(t_{k-1}) = omega_{k-1}^out and omega(t_k) =
+ *                     omega_k^in exactly (to rounding), at any knot spacing
+ *                     and rate size (rates: rot_curve_tangent): C1.
+ *   SQUAD             Shoemake's (1987) squad with the offsets kept as
+ *                     rotation vectors:
+ *                       R(t) = q_{k-1} Exp(tau phi_k) Exp(u L),
+ *                       u = 2 tau (1 - tau), L = (1 - tau) a_{k-1}^+ + tau a_k^-,
+ *                       a_j^+ = (h_{j+1} omega_j^out - phi_{j+1})/2,
+ *                       a_j^- = (phi_j - h_j omega_j^in)/2
+ *                     (Shoemake's inner points are s_j^+ = q_j Exp(a_j^+),
+ *                     s_j^- = q_j Exp(a_j^-), equal for uniform knots; his
+ *                     relative rotation slerp(q, q; tau)^-1 slerp(s, s; tau)
+ *                     is replaced by the exponential of the linear
+ *                     interpolation of its end values, which is what keeps
+ *                     offsets beyond 2 pi): the rate per unit of tau is
+ *                     phi_k + 2 a_{k-1}^+ = h_k omega_{k-1}^out at tau = 0
+ *                     and phi_k - 2 a_k^- = h_k omega_k^in at tau = 1, so
+ *                     the end rates are met exactly (to rounding) at any
+ *                     spacing and rate size: C1.
+ *   HERMITE           BEZIER's segments with the caller's rates: built by
+ *                     rot_curve_create_hermite only (rot_curve_create and
+ *                     rot_curve_create_ex refuse it with ROT_EINVAL).
  *   SPLINE            Park and Ravani (1997): R(t) = R_{k-1} exp([a_k tau^3 +
  *                     b_k tau^2 + c_k tau]x), the coefficients from the knot
  *                     rates omega_j solving the whole C2 boundary-value
@@ -679,8 +721,8 @@ ROT_API rot_status rot_curve_create_ex(rot_curve_kind kind, const double *times,
  * angular velocity omega and acceleration alpha (per time unit), on the
  * segment given by the segment-index convention above (at a knot the
  * segment to the right); the kinds are continuous at knots as stated.
- * For SLERP, BEZIER and SQUAD, q is the same bits whether or not omega or
- * alpha is asked for.
+ * For SLERP, BEZIER, SQUAD and HERMITE, q is the same bits whether or not
+ * omega or alpha is asked for.
  * Outside [t_0, t_{n-1}]: see rot_curve_extrapolate. Does not allocate.
  * Errors: ROT_EINVAL for a NULL curve or q; ROT_EDOM for a non-finite t, or
  * t outside the domain under ROT_CURVE_EXTRAPOLATE_ERROR; ROT_ERANGE for t
@@ -692,7 +734,7 @@ ROT_API rot_status rot_curve_eval(const rot_curve *curve, double t, rot_quat *q,
 /* Evaluate at n times t[0..n-1] into q[0..n-1] (and omega[], alpha[] when
  * not NULL), in any order; increasing runs are cheapest. Does not allocate.
  * n = 0 is a no-op.
- * Results: omega and alpha, and q for BEZIER and SQUAD and for the splines
+ * Results: omega and alpha, and q for BEZIER, SQUAD, HERMITE and for the splines
  * when omega or alpha is asked for, are bit for bit those of rot_curve_eval.
  * Otherwise (SLERP, and the splines' values alone) the q differ from
  * rot_curve_eval's by rounding only: at most 4 DBL_EPSILON per component,
@@ -719,7 +761,62 @@ ROT_API void rot_curve_domain(const rot_curve *curve, double *t0, double *t1);
  * NULL. */
 ROT_API size_t rot_curve_memory(const rot_curve *curve);
 
-/* ---- [issue 12 WP-A: rot_curve_create_hermite, rot_curve_tangents go here] ---- */
+/* ---- Hermite curves with user rates, and the knot rates of the tangent rules ----
+ *
+ * Build a HERMITE curve through n keys at the given times with the caller's
+ * body angular velocities at the keys (rad per time unit, body frame, as
+ * rot_curve_eval's omega): rate_out[i] is the rate as the curve leaves key i
+ * (used by segment i), rate_in[i] as it arrives (used by segment i-1);
+ * rate_in NULL means rate_in = rate_out (C1 then). rate_in[0] and
+ * rate_out[n-1] are read (and checked) but not used inside the domain.
+ * Each segment is BEZIER's cumulative cubic Bezier (rot_curve_create) with
+ * v1 = h rate_out[k-1]/3 and v3 = h rate_in[k]/3, so it meets both keys
+ * and both rates exactly (to rounding) at any knot spacing and any rate
+ * size (rates of 200 rad/s over h = 1, i.e. 30 turns, are met; tested).
+ * Keys as rot_curve_create (any non-zero scale and sign; sign-aligned, so
+ * a rate describes the rotation, not the quaternion's sign).
+ * opt (NULL = defaults): only extrapolate applies (EXTEND continues the
+ * end segment's cubic; LOOP, CLAMP, ERROR as for every kind); end,
+ * omega_start/omega_end, tangent, tension/continuity/bias and tcb are
+ * ignored (not checked beyond rot_curve_create_ex's option checks).
+ * Rates from a tangent rule (Catmull-Rom, Shoemake, TCB) come from
+ * rot_curve_tangents below.
+ * Pose curves of kind HERMITE are refused (ROT_EINVAL): there is no way to
+ * pass rates through rot_pose_curve_create.
+ * Errors: ROT_EINVAL for NULL times, keys, rate_out or out, n = 0, an n
+ * whose storage overflows size_t, or bad options (as rot_curve_create_ex);
+ * ROT_ENOTINIT for options of version 0; ROT_EDOM for a non-finite rate (in
+ * either array), then rot_curve_create's ROT_EDOM and ROT_ERANGE cases
+ * (times, keys; ROT_ERANGE also when h rate/3 overflows); ROT_ENOMEM.
+ * *out is written only on success. Memory: rot_curve_create's plus 48 bytes
+ * per key (the rates are kept); the rates are copied. */
+ROT_API rot_status rot_curve_create_hermite(const double *times, const rot_quat *keys,
+                                            const rot_vec3 *rate_in, const rot_vec3 *rate_out,
+                                            size_t n, const rot_curve_options *opt,
+                                            rot_curve **out);
+
+/* The knot rates (body frame, per time unit) that a BEZIER or SQUAD curve
+ * built by rot_curve_create_ex(kind, times, keys, n, opt) uses: the tangent
+ * rule (rot_curve_tangent: Catmull-Rom, Shoemake or TCB) at interior keys
+ * and the end condition (rot_curve_end) at the ends. rate_in[k] is the rate
+ * arriving at key k, rate_out[k] leaving it (equal except for TCB with
+ * continuity != 0 and for SHOEMAKE on non-uniform knots). At the ends, which
+ * have one side only: rate_in[0] = rate_out[0] and rate_out[n-1] =
+ * rate_in[n-1], except PERIODIC, where rate_in[0] = rate_in[n-1] and
+ * rate_out[n-1] = rate_out[0] (the closing key). n = 1: zero rates.
+ * rot_curve_create_hermite(times, keys, rate_in, rate_out, n, ...) then
+ * gives the BEZIER curve of the same options (to rounding), so a tangent
+ * rule, TCB included, serves Hermite curves too, and the rates can be
+ * edited before.
+ * Errors: ROT_EINVAL for a kind other than BEZIER and SQUAD, NULL pointers,
+ * n = 0; otherwise exactly rot_curve_create_ex's errors for the same
+ * arguments (options, times, keys, PERIODIC closure, clamped rates,
+ * per-key TCB values); ROT_ENOMEM. rate_in and rate_out (n each) are
+ * written only on success. */
+ROT_API rot_status rot_curve_tangents(rot_curve_kind kind, const double *times,
+                                      const rot_quat *keys, size_t n,
+                                      const rot_curve_options *opt, rot_vec3 *rate_in,
+                                      rot_vec3 *rate_out);
 
 /* ---- [issue 12 WP-B: STEP notes, rot_gltf_interpolation, rot_curve_create_gltf go here] ---- */
 
@@ -729,13 +826,14 @@ ROT_API size_t rot_curve_memory(const rot_curve *curve);
  * Storage: one allocation per curve: a header (80 bytes), then per key the
  * time (8 bytes), one entry of a time index (8), the sign-aligned unit key
  * (32) and the data of the segment that starts there: SLERP phi (24),
- * BEZIER/SQUAD the two inner control points (64), the splines phi, b, c
- * (72; a = phi - b - c, so tau = 1 gives exactly phi): 72, 112 and 120
- * bytes per key. The time index cuts [t_0, t_{n-1}] into n - 1 equal
+ * BEZIER/HERMITE v1, v2, v3 and SQUAD phi, a^+, a^- (72), the splines
+ * phi, b, c (72; a = phi - b - c, so tau = 1 gives exactly phi): 72 bytes
+ * per key for SLERP, 120 for the others, plus the rates in and out (48)
+ * for HERMITE. The time index cuts [t_0, t_{n-1}] into n - 1 equal
  * buckets, each naming the segment at its start, so evaluation at random
  * times is a constant-time lookup for evenly spread knots (a binary search
- * otherwise). Construction work: 24 bytes per key for the steps, plus 32
- * for BEZIER/SQUAD (tangents, spacings) and 200 for SPLINE (knot rates, the
+ * otherwise). Construction work: 24 bytes per key for the steps, plus 48
+ * for BEZIER/SQUAD/HERMITE (knot rates in and out) and 200 for SPLINE (knot rates, the
  * block solver, segment geometry).
  * SPLINE solve: Newton's method on the knot rates from the linearised
  * solution, with a 3x3 block-tridiagonal (Thomas) solve per step (a
@@ -758,10 +856,16 @@ ROT_API size_t rot_curve_memory(const rot_curve *curve);
  * rot_curve_eval's own formula, bit for bit, because the quaternion
  * coefficients' rounding would exceed the bound there (13 to 33 eps were
  * seen at spacing ratios of 50 to 1000).
- * BEZIER and SQUAD take omega and alpha from second-order quaternion jets
- * of their slerp constructions (their own series for atan and sinc); each
- * jet's value part is the value form's slerp of the values (numerics.h), so
- * q is the value-only q bit for bit.
+ * BEZIER, HERMITE and SQUAD evaluate their products of exponentials
+ * directly (three Exp and three quaternion products for BEZIER/HERMITE,
+ * two of each for SQUAD; no libm call while each factor turns by at most
+ * pi); omega and alpha are analytic: for BEZIER/HERMITE the chain rule over
+ * the three fixed-axis factors (each rate rotated back with the factor's own
+ * quaternion), for SQUAD the fixed-axis factor plus Park-Ravani's J_r and
+ * its derivative for Exp(u L) (the spline kinds' coefficients, from the
+ * same sin/cos pair as the Exp). q is computed the same way with or without
+ * rates, and rot_curve_eval_n runs the same per-sample formula, so both are
+ * bit for bit rot_curve_eval's.
  * Kinds are rows of one table (src/curve_kind.h), each in its own file
  * (src/curve_slerp.c, src/curve_bezier.c, src/curve_spline.c); the knots
  * (times, index, extrapolation) are src/knots.c's, shared with the pose

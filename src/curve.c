@@ -24,7 +24,7 @@ static const rot_i_curve_kind *const kind_table[] = {
     [ROT_CURVE_SPLINE_RECURSIVE] = &rot_i_curve_spline_recursive,
     /* issue 12: rows to come (NULL: refused with ROT_EINVAL until then) */
     [ROT_CURVE_STEP] = NULL,
-    [ROT_CURVE_HERMITE] = NULL,
+    [ROT_CURVE_HERMITE] = &rot_i_curve_hermite,
     [ROT_CURVE_GLTF_CUBICSPLINE] = NULL,
 };
 _Static_assert(sizeof kind_table / sizeof kind_table[0] == ROT_CURVE_KIND_COUNT,

@@ -1,383 +1,205 @@
 /*
- * curve_bezier.c -- the BEZIER and SQUAD curve kinds: Shoemake's cubic
- * Bezier through De Casteljau's construction with slerp (1985) and squad
- * (1987), with time-corrected (non-uniform Catmull-Rom) or Shoemake's
- * uniform tangents, evaluated with analytic omega and alpha through
- * quaternion jets.
+ * curve_bezier.c -- the BEZIER, SQUAD and HERMITE curve kinds, their
+ * tangent rules (non-uniform Catmull-Rom, Shoemake's uniform rule,
+ * Kochanek-Bartels TCB), and the public rot_curve_create_hermite and
+ * rot_curve_tangents.
+ *
+ * Every construction keeps its control offsets as rotation vectors, so a
+ * segment matches its end rates exactly at any knot spacing and any rate
+ * size (a quaternion control point cannot hold an offset beyond 2 pi, which
+ * is what broke the De Casteljau / slerp forms of earlier versions).
+ *
+ * Segment k-1 -> k (knots.h's segment k-1), tau in [0, 1], step
+ * phi = log(q_{k-1}^* q_k), length h, knot rates w_out = rate leaving key
+ * k-1, w_in = rate arriving at key k (body frame, per time unit):
+ *
+ * BEZIER and HERMITE: the cumulative cubic Bezier on SO(3) (M.-J. Kim,
+ * M.-S. Kim, S. Y. Shin, "A general construction scheme for unit
+ * quaternion curves with simple high order derivatives", SIGGRAPH 1995,
+ * eq. (9) with the cumulative Bernstein basis of their section 4):
+ *   R(tau) = q_{k-1} Exp(b1 v1) Exp(b2 v2) Exp(b3 v3),
+ *   b1 = 1 - (1 - tau)^3,  b2 = 3 tau^2 - 2 tau^3,  b3 = tau^3,
+ *   v1 = h w_out / 3,  v3 = h w_in / 3 (any size),
+ *   v2 = the arc from q_{k-1} Exp(v1) to q_k Exp(-v3) as given (no sign
+ *        flip: rot_i_no_flip_step, |v2| <= 2 pi), so that R(1) = q_k with
+ *        its sign (the curve's quaternions are continuous across knots).
+ * The control points are Shoemake's (q_{k-1}, q_{k-1} Exp(v1),
+ * q_k Exp(-v3), q_k). Each factor turns about a fixed axis, so the body
+ * rate in tau is the chain (R = A B: omega_R = B^T omega_A + omega_B,
+ * alpha_R = B^T alpha_A - omega_B x (B^T omega_A) + alpha_B), with
+ * omega_j = b_j' v_j, alpha_j = b_j'' v_j:
+ *   omega(0) = b1'(0) v1 = 3 v1 = h w_out,  omega(1) = 3 v3 = h w_in.
+ *
+ * SQUAD: Shoemake's squad (1987) slerp(slerp(q_{k-1}, q_k; tau),
+ * slerp(s_{k-1}^+, s_k^-; tau); 2 tau (1 - tau)) with the relative rotation
+ * of its outer slerp, slerp(q,q)^-1 slerp(s,s), replaced by the exponential
+ * of the linear interpolation of its end values:
+ *   R(tau) = q_{k-1} Exp(tau phi) Exp(u L),  u = 2 tau (1 - tau),
+ *   L(tau) = (1 - tau) a^+ + tau a^-,
+ *   a^+ = (h w_out - phi)/2,  a^- = (phi - h w_in)/2 (rotation vectors),
+ * (s^+ = q_{k-1} Exp(a^+), s^- = q_k Exp(a^-): Shoemake's inner points).
+ * Body rate in tau (Park-Ravani's J_r for the second factor, r = u L):
+ *   omega = Exp(r)^T phi + J_r(r) r',  r' = u' L + u (a^- - a^+),
+ *   alpha = -omega_B x (Exp(r)^T phi) + J_r(r) r'' + Q_r(r'),
+ *   r'' = -4 L + 2 u' (a^- - a^+),
+ * so omega(0) = phi + 2 a^+ = h w_out and omega(1) = phi - 2 a^- = h w_in.
  *
  * References:
  *   K. Shoemake, "Animating rotation with quaternion curves", SIGGRAPH 1985.
  *   K. Shoemake, "Quaternion calculus and fast animation", SIGGRAPH course
  *     notes 1987 (squad).
+ *   D. Kochanek, R. Bartels, "Interpolating splines with local tension,
+ *     continuity, and bias control", SIGGRAPH 1984 (TCB).
  *   Non-uniform Catmull-Rom tangents: the derivation in the documentation of
  *     the `splines` Python package (M. Geier), "Catmull-Rom, non-uniform".
  *
- * Segment data: the two inner control points of segment i (Bezier: P1, P2;
- * squad: s_i^+, s_{i+1}^-), 8 doubles; the outer ones are the keys i, i+1.
- * Build work: the tangents (3 doubles per key) and spacings (1).
+ * Segment data (9 doubles): BEZIER/HERMITE v1, v2, v3; SQUAD phi, a^+, a^-.
+ * Key data (HERMITE): rate_in, rate_out (6 doubles per key).
+ * Build work: the knot rates in and out (6 doubles per key).
  */
 #include "curve_kind.h"
+#include "so3_coefs.h"
+
+#include "options.h"
 
 /* ======================================================================
- * Quaternion jets: value and first two derivatives, for the analytic
- * omega and alpha of the De Casteljau (Bezier) and squad constructions.
- * slerp(A, B, u) = A exp(u log(A^* B)) is written through smooth functions
- * of squared norms only, so nothing is singular when A = B:
- *   D = A^* B = (v, w), x = |v|^2, log D = L v with L = atan2(|v|, w)/|v|
- *     = G(x/w^2)/w for w > 0 (G(y) = atan(sqrt y)/sqrt y),
- *   exp(u L v) = (u S(z) L v, C(z)), z = u^2 L^2 x,
- *     S(z) = sin(sqrt z)/sqrt z, C(z) = cos(sqrt z).
+ * Tangent rules: knot rates in and out (body, per time unit)
  * ==================================================================== */
 
-typedef struct jet { double v, d, dd; } jet;
-typedef struct qjet { rot_quat v, d, dd; } qjet;
-
-static jet j_make(double v, double d, double dd)
-{
-    jet r = {v, d, dd};
-    return r;
-}
-
-static jet j_mul(jet a, jet b)
-{
-    return j_make(a.v * b.v, a.d * b.v + a.v * b.d, a.dd * b.v + 2.0 * a.d * b.d + a.v * b.dd);
-}
-
-static jet j_div(jet a, jet b)
-{
-    double q = a.v / b.v;
-    double qd = (a.d - q * b.d) / b.v;
-    double qdd = (a.dd - 2.0 * qd * b.d - q * b.dd) / b.v;
-    return j_make(q, qd, qdd);
-}
-
-/* f(x) given f, f', f'' at x.v (chain rule to second order). */
-static jet j_compose(jet x, double f, double f1, double f2)
-{
-    return j_make(f, f1 * x.d, f2 * x.d * x.d + f1 * x.dd);
-}
-
-static jet j_sqrt(jet x)
-{
-    double r = sqrt(x.v);
-    return j_compose(x, r, 0.5 / r, -0.25 / (r * x.v));
-}
-
-static jet j_atan2(jet y, jet x)
-{
-    double den = x.v * x.v + y.v * y.v;
-    double num = x.v * y.d - y.v * x.d;
-    double d1 = num / den;
-    double numd = x.v * y.dd - y.v * x.dd;
-    double dend = 2.0 * (x.v * x.d + y.v * y.d);
-    return j_make(atan2(y.v, x.v), d1, (numd - d1 * dend) / den);
-}
-
-/* G(y) = atan(sqrt y)/sqrt y and derivatives. Series sum (-1)^k y^k/(2k+1)
- * below y = 0.1 (18 terms: truncation < 1e-19); above, G' = (1/(1+y) -
- * G)/(2y) and G'' = (-1/(1+y)^2 - 3 G')/(2y) lose at most ~eps/y^2. */
-static jet j_G(jet y)
-{
-    double g, g1, g2;
-    if (y.v < 0.1) {
-        g = g1 = g2 = 0.0;
-        for (int k = 17; k >= 0; k--) {
-            double sg = (k & 1) ? -1.0 : 1.0, den = 2.0 * k + 1.0;
-            g = g * y.v + sg / den;
-            if (k >= 1)
-                g1 = g1 * y.v + sg * k / den;
-            if (k >= 2)
-                g2 = g2 * y.v + sg * k * (k - 1) / den;
-        }
-    } else {
-        double r = sqrt(y.v), op = 1.0 + y.v;
-        g = atan(r) / r;
-        g1 = (1.0 / op - g) / (2.0 * y.v);
-        g2 = (-1.0 / (op * op) - 3.0 * g1) / (2.0 * y.v);
-    }
-    return j_compose(y, g, g1, g2);
-}
-
-/* S(z) = sin(sqrt z)/sqrt z and C(z) = cos(sqrt z) with derivatives:
- * C' = -S/2, C'' = -S'/2, S' = (C - S)/(2z), S'' = (-S/2 - 3 S')/(2z);
- * series below z = 1 (14 terms, truncation < 1e-25). */
-static void j_SC(jet z, jet *S, jet *C)
-{
-    double s, s1, s2, c;
-    if (z.v < 1.0) {
-        s = s1 = s2 = c = 0.0;
-        /* 1/(2k+1)! and 1/(2k)! built downwards from k = 13. */
-        double fs[14], fc[14];
-        fs[0] = 1.0;
-        fc[0] = 1.0;
-        for (int k = 1; k < 14; k++) {
-            fc[k] = fs[k - 1] / (2.0 * k);
-            fs[k] = fc[k] / (2.0 * k + 1.0);
-        }
-        for (int k = 13; k >= 0; k--) {
-            double sg = (k & 1) ? -1.0 : 1.0;
-            s = s * z.v + sg * fs[k];
-            c = c * z.v + sg * fc[k];
-            if (k >= 1)
-                s1 = s1 * z.v + sg * k * fs[k];
-            if (k >= 2)
-                s2 = s2 * z.v + sg * k * (k - 1) * fs[k];
-        }
-    } else {
-        double r = sqrt(z.v);
-        s = sin(r) / r;
-        c = cos(r);
-        s1 = (c - s) / (2.0 * z.v);
-        s2 = (-0.5 * s - 3.0 * s1) / (2.0 * z.v);
-    }
-    *S = j_compose(z, s, s1, s2);
-    *C = j_compose(z, c, -0.5 * s, -0.5 * s1);
-}
-
-static qjet qj_const(rot_quat q)
-{
-    qjet r;
-    r.v = q;
-    r.d = r.dd = rot_i_quat(0.0, 0.0, 0.0, 0.0);
-    return r;
-}
-
-static rot_quat q_add(rot_quat a, rot_quat b)
-{
-    return rot_i_quat(a.x + b.x, a.y + b.y, a.z + b.z, a.w + b.w);
-}
-
-static rot_quat q_scale(rot_quat a, double s)
-{
-    return rot_i_quat(a.x * s, a.y * s, a.z * s, a.w * s);
-}
-
-static qjet qj_mul(const qjet *a, const qjet *b)
-{
-    qjet r;
-    r.v = rot_i_qmul(a->v, b->v);
-    r.d = q_add(rot_i_qmul(a->d, b->v), rot_i_qmul(a->v, b->d));
-    r.dd = q_add(q_add(rot_i_qmul(a->dd, b->v), q_scale(rot_i_qmul(a->d, b->d), 2.0)),
-                 rot_i_qmul(a->v, b->dd));
-    return r;
-}
-
-static qjet qj_conj(const qjet *a)
-{
-    qjet r = {rot_i_qconj(a->v), rot_i_qconj(a->d), rot_i_qconj(a->dd)};
-    return r;
-}
-
-/* L = atan2(|v|, w)/|v| for the unit D = (v, w), as a jet in x = |v|^2 and w. */
-static jet j_logfactor(jet x, jet w)
-{
-    if (w.v > 0.0 && x.v < 0.25) {
-        jet y = j_div(x, j_mul(w, w));
-        return j_div(j_G(y), w);
-    }
-    jet nv = j_sqrt(x);
-    return j_div(j_atan2(nv, w), nv);
-}
-
-/* slerp(A, B, u) = A exp(u log(A^* B)) without any sign flip, as a jet:
- * the arc of rot_i_no_flip_step (the long one when A.B < 0), with
- * numerics.h's near-antipodal policy: within ROT_I_ANTIPODAL_TH rad of
- * B = -A the long arc's axis n = vec(A^* B)/|vec(A^* B)| (the body x axis
- * when that is exactly 0) is set by rounding, and the derivatives of the
- * general form (through log) overflow; there the axis is held fixed and
- * the derivatives come from the angle alpha = 2 atan2(n.v, w) only, which
- * keeps omega and alpha finite, the value being the value form's arc.
- * The value part is the value form's own (rot_i_slerp_no_flip of the
- * values), not the jet's product: the series and cut-offs of the jet differ
- * from numerics.h's, so the jet's value would differ from it in the last
- * bits, and q would depend on whether omega or alpha were asked for; with
- * the value form's value, the chain of values is that of the value-only
- * evaluation, bit for bit (the derivatives still come from the jet, which
- * is consistent with it to rounding). */
-/* qj_slerp in two parts: what depends only on the ends (D = A^* B, the
- * branch, log's factor L as a jet, or the antipodal branch's angle jet),
- * and the rest at u. An arc with constant ends (the first De Casteljau
- * level, squad's two arcs) is prepared once per run of samples; the
- * results are qj_slerp's bit for bit (the same operations). */
-typedef struct qj_arc {
-    int anti;            /* the near-antipodal branch */
-    rot_vec3 v0, v1, v2; /* vec of D and of its derivatives */
-    rot_vec3 n;          /* anti: the held axis */
-    jet x, L;            /* general: |v|^2 and L as jets */
-    jet ang;             /* anti: atan2(n.v, w) = alpha / 2 as a jet */
-    rot_quat bv;         /* the value of B, for the value part */
-} qj_arc;
-
-static inline qj_arc qj_arc_prepare(const qjet *A, const qjet *B)
-{
-    qjet Ac = qj_conj(A);
-    qjet D = qj_mul(&Ac, B);
-    qj_arc r;
-    r.bv = B->v;
-    r.v0 = rot_i_qvec(D.v);
-    r.v1 = rot_i_qvec(D.d);
-    r.v2 = rot_i_qvec(D.dd);
-    jet w = j_make(D.v.w, D.d.w, D.dd.w);
-    r.anti = D.v.w < 0.0 && rot_i_dot3(r.v0, r.v0) < ROT_I_ANTIPODAL_X;
-    if (r.anti) {
-        double vn = rot_i_norm3(r.v0);
-        /* component-wise: 1/vn would overflow for a subnormal vn */
-        r.n = vn == 0.0 ? rot_i_vec3(1.0, 0.0, 0.0)
-                        : rot_i_vec3(r.v0.x / vn, r.v0.y / vn, r.v0.z / vn);
-        jet sj = j_make(vn, rot_i_dot3(r.n, r.v1), rot_i_dot3(r.n, r.v2));
-        r.ang = j_atan2(sj, w);
-        r.x = r.L = j_make(0.0, 0.0, 0.0);
-        return r;
-    }
-    r.n = rot_i_vec3(0.0, 0.0, 0.0);
-    r.ang = j_make(0.0, 0.0, 0.0);
-    r.x = j_make(rot_i_dot3(r.v0, r.v0), 2.0 * rot_i_dot3(r.v0, r.v1),
-                 2.0 * (rot_i_dot3(r.v1, r.v1) + rot_i_dot3(r.v0, r.v2)));
-    r.L = j_logfactor(r.x, w);
-    return r;
-}
-
-static inline qjet qj_arc_at(const qj_arc *r, const qjet *A, jet u)
-{
-    qjet E;
-    if (r->anti) {
-        rot_vec3 n = r->n;
-        jet half = j_mul(u, r->ang); /* u alpha / 2 */
-        double sn = sin(half.v), cs = cos(half.v);
-        jet S = j_compose(half, sn, cs, -sn), C = j_compose(half, cs, -sn, -cs);
-        E.v = rot_i_quat(S.v * n.x, S.v * n.y, S.v * n.z, C.v);
-        E.d = rot_i_quat(S.d * n.x, S.d * n.y, S.d * n.z, C.d);
-        E.dd = rot_i_quat(S.dd * n.x, S.dd * n.y, S.dd * n.z, C.dd);
-        qjet res = qj_mul(A, &E);
-        res.v = rot_i_slerp_no_flip(A->v, r->bv, u.v);
-        return res;
-    }
-    rot_vec3 v0 = r->v0, v1 = r->v1, v2 = r->v2;
-    jet uL = j_mul(u, r->L);
-    jet z = j_mul(j_mul(uL, uL), r->x);
-    jet S, C;
-    j_SC(z, &S, &C);
-    jet k = j_mul(uL, S);
-    E.v = rot_i_quat(k.v * v0.x, k.v * v0.y, k.v * v0.z, C.v);
-    E.d = rot_i_quat(k.d * v0.x + k.v * v1.x, k.d * v0.y + k.v * v1.y,
-                     k.d * v0.z + k.v * v1.z, C.d);
-    E.dd = rot_i_quat(k.dd * v0.x + 2.0 * k.d * v1.x + k.v * v2.x,
-                      k.dd * v0.y + 2.0 * k.d * v1.y + k.v * v2.y,
-                      k.dd * v0.z + 2.0 * k.d * v1.z + k.v * v2.z, C.dd);
-    qjet res = qj_mul(A, &E);
-    res.v = rot_i_slerp_no_flip(A->v, r->bv, u.v);
-    return res;
-}
-
-static qjet qj_slerp(const qjet *A, const qjet *B, jet u)
-{
-    qj_arc r = qj_arc_prepare(A, B);
-    return qj_arc_at(&r, A, u);
-}
-
-/* Plain (value only) slerp without flip: the library's one
- * (rot_i_slerp_no_flip, same arc and near-antipodal policy as qj_slerp). */
-static rot_quat q_slerp_nf(rot_quat a, rot_quat b, double u)
-{
-    return rot_i_slerp_no_flip(a, b, u);
-}
-
-/* omega = 2 vec(q^* q') / h, alpha = 2 vec(q^* q'') / h^2 for the jet in tau. */
-static void qj_rates(const qjet *j, double h, rot_vec3 *omega, rot_vec3 *alpha)
-{
-    rot_quat qc = rot_i_qconj(j->v);
-    if (omega)
-        *omega = rot_i_scale(rot_i_qvec(rot_i_qmul(qc, j->d)), 2.0 / h);
-    if (alpha)
-        *alpha = rot_i_scale(rot_i_qvec(rot_i_qmul(qc, j->dd)), 2.0 / (h * h));
-}
-
-/* ======================================================================
- * Tangents and control points
- * ==================================================================== */
-
-/* Non-uniform Catmull-Rom tangent at a key between steps (hl, pl), (hr, pr). */
+/* Non-uniform Catmull-Rom rate at a key between steps (hl, pl), (hr, pr). */
 static rot_vec3 catmull_rom(double hl, rot_vec3 pl, double hr, rot_vec3 pr)
 {
     return rot_i_scale(rot_i_add(rot_i_scale(pl, hr / hl), rot_i_scale(pr, hl / hr)),
                        1.0 / (hl + hr));
 }
 
-/* Knot tangents (body rates) for Bezier/squad, with effective spacings he
- * (h_i, or 1 for the uniform Shoemake rule). phi[i], he[i] for segment i. */
-static void bezier_tangents(size_t n, const rot_vec3 *phi, const double *he,
-                            const rot_curve_options *o, rot_vec3 *w)
+/* Tension, continuity, bias of key k (the per-key array, else the global
+ * three). */
+static void key_tcb(const rot_curve_options *o, size_t k, double *tn, double *cn, double *bs)
 {
-    for (size_t k = 1; k + 1 < n; k++)
-        w[k] = catmull_rom(he[k], phi[k], he[k + 1], phi[k + 1]);
-    if (o->end == ROT_CURVE_END_PERIODIC) {
-        w[0] = w[n - 1] = catmull_rom(he[n - 1], phi[n - 1], he[1], phi[1]);
-    } else if (o->end == ROT_CURVE_END_CLAMPED) {
-        /* Given in time units; he/h converts for the uniform rule. */
-        w[0] = o->omega_start;
-        w[n - 1] = o->omega_end;
-    } else if (n == 2) {
-        w[0] = w[1] = rot_i_scale(phi[1], 1.0 / he[1]);
+    if (o->tcb) {
+        *tn = o->tcb[3 * k];
+        *cn = o->tcb[3 * k + 1];
+        *bs = o->tcb[3 * k + 2];
     } else {
-        w[0] = rot_i_scale(rot_i_sub(rot_i_scale(phi[1], 3.0 / he[1]), w[1]), 0.5);
-        w[n - 1] = rot_i_scale(rot_i_sub(rot_i_scale(phi[n - 1], 3.0 / he[n - 1]), w[n - 2]),
-                               0.5);
+        *tn = o->tension;
+        *cn = o->continuity;
+        *bs = o->bias;
     }
 }
 
-static void put_quat(double *p, rot_quat q)
+/* The rates at a key between the step (hl, pl) arriving and (hr, pr)
+ * leaving, by the rule of o (key k's TCB parameters). */
+static void key_rates(const rot_curve_options *o, size_t k, double hl, rot_vec3 pl, double hr,
+                      rot_vec3 pr, rot_vec3 *win, rot_vec3 *wout)
 {
-    p[0] = q.x;
-    p[1] = q.y;
-    p[2] = q.z;
-    p[3] = q.w;
+    switch (o->tangent) {
+    case ROT_CURVE_TANGENT_CATMULL_ROM:
+        *win = *wout = catmull_rom(hl, pl, hr, pr);
+        return;
+    case ROT_CURVE_TANGENT_SHOEMAKE: {
+        /* (phi_k + phi_{k+1})/2 per unit of each side's tau */
+        rot_vec3 tg = rot_i_scale(rot_i_add(pl, pr), 0.5);
+        *win = rot_i_scale(tg, 1.0 / hl);
+        *wout = rot_i_scale(tg, 1.0 / hr);
+        return;
+    }
+    case ROT_CURVE_TANGENT_TCB: {
+        /* Kochanek-Bartels (1984), eqs. (8)-(9) (source and destination
+         * derivatives) with their adjustment for unequal intervals (the
+         * factors 2 N_i/(N_{i-1} + N_i), section 5), in rate form: */
+        double tn, cn, bs;
+        key_tcb(o, k, &tn, &cn, &bs);
+        double s = (1.0 - tn) / (hl + hr);
+        *wout = rot_i_add(rot_i_scale(pl, s * (1.0 + cn) * (1.0 + bs)),
+                          rot_i_scale(pr, s * (1.0 - cn) * (1.0 - bs)));
+        *win = rot_i_add(rot_i_scale(pl, s * (1.0 - cn) * (1.0 + bs)),
+                         rot_i_scale(pr, s * (1.0 + cn) * (1.0 - bs)));
+        return;
+    }
+    }
+    *win = *wout = rot_i_vec3(0.0, 0.0, 0.0); /* not reached: validated enum */
 }
 
+/* Per-key TCB values: finite and in [-1, 1] (ROT_EDOM otherwise). */
+static rot_status tcb_check(const rot_curve_options *o, size_t n)
+{
+    if (o->tangent != ROT_CURVE_TANGENT_TCB || !o->tcb)
+        return ROT_OK;
+    for (size_t j = 0; j < 3 * n; j++)
+        if (!(fabs(o->tcb[j]) <= 1.0))
+            return ROT_EDOM;
+    return ROT_OK;
+}
 
-/* The knot tangents of both kinds in tau units of each side: he[i] (the
- * spacing, or 1 for the uniform Shoemake rule) and w[k] (body rates). */
-static void knot_rates(const rot_curve *c, const rot_curve_options *o, const rot_vec3 *phi,
-                       double *he, rot_vec3 *w)
+/* The knot rates of BEZIER and SQUAD (rot_curve_tangents' definition):
+ * win[k] arriving at key k, wout[k] leaving it, for n >= 2 keys at times t
+ * with steps phi[1..n-1]; o validated (and its per-key TCB values). */
+static void rule_rates(const double *t, const rot_vec3 *phi, size_t n, const rot_curve_options *o,
+                       rot_vec3 *win, rot_vec3 *wout)
+{
+    for (size_t k = 1; k + 1 < n; k++)
+        key_rates(o, k, t[k] - t[k - 1], phi[k], t[k + 1] - t[k], phi[k + 1], &win[k], &wout[k]);
+    double h1 = t[1] - t[0], hn = t[n - 1] - t[n - 2];
+    switch (o->end) {
+    case ROT_CURVE_END_PERIODIC:
+        /* key 0 = key n-1: the step arriving is phi_{n-1}, leaving phi_1 */
+        key_rates(o, 0, hn, phi[n - 1], h1, phi[1], &win[n - 1], &wout[0]);
+        win[0] = win[n - 1];
+        wout[n - 1] = wout[0];
+        return;
+    case ROT_CURVE_END_CLAMPED:
+        win[0] = wout[0] = o->omega_start;
+        win[n - 1] = wout[n - 1] = o->omega_end;
+        return;
+    case ROT_CURVE_END_NATURAL:
+        break;
+    }
+    if (n == 2) {
+        wout[0] = win[1] = rot_i_scale(phi[1], 1.0 / h1);
+    } else {
+        /* the Euclidean natural-end rule of a cubic Hermite segment */
+        wout[0] = rot_i_scale(rot_i_sub(rot_i_scale(phi[1], 3.0 / h1), win[1]), 0.5);
+        win[n - 1] = rot_i_scale(rot_i_sub(rot_i_scale(phi[n - 1], 3.0 / hn), wout[n - 2]), 0.5);
+    }
+    win[0] = wout[0];
+    wout[n - 1] = win[n - 1];
+}
+
+/* ======================================================================
+ * Segment data
+ * ==================================================================== */
+
+static void put_vec(double *p, rot_vec3 v)
+{
+    p[0] = v.x;
+    p[1] = v.y;
+    p[2] = v.z;
+}
+
+static rot_vec3 get_vec(const double *p)
+{
+    return rot_i_vec3(p[0], p[1], p[2]);
+}
+
+/* Cumulative Bezier segments from the knot rates (BEZIER, HERMITE). */
+static void bezier_segments(rot_curve *c, const rot_vec3 *win, const rot_vec3 *wout)
 {
     size_t n = c->k.n;
     const double *t = c->k.t;
-    int uniform = o->tangent == ROT_CURVE_TANGENT_SHOEMAKE;
-    for (size_t i = 1; i < n; i++)
-        he[i] = uniform ? 1.0 : t[i] - t[i - 1];
-    bezier_tangents(n, phi, he, o, w);
-    if (uniform && o->end == ROT_CURVE_END_CLAMPED) {
-        /* The end rates are in time units: in tau units they are h w. */
-        w[0] = rot_i_scale(w[0], t[1] - t[0]);
-        w[n - 1] = rot_i_scale(w[n - 1], t[n - 1] - t[n - 2]);
-    }
-}
-
-/* The two inner control points of every segment from the knot rates.
- * work: he (n doubles), then w (3n). */
-static void control_points_build(rot_curve *c, const rot_curve_options *o, const rot_vec3 *phi,
-                                 double *work, int squad)
-{
-    size_t n = c->k.n;
-    double *he = work;
-    rot_vec3 *w = (rot_vec3 *)(void *)(work + n);
-    knot_rates(c, o, phi, he, w);
     for (size_t i = 1; i < n; i++) {
+        double h = t[i] - t[i - 1];
+        rot_vec3 v1 = rot_i_scale(wout[i - 1], h / 3.0), v3 = rot_i_scale(win[i], h / 3.0);
+        /* the same Exp as the evaluation at tau = 1 (b_j = 1 exactly), so
+         * R(1) = q_k to rounding at any |v| */
+        rot_quat a = rot_i_qmul(c->q[i - 1], rot_i_quat_exp(v1));
+        rot_quat b = rot_i_qmul(c->q[i], rot_i_quat_exp(rot_i_scale(v3, -1.0)));
+        /* a, b are unit to rounding; the arc between them as given */
+        rot_vec3 v2 = rot_i_no_flip_step(a, b);
         double *p = rot_i_curve_seg_w(c, i - 1);
-        rot_quat qa = c->q[i - 1], qb = c->q[i];
-        rot_vec3 ta = rot_i_scale(w[i - 1], he[i]), tb = rot_i_scale(w[i], he[i]);
-        rot_vec3 va, vb;
-        if (squad) {
-            /* squad's rate at tau = 0 is phi_i + 2 log(q_{i-1}^-1 s^+), at
-             * tau = 1 it is phi_i - 2 log(q_i^-1 s^-). */
-            va = rot_i_scale(rot_i_sub(ta, phi[i]), 0.5);
-            vb = rot_i_scale(rot_i_sub(phi[i], tb), 0.5);
-        } else {
-            /* The Bezier's rate at tau = 0 is 3 log(P0^-1 P1) (De Casteljau). */
-            va = rot_i_scale(ta, 1.0 / 3.0);
-            vb = rot_i_scale(tb, -1.0 / 3.0);
-        }
-        put_quat(p, rot_i_qmul(qa, rot_i_quat_exp(va)));
-        put_quat(p + 4, rot_i_qmul(qb, rot_i_quat_exp(vb)));
+        put_vec(p, v1);
+        put_vec(p + 3, v2);
+        put_vec(p + 6, v3);
     }
 }
 
@@ -385,7 +207,30 @@ static rot_status bezier_build(rot_curve *c, const rot_curve_options *o, const r
                                double *work, const void *key_data)
 {
     (void)key_data;
-    control_points_build(c, o, phi, work, 0);
+    size_t n = c->k.n;
+    rot_status st = tcb_check(o, n);
+    if (st != ROT_OK)
+        return st;
+    rot_vec3 *win = (rot_vec3 *)(void *)work, *wout = win + n;
+    rule_rates(c->k.t, phi, n, o, win, wout);
+    bezier_segments(c, win, wout);
+    return ROT_OK;
+}
+
+static rot_status hermite_build(rot_curve *c, const rot_curve_options *o, const rot_vec3 *phi,
+                                double *work, const void *key_data)
+{
+    (void)o;
+    (void)phi;
+    (void)key_data;
+    size_t n = c->k.n;
+    rot_vec3 *win = (rot_vec3 *)(void *)work, *wout = win + n;
+    for (size_t k = 0; k < n; k++) {
+        const double *kd = c->key_data + 6 * k;
+        win[k] = get_vec(kd);
+        wout[k] = get_vec(kd + 3);
+    }
+    bezier_segments(c, win, wout);
     return ROT_OK;
 }
 
@@ -393,7 +238,22 @@ static rot_status squad_build(rot_curve *c, const rot_curve_options *o, const ro
                               double *work, const void *key_data)
 {
     (void)key_data;
-    control_points_build(c, o, phi, work, 1);
+    size_t n = c->k.n;
+    rot_status st = tcb_check(o, n);
+    if (st != ROT_OK)
+        return st;
+    rot_vec3 *win = (rot_vec3 *)(void *)work, *wout = win + n;
+    rule_rates(c->k.t, phi, n, o, win, wout);
+    const double *t = c->k.t;
+    for (size_t i = 1; i < n; i++) {
+        double h = t[i] - t[i - 1];
+        rot_vec3 ap = rot_i_scale(rot_i_sub(rot_i_scale(wout[i - 1], h), phi[i]), 0.5);
+        rot_vec3 am = rot_i_scale(rot_i_sub(phi[i], rot_i_scale(win[i], h)), 0.5);
+        double *p = rot_i_curve_seg_w(c, i - 1);
+        put_vec(p, phi[i]);
+        put_vec(p + 3, ap);
+        put_vec(p + 6, am);
+    }
     return ROT_OK;
 }
 
@@ -401,224 +261,157 @@ static rot_status squad_build(rot_curve *c, const rot_curve_options *o, const ro
  * Evaluation
  * ==================================================================== */
 
-static rot_quat seg_quat(const double *p)
+/* A segment whose data is all zero (identical keys with zero rates) is
+ * constant: the key and exactly zero rates, for every tau. */
+static int seg_zero(const double *p)
 {
-    return rot_i_quat(p[0], p[1], p[2], p[3]);
+    for (int j = 0; j < 9; j++)
+        if (p[j] != 0.0)
+            return 0;
+    return 1;
 }
 
-static int q_same(rot_quat a, rot_quat b)
+static void constant_out(rot_quat q0, rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha)
 {
-    return a.x == b.x && a.y == b.y && a.z == b.z && a.w == b.w;
-}
-
-/* A segment whose four control points coincide (identical keys with zero
- * tangents) is constant: the key and exactly zero rates, for every tau (the
- * slerps would reproduce the point only to rounding, and the final
- * normalisation is not idempotent). */
-static int constant_segment(rot_quat q0, rot_quat s0, rot_quat s1, rot_quat q1, rot_quat *q,
-                            rot_vec3 *omega, rot_vec3 *alpha)
-{
-    if (!(q_same(q0, s0) && q_same(q0, s1) && q_same(q0, q1)))
-        return 0;
     *q = q0;
     if (omega)
         *omega = rot_i_vec3(0.0, 0.0, 0.0);
     if (alpha)
         *alpha = rot_i_vec3(0.0, 0.0, 0.0);
-    return 1;
 }
 
-static void finish(rot_quat *q)
+/* R(e)^T x for the unit e = (u, c): x - 2c (u x x) + 2 u x (u x x). */
+static inline rot_vec3 rotate_inv(rot_quat e, rot_vec3 x)
 {
-    rot_quat u;
-    if (rot_i_quat_normalize(*q, &u))
-        *q = u;
+    rot_vec3 u = rot_i_qvec(e);
+    rot_vec3 ux = rot_i_cross(u, x), uux = rot_i_cross(u, ux);
+    double c2 = 2.0 * e.w;
+    return rot_i_vec3(x.x - c2 * ux.x + 2.0 * uux.x, x.y - c2 * ux.y + 2.0 * uux.y,
+                      x.z - c2 * ux.z + 2.0 * uux.z);
 }
 
-/* The jet paths (rates asked for), split so that a run of samples
- * prepares the constant-ended arcs once (qj_arc_prepare). */
-typedef struct bezier_arcs {
-    qjet P[4];    /* the control points as constant jets */
-    qj_arc a[3];  /* Bezier: P0 P1, P1 P2, P2 P3; squad: P0 P3, P1 P2 */
-} bezier_arcs;
-
-static void bezier_arcs_prepare(rot_quat q0, rot_quat s0, rot_quat s1, rot_quat q1,
-                                bezier_arcs *r)
+/* The product of unit factors, renormalised (its norm drifts by a few
+ * rounding errors per product): numerics.h's near-unit form, no sqrt. */
+static inline void finish(rot_quat p, rot_quat *q)
 {
-    r->P[0] = qj_const(q0);
-    r->P[1] = qj_const(s0);
-    r->P[2] = qj_const(s1);
-    r->P[3] = qj_const(q1);
-    for (int i = 0; i < 3; i++)
-        r->a[i] = qj_arc_prepare(&r->P[i], &r->P[i + 1]);
+    if (!rot_i_quat_normalize_near_unit(p, q))
+        *q = p;
 }
 
-static void squad_arcs_prepare(rot_quat q0, rot_quat s0, rot_quat s1, rot_quat q1,
-                               bezier_arcs *r)
-{
-    r->P[0] = qj_const(q0);
-    r->P[1] = qj_const(s0);
-    r->P[2] = qj_const(s1);
-    r->P[3] = qj_const(q1);
-    r->a[0] = qj_arc_prepare(&r->P[0], &r->P[3]);
-    r->a[1] = qj_arc_prepare(&r->P[1], &r->P[2]);
-}
-
-/* De Casteljau's jets at tau (before finish). */
-static inline void bezier_jet(const bezier_arcs *r, double tau, double h, rot_quat *q,
-                              rot_vec3 *omega, rot_vec3 *alpha)
-{
-    jet u = j_make(tau, 1.0, 0.0);
-    qjet a = qj_arc_at(&r->a[0], &r->P[0], u), b = qj_arc_at(&r->a[1], &r->P[1], u),
-         e = qj_arc_at(&r->a[2], &r->P[2], u);
-    qjet d = qj_slerp(&a, &b, u), f = qj_slerp(&b, &e, u);
-    qjet j = qj_slerp(&d, &f, u);
-    *q = j.v;
-    qj_rates(&j, h, omega, alpha);
-}
-
-/* squad's jets at tau (before finish). */
-static inline void squad_jet(const bezier_arcs *r, double tau, double h, rot_quat *q,
+/* The cumulative Bezier (BEZIER, HERMITE) at tau: q, and the rates when
+ * asked (the chain in the header comment). q is computed the same way
+ * either way (bit for bit). */
+static inline void bezier_at(rot_quat q0, const double *p, double tau, double h, rot_quat *q,
                              rot_vec3 *omega, rot_vec3 *alpha)
 {
-    jet u = j_make(tau, 1.0, 0.0);
-    qjet a = qj_arc_at(&r->a[0], &r->P[0], u), b = qj_arc_at(&r->a[1], &r->P[1], u);
-    qjet j = qj_slerp(&a, &b, j_make(2.0 * tau * (1.0 - tau), 2.0 - 4.0 * tau, -4.0));
-    *q = j.v;
-    qj_rates(&j, h, omega, alpha);
+    rot_vec3 v1 = get_vec(p), v2 = get_vec(p + 3), v3 = get_vec(p + 6);
+    double s = 1.0 - tau, t2 = tau * tau;
+    double b1 = 1.0 - s * s * s, b2 = t2 * (3.0 - 2.0 * tau), b3 = t2 * tau;
+    rot_quat e1 = rot_i_quat_exp(rot_i_scale(v1, b1)), e2 = rot_i_quat_exp(rot_i_scale(v2, b2)),
+             e3 = rot_i_quat_exp(rot_i_scale(v3, b3));
+    finish(rot_i_qmul(rot_i_qmul(rot_i_qmul(q0, e1), e2), e3), q);
+    if (!omega && !alpha)
+        return;
+    /* derivatives of the cumulative basis */
+    double d1 = 3.0 * s * s, d2 = 6.0 * tau * s, d3 = 3.0 * t2;
+    rot_vec3 w = rot_i_scale(v1, d1);
+    if (!alpha) {
+        w = rot_i_add(rotate_inv(e2, w), rot_i_scale(v2, d2));
+        w = rot_i_add(rotate_inv(e3, w), rot_i_scale(v3, d3));
+        *omega = rot_i_scale(w, 1.0 / h);
+        return;
+    }
+    double dd1 = -6.0 * s, dd2 = 6.0 - 12.0 * tau, dd3 = 6.0 * tau;
+    rot_vec3 a = rot_i_scale(v1, dd1);
+    /* factor 2 */
+    rot_vec3 wb = rot_i_scale(v2, d2), wr = rotate_inv(e2, w);
+    a = rot_i_add(rot_i_sub(rotate_inv(e2, a), rot_i_cross(wb, wr)), rot_i_scale(v2, dd2));
+    w = rot_i_add(wr, wb);
+    /* factor 3 */
+    wb = rot_i_scale(v3, d3);
+    wr = rotate_inv(e3, w);
+    a = rot_i_add(rot_i_sub(rotate_inv(e3, a), rot_i_cross(wb, wr)), rot_i_scale(v3, dd3));
+    w = rot_i_add(wr, wb);
+    if (omega)
+        *omega = rot_i_scale(w, 1.0 / h);
+    *alpha = rot_i_scale(a, 1.0 / (h * h));
+}
+
+/* The squad form at tau (header comment). */
+static inline void squad_at(rot_quat q0, const double *p, double tau, double h, rot_quat *q,
+                            rot_vec3 *omega, rot_vec3 *alpha)
+{
+    rot_vec3 phi = get_vec(p), ap = get_vec(p + 3), am = get_vec(p + 6);
+    double s = 1.0 - tau, u = 2.0 * tau * s;
+    rot_vec3 L = rot_i_add(rot_i_scale(ap, s), rot_i_scale(am, tau));
+    rot_vec3 r = rot_i_scale(L, u);
+    double sh, ch;
+    rot_i_half_sinc_cos(r, &sh, &ch);
+    rot_quat ea = rot_i_quat_exp(rot_i_scale(phi, tau));
+    rot_quat eb = rot_i_quat(0.5 * sh * r.x, 0.5 * sh * r.y, 0.5 * sh * r.z, ch);
+    finish(rot_i_qmul(rot_i_qmul(q0, ea), eb), q);
+    if (!omega && !alpha)
+        return;
+    double up = 2.0 - 4.0 * tau;
+    rot_vec3 dL = rot_i_sub(am, ap);
+    rot_vec3 rp = rot_i_add(rot_i_scale(L, up), rot_i_scale(dL, u));
+    rot_i_so3_coefs k = rot_i_so3_coefs_half(rot_i_norm3(r), sh, ch,
+                                             alpha ? ROT_I_SO3_DERIV : ROT_I_SO3_GAMMA);
+    rot_vec3 wa = rotate_inv(eb, phi), wb = rot_i_so3_jr_apply(r, &k, rp);
+    if (omega)
+        *omega = rot_i_scale(rot_i_add(wa, wb), 1.0 / h);
+    if (alpha) {
+        rot_vec3 rpp = rot_i_add(rot_i_scale(L, -4.0), rot_i_scale(dL, 2.0 * up));
+        rot_vec3 ab = rot_i_add(rot_i_so3_jr_apply(r, &k, rpp), rot_i_so3_jr_dir_quad(r, &k, rp));
+        *alpha = rot_i_scale(rot_i_sub(ab, rot_i_cross(wb, wa)), 1.0 / (h * h));
+    }
 }
 
 static void bezier_eval(const rot_curve *c, size_t seg, double tau, double h, rot_quat *q,
                         rot_vec3 *omega, rot_vec3 *alpha)
 {
     const double *p = rot_i_curve_seg(c, seg);
-    rot_quat q0 = c->q[seg], q1 = c->q[seg + 1], s0 = seg_quat(p), s1 = seg_quat(p + 4);
-    if (constant_segment(q0, s0, s1, q1, q, omega, alpha))
+    if (seg_zero(p)) {
+        constant_out(c->q[seg], q, omega, alpha);
         return;
-    if (!omega && !alpha) {
-        rot_quat a = q_slerp_nf(q0, s0, tau), b = q_slerp_nf(s0, s1, tau),
-                 e = q_slerp_nf(s1, q1, tau);
-        rot_quat d = q_slerp_nf(a, b, tau), f = q_slerp_nf(b, e, tau);
-        *q = q_slerp_nf(d, f, tau);
-    } else {
-        bezier_arcs arcs;
-        bezier_arcs_prepare(q0, s0, s1, q1, &arcs);
-        bezier_jet(&arcs, tau, h, q, omega, alpha);
     }
-    finish(q);
+    bezier_at(c->q[seg], p, tau, h, q, omega, alpha);
 }
 
 static void squad_eval(const rot_curve *c, size_t seg, double tau, double h, rot_quat *q,
                        rot_vec3 *omega, rot_vec3 *alpha)
 {
     const double *p = rot_i_curve_seg(c, seg);
-    rot_quat q0 = c->q[seg], q1 = c->q[seg + 1], s0 = seg_quat(p), s1 = seg_quat(p + 4);
-    if (constant_segment(q0, s0, s1, q1, q, omega, alpha))
+    if (seg_zero(p)) {
+        constant_out(c->q[seg], q, omega, alpha);
         return;
-    if (!omega && !alpha) {
-        *q = q_slerp_nf(q_slerp_nf(q0, q1, tau), q_slerp_nf(s0, s1, tau),
-                        2.0 * tau * (1.0 - tau));
-    } else {
-        bezier_arcs arcs;
-        squad_arcs_prepare(q0, s0, s1, q1, &arcs);
-        squad_jet(&arcs, tau, h, q, omega, alpha);
     }
-    finish(q);
+    squad_at(c->q[seg], p, tau, h, q, omega, alpha);
 }
 
-/* ======================================================================
- * Runs of sorted samples inside one segment (rot_curve_eval_n)
- *
- * The arcs whose ends are fixed on the segment (the first De Casteljau
- * level of the Bezier: q0 s0, s0 s1, s1 q1; squad's q0 q1 and s0 s1) take
- * their angle once per run (rot_i_slerp_arc_prepare): the samples are those
- * of bezier_eval / squad_eval bit for bit. With rates (jet_run) the
- * same for the jets' arcs (qj_arc_prepare).
- * ==================================================================== */
-
-/* With rates: the jets, the constant-ended arcs prepared once per run. */
-static size_t jet_run(const rot_curve *c, size_t seg, double lim, const double *t, size_t m,
-                      rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha, int squad)
+/* Runs of sorted samples inside one segment (rot_curve_eval_n): the
+ * per-sample formula of rot_curve_eval (bit for bit) without the
+ * per-sample search, policy and indirect call of the generic loop. */
+static inline size_t seg_run(const rot_curve *c, size_t seg, double lim, const double *t,
+                             size_t m, rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha, int squad)
 {
     const double *p = rot_i_curve_seg(c, seg);
     double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
-    rot_quat q0 = c->q[seg], q1 = c->q[seg + 1], s0 = seg_quat(p), s1 = seg_quat(p + 4);
-    rot_quat cq;
-    rot_vec3 cw, ca;
-    int constant = constant_segment(q0, s0, s1, q1, &cq, &cw, &ca);
-    bezier_arcs arcs;
-    if (!constant) {
-        if (squad)
-            squad_arcs_prepare(q0, s0, s1, q1, &arcs);
-        else
-            bezier_arcs_prepare(q0, s0, s1, q1, &arcs);
-    }
+    rot_quat q0 = c->q[seg];
+    int zero = seg_zero(p);
     size_t k = 0;
     for (; k < m; k++) {
         double tk = t[k];
         if (!(tk >= t0 && tk < lim))
             break;
         rot_vec3 *w = omega ? &omega[k] : NULL, *a = alpha ? &alpha[k] : NULL;
-        if (constant) {
-            q[k] = cq;
-            if (w)
-                *w = cw;
-            if (a)
-                *a = ca;
-            continue;
-        }
         double tau = (tk - t0) / h;
-        if (squad)
-            squad_jet(&arcs, tau, h, &q[k], w, a);
+        if (zero)
+            constant_out(q0, &q[k], w, a);
+        else if (squad)
+            squad_at(q0, p, tau, h, &q[k], w, a);
         else
-            bezier_jet(&arcs, tau, h, &q[k], w, a);
-        finish(&q[k]);
-    }
-    return k;
-}
-
-/* Runs of sorted samples inside one segment, values only: the arcs whose
- * ends are fixed for the segment (BEZIER's first De Casteljau level,
- * squad's two outer arcs) are prepared once per run; the results are those
- * of bezier_eval / squad_eval bit for bit. With rates: jet_run. */
-static size_t value_run(const rot_curve *c, size_t seg, double lim, const double *t, size_t m,
-                        rot_quat *q, int squad)
-{
-    const double *p = rot_i_curve_seg(c, seg);
-    double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
-    rot_quat q0 = c->q[seg], q1 = c->q[seg + 1], s0 = seg_quat(p), s1 = seg_quat(p + 4);
-    rot_quat cq;
-    int constant = constant_segment(q0, s0, s1, q1, &cq, NULL, NULL);
-    rot_i_slerp_arc_prep p0 = {0.0, 0.0, 0}, p1 = p0, p2 = p0;
-    if (!constant && squad) {
-        p0 = rot_i_slerp_arc_prepare(q0, q1);
-        p1 = rot_i_slerp_arc_prepare(s0, s1);
-    } else if (!constant) {
-        p0 = rot_i_slerp_arc_prepare(q0, s0);
-        p1 = rot_i_slerp_arc_prepare(s0, s1);
-        p2 = rot_i_slerp_arc_prepare(s1, q1);
-    }
-    size_t k = 0;
-    for (; k < m; k++) {
-        double tk = t[k];
-        if (!(tk >= t0 && tk < lim))
-            break;
-        if (constant) {
-            q[k] = cq;
-            continue;
-        }
-        double tau = (tk - t0) / h;
-        if (squad) {
-            q[k] = q_slerp_nf(rot_i_slerp_arc_at(q0, q1, &p0, tau),
-                              rot_i_slerp_arc_at(s0, s1, &p1, tau), 2.0 * tau * (1.0 - tau));
-        } else {
-            rot_quat a = rot_i_slerp_arc_at(q0, s0, &p0, tau),
-                     b = rot_i_slerp_arc_at(s0, s1, &p1, tau),
-                     e = rot_i_slerp_arc_at(s1, q1, &p2, tau);
-            rot_quat d = q_slerp_nf(a, b, tau), f = q_slerp_nf(b, e, tau);
-            q[k] = q_slerp_nf(d, f, tau);
-        }
-        finish(&q[k]);
+            bezier_at(q0, p, tau, h, &q[k], w, a);
     }
     return k;
 }
@@ -626,24 +419,20 @@ static size_t value_run(const rot_curve *c, size_t seg, double lim, const double
 static size_t bezier_run(const rot_curve *c, size_t seg, double lim, const double *t, size_t m,
                          rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha)
 {
-    if (omega || alpha)
-        return jet_run(c, seg, lim, t, m, q, omega, alpha, 0);
-    return value_run(c, seg, lim, t, m, q, 0);
+    return seg_run(c, seg, lim, t, m, q, omega, alpha, 0);
 }
 
 static size_t squad_run(const rot_curve *c, size_t seg, double lim, const double *t, size_t m,
                         rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha)
 {
-    if (omega || alpha)
-        return jet_run(c, seg, lim, t, m, q, omega, alpha, 1);
-    return value_run(c, seg, lim, t, m, q, 1);
+    return seg_run(c, seg, lim, t, m, q, omega, alpha, 1);
 }
 
 const rot_i_curve_kind rot_i_curve_bezier = {
     ROT_CURVE_BEZIER, "bezier",
-    8, /* seg_doubles: two control points */
+    9, /* seg_doubles: v1, v2, v3 */
     0, /* key_doubles */
-    4, /* work_doubles: spacing and tangent per key */
+    6, /* work_doubles: knot rates in and out */
     1, /* uses_end */
     2, /* keys_per_segment */
     ROT_POSE_TRANSLATION_HERMITE, /* pose_translation */
@@ -652,11 +441,93 @@ const rot_i_curve_kind rot_i_curve_bezier = {
 
 const rot_i_curve_kind rot_i_curve_squad = {
     ROT_CURVE_SQUAD, "squad",
-    8, /* seg_doubles: s_i^+, s_{i+1}^- */
+    9, /* seg_doubles: phi, a^+, a^- */
     0, /* key_doubles */
-    4, /* work_doubles: spacing and tangent per key */
+    6, /* work_doubles: knot rates in and out */
     1, /* uses_end */
     2, /* keys_per_segment */
     ROT_POSE_TRANSLATION_HERMITE, /* pose_translation */
     squad_build, squad_eval, squad_run,
 };
+
+const rot_i_curve_kind rot_i_curve_hermite = {
+    ROT_CURVE_HERMITE, "hermite",
+    9, /* seg_doubles: v1, v2, v3 (BEZIER's evaluator) */
+    6, /* key_doubles: rate_in, rate_out */
+    6, /* work_doubles: knot rates in and out */
+    0, /* uses_end: the rates are the caller's */
+    2, /* keys_per_segment */
+    /* pose_translation: pose curves of this kind are refused (no
+     * translation rates); the C1 Hermite rule, were they built */
+    ROT_POSE_TRANSLATION_HERMITE,
+    hermite_build, bezier_eval, bezier_run,
+};
+
+/* ======================================================================
+ * Public entry points
+ * ==================================================================== */
+
+rot_status rot_curve_create_hermite(const double *times, const rot_quat *keys,
+                                    const rot_vec3 *rate_in, const rot_vec3 *rate_out, size_t n,
+                                    const rot_curve_options *opt, rot_curve **out)
+{
+    if (!times || !keys || !rate_out || !out || n == 0 || !rot_i_size_ok(n, 6 * sizeof(double)))
+        return ROT_EINVAL;
+    /* the option errors first, as rot_curve_create_ex's */
+    rot_curve_options o;
+    rot_status st = rot_i_curve_options_copy(opt, &o);
+    if (st == ROT_OK)
+        st = rot_i_curve_options_check(&o);
+    if (st != ROT_OK)
+        return st;
+    for (size_t k = 0; k < n; k++)
+        if (!rot_i_isfinite_vec3(&rate_out[k]) || (rate_in && !rot_i_isfinite_vec3(&rate_in[k])))
+            return ROT_EDOM;
+    double *kd = malloc(n * 6 * sizeof(double));
+    if (!kd)
+        return ROT_ENOMEM;
+    for (size_t k = 0; k < n; k++) {
+        put_vec(kd + 6 * k, rate_in ? rate_in[k] : rate_out[k]);
+        put_vec(kd + 6 * k + 3, rate_out[k]);
+    }
+    st = rot_i_curve_create(ROT_CURVE_HERMITE, times, keys, kd, n, opt, out);
+    free(kd);
+    return st;
+}
+
+rot_status rot_curve_tangents(rot_curve_kind kind, const double *times, const rot_quat *keys,
+                              size_t n, const rot_curve_options *opt, rot_vec3 *rate_in,
+                              rot_vec3 *rate_out)
+{
+    if ((kind != ROT_CURVE_BEZIER && kind != ROT_CURVE_SQUAD) || !rate_in || !rate_out ||
+        !times || !keys || n == 0)
+        return ROT_EINVAL;
+    /* The curve's own creation: the same checks (and error codes), the
+     * same keys (normalised, sign-aligned) and steps, the same rule. */
+    rot_curve *c = NULL;
+    rot_status st = rot_i_curve_create(kind, times, keys, NULL, n, opt, &c);
+    if (st != ROT_OK)
+        return st;
+    if (n == 1) {
+        rate_in[0] = rate_out[0] = rot_i_vec3(0.0, 0.0, 0.0);
+        rot_curve_free(c);
+        return ROT_OK;
+    }
+    rot_curve_options o;
+    (void)rot_i_curve_options_copy(opt, &o); /* validated by the creation */
+    rot_vec3 *phi = malloc(3 * n * sizeof(rot_vec3));
+    if (!phi) {
+        rot_curve_free(c);
+        return ROT_ENOMEM;
+    }
+    rot_vec3 *win = phi + n, *wout = win + n;
+    phi[0] = rot_i_vec3(0.0, 0.0, 0.0);
+    for (size_t i = 1; i < n; i++) /* curve.c's steps, bit for bit */
+        phi[i] = rot_i_quat_log(rot_i_qmul(rot_i_qconj(c->q[i - 1]), c->q[i]));
+    rule_rates(c->k.t, phi, n, &o, win, wout);
+    memcpy(rate_in, win, n * sizeof(rot_vec3));
+    memcpy(rate_out, wout, n * sizeof(rot_vec3));
+    free(phi);
+    rot_curve_free(c);
+    return ROT_OK;
+}

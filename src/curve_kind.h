@@ -104,6 +104,7 @@ struct rot_i_curve_kind {
 extern const rot_i_curve_kind rot_i_curve_slerp;            /* curve_slerp.c */
 extern const rot_i_curve_kind rot_i_curve_bezier;           /* curve_bezier.c */
 extern const rot_i_curve_kind rot_i_curve_squad;            /* curve_bezier.c */
+extern const rot_i_curve_kind rot_i_curve_hermite;          /* curve_bezier.c */
 extern const rot_i_curve_kind rot_i_curve_spline;           /* curve_spline.c */
 extern const rot_i_curve_kind rot_i_curve_spline_recursive; /* curve_spline.c */
 

@@ -25,31 +25,8 @@
  * there). */
 typedef rot_i_so3_coefs so3_coefs;
 
-/* J_r(phi) x = x - beta phi x x + gamma phi x (phi x x). */
-static inline rot_vec3 jr_apply(rot_vec3 phi, const so3_coefs *c, rot_vec3 x)
-{
-    rot_vec3 px = rot_i_cross(phi, x);
-    rot_vec3 ppx = rot_i_cross(phi, px);
-    return rot_i_vec3(x.x - c->beta * px.x + c->gamma * ppx.x,
-                      x.y - c->beta * px.y + c->gamma * ppx.y,
-                      x.z - c->beta * px.z + c->gamma * ppx.z);
-}
-
-/* Q_phi(v) = (d/ds J_r(phi + s v))|_{s=0} v, the quadratic term of the
- * acceleration: with dJ_r[x] = -dbeta (phi.x)[phi]x - beta [x]x +
- * dgamma (phi.x)[phi]x^2 + gamma ([x]x[phi]x + [phi]x[x]x),
- *   Q(v) = (phi.v) (-dbeta phi x v + dgamma phi x (phi x v))
- *          + gamma v x (phi x v). */
-static inline rot_vec3 jr_dir_quad(rot_vec3 phi, const so3_coefs *c, rot_vec3 v)
-{
-    rot_vec3 pv = rot_i_cross(phi, v);
-    rot_vec3 ppv = rot_i_cross(phi, pv);
-    rot_vec3 vpv = rot_i_cross(v, pv);
-    double d = rot_i_dot3(phi, v);
-    return rot_i_vec3(d * (-c->dbeta * pv.x + c->dgamma * ppv.x) + c->gamma * vpv.x,
-                      d * (-c->dbeta * pv.y + c->dgamma * ppv.y) + c->gamma * vpv.y,
-                      d * (-c->dbeta * pv.z + c->dgamma * ppv.z) + c->gamma * vpv.z);
-}
+/* J_r(phi) x and the quadratic term of the acceleration: so3_coefs.h's
+ * rot_i_so3_jr_apply and rot_i_so3_jr_dir_quad (shared with squad). */
 
 /* ======================================================================
  * Matrices 3x3 (small helpers for the block solver)
@@ -318,9 +295,9 @@ static rot_vec3 spline_row(const spline_sys *s, size_t k, const rot_vec3 *w, m3 
                           : jri_apply(g, w[k]);
         rot_vec3 v = rot_i_scale(jw, g->h);
         /* (2/h) J w_{k-1} + (4/h) w_k + (lambda Q(v) - 6 phi)/h^2 */
-        f = rot_i_add(rot_i_scale(jr_apply(g->phi, &g->c, w[r.kl]), 2.0 * ih),
+        f = rot_i_add(rot_i_scale(rot_i_so3_jr_apply(g->phi, &g->c, w[r.kl]), 2.0 * ih),
                       rot_i_scale(w[k], 4.0 * ih));
-        f = rot_i_add(f, rot_i_scale(rot_i_sub(rot_i_scale(jr_dir_quad(g->phi, &g->c, v), s->lambda),
+        f = rot_i_add(f, rot_i_scale(rot_i_sub(rot_i_scale(rot_i_so3_jr_dir_quad(g->phi, &g->c, v), s->lambda),
                                                rot_i_scale(g->phi, 6.0)), ih * ih));
         /* M(0) = 0 (the first step, from w = 0): nothing to add */
         if (B && s->lambda != 0.0 && (v.x != 0.0 || v.y != 0.0 || v.z != 0.0)) {
@@ -406,7 +383,7 @@ static int spline_step_chain(const spline_sys *s, rot_vec3 *w, double *work, int
         rot_vec3 r = rot_i_scale(spline_row(s, k, w, refactor ? &B : NULL, &cache), -1.0);
         if (has_a) { /* r -= A_k y_{k-1}, A_k = (2/h) J_r(phi) */
             const seg_geom *g = &s->g[ri.lseg];
-            r = rot_i_sub(r, rot_i_scale(jr_apply(g->phi, &g->c, y[k - 1]), 2.0 * g->ih));
+            r = rot_i_sub(r, rot_i_scale(rot_i_so3_jr_apply(g->phi, &g->c, y[k - 1]), 2.0 * g->ih));
         }
         if (refactor) {
             m3 Am, Cm;
@@ -684,8 +661,8 @@ static rot_status recursive_build(rot_curve *c, const rot_curve_options *o,
             rot_vec3 v = rot_i_sub(rot_i_sub(rot_i_scale(pp, 3.0), b), rot_i_scale(cc, 2.0));
             rot_vec3 acc = rot_i_sub(rot_i_sub(rot_i_scale(pp, 6.0), rot_i_scale(b, 4.0)),
                                      rot_i_scale(cc, 6.0));
-            rot_vec3 omega = rot_i_scale(jr_apply(pp, &k, v), 1.0 / hp);
-            rot_vec3 alpha = rot_i_scale(rot_i_add(jr_apply(pp, &k, acc), jr_dir_quad(pp, &k, v)),
+            rot_vec3 omega = rot_i_scale(rot_i_so3_jr_apply(pp, &k, v), 1.0 / hp);
+            rot_vec3 alpha = rot_i_scale(rot_i_add(rot_i_so3_jr_apply(pp, &k, acc), rot_i_so3_jr_dir_quad(pp, &k, v)),
                                          1.0 / (hp * hp));
             cc = rot_i_scale(omega, h);
             b = rot_i_scale(alpha, 0.5 * h * h);
@@ -736,12 +713,12 @@ static void cubic_eval(const rot_curve *c, size_t seg, double tau, double h, rot
     /* Park-Ravani: omega = J_r(r) r' / h; alpha = (J_r(r) r'' +
      * dJ_r[r'] r') / h^2. */
     if (omega)
-        *omega = rot_i_scale(jr_apply(r, &k, rp), 1.0 / h);
+        *omega = rot_i_scale(rot_i_so3_jr_apply(r, &k, rp), 1.0 / h);
     if (alpha) {
         rot_vec3 rpp = rot_i_add(rot_i_add(rot_i_scale(phi, 6.0 * tau),
                                            rot_i_scale(b, 2.0 - 6.0 * tau)),
                                  rot_i_scale(cc, -6.0 * tau));
-        *alpha = rot_i_scale(rot_i_add(jr_apply(r, &k, rpp), jr_dir_quad(r, &k, rp)),
+        *alpha = rot_i_scale(rot_i_add(rot_i_so3_jr_apply(r, &k, rpp), rot_i_so3_jr_dir_quad(r, &k, rp)),
                              1.0 / (h * h));
     }
 }

@@ -233,4 +233,35 @@ static inline double rot_i_so3_dgamma(double t)
     return rot_i_so3_coefs_at(t, ROT_I_SO3_DERIV).dgamma;
 }
 
+/* ---- The right Jacobian applied (Park-Ravani; the curves' rates) --------
+ * For a segment R_0 Exp(r(tau)) the body rate is J_r(r) r' and the
+ * acceleration J_r(r) r'' + Q_r(r') (Park and Ravani 1997). Used by the
+ * spline kinds and squad (curve_spline.c, curve_bezier.c). */
+
+/* J_r(phi) x = x - beta phi x x + gamma phi x (phi x x). */
+static inline rot_vec3 rot_i_so3_jr_apply(rot_vec3 phi, const rot_i_so3_coefs *c, rot_vec3 x)
+{
+    rot_vec3 px = rot_i_cross(phi, x);
+    rot_vec3 ppx = rot_i_cross(phi, px);
+    return rot_i_vec3(x.x - c->beta * px.x + c->gamma * ppx.x,
+                      x.y - c->beta * px.y + c->gamma * ppx.y,
+                      x.z - c->beta * px.z + c->gamma * ppx.z);
+}
+
+/* Q_phi(v) = (d/ds J_r(phi + s v))|_{s=0} v, the quadratic term of the
+ * acceleration: with dJ_r[x] = -dbeta (phi.x)[phi]x - beta [x]x +
+ * dgamma (phi.x)[phi]x^2 + gamma ([x]x[phi]x + [phi]x[x]x),
+ *   Q(v) = (phi.v) (-dbeta phi x v + dgamma phi x (phi x v))
+ *          + gamma v x (phi x v). */
+static inline rot_vec3 rot_i_so3_jr_dir_quad(rot_vec3 phi, const rot_i_so3_coefs *c, rot_vec3 v)
+{
+    rot_vec3 pv = rot_i_cross(phi, v);
+    rot_vec3 ppv = rot_i_cross(phi, pv);
+    rot_vec3 vpv = rot_i_cross(v, pv);
+    double d = rot_i_dot3(phi, v);
+    return rot_i_vec3(d * (-c->dbeta * pv.x + c->dgamma * ppv.x) + c->gamma * vpv.x,
+                      d * (-c->dbeta * pv.y + c->dgamma * ppv.y) + c->gamma * vpv.y,
+                      d * (-c->dbeta * pv.z + c->dgamma * ppv.z) + c->gamma * vpv.z);
+}
+
 #endif /* ROTKIT_SO3_COEFS_H */

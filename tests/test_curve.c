@@ -725,9 +725,14 @@ START_TEST(test_tangent_rules_nonuniform)
 }
 END_TEST
 
-/* Squad with uniform knots uses Shoemake's s_k = q_k exp(-(log(q_k^-1
- * q_{k+1}) + log(q_k^-1 q_{k-1}))/4): compare at interior segments with the
- * formula evaluated here. */
+/* Squad with uniform knots uses Shoemake's s_k = q_k exp(a_k),
+ * a_k = -(log(q_k^-1 q_{k+1}) + log(q_k^-1 q_{k-1}))/4, in the rotation-vector
+ * form of issue 12: R(tau) = q_i exp(tau log(q_i^-1 q_{i+1}))
+ * exp(u ((1 - tau) a_i + tau a_{i+1})), u = 2 tau (1 - tau) (the relative
+ * rotation of Shoemake's outer slerp, slerp(q,q)^-1 slerp(s,s), replaced by
+ * the exponential of the linear interpolation of its end values a_i,
+ * a_{i+1}). Compare at interior segments with that formula transcribed here
+ * from the public rotation-vector functions. */
 START_TEST(test_squad_shoemake_formula)
 {
     t_rng r = {18};
@@ -742,18 +747,16 @@ START_TEST(test_squad_shoemake_formula)
             q[i].x = -q[i].x; q[i].y = -q[i].y; q[i].z = -q[i].z; q[i].w = -q[i].w;
         }
     rot_curve *c = make_curve(ROT_CURVE_SQUAD, t, q, n, NULL);
-    rot_quat s[NK_MAX];
-    for (size_t i = 1; i + 1 < n; i++) {
-        rot_vec3 v = vlin(-0.25, rel(q[i], q[i + 1]), -0.25, rel(q[i], q[i - 1]));
-        s[i] = qmul(q[i], qexp(v));
-    }
-    for (size_t i = 2; i + 1 < n - 1; i++) {
+    rot_vec3 a[NK_MAX];
+    for (size_t i = 1; i + 1 < n; i++)
+        a[i] = vlin(-0.25, rel(q[i], q[i + 1]), -0.25, rel(q[i], q[i - 1]));
+    for (size_t i = 1; i + 1 < n - 1; i++) {
         for (int k = 1; k < 10; k++) {
-            double u = k / 10.0;
-            rot_quat a, b, ref, got = evq(c, t[i] + u);
-            rot_slerp_no_flip(&q[i], &q[i + 1], u, &a);
-            rot_slerp_no_flip(&s[i], &s[i + 1], u, &b);
-            rot_slerp_no_flip(&a, &b, 2 * u * (1 - u), &ref);
+            double u = k / 10.0, w = 2 * u * (1 - u);
+            rot_quat got = evq(c, t[i] + u);
+            rot_vec3 step = rel(q[i], q[i + 1]);
+            rot_vec3 l = vlin(w * (1 - u), a[i], w * u, a[i + 1]);
+            rot_quat ref = qmul(qmul(q[i], qexp(vlin(u, step, 0.0, step))), qexp(l));
             ck_assert_msg(t_quat_diff(&got, &ref) <= 1e-14, "squad %g", t_quat_diff(&got, &ref));
         }
     }
