@@ -170,6 +170,19 @@ static void rule_rates(const double *t, const rot_vec3 *phi, size_t n, const rot
  * Segment data
  * ==================================================================== */
 
+/* Exp(s v): numerics.h's half-angle pair (its polynomial table up to a
+ * turn of pi, libm beyond; no small-angle branch, which the factors of one
+ * segment would cross back and forth as tau moves). The build and the
+ * evaluation use this one form, so R(1) meets q_k to rounding at any |v|. */
+static inline rot_quat exp_scaled(rot_vec3 v, double s)
+{
+    rot_vec3 r = rot_i_scale(v, s);
+    double sh, ch;
+    rot_i_half_sinc_cos(r, &sh, &ch);
+    double k = 0.5 * sh;
+    return rot_i_quat(k * r.x, k * r.y, k * r.z, ch);
+}
+
 static void put_vec(double *p, rot_vec3 v)
 {
     p[0] = v.x;
@@ -192,8 +205,8 @@ static void bezier_segments(rot_curve *c, const rot_vec3 *win, const rot_vec3 *w
         rot_vec3 v1 = rot_i_scale(wout[i - 1], h / 3.0), v3 = rot_i_scale(win[i], h / 3.0);
         /* the same Exp as the evaluation at tau = 1 (b_j = 1 exactly), so
          * R(1) = q_k to rounding at any |v| */
-        rot_quat a = rot_i_qmul(c->q[i - 1], rot_i_quat_exp(v1));
-        rot_quat b = rot_i_qmul(c->q[i], rot_i_quat_exp(rot_i_scale(v3, -1.0)));
+        rot_quat a = rot_i_qmul(c->q[i - 1], exp_scaled(v1, 1.0));
+        rot_quat b = rot_i_qmul(c->q[i], exp_scaled(v3, -1.0));
         /* a, b are unit to rounding; the arc between them as given */
         rot_vec3 v2 = rot_i_no_flip_step(a, b);
         double *p = rot_i_curve_seg_w(c, i - 1);
@@ -307,8 +320,7 @@ static inline void bezier_at(rot_quat q0, const double *p, double tau, double h,
     rot_vec3 v1 = get_vec(p), v2 = get_vec(p + 3), v3 = get_vec(p + 6);
     double s = 1.0 - tau, t2 = tau * tau;
     double b1 = 1.0 - s * s * s, b2 = t2 * (3.0 - 2.0 * tau), b3 = t2 * tau;
-    rot_quat e1 = rot_i_quat_exp(rot_i_scale(v1, b1)), e2 = rot_i_quat_exp(rot_i_scale(v2, b2)),
-             e3 = rot_i_quat_exp(rot_i_scale(v3, b3));
+    rot_quat e1 = exp_scaled(v1, b1), e2 = exp_scaled(v2, b2), e3 = exp_scaled(v3, b3);
     finish(rot_i_qmul(rot_i_qmul(rot_i_qmul(q0, e1), e2), e3), q);
     if (!omega && !alpha)
         return;
@@ -347,7 +359,7 @@ static inline void squad_at(rot_quat q0, const double *p, double tau, double h, 
     rot_vec3 r = rot_i_scale(L, u);
     double sh, ch;
     rot_i_half_sinc_cos(r, &sh, &ch);
-    rot_quat ea = rot_i_quat_exp(rot_i_scale(phi, tau));
+    rot_quat ea = exp_scaled(phi, tau);
     rot_quat eb = rot_i_quat(0.5 * sh * r.x, 0.5 * sh * r.y, 0.5 * sh * r.z, ch);
     finish(rot_i_qmul(rot_i_qmul(q0, ea), eb), q);
     if (!omega && !alpha)
