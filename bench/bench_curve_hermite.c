@@ -95,7 +95,7 @@ void bench_curve_hermite(bench_ctx *ctx)
             /* the four kinds in turn, five rounds, the best of each: on a
              * loaded machine the ratios of interleaved minima are what
              * holds still */
-            double best[4] = {INFINITY, INFINITY, INFINITY, INFINITY};
+            double best[4] = {(double)INFINITY, (double)INFINITY, (double)INFINITY, (double)INFINITY};
             bench_ctx c1 = *ctx;
             c1.runs = ctx->runs < 3 ? ctx->runs : 3;
             for (int round = 0; round < 5; round++)

@@ -107,7 +107,7 @@ static rot_vec3 omega_at(const rot_curve *c, double t)
  * and spacings used here). */
 static rot_vec3 omega_left(const rot_curve *c, double t)
 {
-    double tm = nextafter(t, -INFINITY);
+    double tm = nextafter(t, -(double)INFINITY);
     rot_vec3 w, a;
     ev(c, tm, NULL, &w, &a);
     return vlin(1.0, w, t - tm, a);
@@ -300,7 +300,7 @@ START_TEST(test_one_axis_scalar)
             double th0 = 2.0 * atan2(q[i].z, q[i].w);
             for (int k = 0; k <= 8; k++) {
                 double tau = k / 8.0, a, da;
-                double tt = k == 8 ? nextafter(t[i + 1], -INFINITY) : t[i] + h * tau;
+                double tt = k == 8 ? nextafter(t[i + 1], -(double)INFINITY) : t[i] + h * tau;
                 tau = (tt - t[i]) / h; /* as the curve computes it */
                 rot_quat got;
                 rot_vec3 w;
@@ -414,10 +414,10 @@ START_TEST(test_c1_any_spacing)
                                   "ratio case %d rule %d kind %d knot %zu: jump %g of %g", ri,
                                   rule, k, i, vnorm(vsub(wl, wr)), vnorm(wr));
                     rot_quat qa, qb;
-                    ev(c, nextafter(t[i], -INFINITY), &qa, NULL, NULL);
+                    ev(c, nextafter(t[i], -(double)INFINITY), &qa, NULL, NULL);
                     ev(c, t[i], &qb, NULL, NULL);
                     /* qa is 1 ulp of t earlier: |omega| ulp of motion */
-                    double tq = 1e-13 + 2.0 * vnorm(wr) * (t[i] - nextafter(t[i], -INFINITY));
+                    double tq = 1e-13 + 2.0 * vnorm(wr) * (t[i] - nextafter(t[i], -(double)INFINITY));
                     ck_assert_msg(t_quat_diff(&qb, &q[i]) <= 1e-13 && t_quat_diff(&qa, &qb) <= tq,
                                   "case %d rule %d kind %d knot %zu: %g %g", ri, rule, k, i,
                                   t_quat_diff(&qb, &q[i]), t_quat_diff(&qa, &qb));
@@ -571,8 +571,8 @@ START_TEST(test_hermite_bad_input)
 {
     double t[3] = {0.0, 1.0, 2.0}, tb[3] = {0.0, 2.0, 1.0};
     rot_quat q[3] = {zrot(0.0), zrot(1.0), zrot(2.0)};
-    rot_vec3 w[3] = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}}, wn[3] = {{0, 0, 1}, {0, NAN, 1}, {0, 0, 1}};
-    rot_vec3 winf[3] = {{0, 0, 1}, {0, 0, 1}, {INFINITY, 0, 1}};
+    rot_vec3 w[3] = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}}, wn[3] = {{0, 0, 1}, {0, (double)NAN, 1}, {0, 0, 1}};
+    rot_vec3 winf[3] = {{0, 0, 1}, {0, 0, 1}, {(double)INFINITY, 0, 1}};
     rot_curve *sentinel = (rot_curve *)(void *)&t[0], *c = sentinel;
     ck_assert_int_eq(rot_curve_create(ROT_CURVE_HERMITE, t, q, 3, &c), ROT_EINVAL);
     ck_assert_int_eq(rot_curve_create_ex(ROT_CURVE_HERMITE, t, q, 3, NULL, &c), ROT_EINVAL);
@@ -606,7 +606,7 @@ START_TEST(test_hermite_bad_input)
     ck_assert_int_eq(rot_curve_create_hermite(t, q, NULL, w, 2, &o, &c), ROT_OK);
     rot_curve_free(c);
     o.end = ROT_CURVE_END_CLAMPED;
-    o.omega_start.x = NAN;
+    o.omega_start.x = (double)NAN;
     ck_assert_int_eq(rot_curve_create_hermite(t, q, NULL, w, 3, &o, &c), ROT_OK);
     rot_curve_free(c);
     /* pose curves of kind HERMITE */
@@ -849,7 +849,7 @@ START_TEST(test_tangent_bad_input)
     ck_assert_int_eq(rot_curve_tangents(ROT_CURVE_BEZIER, t, q, 4, &o, wi, wo), ROT_EDOM);
     o = opts();
     o.end = ROT_CURVE_END_CLAMPED;
-    o.omega_end.y = INFINITY;
+    o.omega_end.y = (double)INFINITY;
     ck_assert_int_eq(rot_curve_tangents(ROT_CURVE_BEZIER, t, q, 4, &o, wi, wo), ROT_EDOM);
     o = opts();
     o.tangent = ROT_CURVE_TANGENT_TCB;
@@ -860,7 +860,7 @@ START_TEST(test_tangent_bad_input)
     ck_assert_int_eq(rot_curve_tangents(ROT_CURVE_BEZIER, t, q, 4, &o, wi, wo), ROT_ENOTINIT);
     /* per-key TCB values: each finite and in [-1, 1] */
     double tcb[12] = {0};
-    const double bad[3] = {1.0000001, -2.0, NAN};
+    const double bad[3] = {1.0000001, -2.0, (double)NAN};
     o = opts();
     o.tangent = ROT_CURVE_TANGENT_TCB;
     o.tcb = tcb;
@@ -881,7 +881,7 @@ START_TEST(test_tangent_bad_input)
     ck_assert_int_eq(rot_curve_tangents(ROT_CURVE_SQUAD, t, q, 4, &o, wi, wo), ROT_OK);
     /* without the TCB rule the array is not read */
     o.tangent = ROT_CURVE_TANGENT_CATMULL_ROM;
-    tcb[0] = NAN;
+    tcb[0] = (double)NAN;
     ck_assert_int_eq(rot_curve_create_ex(ROT_CURVE_BEZIER, t, q, 4, &o, &c), ROT_OK);
     rot_curve_free(c);
 }
