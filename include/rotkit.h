@@ -702,7 +702,10 @@ ROT_API rot_status rot_curve_options_init(rot_curve_options *opt, unsigned int v
  * ROT_ENOTINIT for options whose version is 0 (not initialised); ROT_EDOM
  * for non-finite or not strictly increasing times (-0.0 and 0.0 are equal),
  * a spacing that overflows, a zero or non-finite key, non-finite clamped
- * rates, or PERIODIC keys that do not close; ROT_ERANGE (only when no
+ * rates, PERIODIC keys that do not close, or (ROT_CURVE_TANGENT_TCB with
+ * BEZIER/SQUAD) a per-key tcb value that is not finite or outside [-1, 1]
+ * (checked with the segments, so after the ROT_ERANGE spacing check: the
+ * one exception to the precedence below); ROT_ERANGE (only when no
  * ROT_EDOM applies) for a spacing below ROT_CURVE_MIN_SPACING, for rates or
  * coefficients that overflow (a step over a spacing too small to represent
  * its rate), and (SPLINE_RECURSIVE) for growth past
