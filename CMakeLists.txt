@@ -22,8 +22,10 @@ project(rotkit VERSION 0.2.1 DESCRIPTION "Interpolation and smoothing of 3-D rot
 set(ROTKIT_SOURCES
   src/curve.c
   src/curve_bezier.c
+  src/curve_gltf.c
   src/curve_slerp.c
   src/curve_spline.c
+  src/curve_step.c
   src/cubic.c
   src/euler.c
   src/knots.c

@@ -495,7 +495,8 @@ typedef enum rot_curve_kind {  /* values 0 .. ROT_CURVE_KIND_COUNT - 1 in this o
     ROT_CURVE_SQUAD,            /* Shoemake 1987 squad, C1 */
     ROT_CURVE_SPLINE,           /* Park-Ravani cubic, globally solved natural C2 spline (default choice) */
     ROT_CURVE_SPLINE_RECURSIVE, /* Park-Ravani's own recursion, b0 = c0 = 0 */
-    ROT_CURVE_STEP,             /* the last key at or before t: piecewise constant */
+    ROT_CURVE_STEP,             /* the last key at or before t: piecewise constant,
+                                   omega = alpha = 0 (see rot_curve_create_gltf) */
     ROT_CURVE_HERMITE,          /* user rates at the keys (rot_curve_create_hermite) */
     ROT_CURVE_GLTF_CUBICSPLINE  /* glTF 2.0 CUBICSPLINE sampler (rot_curve_create_gltf) */
 } rot_curve_kind;
@@ -555,13 +556,30 @@ typedef enum rot_curve_tangent {
  *           domain; further out evaluation returns ROT_ERANGE (a cubic
  *           continued that far is meaningless and would overflow).
  *   ERROR   rot_curve_eval returns ROT_EDOM (outputs untouched).
- * A curve of one key is constant (q_0, omega = alpha = 0) under CLAMP and
- * EXTEND; under ERROR every t other than t_0 is refused. */
+ *   LOOP    t is wrapped into [t_0, t_{n-1}) by the period
+ *           T = t_{n-1} - t_0: the curve at t_0 + ((t - t_0) mod T), for
+ *           every finite t (t_{n-1} itself gives the value at t_0). With
+ *           PERIODIC ends (keys[n-1] = keys[0]) this is a C1 (BEZIER,
+ *           SQUAD) or C2 (SPLINE) loop; otherwise the curve jumps from its
+ *           last key back to its first at each period. Accuracy: the phase
+ *           is t's own rounding, at most about 2 DBL_EPSILON
+ *           max(|t|, |t_0|, |t_{n-1}|) off; a phase within 8 DBL_EPSILON
+ *           max(|t|, |t_0|, |t_{n-1}|) of a period boundary counts as the
+ *           boundary, so t_0 + k T computed in double gives exactly the
+ *           value at t_0 for every integer k; beyond |t| of about
+ *           T / (16 DBL_EPSILON) no phase is resolved and every t gives the
+ *           value at t_0. Pose curves wrap the same way (one knot module).
+ *           Outside [t_0, t_{n-1}) rot_curve_eval_n evaluates sample by
+ *           sample (bit for bit rot_curve_eval's there).
+ * A curve of one key is constant (q_0, omega = alpha = 0) under CLAMP,
+ * EXTEND and LOOP; under ERROR every t other than t_0 is refused.
+ * STEP under EXTEND holds its end keys (a step curve continued), exactly as
+ * under CLAMP. */
 typedef enum rot_curve_extrapolate {
     ROT_CURVE_EXTRAPOLATE_CLAMP = 0,
     ROT_CURVE_EXTRAPOLATE_EXTEND = 1,
     ROT_CURVE_EXTRAPOLATE_ERROR = 2,
-    ROT_CURVE_EXTRAPOLATE_LOOP = 3   /* t wrapped into [t_0, t_{n-1}) */
+    ROT_CURVE_EXTRAPOLATE_LOOP = 3   /* t wrapped into [t_0, t_{n-1}) (above) */
 } rot_curve_extrapolate;
 
 #define ROT_CURVE_EXTEND_MAX 1e6
@@ -721,7 +739,96 @@ ROT_API size_t rot_curve_memory(const rot_curve *curve);
 
 /* ---- [issue 12 WP-A: rot_curve_create_hermite, rot_curve_tangents go here] ---- */
 
-/* ---- [issue 12 WP-B: STEP notes, rot_gltf_interpolation, rot_curve_create_gltf go here] ---- */
+/* ---- STEP curves and glTF 2.0 rotation samplers ---- */
+
+/* ROT_CURVE_STEP (rot_curve_create / rot_curve_create_ex): q(t) = key k for
+ * t_k <= t < t_{k+1}, the last key at t_{n-1} (at a knot the key of that
+ * knot), omega = alpha = 0 everywhere. The end condition and the tangent
+ * rule do not apply (as for SLERP); CLAMP and EXTEND both hold the end keys;
+ * LOOP repeats the steps. Keys are returned up to sign (sign aligned, as
+ * for every kind).
+ * Pose curves of kind STEP (rot_pose_curve_create[_ex], DECOUPLED): with
+ * the default translation rule (ROT_POSE_TRANSLATION_AUTO) the position
+ * steps too: the key position of the same key, velocity zero; an explicit
+ * LINEAR, HERMITE or SPLINE rule is honoured as asked (the position then
+ * moves while the rotation steps). SCREW is SLERP only (ROT_EINVAL).
+ * Implementation notes (may change between versions): no segment data
+ * (16 bytes of knots and 32 of key per key). On the last segment the
+ * switch to the last key is at tau = (t - t_{n-2})/h >= 1, so a time
+ * within one rounding below t_{n-1} can already give the last key. */
+
+/* glTF 2.0 animation sampler interpolation (animation.sampler.interpolation). */
+typedef enum rot_gltf_interpolation {
+    ROT_GLTF_LINEAR = 0,
+    ROT_GLTF_STEP = 1,
+    ROT_GLTF_CUBICSPLINE = 2
+} rot_gltf_interpolation;
+
+/* A rotation curve that evaluates a glTF 2.0 rotation sampler as the
+ * specification does (glTF 2.0 Specification, Appendix C "Animation
+ * Sampler Interpolation Modes"; section 3.11 "Animations" for the
+ * clamping outside the input range).
+ * times: the sampler's input accessor (n key times, seconds, strictly
+ * increasing). values: the output accessor as doubles, quaternions
+ * (x, y, z, w): 4 n of them for LINEAR and STEP (v_k at values[4k]), 12 n
+ * for CUBICSPLINE (per key the in-tangent a_k, the value v_k, the
+ * out-tangent b_k: values[12k], values[12k + 4], values[12k + 8]). Both
+ * arrays are copied. With t_k <= t <= t_{k+1}, h = t_{k+1} - t_k,
+ * s = (t - t_k)/h:
+ *   LINEAR       the spec's slerp, v_k to sign(v_k . v_{k+1}) v_{k+1} along
+ *                the short arc: a ROT_CURVE_SLERP curve. The same rotation
+ *                as the spec at every t; the quaternion may be the spec's
+ *                negated (rotkit's output is continuous in t, the spec's
+ *                changes sign at keys where consecutive values have a
+ *                negative dot product). At exactly 180 degrees
+ *                (v_k . v_{k+1} = 0, where the spec's sign is 0/0) the arc
+ *                is taken with sign +1: the turn by pi about the axis of
+ *                vec(v_k^* v_{k+1}).
+ *   STEP         v_k on [t_k, t_{k+1}) and v_{n-1} at t_{n-1}: a
+ *                ROT_CURVE_STEP curve (up to sign, as LINEAR).
+ *   CUBICSPLINE  ROT_CURVE_GLTF_CUBICSPLINE: component-wise
+ *                p = (2s^3 - 3s^2 + 1) v_k + h (s^3 - 2s^2 + s) b_k
+ *                  + (-2s^3 + 3s^2) v_{k+1} + h (s^3 - s^2) a_{k+1},
+ *                q = p/|p|, with the keys and tangents exactly as given (no
+ *                sign alignment: a key given as -q is a different point of
+ *                the cubic, as in the spec); at t_k, q = v_k/|v_k| with
+ *                v_k's own sign. omega (body frame) and alpha are the
+ *                analytic rates of the normalised cubic:
+ *                omega = 2 vec(p^* p')/|p|^2,
+ *                alpha = 2 vec(p^* p'')/|p|^2 - 2 (p . p')/|p|^2 omega.
+ *                Where p(t) = 0 (wild tangents, or v_{k+1} = -v_k, which the
+ *                spec asks exporters to avoid) or is within rounding of it
+ *                (|p| at most 64 DBL_EPSILON times the size of the four
+ *                terms), q is the limit direction p'/|p'| (the same
+ *                rotation from both sides of a simple zero; the next
+ *                derivative where p' vanishes too) and omega = alpha = 0
+ *                there; the same where the rates would overflow. No input
+ *                makes rot_curve_eval return a non-finite value with ROT_OK.
+ * Before t_0 and after t_{n-1} the first or last value is held (CLAMP,
+ * omega = alpha = 0), as the spec requires; n = 1 gives the constant curve
+ * v_0/|v_0| (the spec asks for at least 2 keys with CUBICSPLINE; rotkit
+ * accepts 1). Values need not be unit (glTF's are; the cubic's p is
+ * normalised, LINEAR and STEP keys are normalised first). The curve is an
+ * ordinary rot_curve: rot_curve_eval, rot_curve_eval_n (bit for bit
+ * rot_curve_eval's for CUBICSPLINE and STEP), rot_curve_get_kind etc.
+ * ROT_CURVE_GLTF_CUBICSPLINE curves come only from this function:
+ * rot_curve_create[_ex] and rot_pose_curve_create[_ex] refuse that kind
+ * (ROT_EINVAL: no tangents).
+ * Errors: ROT_EINVAL for an interp outside the enum, NULL times, values or
+ * out, n = 0, or an n whose storage overflows size_t; ROT_EDOM for
+ * non-finite or not strictly increasing times, a non-finite value or
+ * tangent component, or a zero value quaternion; ROT_ERANGE (only when no
+ * ROT_EDOM applies) for a spacing below ROT_CURVE_MIN_SPACING or a scaled
+ * tangent h a_k, h b_k that overflows; ROT_ENOMEM. *out is written only on
+ * success.
+ * Implementation notes (may change between versions): CUBICSPLINE keeps the
+ * caller's 12 doubles per key (96 bytes) besides the knots and keys and
+ * evaluates the spec's formula as written (inputs beyond 2^+-500 in
+ * magnitude are scaled by a power of two first, which changes no result);
+ * a temporary copy of the n values (32 bytes per key) is made during
+ * creation. */
+ROT_API rot_status rot_curve_create_gltf(rot_gltf_interpolation interp, const double *times,
+                                         const double *values, size_t n, rot_curve **out);
 
 /* ---- [issue 12 WP-C: many curves at one time, float32 curve entry points go here] ---- */
 

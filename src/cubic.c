@@ -235,6 +235,12 @@ void rot_i_cubic_build(rot_i_cubic_rule rule, const double *t, rot_i_cubic_knot 
             co[1] = co[2] = zero;
         }
         return;
+    case ROT_I_CUBIC_STEP:
+        /* p(u) = p_i: zero coefficients (the evaluator holds p_{i+1} from
+         * t_{i+1} on) */
+        for (size_t k = 0; k + 1 < n; k++)
+            knot[k].c[0] = knot[k].c[1] = knot[k].c[2] = zero;
+        return;
     case ROT_I_CUBIC_HERMITE:
         rot_i_cubic_chords(t, knot, n, h, s);
         rot_i_cubic_hermite_slopes(h, s, knot, n, end, tangent, m0, m1, dl, dr);

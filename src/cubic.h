@@ -12,6 +12,10 @@
  * Rules for the knot slopes m_k = dp/dt (h_k = t_{k+1} - t_k,
  * s_k = (p_{k+1} - p_k) / h_k the chord slopes):
  *   LINEAR   c_0 = s_i, c_1 = c_2 = 0 (C0; no end conditions).
+ *   STEP     c_0 = c_1 = c_2 = 0: p_i on [t_i, t_{i+1}); the evaluator
+ *            (pose_curve.c) holds p_{i+1} from t_{i+1} on (the last key at
+ *            t_{n-1} and beyond it), velocity zero. The position rule of
+ *            pose curves of kind ROT_CURVE_STEP.
  *   HERMITE  C1 cubic Hermite segments with non-uniform Catmull-Rom slopes
  *            m_k = (h_k s_{k-1} + h_{k-1} s_k) / (h_{k-1} + h_k), or
  *            Shoemake's uniform rule (p_{k+1} - p_{k-1})/2 per unit of the
@@ -42,6 +46,7 @@ typedef struct rot_i_cubic_knot {
 } rot_i_cubic_knot;
 
 typedef enum rot_i_cubic_rule {
+    ROT_I_CUBIC_STEP,
     ROT_I_CUBIC_LINEAR,
     ROT_I_CUBIC_HERMITE,
     ROT_I_CUBIC_SPLINE

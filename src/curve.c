@@ -23,9 +23,9 @@ static const rot_i_curve_kind *const kind_table[] = {
     [ROT_CURVE_SPLINE] = &rot_i_curve_spline,
     [ROT_CURVE_SPLINE_RECURSIVE] = &rot_i_curve_spline_recursive,
     /* issue 12: rows to come (NULL: refused with ROT_EINVAL until then) */
-    [ROT_CURVE_STEP] = NULL,
+    [ROT_CURVE_STEP] = &rot_i_curve_step,
     [ROT_CURVE_HERMITE] = NULL,
-    [ROT_CURVE_GLTF_CUBICSPLINE] = NULL,
+    [ROT_CURVE_GLTF_CUBICSPLINE] = &rot_i_curve_gltf_cubicspline,
 };
 _Static_assert(sizeof kind_table / sizeof kind_table[0] == ROT_CURVE_KIND_COUNT,
                "one row of kind_table per rot_curve_kind (ROT_CURVE_KIND_COUNT)");

@@ -27,7 +27,7 @@
  *                   1 < n < keys_per_segment.
  *   - pose_translation  the rule ROT_POSE_TRANSLATION_AUTO stands for in a
  *                   pose curve of this kind (LINEAR, HERMITE or SPLINE;
- *                   never AUTO)
+ *                   never AUTO), or ROT_I_POSE_TRANSLATION_STEP (below)
  *   - build, eval, run (the batch path of eval_n, optional).
  *
  * A new kind touches: its enum value and ROT_CURVE_KIND_COUNT in rotkit.h,
@@ -100,12 +100,18 @@ struct rot_i_curve_kind {
     rot_i_curve_run_fn run; /* NULL: no batch path */
 };
 
+/* A row's pose_translation beyond the public enum: the position is
+ * piecewise constant too (cubic.h's STEP rule; the STEP kind). */
+#define ROT_I_POSE_TRANSLATION_STEP ((rot_pose_translation)ROT_POSE_TRANSLATION_COUNT)
+
 /* The rows (one per file). */
 extern const rot_i_curve_kind rot_i_curve_slerp;            /* curve_slerp.c */
 extern const rot_i_curve_kind rot_i_curve_bezier;           /* curve_bezier.c */
 extern const rot_i_curve_kind rot_i_curve_squad;            /* curve_bezier.c */
 extern const rot_i_curve_kind rot_i_curve_spline;           /* curve_spline.c */
 extern const rot_i_curve_kind rot_i_curve_spline_recursive; /* curve_spline.c */
+extern const rot_i_curve_kind rot_i_curve_step;             /* curve_step.c */
+extern const rot_i_curve_kind rot_i_curve_gltf_cubicspline; /* curve_gltf.c */
 
 /* The row of a public kind value, NULL for a value outside the enum. */
 const rot_i_curve_kind *rot_i_curve_kind_row(rot_curve_kind kind);

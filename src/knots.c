@@ -7,6 +7,8 @@
 
 #include "internal.h"
 
+#include <float.h>
+
 size_t rot_i_knots_bytes(size_t n)
 {
     size_t per = sizeof(double) + (n > 1 ? sizeof(size_t) : 0);
@@ -135,13 +137,60 @@ size_t rot_i_knots_segment(const rot_i_knots *k, double t)
 double rot_i_knots_seg_limit(const rot_i_knots *k, size_t seg)
 {
     double hi = k->t[seg + 1];
-    return seg + 2 == k->n ? nextafter(hi, (double)INFINITY) : hi;
+    /* LOOP: t_{n-1} itself wraps to t_0, so the last segment is half-open
+     * too */
+    if (seg + 2 == k->n && k->extrapolate != ROT_CURVE_EXTRAPOLATE_LOOP)
+        return nextafter(hi, (double)INFINITY);
+    return hi;
+}
+
+/* LOOP (n >= 2): t mapped into [t_0, t_{n-1}) by the period
+ * T = t_{n-1} - t_0: t_0 + r with r = (t - t_0) mod T. fmod is exact, so
+ * the only roundings are those of d = t - t_0 and of T (each at most
+ * eps/2 relative, together at most eps max(|t|, |t_0|, |t_{n-1}|) in the
+ * phase, also after many periods since k T's error is k eps/2 T <= eps/2
+ * |d|) and of the final t_0 + r. A time t_0 + k T that the caller computed
+ * in double precision carries about as much rounding again, so a phase
+ * within tol = 8 eps max(|t|, |t_0|, |t_{n-1}|) of a period boundary (on
+ * either side) is taken as the boundary: such times map to t_0 exactly
+ * (not to just below t_{n-1}, which would be the far end of the curve).
+ * Where tol reaches T/2 (|t| beyond about T / (16 eps)) no phase is
+ * resolved at all and every time maps to t_0. If T or d overflows, the
+ * same is done in halves (exact scaling). */
+static double knots_wrap(const rot_i_knots *k, double t)
+{
+    double t0 = k->t[0], t1 = k->t[k->n - 1];
+    if (t >= t0 && t < t1)
+        return t;
+    double T = t1 - t0, d = t - t0, unit = 1.0;
+    if (!isfinite(T) || !isfinite(d)) {
+        T = 0.5 * t1 - 0.5 * t0;
+        d = 0.5 * t - 0.5 * t0;
+        unit = 0.5;
+    }
+    double tol = 8.0 * DBL_EPSILON * unit * fmax(fabs(t), fmax(fabs(t0), fabs(t1)));
+    double r = fmod(d, T); /* exact, in (-T, T) */
+    if (r < 0.0)
+        r += T;
+    if (!(2.0 * tol < T) || r <= tol || T - r <= tol)
+        return t0;
+    double tw = unit == 1.0 ? t0 + r : (t0 + r) + r;
+    /* the rounding of t_0 + r must not reach t_{n-1} */
+    return tw < t1 && tw >= t0 ? tw : t0;
 }
 
 void rot_i_knots_pos(const rot_i_knots *k, size_t seg, double t, rot_i_knot_pos *pos)
 {
     size_t n = k->n;
     double t0 = k->t[0], t1 = k->t[n - 1];
+    pos->t = t;
+    if (n > 1 && k->extrapolate == ROT_CURVE_EXTRAPOLATE_LOOP) {
+        /* seg is the wrapped time's (locate and the cursor wrap too) */
+        double tw = knots_wrap(k, t);
+        rot_i_knots_at(k, seg, tw, pos);
+        pos->t = tw;
+        return;
+    }
     if (n == 1 || (k->extrapolate != ROT_CURVE_EXTRAPOLATE_EXTEND && (t < t0 || t > t1))) {
         /* one knot, or CLAMP outside (ERROR outside was refused) */
         pos->seg = n == 1 ? 0 : seg;
@@ -159,7 +208,10 @@ rot_status rot_i_knots_locate(const rot_i_knots *k, double t, rot_i_knot_pos *po
     rot_status st = rot_i_knots_time_ok(k, t);
     if (st != ROT_OK)
         return st;
-    size_t seg = k->n > 1 ? rot_i_knots_segment(k, t) : 0;
+    size_t seg = 0;
+    if (k->n > 1)
+        seg = rot_i_knots_segment(
+            k, k->extrapolate == ROT_CURVE_EXTRAPOLATE_LOOP ? knots_wrap(k, t) : t);
     rot_i_knots_pos(k, seg, t, pos);
     return ROT_OK;
 }
@@ -167,6 +219,8 @@ rot_status rot_i_knots_locate(const rot_i_knots *k, double t, rot_i_knot_pos *po
 size_t rot_i_knots_cursor_seek(const rot_i_knots *k, rot_i_knots_cursor *c, double t)
 {
     size_t last = k->n - 2, s = c->seg;
+    if (k->extrapolate == ROT_CURVE_EXTRAPOLATE_LOOP)
+        t = knots_wrap(k, t); /* the cursor follows the wrapped times */
     if (t >= c->prev) {
         /* walk forward a few segments, then search the rest */
         int steps = 0;

@@ -49,10 +49,14 @@ typedef struct rot_i_knots {
  *   h        the segment's length (0 for one knot)
  *   clamped  0: evaluate segment seg at tau (inside, or EXTEND outside);
  *            otherwise the curve holds knot `key` (CLAMP outside the
- *            domain, or a one-knot curve): value of that key, zero rates. */
+ *            domain, or a one-knot curve): value of that key, zero rates.
+ *   t        the time evaluated: t itself, or under LOOP t wrapped into
+ *            [t_0, t_{n-1}) (rot_i_knots_pos); pose curves evaluate their
+ *            positions there. */
 typedef struct rot_i_knot_pos {
     size_t seg;
     double tau, h;
+    double t;
     int clamped;
     size_t key;    /* the held knot when clamped: 0 or n - 1 */
 } rot_i_knot_pos;
@@ -81,7 +85,7 @@ static inline double rot_i_knots_t1(const rot_i_knots *k) { return k->t[k->n - 1
 /* ROT_OK if t may be evaluated: finite (else ROT_EDOM); inside
  * [t_0, t_{n-1}], or outside under CLAMP, or within ROT_CURVE_EXTEND_MAX
  * end-segment lengths under EXTEND (else ROT_ERANGE; a one-knot curve takes
- * any finite t); under ERROR outside the domain ROT_EDOM (a one-knot curve
+ * any finite t); under LOOP any finite t; under ERROR outside the domain ROT_EDOM (a one-knot curve
  * only at t_0). */
 rot_status rot_i_knots_time_ok(const rot_i_knots *k, double t);
 
@@ -110,12 +114,14 @@ static inline void rot_i_knots_at(const rot_i_knots *k, size_t seg, double t,
     pos->seg = seg;
     pos->h = h;
     pos->tau = (t - a) / h;
+    pos->t = t;
     pos->clamped = 0;
     pos->key = 0;
 }
 
 /* Upper limit of segment seg as a half-open interval [t_seg, lim): t_{seg+1},
- * or just above t_{n-1} for the last segment (which holds its end knot). */
+ * or just above t_{n-1} for the last segment (which holds its end knot),
+ * except under LOOP, where t_{n-1} wraps to t_0 (lim = t_{n-1}). */
 double rot_i_knots_seg_limit(const rot_i_knots *k, size_t seg);
 
 /* A cursor for runs of increasing times (eval_n): walks forward from the
@@ -145,7 +151,12 @@ static inline void rot_i_knots_cursor_set(rot_i_knots_cursor *c, size_t seg, dou
 
 /* The policy for a time whose segment came from the cursor (or search): as
  * rot_i_knots_locate after the check, without the search. t must have
- * passed rot_i_knots_time_ok. */
+ * passed rot_i_knots_time_ok.
+ * LOOP (n >= 2): every t outside [t_0, t_{n-1}) (t_{n-1} included) is
+ * wrapped into it by the period T = t_{n-1} - t_0 (knots.c: knots_wrap,
+ * with its accuracy); rot_i_knots_locate and rot_i_knots_cursor_seek
+ * search the wrapped time, so seg is the wrapped time's segment and pos->t
+ * the wrapped time. A one-knot curve is constant. */
 void rot_i_knots_pos(const rot_i_knots *k, size_t seg, double t, rot_i_knot_pos *pos);
 
 #endif /* ROTKIT_KNOTS_H */

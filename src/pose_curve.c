@@ -197,8 +197,13 @@ void rot_pose_curve_free(rot_pose_curve *curve)
  * (else natural ends, no periodic closure or clamped velocities). */
 static rot_i_cubic_rule pc_rule(rot_pose_translation tr, const rot_i_curve_kind *row)
 {
-    if (tr == ROT_POSE_TRANSLATION_AUTO)
+    if (tr == ROT_POSE_TRANSLATION_AUTO) {
+        /* the STEP kind: the position steps with the rotation (an
+         * explicitly chosen rule is honoured as asked) */
+        if (row->pose_translation == ROT_I_POSE_TRANSLATION_STEP)
+            return ROT_I_CUBIC_STEP;
         tr = row->pose_translation;
+    }
     switch (tr) {
     case ROT_POSE_TRANSLATION_LINEAR:
         return ROT_I_CUBIC_LINEAR;
@@ -294,7 +299,9 @@ rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
     if (!times || !keys || !out || n == 0)
         return ROT_EINVAL;
     const rot_i_curve_kind *row = rot_i_curve_kind_row(kind);
-    if (!row)
+    /* a kind built from per-key data beyond the keys (GLTF_CUBICSPLINE's
+     * tangents, HERMITE's rates) cannot be made from poses */
+    if (!row || row->key_doubles > 0)
         return ROT_EINVAL;
     rot_pose_curve_options o;
     rot_status st = pc_options_read(opt, &o);
@@ -354,7 +361,9 @@ rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
     /* DECOUPLED. Scratch: the key rotations for rot_curve, then the
      * translation solve; after them the n key positions. */
     c->rule = pc_rule(o.translation, row);
-    size_t nwork = c->rule == ROT_I_CUBIC_LINEAR ? 4 * n : rot_i_cubic_scratch_doubles(n);
+    size_t nwork = (c->rule == ROT_I_CUBIC_LINEAR || c->rule == ROT_I_CUBIC_STEP)
+                       ? 4 * n
+                       : rot_i_cubic_scratch_doubles(n);
     double *scratch = malloc((nwork + 3 * n) * sizeof(double));
     if (!scratch)
         return pc_fail(c, NULL, ROT_ENOMEM);
@@ -416,6 +425,14 @@ static inline rot_vec3 pc_position(const rot_pose_curve *c, size_t seg, double t
     const rot_i_knots *k = c->k;
     const rot_i_cubic_knot *s = &c->seg[seg];
     double u = t - k->t[seg];
+    if (c->rule == ROT_I_CUBIC_STEP) {
+        /* the STEP row's switch (curve_step.c): the next key only at the
+         * end of the last segment, with the same tau */
+        if (dp)
+            *dp = rot_i_vec3(0.0, 0.0, 0.0);
+        int next = seg + 2 == k->n && u / (k->t[seg + 1] - k->t[seg]) >= 1.0;
+        return next ? c->seg[seg + 1].p : s->p;
+    }
     int linear = c->rule == ROT_I_CUBIC_LINEAR;
     if (dp)
         *dp = linear ? s->c[0] : rot_i_cubic_velocity(s, u);
@@ -528,9 +545,9 @@ rot_status rot_pose_curve_eval(const rot_pose_curve *curve, double t, rot_pose *
     rot_pose r;
     rot_vec3 v, w;
     if (curve->mode == ROT_POSE_SCREW)
-        pc_screw(curve, &pos, t, &r, &v, &w);
+        pc_screw(curve, &pos, pos.t, &r, &v, &w);
     else
-        pc_decoupled(curve, &pos, t, &r, velocity ? &v : NULL, omega ? &w : NULL);
+        pc_decoupled(curve, &pos, pos.t, &r, velocity ? &v : NULL, omega ? &w : NULL);
     *pose = r;
     if (velocity)
         *velocity = v;
@@ -610,13 +627,13 @@ rot_status rot_pose_curve_eval_n(const rot_pose_curve *curve, const double *t, s
         rot_i_knots_pos(kn, seg, tk, &pos);
         if (screw) {
             rot_vec3 v, w;
-            pc_screw(curve, &pos, tk, &pose[k], &v, &w);
+            pc_screw(curve, &pos, pos.t, &pose[k], &v, &w);
             if (velocity)
                 velocity[k] = v;
             if (omega)
                 omega[k] = w;
         } else {
-            pc_decoupled(curve, &pos, tk, &pose[k], velocity ? &velocity[k] : NULL,
+            pc_decoupled(curve, &pos, pos.t, &pose[k], velocity ? &velocity[k] : NULL,
                          omega ? &omega[k] : NULL);
         }
     }

@@ -68,7 +68,7 @@ START_TEST(test_curve_create_args)
         }
         ck_assert(SENT_OK(c));
     }
-    const int bad_kind[2] = {-1, 5};
+    const int bad_kind[2] = {-1, ROT_CURVE_KIND_COUNT};
     for (int j = 0; j < 2; j++) {
         sent(&c, sizeof c);
         ck_assert_int_eq(rot_curve_create((rot_curve_kind)bad_kind[j], t, q, NK, &c), ROT_EINVAL);

@@ -283,7 +283,7 @@ START_TEST(test_pose_curve_create)
         ck_assert(SENT_OK(c));
     }
     sent(&c, sizeof c);
-    ck_assert_int_eq(rot_pose_curve_create((rot_curve_kind)5, t, k, NK, &c), ROT_EINVAL);
+    ck_assert_int_eq(rot_pose_curve_create((rot_curve_kind)ROT_CURVE_KIND_COUNT, t, k, NK, &c), ROT_EINVAL);
     ck_assert_int_eq(rot_pose_curve_create((rot_curve_kind)-1, t, k, NK, &c), ROT_EINVAL);
     ck_assert(SENT_OK(c));
     ck_assert_int_eq(rot_pose_curve_options_init(NULL, ROT_POSE_CURVE_OPTIONS_VERSION), ROT_EINVAL);

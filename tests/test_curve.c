@@ -26,6 +26,16 @@ static int kind_from_keys(int k)
     for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) \
         if (!kind_from_keys(k)) {                  \
         } else
+/* The same loop with STEP, where its behaviour fits (bad input, options,
+ * identical keys, eval_n == eval, memory; not the continuity checks). */
+static int kind_from_keys_or_step(int k)
+{
+    return kind_from_keys(k) || k == ROT_CURVE_STEP;
+}
+#define FOR_KINDS_WITH_STEP(k)                     \
+    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) \
+        if (!kind_from_keys_or_step(k)) {          \
+        } else
 
 #define NK_MAX 64
 
@@ -776,7 +786,7 @@ START_TEST(test_sign_invariance)
             p[i].x = -p[i].x; p[i].y = -p[i].y; p[i].z = -p[i].z; p[i].w = -p[i].w;
         }
     }
-    FOR_KEY_KINDS(k) {
+    FOR_KINDS_WITH_STEP(k) {
         size_t nn = KIND(k) == ROT_CURVE_SPLINE_RECURSIVE ? 4 : n;
         rot_curve *a = make_curve(KIND(k), t, q, nn, NULL), *b = make_curve(KIND(k), t, p, nn, NULL);
         for (int s = 0; s <= 50; s++) {
@@ -802,7 +812,7 @@ START_TEST(test_single_key_and_extrapolation)
     make_keys(&r, n, 1.0, 3.0, t, q);
     rot_curve_options o;
     ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
-    FOR_KEY_KINDS(k) {
+    FOR_KINDS_WITH_STEP(k) {
         /* n = 1: constant */
         rot_curve *c = make_curve(KIND(k), t, q, 1, NULL);
         rot_quat qq;
@@ -821,7 +831,14 @@ START_TEST(test_single_key_and_extrapolation)
         /* EXTEND: the end segments continue smoothly */
         o.extrapolate = ROT_CURVE_EXTRAPOLATE_EXTEND;
         c = make_curve(KIND(k), t, q, n, &o);
-        for (int side = 0; side < 2; side++) {
+        if (KIND(k) == ROT_CURVE_STEP) {
+            /* a step curve continued: the end keys are held, zero rates */
+            ev(c, t[0] - 3.0, &qq, &w, &a);
+            ck_assert(t_quat_diff(&qq, &q[0]) <= 3e-16 && vnorm(w) == 0 && vnorm(a) == 0);
+            ev(c, t[n - 1] + 3.0, &qq, &w, &a);
+            ck_assert(t_quat_diff(&qq, &q[n - 1]) <= 3e-16 && vnorm(w) == 0 && vnorm(a) == 0);
+        }
+        for (int side = 0; side < 2 && KIND(k) != ROT_CURVE_STEP; side++) {
             /* second-order symmetric check across the end: x(te - d) +
              * x(te + d) - 2 x(te) = O(d^2) for omega and alpha */
             double te = side ? t[n - 1] : t[0], d = 1e-6, sg = side ? 1.0 : -1.0;
@@ -875,7 +892,7 @@ START_TEST(test_eval_n_matches_eval)
     rot_quat *qs = malloc(M * sizeof *qs);
     rot_vec3 *ws = malloc(M * sizeof *ws), *as = malloc(M * sizeof *as);
     ck_assert(ts && qs && ws && as);
-    FOR_KEY_KINDS(k) {
+    FOR_KINDS_WITH_STEP(k) {
         size_t nn = KIND(k) == ROT_CURVE_SPLINE_RECURSIVE ? 5 : n;
         rot_curve *c = make_curve(KIND(k), t, q, nn, NULL);
         double span = t[nn - 1] - t[0];
@@ -1129,10 +1146,10 @@ START_TEST(test_bad_input)
     ck_assert_int_eq(rot_curve_create(ROT_CURVE_SPLINE, t, NULL, 4, &c), ROT_EINVAL);
     ck_assert_int_eq(rot_curve_create(ROT_CURVE_SPLINE, t, q, 4, NULL), ROT_EINVAL);
     ck_assert_int_eq(rot_curve_create(ROT_CURVE_SPLINE, t, q, 0, &c), ROT_EINVAL);
-    ck_assert_int_eq(rot_curve_create((rot_curve_kind)5, t, q, 4, &c), ROT_EINVAL);
+    ck_assert_int_eq(rot_curve_create((rot_curve_kind)ROT_CURVE_KIND_COUNT, t, q, 4, &c), ROT_EINVAL);
     ck_assert_int_eq(rot_curve_create((rot_curve_kind)-1, t, q, 4, &c), ROT_EINVAL);
     ck_assert_ptr_eq(c, sentinel);
-    FOR_KEY_KINDS(k) {
+    FOR_KINDS_WITH_STEP(k) {
         double tb[4];
         rot_quat qb[4];
         /* NaN, Inf, unsorted, duplicate times */
@@ -1187,11 +1204,11 @@ START_TEST(test_bad_input)
     ck_assert_int_eq(rot_curve_eval_n(c, t, SIZE_MAX / 16, &qq, NULL, NULL), ROT_EINVAL);
     rot_curve_free(c);
     rot_curve *c2 = sentinel;
-    FOR_KEY_KINDS(k)
+    FOR_KINDS_WITH_STEP(k)
         ck_assert_int_eq(rot_curve_create(KIND(k), t, q, SIZE_MAX / 16, &c2), ROT_EINVAL);
     /* a spacing below ROT_CURVE_MIN_SPACING, or rates that overflow */
     double ts[3] = {0.0, 1e-200, 1.0}, tsub[3] = {0.0, 4.9e-324, 1.0};
-    FOR_KEY_KINDS(k) {
+    FOR_KINDS_WITH_STEP(k) {
         ck_assert_int_eq(rot_curve_create(KIND(k), ts, q, 3, &c2), ROT_ERANGE);
         ck_assert_int_eq(rot_curve_create(KIND(k), tsub, q, 3, &c2), ROT_ERANGE);
     }
@@ -1199,7 +1216,7 @@ START_TEST(test_bad_input)
     /* EXTEND is bounded by ROT_CURVE_EXTEND_MAX end-segment lengths */
     ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
     o.extrapolate = ROT_CURVE_EXTRAPOLATE_EXTEND;
-    FOR_KEY_KINDS(k) {
+    FOR_KINDS_WITH_STEP(k) {
         ck_assert_int_eq(rot_curve_create_ex(KIND(k), t, q, 4, &o, &c2), ROT_OK);
         rot_vec3 a;
         ck_assert_int_eq(rot_curve_eval(c2, 3.0 + 0.9 * ROT_CURVE_EXTEND_MAX, &qq, &w, &a), ROT_OK);
@@ -1233,7 +1250,7 @@ START_TEST(test_memory_per_key)
         t[i] = 0.01 * (double)i;
         q[i] = qexp(vlin(0.01 * (double)i, (rot_vec3){0.3, 0.4, 0.5}, 0.0, (rot_vec3){0, 0, 0}));
     }
-    FOR_KEY_KINDS(k) {
+    FOR_KINDS_WITH_STEP(k) {
         if (KIND(k) == ROT_CURVE_SPLINE_RECURSIVE)
             continue; /* diverges over 1000 keys; the storage of SPLINE */
         rot_curve *c = make_curve(KIND(k), t, q, N, NULL);
@@ -1256,7 +1273,7 @@ START_TEST(test_kind_table_complete)
     rot_quat q[4];
     t_rng r = {31};
     make_keys(&r, 4, 0.8, 2.0, t, q);
-    FOR_KEY_KINDS(k) {
+    FOR_KINDS_WITH_STEP(k) {
         rot_curve *c = make_curve(KIND(k), t, q, 4, NULL);
         ck_assert_int_eq(rot_curve_get_kind(c), KIND(k));
         ck_assert_uint_eq(rot_curve_key_count(c), 4);
@@ -1272,18 +1289,21 @@ START_TEST(test_kind_table_complete)
      * with a pose translation rule of its own (never AUTO) and a segment of
      * 2 or 4 keys, which creation enforces (1 < n < keys_per_segment is
      * refused; n = keys_per_segment and n = 1 are curves). */
-    static const char *const user_names[5] = {"slerp", "bezier", "squad", "spline",
-                                              "spline-recursive"};
-    FOR_KEY_KINDS(k) {
+    static const char *const user_names[6] = {"slerp", "bezier", "squad", "spline",
+                                              "spline-recursive", "step"};
+    FOR_KINDS_WITH_STEP(k) {
         const rot_i_curve_kind *row = rot_i_curve_kind_row(KIND(k));
         ck_assert_ptr_nonnull(row);
         ck_assert_int_eq(row->kind, KIND(k));
         ck_assert_ptr_nonnull(row->name);
-        if (k < 5)
+        if (k < 6)
             ck_assert_str_eq(row->name, user_names[k]);
-        ck_assert(row->pose_translation == ROT_POSE_TRANSLATION_LINEAR ||
-                  row->pose_translation == ROT_POSE_TRANSLATION_HERMITE ||
-                  row->pose_translation == ROT_POSE_TRANSLATION_SPLINE);
+        if (KIND(k) == ROT_CURVE_STEP)
+            ck_assert(row->pose_translation == ROT_I_POSE_TRANSLATION_STEP);
+        else
+            ck_assert(row->pose_translation == ROT_POSE_TRANSLATION_LINEAR ||
+                      row->pose_translation == ROT_POSE_TRANSLATION_HERMITE ||
+                      row->pose_translation == ROT_POSE_TRANSLATION_SPLINE);
         ck_assert(row->keys_per_segment == 2 || row->keys_per_segment == 4);
         ck_assert(row->build != NULL);
         ck_assert(row->eval != NULL);
@@ -1343,7 +1363,7 @@ START_TEST(test_curve_options_check)
         if (want[i] == ROT_OK)
             continue;
         rot_curve *sentinel = (rot_curve *)(uintptr_t)0x1234, *c = sentinel;
-        FOR_KEY_KINDS(k)
+        FOR_KINDS_WITH_STEP(k)
             ck_assert_int_eq(rot_curve_create_ex(KIND(k), t, q, 4, &bad[i], &c), want[i]);
         ck_assert_ptr_eq(c, sentinel);
     }
@@ -1493,14 +1513,14 @@ START_TEST(test_options_zero_refused)
     rot_curve_options o;
     memset(&o, 0, sizeof o);
     rot_curve *sentinel = (rot_curve *)(uintptr_t)0x4321, *c = sentinel;
-    FOR_KEY_KINDS(k)
+    FOR_KINDS_WITH_STEP(k)
         ck_assert_int_eq(rot_curve_create_ex(KIND(k), t, q, 4, &o, &c), ROT_ENOTINIT);
     ck_assert_ptr_eq(c, sentinel);
     ck_assert_str_ne(rot_strerror(ROT_ENOTINIT), rot_strerror(ROT_EINVAL));
     /* a version newer than the library's */
     ck_assert_int_eq(rot_curve_options_init(&o, ROT_CURVE_OPTIONS_VERSION), ROT_OK);
     o.version = ROT_CURVE_OPTIONS_VERSION + 1;
-    FOR_KEY_KINDS(k)
+    FOR_KINDS_WITH_STEP(k)
         ck_assert_int_eq(rot_curve_create_ex(KIND(k), t, q, 4, &o, &c), ROT_EINVAL);
     ck_assert_ptr_eq(c, sentinel);
 }
@@ -1557,7 +1577,7 @@ START_TEST(test_identical_keys_exactly_constant)
                 rot_curve_options o = ROT_CURVE_OPTIONS_INIT;
                 o.extrapolate = ext ? ROT_CURVE_EXTRAPOLATE_EXTEND : ROT_CURVE_EXTRAPOLATE_CLAMP;
                 double h0 = t[1] - t[0], h1 = t[n - 1] - t[n - 2];
-                FOR_KEY_KINDS(k) {
+                FOR_KINDS_WITH_STEP(k) {
                     rot_curve *c = make_curve(KIND(k), t, q, n, &o);
                     double ts[M];
                     for (int j = 0; j < M; j++) /* sorted: beyond both ends and inside */
@@ -1616,7 +1636,7 @@ START_TEST(test_identical_keys_end_conditions)
             rot_curve_options o = ROT_CURVE_OPTIONS_INIT;
             o.end = e ? ROT_CURVE_END_PERIODIC : ROT_CURVE_END_CLAMPED;
             o.extrapolate = ROT_CURVE_EXTRAPOLATE_EXTEND;
-            FOR_KEY_KINDS(k) {
+            FOR_KINDS_WITH_STEP(k) {
                 rot_curve *c = make_curve(KIND(k), t, q, 7, &o);
                 for (int j = -20; j <= 120; j++)
                     assert_exact_constant(c, &qn, t[0] + (t[6] - t[0]) * j / 100.0,

@@ -1,0 +1,275 @@
+/*
+ * curve_gltf.c -- glTF 2.0 rotation samplers: rot_curve_create_gltf and the
+ * GLTF_CUBICSPLINE curve kind.
+ *
+ * Reference: The Khronos Group, "glTF 2.0 Specification", Appendix C
+ * "Animation Sampler Interpolation Modes" (sections "Step Interpolation",
+ * "Spherical Linear Interpolation", "Cubic Spline Interpolation"), and
+ * section 3.11 "Animations" (before the first and after the last input the
+ * output is clamped to the nearest end).
+ *
+ *   LINEAR       the SLERP kind. The spec's slerp on segment k is
+ *                v_t = sin(a (1 - t))/sin(a) v_k + s sin(a t)/sin(a) v_{k+1},
+ *                a = arccos|v_k . v_{k+1}|, s = sign(v_k . v_{k+1}): the
+ *                short arc from v_k to s v_{k+1}. rotkit's keys are sign
+ *                aligned in sequence (q_{k+1} = +-v_{k+1} with
+ *                q_k . q_{k+1} >= 0), so segment k runs from q_k = sigma_k
+ *                v_k to q_{k+1} = sigma_k s v_{k+1}: sigma_k times the
+ *                spec's v_t, the same rotation at every t (the sign
+ *                sigma_k keeps rotkit's output continuous where the spec's
+ *                jumps to -q at a key). At exactly 180 degrees (v_k . v_{k+1}
+ *                = 0, where the spec's s is 0/0) rotkit takes s = +1.
+ *   STEP         the STEP kind (curve_step.c): v_k on [t_k, t_{k+1}).
+ *   CUBICSPLINE  this file's kind:
+ *                p(t) = (2s^3 - 3s^2 + 1) v_k + h (s^3 - 2s^2 + s) b_k
+ *                     + (-2s^3 + 3s^2) v_{k+1} + h (s^3 - s^2) a_{k+1},
+ *                s = (t - t_k)/h, h = t_{k+1} - t_k, component-wise, then
+ *                q = p/|p|. The keys and tangents are used exactly as given
+ *                (no sign alignment, no normalisation of the values before
+ *                the cubic).
+ *
+ * Rates of the normalised cubic (q = p/|p|, body frame omega = 2 vec(q^*
+ * dq/dt)): with q' = p'/|p| - p (p.p')/|p|^3 and q^* p = |p| (real),
+ *   omega = 2 vec(p^* p') / |p|^2,
+ *   alpha = d omega/dt = 2 vec(p^* p'') / |p|^2 - 2 (p.p')/|p|^2 omega
+ * (vec(p'^* p') = 0), with p' = (dp/ds)/h and p'' = (d^2p/ds^2)/h^2 from
+ * the differentiated basis.
+ *
+ * Zeros of p. Wild tangents (or v_{k+1} = -v_k, which the spec tells
+ * exporters to avoid) can make p(t) vanish. Where the computed p is within
+ * rounding of zero (max_j |p_j| <= 64 eps max_j S_j, S_j = the sum of the
+ * four terms' magnitudes in component j, so p's direction is noise), the
+ * curve returns the limit direction instead: near a simple zero
+ * p ~ p'(t_z) (t - t_z), so q -> +-p'/|p'|, the same rotation from both
+ * sides; q is p'/|p'| (or p''/|p''|, p'''/|p'''| where the lower derivative
+ * vanishes too, and v_k/|v_k| if all do), with omega = alpha = 0 there. The
+ * same values are returned wherever the rates would overflow (p tiny
+ * against p'). rot_curve_eval never returns a non-finite value with
+ * ROT_OK.
+ *
+ * Scale: the cubic is homogeneous in its inputs, and q, omega and alpha are
+ * invariant under p -> c p, so a segment whose inputs lie outside
+ * [2^-500, 2^500] in magnitude is evaluated with all four vectors scaled by
+ * one power of two (exact): no overflow or underflow for any finite input.
+ * Inside that range the arithmetic is the spec's formula as written.
+ *
+ * Storage: the caller's 12 doubles per key (a_k, v_k, b_k: key_data, 96
+ * bytes per key) besides the generic knots and keys; no segment data. The
+ * keys c->q are v_k / |v_k| without sign alignment (the build rewrites
+ * them): the values CLAMP holds at the ends are v_0/|v_0| and
+ * v_{n-1}/|v_{n-1}| as given.
+ */
+#include "curve_kind.h"
+
+/* ---- the CUBICSPLINE kind ------------------------------------------------ */
+
+static rot_status gltf_build(rot_curve *c, const rot_curve_options *o, const rot_vec3 *phi,
+                             double *work, const void *key_data)
+{
+    (void)o;
+    (void)phi;
+    (void)work;
+    (void)key_data; /* copied into c->key_data */
+    size_t n = c->k.n;
+    const double *kd = c->key_data;
+    for (size_t i = 0; i < n; i++) {
+        /* the values as given (checked non-zero and finite by the caller) */
+        const double *v = kd + 12 * i + 4;
+        (void)rot_i_quat_normalize(rot_i_quat(v[0], v[1], v[2], v[3]), &c->q[i]);
+    }
+    for (size_t i = 0; i + 1 < n; i++) {
+        /* the scaled tangents h b_k and h a_{k+1} must be finite */
+        double h = c->k.t[i + 1] - c->k.t[i];
+        const double *b = kd + 12 * i + 8, *a = kd + 12 * (i + 1);
+        for (int j = 0; j < 4; j++)
+            if (!isfinite(h * b[j]) || !isfinite(h * a[j]))
+                return ROT_ERANGE;
+    }
+    return ROT_OK;
+}
+
+/* q = d/|d| if d is well above its rounding (|d|_max > 64 eps smax);
+ * returns 0 otherwise. */
+static int gltf_direction(rot_quat d, double smax, rot_quat *q)
+{
+    double m = fmax(fmax(fabs(d.x), fabs(d.y)), fmax(fabs(d.z), fabs(d.w)));
+    if (!(m > 64.0 * DBL_EPSILON * smax))
+        return 0;
+    return rot_i_quat_normalize(d, q);
+}
+
+static double gltf_qmax(rot_quat q)
+{
+    return fmax(fmax(fabs(q.x), fabs(q.y)), fmax(fabs(q.z), fabs(q.w)));
+}
+
+/* sum_j |f_j| |X_j| component-wise, the largest component */
+static double gltf_terms(const double f[4], const rot_quat X[4])
+{
+    double m = 0.0;
+    for (int c = 0; c < 4; c++) {
+        double s = 0.0;
+        for (int j = 0; j < 4; j++) {
+            const double *x = &X[j].x;
+            s += fabs(f[j] * x[c]);
+        }
+        m = fmax(m, s);
+    }
+    return m;
+}
+
+static rot_quat gltf_comb(const double f[4], const rot_quat X[4])
+{
+    rot_quat r;
+    r.x = f[0] * X[0].x + f[1] * X[1].x + f[2] * X[2].x + f[3] * X[3].x;
+    r.y = f[0] * X[0].y + f[1] * X[1].y + f[2] * X[2].y + f[3] * X[3].y;
+    r.z = f[0] * X[0].z + f[1] * X[1].z + f[2] * X[2].z + f[3] * X[3].z;
+    r.w = f[0] * X[0].w + f[1] * X[1].w + f[2] * X[2].w + f[3] * X[3].w;
+    return r;
+}
+
+static rot_quat gltf_scaled(rot_quat q, int e)
+{
+    return rot_i_quat(ldexp(q.x, e), ldexp(q.y, e), ldexp(q.z, e), ldexp(q.w, e));
+}
+
+static void gltf_eval(const rot_curve *c, size_t seg, double tau, double h, rot_quat *q,
+                      rot_vec3 *omega, rot_vec3 *alpha)
+{
+    const double *ka = c->key_data + 12 * seg, *kb = ka + 12;
+    /* X = (v_k, h b_k, v_{k+1}, h a_{k+1}): the spec's four terms */
+    rot_quat X[4] = {
+        rot_i_quat(ka[4], ka[5], ka[6], ka[7]),
+        rot_i_quat(h * ka[8], h * ka[9], h * ka[10], h * ka[11]),
+        rot_i_quat(kb[4], kb[5], kb[6], kb[7]),
+        rot_i_quat(h * kb[0], h * kb[1], h * kb[2], h * kb[3]),
+    };
+    double xm = fmax(fmax(gltf_qmax(X[0]), gltf_qmax(X[1])),
+                     fmax(gltf_qmax(X[2]), gltf_qmax(X[3])));
+    if (xm > 0x1p500 || xm < 0x1p-500) {
+        int e;
+        (void)frexp(xm, &e);
+        for (int j = 0; j < 4; j++)
+            X[j] = gltf_scaled(X[j], -e);
+    }
+    double s = tau, s2 = s * s, s3 = s2 * s;
+    const double f0[4] = {2.0 * s3 - 3.0 * s2 + 1.0, s3 - 2.0 * s2 + s, -2.0 * s3 + 3.0 * s2,
+                          s3 - s2};
+    rot_quat p = gltf_comb(f0, X);
+    double pm = gltf_qmax(p), sm = gltf_terms(f0, X);
+    int need = omega || alpha;
+    rot_quat d1 = {0.0, 0.0, 0.0, 0.0}, d2 = d1;
+    double sm1 = 0.0, sm2 = 0.0;
+    if (need || !(pm > 64.0 * DBL_EPSILON * sm)) {
+        const double f1[4] = {6.0 * s2 - 6.0 * s, 3.0 * s2 - 4.0 * s + 1.0, -6.0 * s2 + 6.0 * s,
+                              3.0 * s2 - 2.0 * s};
+        const double f2[4] = {12.0 * s - 6.0, 6.0 * s - 4.0, -12.0 * s + 6.0, 6.0 * s - 2.0};
+        d1 = gltf_comb(f1, X);
+        d2 = gltf_comb(f2, X);
+        sm1 = gltf_terms(f1, X);
+        sm2 = gltf_terms(f2, X);
+    }
+    rot_vec3 zero = {0.0, 0.0, 0.0}, w = zero, a = zero;
+    rot_quat qq;
+    int ok = pm > 64.0 * DBL_EPSILON * sm && rot_i_quat_normalize(p, &qq);
+    if (ok && need) {
+        /* p, p', p'' scaled by one power of two (|p| near 1; the rates are
+         * invariant) */
+        int e;
+        (void)frexp(pm, &e);
+        rot_quat ps = gltf_scaled(p, -e), d1s = gltf_scaled(d1, -e), d2s = gltf_scaled(d2, -e);
+        double pp = rot_i_qdot(ps, ps);
+        double k1 = 2.0 / (h * pp), k2 = 2.0 / (h * h * pp);
+        w = rot_i_scale(rot_i_qvec(rot_i_qmul(rot_i_qconj(ps), d1s)), k1);
+        if (alpha) {
+            rot_vec3 v2 = rot_i_scale(rot_i_qvec(rot_i_qmul(rot_i_qconj(ps), d2s)), k2);
+            a = rot_i_sub(v2, rot_i_scale(w, rot_i_qdot(ps, d1s) * k1));
+        }
+        if (!rot_i_isfinite_vec3(&w) || !rot_i_isfinite_vec3(&a))
+            ok = 0; /* rates overflow: p tiny against p' */
+    }
+    if (!ok) {
+        /* within rounding of a zero of p: the limit direction (header
+         * comment), rates zero */
+        const double f3[4] = {12.0, 6.0, -12.0, 6.0};
+        rot_quat d3 = gltf_comb(f3, X);
+        w = a = zero;
+        if (!gltf_direction(d1, sm1, &qq) && !gltf_direction(d2, sm2, &qq) &&
+            !gltf_direction(d3, gltf_terms(f3, X), &qq))
+            qq = c->q[seg];
+    }
+    *q = qq;
+    if (omega)
+        *omega = w;
+    if (alpha)
+        *alpha = a;
+}
+
+const rot_i_curve_kind rot_i_curve_gltf_cubicspline = {
+    ROT_CURVE_GLTF_CUBICSPLINE, "gltf-cubicspline",
+    0,  /* seg_doubles: evaluated from the key data */
+    12, /* key_doubles: a_k, v_k, b_k as given */
+    0,  /* work_doubles */
+    0,  /* uses_end */
+    2,  /* keys_per_segment */
+    ROT_POSE_TRANSLATION_HERMITE, /* pose_translation (pose curves of this kind are refused) */
+    gltf_build, gltf_eval, NULL,
+};
+
+/* ---- rot_curve_create_gltf ------------------------------------------------ */
+
+/* The kind and the doubles per key of a sampler; 0 for a value outside the
+ * enum. */
+static int gltf_layout(rot_gltf_interpolation interp, rot_curve_kind *kind, size_t *per)
+{
+    switch (interp) {
+    case ROT_GLTF_LINEAR:
+        *kind = ROT_CURVE_SLERP;
+        *per = 4;
+        return 1;
+    case ROT_GLTF_STEP:
+        *kind = ROT_CURVE_STEP;
+        *per = 4;
+        return 1;
+    case ROT_GLTF_CUBICSPLINE:
+        *kind = ROT_CURVE_GLTF_CUBICSPLINE;
+        *per = 12;
+        return 1;
+    }
+    return 0;
+}
+
+rot_status rot_curve_create_gltf(rot_gltf_interpolation interp, const double *times,
+                                 const double *values, size_t n, rot_curve **out)
+{
+    rot_curve_kind kind = ROT_CURVE_SLERP;
+    size_t per = 4;
+    if (!times || !values || !out || n == 0 || !gltf_layout(interp, &kind, &per))
+        return ROT_EINVAL;
+    if (!rot_i_size_ok(n, per * sizeof(double)) || !rot_i_size_ok(n, sizeof(rot_quat)))
+        return ROT_EINVAL;
+    /* every ROT_EDOM before anything else (rot_i_curve_create repeats the
+     * time and value checks and adds ROT_ERANGE for the spacing) */
+    if (rot_i_knots_check(times, n) == ROT_EDOM)
+        return ROT_EDOM;
+    size_t off = per == 12 ? 4 : 0;
+    for (size_t i = 0; i < n; i++) {
+        const double *r = values + per * i;
+        for (size_t j = 0; j < per; j++)
+            if (!isfinite(r[j]))
+                return ROT_EDOM;
+        const double *v = r + off;
+        if (v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0 && v[3] == 0.0)
+            return ROT_EDOM;
+    }
+    rot_quat *keys = malloc(n * sizeof *keys);
+    if (!keys)
+        return ROT_ENOMEM;
+    for (size_t i = 0; i < n; i++) {
+        const double *v = values + per * i + off;
+        keys[i] = rot_i_quat(v[0], v[1], v[2], v[3]);
+    }
+    rot_status st = rot_i_curve_create(kind, times, keys, per == 12 ? values : NULL, n, NULL, out);
+    free(keys);
+    return st;
+}
