@@ -294,8 +294,13 @@ static inline int small_alloc(small_in *s)
 /* The curve kinds (test_contract_curve.c, and the pose curves of
  * test_contract_se3.c). */
 #define NK 5
-static const rot_curve_kind KINDS[5] = {ROT_CURVE_SLERP, ROT_CURVE_BEZIER, ROT_CURVE_SQUAD,
-                                        ROT_CURVE_SPLINE, ROT_CURVE_SPLINE_RECURSIVE};
+/* The kinds built from keys alone (the first five also as pose curves);
+ * N_KINDS with STEP (issue 12); HERMITE and GLTF_CUBICSPLINE have their
+ * own creators and contract tests. */
+#define N_KINDS 6
+static const rot_curve_kind KINDS[N_KINDS] = {ROT_CURVE_SLERP,  ROT_CURVE_BEZIER,
+                                              ROT_CURVE_SQUAD,  ROT_CURVE_SPLINE,
+                                              ROT_CURVE_SPLINE_RECURSIVE, ROT_CURVE_STEP};
 
 /* The mean methods (test_contract_mean.c, and rot_pose_mean). */
 static const rot_mean_method MEANS[4] = {ROT_MEAN_KARCHER, ROT_MEAN_QUAT, ROT_MEAN_SVD,

@@ -1,4 +1,4 @@
-/* test_contract_curve.c -- the bad-input contract of the Curves (all five kinds):
+/* test_contract_curve.c -- the bad-input contract of the Curves (the kinds built from keys, STEP included):
  * README.md, section "Bad input: the contract", table "Curves (all five kinds)", one test
  * per row (the row names the test without its "test_" prefix; each test is
  * a TCase of that name, so CK_RUN_CASE=<name> runs one).
@@ -34,7 +34,7 @@ START_TEST(test_curve_create_args)
     rot_quat q[NK];
     curve_data(t, q);
     rot_curve *c;
-    for (int k = 0; k < 5; k++) {
+    for (int k = 0; k < N_KINDS; k++) {
         rot_curve_kind kind = KINDS[k];
         sent(&c, sizeof c);
         ck_assert_int_eq(rot_curve_create(kind, NULL, q, NK, &c), ROT_EINVAL);
@@ -86,7 +86,7 @@ START_TEST(test_curve_create_times)
     curve_data(t, q);
     memcpy(qcp, q, sizeof q);
     rot_curve *c;
-    for (int k = 0; k < 5; k++) {
+    for (int k = 0; k < N_KINDS; k++) {
         for (int i = 0; i < NK; i++) {
             for (int b = 0; b < 3; b++) {
                 double tt[NK];
@@ -135,7 +135,7 @@ START_TEST(test_curve_create_keys)
     rot_quat q[NK];
     curve_data(t, q);
     rot_curve *c;
-    for (int k = 0; k < 5; k++) {
+    for (int k = 0; k < N_KINDS; k++) {
         for (int i = 0; i < NK; i++) {
             for (int b = 0; b < 4; b++) {
                 for (int comp = 0; comp < 4; comp++) {
@@ -183,7 +183,7 @@ START_TEST(test_curve_create_end_conditions)
     curve_data(t, q);
     rot_curve *c;
     rot_curve_options o;
-    for (int k = 0; k < 5; k++) {
+    for (int k = 0; k < N_KINDS; k++) {
         int uses_end = k == 1 || k == 2 || k == 3;
         for (int b = 0; b < 3; b++) {
             for (int i = 0; i < 6; i++) {
@@ -228,7 +228,7 @@ START_TEST(test_curve_spacing)
 {
     rot_quat q[3] = {rz(0.0), rz(0.2), rz(0.4)};
     const double small[3] = {D_SUB, 1e-300, 0.5 * ROT_CURVE_MIN_SPACING};
-    for (int k = 0; k < 5; k++) {
+    for (int k = 0; k < N_KINDS; k++) {
         for (int j = 0; j < 3; j++) {
             double t[3] = {0.0, small[j], 1.0};
             rot_curve *c;
@@ -278,8 +278,8 @@ static rot_curve *make_curve(rot_curve_kind kind, rot_curve_extrapolate ex, size
 
 START_TEST(test_curve_eval)
 {
-    for (int k = 0; k < 5; k++) {
-        for (int ex = 0; ex < 3; ex++) {
+    for (int k = 0; k < N_KINDS; k++) {
+        for (int ex = 0; ex < 4; ex++) { /* CLAMP, EXTEND, ERROR, LOOP */
             rot_curve *c = make_curve(KINDS[k], (rot_curve_extrapolate)ex, NK);
             rot_quat q;
             rot_vec3 w, a;
@@ -331,7 +331,7 @@ END_TEST
 
 START_TEST(test_curve_eval_n)
 {
-    for (int k = 0; k < 5; k++) {
+    for (int k = 0; k < N_KINDS; k++) {
         rot_curve *c = make_curve(KINDS[k], ROT_CURVE_EXTRAPOLATE_ERROR, NK);
         double t[6] = {0.1, 0.7, 1.3, 1.9, 0.2, 0.2}; /* unsorted, duplicate */
         double tc[6];
@@ -392,7 +392,7 @@ START_TEST(test_curve_null_getters)
      * header (72 bytes + 72 per key for SLERP, 112 for BEZIER/SQUAD, 120
      * for the splines). */
     const size_t per_key[5] = {72, 112, 112, 120, 120};
-    for (int k = 0; k < 5; k++) {
+    for (int k = 0; k < N_KINDS; k++) {
         for (size_t n = 1; n <= NK; n += 2) {
             c = make_curve(KINDS[k], ROT_CURVE_EXTRAPOLATE_CLAMP, n);
             ck_assert_int_eq(rot_curve_get_kind(c), KINDS[k]);
@@ -414,7 +414,7 @@ static int child_curve_create(size_t n)
     if (!small_alloc(&s))
         return 0;
     int ok = 1;
-    for (int k = 0; k < 5; k++) {
+    for (int k = 0; k < N_KINDS; k++) {
         rot_curve *c;
         sent(&c, sizeof c);
         rot_status st = rot_curve_create(KINDS[k], s.t, s.q, n, &c);

@@ -1,7 +1,10 @@
 /* fuzz_curve.c -- curve creation plus evaluation with arbitrary kinds,
- * options, times, keys and evaluation times. No crash or sanitizer report;
- * a curve that was created evaluates without error inside its domain, to a
- * unit quaternion, and to finite rates when the knot spacing is sane. */
+ * options (LOOP among the extrapolation modes), times, keys and evaluation
+ * times, and glTF samplers (rot_curve_create_gltf) with fuzzed values and
+ * tangents. No crash or sanitizer report; a curve that was created
+ * evaluates without error inside its domain, to a unit quaternion, and to
+ * finite rates when the knot spacing is sane (always for CUBICSPLINE and
+ * STEP); under LOOP every finite time evaluates. */
 #include "fuzz_input.h"
 #include "rotkit.h"
 
@@ -12,16 +15,21 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     fz f = {data, size};
-    int kind = fz_byte(&f) % (ROT_CURVE_KIND_COUNT + 1); /* the last is a bad kind */
+    uint8_t sel = fz_byte(&f);
+    int kind = sel % (ROT_CURVE_KIND_COUNT + 1); /* the last is a bad kind */
+    /* one input in four: a glTF sampler (interp 3 is a bad one) */
+    int gltf = (sel & 0x30) == 0x30, interp = (sel >> 6) % 4;
     size_t n = fz_byte(&f) % MAXN;
     rot_curve_options opt;
     (void)rot_curve_options_init(&opt, ROT_CURVE_OPTIONS_VERSION);
     uint8_t o = fz_byte(&f);
     opt.end = (rot_curve_end)(o % 4); /* 3 is invalid */
     opt.tangent = (rot_curve_tangent)((o >> 2) % 2);
-    opt.extrapolate = (rot_curve_extrapolate)((o >> 3) % 3);
+    opt.extrapolate = (rot_curve_extrapolate)((o >> 3) % 5); /* LOOP; 4 is invalid */
     double times[MAXN];
     rot_quat keys[MAXN];
+    double values[12 * MAXN];
+    size_t per = gltf && interp == ROT_GLTF_CUBICSPLINE ? 12 : 4;
     double t = 0;
     for (size_t i = 0; i < n; i++) {
         /* mostly increasing times, sometimes raw */
@@ -32,13 +40,24 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         keys[i].y = fz_value(&f);
         keys[i].z = fz_value(&f);
         keys[i].w = fz_value(&f);
+        double *v = values + per * i;
+        const double kv[4] = {keys[i].x, keys[i].y, keys[i].z, keys[i].w};
+        for (size_t j = 0; j < per; j++)
+            v[j] = per == 12 && (j < 4 || j >= 8) ? fz_value(&f) : kv[j % 4];
     }
     rot_curve *c = (rot_curve *)&f; /* sentinel: must stay untouched on error */
-    rot_status st = rot_curve_create_ex((rot_curve_kind)kind, times, keys, n, &opt, &c);
+    rot_status st = gltf ? rot_curve_create_gltf((rot_gltf_interpolation)interp, times, values,
+                                                 n, &c)
+                         : rot_curve_create_ex((rot_curve_kind)kind, times, keys, n, &opt, &c);
     if (st != ROT_OK) {
         FZ_REQUIRE(c == (rot_curve *)&f);
         return 0;
     }
+    FZ_REQUIRE(gltf ? interp <= ROT_GLTF_CUBICSPLINE : kind < ROT_CURVE_KIND_COUNT);
+    rot_curve_kind got = rot_curve_get_kind(c);
+    FZ_REQUIRE(got != ROT_CURVE_GLTF_CUBICSPLINE || gltf);
+    int always_finite = got == ROT_CURVE_GLTF_CUBICSPLINE || got == ROT_CURVE_STEP;
+    int loop = !gltf && opt.extrapolate == ROT_CURVE_EXTRAPOLATE_LOOP;
     double t0, t1;
     rot_curve_domain(c, &t0, &t1);
     double hmin = (double)INFINITY;
@@ -60,7 +79,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FZ_REQUIRE(st == ROT_OK);
         FZ_REQUIRE(fz_finite(&q.x, 4));
         FZ_REQUIRE(fabs(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w - 1) < 1e-12);
-        if (sane)
+        if (sane || always_finite)
             FZ_REQUIRE(fz_finite(&w.x, 3) && fz_finite(&a.x, 3));
     }
     rot_quat qs[16];
@@ -69,9 +88,21 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     FZ_REQUIRE(st == ROT_OK);
     for (int k = 0; k < 16; k++)
         FZ_REQUIRE(fz_finite(&qs[k].x, 4));
-    /* arbitrary times: errors allowed, crashes not */
+    /* arbitrary times: errors allowed, crashes not; under LOOP every
+     * finite time evaluates, and eval_n agrees with eval outside the
+     * domain bit for bit */
     rot_quat q;
-    (void)rot_curve_eval(c, fz_double(&f), &q, NULL, NULL);
+    double ta = fz_double(&f);
+    st = rot_curve_eval(c, ta, &q, NULL, NULL);
+    if (loop && isfinite(ta)) {
+        FZ_REQUIRE(st == ROT_OK);
+        FZ_REQUIRE(fz_finite(&q.x, 4));
+        FZ_REQUIRE(fabs(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w - 1) < 1e-12);
+        rot_quat qn;
+        FZ_REQUIRE(rot_curve_eval_n(c, &ta, 1, &qn, NULL, NULL) == ROT_OK);
+        if (ta < t0 || ta >= t1)
+            FZ_REQUIRE(memcmp(&q, &qn, sizeof q) == 0);
+    }
     rot_curve_free(c);
     return 0;
 }

@@ -107,7 +107,7 @@ static void fuzz_curve(fz *f)
     opt.translation = (rot_pose_translation)((o1 >> 1) % (ROT_POSE_TRANSLATION_COUNT + 1));
     opt.rotation.end = (rot_curve_end)(o2 % 4); /* 3 is invalid */
     opt.rotation.tangent = (rot_curve_tangent)((o2 >> 2) % 2);
-    opt.rotation.extrapolate = (rot_curve_extrapolate)((o2 >> 3) % 3);
+    opt.rotation.extrapolate = (rot_curve_extrapolate)((o2 >> 3) % 4); /* LOOP included */
     int has_body = o3 & 1, clamped_rates = o3 & 2, same_keys = o3 & 4, close_loop = o3 & 8;
     int raw_times = (o3 & 0x70) == 0x70; /* one in eight: times from raw values */
     if (has_body)
