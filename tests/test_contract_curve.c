@@ -390,8 +390,9 @@ START_TEST(test_curve_null_getters)
     rot_curve_free(c);
     /* On real curves: the kind, n, the domain, and the memory bound of the
      * header (72 bytes + 72 per key for SLERP, 112 for BEZIER/SQUAD, 120
-     * for the splines). */
-    const size_t per_key[5] = {72, 112, 112, 120, 120};
+     * for the splines; STEP stores the knots and keys only, 48 bytes per
+     * key after an 80-byte header: 56 here). */
+    const size_t per_key[N_KINDS] = {72, 112, 112, 120, 120, 56};
     for (int k = 0; k < N_KINDS; k++) {
         for (size_t n = 1; n <= NK; n += 2) {
             c = make_curve(KINDS[k], ROT_CURVE_EXTRAPOLATE_CLAMP, n);
