@@ -38,7 +38,7 @@ static void spec_step(const double *t, const double *v, size_t n, double tc, ld 
     if (n > 1 && k == (long)n - 2 && tc == t[n - 1])
         key = n - 1; /* "the requested timestamp exists in the data: used as-is" */
     for (int j = 0; j < 4; j++)
-        out[j] = v[4 * key + (size_t)j];
+        out[j] = (ld)v[4 * key + (size_t)j];
 }
 
 static void spec_slerp(const double *t, const double *v, size_t n, double tc, ld out[4])
@@ -47,17 +47,17 @@ static void spec_slerp(const double *t, const double *v, size_t n, double tc, ld
     if (n == 1 || k < 0 || k == (long)n - 1) {
         size_t key = (n == 1 || k < 0) ? 0 : n - 1;
         for (int j = 0; j < 4; j++)
-            out[j] = v[4 * key + (size_t)j];
+            out[j] = (ld)v[4 * key + (size_t)j];
         return;
     }
     const double *a = v + 4 * k, *b = a + 4;
-    ld tt = ((ld)tc - t[k]) / ((ld)t[k + 1] - t[k]);
+    ld tt = ((ld)tc - (ld)t[k]) / ((ld)t[k + 1] - (ld)t[k]);
     ld d = 0;
     for (int j = 0; j < 4; j++)
-        d += (ld)a[j] * b[j];
+        d += (ld)a[j] * (ld)b[j];
     ld ang = acosl(fabsl(d)), s = d / fabsl(d);
     for (int j = 0; j < 4; j++)
-        out[j] = sinl(ang * (1 - tt)) / sinl(ang) * a[j] + s * sinl(ang * tt) / sinl(ang) * b[j];
+        out[j] = sinl(ang * (1 - tt)) / sinl(ang) * (ld)a[j] + s * sinl(ang * tt) / sinl(ang) * (ld)b[j];
 }
 
 /* values: 12 per key (a, v, b). Returns |p| before normalising. */
@@ -68,18 +68,18 @@ static ld spec_cubic(const double *t, const double *v, size_t n, double tc, ld o
         size_t key = (n == 1 || k < 0) ? 0 : n - 1;
         ld m = 0;
         for (int j = 0; j < 4; j++)
-            m += (ld)v[12 * key + 4 + (size_t)j] * v[12 * key + 4 + (size_t)j];
+            m += (ld)v[12 * key + 4 + (size_t)j] * (ld)v[12 * key + 4 + (size_t)j];
         for (int j = 0; j < 4; j++)
-            out[j] = v[12 * key + 4 + (size_t)j] / sqrtl(m);
+            out[j] = (ld)v[12 * key + 4 + (size_t)j] / sqrtl(m);
         return sqrtl(m);
     }
-    ld td = (ld)t[k + 1] - t[k], tt = ((ld)tc - t[k]) / td;
+    ld td = (ld)t[k + 1] - (ld)t[k], tt = ((ld)tc - (ld)t[k]) / td;
     ld t2 = tt * tt, t3 = t2 * tt, m = 0;
     const double *vk = v + 12 * k + 4, *bk = v + 12 * k + 8, *ak1 = v + 12 * (k + 1),
                  *vk1 = v + 12 * (k + 1) + 4;
     for (int j = 0; j < 4; j++) {
-        out[j] = (2 * t3 - 3 * t2 + 1) * vk[j] + td * (t3 - 2 * t2 + tt) * bk[j] +
-                 (-2 * t3 + 3 * t2) * vk1[j] + td * (t3 - t2) * ak1[j];
+        out[j] = (2 * t3 - 3 * t2 + 1) * (ld)vk[j] + td * (t3 - 2 * t2 + tt) * (ld)bk[j] +
+                 (-2 * t3 + 3 * t2) * (ld)vk1[j] + td * (t3 - t2) * (ld)ak1[j];
         m += out[j] * out[j];
     }
     m = sqrtl(m);
@@ -94,8 +94,8 @@ static double qdiff(const rot_quat *q, const ld r[4], int signed_)
     ld a = 0, b = 0;
     const double *x = &q->x;
     for (int j = 0; j < 4; j++) {
-        a += (x[j] - r[j]) * (x[j] - r[j]);
-        b += (x[j] + r[j]) * (x[j] + r[j]);
+        a += ((ld)x[j] - r[j]) * ((ld)x[j] - r[j]);
+        b += ((ld)x[j] + r[j]) * ((ld)x[j] + r[j]);
     }
     return (double)sqrtl(signed_ ? a : fminl(a, b));
 }
@@ -158,7 +158,7 @@ START_TEST(test_samplers_match_spec)
             if (s < (int)N)
                 tc = t[s]; /* at the keys */
             else if (s < 2 * (int)N)
-                tc = nextafter(t[s - N], -INFINITY); /* just before them */
+                tc = nextafter(t[s - N], -(double)INFINITY); /* just before them */
             else
                 tc = t[0] - 0.1 * span + 1.2 * span * t_rng_uniform(&r);
             rot_quat q;
@@ -171,7 +171,7 @@ START_TEST(test_samplers_match_spec)
             ck_assert_msg(qdiff(&q, ref, 0) <= 3e-16, "step t=%.17g", tc);
             ck_assert_int_eq(rot_curve_eval(cc, tc, &q, NULL, NULL), ROT_OK);
             ld pm = spec_cubic(t, v12, N, tc, ref);
-            if (pm < 0.05)
+            if (pm < 0.05L)
                 continue; /* near a zero of p: the direction is ill-conditioned */
             /* no sign alignment: the spec's quaternion itself */
             ck_assert_msg(qdiff(&q, ref, 1) <= 1e-14 / (double)pm, "cubic t=%.17g: %g", tc,
@@ -200,10 +200,10 @@ START_TEST(test_keys_as_given_and_half_turn)
         rot_quat q;
         ck_assert_int_eq(rot_curve_eval(c, t[i], &q, NULL, NULL), ROT_OK);
         ld ref[4];
-        ld m = sqrtl((ld)vals[i][0] * vals[i][0] + (ld)vals[i][1] * vals[i][1] +
-                     (ld)vals[i][2] * vals[i][2] + (ld)vals[i][3] * vals[i][3]);
+        ld m = sqrtl((ld)vals[i][0] * (ld)vals[i][0] + (ld)vals[i][1] * (ld)vals[i][1] +
+                     (ld)vals[i][2] * (ld)vals[i][2] + (ld)vals[i][3] * (ld)vals[i][3]);
         for (int j = 0; j < 4; j++)
-            ref[j] = vals[i][j] / m;
+            ref[j] = (ld)vals[i][j] / m;
         ck_assert(qdiff(&q, ref, 1) <= 2e-16);
     }
     /* CLAMP beyond the last key: its value with its own sign */
@@ -218,7 +218,7 @@ START_TEST(test_keys_as_given_and_half_turn)
         double u = s / 8.0;
         rot_vec3 w;
         ck_assert_int_eq(rot_curve_eval(c, 2.0 * u, &q, &w, NULL), ROT_OK);
-        ld ref[4] = {sinl(T_PI / 2 * u), 0, 0, cosl(T_PI / 2 * u)};
+        ld ref[4] = {sinl((ld)(T_PI / 2 * u)), 0, 0, cosl((ld)(T_PI / 2 * u))};
         ck_assert(qdiff(&q, ref, 0) <= 4e-16);
         ck_assert(fabs(w.x - T_PI / 2) <= 1e-15 && w.y == 0 && w.z == 0);
     }
@@ -257,7 +257,7 @@ START_TEST(test_rates_finite_differences)
             size_t k = (size_t)(t_rng_uniform(&r) * (N - 1));
             double h = t[k + 1] - t[k], tc = t[k] + h * (0.05 + 0.9 * t_rng_uniform(&r));
             ld ref[4];
-            if (spec_cubic(t, v12, N, tc, ref) < 0.2)
+            if (spec_cubic(t, v12, N, tc, ref) < 0.2L)
                 continue;
             double d = 1e-5 * h;
             rot_quat q;
@@ -408,7 +408,7 @@ START_TEST(test_one_key_and_step_knots)
         ck_assert(t_quat_diff(&q, &key) <= 2.3e-16);
         if (k > 0) {
             rot_quat prev = {v[4 * k - 4], v[4 * k - 3], v[4 * k - 2], v[4 * k - 1]};
-            ck_assert_int_eq(rot_curve_eval(c, nextafter(t[k], -INFINITY), &qb, NULL, NULL),
+            ck_assert_int_eq(rot_curve_eval(c, nextafter(t[k], -(double)INFINITY), &qb, NULL, NULL),
                              ROT_OK);
             ck_assert(t_quat_diff(&qb, &prev) <= 2.3e-16);
         }

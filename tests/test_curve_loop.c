@@ -51,10 +51,10 @@ START_TEST(test_loop_periods)
             long k = (long)(t_rng_uniform(&r) * 2001) - 1000;
             double tt = tin + (double)k * T;
             /* the independent wrap, in long double */
-            long double d = fmodl((long double)tt - t[0], (long double)T);
+            long double d = fmodl((long double)tt - (long double)t[0], (long double)T);
             if (d < 0)
-                d += T;
-            double tw = (double)(t[0] + d);
+                d += (long double)T;
+            double tw = (double)((long double)t[0] + d);
             rot_quat a, b;
             rot_vec3 wa, wb;
             ck_assert_int_eq(rot_curve_eval(c, tt, &a, &wa, NULL), ROT_OK);
@@ -238,10 +238,10 @@ START_TEST(test_loop_one_key_and_pose)
             ts[j] = t[0] + T * (8.0 * t_rng_uniform(&r) - 4.0);
         ck_assert_int_eq(rot_pose_curve_eval_n(pc, ts, M, pn, vn, NULL), ROT_OK);
         for (int j = 0; j < M; j++) {
-            long double d = fmodl((long double)ts[j] - t[0], (long double)T);
+            long double d = fmodl((long double)ts[j] - (long double)t[0], (long double)T);
             if (d < 0)
-                d += T;
-            double tw = (double)(t[0] + d);
+                d += (long double)T;
+            double tw = (double)((long double)t[0] + d);
             rot_pose pa, pb;
             rot_vec3 va, vb;
             ck_assert_int_eq(rot_pose_curve_eval(pc, ts[j], &pa, &va, NULL), ROT_OK);

@@ -24,6 +24,18 @@ static int kind_from_keys(int k)
     for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) \
         if (!kind_from_keys(k)) {                  \
         } else
+/* The same loop with STEP, where its behaviour fits (identical keys,
+ * options; not the translation-rule table, whose AUTO rule for STEP is the
+ * internal step rule: tests/test_curve_gltf.c tests pose curves of kind
+ * STEP). */
+static int kind_from_keys_or_step(int k)
+{
+    return kind_from_keys(k) || k == ROT_CURVE_STEP;
+}
+#define FOR_KINDS_WITH_STEP(k)                     \
+    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) \
+        if (!kind_from_keys_or_step(k)) {          \
+        } else
 
 #define EPS 2.220446049250313e-16
 
@@ -1715,7 +1727,7 @@ START_TEST(test_identical_keys_constant)
     double ts[M];
     for (int j = 0; j < M; j++)
         ts[j] = -1.0 + 5.5 * j / (M - 1.0);
-    FOR_KEY_KINDS(kind)
+    FOR_KINDS_WITH_STEP(kind)
         for (int mode = 0; mode < 2; mode++)
             for (int tr = 0; tr < ROT_POSE_TRANSLATION_COUNT; tr++)
                 for (int ext = 0; ext < 2; ext++) {
@@ -1775,7 +1787,7 @@ START_TEST(test_rotation_options_as_curve)
     bad[5].extrapolate = (rot_curve_extrapolate)4;
     bad[6].extrapolate = (rot_curve_extrapolate)-2;
     for (int i = 0; i < NB; i++)
-        FOR_KEY_KINDS(kind) {
+        FOR_KINDS_WITH_STEP(kind) {
             rot_curve *const CS = (rot_curve *)(uintptr_t)0x55;
             rot_curve *rc = CS;
             rot_status want = rot_curve_create_ex((rot_curve_kind)kind, t, q, N, &bad[i], &rc);
