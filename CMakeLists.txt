@@ -23,8 +23,10 @@ set(ROTKIT_SOURCES
   src/curve.c
   src/curve_bezier.c
   src/curve_many.c
+  src/curve_gltf.c
   src/curve_slerp.c
   src/curve_spline.c
+  src/curve_step.c
   src/cubic.c
   src/euler.c
   src/knots.c

@@ -9,7 +9,8 @@
  * Storage: one allocation: the header, then the knots (n times and n
  * time-index entries, knots.h), the n sign-aligned unit keys (32 bytes
  * each), the (n-1) segments' data and the per-key data of the kind, if
- * any: at most 120 bytes per key for today's kinds.
+ * any: at most 120 bytes per key, 168 for HERMITE and 144 for
+ * GLTF_CUBICSPLINE (their per-key data).
  */
 #include "curve_kind.h"
 
@@ -22,10 +23,9 @@ static const rot_i_curve_kind *const kind_table[] = {
     [ROT_CURVE_SQUAD] = &rot_i_curve_squad,
     [ROT_CURVE_SPLINE] = &rot_i_curve_spline,
     [ROT_CURVE_SPLINE_RECURSIVE] = &rot_i_curve_spline_recursive,
-    /* issue 12: rows to come (NULL: refused with ROT_EINVAL until then) */
-    [ROT_CURVE_STEP] = NULL,
+    [ROT_CURVE_STEP] = &rot_i_curve_step,
     [ROT_CURVE_HERMITE] = &rot_i_curve_hermite,
-    [ROT_CURVE_GLTF_CUBICSPLINE] = NULL,
+    [ROT_CURVE_GLTF_CUBICSPLINE] = &rot_i_curve_gltf_cubicspline,
 };
 _Static_assert(sizeof kind_table / sizeof kind_table[0] == ROT_CURVE_KIND_COUNT,
                "one row of kind_table per rot_curve_kind (ROT_CURVE_KIND_COUNT)");
