@@ -61,6 +61,18 @@ awk 'NR == FNR { if (!/^#/) { k++; for (i = 1; i <= 8; i++) v[k, i] = $i } next 
              for (i = 5; i <= 8; i++) { d = $i - s * v[j, i]; if (d > 1e-6 || d < -1e-6) bad = 1 } }
      END { exit bad || j != k }' "$ORB" resample_self.out &&
     pass "resample_self: keys reproduced" || fail "resample_self: keys reproduced"
+# step: at times between the keys (a quarter of the way to the next), each
+# pose is exactly the key before it, positions included
+awk '!/^#/ { n++; t[n] = $1 } END { for (i = 1; i < n; i++) printf "%.9f\n", t[i] + 0.25 * (t[i + 1] - t[i]) }' \
+    "$ORB" > step_at.txt
+run resample_step 0 "$R" resample --method step --at step_at.txt --max-gap inf --precision 9 "$ORB"
+awk 'NR == FNR { if (!/^#/) { k++; for (i = 1; i <= 8; i++) v[k, i] = $i } next }
+     !/^#/ { j++; s = ($5 * v[j, 5] + $6 * v[j, 6] + $7 * v[j, 7] + $8 * v[j, 8] < 0) ? -1 : 1
+             if (!($1 > v[j, 1] && $1 < v[j + 1, 1])) bad = 1
+             for (i = 2; i <= 4; i++) { d = $i - v[j, i]; if (d > 1e-6 || d < -1e-6) bad = 1 }
+             for (i = 5; i <= 8; i++) { d = $i - s * v[j, i]; if (d > 1e-6 || d < -1e-6) bad = 1 } }
+     END { exit bad || j != k - 1 }' "$ORB" resample_step.out &&
+    pass "resample_step: the key before each time, held" || fail "resample_step: the key before each time, held"
 run resample_recursive 1 "$R" resample --method spline-recursive --rate 10 "$GT"
 expect_err resample_recursive "spline"
 

@@ -68,7 +68,7 @@ CURVE_OPTIONS_VERSION = 1
 SMOOTH_OPTIONS_VERSION = 1
 MEAN_OPTIONS_VERSION = 1
 
-CURVE_KINDS = {"slerp": 0, "bezier": 1, "squad": 2, "spline": 3, "spline-recursive": 4}
+CURVE_KINDS = {"slerp": 0, "bezier": 1, "squad": 2, "spline": 3, "spline-recursive": 4, "step": 5}
 CURVE_ENDS = {"natural": 0, "clamped": 1, "periodic": 2}
 CURVE_TANGENTS = {"catmull-rom": 0, "shoemake": 1}
 CURVE_EXTRAPOLATE = {"clamp": 0, "extend": 1, "error": 2}
@@ -240,7 +240,7 @@ class Curve:
     """A rotation curve through keys (n, 4) at strictly increasing times (n,).
 
     kind: "slerp" (C0), "bezier", "squad" (C1), "spline" (C2, default),
-    "spline-recursive"; end: "natural", "periodic" or "clamped" (with
+    "spline-recursive", "step" (piecewise constant); end: "natural", "periodic" or "clamped" (with
     omega_start, omega_end); tangent: "catmull-rom" or "shoemake";
     extrapolate: "clamp", "extend" or "error". The times and keys are copied
     by the library, so the arrays may change afterwards."""

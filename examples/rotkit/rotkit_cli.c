@@ -56,13 +56,14 @@ static const char usage_resample[] =
     "usage: rotkit resample [--method KIND] (--at FILE | --rate HZ) [options] IN\n"
     "\n"
     "Evaluate a rotation curve through the poses of IN at new times. Positions\n"
-    "are interpolated separately (decoupled): linearly for slerp, by a natural\n"
-    "cubic spline for the other kinds.\n"
+    "are interpolated separately (decoupled): linearly for slerp, held for step,\n"
+    "by a natural cubic spline for the other kinds.\n"
     "\n"
-    "  --method KIND      slerp | bezier | squad | spline | spline-recursive\n"
-    "                     (default spline: Park-Ravani C2 spline; bezier and\n"
-    "                     squad are C1, slerp C0; spline-recursive is the\n"
-    "                     paper's unstable recursion, for a few keys only)\n"
+    "  --method KIND      slerp | bezier | squad | spline | spline-recursive |\n"
+    "                     step (default spline: Park-Ravani C2 spline; bezier\n"
+    "                     and squad are C1, slerp C0; step holds each pose\n"
+    "                     until the next; spline-recursive is the paper's\n"
+    "                     unstable recursion, for a few keys only)\n"
     "  --at FILE          evaluate at the timestamps in the first column of FILE\n"
     "                     (e.g. a ground-truth file as it is; '-' for stdin), in\n"
     "                     the file's order (repeated and unsorted times are fine)\n"
@@ -504,7 +505,7 @@ static int parse_kind(const char *s, rot_curve_kind *k)
     static const struct { const char *name; rot_curve_kind kind; } kinds[] = {
         {"slerp", ROT_CURVE_SLERP},   {"bezier", ROT_CURVE_BEZIER},
         {"squad", ROT_CURVE_SQUAD},   {"spline", ROT_CURVE_SPLINE},
-        {"spline-recursive", ROT_CURVE_SPLINE_RECURSIVE}};
+        {"spline-recursive", ROT_CURVE_SPLINE_RECURSIVE}, {"step", ROT_CURVE_STEP}};
     for (size_t i = 0; i < sizeof kinds / sizeof kinds[0]; i++)
         if (strcmp(s, kinds[i].name) == 0) {
             *k = kinds[i].kind;
@@ -565,7 +566,7 @@ static int cmd_resample(const args *a)
 {
     rot_curve_kind kind = ROT_CURVE_SPLINE;
     if (a->method && parse_kind(a->method, &kind) != 0)
-        return usage_error(a->cmd, "unknown method '%s' (slerp, bezier, squad, spline, spline-recursive)",
+        return usage_error(a->cmd, "unknown method '%s' (slerp, bezier, squad, spline, spline-recursive, step)",
                            a->method);
     if (!!a->at == !!a->rate)
         return usage_error(a->cmd, "give exactly one of --at FILE and --rate HZ%s", "");
@@ -717,13 +718,15 @@ static int cmd_resample(const args *a)
         ntimes = (size_t)nn;
     }
     /* A decoupled pose curve (rotkit's SE(3) module): the rotation follows
-     * the chosen kind, the position of the body origin a linear (slerp) or
-     * a cubic spline (the other kinds: natural, or periodic with --end
-     * periodic), whatever the library's default for the kind. */
+     * the chosen kind, the position of the body origin a linear (slerp),
+     * held (step: the library's rule for STEP) or a cubic spline (the other
+     * kinds: natural, or periodic with --end periodic), whatever the
+     * library's default for the kind. */
     rot_pose_curve_options popt = ROT_POSE_CURVE_OPTIONS_INIT;
     popt.rotation = opt;
-    popt.translation = kind == ROT_CURVE_SLERP ? ROT_POSE_TRANSLATION_LINEAR
-                                               : ROT_POSE_TRANSLATION_SPLINE;
+    popt.translation = kind == ROT_CURVE_SLERP  ? ROT_POSE_TRANSLATION_LINEAR
+                       : kind == ROT_CURVE_STEP ? ROT_POSE_TRANSLATION_AUTO /* held */
+                                                : ROT_POSE_TRANSLATION_SPLINE;
     rot_status st = rot_pose_curve_create_ex(kind, keys.t, keys.pose, keys.n, &popt, &curve);
     if (st != ROT_OK) {
         const char *hint = "";
