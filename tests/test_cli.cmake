@@ -65,8 +65,12 @@ if(ROTKIT_BUILD_EXAMPLES)
     PASS_REGULAR_EXPRESSION "2 steps longer than 0.1 s.*largest first.*\n +1010 ms at t = 20.00 s\n +110 ms at t = 10.17 s\n")
   add_test(NAME example_keyframes
     COMMAND keyframes --out ${CMAKE_CURRENT_BINARY_DIR}/keyframes.svg)
+  # the program checks every curve's measured continuity against its
+  # claim and prints MISMATCH (exit 1) otherwise; a pass regex makes ctest
+  # ignore the exit code, so the failure is matched explicitly
   set_tests_properties(example_keyframes PROPERTIES
-    PASS_REGULAR_EXPRESSION "spline +C2 .* C2 ")
+    PASS_REGULAR_EXPRESSION "spline +C2 .* C2 .*gltf-cubicspline +C1 .* C1 "
+    FAIL_REGULAR_EXPRESSION "MISMATCH|evaluation failed")
 
   # Python bindings over numpy: run with a python3 that has numpy (the
   # first python3 on PATH may not: e.g. pyenv's, while Debian's does);
