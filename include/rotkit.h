@@ -308,7 +308,10 @@ ROT_API rot_status rot_quat_from_two_vectors(const rot_vec3 *from, const rot_vec
  * - a zero or non-finite q, or a non-finite t, gives an all-NaN out.
  * Accuracy: within 4 DBL_EPSILON per component for |t| <= 1, and |t| times
  * that beyond (the rounding of q's angle is scaled by t); relative-accurate
- * at tiny angles. out may alias q. */
+ * at tiny angles. Once t theta passes 2^50 rad its phase is not resolved
+ * (the rounding of t alone exceeds a turn) and t is reduced modulo the
+ * period 4 pi / theta first, so out stays unit for every finite t (as
+ * rot_slerp's). out may alias q. */
 ROT_API void rot_quat_pow(const rot_quat *q, double t, rot_quat *out);
 
 /* Swing-twist decomposition about `axis`: q = swing * twist (as a
@@ -340,9 +343,10 @@ ROT_API rot_status rot_quat_swing_twist(const rot_quat *q, const rot_vec3 *axis,
  * normalised first, like rot_slerp's (unit inputs are used as given, so
  * t = 0 and t = 1 give a and b' bit for bit); the output is unit. Any
  * finite t (outside [0, 1] out stays on the same great circle, but
- * slows down: it tends to the direction of b' - a as t grows). A zero or
- * non-finite input, or a non-finite t, gives an all-NaN out. out may alias
- * a or b.
+ * slows down: it tends to the direction of b' - a as t grows; computed as
+ * a + t (b' - a) scaled by 1/max(1, |t|), so huge t neither overflows nor
+ * cancels, and a = b' gives a for every t). A zero or non-finite input, or
+ * a non-finite t, gives an all-NaN out. out may alias a or b.
  * Error against slerp: nlerp traces the same great arc as
  * rot_slerp(a, b, t), only at a different rate. For t in [0, 1] the
  * rotation angle between rot_nlerp(a, b, t) and rot_slerp(a, b, t) is at
@@ -557,7 +561,9 @@ ROT_API rot_status rot_quat_to_euler(const rot_quat *q, rot_euler_seq seq,
  * Accuracy: within 2 ulps for t in [0, 1] (see "Accuracy." above), with no
  * switch to lerp/nlerp for close inputs, at every angle including tiny ones
  * and q/-q-antipodal pairs; for t outside [0, 1] the error is |t| times the
- * rounding of the inputs' relative rotation.
+ * rounding of the inputs' relative rotation (past 2^50 rad of angle the
+ * phase is not resolved and t is reduced modulo the period first: the
+ * output stays unit for every finite t).
  * Edges: t = 0 gives a, t = 1 gives b or -b (bit-exact for unit inputs);
  * a = b gives a for every t; at exactly 180 degrees (a.b == 0 exactly) both
  * directions are equally short and the tie is broken by NOT flipping b (the

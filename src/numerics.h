@@ -532,11 +532,28 @@ static inline rot_vec3 rot_i_no_flip_step(rot_quat a, rot_quat b)
     return rot_i_vec3(alpha * (v.x / vn), alpha * (v.y / vn), alpha * (v.z / vn));
 }
 
+/* Exp(t v) for finite t and v of moderate size (|v| <= 2 pi: steps and
+ * logs): Exp(t v) bit for bit while every component of t v is below 2^50;
+ * beyond (where the phase of the rotation is no longer resolved by t's
+ * rounding anyway, or t v overflows) t is reduced modulo Exp's period
+ * 4 pi / |v| first, so the result stays a unit quaternion. */
+static inline rot_quat rot_i_quat_exp_t(rot_vec3 v, double t)
+{
+    rot_vec3 w = rot_i_scale(v, t);
+    double m = fmax(fabs(w.x), fmax(fabs(w.y), fabs(w.z)));
+    if (!(m < 0x1p50)) {
+        double th = rot_i_norm3(v);
+        if (th > 0.0)
+            w = rot_i_scale(v, fmod(t, 4.0 * ROT_PI / th));
+    }
+    return rot_i_quat_exp(w);
+}
+
 /* a Exp(t step), renormalised: the arc for any finite t (extrapolation keeps
  * full accuracy: the error is |t| times the rounding of the step). */
 static inline rot_quat rot_i_slerp_exp(rot_quat a, rot_vec3 step, double t)
 {
-    rot_quat r = rot_i_qmul(a, rot_i_quat_exp(rot_i_scale(step, t)));
+    rot_quat r = rot_i_qmul(a, rot_i_quat_exp_t(step, t));
     rot_quat u = r;
     (void)rot_i_quat_normalize(r, &u);
     return u;

@@ -106,7 +106,7 @@ void rot_quat_pow(const rot_quat *q, double t, rot_quat *out)
     /* Log: |phi| in [0, pi], sign-invariant except at w == 0, where it
      * follows vec(q) (the tie is not flipped, as rot_slerp's). */
     rot_vec3 phi = rot_i_quat_log(a);
-    *out = rot_i_quat_exp(rot_i_scale(phi, t));
+    *out = rot_i_quat_exp_t(phi, t);
 }
 
 /* ---- swing-twist ------------------------------------------------------------
@@ -152,24 +152,34 @@ void rot_nlerp(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
     }
     if (rot_i_qdot(qa, qb) < 0.0) /* tie at a.b == 0: keep b */
         qb = rot_i_qneg(qb);
-    if (t == 0.0) {
-        *out = qa;
+    if (t == 0.0 || (qa.x == qb.x && qa.y == qb.y && qa.z == qb.z && qa.w == qb.w)) {
+        *out = qa; /* and a = b gives a for every t */
         return;
     }
     if (t == 1.0) {
         *out = qb;
         return;
     }
-    double wa = 1.0 - t, wb = t;
-    double m = fmax(fabs(wa), fabs(wb));
-    if (m > 1.0) { /* only the ratio matters; keeps huge t finite */
-        wa /= m;
-        wb /= m;
+    rot_quat r;
+    if (t > 0.0 && t < 1.0) {
+        double wa = 1.0 - t, wb = t;
+        r = rot_i_quat(wa * qa.x + wb * qb.x, wa * qa.y + wb * qb.y, wa * qa.z + wb * qb.z,
+                       wa * qa.w + wb * qb.w);
+    } else {
+        /* Outside [0, 1]: a + t (b - a), as a/|t| + sign(t) (b - a) for
+         * |t| > 1 (only the direction matters; nothing overflows). The
+         * difference is formed first so that a = b gives a exactly for
+         * every t (the weights 1 - t and t would cancel with rounding). */
+        rot_quat d = rot_i_quat(qb.x - qa.x, qb.y - qa.y, qb.z - qa.z, qb.w - qa.w);
+        double ia = fabs(t) > 1.0 ? 1.0 / fabs(t) : 1.0;
+        double s = fabs(t) > 1.0 ? copysign(1.0, t) : t;
+        r = rot_i_quat(ia * qa.x + s * d.x, ia * qa.y + s * d.y, ia * qa.z + s * d.z,
+                       ia * qa.w + s * d.w);
     }
-    rot_quat r = rot_i_quat(wa * qa.x + wb * qb.x, wa * qa.y + wb * qb.y, wa * qa.z + wb * qb.z,
-                            wa * qa.w + wb * qb.w);
-    /* |r|^2 = wa^2 + wb^2 + 2 wa wb a.b > 0 for a.b >= 0 (and the larger
-     * weight is at least 1/2): never zero */
+    /* |r| > 0: inside [0, 1] |r|^2 = wa^2 + wb^2 + 2 wa wb a.b with a.b >= 0
+     * and the larger weight at least 1/2; outside, r is a + t (b - a) scaled
+     * by 1/max(1, |t|), zero only if b - a and a are parallel, i.e. a = b
+     * (handled above). */
     rot_quat o = r;
     (void)rot_i_quat_normalize(r, &o);
     *out = o;

@@ -1017,6 +1017,39 @@ START_TEST(test_integrate_bad_input)
 }
 END_TEST
 
+/* Huge finite t (the reviewer's find): t |log q| overflowed to inf and
+ * pow / slerp returned NaN, nlerp of a = b returned the zero quaternion.
+ * Every finite t gives a unit quaternion; below 2^50 rad of phase the
+ * result is unchanged (checked against the plain formula at t = 1e14). */
+START_TEST(test_huge_t_unit)
+{
+    const rot_quat id = {0, 0, 0, 1};
+    rot_quat b = {0, 0, 0.99, 0.1};
+    (void)rot_quat_normalize(&b, &b);
+    const double ts[6] = {1e14, 1e17, 1e300, 1e308, -1e308, -DBL_MAX};
+    for (int i = 0; i < 6; i++) {
+        rot_quat p, s, l;
+        rot_quat_pow(&b, ts[i], &p);
+        rot_slerp(&id, &b, ts[i], &s);
+        rot_nlerp(&b, &b, ts[i], &l);
+        const rot_quat *r[3] = {&p, &s, &l};
+        for (int j = 0; j < 3; j++) {
+            double n2 = r[j]->x * r[j]->x + r[j]->y * r[j]->y + r[j]->z * r[j]->z +
+                        r[j]->w * r[j]->w;
+            ck_assert_msg(isfinite(n2) && fabs(n2 - 1.0) < 1e-14, "t %g output %d: |q|^2 %g",
+                          ts[i], j, n2);
+        }
+        ck_assert(memcmp(&l, &b, sizeof b) == 0); /* nlerp(b, b, t) = b */
+    }
+    /* below the reduction threshold: q^t = Exp(t log q) as written */
+    double th = 2.0 * atan2(sqrt(b.x * b.x + b.y * b.y + b.z * b.z), b.w);
+    double a = 0.5 * th * 1e14; /* the half angle of q^t */
+    rot_quat p;
+    rot_quat_pow(&b, 1e14, &p);
+    ck_assert(fabs(fabs(p.w) - fabs(cos(a))) < 1e-2 || fabs(a) > 0x1p50); /* phase to t's rounding */
+}
+END_TEST
+
 static Suite *tools_suite(void)
 {
     Suite *s = suite_create("rotation_tools");
@@ -1040,6 +1073,7 @@ static Suite *tools_suite(void)
     ADD_CASE_T(s, test_integrate2_order_linear_rate, 60);
     ADD_CASE_T(s, test_integrate2_coning, 60);
     ADD_CASE(s, test_integrate_bad_input);
+    ADD_CASE(s, test_huge_t_unit);
     return s;
 }
 
