@@ -723,7 +723,8 @@ typedef enum rot_curve_kind {  /* values 0 .. ROT_CURVE_KIND_COUNT - 1 in this o
  *   CLAMPED  omega(t_0) = omega_start and omega(t_{n-1}) = omega_end (body
  *            rates); SPLINE, BEZIER and SQUAD.
  *   PERIODIC closed loop: keys[n-1] must be the same rotation as keys[0]
- *            (within ROT_CURVE_PERIODIC_TOLERANCE rad, else ROT_EDOM) and
+ *            (within rot_curve_options.periodic_tolerance rad, default
+ *            ROT_CURVE_PERIODIC_TOLERANCE; else ROT_EDOM) and
  *            n >= 3 (else ROT_EINVAL); omega (and for SPLINE alpha) match
  *            at t_0 and t_{n-1}, tangents wrap around.
  * SLERP and SPLINE_RECURSIVE ignore the end condition (SPLINE_RECURSIVE
@@ -839,11 +840,15 @@ typedef struct rot_curve_options {
     rot_curve_tangent tangent;         /* ROT_CURVE_TANGENT_CATMULL_ROM */
     rot_curve_extrapolate extrapolate; /* ROT_CURVE_EXTRAPOLATE_CLAMP */
     /* version 2 */
-    double periodic_tolerance;         /* PERIODIC closure tolerance (rad),
-                                          finite and >= 0:
+    double periodic_tolerance;         /* PERIODIC closure tolerance (rad;
+                                          for pose curves also the relative
+                                          tolerance of the positions),
+                                          finite and >= 0 (checked with
+                                          PERIODIC only, else ROT_EDOM):
                                           ROT_CURVE_PERIODIC_TOLERANCE */
     double tension, continuity, bias;  /* ROT_CURVE_TANGENT_TCB, each in
-                                          [-1, 1]: 0, 0, 0 */
+                                          [-1, 1] (checked with the TCB rule
+                                          only, else ROT_EDOM): 0, 0, 0 */
     const double *tcb;                 /* NULL, or 3 n values (tension,
                                           continuity, bias of key k at
                                           tcb[3k..3k+2]) that replace the
@@ -933,7 +938,10 @@ ROT_API rot_status rot_curve_options_init(rot_curve_options *opt, unsigned int v
  * ROT_ENOTINIT for options whose version is 0 (not initialised); ROT_EDOM
  * for non-finite or not strictly increasing times (-0.0 and 0.0 are equal),
  * a spacing that overflows, a zero or non-finite key, non-finite clamped
- * rates, PERIODIC keys that do not close, or (ROT_CURVE_TANGENT_TCB with
+ * rates, PERIODIC keys that do not close, a negative or non-finite
+ * periodic_tolerance (with PERIODIC), a global tension, continuity or bias
+ * outside [-1, 1] (with ROT_CURVE_TANGENT_TCB; these two option checks come
+ * first, with the other option checks), or (ROT_CURVE_TANGENT_TCB with
  * BEZIER/SQUAD) a per-key tcb value that is not finite or outside [-1, 1]
  * (checked with the segments, so after the ROT_ERANGE spacing check: the
  * one exception to the precedence below); ROT_ERANGE (only when no
@@ -2329,7 +2337,7 @@ ROT_API rot_status rot_pose_curve_create(rot_curve_kind kind, const double *time
  * initialised (version 0, here or in the embedded rotation options); ROT_EDOM for non-finite or not strictly increasing times, a zero
  * or non-finite key quaternion, a non-finite translation, body point or
  * clamped velocity, or PERIODIC keys whose rotations (see rot_curve) or
- * body-point positions (|p_{n-1} - p_0| > ROT_CURVE_PERIODIC_TOLERANCE *
+ * body-point positions (|p_{n-1} - p_0| > rotation.periodic_tolerance *
  * max(1, max |p_k|)) do not close; ROT_ERANGE (both modes) for a spacing
  * below ROT_CURVE_MIN_SPACING, or rates or translation coefficients that
  * overflow (a large step over a tiny spacing); every other error of

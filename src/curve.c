@@ -187,9 +187,14 @@ rot_status rot_i_curve_options_check(const rot_curve_options *o)
     if (o->version > ROT_CURVE_OPTIONS_VERSION || !end_valid(o->end) ||
         !tangent_valid(o->tangent) || !extrapolate_valid(o->extrapolate))
         return ROT_EINVAL;
-    /* version 2 fields (a version-1 caller's copy holds their defaults) */
-    if (!(o->periodic_tolerance >= 0.0) || !isfinite(o->periodic_tolerance) ||
-        !(fabs(o->tension) <= 1.0) || !(fabs(o->continuity) <= 1.0) || !(fabs(o->bias) <= 1.0))
+    /* version 2 fields (a version-1 caller's copy holds their defaults),
+     * checked where they apply: the tolerance with PERIODIC ends, the TCB
+     * parameters with the TCB rule */
+    if (o->end == ROT_CURVE_END_PERIODIC &&
+        (!(o->periodic_tolerance >= 0.0) || !isfinite(o->periodic_tolerance)))
+        return ROT_EDOM;
+    if (o->tangent == ROT_CURVE_TANGENT_TCB &&
+        (!(fabs(o->tension) <= 1.0) || !(fabs(o->continuity) <= 1.0) || !(fabs(o->bias) <= 1.0)))
         return ROT_EDOM;
     return ROT_OK;
 }

@@ -509,6 +509,45 @@ START_TEST(test_curve_extend_overflow)
 }
 END_TEST
 
+/* The version-2 option values are checked where they apply: tension,
+ * continuity and bias with the TCB rule, periodic_tolerance with PERIODIC
+ * ends (ROT_EDOM, *out untouched); elsewhere they are ignored. */
+START_TEST(test_curve_v2_option_values)
+{
+    const double t[4] = {0, 1, 2, 3};
+    rot_quat q[4];
+    for (int i = 0; i < 4; i++)
+        q[i] = (rot_quat){0, 0, sin(0.2 * i), cos(0.2 * i)};
+    q[3] = q[0];
+    const double bad[3] = {2.0, -1.5, (double)NAN};
+    for (int j = 0; j < 3; j++)
+        for (int f = 0; f < 3; f++) {
+            rot_curve_options o = ROT_CURVE_OPTIONS_INIT;
+            double *field = f == 0 ? &o.tension : f == 1 ? &o.continuity : &o.bias;
+            *field = bad[j];
+            rot_curve *c = NULL;
+            ck_assert_int_eq(rot_curve_create_ex(ROT_CURVE_BEZIER, t, q, 4, &o, &c), ROT_OK);
+            rot_curve_free(c);
+            o.tangent = ROT_CURVE_TANGENT_TCB;
+            c = (rot_curve *)&o;
+            ck_assert_int_eq(rot_curve_create_ex(ROT_CURVE_BEZIER, t, q, 4, &o, &c), ROT_EDOM);
+            ck_assert_ptr_eq(c, (rot_curve *)&o);
+        }
+    const double badtol[3] = {-1e-9, (double)INFINITY, (double)NAN};
+    for (int j = 0; j < 3; j++) {
+        rot_curve_options o = ROT_CURVE_OPTIONS_INIT;
+        o.periodic_tolerance = badtol[j];
+        rot_curve *c = NULL;
+        ck_assert_int_eq(rot_curve_create_ex(ROT_CURVE_SPLINE, t, q, 4, &o, &c), ROT_OK);
+        rot_curve_free(c);
+        o.end = ROT_CURVE_END_PERIODIC;
+        c = (rot_curve *)&o;
+        ck_assert_int_eq(rot_curve_create_ex(ROT_CURVE_SPLINE, t, q, 4, &o, &c), ROT_EDOM);
+        ck_assert_ptr_eq(c, (rot_curve *)&o);
+    }
+}
+END_TEST
+
 /* ======================================================================
  * Suite
  * ==================================================================== */
@@ -518,6 +557,7 @@ static Suite *contract_curve_suite(void)
     Suite *s = suite_create("contract_curve");
     ADD_CASE_T(s, test_curve_create_args, 120);
     ADD_CASE_T(s, test_curve_extend_overflow, 120);
+    ADD_CASE_T(s, test_curve_v2_option_values, 120);
     ADD_CASE_T(s, test_curve_create_times, 120);
     ADD_CASE_T(s, test_curve_create_keys, 120);
     ADD_CASE_T(s, test_curve_create_end_conditions, 120);
