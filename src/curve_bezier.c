@@ -170,17 +170,21 @@ static void rule_rates(const double *t, const rot_vec3 *phi, size_t n, const rot
  * Segment data
  * ==================================================================== */
 
-/* Exp(s v): numerics.h's half-angle pair (its polynomial table up to a
- * turn of pi, libm beyond; no small-angle branch, which the factors of one
- * segment would cross back and forth as tau moves). The build and the
- * evaluation use this one form, so R(1) meets q_k to rounding at any |v|. */
-static inline rot_quat exp_scaled(rot_vec3 v, double s)
+/* sinc and cos of the half angle of the rotation vector b v, given
+ * Z = |v|^2 / 4 (per segment, off the sample's critical path): numerics.h's
+ * table at z = b^2 Z while the factor turns by at most pi, else
+ * rot_i_half_sinc_cos of b v itself (libm; also for a |v| whose square
+ * would overflow, or NaN). The build calls it with b = +-1 for the inner
+ * control points, so R(1) meets q_k to rounding. */
+static inline void factor_sinc_cos(rot_vec3 v, double Z, double b, double *sh, double *ch)
 {
-    rot_vec3 r = rot_i_scale(v, s);
-    double sh, ch;
-    rot_i_half_sinc_cos(r, &sh, &ch);
-    double k = 0.5 * sh;
-    return rot_i_quat(k * r.x, k * r.y, k * r.z, ch);
+    double z = (b * b) * Z;
+    if (z <= ROT_HALF_PI_SQ) {
+        *sh = rot_i_sinc_z(z);
+        *ch = rot_i_cos_z(z);
+        return;
+    }
+    rot_i_half_sinc_cos(rot_i_scale(v, b), sh, ch);
 }
 
 static void put_vec(double *p, rot_vec3 v)
@@ -203,10 +207,18 @@ static void bezier_segments(rot_curve *c, const rot_vec3 *win, const rot_vec3 *w
     for (size_t i = 1; i < n; i++) {
         double h = t[i] - t[i - 1];
         rot_vec3 v1 = rot_i_scale(wout[i - 1], h / 3.0), v3 = rot_i_scale(win[i], h / 3.0);
-        /* the same Exp as the evaluation at tau = 1 (b_j = 1 exactly), so
-         * R(1) = q_k to rounding at any |v| */
-        rot_quat a = rot_i_qmul(c->q[i - 1], exp_scaled(v1, 1.0));
-        rot_quat b = rot_i_qmul(c->q[i], exp_scaled(v3, -1.0));
+        /* the same forms as the evaluation at tau = 1 (b_j = 1 exactly):
+         * a = q_{k-1} Exp(v1) as bezier_at's c1 q0 + k1 q0 (v1, 0), and
+         * b = q_k Exp(-v3) with Exp(v3)'s own pair, so R(1) = q_k to
+         * rounding at any |v| */
+        rot_quat q0 = c->q[i - 1];
+        double sh1, c1, sh3, c3;
+        factor_sinc_cos(v1, 0.25 * rot_i_dot3(v1, v1), 1.0, &sh1, &c1);
+        factor_sinc_cos(v3, 0.25 * rot_i_dot3(v3, v3), 1.0, &sh3, &c3);
+        rot_quat a = rot_i_curve_comb(c1, q0, 0.5 * 1.0 * sh1,
+                                      rot_i_qmul(q0, rot_i_quat(v1.x, v1.y, v1.z, 0.0)));
+        double k3 = 0.5 * 1.0 * sh3;
+        rot_quat b = rot_i_qmul(c->q[i], rot_i_quat(-(k3 * v3.x), -(k3 * v3.y), -(k3 * v3.z), c3));
         /* a, b are unit to rounding; the arc between them as given */
         rot_vec3 v2 = rot_i_no_flip_step(a, b);
         double *p = rot_i_curve_seg_w(c, i - 1);
@@ -313,17 +325,38 @@ static inline void finish(rot_quat p, rot_quat *q)
 
 /* The cumulative Bezier (BEZIER, HERMITE) at tau: q, and the rates when
  * asked (the chain in the header comment). q is computed the same way
- * either way (bit for bit). */
+ * either way (bit for bit). With E_j = Exp(b_j v_j) = (k_j v_j, c_j),
+ * k_j = b_j sinc(b_j |v_j|/2)/2, the product is formed as
+ *   (q0 E1) (E2 E3),  q0 E1 = c1 q0 + k1 (q0 (v1, 0)),
+ *   E2 E3 = (c2 k3 v3 + c3 k2 v2 + k2 k3 v2 x v3, c2 c3 - k2 k3 v2 . v3),
+ * whose parts that do not depend on tau (q0 (v1, 0), v2 x v3, v2 . v3,
+ * |v_j|^2) overlap the sine/cosine polynomials: one quaternion product on
+ * the critical path instead of three. */
 static inline void bezier_at(rot_quat q0, const double *p, double tau, double h, rot_quat *q,
                              rot_vec3 *omega, rot_vec3 *alpha)
 {
     rot_vec3 v1 = get_vec(p), v2 = get_vec(p + 3), v3 = get_vec(p + 6);
+    double Z1 = 0.25 * rot_i_dot3(v1, v1), Z2 = 0.25 * rot_i_dot3(v2, v2),
+           Z3 = 0.25 * rot_i_dot3(v3, v3);
+    rot_quat Q1 = rot_i_qmul(q0, rot_i_quat(v1.x, v1.y, v1.z, 0.0));
+    rot_vec3 m23 = rot_i_cross(v2, v3);
+    double d23 = rot_i_dot3(v2, v3);
     double s = 1.0 - tau, t2 = tau * tau;
     double b1 = 1.0 - s * s * s, b2 = t2 * (3.0 - 2.0 * tau), b3 = t2 * tau;
-    rot_quat e1 = exp_scaled(v1, b1), e2 = exp_scaled(v2, b2), e3 = exp_scaled(v3, b3);
-    finish(rot_i_qmul(rot_i_qmul(rot_i_qmul(q0, e1), e2), e3), q);
+    double sh1, c1, sh2, c2, sh3, c3;
+    factor_sinc_cos(v1, Z1, b1, &sh1, &c1);
+    factor_sinc_cos(v2, Z2, b2, &sh2, &c2);
+    factor_sinc_cos(v3, Z3, b3, &sh3, &c3);
+    double k1 = 0.5 * b1 * sh1, k2 = 0.5 * b2 * sh2, k3 = 0.5 * b3 * sh3;
+    rot_quat A = rot_i_curve_comb(c1, q0, k1, Q1);
+    double f2 = c3 * k2, f3 = c2 * k3, f23 = k2 * k3;
+    rot_quat E = rot_i_quat(f2 * v2.x + f3 * v3.x + f23 * m23.x, f2 * v2.y + f3 * v3.y + f23 * m23.y,
+                            f2 * v2.z + f3 * v3.z + f23 * m23.z, c2 * c3 - f23 * d23);
+    finish(rot_i_qmul(A, E), q);
     if (!omega && !alpha)
         return;
+    rot_quat e2 = rot_i_quat(k2 * v2.x, k2 * v2.y, k2 * v2.z, c2),
+             e3 = rot_i_quat(k3 * v3.x, k3 * v3.y, k3 * v3.z, c3);
     /* derivatives of the cumulative basis */
     double d1 = 3.0 * s * s, d2 = 6.0 * tau * s, d3 = 3.0 * t2;
     rot_vec3 w = rot_i_scale(v1, d1);
@@ -349,19 +382,24 @@ static inline void bezier_at(rot_quat q0, const double *p, double tau, double h,
     *alpha = rot_i_scale(a, 1.0 / (h * h));
 }
 
-/* The squad form at tau (header comment). */
+/* The squad form at tau (header comment): q0 Exp(tau phi) = c q0 +
+ * k (q0 (phi, 0)) with q0 (phi, 0) formed beside the polynomials, so one
+ * quaternion product (by Exp(u L)) is on the critical path. */
 static inline void squad_at(rot_quat q0, const double *p, double tau, double h, rot_quat *q,
                             rot_vec3 *omega, rot_vec3 *alpha)
 {
     rot_vec3 phi = get_vec(p), ap = get_vec(p + 3), am = get_vec(p + 6);
+    double Zp = 0.25 * rot_i_dot3(phi, phi);
+    rot_quat Qp = rot_i_qmul(q0, rot_i_quat(phi.x, phi.y, phi.z, 0.0));
     double s = 1.0 - tau, u = 2.0 * tau * s;
     rot_vec3 L = rot_i_add(rot_i_scale(ap, s), rot_i_scale(am, tau));
     rot_vec3 r = rot_i_scale(L, u);
-    double sh, ch;
+    double sh, ch, sa, ca;
     rot_i_half_sinc_cos(r, &sh, &ch);
-    rot_quat ea = exp_scaled(phi, tau);
+    factor_sinc_cos(phi, Zp, tau, &sa, &ca);
+    rot_quat A = rot_i_curve_comb(ca, q0, 0.5 * tau * sa, Qp);
     rot_quat eb = rot_i_quat(0.5 * sh * r.x, 0.5 * sh * r.y, 0.5 * sh * r.z, ch);
-    finish(rot_i_qmul(rot_i_qmul(q0, ea), eb), q);
+    finish(rot_i_qmul(A, eb), q);
     if (!omega && !alpha)
         return;
     double up = 2.0 - 4.0 * tau;
