@@ -61,6 +61,7 @@
 #include "so3_coefs.h"
 
 #include "options.h"
+#include "simd/quat4.h"
 
 /* ======================================================================
  * Tangent rules: knot rates in and out (body, per time unit)
@@ -176,7 +177,29 @@ static void rule_rates(const double *t, const rot_vec3 *phi, size_t n, const rot
  * rot_i_half_sinc_cos of b v itself (libm; also for a |v| whose square
  * would overflow, or NaN). The build calls it with b = +-1 for the inner
  * control points, so R(1) meets q_k to rounding. */
-static inline void factor_sinc_cos(rot_vec3 v, double Z, double b, double *sh, double *ch)
+/* Rare paths kept out of line, so that the evaluation's hot code stays
+ * small enough to inline (a hint only: no effect on results). */
+#if defined(__GNUC__) || defined(__clang__)
+#define BZ_COLD __attribute__((noinline, cold))
+#define BZ_INLINE __attribute__((always_inline)) inline
+#else
+#define BZ_COLD
+#define BZ_INLINE inline
+#endif
+
+/* The libm side of factor_sinc_cos (rare: a factor turning by more than
+ * pi). */
+BZ_COLD static void factor_sinc_cos_big(rot_vec3 v, double b, double *sh, double *ch)
+{
+    rot_i_half_sinc_cos(rot_i_scale(v, b), sh, ch);
+}
+
+/* sinc and cos of the half angle of the rotation vector b v, given
+ * Z = |v|^2 / 4 (per segment, off the sample's critical path): numerics.h's
+ * table at z = b^2 Z while the factor turns by at most pi, else
+ * rot_i_half_sinc_cos of b v itself (libm; also for a |v| whose square
+ * would overflow, or NaN). */
+static inline void factor_sinc_cos1(rot_vec3 v, double Z, double b, double *sh, double *ch)
 {
     double z = (b * b) * Z;
     if (z <= ROT_HALF_PI_SQ) {
@@ -184,7 +207,153 @@ static inline void factor_sinc_cos(rot_vec3 v, double Z, double b, double *sh, d
         *ch = rot_i_cos_z(z);
         return;
     }
-    rot_i_half_sinc_cos(rot_i_scale(v, b), sh, ch);
+    factor_sinc_cos_big(v, b, sh, ch);
+}
+
+/* The product of unit factors, renormalised (its norm drifts by a few
+ * rounding errors per product): numerics.h's near-unit form, no sqrt. */
+static inline void finish(rot_quat p, rot_quat *q)
+{
+    if (!rot_i_quat_normalize_near_unit(p, q))
+        *q = p;
+}
+
+/* ---- Two samples in lanes ---------------------------------------------
+ * The evaluation of q runs in the pair API of simd/quat4.h, one sample per
+ * lane: rot_curve_eval uses lane 0 of a pair holding its one sample,
+ * rot_curve_eval_n takes two samples a pass. Every lane operation is one
+ * IEEE operation in the order of the scalar code it mirrors (no fused
+ * multiply-add, no reassociation), so a sample gets the same bits in
+ * either lane and either call: eval_n is eval bit for bit by construction.
+ * The polynomials are numerics.h's rot_i_sinc_z and rot_i_cos_z (its
+ * coefficient tables, the same Estrin order), and finish2 is
+ * rot_i_quat_normalize_near_unit's fast branch, lane by lane; the rare
+ * branches (a factor beyond pi, a norm off by more than 2^-20) call the
+ * scalar primitives for that lane. */
+typedef rot_i_d2 d2;
+
+static inline d2 d2k(double a)
+{
+    return rot_i_d2_splat(a);
+}
+
+static inline d2 d2add(d2 a, d2 b)
+{
+    return rot_i_d2_add(a, b);
+}
+
+static inline d2 d2sub(d2 a, d2 b)
+{
+    return rot_i_d2_sub(a, b);
+}
+
+static inline d2 d2mul(d2 a, d2 b)
+{
+    return rot_i_d2_mul(a, b);
+}
+
+/* c0 + c1 z (the Estrin pairs of numerics.h: c[i] + c[i-1] * z) */
+static inline d2 d2lin(double c0, double c1, d2 z)
+{
+    return d2add(d2k(c0), d2mul(d2k(c1), z));
+}
+
+/* rot_i_sinc_z and rot_i_cos_z in lanes (z2, z4, z8 shared, as the scalar
+ * forms compute them each). */
+static inline void d2_sinc_cos_z(d2 z, d2 *sh, d2 *ch)
+{
+    const double *s = rot_i_sinc_z_coef, *c = rot_i_cos_z_coef;
+    d2 z2 = d2mul(z, z), z4 = d2mul(z2, z2), z8 = d2mul(z4, z4);
+    d2 e0 = d2lin(s[8], s[7], z), e1 = d2lin(s[6], s[5], z), e2 = d2lin(s[4], s[3], z),
+       e3 = d2lin(s[2], s[1], z);
+    *sh = d2add(d2add(d2add(e0, d2mul(e1, z2)), d2mul(d2add(e2, d2mul(e3, z2)), z4)),
+                d2mul(d2k(s[0]), z8));
+    d2 f0 = d2lin(c[9], c[8], z), f1 = d2lin(c[7], c[6], z), f2 = d2lin(c[5], c[4], z),
+       f3 = d2lin(c[3], c[2], z), f4 = d2lin(c[1], c[0], z);
+    *ch = d2add(d2add(d2add(f0, d2mul(f1, z2)), d2mul(d2add(f2, d2mul(f3, z2)), z4)),
+                d2mul(f4, z8));
+}
+
+/* sinc and cos of the half angle of the rotation vectors b v (b per lane),
+ * given Z = |v|^2 / 4 (per segment): the table at z = b^2 Z while the
+ * factor turns by at most pi, else factor_sinc_cos_big for that lane. */
+static inline void factor_sinc_cos(rot_vec3 v, double Z, d2 b, d2 *sh, d2 *ch)
+{
+    d2 z = d2mul(d2mul(b, b), d2k(Z));
+    d2_sinc_cos_z(z, sh, ch);
+    rot_i_m2 ok = rot_i_d2_le(z, d2k(ROT_HALF_PI_SQ));
+    if (!rot_i_m2_all(ok)) {
+        double s0 = rot_i_d2_lane0(*sh), c0 = rot_i_d2_lane0(*ch);
+        double s1 = rot_i_d2_lane1(*sh), c1 = rot_i_d2_lane1(*ch);
+        if (!(rot_i_d2_lane0(z) <= ROT_HALF_PI_SQ))
+            factor_sinc_cos_big(v, rot_i_d2_lane0(b), &s0, &c0);
+        if (!(rot_i_d2_lane1(z) <= ROT_HALF_PI_SQ))
+            factor_sinc_cos_big(v, rot_i_d2_lane1(b), &s1, &c1);
+        *sh = rot_i_d2_set(s0, s1);
+        *ch = rot_i_d2_set(c0, c1);
+    }
+}
+
+/* Quaternions and vectors with one sample per lane. */
+typedef struct q2 {
+    d2 x, y, z, w;
+} q2;
+
+static inline rot_quat q2_lane(q2 a, int lane)
+{
+    return lane ? rot_i_quat(rot_i_d2_lane1(a.x), rot_i_d2_lane1(a.y), rot_i_d2_lane1(a.z),
+                             rot_i_d2_lane1(a.w))
+                : rot_i_quat(rot_i_d2_lane0(a.x), rot_i_d2_lane0(a.y), rot_i_d2_lane0(a.z),
+                             rot_i_d2_lane0(a.w));
+}
+
+/* a p + b r with a, b per lane, p, r per segment (rot_i_curve_comb). */
+static inline q2 q2_comb(d2 a, rot_quat p, d2 b, rot_quat r)
+{
+    q2 o = {d2add(d2mul(a, d2k(p.x)), d2mul(b, d2k(r.x))),
+            d2add(d2mul(a, d2k(p.y)), d2mul(b, d2k(r.y))),
+            d2add(d2mul(a, d2k(p.z)), d2mul(b, d2k(r.z))),
+            d2add(d2mul(a, d2k(p.w)), d2mul(b, d2k(r.w)))};
+    return o;
+}
+
+/* rot_i_qmul in lanes (the same pairing of the products). */
+static inline q2 q2_mul(q2 a, q2 b)
+{
+    q2 o = {d2add(d2add(d2mul(a.w, b.x), d2mul(a.x, b.w)), d2sub(d2mul(a.y, b.z), d2mul(a.z, b.y))),
+            d2add(d2add(d2mul(a.w, b.y), d2mul(a.y, b.w)), d2sub(d2mul(a.z, b.x), d2mul(a.x, b.z))),
+            d2add(d2add(d2mul(a.w, b.z), d2mul(a.z, b.w)), d2sub(d2mul(a.x, b.y), d2mul(a.y, b.x))),
+            d2sub(d2sub(d2mul(a.w, b.w), d2mul(a.x, b.x)),
+                  d2add(d2mul(a.y, b.y), d2mul(a.z, b.z)))};
+    return o;
+}
+
+/* The product of unit factors, renormalised (its norm drifts by a few
+ * rounding errors per product): rot_i_quat_normalize_near_unit lane by
+ * lane (its fast branch here, the primitive itself for a lane outside it;
+ * a zero or non-finite product is returned as it is). */
+BZ_COLD static void finish_lane(rot_quat p, rot_quat *q)
+{
+    finish(p, q);
+}
+
+static inline void finish2(q2 p, rot_quat *qa, rot_quat *qb)
+{
+    d2 e = d2sub(d2add(d2add(d2add(d2mul(p.x, p.x), d2mul(p.y, p.y)), d2mul(p.z, p.z)),
+                       d2mul(p.w, p.w)),
+                 d2k(1.0));
+    rot_i_m2 ok = rot_i_d2_le(rot_i_d2_abs(e), d2k(0x1p-20));
+    if (rot_i_m2_all(ok)) {
+        d2 inv = d2sub(d2k(1.0), d2mul(e, d2sub(d2k(0.5), d2mul(d2k(0.375), e))));
+        q2 o = {d2mul(p.x, inv), d2mul(p.y, inv), d2mul(p.z, inv), d2mul(p.w, inv)};
+        *qa = q2_lane(o, 0);
+        if (qb)
+            *qb = q2_lane(o, 1);
+        return;
+    }
+    finish_lane(q2_lane(p, 0), qa);
+    if (qb)
+        finish_lane(q2_lane(p, 1), qb);
 }
 
 static void put_vec(double *p, rot_vec3 v)
@@ -213,8 +382,8 @@ static void bezier_segments(rot_curve *c, const rot_vec3 *win, const rot_vec3 *w
          * rounding at any |v| */
         rot_quat q0 = c->q[i - 1];
         double sh1, c1, sh3, c3;
-        factor_sinc_cos(v1, 0.25 * rot_i_dot3(v1, v1), 1.0, &sh1, &c1);
-        factor_sinc_cos(v3, 0.25 * rot_i_dot3(v3, v3), 1.0, &sh3, &c3);
+        factor_sinc_cos1(v1, 0.25 * rot_i_dot3(v1, v1), 1.0, &sh1, &c1);
+        factor_sinc_cos1(v3, 0.25 * rot_i_dot3(v3, v3), 1.0, &sh3, &c3);
         rot_quat a = rot_i_curve_comb(c1, q0, 0.5 * 1.0 * sh1,
                                       rot_i_qmul(q0, rot_i_quat(v1.x, v1.y, v1.z, 0.0)));
         double k3 = 0.5 * 1.0 * sh3;
@@ -315,14 +484,6 @@ static inline rot_vec3 rotate_inv(rot_quat e, rot_vec3 x)
                       x.z - c2 * ux.z + 2.0 * uux.z);
 }
 
-/* The product of unit factors, renormalised (its norm drifts by a few
- * rounding errors per product): numerics.h's near-unit form, no sqrt. */
-static inline void finish(rot_quat p, rot_quat *q)
-{
-    if (!rot_i_quat_normalize_near_unit(p, q))
-        *q = p;
-}
-
 /* The cumulative Bezier (BEZIER, HERMITE) at tau: q, and the rates when
  * asked (the chain in the header comment). q is computed the same way
  * either way (bit for bit). With E_j = Exp(b_j v_j) = (k_j v_j, c_j),
@@ -332,8 +493,51 @@ static inline void finish(rot_quat p, rot_quat *q)
  * whose parts that do not depend on tau (q0 (v1, 0), v2 x v3, v2 . v3,
  * |v_j|^2) overlap the sine/cosine polynomials: one quaternion product on
  * the critical path instead of three. */
-static inline void bezier_at(rot_quat q0, const double *p, double tau, double h, rot_quat *q,
-                             rot_vec3 *omega, rot_vec3 *alpha)
+/* The factors of bezier_q that the rates reuse (lane 0). */
+typedef struct bz_factors {
+    rot_quat e2, e3; /* Exp(b2 v2), Exp(b3 v3) */
+} bz_factors;
+
+/* Samples tau (two lanes) of one segment: qa from lane 0, qb (if not NULL)
+ * from lane 1, f (if not NULL) from lane 0. */
+static BZ_INLINE void bezier_q2(rot_quat q0, const double *p, d2 tau, rot_quat *qa,
+                                rot_quat *qb, bz_factors *f)
+{
+    rot_vec3 v1 = get_vec(p), v2 = get_vec(p + 3), v3 = get_vec(p + 6);
+    double Z1 = 0.25 * rot_i_dot3(v1, v1), Z2 = 0.25 * rot_i_dot3(v2, v2),
+           Z3 = 0.25 * rot_i_dot3(v3, v3);
+    rot_quat Q1 = rot_i_qmul(q0, rot_i_quat(v1.x, v1.y, v1.z, 0.0));
+    rot_vec3 m23 = rot_i_cross(v2, v3);
+    double d23 = rot_i_dot3(v2, v3);
+    d2 one = d2k(1.0);
+    d2 s = d2sub(one, tau), t2 = d2mul(tau, tau);
+    d2 b1 = d2sub(one, d2mul(d2mul(s, s), s)),
+       b2 = d2mul(t2, d2sub(d2k(3.0), d2mul(d2k(2.0), tau))), b3 = d2mul(t2, tau);
+    d2 sh1, c1, sh2, c2, sh3, c3;
+    factor_sinc_cos(v1, Z1, b1, &sh1, &c1);
+    factor_sinc_cos(v2, Z2, b2, &sh2, &c2);
+    factor_sinc_cos(v3, Z3, b3, &sh3, &c3);
+    d2 half = d2k(0.5);
+    d2 k1 = d2mul(d2mul(half, b1), sh1), k2 = d2mul(d2mul(half, b2), sh2),
+       k3 = d2mul(d2mul(half, b3), sh3);
+    q2 A = q2_comb(c1, q0, k1, Q1);
+    d2 f2 = d2mul(c3, k2), f3 = d2mul(c2, k3), f23 = d2mul(k2, k3);
+    q2 E = {d2add(d2add(d2mul(f2, d2k(v2.x)), d2mul(f3, d2k(v3.x))), d2mul(f23, d2k(m23.x))),
+            d2add(d2add(d2mul(f2, d2k(v2.y)), d2mul(f3, d2k(v3.y))), d2mul(f23, d2k(m23.y))),
+            d2add(d2add(d2mul(f2, d2k(v2.z)), d2mul(f3, d2k(v3.z))), d2mul(f23, d2k(m23.z))),
+            d2sub(d2mul(c2, c3), d2mul(f23, d2k(d23)))};
+    finish2(q2_mul(A, E), qa, qb);
+    if (f) {
+        double a2 = rot_i_d2_lane0(k2), a3 = rot_i_d2_lane0(k3);
+        f->e2 = rot_i_quat(a2 * v2.x, a2 * v2.y, a2 * v2.z, rot_i_d2_lane0(c2));
+        f->e3 = rot_i_quat(a3 * v3.x, a3 * v3.y, a3 * v3.z, rot_i_d2_lane0(c3));
+    }
+}
+
+/* One sample: bezier_q2's operations on scalars, in the same order (so
+ * the same bits as either lane of bezier_q2). */
+static BZ_INLINE void bezier_q(rot_quat q0, const double *p, double tau, rot_quat *q,
+                               bz_factors *f)
 {
     rot_vec3 v1 = get_vec(p), v2 = get_vec(p + 3), v3 = get_vec(p + 6);
     double Z1 = 0.25 * rot_i_dot3(v1, v1), Z2 = 0.25 * rot_i_dot3(v2, v2),
@@ -344,36 +548,48 @@ static inline void bezier_at(rot_quat q0, const double *p, double tau, double h,
     double s = 1.0 - tau, t2 = tau * tau;
     double b1 = 1.0 - s * s * s, b2 = t2 * (3.0 - 2.0 * tau), b3 = t2 * tau;
     double sh1, c1, sh2, c2, sh3, c3;
-    factor_sinc_cos(v1, Z1, b1, &sh1, &c1);
-    factor_sinc_cos(v2, Z2, b2, &sh2, &c2);
-    factor_sinc_cos(v3, Z3, b3, &sh3, &c3);
+    factor_sinc_cos1(v1, Z1, b1, &sh1, &c1);
+    factor_sinc_cos1(v2, Z2, b2, &sh2, &c2);
+    factor_sinc_cos1(v3, Z3, b3, &sh3, &c3);
     double k1 = 0.5 * b1 * sh1, k2 = 0.5 * b2 * sh2, k3 = 0.5 * b3 * sh3;
     rot_quat A = rot_i_curve_comb(c1, q0, k1, Q1);
     double f2 = c3 * k2, f3 = c2 * k3, f23 = k2 * k3;
     rot_quat E = rot_i_quat(f2 * v2.x + f3 * v3.x + f23 * m23.x, f2 * v2.y + f3 * v3.y + f23 * m23.y,
                             f2 * v2.z + f3 * v3.z + f23 * m23.z, c2 * c3 - f23 * d23);
     finish(rot_i_qmul(A, E), q);
-    if (!omega && !alpha)
-        return;
-    rot_quat e2 = rot_i_quat(k2 * v2.x, k2 * v2.y, k2 * v2.z, c2),
-             e3 = rot_i_quat(k3 * v3.x, k3 * v3.y, k3 * v3.z, c3);
+    if (f) {
+        f->e2 = rot_i_quat(k2 * v2.x, k2 * v2.y, k2 * v2.z, c2);
+        f->e3 = rot_i_quat(k3 * v3.x, k3 * v3.y, k3 * v3.z, c3);
+    }
+}
+
+/* bezier_q (the same bits) and the rates (the chain in the header
+ * comment), omega or alpha not NULL. */
+static void bezier_rates(rot_quat q0, const double *p, double tau, double h, rot_quat *q,
+                         rot_vec3 *omega, rot_vec3 *alpha)
+{
+    bz_factors f;
+    bezier_q(q0, p, tau, q, &f);
+    rot_quat e2 = f.e2, e3 = f.e3;
+    rot_vec3 v1 = get_vec(p), v2 = get_vec(p + 3), v3 = get_vec(p + 6);
+    double s = 1.0 - tau, t2 = tau * tau;
     /* derivatives of the cumulative basis */
-    double d1 = 3.0 * s * s, d2 = 6.0 * tau * s, d3 = 3.0 * t2;
-    rot_vec3 w = rot_i_scale(v1, d1);
+    double db1 = 3.0 * s * s, db2 = 6.0 * tau * s, db3 = 3.0 * t2;
+    rot_vec3 w = rot_i_scale(v1, db1);
     if (!alpha) {
-        w = rot_i_add(rotate_inv(e2, w), rot_i_scale(v2, d2));
-        w = rot_i_add(rotate_inv(e3, w), rot_i_scale(v3, d3));
+        w = rot_i_add(rotate_inv(e2, w), rot_i_scale(v2, db2));
+        w = rot_i_add(rotate_inv(e3, w), rot_i_scale(v3, db3));
         *omega = rot_i_scale(w, 1.0 / h);
         return;
     }
     double dd1 = -6.0 * s, dd2 = 6.0 - 12.0 * tau, dd3 = 6.0 * tau;
     rot_vec3 a = rot_i_scale(v1, dd1);
     /* factor 2 */
-    rot_vec3 wb = rot_i_scale(v2, d2), wr = rotate_inv(e2, w);
+    rot_vec3 wb = rot_i_scale(v2, db2), wr = rotate_inv(e2, w);
     a = rot_i_add(rot_i_sub(rotate_inv(e2, a), rot_i_cross(wb, wr)), rot_i_scale(v2, dd2));
     w = rot_i_add(wr, wb);
     /* factor 3 */
-    wb = rot_i_scale(v3, d3);
+    wb = rot_i_scale(v3, db3);
     wr = rotate_inv(e3, w);
     a = rot_i_add(rot_i_sub(rotate_inv(e3, a), rot_i_cross(wb, wr)), rot_i_scale(v3, dd3));
     w = rot_i_add(wr, wb);
@@ -385,8 +601,54 @@ static inline void bezier_at(rot_quat q0, const double *p, double tau, double h,
 /* The squad form at tau (header comment): q0 Exp(tau phi) = c q0 +
  * k (q0 (phi, 0)) with q0 (phi, 0) formed beside the polynomials, so one
  * quaternion product (by Exp(u L)) is on the critical path. */
-static inline void squad_at(rot_quat q0, const double *p, double tau, double h, rot_quat *q,
-                            rot_vec3 *omega, rot_vec3 *alpha)
+typedef struct sq_factors {
+    rot_vec3 L, r;  /* L(tau), r = u L */
+    double sh, ch;  /* sinc(|r|/2), cos(|r|/2) */
+} sq_factors;
+
+static BZ_INLINE void squad_q2(rot_quat q0, const double *p, d2 tau, rot_quat *qa,
+                               rot_quat *qb, sq_factors *f)
+{
+    rot_vec3 phi = get_vec(p), ap = get_vec(p + 3), am = get_vec(p + 6);
+    double Zp = 0.25 * rot_i_dot3(phi, phi);
+    rot_quat Qp = rot_i_qmul(q0, rot_i_quat(phi.x, phi.y, phi.z, 0.0));
+    d2 s = d2sub(d2k(1.0), tau), u = d2mul(d2mul(d2k(2.0), tau), s);
+    d2 Lx = d2add(d2mul(d2k(ap.x), s), d2mul(d2k(am.x), tau)),
+       Ly = d2add(d2mul(d2k(ap.y), s), d2mul(d2k(am.y), tau)),
+       Lz = d2add(d2mul(d2k(ap.z), s), d2mul(d2k(am.z), tau));
+    d2 rx = d2mul(Lx, u), ry = d2mul(Ly, u), rz = d2mul(Lz, u);
+    d2 z = d2mul(d2k(0.25), d2add(d2add(d2mul(rx, rx), d2mul(ry, ry)), d2mul(rz, rz)));
+    d2 sh, ch, sa, ca;
+    d2_sinc_cos_z(z, &sh, &ch);
+    if (!rot_i_m2_all(rot_i_d2_le(z, d2k(ROT_HALF_PI_SQ)))) {
+        /* rot_i_half_sinc_cos of that lane's r (libm beyond pi) */
+        double s0 = rot_i_d2_lane0(sh), c0 = rot_i_d2_lane0(ch);
+        double s1 = rot_i_d2_lane1(sh), c1 = rot_i_d2_lane1(ch);
+        if (!(rot_i_d2_lane0(z) <= ROT_HALF_PI_SQ))
+            factor_sinc_cos_big(rot_i_vec3(rot_i_d2_lane0(rx), rot_i_d2_lane0(ry),
+                                           rot_i_d2_lane0(rz)), 1.0, &s0, &c0);
+        if (!(rot_i_d2_lane1(z) <= ROT_HALF_PI_SQ))
+            factor_sinc_cos_big(rot_i_vec3(rot_i_d2_lane1(rx), rot_i_d2_lane1(ry),
+                                           rot_i_d2_lane1(rz)), 1.0, &s1, &c1);
+        sh = rot_i_d2_set(s0, s1);
+        ch = rot_i_d2_set(c0, c1);
+    }
+    factor_sinc_cos(phi, Zp, tau, &sa, &ca);
+    q2 A = q2_comb(ca, q0, d2mul(d2mul(d2k(0.5), tau), sa), Qp);
+    d2 kb = d2mul(d2k(0.5), sh);
+    q2 eb = {d2mul(kb, rx), d2mul(kb, ry), d2mul(kb, rz), ch};
+    finish2(q2_mul(A, eb), qa, qb);
+    if (f) {
+        f->L = rot_i_vec3(rot_i_d2_lane0(Lx), rot_i_d2_lane0(Ly), rot_i_d2_lane0(Lz));
+        f->r = rot_i_vec3(rot_i_d2_lane0(rx), rot_i_d2_lane0(ry), rot_i_d2_lane0(rz));
+        f->sh = rot_i_d2_lane0(sh);
+        f->ch = rot_i_d2_lane0(ch);
+    }
+}
+
+/* One sample: squad_q2's operations on scalars, in the same order. */
+static BZ_INLINE void squad_q(rot_quat q0, const double *p, double tau, rot_quat *q,
+                              sq_factors *f)
 {
     rot_vec3 phi = get_vec(p), ap = get_vec(p + 3), am = get_vec(p + 6);
     double Zp = 0.25 * rot_i_dot3(phi, phi);
@@ -395,13 +657,30 @@ static inline void squad_at(rot_quat q0, const double *p, double tau, double h, 
     rot_vec3 L = rot_i_add(rot_i_scale(ap, s), rot_i_scale(am, tau));
     rot_vec3 r = rot_i_scale(L, u);
     double sh, ch, sa, ca;
-    rot_i_half_sinc_cos(r, &sh, &ch);
-    factor_sinc_cos(phi, Zp, tau, &sa, &ca);
+    factor_sinc_cos1(r, 0.25 * rot_i_dot3(r, r), 1.0, &sh, &ch);
+    factor_sinc_cos1(phi, Zp, tau, &sa, &ca);
     rot_quat A = rot_i_curve_comb(ca, q0, 0.5 * tau * sa, Qp);
     rot_quat eb = rot_i_quat(0.5 * sh * r.x, 0.5 * sh * r.y, 0.5 * sh * r.z, ch);
     finish(rot_i_qmul(A, eb), q);
-    if (!omega && !alpha)
-        return;
+    if (f) {
+        f->L = L;
+        f->r = r;
+        f->sh = sh;
+        f->ch = ch;
+    }
+}
+
+/* squad_q (the same bits) and the rates, omega or alpha not NULL. */
+static void squad_rates(rot_quat q0, const double *p, double tau, double h, rot_quat *q,
+                        rot_vec3 *omega, rot_vec3 *alpha)
+{
+    sq_factors f;
+    squad_q(q0, p, tau, q, &f);
+    rot_vec3 phi = get_vec(p), ap = get_vec(p + 3), am = get_vec(p + 6);
+    rot_vec3 L = f.L, r = f.r;
+    double sh = f.sh, ch = f.ch;
+    rot_quat eb = rot_i_quat(0.5 * sh * r.x, 0.5 * sh * r.y, 0.5 * sh * r.z, ch);
+    double s = 1.0 - tau, u = 2.0 * tau * s;
     double up = 2.0 - 4.0 * tau;
     rot_vec3 dL = rot_i_sub(am, ap);
     rot_vec3 rp = rot_i_add(rot_i_scale(L, up), rot_i_scale(dL, u));
@@ -421,47 +700,68 @@ static void bezier_eval(const rot_curve *c, size_t seg, double tau, double h, ro
                         rot_vec3 *omega, rot_vec3 *alpha)
 {
     const double *p = rot_i_curve_seg(c, seg);
-    if (seg_zero(p)) {
+    if (seg_zero(p))
         constant_out(c->q[seg], q, omega, alpha);
-        return;
-    }
-    bezier_at(c->q[seg], p, tau, h, q, omega, alpha);
+    else if (omega || alpha)
+        bezier_rates(c->q[seg], p, tau, h, q, omega, alpha);
+    else
+        bezier_q(c->q[seg], p, tau, q, NULL);
 }
 
 static void squad_eval(const rot_curve *c, size_t seg, double tau, double h, rot_quat *q,
                        rot_vec3 *omega, rot_vec3 *alpha)
 {
     const double *p = rot_i_curve_seg(c, seg);
-    if (seg_zero(p)) {
+    if (seg_zero(p))
         constant_out(c->q[seg], q, omega, alpha);
-        return;
-    }
-    squad_at(c->q[seg], p, tau, h, q, omega, alpha);
+    else if (omega || alpha)
+        squad_rates(c->q[seg], p, tau, h, q, omega, alpha);
+    else
+        squad_q(c->q[seg], p, tau, q, NULL);
 }
 
 /* Runs of sorted samples inside one segment (rot_curve_eval_n): the
- * per-sample formula of rot_curve_eval (bit for bit) without the
- * per-sample search, policy and indirect call of the generic loop. */
+ * per-sample formula of rot_curve_eval (bit for bit: the same inline
+ * bezier_q / squad_q, or the same rates function) without the per-sample
+ * search, policy and indirect call of the generic loop; the loops are
+ * specialised for values only. */
 static inline size_t seg_run(const rot_curve *c, size_t seg, double lim, const double *t,
                              size_t m, rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha, int squad)
 {
     const double *p = rot_i_curve_seg(c, seg);
     double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
     rot_quat q0 = c->q[seg];
-    int zero = seg_zero(p);
     size_t k = 0;
-    for (; k < m; k++) {
-        double tk = t[k];
-        if (!(tk >= t0 && tk < lim))
-            break;
+    if (seg_zero(p)) {
+        for (; k < m && t[k] >= t0 && t[k] < lim; k++)
+            constant_out(q0, &q[k], omega ? &omega[k] : NULL, alpha ? &alpha[k] : NULL);
+        return k;
+    }
+    if (!omega && !alpha) {
+        /* two samples a pass while both are in the segment */
+        for (; k + 1 < m && t[k] >= t0 && t[k + 1] < lim && t[k + 1] >= t0 && t[k] < lim;
+             k += 2) {
+            d2 tau = rot_i_d2_div(d2sub(rot_i_d2_set(t[k], t[k + 1]), d2k(t0)), d2k(h));
+            if (squad)
+                squad_q2(q0, p, tau, &q[k], &q[k + 1], NULL);
+            else
+                bezier_q2(q0, p, tau, &q[k], &q[k + 1], NULL);
+        }
+        for (; k < m && t[k] >= t0 && t[k] < lim; k++) {
+            if (squad)
+                squad_q(q0, p, (t[k] - t0) / h, &q[k], NULL);
+            else
+                bezier_q(q0, p, (t[k] - t0) / h, &q[k], NULL);
+        }
+        return k;
+    }
+    for (; k < m && t[k] >= t0 && t[k] < lim; k++) {
         rot_vec3 *w = omega ? &omega[k] : NULL, *a = alpha ? &alpha[k] : NULL;
-        double tau = (tk - t0) / h;
-        if (zero)
-            constant_out(q0, &q[k], w, a);
-        else if (squad)
-            squad_at(q0, p, tau, h, &q[k], w, a);
+        double tau = (t[k] - t0) / h;
+        if (squad)
+            squad_rates(q0, p, tau, h, &q[k], w, a);
         else
-            bezier_at(q0, p, tau, h, &q[k], w, a);
+            bezier_rates(q0, p, tau, h, &q[k], w, a);
     }
     return k;
 }
