@@ -498,8 +498,8 @@ typedef struct bz_factors {
     rot_quat e2, e3; /* Exp(b2 v2), Exp(b3 v3) */
 } bz_factors;
 
-/* Samples tau (two lanes) of one segment: qa from lane 0, qb (if not NULL)
- * from lane 1, f (if not NULL) from lane 0. */
+/* Samples tau (two lanes) of one segment: qa from lane 0, qb from lane 1,
+ * and (f not NULL) f[0], f[1] from the lanes. */
 static BZ_INLINE void bezier_q2(rot_quat q0, const double *p, d2 tau, rot_quat *qa,
                                 rot_quat *qb, bz_factors *f)
 {
@@ -527,10 +527,13 @@ static BZ_INLINE void bezier_q2(rot_quat q0, const double *p, d2 tau, rot_quat *
             d2add(d2add(d2mul(f2, d2k(v2.z)), d2mul(f3, d2k(v3.z))), d2mul(f23, d2k(m23.z))),
             d2sub(d2mul(c2, c3), d2mul(f23, d2k(d23)))};
     finish2(q2_mul(A, E), qa, qb);
-    if (f) {
-        double a2 = rot_i_d2_lane0(k2), a3 = rot_i_d2_lane0(k3);
-        f->e2 = rot_i_quat(a2 * v2.x, a2 * v2.y, a2 * v2.z, rot_i_d2_lane0(c2));
-        f->e3 = rot_i_quat(a3 * v3.x, a3 * v3.y, a3 * v3.z, rot_i_d2_lane0(c3));
+    for (int l = 0; f && l < 2; l++) {
+        double a2 = l ? rot_i_d2_lane1(k2) : rot_i_d2_lane0(k2),
+               a3 = l ? rot_i_d2_lane1(k3) : rot_i_d2_lane0(k3),
+               cc2 = l ? rot_i_d2_lane1(c2) : rot_i_d2_lane0(c2),
+               cc3 = l ? rot_i_d2_lane1(c3) : rot_i_d2_lane0(c3);
+        f[l].e2 = rot_i_quat(a2 * v2.x, a2 * v2.y, a2 * v2.z, cc2);
+        f[l].e3 = rot_i_quat(a3 * v3.x, a3 * v3.y, a3 * v3.z, cc3);
     }
 }
 
@@ -565,12 +568,10 @@ static BZ_INLINE void bezier_q(rot_quat q0, const double *p, double tau, rot_qua
 
 /* bezier_q (the same bits) and the rates (the chain in the header
  * comment), omega or alpha not NULL. */
-static void bezier_rates(rot_quat q0, const double *p, double tau, double h, rot_quat *q,
-                         rot_vec3 *omega, rot_vec3 *alpha)
+static void bezier_rates_of(const double *p, double tau, double h, const bz_factors *f,
+                            rot_vec3 *omega, rot_vec3 *alpha)
 {
-    bz_factors f;
-    bezier_q(q0, p, tau, q, &f);
-    rot_quat e2 = f.e2, e3 = f.e3;
+    rot_quat e2 = f->e2, e3 = f->e3;
     rot_vec3 v1 = get_vec(p), v2 = get_vec(p + 3), v3 = get_vec(p + 6);
     double s = 1.0 - tau, t2 = tau * tau;
     /* derivatives of the cumulative basis */
@@ -596,6 +597,14 @@ static void bezier_rates(rot_quat q0, const double *p, double tau, double h, rot
     if (omega)
         *omega = rot_i_scale(w, 1.0 / h);
     *alpha = rot_i_scale(a, 1.0 / (h * h));
+}
+
+static void bezier_rates(rot_quat q0, const double *p, double tau, double h, rot_quat *q,
+                         rot_vec3 *omega, rot_vec3 *alpha)
+{
+    bz_factors f;
+    bezier_q(q0, p, tau, q, &f);
+    bezier_rates_of(p, tau, h, &f, omega, alpha);
 }
 
 /* The squad form at tau (header comment): q0 Exp(tau phi) = c q0 +
@@ -639,10 +648,14 @@ static BZ_INLINE void squad_q2(rot_quat q0, const double *p, d2 tau, rot_quat *q
     q2 eb = {d2mul(kb, rx), d2mul(kb, ry), d2mul(kb, rz), ch};
     finish2(q2_mul(A, eb), qa, qb);
     if (f) {
-        f->L = rot_i_vec3(rot_i_d2_lane0(Lx), rot_i_d2_lane0(Ly), rot_i_d2_lane0(Lz));
-        f->r = rot_i_vec3(rot_i_d2_lane0(rx), rot_i_d2_lane0(ry), rot_i_d2_lane0(rz));
-        f->sh = rot_i_d2_lane0(sh);
-        f->ch = rot_i_d2_lane0(ch);
+        f[0].L = rot_i_vec3(rot_i_d2_lane0(Lx), rot_i_d2_lane0(Ly), rot_i_d2_lane0(Lz));
+        f[0].r = rot_i_vec3(rot_i_d2_lane0(rx), rot_i_d2_lane0(ry), rot_i_d2_lane0(rz));
+        f[0].sh = rot_i_d2_lane0(sh);
+        f[0].ch = rot_i_d2_lane0(ch);
+        f[1].L = rot_i_vec3(rot_i_d2_lane1(Lx), rot_i_d2_lane1(Ly), rot_i_d2_lane1(Lz));
+        f[1].r = rot_i_vec3(rot_i_d2_lane1(rx), rot_i_d2_lane1(ry), rot_i_d2_lane1(rz));
+        f[1].sh = rot_i_d2_lane1(sh);
+        f[1].ch = rot_i_d2_lane1(ch);
     }
 }
 
@@ -671,14 +684,12 @@ static BZ_INLINE void squad_q(rot_quat q0, const double *p, double tau, rot_quat
 }
 
 /* squad_q (the same bits) and the rates, omega or alpha not NULL. */
-static void squad_rates(rot_quat q0, const double *p, double tau, double h, rot_quat *q,
-                        rot_vec3 *omega, rot_vec3 *alpha)
+static void squad_rates_of(const double *p, double tau, double h, const sq_factors *f,
+                           rot_vec3 *omega, rot_vec3 *alpha)
 {
-    sq_factors f;
-    squad_q(q0, p, tau, q, &f);
     rot_vec3 phi = get_vec(p), ap = get_vec(p + 3), am = get_vec(p + 6);
-    rot_vec3 L = f.L, r = f.r;
-    double sh = f.sh, ch = f.ch;
+    rot_vec3 L = f->L, r = f->r;
+    double sh = f->sh, ch = f->ch;
     rot_quat eb = rot_i_quat(0.5 * sh * r.x, 0.5 * sh * r.y, 0.5 * sh * r.z, ch);
     double s = 1.0 - tau, u = 2.0 * tau * s;
     double up = 2.0 - 4.0 * tau;
@@ -694,6 +705,14 @@ static void squad_rates(rot_quat q0, const double *p, double tau, double h, rot_
         rot_vec3 ab = rot_i_add(rot_i_so3_jr_apply(r, &k, rpp), rot_i_so3_jr_dir_quad(r, &k, rp));
         *alpha = rot_i_scale(rot_i_sub(ab, rot_i_cross(wb, wa)), 1.0 / (h * h));
     }
+}
+
+static void squad_rates(rot_quat q0, const double *p, double tau, double h, rot_quat *q,
+                        rot_vec3 *omega, rot_vec3 *alpha)
+{
+    sq_factors f;
+    squad_q(q0, p, tau, q, &f);
+    squad_rates_of(p, tau, h, &f, omega, alpha);
 }
 
 static void bezier_eval(const rot_curve *c, size_t seg, double tau, double h, rot_quat *q,
@@ -754,6 +773,25 @@ static inline size_t seg_run(const rot_curve *c, size_t seg, double lim, const d
                 bezier_q(q0, p, (t[k] - t0) / h, &q[k], NULL);
         }
         return k;
+    }
+    /* with rates: the values two a pass, then each sample's rates */
+    for (; k + 1 < m && t[k] >= t0 && t[k + 1] < lim && t[k + 1] >= t0 && t[k] < lim; k += 2) {
+        d2 tau = rot_i_d2_div(d2sub(rot_i_d2_set(t[k], t[k + 1]), d2k(t0)), d2k(h));
+        if (squad) {
+            sq_factors f[2];
+            squad_q2(q0, p, tau, &q[k], &q[k + 1], f);
+            for (int l = 0; l < 2; l++)
+                squad_rates_of(p, l ? rot_i_d2_lane1(tau) : rot_i_d2_lane0(tau), h, &f[l],
+                               omega ? &omega[k + (size_t)l] : NULL,
+                               alpha ? &alpha[k + (size_t)l] : NULL);
+        } else {
+            bz_factors f[2];
+            bezier_q2(q0, p, tau, &q[k], &q[k + 1], f);
+            for (int l = 0; l < 2; l++)
+                bezier_rates_of(p, l ? rot_i_d2_lane1(tau) : rot_i_d2_lane0(tau), h, &f[l],
+                                omega ? &omega[k + (size_t)l] : NULL,
+                                alpha ? &alpha[k + (size_t)l] : NULL);
+        }
     }
     for (; k < m && t[k] >= t0 && t[k] < lim; k++) {
         rot_vec3 *w = omega ? &omega[k] : NULL, *a = alpha ? &alpha[k] : NULL;
