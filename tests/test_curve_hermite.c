@@ -696,6 +696,70 @@ START_TEST(test_hermite_edges)
 }
 END_TEST
 
+/* rot_curve_eval_n evaluates two samples a pass (in the lanes of a pair)
+ * and rot_curve_eval one: the two must agree bit for bit for every sample,
+ * in either lane, on either path of every branch: factors beyond pi (the
+ * libm side, rates up to 40 rad per time unit), tiny rates, samples
+ * outside the domain under EXTEND, odd and even run lengths, values only
+ * and with rates. */
+START_TEST(test_eval_n_lanes_bitwise)
+{
+    t_rng r = {907};
+    enum { NK = 7, NS = 301 };
+    double t[NK];
+    rot_quat q[NK];
+    rot_vec3 wi[NK], wo[NK];
+    static double ts[NS];
+    static rot_quat qn[NS], qv[NS];
+    static rot_vec3 wn[NS], an[NS];
+    for (int trial = 0; trial < 12; trial++) {
+        double big = trial % 3 == 0 ? 40.0 : trial % 3 == 1 ? 1e-3 : 2.0;
+        walk_keys(&r, NK, trial % 2 ? 2.5 : 0.4, q);
+        t[0] = 0.0;
+        for (int i = 1; i < NK; i++)
+            t[i] = t[i - 1] + 0.2 + 2.0 * t_rng_uniform(&r);
+        for (int i = 0; i < NK; i++) {
+            wi[i] = rand_vec(&r, big);
+            wo[i] = rand_vec(&r, big);
+        }
+        rot_curve_options o = opts();
+        o.extrapolate = ROT_CURVE_EXTRAPOLATE_EXTEND;
+        rot_curve *c[3] = {NULL, NULL, NULL};
+        ck_assert_int_eq(rot_curve_create_ex(ROT_CURVE_BEZIER, t, q, NK, &o, &c[0]), ROT_OK);
+        ck_assert_int_eq(rot_curve_create_ex(ROT_CURVE_SQUAD, t, q, NK, &o, &c[1]), ROT_OK);
+        ck_assert_int_eq(rot_curve_create_hermite(t, q, wi, wo, NK, &o, &c[2]), ROT_OK);
+        /* sorted, with repeats and uneven gaps, reaching outside the domain */
+        double span = t[NK - 1] - t[0];
+        for (int s = 0; s < NS; s++)
+            ts[s] = t[0] - 0.1 * span + 1.2 * span * (double)s / (NS - 1) +
+                    (s % 5 == 0 ? 0.0 : 1e-3 * t_rng_uniform(&r));
+        for (int s = 1; s < NS; s++)
+            if (ts[s] < ts[s - 1])
+                ts[s] = ts[s - 1];
+        for (int k = 0; k < 3; k++) {
+            int off = trial % 2; /* shift which samples share a pass */
+            size_t m = (size_t)(NS - off);
+            ck_assert_int_eq(rot_curve_eval_n(c[k], ts + off, m, qv, NULL, NULL), ROT_OK);
+            ck_assert_int_eq(rot_curve_eval_n(c[k], ts + off, m, qn, wn, an), ROT_OK);
+            for (size_t s = 0; s < m; s++) {
+                rot_quat q1, q2;
+                rot_vec3 w1, a1;
+                ev(c[k], ts[off + (int)s], &q1, &w1, &a1);
+                ev(c[k], ts[off + (int)s], &q2, NULL, NULL);
+                ck_assert_msg(memcmp(&q1, &qn[s], sizeof q1) == 0 &&
+                                  memcmp(&q2, &qv[s], sizeof q2) == 0 &&
+                                  memcmp(&q1, &q2, sizeof q1) == 0,
+                              "trial %d kind %d sample %zu", trial, k, s);
+                ck_assert(memcmp(&w1, &wn[s], sizeof w1) == 0 &&
+                          memcmp(&a1, &an[s], sizeof a1) == 0);
+            }
+        }
+        for (int k = 0; k < 3; k++)
+            rot_curve_free(c[k]);
+    }
+}
+END_TEST
+
 /* ---- tangent rules and rot_curve_tangents -------------------------------------- */
 
 /* The rates of every rule against the formulas transcribed here. */
@@ -900,6 +964,7 @@ static Suite *hermite_suite(void)
     ADD_CASE_T(s, test_hermite_from_tangents_is_bezier, 600);
     ADD_CASE_T(s, test_hermite_bad_input, 600);
     ADD_CASE_T(s, test_hermite_edges, 600);
+    ADD_CASE_T(s, test_eval_n_lanes_bitwise, 600);
     ADD_CASE_T(s, test_tangent_formulas, 600);
     ADD_CASE_T(s, test_tangent_ends, 600);
     ADD_CASE_T(s, test_tangent_bad_input, 600);
