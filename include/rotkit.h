@@ -1169,15 +1169,22 @@ ROT_API rot_status rot_curve_create_f32(rot_curve_kind kind, const float *times,
  * coefficients' rounding would exceed the bound there (13 to 33 eps were
  * seen at spacing ratios of 50 to 1000).
  * BEZIER, HERMITE and SQUAD evaluate their products of exponentials
- * directly (three Exp and three quaternion products for BEZIER/HERMITE,
- * two of each for SQUAD; no libm call while each factor turns by at most
- * pi); omega and alpha are analytic: for BEZIER/HERMITE the chain rule over
+ * directly (three Exp for BEZIER/HERMITE, two for SQUAD, no libm call
+ * while each factor turns by at most pi; the first factor as
+ * c q_{k-1} + k q_{k-1} (v, 0) and, for BEZIER/HERMITE, Exp(b2 v2) Exp(b3 v3)
+ * expanded, so one quaternion product waits for the polynomials);
+ * rot_curve_eval_n runs the same operations on two samples at a time in
+ * SIMD lanes (the scalar order, so the same bits); omega and alpha are
+ * analytic: for BEZIER/HERMITE the chain rule over
  * the three fixed-axis factors (each rate rotated back with the factor's own
  * quaternion), for SQUAD the fixed-axis factor plus Park-Ravani's J_r and
  * its derivative for Exp(u L) (the spline kinds' coefficients, from the
  * same sin/cos pair as the Exp). q is computed the same way with or without
  * rates, and rot_curve_eval_n runs the same per-sample formula, so both are
- * bit for bit rot_curve_eval's.
+ * bit for bit rot_curve_eval's. Measured (bench/bench_curve_hermite.c,
+ * ratios to SPLINE in the same run, best of several runs, shared noisy
+ * machine): rot_curve_eval 1.1-1.45x (values), 1.2-1.35x (+omega),
+ * 1.1-1.3x (+alpha); rot_curve_eval_n 1.05-1.3x in every mode.
  * Kinds are rows of one table (src/curve_kind.h), each in its own file
  * (src/curve_slerp.c, src/curve_bezier.c, src/curve_spline.c); the knots
  * (times, index, extrapolation) are src/knots.c's, shared with the pose
