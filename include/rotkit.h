@@ -1183,8 +1183,10 @@ ROT_API rot_status rot_curve_create_f32(rot_curve_kind kind, const float *times,
  * rates, and rot_curve_eval_n runs the same per-sample formula, so both are
  * bit for bit rot_curve_eval's. Measured (bench/bench_curve_hermite.c,
  * ratios to SPLINE in the same run, best of several runs, shared noisy
- * machine): rot_curve_eval 1.1-1.45x (values), 1.2-1.35x (+omega),
- * 1.1-1.3x (+alpha); rot_curve_eval_n 1.05-1.3x in every mode.
+ * machine; --quick, 100 keys): rot_curve_eval 1.1-1.45x (values),
+ * 1.2-1.35x (+omega), 1.1-1.3x (+alpha); rot_curve_eval_n 1.05-1.3x in
+ * every mode (one loaded run over 1000 keys: up to 1.56x for eval_n
+ * values, 1.52x for eval +omega).
  * Kinds are rows of one table (src/curve_kind.h), each in its own file
  * (src/curve_slerp.c, src/curve_bezier.c, src/curve_spline.c); the knots
  * (times, index, extrapolation) are src/knots.c's, shared with the pose
