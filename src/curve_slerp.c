@@ -50,9 +50,9 @@ static void slerp_eval(const rot_curve *c, size_t seg, double tau, double h, rot
  * theta/(2h), while |e| <= RUN_JITTER (the neglected e^2/2 <= 2^-55 is
  * under a quarter of an ulp); a larger e (times not uniform) restarts from
  * an exact evaluation, and so does every RUN_RESTART-th sample, which
- * bounds the accumulated rounding. Each emitted (c, s) gets one Newton step
- * towards unit norm, g = (3 - c^2 - s^2)/2 (off the recurrence's chain), so
- * |q| - 1 stays at the rounding of the final combination. Measured against
+ * bounds the accumulated rounding. Each emitted q gets one Newton step
+ * towards unit norm, g = (3 - |q|^2)/2 (off the recurrence's chain), so
+ * |q| - 1 stays at the rounding of that scaling. Measured against
  * rot_curve_eval sample by sample (test_eval_n_uniform_fast_path): at most
  * 3 eps per component with RUN_RESTART = 16 (2.75 with 4, 4 with 16 and no
  * Newton step, whose norm error then reached 5 eps). omega = phi/h and
@@ -61,6 +61,16 @@ static void slerp_eval(const rot_curve *c, size_t seg, double tau, double h, rot
 
 #define RUN_RESTART 16
 #define RUN_JITTER 0x1p-27
+
+/* One Newton step towards unit norm, q (3 - |q|^2)/2, for |q| within a few
+ * eps of 1: the remaining | |q| - 1 | is the rounding of the scaling, about
+ * one eps (the combination of the two rounded unit quaternions q0 and
+ * q0 (n, 0) alone reached 2.9 eps on uneven knots without it). */
+static inline rot_quat unit_step(rot_quat q)
+{
+    double g = 1.5 - 0.5 * (q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+    return rot_i_quat(g * q.x, g * q.y, g * q.z, g * q.w);
+}
 
 static size_t run_values(const rot_curve *c, size_t seg, double lim, const double *t, size_t m,
                          rot_quat *q)
@@ -81,6 +91,8 @@ static size_t run_values(const rot_curve *c, size_t seg, double lim, const doubl
         double x = (tr - t0) / h * hth, z = x * x;
         double cs = rot_i_cos_z(z), sn = x * rot_i_sinc_z(z);
         q[j] = rot_i_curve_comb(cs, q0, sn, qn);
+        if (th > 0.0) /* a constant segment returns its key bit for bit */
+            q[j] = unit_step(q[j]);
         size_t end = m - j > RUN_RESTART ? j + RUN_RESTART : m, k = j + 1;
         if (k >= m || !(t[k] >= t0 && t[k] < lim))
             return k;
@@ -101,11 +113,13 @@ static size_t run_values(const rot_curve *c, size_t seg, double lim, const doubl
             double c1 = cs - (A * cs + S * sn), s1 = sn + (S * cs - A * sn);
             cs = c1;
             sn = s1;
-            /* the phase correction, then one Newton step for 1/|(c, s)|
-             * (its drift is a few eps at most): |q| stays 1 to rounding */
+            /* the phase correction; the drift of |(c, s)| (a few eps at
+             * most) and the rounding of q0, qn and the combination are
+             * taken out by unit_step on the result */
             double ce = cs - e * sn, se = sn + e * cs;
-            double g = 1.5 - 0.5 * (ce * ce + se * se);
-            q[k] = rot_i_curve_comb(g * ce, q0, g * se, qn);
+            q[k] = rot_i_curve_comb(ce, q0, se, qn);
+            if (th > 0.0)
+                q[k] = unit_step(q[k]);
         }
         if (k >= m || !(t[k] >= t0 && t[k] < lim))
             return k;

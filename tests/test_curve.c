@@ -1686,6 +1686,59 @@ END_TEST
 
 #include "testutil_case.h"
 
+/* The norm bound of rot_curve_eval_n on uneven knots, measured in long
+ * double (the reviewer's find: SLERP's batch path reached 2.9 eps where
+ * the header allows 2 eps or rot_curve_eval's own): random keys, spacings
+ * log-uniform over three decades, sampled at 600 Hz. */
+START_TEST(test_eval_n_norm_uneven)
+{
+    t_rng rng = {20261217};
+    const rot_curve_kind kinds[2] = {ROT_CURVE_SLERP, ROT_CURVE_SPLINE};
+    for (int ki = 0; ki < 2; ki++) {
+        double worst = 0.0;
+        for (int trial = 0; trial < 120; trial++) {
+            enum { NMAX = 16 };
+            int n = 6 + (int)(t_rng_uniform(&rng) * 10);
+            double t[NMAX];
+            rot_quat k[NMAX];
+            t[0] = 0.0;
+            for (int i = 1; i < n; i++)
+                t[i] = t[i - 1] + pow(10.0, 3.0 * t_rng_uniform(&rng) - 1.5);
+            for (int i = 0; i < n; i++)
+                k[i] = t_rng_quat(&rng);
+            rot_curve *c = NULL;
+            ck_assert_int_eq(rot_curve_create(kinds[ki], t, k, (size_t)n, &c), ROT_OK);
+            size_t m = (size_t)((t[n - 1] - t[0]) * 600.0) + 1;
+            if (m > 20000)
+                m = 20000;
+            double *ts = malloc(m * sizeof *ts);
+            rot_quat *qn = malloc(m * sizeof *qn);
+            ck_assert(ts && qn);
+            for (size_t j = 0; j < m; j++)
+                ts[j] = t[0] + (t[n - 1] - t[0]) * (double)j / (double)(m - 1);
+            ck_assert_int_eq(rot_curve_eval_n(c, ts, m, qn, NULL, NULL), ROT_OK);
+            for (size_t j = 0; j < m; j++) {
+                rot_quat q;
+                ck_assert_int_eq(rot_curve_eval(c, ts[j], &q, NULL, NULL), ROT_OK);
+                long double a = (long double)qn[j].x * qn[j].x + (long double)qn[j].y * qn[j].y +
+                                (long double)qn[j].z * qn[j].z + (long double)qn[j].w * qn[j].w;
+                long double b = (long double)q.x * q.x + (long double)q.y * q.y +
+                                (long double)q.z * q.z + (long double)q.w * q.w;
+                double ea = (double)(fabsl(sqrtl(a) - 1.0L) / DBL_EPSILON);
+                double eb = (double)(fabsl(sqrtl(b) - 1.0L) / DBL_EPSILON);
+                double excess = ea - fmax(FAST_NORM_TOL, eb);
+                worst = fmax(worst, excess);
+            }
+            free(ts);
+            free(qn);
+            rot_curve_free(c);
+        }
+        ck_assert_msg(worst <= 0.0, "kind %d: | |q| - 1 | exceeds the bound by %.3f eps",
+                      kinds[ki], worst);
+    }
+}
+END_TEST
+
 static Suite *curve_suite(void)
 {
     Suite *s = suite_create("curve");
@@ -1704,6 +1757,7 @@ static Suite *curve_suite(void)
     ADD_CASE_T(s, test_eval_n_matches_eval, 600);
     ADD_CASE_T(s, test_eval_n_uniform_fast_path, 600);
     ADD_CASE_T(s, test_eval_n_uneven_spacing_bound, 600);
+    ADD_CASE_T(s, test_eval_n_norm_uneven, 600);
     ADD_CASE_T(s, test_knot_uses_right_segment, 600);
     ADD_CASE_T(s, test_bad_input, 600);
     ADD_CASE_T(s, test_memory_per_key, 600);
