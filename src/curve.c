@@ -83,10 +83,17 @@ rot_status rot_curve_eval_n(const rot_curve *curve, const double *t, size_t n, r
         return ROT_OK;
     if (!curve || !t || !q || !rot_i_size_ok(n, sizeof(rot_quat)))
         return ROT_EINVAL;
-    const rot_i_knots *kn = &curve->k;
-    rot_status st = rot_i_knots_check_n(kn, t, n);
+    rot_status st = rot_i_knots_check_n(&curve->k, t, n);
     if (st != ROT_OK)
         return st;
+    rot_i_curve_eval_n_checked(curve, t, n, q, omega, alpha);
+    return ROT_OK;
+}
+
+void rot_i_curve_eval_n_checked(const rot_curve *curve, const double *t, size_t n, rot_quat *q,
+                                rot_vec3 *omega, rot_vec3 *alpha)
+{
+    const rot_i_knots *kn = &curve->k;
     size_t nk = kn->n, seg = 0;
     rot_i_curve_run_fn run = nk > 1 ? curve->ops->run : NULL;
     rot_i_knots_cursor cur;
@@ -119,7 +126,6 @@ rot_status rot_curve_eval_n(const rot_curve *curve, const double *t, size_t n, r
         rot_i_knots_pos(kn, seg, tk, &pos);
         eval_pos(curve, &pos, &q[k], omega ? &omega[k] : NULL, alpha ? &alpha[k] : NULL);
     }
-    return ROT_OK;
 }
 
 /* ======================================================================

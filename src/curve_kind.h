@@ -137,6 +137,16 @@ rot_status rot_i_curve_create(rot_curve_kind kind, const double *times, const ro
  * The pose curve's stack buffers hold this many rotations and rates. */
 #define ROT_I_CURVE_RUN_BLOCK 64
 
+/* The loop of rot_curve_eval_n after its checks (n >= 1, curve, t and q
+ * not NULL, every t[i] passed rot_i_knots_time_ok): the same results, bit
+ * for bit, for callers that have checked the times themselves (the strided
+ * and float32 entry points, curve_many.c), so no time is checked twice. A
+ * caller that splits its samples into calls must start each call at a
+ * multiple of ROT_I_CURVE_RUN_BLOCK samples of its own to get the results
+ * of one call. */
+void rot_i_curve_eval_n_checked(const rot_curve *curve, const double *t, size_t n, rot_quat *q,
+                                rot_vec3 *omega, rot_vec3 *alpha);
+
 /* Segment data of segment i. */
 static inline const double *rot_i_curve_seg(const rot_curve *c, size_t i)
 {

@@ -144,7 +144,9 @@ rot_status rot_curve_eval_many_f32(const rot_curve *const *curves, size_t k, dou
  * ROT_I_CURVE_RUN_BLOCK samples (its runs end at the multiples of that
  * many samples of the call, and a block starts at one, so the blocks make
  * the same run calls as one call over all samples: the same results), into
- * stack buffers, then scattered. All times are checked first.
+ * stack buffers, then scattered. All times are checked first, once: the
+ * blocks run rot_curve_eval_n's loop without its checks
+ * (rot_i_curve_eval_n_checked).
  * ==================================================================== */
 
 #define BLOCK ROT_I_CURVE_RUN_BLOCK
@@ -172,7 +174,7 @@ rot_status rot_curve_eval_n_strided(const rot_curve *curve, const double *t, siz
                   *ab = (unsigned char *)alpha;
     for (size_t k0 = 0; k0 < n; k0 += BLOCK) {
         size_t m = n - k0 < BLOCK ? n - k0 : BLOCK;
-        (void)rot_curve_eval_n(curve, t + k0, m, qs, omega ? ws : NULL, alpha ? as : NULL);
+        rot_i_curve_eval_n_checked(curve, t + k0, m, qs, omega ? ws : NULL, alpha ? as : NULL);
         for (size_t j = 0; j < m; j++) {
             size_t i = k0 + j;
             *(rot_quat *)(void *)(qb + i * q_stride) = qs[j];
@@ -235,7 +237,7 @@ rot_status rot_curve_eval_n_f32(const rot_curve *curve, const float *t, size_t n
     for (size_t k0 = 0; k0 < n; k0 += F32_BLOCK) {
         size_t m = n - k0 < F32_BLOCK ? n - k0 : F32_BLOCK;
         widen(t + k0, m, ts);
-        (void)rot_curve_eval_n(curve, ts, m, qs, omega ? ws : NULL, alpha ? as : NULL);
+        rot_i_curve_eval_n_checked(curve, ts, m, qs, omega ? ws : NULL, alpha ? as : NULL);
         narrow((const double *)(const void *)qs, 4 * m, q + 4 * k0);
         if (omega)
             narrow((const double *)(const void *)ws, 3 * m, omega + 3 * k0);
