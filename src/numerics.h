@@ -423,16 +423,29 @@ static inline double rot_i_mat3_det(const rot_mat3 *a)
            a->m[0][2] * (a->m[1][0] * a->m[2][1] - a->m[1][1] * a->m[2][0]);
 }
 
+/* 1/sqrt(1 + e) for |e| <= ROT_I_NEAR_UNIT (the Taylor series
+ * 1 - e/2 + 3e^2/8 - 5e^3/16 + ..., alternating with decreasing terms for
+ * |e| < 1, so the omitted tail is below (5/16)|e|^3 <= 2.8e-19 at
+ * |e| = 2^-20: far under half an ulp of the result, 1.1e-16). For
+ * |q|^2 = 1 + e (e = |q|^2 - 1, exact by Sterbenz's lemma) it replaces a
+ * sqrt and a division. Branch-free, so loops over many quaternions can
+ * use it lane by lane. */
+#define ROT_I_NEAR_UNIT 0x1p-20
+
+static inline double rot_i_inv_sqrt_near_unit(double e)
+{
+    return 1.0 - e * (0.5 - 0.375 * e);
+}
+
 /* q / |q| as rot_i_quat_normalize, faster for nearly unit q (the common
- * case in averaging loops): with |q|^2 = 1 + e and |e| <= 2^-20,
- * 1/sqrt(1 + e) = 1 - e/2 + 3e^2/8 - ..., the omitted terms below
- * (5/16)|e|^3 < 3e-19, far under half an ulp. Otherwise the exact path.
- * Returns 0 for zero or non-finite q (out untouched). */
+ * case in averaging loops and float32 data): with |q|^2 = 1 + e and
+ * |e| <= ROT_I_NEAR_UNIT, q rot_i_inv_sqrt_near_unit(e). Otherwise the exact
+ * path. Returns 0 for zero or non-finite q (out untouched). */
 static inline int rot_i_quat_normalize_near_unit(rot_quat q, rot_quat *out)
 {
     double e = rot_i_qdot(q, q) - 1.0;
-    if (fabs(e) <= 0x1p-20) {
-        double inv = 1.0 - e * (0.5 - 0.375 * e);
+    if (fabs(e) <= ROT_I_NEAR_UNIT) {
+        double inv = rot_i_inv_sqrt_near_unit(e);
         *out = rot_i_quat(q.x * inv, q.y * inv, q.z * inv, q.w * inv);
         return 1;
     }

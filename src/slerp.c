@@ -116,12 +116,23 @@ static inline int slerp_fast_unit(rot_quat *q)
 #define SLERP_FAST_TMIN (-1.0)
 #define SLERP_FAST_TMAX 2.0
 
-static inline int slerp_fast(const rot_quat *pa, const rot_quat *pb, double t, rot_quat *out)
+static inline int slerp_fast_t(double t)
 {
-    rot_quat a = *pa, b = *pb;
-    if (!(t >= SLERP_FAST_TMIN && t <= SLERP_FAST_TMAX && t != 0.0 && t != 1.0) ||
-        !slerp_fast_unit(&a) || !slerp_fast_unit(&b))
-        return 0;
+    return (t >= SLERP_FAST_TMIN) & (t <= SLERP_FAST_TMAX) & (t != 0.0) & (t != 1.0);
+}
+
+/* The fast path's core is inlined into each batch loop (a call would pass
+ * the quaternions through memory: measured 10-15% slower rot_slerp_n). */
+#if defined(__GNUC__) || defined(__clang__)
+#define SLERP_ALWAYS_INLINE static inline __attribute__((always_inline))
+#else
+#define SLERP_ALWAYS_INLINE static inline
+#endif
+
+/* The fast path after its input handling: a and b as slerp_fast_unit left
+ * them, t passed slerp_fast_t. */
+SLERP_ALWAYS_INLINE void slerp_fast_core(rot_quat a, rot_quat b, double t, rot_quat *out)
+{
     double sg = rot_i_qdot(a, b) < 0.0 ? -1.0 : 1.0; /* tie at 0: keep b */
     b = rot_i_quat(sg * b.x, sg * b.y, sg * b.z, sg * b.w);
     double dx = b.x - a.x, dy = b.y - a.y, dz = b.z - a.z, dw = b.w - a.w;
@@ -129,7 +140,7 @@ static inline int slerp_fast(const rot_quat *pa, const rot_quat *pb, double t, r
     double nd2 = dx * dx + dy * dy + dz * dz + dw * dw;
     if (nd2 == 0.0) { /* a = b (up to sign): a for every t, exactly */
         *out = a;
-        return 1;
+        return;
     }
     double ns2 = px * px + py * py + pz * pz + pw * pw;
     double ns = sqrt(ns2), g = 2.0 + ns;
@@ -155,6 +166,14 @@ static inline int slerp_fast(const rot_quat *pa, const rot_quat *pb, double t, r
      * (3 - |o|^2)/2, brings the norm to 1 within an ulp without a sqrt. */
     double k = 0.5 * (3.0 - rot_i_qdot(o, o));
     *out = rot_i_quat(o.x * k, o.y * k, o.z * k, o.w * k);
+}
+
+static inline int slerp_fast(const rot_quat *pa, const rot_quat *pb, double t, rot_quat *out)
+{
+    rot_quat a = *pa, b = *pb;
+    if (!slerp_fast_t(t) || !slerp_fast_unit(&a) || !slerp_fast_unit(&b))
+        return 0;
+    slerp_fast_core(a, b, t, out);
     return 1;
 }
 
@@ -227,10 +246,32 @@ rot_status rot_slerp_n(const rot_quat *a, const rot_quat *b, const double *t, si
 }
 
 /* float32 data: each quaternion widened to double (exact), the double
- * kernel, the result rounded to float. */
+ * kernel, the result rounded to float: out[i] is exactly the rounding of
+ * rot_slerp on the widened inputs. In blocks of SLERP_F32_BLOCK pairs:
+ * first a branch-free loop over the block widens the inputs and applies
+ * slerp_fast_unit's rule to each (as given within 8 eps in |q|^2, that is
+ * times 1.0, exact; else times rot_i_inv_sqrt_near_unit(e) within
+ * ROT_I_NEAR_UNIT: the same bits as slerp_fast_unit), then the fast path's
+ * core runs on them. One call of slerp_fast waits for the normalisation of
+ * its inputs (a dot product and the series: about 30 cycles of latency
+ * before the core, itself one long dependency chain, can start); done
+ * ahead for the whole block, whose iterations are independent, that wait
+ * overlaps. An element outside that rule (t outside the fast range or at
+ * an endpoint, inputs farther from unit, zero or non-finite: |e| <=
+ * ROT_I_NEAR_UNIT fails for those) goes through rot_slerp's own sequence
+ * (slerp_fast, else the general path) on its widened inputs. */
+#define SLERP_F32_BLOCK 64
+
 static inline rot_quat slerp_widen(const float *p)
 {
     return rot_i_quat((double)p[0], (double)p[1], (double)p[2], (double)p[3]);
+}
+
+/* slerp_fast_unit's scale for |q|^2 = 1 + e (valid when |e| <=
+ * ROT_I_NEAR_UNIT). */
+static inline double slerp_fast_scale(double e)
+{
+    return fabs(e) <= 8.0 * DBL_EPSILON ? 1.0 : rot_i_inv_sqrt_near_unit(e);
 }
 
 rot_status rot_slerp_n_f32(const float *a, const float *b, const float *t, size_t n, float *out)
@@ -239,16 +280,36 @@ rot_status rot_slerp_n_f32(const float *a, const float *b, const float *t, size_
         return ROT_OK;
     if (!a || !b || !t || !out || !rot_i_size_ok(n, sizeof(rot_quat)))
         return ROT_EINVAL;
-    for (size_t i = 0; i < n; i++) {
-        rot_quat qa = slerp_widen(a + 4 * i), qb = slerp_widen(b + 4 * i), o;
-        double ti = (double)t[i];
-        if (!slerp_fast(&qa, &qb, ti, &o))
-            slerp_impl(&qa, &qb, ti, 1, &o);
-        float *po = out + 4 * i;
-        po[0] = (float)o.x;
-        po[1] = (float)o.y;
-        po[2] = (float)o.z;
-        po[3] = (float)o.w;
+    rot_quat ua[SLERP_F32_BLOCK], ub[SLERP_F32_BLOCK];
+    int ok[SLERP_F32_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += SLERP_F32_BLOCK) {
+        size_t m = n - i0 < SLERP_F32_BLOCK ? n - i0 : SLERP_F32_BLOCK;
+        const float *pa = a + 4 * i0, *pb = b + 4 * i0, *pt = t + i0;
+        for (size_t j = 0; j < m; j++) {
+            rot_quat qa = slerp_widen(pa + 4 * j), qb = slerp_widen(pb + 4 * j);
+            double ea = rot_i_qdot(qa, qa) - 1.0, eb = rot_i_qdot(qb, qb) - 1.0;
+            double sa = slerp_fast_scale(ea), sb = slerp_fast_scale(eb);
+            ua[j] = rot_i_quat(qa.x * sa, qa.y * sa, qa.z * sa, qa.w * sa);
+            ub[j] = rot_i_quat(qb.x * sb, qb.y * sb, qb.z * sb, qb.w * sb);
+            ok[j] = slerp_fast_t((double)pt[j]) & (fabs(ea) <= ROT_I_NEAR_UNIT) &
+                    (fabs(eb) <= ROT_I_NEAR_UNIT);
+        }
+        for (size_t j = 0; j < m; j++) {
+            double tj = (double)pt[j];
+            rot_quat o;
+            if (ok[j]) {
+                slerp_fast_core(ua[j], ub[j], tj, &o);
+            } else {
+                rot_quat qa = slerp_widen(pa + 4 * j), qb = slerp_widen(pb + 4 * j);
+                if (!slerp_fast(&qa, &qb, tj, &o))
+                    slerp_impl(&qa, &qb, tj, 1, &o);
+            }
+            float *po = out + 4 * (i0 + j);
+            po[0] = (float)o.x;
+            po[1] = (float)o.y;
+            po[2] = (float)o.z;
+            po[3] = (float)o.w;
+        }
     }
     return ROT_OK;
 }
