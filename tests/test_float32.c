@@ -238,6 +238,61 @@ START_TEST(test_slerp_n_f32_bad_input)
 }
 END_TEST
 
+/* rot_slerp_n_f32 over several blocks of mixed elements: exactly unit,
+ * unit to float precision, far from unit (twice a unit, raw small
+ * values), zero, NaN and Inf inputs, t inside, outside and far outside
+ * [0, 1], at 0 and 1, NaN: each element is the float rounding of rot_slerp
+ * on its widened inputs, bit for bit, whatever its neighbours are (the
+ * batch normalises a block ahead and sends the others to rot_slerp's own
+ * path), in place too (out = b). */
+START_TEST(test_slerp_n_f32_mixed_blocks)
+{
+    t_rng r = {4711};
+    enum { N = 203 };
+    static float a[4 * N], b[4 * N], t[N], out[4 * N], c[4 * N];
+    for (int i = 0; i < N; i++) {
+        float *p[2] = {a + 4 * i, b + 4 * i};
+        for (int s = 0; s < 2; s++) {
+            rot_quat q = t_rng_quat(&r);
+            int kind = (int)(t_rng_uniform(&r) * 9.0);
+            double scale = kind == 3 ? 2.0 : kind == 4 ? 1e-3 : 1.0;
+            to_f(q, p[s]);
+            for (int j = 0; j < 4; j++)
+                p[s][j] = (float)((double)p[s][j] * scale);
+            if (kind == 5) { /* exactly unit (as given by the fast path) */
+                p[s][0] = p[s][1] = p[s][2] = 0.0f;
+                p[s][3] = s ? -1.0f : 1.0f;
+                p[s][i % 3] = (i % 2) ? 0.0f : 1.0f;
+                if (i % 2 == 0)
+                    p[s][3] = 0.0f;
+            } else if (kind == 6) {
+                p[s][0] = p[s][1] = p[s][2] = p[s][3] = 0.0f;
+            } else if (kind == 7) {
+                p[s][1] = (i % 2) ? (float)NAN : (float)INFINITY;
+            }
+        }
+        int tk = (int)(t_rng_uniform(&r) * 6.0);
+        t[i] = tk == 0 ? (float)t_rng_uniform(&r)
+             : tk == 1 ? (float)(-1.0 + 3.0 * t_rng_uniform(&r))
+             : tk == 2 ? (float)(-50.0 + 100.0 * t_rng_uniform(&r))
+             : tk == 3 ? (float)(i % 2)
+             : tk == 4 ? (i % 7 == 0 ? (float)NAN : 0.25f)
+             : 0.75f;
+    }
+    ck_assert_int_eq(rot_slerp_n_f32(a, b, t, N, out), ROT_OK);
+    for (int i = 0; i < N; i++) {
+        rot_quat qa = from_f(a + 4 * i), qb = from_f(b + 4 * i), o;
+        rot_slerp(&qa, &qb, (double)t[i], &o);
+        float e[4];
+        to_f(o, e);
+        ck_assert_msg(memcmp(e, out + 4 * i, sizeof e) == 0, "pair %d", i);
+    }
+    memcpy(c, b, sizeof c);
+    ck_assert_int_eq(rot_slerp_n_f32(a, c, t, N, c), ROT_OK);
+    ck_assert(memcmp(c, out, sizeof c) == 0);
+}
+END_TEST
+
 static Suite *float32_suite(void)
 {
     Suite *s = suite_create("float32");
@@ -245,6 +300,7 @@ static Suite *float32_suite(void)
     ADD_CASE(s, test_slerp_float_precision_inputs);
     ADD_CASE(s, test_slerp_outside_unit_interval);
     ADD_CASE(s, test_slerp_n_f32_bad_input);
+    ADD_CASE(s, test_slerp_n_f32_mixed_blocks);
     return s;
 }
 

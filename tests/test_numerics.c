@@ -14,6 +14,8 @@
  *     of the polynomial/libm switch at theta = pi.
  */
 #include "testutil.h"
+
+#include <float.h>
 #include "numerics.h"
 #include "testutil_case.h"
 
@@ -174,6 +176,42 @@ START_TEST(exp_closed_form_and_log_round_trip)
 }
 END_TEST
 
+/* rot_i_inv_sqrt_near_unit(e) = 1 - e/2 + 3e^2/8 against 1/sqrt(1 + e) in
+ * long double (independent: libm's sqrtl), over |e| <= ROT_I_NEAR_UNIT:
+ * the truncated series (an alternating series with decreasing terms: the
+ * tail is below 5|e|^3/16 <= 2.8e-19) plus the evaluation's rounding stay
+ * within 0.51 ulp of the result, so the normalisation is as good as
+ * 1/sqrt(s) correctly rounded up to a hundredth of an ulp. Where long
+ * double is no wider than double the reference cannot resolve this and
+ * the test only checks 1 ulp. */
+START_TEST(inv_sqrt_near_unit_within_half_ulp)
+{
+    t_rng r = {77};
+    double lim = LDBL_MANT_DIG >= 64 ? 0.51 : 1.0, worst = 0.0;
+    for (int k = 0; k < 200000; k++) {
+        double e;
+        if (k < 8) {
+            static const double edge[8] = {0.0, ROT_I_NEAR_UNIT, -ROT_I_NEAR_UNIT,
+                                           8 * DBL_EPSILON, -8 * DBL_EPSILON, DBL_EPSILON,
+                                           0x1p-21, -0x1p-21};
+            e = edge[k];
+        } else {
+            /* uniform in [-2^-20, 2^-20], and log-uniform magnitudes */
+            double u = 2.0 * t_rng_uniform(&r) - 1.0;
+            e = (k % 2) ? u * ROT_I_NEAR_UNIT
+                        : copysign(ROT_I_NEAR_UNIT * pow(2.0, -33.0 * t_rng_uniform(&r)), u);
+        }
+        double y = rot_i_inv_sqrt_near_unit(e);
+        long double ref = 1.0L / sqrtl(1.0L + (long double)e);
+        double ulp = nextafter(y, 2.0) - y;
+        double err = (double)fabsl((long double)y - ref) / ulp;
+        worst = fmax(worst, err);
+        ck_assert_msg(err <= lim, "e = %a: %.3f ulp", e, err);
+    }
+    ck_assert(worst > 0.0); /* the reference resolves below an ulp */
+}
+END_TEST
+
 static Suite *numerics_suite(void)
 {
     Suite *s = suite_create("numerics");
@@ -182,6 +220,7 @@ static Suite *numerics_suite(void)
     ADD_CASE(s, no_flip_just_past_antipodal);
     ADD_CASE(s, canonical_sign_is_odd);
     ADD_CASE(s, exp_closed_form_and_log_round_trip);
+    ADD_CASE(s, inv_sqrt_near_unit_within_half_ulp);
     return s;
 }
 
