@@ -650,12 +650,19 @@ ROT_API rot_status rot_slerp_n_f32(const float *a, const float *b, const float *
  * 3x the fast path's cost): t outside [-1, 2] (computed as a exp(t step)
  * for accuracy at large |t|), the endpoints t = 0 and t = 1 (cheap: a
  * normalisation at most), rot_slerp_no_flip, and NaN / zero inputs.
- * Measured (bench/bench_many.c, module many, and min-of-21 loops; a
- * shared, noisy machine): float-rounded inputs 1.25-1.4x unit double
- * inputs (before: 3.4x, on the general path), t in [-0.5, 1.5] 0.8-1.0x
- * t in (0, 1) (before: 3x). rot_slerp_n_f32 is 0.92-1.02x rot_slerp_n on
- * the same float data held in doubles, 1.2-1.3x rot_slerp_n on unit
- * doubles (the normalisation of both inputs). */
+ * A single rot_slerp on float-rounded inputs waits for their
+ * normalisation (a dot product and the series, about 30 cycles of latency
+ * before the rest, itself one dependency chain, can start);
+ * rot_slerp_n_f32 normalises each block of 64 pairs ahead in a branch-free
+ * loop whose iterations overlap, then runs the fast path's core on them
+ * (the same operations: bit for bit rot_slerp's result).
+ * Measured (bench/bench_many.c, module many, and min-of-300 interleaved
+ * loops; a shared, noisy machine): rot_slerp on float-rounded inputs
+ * 1.05-1.3x unit double inputs (before: 3.4x, on the general path), t in
+ * [-0.5, 1.5] 0.8-1.0x t in (0, 1) (before: 3x). rot_slerp_n_f32 is
+ * 0.97-1.08x rot_slerp_n on unit doubles (min-of-loops 1.03x; before
+ * 1.23-1.37x) and 0.80-0.93x rot_slerp_n on the same float data held in
+ * doubles (rot_slerp_n normalises call by call). */
 
 /* ---- Curves through key rotations ----------------------------------------
  *
@@ -1022,17 +1029,20 @@ ROT_API rot_status rot_curve_create_f32(rot_curve_kind kind, const float *times,
  * when it holds t, else the next one, else the time index (as
  * rot_curve_eval); then the kind's own evaluation. At the end knot,
  * outside the domain and for one-key curves it calls rot_curve_eval.
- * rot_curve_eval_n_strided and rot_curve_eval_n_f32 run rot_curve_eval_n
- * on blocks of 64 samples (its runs restart at the multiples of 64 of the
- * call, so the blocks give the same results) into stack buffers and copy
- * them out (rot_curve_eval_n_f32: blocks of 256, times and results
- * converted by flat loops). Measured (bench/bench_many.c, module many, 100
+ * rot_curve_eval_n_strided and rot_curve_eval_n_f32 check every time once,
+ * then run rot_curve_eval_n's loop (without a second check) on blocks of
+ * 64 samples (its runs restart at the multiples of 64 of the call, so the
+ * blocks give the same results) into stack buffers and copy them out
+ * (rot_curve_eval_n_f32: blocks of 256, times and results converted by
+ * flat loops). Measured (bench/bench_many.c, module many, 100
  * curves of 40 keys, 600 frames; a shared, noisy machine): eval_many with
  * cursors 0.15-0.6x a cached-segment Eigen Quaterniond::slerp loop over the
  * same keys (SLERP), 0.5x (SPLINE values); without cursors about a
  * rot_curve_eval loop. rot_curve_eval_n_f32 against rot_curve_eval_n:
- * 1.05-1.1x (SPLINE), 1.13-1.3x (SLERP, whose own batch path is about
- * 10 ns a sample, so the conversions and the copy show). */
+ * 0.8-1.1x (SPLINE), 1.02-1.13x (SLERP; min-of-300 interleaved loops
+ * 1.04-1.09x, before 1.16x: its own batch path is about 8 ns a sample, so
+ * the remaining cost, the conversions of times and results, about 0.6 ns
+ * a sample, shows). */
 
 /* Implementation notes (may change between versions).
  * Storage: one allocation per curve: a header (80 bytes), then per key the
