@@ -116,6 +116,8 @@ static inline int slerp_fast_unit(rot_quat *q)
 #define SLERP_FAST_TMIN (-1.0)
 #define SLERP_FAST_TMAX 2.0
 
+/* The t range of the fast path, without branches (for the float32 batch's
+ * block loop; slerp_fast tests the same with && for single calls). */
 static inline int slerp_fast_t(double t)
 {
     return (t >= SLERP_FAST_TMIN) & (t <= SLERP_FAST_TMAX) & (t != 0.0) & (t != 1.0);
@@ -171,7 +173,8 @@ SLERP_ALWAYS_INLINE void slerp_fast_core(rot_quat a, rot_quat b, double t, rot_q
 static inline int slerp_fast(const rot_quat *pa, const rot_quat *pb, double t, rot_quat *out)
 {
     rot_quat a = *pa, b = *pb;
-    if (!slerp_fast_t(t) || !slerp_fast_unit(&a) || !slerp_fast_unit(&b))
+    if (!(t >= SLERP_FAST_TMIN && t <= SLERP_FAST_TMAX && t != 0.0 && t != 1.0) ||
+        !slerp_fast_unit(&a) || !slerp_fast_unit(&b))
         return 0;
     slerp_fast_core(a, b, t, out);
     return 1;
