@@ -1039,10 +1039,11 @@ ROT_API rot_status rot_curve_create_f32(rot_curve_kind kind, const float *times,
  * cursors 0.15-0.6x a cached-segment Eigen Quaterniond::slerp loop over the
  * same keys (SLERP), 0.5x (SPLINE values); without cursors about a
  * rot_curve_eval loop. rot_curve_eval_n_f32 against rot_curve_eval_n:
- * 0.8-1.1x (SPLINE), 1.02-1.13x (SLERP; min-of-300 interleaved loops
- * 1.04-1.09x, before 1.16x: its own batch path is about 8 ns a sample, so
- * the remaining cost, the conversions of times and results, about 0.6 ns
- * a sample, shows). */
+ * 0.7-1.1x (SPLINE; min-of-300 interleaved loops 1.04x); SLERP, whose
+ * own batch path is about 8 ns a sample: values 1.07-1.09x (min-of-300
+ * loops; before 1.15-1.17x), with omega 1.15x (before 1.17-1.2x). What
+ * remains is the conversion pass: one float in, 4 (7 with omega) doubles
+ * out per sample, about 0.6 (1.3) ns a sample. */
 
 /* Implementation notes (may change between versions).
  * Storage: one allocation per curve: a header (80 bytes), then per key the
