@@ -243,6 +243,14 @@ static void limit_extension(rot_curve *c, int side)
     rot_i_knots_limit_extension(&c->k, side, 0.0);
 }
 
+int rot_i_curve_size_ok(const rot_i_curve_kind *ops, size_t n)
+{
+    size_t head = (sizeof(rot_curve) + 7) / 8 * 8;
+    size_t per_key = sizeof(double) * (1 + 4 + ops->seg_doubles + ops->key_doubles) +
+                     sizeof(size_t);
+    return n > 0 && rot_i_size_ok(n, per_key) && n * per_key <= SIZE_MAX - head;
+}
+
 rot_status rot_i_curve_create(rot_curve_kind kind, const double *times, const rot_quat *keys,
                               const double *key_data, size_t n, const rot_curve_options *opt,
                               rot_curve **out)
@@ -271,16 +279,12 @@ rot_status rot_i_curve_create(rot_curve_kind kind, const double *times, const ro
         return ROT_EDOM;
     /* Sizes first (before reading the arrays): header, knots, n keys,
      * (n-1) segments, n keys' extra data. */
-    size_t head = (sizeof(rot_curve) + 7) / 8 * 8;
-    size_t per_key = sizeof(double) * (1 + 4 + ops->seg_doubles + ops->key_doubles) +
-                     sizeof(size_t);
-    if (!rot_i_size_ok(n, per_key))
+    if (!rot_i_curve_size_ok(ops, n))
         return ROT_EINVAL;
+    size_t head = (sizeof(rot_curve) + 7) / 8 * 8;
     size_t kbytes = rot_i_knots_bytes(n);
     size_t body = kbytes + n * sizeof(rot_quat) + (n - 1) * ops->seg_doubles * sizeof(double) +
                   n * ops->key_doubles * sizeof(double);
-    if (body > SIZE_MAX - head)
-        return ROT_EINVAL;
     /* Work space of the construction (freed before returning): the steps
      * phi (3 doubles per key) and the kind's own work. */
     size_t work_doubles = 3 + ops->work_doubles;

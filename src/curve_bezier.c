@@ -859,7 +859,9 @@ rot_status rot_curve_create_hermite(const double *times, const rot_quat *keys,
                                     const rot_vec3 *rate_in, const rot_vec3 *rate_out, size_t n,
                                     const rot_curve_options *opt, rot_curve **out)
 {
-    if (!times || !keys || !rate_out || !out || n == 0 || !rot_i_size_ok(n, 6 * sizeof(double)))
+    /* the curve's own size first (the rates below are read only then) */
+    if (!times || !keys || !rate_out || !out || n == 0 ||
+        !rot_i_curve_size_ok(&rot_i_curve_hermite, n))
         return ROT_EINVAL;
     /* the option errors first, as rot_curve_create_ex's */
     rot_curve_options o;

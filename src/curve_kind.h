@@ -130,6 +130,11 @@ rot_status rot_i_curve_options_check(const rot_curve_options *o);
  * version lacks): ROT_ENOTINIT for version 0, ROT_EINVAL for a newer one. */
 rot_status rot_i_curve_options_copy(const rot_curve_options *in, rot_curve_options *out);
 
+/* Whether a curve of n >= 1 keys of this row has a representable size
+ * (header, knots, keys, segments and per-key data within SIZE_MAX): the
+ * creators' first size check, before any caller array is read. */
+int rot_i_curve_size_ok(const rot_i_curve_kind *ops, size_t n);
+
 /* Creation with per-key data (the public rot_curve_create_ex passes NULL;
  * rot_curve_create_hermite of issue 12 will pass its tangents): key_data
  * holds n * key_doubles doubles of the row, copied into the curve. */

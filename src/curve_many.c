@@ -255,7 +255,10 @@ rot_status rot_curve_eval_n_f32(const rot_curve *curve, const float *t, size_t n
 rot_status rot_curve_create_f32(rot_curve_kind kind, const float *times, const float *keys,
                                 size_t n, const rot_curve_options *opt, rot_curve **out)
 {
-    if (!times || !keys || !out || n == 0 || !rot_i_size_ok(n, 5 * sizeof(double)))
+    const rot_i_curve_kind *row = rot_i_curve_kind_row(kind);
+    /* the curve's own size (rot_curve_create_ex's EINVAL) before the copy */
+    if (!times || !keys || !out || n == 0 || (row && !rot_i_curve_size_ok(row, n)) ||
+        !rot_i_size_ok(n, 5 * sizeof(double)))
         return ROT_EINVAL;
     double *td = malloc(5 * n * sizeof(double));
     if (!td)

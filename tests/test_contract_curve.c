@@ -442,6 +442,47 @@ static int child_curve_eval_n(size_t n)
     return st == ROT_EINVAL && is_sent(s.out, 3 * sizeof(rot_quat));
 }
 
+/* The other creators check the curve's own size before reading anything:
+ * rot_curve_create_hermite read its rates first (48 n bytes checked, 168 n
+ * needed: a crash in guarded memory), rot_curve_create_f32 allocated its
+ * copy first (ROT_ENOMEM instead of ROT_EINVAL). */
+static int child_curve_huge_others(size_t n)
+{
+    small_in s;
+    if (!small_alloc(&s))
+        return 0;
+    guarded gr, gf, gk;
+    rot_vec3 *rates = guard_tail(3 * sizeof(rot_vec3), &gr);
+    float *ft = guard_tail(3 * sizeof(float), &gf);
+    float *fk = guard_tail(12 * sizeof(float), &gk);
+    if (!rates || !ft || !fk)
+        return 0;
+    int ok = 1;
+    rot_curve *c;
+    sent(&c, sizeof c);
+    rot_status st = rot_curve_create_hermite(s.t, s.q, rates, rates, n, NULL, &c);
+    if (st != ROT_EINVAL || !SENT_OK(c)) {
+        fprintf(stderr, "rot_curve_create_hermite n = %zu: status %d\n", n, st);
+        ok = 0;
+    }
+    /* f32: only where the curve's 120 n bytes overflow (below, 40 n bytes
+     * of copy may simply not be available: ROT_ENOMEM is right there) */
+    st = n > SIZE_MAX / 120 ? rot_curve_create_f32(ROT_CURVE_SPLINE, ft, fk, n, NULL, &c)
+                            : ROT_EINVAL;
+    if (st != ROT_EINVAL || !SENT_OK(c)) {
+        fprintf(stderr, "rot_curve_create_f32 n = %zu: status %d\n", n, st);
+        ok = 0;
+    }
+    return ok;
+}
+
+START_TEST(test_curve_huge_create_others)
+{
+    CHECK_HUGE(child_curve_huge_others, 160);
+    CHECK_HUGE(child_curve_huge_others, 100);
+}
+END_TEST
+
 START_TEST(test_curve_huge_create)
 {
     /* Header: "an n whose storage overflows size_t (checked before the
@@ -558,6 +599,7 @@ static Suite *contract_curve_suite(void)
     ADD_CASE_T(s, test_curve_create_args, 120);
     ADD_CASE_T(s, test_curve_extend_overflow, 120);
     ADD_CASE_T(s, test_curve_v2_option_values, 120);
+    ADD_CASE_T(s, test_curve_huge_create_others, 120);
     ADD_CASE_T(s, test_curve_create_times, 120);
     ADD_CASE_T(s, test_curve_create_keys, 120);
     ADD_CASE_T(s, test_curve_create_end_conditions, 120);
