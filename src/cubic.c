@@ -10,6 +10,7 @@
  */
 #include "cubic.h"
 
+#include "curve_kind.h"
 #include "internal.h"
 
 size_t rot_i_cubic_scratch_doubles(size_t n)
@@ -159,65 +160,22 @@ void rot_i_cubic_hermite_coef(rot_vec3 s, rot_vec3 d0, rot_vec3 d1, double h, ro
     coef[2] = rot_i_scale(rot_i_sub(rot_i_add(d0, d1), rot_i_scale(s, 2.0)), 1.0 / (h * h));
 }
 
-void rot_i_cubic_hermite_slopes(const double *h, const rot_vec3 *s, const rot_i_cubic_knot *knot,
-                                size_t n, rot_curve_end end, rot_curve_tangent tangent,
-                                rot_vec3 m0, rot_vec3 m1, rot_vec3 *dl, rot_vec3 *dr)
+void rot_i_cubic_hermite_slopes(const double *t, const rot_i_cubic_knot *knot, size_t n,
+                                const rot_curve_options *o, rot_vec3 m0, rot_vec3 m1,
+                                rot_vec3 *disp, rot_vec3 *dl, rot_vec3 *dr)
 {
-    if (n == 2) {
-        /* the natural-end rule on one segment gives the chord */
-        dl[0] = dr[0] = dl[1] = dr[1] = s[0];
-        if (end == ROT_CURVE_END_CLAMPED) {
-            dl[0] = dr[0] = m0;
-            dl[1] = dr[1] = m1;
-        }
-        return;
-    }
-    if (tangent == ROT_CURVE_TANGENT_SHOEMAKE) {
-        /* Shoemake's rule ignores the times: in the segment parameter tau
-         * the tangent at key k is (p_{k+1} - p_{k-1})/2 on both sides, i.e.
-         * a slope of that over h of each segment. */
-        for (size_t k = 1; k + 1 < n; k++) {
-            rot_vec3 d = rot_i_scale(rot_i_sub(knot[k + 1].p, knot[k - 1].p), 0.5);
-            dl[k] = rot_i_scale(d, 1.0 / h[k - 1]);
-            dr[k] = rot_i_scale(d, 1.0 / h[k]);
-        }
-        if (end == ROT_CURVE_END_PERIODIC) {
-            rot_vec3 d = rot_i_scale(rot_i_sub(knot[1].p, knot[n - 2].p), 0.5);
-            dr[0] = rot_i_scale(d, 1.0 / h[0]);
-            dl[n - 1] = rot_i_scale(d, 1.0 / h[n - 2]);
-        }
-    } else {
-        /* Non-uniform Catmull-Rom: m_k = (h_k s_{k-1} + h_{k-1} s_k) /
-         * (h_{k-1} + h_k), the same rule as the rotation's omega_k. */
-        for (size_t k = 1; k + 1 < n; k++) {
-            double hm = h[k - 1], hk = h[k];
-            dl[k] = rot_i_scale(rot_i_add(rot_i_scale(s[k - 1], hk), rot_i_scale(s[k], hm)),
-                                1.0 / (hm + hk));
-            dr[k] = dl[k];
-        }
-        if (end == ROT_CURVE_END_PERIODIC) {
-            double hm = h[n - 2], hk = h[0];
-            dr[0] = rot_i_scale(rot_i_add(rot_i_scale(s[n - 2], hk), rot_i_scale(s[0], hm)),
-                                1.0 / (hm + hk));
-            dl[n - 1] = dr[0];
-        }
-    }
-    if (end == ROT_CURVE_END_CLAMPED) {
-        dr[0] = m0;
-        dl[n - 1] = m1;
-    } else if (end == ROT_CURVE_END_NATURAL) {
-        /* natural end: m_0 = (3 s_0 - m_1)/2 (p'' = 0 at the end) */
-        dr[0] = rot_i_scale(rot_i_sub(rot_i_scale(s[0], 3.0), dl[1]), 0.5);
-        dl[n - 1] = rot_i_scale(rot_i_sub(rot_i_scale(s[n - 2], 3.0), dr[n - 2]), 0.5);
-    }
-    dl[0] = dr[0];
-    dr[n - 1] = dl[n - 1];
+    /* the rotation curves' tangent rules (one copy: curve_bezier.c) on the
+     * position displacements */
+    disp[0] = rot_i_vec3(0.0, 0.0, 0.0);
+    for (size_t k = 1; k < n; k++)
+        disp[k] = rot_i_sub(knot[k].p, knot[k - 1].p);
+    rot_i_tangent_rates(t, disp, n, o, m0, m1, dl, dr);
 }
 
 void rot_i_cubic_build(rot_i_cubic_rule rule, const double *t, rot_i_cubic_knot *knot, size_t n,
-                       rot_curve_end end, rot_curve_tangent tangent, rot_vec3 m0, rot_vec3 m1,
-                       double *scratch)
+                       const rot_curve_options *o, rot_vec3 m0, rot_vec3 m1, double *scratch)
 {
+    rot_curve_end end = o->end;
     rot_vec3 zero = {0.0, 0.0, 0.0};
     knot[n - 1].c[0] = knot[n - 1].c[1] = knot[n - 1].c[2] = zero;
     if (n < 2)
@@ -243,7 +201,7 @@ void rot_i_cubic_build(rot_i_cubic_rule rule, const double *t, rot_i_cubic_knot 
         return;
     case ROT_I_CUBIC_HERMITE:
         rot_i_cubic_chords(t, knot, n, h, s);
-        rot_i_cubic_hermite_slopes(h, s, knot, n, end, tangent, m0, m1, dl, dr);
+        rot_i_cubic_hermite_slopes(t, knot, n, o, m0, m1, (rot_vec3 *)(void *)work, dl, dr);
         break;
     case ROT_I_CUBIC_SPLINE:
         rot_i_cubic_chords(t, knot, n, h, s);

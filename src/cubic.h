@@ -70,21 +70,23 @@ void rot_i_cubic_spline_slopes(const double *h, const rot_vec3 *s, size_t n,
 
 /* Knot slopes of the C1 Hermite rule (HERMITE above), per knot and side:
  * dl[k] arriving at knot k, dr[k] leaving it (equal except for Shoemake's
- * rule on non-uniform knots). p: the knot positions (for Shoemake's rule).
- * n >= 2 (n >= 3 for PERIODIC). */
-void rot_i_cubic_hermite_slopes(const double *h, const rot_vec3 *s, const rot_i_cubic_knot *knot,
-                                size_t n, rot_curve_end end, rot_curve_tangent tangent,
-                                rot_vec3 m0, rot_vec3 m1, rot_vec3 *dl, rot_vec3 *dr);
+ * rule on non-uniform knots and TCB with continuity != 0): the rotation
+ * curves' tangent rule of o (rot_i_tangent_rates, curve_kind.h) applied to
+ * the displacements p_k - p_{k-1} (disp: n vectors of scratch), o->end at
+ * the ends with the clamped slopes m0, m1. n >= 2 (n >= 3 for PERIODIC). */
+void rot_i_cubic_hermite_slopes(const double *t, const rot_i_cubic_knot *knot, size_t n,
+                                const rot_curve_options *o, rot_vec3 m0, rot_vec3 m1,
+                                rot_vec3 *disp, rot_vec3 *dl, rot_vec3 *dr);
 
 /* Power-form coefficients of one Hermite segment (see above). */
 void rot_i_cubic_hermite_coef(rot_vec3 s, rot_vec3 d0, rot_vec3 d1, double h, rot_vec3 *coef);
 
 /* Fill the coefficients of knot[0..n-1] (their p already set; n >= 1) by
- * `rule` with the end condition, tangent rule (HERMITE) and clamped end
- * slopes m0, m1 (CLAMPED). scratch: rot_i_cubic_scratch_doubles(n). */
+ * `rule` with o's end condition and (HERMITE) tangent rule, TCB values
+ * included, and the clamped end slopes m0, m1 (CLAMPED); o validated.
+ * scratch: rot_i_cubic_scratch_doubles(n). */
 void rot_i_cubic_build(rot_i_cubic_rule rule, const double *t, rot_i_cubic_knot *knot, size_t n,
-                       rot_curve_end end, rot_curve_tangent tangent, rot_vec3 m0, rot_vec3 m1,
-                       double *scratch);
+                       const rot_curve_options *o, rot_vec3 m0, rot_vec3 m1, double *scratch);
 
 /* Value, velocity and acceleration on a segment at u = t - t_i (Horner;
  * u outside [0, h_i] continues the segment's polynomial). */

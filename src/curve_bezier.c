@@ -70,8 +70,14 @@
 /* Non-uniform Catmull-Rom rate at a key between steps (hl, pl), (hr, pr). */
 static rot_vec3 catmull_rom(double hl, rot_vec3 pl, double hr, rot_vec3 pr)
 {
-    return rot_i_scale(rot_i_add(rot_i_scale(pl, hr / hl), rot_i_scale(pr, hl / hr)),
-                       1.0 / (hl + hr));
+    /* as the chord rates pl/hl, pr/hr weighted by hr/(hl+hr), hl/(hl+hr):
+     * weights in [0, 1], so no ratio of spacings overflows (hl/hr did at
+     * spacing ratios beyond DBL_MAX, giving 0 * inf = NaN for still keys) */
+    double hs = hl + hr;
+    double wl = isfinite(hs) ? hr / hs : (0.5 * hr) / (0.5 * hl + 0.5 * hr);
+    double wr = isfinite(hs) ? hl / hs : (0.5 * hl) / (0.5 * hl + 0.5 * hr);
+    return rot_i_add(rot_i_scale(rot_i_scale(pl, 1.0 / hl), wl),
+                     rot_i_scale(rot_i_scale(pr, 1.0 / hr), wr));
 }
 
 /* Tension, continuity, bias of key k (the per-key array, else the global
@@ -133,11 +139,12 @@ static rot_status tcb_check(const rot_curve_options *o, size_t n)
     return ROT_OK;
 }
 
-/* The knot rates of BEZIER and SQUAD (rot_curve_tangents' definition):
- * win[k] arriving at key k, wout[k] leaving it, for n >= 2 keys at times t
- * with steps phi[1..n-1]; o validated (and its per-key TCB values). */
-static void rule_rates(const double *t, const rot_vec3 *phi, size_t n, const rot_curve_options *o,
-                       rot_vec3 *win, rot_vec3 *wout)
+/* The knot rates of BEZIER and SQUAD (rot_curve_tangents' definition), and
+ * of the pose curves' HERMITE translation (cubic.c, with displacements for
+ * steps and the clamped velocities): rot_i_tangent_rates in curve_kind.h. */
+void rot_i_tangent_rates(const double *t, const rot_vec3 *phi, size_t n,
+                         const rot_curve_options *o, rot_vec3 start, rot_vec3 end,
+                         rot_vec3 *win, rot_vec3 *wout)
 {
     for (size_t k = 1; k + 1 < n; k++)
         key_rates(o, k, t[k] - t[k - 1], phi[k], t[k + 1] - t[k], phi[k + 1], &win[k], &wout[k]);
@@ -150,8 +157,8 @@ static void rule_rates(const double *t, const rot_vec3 *phi, size_t n, const rot
         wout[n - 1] = wout[0];
         return;
     case ROT_CURVE_END_CLAMPED:
-        win[0] = wout[0] = o->omega_start;
-        win[n - 1] = wout[n - 1] = o->omega_end;
+        win[0] = wout[0] = start;
+        win[n - 1] = wout[n - 1] = end;
         return;
     case ROT_CURVE_END_NATURAL:
         break;
@@ -406,7 +413,7 @@ static rot_status bezier_build(rot_curve *c, const rot_curve_options *o, const r
     if (st != ROT_OK)
         return st;
     rot_vec3 *win = (rot_vec3 *)(void *)work, *wout = win + n;
-    rule_rates(c->k.t, phi, n, o, win, wout);
+    rot_i_tangent_rates(c->k.t, phi, n, o, o->omega_start, o->omega_end, win, wout);
     bezier_segments(c, win, wout);
     return ROT_OK;
 }
@@ -437,7 +444,7 @@ static rot_status squad_build(rot_curve *c, const rot_curve_options *o, const ro
     if (st != ROT_OK)
         return st;
     rot_vec3 *win = (rot_vec3 *)(void *)work, *wout = win + n;
-    rule_rates(c->k.t, phi, n, o, win, wout);
+    rot_i_tangent_rates(c->k.t, phi, n, o, o->omega_start, o->omega_end, win, wout);
     const double *t = c->k.t;
     for (size_t i = 1; i < n; i++) {
         double h = t[i] - t[i - 1];
@@ -914,7 +921,7 @@ rot_status rot_curve_tangents(rot_curve_kind kind, const double *times, const ro
     phi[0] = rot_i_vec3(0.0, 0.0, 0.0);
     for (size_t i = 1; i < n; i++) /* curve.c's steps, bit for bit */
         phi[i] = rot_i_quat_log(rot_i_qmul(rot_i_qconj(c->q[i - 1]), c->q[i]));
-    rule_rates(c->k.t, phi, n, &o, win, wout);
+    rot_i_tangent_rates(c->k.t, phi, n, &o, o.omega_start, o.omega_end, win, wout);
     memcpy(rate_in, win, n * sizeof(rot_vec3));
     memcpy(rate_out, wout, n * sizeof(rot_vec3));
     free(phi);

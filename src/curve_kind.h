@@ -130,6 +130,18 @@ rot_status rot_i_curve_options_check(const rot_curve_options *o);
  * version lacks): ROT_ENOTINIT for version 0, ROT_EINVAL for a newer one. */
 rot_status rot_i_curve_options_copy(const rot_curve_options *in, rot_curve_options *out);
 
+/* The tangent rules (src/curve_bezier.c): the rates at n >= 2 knots at
+ * times t with steps phi[1..n-1] (phi[k] the displacement over
+ * [t_{k-1}, t_k]: a rotation vector for BEZIER/SQUAD, a position difference
+ * for the pose curves' HERMITE translation): win[k] arriving at knot k,
+ * wout[k] leaving it, by o->tangent (Catmull-Rom, Shoemake, TCB with o's
+ * values) at interior knots and o->end at the ends (CLAMPED: start, end;
+ * NATURAL: the Euclidean natural-end rule; PERIODIC: wrapped, n >= 3).
+ * o validated, its per-key TCB values too. */
+void rot_i_tangent_rates(const double *t, const rot_vec3 *phi, size_t n,
+                         const rot_curve_options *o, rot_vec3 start, rot_vec3 end,
+                         rot_vec3 *win, rot_vec3 *wout);
+
 /* Whether a curve of n >= 1 keys of this row has a representable size
  * (header, knots, keys, segments and per-key data within SIZE_MAX): the
  * creators' first size check, before any caller array is read. */

@@ -402,9 +402,10 @@ rot_status rot_pose_curve_create_ex(rot_curve_kind kind, const double *times,
         me = rot_i_add(me, rot_i_rotate(keys[n - 1].q,
                                         rot_i_cross(o.rotation.omega_end, c->body_point)));
     }
-    rot_i_cubic_build(c->rule, times, c->seg, n,
-                      cubic_ends ? o.rotation.end : ROT_CURVE_END_NATURAL, o.rotation.tangent,
-                      ms, me, scratch);
+    rot_curve_options ro = o.rotation; /* the translation's rule and ends */
+    if (!cubic_ends)
+        ro.end = ROT_CURVE_END_NATURAL;
+    rot_i_cubic_build(c->rule, times, c->seg, n, &ro, ms, me, scratch);
     /* positions and rates that overflow (huge steps over short spacings) */
     for (size_t k = 0; k + 1 < n; k++)
         for (int j = 0; j < 3; j++)

@@ -1791,6 +1791,59 @@ START_TEST(test_identical_keys_huge_span)
 }
 END_TEST
 
+/* The translation follows the rotation options' tangent rule, TCB
+ * included (the reviewer's find: it silently used Catmull-Rom): tension 1
+ * stops both the rotation and the position at every interior key; with
+ * continuity 0.5 the velocities into and out of a key differ by the TCB
+ * formula (Kochanek-Bartels in rate form, transcribed here). */
+START_TEST(test_translation_tcb)
+{
+    enum { N = 5 };
+    const double t[N] = {0.0, 1.0, 1.5, 3.0, 4.0};
+    rot_pose k[N];
+    for (int i = 0; i < N; i++) {
+        k[i].q = quat_aa(v3(0.2, 1.0, -0.4), 0.3 * i);
+        k[i].t = v3(i * i, 2.0 * i, -0.5 * i * i * i);
+    }
+    rot_pose_curve_options o = ROT_POSE_CURVE_OPTIONS_INIT;
+    o.rotation.tangent = ROT_CURVE_TANGENT_TCB;
+    o.rotation.tension = 1.0;
+    o.translation = ROT_POSE_TRANSLATION_HERMITE;
+    rot_pose_curve *pc = NULL;
+    ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_BEZIER, t, k, N, &o, &pc), ROT_OK);
+    for (int i = 1; i + 1 < N; i++) {
+        rot_pose p;
+        rot_vec3 v, w;
+        ck_assert_int_eq(rot_pose_curve_eval(pc, t[i], &p, &v, &w), ROT_OK);
+        ck_assert_msg(fabs(v.x) + fabs(v.y) + fabs(v.z) < 1e-14, "key %d: v %g %g %g", i, v.x,
+                      v.y, v.z);
+        ck_assert(fabs(w.x) + fabs(w.y) + fabs(w.z) < 1e-14);
+    }
+    rot_pose_curve_free(pc);
+    o.rotation.tension = 0.0;
+    o.rotation.continuity = 0.5;
+    ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_BEZIER, t, k, N, &o, &pc), ROT_OK);
+    for (int i = 1; i + 1 < N; i++) {
+        double hl = t[i] - t[i - 1], hr = t[i + 1] - t[i];
+        rot_vec3 dl = rot_i_sub(k[i].t, k[i - 1].t), dr = rot_i_sub(k[i + 1].t, k[i].t);
+        double c = 0.5, sc = 1.0 / (hl + hr);
+        rot_vec3 vout = rot_i_add(rot_i_scale(dl, sc * (1 + c)), rot_i_scale(dr, sc * (1 - c)));
+        rot_vec3 vin = rot_i_add(rot_i_scale(dl, sc * (1 - c)), rot_i_scale(dr, sc * (1 + c)));
+        rot_pose p;
+        rot_vec3 va, vb;
+        ck_assert_int_eq(rot_pose_curve_eval(pc, t[i], &p, &va, NULL), ROT_OK); /* leaving */
+        ck_assert_int_eq(rot_pose_curve_eval(pc, nextafter(t[i], -1.0), &p, &vb, NULL), ROT_OK);
+        ck_assert_msg(rot_i_norm3(rot_i_sub(va, vout)) < 1e-12 * (1 + rot_i_norm3(vout)),
+                      "key %d out: %g %g %g vs %g %g %g", i, va.x, va.y, va.z, vout.x, vout.y,
+                      vout.z);
+        ck_assert_msg(rot_i_norm3(rot_i_sub(vb, vin)) < 1e-6 * (1 + rot_i_norm3(vin)),
+                      "key %d in: %g %g %g vs %g %g %g", i, vb.x, vb.y, vb.z, vin.x, vin.y,
+                      vin.z);
+    }
+    rot_pose_curve_free(pc);
+}
+END_TEST
+
 /* ---- the options scheme --------------------------------------------------- */
 
 /* The embedded rotation options are validated by the rotation curve's own
@@ -1939,6 +1992,7 @@ static Suite *pose_curve_suite(void)
     ADD_CASE_T(s, test_translation_spline_c2_hermite_c1, 120);
     ADD_CASE_T(s, test_identical_keys_constant, 120);
     ADD_CASE_T(s, test_identical_keys_huge_span, 120);
+    ADD_CASE_T(s, test_translation_tcb, 120);
     ADD_CASE_T(s, test_pose_curve_options_scheme, 120);
     ADD_CASE_T(s, test_rotation_options_as_curve, 120);
     return s;
