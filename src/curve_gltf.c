@@ -63,6 +63,20 @@
 
 /* ---- the CUBICSPLINE kind ------------------------------------------------ */
 
+/* Curve-wide parameters, kept in key 0's in-tangent slot (which no segment
+ * reads: segment k reads a_{k+1}). */
+#define GLTF_P_BOUND 0 /* largest |component| of every segment's four terms */
+#define GLTF_P_SCALE 1 /* 1.0: some segment needs the power-of-two scaling */
+
+/* Relative headroom of the cheap bound of the four terms' size over the
+ * exact sum's rounding (a few eps): see gltf_eval_seg. */
+#define GLTF_BOUND_PAD (1.0 + 0x1p-40)
+
+static double gltf_qmax(rot_quat q)
+{
+    return fmax(fmax(fabs(q.x), fabs(q.y)), fmax(fabs(q.z), fabs(q.w)));
+}
+
 static rot_status gltf_build(rot_curve *c, const rot_curve_options *o, const rot_vec3 *phi,
                              double *work, const void *key_data)
 {
@@ -71,7 +85,7 @@ static rot_status gltf_build(rot_curve *c, const rot_curve_options *o, const rot
     (void)work;
     (void)key_data; /* copied into c->key_data */
     size_t n = c->k.n;
-    const double *kd = c->key_data;
+    double *kd = c->key_data;
     for (size_t i = 0; i < n; i++) {
         /* the values as given (checked non-zero and finite by the caller) */
         const double *v = kd + 12 * i + 4;
@@ -85,6 +99,29 @@ static rot_status gltf_build(rot_curve *c, const rot_curve_options *o, const rot
             if (!isfinite(h * b[j]) || !isfinite(h * a[j]))
                 return ROT_ERANGE;
     }
+    /* Fold the segment lengths into the tangents: key k keeps
+     * (h_{k-1} a_k, v_k, h_k b_k); the bound and the scaling flag of the
+     * four terms of every segment. */
+    double bound = 0.0, scale = 0.0;
+    for (size_t i = 0; i + 1 < n; i++) {
+        double h = c->k.t[i + 1] - c->k.t[i];
+        double *b = kd + 12 * i + 8, *a = kd + 12 * (i + 1);
+        for (int j = 0; j < 4; j++) {
+            b[j] *= h;
+            a[j] *= h;
+        }
+        double xm = 0.0;
+        for (int j = 0; j < 4; j++) {
+            const double *x = j == 0 ? kd + 12 * i + 4 : j == 1 ? b : j == 2 ? a + 4 : a;
+            xm = fmax(xm, gltf_qmax(rot_i_quat(x[0], x[1], x[2], x[3])));
+        }
+        bound = fmax(bound, xm);
+        if (xm > 0x1p500 || xm < 0x1p-500)
+            scale = 1.0;
+    }
+    kd[GLTF_P_BOUND] = bound;
+    kd[GLTF_P_SCALE] = scale;
+    kd[2] = kd[3] = 0.0;
     return ROT_OK;
 }
 
@@ -92,15 +129,10 @@ static rot_status gltf_build(rot_curve *c, const rot_curve_options *o, const rot
  * returns 0 otherwise. */
 static int gltf_direction(rot_quat d, double smax, rot_quat *q)
 {
-    double m = fmax(fmax(fabs(d.x), fabs(d.y)), fmax(fabs(d.z), fabs(d.w)));
+    double m = gltf_qmax(d);
     if (!(m > 64.0 * DBL_EPSILON * smax))
         return 0;
     return rot_i_quat_normalize(d, q);
-}
-
-static double gltf_qmax(rot_quat q)
-{
-    return fmax(fmax(fabs(q.x), fabs(q.y)), fmax(fabs(q.z), fabs(q.w)));
 }
 
 /* sum_j |f_j| |X_j| component-wise, the largest component */
@@ -118,7 +150,7 @@ static double gltf_terms(const double f[4], const rot_quat X[4])
     return m;
 }
 
-static rot_quat gltf_comb(const double f[4], const rot_quat X[4])
+static inline rot_quat gltf_comb(const double f[4], const rot_quat X[4])
 {
     rot_quat r;
     r.x = f[0] * X[0].x + f[1] * X[1].x + f[2] * X[2].x + f[3] * X[3].x;
@@ -133,70 +165,111 @@ static rot_quat gltf_scaled(rot_quat q, int e)
     return rot_i_quat(ldexp(q.x, e), ldexp(q.y, e), ldexp(q.z, e), ldexp(q.w, e));
 }
 
-static void gltf_eval(const rot_curve *c, size_t seg, double tau, double h, rot_quat *q,
-                      rot_vec3 *omega, rot_vec3 *alpha)
+/* vec(p^* d) */
+static inline rot_vec3 gltf_vec_conj_mul(rot_quat p, rot_quat d)
 {
-    const double *ka = c->key_data + 12 * seg, *kb = ka + 12;
-    /* X = (v_k, h b_k, v_{k+1}, h a_{k+1}): the spec's four terms */
+    return rot_i_qvec(rot_i_qmul(rot_i_qconj(p), d));
+}
+
+/* Rarely taken: within rounding of a zero of p, or the rates overflow: the
+ * limit direction (file comment), rates zero. */
+static rot_quat gltf_limit(const rot_curve *c, size_t seg, const double f1[4],
+                           const double f2[4], const rot_quat X[4])
+{
+    const double f3[4] = {12.0, 6.0, -12.0, 6.0};
+    rot_quat qq;
+    if (!gltf_direction(gltf_comb(f1, X), gltf_terms(f1, X), &qq) &&
+        !gltf_direction(gltf_comb(f2, X), gltf_terms(f2, X), &qq) &&
+        !gltf_direction(gltf_comb(f3, X), gltf_terms(f3, X), &qq))
+        qq = c->q[seg];
+    return qq;
+}
+
+/* The evaluator of gltf_eval and gltf_run (inline in both, so that eval_n
+ * is rot_curve_eval bit for bit). */
+static inline void gltf_eval_seg(const rot_curve *c, size_t seg, double tau, double h,
+                                 rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha)
+{
+    const double *kd = c->key_data, *ka = kd + 12 * seg, *kb = ka + 12;
+    /* X = (v_k, h b_k, v_{k+1}, h a_{k+1}): the spec's four terms (h folded
+     * in at creation) */
     rot_quat X[4] = {
         rot_i_quat(ka[4], ka[5], ka[6], ka[7]),
-        rot_i_quat(h * ka[8], h * ka[9], h * ka[10], h * ka[11]),
+        rot_i_quat(ka[8], ka[9], ka[10], ka[11]),
         rot_i_quat(kb[4], kb[5], kb[6], kb[7]),
-        rot_i_quat(h * kb[0], h * kb[1], h * kb[2], h * kb[3]),
+        rot_i_quat(kb[0], kb[1], kb[2], kb[3]),
     };
-    double xm = fmax(fmax(gltf_qmax(X[0]), gltf_qmax(X[1])),
-                     fmax(gltf_qmax(X[2]), gltf_qmax(X[3])));
-    if (xm > 0x1p500 || xm < 0x1p-500) {
-        int e;
-        (void)frexp(xm, &e);
-        for (int j = 0; j < 4; j++)
-            X[j] = gltf_scaled(X[j], -e);
+    double bound = kd[GLTF_P_BOUND];
+    if (kd[GLTF_P_SCALE] != 0.0) {
+        /* a curve with inputs beyond 2^+-500: this segment's own scale, and
+         * the exact size test below */
+        double xm = fmax(fmax(gltf_qmax(X[0]), gltf_qmax(X[1])),
+                         fmax(gltf_qmax(X[2]), gltf_qmax(X[3])));
+        if (xm > 0x1p500 || xm < 0x1p-500) {
+            int e;
+            (void)frexp(xm, &e);
+            for (int j = 0; j < 4; j++)
+                X[j] = gltf_scaled(X[j], -e);
+        }
+        bound = (double)INFINITY;
     }
     double s = tau, s2 = s * s, s3 = s2 * s;
     const double f0[4] = {2.0 * s3 - 3.0 * s2 + 1.0, s3 - 2.0 * s2 + s, -2.0 * s3 + 3.0 * s2,
                           s3 - s2};
+    const double f1[4] = {6.0 * s2 - 6.0 * s, 3.0 * s2 - 4.0 * s + 1.0, -6.0 * s2 + 6.0 * s,
+                          3.0 * s2 - 2.0 * s};
+    const double f2[4] = {12.0 * s - 6.0, 6.0 * s - 4.0, -12.0 * s + 6.0, 6.0 * s - 2.0};
     rot_quat p = gltf_comb(f0, X);
-    double pm = gltf_qmax(p), sm = gltf_terms(f0, X);
-    int need = omega || alpha;
-    rot_quat d1 = {0.0, 0.0, 0.0, 0.0}, d2 = d1;
-    double sm1 = 0.0, sm2 = 0.0;
-    if (need || !(pm > 64.0 * DBL_EPSILON * sm)) {
-        const double f1[4] = {6.0 * s2 - 6.0 * s, 3.0 * s2 - 4.0 * s + 1.0, -6.0 * s2 + 6.0 * s,
-                              3.0 * s2 - 2.0 * s};
-        const double f2[4] = {12.0 * s - 6.0, 6.0 * s - 4.0, -12.0 * s + 6.0, 6.0 * s - 2.0};
-        d1 = gltf_comb(f1, X);
-        d2 = gltf_comb(f2, X);
-        sm1 = gltf_terms(f1, X);
-        sm2 = gltf_terms(f2, X);
-    }
+    double pm = gltf_qmax(p);
+    /* p is its own direction unless within rounding of zero:
+     * max_j |p_j| > 64 eps max_j S_j (S_j the j-th sum of the four terms'
+     * magnitudes). The cheap test first: S_j <= sum |f_i| * bound, with
+     * GLTF_BOUND_PAD above the exact sum's rounding, so it never accepts
+     * what the exact sum would refuse; the exact sum only when it fails. */
+    double fs = fabs(f0[0]) + fabs(f0[1]) + fabs(f0[2]) + fabs(f0[3]);
+    int ok = pm > 64.0 * DBL_EPSILON * (fs * bound * GLTF_BOUND_PAD) ||
+             pm > 64.0 * DBL_EPSILON * gltf_terms(f0, X);
     rot_vec3 zero = {0.0, 0.0, 0.0}, w = zero, a = zero;
-    rot_quat qq;
-    int ok = pm > 64.0 * DBL_EPSILON * sm && rot_i_quat_normalize(p, &qq);
-    if (ok && need) {
-        /* p, p', p'' scaled by one power of two (|p| near 1; the rates are
-         * invariant) */
-        int e;
-        (void)frexp(pm, &e);
-        rot_quat ps = gltf_scaled(p, -e), d1s = gltf_scaled(d1, -e), d2s = gltf_scaled(d2, -e);
-        double pp = rot_i_qdot(ps, ps);
-        double k1 = 2.0 / (h * pp), k2 = 2.0 / (h * h * pp);
-        w = rot_i_scale(rot_i_qvec(rot_i_qmul(rot_i_qconj(ps), d1s)), k1);
+    rot_quat qq = p;
+    double pp = rot_i_qdot(p, p);
+    if (ok) {
+        if (rot_i_sq_safe(pp)) {
+            double inv = 1.0 / sqrt(pp);
+            qq = rot_i_quat(p.x * inv, p.y * inv, p.z * inv, p.w * inv);
+        } else {
+            ok = rot_i_quat_normalize(p, &qq);
+        }
+    }
+    if (ok && (omega || alpha)) {
+        /* omega = 2 vec(p^* p')/|p|^2, alpha = 2 vec(p^* p'')/|p|^2
+         * - 2 (p.p')/|p|^2 omega; p'' only for alpha. Unless |p| is within
+         * 2^+-8 of 1, p, p', p'' are scaled by one power of two first (the
+         * rates are invariant; h^2 |p|^2 then stays a normal number down to
+         * ROT_CURVE_MIN_SPACING). */
+        rot_quat d1 = gltf_comb(f1, X);
+        int e = 0;
+        if (!(pm >= 0x1p-8 && pm <= 0x1p8)) {
+            (void)frexp(pm, &e);
+            p = gltf_scaled(p, -e);
+            d1 = gltf_scaled(d1, -e);
+            pp = rot_i_qdot(p, p);
+        }
+        double k1 = 2.0 / (h * pp);
+        w = rot_i_scale(gltf_vec_conj_mul(p, d1), k1);
         if (alpha) {
-            rot_vec3 v2 = rot_i_scale(rot_i_qvec(rot_i_qmul(rot_i_qconj(ps), d2s)), k2);
-            a = rot_i_sub(v2, rot_i_scale(w, rot_i_qdot(ps, d1s) * k1));
+            rot_quat d2 = gltf_comb(f2, X);
+            if (e != 0)
+                d2 = gltf_scaled(d2, -e);
+            double k2 = 2.0 / (h * h * pp);
+            rot_vec3 v2 = rot_i_scale(gltf_vec_conj_mul(p, d2), k2);
+            a = rot_i_sub(v2, rot_i_scale(w, rot_i_qdot(p, d1) * k1));
         }
         if (!rot_i_isfinite_vec3(&w) || !rot_i_isfinite_vec3(&a))
             ok = 0; /* rates overflow: p tiny against p' */
     }
     if (!ok) {
-        /* within rounding of a zero of p: the limit direction (header
-         * comment), rates zero */
-        const double f3[4] = {12.0, 6.0, -12.0, 6.0};
-        rot_quat d3 = gltf_comb(f3, X);
         w = a = zero;
-        if (!gltf_direction(d1, sm1, &qq) && !gltf_direction(d2, sm2, &qq) &&
-            !gltf_direction(d3, gltf_terms(f3, X), &qq))
-            qq = c->q[seg];
+        qq = gltf_limit(c, seg, f1, f2, X);
     }
     *q = qq;
     if (omega)
@@ -205,15 +278,45 @@ static void gltf_eval(const rot_curve *c, size_t seg, double tau, double h, rot_
         *alpha = a;
 }
 
+static void gltf_eval(const rot_curve *c, size_t seg, double tau, double h, rot_quat *q,
+                      rot_vec3 *omega, rot_vec3 *alpha)
+{
+    gltf_eval_seg(c, seg, tau, h, q, omega, alpha);
+}
+
+/* Runs of sorted samples inside one segment (rot_curve_eval_n): the samples
+ * of rot_curve_eval, bit for bit (the same tau = (t - t_k)/h and the same
+ * inline evaluator), without the per-sample search, policy and indirect
+ * call of the generic loop; one loop per set of outputs, so the compiler
+ * specialises each. */
+static size_t gltf_run(const rot_curve *c, size_t seg, double lim, const double *t, size_t m,
+                       rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha)
+{
+    double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
+    size_t k = 0;
+    if (!omega && !alpha) {
+        for (; k < m && t[k] >= t0 && t[k] < lim; k++)
+            gltf_eval_seg(c, seg, (t[k] - t0) / h, h, &q[k], NULL, NULL);
+    } else if (!alpha) {
+        for (; k < m && t[k] >= t0 && t[k] < lim; k++)
+            gltf_eval_seg(c, seg, (t[k] - t0) / h, h, &q[k], &omega[k], NULL);
+    } else {
+        for (; k < m && t[k] >= t0 && t[k] < lim; k++)
+            gltf_eval_seg(c, seg, (t[k] - t0) / h, h, &q[k], omega ? &omega[k] : NULL,
+                          &alpha[k]);
+    }
+    return k;
+}
+
 const rot_i_curve_kind rot_i_curve_gltf_cubicspline = {
     ROT_CURVE_GLTF_CUBICSPLINE, "gltf-cubicspline",
     0,  /* seg_doubles: evaluated from the key data */
-    12, /* key_doubles: a_k, v_k, b_k as given */
+    12, /* key_doubles: a_k, v_k, b_k (h folded into the tangents by the build) */
     0,  /* work_doubles */
     0,  /* uses_end */
     2,  /* keys_per_segment */
     ROT_POSE_TRANSLATION_HERMITE, /* pose_translation (pose curves of this kind are refused) */
-    gltf_build, gltf_eval, NULL,
+    gltf_build, gltf_eval, gltf_run,
 };
 
 /* ---- rot_curve_create_gltf ------------------------------------------------ */
