@@ -349,7 +349,21 @@ rot_status rot_curve_create_gltf(rot_gltf_interpolation interp, const double *ti
     size_t per = 4;
     if (!times || !values || !out || n == 0 || !gltf_layout(interp, &kind, &per))
         return ROT_EINVAL;
-    if (!rot_i_size_ok(n, per * sizeof(double)) || !rot_i_size_ok(n, sizeof(rot_quat)))
+    /* Sizes first, before either array is read: the caller's values
+     * (per doubles a key), the temporary keys, and the storage and work of
+     * the curve itself, counted as rot_i_curve_create counts them (curve.c:
+     * header, then per key the time, a time-index entry, the key, the
+     * segment and the per-key data; the steps and the row's work), which
+     * for CUBICSPLINE is more than the values (144 against 96 bytes a key). */
+    const rot_i_curve_kind *ops = rot_i_curve_kind_row(kind);
+    if (!ops)
+        return ROT_EINVAL;
+    size_t head = (sizeof(rot_curve) + 7) / 8 * 8;
+    size_t per_key = sizeof(double) * (1 + 4 + ops->seg_doubles + ops->key_doubles) +
+                     sizeof(size_t);
+    if (!rot_i_size_ok(n, per * sizeof(double)) || !rot_i_size_ok(n, sizeof(rot_quat)) ||
+        !rot_i_size_ok(n, per_key) || n * per_key > SIZE_MAX - head ||
+        !rot_i_size_ok(n, (3 + ops->work_doubles) * sizeof(double)))
         return ROT_EINVAL;
     /* every ROT_EDOM before anything else (rot_i_curve_create repeats the
      * time and value checks and adds ROT_ERANGE for the spacing) */

@@ -7,7 +7,7 @@
  * s = sign(v_k . v_{k+1}), the cubic Hermite with tangents scaled by t_d,
  * then normalised), in long double, with the clamping of section 3.11.
  * Rates against central finite differences of the evaluated rotations. */
-#include "testutil.h"
+#include "contract_util.h" /* first: it sets _GNU_SOURCE (fork, guard pages) */
 #include "testutil_case.h"
 
 #include <float.h>
@@ -493,6 +493,84 @@ START_TEST(test_gltf_bad_input)
 }
 END_TEST
 
+/* Huge n (header: "ROT_EINVAL for ... an n whose storage overflows size_t"),
+ * with valid arrays of 3 keys that end at a guard page: refused before
+ * either array is read (a read past them is a SIGSEGV, or an ASan report
+ * in the sanitizer build) and without allocating. The counts: those whose
+ * values array itself overflows (SIZE_MAX / 2, SIZE_MAX), those whose
+ * values fit in size_t but whose curve does not (the implementation notes:
+ * a CUBICSPLINE curve keeps 96 bytes of values plus the 8-byte time, the
+ * 8-byte time-index entry and the 32-byte key, 144 bytes a key; every
+ * curve keeps at least the time and the key, 40 bytes): SIZE_MAX / 120
+ * (the review's case, 96 n fits), SIZE_MAX / 144 + 1 and SIZE_MAX / 96 for
+ * CUBICSPLINE, SIZE_MAX / 32 and SIZE_MAX / 40 + 1 (4 n doubles fit) for
+ * all three. */
+static int child_gltf_huge(size_t n)
+{
+    guarded gt, gv;
+    double *t = guard_tail(3 * sizeof(double), &gt), *v = guard_tail(36 * sizeof(double), &gv);
+    if (!t || !v)
+        return 0;
+    for (int i = 0; i < 3; i++) {
+        t[i] = (double)i;
+        v[12 * i + 7] = 1.0; /* v_i = identity (CUBICSPLINE); LINEAR/STEP read v[4 i ..] */
+        v[4 * i + 3] = 1.0;
+    }
+    double tc[3], vc[36];
+    memcpy(tc, t, sizeof tc);
+    memcpy(vc, v, sizeof vc);
+    int ok = 1;
+    for (int in = 0; in < 3; in++) {
+        rot_curve *c;
+        sent(&c, sizeof c);
+        rot_status st = rot_curve_create_gltf((rot_gltf_interpolation)in, t, v, n, &c);
+        if (st != ROT_EINVAL || !SENT_OK(c)) {
+            fprintf(stderr, "rot_curve_create_gltf interp %d n = %zu: status %d\n", in, n, st);
+            ok = 0;
+        }
+    }
+    if (memcmp(t, tc, sizeof tc) != 0 || memcmp(v, vc, sizeof vc) != 0)
+        ok = 0;
+    return ok;
+}
+
+/* Only CUBICSPLINE's storage overflows at these (LINEAR's and STEP's
+ * values and curves fit): run that sampler alone. */
+static int child_gltf_huge_cubic(size_t n)
+{
+    guarded gt, gv;
+    double *t = guard_tail(3 * sizeof(double), &gt), *v = guard_tail(36 * sizeof(double), &gv);
+    if (!t || !v)
+        return 0;
+    for (int i = 0; i < 3; i++) {
+        t[i] = (double)i;
+        v[12 * i + 7] = 1.0;
+    }
+    rot_curve *c;
+    sent(&c, sizeof c);
+    rot_status st = rot_curve_create_gltf(ROT_GLTF_CUBICSPLINE, t, v, n, &c);
+    if (st != ROT_EINVAL || !SENT_OK(c)) {
+        fprintf(stderr, "rot_curve_create_gltf CUBICSPLINE n = %zu: status %d\n", n, st);
+        return 0;
+    }
+    return 1;
+}
+
+START_TEST(test_gltf_huge_n)
+{
+    const size_t all[4] = {SIZE_MAX / 2, SIZE_MAX, SIZE_MAX / 32, SIZE_MAX / 40 + 1};
+    for (int i = 0; i < 4; i++) {
+        const char *m = in_child(child_gltf_huge, all[i]);
+        ck_assert_msg(m == NULL, "%s", m ? m : "");
+    }
+    const size_t cubic[3] = {SIZE_MAX / 120, SIZE_MAX / 144 + 1, SIZE_MAX / 96};
+    for (int i = 0; i < 3; i++) {
+        const char *m = in_child(child_gltf_huge_cubic, cubic[i]);
+        ck_assert_msg(m == NULL, "%s", m ? m : "");
+    }
+}
+END_TEST
+
 /* ---- pose curves of kind STEP ------------------------------------------------ */
 
 START_TEST(test_pose_step)
@@ -544,6 +622,7 @@ static Suite *gltf_suite(void)
     ADD_CASE_T(s, test_cubic_scale_invariant_and_eval_n, 600);
     ADD_CASE_T(s, test_one_key_and_step_knots, 600);
     ADD_CASE_T(s, test_gltf_bad_input, 600);
+    ADD_CASE_T(s, test_gltf_huge_n, 120);
     ADD_CASE_T(s, test_pose_step, 600);
     return s;
 }
