@@ -380,6 +380,116 @@ START_TEST(test_cubic_scale_invariant_and_eval_n)
 }
 END_TEST
 
+/* A curve with one segment of huge tangents (beyond 2^500, the scaling
+ * threshold) evaluates every segment with the exact size test of p's
+ * terms; curves without evaluate with a cheap bound first (curve_gltf.c).
+ * The two must decide alike: on the segments they share, including around
+ * an exact zero of p, the rotation and both rates are the same bits. The
+ * huge segment itself against the specification. */
+START_TEST(test_cubic_mixed_scales_same_bits)
+{
+    /* segment 0: p(1/2) = 0 exactly (as in test_cubic_zero_of_p) */
+    double t[3] = {0.0, 1.0, 2.0};
+    double v[36] = {0, 0.3, 0, 0,   0.6, 0, 0, 0.8,   0.8, 0.3, 0, -0.8,
+                    0, 0.3, 0, 0,   -0.8, 0, 0, -0.6, 0.1, 0.2, 0.3, 0.4,
+                    0.2, 0.1, 0.0, -0.3, 0, 0.6, 0, 0.8, 0, 0, 0, 0};
+    double vw[36];
+    memcpy(vw, v, sizeof v);
+    for (int j = 0; j < 4; j++) {
+        vw[20 + j] *= 0x1p600; /* b_1 */
+        vw[24 + j] *= 0x1p600; /* a_2 */
+    }
+    rot_curve *c = gltf(ROT_GLTF_CUBICSPLINE, t, v, 3), *cw = gltf(ROT_GLTF_CUBICSPLINE, t, vw, 3);
+    t_rng r = {907};
+    int fallback = 0;
+    for (int s = 0; s < 400; s++) {
+        double tc;
+        if (s < 100) /* ulps around the zero at 1/2 */
+            tc = 0.5 + (s - 50) * 0x1p-53;
+        else if (s < 200) /* around it at growing distances */
+            tc = 0.5 + ldexp(s % 2 ? 1.0 : -1.0, -2 - (s - 100) / 2);
+        else
+            tc = t_rng_uniform(&r);
+        rot_quat q, qw;
+        rot_vec3 w, ww, a, aw;
+        ck_assert_int_eq(rot_curve_eval(c, tc, &q, &w, &a), ROT_OK);
+        ck_assert_int_eq(rot_curve_eval(cw, tc, &qw, &ww, &aw), ROT_OK);
+        ck_assert_msg(memcmp(&q, &qw, sizeof q) == 0 && memcmp(&w, &ww, sizeof w) == 0 &&
+                          memcmp(&a, &aw, sizeof a) == 0,
+                      "t = %.17g", tc);
+        fallback += w.x == 0.0 && w.y == 0.0 && w.z == 0.0;
+        ck_assert_int_eq(rot_curve_eval(c, tc, &q, NULL, NULL), ROT_OK);
+        ck_assert(memcmp(&q, &qw, sizeof q) == 0); /* q alone: the same bits */
+    }
+    ck_assert(fallback > 0); /* the zero's fallback was reached */
+    for (int s = 0; s <= 40; s++) {
+        double tc = 1.0 + s / 40.0;
+        rot_quat q;
+        ld ref[4];
+        ck_assert_int_eq(rot_curve_eval(cw, tc, &q, NULL, NULL), ROT_OK);
+        ld pm = spec_cubic(t, vw, 3, tc, ref);
+        ck_assert(pm > 0);
+        ck_assert_msg(qdiff(&q, ref, 1) <= 1e-14, "t=%.17g: %g", tc, qdiff(&q, ref, 1));
+    }
+    rot_curve_free(c);
+    rot_curve_free(cw);
+}
+END_TEST
+
+/* Tiny spacings (rates near 1/h, alpha near 1/h^2 = 1e280): finite, and
+ * against central differences at that scale (the power-of-two scaling of
+ * p keeps h^2 |p|^2 normal). */
+START_TEST(test_cubic_tiny_spacing_rates)
+{
+    t_rng r = {908};
+    enum { N = 4 };
+    double t[N], v[12 * N];
+    for (int trial = 0; trial < 10; trial++) {
+        make_sampler(&r, N, 12, 1.0, t, v);
+        /* spacings 5e-147 .. 1e-145, above ROT_CURVE_MIN_SPACING; every other
+         * trial with all values scaled by 2^-100 (|p| near 2^-100: without
+         * the scaling h^2 |p|^2 would underflow) */
+        double hs = 1e-145, vs = trial % 2 ? 0x1p-100 : 1.0;
+        for (int i = 0; i < N; i++)
+            t[i] *= hs;
+        for (int i = 0; i < N; i++)
+            for (int j = 0; j < 4; j++) { /* tangents in rad per time: scaled by 1/hs */
+                v[12 * i + j] *= vs / hs;
+                v[12 * i + 4 + j] *= vs;
+                v[12 * i + 8 + j] *= vs / hs;
+            }
+        rot_curve *c = gltf(ROT_GLTF_CUBICSPLINE, t, v, N);
+        for (int s = 0; s < 30; s++) {
+            size_t k = (size_t)(t_rng_uniform(&r) * (N - 1));
+            double h = t[k + 1] - t[k], tc = t[k] + h * (0.05 + 0.9 * t_rng_uniform(&r));
+            ld ref[4];
+            if (spec_cubic(t, v, N, tc, ref) < 0.2L * (ld)vs)
+                continue;
+            rot_quat q;
+            rot_vec3 w, a, wm, wp;
+            double d = 1e-5 * h;
+            ck_assert_int_eq(rot_curve_eval(c, tc, &q, &w, &a), ROT_OK);
+            /* in units of h (|w| h, |a| h^2 near 1: their norms do not overflow) */
+            rot_vec3 wh = {w.x * h, w.y * h, w.z * h}, ah = {a.x * h * h, a.y * h * h, a.z * h * h};
+            ck_assert(t_vnorm(&wh) > 0 && isfinite(t_vnorm(&ah)));
+            rot_vec3 wf = fd_omega(c, tc, d);
+            rot_vec3 wfh = {wf.x * h, wf.y * h, wf.z * h};
+            ck_assert_msg(t_vec_diff(&wh, &wfh) <= 1e-6 * t_vnorm(&wh), "omega h %g of %g",
+                          t_vec_diff(&wh, &wfh), t_vnorm(&wh));
+            ck_assert_int_eq(rot_curve_eval(c, tc - d, &q, &wm, NULL), ROT_OK);
+            ck_assert_int_eq(rot_curve_eval(c, tc + d, &q, &wp, NULL), ROT_OK);
+            /* (wp - wm)/(2d) h^2 with d = 1e-5 h */
+            double f = h / 2e-5;
+            rot_vec3 afh = {(wp.x - wm.x) * f, (wp.y - wm.y) * f, (wp.z - wm.z) * f};
+            double sa = t_vnorm(&ah) + t_vnorm(&wh) * t_vnorm(&wh);
+            ck_assert_msg(t_vec_diff(&ah, &afh) <= 1e-5 * sa, "alpha h^2 %g of %g",
+                          t_vec_diff(&ah, &afh), sa);
+        }
+        rot_curve_free(c);
+    }
+}
+END_TEST
+
 /* n = 1: constant, for every sampler; STEP at and around knots. */
 START_TEST(test_one_key_and_step_knots)
 {
@@ -620,6 +730,8 @@ static Suite *gltf_suite(void)
     ADD_CASE_T(s, test_rates_finite_differences, 600);
     ADD_CASE_T(s, test_cubic_zero_of_p, 600);
     ADD_CASE_T(s, test_cubic_scale_invariant_and_eval_n, 600);
+    ADD_CASE_T(s, test_cubic_mixed_scales_same_bits, 600);
+    ADD_CASE_T(s, test_cubic_tiny_spacing_rates, 600);
     ADD_CASE_T(s, test_one_key_and_step_knots, 600);
     ADD_CASE_T(s, test_gltf_bad_input, 600);
     ADD_CASE_T(s, test_gltf_huge_n, 120);
