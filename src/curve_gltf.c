@@ -53,11 +53,26 @@
  * one power of two (exact): no overflow or underflow for any finite input.
  * Inside that range the arithmetic is the spec's formula as written.
  *
- * Storage: the caller's 12 doubles per key (a_k, v_k, b_k: key_data, 96
- * bytes per key) besides the generic knots and keys; no segment data. The
- * keys c->q are v_k / |v_k| without sign alignment (the build rewrites
- * them): the values CLAMP holds at the ends are v_0/|v_0| and
- * v_{n-1}/|v_{n-1}| as given.
+ * Evaluation cost: p from the four terms (16 products); p' only when
+ * omega or alpha is asked for, p'' only for alpha. The near-zero test
+ * needs the sizes S_j of the terms (16 more products): a curve-wide bound
+ * B (the largest |component| of any segment's four terms, kept at
+ * creation) gives S_j <= (sum_i |f_i|) B, so max_j |p_j| > 64 eps times
+ * that bound (with a 2^-40 margin over the rounding of the exact sums)
+ * accepts p without the sums; only where it fails are the exact sums
+ * formed, so the decision is the exact test's. A curve with any segment
+ * beyond 2^+-500 (the scaling above) takes the exact sums everywhere.
+ * rot_curve_eval_n runs the same inline evaluator over the sorted samples
+ * of a segment (gltf_run): eval's bits.
+ *
+ * Storage: 12 doubles per key (key_data, 96 bytes) besides the generic
+ * knots and keys; no segment data. The build folds the segment lengths
+ * into the tangents (the products h b_k, h a_{k+1} the formula forms, so
+ * the same bits): key k keeps (h_{k-1} a_k, v_k, h_k b_k). Key 0's
+ * in-tangent slot, which no segment reads, holds the curve-wide bound B
+ * and the scaling flag (GLTF_P_BOUND, GLTF_P_SCALE). The keys c->q are
+ * v_k / |v_k| without sign alignment (the build rewrites them): the values
+ * CLAMP holds at the ends are v_0/|v_0| and v_{n-1}/|v_{n-1}| as given.
  */
 #include "curve_kind.h"
 
