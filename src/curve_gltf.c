@@ -200,21 +200,49 @@ static rot_quat gltf_limit(const rot_curve *c, size_t seg, const double f1[4],
     return qq;
 }
 
+/* The common case of the rotation alone, shared by gltf_eval_seg and the
+ * value-only loop of gltf_run (the same operations, so the same bits): a
+ * curve within 2^+-500 (bound finite), p accepted by the cheap bound and
+ * |p|^2 a safe square. Returns 0 (q untouched) otherwise. */
+static inline int gltf_fast_q(const rot_quat X[4], double bound, double s, rot_quat *q)
+{
+    double s2 = s * s, s3 = s2 * s;
+    const double f0[4] = {2.0 * s3 - 3.0 * s2 + 1.0, s3 - 2.0 * s2 + s, -2.0 * s3 + 3.0 * s2,
+                          s3 - s2};
+    rot_quat p = gltf_comb(f0, X);
+    double fs = fabs(f0[0]) + fabs(f0[1]) + fabs(f0[2]) + fabs(f0[3]);
+    if (!(gltf_qmax(p) > 64.0 * DBL_EPSILON * (fs * bound * GLTF_BOUND_PAD)))
+        return 0;
+    double pp = rot_i_qdot(p, p);
+    if (!rot_i_sq_safe(pp))
+        return 0;
+    double inv = 1.0 / sqrt(pp);
+    *q = rot_i_quat(p.x * inv, p.y * inv, p.z * inv, p.w * inv);
+    return 1;
+}
+
+/* X = (v_k, h b_k, v_{k+1}, h a_{k+1}) of segment seg: the spec's four
+ * terms (h folded in at creation) */
+static inline void gltf_terms_of(const rot_curve *c, size_t seg, rot_quat X[4])
+{
+    const double *ka = c->key_data + 12 * seg, *kb = ka + 12;
+    X[0] = rot_i_quat(ka[4], ka[5], ka[6], ka[7]);
+    X[1] = rot_i_quat(ka[8], ka[9], ka[10], ka[11]);
+    X[2] = rot_i_quat(kb[4], kb[5], kb[6], kb[7]);
+    X[3] = rot_i_quat(kb[0], kb[1], kb[2], kb[3]);
+}
+
 /* The evaluator of gltf_eval and gltf_run (inline in both, so that eval_n
  * is rot_curve_eval bit for bit). */
 static inline void gltf_eval_seg(const rot_curve *c, size_t seg, double tau, double h,
                                  rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha)
 {
-    const double *kd = c->key_data, *ka = kd + 12 * seg, *kb = ka + 12;
-    /* X = (v_k, h b_k, v_{k+1}, h a_{k+1}): the spec's four terms (h folded
-     * in at creation) */
-    rot_quat X[4] = {
-        rot_i_quat(ka[4], ka[5], ka[6], ka[7]),
-        rot_i_quat(ka[8], ka[9], ka[10], ka[11]),
-        rot_i_quat(kb[4], kb[5], kb[6], kb[7]),
-        rot_i_quat(kb[0], kb[1], kb[2], kb[3]),
-    };
+    const double *kd = c->key_data;
+    rot_quat X[4];
+    gltf_terms_of(c, seg, X);
     double bound = kd[GLTF_P_BOUND];
+    if (!omega && !alpha && kd[GLTF_P_SCALE] == 0.0 && gltf_fast_q(X, bound, tau, q))
+        return;
     if (kd[GLTF_P_SCALE] != 0.0) {
         /* a curve with inputs beyond 2^+-500: this segment's own scale, and
          * the exact size test below */
@@ -310,8 +338,17 @@ static size_t gltf_run(const rot_curve *c, size_t seg, double lim, const double 
     double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
     size_t k = 0;
     if (!omega && !alpha) {
-        for (; k < m && t[k] >= t0 && t[k] < lim; k++)
-            gltf_eval_seg(c, seg, (t[k] - t0) / h, h, &q[k], NULL, NULL);
+        /* the segment's terms loaded once; the fast case inline, the rest
+         * through the evaluator */
+        rot_quat X[4];
+        gltf_terms_of(c, seg, X);
+        double bound = c->key_data[GLTF_P_SCALE] == 0.0 ? c->key_data[GLTF_P_BOUND]
+                                                        : (double)INFINITY;
+        for (; k < m && t[k] >= t0 && t[k] < lim; k++) {
+            double tau = (t[k] - t0) / h;
+            if (!gltf_fast_q(X, bound, tau, &q[k]))
+                gltf_eval_seg(c, seg, tau, h, &q[k], NULL, NULL);
+        }
     } else if (!alpha) {
         for (; k < m && t[k] >= t0 && t[k] < lim; k++)
             gltf_eval_seg(c, seg, (t[k] - t0) / h, h, &q[k], &omega[k], NULL);
