@@ -1149,10 +1149,15 @@ typedef enum rot_gltf_interpolation {
  * ROT_EDOM applies) for a spacing below ROT_CURVE_MIN_SPACING or a scaled
  * tangent h a_k, h b_k that overflows; ROT_ENOMEM. *out is written only on
  * success.
- * Implementation notes (may change between versions): CUBICSPLINE keeps the
- * caller's 12 doubles per key (96 bytes) besides the knots and keys and
- * evaluates the spec's formula as written (inputs beyond 2^+-500 in
- * magnitude are scaled by a power of two first, which changes no result);
+ * Implementation notes (may change between versions): CUBICSPLINE keeps 12
+ * doubles per key (96 bytes) besides the knots and keys: the values and the
+ * tangents times their segment's length (the products the spec's formula
+ * forms), and evaluates the spec's formula with them (inputs beyond
+ * 2^+-500 in magnitude are scaled by a power of two first, which changes no
+ * result; the derivatives are formed only when omega or alpha is asked
+ * for, and the near-zero fallback's term sums only when a cheap bound
+ * says |p| may be near zero); rot_curve_eval at 1.0-1.3x and eval_n at
+ * 1.0-1.25x SPLINE's (bench/bench_gltf.c);
  * a temporary copy of the n values (32 bytes per key) is made during
  * creation. */
 ROT_API rot_status rot_curve_create_gltf(rot_gltf_interpolation interp, const double *times,

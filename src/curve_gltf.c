@@ -410,11 +410,8 @@ rot_status rot_curve_create_gltf(rot_gltf_interpolation interp, const double *ti
     const rot_i_curve_kind *ops = rot_i_curve_kind_row(kind);
     if (!ops)
         return ROT_EINVAL;
-    size_t head = (sizeof(rot_curve) + 7) / 8 * 8;
-    size_t per_key = sizeof(double) * (1 + 4 + ops->seg_doubles + ops->key_doubles) +
-                     sizeof(size_t);
     if (!rot_i_size_ok(n, per * sizeof(double)) || !rot_i_size_ok(n, sizeof(rot_quat)) ||
-        !rot_i_size_ok(n, per_key) || n * per_key > SIZE_MAX - head ||
+        !rot_i_curve_size_ok(ops, n) ||
         !rot_i_size_ok(n, (3 + ops->work_doubles) * sizeof(double)))
         return ROT_EINVAL;
     /* every ROT_EDOM before anything else (rot_i_curve_create repeats the
