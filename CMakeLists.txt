@@ -10,10 +10,13 @@
 # installed unless asked for. Only the targets rotkit / rotkit_static (and
 # the aliases rotkit::rotkit / rotkit::rotkit_static) are meant for use.
 cmake_minimum_required(VERSION 3.16)
-# VERSION: 0.2.1 (0.2.0 changed the ABI with the refactor; 0.2.1 only adds
-# functions: the smoothers in time, so the soname stays 0.2). include/rotkit.h's
-# ROT_VERSION_* must agree (the abi_hygiene test checks it).
-project(rotkit VERSION 0.2.1 DESCRIPTION "Interpolation and smoothing of 3-D rotations" LANGUAGES C)
+# VERSION: 0.3.0 (0.2.0 changed the ABI with the refactor; 0.2.1 only added
+# the smoothers in time; 0.3.0 changes what BEZIER and SQUAD compute (C1 at
+# any spacing: rotation-vector offsets), grows rot_curve_options and
+# rot_pose_curve_options to version 2 (version-1 callers still work) and
+# adds the animation-curve functions, so the soname moves to 0.3).
+# include/rotkit.h's ROT_VERSION_* must agree (the abi_hygiene test checks it).
+project(rotkit VERSION 0.3.0 DESCRIPTION "Interpolation and smoothing of 3-D rotations" LANGUAGES C)
 
 # ---- the library sources: THE one list ----------------------------------
 # Every library source file is named here (no file(GLOB)): a new src/*.c

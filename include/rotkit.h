@@ -83,8 +83,8 @@ extern "C" {
 /* ==== SECTION: version (src/quat.c) ==== */
 
 #define ROT_VERSION_MAJOR 0
-#define ROT_VERSION_MINOR 2
-#define ROT_VERSION_PATCH 1
+#define ROT_VERSION_MINOR 3
+#define ROT_VERSION_PATCH 0
 /* ROT_VERSION_NUMBER = major*10000 + minor*100 + patch. */
 #define ROT_VERSION_NUMBER \
     (ROT_VERSION_MAJOR * 10000 + ROT_VERSION_MINOR * 100 + ROT_VERSION_PATCH)
