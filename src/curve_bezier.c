@@ -404,16 +404,30 @@ static void bezier_segments(rot_curve *c, const rot_vec3 *win, const rot_vec3 *w
     }
 }
 
-static rot_status bezier_build(rot_curve *c, const rot_curve_options *o, const rot_vec3 *phi,
-                               double *work, const void *key_data)
+/* The knot rates of the tangent rule into work (win, then wout: 2 n
+ * vectors), after the per-key TCB check (BEZIER and SQUAD). */
+static rot_status rule_knot_rates(const rot_curve *c, const rot_curve_options *o,
+                                  const rot_vec3 *phi, double *work, rot_vec3 **win,
+                                  rot_vec3 **wout)
 {
-    (void)key_data;
     size_t n = c->k.n;
     rot_status st = tcb_check(o, n);
     if (st != ROT_OK)
         return st;
-    rot_vec3 *win = (rot_vec3 *)(void *)work, *wout = win + n;
-    rot_i_tangent_rates(c->k.t, phi, n, o, o->omega_start, o->omega_end, win, wout);
+    *win = (rot_vec3 *)(void *)work;
+    *wout = *win + n;
+    rot_i_tangent_rates(c->k.t, phi, n, o, o->omega_start, o->omega_end, *win, *wout);
+    return ROT_OK;
+}
+
+static rot_status bezier_build(rot_curve *c, const rot_curve_options *o, const rot_vec3 *phi,
+                               double *work, const void *key_data)
+{
+    (void)key_data;
+    rot_vec3 *win, *wout;
+    rot_status st = rule_knot_rates(c, o, phi, work, &win, &wout);
+    if (st != ROT_OK)
+        return st;
     bezier_segments(c, win, wout);
     return ROT_OK;
 }
@@ -440,11 +454,10 @@ static rot_status squad_build(rot_curve *c, const rot_curve_options *o, const ro
 {
     (void)key_data;
     size_t n = c->k.n;
-    rot_status st = tcb_check(o, n);
+    rot_vec3 *win, *wout;
+    rot_status st = rule_knot_rates(c, o, phi, work, &win, &wout);
     if (st != ROT_OK)
         return st;
-    rot_vec3 *win = (rot_vec3 *)(void *)work, *wout = win + n;
-    rot_i_tangent_rates(c->k.t, phi, n, o, o->omega_start, o->omega_end, win, wout);
     const double *t = c->k.t;
     for (size_t i = 1; i < n; i++) {
         double h = t[i] - t[i - 1];

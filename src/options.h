@@ -29,6 +29,10 @@ typedef struct rot_i_options_layout {
  * (0 or newer than the library). */
 rot_status rot_i_options_init(void *opt, unsigned int version, const rot_i_options_layout *l);
 
+/* The version field of a caller's options struct (not NULL) into *version:
+ * ROT_ENOTINIT for 0, ROT_EINVAL for one newer than nver, else ROT_OK. */
+rot_status rot_i_options_version(const void *opt, unsigned int nver, unsigned int *version);
+
 /* Read the caller's options into *copy (the current layout): the defaults,
  * overwritten by the first sizes[opt->version] bytes of *opt, with the
  * version field set to the current one. opt NULL: the defaults.

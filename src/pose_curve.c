@@ -97,11 +97,9 @@ static rot_status pc_options_read(const rot_pose_curve_options *opt,
     if (!opt)
         return ROT_OK;
     unsigned int version;
-    memcpy(&version, opt, sizeof version);
-    if (version == 0)
-        return ROT_ENOTINIT;
-    if (version > ROT_POSE_CURVE_OPTIONS_VERSION)
-        return ROT_EINVAL;
+    rot_status st = rot_i_options_version(opt, ROT_POSE_CURVE_OPTIONS_VERSION, &version);
+    if (st != ROT_OK)
+        return st;
     rot_curve_options rot_in;
     if (version == 1) {
         pc_options_v1 v1;
