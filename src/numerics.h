@@ -452,6 +452,20 @@ static inline int rot_i_quat_normalize_near_unit(rot_quat q, rot_quat *out)
     return rot_i_quat_normalize(q, out);
 }
 
+/* The input rule of rot_slerp, rot_nlerp and their kin: q as given when it
+ * is unit to within 8 eps in |q|^2 (so unit inputs keep exact endpoints),
+ * otherwise q/|q|. Returns 0 for a zero or non-finite q (out untouched). */
+static inline int rot_i_quat_unit_as_given(rot_quat q, rot_quat *out)
+{
+    if (!rot_i_isfinite_quat(&q))
+        return 0;
+    if (fabs(rot_i_qdot(q, q) - 1.0) <= 8.0 * DBL_EPSILON) {
+        *out = q;
+        return 1;
+    }
+    return rot_i_quat_normalize(q, out);
+}
+
 /* Weights of means and kernels: only their ratios matter. When the largest
  * one is outside [2^-500, 2^500] (products w q could underflow, sums or
  * w / t overflow) they are used as a copy scaled by the power of two that

@@ -26,20 +26,6 @@ static int tools_unit3(rot_vec3 v, rot_vec3 *out)
     return 1;
 }
 
-/* Normalise a quaternion the way rot_slerp does: as given when unit to
- * within 8 eps in |q|^2 (so unit inputs keep exact endpoints), otherwise
- * q/|q|. Returns 0 for a zero or non-finite q. */
-static int tools_unit_quat(rot_quat q, rot_quat *out)
-{
-    if (!rot_i_isfinite_quat(&q))
-        return 0;
-    if (fabs(rot_i_qdot(q, q) - 1.0) <= 8.0 * DBL_EPSILON) {
-        *out = q;
-        return 1;
-    }
-    return rot_i_quat_normalize(q, out);
-}
-
 /* ---- rotation between two directions ----------------------------------
  * For unit f, g the shortest rotation is (f x g, 1 + f.g) / |.|
  * (|(f x g, 1 + f.g)|^2 = 2 (1 + f.g) = |f + g|^2). Written with d = g - f
@@ -146,7 +132,7 @@ void rot_nlerp(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
     if (!a || !b || !out)
         return;
     rot_quat qa, qb;
-    if (!isfinite(t) || !tools_unit_quat(*a, &qa) || !tools_unit_quat(*b, &qb)) {
+    if (!isfinite(t) || !rot_i_quat_unit_as_given(*a, &qa) || !rot_i_quat_unit_as_given(*b, &qb)) {
         *out = rot_i_quat(ROT_NAN, ROT_NAN, ROT_NAN, ROT_NAN);
         return;
     }

@@ -22,21 +22,6 @@
  */
 #include "internal.h"
 
-/* Use q as given when it is unit to within 8 eps in |q|^2 (so unit inputs
- * keep exact endpoints), otherwise normalise it. Returns 0 for a zero or
- * non-finite q. */
-static int slerp_unit(rot_quat q, rot_quat *out)
-{
-    if (!rot_i_isfinite_quat(&q))
-        return 0;
-    double s = rot_i_qdot(q, q);
-    if (fabs(s - 1.0) <= 8.0 * DBL_EPSILON) {
-        *out = q;
-        return 1;
-    }
-    return rot_i_quat_normalize(q, out);
-}
-
 /* ---- Fast path (shortest path, unit inputs, 0 < t < 1) -----------------
  *
  * The same weights without libm calls. With nd = |b - a| = 2 sin(Omega/2)
@@ -188,7 +173,7 @@ static void slerp_impl(const rot_quat *pa, const rot_quat *pb, double t, int sho
                        rot_quat *out)
 {
     rot_quat a, b;
-    if (!isfinite(t) || !slerp_unit(*pa, &a) || !slerp_unit(*pb, &b)) {
+    if (!isfinite(t) || !rot_i_quat_unit_as_given(*pa, &a) || !rot_i_quat_unit_as_given(*pb, &b)) {
         *out = rot_i_quat(ROT_NAN, ROT_NAN, ROT_NAN, ROT_NAN);
         return;
     }
