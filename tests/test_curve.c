@@ -1720,12 +1720,15 @@ START_TEST(test_eval_n_norm_uneven)
             for (size_t j = 0; j < m; j++) {
                 rot_quat q;
                 ck_assert_int_eq(rot_curve_eval(c, ts[j], &q, NULL, NULL), ROT_OK);
-                long double a = (long double)qn[j].x * qn[j].x + (long double)qn[j].y * qn[j].y +
-                                (long double)qn[j].z * qn[j].z + (long double)qn[j].w * qn[j].w;
-                long double b = (long double)q.x * q.x + (long double)q.y * q.y +
-                                (long double)q.z * q.z + (long double)q.w * q.w;
-                double ea = (double)(fabsl(sqrtl(a) - 1.0L) / DBL_EPSILON);
-                double eb = (double)(fabsl(sqrtl(b) - 1.0L) / DBL_EPSILON);
+                long double ax = (long double)qn[j].x, ay = (long double)qn[j].y,
+                            az = (long double)qn[j].z, aw = (long double)qn[j].w;
+                long double bx = (long double)q.x, by = (long double)q.y, bz = (long double)q.z,
+                            bw = (long double)q.w;
+                long double a = ax * ax + ay * ay + az * az + aw * aw;
+                long double b = bx * bx + by * by + bz * bz + bw * bw;
+                const long double eps = (long double)DBL_EPSILON;
+                double ea = (double)(fabsl(sqrtl(a) - 1.0L) / eps);
+                double eb = (double)(fabsl(sqrtl(b) - 1.0L) / eps);
                 double excess = ea - fmax(FAST_NORM_TOL, eb);
                 worst = fmax(worst, excess);
             }
