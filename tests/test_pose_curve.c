@@ -12,30 +12,7 @@
 
 #include "testutil_case.h"
 
-/* The loops over "every kind" run over the kinds that rot_curve_create
- * builds from keys alone and that are continuous: STEP (piecewise
- * constant), HERMITE and GLTF_CUBICSPLINE (per-key data through their own
- * creators) have tests of their own. */
-static int kind_from_keys(int k)
-{
-    return k != ROT_CURVE_STEP && k != ROT_CURVE_HERMITE && k != ROT_CURVE_GLTF_CUBICSPLINE;
-}
-#define FOR_KEY_KINDS(k)                          \
-    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) \
-        if (!kind_from_keys(k)) {                  \
-        } else
-/* The same loop with STEP, where its behaviour fits (identical keys,
- * options; not the translation-rule table, whose AUTO rule for STEP is the
- * internal step rule: tests/test_curve_gltf.c tests pose curves of kind
- * STEP). */
-static int kind_from_keys_or_step(int k)
-{
-    return kind_from_keys(k) || k == ROT_CURVE_STEP;
-}
-#define FOR_KINDS_WITH_STEP(k)                     \
-    for (int k = 0; k < ROT_CURVE_KIND_COUNT; k++) \
-        if (!kind_from_keys_or_step(k)) {          \
-        } else
+#include "curve_kinds.h"
 
 #define EPS 2.220446049250313e-16
 
