@@ -1036,7 +1036,8 @@ ROT_API size_t rot_curve_memory(const rot_curve *curve);
  * whose storage overflows size_t, or bad options (as rot_curve_create_ex);
  * ROT_ENOTINIT for options of version 0; ROT_EDOM for a non-finite rate (in
  * either array), then rot_curve_create's ROT_EDOM and ROT_ERANGE cases
- * (times, keys; ROT_ERANGE also when h rate/3 overflows); ROT_ENOMEM.
+ * (times, keys; ROT_ERANGE also when an offset h rate/3 exceeds 2^50 rad, a
+ * phase no double resolves); ROT_ENOMEM.
  * *out is written only on success. Memory: rot_curve_create's plus 48 bytes
  * per key (the rates are kept); the rates are copied. */
 ROT_API rot_status rot_curve_create_hermite(const double *times, const rot_quat *keys,

@@ -383,6 +383,14 @@ static void bezier_segments(rot_curve *c, const rot_vec3 *win, const rot_vec3 *w
     for (size_t i = 1; i < n; i++) {
         double h = t[i] - t[i - 1];
         rot_vec3 v1 = rot_i_scale(wout[i - 1], h / 3.0), v3 = rot_i_scale(win[i], h / 3.0);
+        /* An offset beyond 2^50 rad (a rate over a spacing near DBL_MAX)
+         * has no resolvable phase and its |v|^2 overflows in the
+         * evaluation: mark the segment non-finite, which the generic
+         * creation refuses with ROT_ERANGE (rates that overflow). */
+        double vmax = fmax(fmax(fabs(v1.x), fmax(fabs(v1.y), fabs(v1.z))),
+                           fmax(fabs(v3.x), fmax(fabs(v3.y), fabs(v3.z))));
+        if (!(vmax <= 0x1p50))
+            v1.x = (double)NAN;
         /* the same forms as the evaluation at tau = 1 (b_j = 1 exactly):
          * a = q_{k-1} Exp(v1) as bezier_at's c1 q0 + k1 q0 (v1, 0), and
          * b = q_k Exp(-v3) with Exp(v3)'s own pair, so R(1) = q_k to
