@@ -96,6 +96,10 @@ ROT_API int rot_version(void);
 /* The library's version as a static string "MAJOR.MINOR.PATCH". */
 ROT_API const char *rot_version_string(void);
 
+/* [issue 14 WP-E: the SIMD dispatch contract (targets, how one is chosen
+ * and forced, what is bit-identical on one machine and what holds across
+ * targets) and any query function go here] */
+
 /* ==== SECTION: types and status codes (src/quat.c) ==== */
 
 /* Quaternion x i + y j + z k + w, scalar last. Rotations are unit ones. */
@@ -2216,6 +2220,10 @@ ROT_API rot_status rot_se3_log(const rot_pose *p, rot_twist *out);
 ROT_API rot_status rot_pose_interpolate_screw(const rot_pose *a, const rot_pose *b,
                                               double s, rot_pose *out);
 
+/* [issue 13 WP-C: rot_se3_adjoint, the left and right Jacobians of SE(3)
+ * and their inverses (6x6, twist order (rho, phi) as above), their
+ * conventions against Sophus and manif, go here] */
+
 /* ---- Pose curves ----------------------------------------------------------
  *
  * A pose curve passes through key poses T_0 .. T_{n-1} at strictly
@@ -2602,6 +2610,117 @@ ROT_API rot_status rot_pose_mean(rot_mean_method method, const rot_pose *poses,
                                  const double *weights, size_t n,
                                  const rot_vec3 *body_point, const rot_mean_options *opt,
                                  rot_pose *out, rot_mean_info *info);
+
+/* ==== SECTION: continuous-time B-splines (src/bspline*.c) ==== */
+
+/* [issue 13 WP-A: the module's overview (cumulative cubic B-splines on
+ * SO(3), Kim, Kim and Shin 1995; the knot conventions, domain, segment
+ * lookup, extrapolation, continuity at repeated knots, frames of omega and
+ * alpha, accuracy) goes here] */
+
+/* A cumulative cubic B-spline on SO(3) (opaque; immutable after creation
+ * except for rot_bspline_set_extrapolate; safe to evaluate from several
+ * threads at once). */
+typedef struct rot_bspline rot_bspline;
+
+/* [issue 13 WP-A: contracts of create_uniform and create go here] */
+ROT_API rot_status rot_bspline_create_uniform(double t0, double dt, const rot_quat *ctrl,
+                                              size_t n_ctrl, rot_bspline **out);
+ROT_API rot_status rot_bspline_create(const double *knots, size_t n_knots, const rot_quat *ctrl,
+                                      rot_bspline **out);
+
+/* [issue 13 WP-A: contracts of eval, eval_n and jacobian go here] */
+ROT_API rot_status rot_bspline_eval(const rot_bspline *s, double t, rot_quat *q, rot_vec3 *omega,
+                                    rot_vec3 *alpha);
+ROT_API rot_status rot_bspline_eval_n(const rot_bspline *s, const double *t, size_t n,
+                                      rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha);
+ROT_API rot_status rot_bspline_jacobian(const rot_bspline *s, double t, size_t *first,
+                                        double jq[3][12], double jomega[3][12],
+                                        double jalpha[3][12]);
+
+/* [issue 13 WP-A: contracts of the accessors go here] */
+ROT_API void rot_bspline_free(rot_bspline *s); /* NULL is a no-op */
+ROT_API void rot_bspline_domain(const rot_bspline *s, double *t0, double *t1);
+ROT_API size_t rot_bspline_control_count(const rot_bspline *s);
+ROT_API rot_status rot_bspline_get_control(const rot_bspline *s, rot_quat *ctrl);
+ROT_API rot_status rot_bspline_get_knots(const rot_bspline *s, double *knots);
+ROT_API rot_status rot_bspline_set_extrapolate(rot_bspline *s, rot_curve_extrapolate mode);
+
+/* ---- Fitting a B-spline to timestamped rotations -------------------------- */
+
+/* The robust loss rho(r) applied to each sample's residual angle r (rad)
+ * with scale c (rad): SQUARED rho = r^2; HUBER rho = r^2 for r <= c and
+ * 2 c r - c^2 beyond; CAUCHY rho = c^2 log(1 + r^2/c^2). */
+typedef enum rot_robust_loss {
+    ROT_LOSS_SQUARED = 0,
+    ROT_LOSS_HUBER = 1,
+    ROT_LOSS_CAUCHY = 2
+} rot_robust_loss;
+
+#define ROT_BSPLINE_FIT_OPTIONS_VERSION 1
+
+/* Options of rot_bspline_fit (and the rotation part of rot_pose_bspline_fit).
+ * Initialise with ROT_BSPLINE_FIT_OPTIONS_INIT or rot_bspline_fit_options_init.
+ * Defaults next to each field. */
+typedef struct rot_bspline_fit_options {
+    unsigned int version;          /* ROT_BSPLINE_FIT_OPTIONS_VERSION */
+    double lambda;                 /* weight of the smoothness term
+                                      lambda * integral |alpha|^2 dt,
+                                      finite >= 0: 0 */
+    const double *knots;           /* NULL: uniform knots of spacing dt
+                                      covering the sample times; else a
+                                      knot vector as rot_bspline_create's
+                                      (dt is then ignored): NULL */
+    size_t n_knots;                /* with knots: 0 */
+    rot_robust_loss loss;          /* ROT_LOSS_SQUARED */
+    double loss_scale;             /* c of the loss (rad), finite > 0:
+                                      ROT_BSPLINE_FIT_LOSS_SCALE */
+    unsigned int max_iterations;   /* Levenberg-Marquardt cap, >= 1: 50 */
+    double tolerance;              /* stop when the relative cost decrease
+                                      and the step fall below it: 1e-10 */
+    rot_curve_extrapolate extrapolate; /* of the returned spline:
+                                      ROT_CURVE_EXTRAPOLATE_CLAMP */
+} rot_bspline_fit_options;
+
+#define ROT_BSPLINE_FIT_LOSS_SCALE 0.017453292519943295 /* 1 degree */
+
+#define ROT_BSPLINE_FIT_OPTIONS_INIT                                                   \
+    { ROT_BSPLINE_FIT_OPTIONS_VERSION, 0.0, NULL, 0, ROT_LOSS_SQUARED,                  \
+      ROT_BSPLINE_FIT_LOSS_SCALE, 50u, 1e-10, ROT_CURVE_EXTRAPOLATE_CLAMP }
+
+/* What a fit did. */
+typedef struct rot_bspline_fit_info {
+    unsigned int iterations;   /* Levenberg-Marquardt iterations taken */
+    int converged;             /* 1 when the tolerance was met */
+    double cost;               /* final value of the objective */
+    double rms_residual;       /* sqrt(sum w_k r_k^2 / sum w_k), r_k the
+                                  residual angle (rad), of the final spline */
+    double max_residual;       /* largest r_k (rad) */
+    size_t n_samples;          /* samples used (weight > 0) */
+    size_t n_ctrl;             /* control rotations of the result */
+} rot_bspline_fit_info;
+
+/* [issue 13 WP-B: contracts of rot_bspline_fit_options_init and
+ * rot_bspline_fit go here] */
+ROT_API rot_status rot_bspline_fit_options_init(rot_bspline_fit_options *opt,
+                                                unsigned int version);
+ROT_API rot_status rot_bspline_fit(const double *times, const rot_quat *samples,
+                                   const double *weights, size_t n, double dt,
+                                   const rot_bspline_fit_options *opt, rot_bspline **out,
+                                   rot_bspline_fit_info *info);
+
+/* ---- Pose B-splines -------------------------------------------------------- */
+
+/* [issue 13 WP-C: rot_pose_bspline (split and SE(3) modes), its create,
+ * eval (velocities and accelerations, world and body), eval_n, jacobian,
+ * accessors go here] */
+
+/* [issue 13 WP-B: rot_pose_bspline_fit and its options go here] */
+
+/* ==== SECTION: alignment (src/align.c) ==== */
+
+/* [issue 13 WP-D: Wahba's problem (rot_align_vectors, scipy align_vectors
+ * semantics) and Umeyama's similarity go here] */
 
 #ifdef __cplusplus
 }
