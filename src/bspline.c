@@ -16,6 +16,7 @@ struct rot_bspline {
     size_t bytes;
     rot_quat *ctrl;       /* n_ctrl controls, unit, consecutive dots >= 0 */
     rot_vec3 *d;          /* n_ctrl - 1 steps d[i] = Log(ctrl[i]^* ctrl[i+1]) */
+    rot_mat3 *jri;        /* n_ctrl - 1 matrices J_r^-1(d[i]) (the Jacobians') */
 };
 
 /* ---- creation ------------------------------------------------------------ */
@@ -36,10 +37,14 @@ static rot_status create_common(const double *knots, double t0, double dt, const
     size_t gb = rot_i_bspline_grid_bytes(knots, n_ctrl);
     if (gb == 0 || !rot_i_size_ok(n_ctrl, sizeof(rot_quat) + sizeof(rot_vec3)))
         return ROT_EINVAL;
-    size_t cb = n_ctrl * sizeof(rot_quat), db = ((n_ctrl - 1) * sizeof(rot_vec3) + 15u) & ~(size_t)15u;
-    if (gb > SIZE_MAX - head - cb - db)
+    if (!rot_i_size_ok(n_ctrl, sizeof(rot_quat) + sizeof(rot_vec3) + sizeof(rot_mat3)))
         return ROT_EINVAL;
-    size_t bytes = head + cb + db + gb;
+    size_t cb = n_ctrl * sizeof(rot_quat), db = ((n_ctrl - 1) * sizeof(rot_vec3) + 15u) & ~(size_t)15u;
+    size_t jb = (n_ctrl - 1) * sizeof(rot_mat3);
+    jb = (jb + 15u) & ~(size_t)15u;
+    if (gb > SIZE_MAX - head - cb - db - jb)
+        return ROT_EINVAL;
+    size_t bytes = head + cb + db + jb + gb;
     unsigned char *mem = malloc(bytes);
     if (!mem)
         return ROT_ENOMEM;
@@ -47,6 +52,7 @@ static rot_status create_common(const double *knots, double t0, double dt, const
     s->bytes = bytes;
     s->ctrl = (rot_quat *)(void *)(mem + head);
     s->d = (rot_vec3 *)(void *)(mem + head + cb);
+    s->jri = (rot_mat3 *)(void *)(mem + head + cb + db);
     for (size_t k = 0; k < n_ctrl; k++) {
         rot_quat u = ctrl[k];
         (void)rot_i_quat_unit_as_given(ctrl[k], &u);
@@ -54,10 +60,12 @@ static rot_status create_common(const double *knots, double t0, double dt, const
             u = rot_i_qneg(u);
         s->ctrl[k] = u;
     }
-    for (size_t k = 0; k + 1 < n_ctrl; k++)
+    for (size_t k = 0; k + 1 < n_ctrl; k++) {
         s->d[k] = rot_i_quat_log(rot_i_qmul(rot_i_qconj(s->ctrl[k]), s->ctrl[k + 1]));
+        rot_so3_jacobian_right_inverse(&s->d[k], &s->jri[k]);
+    }
     rot_i_bspline_grid_init(&s->g, knots, t0, dt, n_ctrl, ROT_CURVE_EXTRAPOLATE_CLAMP,
-                            mem + head + cb + db);
+                            mem + head + cb + db + jb);
     *out = s;
     return ROT_OK;
 }
@@ -291,15 +299,20 @@ rot_status rot_bspline_jacobian(const rot_bspline *s, double t, size_t *first, d
     for (int m = 1; m <= 3; m++) {
         d[m] = s->d[i + (size_t)m - 1];
         rot_vec3 v = rot_i_scale(d[m], b[m]);
-        rot_mat3 R = rot_i_mat3_from_quat_unit(rot_i_quat_exp(v));
+        /* Exp(v) and the coefficients of J_r(v) from one half-angle pair */
+        double sh, ch;
+        rot_i_half_sinc_cos(v, &sh, &ch);
+        rot_quat Aq = rot_i_quat(0.5 * sh * v.x, 0.5 * sh * v.y, 0.5 * sh * v.z, ch);
+        rot_mat3 R = rot_i_mat3_from_quat_unit(Aq);
         A[m] = m3_of(&R);
-        rot_mat3 Re = rot_i_mat3_from_quat_unit(rot_i_quat_exp(d[m]));
+        /* Exp(d_m) = P_{m-1}^-1 P_m (to rounding) */
+        rot_mat3 Re = rot_i_mat3_from_quat_unit(
+            rot_i_qmul(rot_i_qconj(s->ctrl[i + (size_t)m - 1]), s->ctrl[i + (size_t)m]));
         E[m] = m3_of(&Re);
-        rot_mat3 Ji;
-        rot_so3_jacobian_right_inverse(&d[m], &Ji);
+        const rot_mat3 Ji = s->jri[i + (size_t)m - 1];
         Jri[m] = m3_of(&Ji);
         /* J_r(b_m d_m) J_r^-1(d_m), column by column */
-        rot_i_so3_coefs c = rot_i_so3_coefs_vec(v, ROT_I_SO3_GAMMA);
+        rot_i_so3_coefs c = rot_i_so3_coefs_half(rot_i_norm3(v), sh, ch, ROT_I_SO3_GAMMA);
         for (int col = 0; col < 3; col++) {
             rot_vec3 x = rot_i_vec3(Ji.m[0][col], Ji.m[1][col], Ji.m[2][col]);
             rot_vec3 y = rot_i_so3_jr_apply(v, &c, x);
