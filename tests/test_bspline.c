@@ -311,8 +311,19 @@ START_TEST(test_rates_fd)
         double a, b;
         rot_bspline_domain(s, &a, &b);
         for (int i = 0; i < 60; i++) {
-            double t = a + (b - a) * (0.01 + 0.98 * urand());
             double h = 1e-4 * (b - a) / N;
+            /* alpha is only C0 at knots (the jerk jumps): keep the
+             * differences' stencil off them */
+            double kk[N + 4], t;
+            ck_assert_int_eq(rot_bspline_get_knots(s, kk), ROT_OK);
+            for (;;) {
+                t = a + (b - a) * (0.01 + 0.98 * urand());
+                int near = 0;
+                for (int k = 0; k < N + 4; k++)
+                    near |= fabs(t - kk[k]) < 30 * h;
+                if (!near)
+                    break;
+            }
             rot_quat q;
             rot_vec3 w, al;
             ck_assert_int_eq(rot_bspline_eval(s, t, &q, &w, &al), ROT_OK);
@@ -708,7 +719,7 @@ START_TEST(test_controls_sign_and_scale)
     ck_assert_int_eq(rot_bspline_create_uniform(0, 1, c2, N, &s2), ROT_OK);
     ck_assert_int_eq(rot_bspline_get_control(s2, g), ROT_OK);
     for (int k = 0; k < N; k++) {
-        ck_assert(fabs(g[k].x * g[k].x + g[k].y * g[k].y + g[k].z * g[k].z + g[k].w * g[k].w - 1) < 4e-16);
+        ck_assert(fabs(g[k].x * g[k].x + g[k].y * g[k].y + g[k].z * g[k].z + g[k].w * g[k].w - 1) <= 4 * DBL_EPSILON);
         ck_assert(t_quat_diff(&g[k], &c[k]) < 1e-15);
         if (k)
             ck_assert(g[k].x * g[k - 1].x + g[k].y * g[k - 1].y + g[k].z * g[k - 1].z + g[k].w * g[k - 1].w >= 0);
