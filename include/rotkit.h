@@ -2613,37 +2613,148 @@ ROT_API rot_status rot_pose_mean(rot_mean_method method, const rot_pose *poses,
 
 /* ==== SECTION: continuous-time B-splines (src/bspline*.c) ==== */
 
-/* [issue 13 WP-A: the module's overview (cumulative cubic B-splines on
- * SO(3), Kim, Kim and Shin 1995; the knot conventions, domain, segment
- * lookup, extrapolation, continuity at repeated knots, frames of omega and
- * alpha, accuracy) goes here] */
+/* Cumulative cubic B-splines on SO(3) (Kim, Kim and Shin 1995; Sommer,
+ * Usenko, Schubert, Demmel and Cremers, "Efficient Derivative Computation
+ * for Cumulative B-Splines on Lie Groups", CVPR 2020).
+ *
+ * Knots. n_ctrl >= 4 control rotations c_0 .. c_{n_ctrl-1} and n_ctrl + 4
+ * non-decreasing knots k_0 .. k_{n_ctrl+3} (a uniform spline of start t0 and
+ * spacing dt has the implied knots k_k = t0 + (k - 3) dt). Domain
+ * [k_3, k_{n_ctrl}]. A time t in the knot span [k_m, k_{m+1}) (non-empty,
+ * 3 <= m <= n_ctrl - 1) uses the four controls first = m - 3 .. m:
+ *   R(t) = c_first * prod_{j=1..3} Exp(Btilde_j(t) d_j),
+ *   d_j = Log(c_{first+j-1}^-1 c_{first+j}),
+ * Btilde_j = sum_{l >= j} N_{first+l} the cumulative cubic basis (N the
+ * de Boor-Cox B-splines of the knots; for uniform knots with
+ * u = (t - k_m)/dt: Btilde_1 = (5 + 3u - 3u^2 + u^3)/6,
+ * Btilde_2 = (1 + 3u + 3u^2 - 2u^3)/6, Btilde_3 = u^3/6).
+ * Segments are the non-empty spans; at a knot the span to the right is
+ * used, the domain end belongs to the last span (u = 1).
+ *
+ * Continuity. C2 in t (rotation, omega and alpha continuous) at simple
+ * knots; an interior knot repeated r times (r <= 3) leaves C^(3-r): r = 2
+ * C1 (alpha jumps), r = 3 C0 (omega jumps).
+ *
+ * Controls. Any non-zero finite quaternions: unit ones (|q|^2 within 8 eps
+ * of 1) are used as given, others normalised; q and -q are the same
+ * control. Each d_j is the SHORTER relative rotation (|d_j| <= pi; at
+ * exactly pi the axis is the one of the stored vector part). The stored
+ * controls are sign-aligned (c_k . c_{k+1} >= 0, c_0's sign as given), so
+ * the q output is continuous in t as a quaternion (no sign jumps), with
+ * the sign that follows from c_0's.
+ *
+ * Rates. omega and alpha are BODY-frame: dR/dt = R [omega]x,
+ * alpha = d omega / dt (rad per time unit, per time unit squared).
+ *
+ * Extrapolation (rot_bspline_set_extrapolate): as rot_curve_extrapolate.
+ * CLAMP (default) holds the end rotation R(k_3) or R(k_{n_ctrl}) with
+ * omega = alpha = 0; EXTEND continues the end span's cubic basis (u < 0 or
+ * > 1) up to ROT_CURVE_EXTEND_MAX end-span lengths, less where the rates
+ * could overflow (for spans below about 1e-148 time units), ROT_ERANGE
+ * beyond; ERROR refuses t outside the domain with ROT_EDOM; LOOP wraps t by
+ * the period k_{n_ctrl} - k_3 (rot_curve's rule and accuracy).
+ *
+ * Accuracy (tests/test_bspline.c): R within 2e-14 per component of a
+ * long-double evaluation of the formula above for steps up to pi; |q| = 1
+ * within 4 DBL_EPSILON in |q|^2; non-uniform knots equal to uniform ones
+ * give the uniform spline to 8 DBL_EPSILON.
+ *
+ * Implementation notes (may change between versions): the steps d_j and
+ * J_r^-1(d_j) are computed once at creation; non-uniform spans keep their
+ * cumulative basis as cubic polynomial coefficients from the de Boor-Cox
+ * recursion carried out on polynomials (src/bspline_basis.h, shared with
+ * the pose splines and the fits); the segment search is the knot module's
+ * (src/knots.h) over the distinct knots. Memory: 128 bytes per control plus
+ * 24 (uniform) or 128 (non-uniform) per knot span. */
 
 /* A cumulative cubic B-spline on SO(3) (opaque; immutable after creation
  * except for rot_bspline_set_extrapolate; safe to evaluate from several
  * threads at once). */
 typedef struct rot_bspline rot_bspline;
 
-/* [issue 13 WP-A: contracts of create_uniform and create go here] */
+/* Create a uniform spline: knots t0 + (k - 3) dt, domain
+ * [t0, t0 + (n_ctrl - 3) dt], n_ctrl controls (see the overview for their
+ * rules; ctrl is copied).
+ * Errors (*out untouched): ROT_EINVAL for NULL ctrl or out, n_ctrl < 4 or
+ * an n_ctrl whose storage overflows; ROT_EDOM for a non-finite t0 or dt,
+ * dt <= 0, an implied knot t0 - 3 dt or t0 + n_ctrl dt that is not finite,
+ * or a zero or non-finite control; ROT_ERANGE (after every ROT_EDOM check)
+ * for dt < ROT_CURVE_MIN_SPACING; ROT_ENOMEM. */
 ROT_API rot_status rot_bspline_create_uniform(double t0, double dt, const rot_quat *ctrl,
                                               size_t n_ctrl, rot_bspline **out);
+/* Create a spline on a knot vector of n_knots = n_ctrl + 4 knots (copied)
+ * with n_ctrl = n_knots - 4 controls. Valid knot vectors: every knot
+ * finite, non-decreasing, each consecutive difference finite, a non-empty
+ * first span (k_3 < k_4) and last span (k_{n_ctrl-1} < k_{n_ctrl}), no value
+ * strictly inside (k_3, k_{n_ctrl}) repeated more than 3 times; the outer
+ * knots may repeat the ends (clamped vectors k_0 = k_1 = k_2 = k_3 are
+ * valid). With k_k = t0 + (k - 3) dt it equals rot_bspline_create_uniform's
+ * spline to rounding.
+ * Errors (*out untouched): ROT_EINVAL for NULL knots, ctrl or out, or
+ * n_knots < 8 (or absurd); ROT_EDOM for a knot vector breaking the rules
+ * above or a zero or non-finite control; ROT_ERANGE (after every ROT_EDOM
+ * check) for a non-empty span in the domain shorter than
+ * ROT_CURVE_MIN_SPACING; ROT_ENOMEM. */
 ROT_API rot_status rot_bspline_create(const double *knots, size_t n_knots, const rot_quat *ctrl,
                                       rot_bspline **out);
 
-/* [issue 13 WP-A: contracts of eval, eval_n and jacobian go here] */
+/* Evaluate at time t: q = R(t) (unit; its sign see the overview), and when
+ * not NULL the body angular velocity omega and acceleration alpha. q is
+ * the same bits whether or not omega or alpha is asked for. Does not
+ * allocate.
+ * Errors (outputs untouched): ROT_EINVAL for NULL s or q; ROT_EDOM for a
+ * non-finite t or t outside the domain under ERROR; ROT_ERANGE beyond
+ * EXTEND's reach. */
 ROT_API rot_status rot_bspline_eval(const rot_bspline *s, double t, rot_quat *q, rot_vec3 *omega,
                                     rot_vec3 *alpha);
+/* Evaluate at n times t[0..n-1] into q[] (and omega[], alpha[] when not
+ * NULL), in any order; increasing runs are cheapest (a segment cursor).
+ * Results are bit for bit rot_bspline_eval's. Does not allocate; n = 0 is a
+ * no-op. Errors: ROT_EINVAL for NULL s, or NULL t or q with n > 0, or an n
+ * whose byte count overflows; ROT_EDOM / ROT_ERANGE for a t[i] that
+ * rot_bspline_eval would refuse: all times are checked first and nothing is
+ * written on error. */
 ROT_API rot_status rot_bspline_eval_n(const rot_bspline *s, const double *t, size_t n,
                                       rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha);
+
+/* Derivatives at t with respect to the right perturbations
+ * c_k -> c_k Exp(delta_k) of the four controls that act at t,
+ * k = *first .. *first + 3 (delta_k in rad, the body frame of c_k):
+ *   R(t; delta) = R(t) Exp(jq delta + O(|delta|^2)),
+ *   omega(t; delta) = omega(t) + jomega delta + ...,
+ *   alpha(t; delta) = alpha(t) + jalpha delta + ...,
+ * delta = (delta_first, .., delta_first+3) stacked: column block j
+ * (columns 3j .. 3j+2) belongs to control *first + j. Any of jq, jomega,
+ * jalpha may be NULL (not computed); first may not. Outside the domain:
+ * the derivatives of what rot_bspline_eval returns there (under CLAMP the
+ * end span at its end, jomega = jalpha = 0). Near-pi steps are fine (the
+ * steps' J_r^-1 are bounded up to pi); at a step of exactly pi the
+ * shorter-way Log is not differentiable and the result is that of the
+ * stored axis. Recursive scheme of Sommer et al. (CVPR 2020, Sec. 4):
+ * cost linear in the order, no allocation. Accuracy: jq and jomega within
+ * 1e-7, jalpha within 1e-6 (relative to 1 + |omega| + |alpha|) of central
+ * differences in the tests.
+ * Errors (outputs untouched): ROT_EINVAL for NULL s or first; ROT_EDOM /
+ * ROT_ERANGE as rot_bspline_eval. */
 ROT_API rot_status rot_bspline_jacobian(const rot_bspline *s, double t, size_t *first,
                                         double jq[3][12], double jomega[3][12],
                                         double jalpha[3][12]);
 
-/* [issue 13 WP-A: contracts of the accessors go here] */
+/* Release a spline. */
 ROT_API void rot_bspline_free(rot_bspline *s); /* NULL is a no-op */
+/* The domain [k_3, k_{n_ctrl}] (t0, t1 may be NULL; nothing for NULL s). */
 ROT_API void rot_bspline_domain(const rot_bspline *s, double *t0, double *t1);
+/* n_ctrl (0 for NULL). */
 ROT_API size_t rot_bspline_control_count(const rot_bspline *s);
+/* Copy the n_ctrl stored controls into ctrl[]: unit, sign-aligned
+ * (c_k . c_{k+1} >= 0), the same rotations as given. ROT_EINVAL for NULL. */
 ROT_API rot_status rot_bspline_get_control(const rot_bspline *s, rot_quat *ctrl);
+/* Copy the n_ctrl + 4 knots into knots[] (uniform splines: the implied
+ * t0 + (k - 3) dt, computed in double). ROT_EINVAL for NULL. */
 ROT_API rot_status rot_bspline_get_knots(const rot_bspline *s, double *knots);
+/* Set the extrapolation mode (default CLAMP). Not thread-safe against
+ * concurrent evaluation of the same spline. ROT_EINVAL for NULL s or a mode
+ * outside the enum (the spline is then unchanged). */
 ROT_API rot_status rot_bspline_set_extrapolate(rot_bspline *s, rot_curve_extrapolate mode);
 
 /* ---- Fitting a B-spline to timestamped rotations -------------------------- */

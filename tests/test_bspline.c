@@ -18,7 +18,7 @@ typedef struct {
 
 static lq lq_of(rot_quat q)
 {
-    lq r = {q.x, q.y, q.z, q.w};
+    lq r = {(long double)q.x, (long double)q.y, (long double)q.z, (long double)q.w};
     return r;
 }
 
@@ -73,7 +73,7 @@ static void ref_cum_basis(long double u, long double bt[4])
 /* issue 13's formula: segment i, u = (t - t0)/dt - i */
 static lq ref_uniform(double t0, double dt, const rot_quat *c, size_t n, double t, int seg_override)
 {
-    long double s = ((long double)t - t0) / dt;
+    long double s = ((long double)t - (long double)t0) / (long double)dt;
     long double fl = floorl(s);
     long i = seg_override >= 0 ? seg_override : (long)fl;
     if (seg_override < 0 && i > (long)n - 4)
@@ -97,10 +97,11 @@ static lq ref_uniform(double t0, double dt, const rot_quat *c, size_t n, double 
 
 static double lq_diff(lq a, rot_quat b)
 {
-    long double d1 = fmaxl(fmaxl(fabsl(a.x - b.x), fabsl(a.y - b.y)),
-                           fmaxl(fabsl(a.z - b.z), fabsl(a.w - b.w)));
-    long double d2 = fmaxl(fmaxl(fabsl(a.x + b.x), fabsl(a.y + b.y)),
-                           fmaxl(fabsl(a.z + b.z), fabsl(a.w + b.w)));
+    lq c = lq_of(b);
+    long double d1 = fmaxl(fmaxl(fabsl(a.x - c.x), fabsl(a.y - c.y)),
+                           fmaxl(fabsl(a.z - c.z), fabsl(a.w - c.w)));
+    long double d2 = fmaxl(fmaxl(fabsl(a.x + c.x), fabsl(a.y + c.y)),
+                           fmaxl(fabsl(a.z + c.z), fabsl(a.w + c.w)));
     return (double)fminl(d1, d2);
 }
 
@@ -115,7 +116,7 @@ static rot_quat q_mul(rot_quat a, rot_quat b)
 
 static rot_quat q_exp(double x, double y, double z)
 {
-    long double v[3] = {x, y, z};
+    long double v[3] = {(long double)x, (long double)y, (long double)z};
     lq r = lq_exp(v);
     rot_quat o = {(double)r.x, (double)r.y, (double)r.z, (double)r.w};
     return o;
