@@ -44,6 +44,7 @@ set(ROTKIT_SOURCES
   src/quat.c
   src/rotation_tools.c
   src/se3.c
+  src/se3_jacobian.c
   src/slerp.c
   src/smooth.c
   src/smooth_exp.c

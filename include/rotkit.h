@@ -2220,9 +2220,60 @@ ROT_API rot_status rot_se3_log(const rot_pose *p, rot_twist *out);
 ROT_API rot_status rot_pose_interpolate_screw(const rot_pose *a, const rot_pose *b,
                                               double s, rot_pose *out);
 
-/* [issue 13 WP-C: rot_se3_adjoint, the left and right Jacobians of SE(3)
- * and their inverses (6x6, twist order (rho, phi) as above), their
- * conventions against Sophus and manif, go here] */
+/* ---- SE(3) adjoint and Jacobians (src/se3_jacobian.c) ---------------------
+ *
+ * 6x6 matrices are double out[6][6], row-major (out[row][col]), acting on
+ * twists as column 6-vectors in the order of rot_twist: (rho_x, rho_y,
+ * rho_z, phi_x, phi_y, phi_z). The hat of a twist is [[phi]x rho; 0 0], as
+ * rot_se3_exp. All five functions are void: a NULL pointer writes nothing;
+ * a NaN or Inf input (or a zero quaternion for the adjoint) gives an
+ * all-NaN matrix.
+ *
+ * Conventions (the same as Sophus' SE3 and manif's SE3, which both order
+ * the tangent (translation, rotation) = (upsilon, omega) in Sophus,
+ * (rho, theta) in manif, exactly as here; Barfoot 2017, sec. 7.1.5):
+ *   Adj(T) = [[R, [t]x R], [0, R]], so that (Adj(T) xi)^ = T xi^ T^-1 and
+ *     T exp(xi) = exp(Adj(T) xi) T. It equals Sophus' SE3::Adj() and
+ *     manif's SE3::adj().
+ *   J_l(xi) = [[J_l(phi), Q(rho, phi)], [0, J_l(phi)]] (Barfoot eq. 7.85,
+ *     J_l(phi) the SO(3) left Jacobian, rot_so3_jacobian_left), with
+ *     exp(xi + d) = exp(J_l(xi) d) exp(xi) to first order in d. It is
+ *     Sophus' SE3::leftJacobian() and manif's SE3Tangent::ljac().
+ *   J_r(xi) = J_l(-xi) = [[J_r(phi), Q(-rho, -phi)], [0, J_r(phi)]], with
+ *     exp(xi + d) = exp(xi) exp(J_r(xi) d); J_l(xi) = Adj(exp(xi)) J_r(xi).
+ *     It is manif's SE3Tangent::rjac() (Sophus has no right Jacobian of
+ *     SE(3) by that name; its leftJacobian(-xi) is this).
+ *   Q(rho, phi) = 1/2 P + gamma (F P + P F + F P F)
+ *       + c2 (F F P + P F F - 3 F P F) + c3 (F P F F + F F P F),
+ *     P = [rho]x, F = [phi]x, t = |phi|, gamma = (t - sin t)/t^3,
+ *     c2 = (t^2 + 2 cos t - 2)/(2 t^4), c3 = (2 t - 3 sin t + t cos t)/(2 t^5)
+ *     (Barfoot eq. 7.86; limits 1/6, 1/24, 1/120 at t = 0).
+ *   The inverses: J^-1 = [[J(phi)^-1, -J(phi)^-1 Q J(phi)^-1], [0,
+ *     J(phi)^-1]] (Barfoot eq. 7.95), for |phi| < 2 pi (singular at 2 pi).
+ * Edges: at phi = 0 the Jacobians are exactly [[I, +-P/2], [0, I]] and
+ * their inverses [[I, -+P/2], [0, I]] (series, no division); tiny and
+ * near-pi angles are accurate (the SO(3) coefficient series below their
+ * thresholds). Accuracy: every entry within 1e-14 of the largest entry of
+ * its block times (1 + |rho|) for |phi| <= pi (tests/test_se3_jacobian.c
+ * checks an independent transcription, finite differences of rot_se3_exp
+ * and J J^-1 = I). */
+
+/* out = Adj(T) of p (q normalised first). */
+ROT_API void rot_se3_adjoint(const rot_pose *p, double out[6][6]);
+
+/* The left and right Jacobians of SE(3) at xi (any finite xi). */
+ROT_API void rot_se3_jacobian_left(const rot_twist *xi, double out[6][6]);
+ROT_API void rot_se3_jacobian_right(const rot_twist *xi, double out[6][6]);
+
+/* Their inverses (|phi| < 2 pi; at 2 pi the output is not finite). */
+ROT_API void rot_se3_jacobian_left_inverse(const rot_twist *xi, double out[6][6]);
+ROT_API void rot_se3_jacobian_right_inverse(const rot_twist *xi, double out[6][6]);
+
+/* Implementation notes (may change between versions).
+ * The coefficients are those of src/so3_coefs.h: gamma, and c2 =
+ * (gamma + dbeta)/2, c3 = -dgamma/2 (dbeta, dgamma as defined there), so
+ * the series and their thresholds are the SO(3) ones; no libm call beyond
+ * one sin/cos pair. */
 
 /* ---- Pose curves ----------------------------------------------------------
  *
@@ -2711,9 +2762,143 @@ ROT_API rot_status rot_bspline_fit(const double *times, const rot_quat *samples,
 
 /* ---- Pose B-splines -------------------------------------------------------- */
 
-/* [issue 13 WP-C: rot_pose_bspline (split and SE(3) modes), its create,
- * eval (velocities and accelerations, world and body), eval_n, jacobian,
- * accessors go here] */
+/* Pose B-splines: cumulative cubic B-splines of poses, with the knots,
+ * domain, segment lookup and extrapolation of rot_bspline (stated once
+ * above: uniform knots t0 + k dt, or a non-uniform cubic knot vector of
+ * n_ctrl + 4 non-decreasing knots, domain [knots[3], knots[n_ctrl]]; on
+ * segment i the control poses ctrl[i..i+3] act, with the cumulative basis
+ * B~_j, j = 1..3, of that segment). Two modes:
+ *
+ *   ROT_POSE_BSPLINE_SPLIT: the decoupled (split) representation. The
+ *     orientation is the rot_bspline of the control rotations q_k (same
+ *     knots), and the position is the cubic B-spline of the control
+ *     translations t_k in R3:
+ *       p(t) = t_i + sum_{j=1..3} B~_j(t) (t_{i+j} - t_{i+j-1})
+ *            = sum_{j=0..3} B_{i+j}(t) t_{i+j},
+ *     B the ordinary (non-cumulative) cubic B-spline basis. The pose is
+ *     (q(t), p(t)).
+ *   ROT_POSE_BSPLINE_SE3: the cumulative B-spline on SE(3) (the Lie-group
+ *     form of Kim, Kim and Shin 1995; Sommer et al. CVPR 2020):
+ *       T(t) = T_i prod_{j=1..3} exp(B~_j(t) d_j),
+ *       d_j = log(T_{i+j-1}^-1 T_{i+j})      (rot_se3_exp / rot_se3_log).
+ *     Its rotation equals the rot_bspline of the control rotations (the
+ *     rotation part of each factor is Exp(B~_j Log(q_{i+j-1}^* q_{i+j}))),
+ *     its translation couples rotation and translation (screw motion per
+ *     factor). A relative rotation of exactly pi between neighbours takes
+ *     rot_se3_log's tie-break (as rot_bspline).
+ * Both are C2 in t at simple knots (both the pose and its rates below);
+ * repeated knots lower the continuity as for rot_bspline.
+ *
+ * Rates (rot_pose_bspline_rates), per time unit, R = R(q(t)), p = t(t):
+ *   body_velocity      the body twist (v_b, omega_b): T^-1 dT/dt =
+ *                      body_velocity^; v_b = R^T dp/dt, omega_b the body
+ *                      angular velocity (dR/dt = R [omega_b]x, as
+ *                      rot_bspline's omega).
+ *   body_acceleration  d/dt body_velocity = (d v_b/dt, alpha_b), alpha_b
+ *                      rot_bspline's alpha; d v_b/dt = R^T d2p/dt2 -
+ *                      omega_b x v_b.
+ *   world_velocity     dp/dt (the velocity of the body origin in the world).
+ *   world_acceleration d2p/dt2.
+ *   world_omega        R omega_b (dR/dt = [world_omega]x R).
+ *   world_alpha        R alpha_b = d/dt world_omega.
+ * Both modes fill every field. Outside the domain the extrapolation policy
+ * (rot_pose_bspline_set_extrapolate, default CLAMP) holds for the whole
+ * pose: CLAMP holds the end pose with zero rates, EXTEND continues the end
+ * segment's polynomials (basis and control poses), ERROR refuses with
+ * ROT_EDOM.
+ *
+ * A pose B-spline does not change after creation except through
+ * rot_pose_bspline_set_extrapolate; evaluation is thread-safe. */
+typedef struct rot_pose_bspline rot_pose_bspline;
+
+typedef enum rot_pose_bspline_mode {
+    ROT_POSE_BSPLINE_SPLIT = 0, /* R3 cubic B-spline + SO(3) rot_bspline */
+    ROT_POSE_BSPLINE_SE3 = 1    /* cumulative B-spline on SE(3) */
+} rot_pose_bspline_mode;
+
+typedef struct rot_pose_bspline_rates {
+    rot_twist body_velocity;     /* (v_b, omega_b) */
+    rot_twist body_acceleration; /* (d v_b/dt, alpha_b) */
+    rot_vec3 world_velocity;     /* dp/dt */
+    rot_vec3 world_acceleration; /* d2p/dt2 */
+    rot_vec3 world_omega;        /* R omega_b */
+    rot_vec3 world_alpha;        /* R alpha_b */
+} rot_pose_bspline_rates;
+
+/* Create from n_ctrl >= 4 control poses (copied; quaternions normalised,
+ * any sign: q and -q give the same spline, as rot_bspline) with uniform
+ * knots t0 + k dt (domain [t0, t0 + (n_ctrl - 3) dt]), or from a
+ * non-uniform cubic knot vector of n_knots = n_ctrl + 4 knots (the rules
+ * and errors of rot_bspline_create). mode is SPLIT or SE3.
+ * Errors (*out untouched): ROT_EINVAL for NULL ctrl or out (or knots),
+ * n_ctrl < 4 (n_knots < 8), a bad mode, an n whose storage overflows
+ * size_t (checked before any array is read); ROT_EDOM for non-finite t0,
+ * dt <= 0 or non-finite, a bad knot vector (as rot_bspline_create), a zero
+ * or non-finite quaternion, a non-finite translation; ROT_ERANGE where
+ * rot_bspline_create(_uniform) gives it; ROT_ENOMEM. */
+ROT_API rot_status rot_pose_bspline_create_uniform(double t0, double dt, const rot_pose *ctrl,
+                                                   size_t n_ctrl, rot_pose_bspline_mode mode,
+                                                   rot_pose_bspline **out);
+ROT_API rot_status rot_pose_bspline_create(const double *knots, size_t n_knots,
+                                           const rot_pose *ctrl, rot_pose_bspline_mode mode,
+                                           rot_pose_bspline **out);
+
+/* Evaluate at t: the pose (unit quaternion) and, if rates is not NULL, all
+ * the rates above. Either output may be NULL. Does not allocate.
+ * Errors (outputs untouched): ROT_EINVAL for a NULL s; ROT_EDOM for a
+ * non-finite t or t outside the domain under ERROR; ROT_ERANGE as
+ * rot_bspline_eval under EXTEND. */
+ROT_API rot_status rot_pose_bspline_eval(const rot_pose_bspline *s, double t, rot_pose *pose,
+                                         rot_pose_bspline_rates *rates);
+
+/* Evaluate at n times into pose[0..n-1] and rates[0..n-1] (either NULL).
+ * n = 0 is a no-op. Errors: ROT_EINVAL for NULL s or t with n > 0, or n
+ * whose byte count overflows size_t; ROT_EDOM / ROT_ERANGE as
+ * rot_pose_bspline_eval for any t[i]: all times are checked first and
+ * nothing is written on error. */
+ROT_API rot_status rot_pose_bspline_eval_n(const rot_pose_bspline *s, const double *t, size_t n,
+                                           rot_pose *pose, rot_pose_bspline_rates *rates);
+
+/* Jacobians at t with respect to the four control poses first..first+3
+ * that act there (*first = i, the segment's index). Columns: 6 per control
+ * pose, k = 0..3 in order, each (delta_rho_k or delta_p_k (3),
+ * delta_phi_k (3)). Any of jpose, jvel, jacc may be NULL.
+ *   SE3 mode: control poses perturbed on the right, T_k exp(delta_k),
+ *     delta_k a twist (rho, phi). jpose: T(t) becomes T(t) exp(jpose delta)
+ *     (rows: a twist); jvel: of body_velocity (rows v_b, omega_b); jacc: of
+ *     body_acceleration.
+ *   SPLIT mode: control k perturbed as (q_k Exp(delta_phi_k),
+ *     t_k + delta_p_k) (world translation, right rotation). jpose rows
+ *     0..2: dp (world), rows 3..5: the right rotation perturbation
+ *     (R(t) Exp(.)); jvel rows: world_velocity (0..2), omega_b (3..5); jacc
+ *     rows: world_acceleration, alpha_b. (The rotation rows are
+ *     rot_bspline_jacobian's; the position rows are B_{first+k}(t) I.)
+ * Outside the domain: CLAMP gives zero velocity and acceleration rows and
+ * the pose rows of the clamped end; EXTEND the end segment's; ERROR
+ * refuses. Errors (outputs untouched): ROT_EINVAL for NULL s or first;
+ * ROT_EDOM / ROT_ERANGE as rot_pose_bspline_eval. */
+ROT_API rot_status rot_pose_bspline_jacobian(const rot_pose_bspline *s, double t, size_t *first,
+                                             double jpose[6][24], double jvel[6][24],
+                                             double jacc[6][24]);
+
+/* Release (NULL is a no-op). */
+ROT_API void rot_pose_bspline_free(rot_pose_bspline *s);
+/* Domain [t0, t1] (either NULL; nothing written for a NULL s). */
+ROT_API void rot_pose_bspline_domain(const rot_pose_bspline *s, double *t0, double *t1);
+/* Number of control poses (0 for NULL). */
+ROT_API size_t rot_pose_bspline_control_count(const rot_pose_bspline *s);
+/* The mode (SPLIT for NULL). */
+ROT_API rot_pose_bspline_mode rot_pose_bspline_get_mode(const rot_pose_bspline *s);
+/* Copy the n_ctrl control poses (normalised quaternions) into ctrl.
+ * Errors: ROT_EINVAL for NULL. */
+ROT_API rot_status rot_pose_bspline_get_control(const rot_pose_bspline *s, rot_pose *ctrl);
+/* Copy the n_ctrl + 4 knots (uniform splines: t0 + (k - 3) dt).
+ * Errors: ROT_EINVAL for NULL. */
+ROT_API rot_status rot_pose_bspline_get_knots(const rot_pose_bspline *s, double *knots);
+/* The extrapolation policy (CLAMP, EXTEND, ERROR; LOOP is refused with
+ * ROT_EINVAL, as every bad value). Errors: ROT_EINVAL for NULL s. */
+ROT_API rot_status rot_pose_bspline_set_extrapolate(rot_pose_bspline *s,
+                                                    rot_curve_extrapolate mode);
 
 /* [issue 13 WP-B: rot_pose_bspline_fit and its options go here] */
 
