@@ -40,6 +40,7 @@ set(ROTKIT_SOURCES
   src/mean_quat.c
   src/mean_table.c
   src/options.c
+  src/pose_bspline.c
   src/pose_curve.c
   src/pose_smooth.c
   src/pose_smooth_timed.c
