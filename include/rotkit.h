@@ -2805,7 +2805,9 @@ ROT_API rot_status rot_bspline_fit(const double *times, const rot_quat *samples,
  * (rot_pose_bspline_set_extrapolate, default CLAMP) holds for the whole
  * pose: CLAMP holds the end pose with zero rates, EXTEND continues the end
  * segment's polynomials (basis and control poses), ERROR refuses with
- * ROT_EDOM.
+ * ROT_EDOM, LOOP wraps t into the domain. EXTEND's reach is rot_bspline's,
+ * shortened where the continued position cubic (or, SE3, the
+ * translational rates) could overflow 1e290 for very large translations.
  *
  * A pose B-spline does not change after creation except through
  * rot_pose_bspline_set_extrapolate; evaluation is thread-safe. */
@@ -2835,7 +2837,16 @@ typedef struct rot_pose_bspline_rates {
  * size_t (checked before any array is read); ROT_EDOM for non-finite t0,
  * dt <= 0 or non-finite, a bad knot vector (as rot_bspline_create), a zero
  * or non-finite quaternion, a non-finite translation; ROT_ERANGE where
- * rot_bspline_create(_uniform) gives it; ROT_ENOMEM. */
+ * rot_bspline_create(_uniform) gives it, and for translations whose
+ * differences (SE3: relative translations) overflow or whose position
+ * rates inside the domain could exceed 1e290 (huge steps over tiny
+ * spans); ROT_ENOMEM.
+ * Implementation notes (may change between versions): one allocation of
+ * the controls (56 bytes each), the steps (24 bytes each for SPLIT,
+ * 48 for SE3: the twists log(T_k^-1 T_{k+1}) are precomputed) and the
+ * knot grid of bspline_basis.h; SPLIT also holds a rot_bspline. Eval in
+ * SE3 mode: three rot_se3_exp and the rate recursion; the Jacobian
+ * forward recursion costs about 20 6x6-by-6x24 products. */
 ROT_API rot_status rot_pose_bspline_create_uniform(double t0, double dt, const rot_pose *ctrl,
                                                    size_t n_ctrl, rot_pose_bspline_mode mode,
                                                    rot_pose_bspline **out);
@@ -2895,8 +2906,9 @@ ROT_API rot_status rot_pose_bspline_get_control(const rot_pose_bspline *s, rot_p
 /* Copy the n_ctrl + 4 knots (uniform splines: t0 + (k - 3) dt).
  * Errors: ROT_EINVAL for NULL. */
 ROT_API rot_status rot_pose_bspline_get_knots(const rot_pose_bspline *s, double *knots);
-/* The extrapolation policy (CLAMP, EXTEND, ERROR; LOOP is refused with
- * ROT_EINVAL, as every bad value). Errors: ROT_EINVAL for NULL s. */
+/* The extrapolation policy, as rot_bspline_set_extrapolate (CLAMP, EXTEND,
+ * ERROR, LOOP: t wrapped into the domain). Errors: ROT_EINVAL for NULL s
+ * or a bad value. */
 ROT_API rot_status rot_pose_bspline_set_extrapolate(rot_pose_bspline *s,
                                                     rot_curve_extrapolate mode);
 

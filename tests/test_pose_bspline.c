@@ -508,13 +508,13 @@ START_TEST(test_bad_input)
     ck_assert_int_eq(rot_pose_bspline_create_uniform(T0, DT, c, NC, (rot_pose_bspline_mode)5, &s),
                      ROT_EINVAL);
     ck_assert_int_eq(rot_pose_bspline_create_uniform(T0, 0.0, c, NC, sp, &s), ROT_EDOM);
-    ck_assert_int_eq(rot_pose_bspline_create_uniform(NAN, DT, c, NC, sp, &s), ROT_EDOM);
+    ck_assert_int_eq(rot_pose_bspline_create_uniform((double)NAN, DT, c, NC, sp, &s), ROT_EDOM);
     rot_pose bad[NC];
     memcpy(bad, c, sizeof c);
     bad[3].q = (rot_quat){0, 0, 0, 0};
     ck_assert_int_eq(rot_pose_bspline_create_uniform(T0, DT, bad, NC, sp, &s), ROT_EDOM);
     memcpy(bad, c, sizeof c);
-    bad[5].t.y = INFINITY;
+    bad[5].t.y = (double)INFINITY;
     ck_assert_int_eq(rot_pose_bspline_create_uniform(T0, DT, bad, NC, ROT_POSE_BSPLINE_SE3, &s),
                      ROT_EDOM);
     memcpy(bad, c, sizeof c);
@@ -534,9 +534,9 @@ START_TEST(test_bad_input)
                      ROT_OK);
     rot_pose ps = {{9, 9, 9, 9}, {9, 9, 9}}, p = ps;
     ck_assert_int_eq(rot_pose_bspline_eval(NULL, 1.0, &p, NULL), ROT_EINVAL);
-    ck_assert_int_eq(rot_pose_bspline_eval(s, NAN, &p, NULL), ROT_EDOM);
+    ck_assert_int_eq(rot_pose_bspline_eval(s, (double)NAN, &p, NULL), ROT_EDOM);
     ck_assert(memcmp(&p, &ps, sizeof p) == 0);
-    double ts[3] = {1.0, NAN, 1.2};
+    double ts[3] = {1.0, (double)NAN, 1.2};
     rot_pose pn[3] = {ps, ps, ps};
     ck_assert_int_eq(rot_pose_bspline_eval_n(s, ts, 3, pn, NULL), ROT_EDOM);
     ck_assert(memcmp(&pn[0], &ps, sizeof ps) == 0);
@@ -546,7 +546,7 @@ START_TEST(test_bad_input)
     double jp[6][24];
     jp[0][0] = 5.0;
     ck_assert_int_eq(rot_pose_bspline_jacobian(s, 1.0, NULL, jp, NULL, NULL), ROT_EINVAL);
-    ck_assert_int_eq(rot_pose_bspline_jacobian(s, INFINITY, &first, jp, NULL, NULL), ROT_EDOM);
+    ck_assert_int_eq(rot_pose_bspline_jacobian(s, (double)INFINITY, &first, jp, NULL, NULL), ROT_EDOM);
     ck_assert(first == 77 && jp[0][0] == 5.0);
     ck_assert_int_eq(rot_pose_bspline_get_control(s, NULL), ROT_EINVAL);
     ck_assert_int_eq(rot_pose_bspline_get_knots(NULL, kn), ROT_EINVAL);

@@ -454,15 +454,15 @@ START_TEST(test_bad_input)
     rot_se3_jacobian_right_inverse(&x, NULL);
     /* non-finite / zero input: all NaN */
     rot_pose bad[3] = {{{0, 0, 0, 0}, {0, 0, 0}},
-                       {{0, 0, NAN, 1}, {0, 0, 0}},
-                       {{0, 0, 0, 1}, {0, INFINITY, 0}}};
+                       {{0, 0, (double)NAN, 1}, {0, 0, 0}},
+                       {{0, 0, 0, 1}, {0, (double)INFINITY, 0}}};
     for (int b = 0; b < 3; b++) {
         rot_se3_adjoint(&bad[b], out);
         for (int i = 0; i < 6; i++)
             for (int j = 0; j < 6; j++)
                 ck_assert(isnan(out[i][j]));
     }
-    rot_twist bx[2] = {tw(v3(NAN, 0, 0), v3(0, 0, 0)), tw(v3(0, 0, 0), v3(0, INFINITY, 0))};
+    rot_twist bx[2] = {tw(v3((double)NAN, 0, 0), v3(0, 0, 0)), tw(v3(0, 0, 0), v3(0, (double)INFINITY, 0))};
     void (*fns[4])(const rot_twist *, double[6][6]) = {
         rot_se3_jacobian_left, rot_se3_jacobian_right, rot_se3_jacobian_left_inverse,
         rot_se3_jacobian_right_inverse};
