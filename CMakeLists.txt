@@ -40,12 +40,14 @@ set(ROTKIT_SOURCES
   src/mean_quat.c
   src/mean_table.c
   src/options.c
+  src/pose_bspline.c
   src/pose_curve.c
   src/pose_smooth.c
   src/pose_smooth_timed.c
   src/quat.c
   src/rotation_tools.c
   src/se3.c
+  src/se3_jacobian.c
   src/slerp.c
   src/smooth.c
   src/smooth_exp.c
