@@ -37,6 +37,7 @@ set(ROTKIT_SOURCES
   src/mean_iter.c
   src/mean_quat.c
   src/mean_table.c
+  src/bspline_fit.c
   src/options.c
   src/pose_curve.c
   src/pose_smooth.c

@@ -2700,8 +2700,98 @@ typedef struct rot_bspline_fit_info {
     size_t n_ctrl;             /* control rotations of the result */
 } rot_bspline_fit_info;
 
-/* [issue 13 WP-B: contracts of rot_bspline_fit_options_init and
- * rot_bspline_fit go here] */
+/* Write the defaults of options version `version` (pass
+ * ROT_BSPLINE_FIT_OPTIONS_VERSION) into *opt, no more than that version's
+ * bytes. Errors: ROT_EINVAL (NULL opt, version 0 or newer than the
+ * library's). */
+
+/* Least-squares fit of a cumulative cubic B-spline R(t) on SO(3) to n
+ * timestamped rotations (times[k], samples[k]) with weights w_k:
+ *
+ *   min over the controls of
+ *     sum_k w_k rho(r_k) + lambda * integral over the domain |alpha(t)|^2 dt,
+ *     r_k = |Log(R(t_k)^-1 R_k)| (rad, in [0, pi]),
+ *
+ * rho the robust loss opt->loss with scale opt->loss_scale (rot_robust_loss),
+ * alpha the body-frame angular acceleration of rot_bspline_eval (rad/s^2 when
+ * t is in seconds; lambda then has units s^3 relative to the rad^2 of the
+ * data term). The result is a new spline in *out (free it with
+ * rot_bspline_free), extrapolating as opt->extrapolate.
+ *
+ * Knots. opt->knots NULL: uniform knots of spacing dt (finite > 0) starting
+ * at the earliest time of a sample of positive weight, t0 = min t_k, with
+ * N = max(1, ceil((max t_k - t0) / dt)) segments, i.e. N + 3 controls and
+ * the domain [t0, t0 + N dt] that covers every sample (as
+ * rot_bspline_create_uniform(t0, dt, ctrl, N + 3)). opt->knots given: the
+ * knot vector as rot_bspline_create's (n_knots >= 8, n_knots - 4 controls;
+ * dt is ignored) and every sample of positive weight must lie in its domain
+ * [knots[3], knots[n_knots - 4]].
+ *
+ * Samples: unit or not (they are normalised), q and -q the same rotation
+ * (the result does not depend on the sign a sample is stored with);
+ * times finite, in ANY order, repeats allowed (several samples at one time
+ * simply all count). weights NULL means all 1; otherwise finite >= 0, only
+ * their ratios matter (with lambda: the ratio to lambda), a weight 0 drops
+ * the sample (its time and rotation must still be finite and usable). Gaps
+ * in the data need nothing: the samples are simply absent there.
+ *
+ * Controls that no sample reaches. Control j acts on the open interval
+ * (knots[j], knots[j+4]). With lambda = 0 a control none of whose interval
+ * holds a sample of positive weight is undetermined and the call fails
+ * with ROT_EDEGENERATE (use lambda > 0 to bridge gaps longer than about
+ * 3 dt: the smoothness term then carries the spline across the gap, the
+ * gap's controls are no longer free). Directions of the controls that
+ * neither the samples nor the smoothness term determine (e.g. fewer samples
+ * than unknowns) keep their initial value (below).
+ *
+ * Accuracy. Samples of a spline with the same knots, noiseless, give back
+ * its control rotations to about 1e-12 rad times the conditioning of the
+ * problem (checked to 1e-9 rad by the tests) with lambda = 0.
+ *
+ * Stopping: after an accepted Levenberg-Marquardt step whose relative cost
+ * decrease is <= opt->tolerance and whose largest control update is
+ * <= opt->tolerance rad, or when a step <= opt->tolerance rad no longer
+ * decreases the cost (its rounding floor), or at cost 0. Each solve of the
+ * damped normal equations counts as one iteration.
+ *
+ * info (may be NULL) is filled on ROT_OK and ROT_ENOCONV: iterations,
+ * converged, cost (the objective above, in the caller's weight units),
+ * rms_residual = sqrt(sum w_k r_k^2 / sum w_k), max_residual = max r_k,
+ * n_samples (samples of positive weight), n_ctrl.
+ *
+ * Errors (out and info untouched unless stated): ROT_EINVAL (NULL times,
+ * samples or out; n = 0 or too large; opt->version newer than the
+ * library's; a bad loss or extrapolate value; max_iterations 0; knots NULL
+ * with n_knots != 0 or knots with n_knots < 8); ROT_ENOTINIT (opt->version
+ * 0); ROT_EDOM (a non-finite time, a zero or non-finite sample, a weight
+ * negative, NaN or Inf, no weight > 0, dt not finite > 0 without knots,
+ * lambda negative or not finite, loss_scale or tolerance not finite > 0, a
+ * non-finite knot, a sample outside the given knots' domain); ROT_ERANGE
+ * (more than 2^31 segments: (max t - min t)/dt too large, or lambda so
+ * large against the weights that it overflows); the errors of
+ * rot_bspline_create for a bad knot vector and of
+ * rot_bspline_set_extrapolate for a mode the spline refuses;
+ * ROT_EDEGENERATE (see "Controls that no sample reaches"); ROT_ENOMEM.
+ * ROT_ENOCONV: max_iterations were used up before the stopping rule held
+ * (or the damping grew past 1e30): *out IS written with the last accepted
+ * spline (the best found, never worse than the initial one) and info is
+ * filled with converged = 0; the caller frees *out. */
+
+/* Implementation notes (may change between versions).
+ * Initial controls: control j is the QUAT mean (rot_mean_ex) of the samples
+ * between the Greville abscissae of controls j-1 and j+1 (the mean of three
+ * consecutive knots; for uniform knots t0 + (j - 1) dt), weighted by w_k
+ * times a hat that is 1 at control j's own abscissa; controls with no sample
+ * there are slerped between the nearest controls that have one, and copied
+ * at the ends. Solver: Gauss-Newton with the residual Jacobian
+ * -J_l^-1(r_k) jq (rot_bspline_jacobian, rot_so3_jacobian_left_inverse),
+ * robust losses by iteratively reweighted least squares (weights
+ * rho'(r)/(2r)), Levenberg-Marquardt damping (H + mu max(diag H, 1e-12 max
+ * diag H)) with Nielsen's update, the banded normal equations (3 unknowns
+ * per control, half-bandwidth 11) factored by banded Cholesky: O(n + N)
+ * time per iteration and O(n + N) memory. The smoothness integral is
+ * summed per non-empty segment by 3-point Gauss-Legendre quadrature,
+ * linearised through jalpha. */
 ROT_API rot_status rot_bspline_fit_options_init(rot_bspline_fit_options *opt,
                                                 unsigned int version);
 ROT_API rot_status rot_bspline_fit(const double *times, const rot_quat *samples,
