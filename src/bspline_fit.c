@@ -31,6 +31,7 @@
 #include "internal.h"
 
 #include "banded.h"
+#include "input_checks.h"
 #include "options.h"
 
 #include <string.h>
@@ -197,7 +198,8 @@ static rot_status fit_linearise(const fit_problem *pb, const rot_bspline *s, dou
                 double tq = ta + len * fit_gl_u[qd];
                 double cq = pb->lambda * len * fit_gl_w[qd];
                 rot_vec3 al;
-                rot_status st = rot_bspline_eval(s, tq, NULL, NULL, &al);
+                rot_quat rq;
+                rot_status st = rot_bspline_eval(s, tq, &rq, NULL, &al);
                 if (st != ROT_OK)
                     return st;
                 cost += cq * rot_i_dot3(al, al);

@@ -141,7 +141,8 @@ static double alpha_integral(const rot_bspline *s, double a, double b, size_t m)
     double sum = 0.0, h = (b - a) / (double)(m - 1);
     for (size_t i = 0; i < m; i++) {
         rot_vec3 al;
-        ck_assert_int_eq(rot_bspline_eval(s, a + h * (double)i, NULL, NULL, &al), ROT_OK);
+        rot_quat q;
+        ck_assert_int_eq(rot_bspline_eval(s, a + h * (double)i, &q, NULL, &al), ROT_OK);
         double f = al.x * al.x + al.y * al.y + al.z * al.z;
         sum += (i == 0 || i + 1 == m) ? 0.5 * f : f;
     }
@@ -296,12 +297,15 @@ START_TEST(test_robust_ignores_outliers)
     enum { N = 1000 };
     static double t[N];
     static rot_quat q[N], qo[N];
+    static double win[N]; /* 1 for inliers, 0 for outliers */
     noisy_motion(&rng, N, 10.0, 0.3 * DEG, t, q, NULL);
     /* 5 % outliers, 30 degrees about random axes */
     size_t n_out = 0;
     for (size_t k = 0; k < N; k++) {
         qo[k] = q[k];
+        win[k] = 1.0;
         if (t_rng_uniform(&rng) < 0.05) {
+            win[k] = 0.0;
             double x = t_rng_normal(&rng), y = t_rng_normal(&rng), z = t_rng_normal(&rng);
             double s = 30.0 * DEG / sqrt(x * x + y * y + z * z);
             qo[k] = qmul(q[k], qexp(s * x, s * y, s * z));
@@ -313,7 +317,9 @@ START_TEST(test_robust_ignores_outliers)
     o.lambda = 1e-5;
     const double dt = 0.1;
     rot_bspline *clean = NULL, *sq = NULL, *hub = NULL, *cau = NULL;
-    ck_assert_int_eq(rot_bspline_fit(t, q, NULL, N, dt, &o, &clean, NULL), ROT_OK);
+    /* the reference: the squared-loss fit to the inliers alone (the
+     * outliers given weight 0), i.e. the fit that ignores them */
+    ck_assert_int_eq(rot_bspline_fit(t, qo, win, N, dt, &o, &clean, NULL), ROT_OK);
     ck_assert_int_eq(rot_bspline_fit(t, qo, NULL, N, dt, &o, &sq, NULL), ROT_OK);
     o.loss = ROT_LOSS_HUBER;
     rot_bspline_fit_info ih;
@@ -562,7 +568,7 @@ START_TEST(test_bad_input)
     /* bad values in the data (each restored after) */
     t[7] = (double)NAN;
     EXPECT(rot_bspline_fit(t, q, w, N, 0.5, &o, &s, &info), ROT_EDOM);
-    t[7] = 0.7;
+    t[7] = 0.1 * 7.0;
     w[3] = -1.0;
     EXPECT(rot_bspline_fit(t, q, w, N, 0.5, &o, &s, &info), ROT_EDOM);
     w[3] = (double)INFINITY;
