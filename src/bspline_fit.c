@@ -107,6 +107,23 @@ static double fit_irls_weight(rot_robust_loss loss, double c, double r)
     return 1.0;
 }
 
+/* max(rho''(r), 0) / 2: the radial curvature of the loss (1 for SQUARED
+ * and inside Huber's quadratic zone). */
+static double fit_rho_curv_half(rot_robust_loss loss, double c, double r)
+{
+    switch (loss) {
+    case ROT_LOSS_SQUARED:
+        return 1.0;
+    case ROT_LOSS_HUBER:
+        return r <= c ? 1.0 : 0.0;
+    case ROT_LOSS_CAUCHY: {
+        double x2 = (r / c) * (r / c), d = 1.0 + x2;
+        return fmax((1.0 - x2) / (d * d), 0.0);
+    }
+    }
+    return 1.0;
+}
+
 /* ---- The problem ---------------------------------------------------------------- */
 
 /* 3-point Gauss-Legendre on [0, 1] (Abramowitz and Stegun 25.4.29, mapped):
@@ -186,8 +203,26 @@ static rot_status fit_linearise(const fit_problem *pb, const rot_bspline *s, dou
                                   jli.m[i][2] * jq[2][j]);
         double om = wk * fit_irls_weight(pb->loss, pb->c, rn);
         double rv[3] = {r.x, r.y, r.z};
-        rot_i_band_add_btb(h, FIT_P, 3 * first, a, 3, 12, om);
         rot_i_band_add_btv(g, 3 * first, a, 3, 12, rv, om);
+        /* Gauss-Newton weight of the sample: half the Hessian of
+         * rho(|r|) in r, om (I - u u^T) + max(rho''/2, 0) u u^T (u = r/|r|;
+         * Triggs et al. 2000, Sec. 4.3, the curvature clamped at 0): for
+         * SQUARED it is om I; the radial term makes the robust losses
+         * converge faster than plain reweighting. Applied as
+         * A' = W^(1/2) A = sqrt(om) A + (sqrt(kappa) - sqrt(om)) u (u^T A). */
+        double kappa = wk * fit_rho_curv_half(pb->loss, pb->c, rn);
+        if (kappa != om && rn > 0.0) {
+            double so = sqrt(om), f = sqrt(kappa) - so;
+            double u[3] = {r.x / rn, r.y / rn, r.z / rn};
+            for (int j = 0; j < 12; j++) {
+                double ua = f * (u[0] * a[j] + u[1] * a[12 + j] + u[2] * a[24 + j]);
+                for (int i = 0; i < 3; i++)
+                    a[i * 12 + j] = so * a[i * 12 + j] + u[i] * ua;
+            }
+            rot_i_band_add_btb(h, FIT_P, 3 * first, a, 3, 12, 1.0);
+        } else {
+            rot_i_band_add_btb(h, FIT_P, 3 * first, a, 3, 12, om);
+        }
     }
     if (pb->lambda > 0.0) {
         for (size_t i = 0; i + 3 < pb->n_ctrl; i++) {
