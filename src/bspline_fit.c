@@ -399,7 +399,7 @@ rot_status rot_bspline_fit(const double *times, const rot_quat *samples, const d
 
     /* samples, times and weights */
     size_t npos = 0;
-    double tmin = INFINITY, tmax = -INFINITY, wmax = 0.0;
+    double tmin = (double)INFINITY, tmax = -(double)INFINITY, wmax = 0.0;
     for (size_t k = 0; k < n; k++) {
         double w = weights ? weights[k] : 1.0;
         if (!isfinite(w) || w < 0.0 || !isfinite(times[k]) || !rot_i_quat_usable(&samples[k]))
@@ -616,7 +616,7 @@ rot_status rot_bspline_fit(const double *times, const rot_quat *samples, const d
         st = fit_linearise(&pb, s2, h2, g2, &ev2);
         if (st == ROT_EDOM) {
             /* a step so large the candidate is not finite: reject it */
-            ev2.cost = INFINITY;
+            ev2.cost = (double)INFINITY;
             st = ROT_OK;
         }
         if (st != ROT_OK)

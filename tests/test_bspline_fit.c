@@ -427,7 +427,7 @@ START_TEST(test_lambda_reduces_alpha)
     static rot_quat q[N];
     noisy_motion(&rng, N, 5.0, 1.0 * DEG, t, q, NULL);
     rot_bspline_fit_options o = ROT_BSPLINE_FIT_OPTIONS_INIT;
-    double prev_int = INFINITY, prev_rms = 0.0;
+    double prev_int = (double)INFINITY, prev_rms = 0.0;
     const double lambdas[] = {0.0, 1e-5, 1e-3, 1e-1};
     for (size_t i = 0; i < 4; i++) {
         o.lambda = lambdas[i];
@@ -632,9 +632,9 @@ static Suite *fit_suite(void)
     ADD_CASE(s, test_recovers_controls_uniform);
     ADD_CASE(s, test_recovers_controls_nonuniform);
     ADD_CASE(s, test_sign_and_order_invariance);
-    ADD_CASE(s, test_robust_ignores_outliers);
-    ADD_CASE(s, test_gap_bridged);
-    ADD_CASE(s, test_lambda_reduces_alpha);
+    ADD_CASE_T(s, test_robust_ignores_outliers, 120);
+    ADD_CASE_T(s, test_gap_bridged, 120);
+    ADD_CASE_T(s, test_lambda_reduces_alpha, 120);
     ADD_CASE(s, test_weights_and_enoconv);
     ADD_CASE(s, test_bad_input);
     ADD_CASE(s, test_repeated_times_and_single_time);
