@@ -4,83 +4,101 @@
  * src/smooth_quat.c.
  */
 #include "mean_kernels.h"
+#include "simd/quat4.h"
 
 /* SVD window. The nearest rotation U diag(1, 1, det U det V) V^T to
  * S = sum w_j R(q_j) is the unit quaternion e maximising tr(R(e)^T S) =
  * e^T (4 M - W I) e with M = sum w_j q_j q_j^T (tr(R(a)^T R(b)) =
  * 4 (a.b)^2 - 1), i.e. the top eigenvector of M (Davenport's q-method, the
- * same rotation as the SVD solution of Wahba's problem; Markley 1988). It
- * is found by power iteration on M from the window's aligned sum, which is
- * within O(spread^3) of it; the ratio l2/l1 of the window's eigenvalues is
- * about spread^2/4, so each step gains several digits. Accepted when the
- * step is below 1e-15 with an observed contraction below 0.1 (so the
- * remaining error is ~1e-16 and the eigenvalue gap far above the
- * degeneracy tolerance); otherwise, and for wide windows, the SVD path of
- * rot_mean (rot_i_mean_svd_kernel) decides, with its degeneracy rule. */
+ * same rotation as the SVD solution of Wahba's problem; Markley 1988).
+ *
+ * It is found by power iteration with A^4, A = M / W (W = p->wsum; Golub
+ * and Van Loan, Sec. 8.2.1: A^4 shrinks tan of the angle to e by
+ * (l2/l1)^4), from the window's centre sample x0, with a stopping rule
+ * proven from x0's Rayleigh quotient mu = x0^T A x0 alone (no step is
+ * spent confirming). The eigenvalues l1 >= l2 >= l3 >= l4 >= 0 of A sum
+ * to tr = tr A and mu <= l1, so with g = tr - mu (plus a rounding margin
+ * for M, 1/W and mu, and for eigenvalues of the rounded M a few eps below
+ * 0):
+ *   l2 <= tr - l1 <= g, hence rho = l2/l1 <= g / (tr - g);
+ *   mu <= l1 cos^2 t + l2 sin^2 t (t the angle from x0 to e), hence
+ *   sin^2 t <= (l1 - mu)/(l1 - l2) <= g / (tr - 2 g).
+ * Each step x <- A^4 x / |A^4 x| (four products, one normalisation)
+ * multiplies the bound on tan^2 t by rho^8; the iteration stops when
+ * tan t <= 2^-56, below the rounding of the unit result. A window with
+ * rho > 1/4 (a wide spread: l2 near l1) takes the SVD path of rot_mean
+ * (rot_i_mean_svd_kernel), with its degeneracy rule. A window of the
+ * bench (spread ~0.02 rad: g ~ 1e-4) takes one step. The rows of A are
+ * accumulated as lanes (simd/quat4.h: the same bits on every target). */
+#define SVD_RHO_MAX 0.25
+#define SVD_TAN2_STOP 0x1p-112
+#define SVD_G_MARGIN 0x1p-48
+#define SVD_MAX_STEPS 8
+
+/* y = A x for the symmetric A with rows (= columns) r[0..3] */
+static inline rot_i_q4 sym4_apply(const rot_i_q4 r[4], rot_quat x)
+{
+    rot_i_q4 y = rot_i_q4_scale(r[0], x.x);
+    y = rot_i_q4_madd(y, x.y, r[1]);
+    y = rot_i_q4_madd(y, x.z, r[2]);
+    return rot_i_q4_madd(y, x.w, r[3]);
+}
+
 rot_status rot_i_window_svd(const rot_quat *win, const double *w, size_t m,
                             const rot_i_mean_params *p, rot_quat *out, rot_mean_info *info)
 {
     (void)info;
-    rot_quat c = win[p->centre];
-    double cs = rot_i_canon_sign(c);
-    double sx = 0, sy = 0, sz = 0, sw = 0;
-    double mk[10] = {0};
+    /* A = sum (w_j / W) u_j u_j^T, row i = sum (w_j / W) u_j[i] u_j */
+    double iw = 1.0 / p->wsum;
+    rot_i_q4 r[4] = {rot_i_q4_zero(), rot_i_q4_zero(), rot_i_q4_zero(), rot_i_q4_zero()};
     for (size_t j = 0; j < m; j++) {
-        rot_quat a = win[j];
-        double wj = w ? w[j] : 1.0;
-        double d = a.x * c.x + a.y * c.y + a.z * c.z + a.w * c.w;
-        double f = copysign(wj, d);
-        if (d == 0.0)
-            f = wj * rot_i_canon_sign(a) * cs;
-        sx += f * a.x;
-        sy += f * a.y;
-        sz += f * a.z;
-        sw += f * a.w;
-        rot_i_markley_add(mk, a, wj);
+        const rot_quat *a = &win[j];
+        double wj = (w ? w[j] : 1.0) * iw;
+        rot_i_q4 wa = rot_i_q4_scale(rot_i_q4_load(a), wj);
+        r[0] = rot_i_q4_madd(r[0], a->x, wa);
+        r[1] = rot_i_q4_madd(r[1], a->y, wa);
+        r[2] = rot_i_q4_madd(r[2], a->z, wa);
+        r[3] = rot_i_q4_madd(r[3], a->w, wa);
     }
-    const double m00 = mk[0], m01 = mk[1], m02 = mk[2], m03 = mk[3], m11 = mk[4], m12 = mk[5],
-                 m13 = mk[6], m22 = mk[7], m23 = mk[8], m33 = mk[9];
-    rot_quat x;
+    rot_quat a0 = rot_i_q4_quat(r[0]), a1 = rot_i_q4_quat(r[1]);
+    rot_quat a2 = rot_i_q4_quat(r[2]), a3 = rot_i_q4_quat(r[3]);
+    double tr = a0.x + a1.y + a2.z + a3.w;
+    rot_quat x = win[p->centre], r_out;
+    rot_quat y = rot_i_q4_quat(sym4_apply(r, x));
+    double mu = rot_i_qdot(x, y);
+    double g = (tr - mu) + SVD_G_MARGIN * tr;
     int ok = 0;
-    if (rot_i_quat_normalize(rot_i_quat(sx, sy, sz, sw), &x)) {
-        double prev = (double)INFINITY;
-        for (int it = 0; it < 12; it++) {
-            rot_quat y = rot_i_quat(m00 * x.x + m01 * x.y + m02 * x.z + m03 * x.w,
-                                    m01 * x.x + m11 * x.y + m12 * x.z + m13 * x.w,
-                                    m02 * x.x + m12 * x.y + m22 * x.z + m23 * x.w,
-                                    m03 * x.x + m13 * x.y + m23 * x.z + m33 * x.w);
-            double mu = rot_i_qdot(x, y); /* Rayleigh quotient x^T M x */
-            if (!rot_i_quat_normalize(y, &y))
+    /* rho <= g / (tr - g) <= 1/4; NaN (a bad W) fails too */
+    if (g < SVD_RHO_MAX / (1.0 + SVD_RHO_MAX) * tr && isfinite(tr)) {
+        double rho = g / (tr - g);
+        double rho2 = rho * rho, rho4 = rho2 * rho2, rho8 = rho4 * rho4;
+        double s2 = g / (tr - 2.0 * g); /* >= sin^2 t, < 1/3 */
+        double tan2 = s2 / (1.0 - s2);  /* >= tan^2 t, < 1/2 */
+        for (int k = 0; k < SVD_MAX_STEPS; k++) {
+            /* y = A x is known (the first from mu) */
+            y = rot_i_q4_quat(sym4_apply(r, y));
+            y = rot_i_q4_quat(sym4_apply(r, y));
+            y = rot_i_q4_quat(sym4_apply(r, y));
+            if (!rot_i_quat_normalize(y, &x))
                 break;
-            double dx = y.x - x.x, dy = y.y - x.y, dz = y.z - x.z, dw = y.w - x.w;
-            double step = sqrt(dx * dx + dy * dy + dz * dz + dw * dw);
-            x = y;
-            /* Accepted only after an observed contraction, and only with a
-             * Rayleigh quotient above half the trace W of M: an eigenvalue
-             * above W/2 can only be the largest (the eigenvalues are >= 0
-             * and sum to W), so a start that happened to be another
-             * eigenvector is never taken. */
-            if (step <= 1e-15 && step <= 0.1 * prev && isfinite(prev) &&
-                mu > 0.5 * (m00 + m11 + m22 + m33)) {
+            tan2 *= rho8;
+            if (tan2 <= SVD_TAN2_STOP) {
                 ok = 1;
                 break;
             }
-            if (it >= 2 && step > 0.1 * prev)
-                break; /* slow: l2/l1 not small */
-            prev = step;
+            y = rot_i_q4_quat(sym4_apply(r, x));
         }
     }
-    rot_quat r;
     if (ok) {
-        r = rot_i_quat_canonical(x);
+        r_out = rot_i_quat_canonical(x);
     } else {
-        rot_status st = rot_i_mean_svd_kernel(win, w, m, p, &r, NULL);
+        rot_status st = rot_i_mean_svd_kernel(win, w, m, p, &r_out, NULL);
         if (st != ROT_OK)
             return st;
     }
-    if (!rot_i_window_rule(win, w, m, r))
+    if (!rot_i_window_rule(win, w, m, r_out))
         return ROT_EDEGENERATE;
-    *out = r;
+    *out = r_out;
     return ROT_OK;
 }
 
