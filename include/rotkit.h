@@ -1432,8 +1432,11 @@ typedef enum rot_mean_method {
 
 typedef struct rot_mean_options {
     unsigned int version;   /* ROT_MEAN_OPTIONS_VERSION (set by _init) */
-    double tolerance;       /* radians, > 0: stop when the update step
-                               |delta| <= tolerance (default 1e-14) */
+    double tolerance;       /* radians, > 0: KARCHER stops when the
+                               distance still to go, predicted from the
+                               last two steps, is <= tolerance; MEDIAN
+                               when also the update step |delta| is
+                               (default 1e-14; see rot_mean_ex) */
     int max_iterations;     /* >= 1: cap on the iterations of KARCHER and
                                MEDIAN (default 1000) */
     const rot_quat *initial;/* start of KARCHER / MEDIAN (normalised; any
@@ -1477,12 +1480,14 @@ ROT_API rot_status rot_mean(rot_mean_method method, const rot_quat *q,
  *   sum w_k tr(R^T R_k) and is the same rotation as Markley's eigenvector e).
  * KARCHER: Riemannian gradient iteration (Manton 2004; Hartley et al. 2013,
  *   Alg. 1) m <- m Exp(delta), delta = sum w_k Log(m^* q_k) / sum w_k,
- *   from opt->initial or the QUAT mean. Stopping rule (KARCHER and
- *   MEDIAN): with rho = |delta| / |delta_prev| the observed contraction,
- *   converged when |delta| <= tolerance and the distance still to go,
- *   about |delta| rho / (1 - rho), is <= tolerance too; also when |delta|
- *   <= 1e-12 no longer decreases (the rounding floor of the sums, reached
- *   only for very large n).
+ *   from opt->initial or the QUAT mean. Stopping rule: with rho =
+ *   |delta| / |delta_prev| the observed contraction, converged from the
+ *   second step on when the distance still to go after this step, about
+ *   |delta| rho / (1 - rho), is <= tolerance (the step itself may be
+ *   larger: info->final_step is that of the last step taken); also when
+ *   |delta| <= 1e-12 no longer decreases (the rounding floor of the sums,
+ *   reached only for very large n). MEDIAN's rule asks |delta| <=
+ *   tolerance as well.
  * MEDIAN: Weiszfeld iteration on SO(3) (Hartley, Aftab, Trumpf 2011, Alg. 1)
  *   delta = sum (w_k/t_k) v_k / sum (w_k/t_k), v_k = Log(m^* q_k),
  *   t_k = |v_k|, from opt->initial or Markley's eigenvector. Where the
@@ -1492,8 +1497,10 @@ ROT_API rot_status rot_mean(rot_mean_method method, const rot_quat *q,
  *   sample is the median and is returned exactly (normalised input);
  *   otherwise delta is scaled by (1 - W/|r|). Safeguards that speed the
  *   iteration up without changing its fixed point are described in the
- *   implementation notes below. The stopping rule is that of KARCHER, on
- *   the Weiszfeld step.
+ *   implementation notes below. Stopping rule: converged when |delta| <=
+ *   tolerance and the distance still to go, about |delta| rho / (1 - rho),
+ *   is <= tolerance too, on the Weiszfeld step; and the rounding floor of
+ *   KARCHER.
  *
  * Errors: ROT_EINVAL (NULL q or out, n = 0 or too large, bad method,
  * opt->version newer than the library's, tolerance not > 0 or not finite,
@@ -1599,10 +1606,12 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  *   - SVD is computed, as the same rotation, as the unit quaternion e
  *     maximising tr(R(e)^T S) = e^T (4 M - W I) e, M = sum w_j q_j q_j^T,
  *     i.e. the top eigenvector of M (Davenport's q-method; Markley 1988), by
- *     power iteration from the window's aligned sum, accepted when its step
- *     is below 1e-15 after an observed contraction below 0.1 and with a
- *     Rayleigh quotient above half the trace of M (which only the top
- *     eigenvalue can have); otherwise the SVD itself decides.
+ *     power iteration with (M/W)^4 from the window's centre sample, stopped
+ *     by a bound proven from the centre's Rayleigh quotient mu (the other
+ *     eigenvalues sum to at most W - mu, which bounds both l2/l1 and the
+ *     start's angle to e) once tan of the angle to e is below 2^-56 (one
+ *     step for a window of spread ~0.02 rad); windows with l2/l1 possibly
+ *     above 1/4 go to the SVD itself, which decides.
  *   - Vector code (SSE2, or GCC/Clang vector extensions) performs the same
  *     IEEE operations as the scalar reference built with ROTKIT_SIMD=OFF:
  *     the results are the same bits.

@@ -53,6 +53,27 @@ static int stop_rule(double step, double prev, double tol)
     return step <= tol && step * rho <= tol * (1.0 - rho);
 }
 
+/* The stopping rule of KARCHER: the prediction of the next step. The
+ * gradient iteration converges linearly with a ratio rho = step / prev
+ * that is steady from the second step on (about the squared spread of the
+ * data), so the distance still to go after this step is about
+ * step rho / (1 - rho), the sum of the steps not taken. Converged when
+ * that is <= tol (with this step taken), from the second step on (the
+ * first has no observed rho); the rule of stop_rule that this replaces
+ * also asked step <= tol, which cost one more iteration that only
+ * confirmed. The rounding floor as in stop_rule. */
+static int karcher_stop(double step, double prev, double tol)
+{
+    if (!(step > 0.0))
+        return 1;
+    if (!isfinite(prev))
+        return 0;
+    double rho = step / prev;
+    if (rho >= 1.0)
+        return step <= MEAN_STEP_FLOOR;
+    return step * rho <= tol * (1.0 - rho);
+}
+
 /* m Exp(delta), renormalised. */
 static inline rot_quat quat_step(rot_quat m, rot_vec3 delta)
 {
@@ -99,7 +120,7 @@ static rot_status mean_karcher(const rot_quat *q, const double *w, size_t n, dou
         step = rot_i_norm3(delta);
         m = quat_step(m, delta);
         it++;
-        if (stop_rule(step, prev, tol)) {
+        if (karcher_stop(step, prev, tol)) {
             converged = 1;
             break;
         }

@@ -186,8 +186,9 @@ static inline void quat_acc_add(quat_acc *acc, rot_quat a, double wk, rot_quat r
  * where it exceeds 2^-20 is summed again with quat_acc_add), and instead of
  * min |q^ . r| the margin min (q.r)^2 - T^2 |q|^2, T = COS_FAST, which is
  * > 0 exactly when every |q^ . r| > T. Two samples at a time, one per lane
- * of the pair API (simd/quat4.h), so the additions form two dependency
- * chains; the lanes are added at the end, then an odd last sample. A NaN
+ * of the pair API (simd/quat4.h), two pairs per step into two sets of sums, so
+ * the additions form four dependency chains; the sets, then the lanes, are
+ * added at the end, then an odd last sample. A NaN
  * or Inf sample makes the sum non-finite, and emax then infinite. */
 #define COS_FAST (COS_QUARTER_PI + 1e-12)
 
@@ -207,35 +208,51 @@ static inline quat_block quat_block_lanes(const rot_quat *q, const double *w, si
     const rot_i_d2 half = rot_i_d2_splat(0.5), c38 = rot_i_d2_splat(0.375);
     const rot_i_d2 t2v = rot_i_d2_splat(t2);
     rot_i_d2 sx = zero, sy = zero, sz = zero, sw = zero, mm = one, em = zero;
+    /* a second set of sums for the second pair of each step of four: four
+     * independent chains (the additions' latency, not the loads, bound
+     * the loop otherwise); added to the first at the end */
+    rot_i_d2 tx = zero, ty = zero, tz = zero, tw = zero;
     size_t k = b;
-    for (; k + 1 < end; k += 2) {
-        rot_i_d2 x = rot_i_d2_set(q[k].x, q[k + 1].x), y = rot_i_d2_set(q[k].y, q[k + 1].y);
-        rot_i_d2 z = rot_i_d2_set(q[k].z, q[k + 1].z), ww = rot_i_d2_set(q[k].w, q[k + 1].w);
-        rot_i_d2 wk = weighted ? rot_i_d2_set(w[k], w[k + 1]) : one;
-        /* n2 = x x + y y + z z + w w, d = x r.x + y r.y + z r.z + w r.w */
-        rot_i_d2 n2 = rot_i_d2_add(
-            rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(x, x), rot_i_d2_mul(y, y)), rot_i_d2_mul(z, z)),
-            rot_i_d2_mul(ww, ww));
-        rot_i_d2 d = rot_i_d2_add(
-            rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(x, rx), rot_i_d2_mul(y, ry)),
-                         rot_i_d2_mul(z, rz)),
-            rot_i_d2_mul(ww, rw));
-        rot_i_d2 e = rot_i_d2_sub(n2, one);
-        rot_i_d2 ae = rot_i_d2_abs(e);
-        em = rot_i_d2_select(rot_i_d2_gt(ae, em), ae, em);
-        /* f = copysign(wk (1 - e (0.5 - 0.375 e)), d), wk >= 0 */
-        rot_i_d2 f = rot_i_d2_mul(
-            wk, rot_i_d2_sub(one, rot_i_d2_mul(e, rot_i_d2_sub(half, rot_i_d2_mul(c38, e)))));
-        f = rot_i_d2_xorsign(f, d);
-        sx = rot_i_d2_add(sx, rot_i_d2_mul(f, x));
-        sy = rot_i_d2_add(sy, rot_i_d2_mul(f, y));
-        sz = rot_i_d2_add(sz, rot_i_d2_mul(f, z));
-        sw = rot_i_d2_add(sw, rot_i_d2_mul(f, ww));
-        rot_i_d2 g = rot_i_d2_sub(rot_i_d2_mul(d, d), rot_i_d2_mul(t2v, n2));
-        if (weighted)
-            g = rot_i_d2_select(rot_i_d2_gt(wk, zero), g, one);
-        mm = rot_i_d2_select(rot_i_d2_lt(g, mm), g, mm);
+#define QUAT_PAIR(K, SX, SY, SZ, SW)                                                        \
+    do {                                                                                    \
+        rot_i_d2 x = rot_i_d2_set(q[K].x, q[K + 1].x), y = rot_i_d2_set(q[K].y, q[K + 1].y); \
+        rot_i_d2 z = rot_i_d2_set(q[K].z, q[K + 1].z);                                      \
+        rot_i_d2 ww = rot_i_d2_set(q[K].w, q[K + 1].w);                                     \
+        rot_i_d2 wk = weighted ? rot_i_d2_set(w[K], w[K + 1]) : one;                        \
+        rot_i_d2 n2 = rot_i_d2_add(rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(x, x),            \
+                                                             rot_i_d2_mul(y, y)),           \
+                                                rot_i_d2_mul(z, z)),                        \
+                                   rot_i_d2_mul(ww, ww));                                   \
+        rot_i_d2 d = rot_i_d2_add(rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(x, rx),            \
+                                                            rot_i_d2_mul(y, ry)),           \
+                                               rot_i_d2_mul(z, rz)),                        \
+                                  rot_i_d2_mul(ww, rw));                                    \
+        rot_i_d2 e = rot_i_d2_sub(n2, one);                                                 \
+        rot_i_d2 ae = rot_i_d2_abs(e);                                                      \
+        em = rot_i_d2_select(rot_i_d2_gt(ae, em), ae, em);                                  \
+        rot_i_d2 f = rot_i_d2_mul(                                                          \
+            wk, rot_i_d2_sub(one, rot_i_d2_mul(e, rot_i_d2_sub(half, rot_i_d2_mul(c38, e))))); \
+        f = rot_i_d2_xorsign(f, d);                                                         \
+        SX = rot_i_d2_add(SX, rot_i_d2_mul(f, x));                                          \
+        SY = rot_i_d2_add(SY, rot_i_d2_mul(f, y));                                          \
+        SZ = rot_i_d2_add(SZ, rot_i_d2_mul(f, z));                                          \
+        SW = rot_i_d2_add(SW, rot_i_d2_mul(f, ww));                                         \
+        rot_i_d2 g = rot_i_d2_sub(rot_i_d2_mul(d, d), rot_i_d2_mul(t2v, n2));               \
+        if (weighted)                                                                       \
+            g = rot_i_d2_select(rot_i_d2_gt(wk, zero), g, one);                             \
+        mm = rot_i_d2_select(rot_i_d2_lt(g, mm), g, mm);                                    \
+    } while (0)
+    for (; k + 3 < end; k += 4) {
+        QUAT_PAIR(k, sx, sy, sz, sw);
+        QUAT_PAIR(k + 2, tx, ty, tz, tw);
     }
+    for (; k + 1 < end; k += 2)
+        QUAT_PAIR(k, sx, sy, sz, sw);
+#undef QUAT_PAIR
+    sx = rot_i_d2_add(sx, tx);
+    sy = rot_i_d2_add(sy, ty);
+    sz = rot_i_d2_add(sz, tz);
+    sw = rot_i_d2_add(sw, tw);
     double m0 = rot_i_d2_lane0(mm), m1 = rot_i_d2_lane1(mm);
     double e0 = rot_i_d2_lane0(em), e1 = rot_i_d2_lane1(em);
     quat_block o = {rot_i_d2_lane0(sx) + rot_i_d2_lane1(sx),

@@ -611,7 +611,30 @@ START_TEST(test_options_and_info)
     rot_mean_info info, finfo;
     ck_assert_int_eq(rot_mean_ex(ROT_MEAN_KARCHER, q, NULL, 30, NULL, &full, &finfo), ROT_OK);
     ck_assert_int_ge(finfo.iterations, 2);
-    ck_assert_double_le(finfo.final_step, 1e-14);
+    /* KARCHER stops when the distance still to go, predicted from the last
+     * two steps, is <= tolerance (issue 14; before, the last step itself had
+     * to be <= tolerance, one more iteration). Checked independently: the
+     * Riemannian gradient (1/n) sum Log(full^* q_k) at the result, each Log
+     * transcribed here as 2 atan2(|v|, w) v / |v| (w >= 0), is the distance
+     * to the fixed point to first order: <= tolerance (plus the rounding of
+     * the sums); and the last step was small (the contraction at this
+     * spread is far below 1/2). */
+    {
+        double gx = 0, gy = 0, gz = 0;
+        for (int k = 0; k < 30; k++) {
+            rot_quat fc = {-full.x, -full.y, -full.z, full.w}, d;
+            rot_quat_mul(&fc, &q[k], &d);
+            double sg = d.w < 0.0 ? -1.0 : 1.0;
+            double vn = sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+            double f = vn > 0.0 ? 2.0 * atan2(vn, sg * d.w) / vn * sg : 2.0;
+            gx += f * d.x;
+            gy += f * d.y;
+            gz += f * d.z;
+        }
+        double gn = sqrt(gx * gx + gy * gy + gz * gz) / 30.0;
+        ck_assert_double_le(gn, 1e-14 + 2e-15);
+    }
+    ck_assert_double_le(finfo.final_step, 1e-10);
     /* One iteration is not enough: ROT_ENOCONV, and the estimate after one
      * step is written. */
     opt.max_iterations = 1;
@@ -849,7 +872,10 @@ static int ref_quat_fast(const rot_quat *q, const double *w, size_t n, rot_quat 
     double S[4] = {0, 0, 0, 0};
     for (size_t b = 0; b < n; b += 256) {
         size_t end = n - b > 256 ? b + 256 : n;
-        double acc[2][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}};
+        /* two pairs of lanes per step (issue 14): sample b + j goes to
+         * chain j % 4 (a last pair to chains 0 and 1, the odd last sample
+         * after); the chains are added (0 + 2) + (1 + 3) */
+        double acc[4][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}};
         double blk[4];
         size_t k = b;
         for (; k < end; k++) {
@@ -863,7 +889,7 @@ static int ref_quat_fast(const rot_quat *q, const double *w, size_t n, rot_quat 
             if (wk > 0.0 && !(d * d - t2 * n2 > 0.0))
                 return 0; /* the careful path */
             double f = copysign(wk * (1.0 - e * (0.5 - 0.375 * e)), d);
-            double *A = (k + 1 == end && (k - b) % 2 == 0) ? NULL : acc[(k - b) % 2];
+            double *A = (k + 1 == end && (k - b) % 2 == 0) ? NULL : acc[(k - b) % 4];
             if (!A)
                 break; /* the odd last sample, after the lanes */
             A[0] += f * a.x;
@@ -872,7 +898,7 @@ static int ref_quat_fast(const rot_quat *q, const double *w, size_t n, rot_quat 
             A[3] += f * a.w;
         }
         for (int c = 0; c < 4; c++)
-            blk[c] = acc[0][c] + acc[1][c];
+            blk[c] = (acc[0][c] + acc[2][c]) + (acc[1][c] + acc[3][c]);
         if (k < end) {
             const rot_quat a = q[k];
             double wk = w ? w[k] : 1.0;
