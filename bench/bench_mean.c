@@ -45,6 +45,46 @@ static void b_mean(void *a, size_t it)
     }
 }
 
+
+static int cmp_d(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* issue 14: QUAT vs the plain sum, KARCHER vs QUAT, best-of and median of
+ * reps single runs each, at one n (set ROTKIT_BENCH_ONLY14 for these rows
+ * alone). */
+static void bench_mean_issue14(bench_ctx *ctx, rot_quat *q, size_t n)
+{
+    bench_ctx one = *ctx;
+    one.runs = 1;
+    enum { R = 7 };
+    double t[3][R];
+    mean_data d = {q, n, ROT_MEAN_QUAT, 0};
+    for (int r = 0; r < R; r++) {
+        t[0][r] = bench_time(&one, b_plain_sum, &d, (double)n);
+        d.method = ROT_MEAN_QUAT;
+        t[1][r] = bench_time(&one, b_mean, &d, (double)n);
+        d.method = ROT_MEAN_KARCHER;
+        t[2][r] = bench_time(&one, b_mean, &d, (double)n);
+    }
+    for (int i = 0; i < 3; i++)
+        qsort(t[i], R, sizeof t[i][0], cmp_d);
+    char name[96], note[160];
+    snprintf(name, sizeof name, "n=%zu plain sum (best / median)", n);
+    snprintf(note, sizeof note, "median %.2f ns", t[0][R / 2]);
+    bench_report("mean14", name, t[0][0], NULL, 0, note);
+    snprintf(name, sizeof name, "n=%zu QUAT (best)", n);
+    snprintf(note, sizeof note, "target <= 1.5x: best %.2fx, median %.2fx", t[1][0] / t[0][0],
+             t[1][R / 2] / t[0][R / 2]);
+    bench_report("mean14", name, t[1][0], "plain sum (best)", t[0][0], note);
+    snprintf(name, sizeof name, "n=%zu KARCHER (best)", n);
+    snprintf(note, sizeof note, "target <= 12x QUAT: best %.2fx, median %.2fx; %d iterations",
+             t[2][0] / t[1][0], t[2][R / 2] / t[1][R / 2], d.iterations);
+    bench_report("mean14", name, t[2][0], "QUAT (best)", t[1][0], note);
+}
+
 void bench_mean(bench_ctx *ctx);
 void bench_mean(bench_ctx *ctx)
 {
@@ -70,6 +110,11 @@ void bench_mean(bench_ctx *ctx)
             q[k].z = -q[k].z;
             q[k].w = -q[k].w;
         }
+    }
+    bench_mean_issue14(ctx, q, ctx->quick ? 10000 : 1000000);
+    if (getenv("ROTKIT_BENCH_ONLY14")) {
+        free(q);
+        return;
     }
     const char *g = "mean";
     static const struct { rot_mean_method m; const char *name; } methods[] = {
