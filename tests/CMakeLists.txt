@@ -52,6 +52,33 @@ if(ROTKIT_PYTHON3 AND NOT ROTKIT_SANITIZE AND NOT ROTKIT_TSAN)
     COMMAND ${ROTKIT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/ffi_smoke.py $<TARGET_FILE:rotkit>)
 endif()
 
+# The Python package's pytest suite (python/tests) against the build tree's
+# library, with a python3 that has numpy and pytest (Debian's python3-numpy,
+# python3-pytest; python3-scipy for the comparisons with scipy); skipped
+# (exit 77) when none has. Not under the sanitizers (an instrumented library
+# cannot be loaded into a plain interpreter).
+if(NOT ROTKIT_SANITIZE AND NOT ROTKIT_TSAN)
+  set(ROTKIT_PYTEST_PYTHON "")
+  foreach(py ${ROTKIT_PYTHON3} /usr/bin/python3 /usr/local/bin/python3)
+    if(py AND EXISTS ${py} AND NOT ROTKIT_PYTEST_PYTHON)
+      execute_process(COMMAND ${py} -c "import numpy, pytest"
+        RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+      if(rc EQUAL 0)
+        set(ROTKIT_PYTEST_PYTHON ${py})
+      endif()
+    endif()
+  endforeach()
+  if(NOT ROTKIT_PYTEST_PYTHON)
+    set(ROTKIT_PYTEST_PYTHON ${ROTKIT_PYTHON3})
+  endif()
+  if(ROTKIT_PYTEST_PYTHON)
+    add_test(NAME python_pytest
+      COMMAND ${ROTKIT_PYTEST_PYTHON} ${PROJECT_SOURCE_DIR}/python/tests/run_suite.py
+              $<TARGET_FILE:rotkit> ${PROJECT_SOURCE_DIR}/examples/data/tum-fr1-xyz)
+    set_tests_properties(python_pytest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  endif()
+endif()
+
 # Extra test scripts registered by other parts of the project.
 file(GLOB ROTKIT_TEST_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
 foreach(f ${ROTKIT_TEST_CMAKE})
@@ -82,7 +109,7 @@ foreach(t cli_rotkit cli_io trajio_check example_core_tour example_stabilize
     set_tests_properties(${t} PROPERTIES LABELS cli)
   endif()
 endforeach()
-foreach(t ffi_ctypes_smoke python_ffi_numpy)
+foreach(t ffi_ctypes_smoke python_ffi_numpy python_pytest)
   if(TEST ${t})
     set_tests_properties(${t} PROPERTIES LABELS ffi)
   endif()

@@ -1,6 +1,10 @@
-"""ffi.py -- rotkit from Python through ctypes and numpy (examples/python/rotkit.py).
+"""ffi.py -- rotkit from Python: the package in python/ (ctypes and numpy).
 
 usage: python3 ffi.py [path/to/librotkit.so] [path/to/tum-fr1-xyz]
+
+With a library path it runs the package from the source tree against that
+library (ROTKIT_LIBRARY, the in-tree test); without one it uses the
+installed package (`pip install ./python`).
 
 Reads the recorded camera trajectory, then: slerps between poses, builds a
 spline through sparse keyframes and resamples it with angular velocity,
@@ -17,13 +21,14 @@ except ImportError:
     print("SKIP: numpy is not importable by %s" % sys.executable)
     sys.exit(77)
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import rotkit  # noqa: E402
-
 here = os.path.dirname(os.path.abspath(__file__))
 lib_path = sys.argv[1] if len(sys.argv) > 1 else None
+if lib_path:
+    os.environ["ROTKIT_LIBRARY"] = os.path.abspath(lib_path)
+    sys.path.insert(0, os.path.join(here, "..", "..", "python"))
+import rotkit  # noqa: E402
+
 data = sys.argv[2] if len(sys.argv) > 2 else os.path.join(here, "..", "data", "tum-fr1-xyz")
-rotkit.load(lib_path)
 print("rotkit", rotkit.version())
 
 failures = 0
@@ -56,11 +61,10 @@ a, b = q[:-1], q[1:]  # row slices of a C-contiguous array stay contiguous
 mid = rotkit.slerp(a, b, 0.5)
 check("slerp: midpoint is half-way", np.allclose(angle(a, mid), angle(a, b) / 2, atol=1e-12))
 check("slerp: t = 0 gives a", np.allclose(rotkit.slerp(a, b, 0.0), a, atol=1e-15))
-try:
-    rotkit.slerp(q[:, [0, 1, 2, 3]][::2], q[1::2], 0.5)
-    check("slerp: a strided view is refused (no silent copy)", False)
-except TypeError as e:
-    check("slerp: a strided view is refused (no silent copy): %s" % str(e)[:40], True)
+check("slerp: a strided view is converted once, same result",
+      np.array_equal(rotkit.slerp(q[::2][:-1], q[1::2][:len(q[::2]) - 1], 0.5),
+                     rotkit.slerp(np.ascontiguousarray(q[::2][:-1]),
+                                  np.ascontiguousarray(q[1::2][:len(q[::2]) - 1]), 0.5)))
 
 # ---- curves: a C2 spline through sparse keyframes ----------------------------
 orb = np.loadtxt(os.path.join(data, "orb-keyframes.txt"))
