@@ -23,6 +23,7 @@ project(rotkit VERSION 0.3.0 DESCRIPTION "Interpolation and smoothing of 3-D rot
 # must be added to this list. The SIMD kernels, once they exist, go here too
 # (src/simd/*.c), compiled like the rest (see ROTKIT_SIMD below).
 set(ROTKIT_SOURCES
+  src/align.c
   src/curve.c
   src/curve_bezier.c
   src/curve_many.c
