@@ -24,6 +24,8 @@ project(rotkit VERSION 0.3.0 DESCRIPTION "Interpolation and smoothing of 3-D rot
 # (src/simd/*.c), compiled like the rest (see ROTKIT_SIMD below).
 set(ROTKIT_SOURCES
   src/align.c
+  src/bspline.c
+  src/bspline_basis.c
   src/curve.c
   src/curve_bezier.c
   src/curve_many.c
@@ -38,6 +40,7 @@ set(ROTKIT_SOURCES
   src/mean_iter.c
   src/mean_quat.c
   src/mean_table.c
+  src/bspline_fit.c
   src/options.c
   src/pose_curve.c
   src/pose_smooth.c
