@@ -4,6 +4,8 @@
  *   rotkit resample --method KIND (--at FILE | --rate HZ) [-o OUT] IN
  *   rotkit smooth   (--width N | --window S | --method exp --tau S) [options] IN
  *   rotkit mean     --method karcher|quat|svd|median [-o OUT] IN
+ *   rotkit fit      --dt S [--lambda L] [--robust huber|cauchy --scale DEG]
+ *                   (--rate HZ | --at FILE) [--omega] [-o OUT] IN
  *
  * Exit status: 0 success; 1 I/O error or the library refused the data (the
  * message says why); 2 usage error or malformed input (the message names the
@@ -37,6 +39,7 @@ static const char usage_main[] =
     "  resample   evaluate a curve through the poses at new times\n"
     "  smooth     smooth the poses with a sliding window\n"
     "  mean       print the mean pose\n"
+    "  fit        fit a smooth B-spline to the rotations and resample it\n"
     "  help CMD   the options of CMD (same as: rotkit CMD --help)\n"
     "\n"
     "IN is a trajectory file, '-' for standard input. Formats (--format):\n"
@@ -93,6 +96,43 @@ static const char usage_resample[] =
     "                     succeeds; a device, FIFO or /dev/stdout is written\n"
     "                     directly); default standard output\n"
     "  -h, --help         this text\n";
+
+static const char usage_fit[] =
+    "usage: rotkit fit --dt SECONDS [--lambda L] [--robust huber|cauchy --scale DEG]\n"
+    "                  (--rate HZ | --at FILE) [options] IN\n"
+    "\n"
+    "Fit a cumulative cubic B-spline on SO(3) (uniform knots every --dt\n"
+    "seconds) to the rotations of IN by least squares, and write it at new\n"
+    "times. It smooths as well as interpolates: noise shorter than about dt is\n"
+    "averaged out, and gaps in the data are bridged by the smoothness term.\n"
+    "Positions are interpolated (not smoothed) by a natural cubic spline\n"
+    "through the input positions, as resample --method spline does.\n"
+    "The fit's RMS residual angle is printed on standard error.\n"
+    "\n"
+    "  --dt S             knot spacing in seconds (> 0; e.g. 5 sample spacings)\n"
+    "  --lambda L         weight of the smoothness term L * integral |alpha|^2 dt\n"
+    "                     (alpha in rad/s^2; default 0: least squares only, which\n"
+    "                     fails on a gap longer than about 3 dt)\n"
+    "  --robust LOSS      huber | cauchy: a robust loss for outliers; needs --scale\n"
+    "  --scale DEG        the robust loss's scale, in degrees (> 0)\n"
+    "  --at FILE          write at the timestamps in the first column of FILE\n"
+    "                     ('-' for stdin), in the file's order; times outside the\n"
+    "                     input's time range are dropped (with a note)\n"
+    "  --rate HZ          write at t0, t0 + 1/HZ, ... up to the last input time\n"
+    "  --omega            append body angular velocity columns wx wy wz (rad/s),\n"
+    "                     the spline's own (analytic) rate\n"
+    "  --duplicates P     input lines with a repeated timestamp: error (default) |\n"
+    "                     first | last | mean\n"
+    "  --format FMT       input format: tum (default) | euroc | csv\n"
+    "  --at-format FMT    format of the --at file (default: --format)\n"
+    "  --out-format FMT   output format (default: the input format)\n"
+    "  --precision N      print numbers with N significant digits\n"
+    "  -o OUT             write OUT (a regular file is replaced only if the run\n"
+    "                     succeeds); default standard output\n"
+    "  -h, --help         this text\n"
+    "\n"
+    "Exit status: 0 ok; 1 I/O error or the fit failed (e.g. a gap that --lambda 0\n"
+    "cannot bridge); 2 usage error or malformed input.\n";
 
 static const char usage_smooth[] =
     "usage: rotkit smooth (--width N | --window SECONDS | --method exp --tau SECONDS)\n"
@@ -195,6 +235,10 @@ typedef struct args {
     const char *window;
     const char *tau;
     const char *max_correction;
+    const char *dt;
+    const char *lambda;
+    const char *robust;
+    const char *scale;
     int omega;
     int force;
     int correction;
@@ -224,11 +268,14 @@ static int accepts(const char *cmd, const char *opt)
                                          "window", "tau", "causal", "max-correction",
                                          "correction",
                                          NULL};
+    static const char *const fit[] = {"dt", "lambda", "robust", "scale", "at", "rate",
+                                      "omega", "at-format", "duplicates", NULL};
     for (int i = 0; common[i]; i++)
         if (strcmp(opt, common[i]) == 0)
             return 1;
     const char *const *list = strcmp(cmd, "resample") == 0 ? resample
                               : strcmp(cmd, "smooth") == 0 ? smooth
+                              : strcmp(cmd, "fit") == 0    ? fit
                                                            : NULL;
     for (int i = 0; list && list[i]; i++)
         if (strcmp(opt, list[i]) == 0)
@@ -325,6 +372,14 @@ static int parse_args(int argc, char **argv, const char *help, args *a)
             a->tau = val;
         else if (strcmp(name, "max-correction") == 0)
             a->max_correction = val;
+        else if (strcmp(name, "dt") == 0)
+            a->dt = val;
+        else if (strcmp(name, "lambda") == 0)
+            a->lambda = val;
+        else if (strcmp(name, "robust") == 0)
+            a->robust = val;
+        else if (strcmp(name, "scale") == 0)
+            a->scale = val;
         else {
             traj_format f;
             if (traj_format_parse(val, &f) != 0)
@@ -1890,6 +1945,257 @@ static int cmd_mean(const args *a)
 }
 
 
+/* ---- fit ----------------------------------------------------------------- */
+
+/* More knots than this are refused (a --dt in the wrong unit). */
+#define FIT_MAX_CTRL 1e8
+#define FIT_DEG 0.017453292519943295 /* pi / 180 */
+
+static int cmd_fit(const args *a)
+{
+    if (a->method)
+        return usage_error(a->cmd, "fit has no --method (it fits a cubic B-spline), got '%s'",
+                           a->method);
+    if (!a->dt)
+        return usage_error(a->cmd, "give --dt SECONDS (the knot spacing)%s", "");
+    double dt = 0, lambda = 0, scale_deg = 0;
+    if (parse_double_arg(a->cmd, "--dt", a->dt, &dt) != 0 || !(dt > 0))
+        return usage_error(a->cmd, "--dt must be a positive number of seconds, got '%s'", a->dt);
+    if (a->lambda && (parse_double_arg(a->cmd, "--lambda", a->lambda, &lambda) != 0 ||
+                      !(lambda >= 0)))
+        return usage_error(a->cmd, "--lambda must be a number >= 0, got '%s'", a->lambda);
+    rot_robust_loss loss = ROT_LOSS_SQUARED;
+    if (a->robust) {
+        if (strcmp(a->robust, "huber") == 0)
+            loss = ROT_LOSS_HUBER;
+        else if (strcmp(a->robust, "cauchy") == 0)
+            loss = ROT_LOSS_CAUCHY;
+        else
+            return usage_error(a->cmd, "unknown --robust loss '%s' (huber, cauchy)", a->robust);
+        if (!a->scale)
+            return usage_error(a->cmd, "--robust %s needs --scale DEG", a->robust);
+        if (parse_double_arg(a->cmd, "--scale", a->scale, &scale_deg) != 0 ||
+            !(scale_deg > 0) || !(scale_deg <= 180))
+            return usage_error(a->cmd, "--scale must be a positive number of degrees (at most "
+                                       "180), got '%s'", a->scale);
+    } else if (a->scale) {
+        return usage_error(a->cmd, "--scale is for --robust huber|cauchy%s", "");
+    }
+    if (!!a->at == !!a->rate)
+        return usage_error(a->cmd, "give exactly one of --at FILE and --rate HZ%s", "");
+    double rate = 0;
+    if (a->rate && (parse_double_arg(a->cmd, "--rate", a->rate, &rate) != 0 || !(rate > 0)))
+        return usage_error(a->cmd, "--rate must be a positive number of samples per second, got '%s'",
+                           a->rate);
+    int precision;
+    if (parse_precision(a, &precision) != 0)
+        return TRAJ_EXIT_INPUT;
+    traj_dup_policy dup;
+    int rc = parse_duplicates(a, &dup);
+    if (rc != 0)
+        return rc;
+    if (a->at && strcmp(a->at, "-") == 0 && strcmp(a->in, "-") == 0)
+        return usage_error(a->cmd, "IN and --at cannot both be standard input%s", "");
+    const char *in_name = strcmp(a->in, "-") == 0 ? "<stdin>" : a->in;
+    const char *at_name = a->at && strcmp(a->at, "-") == 0 ? "<stdin>" : a->at;
+
+    traj_origin origin = {0};
+    traj keys, at;
+    memset(&at, 0, sizeof at);
+    rc = traj_read_dup(PROG, a->in, a->fmt, 0, dup, &origin, &keys);
+    if (rc != 0)
+        return read_status(rc);
+    if (a->at) {
+        rc = traj_read(PROG, a->at, a->at_fmt, TRAJ_TIMES_ONLY | TRAJ_KEEP_TOKENS, &origin, &at);
+        if (rc != 0) {
+            traj_free(&keys);
+            return read_status(rc);
+        }
+    }
+    double T0 = keys.t[0], T1 = keys.t[keys.n - 1];
+    int status = TRAJ_EXIT_OK;
+    rot_bspline *spline = NULL;
+    rot_pose_curve *pcurve = NULL;
+    rot_quat *q = NULL, *samples = NULL;
+    rot_vec3 *w = NULL;
+    rot_pose *poses = NULL;
+    double *tt = NULL;
+    size_t *src = NULL;
+    outfile of;
+    memset(&of, 0, sizeof of);
+    traj_grid grid;
+    int exact_grid = 0;
+    size_t ntimes = 0, nout = 0;
+    char b1[40];
+    if ((T1 - T0) / dt > FIT_MAX_CTRL) {
+        fmt_count(b1, sizeof b1, (T1 - T0) / dt);
+        fprintf(stderr, "%s fit: --dt %s on %.3g s of %s would make %s knots: too many (is "
+                        "--dt in seconds?)\n", PROG, a->dt, T1 - T0, in_name, b1);
+        status = TRAJ_EXIT_INPUT;
+        goto done;
+    }
+    if (a->at) {
+        size_t inside = 0;
+        for (size_t i = 0; i < at.n; i++)
+            inside += at.t[i] >= T0 && at.t[i] <= T1;
+        if (inside == 0) {
+            fprintf(stderr, "%s fit: none of the %zu times of %s is inside the time range of "
+                            "%s\n", PROG, at.n, at_name, in_name);
+            status = TRAJ_EXIT_INPUT;
+            goto done;
+        }
+        if (inside < at.n)
+            fprintf(stderr, "%s fit: note: dropped %zu of %zu times of %s outside the time "
+                            "range of %s\n", PROG, at.n - inside, at.n, at_name, in_name);
+        ntimes = at.n;
+    } else {
+        double nn = floor((T1 - T0) * rate * (1.0 + 1e-12)) + 1.0;
+        if (traj_grid_init(&grid, &origin, a->rate) == 0 && keys.ns_last_exact) {
+            exact_grid = 1;
+            nn = (double)traj_grid_count(&grid, keys.ns_last);
+        }
+        if (nn > RESAMPLE_CAP) {
+            fmt_count(b1, sizeof b1, nn);
+            fprintf(stderr, "%s fit: --rate %s on %.3g s of %s would write %s samples (more "
+                            "than 1e8); is the rate in Hz?\n",
+                    PROG, a->rate, T1 - T0, in_name, b1);
+            status = TRAJ_EXIT_INPUT;
+            goto done;
+        }
+        ntimes = (size_t)nn;
+    }
+
+    /* The fit: rotations only (the library fits poses only through
+     * rot_pose_bspline_fit, not used here: see the help text). */
+    samples = malloc(keys.n * sizeof *samples);
+    if (!samples) {
+        fprintf(stderr, "%s fit: out of memory\n", PROG);
+        status = TRAJ_EXIT_FAIL;
+        goto done;
+    }
+    for (size_t i = 0; i < keys.n; i++)
+        samples[i] = keys.pose[i].q;
+    rot_bspline_fit_options fopt = ROT_BSPLINE_FIT_OPTIONS_INIT;
+    fopt.lambda = lambda;
+    fopt.loss = loss;
+    if (loss != ROT_LOSS_SQUARED)
+        fopt.loss_scale = scale_deg * FIT_DEG;
+    fopt.extrapolate = ROT_CURVE_EXTRAPOLATE_CLAMP;
+    rot_bspline_fit_info info;
+    rot_status st = rot_bspline_fit(keys.t, samples, NULL, keys.n, dt, &fopt, &spline, &info);
+    if (st == ROT_ENOCONV) {
+        fprintf(stderr, "%s fit: note: the fit did not converge in %u iterations; writing the "
+                        "best spline found\n", PROG, info.iterations);
+    } else if (st != ROT_OK) {
+        const char *hint = st == ROT_EDEGENERATE
+                               ? " (a gap longer than about 3 x --dt leaves control rotations "
+                                 "without data: give --lambda > 0 to bridge it, or a larger --dt)"
+                               : "";
+        fprintf(stderr, "%s fit: cannot fit the %zu rotations of %s with --dt %s: %s%s\n", PROG,
+                keys.n, in_name, a->dt, rot_strerror(st), hint);
+        status = TRAJ_EXIT_FAIL;
+        goto done;
+    }
+    /* positions: the natural cubic spline through the input positions */
+    rot_pose_curve_options popt = ROT_POSE_CURVE_OPTIONS_INIT;
+    popt.translation = ROT_POSE_TRANSLATION_SPLINE;
+    st = rot_pose_curve_create_ex(ROT_CURVE_SLERP, keys.t, keys.pose, keys.n, &popt, &pcurve);
+    if (st != ROT_OK) {
+        fprintf(stderr, "%s fit: cannot build the position spline through the %zu poses of %s: "
+                        "%s\n", PROG, keys.n, in_name, rot_strerror(st));
+        status = TRAJ_EXIT_FAIL;
+        goto done;
+    }
+    q = malloc(CHUNK * sizeof *q);
+    w = malloc(CHUNK * sizeof *w);
+    poses = malloc(CHUNK * sizeof *poses);
+    tt = malloc(CHUNK * sizeof *tt);
+    src = malloc(CHUNK * sizeof *src);
+    if (!q || !w || !poses || !tt || !src) {
+        fprintf(stderr, "%s fit: out of memory\n", PROG);
+        status = TRAJ_EXIT_FAIL;
+        goto done;
+    }
+    if (outfile_open(&of, PROG, a->out) != 0) {
+        status = TRAJ_EXIT_FAIL;
+        goto done;
+    }
+    traj_writer wr;
+    traj_writer_init(&wr, of.f, a->at ? a->at_fmt : a->fmt, a->out_fmt, a->omega, precision,
+                     &origin);
+    traj_write_header(&wr);
+    size_t k = 0;
+    while (k < ntimes) {
+        size_t m = 0;
+        for (; k < ntimes && m < CHUNK; k++) {
+            double t;
+            if (a->at) {
+                t = at.t[k];
+                if (t < T0 || t > T1)
+                    continue;
+            } else {
+                t = (double)k / rate;
+                if (t > T1 - T0)
+                    t = T1 - T0;
+                t += T0;
+            }
+            tt[m] = t;
+            src[m] = k;
+            m++;
+        }
+        if (m == 0)
+            continue;
+        st = rot_bspline_eval_n(spline, tt, m, q, a->omega ? w : NULL, NULL);
+        if (st == ROT_OK)
+            st = rot_pose_curve_eval_n(pcurve, tt, m, poses, NULL, NULL);
+        if (st != ROT_OK) {
+            status = lib_error(a->cmd, "spline evaluation failed", st);
+            goto done;
+        }
+        for (size_t j = 0; j < m; j++) {
+            const char *tok = NULL;
+            size_t toklen = 0;
+            char gbuf[64];
+            if (a->at) {
+                tok = traj_token(&at, src[j]);
+                toklen = strlen(tok);
+            } else if (exact_grid) {
+                int l = traj_grid_text(&grid, src[j], gbuf, sizeof gbuf);
+                if (l > 0) {
+                    tok = gbuf;
+                    toklen = (size_t)l;
+                }
+            }
+            traj_write_sample(&wr, tok, toklen, tt[j], &q[j], &poses[j].t, &w[j]);
+        }
+        nout += m;
+        if (ferror(of.f))
+            break; /* reported by outfile_commit */
+    }
+    if (outfile_commit(&of) != 0) {
+        status = TRAJ_EXIT_FAIL;
+        goto done;
+    }
+    fprintf(stderr, "%s fit: rms residual %.6g deg (max %.6g deg) over %zu samples; %zu "
+                    "control rotations, %u iterations; wrote %zu samples\n",
+            PROG, info.rms_residual / FIT_DEG, info.max_residual / FIT_DEG,
+            info.n_samples, info.n_ctrl, info.iterations, nout);
+done:
+    if (status != TRAJ_EXIT_OK)
+        outfile_abort(&of);
+    rot_bspline_free(spline);
+    rot_pose_curve_free(pcurve);
+    free(samples);
+    free(q);
+    free(w);
+    free(poses);
+    free(tt);
+    free(src);
+    traj_free(&keys);
+    traj_free(&at);
+    return status;
+}
+
 /* ---- main ---------------------------------------------------------------- */
 
 int main(int argc, char **argv)
@@ -1900,7 +2206,8 @@ int main(int argc, char **argv)
         int (*run)(const args *);
     } cmds[] = {{"resample", usage_resample, cmd_resample},
                 {"smooth", usage_smooth, cmd_smooth},
-                {"mean", usage_mean, cmd_mean}};
+                {"mean", usage_mean, cmd_mean},
+                {"fit", usage_fit, cmd_fit}};
     size_t ncmd = sizeof cmds / sizeof cmds[0];
     if (argc < 2) {
         fputs(usage_main, stderr);
@@ -1941,5 +2248,5 @@ int main(int argc, char **argv)
             return rc;
         return cmds[i].run(&a);
     }
-    return usage_error(NULL, "unknown command '%s' (resample, smooth, mean)", c);
+    return usage_error(NULL, "unknown command '%s' (resample, smooth, mean, fit)", c);
 }
