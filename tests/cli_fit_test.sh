@@ -1,0 +1,137 @@
+#!/bin/sh
+# cli_fit_test.sh -- end-to-end checks of `rotkit fit`. Usage:
+#   cli_fit_test.sh ROTKIT DATA_DIR TEST_DATA_DIR WORK_DIR
+#   ROTKIT         the rotkit executable
+#   DATA_DIR       examples/data/tum-fr1-xyz
+#   TEST_DATA_DIR  tests/data (fr1xyz_dups_gap.txt: repeated lines, a 1 s gap)
+#   WORK_DIR       a scratch directory (created, emptied)
+# References: closed forms (a constant-rate rotation is a B-spline exactly:
+# the fit gives it back, its residual 0 and its rate), the recorded data's
+# own sample count, and exit codes with OUT untouched on every error.
+# Plain POSIX sh + awk; one line per check; exit 1 if any failed.
+set -u
+R=$1
+D=$2
+T=$3
+W=$4
+rm -rf "$W"
+mkdir -p "$W" || exit 1
+. "$(dirname "$0")/cli_lib.sh" # fails, pass, fail, run, expect_err
+cd "$W" || exit 1
+GT=$D/groundtruth.txt
+EST=$D/rgbdslam-estimate.txt
+GAP=$T/fr1xyz_dups_gap.txt
+datalines() { grep -v '^[[:space:]]*#' "$1" | grep -c -v '^[[:space:]]*$'; }
+
+# ---- help ----------------------------------------------------------------
+run help_fit 0 "$R" fit --help
+grep -q 'usage: rotkit fit' help_fit.out && pass "help_fit text" || fail "help_fit text"
+run helpcmd_fit 0 "$R" help fit
+run help_main_lists_fit 0 "$R" --help
+grep -q '^  fit ' help_main_lists_fit.out && pass "main help lists fit" || fail "main help lists fit"
+
+# ---- bad options: exit 2, OUT untouched, one message naming the mistake ---
+bad() { # NAME PATTERN ARGS...
+    name=$1
+    pat=$2
+    shift 2
+    echo precious > "keep_$name.txt"
+    run "$name" 2 "$R" fit "$@" -o "keep_$name.txt" "$GT"
+    expect_err "$name" "$pat"
+    [ "$(cat "keep_$name.txt")" = precious ] && pass "$name: OUT untouched" || fail "$name: OUT clobbered"
+}
+bad no_dt "give --dt" --rate 10
+bad dt_zero "--dt must be a positive" --dt 0 --rate 10
+bad dt_neg "--dt must be a positive" --dt -1 --rate 10
+bad dt_text "--dt must be a positive" --dt abc --rate 10
+bad dt_inf "--dt must be a positive" --dt inf --rate 10
+bad lambda_neg "--lambda must be a number >= 0" --dt 0.05 --lambda -1 --rate 10
+bad lambda_nan "--lambda must be a number >= 0" --dt 0.05 --lambda nan --rate 10
+bad robust_bad "unknown --robust loss 'l1'" --dt 0.05 --robust l1 --scale 1 --rate 10
+bad robust_noscale "--robust huber needs --scale" --dt 0.05 --robust huber --rate 10
+bad scale_alone "--scale is for --robust" --dt 0.05 --scale 1 --rate 10
+bad scale_zero "--scale must be a positive number of degrees" --dt 0.05 --robust cauchy --scale 0 --rate 10
+bad both_times "exactly one of --at FILE and --rate HZ" --dt 0.05 --rate 10 --at "$EST"
+bad no_times "exactly one of --at FILE and --rate HZ" --dt 0.05
+bad rate_zero "--rate must be a positive" --dt 0.05 --rate 0
+bad method "fit has no --method" --dt 0.05 --method spline --rate 10
+bad other_opt "unknown option '--width'" --dt 0.05 --width 5 --rate 10
+bad omega_value "--omega takes no value" --dt 0.05 --omega=1 --rate 10
+bad dt_tiny "too many" --dt 1e-9 --rate 10
+
+# ---- the recorded data ---------------------------------------------------
+run gt_rate 0 "$R" fit --dt 0.05 --rate 50 "$GT"
+n=$(datalines gt_rate.out)
+if [ "$n" -ge 1500 ] && [ "$n" -le 1510 ]; then pass "gt_rate: $n samples"; else fail "gt_rate: $n samples"; fi
+# the residual line: rms and max in degrees, the sample and control counts
+# (3000 samples; 30.1 s / 0.05 s = 603 segments, 606 controls, or one less)
+expect_err gt_rate "rotkit fit: rms residual"
+awk '/rms residual/ { for (i = 1; i <= NF; i++) { if ($i == "residual") r = $(i + 1); if ($i == "over") s = $(i + 1); if ($i == "control") c = $(i - 1) } }
+     END { exit !(r > 0 && r < 1 && s == 3000 && c >= 604 && c <= 607) }' gt_rate.err &&
+    pass "gt_rate: residual line (rms < 1 deg, 3000 samples, ~605 controls)" || fail "gt_rate: residual line"
+run gt_at 0 "$R" fit --dt 0.05 --lambda 1e-5 --at "$EST" --omega "$GT"
+n=$(datalines gt_at.out)
+[ "$n" -gt 700 ] && [ "$n" -le 788 ] && pass "gt_at: $n samples" || fail "gt_at: $n samples"
+awk '!/^#/ && NF != 11 { bad = 1 } END { exit bad }' gt_at.out && pass "gt_at: 11 columns" || fail "gt_at: 11 columns"
+awk '!/^#/ { print $1 }' gt_at.out > at_times.txt
+awk '!/^#/ { print $1 }' "$EST" > est_times.txt
+if grep -F -x -f at_times.txt est_times.txt | cmp -s - at_times.txt; then pass "gt_at: timestamps copied"; else fail "gt_at: timestamps copied"; fi
+# times outside the input's range are dropped, with a note
+printf '# t\n1305031090.0\n1305031100.5\n1305031200.0\n' > at_out.txt
+run at_outside 0 "$R" fit --dt 0.05 --at at_out.txt "$GT"
+[ "$(datalines at_outside.out)" -eq 1 ] && pass "at_outside: 1 sample" || fail "at_outside: $(datalines at_outside.out) samples"
+expect_err at_outside "note: dropped 2 of 3 times"
+printf '1305031090.0\n' > at_none.txt
+echo precious > keep_none.txt
+run at_none 2 "$R" fit --dt 0.05 --at at_none.txt -o keep_none.txt "$GT"
+[ "$(cat keep_none.txt)" = precious ] && pass "at_none: OUT untouched" || fail "at_none: OUT clobbered"
+# unit quaternions out
+awk '!/^#/ { n = $5*$5 + $6*$6 + $7*$7 + $8*$8; if (n < 1 - 1e-12 || n > 1 + 1e-12) bad = 1 } END { exit bad }' gt_at.out &&
+    pass "gt_at: unit quaternions" || fail "gt_at: unit quaternions"
+
+# ---- closed form: a constant-rate rotation is a B-spline exactly -----------
+# q(t) = (0, 0, sin(w t / 2), cos(w t / 2)), w = 0.8 rad/s about z, sampled at
+# 100 Hz for 5 s (every third sample stored as -q), positions on a line.
+awk 'BEGIN { w = 0.8; for (k = 0; k <= 500; k++) { t = k / 100; s = (k % 3 == 0) ? -1 : 1
+      printf "%.2f %.17g 0 0 0 0 %.17g %.17g\n", 100 + t, 0.5 * t, s * sin(w * t / 2), s * cos(w * t / 2) } }' > geo.txt
+run geo 0 "$R" fit --dt 0.1 --rate 20 --omega --precision 17 geo.txt
+awk '!/^#/ { t = $1 - 100; w = 0.8; s = ($7 * sin(w * t / 2) + $8 * cos(w * t / 2) < 0) ? -1 : 1
+      dz = s * $7 - sin(w * t / 2); dw = s * $8 - cos(w * t / 2)
+      if (dz > 1e-9 || dz < -1e-9 || dw > 1e-9 || dw < -1e-9 || $5 != 0 && ($5 > 1e-9 || $5 < -1e-9)) bad = 1
+      if ($11 - w > 1e-7 || $11 - w < -1e-7 || $9 > 1e-7 || $9 < -1e-7 || $10 > 1e-7 || $10 < -1e-7) bad = 1
+      p = $2 - 0.5 * t; if (p > 1e-9 || p < -1e-9) bad = 1; n++ }
+     END { exit bad || n != 101 }' geo.out &&
+    pass "geo: rotation, omega = (0, 0, 0.8) and position recovered" || fail "geo: not recovered"
+awk '/rms residual/ { for (i = 1; i <= NF; i++) if ($i == "residual") r = $(i + 1) } END { exit !(r < 1e-6) }' geo.err &&
+    pass "geo: rms residual ~ 0" || fail "geo: rms residual not ~ 0"
+
+# ---- robust loss: 30 degree outliers on every 10th sample -----------------
+awk '!/^#/ { t = $1 - 100; if (NR % 10 == 5) { a = (0.8 * t + 0.5236) / 2; $7 = sin(a); $8 = cos(a) } print }' geo.txt > outl.txt
+run outl_plain 0 "$R" fit --dt 0.1 --rate 20 --precision 17 outl.txt
+run outl_cauchy 0 "$R" fit --dt 0.1 --rate 20 --precision 17 --robust cauchy --scale 1 outl.txt
+err() { # largest angle (deg) from the truth
+    awk '!/^#/ { t = $1 - 100; d = $7 * sin(0.4 * t) + $8 * cos(0.4 * t); if (d < 0) d = -d; if (d > 1) d = 1
+          a = 2 * atan2(sqrt(1 - d * d), d) * 57.29577951308232; if (a > m) m = a } END { printf "%.6f\n", m }' "$1"
+}
+ep=$(err outl_plain.out)
+ec=$(err outl_cauchy.out)
+awk -v p="$ep" -v c="$ec" 'BEGIN { exit !(p > 1 && c < 0.01) }' &&
+    pass "outliers: plain fit off by $ep deg, cauchy by $ec deg" || fail "outliers: plain $ep deg, cauchy $ec deg"
+
+# ---- gaps: lambda 0 cannot bridge a 1 s gap at dt 0.05 (exit 1, OUT kept) --
+echo precious > keep_gap.txt
+run gap_nolambda 1 "$R" fit --dt 0.05 --rate 50 --duplicates first -o keep_gap.txt "$GAP"
+expect_err gap_nolambda "give --lambda > 0"
+[ "$(cat keep_gap.txt)" = precious ] && pass "gap_nolambda: OUT untouched" || fail "gap_nolambda: OUT clobbered"
+run gap_lambda 0 "$R" fit --dt 0.05 --lambda 1e-4 --rate 50 --duplicates first -o keep_gap.txt "$GAP"
+n=$(datalines keep_gap.txt)
+[ "$n" -ge 1500 ] && pass "gap_lambda: OUT written ($n samples, the gap filled)" || fail "gap_lambda: $n samples"
+run gap_dups 2 "$R" fit --dt 0.05 --lambda 1e-4 --rate 50 "$GAP"
+# malformed input
+printf '1 0 0 0 0 0 0 1\n2 0 0 0 oops 0 0 1\n' > broken.txt
+run broken 2 "$R" fit --dt 0.5 --rate 10 broken.txt
+expect_err broken "broken.txt:2"
+run missing 1 "$R" fit --dt 0.5 --rate 10 no-such-file.txt
+
+echo "$fails failed"
+[ "$fails" -eq 0 ]
