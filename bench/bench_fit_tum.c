@@ -1,0 +1,290 @@
+/* bench_fit_tum.c -- the evaluation of issue 13 on recorded data: the
+ * B-spline fit (rot_bspline_fit) against the best windowed smoother of the
+ * library, on the TUM RGB-D freiburg1_xyz ground truth (examples/data/
+ * tum-fr1-xyz/groundtruth.txt = /work/shared/data/tum-fr1-xyz, 3000 poses
+ * at ~100 Hz over 30.1 s, one 110 ms gap near t = 10.17 s).
+ *
+ * Noise: each ground-truth rotation R_k is replaced by R_k Exp(n_k), n_k
+ * isotropic Gaussian with per-axis standard deviation 0.5 deg / sqrt(3), so
+ * the RMS noise angle is 0.5 deg (fixed seed: splitmix64 + Box-Muller).
+ * Error: the angle |Log(R_k^-1 S_k)| between the estimate S_k at the sample
+ * times and the noiseless ground truth R_k, RMS over all samples ("all")
+ * and over the samples within 0.25 s of either edge of the gap ("gap").
+ *
+ * The fit's parameters come from a rule, not from the truth: dt = 5 median
+ * sample spacings, lambda = 0 (plain least squares; the 110 ms gap is
+ * shorter than 3 dt, so no smoothness term is needed to bridge it).
+ * Rows with other dt and lambda are printed for context.
+ * The smoothers are chosen with the truth (an oracle, which favours them):
+ * the best over rot_smooth (QUAT, SVD, KARCHER; box windows of 3 .. 41
+ * samples) and rot_smooth_timed (QUAT, SVD, KARCHER; triweight, Gaussian
+ * and box kernels; half-widths 10 .. 300 ms; with and without max_gap =
+ * 5 median spacings so windows do not cross the gap), by the overall RMS;
+ * the best at the gap is printed too.
+ * Timing: one fit against one rot_smooth_timed QUAT call (the best-of and
+ * the median of 7 runs each, in the same run). */
+#include "bench.h"
+#include "rotkit.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define DEG 0.017453292519943295
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* Read 'timestamp tx ty tz qx qy qz qw' lines (# comments). */
+static size_t read_tum(const char *path, double **t, rot_quat **q)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return 0;
+    size_t cap = 4096, n = 0;
+    *t = malloc(cap * sizeof **t);
+    *q = malloc(cap * sizeof **q);
+    char line[512];
+    while (*t && *q && fgets(line, sizeof line, f)) {
+        if (line[0] == '#')
+            continue;
+        double v[8];
+        if (sscanf(line, "%lf %lf %lf %lf %lf %lf %lf %lf", &v[0], &v[1], &v[2], &v[3], &v[4],
+                   &v[5], &v[6], &v[7]) != 8)
+            continue;
+        if (n == cap)
+            break; /* the file has 3000 lines */
+        (*t)[n] = v[0];
+        rot_quat r = {v[4], v[5], v[6], v[7]};
+        if (rot_quat_normalize(&r, &(*q)[n]) != ROT_OK)
+            continue;
+        n++;
+    }
+    fclose(f);
+    return n;
+}
+
+typedef struct errs {
+    double all, gap, max;
+} errs;
+
+static errs error_to_truth(const double *t, const rot_quat *truth, const rot_quat *est, size_t n,
+                           double gap_lo, double gap_hi)
+{
+    double s = 0, sg = 0, mx = 0;
+    size_t ng = 0;
+    for (size_t k = 0; k < n; k++) {
+        double a = rot_quat_distance(&truth[k], &est[k]);
+        s += a * a;
+        mx = a > mx ? a : mx;
+        if ((t[k] >= gap_lo - 0.25 && t[k] <= gap_lo) || (t[k] >= gap_hi && t[k] <= gap_hi + 0.25)) {
+            sg += a * a;
+            ng++;
+        }
+    }
+    errs e = {sqrt(s / (double)n), ng ? sqrt(sg / (double)ng) : 0.0, mx};
+    return e;
+}
+
+static double gauss(uint64_t *st)
+{
+    double u1 = bench_uniform(st), u2 = bench_uniform(st);
+    if (u1 < 1e-300)
+        u1 = 1e-300;
+    return sqrt(-2.0 * log(u1)) * cos(6.283185307179586 * u2);
+}
+
+typedef struct fit_arg {
+    const double *t;
+    const rot_quat *noisy;
+    size_t n;
+    double dt;
+    rot_quat *out;
+    rot_smooth_method m;
+    double h;
+} fit_arg;
+
+static void run_fit(void *p, size_t it)
+{
+    fit_arg *a = p;
+    for (size_t r = 0; r < it; r++) {
+        rot_bspline *s = NULL;
+        if (rot_bspline_fit(a->t, a->noisy, NULL, a->n, a->dt, NULL, &s, NULL) == ROT_OK)
+            bench_sink(rot_bspline_eval(s, a->t[0], a->out, NULL, NULL));
+        rot_bspline_free(s);
+    }
+}
+
+static void run_smooth(void *p, size_t it)
+{
+    fit_arg *a = p;
+    for (size_t r = 0; r < it; r++)
+        if (rot_smooth_timed(a->m, a->t, a->noisy, a->n, a->h, NULL, a->out, NULL) == ROT_OK)
+            bench_sink(a->out[0].w);
+}
+
+/* best-of and median of 7 single calls, seconds */
+static void time7(void (*fn)(void *, size_t), void *arg, double *best, double *med)
+{
+    double v[7];
+    for (int i = 0; i < 7; i++) {
+        double t0 = bench_now();
+        fn(arg, 1);
+        v[i] = bench_now() - t0;
+    }
+    qsort(v, 7, sizeof v[0], cmp_double);
+    *best = v[0];
+    *med = v[3];
+}
+
+void bench_fit_tum(bench_ctx *ctx);
+void bench_fit_tum(bench_ctx *ctx)
+{
+    (void)ctx;
+    double *tabs = NULL;
+    rot_quat *truth = NULL;
+    size_t n = read_tum(ROT_EXAMPLE_DATA "/tum-fr1-xyz/groundtruth.txt", &tabs, &truth);
+    if (n < 100) {
+        printf("fit_tum: cannot read %s\n", ROT_EXAMPLE_DATA "/tum-fr1-xyz/groundtruth.txt");
+        free(tabs);
+        free(truth);
+        return;
+    }
+    double *t = malloc(n * sizeof *t), *sp = malloc(n * sizeof *sp);
+    rot_quat *noisy = malloc(n * sizeof *noisy), *est = malloc(n * sizeof *est);
+    if (!t || !sp || !noisy || !est)
+        goto done;
+    for (size_t k = 0; k < n; k++)
+        t[k] = tabs[k] - tabs[0];
+    /* the gap: the longest step */
+    size_t ig = 0;
+    for (size_t k = 0; k + 1 < n; k++) {
+        sp[k] = t[k + 1] - t[k];
+        if (sp[k] > sp[ig])
+            ig = k;
+    }
+    double gap_lo = t[ig], gap_hi = t[ig + 1];
+    qsort(sp, n - 1, sizeof *sp, cmp_double);
+    double med = sp[(n - 1) / 2];
+    uint64_t seed = 20240613u;
+    const double sigma = 0.5 * DEG / sqrt(3.0);
+    for (size_t k = 0; k < n; k++) {
+        rot_vec3 e = {sigma * gauss(&seed), sigma * gauss(&seed), sigma * gauss(&seed)};
+        rot_quat d;
+        rot_quat_from_rotvec(&e, &d);
+        rot_quat_mul(&truth[k], &d, &noisy[k]);
+    }
+    errs e0 = error_to_truth(t, truth, noisy, n, gap_lo, gap_hi);
+    printf("\nfit_tum: TUM fr1/xyz ground truth, %zu samples over %.2f s, median spacing %.2f "
+           "ms, gap %.0f ms at t = %.2f s; noise 0.5 deg RMS (seed 20240613)\n",
+           n, t[n - 1], med * 1e3, (gap_hi - gap_lo) * 1e3, gap_lo);
+    printf("  %-52s %9s %9s %9s\n", "estimate", "RMS deg", "gap deg", "max deg");
+    printf("  %-52s %9.4f %9.4f %9.4f\n", "noisy input", e0.all / DEG, e0.gap / DEG, e0.max / DEG);
+
+    /* ---- the fit, by the rule, and context rows ---- */
+    errs efit = {0, 0, 0};
+    const double mult[] = {5, 3, 8, 10};
+    const double lambdas[] = {0.0, 1e-6, 1e-5, 1e-4};
+    for (int im = 0; im < 4; im++)
+        for (int il = 0; il < 4; il++) {
+            if (im > 0 && il > 0)
+                continue;
+            double dt = mult[im] * med;
+            rot_bspline_fit_options opt = ROT_BSPLINE_FIT_OPTIONS_INIT;
+            opt.lambda = lambdas[il];
+            rot_bspline *s = NULL;
+            rot_bspline_fit_info info;
+            rot_status st = rot_bspline_fit(t, noisy, NULL, n, dt, &opt, &s, &info);
+            if (st != ROT_OK) {
+                printf("  fit dt = %g x median, lambda = %g: %s\n", mult[im], lambdas[il],
+                       rot_strerror(st));
+                rot_bspline_free(s);
+                continue;
+            }
+            st = rot_bspline_eval_n(s, t, n, est, NULL, NULL);
+            rot_bspline_free(s);
+            if (st != ROT_OK)
+                continue;
+            errs e = error_to_truth(t, truth, est, n, gap_lo, gap_hi);
+            char name[96];
+            snprintf(name, sizeof name, "%sfit dt = %g x median, lambda = %g (%u it)",
+                     im == 0 && il == 0 ? "* " : "  ", mult[im], lambdas[il], info.iterations);
+            printf("  %-52s %9.4f %9.4f %9.4f\n", name, e.all / DEG, e.gap / DEG, e.max / DEG);
+            if (im == 0 && il == 0)
+                efit = e;
+        }
+
+    /* ---- the smoothers over a grid, best by the truth ---- */
+    static const char *const mname[3] = {"karcher", "quat", "svd"};
+    static const char *const kname[3] = {"triweight", "gaussian", "box"};
+    errs best = {INFINITY, INFINITY, INFINITY}, bestg = best;
+    char bname[96] = "", bgname[96] = "";
+    for (int m = 0; m < ROT_SMOOTH_METHOD_COUNT; m++) {
+        for (size_t w = 3; w <= 41; w += 2) {
+            if (rot_smooth((rot_smooth_method)m, noisy, n, NULL, w, est) != ROT_OK)
+                continue;
+            errs e = error_to_truth(t, truth, est, n, gap_lo, gap_hi);
+            char name[96];
+            snprintf(name, sizeof name, "rot_smooth %s box width %zu", mname[m], w);
+            if (e.all < best.all) {
+                best = e;
+                snprintf(bname, sizeof bname, "%s", name);
+            }
+            if (e.gap < bestg.gap) {
+                bestg = e;
+                snprintf(bgname, sizeof bgname, "%s", name);
+            }
+        }
+        for (int kk = 0; kk < 3; kk++)
+            for (int g = 0; g < 2; g++)
+                for (double h = 0.010; h <= 0.3001; h += 0.005) {
+                    rot_timed_options opt = ROT_TIMED_OPTIONS_INIT;
+                    opt.kernel = (rot_time_kernel)kk;
+                    opt.max_gap = g ? 5 * med : 0.0;
+                    if (rot_smooth_timed((rot_smooth_method)m, t, noisy, n, h, &opt, est, NULL) !=
+                        ROT_OK)
+                        continue;
+                    errs e = error_to_truth(t, truth, est, n, gap_lo, gap_hi);
+                    char name[96];
+                    snprintf(name, sizeof name, "rot_smooth_timed %s %s H %.0f ms%s", mname[m],
+                             kname[kk], h * 1e3, g ? " max_gap" : "");
+                    if (e.all < best.all) {
+                        best = e;
+                        snprintf(bname, sizeof bname, "%s", name);
+                    }
+                    if (e.gap < bestg.gap) {
+                        bestg = e;
+                        snprintf(bgname, sizeof bgname, "%s", name);
+                    }
+                }
+    }
+    printf("  %-52s %9.4f %9.4f %9.4f\n", "best smoother (overall):", best.all / DEG,
+           best.gap / DEG, best.max / DEG);
+    printf("    = %s\n", bname);
+    printf("  %-52s %9.4f %9.4f %9.4f\n", "best smoother (at the gap):", bestg.all / DEG,
+           bestg.gap / DEG, bestg.max / DEG);
+    printf("    = %s\n", bgname);
+    printf("  fit (rule) / best smoother: overall %.3f, at the gap %.3f (vs the best at the gap "
+           "%.3f); fit gap / fit overall %.3f\n",
+           efit.all / best.all, efit.gap / best.gap, efit.gap / bestg.gap, efit.gap / efit.all);
+
+    /* ---- time ---- */
+    fit_arg fa = {t, noisy, n, 5 * med, est, ROT_SMOOTH_QUAT, 0.05};
+    double fb, fm, sb, sm;
+    time7(run_fit, &fa, &fb, &fm);
+    time7(run_smooth, &fa, &sb, &sm);
+    printf("  time: fit %.2f ms best-of / %.2f ms median; rot_smooth_timed QUAT H 50 ms %.3f / "
+           "%.3f ms; ratio %.1f best-of, %.1f median\n",
+           fb * 1e3, fm * 1e3, sb * 1e3, sm * 1e3, fb / sb, fm / sm);
+done:
+    free(tabs);
+    free(truth);
+    free(t);
+    free(sp);
+    free(noisy);
+    free(est);
+}
