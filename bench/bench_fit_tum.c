@@ -11,10 +11,15 @@
  * times and the noiseless ground truth R_k, RMS over all samples ("all")
  * and over the samples within 0.25 s of either edge of the gap ("gap").
  *
- * The fit's parameters come from a rule, not from the truth: dt = 5 median
- * sample spacings, lambda = 0 (plain least squares; the 110 ms gap is
- * shorter than 3 dt, so no smoothness term is needed to bridge it).
- * Rows with other dt and lambda are printed for context.
+ * The fit's parameters come from rules that never see the truth:
+ *   rule A (the headline): dt = 2 median sample spacings, lambda chosen by
+ *     5-fold cross-validation on the noisy data (samples k with k mod 5 = f
+ *     held out in fold f; the fit of the other 80 % predicts them; the
+ *     lambda of the smallest summed squared prediction angle over the grid
+ *     1e-7 .. 1e-2, half decades), then fitted on all samples;
+ *   rule B: dt = 5 median spacings, lambda = 0 (plain least squares).
+ * Rows with other dt and lambda are printed for context (--quick: only the
+ * rules, the smoother grid thinned).
  * The smoothers are chosen with the truth (an oracle, which favours them):
  * the best over rot_smooth (QUAT, SVD, KARCHER; box windows of 3 .. 41
  * samples) and rot_smooth_timed (QUAT, SVD, KARCHER; triweight, Gaussian
@@ -141,10 +146,73 @@ static void time7(void (*fn)(void *, size_t), void *arg, double *best, double *m
     *med = v[3];
 }
 
+/* Fit (times t, rotations q, n) with knot spacing dt and lambda; write the
+ * spline's rotations at the m times te into out. */
+static rot_status fit_eval(const double *t, const rot_quat *q, size_t n, double dt, double lambda,
+                           const double *te, size_t m, rot_quat *out, unsigned *iters)
+{
+    rot_bspline_fit_options opt = ROT_BSPLINE_FIT_OPTIONS_INIT;
+    opt.lambda = lambda;
+    rot_bspline *s = NULL;
+    rot_bspline_fit_info info;
+    rot_status st = rot_bspline_fit(t, q, NULL, n, dt, &opt, &s, &info);
+    if (st == ROT_OK) {
+        st = rot_bspline_eval_n(s, te, m, out, NULL, NULL);
+        if (iters)
+            *iters = info.iterations;
+    }
+    rot_bspline_free(s);
+    return st;
+}
+
+/* 5-fold cross-validation of lambda at knot spacing dt (rule A). */
+static double cv_lambda(const double *t, const rot_quat *q, size_t n, double dt)
+{
+    double *tin = malloc(n * sizeof *tin), *tout = malloc(n * sizeof *tout);
+    rot_quat *qin = malloc(n * sizeof *qin), *qout = malloc(n * sizeof *qout),
+             *pred = malloc(n * sizeof *pred);
+    double best = 1e-5, bestcv = INFINITY;
+    if (tin && tout && qin && qout && pred) {
+        for (double lambda = 1e-7; lambda < 1.5e-2; lambda *= 3.1622776601683795) {
+            double cv = 0.0;
+            int ok = 1;
+            for (size_t f = 0; f < 5 && ok; f++) {
+                size_t ni = 0, no = 0;
+                for (size_t k = 0; k < n; k++) {
+                    if (k % 5 == f) {
+                        tout[no] = t[k];
+                        qout[no++] = q[k];
+                    } else {
+                        tin[ni] = t[k];
+                        qin[ni++] = q[k];
+                    }
+                }
+                if (fit_eval(tin, qin, ni, dt, lambda, tout, no, pred, NULL) != ROT_OK) {
+                    ok = 0;
+                    break;
+                }
+                for (size_t k = 0; k < no; k++) {
+                    double a = rot_quat_distance(&qout[k], &pred[k]);
+                    cv += a * a;
+                }
+            }
+            if (ok && cv < bestcv) {
+                bestcv = cv;
+                best = lambda;
+            }
+        }
+    }
+    free(tin);
+    free(tout);
+    free(qin);
+    free(qout);
+    free(pred);
+    return best;
+}
+
 void bench_fit_tum(bench_ctx *ctx);
 void bench_fit_tum(bench_ctx *ctx)
 {
-    (void)ctx;
     double *tabs = NULL;
     rot_quat *truth = NULL;
     size_t n = read_tum(ROT_EXAMPLE_DATA "/tum-fr1-xyz/groundtruth.txt", &tabs, &truth);
@@ -185,13 +253,26 @@ void bench_fit_tum(bench_ctx *ctx)
     printf("  %-52s %9s %9s %9s\n", "estimate", "RMS deg", "gap deg", "max deg");
     printf("  %-52s %9.4f %9.4f %9.4f\n", "noisy input", e0.all / DEG, e0.gap / DEG, e0.max / DEG);
 
-    /* ---- the fit, by the rule, and context rows ---- */
-    errs efit = {0, 0, 0};
+    /* ---- rule A: dt = 2 median spacings, lambda by cross-validation ---- */
+    errs efit = {0, 0, 0}, efitb = {0, 0, 0};
+    double lam_cv = cv_lambda(t, noisy, n, 2 * med);
+    unsigned it_a = 0;
+    if (fit_eval(t, noisy, n, 2 * med, lam_cv, t, n, est, &it_a) == ROT_OK) {
+        efit = error_to_truth(t, truth, est, n, gap_lo, gap_hi);
+        char name[96];
+        snprintf(name, sizeof name, "A fit dt = 2 x median, CV lambda = %.2g (%u it)", lam_cv,
+                 it_a);
+        printf("  %-52s %9.4f %9.4f %9.4f\n", name, efit.all / DEG, efit.gap / DEG,
+               efit.max / DEG);
+    } else {
+        printf("  rule A: the fit failed\n");
+    }
+    /* ---- rule B and context rows ---- */
     const double mult[] = {5, 3, 8, 10};
     const double lambdas[] = {0.0, 1e-6, 1e-5, 1e-4};
     for (int im = 0; im < 4; im++)
         for (int il = 0; il < 4; il++) {
-            if (im > 0 && il > 0)
+            if ((im > 0 && il > 0) || (ctx->quick && (im > 0 || il > 0)))
                 continue;
             double dt = mult[im] * med;
             rot_bspline_fit_options opt = ROT_BSPLINE_FIT_OPTIONS_INIT;
@@ -212,10 +293,10 @@ void bench_fit_tum(bench_ctx *ctx)
             errs e = error_to_truth(t, truth, est, n, gap_lo, gap_hi);
             char name[96];
             snprintf(name, sizeof name, "%sfit dt = %g x median, lambda = %g (%u it)",
-                     im == 0 && il == 0 ? "* " : "  ", mult[im], lambdas[il], info.iterations);
+                     im == 0 && il == 0 ? "B " : "  ", mult[im], lambdas[il], info.iterations);
             printf("  %-52s %9.4f %9.4f %9.4f\n", name, e.all / DEG, e.gap / DEG, e.max / DEG);
             if (im == 0 && il == 0)
-                efit = e;
+                efitb = e;
         }
 
     /* ---- the smoothers over a grid, best by the truth ---- */
@@ -241,7 +322,7 @@ void bench_fit_tum(bench_ctx *ctx)
         }
         for (int kk = 0; kk < 3; kk++)
             for (int g = 0; g < 2; g++)
-                for (double h = 0.010; h <= 0.3001; h += 0.005) {
+                for (double h = 0.010; h <= 0.3001; h += ctx->quick ? 0.050 : 0.005) {
                     rot_timed_options opt = ROT_TIMED_OPTIONS_INIT;
                     opt.kernel = (rot_time_kernel)kk;
                     opt.max_gap = g ? 5 * med : 0.0;
@@ -268,12 +349,16 @@ void bench_fit_tum(bench_ctx *ctx)
     printf("  %-52s %9.4f %9.4f %9.4f\n", "best smoother (at the gap):", bestg.all / DEG,
            bestg.gap / DEG, bestg.max / DEG);
     printf("    = %s\n", bgname);
-    printf("  fit (rule) / best smoother: overall %.3f, at the gap %.3f (vs the best at the gap "
-           "%.3f); fit gap / fit overall %.3f\n",
-           efit.all / best.all, efit.gap / best.gap, efit.gap / bestg.gap, efit.gap / efit.all);
+    printf("  rule A / best smoother: overall %.3f, at the gap %.3f (vs the best at the gap "
+           "%.3f); rule A gap / rule A overall %.3f (best smoother: %.3f)\n",
+           efit.all / best.all, efit.gap / best.gap, efit.gap / bestg.gap, efit.gap / efit.all,
+           best.gap / best.all);
+    printf("  rule B / best smoother: overall %.3f, at the gap %.3f\n", efitb.all / best.all,
+           efitb.gap / best.gap);
 
     /* ---- time ---- */
     fit_arg fa = {t, noisy, n, 5 * med, est, ROT_SMOOTH_QUAT, 0.05};
+    /* (the timed fit is rule B's: lambda 0, dt = 5 spacings) */
     double fb, fm, sb, sm;
     time7(run_fit, &fa, &fb, &fm);
     time7(run_smooth, &fa, &sb, &sm);
