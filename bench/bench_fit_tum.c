@@ -171,7 +171,7 @@ static double cv_lambda(const double *t, const rot_quat *q, size_t n, double dt)
     double *tin = malloc(n * sizeof *tin), *tout = malloc(n * sizeof *tout);
     rot_quat *qin = malloc(n * sizeof *qin), *qout = malloc(n * sizeof *qout),
              *pred = malloc(n * sizeof *pred);
-    double best = 1e-5, bestcv = INFINITY;
+    double best = 1e-5, bestcv = (double)INFINITY;
     if (tin && tout && qin && qout && pred) {
         for (double lambda = 1e-7; lambda < 1.5e-2; lambda *= 3.1622776601683795) {
             double cv = 0.0;
@@ -302,7 +302,7 @@ void bench_fit_tum(bench_ctx *ctx)
     /* ---- the smoothers over a grid, best by the truth ---- */
     static const char *const mname[3] = {"karcher", "quat", "svd"};
     static const char *const kname[3] = {"triweight", "gaussian", "box"};
-    errs best = {INFINITY, INFINITY, INFINITY}, bestg = best;
+    errs best = {(double)INFINITY, (double)INFINITY, (double)INFINITY}, bestg = best;
     char bname[96] = "", bgname[96] = "";
     for (int m = 0; m < ROT_SMOOTH_METHOD_COUNT; m++) {
         for (size_t w = 3; w <= 41; w += 2) {

@@ -187,7 +187,7 @@ rot_status rot_align_vectors(const rot_vec3 *a, const rot_vec3 *b, const double 
         } else {
             for (int i = 0; i < 3; i++)
                 for (int j = 0; j < 3; j++)
-                    sens.m[i][j] = INFINITY;
+                    sens.m[i][j] = (double)INFINITY;
         }
     }
 
