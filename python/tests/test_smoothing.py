@@ -44,7 +44,14 @@ def test_mean_vs_scipy_and_karcher_optimality(rng):
     w = rng.random(100)
     assert rotkit.distance(rotkit.mean(q, "svd", w), Rotation.from_quat(q).mean(w).as_quat()) < 1e-12
     m, iters, step = rotkit.mean(q, return_info=True)
-    assert iters >= 1 and step <= 1e-14
+    # The stopping rule (rot_mean_options.tolerance): the distance still to
+    # go, predicted from the last two steps, is <= 1e-14 rad; so the last
+    # step itself is small but may exceed the tolerance. What the Karcher
+    # mean is: the point where the mean of the logs (the Riemannian
+    # gradient) vanishes, computed here with scipy.
+    assert iters >= 1 and step <= 1e-10
+    grad = (Rotation.from_quat(m).inv() * Rotation.from_quat(q)).as_rotvec().mean(axis=0)
+    assert np.linalg.norm(grad) <= 1e-13
     cost = lambda r: np.sum(rotkit.distance(q, r) ** 2)
     for d in rotkit.from_rotvec(rng.normal(0, 1e-4, (10, 3))):
         assert cost(m) <= cost(rotkit.quat_mul(m, d))
