@@ -53,9 +53,16 @@ set(ROTKIT_SOURCES
   src/so3.c
   src/stabilize.c
   src/svd3.c
-  # src/simd/*.c: not yet; list each file here when it is added.
+  src/simd/dispatch.c
+)
+# Kernels for AVX2 + FMA (x86-64, GCC/Clang): compiled with -mavx2 -mfma,
+# called only when the run-time dispatch (src/simd/dispatch.h) chose AVX2.
+# Listed here, not in ROTKIT_SOURCES, because they get those flags; other
+# targets compile none of them.
+set(ROTKIT_AVX2_SOURCES
 )
 list(TRANSFORM ROTKIT_SOURCES PREPEND "${PROJECT_SOURCE_DIR}/")
+list(TRANSFORM ROTKIT_AVX2_SOURCES PREPEND "${PROJECT_SOURCE_DIR}/")
 
 # PROJECT_IS_TOP_LEVEL needs CMake 3.21; compute it for 3.16.
 string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" ROTKIT_TOP_LEVEL)
@@ -139,9 +146,22 @@ endif()
 # library's with ROT_STATIC (no dllimport/dllexport). Both are
 # position-independent (the static library may end up in a shared object)
 # and hidden-visibility (only ROT_API symbols are exported).
+# AVX2 kernels: only where the compiler takes per-file -mavx2 -mfma and the
+# target is x86-64 (the dispatch then picks them at run time).
+set(ROTKIT_HAVE_AVX2 OFF)
+if(ROTKIT_SIMD AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang" AND
+   CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(ROTKIT_HAVE_AVX2 ON)
+  set_source_files_properties(${ROTKIT_AVX2_SOURCES} PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+endif()
 foreach(kind shared static)
   set(o rotkit_objects_${kind})
-  add_library(${o} OBJECT ${ROTKIT_SOURCES})
+  if(ROTKIT_HAVE_AVX2)
+    add_library(${o} OBJECT ${ROTKIT_SOURCES} ${ROTKIT_AVX2_SOURCES})
+    target_compile_definitions(${o} PRIVATE ROTKIT_HAVE_AVX2=1)
+  else()
+    add_library(${o} OBJECT ${ROTKIT_SOURCES})
+  endif()
   rotkit_c11(${o})
   set_target_properties(${o} PROPERTIES
     POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)

@@ -96,9 +96,24 @@ ROT_API int rot_version(void);
 /* The library's version as a static string "MAJOR.MINOR.PATCH". */
 ROT_API const char *rot_version_string(void);
 
-/* [issue 14 WP-E: the SIMD dispatch contract (targets, how one is chosen
- * and forced, what is bit-identical on one machine and what holds across
- * targets) and any query function go here] */
+/* ---- SIMD targets and their dispatch -------------------------------------
+ *
+ * The batch kernels (rot_slerp_n, the curves' eval_n, means, smoothing)
+ * exist for several instruction-set targets: "scalar" (portable C, always
+ * built: the reference), "sse2" (x86-64 baseline, 2 double lanes) and
+ * "avx2" (AVX2 + FMA, 4 double lanes; x86-64 builds with GCC or Clang).
+ * One target is used per process, chosen once, at the first call that
+ * needs it (thread-safe): the best one the build and the CPU support,
+ * unless the environment variable ROTKIT_ISA, read at that first use only,
+ * is "scalar", "sse2" or "avx2": then that one, or the best available
+ * below it (ROTKIT_ISA=avx2 on a CPU without AVX2 gives sse2). Any other
+ * value is ignored. Setting ROTKIT_ISA after the first call has no effect.
+ * What is promised across targets: see each function's contract (for
+ * slerp: the same bits on every target). */
+
+/* The name of the target in use: "scalar", "sse2" or "avx2" (a static
+ * string, never NULL). Makes the choice if it was not made yet. */
+ROT_API const char *rot_simd_target(void);
 
 /* ==== SECTION: types and status codes (src/quat.c) ==== */
 
