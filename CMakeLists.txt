@@ -54,12 +54,14 @@ set(ROTKIT_SOURCES
   src/stabilize.c
   src/svd3.c
   src/simd/dispatch.c
+  src/simd/slerp_sse2.c
 )
 # Kernels for AVX2 + FMA (x86-64, GCC/Clang): compiled with -mavx2 -mfma,
 # called only when the run-time dispatch (src/simd/dispatch.h) chose AVX2.
 # Listed here, not in ROTKIT_SOURCES, because they get those flags; other
 # targets compile none of them.
 set(ROTKIT_AVX2_SOURCES
+  src/simd/slerp_avx2.c
 )
 list(TRANSFORM ROTKIT_SOURCES PREPEND "${PROJECT_SOURCE_DIR}/")
 list(TRANSFORM ROTKIT_AVX2_SOURCES PREPEND "${PROJECT_SOURCE_DIR}/")

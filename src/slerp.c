@@ -24,40 +24,13 @@
 
 /* ---- Fast path (shortest path, unit inputs, 0 < t < 1) -----------------
  *
- * The same weights without libm calls. With nd = |b - a| = 2 sin(Omega/2)
- * and ns = |b + a| = 2 cos(Omega/2):
- *   tan(Omega/4) = nd/(2 + ns), so Omega = 4 sqrt(y4) F(y4) with
- *     y4 = nd^2/(2 + ns)^2 in [0, tan^2(pi/8)] and F(y) = atan(sqrt y)/sqrt y;
- *   sin(Omega) = nd ns / 2, hence Omega/sin(Omega) = 8 F(y4)/((2 + ns) ns),
- *     finite at Omega = 0;
- *   w_b = sin(t Omega)/sin(Omega) = t S(t^2 Omega^2) Omega/sin(Omega),
- *   w_a = (1 - t) S((1 - t)^2 Omega^2) Omega/sin(Omega),
- *     with S(z) = sin(sqrt z)/sqrt z and Omega^2 = 16 y4 F^2.
- * One sqrt, one division, three polynomials, no cancellation (all terms
- * positive). F and S were fitted by mpmath.chebyfit (50 digits) on
- * [0, tan^2(pi/8)] and [0, (pi/2)^2]; their approximation errors (1.3e-18
- * and 2.1e-19 relative) are far under an ulp, so the result agrees with the
- * libm formulation to rounding. A final Newton step on 1/|q| makes the
- * norm 1 within an ulp. No threshold anywhere: only squared or smooth
- * quantities enter. */
-static const double slerp_F[12] = {
-    -0.017805397205419446, 0.03796525745386593,  -0.05035102456601552, 0.05846878297330872,
-    -0.06662951813629191,  0.07692045330902225,  -0.09090896809064027, 0.11111110744919658,
-    -0.14285714279250245,  0.19999999999940893,  -0.3333333333333312,  1.0,
-};
-/* S is numerics.h's rot_i_sinc_z (the library's one sinc table); F by
- * Estrin's scheme like it (pairs, then powers y^2, y^4, y^8: a dependency
- * depth of five multiply-adds instead of Horner's eleven). Coefficients
- * from the highest power down. */
-static inline double slerp_poly_F(double y)
-{
-    const double *c = slerp_F;
-    double y2 = y * y, y4 = y2 * y2, y8 = y4 * y4;
-    double e0 = c[11] + c[10] * y, e1 = c[9] + c[8] * y, e2 = c[7] + c[6] * y,
-           e3 = c[5] + c[4] * y, e4 = c[3] + c[2] * y, e5 = c[1] + c[0] * y;
-    double f0 = e0 + e1 * y2, f1 = e2 + e3 * y2, f2 = e4 + e5 * y2;
-    return (f0 + f1 * y4) + f2 * y8;
-}
+ * The same weights without libm calls, by the shorter chain of
+ * simd/slerp_core.h (no square root, one division, a (6,6) rational for
+ * the angle, two sinc polynomials, one Newton step for the norm); that
+ * core is written once and instantiated here for doubles and in the SIMD
+ * kernels (src/simd/slerp_*.c) for lanes, so rot_slerp and rot_slerp_n
+ * give the same bits on every target. */
+#include "simd/slerp_lanes.h"
 
 /* sin(sqrt z)/sqrt z for 0 <= z <= 4 ROT_HALF_PI_SQ (arguments up to pi,
  * reached when t is outside [0, 1]): the table directly up to (pi/2)^2,
@@ -108,51 +81,33 @@ static inline int slerp_fast_t(double t)
     return (t >= SLERP_FAST_TMIN) & (t <= SLERP_FAST_TMAX) & (t != 0.0) & (t != 1.0);
 }
 
-/* The fast path's core is inlined into each batch loop (a call would pass
- * the quaternions through memory: measured 10-15% slower rot_slerp_n). */
-#if defined(__GNUC__) || defined(__clang__)
-#define SLERP_ALWAYS_INLINE static inline __attribute__((always_inline))
-#else
-#define SLERP_ALWAYS_INLINE static inline
-#endif
+/* The core for doubles: t in (0, 1) (both sinc arguments within pi/2)
+ * and t in [-1, 2] (the double-angle sinc past pi/2). */
+#define ROT_I_LANE double
+#define ROT_I_LANE_NEG(d) ((d) < 0.0 ? -1.0 : 1.0) /* tie at 0: keep b */
+#define ROT_I_LANE_PICK(u, a, r) ((u) == 0.0 ? (a) : (r))
+#define ROT_I_LANE_SINC(z) rot_i_sinc_z(z)
+#define ROT_I_SLERP_CORE slerp_core_inside
+#include "simd/slerp_core.h"
+#undef ROT_I_LANE_SINC
+#define ROT_I_LANE_SINC(z) slerp_sinc_z2(z)
+#define ROT_I_SLERP_CORE slerp_core_any
+#include "simd/slerp_core.h"
+#undef ROT_I_LANE
+#undef ROT_I_LANE_NEG
+#undef ROT_I_LANE_PICK
+#undef ROT_I_LANE_SINC
 
 /* The fast path after its input handling: a and b as slerp_fast_unit left
  * them, t passed slerp_fast_t. */
-SLERP_ALWAYS_INLINE void slerp_fast_core(rot_quat a, rot_quat b, double t, rot_quat *out)
+static inline void slerp_fast_core(rot_quat a, rot_quat b, double t, rot_quat *out)
 {
-    double sg = rot_i_qdot(a, b) < 0.0 ? -1.0 : 1.0; /* tie at 0: keep b */
-    b = rot_i_quat(sg * b.x, sg * b.y, sg * b.z, sg * b.w);
-    double dx = b.x - a.x, dy = b.y - a.y, dz = b.z - a.z, dw = b.w - a.w;
-    double px = b.x + a.x, py = b.y + a.y, pz = b.z + a.z, pw = b.w + a.w;
-    double nd2 = dx * dx + dy * dy + dz * dz + dw * dw;
-    if (nd2 == 0.0) { /* a = b (up to sign): a for every t, exactly */
-        *out = a;
-        return;
-    }
-    double ns2 = px * px + py * py + pz * pz + pw * pw;
-    double ns = sqrt(ns2), g = 2.0 + ns;
-    double r = 1.0 / (g * ns);     /* 1/((2 + ns) ns) */
-    double gi = r * ns;            /* 1/(2 + ns) */
-    double y4 = nd2 * gi * gi;     /* tan^2(Omega/4) */
-    double f = slerp_poly_F(y4);
-    double om2 = 16.0 * y4 * f * f, k8 = 8.0 * f * r; /* Omega^2, Omega/sin(Omega) */
-    double u = 1.0 - t, zb = t * t * om2, za = u * u * om2;
-    double sb, sa;
-    if (t > 0.0 && t < 1.0) { /* both arguments within pi/2 */
-        sb = rot_i_sinc_z(zb);
-        sa = rot_i_sinc_z(za);
-    } else {
-        sb = slerp_sinc_z2(zb);
-        sa = slerp_sinc_z2(za);
-    }
-    double wb = t * sb * k8;
-    double wa = u * sa * k8;
-    rot_quat o = rot_i_quat(wa * a.x + wb * b.x, wa * a.y + wb * b.y, wa * a.z + wb * b.z,
-                            wa * a.w + wb * b.w);
-    /* |o|^2 = 1 + d with |d| of a few eps: one Newton step for 1/|o|,
-     * (3 - |o|^2)/2, brings the norm to 1 within an ulp without a sqrt. */
-    double k = 0.5 * (3.0 - rot_i_qdot(o, o));
-    *out = rot_i_quat(o.x * k, o.y * k, o.z * k, o.w * k);
+    if (t > 0.0 && t < 1.0)
+        slerp_core_inside(a.x, a.y, a.z, a.w, b.x, b.y, b.z, b.w, t, &out->x, &out->y,
+                          &out->z, &out->w);
+    else
+        slerp_core_any(a.x, a.y, a.z, a.w, b.x, b.y, b.z, b.w, t, &out->x, &out->y, &out->z,
+                       &out->w);
 }
 
 static inline int slerp_fast(const rot_quat *pa, const rot_quat *pb, double t, rot_quat *out)
@@ -186,12 +141,26 @@ static void slerp_impl(const rot_quat *pa, const rot_quat *pb, double t, int sho
     *out = shortest ? rot_i_slerp_arc(a, b, t) : rot_i_slerp_no_flip(a, b, t);
 }
 
+void rot_i_slerp_one(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
+{
+    rot_quat o;
+    if (!slerp_fast(a, b, t, &o))
+        slerp_impl(a, b, t, 1, &o);
+    *out = o;
+}
+
 void rot_slerp(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
 {
     if (!a || !b || !out)
         return;
-    if (!slerp_fast(a, b, t, out))
-        slerp_impl(a, b, t, 1, out);
+    rot_i_slerp_one(a, b, t, out);
+}
+
+void rot_i_slerp_n_scalar(const rot_quat *a, const rot_quat *b, const double *t, size_t n,
+                          rot_quat *out)
+{
+    for (size_t i = 0; i < n; i++)
+        rot_i_slerp_one(&a[i], &b[i], t[i], &out[i]);
 }
 
 void rot_slerp_no_flip(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
@@ -227,9 +196,7 @@ rot_status rot_slerp_n(const rot_quat *a, const rot_quat *b, const double *t, si
         return ROT_OK;
     if (!a || !b || !t || !out || !rot_i_size_ok(n, sizeof(rot_quat)))
         return ROT_EINVAL;
-    for (size_t i = 0; i < n; i++)
-        if (!slerp_fast(&a[i], &b[i], t[i], &out[i]))
-            slerp_impl(&a[i], &b[i], t[i], 1, &out[i]);
+    rot_i_slerp_n_dispatch(a, b, t, n, out);
     return ROT_OK;
 }
 

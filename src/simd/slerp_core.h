@@ -1,0 +1,95 @@
+/*
+ * simd/slerp_core.h -- the core of rot_slerp's fast path, written once for
+ * every lane width (not installed). A "template by include": define
+ *   ROT_I_LANE            the lane type: double (scalar), or a GCC/Clang
+ *                         vector of 2 or 4 doubles
+ *   ROT_I_LANE_NEG(d)     -1 where d < 0, else +1 (lane by lane)
+ *   ROT_I_LANE_PICK(u, a, r)  a where u == 0, else r (lane by lane)
+ *   ROT_I_LANE_SINC(z)    sin(sqrt z)/sqrt z for the lanes' z (z <= (pi/2)^2
+ *                         when 0 < t < 1; the scalar path also instantiates
+ *                         the double-angle form for t in [-1, 2])
+ *   ROT_I_SLERP_CORE      the name of the function to define
+ * then include this file (no include guard: once per instantiation).
+ * Every operation is one IEEE operation in the order written, with
+ * contraction off, so every instantiation gives, lane by lane, the bits of
+ * the scalar one (the SIMD kernels are tested for exactly that).
+ *
+ * The chain (issue 14; Shoemake 1985 for the weights). Unit a and b, b'
+ * = +-b on a's side (a.b < 0 flips; the tie at 0 keeps b), W the 4-D angle
+ * from a to b' (half the rotation angle, W <= pi/2):
+ *   u = |b' - a|^2 = 4 sin^2(W/2),  v = |a + b'|^2 = 4 cos^2(W/2),
+ *   q = u/v = tan^2(W/2) in [0, 1],  W = 2 sqrt(q) F(q),
+ *   F(q) = atan(sqrt q)/sqrt q ~ P(q)/Q(q), a (6,6) rational with all
+ *   coefficients positive (tools/gen_slerp_rational.py: 5.8e-18 relative,
+ *   2.5e-17 with the coefficients rounded to double);
+ *   sin W = sqrt(u v)/2, hence W/sin W = 4 F/v and W^2 = 4 q F^2.
+ * P and Q are evaluated homogeneously in (u, v), Pt = v^6 P(u/v) =
+ * sum p_k u^k v^(6-k) (likewise Qt): every term is positive, so nothing
+ * cancels, and with g = Pt/(v Qt) = F/v,
+ *   W/sin W = 4 g,   W^2 = 4 u v g^2,
+ * from one division and no square root. Then
+ *   w_b = t S(t^2 W^2) W/sin W,  w_a = (1 - t) S((1 - t)^2 W^2) W/sin W,
+ * S(z) = sin(sqrt z)/sqrt z, and one Newton step for 1/|o| on o = w_a a +
+ * w_b b' ((3 - |o|^2)/2: the norm within an ulp of 1). u = 0 (a = b' up to
+ * signed zeros) gives a exactly.
+ */
+
+#if !defined(ROT_I_LANE) || !defined(ROT_I_SLERP_CORE) || !defined(ROT_I_LANE_SINC) || \
+    !defined(ROT_I_LANE_NEG) || !defined(ROT_I_LANE_PICK)
+#error "define ROT_I_LANE, ROT_I_LANE_NEG, ROT_I_LANE_PICK, ROT_I_LANE_SINC and ROT_I_SLERP_CORE first"
+#endif
+
+#ifndef ROT_I_SLERP_RATIONAL_DEFINED
+#define ROT_I_SLERP_RATIONAL_DEFINED
+/* tools/gen_slerp_rational.py: P (q^0 .. q^6), Q (q^0 .. q^6). */
+static const double rot_i_slerp_P[7] = {
+    1.0, 2.505543537521028, 2.2828889530795924, 0.9209593269004809,
+    0.1591893457244805, 0.009359085130239123, 8.070014509104355e-05,
+};
+static const double rot_i_slerp_Q[7] = {
+    1.0, 2.838876870854359, 3.029181243364597, 1.505768176701581,
+    0.3497185503087026, 0.032996803948489556, 0.0008266159704841048,
+};
+#endif
+
+/* a and b: unit to within 8 eps in |q|^2 (used as given); the caller has
+ * checked the t range for ROT_I_LANE_SINC. */
+static inline void ROT_I_SLERP_CORE(ROT_I_LANE ax, ROT_I_LANE ay, ROT_I_LANE az, ROT_I_LANE aw,
+                                    ROT_I_LANE bx, ROT_I_LANE by, ROT_I_LANE bz, ROT_I_LANE bw,
+                                    ROT_I_LANE t, ROT_I_LANE *ox, ROT_I_LANE *oy,
+                                    ROT_I_LANE *oz, ROT_I_LANE *ow)
+{
+    const double *P = rot_i_slerp_P, *Q = rot_i_slerp_Q;
+    ROT_I_LANE dot = ax * bx + ay * by + az * bz + aw * bw;
+    ROT_I_LANE sg = ROT_I_LANE_NEG(dot);
+    bx = sg * bx, by = sg * by, bz = sg * bz, bw = sg * bw;
+    ROT_I_LANE dx = bx - ax, dy = by - ay, dz = bz - az, dw = bw - aw;
+    ROT_I_LANE px = bx + ax, py = by + ay, pz = bz + az, pw = bw + aw;
+    ROT_I_LANE u = dx * dx + dy * dy + dz * dz + dw * dw;
+    ROT_I_LANE v = px * px + py * py + pz * pz + pw * pw;
+    /* Pt = (p0 v^2 + p1 uv + p2 u^2) v^4 + ((p3 v^2 + p4 uv + p5 u^2) u^3 v
+     * + p6 u^6), Qt the same: a dependency depth of six or seven */
+    ROT_I_LANE u2 = u * u, v2 = v * v, uv = u * v;
+    ROT_I_LANE v4 = v2 * v2, u3v = u2 * uv, u6 = (u2 * u2) * u2;
+    ROT_I_LANE pa = (P[0] * v2 + P[1] * uv) + P[2] * u2;
+    ROT_I_LANE pb = (P[3] * v2 + P[4] * uv) + P[5] * u2;
+    ROT_I_LANE qa = (Q[0] * v2 + Q[1] * uv) + Q[2] * u2;
+    ROT_I_LANE qb = (Q[3] * v2 + Q[4] * uv) + Q[5] * u2;
+    ROT_I_LANE pt = pa * v4 + (pb * u3v + P[6] * u6);
+    ROT_I_LANE qt = qa * v4 + (qb * u3v + Q[6] * u6);
+    ROT_I_LANE g = pt / (v * qt);               /* F/v */
+    ROT_I_LANE k = 4.0 * g, om2 = (4.0 * uv) * (g * g); /* W/sin W, W^2 */
+    ROT_I_LANE s = 1.0 - t;
+    ROT_I_LANE sb = ROT_I_LANE_SINC((t * t) * om2);
+    ROT_I_LANE sa = ROT_I_LANE_SINC((s * s) * om2);
+    ROT_I_LANE wb = t * sb * k, wa = s * sa * k;
+    ROT_I_LANE rx = wa * ax + wb * bx, ry = wa * ay + wb * by, rz = wa * az + wb * bz,
+               rw = wa * aw + wb * bw;
+    ROT_I_LANE h = 0.5 * (3.0 - (rx * rx + ry * ry + rz * rz + rw * rw));
+    *ox = ROT_I_LANE_PICK(u, ax, rx * h);
+    *oy = ROT_I_LANE_PICK(u, ay, ry * h);
+    *oz = ROT_I_LANE_PICK(u, az, rz * h);
+    *ow = ROT_I_LANE_PICK(u, aw, rw * h);
+}
+
+#undef ROT_I_SLERP_CORE
