@@ -1,8 +1,8 @@
 /* bench.h -- the benchmark harness shared by bench_*.c.
  *
  * Each module file defines void bench_<module>(bench_ctx *ctx) and reports
- * rows with bench_report(). Times are the median over ctx->runs runs of the
- * nanoseconds per operation; rows that compare against a baseline measured
+ * rows with bench_report(). Times are the median (and the best) over
+ * ctx->runs runs of the nanoseconds per operation; rows that compare against a baseline measured
  * in the same run also print the ratio, which is what to quote (the
  * machines are shared and noisy; absolute figures drift, ratios much less).
  */
@@ -28,8 +28,14 @@ double bench_now(void);
 double bench_time(const bench_ctx *ctx, void (*fn)(void *arg, size_t iters), void *arg,
                   double ops_per_call);
 
-/* Print one table row: group, name, ns/op, and (if baseline_ns > 0) the ratio
- * ns/baseline with the baseline's name; note may be NULL. */
+/* The best-of-runs time of the bench_time call (among the last few
+ * hundred) that returned median_ns; 0 if none did. */
+double bench_best_of(double median_ns);
+
+/* Print one table row: group, name, ns/op (the median; the best of runs
+ * beside it when ns came from bench_time), and (if baseline_ns > 0) the
+ * ratio ns/baseline with the baseline's name (and the ratio of the bests
+ * when both were timed); note may be NULL. */
 void bench_report(const char *group, const char *name, double ns, const char *baseline,
                   double baseline_ns, const char *note);
 

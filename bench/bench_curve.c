@@ -194,13 +194,16 @@ static void bench_slerp_rows(bench_ctx *ctx, pair_data *d)
     bench_report(g, "rot_quat_mul (memory-traffic floor)", base, NULL, 0, "baseline");
     double ours = bench_time(ctx, b_slerp, d, PAIRS);
     bench_report(g, "rot_slerp, random pairs", ours, "rot_quat_mul", base, NULL);
-    bench_report(g, "rot_slerp_n, random pairs", bench_time(ctx, b_slerp_n, d, PAIRS),
-                 "rot_quat_mul", base, NULL);
+    double ours_n = bench_time(ctx, b_slerp_n, d, PAIRS);
+    bench_report(g, "rot_slerp_n, random pairs", ours_n, "rot_quat_mul", base, NULL);
 #ifdef ROTKIT_BENCH_EIGEN
     double eig = bench_time(ctx, b_eigen_slerp, d, PAIRS);
     bench_report(g, "Eigen Quaterniond::slerp, random pairs", eig, "rot_quat_mul", base, NULL);
+    /* issue 14's targets, on the medians */
     bench_report(g, "rot_slerp vs Eigen slerp", ours, "Eigen slerp", eig,
-                 ours <= 0.5 * eig ? "target <= 0.5x: MET" : "target <= 0.5x: NOT met");
+                 ours <= 0.75 * eig ? "target <= 0.75x: MET" : "target <= 0.75x: NOT met");
+    bench_report(g, "rot_slerp_n vs Eigen slerp loop", ours_n, "Eigen slerp", eig,
+                 ours_n <= 0.35 * eig ? "target <= 0.35x: MET" : "target <= 0.35x: NOT met");
 #endif
 #ifdef ROTKIT_BENCH_CGLM
     double cg = bench_time(ctx, b_cglm_slerp, d, PAIRS);

@@ -3,6 +3,8 @@
 #define _POSIX_C_SOURCE 199309L
 #include "bench.h"
 
+#include "rotkit.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -40,6 +42,32 @@ double bench_uniform(uint64_t *s)
     return (double)(bench_rand(s) >> 11) * 0x1.0p-53;
 }
 
+/* The best-of-runs of the medians bench_time returned lately, so that
+ * bench_report can print both for a row (and both ratios) without
+ * changing bench_time's signature: a ring of the last BEST_RING results,
+ * looked up by the median's exact value (0 when not found: a figure that
+ * was computed rather than timed). */
+#define BEST_RING 512
+static double ring_median[BEST_RING], ring_best[BEST_RING];
+static unsigned ring_next;
+
+static void bench_remember(double median, double best)
+{
+    ring_median[ring_next % BEST_RING] = median;
+    ring_best[ring_next % BEST_RING] = best;
+    ring_next++;
+}
+
+double bench_best_of(double median_ns)
+{
+    for (unsigned k = 0; k < BEST_RING && k < ring_next; k++) {
+        unsigned i = (ring_next - 1 - k) % BEST_RING;
+        if (ring_median[i] == median_ns)
+            return ring_best[i];
+    }
+    return 0.0;
+}
+
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -66,17 +94,25 @@ double bench_time(const bench_ctx *ctx, void (*fn)(void *, size_t), void *arg,
         t[r] = (bench_now() - t0) * 1e9 / ((double)iters * ops_per_call);
     }
     qsort(t, (size_t)runs, sizeof t[0], cmp_double);
+    bench_remember(t[runs / 2], t[0]);
     return t[runs / 2];
 }
 
 void bench_report(const char *group, const char *name, double ns, const char *baseline,
                   double baseline_ns, const char *note)
 {
+    double best = bench_best_of(ns), bbest = baseline_ns > 0 ? bench_best_of(baseline_ns) : 0.0;
+    char bcol[32] = "", rcol[32] = "";
+    if (best > 0)
+        snprintf(bcol, sizeof bcol, "%10.2f", best);
+    if (best > 0 && bbest > 0)
+        snprintf(rcol, sizeof rcol, "%6.3fx", best / bbest);
     if (baseline && baseline_ns > 0)
-        printf("| %-10s | %-44s | %10.2f | %6.3fx %-22s | %s\n", group, name, ns,
-               ns / baseline_ns, baseline, note ? note : "");
+        printf("| %-10s | %-44s | %10.2f | %10s | %6.3fx %7s %-22s | %s\n", group, name, ns, bcol,
+               ns / baseline_ns, rcol, baseline, note ? note : "");
     else
-        printf("| %-10s | %-44s | %10.2f | %-30s | %s\n", group, name, ns, "", note ? note : "");
+        printf("| %-10s | %-44s | %10.2f | %10s | %-38s | %s\n", group, name, ns, bcol, "",
+               note ? note : "");
     fflush(stdout);
 }
 
@@ -99,11 +135,12 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-    printf("rotkit benchmarks: median of %d runs, ns per operation; ratios are against\n"
-           "a baseline timed in the same run.\n\n", ctx.runs);
-    printf("| %-10s | %-44s | %10s | %-30s | %s\n", "group", "operation", "ns/op",
-           "ratio to baseline", "note");
-    printf("|------------|----------------------------------------------|------------|--------------------------------|-----\n");
+    printf("rotkit benchmarks: ns per operation, median and best of %d runs; ratios are\n"
+           "against a baseline timed in the same run (median/median, then best/best).\n"
+           "SIMD target: %s\n\n", ctx.runs, rot_simd_target());
+    printf("| %-10s | %-44s | %10s | %10s | %-38s | %s\n", "group", "operation", "median",
+           "best", "ratio: median, best, to baseline", "note");
+    printf("|------------|----------------------------------------------|------------|------------|----------------------------------------|-----\n");
 #define X(m)                                           \
     if (!ctx.filter || strstr(#m, ctx.filter))         \
         bench_##m(&ctx);
