@@ -98,22 +98,47 @@ ROT_API const char *rot_version_string(void);
 
 /* ---- SIMD targets and their dispatch -------------------------------------
  *
- * The batch kernels (rot_slerp_n, the curves' eval_n, means, smoothing)
- * exist for several instruction-set targets: "scalar" (portable C, always
- * built: the reference), "sse2" (x86-64 baseline, 2 double lanes) and
- * "avx2" (AVX2 + FMA, 4 double lanes; x86-64 builds with GCC or Clang).
- * One target is used per process, chosen once, at the first call that
- * needs it (thread-safe): the best one the build and the CPU support,
- * unless the environment variable ROTKIT_ISA, read at that first use only,
- * is "scalar", "sse2" or "avx2": then that one, or the best available
- * below it (ROTKIT_ISA=avx2 on a CPU without AVX2 gives sse2). Any other
- * value is ignored. Setting ROTKIT_ISA after the first call has no effect.
- * What is promised across targets: see each function's contract (for
- * slerp: the same bits on every target). */
+ * Targets. The batch kernels exist for several instruction-set targets:
+ *   "scalar"  portable C, always built and tested: the reference;
+ *   "sse2"    x86-64 baseline, 2 double lanes;
+ *   "avx2"    AVX2 + FMA, 4 double lanes (x86-64 builds with GCC or Clang;
+ *             used only on a CPU and OS that support both).
+ * Choice. One target per process, chosen once at the first call that needs
+ * it (thread-safe; later calls cost one atomic load): the best one this
+ * build and CPU support. The environment variable ROTKIT_ISA, read at that
+ * first use only, caps it: "scalar", "sse2" or "avx2" selects that target,
+ * or the best available below it (ROTKIT_ISA=avx2 on a CPU without AVX2
+ * gives sse2); any other value is ignored. Changing ROTKIT_ISA after the
+ * first call has no effect. Building with -DROTKIT_SIMD=OFF leaves only
+ * "scalar".
+ * What is the same across targets. Every kernel states it in its own
+ * contract; today:
+ *   rot_slerp_n          the same bits on every target, and equal to
+ *                        rot_slerp element by element (rot_slerp itself
+ *                        has one code path on every target);
+ *   rot_curve_eval_n     (SLERP) the same bits on every target;
+ *   the smoothers and means: see their sections (batch = streaming stays
+ *                        bit-identical on a given machine and target).
+ * Where a kernel's results may differ between targets (an FMA changes the
+ * last bit), its contract gives the bound: at most 2 ulps per component
+ * (of the unit norm) between any two targets, tested under each forced
+ * target. Results never depend on compiler flags we
+ * support: contraction is off throughout, and a fused multiply-add is only
+ * where a target's kernel writes one explicitly.
+ * Across machines: the same target gives the same bits (IEEE double,
+ * round to nearest, no libm call in the kernels), so two x86-64 machines
+ * that choose the same target agree bit for bit. */
 
 /* The name of the target in use: "scalar", "sse2" or "avx2" (a static
  * string, never NULL). Makes the choice if it was not made yet. */
 ROT_API const char *rot_simd_target(void);
+
+/* Implementation notes (may change between versions). The targets' kernel
+ * files live in src/simd/ (<module>_sse2.c, <module>_avx2.c; the AVX2 ones
+ * compiled with -mavx2 -mfma alone); src/simd/dispatch.h holds the choice
+ * and a test hook that forces a target (tests/test_dispatch.c runs the
+ * kernels under each; ctest repeats the slerp, curve and accuracy suites
+ * under each forced target). */
 
 /* ==== SECTION: types and status codes (src/quat.c) ==== */
 
@@ -627,17 +652,25 @@ ROT_API rot_status rot_slerp_n(const rot_quat *a, const rot_quat *b, const doubl
                                size_t n, rot_quat *out);
 
 /* Implementation notes (may change between versions).
- * rot_slerp and rot_slerp_no_flip compute w_a a + w_b b with
- * Omega = 2 atan2(|b - a|, |b + a|) (half the rotation angle between a and
- * b, accurate at every angle unlike acos(a.b)) and sinc-ratio weights
- * w_a = (1-t) sinc((1-t) Omega) / sinc(Omega), w_b = t sinc(t Omega) /
- * sinc(Omega), exact at Omega = 0. For finite non-zero inputs and t in
- * [-1, 2] other than 0 and 1, rot_slerp takes the weights from polynomial
- * approximations of atan and sinc in squared quantities (errors below
- * 1.3e-18 relative), without libm calls; inputs that are not unit to 8 eps
- * (float32 data, for one) are normalised first by a series (see the notes
- * of rot_slerp_n_f32 below for what stays on the slower path). Past
- * Omega = pi/2 (only without the flip) and for t outside [-1, 2] (and
+ * rot_slerp and rot_slerp_no_flip compute w_a a + w_b b with the
+ * sinc-ratio weights w_a = (1-t) sinc((1-t) Omega) / sinc(Omega),
+ * w_b = t sinc(t Omega) / sinc(Omega), exact at Omega = 0 (Omega the 4-D
+ * angle, half the rotation angle). For finite non-zero inputs and t in
+ * [-1, 2] other than 0 and 1, rot_slerp takes them by a chain without
+ * square root and with one division (src/simd/slerp_core.h): with
+ * u = |b' - a|^2 and v = |a + b'|^2 (b' the flipped b), Omega/sin(Omega) =
+ * 4 F/v and Omega^2 = 4 (u/v) F^2, F = atan(sqrt q)/sqrt q at q = u/v from
+ * a (6,6) rational with positive coefficients evaluated homogeneously in
+ * (u, v) (tools/gen_slerp_rational.py: 2.5e-17 relative), the sincs from
+ * polynomials, one Newton step for the norm; measured worst error 1.46 ulp
+ * (test_accuracy, 10^5 cases), 1.37 ulp against a long-double formula over
+ * the hard classes of tests/test_dispatch.c. Inputs that are not unit to
+ * 8 eps (float32 data, for one) are normalised first by a series (see the
+ * notes of rot_slerp_n_f32 below for what stays on the slower path).
+ * rot_slerp_n runs that same core on 2 (SSE2) or 4 (AVX2) elements at once
+ * (no FMA: the same bits); a group with an element off that path (t outside
+ * (0, 1), an input not unit to 8 eps, a = b) goes element by element.
+ * Past Omega = pi/2 (only without the flip) and for t outside [-1, 2] (and
  * without the flip, outside [0, 1]) the arc is computed as a exp(t step),
  * step the rotation vector of the arc. One
  * implementation of the arc and of its near-antipodal rule serves the whole
@@ -662,8 +695,7 @@ ROT_API rot_status rot_slerp_n_f32(const float *a, const float *b, const float *
                                    float *out);
 
 /* Implementation notes (may change between versions).
- * rot_slerp's fast path (no libm call: one sqrt, one division and
- * polynomials) takes every finite, non-zero input and every t in [-1, 2]
+ * rot_slerp's fast path (no libm call: one division and polynomials) takes every finite, non-zero input and every t in [-1, 2]
  * other than 0 and 1. Inputs unit to within 8 eps in |q|^2 are used as
  * given (unit inputs keep their exact endpoints and their bits); others are
  * normalised first, by the series 1/sqrt(1 + e) = 1 - e/2 + 3e^2/8 for
