@@ -76,7 +76,8 @@ END_TEST
  * reference of the batch kernels. */
 static void slerp_ld(const rot_quat *a, const rot_quat *b, double t, long double o[4])
 {
-    long double A[4] = {a->x, a->y, a->z, a->w}, B[4] = {b->x, b->y, b->z, b->w};
+    long double A[4] = {(long double)a->x, (long double)a->y, (long double)a->z, (long double)a->w};
+    long double B[4] = {(long double)b->x, (long double)b->y, (long double)b->z, (long double)b->w};
     long double na = 0, nb = 0, d = 0;
     for (int k = 0; k < 4; k++) {
         na += A[k] * A[k];
