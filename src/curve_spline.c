@@ -19,6 +19,7 @@
  */
 #include "curve_kind.h"
 #include "so3_coefs.h"
+#include "simd/quat4.h"
 
 /* The SO(3) coefficients beta, gamma, dbeta = beta'/th, dgamma = gamma'/th
  * and d come from the one family in so3_coefs.h (series and thresholds
@@ -758,14 +759,88 @@ static size_t cubic_run_rates(const rot_curve *c, size_t seg, double lim, const 
 /* Largest |phi| + |b| + |c| of a segment evaluated by the fast form. */
 #define CUBIC_RUN_FAST_MAX 4.0
 
+#if defined(__GNUC__) || defined(__clang__)
+#define SPL_COLD __attribute__((noinline, cold))
+#else
+#define SPL_COLD
+#endif
+
+/* ---- Two samples in lanes (simd/quat4.h's pair API) ----------------- */
+typedef rot_i_d2 d2;
+
+static inline d2 d2k(double a)
+{
+    return rot_i_d2_splat(a);
+}
+
+static inline d2 d2add(d2 a, d2 b)
+{
+    return rot_i_d2_add(a, b);
+}
+
+static inline d2 d2sub(d2 a, d2 b)
+{
+    return rot_i_d2_sub(a, b);
+}
+
+static inline d2 d2mul(d2 a, d2 b)
+{
+    return rot_i_d2_mul(a, b);
+}
+
+static inline d2 d2lin(double c0, double c1, d2 z)
+{
+    return d2add(d2k(c0), d2mul(d2k(c1), z));
+}
+
+/* numerics.h's rot_i_sinc_z and rot_i_cos_z (its tables, the same Estrin
+ * order) in lanes. The same lane form as curve_bezier.c's d2_sinc_cos_z
+ * (static there): both belong in one shared lane header of the SIMD layer. */
+static inline void d2_sinc_cos_z(d2 z, d2 *sh, d2 *ch)
+{
+    const double *s = rot_i_sinc_z_coef, *c = rot_i_cos_z_coef;
+    d2 z2 = d2mul(z, z), z4 = d2mul(z2, z2), z8 = d2mul(z4, z4);
+    d2 e0 = d2lin(s[8], s[7], z), e1 = d2lin(s[6], s[5], z), e2 = d2lin(s[4], s[3], z),
+       e3 = d2lin(s[2], s[1], z);
+    *sh = d2add(d2add(d2add(e0, d2mul(e1, z2)), d2mul(d2add(e2, d2mul(e3, z2)), z4)),
+                d2mul(d2k(s[0]), z8));
+    d2 f0 = d2lin(c[9], c[8], z), f1 = d2lin(c[7], c[6], z), f2 = d2lin(c[5], c[4], z),
+       f3 = d2lin(c[3], c[2], z), f4 = d2lin(c[1], c[0], z);
+    *ch = d2add(d2add(d2add(f0, d2mul(f1, z2)), d2mul(d2add(f2, d2mul(f3, z2)), z4)),
+                d2mul(f4, z8));
+}
+
+/* Samples of a run taken by rot_curve_eval's own formula (bit for bit):
+ * the whole run of a segment with large coefficients, or the rare sample
+ * of the fast form whose |r| passes pi. Out of line: inlined into the fast
+ * loop, its registers spilled the loop's (a hint only; no effect on
+ * results). */
+SPL_COLD static size_t cubic_run_exact(const rot_curve *c, size_t seg, double lim,
+                                       const double *t, size_t m, rot_quat *q)
+{
+    double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
+    size_t k = 0;
+    for (; k < m; k++) {
+        double tk = t[k];
+        if (!(tk >= t0 && tk < lim))
+            break;
+        cubic_eval(c, seg, (tk - t0) / h, h, &q[k], NULL, NULL);
+    }
+    return k;
+}
+
+SPL_COLD static void cubic_sample_exact(const rot_curve *c, size_t seg, double tau, double h,
+                                        rot_quat *q)
+{
+    cubic_eval(c, seg, tau, h, q, NULL, NULL);
+}
+
 static size_t cubic_run(const rot_curve *c, size_t seg, double lim, const double *t, size_t m,
                         rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha)
 {
     if (omega || alpha)
         return cubic_run_rates(c, seg, lim, t, m, q, omega, alpha);
     const double *p = rot_i_curve_seg(c, seg);
-    double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
-    rot_quat q0 = c->q[seg];
     /* The quaternion coefficients carry the rounding of q0 (v, 0) for each
      * of phi, b, c; when b and c are large and cancel (uneven spacing: a
      * short segment next to a long one), that rounding, relative to |b| and
@@ -776,33 +851,58 @@ static size_t cubic_run(const rot_curve *c, size_t seg, double lim, const double
     double size = rot_i_norm3(rot_i_vec3(p[0], p[1], p[2])) +
                   rot_i_norm3(rot_i_vec3(p[3], p[4], p[5])) +
                   rot_i_norm3(rot_i_vec3(p[6], p[7], p[8]));
-    size_t k = 0;
-    if (!(size <= CUBIC_RUN_FAST_MAX)) {
-        for (; k < m; k++) {
-            double tk = t[k];
-            if (!(tk >= t0 && tk < lim))
-                break;
-            cubic_eval(c, seg, (tk - t0) / h, h, &q[k], NULL, NULL);
-        }
-        return k;
-    }
+    if (!(size <= CUBIC_RUN_FAST_MAX))
+        return cubic_run_exact(c, seg, lim, t, m, q);
+    double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
+    /* tau by a product with 1/h (one division per run, not per sample):
+     * tau within an ulp of rot_curve_eval's quotient, inside the 4 eps
+     * bound above (test_eval_n_uneven_spacing_bound) */
+    double ih = 1.0 / h;
+    rot_quat q0 = c->q[seg];
     rot_quat P = rot_i_qmul(q0, rot_i_quat(p[0], p[1], p[2], 0.0)),
              B = rot_i_qmul(q0, rot_i_quat(p[3], p[4], p[5], 0.0)),
              C = rot_i_qmul(q0, rot_i_quat(p[6], p[7], p[8], 0.0));
-    for (; k < m; k++) {
-        double tk = t[k];
-        if (!(tk >= t0 && tk < lim))
+    /* Two samples a pass, one per lane (a lone sample takes both lanes):
+     * every lane operation is the one IEEE operation of the scalar form,
+     * in its order, so a sample gets the same bits in either lane. */
+    size_t k = 0;
+    while (k < m) {
+        double ta = t[k];
+        if (!(ta >= t0 && ta < lim))
             break;
-        double tau = (tk - t0) / h, t2 = tau * tau, t3 = t2 * tau;
-        double u2 = t2 - t3, u1 = tau - t3;
-        rot_quat R = rot_i_quat(P.x * t3 + B.x * u2 + C.x * u1, P.y * t3 + B.y * u2 + C.y * u1,
-                                P.z * t3 + B.z * u2 + C.z * u1, P.w * t3 + B.w * u2 + C.w * u1);
-        double z = 0.25 * rot_i_qdot(R, R);
-        if (!(z <= ROT_HALF_PI_SQ)) { /* |r| > pi: the libm path */
-            cubic_eval(c, seg, tau, h, &q[k], NULL, NULL);
-            continue;
+        double tb = ta;
+        int two = k + 1 < m && t[k + 1] >= t0 && t[k + 1] < lim;
+        if (two)
+            tb = t[k + 1];
+        d2 tau = d2mul(d2sub(rot_i_d2_set(ta, tb), d2k(t0)), d2k(ih));
+        d2 t2 = d2mul(tau, tau), t3 = d2mul(t2, tau);
+        d2 u2 = d2sub(t2, t3), u1 = d2sub(tau, t3);
+        d2 rx = d2add(d2add(d2mul(d2k(P.x), t3), d2mul(d2k(B.x), u2)), d2mul(d2k(C.x), u1));
+        d2 ry = d2add(d2add(d2mul(d2k(P.y), t3), d2mul(d2k(B.y), u2)), d2mul(d2k(C.y), u1));
+        d2 rz = d2add(d2add(d2mul(d2k(P.z), t3), d2mul(d2k(B.z), u2)), d2mul(d2k(C.z), u1));
+        d2 rw = d2add(d2add(d2mul(d2k(P.w), t3), d2mul(d2k(B.w), u2)), d2mul(d2k(C.w), u1));
+        d2 z = d2mul(d2k(0.25), d2add(d2add(d2add(d2mul(rx, rx), d2mul(ry, ry)), d2mul(rz, rz)),
+                                      d2mul(rw, rw)));
+        d2 sh, ch;
+        d2_sinc_cos_z(z, &sh, &ch);
+        sh = d2mul(d2k(0.5), sh);
+        d2 ox = d2add(d2mul(ch, d2k(q0.x)), d2mul(sh, rx));
+        d2 oy = d2add(d2mul(ch, d2k(q0.y)), d2mul(sh, ry));
+        d2 oz = d2add(d2mul(ch, d2k(q0.z)), d2mul(sh, rz));
+        d2 ow = d2add(d2mul(ch, d2k(q0.w)), d2mul(sh, rw));
+        q[k] = rot_i_quat(rot_i_d2_lane0(ox), rot_i_d2_lane0(oy), rot_i_d2_lane0(oz),
+                          rot_i_d2_lane0(ow));
+        if (two)
+            q[k + 1] = rot_i_quat(rot_i_d2_lane1(ox), rot_i_d2_lane1(oy), rot_i_d2_lane1(oz),
+                                  rot_i_d2_lane1(ow));
+        if (!rot_i_m2_all(rot_i_d2_le(z, d2k(ROT_HALF_PI_SQ)))) {
+            /* |r| > pi in a lane (or NaN): the libm path there */
+            if (!(rot_i_d2_lane0(z) <= ROT_HALF_PI_SQ))
+                cubic_sample_exact(c, seg, rot_i_d2_lane0(tau), h, &q[k]);
+            if (two && !(rot_i_d2_lane1(z) <= ROT_HALF_PI_SQ))
+                cubic_sample_exact(c, seg, rot_i_d2_lane1(tau), h, &q[k + 1]);
         }
-        q[k] = rot_i_curve_comb(rot_i_cos_z(z), q0, 0.5 * rot_i_sinc_z(z), R);
+        k += two ? 2 : 1;
     }
     return k;
 }
