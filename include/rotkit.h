@@ -703,7 +703,10 @@ ROT_API rot_status rot_slerp_n_f32(const float *a, const float *b, const float *
  * Memory: at most 120 bytes per key (168 for HERMITE and 144 for
  * GLTF_CUBICSPLINE, which keep their per-key rates or tangents) plus a
  * constant header (see rot_curve_memory); construction also uses a temporary work area of at most
- * 224 bytes per key, freed before returning.
+ * 72 bytes per key (SPLINE with PERIODIC ends 144; a SPLINE solve that
+ * needs its homotopy, for extreme data, 24 more), freed before returning:
+ * at most 192 bytes per key at the peak of a SPLINE build (measured by
+ * peak resident set: tests/test_scale.c).
  * A curve does not change after creation: any number of threads may
  * evaluate it at once. */
 
@@ -1288,8 +1291,11 @@ ROT_API rot_status rot_curve_create_f32(rot_curve_kind kind, const float *times,
  * buckets, each naming the segment at its start, so evaluation at random
  * times is a constant-time lookup for evenly spread knots (a binary search
  * otherwise). Construction work: 24 bytes per key for the steps, plus 48
- * for BEZIER/SQUAD/HERMITE (knot rates in and out) and 200 for SPLINE (knot rates, the
- * block solver, segment geometry).
+ * for BEZIER/SQUAD/HERMITE (knot rates in and out) and 48 for SPLINE (knot rates
+ * and the block solver's right-hand sides; the solver's 3x3 factors use the
+ * segment storage before the coefficients are written, the segment
+ * geometry is recomputed where needed; PERIODIC adds 72 for the border
+ * columns).
  * SPLINE solve: Newton's method on the knot rates from the linearised
  * solution, with a 3x3 block-tridiagonal (Thomas) solve per step (a
  * bordered one for PERIODIC), reusing a factorisation while it converges;

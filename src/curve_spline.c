@@ -14,8 +14,9 @@
  * d omega/dt = 2 vec(q^* d^2q/dt^2) (the product dq^* dq is real).
  *
  * Segment data (both kinds): phi, b, c (9 doubles), a = phi - b - c.
- * Build work (SPLINE): the knot rates (3 doubles per key), the block
- * solver's 12 and the segment geometry (10).
+ * Build work (SPLINE): the knot rates and the block solver's y_k (3
+ * doubles per key each; PERIODIC 9 more for the border columns); the
+ * solver's G_k blocks use the segment storage before the coefficients.
  */
 #include "curve_kind.h"
 #include "so3_coefs.h"
@@ -153,8 +154,9 @@ typedef struct seg_geom {
     rot_vec3 phi;
     double h, ih; /* h and 1/h (so a Newton step divides nothing) */
     so3_coefs c;  /* at |phi|, with d: J_r^-1 = I + [phi]/2 + d [phi]^2 */
-} seg_geom;   /* 10 doubles: the 3x3 blocks are rebuilt when needed, which
-                  costs less than streaming them from memory for long curves */
+} seg_geom;   /* 10 doubles, rebuilt from the step and the times when needed
+                  (spline_geom; the 3x3 blocks too): computing them costs less
+                  than storing them for long curves (memory, page faults) */
 
 static inline rot_vec3 jri_apply(const seg_geom *g, rot_vec3 x)
 {
@@ -222,17 +224,48 @@ static m3 jr_dir_quad_jacobian(const seg_geom *g, rot_vec3 v)
     return m;
 }
 
+/* The geometry of the last few segments used (direct mapped by i mod 4:
+ * the two segments of a row, k and k + 1, never evict each other). */
+#define SPLINE_GEOM_SLOTS 4
+typedef struct geom_cache {
+    size_t idx[SPLINE_GEOM_SLOTS]; /* segment held, 0 for none */
+    seg_geom g[SPLINE_GEOM_SLOTS];
+} geom_cache;
+
 typedef struct spline_sys {
     size_t n;              /* keys */
     size_t rows;           /* unknown knot rates: n, or n-1 when periodic */
     rot_curve_end end;
     rot_vec3 w_start, w_end;
-    const seg_geom *g;     /* g[i] for segment i = 1..n-1 (g[0] unused) */
+    const double *t;       /* the knot times */
+    const rot_vec3 *phi;   /* phi[i], the step of segment i = 1..n-1 */
+    geom_cache *cache;     /* spline_geom's */
     double lambda;         /* weight of the quadratic term (homotopy), 1 at the end */
     m3 *G;                 /* n-1 blocks G_k of the Thomas sweep (the curve's own
                               segment storage, free until the coefficients are
                               written) */
+    m3 *Sx;                /* S_k^-1 of the (at most two) chain rows without a
+                              C_k block: Sx[0] row 0, Sx[1] the last row */
+    m3 *Z;                 /* PERIODIC: the border columns Z_k (9 doubles per row) */
 } spline_sys;
+
+/* Segment i's geometry (1 <= i <= n-1): phi_i, h_i = t_i - t_{i-1}, 1/h_i
+ * and the coefficients at |phi_i|, computed on a cache miss. The pointer
+ * stays valid until the next call. */
+static const seg_geom *spline_geom(const spline_sys *s, size_t i)
+{
+    geom_cache *gc = s->cache;
+    size_t j = i % SPLINE_GEOM_SLOTS;
+    seg_geom *g = &gc->g[j];
+    if (gc->idx[j] != i) {
+        g->phi = s->phi[i];
+        g->h = s->t[i] - s->t[i - 1];
+        g->ih = 1.0 / g->h;
+        g->c = rot_i_so3_coefs_vec(g->phi, ROT_I_SO3_GAMMA | ROT_I_SO3_DERIV | ROT_I_SO3_D);
+        gc->idx[j] = i;
+    }
+    return g;
+}
 
 /* Row k's neighbours: the segment ending at knot k (lseg, 0 if none), the
  * one starting there (rseg, 0 if none), and the unknowns they couple to
@@ -289,7 +322,7 @@ static rot_vec3 spline_row(const spline_sys *s, size_t k, const rot_vec3 *w, m3 
     if (B)
         memset(B, 0, sizeof *B);
     if (r.lseg) {
-        const seg_geom *g = &s->g[r.lseg];
+        const seg_geom *g = spline_geom(s, r.lseg);
         double ih = g->ih;
         rot_vec3 jw = (cache->valid && cache->seg == r.lseg && cache->widx == k)
                           ? cache->u
@@ -310,7 +343,7 @@ static rot_vec3 spline_row(const spline_sys *s, size_t k, const rot_vec3 *w, m3 
         diag += 4.0 * ih;
     }
     if (r.rseg) {
-        const seg_geom *g = &s->g[r.rseg];
+        const seg_geom *g = spline_geom(s, r.rseg);
         double ih = g->ih;
         /* (4/h) w_k + (2/h) J^-1 w_{k+1} - 6 phi/h^2 */
         f = rot_i_add(f, rot_i_scale(w[k], 4.0 * ih));
@@ -337,7 +370,7 @@ static inline const m3 *row_A(const spline_sys *s, const row_info *r, m3 *A)
 {
     if (r->clamped || !r->lseg)
         return NULL;
-    const seg_geom *g = &s->g[r->lseg];
+    const seg_geom *g = spline_geom(s, r->lseg);
     m3 J = m3_series(g->phi, -g->c.beta, g->c.gamma);
     m3_scale_to(2.0 * g->ih, &J, A); /* 2 (1/h) = 2/h exactly */
     return A;
@@ -349,7 +382,7 @@ static inline const m3 *row_C(const spline_sys *s, const row_info *r, m3 *C)
 {
     if (r->clamped || !r->rseg)
         return NULL;
-    const seg_geom *g = &s->g[r->rseg];
+    const seg_geom *g = spline_geom(s, r->rseg);
     m3 Ji = m3_series(g->phi, 0.5, g->c.d);
     m3_scale_to(2.0 * g->ih, &Ji, C);
     return C;
@@ -365,17 +398,18 @@ static inline double vec_maxabs(rot_vec3 d)
 /* One step for the non-periodic system: solve J dw = -F by the block
  * Thomas sweep (S_k = B_k - A_k G_{k-1}, G_k = S_k^-1 C_k, y_k = S_k^-1
  * (r_k - A_k y_{k-1})), then w += dw; *step = max |dw|. With refactor the
- * Jacobian is evaluated at w and its factors (S_k^-1, G_k) are stored in
- * work; without, the stored factors are reused (a simplified Newton step:
- * only the residual is new). work: 12 doubles per row (S_k^-1, y_k); the
- * G_k live in s->G. Returns 0 on a singular block or a non-finite step. */
+ * Jacobian is evaluated at w and its factors G_k are stored in s->G;
+ * without, the stored factors are reused (a simplified Newton step: only
+ * the residual is new), S_k^-1 applied as G_k C_k^-1, C_k^-1 = (h/2)
+ * J_r(phi) (no S_k^-1 is stored but the two of rows without C_k, s->Sx).
+ * work: 3 doubles per row (y_k). Returns 0 on a singular block or a
+ * non-finite step. */
 static int spline_step_chain(const spline_sys *s, rot_vec3 *w, double *work, int refactor,
                              double *step)
 {
     size_t rows = s->rows;
     m3 *G = s->G; /* G[k] for k < rows - 1 (the last row has no C) */
-    m3 *Si = (m3 *)(void *)work;
-    rot_vec3 *y = (rot_vec3 *)(void *)(work + 9 * rows);
+    rot_vec3 *y = (rot_vec3 *)(void *)work;
     row_cache cache = {0, 0, {0.0, 0.0, 0.0}, 0};
     for (size_t k = 0; k < rows; k++) {
         row_info ri = spline_row_info(s, k);
@@ -383,23 +417,31 @@ static int spline_step_chain(const spline_sys *s, rot_vec3 *w, double *work, int
         m3 B;
         rot_vec3 r = rot_i_scale(spline_row(s, k, w, refactor ? &B : NULL, &cache), -1.0);
         if (has_a) { /* r -= A_k y_{k-1}, A_k = (2/h) J_r(phi) */
-            const seg_geom *g = &s->g[ri.lseg];
+            const seg_geom *g = spline_geom(s, ri.lseg);
             r = rot_i_sub(r, rot_i_scale(rot_i_so3_jr_apply(g->phi, &g->c, y[k - 1]), 2.0 * g->ih));
         }
+        int has_c = !ri.clamped && ri.rseg;
         if (refactor) {
-            m3 Am, Cm;
+            m3 Am, Cm, Si;
             const m3 *C = row_C(s, &ri, &Cm);
             if (has_a) {
                 row_A(s, &ri, &Am);
                 m3 AG = m3_mul(&Am, &G[k - 1]);
                 B = m3_axpy(-1.0, &AG, &B);
             }
-            if (!m3_inverse(&B, &Si[k]))
+            if (!m3_inverse(&B, &Si))
                 return 0;
             if (k + 1 < rows)
-                G[k] = C ? m3_mul(&Si[k], C) : m3_zero();
+                G[k] = C ? m3_mul(&Si, C) : m3_zero();
+            if (!C)
+                s->Sx[k == 0 ? 0 : 1] = Si;
+            y[k] = m3_apply(&Si, r);
+        } else if (has_c) {
+            const seg_geom *g = spline_geom(s, ri.rseg);
+            y[k] = m3_apply(&G[k], rot_i_scale(rot_i_so3_jr_apply(g->phi, &g->c, r), 0.5 * g->h));
+        } else {
+            y[k] = m3_apply(&s->Sx[k == 0 ? 0 : 1], r);
         }
-        y[k] = m3_apply(&Si[k], r);
     }
     double mx = 0.0;
     rot_vec3 next = rot_i_vec3(0.0, 0.0, 0.0);
@@ -419,14 +461,14 @@ static int spline_step_chain(const spline_sys *s, rot_vec3 *w, double *work, int
 /* One full Newton step for the cyclic (periodic) system. Unknown 0 is the
  * border: rows 1..N-1 form a block-tridiagonal chain whose couplings to
  * w_0 (A_1 and C_{N-1}) move to the right-hand side, so the chain gives
- * dw_k = y_k + Z_k dw_0; row 0 then is a 3x3 system for dw_0. work: 12
- * doubles per row (Z_k, y_k); the G_k live in s->G. */
+ * dw_k = y_k + Z_k dw_0; row 0 then is a 3x3 system for dw_0. work: 3
+ * doubles per row (y_k); the G_k live in s->G, the Z_k in s->Z. */
 static int spline_step_cyclic(const spline_sys *s, rot_vec3 *w, double *work, double *step)
 {
     size_t N = s->rows;
     m3 *G = s->G; /* G[k], 1 <= k < N */
-    m3 *Z = (m3 *)(void *)work;
-    rot_vec3 *y = (rot_vec3 *)(void *)(work + 9 * N);
+    m3 *Z = s->Z;
+    rot_vec3 *y = (rot_vec3 *)(void *)work;
     m3 B0, A0m, C0m;
     row_cache cache = {0, 0, {0.0, 0.0, 0.0}, 0};
     rot_vec3 F0 = spline_row(s, 0, w, &B0, &cache);
@@ -593,8 +635,11 @@ static void put_seg(double *p, rot_vec3 phi, rot_vec3 b, rot_vec3 cc)
     p[6] = cc.x; p[7] = cc.y; p[8] = cc.z;
 }
 
-/* work: the knot rates w (3n doubles), the solver's 12n, the geometry g
- * (10n, g[k] for step k = 1 .. n-1). */
+/* work: the knot rates w and the solver's y_k (3n doubles each). The
+ * segment geometry is recomputed where needed (spline_geom), the Thomas
+ * factors G_k live in the curve's segment storage until the coefficients
+ * are written over them; PERIODIC allocates its border columns Z_k (9
+ * doubles per row) here. */
 static rot_status spline_build(rot_curve *c, const rot_curve_options *o, const rot_vec3 *phi,
                                double *work, const void *key_data)
 {
@@ -603,27 +648,35 @@ static rot_status spline_build(rot_curve *c, const rot_curve_options *o, const r
     const double *t = c->k.t;
     rot_vec3 *w = (rot_vec3 *)(void *)work;
     double *solver = work + 3 * n;
-    seg_geom *g = (seg_geom *)(void *)(work + 15 * n);
-    for (size_t i = 1; i < n; i++) {
-        g[i].phi = phi[i];
-        g[i].h = t[i] - t[i - 1];
-        g[i].ih = 1.0 / g[i].h;
-        g[i].c = rot_i_so3_coefs_vec(phi[i], ROT_I_SO3_GAMMA | ROT_I_SO3_DERIV | ROT_I_SO3_D);
-    }
+    geom_cache gc;
+    memset(&gc, 0, sizeof gc);
+    m3 sx[2];
     spline_sys s;
     s.n = n;
     s.end = o->end;
     s.rows = o->end == ROT_CURVE_END_PERIODIC ? n - 1 : n;
     s.w_start = o->omega_start;
     s.w_end = o->omega_end;
-    s.g = g;
+    s.t = t;
+    s.phi = phi;
+    s.cache = &gc;
     s.G = (m3 *)(void *)c->seg; /* scratch until the coefficients are written */
+    s.Sx = sx;
+    s.Z = NULL;
+    if (o->end == ROT_CURVE_END_PERIODIC) {
+        s.Z = malloc(s.rows * sizeof *s.Z); /* n >= 3; 9 doubles per key fit (the
+                                               caller's size check is larger) */
+        if (!s.Z)
+            return ROT_ENOMEM;
+    }
     rot_status st = spline_solve(&s, w, solver);
+    free(s.Z);
     if (st != ROT_OK)
         return st;
     for (size_t i = 1; i < n; i++) {
-        rot_vec3 cc = rot_i_scale(w[i - 1], g[i].h);
-        rot_vec3 v = rot_i_scale(jri_apply(&g[i], w[i]), g[i].h);
+        const seg_geom *g = spline_geom(&s, i);
+        rot_vec3 cc = rot_i_scale(w[i - 1], g->h);
+        rot_vec3 v = rot_i_scale(jri_apply(g, w[i]), g->h);
         rot_vec3 b = rot_i_sub(rot_i_sub(rot_i_scale(phi[i], 3.0), rot_i_scale(cc, 2.0)), v);
         put_seg(rot_i_curve_seg_w(c, i - 1), phi[i], b, cc);
     }
@@ -911,7 +964,7 @@ const rot_i_curve_kind rot_i_curve_spline = {
     ROT_CURVE_SPLINE, "spline",
     9,  /* seg_doubles: phi, b, c */
     0,  /* key_doubles */
-    3 + 12 + sizeof(seg_geom) / sizeof(double), /* work_doubles: rates, solver, geometry */
+    3 + 3, /* work_doubles: the rates and the solver's y (PERIODIC: + 9 of its own) */
     1,  /* uses_end */
     2,  /* keys_per_segment */
     ROT_POSE_TRANSLATION_SPLINE, /* pose_translation */

@@ -10,7 +10,7 @@
  * quaternion, 8 B per time), the outputs (32 B per smoothed quaternion;
  * the curves are evaluated into their key array), the curve's storage (72
  * B per key for SLERP, 120 for BEZIER/SQUAD and the splines) and its
- * construction work area (24, 72 and 216 B per key: it is freed before
+ * construction work area (24, 72 and 72 B per key: it is freed before
  * rot_curve_create returns, so it adds to the storage at the peak), plus a
  * 10% margin. The means and rot_smooth (width 21: its ring is on the stack)
  * document no O(n) working memory, so their budget is the inputs and
@@ -216,7 +216,7 @@ typedef struct scale_case {
 static const scale_case cases[] = {
     {"curve SLERP", curve_slerp, B_QUAT + B_TIME + 72 + 24, "keys 32 + times 8 + storage 72 + work 24"},
     {"curve SQUAD", curve_squad, B_QUAT + B_TIME + 120 + 72, "keys 32 + times 8 + storage 120 + work 72"},
-    {"curve SPLINE", curve_spline, B_QUAT + B_TIME + 120 + 216, "keys 32 + times 8 + storage 120 + work 216"},
+    {"curve SPLINE", curve_spline, B_QUAT + B_TIME + 120 + 72, "keys 32 + times 8 + storage 120 + work 72"},
     {"smooth QUAT w21", smooth_quat, 2 * B_QUAT, "in 32 + out 32 (ring on the stack)"},
     {"smooth SVD w21", smooth_svd, 2 * B_QUAT, "in 32 + out 32 (ring on the stack)"},
     {"smooth KARCHER w21", smooth_karcher, 2 * B_QUAT, "in 32 + out 32 (ring on the stack)"},
