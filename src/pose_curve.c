@@ -568,6 +568,39 @@ static size_t pc_run(const rot_pose_curve *curve, rot_i_curve_run_fn run, size_t
     int need_w = omega || (velocity && curve->has_body_point);
     size_t e = run(curve->rotation, seg, lim, t, m, qb, need_w ? wb : NULL, NULL);
     rot_vec3 zero = {0.0, 0.0, 0.0};
+    const rot_i_knots *kn = curve->k;
+    /* The common case in one tight pass per run: a cubic (or linear)
+     * position, no velocity, away from the last knot (whose exact key
+     * pc_position returns): the segment's record and t_i read once, the
+     * position by the same Horner form, the pose by pc_combine's own
+     * products (the same bits as the per-sample path). */
+    if (!velocity && !omega && curve->rule != ROT_I_CUBIC_STEP && seg + 2 < kn->n) {
+        const rot_i_cubic_knot *sk = &curve->seg[seg];
+        double ti = kn->t[seg];
+        int linear = curve->rule == ROT_I_CUBIC_LINEAR;
+        if (!curve->has_body_point) {
+            for (size_t j = 0; j < e; j++) {
+                double u = t[j] - ti;
+                pose[j].q = qb[j];
+                pose[j].t = linear ? rot_i_cubic_value_linear(sk, u) : rot_i_cubic_value(sk, u);
+            }
+            return e;
+        }
+        rot_vec3 bp = curve->body_point;
+        for (size_t j = 0; j < e; j++) {
+            double u = t[j] - ti;
+            rot_vec3 p = linear ? rot_i_cubic_value_linear(sk, u) : rot_i_cubic_value(sk, u);
+            rot_quat q = qb[j];
+            if (!rot_i_sq_safe(rot_i_qdot(q, q))) {
+                pose[j].t = rot_i_sub(p, rot_i_rotate(q, bp));
+            } else {
+                rot_mat3 r = rot_i_mat3_from_quat_unit(q);
+                pose[j].t = rot_i_sub(p, rot_i_mat3_apply(&r, bp));
+            }
+            pose[j].q = q;
+        }
+        return e;
+    }
     for (size_t j = 0; j < e; j++) {
         rot_vec3 dp = zero, w = need_w ? wb[j] : zero;
         rot_vec3 p = pc_position(curve, seg, t[j], velocity ? &dp : NULL);
