@@ -1,7 +1,8 @@
 #!/bin/sh
 # Build the libFuzzer harnesses with clang and run each for a bounded number
 # of executions (default 10^6; FUZZ_RUNS overrides, FUZZ_TIME caps seconds,
-# FUZZ_SEED picks the random seed, default 1).
+# FUZZ_SEED picks the random seed, default 1), shared out over the SIMD
+# dispatch targets (FUZZ_ISAS).
 # Any crash, sanitizer report or harness assertion fails the script. The
 # committed seed corpus in tests/fuzz/corpus/<harness>/ is copied, so runs
 # never grow it; crashing inputs land in fuzz-out/ (commit them to
@@ -30,19 +31,42 @@ CC=${CC_FUZZ:-clang} cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Debug -DROTKIT_FU
     -DROTKIT_BUILD_TESTS=OFF -DROTKIT_BUILD_EXAMPLES=OFF -DROTKIT_BUILD_BENCH=OFF >/dev/null
 cmake --build "$BUILD" -j2
 mkdir -p fuzz-out
+# FUZZ_ISAS: the dispatch targets to fuzz under (default: scalar and sse2,
+# plus avx2 where the CPU has AVX2 and FMA; on other machines scalar only)
+if [ -z "${FUZZ_ISAS:-}" ]; then
+    FUZZ_ISAS=scalar
+    case "$(uname -m)" in
+        x86_64|amd64)
+            FUZZ_ISAS="scalar sse2"
+            if grep -q ' avx2' /proc/cpuinfo 2>/dev/null && grep -q ' fma' /proc/cpuinfo 2>/dev/null; then
+                FUZZ_ISAS="scalar sse2 avx2"
+            fi ;;
+    esac
+fi
+ISAS=$FUZZ_ISAS
+n_isa=$(echo $ISAS | wc -w)
+ISA_RUNS=$(( (RUNS + n_isa - 1) / n_isa ))
+ISA_TIME=$(( (TIME + n_isa - 1) / n_isa ))
 status=0
 for f in "$BUILD"/tests/fuzz/fuzz_*; do
     [ -x "$f" ] || continue
     name=$(basename "$f")
     work=$(mktemp -d)
     [ -d "tests/fuzz/corpus/$name" ] && cp -r "tests/fuzz/corpus/$name/." "$work/"
-    echo "== $name: up to $RUNS runs / ${TIME}s"
-    if ! "$f" -seed="$SEED" -runs="$RUNS" -max_total_time="$TIME" -artifact_prefix="fuzz-out/$name-" \
-            -print_final_stats=1 -close_fd_mask=2 "$work" > "fuzz-out/$name.log" 2>&1; then
-        echo "FAIL: $name (see fuzz-out/$name.log)"; tail -n 30 "fuzz-out/$name.log"; status=1
-    else
-        grep -E "stat::number_of_executed_units|Done" "fuzz-out/$name.log" | tail -n 2
-    fi
+    # the runs and the time are shared out over the dispatch targets
+    # (src/simd/dispatch.h: ROTKIT_ISA forces one; a target the CPU lacks
+    # falls back to the best one it has), each target fuzzed in turn
+    for isa in $ISAS; do
+        echo "== $name (ROTKIT_ISA=$isa): up to $ISA_RUNS runs / ${ISA_TIME}s"
+        log="fuzz-out/$name-$isa.log"
+        if ! ROTKIT_ISA=$isa "$f" -seed="$SEED" -runs="$ISA_RUNS" -max_total_time="$ISA_TIME" \
+                -artifact_prefix="fuzz-out/$name-$isa-" \
+                -print_final_stats=1 -close_fd_mask=2 "$work" > "$log" 2>&1; then
+            echo "FAIL: $name under ROTKIT_ISA=$isa (see $log)"; tail -n 30 "$log"; status=1
+        else
+            grep -E "stat::number_of_executed_units|Done" "$log" | tail -n 2
+        fi
+    done
     rm -rf "$work"
 done
 exit $status

@@ -42,6 +42,19 @@ done
 for m in karcher quat svd median; do
     run "$B/examples/rotkit" mean --method $m "$tmp/short.txt"
 done
+run "$B/examples/rotkit" fit --dt 0.05 --lambda 1e-4 --rate 50 --omega -o "$tmp/f.txt" "$tmp/short.txt"
+# the dispatched kernels under each forced target (the default run above
+# used the best one; src/simd/dispatch.h)
+for isa in scalar sse2; do
+    export ROTKIT_ISA=$isa
+    run "$B/examples/rotkit" resample --method slerp --rate 200 --omega -o "$tmp/r-$isa.txt" "$data/orb-keyframes.txt"
+    run "$B/examples/rotkit" resample --method spline --rate 200 -o "$tmp/r2-$isa.txt" "$data/orb-keyframes.txt"
+    for m in quat svd karcher; do
+        run "$B/examples/rotkit" smooth --method $m --width 5 -o "$tmp/s-$m-$isa.txt" "$tmp/short.txt"
+    done
+    run "$B/examples/rotkit" mean --method karcher "$tmp/short.txt"
+done
+unset ROTKIT_ISA
 # error paths must be clean too (exit 2 is expected; only valgrind's 99 fails)
 printf '0 0 0 0 0 0 0 1\n1 0 0 0 nan 0 0 1\n' > "$tmp/bad.txt"
 if $VG "$B/examples/rotkit" smooth --method quat --width 3 -o "$tmp/never.txt" "$tmp/bad.txt" >/dev/null 2>"$tmp/err"; then
