@@ -43,6 +43,7 @@ set(ROTKIT_SOURCES
   src/bspline_fit.c
   src/options.c
   src/pose_bspline.c
+  src/pose_bspline_fit.c
   src/pose_curve.c
   src/pose_smooth.c
   src/pose_smooth_timed.c

@@ -3122,7 +3122,147 @@ ROT_API rot_status rot_pose_bspline_get_knots(const rot_pose_bspline *s, double 
 ROT_API rot_status rot_pose_bspline_set_extrapolate(rot_pose_bspline *s,
                                                     rot_curve_extrapolate mode);
 
-/* [issue 13 WP-B: rot_pose_bspline_fit and its options go here] */
+/* ---- Fitting a pose B-spline to timestamped poses -------------------------- */
+
+#define ROT_POSE_BSPLINE_FIT_OPTIONS_VERSION 1
+
+/* Options of rot_pose_bspline_fit. Initialise with
+ * ROT_POSE_BSPLINE_FIT_OPTIONS_INIT or rot_pose_bspline_fit_options_init.
+ * Defaults next to each field. */
+typedef struct rot_pose_bspline_fit_options {
+    unsigned int version;               /* ROT_POSE_BSPLINE_FIT_OPTIONS_VERSION */
+    rot_bspline_fit_options rotation;   /* the rotation part, exactly as
+                                           rot_bspline_fit's options (its own
+                                           version field must be set:
+                                           ROT_BSPLINE_FIT_OPTIONS_INIT). Its
+                                           knots, loss, loss_scale,
+                                           max_iterations, tolerance and
+                                           extrapolate hold for the positions
+                                           too: ROT_BSPLINE_FIT_OPTIONS_INIT */
+    double position_weight;             /* pw: weight of a squared position
+                                           residual (length unit^2) against a
+                                           squared rotation residual (rad^2),
+                                           finite > 0: 1 */
+    double position_lambda;             /* lambda_p: weight of the position
+                                           smoothness term
+                                           lambda_p * integral |p''(t)|^2 dt,
+                                           finite >= 0: 0 */
+} rot_pose_bspline_fit_options;
+
+#define ROT_POSE_BSPLINE_FIT_OPTIONS_INIT                                              \
+    { ROT_POSE_BSPLINE_FIT_OPTIONS_VERSION, ROT_BSPLINE_FIT_OPTIONS_INIT, 1.0, 0.0 }
+
+/* What a pose fit did. */
+typedef struct rot_pose_bspline_fit_info {
+    rot_bspline_fit_info rotation;    /* the rotation part, as rot_bspline_fit's
+                                         info (its cost: the rotation terms) */
+    unsigned int position_iterations; /* linear solves of the position part
+                                         (1 for ROT_LOSS_SQUARED) */
+    int position_converged;           /* 1 when the position part met the
+                                         tolerance */
+    double position_cost;             /* sum w_k rho(sqrt(pw) e_k) +
+                                         lambda_p integral |p''|^2 dt */
+    double rms_position;              /* sqrt(sum w_k e_k^2 / sum w_k), e_k the
+                                         position residual (length unit) */
+    double max_position;              /* largest e_k */
+    double cost;                      /* the whole objective:
+                                         rotation.cost + position_cost */
+    int converged;                    /* rotation.converged && position_converged */
+} rot_pose_bspline_fit_info;
+
+/* Write the defaults of options version `version` (pass
+ * ROT_POSE_BSPLINE_FIT_OPTIONS_VERSION) into *opt, no more than that
+ * version's bytes (the nested rotation options get
+ * ROT_BSPLINE_FIT_OPTIONS_INIT). Errors: ROT_EINVAL (NULL opt, version 0 or
+ * newer than the library's). */
+ROT_API rot_status rot_pose_bspline_fit_options_init(rot_pose_bspline_fit_options *opt,
+                                                     unsigned int version);
+
+/* Least-squares fit of a pose B-spline (R(t), p(t)) to n timestamped poses
+ * (times[k], samples[k] = (q_k, p_k)) with weights w_k:
+ *
+ *   min over the control poses of
+ *     sum_k w_k [rho(r_k) + rho(sqrt(pw) e_k)]
+ *       + lambda * integral |alpha(t)|^2 dt + lambda_p * integral |p''(t)|^2 dt,
+ *     r_k = |Log(R(t_k)^-1 R(q_k))| (rad),   e_k = |p(t_k) - p_k| (length),
+ *
+ * rho the robust loss opt->rotation.loss with scale opt->rotation.loss_scale
+ * (rot_robust_loss), applied SEPARATELY to the rotation residual r_k and to
+ * the scaled position residual sqrt(pw) e_k (so a sample whose position is
+ * an outlier keeps its rotation, and the other way round; the position's
+ * loss scale is loss_scale / sqrt(pw) length units). pw =
+ * opt->position_weight, lambda = opt->rotation.lambda, lambda_p =
+ * opt->position_lambda (units length^2 s^3 relative to the data term when t
+ * is in seconds). p(t) is the position of the body origin (the pose's
+ * translation), not of a body point.
+ *
+ * mode: ROT_POSE_BSPLINE_SPLIT (an R3 cubic B-spline and the SO(3)
+ * B-spline on the same knots). In this mode the two halves of the
+ * objective share no unknown: the rotation part is exactly
+ * rot_bspline_fit(times, q, weights, n, dt, &opt->rotation, ...) (same
+ * knots, initialisation, iterations, result), the position part is linear
+ * least squares (iteratively reweighted under a robust loss).
+ * ROT_POSE_BSPLINE_SE3 is refused with ROT_EINVAL in this version (not
+ * implemented).
+ *
+ * Knots, sample order and repeats, weights (NULL: all 1; 0 drops a sample),
+ * q versus -q, gaps and the extrapolation of the result: as rot_bspline_fit
+ * (uniform knots of spacing dt from the earliest positive-weight time, or
+ * opt->rotation.knots). The result is a new pose B-spline in *out (free it
+ * with rot_pose_bspline_free), mode SPLIT, extrapolating as
+ * opt->rotation.extrapolate.
+ *
+ * Controls that no sample reaches: with lambda = 0, as rot_bspline_fit
+ * (ROT_EDEGENERATE); with lambda_p = 0 likewise for the positions
+ * (ROT_EDEGENERATE). With lambda_p > 0 the position system is definite as
+ * soon as the positive-weight samples have two distinct times (the
+ * smoothness term leaves only straight lines free); otherwise
+ * ROT_EDEGENERATE.
+ *
+ * Accuracy. Noiseless samples of a split pose spline with the same knots
+ * give back its control translations to rounding times the conditioning of
+ * the banded system (the tests check 1e-9 length units at unit scale) and
+ * its control rotations as rot_bspline_fit does. With the squared loss the
+ * control translations are the unique minimiser of the quadratic above.
+ *
+ * Positions under a robust loss: iteratively reweighted least squares from
+ * the squared-loss solution, stopping when the relative cost decrease is
+ * <= opt->rotation.tolerance and the largest control change is <=
+ * tolerance * max(1, largest control coordinate), or when a reweighted
+ * solve no longer lowers the cost; at most opt->rotation.max_iterations
+ * solves (Cauchy's loss is not convex: the result is the local minimum
+ * reached from the squared-loss solution).
+ *
+ * info (may be NULL) is filled on ROT_OK and ROT_ENOCONV (fields above).
+ *
+ * Errors (out and info untouched unless stated): ROT_EINVAL (NULL times,
+ * samples or out; n = 0 or too large; mode SE3 or not a mode; an options
+ * version newer than the library's; and every ROT_EINVAL of
+ * rot_bspline_fit for the rotation options); ROT_ENOTINIT (opt->version 0
+ * or opt->rotation.version 0); ROT_EDOM (a non-finite translation,
+ * position_weight not finite > 0, position_lambda negative or not finite,
+ * and every ROT_EDOM of rot_bspline_fit); ROT_ERANGE (as rot_bspline_fit;
+ * lambda_p so large against the weights that it overflows; positions so
+ * large that the normal equations or the result overflow; the pose
+ * spline's own ROT_ERANGE for translations whose differences overflow);
+ * ROT_EDEGENERATE (above); ROT_ENOMEM. ROT_ENOCONV: the rotation fit
+ * returned ROT_ENOCONV or the position iterations used up the cap: *out IS
+ * written with the last (best) controls and info is filled; the caller
+ * frees *out. */
+
+/* Implementation notes (may change between versions).
+ * Positions: p(t) = sum_j N_j(t) x_j with the ordinary cubic basis (the
+ * differences of the cumulative basis); one m x m banded system (half
+ * bandwidth 3, shared by the three coordinates) factored by banded
+ * Cholesky; the smoothness matrix integral N_a'' N_b'' dt summed per
+ * non-empty span by 3-point Gauss-Legendre (exact). IRLS weights
+ * rho'(s)/(2 s), s = sqrt(pw) e_k (Holland and Welsch 1977). O(n + m) time
+ * per solve and memory. */
+ROT_API rot_status rot_pose_bspline_fit(const double *times, const rot_pose *samples,
+                                        const double *weights, size_t n, double dt,
+                                        rot_pose_bspline_mode mode,
+                                        const rot_pose_bspline_fit_options *opt,
+                                        rot_pose_bspline **out, rot_pose_bspline_fit_info *info);
 
 /* ==== SECTION: alignment (src/align.c) ==== */
 
