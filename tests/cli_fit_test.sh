@@ -6,7 +6,8 @@
 #   TEST_DATA_DIR  tests/data (fr1xyz_dups_gap.txt: repeated lines, a 1 s gap)
 #   WORK_DIR       a scratch directory (created, emptied)
 # References: closed forms (a constant-rate rotation is a B-spline exactly:
-# the fit gives it back, its residual 0 and its rate), the recorded data's
+# the fit gives it back, its residual 0 and its rate; so is a line of
+# positions, which noise and outliers must not move), the recorded data's
 # own sample count, and exit codes with OUT untouched on every error.
 # Plain POSIX sh + awk; one line per check; exit 1 if any failed.
 set -u
@@ -55,6 +56,10 @@ bad both_times "exactly one of --at FILE and --rate HZ" --dt 0.05 --rate 10 --at
 bad no_times "exactly one of --at FILE and --rate HZ" --dt 0.05
 bad rate_zero "--rate must be a positive" --dt 0.05 --rate 0
 bad method "fit has no --method" --dt 0.05 --method spline --rate 10
+bad plambda_neg "--position-lambda must be a number >= 0" --dt 0.05 --position-lambda -1 --rate 10
+bad plambda_text "--position-lambda must be a number >= 0" --dt 0.05 --position-lambda x --rate 10
+bad pscale_alone "--position-scale is for --robust" --dt 0.05 --position-scale 0.1 --rate 10
+bad pscale_zero "--position-scale must be a positive length" --dt 0.05 --robust huber --scale 1 --position-scale 0 --rate 10
 bad other_opt "unknown option '--width'" --dt 0.05 --width 5 --rate 10
 bad omega_value "--omega takes no value" --dt 0.05 --omega=1 --rate 10
 bad dt_tiny "too many" --dt 1e-9 --rate 10
@@ -127,6 +132,35 @@ run gap_lambda 0 "$R" fit --dt 0.05 --lambda 1e-4 --rate 50 --duplicates first -
 n=$(datalines keep_gap.txt)
 [ "$n" -ge 1500 ] && pass "gap_lambda: OUT written ($n samples, the gap filled)" || fail "gap_lambda: $n samples"
 run gap_dups 2 "$R" fit --dt 0.05 --lambda 1e-4 --rate 50 "$GAP"
+# ---- positions are fitted (smoothed), not interpolated ---------------------
+# The geodesic of geo.txt with +-0.01 alternating noise on x (the line
+# x = 0.5 t): a natural cubic spline through the samples would keep the
+# +-0.01 zigzag at the sample times; the least-squares B-spline with
+# dt = 0.1 (10 samples per knot) averages it out.
+awk '!/^#/ { s = (NR % 2) ? 0.01 : -0.01; $2 = sprintf("%.17g", $2 + s) } { print }' geo.txt > pnoise.txt
+run pnoise 0 "$R" fit --dt 0.1 --at pnoise.txt --precision 17 pnoise.txt
+awk '!/^#/ { t = $1 - 100; p = $2 - 0.5 * t; s += p * p; n++ } END { r = sqrt(s / n); printf "%.6g\n", r; exit !(r < 0.002) }' pnoise.out > pnoise.rms &&
+    pass "pnoise: position noise 0.01 averaged to rms $(cat pnoise.rms)" || fail "pnoise: position rms error $(cat pnoise.rms)"
+awk '/position/ { for (i = 1; i <= NF; i++) if ($i == "position") r = $(i + 1) } END { exit !(r > 0.009 && r < 0.011) }' pnoise.err &&
+    pass "pnoise: rms position residual ~ 0.01 reported" || fail "pnoise: rms position residual not reported"
+# position outliers (0.5 on every 10th sample): huber with --position-scale
+awk '!/^#/ { if (NR % 10 == 5) $2 = sprintf("%.17g", $2 + 0.5) } { print }' geo.txt > poutl.txt
+run poutl_plain 0 "$R" fit --dt 0.1 --rate 20 --precision 17 poutl.txt
+run poutl_huber 0 "$R" fit --dt 0.1 --rate 20 --precision 17 --robust huber --scale 1 --position-scale 0.001 poutl.txt
+perr() { awk '!/^#/ { t = $1 - 100; p = $2 - 0.5 * t; if (p < 0) p = -p; if (p > m) m = p } END { printf "%.6f\n", m }' "$1"; }
+pp=$(perr poutl_plain.out)
+ph=$(perr poutl_huber.out)
+awk -v p="$pp" -v h="$ph" 'BEGIN { exit !(p > 0.03 && h < 0.1 * p) }' &&
+    pass "position outliers: plain off by $pp, huber by $ph" || fail "position outliers: plain $pp, huber $ph"
+# a gap bridged by --lambda alone (--position-lambda defaults to it): the
+# positions across the gap are written, finite
+awk '!/^#/ { t = $1 - 100; if (t > 2 && t < 3) next } { print }' geo.txt > pgap.txt
+run pgap 0 "$R" fit --dt 0.05 --lambda 1e-4 --rate 20 --precision 17 pgap.txt
+awk '!/^#/ { t = $1 - 100; p = $2 - 0.5 * t; if (p < 0) p = -p; if (p > m) m = p } END { exit !(m < 1e-6) }' pgap.out &&
+    pass "pgap: the line across the gap" || fail "pgap: line not kept across the gap"
+run pgap_nop 1 "$R" fit --dt 0.05 --lambda 1e-4 --position-lambda 0 --rate 20 pgap.txt
+expect_err pgap_nop "position-lambda > 0"
+
 # malformed input
 printf '1 0 0 0 0 0 0 1\n2 0 0 0 oops 0 0 1\n' > broken.txt
 run broken 2 "$R" fit --dt 0.5 --rate 10 broken.txt

@@ -98,23 +98,32 @@ static const char usage_resample[] =
     "  -h, --help         this text\n";
 
 static const char usage_fit[] =
-    "usage: rotkit fit --dt SECONDS [--lambda L] [--robust huber|cauchy --scale DEG]\n"
+    "usage: rotkit fit --dt SECONDS [--lambda L] [--position-lambda L]\n"
+    "                  [--robust huber|cauchy --scale DEG [--position-scale D]]\n"
     "                  (--rate HZ | --at FILE) [options] IN\n"
     "\n"
-    "Fit a cumulative cubic B-spline on SO(3) (uniform knots every --dt\n"
-    "seconds) to the rotations of IN by least squares, and write it at new\n"
-    "times. It smooths as well as interpolates: noise shorter than about dt is\n"
-    "averaged out, and gaps in the data are bridged by the smoothness term.\n"
-    "Positions are interpolated (not smoothed) by a natural cubic spline\n"
-    "through the input positions, as resample --method spline does.\n"
-    "The fit's RMS residual angle is printed on standard error.\n"
+    "Fit a pose B-spline (split: a cumulative cubic B-spline on SO(3) for the\n"
+    "rotations and a cubic B-spline in R3 for the positions, uniform knots\n"
+    "every --dt seconds) to the poses of IN by least squares, and write it at\n"
+    "new times. It smooths as well as interpolates, rotations and positions\n"
+    "alike: noise shorter than about dt is averaged out, and gaps in the data\n"
+    "are bridged by the smoothness terms. Rotations and positions are fitted\n"
+    "separately (an outlier in one does not discount the other).\n"
+    "The fit's RMS residual angle and position residual are printed on\n"
+    "standard error.\n"
     "\n"
     "  --dt S             knot spacing in seconds (> 0; e.g. 5 sample spacings)\n"
     "  --lambda L         weight of the smoothness term L * integral |alpha|^2 dt\n"
     "                     (alpha in rad/s^2; default 0: least squares only, which\n"
     "                     fails on a gap longer than about 3 dt)\n"
+    "  --position-lambda L  weight of L * integral |p''|^2 dt against the squared\n"
+    "                     position residuals (positions in the input's length\n"
+    "                     unit); default: the --lambda value\n"
     "  --robust LOSS      huber | cauchy: a robust loss for outliers; needs --scale\n"
-    "  --scale DEG        the robust loss's scale, in degrees (> 0)\n"
+    "  --scale DEG        the robust loss's scale for rotations, in degrees (> 0)\n"
+    "  --position-scale D the robust loss's scale for positions, in the input's\n"
+    "                     length unit (> 0); default: the --scale angle in\n"
+    "                     radians read as a length (1 deg -> 0.01745)\n"
     "  --at FILE          write at the timestamps in the first column of FILE\n"
     "                     ('-' for stdin), in the file's order; times outside the\n"
     "                     input's time range are dropped (with a note)\n"
@@ -239,6 +248,8 @@ typedef struct args {
     const char *lambda;
     const char *robust;
     const char *scale;
+    const char *position_lambda;
+    const char *position_scale;
     int omega;
     int force;
     int correction;
@@ -269,7 +280,8 @@ static int accepts(const char *cmd, const char *opt)
                                          "correction",
                                          NULL};
     static const char *const fit[] = {"dt", "lambda", "robust", "scale", "at", "rate",
-                                      "omega", "at-format", "duplicates", NULL};
+                                      "omega", "at-format", "duplicates", "position-lambda",
+                                      "position-scale", NULL};
     for (int i = 0; common[i]; i++)
         if (strcmp(opt, common[i]) == 0)
             return 1;
@@ -380,6 +392,10 @@ static int parse_args(int argc, char **argv, const char *help, args *a)
             a->robust = val;
         else if (strcmp(name, "scale") == 0)
             a->scale = val;
+        else if (strcmp(name, "position-lambda") == 0)
+            a->position_lambda = val;
+        else if (strcmp(name, "position-scale") == 0)
+            a->position_scale = val;
         else {
             traj_format f;
             if (traj_format_parse(val, &f) != 0)
@@ -1980,7 +1996,20 @@ static int cmd_fit(const args *a)
                                        "180), got '%s'", a->scale);
     } else if (a->scale) {
         return usage_error(a->cmd, "--scale is for --robust huber|cauchy%s", "");
+    } else if (a->position_scale) {
+        return usage_error(a->cmd, "--position-scale is for --robust huber|cauchy%s", "");
     }
+    double plambda = lambda, pscale = scale_deg * FIT_DEG;
+    if (a->position_lambda &&
+        (parse_double_arg(a->cmd, "--position-lambda", a->position_lambda, &plambda) != 0 ||
+         !(plambda >= 0) || !isfinite(plambda)))
+        return usage_error(a->cmd, "--position-lambda must be a number >= 0, got '%s'",
+                           a->position_lambda);
+    if (a->position_scale &&
+        (parse_double_arg(a->cmd, "--position-scale", a->position_scale, &pscale) != 0 ||
+         !(pscale > 0) || !isfinite(pscale)))
+        return usage_error(a->cmd, "--position-scale must be a positive length, got '%s'",
+                           a->position_scale);
     if (!!a->at == !!a->rate)
         return usage_error(a->cmd, "give exactly one of --at FILE and --rate HZ%s", "");
     double rate = 0;
@@ -2014,10 +2043,8 @@ static int cmd_fit(const args *a)
     }
     double T0 = keys.t[0], T1 = keys.t[keys.n - 1];
     int status = TRAJ_EXIT_OK;
-    rot_bspline *spline = NULL;
-    rot_pose_curve *pcurve = NULL;
-    rot_quat *q = NULL, *samples = NULL;
-    rot_vec3 *w = NULL;
+    rot_pose_bspline *spline = NULL;
+    rot_pose_bspline_rates *rates = NULL;
     rot_pose *poses = NULL;
     double *tt = NULL;
     size_t *src = NULL;
@@ -2065,53 +2092,47 @@ static int cmd_fit(const args *a)
         ntimes = (size_t)nn;
     }
 
-    /* The fit: rotations only (the library fits poses only through
-     * rot_pose_bspline_fit, not used here: see the help text). */
-    samples = malloc(keys.n * sizeof *samples);
-    if (!samples) {
-        fprintf(stderr, "%s fit: out of memory\n", PROG);
-        status = TRAJ_EXIT_FAIL;
-        goto done;
+    /* The fit: rotations and positions (split pose B-spline). With a robust
+     * loss the position residual e is scaled by sqrt(pw) = (loss scale in
+     * rad) / (position scale), so the position loss has its own scale; the
+     * smoothness weight is multiplied by pw so that --position-lambda stays
+     * relative to the squared position residuals. */
+    rot_pose_bspline_fit_options fopt = ROT_POSE_BSPLINE_FIT_OPTIONS_INIT;
+    fopt.rotation.lambda = lambda;
+    fopt.rotation.loss = loss;
+    double pw = 1.0;
+    if (loss != ROT_LOSS_SQUARED) {
+        fopt.rotation.loss_scale = scale_deg * FIT_DEG;
+        pw = (fopt.rotation.loss_scale / pscale) * (fopt.rotation.loss_scale / pscale);
     }
-    for (size_t i = 0; i < keys.n; i++)
-        samples[i] = keys.pose[i].q;
-    rot_bspline_fit_options fopt = ROT_BSPLINE_FIT_OPTIONS_INIT;
-    fopt.lambda = lambda;
-    fopt.loss = loss;
-    if (loss != ROT_LOSS_SQUARED)
-        fopt.loss_scale = scale_deg * FIT_DEG;
-    fopt.extrapolate = ROT_CURVE_EXTRAPOLATE_CLAMP;
-    rot_bspline_fit_info info;
-    rot_status st = rot_bspline_fit(keys.t, samples, NULL, keys.n, dt, &fopt, &spline, &info);
+    fopt.position_weight = pw;
+    fopt.position_lambda = plambda * pw;
+    fopt.rotation.extrapolate = ROT_CURVE_EXTRAPOLATE_CLAMP;
+    rot_pose_bspline_fit_info info;
+    rot_status st = ROT_EDOM;
+    if (isfinite(pw) && pw > 0 && isfinite(fopt.position_lambda))
+        st = rot_pose_bspline_fit(keys.t, keys.pose, NULL, keys.n, dt, ROT_POSE_BSPLINE_SPLIT,
+                                  &fopt, &spline, &info);
     if (st == ROT_ENOCONV) {
         fprintf(stderr, "%s fit: note: the fit did not converge in %u iterations; writing the "
-                        "best spline found\n", PROG, info.iterations);
+                        "best spline found\n", PROG,
+                info.rotation.converged ? info.position_iterations : info.rotation.iterations);
     } else if (st != ROT_OK) {
         const char *hint = st == ROT_EDEGENERATE
-                               ? " (a gap longer than about 3 x --dt leaves control rotations "
-                                 "without data: give --lambda > 0 to bridge it, or a larger --dt)"
+                               ? " (a gap longer than about 3 x --dt leaves control poses "
+                                 "without data: give --lambda > 0 and --position-lambda > 0 to "
+                                 "bridge it, or a larger --dt)"
                                : "";
-        fprintf(stderr, "%s fit: cannot fit the %zu rotations of %s with --dt %s: %s%s\n", PROG,
+        fprintf(stderr, "%s fit: cannot fit the %zu poses of %s with --dt %s: %s%s\n", PROG,
                 keys.n, in_name, a->dt, rot_strerror(st), hint);
         status = TRAJ_EXIT_FAIL;
         goto done;
     }
-    /* positions: the natural cubic spline through the input positions */
-    rot_pose_curve_options popt = ROT_POSE_CURVE_OPTIONS_INIT;
-    popt.translation = ROT_POSE_TRANSLATION_SPLINE;
-    st = rot_pose_curve_create_ex(ROT_CURVE_SLERP, keys.t, keys.pose, keys.n, &popt, &pcurve);
-    if (st != ROT_OK) {
-        fprintf(stderr, "%s fit: cannot build the position spline through the %zu poses of %s: "
-                        "%s\n", PROG, keys.n, in_name, rot_strerror(st));
-        status = TRAJ_EXIT_FAIL;
-        goto done;
-    }
-    q = malloc(CHUNK * sizeof *q);
-    w = malloc(CHUNK * sizeof *w);
     poses = malloc(CHUNK * sizeof *poses);
+    rates = a->omega ? malloc(CHUNK * sizeof *rates) : NULL;
     tt = malloc(CHUNK * sizeof *tt);
     src = malloc(CHUNK * sizeof *src);
-    if (!q || !w || !poses || !tt || !src) {
+    if ((a->omega && !rates) || !poses || !tt || !src) {
         fprintf(stderr, "%s fit: out of memory\n", PROG);
         status = TRAJ_EXIT_FAIL;
         goto done;
@@ -2145,9 +2166,7 @@ static int cmd_fit(const args *a)
         }
         if (m == 0)
             continue;
-        st = rot_bspline_eval_n(spline, tt, m, q, a->omega ? w : NULL, NULL);
-        if (st == ROT_OK)
-            st = rot_pose_curve_eval_n(pcurve, tt, m, poses, NULL, NULL);
+        st = rot_pose_bspline_eval_n(spline, tt, m, poses, rates);
         if (st != ROT_OK) {
             status = lib_error(a->cmd, "spline evaluation failed", st);
             goto done;
@@ -2166,7 +2185,8 @@ static int cmd_fit(const args *a)
                     toklen = (size_t)l;
                 }
             }
-            traj_write_sample(&wr, tok, toklen, tt[j], &q[j], &poses[j].t, &w[j]);
+            rot_vec3 om = rates ? rates[j].body_velocity.phi : (rot_vec3){0.0, 0.0, 0.0};
+            traj_write_sample(&wr, tok, toklen, tt[j], &poses[j].q, &poses[j].t, &om);
         }
         nout += m;
         if (ferror(of.f))
@@ -2176,18 +2196,16 @@ static int cmd_fit(const args *a)
         status = TRAJ_EXIT_FAIL;
         goto done;
     }
-    fprintf(stderr, "%s fit: rms residual %.6g deg (max %.6g deg) over %zu samples; %zu "
-                    "control rotations, %u iterations; wrote %zu samples\n",
-            PROG, info.rms_residual / FIT_DEG, info.max_residual / FIT_DEG,
-            info.n_samples, info.n_ctrl, info.iterations, nout);
+    fprintf(stderr, "%s fit: rms residual %.6g deg (max %.6g deg), position %.6g (max %.6g) "
+                    "over %zu samples; %zu control poses, %u iterations; wrote %zu samples\n",
+            PROG, info.rotation.rms_residual / FIT_DEG, info.rotation.max_residual / FIT_DEG,
+            info.rms_position, info.max_position, info.rotation.n_samples, info.rotation.n_ctrl,
+            info.rotation.iterations, nout);
 done:
     if (status != TRAJ_EXIT_OK)
         outfile_abort(&of);
-    rot_bspline_free(spline);
-    rot_pose_curve_free(pcurve);
-    free(samples);
-    free(q);
-    free(w);
+    rot_pose_bspline_free(spline);
+    free(rates);
     free(poses);
     free(tt);
     free(src);
