@@ -18,6 +18,9 @@
  *     lambda of the smallest summed squared prediction angle over the grid
  *     1e-7 .. 1e-2, half decades), then fitted on all samples;
  *   rule B: dt = 5 median spacings, lambda = 0 (plain least squares).
+ *   rule C: dt in {1, 1.5, 2} median spacings and lambda on a quarter-decade
+ *     grid 1e-7 .. 1e-2, chosen together by the same 5-fold cross-validation
+ *     (smallest summed squared prediction angle), then fitted on all samples.
  * Rows with other dt and lambda are printed for context (--quick: only the
  * rules, the smoother grid thinned).
  * The smoothers are chosen with the truth (an oracle, which favours them):
@@ -165,15 +168,18 @@ static rot_status fit_eval(const double *t, const rot_quat *q, size_t n, double 
     return st;
 }
 
-/* 5-fold cross-validation of lambda at knot spacing dt (rule A). */
-static double cv_lambda(const double *t, const rot_quat *q, size_t n, double dt)
+/* 5-fold cross-validation of lambda at knot spacing dt over the grid
+ * lambda = 1e-7 * step^i up to 1.5e-2 (rules A and C); *score (if not NULL)
+ * gets the best summed squared prediction angle. */
+static double cv_lambda_grid(const double *t, const rot_quat *q, size_t n, double dt, double step,
+                             double *score)
 {
     double *tin = malloc(n * sizeof *tin), *tout = malloc(n * sizeof *tout);
     rot_quat *qin = malloc(n * sizeof *qin), *qout = malloc(n * sizeof *qout),
              *pred = malloc(n * sizeof *pred);
     double best = 1e-5, bestcv = (double)INFINITY;
     if (tin && tout && qin && qout && pred) {
-        for (double lambda = 1e-7; lambda < 1.5e-2; lambda *= 3.1622776601683795) {
+        for (double lambda = 1e-7; lambda < 1.5e-2; lambda *= step) {
             double cv = 0.0;
             int ok = 1;
             for (size_t f = 0; f < 5 && ok; f++) {
@@ -207,7 +213,14 @@ static double cv_lambda(const double *t, const rot_quat *q, size_t n, double dt)
     free(qin);
     free(qout);
     free(pred);
+    if (score)
+        *score = bestcv;
     return best;
+}
+
+static double cv_lambda(const double *t, const rot_quat *q, size_t n, double dt)
+{
+    return cv_lambda_grid(t, q, n, dt, 3.1622776601683795, NULL);
 }
 
 void bench_fit_tum(bench_ctx *ctx);
@@ -266,6 +279,33 @@ void bench_fit_tum(bench_ctx *ctx)
                efit.max / DEG);
     } else {
         printf("  rule A: the fit failed\n");
+    }
+    /* ---- rule C: dt in {1, 1.5, 2} median spacings and lambda (quarter
+     * decades) chosen together by the same 5-fold cross-validation ---- */
+    errs efitc = {0, 0, 0};
+    {
+        const double cmult[] = {1.0, 1.5, 2.0};
+        double best_cv = (double)INFINITY, c_lam = 1e-5, c_mult = 2.0;
+        for (int i = 0; i < 3; i++) {
+            double sc;
+            double lam = cv_lambda_grid(t, noisy, n, cmult[i] * med, 1.7782794100389228, &sc);
+            if (sc < best_cv) {
+                best_cv = sc;
+                c_lam = lam;
+                c_mult = cmult[i];
+            }
+        }
+        unsigned it_c = 0;
+        if (fit_eval(t, noisy, n, c_mult * med, c_lam, t, n, est, &it_c) == ROT_OK) {
+            efitc = error_to_truth(t, truth, est, n, gap_lo, gap_hi);
+            char name[96];
+            snprintf(name, sizeof name, "C fit CV dt = %g x median, lambda = %.2g (%u it)",
+                     c_mult, c_lam, it_c);
+            printf("  %-52s %9.4f %9.4f %9.4f\n", name, efitc.all / DEG, efitc.gap / DEG,
+                   efitc.max / DEG);
+        } else {
+            printf("  rule C: the fit failed\n");
+        }
     }
     /* ---- rule B and context rows ---- */
     const double mult[] = {5, 3, 8, 10};
@@ -355,6 +395,9 @@ void bench_fit_tum(bench_ctx *ctx)
            best.gap / best.all);
     printf("  rule B / best smoother: overall %.3f, at the gap %.3f\n", efitb.all / best.all,
            efitb.gap / best.gap);
+    printf("  rule C / best smoother: overall %.3f, at the gap %.3f (vs the best at the gap "
+           "%.3f)\n",
+           efitc.all / best.all, efitc.gap / best.gap, efitc.gap / bestg.gap);
 
     /* ---- time ---- */
     fit_arg fa = {t, noisy, n, 5 * med, est, ROT_SMOOTH_QUAT, 0.05};
