@@ -539,13 +539,13 @@ START_TEST(test_bad_input)
     b = o;
     b.rotation.loss_scale = -1.0;
     EXPECT(rot_pose_bspline_fit(t, s, NULL, N, 0.5, SP, &b, &out, &info), ROT_EDOM);
-    const double bad_pw[] = {0.0, -1.0, NAN, INFINITY};
+    const double bad_pw[] = {0.0, -1.0, (double)NAN, (double)INFINITY};
     for (size_t i = 0; i < 4; i++) {
         b = o;
         b.position_weight = bad_pw[i];
         EXPECT(rot_pose_bspline_fit(t, s, NULL, N, 0.5, SP, &b, &out, &info), ROT_EDOM);
     }
-    const double bad_lp[] = {-1e-300, NAN, INFINITY};
+    const double bad_lp[] = {-1e-300, (double)NAN, (double)INFINITY};
     for (size_t i = 0; i < 3; i++) {
         b = o;
         b.position_lambda = bad_lp[i];
@@ -553,11 +553,11 @@ START_TEST(test_bad_input)
     }
     /* data */
     EXPECT(rot_pose_bspline_fit(t, s, NULL, N, 0.0, SP, &o, &out, &info), ROT_EDOM);
-    EXPECT(rot_pose_bspline_fit(t, s, NULL, N, NAN, SP, &o, &out, &info), ROT_EDOM);
-    s[7].t.y = NAN;
+    EXPECT(rot_pose_bspline_fit(t, s, NULL, N, (double)NAN, SP, &o, &out, &info), ROT_EDOM);
+    s[7].t.y = (double)NAN;
     memcpy(s_copy, s, sizeof s);
     EXPECT(rot_pose_bspline_fit(t, s, NULL, N, 0.5, SP, &o, &out, &info), ROT_EDOM);
-    s[7].t.y = INFINITY;
+    s[7].t.y = (double)INFINITY;
     memcpy(s_copy, s, sizeof s);
     EXPECT(rot_pose_bspline_fit(t, s, NULL, N, 0.5, SP, &o, &out, &info), ROT_EDOM);
     s[7].t.y = 0.0;
@@ -566,7 +566,7 @@ START_TEST(test_bad_input)
     EXPECT(rot_pose_bspline_fit(t, s, NULL, N, 0.5, SP, &o, &out, &info), ROT_EDOM);
     s[9].q = (rot_quat){0.0, 0.0, 0.0, 1.0};
     memcpy(s_copy, s, sizeof s);
-    t[3] = NAN;
+    t[3] = (double)NAN;
     EXPECT(rot_pose_bspline_fit(t, s, NULL, N, 0.5, SP, &o, &out, &info), ROT_EDOM);
     t[3] = 0.3;
     w[4] = -1.0;
