@@ -41,6 +41,7 @@ set(ROTKIT_SOURCES
   src/mean_quat.c
   src/mean_table.c
   src/bspline_fit.c
+  src/convert_n.c
   src/options.c
   src/pose_bspline.c
   src/pose_curve.c

@@ -253,6 +253,33 @@ ROT_API rot_status rot_quat_from_mat3(const rot_mat3 *m, rot_quat *out);
  * be unit (each is normalised). A zero or non-finite input gives NaN. */
 ROT_API double rot_quat_distance(const rot_quat *a, const rot_quat *b);
 
+/* ---- Batch conversions (src/convert_n.c) ----------------------------------
+ * Array forms of the functions above, for callers holding arrays (the
+ * Python package; FFI users): element i of out is, bit for bit, what the
+ * per-element function gives for element i of the input(s) (the same
+ * code runs), in one call. Inputs are plain contiguous arrays of n
+ * elements; n = 0 is a no-op returning ROT_OK (NULL pointers allowed then).
+ * The per-element functions' rules for bad values apply element by element
+ * (a NaN in becomes a NaN out, as documented for each), except
+ * rot_quat_from_mat3_n, which refuses. No allocation; thread-safe.
+ * Errors: ROT_EINVAL for a NULL array with n > 0 (nothing written).
+ * Aliasing: rot_quat_mul_n's out may be a or b, rot_quat_rotate_n's out
+ * may be v (each element is read before it is written); the others'
+ * outputs must not overlap their inputs. */
+ROT_API rot_status rot_quat_from_rotvec_n(const rot_vec3 *v, size_t n, rot_quat *out);
+ROT_API rot_status rot_quat_to_rotvec_n(const rot_quat *q, size_t n, rot_vec3 *out);
+ROT_API rot_status rot_quat_to_mat3_n(const rot_quat *q, size_t n, rot_mat3 *out);
+/* rot_quat_from_mat3 per element. Every matrix is checked first: on the
+ * first one that is not a rotation (within ROT_MAT3_TOLERANCE) it returns
+ * ROT_EDOM, writes that element's index into *bad_index (when bad_index is
+ * not NULL) and leaves out untouched. */
+ROT_API rot_status rot_quat_from_mat3_n(const rot_mat3 *m, size_t n, rot_quat *out,
+                                        size_t *bad_index);
+ROT_API rot_status rot_quat_mul_n(const rot_quat *a, const rot_quat *b, size_t n,
+                                  rot_quat *out);
+ROT_API rot_status rot_quat_rotate_n(const rot_quat *q, const rot_vec3 *v, size_t n,
+                                     rot_vec3 *out);
+
 /* ---- Rotation tools (src/rotation_tools.c) ---------------------------------
  * Constants, the rotation between two directions, powers, swing-twist,
  * nlerp, uniform random rotations and the integration of body angular
