@@ -15,8 +15,9 @@ Conventions:
     time, when there is one); unknown names raise UnknownNameError
     listing the valid ones; curves raise OutOfRangeError outside their
     domain unless extrapolate= says otherwise (scipy's default).
-  * output signs: slerp and curves are continuous in t; means, smoothers
-    and conversions return the canonical sign (w >= 0). canonical() and
+  * output signs: slerp, curves and B-splines are continuous in t; means,
+    smoothers, conversions and alignments return the canonical sign
+    (w >= 0). canonical() and
     make_continuous() convert between the two.
 """
 from ._lib import (DegenerateError, MissingFunctionError, NotConvergedError, OutOfRangeError,
@@ -29,7 +30,10 @@ from .interp import Curve, PoseCurve, slerp, tangents
 from .smoothing import (ExpSmoother, PoseSmoother, Smoother, TimedSmoother, kernel, mean,
                         pose_mean, pose_smooth, pose_smooth_exp, pose_smooth_timed, smooth,
                         smooth_exp, smooth_timed, stabilize)
-from .bspline import BSpline, bspline_fit
+from .bspline import BSpline, PoseBSpline, bspline_fit
+from .se3 import (se3_adjoint, se3_jacobian_left, se3_jacobian_left_inverse, se3_jacobian_right,
+                  se3_jacobian_right_inverse)
+from .align import align_vectors, umeyama
 from . import io
 
 __version__ = "0.3.0"

@@ -185,6 +185,10 @@ _SIGS = {
     "rot_quat_to_mat3": (None, [P, P]), "rot_quat_from_mat3": (I, [P, P]),
     "rot_quat_from_axis_angle": (I, [P, D, P]), "rot_quat_to_axis_angle": (I, [P, P, P]),
     "rot_quat_distance": (D, [P, P]), "rot_quat_rotate": (None, [P, P, P]),
+    # batch conversions (src/convert_n.c)
+    "rot_quat_from_rotvec_n": (I, [P, Z, P]), "rot_quat_to_rotvec_n": (I, [P, Z, P]),
+    "rot_quat_to_mat3_n": (I, [P, Z, P]), "rot_quat_from_mat3_n": (I, [P, Z, P, P]),
+    "rot_quat_mul_n": (I, [P, P, Z, P]), "rot_quat_rotate_n": (I, [P, P, Z, P]),
     "rot_slerp": (None, [P, P, D, P]), "rot_slerp_n": (I, [P, P, P, Z, P]),
     "rot_curve_options_init": (I, [P, U]),
     "rot_curve_create_ex": (I, [I, P, P, Z, P, P]),
@@ -238,6 +242,22 @@ _SIGS = {
     "rot_bspline_set_extrapolate": (I, [P, I]),
     "rot_bspline_fit_options_init": (I, [P, U]),
     "rot_bspline_fit": (I, [P, P, P, Z, D, P, P, P]),
+    "rot_pose_bspline_create_uniform": (I, [D, D, P, Z, I, P]),
+    "rot_pose_bspline_create": (I, [P, Z, P, I, P]),
+    "rot_pose_bspline_eval_n": (I, [P, P, Z, P, P]),
+    "rot_pose_bspline_jacobian": (I, [P, D, P, P, P, P]),
+    "rot_pose_bspline_free": (None, [P]), "rot_pose_bspline_domain": (None, [P, P, P]),
+    "rot_pose_bspline_control_count": (Z, [P]), "rot_pose_bspline_get_mode": (I, [P]),
+    "rot_pose_bspline_get_control": (I, [P, P]), "rot_pose_bspline_get_knots": (I, [P, P]),
+    "rot_pose_bspline_set_extrapolate": (I, [P, I]),
+    # SE(3) adjoint and Jacobians (void: NaN matrices for bad input)
+    "rot_se3_adjoint": (None, [P, P]),
+    "rot_se3_jacobian_left": (None, [P, P]), "rot_se3_jacobian_right": (None, [P, P]),
+    "rot_se3_jacobian_left_inverse": (None, [P, P]),
+    "rot_se3_jacobian_right_inverse": (None, [P, P]),
+    # alignment
+    "rot_align_vectors": (I, [P, P, P, Z, P, P, P]),
+    "rot_align_umeyama": (I, [P, P, P, Z, I, P, P, P]),
 }
 
 _funcs: Dict[str, object] = {}

@@ -1,15 +1,18 @@
 """Core conversions and quaternion operations, vectorised over (n, 4) arrays.
 
-The C library converts one rotation per call (rot_quat_from_rotvec, ...);
-calling it once per row from Python would cost a Python loop per rotation,
-so these are numpy transcriptions of the same formulas (the header's
-rot_quat_* contracts), checked against the C functions row by row in
-python/tests/test_core.py. Quaternions are (x, y, z, w), scalar last.
+Each conversion is ONE call of the C library's batch entry point
+(rot_quat_from_rotvec_n, rot_quat_to_rotvec_n, rot_quat_to_mat3_n,
+rot_quat_from_mat3_n, rot_quat_mul_n, rot_quat_rotate_n: src/convert_n.c),
+whose every element is bit for bit the per-element C function's result
+(python/tests/test_core.py checks that row by row). Euler angles and
+axis-angle pairs are numpy transcriptions of the header's formulas.
+Quaternions are (x, y, z, w), scalar last.
 
 Signs: every function returning quaternions from rotation vectors,
 matrices, axis-angle pairs or Euler angles returns the canonical sign
-(w >= 0; where w == 0 the first non-zero of x, y, z positive), as the C
-functions do; quat_mul and quat_inv keep the signs their inputs imply.
+(w >= 0; where w == 0 the first non-zero of x, y, z positive) -- for
+rotation vectors longer than pi the C function's w < 0 is negated here;
+quat_mul and quat_inv keep the signs their inputs imply.
 """
 from typing import Tuple
 
@@ -65,17 +68,41 @@ def normalize(q) -> np.ndarray:
     return _ret(a / n[:, None], single)
 
 
+def _canon_rows(out: np.ndarray) -> np.ndarray:
+    """In place: the canonical sign of every row (w < 0 rows negated; the
+    rare w == 0 rows by canonical())."""
+    neg = out[:, 3] < 0
+    if neg.any():
+        out[neg] *= -1.0
+    zero = out[:, 3] == 0
+    if zero.any():
+        out[zero] = canonical(out[zero])
+    return out
+
+
+def _pair(A, B, what):
+    n = max(A.shape[0], B.shape[0])
+    if A.shape[0] not in (1, n) or B.shape[0] not in (1, n):
+        raise RotkitValueError("%s: the arrays must have the same length or be single "
+                               "(got %d and %d)" % (what, A.shape[0], B.shape[0]),
+                               status=EINVAL, func=what)
+    if A.shape[0] != n:
+        A = np.ascontiguousarray(np.broadcast_to(A, (n, A.shape[1])))
+    if B.shape[0] != n:
+        B = np.ascontiguousarray(np.broadcast_to(B, (n, B.shape[1])))
+    return A, B, n
+
+
 def quat_mul(a, b) -> np.ndarray:
     """Hamilton product a b (b applied first), row by row, broadcasting a
-    single quaternion against an array."""
+    single quaternion against an array (rot_quat_mul_n; non-unit inputs
+    give the exact product). Signs: as the product gives them."""
     A, sa = quats(a, "a")
     B, sb = quats(b, "b")
-    x1, y1, z1, w1 = A.T
-    x2, y2, z2, w2 = B.T
-    out = np.stack([w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-                    w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-                    w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
-                    w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2], axis=-1)
+    A, B, n = _pair(A, B, "quat_mul")
+    out = np.empty((n, 4))
+    _lib.check("rot_quat_mul_n", _lib.fn("rot_quat_mul_n")(A.ctypes.data, B.ctypes.data, n,
+                                                           out.ctypes.data))
     return out[0] if (sa and sb) else out
 
 
@@ -86,67 +113,59 @@ def quat_inv(q) -> np.ndarray:
 
 
 def quat_apply(q, v) -> np.ndarray:
-    """Rotate vectors: R(q) v, row by row (q normalised first)."""
+    """Rotate vectors: R(q) v, row by row, broadcasting a single q or v
+    (rot_quat_rotate_n: q normalised first; a zero or non-finite q gives a
+    NaN row)."""
     Q, sq = quats(q)
     V, sv = vecs(v, "v")
-    Q = Q / np.linalg.norm(Q, axis=1)[:, None]
-    u, w = Q[:, :3], Q[:, 3:4]
-    t = 2.0 * np.cross(u, V)
-    out = V + w * t + np.cross(u, t)
+    Q, V, n = _pair(Q, V, "quat_apply")
+    out = np.empty((n, 3))
+    _lib.check("rot_quat_rotate_n", _lib.fn("rot_quat_rotate_n")(Q.ctypes.data, V.ctypes.data,
+                                                                 n, out.ctypes.data))
     return out[0] if (sq and sv) else out
 
 
 def from_rotvec(v) -> np.ndarray:
     """Quaternions of rotation vectors (axis * angle, radians):
-    (sin(theta/2) axis, cos(theta/2)), computed as v sinc-ratio so small
-    angles are exact; canonical sign."""
+    (sin(theta/2) axis, cos(theta/2)) by rot_quat_from_rotvec_n (exact at 0,
+    accurate for tiny angles; a NaN/Inf row gives a NaN row); canonical
+    sign (w >= 0)."""
     V, single = vecs(v, "rotvec")
-    theta = np.linalg.norm(V, axis=1)
-    # sin(theta/2)/theta = sinc(theta / (2 pi)) / 2 (np.sinc is normalised)
-    k = 0.5 * np.sinc(theta / (2 * np.pi))
     out = np.empty((V.shape[0], 4))
-    out[:, :3] = V * k[:, None]
-    out[:, 3] = np.cos(theta / 2)
-    return _ret(canonical(out), single)
+    _lib.check("rot_quat_from_rotvec_n", _lib.fn("rot_quat_from_rotvec_n")(
+        V.ctypes.data, V.shape[0], out.ctypes.data))
+    return _ret(_canon_rows(out), single)
 
 
 def as_rotvec(q) -> np.ndarray:
-    """Rotation vectors (|v| in [0, pi]) of quaternions (any norm):
-    2 atan2(|u|, w) u/|u| after taking w >= 0."""
+    """Rotation vectors (|v| in [0, pi]) of quaternions (any non-zero norm)
+    by rot_quat_to_rotvec_n: 2 atan2(|u|, |w|) sign(w) u/|u|; q and -q give
+    the same vector (except at exactly pi); a zero q gives 0, a non-finite
+    one NaN."""
     Q, single = quats(q)
-    Q = canonical(Q)
-    u = Q[:, :3]
-    s = np.linalg.norm(u, axis=1)
-    ang = 2 * np.arctan2(s, Q[:, 3])
-    with np.errstate(invalid="ignore", divide="ignore"):
-        k = np.where(s > 0, ang / np.where(s > 0, s, 1.0), 2.0 / Q[:, 3])
-    return _ret(u * k[:, None], single)
+    out = np.empty((Q.shape[0], 3))
+    _lib.check("rot_quat_to_rotvec_n", _lib.fn("rot_quat_to_rotvec_n")(
+        Q.ctypes.data, Q.shape[0], out.ctypes.data))
+    return _ret(out, single)
 
 
 def as_matrix(q) -> np.ndarray:
-    """(n, 3, 3) rotation matrices (row-major, acting on column vectors)."""
+    """(n, 3, 3) rotation matrices (row-major, acting on column vectors) by
+    rot_quat_to_mat3_n (q normalised first; a zero or non-finite q gives a
+    NaN matrix)."""
     Q, single = quats(q)
-    Q = Q / np.linalg.norm(Q, axis=1)[:, None]
-    x, y, z, w = Q.T
     m = np.empty((Q.shape[0], 3, 3))
-    m[:, 0, 0] = 1 - 2 * (y * y + z * z)
-    m[:, 0, 1] = 2 * (x * y - z * w)
-    m[:, 0, 2] = 2 * (x * z + y * w)
-    m[:, 1, 0] = 2 * (x * y + z * w)
-    m[:, 1, 1] = 1 - 2 * (x * x + z * z)
-    m[:, 1, 2] = 2 * (y * z - x * w)
-    m[:, 2, 0] = 2 * (x * z - y * w)
-    m[:, 2, 1] = 2 * (y * z + x * w)
-    m[:, 2, 2] = 1 - 2 * (x * x + y * y)
+    _lib.check("rot_quat_to_mat3_n", _lib.fn("rot_quat_to_mat3_n")(
+        Q.ctypes.data, Q.shape[0], m.ctypes.data))
     return m[0] if single else m
 
 
 def from_matrix(m) -> np.ndarray:
-    """Quaternions of rotation matrices (Shepperd's method: the largest of
-    w, x, y, z is taken from the diagonal). The matrices must be rotations
-    within ROT_MAT3_TOLERANCE (1e-6: |M^T M - I| entries and det > 0), as
-    rot_quat_from_mat3 requires, else RotkitValueError with the index;
-    project estimates with an SVD first. Canonical sign."""
+    """Quaternions of rotation matrices by rot_quat_from_mat3_n (Shepperd's
+    method). The matrices must be rotations within ROT_MAT3_TOLERANCE
+    (1e-6: |M^T M - I| entries, and det > 0), else RotkitValueError with
+    .index the first bad matrix (project estimates with an SVD first).
+    Canonical sign."""
     M = f64(m, "matrix")
     single = M.ndim == 2
     if single:
@@ -154,39 +173,15 @@ def from_matrix(m) -> np.ndarray:
     if M.ndim != 3 or M.shape[1:] != (3, 3):
         raise RotkitValueError("matrix must have shape (n, 3, 3) or (3, 3), got %s" % (M.shape,),
                                status=EINVAL, func="from_matrix")
-    err = np.abs(np.einsum("nki,nkj->nij", M, M) - np.eye(3)).max(axis=(1, 2))
-    det = np.linalg.det(M)
-    bad = np.flatnonzero(~(err <= 1e-6) | ~(det > 0))
-    if bad.size:
-        raise RotkitValueError("from_matrix: matrix %d is not a rotation (within 1e-6)"
-                               % bad[0], status=_lib.EDOM, index=int(bad[0]),
-                               func="from_matrix")
-    tr = np.trace(M, axis1=1, axis2=2)
-    d = np.stack([M[:, 0, 0], M[:, 1, 1], M[:, 2, 2], tr], axis=1)
-    k = np.argmax(d, axis=1)
+    M = np.ascontiguousarray(M)
     q = np.empty((M.shape[0], 4))
-    for case in range(4):
-        sel = k == case
-        if not sel.any():
-            continue
-        A = M[sel]
-        if case == 3:
-            r = np.sqrt(1 + tr[sel])
-            s = 0.5 / r
-            q[sel] = np.stack([(A[:, 2, 1] - A[:, 1, 2]) * s, (A[:, 0, 2] - A[:, 2, 0]) * s,
-                               (A[:, 1, 0] - A[:, 0, 1]) * s, 0.5 * r], axis=1)
-        else:
-            i, j, kk = case, (case + 1) % 3, (case + 2) % 3
-            r = np.sqrt(1 + A[:, i, i] - A[:, j, j] - A[:, kk, kk])
-            s = 0.5 / r
-            comp = np.empty((A.shape[0], 4))
-            comp[:, i] = 0.5 * r
-            comp[:, j] = (A[:, j, i] + A[:, i, j]) * s
-            comp[:, kk] = (A[:, kk, i] + A[:, i, kk]) * s
-            comp[:, 3] = (A[:, kk, j] - A[:, j, kk]) * s
-            q[sel] = comp
-    q /= np.linalg.norm(q, axis=1)[:, None]
-    q = canonical(q)
+    bad = ctypes.c_size_t()
+    st = _lib.fn("rot_quat_from_mat3_n")(M.ctypes.data, M.shape[0], q.ctypes.data,
+                                         ctypes.addressof(bad))
+    if st != _lib.OK:
+        raise _lib.error("rot_quat_from_mat3_n", st, int(bad.value) if st == _lib.EDOM else None,
+                         "matrix", "not a rotation within 1e-6" if st == _lib.EDOM else "")
+    q = _canon_rows(q)
     return q[0] if single else q
 
 
