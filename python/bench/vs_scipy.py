@@ -24,6 +24,8 @@ b = rotkit.from_rotvec(rng.normal(size=(n, 3)))
 tt = rng.random(n)
 R = Rotation.from_quat(kq)
 win = rotkit.from_rotvec(rng.normal(0, 0.05, (1000, 3)))
+mats = rotkit.as_matrix(a)
+vv = rng.normal(size=(n, 3))
 
 
 def timeit(f, reps=5):
@@ -53,7 +55,11 @@ rows = [
     ("spline build, %d keys" % keys_n, lambda: rotkit.Curve("spline", kt, kq),
      lambda: RotationSpline(kt, R)),
     ("rotvec -> quat", lambda: rotkit.from_rotvec(a[:, :3]), lambda: Rotation.from_rotvec(a[:, :3]).as_quat()),
+    ("quat -> rotvec", lambda: rotkit.as_rotvec(a), lambda: Rotation.from_quat(a).as_rotvec()),
     ("quat -> matrix", lambda: rotkit.as_matrix(a), lambda: Rotation.from_quat(a).as_matrix()),
+    ("matrix -> quat", lambda: rotkit.from_matrix(mats), lambda: Rotation.from_matrix(mats).as_quat()),
+    ("quat multiply", lambda: rotkit.quat_mul(a, b), lambda: (Rotation.from_quat(a) * Rotation.from_quat(b)).as_quat()),
+    ("rotate vectors", lambda: rotkit.quat_apply(a, vv), lambda: Rotation.from_quat(a).apply(vv)),
     ("chordal mean of 1000", lambda: rotkit.mean(win, "svd"), lambda: Rotation.from_quat(win).mean()),
 ]
 print("rotkit %s vs scipy, n = %d (seconds: best / median of 5)" % (rotkit.version(), n))

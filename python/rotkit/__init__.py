@@ -30,7 +30,7 @@ from .interp import Curve, PoseCurve, slerp, tangents
 from .smoothing import (ExpSmoother, PoseSmoother, Smoother, TimedSmoother, kernel, mean,
                         pose_mean, pose_smooth, pose_smooth_exp, pose_smooth_timed, smooth,
                         smooth_exp, smooth_timed, stabilize)
-from .bspline import BSpline, PoseBSpline, bspline_fit
+from .bspline import BSpline, PoseBSpline, bspline_fit, pose_bspline_fit
 from .se3 import (se3_adjoint, se3_jacobian_left, se3_jacobian_left_inverse, se3_jacobian_right,
                   se3_jacobian_right_inverse)
 from .align import align_vectors, umeyama

@@ -164,6 +164,17 @@ class BSplineFitInfo(ctypes.Structure):
                 ("max_residual", D), ("n_samples", Z), ("n_ctrl", Z)]
 
 
+class PoseBSplineFitOptions(ctypes.Structure):  # ROT_POSE_BSPLINE_FIT_OPTIONS_VERSION 1
+    _fields_ = [("version", U), ("rotation", BSplineFitOptions), ("position_weight", D),
+                ("position_lambda", D)]
+
+
+class PoseBSplineFitInfo(ctypes.Structure):
+    _fields_ = [("rotation", BSplineFitInfo), ("position_iterations", U),
+                ("position_converged", I), ("position_cost", D), ("rms_position", D),
+                ("max_position", D), ("cost", D), ("converged", I)]
+
+
 # Options versions this package was written against (rotkit.h).
 CURVE_OPTIONS_VERSION = 2
 POSE_CURVE_OPTIONS_VERSION = 2
@@ -172,6 +183,7 @@ MEAN_OPTIONS_VERSION = 1
 TIMED_OPTIONS_VERSION = 1
 EXP_OPTIONS_VERSION = 1
 BSPLINE_FIT_OPTIONS_VERSION = 1
+POSE_BSPLINE_FIT_OPTIONS_VERSION = 1
 
 # ---- signatures ----------------------------------------------------------------
 # Every pointer is passed as an address (c_void_p): numpy arrays by
@@ -250,6 +262,8 @@ _SIGS = {
     "rot_pose_bspline_control_count": (Z, [P]), "rot_pose_bspline_get_mode": (I, [P]),
     "rot_pose_bspline_get_control": (I, [P, P]), "rot_pose_bspline_get_knots": (I, [P, P]),
     "rot_pose_bspline_set_extrapolate": (I, [P, I]),
+    "rot_pose_bspline_fit_options_init": (I, [P, U]),
+    "rot_pose_bspline_fit": (I, [P, P, P, Z, D, I, P, P, P]),
     # SE(3) adjoint and Jacobians (void: NaN matrices for bad input)
     "rot_se3_adjoint": (None, [P, P]),
     "rot_se3_jacobian_left": (None, [P, P]), "rot_se3_jacobian_right": (None, [P, P]),

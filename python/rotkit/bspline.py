@@ -25,7 +25,7 @@ from ._arrays import first_nonfinite, poses, quats, times
 from ._lib import EINVAL, RotkitValueError, addr, check, choice, count, fn, real
 from .interp import _Evaluator
 
-__all__ = ["BSpline", "bspline_fit", "PoseBSpline", "available", "LOSSES", "POSE_BSPLINE_MODES"]
+__all__ = ["BSpline", "bspline_fit", "PoseBSpline", "pose_bspline_fit", "available", "LOSSES", "POSE_BSPLINE_MODES"]
 
 LOSSES = {"squared": 0, "huber": 1, "cauchy": 2}
 _EXTRAP = {"raise": 0, "clamp": 0, "extend": 1, "loop": 3}
@@ -150,6 +150,18 @@ def bspline_fit(times_, samples, dt: float, weights=None, *, lambda_: float = 0.
     W = None if weights is None else times(weights, "weights", Q.shape[0])[0]
     o = _lib.options(_lib.BSplineFitOptions, "rot_bspline_fit_options_init",
                      _lib.BSPLINE_FIT_OPTIONS_VERSION)
+    K = _fill_fit_options(o, lambda_, knots, loss, loss_scale, max_iterations, tolerance,
+                          extrapolate)
+    h = ctypes.c_void_p()
+    info = _lib.BSplineFitInfo()
+    st = fn("rot_bspline_fit")(T.ctypes.data, Q.ctypes.data, addr(W), Q.shape[0],
+                               real(dt, "dt"), addr(o), addr(h), addr(info))
+    return _fit_result("rot_bspline_fit", st, h, info, T, Q, W, BSpline, extrapolate)
+
+
+def _fill_fit_options(o, lambda_, knots, loss, loss_scale, max_iterations, tolerance,
+                      extrapolate):
+    """Fill a rot_bspline_fit_options; returns the knot array to keep alive."""
     o.lambda_ = real(lambda_, "lambda_")
     K = None
     if knots is not None:
@@ -162,13 +174,16 @@ def bspline_fit(times_, samples, dt: float, weights=None, *, lambda_: float = 0.
         o.max_iterations = count(max_iterations, "max_iterations", 1)
     if tolerance is not None:
         o.tolerance = real(tolerance, "tolerance")
-    mode = choice("extrapolate mode", extrapolate, _EXTRAP)
-    o.extrapolate = mode
-    h = ctypes.c_void_p()
-    info = _lib.BSplineFitInfo()
-    st = fn("rot_bspline_fit")(T.ctypes.data, Q.ctypes.data, addr(W), Q.shape[0],
-                               real(dt, "dt"), addr(o), addr(h), addr(info))
-    return _fit_result("rot_bspline_fit", st, h, info, T, Q, W, BSpline, extrapolate)
+    o.extrapolate = choice("extrapolate mode", extrapolate, _EXTRAP)
+    return K
+
+
+def _info_dict(info):
+    d = {}
+    for f, _ in type(info)._fields_:
+        v = getattr(info, f)
+        d[f] = _info_dict(v) if isinstance(v, ctypes.Structure) else v
+    return d
 
 
 def _bad_sample(T, Q, W):
@@ -186,7 +201,7 @@ def _bad_sample(T, Q, W):
 def _fit_result(func, st, h, info, T, Q, W, cls, extrapolate):
     if st == _lib.ENOCONV:
         spl = cls._wrap(h.value, extrapolate)
-        d = {f: getattr(info, f) for f, _ in type(info)._fields_}
+        d = _info_dict(info)
         e = _lib.error(func, st, detail="max_iterations used up; .spline and .info hold the "
                        "last accepted spline (never worse than the initial one)")
         e.spline, e.info = spl, d
@@ -195,7 +210,7 @@ def _fit_result(func, st, h, info, T, Q, W, cls, extrapolate):
         idx = _bad_sample(T, Q, W) if st == _lib.EDOM else None
         check(func, st, idx)
     spl = cls._wrap(h.value, extrapolate)
-    return spl, {f: getattr(info, f) for f, _ in type(info)._fields_}
+    return spl, _info_dict(info)
 
 
 _RATES = (("body_velocity", 0, 6), ("body_acceleration", 6, 12), ("world_velocity", 12, 15),
@@ -326,3 +341,45 @@ class PoseBSpline(_Evaluator):
         if st != 0:
             self._fail("rot_pose_bspline_jacobian", st, np.array([tt]))
         return int(first.value), jp, jv, ja
+
+
+def pose_bspline_fit(times_, q, p, dt: float, weights=None, *, mode: str = "split",
+                     lambda_: float = 0.0, position_weight: float = 1.0,
+                     position_lambda: float = 0.0, knots=None, loss: str = "squared",
+                     loss_scale: Optional[float] = None, max_iterations: Optional[int] = None,
+                     tolerance: Optional[float] = None, extrapolate: str = "raise"):
+    """Fit a pose B-spline to timestamped poses (rot_pose_bspline_fit):
+    rotations q (n, 4) exactly as bspline_fit, positions p (n, 3) by
+    (robust, iteratively reweighted) least squares with weight
+    position_weight (per length unit^2 against rad^2) and smoothness
+    position_lambda * integral |p''|^2. The robust loss applies separately
+    to the rotation residual and to sqrt(position_weight) times the
+    position residual. mode "split" only ("se3" is refused by this
+    library version). Returns (PoseBSpline, info dict: rotation (bspline_fit's
+    info), position_iterations, position_converged, position_cost,
+    rms_position, max_position, cost, converged). Errors as bspline_fit
+    (.index: the first bad sample, including a non-finite position)."""
+    T, _ = times(times_, "times")
+    P = poses(q, p)
+    if T.shape[0] != P.shape[0]:
+        raise RotkitValueError("times and poses must have the same length", status=EINVAL)
+    W = None if weights is None else times(weights, "weights", P.shape[0])[0]
+    o = _lib.options(_lib.PoseBSplineFitOptions, "rot_pose_bspline_fit_options_init",
+                     _lib.POSE_BSPLINE_FIT_OPTIONS_VERSION)
+    K = _fill_fit_options(o.rotation, lambda_, knots, loss, loss_scale, max_iterations,
+                          tolerance, extrapolate)
+    o.position_weight = real(position_weight, "position_weight")
+    o.position_lambda = real(position_lambda, "position_lambda")
+    m = choice("pose B-spline mode", mode, POSE_BSPLINE_MODES)
+    h = ctypes.c_void_p()
+    info = _lib.PoseBSplineFitInfo()
+    st = fn("rot_pose_bspline_fit")(T.ctypes.data, P.ctypes.data, addr(W), P.shape[0],
+                                    real(dt, "dt"), m, addr(o), addr(h), addr(info))
+    del K
+    if st == _lib.EDOM:
+        bad = np.flatnonzero(~np.isfinite(P[:, 4:]).all(axis=1))
+        c = [i for i in (_bad_sample(T, P[:, :4], W), int(bad[0]) if bad.size else None)
+             if i is not None]
+        check("rot_pose_bspline_fit", st, min(c) if c else None)
+    return _fit_result("rot_pose_bspline_fit", st, h, info, T, P[:, :4], W, PoseBSpline,
+                       extrapolate)

@@ -344,3 +344,34 @@ def test_pose_bspline_errors(rng):
     c = rotkit.PoseBSpline(q, np.zeros((6, 3)), extrapolate="clamp")
     _, _, r = c.eval(10.0, rates=True)
     assert all(np.array_equal(v, np.zeros_like(v)) for v in r.values())
+
+
+def test_pose_bspline_fit_recovers_split_spline(rng):
+    q = walk(rng, 10, 0.3)
+    p = np.cumsum(rng.normal(0, 1, (10, 3)), axis=0)
+    s = rotkit.PoseBSpline(q, p, 0.0, 0.5)
+    ts = rng.permutation(np.linspace(*s.domain, 300))
+    qs, ps = s.eval(ts)
+    f, info = rotkit.pose_bspline_fit(ts, qs, ps, 0.5)
+    assert isinstance(f, rotkit.PoseBSpline) and f.mode == "split" and f.domain == s.domain
+    assert info["converged"] == 1 and info["rotation"]["n_ctrl"] == 10
+    fq, fp = f.control
+    assert np.all(rotkit.distance(fq, q) < 1e-9)
+    assert np.abs(fp - p).max() < 1e-9
+    # rotation part exactly bspline_fit's
+    r, _ = rotkit.bspline_fit(ts, qs, 0.5)
+    assert np.array_equal(rotkit.canonical(r.control), rotkit.canonical(fq))
+    # a position outlier under cauchy: rotations untouched, positions barely moved
+    ps2 = ps.copy()
+    ps2[10] += [5.0, 0, 0]
+    f2, _ = rotkit.pose_bspline_fit(ts, qs, ps2, 0.5, loss="cauchy", loss_scale=0.01,
+                                    max_iterations=200)
+    assert np.abs(f2.control[1] - p).max() < 1e-4
+    bad = ps.copy()
+    bad[42, 2] = np.nan
+    with pytest.raises(rotkit.RotkitValueError) as e:
+        rotkit.pose_bspline_fit(ts, qs, bad, 0.5)
+    assert e.value.status == _lib.EDOM and e.value.index == 42
+    with pytest.raises(rotkit.RotkitValueError) as e:
+        rotkit.pose_bspline_fit(ts, qs, ps, 0.5, mode="se3")
+    assert e.value.status == _lib.EINVAL
