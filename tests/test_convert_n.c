@@ -24,8 +24,8 @@ static void make_quats(rot_quat *q)
     double h = sqrt(0.5);
     rot_quat hard[] = {
         {0, 0, 0, 1},         {0, 0, 0, -1},     {1e-12, 0, 0, 1}, {1, 0, 0, 0},
-        {h, h, 0, 1e-17},     {3, 4, 0, 12},     {0, 0, 0, 0},     {NAN, 0, 0, 1},
-        {INFINITY, 0, 0, 1},  {1e300, 1e300, 0, 1e300}, {1e-300, 0, 0, 1e-300},
+        {h, h, 0, 1e-17},     {3, 4, 0, 12},     {0, 0, 0, 0},     {(double)NAN, 0, 0, 1},
+        {(double)INFINITY, 0, 0, 1},  {1e300, 1e300, 0, 1e300}, {1e-300, 0, 0, 1e-300},
         {-0.5, 0.5, -0.5, -0.5}, {4e-320, 0, 0, 0}, {0, -1, 0, 1e-9}};
     memcpy(q, hard, sizeof hard);
 }
@@ -39,7 +39,7 @@ static void make_vecs(rot_vec3 *v)
         v[i].z = 2.0 * t_rng_normal(&r);
     }
     rot_vec3 hard[] = {{0, 0, 0}, {1e-300, 0, 0}, {1e-9, -1e-9, 0}, {T_PI, 0, 0},
-                       {0, 0, -T_PI}, {4.0, 3.0, 0}, {NAN, 0, 0}, {0, INFINITY, 0},
+                       {0, 0, -T_PI}, {4.0, 3.0, 0}, {(double)NAN, 0, 0}, {0, (double)INFINITY, 0},
                        {1e8, 0, 0}, {0, 0, 2 * T_PI}};
     memcpy(v, hard, sizeof hard);
 }
@@ -104,7 +104,7 @@ START_TEST(test_from_mat3_refuses)
     ck_assert_int_eq(rot_quat_to_mat3_n(q, N, m), ROT_OK);
     for (int i = 0; i < N; i++)
         out[i].x = out[i].y = out[i].z = out[i].w = SENT;
-    m[40].m[1][1] = NAN;
+    m[40].m[1][1] = (double)NAN;
     m[50].m[0][0] *= 1.01; /* not orthogonal within 1e-6 */
     size_t bad = 777;
     ck_assert_int_eq(rot_quat_from_mat3_n(m, N, out, &bad), ROT_EDOM);
