@@ -4,6 +4,7 @@
  * stated in rotkit.h, section "averaging and smoothing".
  */
 #include "mean_kernels.h"
+#include "simd/quat4.h"
 #include "so3_coefs.h"
 
 /* Rounding floor of the iterations: a step below this that no longer
@@ -74,6 +75,113 @@ static int karcher_stop(double step, double prev, double tol)
     return step * rho <= tol * (1.0 - rho);
 }
 
+/* Log of p and |Log|^2 for the KARCHER passes: the rational Log
+ * (numerics.h: no libm call, no branch) within its range (rotation angle
+ * <= pi/2, |p|^2 in (1/2, 2): every sample of a window or set that passes
+ * the ball rule, once the estimate is near), else log_t2. */
+static inline rot_vec3 karcher_log(rot_quat p, double *t2)
+{
+    double vv = p.x * p.x + p.y * p.y + p.z * p.z, ww = p.w * p.w;
+    if (rot_i_quat_log_rat_ok(vv, ww))
+        return rot_i_quat_log_rat(p, t2);
+    return log_t2(p, t2);
+}
+
+/* The rational Log in two lanes (simd/quat4.h's rot_i_d2), lane by lane
+ * the bits of rot_i_quat_log_rat; *ok: both lanes in range. */
+#define KL_MUL(a, b) rot_i_d2_mul(a, b)
+#define KL_ADD(a, b) rot_i_d2_add(a, b)
+#define KL_K(a) rot_i_d2_splat(a)
+static inline void karcher_log2(rot_i_d2 x, rot_i_d2 y, rot_i_d2 z, rot_i_d2 w, rot_i_d2 *lx,
+                                rot_i_d2 *ly, rot_i_d2 *lz, rot_i_d2 *t2, int *ok)
+{
+    rot_i_d2 s = rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(x, x), rot_i_d2_mul(y, y)),
+                              rot_i_d2_mul(z, z));
+    rot_i_d2 c = rot_i_d2_mul(w, w);
+    rot_i_d2 n2 = rot_i_d2_add(s, c);
+    rot_i_m2 in = rot_i_m2_and(rot_i_m2_and(rot_i_d2_gt(n2, rot_i_d2_splat(0.5)),
+                                            rot_i_d2_lt(n2, rot_i_d2_splat(2.0))),
+                               rot_i_d2_le(s, c));
+    *ok = rot_i_m2_all(in);
+    rot_i_d2 pt, qt;
+    ROT_I_ATANC_RAT_HOM_OPS(rot_i_d2, KL_MUL, KL_ADD, KL_K, s, c, pt, qt);
+    rot_i_d2 f = rot_i_d2_div(rot_i_d2_mul(rot_i_d2_splat(2.0), pt), rot_i_d2_mul(w, qt));
+    *t2 = rot_i_d2_mul(rot_i_d2_mul(f, f), s);
+    *lx = rot_i_d2_mul(x, f);
+    *ly = rot_i_d2_mul(y, f);
+    *lz = rot_i_d2_mul(z, f);
+}
+#undef KL_MUL
+#undef KL_ADD
+#undef KL_K
+
+/* p += sum over k in [b, end) of w_k Log(mc q_k), *bmax = max |Log|^2 over
+ * the samples of non-zero weight. Two samples at a time in lanes (two
+ * partial sums, added at the end); a pair with a sample outside the
+ * rational's range takes karcher_log for both. */
+static void karcher_block(const rot_quat *q, const double *w, size_t b, size_t end,
+                          rot_quat mc, rot_vec3 *out, double *bmax_out)
+{
+    rot_i_d2 ax = rot_i_d2_splat(mc.x), ay = rot_i_d2_splat(mc.y);
+    rot_i_d2 az = rot_i_d2_splat(mc.z), aw = rot_i_d2_splat(mc.w);
+    rot_i_d2 sx = rot_i_d2_splat(0.0), sy = sx, sz = sx, tm = sx;
+    const rot_i_d2 zero = sx;
+    size_t k = b;
+    for (; k + 2 <= end; k += 2) {
+        rot_i_d2 bx, by, bz, bw;
+        rot_i_q4_transpose2(rot_i_q4_load(&q[k]), rot_i_q4_load(&q[k + 1]), &bx, &by, &bz, &bw);
+        /* mc q_k as rot_i_qmul */
+        rot_i_d2 rx = rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(aw, bx), rot_i_d2_mul(ax, bw)),
+                                   rot_i_d2_sub(rot_i_d2_mul(ay, bz), rot_i_d2_mul(az, by)));
+        rot_i_d2 ry = rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(aw, by), rot_i_d2_mul(ay, bw)),
+                                   rot_i_d2_sub(rot_i_d2_mul(az, bx), rot_i_d2_mul(ax, bz)));
+        rot_i_d2 rz = rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(aw, bz), rot_i_d2_mul(az, bw)),
+                                   rot_i_d2_sub(rot_i_d2_mul(ax, by), rot_i_d2_mul(ay, bx)));
+        rot_i_d2 rw = rot_i_d2_sub(rot_i_d2_sub(rot_i_d2_mul(aw, bw), rot_i_d2_mul(ax, bx)),
+                                   rot_i_d2_add(rot_i_d2_mul(ay, by), rot_i_d2_mul(az, bz)));
+        rot_i_d2 lx, ly, lz, t2;
+        int ok;
+        karcher_log2(rx, ry, rz, rw, &lx, &ly, &lz, &t2, &ok);
+        if (!ok) {
+            double sa, sb;
+            rot_vec3 ra = karcher_log(rot_i_qmul(mc, q[k]), &sa);
+            rot_vec3 rb = karcher_log(rot_i_qmul(mc, q[k + 1]), &sb);
+            lx = rot_i_d2_set(ra.x, rb.x);
+            ly = rot_i_d2_set(ra.y, rb.y);
+            lz = rot_i_d2_set(ra.z, rb.z);
+            t2 = rot_i_d2_set(sa, sb);
+        }
+        rot_i_d2 wk = rot_i_d2_set(rot_i_weight_at(w, k), rot_i_weight_at(w, k + 1));
+        rot_i_m2 live = rot_i_d2_gt(wk, zero);
+        /* a zero weight adds nothing (the sums stay exact: 0 * finite) */
+        lx = rot_i_d2_select(live, lx, zero);
+        ly = rot_i_d2_select(live, ly, zero);
+        lz = rot_i_d2_select(live, lz, zero);
+        t2 = rot_i_d2_select(live, t2, zero);
+        sx = rot_i_d2_add(sx, rot_i_d2_mul(wk, lx));
+        sy = rot_i_d2_add(sy, rot_i_d2_mul(wk, ly));
+        sz = rot_i_d2_add(sz, rot_i_d2_mul(wk, lz));
+        tm = rot_i_d2_select(rot_i_d2_gt(t2, tm), t2, tm);
+    }
+    rot_vec3 p = rot_i_vec3(rot_i_d2_lane0(sx) + rot_i_d2_lane1(sx),
+                            rot_i_d2_lane0(sy) + rot_i_d2_lane1(sy),
+                            rot_i_d2_lane0(sz) + rot_i_d2_lane1(sz));
+    double bmax = fmax(rot_i_d2_lane0(tm), rot_i_d2_lane1(tm));
+    for (; k < end; k++) {
+        double wk = rot_i_weight_at(w, k);
+        if (wk == 0.0)
+            continue;
+        double t2;
+        rot_vec3 v = karcher_log(rot_i_qmul(mc, q[k]), &t2);
+        p.x += wk * v.x;
+        p.y += wk * v.y;
+        p.z += wk * v.z;
+        bmax = t2 > bmax ? t2 : bmax;
+    }
+    *out = p;
+    *bmax_out = bmax;
+}
+
 /* m Exp(delta), renormalised. */
 static inline rot_quat quat_step(rot_quat m, rot_vec3 delta)
 {
@@ -98,19 +206,9 @@ static rot_status mean_karcher(const rot_quat *q, const double *w, size_t n, dou
         tmax = 0.0;
         for (size_t b = 0; b < n; b += ROT_I_MEAN_BLOCK) {
             size_t end = n - b > ROT_I_MEAN_BLOCK ? b + ROT_I_MEAN_BLOCK : n;
-            rot_vec3 p = {0, 0, 0};
-            double bmax = 0.0;
-            for (size_t k = b; k < end; k++) {
-                double wk = rot_i_weight_at(w, k);
-                if (wk == 0.0)
-                    continue;
-                double t2;
-                rot_vec3 v = log_t2(rot_i_qmul(mc, q[k]), &t2);
-                p.x += wk * v.x;
-                p.y += wk * v.y;
-                p.z += wk * v.z;
-                bmax = t2 > bmax ? t2 : bmax;
-            }
+            rot_vec3 p;
+            double bmax;
+            karcher_block(q, w, b, end, mc, &p, &bmax);
             g = rot_i_add(g, p);
             tmax = bmax > tmax ? bmax : tmax;
         }

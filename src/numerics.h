@@ -355,6 +355,72 @@ static inline rot_vec3 rot_i_quat_log(rot_quat q)
     return rot_i_scale(u, f);
 }
 
+/* ---- atan(sqrt q)/sqrt q as one rational (issue 14) ---------------------
+ * F(q) = atan(sqrt q)/sqrt q ~ P(q)/Q(q) on q in [0, 1], a (6,6) rational
+ * with all coefficients positive (tools/gen_slerp_rational.py: 5.8e-18
+ * relative, 2.5e-17 with the coefficients rounded to double), so a
+ * homogeneous evaluation in (s, c), q = s/c, adds only positive terms and
+ * stays within about 2.4 ulp. The one table: the slerp core
+ * (src/simd/slerp_core.h) and the log below. Coefficients from q^0 up. */
+static const double rot_i_atanc_rat_P[7] = {
+    1.0, 2.505543537521028, 2.2828889530795924, 0.9209593269004809,
+    0.1591893457244805, 0.009359085130239123, 8.070014509104355e-05,
+};
+static const double rot_i_atanc_rat_Q[7] = {
+    1.0, 2.838876870854359, 3.029181243364597, 1.505768176701581,
+    0.3497185503087026, 0.032996803948489556, 0.0008266159704841048,
+};
+
+/* Pt = c^6 P(s/c) and Qt = c^6 Q(s/c) for s, c >= 0, in the order of the
+ * slerp core (a dependency depth of six or seven):
+ * Pt = (p0 c^2 + p1 sc + p2 s^2) c^4 + ((p3 c^2 + p4 sc + p5 s^2) s^3 c
+ * + p6 s^6). Written as a macro over any lane type T with + and *
+ * (double, or a GCC/Clang vector); _OPS takes the lane operations as
+ * MUL(a, b), ADD(a, b) and K(constant), for lane APIs without operators
+ * (simd/quat4.h's rot_i_d2). Every lane gives the scalar bits (one IEEE
+ * operation each, in this order, contraction off). */
+#define ROT_I_ATANC_RAT_HOM_OPS(T, MUL, ADD, K, s, c, pt, qt)                          \
+    do {                                                                              \
+        const double *P_ = rot_i_atanc_rat_P, *Q_ = rot_i_atanc_rat_Q;                \
+        T u2_ = MUL(s, s), v2_ = MUL(c, c), uv_ = MUL(s, c);                          \
+        T v4_ = MUL(v2_, v2_), u3v_ = MUL(u2_, uv_), u6_ = MUL(MUL(u2_, u2_), u2_);   \
+        T pa_ = ADD(ADD(MUL(K(P_[0]), v2_), MUL(K(P_[1]), uv_)), MUL(K(P_[2]), u2_)); \
+        T pb_ = ADD(ADD(MUL(K(P_[3]), v2_), MUL(K(P_[4]), uv_)), MUL(K(P_[5]), u2_)); \
+        T qa_ = ADD(ADD(MUL(K(Q_[0]), v2_), MUL(K(Q_[1]), uv_)), MUL(K(Q_[2]), u2_)); \
+        T qb_ = ADD(ADD(MUL(K(Q_[3]), v2_), MUL(K(Q_[4]), uv_)), MUL(K(Q_[5]), u2_)); \
+        (pt) = ADD(MUL(pa_, v4_), ADD(MUL(pb_, u3v_), MUL(K(P_[6]), u6_)));           \
+        (qt) = ADD(MUL(qa_, v4_), ADD(MUL(qb_, u3v_), MUL(K(Q_[6]), u6_)));           \
+    } while (0)
+#define ROT_I_SCALAR_MUL_(a, b) ((a) * (b))
+#define ROT_I_SCALAR_ADD_(a, b) ((a) + (b))
+#define ROT_I_SCALAR_K_(a) (a)
+#define ROT_I_ATANC_RAT_HOM(T, s, c, pt, qt)                                              \
+    ROT_I_ATANC_RAT_HOM_OPS(T, ROT_I_SCALAR_MUL_, ROT_I_SCALAR_ADD_, ROT_I_SCALAR_K_, s, c, \
+                            pt, qt)
+
+/* The range of the rational Log: |q|^2 in (1/2, 2) and |vec|^2 <= w^2
+ * (rotation angle <= pi/2). */
+static inline int rot_i_quat_log_rat_ok(double vv, double ww)
+{
+    double n2 = vv + ww;
+    return n2 > 0.5 && n2 < 2.0 && vv <= ww;
+}
+
+/* Log of q within rot_i_quat_log_rat_ok: theta/|vec| = (2/w) F(|vec|^2/w^2),
+ * F from the rational, f = 2 Pt / (w Qt) with s = |vec|^2, c = w^2: one
+ * division, no square root, no libm call, no branch (a negative w flips
+ * the factor's sign: q and -q give one log). Relative error a few ulp
+ * (the rational's 2.4 ulp and the products); |Log|^2 = f^2 s in *t2. */
+static inline rot_vec3 rot_i_quat_log_rat(rot_quat q, double *t2)
+{
+    double s = q.x * q.x + q.y * q.y + q.z * q.z, c = q.w * q.w;
+    double pt, qt;
+    ROT_I_ATANC_RAT_HOM(double, s, c, pt, qt);
+    double f = (2.0 * pt) / (q.w * qt);
+    *t2 = (f * f) * s;
+    return rot_i_vec3(q.x * f, q.y * f, q.z * f);
+}
+
 /* ---- Matrices ---------------------------------------------------------- */
 
 /* Rotation matrix of a quaternion of any norm whose squared norm is in the
