@@ -39,18 +39,10 @@
 #error "define ROT_I_LANE, ROT_I_LANE_NEG, ROT_I_LANE_PICK, ROT_I_LANE_SINC and ROT_I_SLERP_CORE first"
 #endif
 
-#ifndef ROT_I_SLERP_RATIONAL_DEFINED
-#define ROT_I_SLERP_RATIONAL_DEFINED
-/* tools/gen_slerp_rational.py: P (q^0 .. q^6), Q (q^0 .. q^6). */
-static const double rot_i_slerp_P[7] = {
-    1.0, 2.505543537521028, 2.2828889530795924, 0.9209593269004809,
-    0.1591893457244805, 0.009359085130239123, 8.070014509104355e-05,
-};
-static const double rot_i_slerp_Q[7] = {
-    1.0, 2.838876870854359, 3.029181243364597, 1.505768176701581,
-    0.3497185503087026, 0.032996803948489556, 0.0008266159704841048,
-};
-#endif
+/* The rational: numerics.h's one table and evaluation order
+ * (rot_i_atanc_rat_P/Q, ROT_I_ATANC_RAT_HOM), the same operations as the
+ * code that stood here, hence the same bits. */
+#include "numerics.h"
 
 /* a and b: unit to within 8 eps in |q|^2 (used as given); the caller has
  * checked the t range for ROT_I_LANE_SINC. */
@@ -59,7 +51,6 @@ static inline void ROT_I_SLERP_CORE(ROT_I_LANE ax, ROT_I_LANE ay, ROT_I_LANE az,
                                     ROT_I_LANE t, ROT_I_LANE *ox, ROT_I_LANE *oy,
                                     ROT_I_LANE *oz, ROT_I_LANE *ow)
 {
-    const double *P = rot_i_slerp_P, *Q = rot_i_slerp_Q;
     ROT_I_LANE dot = ax * bx + ay * by + az * bz + aw * bw;
     ROT_I_LANE sg = ROT_I_LANE_NEG(dot);
     bx = sg * bx, by = sg * by, bz = sg * bz, bw = sg * bw;
@@ -67,16 +58,8 @@ static inline void ROT_I_SLERP_CORE(ROT_I_LANE ax, ROT_I_LANE ay, ROT_I_LANE az,
     ROT_I_LANE px = bx + ax, py = by + ay, pz = bz + az, pw = bw + aw;
     ROT_I_LANE u = dx * dx + dy * dy + dz * dz + dw * dw;
     ROT_I_LANE v = px * px + py * py + pz * pz + pw * pw;
-    /* Pt = (p0 v^2 + p1 uv + p2 u^2) v^4 + ((p3 v^2 + p4 uv + p5 u^2) u^3 v
-     * + p6 u^6), Qt the same: a dependency depth of six or seven */
-    ROT_I_LANE u2 = u * u, v2 = v * v, uv = u * v;
-    ROT_I_LANE v4 = v2 * v2, u3v = u2 * uv, u6 = (u2 * u2) * u2;
-    ROT_I_LANE pa = (P[0] * v2 + P[1] * uv) + P[2] * u2;
-    ROT_I_LANE pb = (P[3] * v2 + P[4] * uv) + P[5] * u2;
-    ROT_I_LANE qa = (Q[0] * v2 + Q[1] * uv) + Q[2] * u2;
-    ROT_I_LANE qb = (Q[3] * v2 + Q[4] * uv) + Q[5] * u2;
-    ROT_I_LANE pt = pa * v4 + (pb * u3v + P[6] * u6);
-    ROT_I_LANE qt = qa * v4 + (qb * u3v + Q[6] * u6);
+    ROT_I_LANE uv = u * v, pt, qt;
+    ROT_I_ATANC_RAT_HOM(ROT_I_LANE, u, v, pt, qt);
     ROT_I_LANE g = pt / (v * qt);               /* F/v */
     ROT_I_LANE k = 4.0 * g, om2 = (4.0 * uv) * (g * g); /* W/sin W, W^2 */
     ROT_I_LANE s = 1.0 - t;
