@@ -1580,6 +1580,16 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  *   by its series for nearly unit samples, sums in blocks of 256);
  *   otherwise M is accumulated in a second pass, its eigenvector found by
  *   cyclic Jacobi rotations, and a third pass sums.
+ * KARCHER: each Log(m^* q_k) within a rotation of pi/2 (and |q_k|^2 in
+ *   (1/2, 2)) is theta/|vec| = (2/w) F(|vec|^2/w^2) with F(q) =
+ *   atan(sqrt q)/sqrt q from one (6,6) rational with positive coefficients
+ *   evaluated homogeneously in (|vec|^2, w^2) (the rational of the slerp
+ *   fast path): one division, no square root, no libm call, no branch,
+ *   relative error a few ulp; two samples at a time in SIMD lanes, partial
+ *   sums in blocks of 256. Samples farther out take the general Log (an
+ *   atan2). Figures (10^6 samples in a 0.3 rad cluster, signs mixed, 3
+ *   iterations, this 2-core machine, one run): 8.9x (median) to 11.6x
+ *   (best) the QUAT mean of the same data (was 32x-186x).
  * MEDIAN: plain Weiszfeld is slow (and only sublinear toward a median at a
  *   data point), so three safeguards speed it up: a Newton step with the
  *   Riemannian Hessian sum w_k (1/2) cot(t_k/2) (I - u_k u_k^T), kept only
@@ -1665,6 +1675,13 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  *     start's angle to e) once tan of the angle to e is below 2^-56 (one
  *     step for a window of spread ~0.02 rad); windows with l2/l1 possibly
  *     above 1/4 go to the SVD itself, which decides.
+ *   - KARCHER runs rot_mean's KARCHER kernel on each window (the rational
+ *     Log above, two samples at a time; the same operations in the batch
+ *     and the streaming smoother, so the same bits), from the window's
+ *     QUAT mean; a window of the width-5 bench (spread ~0.02 rad) takes
+ *     two iterations. Independent windows are not interleaved yet: the
+ *     iterations of one window wait on each other (about 55x-70x the
+ *     plain 5-tap weighted sum on this machine).
  *   - Vector code (SSE2, or GCC/Clang vector extensions) performs the same
  *     IEEE operations as the scalar reference built with ROTKIT_SIMD=OFF:
  *     the results are the same bits.
