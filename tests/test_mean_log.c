@@ -15,7 +15,8 @@
 
 static void check_one(rot_quat q, double *worst)
 {
-    long double vx = q.x, vy = q.y, vz = q.z, w = q.w;
+    long double vx = (long double)q.x, vy = (long double)q.y, vz = (long double)q.z,
+                w = (long double)q.w;
     long double vn = sqrtl(vx * vx + vy * vy + vz * vz);
     long double f = vn > 0.0L ? 2.0L * atan2l(vn, fabsl(w)) / vn : 2.0L / fabsl(w);
     if (w < 0.0L)
