@@ -2836,7 +2836,9 @@ typedef struct rot_bspline rot_bspline;
  * an n_ctrl whose storage overflows; ROT_EDOM for a non-finite t0 or dt,
  * dt <= 0, an implied knot t0 - 3 dt or t0 + n_ctrl dt that is not finite,
  * or a zero or non-finite control; ROT_ERANGE (after every ROT_EDOM check)
- * for dt < ROT_CURVE_MIN_SPACING; ROT_ENOMEM. */
+ * for dt < ROT_CURVE_MIN_SPACING, or a dt below the resolution of the
+ * times near t0 (the implied knots t0 + (k - 3) dt, computed in double, not
+ * strictly increasing: e.g. t0 = 1e300 with dt = 1); ROT_ENOMEM. */
 ROT_API rot_status rot_bspline_create_uniform(double t0, double dt, const rot_quat *ctrl,
                                               size_t n_ctrl, rot_bspline **out);
 /* Create a spline on a knot vector of n_knots = n_ctrl + 4 knots (copied)

@@ -15,6 +15,16 @@ rot_status rot_i_bspline_check_uniform(double t0, double dt, size_t n_ctrl)
         return ROT_EDOM;
     if (dt < ROT_CURVE_MIN_SPACING)
         return ROT_ERANGE;
+    /* The knots as rot_i_bspline_grid_init computes them must be strictly
+     * increasing: a dt below the resolution of the times near t0 (e.g.
+     * t0 = 1e300, dt = 1) would give empty spans and an empty domain. */
+    double prev = t0 - 3.0 * dt;
+    for (size_t k = 1; k < n_ctrl + 4; k++) {
+        double kv = t0 + ((double)k - 3.0) * dt;
+        if (!(kv > prev))
+            return ROT_ERANGE;
+        prev = kv;
+    }
     return ROT_OK;
 }
 

@@ -628,6 +628,19 @@ START_TEST(test_bad_input)
     ck_assert_int_eq(rot_bspline_create_uniform((double)INFINITY, 1, c, N, &s), ROT_EDOM);
     ck_assert_int_eq(rot_bspline_create_uniform(0, 1e308, c, N, &s), ROT_EDOM);
     ck_assert_int_eq(rot_bspline_create_uniform(0, 1e-200, c, N, &s), ROT_ERANGE);
+    /* dt below the resolution of the times near t0: the knots t0 + k dt
+     * would coincide (an empty domain; fuzz_bspline found it) */
+    ck_assert_int_eq(rot_bspline_create_uniform(1e300, 1.0, c, N, &s), ROT_ERANGE);
+    ck_assert_int_eq(rot_bspline_create_uniform(1e-3, 1e-125, c, N, &s), ROT_ERANGE);
+    {
+        rot_pose_bspline *ps = (rot_pose_bspline *)&s;
+        rot_pose pc[N];
+        for (size_t i = 0; i < N; i++)
+            pc[i] = (rot_pose){c[i], {0, 0, 0}};
+        ck_assert_int_eq(rot_pose_bspline_create_uniform(1e300, 1.0, pc, N, ROT_POSE_BSPLINE_SPLIT, &ps),
+                         ROT_ERANGE);
+        ck_assert_ptr_eq(ps, (rot_pose_bspline *)&s);
+    }
     rot_quat bad[N];
     memcpy(bad, c, sizeof c);
     bad[2] = (rot_quat){0, 0, 0, 0};
