@@ -24,6 +24,7 @@
 #include "cubic.h"
 #include "options.h"
 #include "so3_coefs.h"
+#include "simd/quat4.h"
 
 /* Samples per run of the rotation's batch path in eval_n: the block of
  * rot_curve_eval_n (curve_kind.h), so the rotations are that function's bit
@@ -555,6 +556,216 @@ rot_status rot_pose_curve_eval(const rot_pose_curve *curve, double t, rot_pose *
     return ROT_OK;
 }
 
+/* ---- R(q) c for two samples in lanes ------------------------------------- */
+
+/* Two quaternions' rotation matrices and their products with two vectors,
+ * one lane per sample (simd/quat4.h's pair API: each lane one IEEE
+ * operation in the order written, no fused multiply-add): the operations
+ * of rot_i_mat3_from_quat_unit and rot_i_mat3_apply (numerics.h) in their
+ * order, so each lane has the bits of rot_i_rotate's matrix path. */
+typedef struct pc_mat2 {
+    rot_i_d2 m[3][3];
+} pc_mat2;
+
+typedef struct pc_vec2 {
+    rot_i_d2 x, y, z;
+} pc_vec2;
+
+/* The matrices of qa, qb, and whether both squared norms are in the safe
+ * range (rot_i_sq_safe of rot_i_qdot, whose sum n2 is: the same order). */
+static inline int pc_mat2_from_quats(rot_quat qa, rot_quat qb, pc_mat2 *r)
+{
+    rot_i_d2 x, y, z, w;
+    rot_i_q4_transpose2(rot_i_q4_load(&qa), rot_i_q4_load(&qb), &x, &y, &z, &w);
+    rot_i_d2 xx = rot_i_d2_mul(x, x), yy = rot_i_d2_mul(y, y), zz = rot_i_d2_mul(z, z),
+             ww = rot_i_d2_mul(w, w);
+    rot_i_d2 n2 = rot_i_d2_add(rot_i_d2_add(rot_i_d2_add(xx, yy), zz), ww);
+    rot_i_m2 safe = rot_i_m2_and(rot_i_d2_gt(n2, rot_i_d2_splat(ROT_SAFE_SQ_MIN)),
+                                 rot_i_d2_lt(n2, rot_i_d2_splat(ROT_SAFE_SQ_MAX)));
+    if (!rot_i_m2_all(safe))
+        return 0;
+    rot_i_d2 inv = rot_i_d2_div(rot_i_d2_splat(1.0), n2),
+             s = rot_i_d2_mul(rot_i_d2_splat(2.0), inv);
+    rot_i_d2 xy = rot_i_d2_mul(x, y), xz = rot_i_d2_mul(x, z), yz = rot_i_d2_mul(y, z);
+    rot_i_d2 wx = rot_i_d2_mul(w, x), wy = rot_i_d2_mul(w, y), wz = rot_i_d2_mul(w, z);
+    r->m[0][0] = rot_i_d2_mul(rot_i_d2_sub(rot_i_d2_sub(rot_i_d2_add(ww, xx), yy), zz), inv);
+    r->m[1][1] = rot_i_d2_mul(rot_i_d2_sub(rot_i_d2_add(rot_i_d2_sub(ww, xx), yy), zz), inv);
+    r->m[2][2] = rot_i_d2_mul(rot_i_d2_add(rot_i_d2_sub(rot_i_d2_sub(ww, xx), yy), zz), inv);
+    r->m[0][1] = rot_i_d2_mul(s, rot_i_d2_sub(xy, wz));
+    r->m[0][2] = rot_i_d2_mul(s, rot_i_d2_add(xz, wy));
+    r->m[1][0] = rot_i_d2_mul(s, rot_i_d2_add(xy, wz));
+    r->m[1][2] = rot_i_d2_mul(s, rot_i_d2_sub(yz, wx));
+    r->m[2][0] = rot_i_d2_mul(s, rot_i_d2_sub(xz, wy));
+    r->m[2][1] = rot_i_d2_mul(s, rot_i_d2_add(yz, wx));
+    return 1;
+}
+
+static inline pc_vec2 pc_mat2_apply(const pc_mat2 *a, pc_vec2 v)
+{
+    pc_vec2 r;
+    r.x = rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(a->m[0][0], v.x), rot_i_d2_mul(a->m[0][1], v.y)),
+                       rot_i_d2_mul(a->m[0][2], v.z));
+    r.y = rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(a->m[1][0], v.x), rot_i_d2_mul(a->m[1][1], v.y)),
+                       rot_i_d2_mul(a->m[1][2], v.z));
+    r.z = rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(a->m[2][0], v.x), rot_i_d2_mul(a->m[2][1], v.y)),
+                       rot_i_d2_mul(a->m[2][2], v.z));
+    return r;
+}
+
+static inline pc_vec2 pc_vec2_splat(rot_vec3 v)
+{
+    pc_vec2 r = {rot_i_d2_splat(v.x), rot_i_d2_splat(v.y), rot_i_d2_splat(v.z)};
+    return r;
+}
+
+static inline pc_vec2 pc_vec2_set(rot_vec3 a, rot_vec3 b)
+{
+    pc_vec2 r = {rot_i_d2_set(a.x, b.x), rot_i_d2_set(a.y, b.y), rot_i_d2_set(a.z, b.z)};
+    return r;
+}
+
+static inline pc_vec2 pc_vec2_sub(pc_vec2 a, pc_vec2 b)
+{
+    pc_vec2 r = {rot_i_d2_sub(a.x, b.x), rot_i_d2_sub(a.y, b.y), rot_i_d2_sub(a.z, b.z)};
+    return r;
+}
+
+/* rot_i_cross's operations, per lane */
+static inline pc_vec2 pc_vec2_cross(pc_vec2 a, pc_vec2 b)
+{
+    pc_vec2 r = {rot_i_d2_sub(rot_i_d2_mul(a.y, b.z), rot_i_d2_mul(a.z, b.y)),
+                 rot_i_d2_sub(rot_i_d2_mul(a.z, b.x), rot_i_d2_mul(a.x, b.z)),
+                 rot_i_d2_sub(rot_i_d2_mul(a.x, b.y), rot_i_d2_mul(a.y, b.x))};
+    return r;
+}
+
+/* The cubic's value (rot_i_cubic_value / _linear's operations) at the
+ * lanes' u. */
+static inline pc_vec2 pc_vec2_cubic(const rot_i_cubic_knot *k, rot_i_d2 u, int linear)
+{
+    const rot_vec3 *c = k->c;
+    pc_vec2 r;
+    if (linear) {
+        r.x = rot_i_d2_add(rot_i_d2_splat(k->p.x), rot_i_d2_mul(u, rot_i_d2_splat(c[0].x)));
+        r.y = rot_i_d2_add(rot_i_d2_splat(k->p.y), rot_i_d2_mul(u, rot_i_d2_splat(c[0].y)));
+        r.z = rot_i_d2_add(rot_i_d2_splat(k->p.z), rot_i_d2_mul(u, rot_i_d2_splat(c[0].z)));
+        return r;
+    }
+#define PC_HORNER(f)                                                                         \
+    rot_i_d2_add(rot_i_d2_splat(k->p.f),                                                    \
+                 rot_i_d2_mul(u, rot_i_d2_add(rot_i_d2_splat(c[0].f),                       \
+                                              rot_i_d2_mul(u, rot_i_d2_add(                 \
+                                                                  rot_i_d2_splat(c[1].f),   \
+                                                                  rot_i_d2_mul(             \
+                                                                      u, rot_i_d2_splat(    \
+                                                                             c[2].f)))))))
+    r.x = PC_HORNER(x);
+    r.y = PC_HORNER(y);
+    r.z = PC_HORNER(z);
+#undef PC_HORNER
+    return r;
+}
+
+/* rot_i_cubic_velocity's operations at the lanes' u. */
+static inline pc_vec2 pc_vec2_cubic_velocity(const rot_i_cubic_knot *k, rot_i_d2 u)
+{
+    const rot_vec3 *c = k->c;
+    pc_vec2 r;
+#define PC_VEL(f)                                                                            \
+    rot_i_d2_add(rot_i_d2_splat(c[0].f),                                                     \
+                 rot_i_d2_mul(u, rot_i_d2_add(rot_i_d2_splat(2.0 * c[1].f),                  \
+                                              rot_i_d2_mul(u, rot_i_d2_splat(3.0 * c[2].f)))))
+    r.x = PC_VEL(x);
+    r.y = PC_VEL(y);
+    r.z = PC_VEL(z);
+#undef PC_VEL
+    return r;
+}
+
+static inline void pc_vec2_store(pc_vec2 v, rot_vec3 *a, rot_vec3 *b)
+{
+    a->x = rot_i_d2_lane0(v.x);
+    a->y = rot_i_d2_lane0(v.y);
+    a->z = rot_i_d2_lane0(v.z);
+    b->x = rot_i_d2_lane1(v.x);
+    b->y = rot_i_d2_lane1(v.y);
+    b->z = rot_i_d2_lane1(v.z);
+}
+
+/* One sample of a run by the per-sample path (pc_position, pc_combine). */
+static inline void pc_run_one(const rot_pose_curve *curve, size_t seg, double t, rot_quat q,
+                              rot_vec3 w, rot_pose *pose, rot_vec3 *velocity, rot_vec3 *omega)
+{
+    rot_vec3 dp = {0.0, 0.0, 0.0};
+    rot_vec3 p = pc_position(curve, seg, t, velocity ? &dp : NULL);
+    pc_combine(curve, q, w, p, dp, pose, velocity);
+    if (omega)
+        *omega = w;
+}
+
+/* The common case of a run in one tight pass: a cubic (or linear) position
+ * away from the last knot (whose exact key pc_position returns), the
+ * segment's record and t_i read once, the position (and velocity) by the
+ * cubic.h Horner forms, with a body point R(q) c and R(q) (omega x c) for
+ * two samples at a time in lanes: the operations of pc_position and
+ * pc_combine, so the same bits as the per-sample path. */
+static void pc_run_tight(const rot_pose_curve *curve, size_t seg, const double *t, size_t e,
+                         const rot_quat *qb, const rot_vec3 *wb, rot_pose *pose,
+                         rot_vec3 *velocity, rot_vec3 *omega)
+{
+    const rot_i_cubic_knot *sk = &curve->seg[seg];
+    const double ti = curve->k->t[seg];
+    const int linear = curve->rule == ROT_I_CUBIC_LINEAR;
+    if (!curve->has_body_point) {
+        if (!velocity) {
+            for (size_t j = 0; j < e; j++) {
+                double u = t[j] - ti;
+                pose[j].q = qb[j];
+                pose[j].t = linear ? rot_i_cubic_value_linear(sk, u) : rot_i_cubic_value(sk, u);
+            }
+        } else {
+            for (size_t j = 0; j < e; j++) {
+                double u = t[j] - ti;
+                pose[j].q = qb[j];
+                pose[j].t = linear ? rot_i_cubic_value_linear(sk, u) : rot_i_cubic_value(sk, u);
+                velocity[j] = linear ? sk->c[0] : rot_i_cubic_velocity(sk, u);
+            }
+        }
+        if (omega) /* omega asked, so wb holds the rates */
+            memcpy(omega, wb, e * sizeof *omega);
+        return;
+    }
+    const pc_vec2 bp = pc_vec2_splat(curve->body_point);
+    const pc_vec2 c0 = pc_vec2_splat(sk->c[0]);
+    size_t j = 0;
+    for (; j + 1 < e; j += 2) {
+        pc_mat2 r;
+        if (!pc_mat2_from_quats(qb[j], qb[j + 1], &r)) { /* not reached for unit q */
+            for (size_t i = j; i < j + 2; i++)
+                pc_run_one(curve, seg, t[i], qb[i], wb ? wb[i] : rot_i_vec3(0.0, 0.0, 0.0),
+                           &pose[i], velocity ? &velocity[i] : NULL, omega ? &omega[i] : NULL);
+            continue;
+        }
+        rot_i_d2 u = rot_i_d2_sub(rot_i_d2_set(t[j], t[j + 1]), rot_i_d2_splat(ti));
+        pc_vec2 p = pc_vec2_cubic(sk, u, linear);
+        pc_vec2_store(pc_vec2_sub(p, pc_mat2_apply(&r, bp)), &pose[j].t, &pose[j + 1].t);
+        pose[j].q = qb[j];
+        pose[j + 1].q = qb[j + 1];
+        if (velocity) { /* wb holds the rates (velocity with a body point) */
+            pc_vec2 dp = linear ? c0 : pc_vec2_cubic_velocity(sk, u);
+            pc_vec2 wc = pc_vec2_cross(pc_vec2_set(wb[j], wb[j + 1]), bp);
+            pc_vec2_store(pc_vec2_sub(dp, pc_mat2_apply(&r, wc)), &velocity[j], &velocity[j + 1]);
+        }
+        if (omega) {
+            omega[j] = wb[j];
+            omega[j + 1] = wb[j + 1];
+        }
+    }
+    if (j < e)
+        pc_run_one(curve, seg, t[j], qb[j], wb ? wb[j] : rot_i_vec3(0.0, 0.0, 0.0), &pose[j],
+                   velocity ? &velocity[j] : NULL, omega ? &omega[j] : NULL);
+}
+
 /* The rotation's batch path over the samples t[0 .. m-1] (m <= PC_CHUNK)
  * of segment seg (below lim, t[0] among them): rotations and rates into
  * stack buffers, then the poses. Returns how many were evaluated (0: the
@@ -567,47 +778,14 @@ static size_t pc_run(const rot_pose_curve *curve, rot_i_curve_run_fn run, size_t
     rot_vec3 wb[PC_CHUNK];
     int need_w = omega || (velocity && curve->has_body_point);
     size_t e = run(curve->rotation, seg, lim, t, m, qb, need_w ? wb : NULL, NULL);
-    rot_vec3 zero = {0.0, 0.0, 0.0};
-    const rot_i_knots *kn = curve->k;
-    /* The common case in one tight pass per run: a cubic (or linear)
-     * position, no velocity, away from the last knot (whose exact key
-     * pc_position returns): the segment's record and t_i read once, the
-     * position by the same Horner form, the pose by pc_combine's own
-     * products (the same bits as the per-sample path). */
-    if (!velocity && !omega && curve->rule != ROT_I_CUBIC_STEP && seg + 2 < kn->n) {
-        const rot_i_cubic_knot *sk = &curve->seg[seg];
-        double ti = kn->t[seg];
-        int linear = curve->rule == ROT_I_CUBIC_LINEAR;
-        if (!curve->has_body_point) {
-            for (size_t j = 0; j < e; j++) {
-                double u = t[j] - ti;
-                pose[j].q = qb[j];
-                pose[j].t = linear ? rot_i_cubic_value_linear(sk, u) : rot_i_cubic_value(sk, u);
-            }
-            return e;
-        }
-        rot_vec3 bp = curve->body_point;
-        for (size_t j = 0; j < e; j++) {
-            double u = t[j] - ti;
-            rot_vec3 p = linear ? rot_i_cubic_value_linear(sk, u) : rot_i_cubic_value(sk, u);
-            rot_quat q = qb[j];
-            if (!rot_i_sq_safe(rot_i_qdot(q, q))) {
-                pose[j].t = rot_i_sub(p, rot_i_rotate(q, bp));
-            } else {
-                rot_mat3 r = rot_i_mat3_from_quat_unit(q);
-                pose[j].t = rot_i_sub(p, rot_i_mat3_apply(&r, bp));
-            }
-            pose[j].q = q;
-        }
+    if (curve->rule != ROT_I_CUBIC_STEP && seg + 2 < curve->k->n) {
+        pc_run_tight(curve, seg, t, e, qb, need_w ? wb : NULL, pose, velocity, omega);
         return e;
     }
-    for (size_t j = 0; j < e; j++) {
-        rot_vec3 dp = zero, w = need_w ? wb[j] : zero;
-        rot_vec3 p = pc_position(curve, seg, t[j], velocity ? &dp : NULL);
-        pc_combine(curve, qb[j], w, p, dp, &pose[j], velocity ? &velocity[j] : NULL);
-        if (omega)
-            omega[j] = w;
-    }
+    rot_vec3 zero = {0.0, 0.0, 0.0};
+    for (size_t j = 0; j < e; j++)
+        pc_run_one(curve, seg, t[j], qb[j], need_w ? wb[j] : zero, &pose[j],
+                   velocity ? &velocity[j] : NULL, omega ? &omega[j] : NULL);
     return e;
 }
 
