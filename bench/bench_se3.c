@@ -1,15 +1,26 @@
 /* bench_se3.c -- SE(3): exp/log and screw interpolation per operation, and
  * pose curves next to the rotation-only rot_curve of the same kind, built
  * from the same keys and evaluated at the same times in the same run (the
- * ratio is what the translation part costs; target: at most 1.3x). Each
- * pair is timed alternately five times and the median ratio printed (the
- * ns column is the median of the pose curve's times).
+ * ratio is what the translation part costs; issue 14's target: eval_n at
+ * most 1.3x for every kind). Each pair is timed alternately five times
+ * (bench_time: the median and the best of its runs each time).
  *
- * The pose curves are DECOUPLED with a body point off the origin (the
- * costlier case: the key positions and every evaluated pose need a rotation
- * of the body point; one row per kind with the default body point, the
- * origin), plus the SCREW mode against rot_curve SLERP (a different motion,
- * with an SE(3) exp per sample, listed for scale). */
+ * Every kind a pose curve can have (SLERP, BEZIER, SQUAD, SPLINE,
+ * SPLINE_RECURSIVE, STEP; HERMITE and GLTF_CUBICSPLINE take per-key data
+ * that key poses do not carry, so rot_pose_curve_create refuses them), in
+ * DECOUPLED mode, eval_n four ways: with the default body point (the
+ * origin) and with one off the origin (the costlier case: R(q) c per
+ * sample), each without rates (pose vs rotation alone) and with them (the
+ * pose's velocity and omega vs the rotation curve's omega: like with like;
+ * pose curves have no acceleration output). Plus the SCREW mode against
+ * rot_curve SLERP (a different motion, an SE(3) exp per sample, listed for
+ * scale).
+ *
+ * Columns: the median of the pose's five medians and the best of its
+ * runs, and the ratios median/median and best/best against the rotation
+ * curve; the note gives the median and the smallest of the five per-pair
+ * ratios (interleaving keeps a burst of load on the shared machine from
+ * landing on one side only). */
 #include "bench.h"
 #include "rotkit.h"
 
@@ -185,15 +196,34 @@ static void b_pose_eval(void *arg, size_t it)
 
 static const char *kind_name(rot_curve_kind k)
 {
-    static const char *names[5] = {"SLERP", "BEZIER", "SQUAD", "SPLINE", "SPLINE_RECURSIVE"};
-    return names[k];
+    switch (k) {
+    case ROT_CURVE_SLERP:
+        return "SLERP";
+    case ROT_CURVE_BEZIER:
+        return "BEZIER";
+    case ROT_CURVE_SQUAD:
+        return "SQUAD";
+    case ROT_CURVE_SPLINE:
+        return "SPLINE";
+    case ROT_CURVE_SPLINE_RECURSIVE:
+        return "SPLINE_RECURSIVE";
+    case ROT_CURVE_STEP:
+        return "STEP";
+    case ROT_CURVE_HERMITE:
+        return "HERMITE";
+    case ROT_CURVE_GLTF_CUBICSPLINE:
+        return "GLTF_CUBICSPLINE";
+    }
+    return "?";
 }
 
-/* Time a (baseline) and b alternately, pairs times, and report the median
- * of each and the median of the per-pair ratios b/a (the machines are shared:
- * interleaving keeps a burst of load from landing on one side only). */
+/* Time a (baseline) and b alternately: the medians of each side's
+ * bench_time medians, the best run of each side, and the median and the
+ * smallest of the per-pair ratios b/a. */
 typedef struct pair_result {
-    double a, b, ratio;
+    double a, b;             /* medians of the medians */
+    double a_best, b_best;   /* best runs */
+    double ratio, ratio_min; /* per-pair ratios of the medians */
 } pair_result;
 
 static int cmp_d(const void *x, const void *y)
@@ -208,25 +238,35 @@ static pair_result time_pair(const bench_ctx *ctx, void (*fa)(void *, size_t),
     enum { MAXP = 9 };
     int pairs = ctx->quick ? 1 : 5;
     double ta[MAXP], tb[MAXP], tr[MAXP];
+    pair_result r = {0, 0, INFINITY, INFINITY, 0, 0};
     for (int i = 0; i < pairs; i++) {
         ta[i] = bench_time(ctx, fa, arg, ops);
+        r.a_best = fmin(r.a_best, bench_best_of(ta[i]));
         tb[i] = bench_time(ctx, fb, arg, ops);
+        r.b_best = fmin(r.b_best, bench_best_of(tb[i]));
         tr[i] = tb[i] / ta[i];
     }
     qsort(ta, (size_t)pairs, sizeof ta[0], cmp_d);
     qsort(tb, (size_t)pairs, sizeof tb[0], cmp_d);
     qsort(tr, (size_t)pairs, sizeof tr[0], cmp_d);
-    pair_result r = {ta[pairs / 2], tb[pairs / 2], tr[pairs / 2]};
+    r.a = ta[pairs / 2];
+    r.b = tb[pairs / 2];
+    r.ratio = tr[pairs / 2];
+    r.ratio_min = tr[0];
     return r;
 }
 
-/* bench_report prints b / a; print the median pair ratio instead by
- * scaling the baseline figure accordingly (the ns column stays the median
- * of b). */
+/* One row through bench_report: the pose's median (bench_report prints the
+ * best of that bench_time call beside it) against the rotation's median;
+ * the overall bests and the pair ratios in the note. */
 static void report_pair(const char *g, const char *name, pair_result r, const char *base,
                         const char *note)
 {
-    bench_report(g, name, r.b, base, r.b / r.ratio, note);
+    char full[160];
+    snprintf(full, sizeof full, "best %.2f/%.2f = %.3fx; pair ratios: median %.3fx, min %.3fx%s%s",
+             r.b_best, r.a_best, r.b_best / r.a_best, r.ratio, r.ratio_min, note ? "; " : "",
+             note ? note : "");
+    bench_report(g, name, r.b, base, r.a, full);
 }
 
 static void run_case(const bench_ctx *ctx, rot_curve_kind kind, rot_pose_mode mode, size_t n,
@@ -294,30 +334,33 @@ static void run_case(const bench_ctx *ctx, rot_curve_kind kind, rot_pose_mode mo
     report_pair(g, name, time_pair(ctx, b_rot_build, b_pose_build, &c, (double)n), base, note);
 
     snprintf(note, sizeof note, "%zu samples, sorted", c.m);
-    c.rates = 0;
-    snprintf(name, sizeof name, "%s eval_n, per sample", kind_name(kind));
-    report_pair(g, name, time_pair(ctx, b_rot_eval_n, b_pose_eval_n, &c, (double)c.m), base,
-                note);
-
-    c.rates = 1;
-    snprintf(name, sizeof name, "%s eval_n + rates, per sample", kind_name(kind));
-    report_pair(g, name, time_pair(ctx, b_rot_eval_n, b_pose_eval_n, &c, (double)c.m), base,
-                "pose: v, omega; rot: omega");
-
+    /* eval_n: the body point off the origin (c.pc), then at the origin */
+    rot_pose_curve *with_c = c.pc, *at_origin = NULL;
     if (mode == ROT_POSE_DECOUPLED) {
-        /* the default body point (the origin): no rotation of c per sample */
-        rot_pose_curve *with_c = c.pc;
         rot_pose_curve_options o0 = c.opt;
         o0.body_point.x = o0.body_point.y = o0.body_point.z = 0.0;
-        if (rot_pose_curve_create_ex(kind, c.times, c.keys, n, &o0, &c.pc) == ROT_OK) {
-            c.rates = 0;
-            snprintf(name, sizeof name, "%s eval_n, body point 0", kind_name(kind));
-            report_pair(g, name, time_pair(ctx, b_rot_eval_n, b_pose_eval_n, &c, (double)c.m),
-                        base, "the default body point");
-            rot_pose_curve_free(c.pc);
-        }
-        c.pc = with_c;
+        if (rot_pose_curve_create_ex(kind, c.times, c.keys, n, &o0, &at_origin) != ROT_OK)
+            at_origin = NULL;
     }
+    for (int bp = 0; bp < 2; bp++) {
+        if (mode == ROT_POSE_DECOUPLED && bp == 0 && !at_origin)
+            continue;
+        if (mode == ROT_POSE_SCREW && bp == 0)
+            continue;
+        c.pc = bp ? with_c : at_origin;
+        const char *what = mode == ROT_POSE_SCREW ? "" : bp ? ", body point c" : ", body point 0";
+        c.rates = 0;
+        snprintf(name, sizeof name, "%s eval_n%s", kind_name(kind), what);
+        report_pair(g, name, time_pair(ctx, b_rot_eval_n, b_pose_eval_n, &c, (double)c.m), base,
+                    note);
+        c.rates = 1;
+        snprintf(name, sizeof name, "%s eval_n%s + rates", kind_name(kind), what);
+        report_pair(g, name, time_pair(ctx, b_rot_eval_n, b_pose_eval_n, &c, (double)c.m), base,
+                    "pose: v, omega; rot: omega");
+    }
+    c.pc = with_c;
+    rot_pose_curve_free(at_origin);
+    c.rates = 0;
 
     double *sorted = c.ts;
     c.ts = rnd;
@@ -372,8 +415,10 @@ void bench_se3(bench_ctx *ctx)
 
     size_t n = ctx->quick ? 100 : 1000;
     size_t per = ctx->quick ? 4 : 20;
-    for (int k = 0; k < 4; k++)
-        run_case(ctx, (rot_curve_kind)k, ROT_POSE_DECOUPLED, n, per);
+    const rot_curve_kind kinds[] = {ROT_CURVE_SLERP, ROT_CURVE_BEZIER, ROT_CURVE_SQUAD,
+                                    ROT_CURVE_SPLINE, ROT_CURVE_STEP};
+    for (size_t k = 0; k < sizeof kinds / sizeof kinds[0]; k++)
+        run_case(ctx, kinds[k], ROT_POSE_DECOUPLED, n, per);
     /* the recursion refuses long key sets: five keys */
     run_case(ctx, ROT_CURVE_SPLINE_RECURSIVE, ROT_POSE_DECOUPLED, 5, ctx->quick ? 40 : 400);
     run_case(ctx, ROT_CURVE_SLERP, ROT_POSE_SCREW, n, per);
