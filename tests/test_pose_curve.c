@@ -857,6 +857,97 @@ START_TEST(test_eval_n_rotations_equal_curve_eval_n)
 }
 END_TEST
 
+/* With a body point c the pose is (q, p - R(q) c) and its velocity
+ * dp/dt - R(q) (omega x c) (the header's DECOUPLED definition), where p is
+ * the body point's curve through the key positions t_k + R(q_k) c. So a
+ * curve with body point c and one with body point 0 through those key
+ * positions (made here with rot_quat_rotate) have the same rotations,
+ * omegas and position cubics, and eval_n of the first must be the
+ * composition of the second's outputs, formed here with rot_quat_rotate
+ * and the cross product transcribed from its definition: bit for bit (the
+ * batch paths form R(q) c for two samples at a time in lanes with the
+ * operations of the per-sample path, which is rot_quat_rotate's). Every
+ * pose kind, sorted times with runs of both parities inside segments,
+ * samples outside the domain (CLAMP and EXTEND) and exactly on the knots,
+ * with and without rates. */
+START_TEST(test_eval_n_body_point_composition)
+{
+    enum { NK = 9, NS = 1001 };
+    static double ts[NS];
+    static rot_pose pa[NS], pb[NS];
+    static rot_vec3 va[NS], vb[NS], wa[NS], wb[NS];
+    t_rng rng = {1414};
+    double times[NK];
+    rot_pose keys[NK], moved[NK];
+    random_keys(&rng, NK, times, keys);
+    const rot_vec3 c = v3(0.37, -1.25, 0.5);
+    for (int i = 0; i < NK; i++) {
+        moved[i].q = keys[i].q;
+        moved[i].t = rot_i_add(keys[i].t, rotate(keys[i].q, c));
+    }
+    double span = times[NK - 1] - times[0];
+    for (int i = 0; i < NS; i++) {
+        ts[i] = times[0] - 0.03 * span + 1.06 * span * i / (NS - 1.0);
+        if (i % 111 == 5) /* runs of odd and even lengths, knots exactly */
+            ts[i] = times[(i / 111) % NK];
+    }
+    for (int a = 1; a < NS; a++) /* sorted (the knots inserted above) */
+        for (int b = a; b > 0 && ts[b - 1] > ts[b]; b--) {
+            double x = ts[b];
+            ts[b] = ts[b - 1];
+            ts[b - 1] = x;
+        }
+    size_t checked = 0;
+    FOR_KINDS_WITH_STEP(kind)
+        for (int ext = 0; ext < 2; ext++) {
+            size_t n = kind == ROT_CURVE_SPLINE_RECURSIVE ? 4 : NK;
+            rot_pose_curve_options o = ROT_POSE_CURVE_OPTIONS_INIT;
+            o.rotation.extrapolate =
+                ext ? ROT_CURVE_EXTRAPOLATE_EXTEND : ROT_CURVE_EXTRAPOLATE_CLAMP;
+            rot_pose_curve *p0 = NULL, *pc = NULL;
+            ck_assert_int_eq(rot_pose_curve_create_ex((rot_curve_kind)kind, times, moved, n, &o,
+                                                      &p0),
+                             ROT_OK);
+            o.body_point = c;
+            ck_assert_int_eq(
+                rot_pose_curve_create_ex((rot_curve_kind)kind, times, keys, n, &o, &pc), ROT_OK);
+            for (int rates = 0; rates < 2; rates++) {
+                ck_assert_int_eq(rot_pose_curve_eval_n(pc, ts, NS, pa, rates ? va : NULL,
+                                                       rates ? wa : NULL),
+                                 ROT_OK);
+                /* rates asked of both or neither: the rotation curve's
+                 * omega asked in both or neither, so the same rotations */
+                ck_assert_int_eq(rot_pose_curve_eval_n(p0, ts, NS, pb, rates ? vb : NULL,
+                                                       rates ? wb : NULL),
+                                 ROT_OK);
+                for (int i = 0; i < NS; i++) {
+                    ck_assert_msg(memcmp(&pa[i].q, &pb[i].q, sizeof pa[i].q) == 0,
+                                  "kind %d ext %d rates %d sample %d: q differs", kind, ext,
+                                  rates, i);
+                    rot_vec3 want = rot_i_sub(pb[i].t, rotate(pb[i].q, c));
+                    ck_assert_msg(memcmp(&pa[i].t, &want, sizeof want) == 0,
+                                  "kind %d ext %d rates %d t[%d] = %.17g: t differs by %g", kind,
+                                  ext, rates, i, ts[i], t_vec_diff(&pa[i].t, &want));
+                    if (!rates)
+                        continue;
+                    rot_vec3 w = wb[i];
+                    rot_vec3 wxc = v3(w.y * c.z - w.z * c.y, w.z * c.x - w.x * c.z,
+                                      w.x * c.y - w.y * c.x);
+                    rot_vec3 vwant = rot_i_sub(vb[i], rotate(pb[i].q, wxc));
+                    ck_assert_msg(memcmp(&va[i], &vwant, sizeof vwant) == 0,
+                                  "kind %d ext %d sample %d: velocity differs by %g", kind, ext,
+                                  i, t_vec_diff(&va[i], &vwant));
+                    ck_assert(memcmp(&wa[i], &wb[i], sizeof wb[i]) == 0);
+                    checked++;
+                }
+            }
+            rot_pose_curve_free(p0);
+            rot_pose_curve_free(pc);
+        }
+    ck_assert_uint_eq(checked, 6u * 2u * NS); /* six pose kinds, two extrapolations */
+}
+END_TEST
+
 /* Segment search at random, sorted and reversed times over very uneven
  * knots (geometric spacing over six decades): a piecewise linear path
  * (SLERP kind, identity rotations) must equal the linear interpolation of
@@ -1952,6 +2043,7 @@ static Suite *pose_curve_suite(void)
     ADD_CASE_T(s, test_extrapolation_policies, 120);
     ADD_CASE_T(s, test_eval_n_matches_eval, 120);
     ADD_CASE_T(s, test_eval_n_rotations_equal_curve_eval_n, 120);
+    ADD_CASE_T(s, test_eval_n_body_point_composition, 120);
     ADD_CASE_T(s, test_segment_search, 120);
     ADD_CASE_T(s, test_single_key, 120);
     ADD_CASE_T(s, test_create_bad_input, 120);
