@@ -810,6 +810,13 @@ rot_status rot_pose_curve_eval_n(const rot_pose_curve *curve, const double *t, s
     rot_i_knots_cursor cur;
     rot_i_knots_cursor_init(&cur);
     size_t seg = 0;
+    /* STEP: the pose is constant on [t_i, t_{i+1}) before the last segment
+     * (the rotation key i, rot_curve_create's STEP rule, rate zero; the
+     * position p_i, cubic.h's STEP rule, which AUTO gives the kind):
+     * evaluated once per run of samples there and copied (the same bits as
+     * evaluating each) */
+    const int step_runs = !screw && nk > 1 && curve->kind == ROT_CURVE_STEP &&
+                          curve->rule == ROT_I_CUBIC_STEP;
     for (size_t k = 0; k < n; k++) {
         double tk = t[k];
         if (nk > 1)
@@ -835,6 +842,24 @@ rot_status rot_pose_curve_eval_n(const rot_pose_curve *curve, const double *t, s
         }
         rot_i_knot_pos pos;
         rot_i_knots_pos(kn, seg, tk, &pos);
+        if (step_runs && seg + 2 < nk) {
+            double lo = kn->t[seg], lim = rot_i_knots_seg_limit(kn, seg);
+            if (tk >= lo && tk < lim) {
+                pc_decoupled(curve, &pos, pos.t, &pose[k], velocity ? &velocity[k] : NULL,
+                             omega ? &omega[k] : NULL);
+                size_t j = k + 1;
+                for (; j < n && t[j] >= lo && t[j] < lim; j++) {
+                    pose[j] = pose[k];
+                    if (velocity)
+                        velocity[j] = velocity[k];
+                    if (omega)
+                        omega[j] = omega[k];
+                }
+                k = j - 1;
+                rot_i_knots_cursor_set(&cur, seg, t[k]);
+                continue;
+            }
+        }
         if (screw) {
             rot_vec3 v, w;
             pc_screw(curve, &pos, pos.t, &pose[k], &v, &w);

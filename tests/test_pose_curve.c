@@ -869,7 +869,8 @@ END_TEST
  * operations of the per-sample path, which is rot_quat_rotate's). Every
  * pose kind, sorted times with runs of both parities inside segments,
  * samples outside the domain (CLAMP and EXTEND) and exactly on the knots,
- * with and without rates. */
+ * with and without rates. STEP's eval_n is also rot_pose_curve_eval's at
+ * every sample, bit for bit. */
 START_TEST(test_eval_n_body_point_composition)
 {
     enum { NK = 9, NS = 1001 };
@@ -939,6 +940,18 @@ START_TEST(test_eval_n_body_point_composition)
                                   i, t_vec_diff(&va[i], &vwant));
                     ck_assert(memcmp(&wa[i], &wb[i], sizeof wb[i]) == 0);
                     checked++;
+                    if (kind != ROT_CURVE_STEP)
+                        continue;
+                    /* STEP: eval_n copies the pose over a segment's samples;
+                     * rot_pose_curve_eval's at each (no batch rounding: the
+                     * rotation is a key) */
+                    rot_pose pe;
+                    rot_vec3 ve, we;
+                    ck_assert_int_eq(rot_pose_curve_eval(pc, ts[i], &pe, &ve, &we), ROT_OK);
+                    ck_assert(memcmp(&pe.q, &pa[i].q, sizeof pe.q) == 0);
+                    ck_assert(memcmp(&pe.t, &pa[i].t, sizeof pe.t) == 0);
+                    ck_assert(memcmp(&ve, &va[i], sizeof ve) == 0);
+                    ck_assert(memcmp(&we, &wa[i], sizeof we) == 0);
                 }
             }
             rot_pose_curve_free(p0);
