@@ -238,7 +238,7 @@ static pair_result time_pair(const bench_ctx *ctx, void (*fa)(void *, size_t),
     enum { MAXP = 9 };
     int pairs = ctx->quick ? 1 : 5;
     double ta[MAXP], tb[MAXP], tr[MAXP];
-    pair_result r = {0, 0, INFINITY, INFINITY, 0, 0};
+    pair_result r = {0, 0, HUGE_VAL, HUGE_VAL, 0, 0};
     for (int i = 0; i < pairs; i++) {
         ta[i] = bench_time(ctx, fa, arg, ops);
         r.a_best = fmin(r.a_best, bench_best_of(ta[i]));
