@@ -67,6 +67,7 @@ set(ROTKIT_SOURCES
 # Listed here, not in ROTKIT_SOURCES, because they get those flags; other
 # targets compile none of them.
 set(ROTKIT_AVX2_SOURCES
+  src/pose_curve_avx2.c
   src/simd/slerp_avx2.c
 )
 list(TRANSFORM ROTKIT_SOURCES PREPEND "${PROJECT_SOURCE_DIR}/")

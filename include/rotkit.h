@@ -2545,7 +2545,11 @@ ROT_API void rot_pose_curve_domain(const rot_pose_curve *curve, double *t0, doub
  * its velocity with a non-zero body point, is), and differ from
  * rot_pose_curve_eval's by the rounding documented for rot_curve_eval_n
  * (at most 4 DBL_EPSILON per component).
- * R(q) c is formed once per sample for the pose and its velocity.
+ * R(q) c is formed once per sample for the pose and its velocity; eval_n
+ * forms it (and R(q) (omega x c)) for two samples at a time in SSE2 lanes,
+ * four under AVX2 (the dispatch of the slerp kernels), with the operations
+ * of the per-sample path: the same bits on every target. STEP curves'
+ * eval_n evaluates once per run of samples inside a segment and copies.
  * Translation splines: tridiagonal systems for the knot slopes (Thomas;
  * cyclic ones by Sherman-Morrison), then Hermite segments (src/cubic.c).
  * SCREW: exp(tau xi) with one sinc/cos pair of the library's polynomials,

@@ -24,6 +24,8 @@
 #include "cubic.h"
 #include "options.h"
 #include "so3_coefs.h"
+#include "pose_curve_avx2.h"
+#include "simd/dispatch.h"
 #include "simd/quat4.h"
 
 /* Samples per run of the rotation's batch path in eval_n: the block of
@@ -738,6 +740,11 @@ static void pc_run_tight(const rot_pose_curve *curve, size_t seg, const double *
     const pc_vec2 bp = pc_vec2_splat(curve->body_point);
     const pc_vec2 c0 = pc_vec2_splat(sk->c[0]);
     size_t j = 0;
+#if ROT_I_BUILD_AVX2
+    if (rot_i_isa() == ROT_I_ISA_AVX2) /* four at a time, the same bits */
+        j = rot_i_pose_body_avx2(sk, ti, linear, curve->body_point, t, qb, wb, e, pose,
+                                 velocity);
+#endif
     for (; j + 1 < e; j += 2) {
         pc_mat2 r;
         if (!pc_mat2_from_quats(qb[j], qb[j + 1], &r)) { /* not reached for unit q */
@@ -756,14 +763,12 @@ static void pc_run_tight(const rot_pose_curve *curve, size_t seg, const double *
             pc_vec2 wc = pc_vec2_cross(pc_vec2_set(wb[j], wb[j + 1]), bp);
             pc_vec2_store(pc_vec2_sub(dp, pc_mat2_apply(&r, wc)), &velocity[j], &velocity[j + 1]);
         }
-        if (omega) {
-            omega[j] = wb[j];
-            omega[j + 1] = wb[j + 1];
-        }
     }
     if (j < e)
         pc_run_one(curve, seg, t[j], qb[j], wb ? wb[j] : rot_i_vec3(0.0, 0.0, 0.0), &pose[j],
                    velocity ? &velocity[j] : NULL, omega ? &omega[j] : NULL);
+    if (omega) /* omega asked, so wb holds the rates */
+        memcpy(omega, wb, e * sizeof *omega);
 }
 
 /* The rotation's batch path over the samples t[0 .. m-1] (m <= PC_CHUNK)

@@ -1,0 +1,25 @@
+/*
+ * pose_curve_avx2.h -- the AVX2 kernel of rot_pose_curve_eval_n's tight
+ * pass (src/pose_curve_avx2.c; not installed). Call it only when
+ * ROT_I_BUILD_AVX2 and rot_i_isa() returns ROT_I_ISA_AVX2 (simd/dispatch.h).
+ */
+#ifndef ROTKIT_POSE_CURVE_AVX2_H
+#define ROTKIT_POSE_CURVE_AVX2_H
+
+#include "cubic.h"
+
+#include <stddef.h>
+
+/* Samples j = 0, 4, 8, ... of a run on one segment (record sk, knot time
+ * ti, LINEAR or cubic), four at a time: pose[j].q = q[j], pose[j].t =
+ * p(t[j] - ti) - R(q[j]) c and (velocity not NULL; w then not NULL)
+ * velocity[j] = dp/dt - R(q[j]) (w[j] x c), by the operations of
+ * pose_curve.c's per-sample path in lanes (no fused multiply-add: the same
+ * bits). Stops before the first group of four that is incomplete or has a
+ * squared norm |q|^2 outside rot_i_sq_safe's range; returns the number of
+ * samples written (a multiple of 4). */
+size_t rot_i_pose_body_avx2(const rot_i_cubic_knot *sk, double ti, int linear, rot_vec3 c,
+                            const double *t, const rot_quat *q, const rot_vec3 *w, size_t e,
+                            rot_pose *pose, rot_vec3 *velocity);
+
+#endif /* ROTKIT_POSE_CURVE_AVX2_H */
