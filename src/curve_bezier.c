@@ -62,6 +62,7 @@
 
 #include "options.h"
 #include "simd/quat4.h"
+#include "simd/trig_lanes.h"
 
 /* ======================================================================
  * Tangent rules: knot rates in and out (body, per time unit)
@@ -259,35 +260,13 @@ static inline d2 d2mul(d2 a, d2 b)
     return rot_i_d2_mul(a, b);
 }
 
-/* c0 + c1 z (the Estrin pairs of numerics.h: c[i] + c[i-1] * z) */
-static inline d2 d2lin(double c0, double c1, d2 z)
-{
-    return d2add(d2k(c0), d2mul(d2k(c1), z));
-}
-
-/* rot_i_sinc_z and rot_i_cos_z in lanes (z2, z4, z8 shared, as the scalar
- * forms compute them each). */
-static inline void d2_sinc_cos_z(d2 z, d2 *sh, d2 *ch)
-{
-    const double *s = rot_i_sinc_z_coef, *c = rot_i_cos_z_coef;
-    d2 z2 = d2mul(z, z), z4 = d2mul(z2, z2), z8 = d2mul(z4, z4);
-    d2 e0 = d2lin(s[8], s[7], z), e1 = d2lin(s[6], s[5], z), e2 = d2lin(s[4], s[3], z),
-       e3 = d2lin(s[2], s[1], z);
-    *sh = d2add(d2add(d2add(e0, d2mul(e1, z2)), d2mul(d2add(e2, d2mul(e3, z2)), z4)),
-                d2mul(d2k(s[0]), z8));
-    d2 f0 = d2lin(c[9], c[8], z), f1 = d2lin(c[7], c[6], z), f2 = d2lin(c[5], c[4], z),
-       f3 = d2lin(c[3], c[2], z), f4 = d2lin(c[1], c[0], z);
-    *ch = d2add(d2add(d2add(f0, d2mul(f1, z2)), d2mul(d2add(f2, d2mul(f3, z2)), z4)),
-                d2mul(f4, z8));
-}
-
 /* sinc and cos of the half angle of the rotation vectors b v (b per lane),
  * given Z = |v|^2 / 4 (per segment): the table at z = b^2 Z while the
  * factor turns by at most pi, else factor_sinc_cos_big for that lane. */
 static inline void factor_sinc_cos(rot_vec3 v, double Z, d2 b, d2 *sh, d2 *ch)
 {
     d2 z = d2mul(d2mul(b, b), d2k(Z));
-    d2_sinc_cos_z(z, sh, ch);
+    rot_i_d2_sinc_cos_z(z, sh, ch);
     rot_i_m2 ok = rot_i_d2_le(z, d2k(ROT_HALF_PI_SQ));
     if (!rot_i_m2_all(ok)) {
         double s0 = rot_i_d2_lane0(*sh), c0 = rot_i_d2_lane0(*ch);
@@ -656,7 +635,7 @@ static BZ_INLINE void squad_q2(rot_quat q0, const double *p, d2 tau, rot_quat *q
     d2 rx = d2mul(Lx, u), ry = d2mul(Ly, u), rz = d2mul(Lz, u);
     d2 z = d2mul(d2k(0.25), d2add(d2add(d2mul(rx, rx), d2mul(ry, ry)), d2mul(rz, rz)));
     d2 sh, ch, sa, ca;
-    d2_sinc_cos_z(z, &sh, &ch);
+    rot_i_d2_sinc_cos_z(z, &sh, &ch);
     if (!rot_i_m2_all(rot_i_d2_le(z, d2k(ROT_HALF_PI_SQ)))) {
         /* rot_i_half_sinc_cos of that lane's r (libm beyond pi) */
         double s0 = rot_i_d2_lane0(sh), c0 = rot_i_d2_lane0(ch);

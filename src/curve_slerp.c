@@ -4,6 +4,7 @@
  * Segment data: phi (3 doubles).
  */
 #include "curve_kind.h"
+#include "simd/slerp_lanes.h"
 
 static rot_status slerp_build(rot_curve *c, const rot_curve_options *o, const rot_vec3 *phi,
                               double *work, const void *key_data)
@@ -34,106 +35,44 @@ static void slerp_eval(const rot_curve *c, size_t seg, double tau, double h, rot
 }
 
 /* ======================================================================
- * Runs of sorted samples inside one segment (rot_curve_eval_n)
+ * Runs of samples inside one segment (rot_curve_eval_n)
  *
- * q(tau) = q0 exp(tau phi) = cos(x) q0 + sin(x) q0 (n, 0) with
- * x = tau theta/2, n = phi/theta. Along a run of samples whose times
- * advance by a constant step dt, (cos x, sin x) turns by the same angle
- * d = dt theta/(2h) from one sample to the next, so it is carried by the
- * angle-addition recurrence in its modified form
- *   c' = c - (A c + S s),  s' = s + (S c - A s),  A = 1 - cos d, S = sin d
- * (A and S from the polynomials, so small steps keep full relative
- * accuracy; the increments are O(d), so each step rounds by about half an
- * ulp of c and s, not more). Real sample times are rarely an exact
- * arithmetic progression (t_k = k/100 rounds each one): the phase of
- * sample r + p is corrected to first order by e = ((t - t_r) - p dt)
- * theta/(2h), while |e| <= RUN_JITTER (the neglected e^2/2 <= 2^-55 is
- * under a quarter of an ulp); a larger e (times not uniform) restarts from
- * an exact evaluation, and so does every RUN_RESTART-th sample, which
- * bounds the accumulated rounding. Each emitted q gets one Newton step
- * towards unit norm, g = (3 - |q|^2)/2 (off the recurrence's chain), so
- * |q| - 1 stays at the rounding of that scaling. Measured against
- * rot_curve_eval sample by sample (test_eval_n_uniform_fast_path): at most
- * 3 eps per component with RUN_RESTART = 16 (2.75 with 4, 4 with 16 and no
- * Newton step, whose norm error then reached 5 eps). omega = phi/h and
- * alpha = 0 are exact.
+ * Per segment the fixed arc is set up once (simd/slerp_lanes.h,
+ * rot_i_slerp_seg: Z = |phi|^2/4 and qp = q0 (phi, 0), no square root, no
+ * division), then every sample is evaluated on its own, 1, 2 or 4 at a
+ * time through the dispatch:
+ *   q = r (3 - |r|^2)/2,  r = cos_z(tau^2 Z) q0 + (tau/2) sinc_z(tau^2 Z) qp,
+ * tau = (t - t0)/h as rot_curve_eval's. No recurrence along the run: each
+ * sample's bits depend on its time and segment alone (so on no block or
+ * run boundary, and on no target: the lanes run the scalar order). The
+ * Newton step g = (3 - |r|^2)/2 keeps | |q| - 1 | at the rounding of that
+ * scaling (the combination of the two rounded quaternions q0 and qp alone
+ * reached 2.9 eps on uneven knots). Against rot_curve_eval (which forms
+ * q0 exp(tau phi) as a product, with its own small-angle series): within
+ * the contract's 4 eps per component, measured by
+ * test_eval_n_uniform_fast_path. A constant segment (phi = 0) returns its
+ * key bit for bit. omega = phi/h and alpha = 0 are exact.
  * ==================================================================== */
-
-#define RUN_RESTART 16
-#define RUN_JITTER 0x1p-27
-
-/* One Newton step towards unit norm, q (3 - |q|^2)/2, for |q| within a few
- * eps of 1: the remaining | |q| - 1 | is the rounding of the scaling, about
- * one eps (the combination of the two rounded unit quaternions q0 and
- * q0 (n, 0) alone reached 2.9 eps on uneven knots without it). */
-static inline rot_quat unit_step(rot_quat q)
-{
-    double g = 1.5 - 0.5 * (q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
-    return rot_i_quat(g * q.x, g * q.y, g * q.z, g * q.w);
-}
-
-static size_t run_values(const rot_curve *c, size_t seg, double lim, const double *t, size_t m,
-                         rot_quat *q)
-{
-    const double *p = rot_i_curve_seg(c, seg);
-    rot_vec3 phi = rot_i_vec3(p[0], p[1], p[2]);
-    double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
-    rot_quat q0 = c->q[seg];
-    double th = rot_i_norm3(phi), hth = 0.5 * th, rate = hth / h;
-    /* phi/th component-wise: 1/th overflows for a subnormal step */
-    rot_vec3 nv = th > 0.0 ? rot_i_vec3(phi.x / th, phi.y / th, phi.z / th)
-                           : rot_i_vec3(0.0, 0.0, 0.0);
-    rot_quat qn = rot_i_qmul(q0, rot_i_quat(nv.x, nv.y, nv.z, 0.0));
-    size_t j = 0;
-    for (;;) {
-        /* exact evaluation at t[j] (in the segment) */
-        double tr = t[j];
-        double x = (tr - t0) / h * hth, z = x * x;
-        double cs = rot_i_cos_z(z), sn = x * rot_i_sinc_z(z);
-        q[j] = rot_i_curve_comb(cs, q0, sn, qn);
-        if (th > 0.0) /* a constant segment returns its key bit for bit */
-            q[j] = unit_step(q[j]);
-        size_t end = m - j > RUN_RESTART ? j + RUN_RESTART : m, k = j + 1;
-        if (k >= m || !(t[k] >= t0 && t[k] < lim))
-            return k;
-        if (k >= end) { /* RUN_RESTART == 1 */
-            j = k;
-            continue;
-        }
-        double dt = t[k] - tr, d = dt * rate, dz = d * d;
-        double A = rot_i_omc_z(dz), S = d * rot_i_sinc_z(dz), pk = 0.0;
-        for (; k < end; k++) {
-            double tk = t[k];
-            if (!(tk >= t0 && tk < lim))
-                return k; /* left the segment */
-            pk += 1.0;
-            double e = ((tk - tr) - pk * dt) * rate;
-            if (!(fabs(e) <= RUN_JITTER))
-                break; /* not uniform: restart here */
-            double c1 = cs - (A * cs + S * sn), s1 = sn + (S * cs - A * sn);
-            cs = c1;
-            sn = s1;
-            /* the phase correction; the drift of |(c, s)| (a few eps at
-             * most) and the rounding of q0, qn and the combination are
-             * taken out by unit_step on the result */
-            double ce = cs - e * sn, se = sn + e * cs;
-            q[k] = rot_i_curve_comb(ce, q0, se, qn);
-            if (th > 0.0)
-                q[k] = unit_step(q[k]);
-        }
-        if (k >= m || !(t[k] >= t0 && t[k] < lim))
-            return k;
-        j = k;
-    }
-}
 
 static size_t slerp_run(const rot_curve *c, size_t seg, double lim, const double *t, size_t m,
                         rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha)
 {
-    size_t e = run_values(c, seg, lim, t, m, q);
+    const double *p = rot_i_curve_seg(c, seg);
+    double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
+    size_t e = 1; /* t[0] is in the segment (the caller checked) */
+    while (e < m && t[e] >= t0 && t[e] < lim)
+        e++;
+    rot_quat q0 = c->q[seg];
+    if (p[0] == 0.0 && p[1] == 0.0 && p[2] == 0.0) {
+        for (size_t j = 0; j < e; j++)
+            q[j] = q0;
+    } else {
+        rot_quat qp = rot_i_qmul(q0, rot_i_quat(p[0], p[1], p[2], 0.0));
+        rot_i_slerp_seg s = {t0, h, 0.25 * ((p[0] * p[0] + p[1] * p[1]) + p[2] * p[2]),
+                             {q0.x, q0.y, q0.z, q0.w}, {qp.x, qp.y, qp.z, qp.w}};
+        rot_i_slerp_seg_dispatch(&s, t, e, q);
+    }
     if (omega || alpha) { /* constant on the segment: exact */
-        const double *p = rot_i_curve_seg(c, seg);
-        double h = c->k.t[seg + 1] - c->k.t[seg];
         rot_vec3 w = rot_i_scale(rot_i_vec3(p[0], p[1], p[2]), 1.0 / h);
         for (size_t j = 0; j < e; j++) {
             if (omega)
@@ -143,6 +82,23 @@ static size_t slerp_run(const rot_curve *c, size_t seg, double lim, const double
         }
     }
     return e;
+}
+
+/* The reference kernel (scalar target): the double instantiation of
+ * simd/slerp_seg_core.h, sample by sample. */
+#define ROT_I_LANE double
+#define ROT_I_LANE_SINC(z) rot_i_sinc_z(z)
+#define ROT_I_LANE_COS(z) rot_i_cos_z(z)
+#define ROT_I_SLERP_SEG_CORE slerp_seg_core
+#include "simd/slerp_seg_core.h"
+#undef ROT_I_LANE
+#undef ROT_I_LANE_SINC
+#undef ROT_I_LANE_COS
+
+void rot_i_slerp_seg_scalar(const rot_i_slerp_seg *s, const double *t, size_t m, rot_quat *q)
+{
+    for (size_t i = 0; i < m; i++)
+        slerp_seg_core(s, t[i], &q[i].x, &q[i].y, &q[i].z, &q[i].w);
 }
 
 const rot_i_curve_kind rot_i_curve_slerp = {

@@ -21,6 +21,7 @@
 #include "curve_kind.h"
 #include "so3_coefs.h"
 #include "simd/quat4.h"
+#include "simd/trig_lanes.h"
 
 /* The SO(3) coefficients beta, gamma, dbeta = beta'/th, dgamma = gamma'/th
  * and d come from the one family in so3_coefs.h (series and thresholds
@@ -841,28 +842,6 @@ static inline d2 d2mul(d2 a, d2 b)
     return rot_i_d2_mul(a, b);
 }
 
-static inline d2 d2lin(double c0, double c1, d2 z)
-{
-    return d2add(d2k(c0), d2mul(d2k(c1), z));
-}
-
-/* numerics.h's rot_i_sinc_z and rot_i_cos_z (its tables, the same Estrin
- * order) in lanes. The same lane form as curve_bezier.c's d2_sinc_cos_z
- * (static there): both belong in one shared lane header of the SIMD layer. */
-static inline void d2_sinc_cos_z(d2 z, d2 *sh, d2 *ch)
-{
-    const double *s = rot_i_sinc_z_coef, *c = rot_i_cos_z_coef;
-    d2 z2 = d2mul(z, z), z4 = d2mul(z2, z2), z8 = d2mul(z4, z4);
-    d2 e0 = d2lin(s[8], s[7], z), e1 = d2lin(s[6], s[5], z), e2 = d2lin(s[4], s[3], z),
-       e3 = d2lin(s[2], s[1], z);
-    *sh = d2add(d2add(d2add(e0, d2mul(e1, z2)), d2mul(d2add(e2, d2mul(e3, z2)), z4)),
-                d2mul(d2k(s[0]), z8));
-    d2 f0 = d2lin(c[9], c[8], z), f1 = d2lin(c[7], c[6], z), f2 = d2lin(c[5], c[4], z),
-       f3 = d2lin(c[3], c[2], z), f4 = d2lin(c[1], c[0], z);
-    *ch = d2add(d2add(d2add(f0, d2mul(f1, z2)), d2mul(d2add(f2, d2mul(f3, z2)), z4)),
-                d2mul(f4, z8));
-}
-
 /* Samples of a run taken by rot_curve_eval's own formula (bit for bit):
  * the whole run of a segment with large coefficients, or the rare sample
  * of the fast form whose |r| passes pi. Out of line: inlined into the fast
@@ -937,7 +916,7 @@ static size_t cubic_run(const rot_curve *c, size_t seg, double lim, const double
         d2 z = d2mul(d2k(0.25), d2add(d2add(d2add(d2mul(rx, rx), d2mul(ry, ry)), d2mul(rz, rz)),
                                       d2mul(rw, rw)));
         d2 sh, ch;
-        d2_sinc_cos_z(z, &sh, &ch);
+        rot_i_d2_sinc_cos_z(z, &sh, &ch);
         sh = d2mul(d2k(0.5), sh);
         d2 ox = d2add(d2mul(ch, d2k(q0.x)), d2mul(sh, rx));
         d2 oy = d2add(d2mul(ch, d2k(q0.y)), d2mul(sh, ry));

@@ -11,6 +11,8 @@
  *   K_ALL(m)      1 when every lane of mask m is set
  *   K_NAME        the function to define
  */
+#include "simd/trig_lanes.h"
+
 #define ROT_I_LANE KV
 #define ROT_I_LANE_NEG(d) k_pick((d) < 0.0, k_splat(-1.0), k_splat(1.0))
 #define ROT_I_LANE_PICK(u, a, r) k_pick((u) == 0.0, (a), (r))
@@ -31,14 +33,9 @@ static inline KV k_pick(KM m, KV a, KV b)
     return (KV)((m & (KM)a) | (~m & (KM)b));
 }
 
-/* numerics.h's rot_i_sinc_z, lane by lane, in the same order */
-static inline KV k_sinc_z(KV z)
-{
-    const double *c = rot_i_sinc_z_coef;
-    KV z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
-    KV e0 = c[8] + c[7] * z, e1 = c[6] + c[5] * z, e2 = c[4] + c[3] * z, e3 = c[2] + c[1] * z;
-    return ((e0 + e1 * z2) + (e2 + e3 * z2) * z4) + c[0] * z8;
-}
+/* numerics.h's rot_i_sinc_z and rot_i_cos_z, lane by lane, in the same
+ * order (the one lane form, simd/trig_lanes.h) */
+ROT_I_TRIG_LANES_DEFINE(KV, k_sinc_z, k_cos_z)
 
 #include "simd/slerp_core.h"
 

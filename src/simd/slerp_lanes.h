@@ -51,4 +51,57 @@ static inline void rot_i_slerp_n_dispatch(const rot_quat *a, const rot_quat *b, 
     rot_i_slerp_n_scalar(a, b, t, n, out);
 }
 
+/* ---- One segment of the SLERP curve at many samples (curve_slerp.c's
+ * eval_n runs) ----------------------------------------------------------
+ *
+ * The segment's data, formed once per segment by the caller:
+ *   t0, h   its start and length (tau = (t - t0)/h, as rot_curve_eval)
+ *   Z       |phi|^2/4 (phi the segment's rotation vector, |phi| <= pi)
+ *   q0      the key at t0; qp = q0 (phi, 0) (a quaternion product)
+ * Each sample is then, with z = tau^2 Z (= x^2, x = tau |phi|/2):
+ *   r = cos_z(z) q0 + (tau/2) sinc_z(z) qp     (= q0 exp(tau phi))
+ *   q = r (3 - |r|^2)/2                        (one Newton step to unit)
+ * with numerics.h's polynomials: no square root and no division by the
+ * angle, so nothing per segment waits on one. The kernels compute
+ * q[i] for the m samples t[i] (every t[i] in the segment; the caller
+ * checked), 1, 2 or 4 samples at a time, every lane in the same IEEE
+ * operations in the same order (simd/slerp_seg_core.h, contraction off,
+ * no FMA): the same bits on every target. A group of lanes that would
+ * run past m is moved back to end at m (it recomputes some samples, with
+ * the same bits), so there is no tail loop; m below the lane count goes
+ * sample by sample. */
+typedef struct rot_i_slerp_seg {
+    double t0, h, Z;
+    double q0[4], qp[4]; /* x, y, z, w */
+} rot_i_slerp_seg;
+
+void rot_i_slerp_seg_scalar(const rot_i_slerp_seg *s, const double *t, size_t m, rot_quat *q);
+#if ROT_I_BUILD_SSE2
+void rot_i_slerp_seg_sse2(const rot_i_slerp_seg *s, const double *t, size_t m, rot_quat *q);
+#endif
+#if ROT_I_BUILD_AVX2
+void rot_i_slerp_seg_avx2(const rot_i_slerp_seg *s, const double *t, size_t m, rot_quat *q);
+#endif
+
+static inline void rot_i_slerp_seg_dispatch(const rot_i_slerp_seg *s, const double *t, size_t m,
+                                            rot_quat *q)
+{
+    switch (rot_i_isa()) {
+    case ROT_I_ISA_AVX2:
+#if ROT_I_BUILD_AVX2
+        rot_i_slerp_seg_avx2(s, t, m, q);
+        return;
+#endif
+    case ROT_I_ISA_SSE2: /* fall through when not built */
+#if ROT_I_BUILD_SSE2
+        rot_i_slerp_seg_sse2(s, t, m, q);
+        return;
+#endif
+    case ROT_I_ISA_SCALAR:
+    case ROT_I_ISA_COUNT:
+        break;
+    }
+    rot_i_slerp_seg_scalar(s, t, m, q);
+}
+
 #endif /* ROTKIT_SIMD_SLERP_LANES_H */
