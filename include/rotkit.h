@@ -1352,10 +1352,11 @@ ROT_API rot_status rot_curve_create_f32(rot_curve_kind kind, const float *times,
  * sample; a time before its predecessor restarts with a lookup), in blocks
  * that end at the multiples of 64 samples of the call (as
  * rot_pose_curve_eval_n's, so the two give the same rotations). SLERP
- * carries (cos, sin) of the angle along runs of uniformly spaced samples by
- * the angle-addition recurrence (the phase of slightly jittered times such
- * as t_k = k/100 corrected to first order, an exact evaluation at least
- * every 16 samples and whenever the spacing changes); the splines evaluate
+ * sets up each segment's fixed arc once (|phi|^2/4, q_i (phi, 0), 1/h; no
+ * square root) and evaluates every sample on its own, cos and sinc
+ * polynomials of tau^2 |phi|^2/4 and one Newton step to unit norm, 2 or 4
+ * samples at a time in SIMD lanes in the scalar order (so each sample's
+ * bits depend on its time alone, on every target); the splines evaluate
  * their cubic with quaternion coefficients formed once per segment.
  * Measured against rot_curve_eval: 3 eps (SLERP) and 3.5 eps (splines) per
  * component at most, | |q| - 1 | <= 2 eps. A spline segment whose

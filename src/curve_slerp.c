@@ -40,9 +40,11 @@ static void slerp_eval(const rot_curve *c, size_t seg, double tau, double h, rot
  * Per segment the fixed arc is set up once (simd/slerp_lanes.h,
  * rot_i_slerp_seg: Z = |phi|^2/4 and qp = q0 (phi, 0), no square root, no
  * division), then every sample is evaluated on its own, 1, 2 or 4 at a
- * time through the dispatch:
+ * time through the dispatch (the kernel also finds the run's end, so the
+ * loop exits once per segment):
  *   q = r (3 - |r|^2)/2,  r = cos_z(tau^2 Z) q0 + (tau/2) sinc_z(tau^2 Z) qp,
- * tau = (t - t0)/h as rot_curve_eval's. No recurrence along the run: each
+ * tau = (t - t0) (1/h) (rot_curve_eval divides by h). No recurrence
+ * along the run: each
  * sample's bits depend on its time and segment alone (so on no block or
  * run boundary, and on no target: the lanes run the scalar order). The
  * Newton step g = (3 - |r|^2)/2 keeps | |q| - 1 | at the rounding of that
@@ -59,18 +61,20 @@ static size_t slerp_run(const rot_curve *c, size_t seg, double lim, const double
 {
     const double *p = rot_i_curve_seg(c, seg);
     double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
-    size_t e = 1; /* t[0] is in the segment (the caller checked) */
-    while (e < m && t[e] >= t0 && t[e] < lim)
-        e++;
     rot_quat q0 = c->q[seg];
+    size_t e;
     if (p[0] == 0.0 && p[1] == 0.0 && p[2] == 0.0) {
-        for (size_t j = 0; j < e; j++)
-            q[j] = q0;
+        q[0] = q0; /* t[0] is in the segment (the caller checked) */
+        for (e = 1; e < m && t[e] >= t0 && t[e] < lim; e++)
+            q[e] = q0;
     } else {
+        double inv_h = 1.0 / h;
+        if (!(inv_h <= DBL_MAX))
+            return 0; /* h subnormal: declined, rot_curve_eval's division per sample */
         rot_quat qp = rot_i_qmul(q0, rot_i_quat(p[0], p[1], p[2], 0.0));
-        rot_i_slerp_seg s = {t0, h, 0.25 * ((p[0] * p[0] + p[1] * p[1]) + p[2] * p[2]),
+        rot_i_slerp_seg s = {t0, inv_h, lim, 0.25 * ((p[0] * p[0] + p[1] * p[1]) + p[2] * p[2]),
                              {q0.x, q0.y, q0.z, q0.w}, {qp.x, qp.y, qp.z, qp.w}};
-        rot_i_slerp_seg_dispatch(&s, t, e, q);
+        e = rot_i_slerp_seg_dispatch(&s, t, m, q);
     }
     if (omega || alpha) { /* constant on the segment: exact */
         rot_vec3 w = rot_i_scale(rot_i_vec3(p[0], p[1], p[2]), 1.0 / h);
@@ -95,10 +99,14 @@ static size_t slerp_run(const rot_curve *c, size_t seg, double lim, const double
 #undef ROT_I_LANE_SINC
 #undef ROT_I_LANE_COS
 
-void rot_i_slerp_seg_scalar(const rot_i_slerp_seg *s, const double *t, size_t m, rot_quat *q)
+size_t rot_i_slerp_seg_scalar(const rot_i_slerp_seg *s, const double *t, size_t m, rot_quat *q)
 {
-    for (size_t i = 0; i < m; i++)
+    double t0 = s->t0, lim = s->lim;
+    slerp_seg_core(s, t[0], &q[0].x, &q[0].y, &q[0].z, &q[0].w);
+    size_t i = 1;
+    for (; i < m && t[i] >= t0 && t[i] < lim; i++)
         slerp_seg_core(s, t[i], &q[i].x, &q[i].y, &q[i].z, &q[i].w);
+    return i;
 }
 
 const rot_i_curve_kind rot_i_curve_slerp = {

@@ -259,6 +259,60 @@ START_TEST(test_curve_eval_n_each_target)
 }
 END_TEST
 
+/* SLERP curve eval_n with runs of every length (1 to 9 samples per
+ * segment: shorter than the lanes, exact multiples, a last group that
+ * overlaps), times that go back, and constant segments: under every
+ * target the same bits as the scalar target; each sample's value depends
+ * on its time alone (one-sample calls give the batch's bits); within the
+ * header's 4 eps of rot_curve_eval, and rot_curve_eval's bits (the key)
+ * on constant segments. */
+START_TEST(test_curve_eval_n_runs_each_target)
+{
+    enum { NK = 30, NS = 700 };
+    static double kt[NK], ts[NS];
+    static rot_quat keys[NK], ref[NS], q[NS];
+    t_rng r = {17};
+    for (int i = 0; i < NK; i++) {
+        kt[i] = i == 0 ? 0.0 : kt[i - 1] + 0.05 + t_rng_uniform(&r);
+        keys[i] = (i % 7 == 3) ? keys[i - 1] : t_rng_quat(&r); /* some constant segments */
+    }
+    int ns = 0;
+    for (int sgm = 0; sgm + 1 < NK && ns < NS - 12; sgm++) {
+        int per = 1 + sgm % 9;
+        for (int j = 0; j < per; j++)
+            ts[ns++] = kt[sgm] + (kt[sgm + 1] - kt[sgm]) * (double)j / (double)per;
+        if (sgm % 5 == 4) /* back in time: a restart inside the block */
+            ts[ns++] = kt[sgm] + 0.25 * (kt[sgm + 1] - kt[sgm]);
+    }
+    ts[ns++] = kt[NK - 1];
+    rot_curve *c = NULL;
+    ck_assert_int_eq(rot_curve_create(ROT_CURVE_SLERP, kt, keys, NK, &c), ROT_OK);
+    ck_assert(rot_i_isa_force(ROT_I_ISA_SCALAR));
+    ck_assert_int_eq(rot_curve_eval_n(c, ts, (size_t)ns, ref, NULL, NULL), ROT_OK);
+    for (int isa = 0; isa < (int)ROT_I_ISA_COUNT; isa++) {
+        if (!rot_i_isa_force((rot_i_isa_t)isa))
+            continue;
+        ck_assert_int_eq(rot_curve_eval_n(c, ts, (size_t)ns, q, NULL, NULL), ROT_OK);
+        ck_assert(memcmp(q, ref, (size_t)ns * sizeof q[0]) == 0);
+        for (int i = 0; i < ns; i++) {
+            rot_quat one, e;
+            ck_assert_int_eq(rot_curve_eval_n(c, &ts[i], 1, &one, NULL, NULL), ROT_OK);
+            ck_assert(memcmp(&one, &q[i], sizeof one) == 0);
+            ck_assert_int_eq(rot_curve_eval(c, ts[i], &e, NULL, NULL), ROT_OK);
+            ck_assert_msg(t_quat_diff(&e, &q[i]) <= 4.0 * DBL_EPSILON, "sample %d: %g eps", i,
+                          t_quat_diff(&e, &q[i]) / DBL_EPSILON);
+            /* a constant segment's samples are its (stored) key, as
+             * rot_curve_eval's, bit for bit */
+            for (int k = 0; k + 1 < NK; k++)
+                if (ts[i] >= kt[k] && ts[i] < kt[k + 1] && k % 7 == 2)
+                    ck_assert(memcmp(&q[i], &e, sizeof e) == 0);
+        }
+    }
+    rot_curve_free(c);
+    rot_i_isa_reset();
+}
+END_TEST
+
 static Suite *dispatch_suite(void)
 {
     Suite *s = suite_create("dispatch");
@@ -267,6 +321,7 @@ static Suite *dispatch_suite(void)
     ADD_CASE(s, test_slerp_n_each_target);
     ADD_CASE(s, test_slerp_n_aliasing_each_target);
     ADD_CASE(s, test_curve_eval_n_each_target);
+    ADD_CASE(s, test_curve_eval_n_runs_each_target);
     return s;
 }
 

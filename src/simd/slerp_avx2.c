@@ -54,6 +54,7 @@ typedef __typeof__((rot_i_v4d){0.0, 0.0, 0.0, 0.0} < 0.0) rot_i_v4l; /* the mask
 #define K_ALL(m) (_mm256_movemask_pd((__m256d)(m)) == 15)
 #define K_NAME rot_i_slerp_n_avx2
 #include "simd/slerp_kernel.h"
+#define K_BITS(m) _mm256_movemask_pd((__m256d)(m))
 #define K_SEG_NAME rot_i_slerp_seg_avx2
 #include "simd/slerp_seg_kernel.h"
 

@@ -22,7 +22,7 @@
 static inline void ROT_I_SLERP_SEG_CORE(const rot_i_slerp_seg *s, ROT_I_LANE t, ROT_I_LANE *ox,
                                         ROT_I_LANE *oy, ROT_I_LANE *oz, ROT_I_LANE *ow)
 {
-    ROT_I_LANE tau = (t - s->t0) / s->h;
+    ROT_I_LANE tau = (t - s->t0) * s->inv_h;
     ROT_I_LANE z = (tau * tau) * s->Z;
     ROT_I_LANE c = ROT_I_LANE_COS(z), k = (0.5 * tau) * ROT_I_LANE_SINC(z);
     ROT_I_LANE rx = c * s->q0[0] + k * s->qp[0], ry = c * s->q0[1] + k * s->qp[1],

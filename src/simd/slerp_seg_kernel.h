@@ -25,21 +25,41 @@
 #undef ROT_I_LANE_SINC
 #undef ROT_I_LANE_COS
 
-static inline void k_seg_group(const rot_i_slerp_seg *s, const double *t, rot_quat *q)
+/* The samples of t[0 .. KW-1] in [t0, lim), as lane bits */
+static inline KV k_seg_group(const rot_i_slerp_seg *s, const double *t, rot_quat *q)
 {
-    KV ox, oy, oz, ow;
-    k_seg_core(s, K_LOADT(t), &ox, &oy, &oz, &ow);
+    KV ox, oy, oz, ow, tv = K_LOADT(t);
+    k_seg_core(s, tv, &ox, &oy, &oz, &ow);
     K_STORE4(&q->x, ox, oy, oz, ow);
+    return tv;
 }
 
-void K_SEG_NAME(const rot_i_slerp_seg *s, const double *t, size_t m, rot_quat *q)
+size_t K_SEG_NAME(const rot_i_slerp_seg *s, const double *t, size_t m, rot_quat *q)
 {
+    double t0 = s->t0, lim = s->lim;
     if (m < KW) {
-        for (size_t i = 0; i < m; i++)
+        for (size_t i = 0; i < m; i++) {
+            if (i > 0 && !(t[i] >= t0 && t[i] < lim))
+                return i;
             k_seg_core1(s, t[i], &q[i].x, &q[i].y, &q[i].z, &q[i].w);
-        return;
+        }
+        return m;
     }
-    for (size_t i = 0; i + KW < m; i += KW)
-        k_seg_group(s, t + i, q + i);
-    k_seg_group(s, t + (m - KW), q + (m - KW)); /* the last KW: overlaps, same bits */
+    /* whole groups, each stored before its times are checked (a sample
+     * past the segment is overwritten by the caller later): the run's
+     * end is the one data-dependent exit */
+    size_t i = 0;
+    for (; i + KW <= m; i += KW) {
+        KV tv = k_seg_group(s, t + i, q + i);
+        int in = K_BITS((tv >= t0) & (tv < lim));
+        if (in != (1 << KW) - 1)
+            return i + (size_t)__builtin_ctz((unsigned)~in);
+    }
+    if (i < m) { /* the last KW samples: overlaps the done ones, same bits */
+        KV tv = k_seg_group(s, t + (m - KW), q + (m - KW));
+        int in = K_BITS((tv >= t0) & (tv < lim));
+        if (in != (1 << KW) - 1)
+            return m - KW + (size_t)__builtin_ctz((unsigned)~in);
+    }
+    return m;
 }

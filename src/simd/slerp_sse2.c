@@ -37,6 +37,7 @@ typedef __typeof__((rot_i_v2d){0.0, 0.0} < 0.0) rot_i_v2l; /* the mask type of c
 #define K_ALL(m) (_mm_movemask_pd((__m128d)(m)) == 3)
 #define K_NAME rot_i_slerp_n_sse2
 #include "simd/slerp_kernel.h"
+#define K_BITS(m) _mm_movemask_pd((__m128d)(m))
 #define K_SEG_NAME rot_i_slerp_seg_sse2
 #include "simd/slerp_seg_kernel.h"
 
@@ -47,9 +48,9 @@ void rot_i_slerp_n_sse2(const rot_quat *a, const rot_quat *b, const double *t, s
     rot_i_slerp_n_scalar(a, b, t, n, out);
 }
 
-void rot_i_slerp_seg_sse2(const rot_i_slerp_seg *s, const double *t, size_t m, rot_quat *q)
+size_t rot_i_slerp_seg_sse2(const rot_i_slerp_seg *s, const double *t, size_t m, rot_quat *q)
 {
-    rot_i_slerp_seg_scalar(s, t, m, q);
+    return rot_i_slerp_seg_scalar(s, t, m, q);
 }
 #endif
 #else
