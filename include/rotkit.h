@@ -2376,6 +2376,22 @@ ROT_API void rot_se3_jacobian_right(const rot_twist *xi, double out[6][6]);
 ROT_API void rot_se3_jacobian_left_inverse(const rot_twist *xi, double out[6][6]);
 ROT_API void rot_se3_jacobian_right_inverse(const rot_twist *xi, double out[6][6]);
 
+/* The same over arrays, element i from element i, bit for bit the
+ * per-element functions above (NaN/Inf input gives that element's all-NaN
+ * matrix, as they do). out[i] is a 6x6 matrix (288 bytes, row-major);
+ * out must not overlap the input. n = 0 is a no-op (NULL arrays allowed).
+ * Errors (nothing written): ROT_EINVAL for a NULL array with n > 0, a
+ * bad kind, or an n whose byte count overflows size_t. */
+typedef enum rot_se3_jacobian_kind {
+    ROT_SE3_JACOBIAN_LEFT = 0,          /* rot_se3_jacobian_left */
+    ROT_SE3_JACOBIAN_RIGHT = 1,         /* rot_se3_jacobian_right */
+    ROT_SE3_JACOBIAN_LEFT_INVERSE = 2,  /* rot_se3_jacobian_left_inverse */
+    ROT_SE3_JACOBIAN_RIGHT_INVERSE = 3  /* rot_se3_jacobian_right_inverse */
+} rot_se3_jacobian_kind;
+ROT_API rot_status rot_se3_adjoint_n(const rot_pose *p, size_t n, double (*out)[6][6]);
+ROT_API rot_status rot_se3_jacobian_n(rot_se3_jacobian_kind kind, const rot_twist *xi, size_t n,
+                                      double (*out)[6][6]);
+
 /* Implementation notes (may change between versions).
  * The coefficients are those of src/so3_coefs.h: gamma, and c2 =
  * (gamma + dbeta)/2, c3 = -dgamma/2 (dbeta, dgamma as defined there), so

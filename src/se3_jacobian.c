@@ -184,3 +184,36 @@ void rot_se3_jacobian_right_inverse(const rot_twist *xi, double out[6][6])
 {
     se3_jac(xi, -1.0, 1, out);
 }
+
+rot_status rot_se3_adjoint_n(const rot_pose *p, size_t n, double (*out)[6][6])
+{
+    if (n == 0)
+        return ROT_OK;
+    if (!p || !out || !rot_i_size_ok(n, sizeof *out) || !rot_i_size_ok(n, sizeof *p))
+        return ROT_EINVAL;
+    for (size_t i = 0; i < n; i++)
+        rot_se3_adjoint(&p[i], out[i]);
+    return ROT_OK;
+}
+
+rot_status rot_se3_jacobian_n(rot_se3_jacobian_kind kind, const rot_twist *xi, size_t n,
+                              double (*out)[6][6])
+{
+    double sign = 1.0;
+    int inverse = 0;
+    if ((unsigned)kind > (unsigned)ROT_SE3_JACOBIAN_RIGHT_INVERSE)
+        return ROT_EINVAL; /* not a rot_se3_jacobian_kind */
+    switch (kind) {
+    case ROT_SE3_JACOBIAN_LEFT: sign = 1.0; inverse = 0; break;
+    case ROT_SE3_JACOBIAN_RIGHT: sign = -1.0; inverse = 0; break;
+    case ROT_SE3_JACOBIAN_LEFT_INVERSE: sign = 1.0; inverse = 1; break;
+    case ROT_SE3_JACOBIAN_RIGHT_INVERSE: sign = -1.0; inverse = 1; break;
+    }
+    if (n == 0)
+        return ROT_OK;
+    if (!xi || !out || !rot_i_size_ok(n, sizeof *out) || !rot_i_size_ok(n, sizeof *xi))
+        return ROT_EINVAL;
+    for (size_t i = 0; i < n; i++)
+        se3_jac(&xi[i], sign, inverse, out[i]);
+    return ROT_OK;
+}

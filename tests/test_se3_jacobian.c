@@ -476,6 +476,59 @@ START_TEST(test_bad_input)
 }
 END_TEST
 
+/* The array forms: bit for bit the per-element functions, in place of an
+ * independent reference (they promise exactly that); bad arguments write
+ * nothing. */
+START_TEST(test_batch_forms)
+{
+    enum { N = 9 };
+    rot_pose p[N];
+    rot_twist x[N];
+    for (int i = 0; i < N; i++) {
+        double a = 0.37 * i - 1.1;
+        p[i] = (rot_pose){{sin(a), 0.3 * cos(a), 0.2, 1.0 + 0.1 * i}, {i - 4.0, 2.0 * a, 0.5}};
+        x[i] = tw(v3(a, 1.0 - a, 0.25 * i), v3(0.4 * a, -0.3 * i, (i == 3) ? 0.0 : 3.1 - 0.1 * i));
+    }
+    x[4] = tw(v3(1, 2, 3), v3(0, 0, 0));                    /* phi = 0 */
+    x[5] = tw(v3(0, 0, (double)NAN), v3(0, 0, 1));          /* NaN: all NaN */
+    p[6].q = (rot_quat){0, 0, 0, 0};                        /* zero q: all NaN */
+    static double out[N][6][6], ref[6][6];
+    ck_assert_int_eq(rot_se3_adjoint_n(p, N, out), ROT_OK);
+    for (int i = 0; i < N; i++) {
+        rot_se3_adjoint(&p[i], ref);
+        ck_assert(memcmp(out[i], ref, sizeof ref) == 0);
+    }
+    void (*fns[4])(const rot_twist *, double[6][6]) = {
+        rot_se3_jacobian_left, rot_se3_jacobian_right, rot_se3_jacobian_left_inverse,
+        rot_se3_jacobian_right_inverse};
+    rot_se3_jacobian_kind kinds[4] = {ROT_SE3_JACOBIAN_LEFT, ROT_SE3_JACOBIAN_RIGHT,
+                                      ROT_SE3_JACOBIAN_LEFT_INVERSE, ROT_SE3_JACOBIAN_RIGHT_INVERSE};
+    for (int f = 0; f < 4; f++) {
+        ck_assert_int_eq(rot_se3_jacobian_n(kinds[f], x, N, out), ROT_OK);
+        for (int i = 0; i < N; i++) {
+            fns[f](&x[i], ref);
+            ck_assert(memcmp(out[i], ref, sizeof ref) == 0);
+        }
+    }
+    /* bad arguments: nothing written */
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++)
+            out[0][i][j] = 42.0;
+    ck_assert_int_eq(rot_se3_jacobian_n((rot_se3_jacobian_kind)4, x, N, out), ROT_EINVAL);
+    ck_assert_int_eq(rot_se3_jacobian_n((rot_se3_jacobian_kind)-1, x, N, out), ROT_EINVAL);
+    ck_assert_int_eq(rot_se3_jacobian_n(ROT_SE3_JACOBIAN_LEFT, NULL, N, out), ROT_EINVAL);
+    ck_assert_int_eq(rot_se3_jacobian_n(ROT_SE3_JACOBIAN_LEFT, x, N, NULL), ROT_EINVAL);
+    ck_assert_int_eq(rot_se3_adjoint_n(NULL, N, out), ROT_EINVAL);
+    ck_assert_int_eq(rot_se3_adjoint_n(p, (size_t)-1 / 100, out), ROT_EINVAL);
+    ck_assert_int_eq(rot_se3_jacobian_n(ROT_SE3_JACOBIAN_RIGHT, x, (size_t)-1 / 100, out), ROT_EINVAL);
+    ck_assert_int_eq(rot_se3_adjoint_n(NULL, 0, NULL), ROT_OK);
+    ck_assert_int_eq(rot_se3_jacobian_n(ROT_SE3_JACOBIAN_LEFT, NULL, 0, NULL), ROT_OK);
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++)
+            ck_assert(out[0][i][j] == 42.0);
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("se3_jacobian");
@@ -486,6 +539,7 @@ static Suite *suite(void)
     ADD_CASE(s, test_identities);
     ADD_CASE(s, test_adjoint_scale_sign);
     ADD_CASE(s, test_bad_input);
+    ADD_CASE(s, test_batch_forms);
     return s;
 }
 

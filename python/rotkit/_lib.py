@@ -269,6 +269,8 @@ _SIGS = {
     "rot_se3_jacobian_left": (None, [P, P]), "rot_se3_jacobian_right": (None, [P, P]),
     "rot_se3_jacobian_left_inverse": (None, [P, P]),
     "rot_se3_jacobian_right_inverse": (None, [P, P]),
+    "rot_se3_adjoint_n": (I, [P, Z, P]),
+    "rot_se3_jacobian_n": (I, [I, P, Z, P]),
     # alignment
     "rot_align_vectors": (I, [P, P, P, Z, P, P, P]),
     "rot_align_umeyama": (I, [P, P, P, Z, I, P, P, P]),

@@ -58,6 +58,10 @@ class BSpline(_Evaluator):
         self = cls.__new__(cls)
         K, _ = times(knots, "knots")
         C, _ = quats(ctrl, "ctrl")
+        if K.shape[0] != C.shape[0] + 4:
+            # the C function reads n_knots - 4 controls: never past the array
+            raise RotkitValueError("rot_bspline_create: %d control rotations need %d knots, got %d"
+                                   % (C.shape[0], C.shape[0] + 4, K.shape[0]), status=EINVAL)
         h = ctypes.c_void_p()
         st = fn("rot_bspline_create")(K.ctypes.data, K.shape[0], C.ctypes.data, addr(h))
         self._setup(st, "rot_bspline_create", h, extrapolate)

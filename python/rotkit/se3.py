@@ -8,9 +8,9 @@
   the inverses for |phi| < 2 pi.
 Input: one (q (4,), p (3,)) pose / one (6,) twist gives (6, 6); arrays
 (n, 4) + (n, 3) / (n, 6) give (n, 6, 6). NaN or Inf input gives an all-NaN
-matrix (the C functions are void). The C functions take one element per
-call, so arrays are a loop of C calls (no numpy transcription of the
-formulas: one copy of each in the library).
+matrix for that element (as the per-element C functions). One call of
+rot_se3_adjoint_n / rot_se3_jacobian_n per array (no Python loop; bit for
+bit the per-element C functions).
 """
 import numpy as np
 
@@ -25,23 +25,24 @@ def se3_adjoint(q, p) -> np.ndarray:
     """Adj(T) of the poses (q, p) (q normalised first)."""
     P = poses(q, p)
     single = np.ndim(q) == 1 or (hasattr(q, "as_quat") and np.ndim(q.as_quat()) == 1)
-    f = _lib.fn("rot_se3_adjoint")
     out = np.empty((P.shape[0], 6, 6))
-    base, so, sp = out.ctypes.data, 36 * 8, 7 * 8
-    pb = P.ctypes.data
-    for i in range(P.shape[0]):
-        f(pb + i * sp, base + i * so)
+    _lib.check("rot_se3_adjoint_n",
+               _lib.fn("rot_se3_adjoint_n")(P.ctypes.data, P.shape[0], out.ctypes.data))
     return out[0] if single else out
 
 
+_KINDS = {"rot_se3_jacobian_left": 0, "rot_se3_jacobian_right": 1,
+          "rot_se3_jacobian_left_inverse": 2, "rot_se3_jacobian_right_inverse": 3}
+
+
 def _twist_fn(name):
+    kind = _KINDS[name]
+
     def g(xi) -> np.ndarray:
         X, single = vecs(xi, "xi", cols=6)
-        f = _lib.fn(name)
         out = np.empty((X.shape[0], 6, 6))
-        base, xb = out.ctypes.data, X.ctypes.data
-        for i in range(X.shape[0]):
-            f(xb + i * 48, base + i * 288)
+        _lib.check("rot_se3_jacobian_n",
+                   _lib.fn("rot_se3_jacobian_n")(kind, X.ctypes.data, X.shape[0], out.ctypes.data))
         return out[0] if single else out
     g.__name__ = name.replace("rot_", "")
     g.__doc__ = ("%s of twists xi = (rho, phi): (6,) -> (6, 6), (n, 6) -> (n, 6, 6) "

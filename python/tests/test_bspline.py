@@ -158,6 +158,12 @@ def test_bad_input_status_and_index(spline):
     with pytest.raises(rotkit.RotkitValueError) as e:
         rotkit.BSpline(ctrl[:3])
     assert e.value.status == _lib.EINVAL
+    # a knot vector longer than the controls allow is refused before the
+    # library could read past the control array (and a shorter one too)
+    for nk in (len(ctrl) + 5, len(ctrl) + 3, 40):
+        with pytest.raises(rotkit.RotkitValueError) as e:
+            rotkit.BSpline.from_knots(np.arange(float(nk)), ctrl)
+        assert e.value.status == _lib.EINVAL and "knots" in str(e.value)
     with pytest.raises(rotkit.RotkitValueError) as e:
         rotkit.BSpline(ctrl, dt=0)
     assert e.value.status == _lib.EDOM
