@@ -52,8 +52,7 @@ bad robust_bad "unknown --robust loss 'l1'" --dt 0.05 --robust l1 --scale 1 --ra
 bad robust_noscale "--robust huber needs --scale" --dt 0.05 --robust huber --rate 10
 bad scale_alone "--scale is for --robust" --dt 0.05 --scale 1 --rate 10
 bad scale_zero "--scale must be a positive number of degrees" --dt 0.05 --robust cauchy --scale 0 --rate 10
-bad both_times "exactly one of --at FILE and --rate HZ" --dt 0.05 --rate 10 --at "$EST"
-bad no_times "exactly one of --at FILE and --rate HZ" --dt 0.05
+bad both_times "at most one of --at FILE and --rate HZ" --dt 0.05 --rate 10 --at "$EST"
 bad rate_zero "--rate must be a positive" --dt 0.05 --rate 0
 bad method "fit has no --method" --dt 0.05 --method spline --rate 10
 bad plambda_neg "--position-lambda must be a number >= 0" --dt 0.05 --position-lambda -1 --rate 10
@@ -90,6 +89,31 @@ printf '1305031090.0\n' > at_none.txt
 echo precious > keep_none.txt
 run at_none 2 "$R" fit --dt 0.05 --at at_none.txt -o keep_none.txt "$GT"
 [ "$(cat keep_none.txt)" = precious ] && pass "at_none: OUT untouched" || fail "at_none: OUT clobbered"
+# neither --rate nor --at: one row per distinct input time, the input's own
+# timestamp texts (the reference: the input file's first column)
+run gt_default 0 "$R" fit --dt 0.05 --lambda 1e-5 "$GT"
+awk '!/^#/ && NF { print $1 }' "$GT" > gt_times.txt
+awk '!/^#/ && NF { print $1 }' gt_default.out > gt_default_times.txt
+cmp -s gt_times.txt gt_default_times.txt && pass "gt_default: the input's $(wc -l < gt_times.txt) timestamps, text-identical" ||
+    fail "gt_default: timestamps differ from the input's"
+awk '!/^#/ && NF != 8 { bad = 1 } END { exit bad }' gt_default.out && pass "gt_default: 8 columns" || fail "gt_default: 8 columns"
+# with repeated timestamps: the --duplicates policy applies (error by default;
+# with first/last/mean one row per distinct time, in the input's order)
+echo precious > keep_dupdef.txt
+run gap_default_dups 2 "$R" fit --dt 0.05 --lambda 1e-4 -o keep_dupdef.txt "$GAP"
+[ "$(cat keep_dupdef.txt)" = precious ] && pass "gap_default_dups: OUT untouched" || fail "gap_default_dups: OUT clobbered"
+awk '!/^#/ && NF && !seen[$1]++ { print $1 }' "$GAP" > gap_times.txt
+for pol in first last mean; do
+    run "gap_default_$pol" 0 "$R" fit --dt 0.05 --lambda 1e-4 --duplicates "$pol" "$GAP"
+    awk '!/^#/ && NF { print $1 }' "gap_default_$pol.out" > "gap_default_$pol.times"
+    cmp -s gap_times.txt "gap_default_$pol.times" &&
+        pass "gap_default_$pol: one row per distinct time ($(wc -l < gap_times.txt)), text-identical" ||
+        fail "gap_default_$pol: times differ from the distinct input times"
+done
+# both given stays a usage error, with a real output name: OUT untouched
+echo precious > keep_both.txt
+run both_times_real 2 "$R" fit --dt 0.05 --rate 10 --at "$EST" -o keep_both.txt "$GT"
+[ "$(cat keep_both.txt)" = precious ] && pass "both_times_real: OUT untouched" || fail "both_times_real: OUT clobbered"
 # unit quaternions out
 awk '!/^#/ { n = $5*$5 + $6*$6 + $7*$7 + $8*$8; if (n < 1 - 1e-12 || n > 1 + 1e-12) bad = 1 } END { exit bad }' gt_at.out &&
     pass "gt_at: unit quaternions" || fail "gt_at: unit quaternions"
@@ -107,6 +131,19 @@ awk '!/^#/ { t = $1 - 100; w = 0.8; s = ($7 * sin(w * t / 2) + $8 * cos(w * t / 
       p = $2 - 0.5 * t; if (p > 1e-9 || p < -1e-9) bad = 1; n++ }
      END { exit bad || n != 101 }' geo.out &&
     pass "geo: rotation, omega = (0, 0, 0.8) and position recovered" || fail "geo: not recovered"
+# the same at the input's own times (no --rate/--at): 501 rows, the geodesic
+run geo_default 0 "$R" fit --dt 0.1 --omega --precision 17 geo.txt
+awk '!/^#/ { t = $1 - 100; w = 0.8; s = ($7 * sin(w * t / 2) + $8 * cos(w * t / 2) < 0) ? -1 : 1
+      dz = s * $7 - sin(w * t / 2); dw = s * $8 - cos(w * t / 2)
+      if (dz > 1e-9 || dz < -1e-9 || dw > 1e-9 || dw < -1e-9) bad = 1
+      if ($11 - w > 1e-7 || $11 - w < -1e-7) bad = 1
+      p = $2 - 0.5 * t; if (p > 1e-9 || p < -1e-9) bad = 1; n++ }
+     END { exit bad || n != 501 }' geo_default.out &&
+    pass "geo_default: 501 rows at the sample times, geodesic recovered" || fail "geo_default: not recovered"
+awk '!/^#/ && NF { print $1 }' geo.txt > geo.times
+awk '!/^#/ && NF { print $1 }' geo_default.out > geo_default.times
+cmp -s geo.times geo_default.times &&
+    pass "geo_default: timestamps text-identical" || fail "geo_default: timestamps differ"
 awk '/rms residual/ { for (i = 1; i <= NF; i++) if ($i == "residual") r = $(i + 1) } END { exit !(r < 1e-6) }' geo.err &&
     pass "geo: rms residual ~ 0" || fail "geo: rms residual not ~ 0"
 

@@ -5,7 +5,7 @@
  *   rotkit smooth   (--width N | --window S | --method exp --tau S) [options] IN
  *   rotkit mean     --method karcher|quat|svd|median [-o OUT] IN
  *   rotkit fit      --dt S [--lambda L] [--robust huber|cauchy --scale DEG]
- *                   (--rate HZ | --at FILE) [--omega] [-o OUT] IN
+ *                   [--rate HZ | --at FILE] [--omega] [-o OUT] IN
  *
  * Exit status: 0 success; 1 I/O error or the library refused the data (the
  * message says why); 2 usage error or malformed input (the message names the
@@ -100,7 +100,7 @@ static const char usage_resample[] =
 static const char usage_fit[] =
     "usage: rotkit fit --dt SECONDS [--lambda L] [--position-lambda L]\n"
     "                  [--robust huber|cauchy --scale DEG [--position-scale D]]\n"
-    "                  (--rate HZ | --at FILE) [options] IN\n"
+    "                  [--rate HZ | --at FILE] [options] IN\n"
     "\n"
     "Fit a pose B-spline (split: a cumulative cubic B-spline on SO(3) for the\n"
     "rotations and a cubic B-spline in R3 for the positions, uniform knots\n"
@@ -128,6 +128,10 @@ static const char usage_fit[] =
     "                     ('-' for stdin), in the file's order; times outside the\n"
     "                     input's time range are dropped (with a note)\n"
     "  --rate HZ          write at t0, t0 + 1/HZ, ... up to the last input time\n"
+    "                     (at most one of --at and --rate; with neither, write at\n"
+    "                     the input's own timestamps, one row per distinct time\n"
+    "                     kept by --duplicates, with their text: the smoothed\n"
+    "                     trajectory at the sample times)\n"
     "  --omega            append body angular velocity columns wx wy wz (rad/s),\n"
     "                     the spline's own (analytic) rate\n"
     "  --duplicates P     input lines with a repeated timestamp: error (default) |\n"
@@ -2010,8 +2014,10 @@ static int cmd_fit(const args *a)
          !(pscale > 0) || !isfinite(pscale)))
         return usage_error(a->cmd, "--position-scale must be a positive length, got '%s'",
                            a->position_scale);
-    if (!!a->at == !!a->rate)
-        return usage_error(a->cmd, "give exactly one of --at FILE and --rate HZ%s", "");
+    if (a->at && a->rate)
+        return usage_error(a->cmd, "give at most one of --at FILE and --rate HZ%s", "");
+    /* Neither: write at the input's own (distinct, kept) timestamps. */
+    const int at_input = !a->at && !a->rate;
     double rate = 0;
     if (a->rate && (parse_double_arg(a->cmd, "--rate", a->rate, &rate) != 0 || !(rate > 0)))
         return usage_error(a->cmd, "--rate must be a positive number of samples per second, got '%s'",
@@ -2031,7 +2037,8 @@ static int cmd_fit(const args *a)
     traj_origin origin = {0};
     traj keys, at;
     memset(&at, 0, sizeof at);
-    rc = traj_read_dup(PROG, a->in, a->fmt, 0, dup, &origin, &keys);
+    rc = traj_read_dup(PROG, a->in, a->fmt, at_input ? TRAJ_KEEP_TOKENS : 0, dup, &origin,
+                       &keys);
     if (rc != 0)
         return read_status(rc);
     if (a->at) {
@@ -2075,6 +2082,8 @@ static int cmd_fit(const args *a)
             fprintf(stderr, "%s fit: note: dropped %zu of %zu times of %s outside the time "
                             "range of %s\n", PROG, at.n - inside, at.n, at_name, in_name);
         ntimes = at.n;
+    } else if (at_input) {
+        ntimes = keys.n;
     } else {
         double nn = floor((T1 - T0) * rate * (1.0 + 1e-12)) + 1.0;
         if (traj_grid_init(&grid, &origin, a->rate) == 0 && keys.ns_last_exact) {
@@ -2154,6 +2163,8 @@ static int cmd_fit(const args *a)
                 t = at.t[k];
                 if (t < T0 || t > T1)
                     continue;
+            } else if (at_input) {
+                t = keys.t[k];
             } else {
                 t = (double)k / rate;
                 if (t > T1 - T0)
@@ -2177,6 +2188,9 @@ static int cmd_fit(const args *a)
             char gbuf[64];
             if (a->at) {
                 tok = traj_token(&at, src[j]);
+                toklen = strlen(tok);
+            } else if (at_input) {
+                tok = traj_token(&keys, src[j]);
                 toklen = strlen(tok);
             } else if (exact_grid) {
                 int l = traj_grid_text(&grid, src[j], gbuf, sizeof gbuf);
