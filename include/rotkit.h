@@ -2987,6 +2987,7 @@ typedef struct rot_bspline_fit_info {
  *     sum_k w_k rho(r_k) + lambda * integral over the domain |alpha(t)|^2 dt,
  *     r_k = |Log(R(t_k)^-1 R_k)| (rad, in [0, pi]),
  *
+ * opt NULL means the defaults (ROT_BSPLINE_FIT_OPTIONS_INIT).
  * rho the robust loss opt->loss with scale opt->loss_scale (rot_robust_loss),
  * alpha the body-frame angular acceleration of rot_bspline_eval (rad/s^2 when
  * t is in seconds; lambda then has units s^3 relative to the rad^2 of the
@@ -3026,8 +3027,9 @@ typedef struct rot_bspline_fit_info {
  * Stopping: after an accepted Levenberg-Marquardt step whose relative cost
  * decrease is <= opt->tolerance and whose largest control update is
  * <= opt->tolerance rad, or when a step <= opt->tolerance rad no longer
- * decreases the cost (its rounding floor), or at cost 0. Each solve of the
- * damped normal equations counts as one iteration.
+ * decreases the cost (its rounding floor), or at cost 0. Each attempted
+ * solve of the damped normal equations (including a factorisation that
+ * failed and raised the damping) counts as one iteration.
  *
  * info (may be NULL) is filled on ROT_OK and ROT_ENOCONV: iterations,
  * converged, cost (the objective above, in the caller's weight units),
@@ -3035,16 +3037,19 @@ typedef struct rot_bspline_fit_info {
  * n_samples (samples of positive weight), n_ctrl.
  *
  * Errors (out and info untouched unless stated): ROT_EINVAL (NULL times,
- * samples or out; n = 0 or too large; opt->version newer than the
+ * samples or out; n = 0 or too large, i.e. the work storage for n samples
+ * and the knots would overflow size_t; opt->version newer than the
  * library's; a bad loss or extrapolate value; max_iterations 0; knots NULL
  * with n_knots != 0 or knots with n_knots < 8); ROT_ENOTINIT (opt->version
  * 0); ROT_EDOM (a non-finite time, a zero or non-finite sample, a weight
  * negative, NaN or Inf, no weight > 0, dt not finite > 0 without knots,
  * lambda negative or not finite, loss_scale or tolerance not finite > 0, a
  * non-finite knot, a sample outside the given knots' domain); ROT_ERANGE
- * (more than 2^31 segments: (max t - min t)/dt too large, or lambda so
+ * (more than 2^31 segments, or more than SIZE_MAX / 256 where size_t is
+ * narrower: (max t - min t)/dt too large, or lambda so
  * large against the weights that it overflows); the errors of
- * rot_bspline_create for a bad knot vector and of
+ * rot_bspline_create for a bad knot vector (checked before any storage is
+ * sized) and of
  * rot_bspline_set_extrapolate for a mode the spline refuses;
  * ROT_EDEGENERATE (see "Controls that no sample reaches"); ROT_ENOMEM.
  * ROT_ENOCONV: max_iterations were used up before the stopping rule held
@@ -3078,7 +3083,8 @@ ROT_API rot_status rot_bspline_fit(const double *times, const rot_quat *samples,
 
 /* Pose B-splines: cumulative cubic B-splines of poses, with the knots,
  * domain, segment lookup and extrapolation of rot_bspline (stated once
- * above: uniform knots t0 + k dt, or a non-uniform cubic knot vector of
+ * above: uniform knots t0 + (k - 3) dt, domain [t0, t0 + (n_ctrl - 3) dt],
+ * or a non-uniform cubic knot vector of
  * n_ctrl + 4 non-decreasing knots, domain [knots[3], knots[n_ctrl]]; on
  * segment i the control poses ctrl[i..i+3] act, with the cumulative basis
  * B~_j, j = 1..3, of that segment). Two modes:
@@ -3143,7 +3149,7 @@ typedef struct rot_pose_bspline_rates {
 
 /* Create from n_ctrl >= 4 control poses (copied; quaternions normalised,
  * any sign: q and -q give the same spline, as rot_bspline) with uniform
- * knots t0 + k dt (domain [t0, t0 + (n_ctrl - 3) dt]), or from a
+ * knots t0 + (k - 3) dt (domain [t0, t0 + (n_ctrl - 3) dt]), or from a
  * non-uniform cubic knot vector of n_knots = n_ctrl + 4 knots (the rules
  * and errors of rot_bspline_create). mode is SPLIT or SE3.
  * Errors (*out untouched): ROT_EINVAL for NULL ctrl or out (or knots),
@@ -3314,7 +3320,9 @@ ROT_API rot_status rot_pose_bspline_fit_options_init(rot_pose_bspline_fit_option
  * (uniform knots of spacing dt from the earliest positive-weight time, or
  * opt->rotation.knots). The result is a new pose B-spline in *out (free it
  * with rot_pose_bspline_free), mode SPLIT, extrapolating as
- * opt->rotation.extrapolate.
+ * opt->rotation.extrapolate. opt NULL means the defaults
+ * (ROT_POSE_BSPLINE_FIT_OPTIONS_INIT, whose rotation part is
+ * ROT_BSPLINE_FIT_OPTIONS_INIT).
  *
  * Controls that no sample reaches: with lambda = 0, as rot_bspline_fit
  * (ROT_EDEGENERATE); with lambda_p = 0 likewise for the positions

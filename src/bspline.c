@@ -192,24 +192,14 @@ rot_status rot_bspline_eval_n(const rot_bspline *s, const double *t, size_t n, r
 
 /* ---- Jacobians ----------------------------------------------------------- */
 
-typedef struct {
-    double m[3][3];
-} m3;
+/* rot_mat3 itself, so that rot_i_mat3_mul (numerics.h) applies */
+typedef rot_mat3 m3;
 
 static m3 m3_of(const rot_mat3 *r)
 {
     m3 o;
     memcpy(o.m, r->m, sizeof o.m);
     return o;
-}
-
-static m3 m3_mul(const m3 *a, const m3 *b)
-{
-    m3 r;
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            r.m[i][j] = a->m[i][0] * b->m[0][j] + a->m[i][1] * b->m[1][j] + a->m[i][2] * b->m[2][j];
-    return r;
 }
 
 /* a^T b */
@@ -332,7 +322,7 @@ rot_status rot_bspline_jacobian(const rot_bspline *s, double t, size_t *first, d
     memset(&S[3], 0, sizeof S[3]);
     S[3].m[0][0] = S[3].m[1][1] = S[3].m[2][2] = 1.0;
     for (int m = 2; m >= 0; m--)
-        S[m] = m3_mul(&A[m + 1], &S[m + 1]);
+        S[m] = rot_i_mat3_mul(&A[m + 1], &S[m + 1]);
     m3 Hq[4], Hw[4], Ha[4];
     for (int m = 1; m <= 3; m++) {
         m3 t1 = m3_tmul(&S[m], &JJ[m]);

@@ -31,6 +31,8 @@
 #include "internal.h"
 
 #include "banded.h"
+#include "bspline_basis.h"
+#include "fit_common.h"
 #include "input_checks.h"
 #include "options.h"
 
@@ -75,38 +77,6 @@ static rot_status fit_options_check(const rot_bspline_fit_options *o)
 
 /* ---- Robust losses ------------------------------------------------------------ */
 
-/* rho(r) of the header (r >= 0). */
-static double fit_rho(rot_robust_loss loss, double c, double r)
-{
-    switch (loss) {
-    case ROT_LOSS_SQUARED:
-        return r * r;
-    case ROT_LOSS_HUBER:
-        return r <= c ? r * r : 2.0 * c * r - c * c;
-    case ROT_LOSS_CAUCHY: {
-        double x = r / c;
-        return c * c * log1p(x * x);
-    }
-    }
-    return r * r;
-}
-
-/* The IRLS weight rho'(r) / (2 r) (1 at r = 0 for every loss). */
-static double fit_irls_weight(rot_robust_loss loss, double c, double r)
-{
-    switch (loss) {
-    case ROT_LOSS_SQUARED:
-        return 1.0;
-    case ROT_LOSS_HUBER:
-        return r <= c ? 1.0 : c / r;
-    case ROT_LOSS_CAUCHY: {
-        double x = r / c;
-        return 1.0 / (1.0 + x * x);
-    }
-    }
-    return 1.0;
-}
-
 /* max(rho''(r), 0) / 2: the radial curvature of the loss (1 for SQUARED
  * and inside Huber's quadratic zone). */
 static double fit_rho_curv_half(rot_robust_loss loss, double c, double r)
@@ -125,12 +95,6 @@ static double fit_rho_curv_half(rot_robust_loss loss, double c, double r)
 }
 
 /* ---- The problem ---------------------------------------------------------------- */
-
-/* 3-point Gauss-Legendre on [0, 1] (Abramowitz and Stegun 25.4.29, mapped):
- * nodes 1/2 -+ sqrt(3/5)/2 and 1/2, weights 5/18, 8/18, 5/18. */
-#define FIT_GL_POINTS 3
-static const double fit_gl_u[FIT_GL_POINTS] = {0.11270166537925831, 0.5, 0.88729833462074169};
-static const double fit_gl_w[FIT_GL_POINTS] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
 
 typedef struct fit_problem {
     const double *t;
@@ -184,7 +148,7 @@ static rot_status fit_linearise(const fit_problem *pb, const rot_bspline *s, dou
         if (!isfinite(rn))
             return ROT_EDOM;
         double wk = pb->w[k];
-        cost += wk * fit_rho(pb->loss, pb->c, rn);
+        cost += wk * rot_i_fit_rho(pb->loss, pb->c, rn);
         swr2 += wk * rn * rn;
         if (rn > rmax)
             rmax = rn;
@@ -201,7 +165,7 @@ static rot_status fit_linearise(const fit_problem *pb, const rot_bspline *s, dou
             for (int j = 0; j < 12; j++)
                 a[i * 12 + j] = -(jli.m[i][0] * jq[0][j] + jli.m[i][1] * jq[1][j] +
                                   jli.m[i][2] * jq[2][j]);
-        double om = wk * fit_irls_weight(pb->loss, pb->c, rn);
+        double om = wk * rot_i_fit_irls_weight(pb->loss, pb->c, rn);
         double rv[3] = {r.x, r.y, r.z};
         rot_i_band_add_btv(g, 3 * first, a, 3, 12, rv, om);
         /* Gauss-Newton weight of the sample: half the Hessian of
@@ -229,9 +193,9 @@ static rot_status fit_linearise(const fit_problem *pb, const rot_bspline *s, dou
             double ta = pb->knots[i + 3], tb = pb->knots[i + 4], len = tb - ta;
             if (!(len > 0.0))
                 continue;
-            for (int qd = 0; qd < FIT_GL_POINTS; qd++) {
-                double tq = ta + len * fit_gl_u[qd];
-                double cq = pb->lambda * len * fit_gl_w[qd];
+            for (int qd = 0; qd < ROT_I_FIT_GL_POINTS; qd++) {
+                double tq = ta + len * rot_i_fit_gl_u[qd];
+                double cq = pb->lambda * len * rot_i_fit_gl_w[qd];
                 rot_vec3 al;
                 rot_quat rq;
                 rot_status st = rot_bspline_eval(s, tq, &rq, NULL, &al);
@@ -429,22 +393,27 @@ rot_status rot_bspline_fit(const double *times, const rot_quat *samples, const d
             nseg = 1;
         while (t0 + (double)nseg * dt < tmax)
             nseg++; /* rounding of the product */
+        if (nseg > SIZE_MAX / 256)
+            return ROT_ERANGE; /* 32-bit size_t: the storage could not be indexed */
         n_ctrl = nseg + 3;
     } else {
+        /* validated before any size is formed: n_knots <= SIZE_MAX / 256 */
+        st = rot_i_bspline_check_knots(o.knots, o.n_knots);
+        if (st != ROT_OK)
+            return st;
         n_ctrl = o.n_knots - 4;
-        for (size_t j = 0; j < o.n_knots; j++)
-            if (!isfinite(o.knots[j]))
-                return ROT_EDOM;
         if (!(tmin >= o.knots[3] && tmax <= o.knots[n_ctrl]))
             return ROT_EDOM;
     }
     size_t m = n_ctrl, nu = 3 * m, nseg = m - 3;
 
     /* one block for everything: sample copies, knots, band twice, vectors */
+    /* m <= SIZE_MAX / 256 here, so m + 4, nu = 3 m and nu (FIT_P + 1) do not
+     * wrap; every product and sum below is checked */
     size_t bytes = 0;
+    int size_ok = 1;
 #define FIT_CARVE(off, count, type)                                                          \
-    size_t off = bytes;                                                                      \
-    bytes += ((count) * sizeof(type) + 15) / 16 * 16
+    size_t off = rot_i_fit_carve(&bytes, &size_ok, (count), sizeof(type))
     FIT_CARVE(off_q, npos, rot_quat);
     FIT_CARVE(off_t, npos, double);
     FIT_CARVE(off_w, npos, double);
@@ -463,6 +432,8 @@ rot_status rot_bspline_fit(const double *times, const rot_quat *samples, const d
     FIT_CARVE(off_have, m, unsigned char);
     FIT_CARVE(off_cur, nseg, size_t);
 #undef FIT_CARVE
+    if (!size_ok)
+        return ROT_EINVAL; /* n too large */
     unsigned char *mem = malloc(bytes);
     if (!mem)
         return ROT_ENOMEM;
@@ -482,12 +453,7 @@ rot_status rot_bspline_fit(const double *times, const rot_quat *samples, const d
     rot_bspline *s = NULL, *s2 = NULL;
 
     /* weights: only ratios matter; extreme ones are scaled by a power of 2 */
-    double wscale = 1.0;
-    if (rot_i_weights_need_scaling(wmax)) {
-        int e;
-        (void)frexp(wmax, &e);
-        wscale = ldexp(1.0, -e);
-    }
+    double wscale = rot_i_fit_weight_scale(wmax);
     double wsum = 0.0;
     for (size_t k = 0, i = 0; k < n; k++) {
         double w = weights ? weights[k] : 1.0;

@@ -32,6 +32,7 @@
 
 #include "banded.h"
 #include "bspline_basis.h"
+#include "fit_common.h"
 #include "options.h"
 
 #include <string.h>
@@ -52,48 +53,11 @@ rot_status rot_pose_bspline_fit_options_init(rot_pose_bspline_fit_options *opt,
     return rot_i_options_init(opt, version, &pfit_options_layout);
 }
 
-/* ---- Robust losses (the header's rho, as src/bspline_fit.c) -------------------- */
-
-static double pfit_rho(rot_robust_loss loss, double c, double r)
-{
-    switch (loss) {
-    case ROT_LOSS_SQUARED:
-        return r * r;
-    case ROT_LOSS_HUBER:
-        return r <= c ? r * r : 2.0 * c * r - c * c;
-    case ROT_LOSS_CAUCHY: {
-        double x = r / c;
-        return c * c * log1p(x * x);
-    }
-    }
-    return r * r;
-}
-
-/* rho'(r) / (2 r), 1 at r = 0. */
-static double pfit_irls_weight(rot_robust_loss loss, double c, double r)
-{
-    switch (loss) {
-    case ROT_LOSS_SQUARED:
-        return 1.0;
-    case ROT_LOSS_HUBER:
-        return r <= c ? 1.0 : c / r;
-    case ROT_LOSS_CAUCHY: {
-        double x = r / c;
-        return 1.0 / (1.0 + x * x);
-    }
-    }
-    return 1.0;
-}
-
 /* ---- The position problem --------------------------------------------------------- */
 
 #define PFIT_P 3 /* half-bandwidth: 4 controls per span */
 /* A Cholesky pivot below this fraction of its row's diagonal counts as 0. */
 #define PFIT_PIVOT_FLOOR 1e-13
-
-/* 3-point Gauss-Legendre on [0, 1] (Abramowitz and Stegun 25.4.29, mapped). */
-static const double pfit_gl_u[3] = {0.11270166537925831, 0.5, 0.88729833462074169};
-static const double pfit_gl_w[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
 
 typedef struct pfit_problem {
     const rot_i_bspline_grid *g;
@@ -156,9 +120,9 @@ static rot_status pfit_solve(const pfit_problem *pb, const double *om, double *a
             size_t f = g->first ? g->first[sg] : sg;
             for (int q = 0; q < 3; q++) {
                 double b[4], db[4], ddb[4], nn[4];
-                rot_i_bspline_basis(g, sg, pfit_gl_u[q], h, b, db, ddb);
+                rot_i_bspline_basis(g, sg, rot_i_fit_gl_u[q], h, b, db, ddb);
                 pfit_basis(ddb, nn);
-                rot_i_band_add_btb(a, PFIT_P, f, nn, 1, 4, pb->lambda_p * h * pfit_gl_w[q]);
+                rot_i_band_add_btb(a, PFIT_P, f, nn, 1, 4, pb->lambda_p * h * rot_i_fit_gl_w[q]);
             }
         }
     }
@@ -190,12 +154,12 @@ static pfit_eval pfit_cost(const pfit_problem *pb, const rot_vec3 *x, double *om
     for (size_t k = 0; k < pb->n; k++) {
         rot_vec3 d = rot_i_sub(pfit_value(pb, x, k), pb->p[k]);
         double e = rot_i_norm3(d);
-        ev.cost += pb->w[k] * pfit_rho(pb->loss, pb->c, sp * e);
+        ev.cost += pb->w[k] * rot_i_fit_rho(pb->loss, pb->c, sp * e);
         ev.sum_we2 += pb->w[k] * e * e;
         if (e > ev.max_e)
             ev.max_e = e;
         if (om)
-            om[k] = pfit_irls_weight(pb->loss, pb->c, sp * e);
+            om[k] = rot_i_fit_irls_weight(pb->loss, pb->c, sp * e);
     }
     if (pb->lambda_p > 0.0) {
         const rot_i_bspline_grid *g = pb->g;
@@ -204,12 +168,12 @@ static pfit_eval pfit_cost(const pfit_problem *pb, const rot_vec3 *x, double *om
             size_t f = g->first ? g->first[sg] : sg;
             for (int q = 0; q < 3; q++) {
                 double b[4], db[4], ddb[4], nn[4];
-                rot_i_bspline_basis(g, sg, pfit_gl_u[q], h, b, db, ddb);
+                rot_i_bspline_basis(g, sg, rot_i_fit_gl_u[q], h, b, db, ddb);
                 pfit_basis(ddb, nn);
                 rot_vec3 acc = rot_i_vec3(0.0, 0.0, 0.0);
                 for (int j = 0; j < 4; j++)
                     acc = rot_i_add(acc, rot_i_scale(x[f + (size_t)j], nn[j]));
-                ev.cost += pb->lambda_p * h * pfit_gl_w[q] * rot_i_dot3(acc, acc);
+                ev.cost += pb->lambda_p * h * rot_i_fit_gl_w[q] * rot_i_dot3(acc, acc);
             }
         }
     }
@@ -264,10 +228,13 @@ rot_status rot_pose_bspline_fit(const double *times, const rot_pose *samples,
     size_t m = rot_bspline_control_count(rs), npos = rinfo.n_samples;
     int uniform = o.rotation.knots == NULL;
     size_t gbytes = rot_i_bspline_grid_bytes(uniform ? NULL : o.rotation.knots, m);
+    /* m <= SIZE_MAX / 256 (rot_bspline_fit's limit) and npos <= n (checked
+     * above), so m + 4, 3 m, 4 npos and m (PFIT_P + 1) do not wrap; every
+     * product and sum below is checked */
     size_t bytes = 0;
+    int size_ok = 1;
 #define PFIT_CARVE(off, count, type)                                                         \
-    size_t off = bytes;                                                                      \
-    bytes += ((count) * sizeof(type) + 15) / 16 * 16
+    size_t off = rot_i_fit_carve(&bytes, &size_ok, (count), sizeof(type))
     PFIT_CARVE(off_knots, m + 4, double);
     PFIT_CARVE(off_grid, gbytes, unsigned char);
     PFIT_CARVE(off_t, npos, double);
@@ -283,7 +250,11 @@ rot_status rot_pose_bspline_fit(const double *times, const rot_pose *samples,
     PFIT_CARVE(off_ctrl, m, rot_quat);
     PFIT_CARVE(off_pose, m, rot_pose);
 #undef PFIT_CARVE
-    unsigned char *mem = gbytes > 0 ? malloc(bytes) : NULL;
+    if (gbytes == 0 || !size_ok) {
+        rot_bspline_free(rs);
+        return ROT_EINVAL; /* n too large */
+    }
+    unsigned char *mem = malloc(bytes);
     if (!mem) {
         rot_bspline_free(rs);
         return ROT_ENOMEM;
@@ -311,12 +282,7 @@ rot_status rot_pose_bspline_fit(const double *times, const rot_pose *samples,
     double wmax = 0.0;
     for (size_t k = 0; k < n; k++)
         wmax = fmax(wmax, weights ? weights[k] : 1.0);
-    double wscale = 1.0;
-    if (rot_i_weights_need_scaling(wmax)) {
-        int e;
-        (void)frexp(wmax, &e);
-        wscale = ldexp(1.0, -e);
-    }
+    double wscale = rot_i_fit_weight_scale(wmax);
     double wsum = 0.0;
     size_t i = 0;
     for (size_t k = 0; k < n; k++) {
