@@ -38,6 +38,17 @@ static void fuzz_bspline_fit(fz *f)
         q[i].w = fz_value(f);
     }
     double dt = fz_value(f);
+    /* A valid request for millions of segments allocates in proportion
+     * (up to 2^31 segments are allowed): beyond the fuzzer's memory, not a
+     * bug. Keep the spans the harness asks for small. */
+    double tlo = INFINITY, thi = -INFINITY;
+    for (size_t i = 0; i < n; i++)
+        if (isfinite(times[i])) {
+            tlo = times[i] < tlo ? times[i] : tlo;
+            thi = times[i] > thi ? times[i] : thi;
+        }
+    if (n > 0 && isfinite(dt) && dt > 0 && thi >= tlo && !((thi - tlo) / dt <= 4096.0))
+        return;
     rot_bspline_fit_options opt = ROT_BSPLINE_FIT_OPTIONS_INIT;
     opt.lambda = (flags & 1) ? fabs(fz_value(f)) * 1e-3 : 0.0;
     opt.loss = (rot_robust_loss)((flags >> 1) % 4); /* 3 is invalid */
