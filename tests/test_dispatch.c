@@ -35,8 +35,10 @@ START_TEST(test_targets_and_names)
     /* AVX2 is offered only where the CPU has it */
     if (rot_i_isa_available(ROT_I_ISA_AVX2))
         ck_assert(cpu_avx2_fma());
-#if defined(__x86_64__) && !defined(ROTKIT_NO_SIMD)
-    ck_assert(rot_i_isa_available(ROT_I_ISA_SSE2));
+#if defined(__x86_64__)
+    /* SSE2 is offered exactly when it is built (not with ROTKIT_NO_SIMD or
+     * ROTKIT_NO_SSE2, the generic-vector leg of CI) */
+    ck_assert_int_eq(!!rot_i_isa_available(ROT_I_ISA_SSE2), ROT_I_BUILD_SSE2);
 #endif
     /* the default is the best available target below the ROTKIT_ISA cap */
     rot_i_isa_reset();
