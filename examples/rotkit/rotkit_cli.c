@@ -637,6 +637,29 @@ static void fmt_abs(char *buf, size_t size, const traj_origin *o, double rel)
     traj_format_double(buf, size, o->s + rel);
 }
 
+/* The time text of output row j: the token of the times file (src_times,
+ * NULL when the times are not copied from a file) or of the exact --rate
+ * grid (grid NULL otherwise), at source index k; NULL and *len 0 when the
+ * time is to be formatted from its value. gbuf holds the grid's text. */
+static const char *row_time_text(const traj *src_times, const traj_grid *grid, size_t k,
+                                 char *gbuf, size_t cap, size_t *len)
+{
+    *len = 0;
+    if (src_times) {
+        const char *tok = traj_token(src_times, k);
+        *len = strlen(tok);
+        return tok;
+    }
+    if (grid) {
+        int l = traj_grid_text(grid, k, gbuf, cap);
+        if (l > 0) {
+            *len = (size_t)l;
+            return gbuf;
+        }
+    }
+    return NULL;
+}
+
 static int cmd_resample(const args *a)
 {
     rot_curve_kind kind = ROT_CURVE_SPLINE;
@@ -875,19 +898,10 @@ static int cmd_resample(const args *a)
             goto done;
         }
         for (size_t j = 0; j < m; j++) {
-            const char *tok = NULL;
-            size_t toklen = 0;
+            size_t toklen;
             char gbuf[64];
-            if (a->at) {
-                tok = traj_token(&at, src[j]);
-                toklen = strlen(tok);
-            } else if (exact_grid) {
-                int l = traj_grid_text(&grid, src[j], gbuf, sizeof gbuf);
-                if (l > 0) {
-                    tok = gbuf;
-                    toklen = (size_t)l;
-                }
-            }
+            const char *tok = row_time_text(a->at ? &at : NULL, exact_grid ? &grid : NULL,
+                                            src[j], gbuf, sizeof gbuf, &toklen);
             traj_write_sample(&wr, tok, toklen, tt[j], &poses[j].q, &poses[j].t, &w[j]);
         }
         nout += m;
@@ -2183,22 +2197,11 @@ static int cmd_fit(const args *a)
             goto done;
         }
         for (size_t j = 0; j < m; j++) {
-            const char *tok = NULL;
-            size_t toklen = 0;
+            size_t toklen;
             char gbuf[64];
-            if (a->at) {
-                tok = traj_token(&at, src[j]);
-                toklen = strlen(tok);
-            } else if (at_input) {
-                tok = traj_token(&keys, src[j]);
-                toklen = strlen(tok);
-            } else if (exact_grid) {
-                int l = traj_grid_text(&grid, src[j], gbuf, sizeof gbuf);
-                if (l > 0) {
-                    tok = gbuf;
-                    toklen = (size_t)l;
-                }
-            }
+            const char *tok = row_time_text(a->at ? &at : at_input ? &keys : NULL,
+                                            exact_grid ? &grid : NULL, src[j], gbuf, sizeof gbuf,
+                                            &toklen);
             rot_vec3 om = rates ? rates[j].body_velocity.phi : (rot_vec3){0.0, 0.0, 0.0};
             traj_write_sample(&wr, tok, toklen, tt[j], &poses[j].q, &poses[j].t, &om);
         }
