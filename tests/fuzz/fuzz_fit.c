@@ -41,7 +41,7 @@ static void fuzz_bspline_fit(fz *f)
     /* A valid request for millions of segments allocates in proportion
      * (up to 2^31 segments are allowed): beyond the fuzzer's memory, not a
      * bug. Keep the spans the harness asks for small. */
-    double tlo = INFINITY, thi = -INFINITY;
+    double tlo = HUGE_VAL, thi = -HUGE_VAL;
     for (size_t i = 0; i < n; i++)
         if (isfinite(times[i])) {
             tlo = times[i] < tlo ? times[i] : tlo;
