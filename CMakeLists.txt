@@ -58,6 +58,7 @@ set(ROTKIT_SOURCES
   src/smooth_quat.c
   src/smooth_timed.c
   src/smooth_window.c
+  src/smooth_karcher.c
   src/so3.c
   src/stabilize.c
   src/svd3.c

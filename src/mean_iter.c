@@ -4,13 +4,14 @@
  * stated in rotkit.h, section "averaging and smoothing".
  */
 #include "mean_kernels.h"
+#include "simd/karcher_lanes.h"
 #include "simd/quat4.h"
 #include "so3_coefs.h"
 
 /* Rounding floor of the iterations: a step below this that no longer
  * decreases is the noise of the sums (a few eps times sqrt(n) times the
  * spread), not progress, and counts as converged. */
-#define MEAN_STEP_FLOOR 1e-12
+#define MEAN_STEP_FLOOR ROT_I_MEAN_STEP_FLOOR
 
 /* A MEDIAN estimate closer than this to a sample coincides with it: the
  * relative quaternion of a unit sample with itself has |Log| of a few eps. */
@@ -54,27 +55,6 @@ static int stop_rule(double step, double prev, double tol)
     return step <= tol && step * rho <= tol * (1.0 - rho);
 }
 
-/* The stopping rule of KARCHER: the prediction of the next step. The
- * gradient iteration converges linearly with a ratio rho = step / prev
- * that is steady from the second step on (about the squared spread of the
- * data), so the distance still to go after this step is about
- * step rho / (1 - rho), the sum of the steps not taken. Converged when
- * that is <= tol (with this step taken), from the second step on (the
- * first has no observed rho); the rule of stop_rule that this replaces
- * also asked step <= tol, which cost one more iteration that only
- * confirmed. The rounding floor as in stop_rule. */
-static int karcher_stop(double step, double prev, double tol)
-{
-    if (!(step > 0.0))
-        return 1;
-    if (!isfinite(prev))
-        return 0;
-    double rho = step / prev;
-    if (rho >= 1.0)
-        return step <= MEAN_STEP_FLOOR;
-    return step * rho <= tol * (1.0 - rho);
-}
-
 /* Log of p and |Log|^2 for the KARCHER passes: the rational Log
  * (numerics.h: no libm call, no branch) within its range (rotation angle
  * <= pi/2, |p|^2 in (1/2, 2): every sample of a window or set that passes
@@ -86,34 +66,6 @@ static inline rot_vec3 karcher_log(rot_quat p, double *t2)
         return rot_i_quat_log_rat(p, t2);
     return log_t2(p, t2);
 }
-
-/* The rational Log in two lanes (simd/quat4.h's rot_i_d2), lane by lane
- * the bits of rot_i_quat_log_rat; *ok: both lanes in range. */
-#define KL_MUL(a, b) rot_i_d2_mul(a, b)
-#define KL_ADD(a, b) rot_i_d2_add(a, b)
-#define KL_K(a) rot_i_d2_splat(a)
-static inline void karcher_log2(rot_i_d2 x, rot_i_d2 y, rot_i_d2 z, rot_i_d2 w, rot_i_d2 *lx,
-                                rot_i_d2 *ly, rot_i_d2 *lz, rot_i_d2 *t2, int *ok)
-{
-    rot_i_d2 s = rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(x, x), rot_i_d2_mul(y, y)),
-                              rot_i_d2_mul(z, z));
-    rot_i_d2 c = rot_i_d2_mul(w, w);
-    rot_i_d2 n2 = rot_i_d2_add(s, c);
-    rot_i_m2 in = rot_i_m2_and(rot_i_m2_and(rot_i_d2_gt(n2, rot_i_d2_splat(0.5)),
-                                            rot_i_d2_lt(n2, rot_i_d2_splat(2.0))),
-                               rot_i_d2_le(s, c));
-    *ok = rot_i_m2_all(in);
-    rot_i_d2 pt, qt;
-    ROT_I_ATANC_RAT_HOM_OPS(rot_i_d2, KL_MUL, KL_ADD, KL_K, s, c, pt, qt);
-    rot_i_d2 f = rot_i_d2_div(rot_i_d2_mul(rot_i_d2_splat(2.0), pt), rot_i_d2_mul(w, qt));
-    *t2 = rot_i_d2_mul(rot_i_d2_mul(f, f), s);
-    *lx = rot_i_d2_mul(x, f);
-    *ly = rot_i_d2_mul(y, f);
-    *lz = rot_i_d2_mul(z, f);
-}
-#undef KL_MUL
-#undef KL_ADD
-#undef KL_K
 
 /* p += sum over k in [b, end) of w_k Log(mc q_k), *bmax = max |Log|^2 over
  * the samples of non-zero weight. Two samples at a time in lanes (two
@@ -131,17 +83,12 @@ static void karcher_block(const rot_quat *q, const double *w, size_t b, size_t e
         rot_i_d2 bx, by, bz, bw;
         rot_i_q4_transpose2(rot_i_q4_load(&q[k]), rot_i_q4_load(&q[k + 1]), &bx, &by, &bz, &bw);
         /* mc q_k as rot_i_qmul */
-        rot_i_d2 rx = rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(aw, bx), rot_i_d2_mul(ax, bw)),
-                                   rot_i_d2_sub(rot_i_d2_mul(ay, bz), rot_i_d2_mul(az, by)));
-        rot_i_d2 ry = rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(aw, by), rot_i_d2_mul(ay, bw)),
-                                   rot_i_d2_sub(rot_i_d2_mul(az, bx), rot_i_d2_mul(ax, bz)));
-        rot_i_d2 rz = rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(aw, bz), rot_i_d2_mul(az, bw)),
-                                   rot_i_d2_sub(rot_i_d2_mul(ax, by), rot_i_d2_mul(ay, bx)));
-        rot_i_d2 rw = rot_i_d2_sub(rot_i_d2_sub(rot_i_d2_mul(aw, bw), rot_i_d2_mul(ax, bx)),
-                                   rot_i_d2_add(rot_i_d2_mul(ay, by), rot_i_d2_mul(az, bz)));
+        rot_i_d2 rx, ry, rz, rw;
+        rot_i_karcher_qmul2(ax, ay, az, aw, bx, by, bz, bw, &rx, &ry, &rz, &rw);
         rot_i_d2 lx, ly, lz, t2;
-        int ok;
-        karcher_log2(rx, ry, rz, rw, &lx, &ly, &lz, &t2, &ok);
+        rot_i_m2 in;
+        rot_i_karcher_log2(rx, ry, rz, rw, &lx, &ly, &lz, &t2, &in);
+        int ok = rot_i_m2_all(in);
         if (!ok) {
             double sa, sb;
             rot_vec3 ra = karcher_log(rot_i_qmul(mc, q[k]), &sa);
@@ -218,7 +165,7 @@ static rot_status mean_karcher(const rot_quat *q, const double *w, size_t n, dou
         step = rot_i_norm3(delta);
         m = quat_step(m, delta);
         it++;
-        if (karcher_stop(step, prev, tol)) {
+        if (rot_i_karcher_stop(step, prev, tol)) {
             converged = 1;
             break;
         }

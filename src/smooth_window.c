@@ -101,25 +101,3 @@ rot_status rot_i_window_svd(const rot_quat *win, const double *w, size_t m,
     *out = r_out;
     return ROT_OK;
 }
-
-/* KARCHER window: the geodesic L2 mean of the window, started from the
- * window's QUAT mean (the centre-aligned sum, with its window rule);
- * rot_mean's KARCHER kernel applies the same rule (ball of pi/2 - tol). */
-rot_status rot_i_window_karcher(const rot_quat *win, const double *w, size_t m,
-                                const rot_i_mean_params *p, rot_quat *out, rot_mean_info *info)
-{
-    rot_i_mean_params pq = *p;
-    pq.chained = 0;
-    pq.defer = NULL;
-    rot_quat start;
-    rot_status st = rot_i_window_quat(win, w, m, &pq, &start, info);
-    if (st != ROT_OK)
-        return st;
-    pq.start = &start;
-    rot_quat r;
-    st = rot_i_mean_karcher_kernel(win, w, m, &pq, &r, info);
-    if (st != ROT_OK)
-        return st;
-    *out = r;
-    return ROT_OK;
-}
