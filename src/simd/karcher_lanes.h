@@ -39,41 +39,58 @@ static inline int rot_i_karcher_stop(double step, double prev, double tol)
     return step * rho <= tol * (1.0 - rho);
 }
 
-/* (rx, ry, rz, rw) = a b, lane by lane the bits of rot_i_qmul(a, b). */
+/* (rx, ry, rz, rw) = a b over any lane type T with the lane operations
+ * ADD(a, b), SUB(a, b), MUL(a, b): lane by lane the bits of rot_i_qmul. */
+#define ROT_I_KARCHER_QMUL_OPS(ADD, SUB, MUL, ax, ay, az, aw, bx, by, bz, bw, rx, ry, rz, rw) \
+    do {                                                                                  \
+        (rx) = ADD(ADD(MUL(aw, bx), MUL(ax, bw)), SUB(MUL(ay, bz), MUL(az, by)));         \
+        (ry) = ADD(ADD(MUL(aw, by), MUL(ay, bw)), SUB(MUL(az, bx), MUL(ax, bz)));         \
+        (rz) = ADD(ADD(MUL(aw, bz), MUL(az, bw)), SUB(MUL(ax, by), MUL(ay, bx)));         \
+        (rw) = SUB(SUB(MUL(aw, bw), MUL(ax, bx)), ADD(MUL(ay, by), MUL(az, bz)));         \
+    } while (0)
+
+/* f = theta/|vec| = 2 Pt / (w Qt), the factor of the rational Log
+ * (numerics.h's rot_i_quat_log_rat) of (x, y, z, w), with s = |vec|^2 and
+ * c = w^2 (its range: rot_i_quat_log_rat_ok(s, c)), over any lane type T
+ * with ADD, MUL, DIV and K(constant): lane by lane the scalar bits. */
+#define ROT_I_KARCHER_LOGF_OPS(T, ADD, MUL, DIV, K, x, y, z, w, s, c, f)                  \
+    do {                                                                              \
+        (s) = ADD(ADD(MUL(x, x), MUL(y, y)), MUL(z, z));                              \
+        (c) = MUL(w, w);                                                              \
+        T pt_, qt_;                                                                   \
+        ROT_I_ATANC_RAT_HOM_OPS(T, MUL, ADD, K, s, c, pt_, qt_);                      \
+        (f) = DIV(MUL(K(2.0), pt_), MUL(w, qt_));                                     \
+    } while (0)
+
+#define ROT_I_KL_MUL(a, b) rot_i_d2_mul(a, b)
+#define ROT_I_KL_ADD(a, b) rot_i_d2_add(a, b)
+#define ROT_I_KL_SUB(a, b) rot_i_d2_sub(a, b)
+#define ROT_I_KL_DIV(a, b) rot_i_d2_div(a, b)
+#define ROT_I_KL_K(a) rot_i_d2_splat(a)
+
+/* (rx, ry, rz, rw) = a b in two lanes (rot_i_d2). */
 static inline void rot_i_karcher_qmul2(rot_i_d2 ax, rot_i_d2 ay, rot_i_d2 az, rot_i_d2 aw,
                                        rot_i_d2 bx, rot_i_d2 by, rot_i_d2 bz, rot_i_d2 bw,
                                        rot_i_d2 *rx, rot_i_d2 *ry, rot_i_d2 *rz, rot_i_d2 *rw)
 {
-    *rx = rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(aw, bx), rot_i_d2_mul(ax, bw)),
-                       rot_i_d2_sub(rot_i_d2_mul(ay, bz), rot_i_d2_mul(az, by)));
-    *ry = rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(aw, by), rot_i_d2_mul(ay, bw)),
-                       rot_i_d2_sub(rot_i_d2_mul(az, bx), rot_i_d2_mul(ax, bz)));
-    *rz = rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(aw, bz), rot_i_d2_mul(az, bw)),
-                       rot_i_d2_sub(rot_i_d2_mul(ax, by), rot_i_d2_mul(ay, bx)));
-    *rw = rot_i_d2_sub(rot_i_d2_sub(rot_i_d2_mul(aw, bw), rot_i_d2_mul(ax, bx)),
-                       rot_i_d2_add(rot_i_d2_mul(ay, by), rot_i_d2_mul(az, bz)));
+    ROT_I_KARCHER_QMUL_OPS(ROT_I_KL_ADD, ROT_I_KL_SUB, ROT_I_KL_MUL, ax, ay, az, aw, bx, by, bz,
+                           bw, *rx, *ry, *rz, *rw);
 }
 
-/* The rational Log (numerics.h's rot_i_quat_log_rat) of (x, y, z, w) in
- * two lanes, |Log|^2 in *t2; *in: the lanes inside its range
- * (rot_i_quat_log_rat_ok: |q|^2 in (1/2, 2), |vec|^2 <= w^2). */
-#define ROT_I_KL_MUL(a, b) rot_i_d2_mul(a, b)
-#define ROT_I_KL_ADD(a, b) rot_i_d2_add(a, b)
-#define ROT_I_KL_K(a) rot_i_d2_splat(a)
+/* The rational Log of (x, y, z, w) in two lanes, |Log|^2 in *t2; *in: the
+ * lanes inside its range (rot_i_quat_log_rat_ok: |q|^2 in (1/2, 2),
+ * |vec|^2 <= w^2). */
 static inline void rot_i_karcher_log2(rot_i_d2 x, rot_i_d2 y, rot_i_d2 z, rot_i_d2 w,
                                       rot_i_d2 *lx, rot_i_d2 *ly, rot_i_d2 *lz, rot_i_d2 *t2,
                                       rot_i_m2 *in)
 {
-    rot_i_d2 s = rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(x, x), rot_i_d2_mul(y, y)),
-                              rot_i_d2_mul(z, z));
-    rot_i_d2 c = rot_i_d2_mul(w, w);
+    rot_i_d2 s, c, f;
+    ROT_I_KARCHER_LOGF_OPS(rot_i_d2, ROT_I_KL_ADD, ROT_I_KL_MUL, ROT_I_KL_DIV, ROT_I_KL_K, x, y,
+                           z, w, s, c, f);
     rot_i_d2 n2 = rot_i_d2_add(s, c);
     *in = rot_i_m2_and(rot_i_m2_and(rot_i_d2_gt(n2, rot_i_d2_splat(0.5)),
                                     rot_i_d2_lt(n2, rot_i_d2_splat(2.0))),
                        rot_i_d2_le(s, c));
-    rot_i_d2 pt, qt;
-    ROT_I_ATANC_RAT_HOM_OPS(rot_i_d2, ROT_I_KL_MUL, ROT_I_KL_ADD, ROT_I_KL_K, s, c, pt, qt);
-    rot_i_d2 f = rot_i_d2_div(rot_i_d2_mul(rot_i_d2_splat(2.0), pt), rot_i_d2_mul(w, qt));
     *t2 = rot_i_d2_mul(rot_i_d2_mul(f, f), s);
     *lx = rot_i_d2_mul(x, f);
     *ly = rot_i_d2_mul(y, f);
@@ -81,6 +98,8 @@ static inline void rot_i_karcher_log2(rot_i_d2 x, rot_i_d2 y, rot_i_d2 z, rot_i_
 }
 #undef ROT_I_KL_MUL
 #undef ROT_I_KL_ADD
+#undef ROT_I_KL_SUB
+#undef ROT_I_KL_DIV
 #undef ROT_I_KL_K
 
 #endif /* ROTKIT_SIMD_KARCHER_LANES_H */
