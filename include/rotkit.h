@@ -1703,13 +1703,19 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  *     start's angle to e) once tan of the angle to e is below 2^-56 (one
  *     step for a window of spread ~0.02 rad); windows with l2/l1 possibly
  *     above 1/4 go to the SVD itself, which decides.
- *   - KARCHER runs rot_mean's KARCHER kernel on each window (the rational
- *     Log above, two samples at a time; the same operations in the batch
- *     and the streaming smoother, so the same bits), from the window's
- *     QUAT mean; a window of the width-5 bench (spread ~0.02 rad) takes
- *     two iterations. Independent windows are not interleaved yet: the
- *     iterations of one window wait on each other (about 55x-70x the
- *     plain 5-tap weighted sum on this machine).
+ *   - KARCHER runs the iteration of rot_mean's KARCHER kernel one window
+ *     per SIMD lane (the rational Log above, Exp by its series; a lane
+ *     stops when its window has converged): the streaming smoother puts a
+ *     window in both lanes of a pair, rot_smooth_ex up to width 129 takes
+ *     four windows side by side (eight with AVX2). A lane performs the
+ *     same IEEE operations whatever its neighbours and the target, so the
+ *     batch and the streaming smoother give the same bits. A window with a
+ *     sample (of non-zero weight) farther than pi/8 from its centre
+ *     sample, or that needs more than 8 iterations or the cap, is computed
+ *     by rot_mean's kernel from the window's QUAT mean, with its rules. A
+ *     window of the width-5 bench (spread ~0.02 rad) takes two
+ *     iterations: about 9x-13x the plain 5-tap weighted sum on this
+ *     machine (AVX2; was 50x-90x).
  *   - Vector code (SSE2, or GCC/Clang vector extensions) performs the same
  *     IEEE operations as the scalar reference built with ROTKIT_SIMD=OFF:
  *     the results are the same bits.

@@ -63,6 +63,13 @@ typedef rot_status (*rot_i_mean_kernel)(const rot_quat *q, const double *w, size
 typedef rot_status (*rot_i_smooth_batch)(const rot_quat *in, size_t n, const double *w,
                                          size_t width, rot_quat *out, size_t *index);
 
+/* The same for an iterative row (ROT_I_MEAN_ITERATIVE): with the
+ * options' tolerance and iteration cap; *max_seen gets the most iterations
+ * of a window (the failing one's included). */
+typedef rot_status (*rot_i_smooth_batch_iter)(const rot_quat *in, size_t n, const double *w,
+                                              size_t width, double tol, int max_iter,
+                                              rot_quat *out, size_t *index, int *max_seen);
+
 /* flags of a row */
 #define ROT_I_MEAN_ITERATIVE 1u  /* reads tol, max_iter, opt->initial */
 #define ROT_I_MEAN_OWN_CHECK 2u  /* the mean kernel refuses bad samples itself */
@@ -77,6 +84,8 @@ typedef struct rot_i_mean_method {
     size_t ring_extra;           /* work: bytes per ring slot besides the sample */
     rot_i_smooth_batch batch;    /* NULL, or for widths <= batch_max_width */
     size_t batch_max_width;
+    rot_i_smooth_batch_iter batch_iter; /* NULL, or (instead of batch) for widths
+                                           <= batch_max_width */
 } rot_i_mean_method;
 
 extern const rot_i_mean_method rot_i_mean_methods[ROT_MEAN_METHOD_COUNT];

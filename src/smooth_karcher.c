@@ -138,18 +138,42 @@ rot_status rot_i_window_karcher(const rot_quat *win, const double *w, size_t m,
 }
 
 /* The batch loop normalises the samples of ROT_I_KW_BLOCK outputs at a time
- * (with the h samples on either side) into a buffer on the stack, up to
- * half-width ROT_I_KW_BATCH_MAX_H (width 2 ROT_I_KW_BATCH_MAX_H + 1: about 12 KB). */
-#define ROT_I_KW_BLOCK 256
+ * (with the h samples on either side) into components on the stack (8 KB),
+ * up to half-width ROT_I_KW_BATCH_MAX_H. */
+#define ROT_I_KW_BLOCK 128
+
+/* The m samples from offset o of the components c, as quaternions. */
+static void gather(const double *const c[4], size_t o, size_t m, rot_quat *win)
+{
+    for (size_t j = 0; j < m; j++)
+        win[j] = rot_i_quat(c[0][o + j], c[1][o + j], c[2][o + j], c[3][o + j]);
+}
+
+/* A full window of a lane the fast path left: the general route. */
+static rot_status batch_general(const double *const c[4], size_t o, const double *w,
+                                size_t width, double wsum, double tol, int max_iter,
+                                rot_quat *out, int *iters)
+{
+    rot_quat win[ROT_I_KW_FAST_MAX_M];
+    gather(c, o, width, win);
+    rot_i_mean_params p = {wsum, tol, max_iter, NULL, width / 2, 0, 0, NULL};
+    rot_mean_info info = {0, 0.0};
+    rot_status st = window_general(win, w, width, &p, out, &info);
+    *iters = info.iterations;
+    return st;
+}
 
 /* One window the way the generic loop takes it: the truncated kernel's sum
  * (ROT_EDOM if not > 0), then rot_i_window_karcher. */
-static rot_status batch_single(const rot_quat *win, const double *w, size_t m, size_t centre,
-                               double tol, int max_iter, rot_quat *out, int *iters)
+static rot_status batch_single(const double *const c[4], size_t o, const double *w, size_t m,
+                               size_t centre, double tol, int max_iter, rot_quat *out,
+                               int *iters)
 {
     rot_i_mean_params p = {(double)m, tol, max_iter, NULL, centre, 0, 0, NULL};
     if (w && rot_i_window_wsum(w, m, &p.wsum) != ROT_OK)
         return ROT_EDOM;
+    rot_quat win[ROT_I_KW_FAST_MAX_M];
+    gather(c, o, m, win);
     rot_mean_info info = {0, 0.0};
     rot_status st = rot_i_window_karcher(win, w, m, &p, out, &info);
     *iters = info.iterations;
@@ -162,8 +186,8 @@ rot_status rot_i_smooth_karcher_batch(const rot_quat *in, size_t n, const double
 {
     const size_t h = width / 2;
     enum { CAP = ROT_I_KW_BLOCK + 2 * ROT_I_KW_BATCH_MAX_H };
-    rot_quat buf[CAP];
     double c[4][CAP];
+    const double *const cc[4] = {c[0], c[1], c[2], c[3]};
     int seen = 0;
     rot_status st = ROT_OK;
     size_t k = 0;
@@ -175,7 +199,6 @@ rot_status rot_i_smooth_karcher_batch(const rot_quat *in, size_t n, const double
     double wfull = (double)width;
     if (w && rot_i_window_wsum(w, width, &wfull) != ROT_OK)
         wfull = 0.0; /* no full window can be evaluated: the singles say EDOM */
-    rot_quat *b = buf;
     const size_t per = ROT_I_KW_BLOCK;
     size_t lanes = ROT_I_KW_LANES;
 #if ROT_I_BUILD_AVX2
@@ -189,7 +212,6 @@ rot_status rot_i_smooth_karcher_batch(const rot_quat *in, size_t n, const double
         for (size_t i = base; i <= top; i++) {
             rot_quat u = {0, 0, 0, 1};
             (void)rot_i_quat_normalize_near_unit(in[i], &u);
-            b[i - base] = u;
             c[0][i - base] = u.x;
             c[1][i - base] = u.y;
             c[2][i - base] = u.z;
@@ -223,10 +245,10 @@ rot_status rot_i_smooth_karcher_batch(const rot_quat *in, size_t n, const double
                         seen = it[l] > seen ? it[l] : seen;
                         continue;
                     }
-                    rot_i_mean_params p = {wfull, tol, max_iter, NULL, h, 0, 0, NULL};
-                    rot_mean_info info = {0, 0.0};
-                    st = window_general(b + (k - h - base), w, width, &p, &out[k], &info);
-                    seen = info.iterations > seen ? info.iterations : seen;
+                    int iters = 0;
+                    st = batch_general(cc, k - h - base, w, width, wfull, tol, max_iter, &out[k],
+                                       &iters);
+                    seen = iters > seen ? iters : seen;
                     if (st != ROT_OK)
                         break;
                 }
@@ -236,8 +258,8 @@ rot_status rot_i_smooth_karcher_batch(const rot_quat *in, size_t n, const double
             }
             size_t hi = k + h < n ? k + h : n - 1;
             int iters = 0;
-            st = batch_single(b + (lo - base), w ? w + (lo + h - k) : NULL, hi - lo + 1, k - lo,
-                              tol, max_iter, &out[k], &iters);
+            st = batch_single(cc, lo - base, w ? w + (lo + h - k) : NULL, hi - lo + 1, k - lo, tol,
+                              max_iter, &out[k], &iters);
             seen = iters > seen ? iters : seen;
             if (st != ROT_OK)
                 break;
