@@ -84,11 +84,14 @@ typedef struct rot_i_mean_method {
     size_t ring_extra;           /* work: bytes per ring slot besides the sample */
     rot_i_smooth_batch batch;    /* NULL, or for widths <= batch_max_width */
     size_t batch_max_width;
-    rot_i_smooth_batch_iter batch_iter; /* NULL, or (instead of batch) for widths
-                                           <= batch_max_width */
 } rot_i_mean_method;
 
 extern const rot_i_mean_method rot_i_mean_methods[ROT_MEAN_METHOD_COUNT];
+
+/* The batch loops of iterative rows, indexed as rot_i_mean_methods: NULL,
+ * or rot_smooth_ex's loop (instead of the row's batch) for widths <= the
+ * row's batch_max_width. */
+extern const rot_i_smooth_batch_iter rot_i_mean_batch_iters[ROT_MEAN_METHOD_COUNT];
 
 /* ---- shared pieces ------------------------------------------------------ */
 
