@@ -1467,19 +1467,19 @@ ROT_API rot_status rot_curve_create_f32(rot_curve_kind kind, const float *times,
  *           have several minimisers.
  *   MEDIAN  the start (Markley's eigenvector) is degenerate as for QUAT; or
  *           the samples within pi/2 - tol of the estimate carry at most half
- *           of the total weight; or the estimate is not a sample and the
- *           cost is flat along some direction (the data lie on one geodesic
- *           through it with balanced weights, e.g. two samples of equal
- *           weight: every point between them is a median). The L1 median may
- *           have up to half of the weight anywhere else (outliers), which is
- *           what it is for. These MEDIAN rules are heuristics, not a proof:
- *           the L1 cost is only known to have a single minimiser when all
- *           samples lie within pi/2 of it. With samples beyond that (e.g.
- *           {I, Rx(pi), R_(1,1,0)(pi)}, whose cost is the same at R and at
- *           R^-1) a second minimum may exist, and which one the iteration
- *           finds can then depend on the order and signs of the samples.
- *           Check rot_quat_distance from the result to the samples when
- *           your data may be spread that far.
+ *           of the total weight; or the cost is flat along some direction at
+ *           the estimate, whether or not it is a sample (the data lie on one
+ *           geodesic through it with balanced weights, e.g. two samples of
+ *           equal weight: every point between them is a median). The L1
+ *           median may have up to half of the weight anywhere else
+ *           (outliers), which is what it is for. These MEDIAN rules are
+ *           heuristics, not a proof: the L1 cost is only known to have a
+ *           single minimiser when all samples lie within pi/2 of it. With
+ *           samples beyond that (e.g. {I, Rx(pi), R_(1,1,0)(pi)}, whose cost
+ *           is the same at R and at R^-1) a second minimum may exist, and
+ *           which one the iteration finds can then depend on the order and
+ *           signs of the samples. Check rot_quat_distance from the result to
+ *           the samples when your data may be spread that far.
  */
 
 /* The values are part of the contract, and a method has the same value in

@@ -331,6 +331,27 @@ static int solve_sym3(double h[4][4], rot_vec3 b, rot_vec3 *x)
     return 1;
 }
 
+/* At a sample that passes the Vardi-Zhang test (rn = |num| <= w_at): is the
+ * median still not unique? The cost's slope from the sample along a unit u
+ * is w_at - num.u, zero only along u = num/rn when rn = w_at (balance, up
+ * to rounding of the sums), and its curvature along u is u^T H u (H of the
+ * other samples), zero only when they all lie on the geodesic through the
+ * sample along u. Both at once: the cost is flat along u, every point on
+ * that arc up to the next sample is a median (e.g. two samples of equal
+ * weight), the rule of rotkit.h's degeneracy list. */
+static int median_flat_at_sample(const median_pass *mp, double rn, double h[4][4])
+{
+    if (!(rn >= (1.0 - ROT_MEAN_DEGENERATE_TOL) * mp->w_at) || !(rn > 0.0))
+        return 0;
+    rot_vec3 u = rot_i_scale(mp->num, 1.0 / rn);
+    double hu[3] = {h[0][0] * u.x + h[0][1] * u.y + h[0][2] * u.z,
+                    h[1][0] * u.x + h[1][1] * u.y + h[1][2] * u.z,
+                    h[2][0] * u.x + h[2][1] * u.y + h[2][2] * u.z};
+    double huu = u.x * hu[0] + u.y * hu[1] + u.z * hu[2];
+    double tr = h[0][0] + h[1][1] + h[2][2];
+    return !(huu > ROT_MEAN_DEGENERATE_TOL * tr);
+}
+
 /* MEDIAN: Weiszfeld steps (Hartley, Aftab, Trumpf 2011) with the Vardi-Zhang
  * step at a sample, accelerated three ways, none of which changes the fixed
  * point: (1) a safeguarded Newton step delta = H^-1 num, kept only if the
@@ -379,6 +400,13 @@ static rot_status mean_median(const rot_quat *q, const double *w, size_t n, doub
              * is the median. */
             double rn = rot_i_norm3(mp.num);
             if (rn <= mp.w_at) {
+                if (median_flat_at_sample(&mp, rn, h)) {
+                    if (info) {
+                        info->iterations = it;
+                        info->final_step = 0.0;
+                    }
+                    return ROT_EDEGENERATE;
+                }
                 on_sample = 1;
                 at = mp.nearest;
                 step = 0.0;

@@ -307,6 +307,47 @@ START_TEST(test_degenerate_median_two)
 }
 END_TEST
 
+/* Two samples of equal weight, the iteration stopped on one of them (a
+ * few iterations, or a sample as the start): still every point between
+ * them is a median, so ROT_EDEGENERATE whichever sample it stops on, at
+ * every scale of the samples (CI's fuzz: I and Ry(5.5e-4) with
+ * max_iterations 4 gave ROT_OK with either sample, by sign). A sample whose
+ * pull balances but from off the geodesic (two others at +-60 degrees of
+ * its direction) is the unique median: ROT_OK. */
+START_TEST(test_degenerate_median_on_sample)
+{
+    rot_mean_options opt;
+    ck_assert_int_eq(rot_mean_options_init(&opt, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
+    static const double sep[5] = {5.5e-4, 1e-7, 1e-3, 0.3, 2.0};
+    for (int si = 0; si < 5; si++)
+        for (int it = 1; it <= 8; it++)
+            for (int flip = 0; flip < 4; flip++)
+                for (int start = 0; start < 3; start++) {
+                    rot_quat q[2] = {qaxis(0, 1, 0, 0.0), qaxis(0, 1, 0, sep[si])};
+                    if (flip & 1)
+                        q[0] = (rot_quat){-q[0].x, -q[0].y, -q[0].z, -q[0].w};
+                    if (flip & 2)
+                        q[1] = (rot_quat){-3e5 * q[1].x, -3e5 * q[1].y, -3e5 * q[1].z,
+                                          -3e5 * q[1].w};
+                    opt.max_iterations = it;
+                    opt.initial = start == 0 ? NULL : &q[start - 1];
+                    rot_quat o = {7, 7, 7, 7};
+                    rot_mean_info info;
+                    rot_status st = rot_mean_ex(ROT_MEAN_MEDIAN, q, NULL, 2, &opt, &o, &info);
+                    ck_assert_msg(st == ROT_EDEGENERATE,
+                                  "sep %g max_iter %d flip %d start %d: status %d", sep[si], it,
+                                  flip, start, (int)st);
+                    ck_assert_double_eq(o.x, 7.0);
+                }
+    /* balance off the geodesic: unique */
+    rot_quat c[3] = {qaxis(0, 0, 1, 0.0), qaxis(cos(1.0471975511965976), sin(1.0471975511965976), 0, 0.4),
+                     qaxis(cos(1.0471975511965976), -sin(1.0471975511965976), 0, 0.4)};
+    rot_quat o;
+    ck_assert_int_eq(rot_mean(ROT_MEAN_MEDIAN, c, NULL, 3, &o), ROT_OK);
+    ck_assert_double_le(qdist(o, c[0]), 1e-12);
+}
+END_TEST
+
 /* The MEDIAN ignores outliers beyond pi/2 as long as most weight is near
  * the estimate; with half the weight far away it is refused. A heavy
  * sample a half turn from two light ones: the median is that sample. */
@@ -970,6 +1011,7 @@ static Suite *mean_suite(void)
     ADD_CASE(s, test_degenerate_three_120);
     ADD_CASE(s, test_degenerate_karcher_ball);
     ADD_CASE(s, test_degenerate_median_two);
+    ADD_CASE(s, test_degenerate_median_on_sample);
     ADD_CASE(s, test_median_majority);
     ADD_CASE(s, test_median_slow_data_point);
     ADD_CASE(s, test_median_random_sets);

@@ -524,22 +524,11 @@ static void fuzz_mean(fz *f)
     /* MEDIAN is only unique (so sign-invariant) when every sample of
      * non-zero weight lies within pi/2 of it (see rotkit.h). */
     int unique = 1;
-    size_t n_pos = 0;
     if (method == ROT_MEAN_MEDIAN)
         for (size_t i = 0; i < n; i++) {
-            n_pos += (!wp || w[i] > 0);
             if ((!wp || w[i] > 0) && rot_quat_distance(&out.q, &p[i].q) >= 1.5707963)
                 unique = 0;
         }
-    /* ...nor with two samples: with equal weights every rotation on the
-     * arc between them minimises the sum of distances (rotkit.h). The
-     * library flags that ROT_EDEGENERATE only when the estimate is not a
-     * sample; when Weiszfeld stops on a sample it returns ROT_OK with that
-     * sample, and the sign-flipped run may stop elsewhere on the arc (CI's
-     * fuzz run: two samples 5.5e-4 rad apart, max_iterations 4). A known
-     * open edge, in the stop's note. */
-    if (method == ROT_MEAN_MEDIAN && n_pos == 2)
-        unique = 0;
     if (st2 != ROT_OK || !unique)
         return;
     double d = rot_quat_distance(&out.q, &out2.q);
