@@ -3034,7 +3034,17 @@ typedef struct rot_bspline_fit_info {
  * 3 dt: the smoothness term then carries the spline across the gap, the
  * gap's controls are no longer free). Directions of the controls that
  * neither the samples nor the smoothness term determine (e.g. fewer samples
- * than unknowns) keep their initial value (below).
+ * than unknowns) keep their initial value (below). Controls that only the
+ * far ends of their interval reach (a gap of about 2 to 4 dt, where their
+ * basis weights at the nearest samples are small) are ill-conditioned with
+ * lambda = 0: fitting the noise, the least-squares optimum may lie many
+ * radians away, beyond where neighbouring controls are pi apart (there
+ * the spline, through the Log of their relative rotation, and so the cost,
+ * jump), and the call ends with ROT_ENOCONV. On the TUM fr1/xyz ground
+ * truth (a 110 ms gap, 100 Hz) with 0.5 degrees of noise, lambda = 0
+ * fails so at some dt between 30 and 80 ms, and every lambda >= 1e-7
+ * tried converged at every dt from 20 to 120 ms: with gaps in the data,
+ * use lambda > 0.
  *
  * Accuracy. Samples of a spline with the same knots, noiseless, give back
  * its control rotations to about 1e-12 rad times the conditioning of the
