@@ -2138,8 +2138,11 @@ static int cmd_fit(const args *a)
                                   &fopt, &spline, &info);
     if (st == ROT_ENOCONV) {
         fprintf(stderr, "%s fit: note: the fit did not converge in %u iterations; writing the "
-                        "best spline found\n", PROG,
-                info.rotation.converged ? info.position_iterations : info.rotation.iterations);
+                        "best spline found%s\n", PROG,
+                info.rotation.converged ? info.position_iterations : info.rotation.iterations,
+                lambda == 0 ? " (with --lambda 0, a gap of 2 to 4 x --dt leaves controls "
+                              "ill-conditioned: give --lambda > 0)"
+                            : "");
     } else if (st != ROT_OK) {
         const char *hint = st == ROT_EDEGENERATE
                                ? " (a gap longer than about 3 x --dt leaves control poses "
