@@ -21,6 +21,9 @@
  *   rule C: dt in {1, 1.5, 2} median spacings and lambda on a quarter-decade
  *     grid 1e-7 .. 1e-2, chosen together by the same 5-fold cross-validation
  *     (smallest summed squared prediction angle), then fitted on all samples.
+ *   rule D: dt in {1, 1.5, 2, 3, 5} median spacings and lambda on the same
+ *     grid chosen with the truth (smallest overall RMS error), the way the
+ *     smoothers below are chosen: the like-for-like comparison.
  * Rows with other dt and lambda are printed for context (--quick: only the
  * rules, the smoother grid thinned).
  * The smoothers are chosen with the truth (an oracle, which favours them):
@@ -307,6 +310,28 @@ void bench_fit_tum(bench_ctx *ctx)
             printf("  rule C: the fit failed\n");
         }
     }
+    /* ---- rule D: dt and lambda chosen with the truth, as the smoothers
+     * are (an oracle; the like-for-like comparison) ---- */
+    errs efitd = {(double)INFINITY, (double)INFINITY, (double)INFINITY};
+    {
+        const double dmult[] = {1.0, 1.5, 2.0, 3.0, 5.0};
+        double d_lam = 0, d_mult = 0;
+        for (int i = 0; i < (ctx->quick ? 1 : 5); i++)
+            for (double lam = 1e-7; lam < 1.5e-2; lam *= 1.7782794100389228) {
+                if (fit_eval(t, noisy, n, dmult[i] * med, lam, t, n, est, NULL) != ROT_OK)
+                    continue;
+                errs e = error_to_truth(t, truth, est, n, gap_lo, gap_hi);
+                if (e.all < efitd.all) {
+                    efitd = e;
+                    d_lam = lam;
+                    d_mult = dmult[i];
+                }
+            }
+        char name[96];
+        snprintf(name, sizeof name, "D fit oracle dt = %g x median, lambda = %.2g", d_mult, d_lam);
+        printf("  %-52s %9.4f %9.4f %9.4f\n", name, efitd.all / DEG, efitd.gap / DEG,
+               efitd.max / DEG);
+    }
     /* ---- rule B and context rows ---- */
     const double mult[] = {5, 3, 8, 10};
     const double lambdas[] = {0.0, 1e-6, 1e-5, 1e-4};
@@ -398,6 +423,10 @@ void bench_fit_tum(bench_ctx *ctx)
     printf("  rule C / best smoother: overall %.3f, at the gap %.3f (vs the best at the gap "
            "%.3f)\n",
            efitc.all / best.all, efitc.gap / best.gap, efitc.gap / bestg.gap);
+
+    printf("  rule D (oracle, as the smoothers) / best smoother: overall %.3f, at the gap %.3f "
+           "(vs the best at the gap %.3f)\n",
+           efitd.all / best.all, efitd.gap / best.gap, efitd.gap / bestg.gap);
 
     /* ---- time ---- */
     fit_arg fa = {t, noisy, n, 5 * med, est, ROT_SMOOTH_QUAT, 0.05};
