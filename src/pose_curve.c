@@ -708,9 +708,13 @@ static inline void pc_run_one(const rot_pose_curve *curve, size_t seg, double t,
 /* The common case of a run in one tight pass: a cubic (or linear) position
  * away from the last knot (whose exact key pc_position returns), the
  * segment's record and t_i read once, the position (and velocity) by the
- * cubic.h Horner forms, with a body point R(q) c and R(q) (omega x c) for
- * two samples at a time in lanes: the operations of pc_position and
- * pc_combine, so the same bits as the per-sample path. */
+ * cubic.h Horner forms, with a body point R(q) c and R(q) (omega x c): the
+ * operations of pc_position and pc_combine, so the same bits as the
+ * per-sample path. Under AVX2 the whole run four samples at a time
+ * (pose_curve_avx2.c, with or without a body point), else two at a time
+ * in the pair lanes with a body point, one at a time without. wb: the
+ * rates (the caller's omega when asked), needed with velocity and a body
+ * point. */
 static void pc_run_tight(const rot_pose_curve *curve, size_t seg, const double *t, size_t e,
                          const rot_quat *qb, const rot_vec3 *wb, rot_pose *pose,
                          rot_vec3 *velocity, rot_vec3 *omega)
@@ -718,33 +722,34 @@ static void pc_run_tight(const rot_pose_curve *curve, size_t seg, const double *
     const rot_i_cubic_knot *sk = &curve->seg[seg];
     const double ti = curve->k->t[seg];
     const int linear = curve->rule == ROT_I_CUBIC_LINEAR;
+    size_t j = 0;
+#if ROT_I_BUILD_AVX2
+    if (rot_i_isa() == ROT_I_ISA_AVX2) { /* four at a time, the same bits */
+        j = rot_i_pose_run_avx2(sk, ti, linear, curve->has_body_point, curve->body_point, t,
+                                qb, wb, e, pose, velocity);
+        if (j == e)
+            return;
+    }
+#endif
     if (!curve->has_body_point) {
         if (!velocity) {
-            for (size_t j = 0; j < e; j++) {
+            for (; j < e; j++) {
                 double u = t[j] - ti;
                 pose[j].q = qb[j];
                 pose[j].t = linear ? rot_i_cubic_value_linear(sk, u) : rot_i_cubic_value(sk, u);
             }
         } else {
-            for (size_t j = 0; j < e; j++) {
+            for (; j < e; j++) {
                 double u = t[j] - ti;
                 pose[j].q = qb[j];
                 pose[j].t = linear ? rot_i_cubic_value_linear(sk, u) : rot_i_cubic_value(sk, u);
                 velocity[j] = linear ? sk->c[0] : rot_i_cubic_velocity(sk, u);
             }
         }
-        if (omega) /* omega asked, so wb holds the rates */
-            memcpy(omega, wb, e * sizeof *omega);
         return;
     }
     const pc_vec2 bp = pc_vec2_splat(curve->body_point);
     const pc_vec2 c0 = pc_vec2_splat(sk->c[0]);
-    size_t j = 0;
-#if ROT_I_BUILD_AVX2
-    if (rot_i_isa() == ROT_I_ISA_AVX2) /* four at a time, the same bits */
-        j = rot_i_pose_body_avx2(sk, ti, linear, curve->body_point, t, qb, wb, e, pose,
-                                 velocity);
-#endif
     for (; j + 1 < e; j += 2) {
         pc_mat2 r;
         if (!pc_mat2_from_quats(qb[j], qb[j + 1], &r)) { /* not reached for unit q */
@@ -767,8 +772,6 @@ static void pc_run_tight(const rot_pose_curve *curve, size_t seg, const double *
     if (j < e)
         pc_run_one(curve, seg, t[j], qb[j], wb ? wb[j] : rot_i_vec3(0.0, 0.0, 0.0), &pose[j],
                    velocity ? &velocity[j] : NULL, omega ? &omega[j] : NULL);
-    if (omega) /* omega asked, so wb holds the rates */
-        memcpy(omega, wb, e * sizeof *omega);
 }
 
 /* The rotation's batch path over the samples t[0 .. m-1] (m <= PC_CHUNK)
@@ -781,15 +784,19 @@ static size_t pc_run(const rot_pose_curve *curve, rot_i_curve_run_fn run, size_t
 {
     rot_quat qb[PC_CHUNK];
     rot_vec3 wb[PC_CHUNK];
-    int need_w = omega || (velocity && curve->has_body_point);
-    size_t e = run(curve->rotation, seg, lim, t, m, qb, need_w ? wb : NULL, NULL);
+    /* the rates straight into the caller's omega when asked (the same
+     * layout; the batch path may write past the run's end there, within
+     * the m samples, which the later runs overwrite), else into wb when
+     * the velocity with a body point needs them */
+    rot_vec3 *w = omega ? omega : velocity && curve->has_body_point ? wb : NULL;
+    size_t e = run(curve->rotation, seg, lim, t, m, qb, w, NULL);
     if (curve->rule != ROT_I_CUBIC_STEP && seg + 2 < curve->k->n) {
-        pc_run_tight(curve, seg, t, e, qb, need_w ? wb : NULL, pose, velocity, omega);
+        pc_run_tight(curve, seg, t, e, qb, w, pose, velocity, omega);
         return e;
     }
     rot_vec3 zero = {0.0, 0.0, 0.0};
     for (size_t j = 0; j < e; j++)
-        pc_run_one(curve, seg, t[j], qb[j], need_w ? wb[j] : zero, &pose[j],
+        pc_run_one(curve, seg, t[j], qb[j], w ? w[j] : zero, &pose[j],
                    velocity ? &velocity[j] : NULL, omega ? &omega[j] : NULL);
     return e;
 }

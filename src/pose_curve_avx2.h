@@ -10,16 +10,18 @@
 
 #include <stddef.h>
 
-/* Samples j = 0, 4, 8, ... of a run on one segment (record sk, knot time
- * ti, LINEAR or cubic), four at a time: pose[j].q = q[j], pose[j].t =
- * p(t[j] - ti) - R(q[j]) c and (velocity not NULL; w then not NULL)
- * velocity[j] = dp/dt - R(q[j]) (w[j] x c), by the operations of
- * pose_curve.c's per-sample path in lanes (no fused multiply-add: the same
- * bits). Stops before the first group of four that is incomplete or has a
- * squared norm |q|^2 outside rot_i_sq_safe's range; returns the number of
- * samples written (a multiple of 4). */
-size_t rot_i_pose_body_avx2(const rot_i_cubic_knot *sk, double ti, int linear, rot_vec3 c,
-                            const double *t, const rot_quat *q, const rot_vec3 *w, size_t e,
-                            rot_pose *pose, rot_vec3 *velocity);
+/* The samples j = 0 .. e-1 of a run on one segment (record sk, knot time
+ * ti, LINEAR or cubic), four at a time (a last incomplete group is done
+ * again overlapping the one before: the same bits): pose[j].q = q[j],
+ * pose[j].t = p(t[j] - ti) - R(q[j]) c (body not 0; else p(t[j] - ti)) and
+ * (velocity not NULL) velocity[j] = dp/dt - R(q[j]) (w[j] x c) (w then not
+ * NULL; dp/dt with body 0), by the operations of pose_curve.c's per-sample
+ * path in lanes (no fused multiply-add: the same bits). Returns e, or, with
+ * a body point, the start of the first group with a squared norm |q|^2
+ * outside rot_i_sq_safe's range (the samples before it written); 0 for
+ * e < 4. */
+size_t rot_i_pose_run_avx2(const rot_i_cubic_knot *sk, double ti, int linear, int body,
+                           rot_vec3 c, const double *t, const rot_quat *q, const rot_vec3 *w,
+                           size_t e, rot_pose *pose, rot_vec3 *velocity);
 
 #endif /* ROTKIT_POSE_CURVE_AVX2_H */

@@ -961,6 +961,75 @@ START_TEST(test_eval_n_body_point_composition)
 }
 END_TEST
 
+/* With the body point at the origin a DECOUPLED pose's translation is the
+ * position cubic alone (the header's definition), which eval and eval_n
+ * both form with cubic.h's Horner operations at u = t - t_i of the same
+ * segment: so eval_n's translation and velocity must be rot_pose_curve_eval's
+ * bit for bit, whatever batch path (lanes of 2 or 4, with the last group
+ * of a run overlapping the one before) writes them. Runs of 1 to 11
+ * samples per segment (every remainder modulo 4), a run longer than a
+ * 64-sample block, samples on knots and outside the domain, every pose
+ * kind, with and without rates; each target forced by the _isa_ variants. */
+START_TEST(test_eval_n_body_origin_positions_equal_eval)
+{
+    enum { NK = 14, NS = 300 };
+    static double ts[NS];
+    static rot_pose pa[NS];
+    static rot_vec3 va[NS], wa[NS];
+    t_rng rng = {2718};
+    double times[NK];
+    rot_pose keys[NK];
+    random_keys(&rng, NK, times, keys);
+    size_t ns = 0;
+    ts[ns++] = times[0] - 0.25 * (times[1] - times[0]);
+    for (int i = 0; i + 1 < NK && ns < NS; i++) {
+        /* segment i: 1 .. 11 samples, the 12th segment 90 (past a block) */
+        int per = i == 11 ? 90 : 1 + (i * 5) % 11;
+        double h = times[i + 1] - times[i];
+        for (int j = 0; j < per && ns < NS; j++)
+            ts[ns++] = j == 0 && i % 3 == 0 ? times[i] : times[i] + h * (j + 0.5) / per;
+    }
+    ts[ns++] = times[NK - 1];
+    ts[ns++] = times[NK - 1] + 0.3 * (times[NK - 1] - times[NK - 2]);
+    ck_assert_uint_lt(ns, NS);
+    size_t checked = 0;
+    FOR_KINDS_WITH_STEP(kind)
+        for (int ext = 0; ext < 2; ext++) {
+            size_t n = kind == ROT_CURVE_SPLINE_RECURSIVE ? 5 : NK;
+            size_t m = ns;
+            if (n < NK) /* the samples up to t_{n-1}, plus one beyond */
+                for (m = 0; m < ns && ts[m] <= times[n - 1]; m++) {
+                }
+            rot_pose_curve_options o = ROT_POSE_CURVE_OPTIONS_INIT;
+            o.rotation.extrapolate =
+                ext ? ROT_CURVE_EXTRAPOLATE_EXTEND : ROT_CURVE_EXTRAPOLATE_CLAMP;
+            rot_pose_curve *pc = NULL;
+            ck_assert_int_eq(
+                rot_pose_curve_create_ex((rot_curve_kind)kind, times, keys, n, &o, &pc), ROT_OK);
+            for (int rates = 0; rates < 2; rates++) {
+                ck_assert_int_eq(rot_pose_curve_eval_n(pc, ts, m, pa, rates ? va : NULL,
+                                                       rates ? wa : NULL),
+                                 ROT_OK);
+                for (size_t i = 0; i < m; i++) {
+                    rot_pose pe;
+                    rot_vec3 ve, we;
+                    ck_assert_int_eq(rot_pose_curve_eval(pc, ts[i], &pe, &ve, &we), ROT_OK);
+                    ck_assert_msg(memcmp(&pe.t, &pa[i].t, sizeof pe.t) == 0,
+                                  "kind %d ext %d rates %d t[%zu] = %.17g: t differs by %g",
+                                  kind, ext, rates, i, ts[i], t_vec_diff(&pe.t, &pa[i].t));
+                    if (rates)
+                        ck_assert_msg(memcmp(&ve, &va[i], sizeof ve) == 0,
+                                      "kind %d ext %d sample %zu: velocity differs by %g", kind,
+                                      ext, i, t_vec_diff(&ve, &va[i]));
+                    checked++;
+                }
+            }
+            rot_pose_curve_free(pc);
+        }
+    ck_assert_uint_gt(checked, 6u * 2u * 2u * 40u);
+}
+END_TEST
+
 /* Segment search at random, sorted and reversed times over very uneven
  * knots (geometric spacing over six decades): a piecewise linear path
  * (SLERP kind, identity rotations) must equal the linear interpolation of
@@ -2057,6 +2126,7 @@ static Suite *pose_curve_suite(void)
     ADD_CASE_T(s, test_eval_n_matches_eval, 120);
     ADD_CASE_T(s, test_eval_n_rotations_equal_curve_eval_n, 120);
     ADD_CASE_T(s, test_eval_n_body_point_composition, 120);
+    ADD_CASE_T(s, test_eval_n_body_origin_positions_equal_eval, 60);
     ADD_CASE_T(s, test_segment_search, 120);
     ADD_CASE_T(s, test_single_key, 120);
     ADD_CASE_T(s, test_create_bad_input, 120);
