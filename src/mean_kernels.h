@@ -159,6 +159,10 @@ int rot_i_samples_ok(const rot_quat *in, size_t n);
 /* src/smooth_window.c */
 rot_status rot_i_window_svd(const rot_quat *q, const double *w, size_t n,
                             const rot_i_mean_params *p, rot_quat *out, rot_mean_info *info);
+/* rot_smooth_ex takes rot_i_smooth_svd_batch up to width 2 ROT_I_SVD_BATCH_H + 1. */
+#define ROT_I_SVD_BATCH_H 15
+rot_status rot_i_smooth_svd_batch(const rot_quat *in, size_t n, const double *w, size_t width,
+                                  rot_quat *out, size_t *index);
 rot_status rot_i_window_karcher(const rot_quat *q, const double *w, size_t n,
                                 const rot_i_mean_params *p, rot_quat *out,
                                 rot_mean_info *info);

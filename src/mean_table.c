@@ -19,7 +19,7 @@ const rot_i_mean_method rot_i_mean_methods[ROT_MEAN_METHOD_COUNT] = {
                        ROT_I_MEAN_OWN_CHECK | ROT_I_MEAN_SCALE_W | ROT_I_MEAN_SIGN_CHAIN,
                        sizeof(uint64_t), rot_i_smooth_quat_chain, 2 * ROT_I_CHAIN_H + 1},
     [ROT_MEAN_SVD] = {"svd", rot_i_mean_svd_kernel, rot_i_window_svd, ROT_I_MEAN_SCALE_W, 0,
-                      NULL, 0},
+                      rot_i_smooth_svd_batch, 2 * ROT_I_SVD_BATCH_H + 1},
     [ROT_MEAN_MEDIAN] = {"median", rot_i_mean_median_kernel, NULL,
                          ROT_I_MEAN_ITERATIVE | ROT_I_MEAN_SCALE_W, 0, NULL, 0},
 };
