@@ -883,6 +883,145 @@ START_TEST(test_method_values)
 }
 END_TEST
 
+/* ---- SVD: rot_smooth_ex's pair loop against the streaming window and an
+ * independent eigenvector ------------------------------------------------
+ * rot_smooth_ex takes full SVD windows two at a time in lanes
+ * (src/smooth_window.c); the streaming smoother one at a time. Over a
+ * sequence of several blocks with a smooth section (one power step, the
+ * rule's loop skipped), a wider one (several steps or the SVD itself),
+ * samples far from unit norm and random signs, each output must equal the
+ * streaming one bit for bit and the top eigenvector of M = sum w q q^T
+ * (the q-method; Markley 1988), here by 400 power steps in long double from
+ * the centre sample, to 1e-14 rad. An outlier more than pi/2 from its
+ * windows' means must stop both at the same window, with the same outputs
+ * before it. */
+static double ref_svd_angle(const rot_quat *in, size_t n, const double *w, size_t width, size_t k,
+                            rot_quat got)
+{
+    size_t h = width / 2, lo = k >= h ? k - h : 0, hi = k + h < n ? k + h : n - 1;
+    long double m[4][4] = {{0}};
+    for (size_t j = lo; j <= hi; j++) {
+        long double u[4] = {in[j].x, in[j].y, in[j].z, in[j].w};
+        long double nn = sqrtl(u[0] * u[0] + u[1] * u[1] + u[2] * u[2] + u[3] * u[3]);
+        long double wj = w ? w[j + h - k] : 1.0;
+        for (int a = 0; a < 4; a++)
+            for (int b = 0; b < 4; b++)
+                m[a][b] += wj * (u[a] / nn) * (u[b] / nn);
+    }
+    long double x[4] = {in[k].x, in[k].y, in[k].z, in[k].w};
+    for (int it = 0; it < 400; it++) {
+        long double y[4] = {0, 0, 0, 0}, s = 0;
+        for (int a = 0; a < 4; a++) {
+            for (int b = 0; b < 4; b++)
+                y[a] += m[a][b] * x[b];
+            s += y[a] * y[a];
+        }
+        s = sqrtl(s);
+        for (int a = 0; a < 4; a++)
+            x[a] = y[a] / s;
+    }
+    long double e2 = 0; /* |x - sign(d) got|, the chord: the angle for small ones */
+    long double sg = x[0] * got.x + x[1] * got.y + x[2] * got.z + x[3] * got.w < 0 ? -1 : 1;
+    long double g[4] = {got.x, got.y, got.z, got.w};
+    for (int a = 0; a < 4; a++)
+        e2 += (x[a] - sg * g[a]) * (x[a] - sg * g[a]);
+    return (double)(2.0L * sqrtl(e2)); /* rotation angle ~ twice the S^3 chord */
+}
+
+START_TEST(test_svd_pairs_match_stream_and_eigenvector)
+{
+    enum { N = 700 };
+    t_rng r = {777};
+    rot_quat *in = malloc(N * sizeof *in), *a = malloc(N * sizeof *a);
+    ck_assert(in && a);
+    rot_quat q = t_rng_quat(&r);
+    for (int k = 0; k < N; k++) {
+        double step = k >= 300 && k < 420 ? 0.08 : 0.01;
+        rot_vec3 v = {step * t_rng_normal(&r), step * t_rng_normal(&r), step * t_rng_normal(&r)};
+        rot_quat d;
+        rot_quat_from_rotvec(&v, &d);
+        q = qmul(q, d);
+        rot_vec3 e = {0.005 * t_rng_normal(&r), 0.005 * t_rng_normal(&r),
+                      0.005 * t_rng_normal(&r)};
+        rot_quat noise;
+        rot_quat_from_rotvec(&e, &noise);
+        in[k] = qmul(q, noise);
+        if (t_rng_uniform(&r) < 0.4)
+            in[k] = rot_i_qneg(in[k]);
+        double sc = k >= 500 && k < 530 ? 1e-3 * (1.0 + (double)(k % 7)) : 1.0;
+        in[k] = rot_i_quat(sc * in[k].x, sc * in[k].y, sc * in[k].z, sc * in[k].w);
+    }
+    const size_t widths[4] = {3, 5, 9, 31};
+    double kw[31];
+    for (int wi = 0; wi < 4; wi++) {
+        size_t width = widths[wi];
+        for (int ki = 0; ki < 4; ki++) {
+            const double *w = NULL;
+            if (ki > 0) {
+                rot_smooth_kernel_binomial(width, kw);
+                if (ki == 2) /* zero ends: the smallest non-zero weight is inside */
+                    kw[0] = kw[width - 1] = 0.0;
+                if (ki == 3) /* tiny ends: the rule's loop is not skipped */
+                    kw[0] = kw[width - 1] = 1e-9;
+                w = kw;
+            }
+            if (ki == 2 && width == 3)
+                continue; /* two zero ends of three leave truncated windows no weight */
+            stream_matches(ROT_SMOOTH_SVD, in, N, w, width);
+            ck_assert_int_eq(rot_smooth_ex(ROT_SMOOTH_SVD, in, N, w, width, NULL, a, NULL),
+                             ROT_OK);
+            for (size_t k = 0; k < N; k++) {
+                double err = ref_svd_angle(in, N, w, width, k, a[k]);
+                if (!(err <= 1e-14))
+                    ck_abort_msg("width %zu kernel %d k %zu: %g rad from the eigenvector",
+                                 width, ki, k, err);
+                ck_assert(a[k].w >= 0.0);
+            }
+        }
+    }
+    /* an outlier 2.2 rad off the path at sample 260 */
+    rot_vec3 big = {0.0, 2.2, 0.0};
+    rot_quat bq;
+    rot_quat_from_rotvec(&big, &bq);
+    in[260] = qmul(in[260], bq);
+    rot_quat *b = malloc((N + 31) * sizeof *b);
+    ck_assert(b);
+    for (int wi = 0; wi < 4; wi++) {
+        size_t width = widths[wi];
+        rot_smooth_kernel_binomial(width, kw);
+        for (int ki = 0; ki < 2; ki++) {
+            const double *w = ki ? kw : NULL;
+            for (size_t k = 0; k < N; k++)
+                a[k] = b[k] = rot_i_quat(7, 7, 7, 7);
+            rot_smooth_info ia, ib;
+            rot_status sa = rot_smooth_ex(ROT_SMOOTH_SVD, in, N, w, width, NULL, a, &ia);
+            ck_assert_int_eq(sa, ROT_EDEGENERATE);
+            ck_assert_uint_ge(ia.index, 260 - width / 2);
+            ck_assert_uint_le(ia.index, 260 + width / 2);
+            rot_smoother *s = NULL;
+            ck_assert_int_eq(rot_smoother_create(ROT_SMOOTH_SVD, w, width, NULL, &s), ROT_OK);
+            size_t got = 0, c = 0;
+            rot_status sb = ROT_OK;
+            for (size_t k = 0; k < N && sb == ROT_OK; k++) {
+                sb = rot_smoother_push(s, &in[k], &b[got], &c, &ib);
+                if (sb == ROT_OK)
+                    got += c;
+            }
+            ck_assert_int_eq(sb, ROT_EDEGENERATE);
+            ck_assert_uint_eq(ib.index, ia.index);
+            ck_assert_uint_eq(got, ia.index);
+            ck_assert(memcmp(a, b, got * sizeof *a) == 0);
+            for (size_t k = ia.index; k < N; k++)
+                ck_assert_double_eq(a[k].x, 7.0);
+            rot_smoother_free(s);
+        }
+    }
+    free(in);
+    free(a);
+    free(b);
+}
+END_TEST
+
 static Suite *smooth_suite(void)
 {
     Suite *s = suite_create("smooth");
@@ -899,6 +1038,7 @@ static Suite *smooth_suite(void)
     ADD_CASE(s, test_quat_chain_matches_definition);
     ADD_CASE_T(s, test_tum_noisy_trajectory, 120);
     ADD_CASE(s, test_stream_equals_batch_gaussian9);
+    ADD_CASE(s, test_svd_pairs_match_stream_and_eigenvector);
     ADD_CASE(s, test_options_scheme);
     ADD_CASE(s, test_method_values);
     return s;
