@@ -1687,7 +1687,7 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  *     rescaled kernel, if one is needed, and for QUAT their chain signs, 8
  *     bytes per slot) on the stack up to width 32 and allocates them once
  *     above. QUAT up to width 31 uses a block buffer of about 10 KB of
- *     stack instead.
+ *     stack instead, SVD up to width 31 one of about 5 KB.
  *   - QUAT fast path: samples are stored once with a sign chained to their
  *     neighbour's; a full window whose every link passes a chain test
  *     (|u_i . u_(i-1)| > 1 - 0.99 (1 - cos((pi/4 - 5e-10)/2)) / h^2) is
@@ -1702,7 +1702,13 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  *     eigenvalues sum to at most W - mu, which bounds both l2/l1 and the
  *     start's angle to e) once tan of the angle to e is below 2^-56 (one
  *     step for a window of spread ~0.02 rad); windows with l2/l1 possibly
- *     above 1/4 go to the SVD itself, which decides.
+ *     above 1/4 go to the SVD itself, which decides. M is kept as its 10
+ *     distinct entries; rot_smooth_ex up to width 31 takes neighbouring
+ *     full windows two at a time in the lanes of one vector (the same
+ *     operations per window, so the same bits as the streaming smoother).
+ *     Where W - mu is below a quarter of the smallest non-zero weight,
+ *     every sample is provably within pi/6 of the result and the window
+ *     rule's per-sample test is skipped (it would pass).
  *   - KARCHER runs rot_mean's KARCHER kernel on each window (the rational
  *     Log above, two samples at a time; the same operations in the batch
  *     and the streaming smoother, so the same bits), from the window's
