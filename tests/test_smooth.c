@@ -901,14 +901,16 @@ static double ref_svd_angle(const rot_quat *in, size_t n, const double *w, size_
     size_t h = width / 2, lo = k >= h ? k - h : 0, hi = k + h < n ? k + h : n - 1;
     long double m[4][4] = {{0}};
     for (size_t j = lo; j <= hi; j++) {
-        long double u[4] = {in[j].x, in[j].y, in[j].z, in[j].w};
+        long double u[4] = {(long double)in[j].x, (long double)in[j].y, (long double)in[j].z,
+                            (long double)in[j].w};
         long double nn = sqrtl(u[0] * u[0] + u[1] * u[1] + u[2] * u[2] + u[3] * u[3]);
-        long double wj = w ? w[j + h - k] : 1.0;
+        long double wj = (long double)(w ? w[j + h - k] : 1.0);
         for (int a = 0; a < 4; a++)
             for (int b = 0; b < 4; b++)
                 m[a][b] += wj * (u[a] / nn) * (u[b] / nn);
     }
-    long double x[4] = {in[k].x, in[k].y, in[k].z, in[k].w};
+    long double x[4] = {(long double)in[k].x, (long double)in[k].y, (long double)in[k].z,
+                        (long double)in[k].w};
     for (int it = 0; it < 400; it++) {
         long double y[4] = {0, 0, 0, 0}, s = 0;
         for (int a = 0; a < 4; a++) {
@@ -921,8 +923,9 @@ static double ref_svd_angle(const rot_quat *in, size_t n, const double *w, size_
             x[a] = y[a] / s;
     }
     long double e2 = 0; /* |x - sign(d) got|, the chord: the angle for small ones */
-    long double sg = x[0] * got.x + x[1] * got.y + x[2] * got.z + x[3] * got.w < 0 ? -1 : 1;
-    long double g[4] = {got.x, got.y, got.z, got.w};
+    long double g[4] = {(long double)got.x, (long double)got.y, (long double)got.z,
+                        (long double)got.w};
+    long double sg = x[0] * g[0] + x[1] * g[1] + x[2] * g[2] + x[3] * g[3] < 0 ? -1 : 1;
     for (int a = 0; a < 4; a++)
         e2 += (x[a] - sg * g[a]) * (x[a] - sg * g[a]);
     return (double)(2.0L * sqrtl(e2)); /* rotation angle ~ twice the S^3 chord */
