@@ -298,7 +298,8 @@ rot_status rot_i_smooth_svd_batch(const rot_quat *in, size_t n, const double *w,
         while (k + h < i1) {
             int rule = 0;
             rot_quat ra, rb;
-            const rot_quat *wa = v + (k - h - base), *wb = wa + 1;
+            /* (a full window's start is formed only once k >= h) */
+            const rot_quat *wa = k >= h ? v + (k - h - base) : v, *wb = wa + 1;
             if (k >= h && k + 1 + h < i1 && wfull > 0.0 &&
                 svd_pair(wa, wb, w, width, h, iw, rule_g, &ra, &rb, &rule) &&
                 (rule ||
