@@ -70,6 +70,7 @@ set(ROTKIT_SOURCES
 # targets compile none of them.
 set(ROTKIT_AVX2_SOURCES
   src/pose_curve_avx2.c
+  src/simd/mean_avx2.c
   src/simd/slerp_avx2.c
 )
 list(TRANSFORM ROTKIT_SOURCES PREPEND "${PROJECT_SOURCE_DIR}/")

@@ -7,6 +7,7 @@
  * say how the code meets them.
  */
 #include "mean_kernels.h"
+#include "simd/mean_lanes.h"
 #include "simd/quat4.h"
 
 /* cos(pi/4): |q . r| above it means q is within a rotation of pi/2 of r. */
@@ -184,17 +185,17 @@ static inline void quat_acc_add(quat_acc *acc, rot_quat a, double wk, rot_quat r
 /* One block of nearly unit samples, without branches: 1/|q| by the
  * series whatever |q| (the largest | |q|^2 - 1 | goes to emax; a block
  * where it exceeds 2^-20 is summed again with quat_acc_add), and instead of
- * min |q^ . r| the margin min (q.r)^2 - T^2 |q|^2, T = COS_FAST, which is
- * > 0 exactly when every |q^ . r| > T. Two samples at a time, one per lane
- * of the pair API (simd/quat4.h), two pairs per step into two sets of sums, so
- * the additions form four dependency chains; the sets, then the lanes, are
- * added at the end, then an odd last sample. A NaN
- * or Inf sample makes the sum non-finite, and emax then infinite. */
-#define COS_FAST (COS_QUARTER_PI + 1e-12)
+ * min |q^ . r| the margin min (q.r)^2 - T^2 |q|^2, T = ROT_I_QUAT_COS_FAST,
+ * which is > 0 exactly when every |q^ . r| > T. The pairs go through a
+ * block kernel (simd/mean_lanes.h states its operations: four addition
+ * chains, the same bits on every target); this portable one takes two
+ * samples at a time, one per lane of the pair API (simd/quat4.h), two pairs
+ * per step into two sets of sums (chains 0, 1 and 2, 3), the sets, then
+ * the lanes, added at the end. quat_block_unit adds the odd last sample.
+ * A NaN or Inf sample makes the sum non-finite, and emax then infinite. */
+#define COS_FAST ROT_I_QUAT_COS_FAST
 
-typedef struct quat_block {
-    double x, y, z, w, margin, emax;
-} quat_block;
+typedef rot_i_quat_block quat_block;
 
 /* weighted is a constant at each call, so each loop is compiled without
  * the tests of the other. */
@@ -261,9 +262,33 @@ static inline quat_block quat_block_lanes(const rot_quat *q, const double *w, si
                     rot_i_d2_lane0(sw) + rot_i_d2_lane1(sw),
                     m0 < m1 ? m0 : m1,
                     e0 > e1 ? e0 : e1};
+    return o;
+}
+
+/* The block kernel of the dispatch target, then the odd last sample. */
+static quat_block quat_block_unit(const rot_quat *q, const double *w, size_t b, size_t end,
+                                  rot_quat r, rot_i_isa_t isa)
+{
+    quat_block o;
+    switch (isa) {
+    case ROT_I_ISA_AVX2:
+#if ROT_I_BUILD_AVX2
+        if (rot_i_quat_block_avx2(q, w, b, end, r, &o))
+            break;
+        /* not clean: the portable kernel decides (same sums) */
+#endif
+        /* fall through */
+    case ROT_I_ISA_SSE2: /* the pair API is SSE2 in such a build */
+    case ROT_I_ISA_SCALAR:
+    case ROT_I_ISA_COUNT:
+        o = w ? quat_block_lanes(q, w, b, end, r, 1) : quat_block_lanes(q, NULL, b, end, r, 0);
+        break;
+    }
+    size_t k = b + ((end - b) & ~(size_t)1);
     if (k < end) {
+        const double t2 = COS_FAST * COS_FAST;
         rot_quat a = q[k];
-        double wk = weighted ? w[k] : 1.0;
+        double wk = rot_i_weight_at(w, k);
         double n2 = a.x * a.x + a.y * a.y + a.z * a.z + a.w * a.w;
         double d = a.x * r.x + a.y * r.y + a.z * r.z + a.w * r.w;
         double e = n2 - 1.0, ae = fabs(e);
@@ -281,12 +306,6 @@ static inline quat_block quat_block_lanes(const rot_quat *q, const double *w, si
     if (!(isfinite(o.x) && isfinite(o.y) && isfinite(o.z) && isfinite(o.w)))
         o.emax = (double)INFINITY;
     return o;
-}
-
-static quat_block quat_block_unit(const rot_quat *q, const double *w, size_t b, size_t end,
-                                  rot_quat r)
-{
-    return w ? quat_block_lanes(q, w, b, end, r, 1) : quat_block_lanes(q, NULL, b, end, r, 0);
 }
 
 static rot_status mean_quat(const rot_quat *q, const double *w, size_t n, rot_quat *out)
@@ -308,9 +327,10 @@ static rot_status mean_quat(const rot_quat *q, const double *w, size_t n, rot_qu
      * safe range (those go to the careful path). */
     rot_quat s = {0, 0, 0, 0};
     int fast_ok = 1, scale_ok = 1;
+    const rot_i_isa_t isa = rot_i_isa();
     for (size_t b = 0; b < n; b += ROT_I_MEAN_BLOCK) {
         size_t end = n - b > ROT_I_MEAN_BLOCK ? b + ROT_I_MEAN_BLOCK : n;
-        quat_block qb = quat_block_unit(q, w, b, end, r);
+        quat_block qb = quat_block_unit(q, w, b, end, r, isa);
         if (qb.emax <= 0x1p-20) {
             fast_ok &= qb.margin > 0.0;
         } else {

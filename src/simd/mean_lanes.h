@@ -1,0 +1,49 @@
+/*
+ * simd/mean_lanes.h -- what the QUAT mean's one-pass block kernels share
+ * (not installed): the block result, the alignment threshold, and the
+ * per-target block kernels (src/mean_quat.c has the portable one, the
+ * reference; src/simd/mean_avx2.c the AVX2 one).
+ *
+ * A block kernel sums the samples q[b .. b + 2 floor((end - b) / 2)) of one
+ * block (the pairs; the odd last sample is added by the caller), each
+ * nearly unit sample aligned to r and scaled by 1/|q| from its series:
+ *   f_k = sign(q_k . r) w_k (1 - e_k (1/2 - 3/8 e_k)),  e_k = |q_k|^2 - 1,
+ *   |q|^2 = ((x x + y y) + z z) + w w,  q . r likewise, in that order;
+ * sample b + j goes to chain j % 4, a last pair (two or three samples
+ * left) to chains 0 and 1; each chain adds f_k q_k in sample order, and the
+ * block's sum is (c0 + c2) + (c1 + c3), component by component. Every
+ * target does exactly these IEEE operations (no fused multiply-add), so
+ * the sums have the same bits on every target. The decisions (emax: the
+ * largest | |q|^2 - 1 |; margin: the smallest (q.r)^2 - T^2 |q|^2 over
+ * samples of non-zero weight, T = ROT_I_QUAT_COS_FAST) are the same too.
+ */
+#ifndef ROTKIT_SIMD_MEAN_LANES_H
+#define ROTKIT_SIMD_MEAN_LANES_H
+
+#include "rotkit.h"
+#include "simd/dispatch.h"
+
+#include <stddef.h>
+
+/* cos(pi/4) + 1e-12: |q^ . r| above it means q is within a rotation of
+ * pi/2 of r, with a margin for rounding. */
+#define ROT_I_QUAT_COS_FAST (0.70710678118654752440 + 1e-12)
+
+typedef struct rot_i_quat_block {
+    double x, y, z, w; /* the block's sum (pairs only) */
+    double margin;     /* smallest (q.r)^2 - T^2 |q|^2, weight > 0 (1 if none) */
+    double emax;       /* largest | |q|^2 - 1 | (0 if none) */
+} rot_i_quat_block;
+
+#if ROT_I_BUILD_AVX2
+/* The AVX2 block kernel (w NULL: all weights 1; only when rot_i_isa() is
+ * ROT_I_ISA_AVX2). Returns 1 when the block is clean: the portable kernel
+ * would find margin > 0 and emax <= 2^-20; then *o holds the sums (the
+ * portable kernel's bits), margin 1 and emax 0 (decisions unchanged by
+ * them). Returns 0 otherwise (a sample not nearly unit, too far from r,
+ * NaN): the caller runs the portable kernel on that block. */
+int rot_i_quat_block_avx2(const rot_quat *q, const double *w, size_t b, size_t end, rot_quat r,
+                          rot_i_quat_block *o);
+#endif
+
+#endif /* ROTKIT_SIMD_MEAN_LANES_H */
