@@ -80,12 +80,12 @@ rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q, const double *
 
     if (!(row->flags & ROT_I_MEAN_OWN_CHECK) || active == 1) {
         /* Every sample must be a rotation, even those of weight 0. (QUAT
-         * finds bad samples inside its single pass.) */
-        for (size_t k = 0; k < n; k++) {
-            rot_quat u;
-            if (!rot_i_quat_normalize(q[k], &u))
-                return ROT_EDOM;
-        }
+         * finds bad samples inside its single pass.) One branch-free pass
+         * over the squared norms (src/smooth.c), not a normalisation of
+         * each sample: it refuses exactly what rot_i_quat_normalize
+         * refuses. */
+        if (!rot_i_samples_ok(q, n))
+            return ROT_EDOM;
     }
     if (active == 1) {
         /* One sample that counts: it is the mean for every method. */

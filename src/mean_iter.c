@@ -4,6 +4,7 @@
  * stated in rotkit.h, section "averaging and smoothing".
  */
 #include "mean_kernels.h"
+#include "simd/mean_lanes.h"
 #include "simd/quat4.h"
 #include "so3_coefs.h"
 
@@ -122,6 +123,18 @@ static inline void karcher_log2(rot_i_d2 x, rot_i_d2 y, rot_i_d2 z, rot_i_d2 w, 
 static void karcher_block(const rot_quat *q, const double *w, size_t b, size_t end,
                           rot_quat mc, rot_vec3 *out, double *bmax_out)
 {
+    switch (rot_i_isa()) {
+    case ROT_I_ISA_AVX2:
+#if ROT_I_BUILD_AVX2
+        /* four at a time, the same bits (simd/mean_lanes.h) */
+        rot_i_karcher_block_avx2(q, w, b, end, mc, karcher_log, out, bmax_out);
+        return;
+#endif
+    case ROT_I_ISA_SSE2:
+    case ROT_I_ISA_SCALAR:
+    case ROT_I_ISA_COUNT:
+        break;
+    }
     rot_i_d2 ax = rot_i_d2_splat(mc.x), ay = rot_i_d2_splat(mc.y);
     rot_i_d2 az = rot_i_d2_splat(mc.z), aw = rot_i_d2_splat(mc.w);
     rot_i_d2 sx = rot_i_d2_splat(0.0), sy = sx, sz = sx, tm = sx;

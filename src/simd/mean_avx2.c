@@ -1,12 +1,15 @@
 /*
- * simd/mean_avx2.c -- the QUAT mean's one-pass block kernel on AVX2: four
- * samples per step, lane j of every accumulator is chain j of
- * simd/mean_lanes.h (so the sums have the scalar reference's bits).
- * Compiled with -mavx2 -mfma (CMake's ROTKIT_AVX2_SOURCES), called only
- * when the dispatch chose AVX2. No fused multiply-add (contraction is off
- * and none is written).
+ * simd/mean_avx2.c -- the means' block kernels on AVX2, four samples per
+ * step (see simd/mean_lanes.h for what each one promises):
+ *   QUAT     lane j of every accumulator is chain j of the portable kernel;
+ *   KARCHER  the portable kernel's two chains (even and odd offsets), each
+ *            step adding its first pair, then its second.
+ * Both give the portable kernels' bits. Compiled with -mavx2 -mfma
+ * (CMake's ROTKIT_AVX2_SOURCES), called only when the dispatch chose AVX2.
+ * No fused multiply-add (contraction is off and none is written).
  */
 #include "internal.h"
+#include "numerics.h"
 
 #include "simd/mean_lanes.h"
 
@@ -149,6 +152,150 @@ int rot_i_quat_block_avx2(const rot_quat *q, const double *w, size_t b, size_t e
 {
     return w ? block4(q, w, b, end, r, 1, o) : block4(q, NULL, b, end, r, 0, o);
 }
+
+/* ---- KARCHER: w_k Log(mc q_k) summed, max |Log|^2 ------------------------ */
+
+#define KA_MUL(a, b) _mm256_mul_pd(a, b)
+#define KA_ADD(a, b) _mm256_add_pd(a, b)
+#define KA_K(a) _mm256_set1_pd(a)
+
+/* The logs of mc q_k for the four (or two, repeated) samples in bx..bw:
+ * the Hamilton product as rot_i_qmul and the rational Log as
+ * rot_i_quat_log_rat, lane by lane (the portable lanes' operations, in
+ * their order). Returns the lanes' range mask (rot_i_quat_log_rat_ok) as
+ * 4 bits. */
+static inline int karcher_log4(rot_quat mc, __m256d bx, __m256d by, __m256d bz, __m256d bw,
+                               __m256d *lx, __m256d *ly, __m256d *lz, __m256d *t2)
+{
+    const __m256d ax = _mm256_set1_pd(mc.x), ay = _mm256_set1_pd(mc.y);
+    const __m256d az = _mm256_set1_pd(mc.z), aw = _mm256_set1_pd(mc.w);
+    __m256d x = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(aw, bx), _mm256_mul_pd(ax, bw)),
+                              _mm256_sub_pd(_mm256_mul_pd(ay, bz), _mm256_mul_pd(az, by)));
+    __m256d y = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(aw, by), _mm256_mul_pd(ay, bw)),
+                              _mm256_sub_pd(_mm256_mul_pd(az, bx), _mm256_mul_pd(ax, bz)));
+    __m256d z = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(aw, bz), _mm256_mul_pd(az, bw)),
+                              _mm256_sub_pd(_mm256_mul_pd(ax, by), _mm256_mul_pd(ay, bx)));
+    __m256d w = _mm256_sub_pd(_mm256_sub_pd(_mm256_mul_pd(aw, bw), _mm256_mul_pd(ax, bx)),
+                              _mm256_add_pd(_mm256_mul_pd(ay, by), _mm256_mul_pd(az, bz)));
+    __m256d s = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y)),
+                              _mm256_mul_pd(z, z));
+    __m256d c = _mm256_mul_pd(w, w);
+    __m256d n2 = _mm256_add_pd(s, c);
+    __m256d in = _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(n2, _mm256_set1_pd(0.5), _CMP_GT_OQ),
+                                             _mm256_cmp_pd(n2, _mm256_set1_pd(2.0), _CMP_LT_OQ)),
+                               _mm256_cmp_pd(s, c, _CMP_LE_OQ));
+    __m256d pt, qt;
+    ROT_I_ATANC_RAT_HOM_OPS(__m256d, KA_MUL, KA_ADD, KA_K, s, c, pt, qt);
+    __m256d f = _mm256_div_pd(_mm256_mul_pd(_mm256_set1_pd(2.0), pt), _mm256_mul_pd(w, qt));
+    *t2 = _mm256_mul_pd(_mm256_mul_pd(f, f), s);
+    *lx = _mm256_mul_pd(x, f);
+    *ly = _mm256_mul_pd(y, f);
+    *lz = _mm256_mul_pd(z, f);
+    return _mm256_movemask_pd(in);
+}
+
+static inline double lane_of(__m256d v, int i)
+{
+    double a[4];
+    _mm256_storeu_pd(a, v);
+    return a[i];
+}
+
+/* A pair (lanes 2j, 2j + 1) not both in range: both from slow, as the
+ * portable kernel does. */
+static void karcher_fix_pair(const rot_quat *q, size_t k, int j, rot_quat mc,
+                             rot_i_karcher_log_fn slow, __m256d *lx, __m256d *ly, __m256d *lz,
+                             __m256d *t2)
+{
+    double x[4], y[4], z[4], t[4];
+    _mm256_storeu_pd(x, *lx);
+    _mm256_storeu_pd(y, *ly);
+    _mm256_storeu_pd(z, *lz);
+    _mm256_storeu_pd(t, *t2);
+    for (int i = 2 * j; i < 2 * j + 2; i++) {
+        rot_vec3 v = slow(rot_i_qmul(mc, q[k + (size_t)i]), &t[i]);
+        x[i] = v.x, y[i] = v.y, z[i] = v.z;
+    }
+    *lx = _mm256_loadu_pd(x);
+    *ly = _mm256_loadu_pd(y);
+    *lz = _mm256_loadu_pd(z);
+    *t2 = _mm256_loadu_pd(t);
+}
+
+void rot_i_karcher_block_avx2(const rot_quat *q, const double *w, size_t b, size_t end,
+                              rot_quat mc, rot_i_karcher_log_fn slow, rot_vec3 *out,
+                              double *bmax_out)
+{
+    const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
+    /* the portable kernel's two chains: lane 0 even offsets, lane 1 odd */
+    __m128d sx = _mm_setzero_pd(), sy = sx, sz = sx;
+    __m256d tm = zero;
+    const double *p = &q[0].x;
+    size_t k = b;
+    while (k + 2 <= end) {
+        int four = k + 4 <= end;
+        __m256d bx, by, bz, bw, lx, ly, lz, t2, wk;
+        if (four)
+            load4(p + 4 * k, &bx, &by, &bz, &bw);
+        else
+            load2(p + 4 * k, &bx, &by, &bz, &bw);
+        int ok = karcher_log4(mc, bx, by, bz, bw, &lx, &ly, &lz, &t2);
+        if ((ok & 3) != 3)
+            karcher_fix_pair(q, k, 0, mc, slow, &lx, &ly, &lz, &t2);
+        if (four && (ok & 12) != 12)
+            karcher_fix_pair(q, k, 1, mc, slow, &lx, &ly, &lz, &t2);
+        if (!w)
+            wk = one;
+        else if (four)
+            wk = _mm256_loadu_pd(w + k);
+        else
+            wk = _mm256_broadcast_pd((const __m128d *)(const void *)(w + k));
+        __m256d live = _mm256_cmp_pd(wk, zero, _CMP_GT_OQ);
+        /* a zero weight adds nothing (the sums stay exact: 0 * finite) */
+        lx = _mm256_blendv_pd(zero, lx, live);
+        ly = _mm256_blendv_pd(zero, ly, live);
+        lz = _mm256_blendv_pd(zero, lz, live);
+        t2 = _mm256_blendv_pd(zero, t2, live);
+        __m256d vx = _mm256_mul_pd(wk, lx), vy = _mm256_mul_pd(wk, ly);
+        __m256d vz = _mm256_mul_pd(wk, lz);
+        sx = _mm_add_pd(sx, _mm256_castpd256_pd128(vx));
+        sy = _mm_add_pd(sy, _mm256_castpd256_pd128(vy));
+        sz = _mm_add_pd(sz, _mm256_castpd256_pd128(vz));
+        if (four) {
+            sx = _mm_add_pd(sx, _mm256_extractf128_pd(vx, 1));
+            sy = _mm_add_pd(sy, _mm256_extractf128_pd(vy, 1));
+            sz = _mm_add_pd(sz, _mm256_extractf128_pd(vz, 1));
+        }
+        /* the portable select t2 > tm ? t2 : tm (maxpd, a NaN t2 is
+         * dropped); two repeated lanes change no maximum */
+        tm = _mm256_max_pd(t2, tm);
+        k += four ? 4 : 2;
+    }
+    rot_vec3 o = rot_i_vec3(_mm_cvtsd_f64(sx) + _mm_cvtsd_f64(_mm_unpackhi_pd(sx, sx)),
+                            _mm_cvtsd_f64(sy) + _mm_cvtsd_f64(_mm_unpackhi_pd(sy, sy)),
+                            _mm_cvtsd_f64(sz) + _mm_cvtsd_f64(_mm_unpackhi_pd(sz, sz)));
+    double bmax = 0.0;
+    for (int i = 0; i < 4; i++) {
+        double t = lane_of(tm, i);
+        bmax = t > bmax ? t : bmax;
+    }
+    for (; k < end; k++) {
+        double wk = w ? w[k] : 1.0;
+        if (wk == 0.0)
+            continue;
+        double t2;
+        rot_vec3 v = slow(rot_i_qmul(mc, q[k]), &t2);
+        o.x += wk * v.x;
+        o.y += wk * v.y;
+        o.z += wk * v.z;
+        bmax = t2 > bmax ? t2 : bmax;
+    }
+    *out = o;
+    *bmax_out = bmax;
+}
+#undef KA_MUL
+#undef KA_ADD
+#undef KA_K
 
 #else
 typedef int rot_i_mean_avx2_unused;

@@ -1,9 +1,10 @@
 /*
- * simd/mean_lanes.h -- what the QUAT mean's one-pass block kernels share
- * (not installed): the block result, the alignment threshold, and the
- * per-target block kernels (src/mean_quat.c has the portable one, the
- * reference; src/simd/mean_avx2.c the AVX2 one).
+ * simd/mean_lanes.h -- the means' per-target block kernels (not
+ * installed): the portable ones, the reference, are in src/mean_quat.c
+ * (QUAT) and src/mean_iter.c (KARCHER); src/simd/mean_avx2.c has the AVX2
+ * ones, which give the same bits.
  *
+ * QUAT.
  * A block kernel sums the samples q[b .. b + 2 floor((end - b) / 2)) of one
  * block (the pairs; the odd last sample is added by the caller), each
  * nearly unit sample aligned to r and scaled by 1/|q| from its series:
@@ -44,6 +45,20 @@ typedef struct rot_i_quat_block {
  * NaN): the caller runs the portable kernel on that block. */
 int rot_i_quat_block_avx2(const rot_quat *q, const double *w, size_t b, size_t end, rot_quat r,
                           rot_i_quat_block *o);
+
+/* KARCHER (the iteration pass of the mean, src/mean_iter.c's
+ * karcher_block): over k in [b, end), the sum of w_k Log(mc q_k) into
+ * *out and the largest |Log|^2 of a sample of non-zero weight into *bmax
+ * (0 if none). The portable kernel: pairs (k, k + 1) from b on, each Log
+ * by the rational Log in lanes (rot_i_quat_log_rat's operations) when both
+ * of the pair are in its range, else both by `slow` (its karcher_log); a
+ * weight 0 adds an exact 0; chain 0 sums the first of each pair, chain 1
+ * the second, the block's sum is c0 + c1, then an odd last sample (slow,
+ * skipped at weight 0). */
+typedef rot_vec3 (*rot_i_karcher_log_fn)(rot_quat p, double *t2);
+void rot_i_karcher_block_avx2(const rot_quat *q, const double *w, size_t b, size_t end,
+                              rot_quat mc, rot_i_karcher_log_fn slow, rot_vec3 *out,
+                              double *bmax);
 #endif
 
 #endif /* ROTKIT_SIMD_MEAN_LANES_H */
