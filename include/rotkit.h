@@ -1443,6 +1443,8 @@ ROT_API rot_status rot_curve_create_f32(rot_curve_kind kind, const float *times,
  *   - The result is written with the canonical sign: w >= 0, and where
  *     w = 0 (a half turn) the first non-zero of x, y, z positive. On error
  *     out is untouched, except ROT_ENOCONV (see rot_mean_ex).
+ *   - The same bits (result, status, rot_mean_info) on every SIMD dispatch
+ *     target (see "SIMD targets" above), for every method.
  *
  * Degenerate input. Where the method's answer is not unique the functions
  * return ROT_EDEGENERATE instead of an arbitrary rotation. The rule for each
@@ -1604,8 +1606,10 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  * QUAT: when every sample lies within a rotation of pi/2 of the first
  *   sample of non-zero weight r (|q_k . r| > cos(pi/4) + 1e-12), the data
  *   are pairwise less than pi apart and the signs sign(q_k . r) are those of
- *   e (Perron-Frobenius), so one pass suffices (two samples at a time, 1/|q|
- *   by its series for nearly unit samples, sums in blocks of 256);
+ *   e (Perron-Frobenius), so one pass suffices (1/|q| by its series for
+ *   nearly unit samples, sums in blocks of 256, four samples at a time on
+ *   AVX2 and two on the other targets, into four addition chains in the
+ *   same order on every target);
  *   otherwise M is accumulated in a second pass, its eigenvector found by
  *   cyclic Jacobi rotations, and a third pass sums.
  * KARCHER: each Log(m^* q_k) within a rotation of pi/2 (and |q_k|^2 in
@@ -1613,8 +1617,9 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  *   atan(sqrt q)/sqrt q from one (6,6) rational with positive coefficients
  *   evaluated homogeneously in (|vec|^2, w^2) (the rational of the slerp
  *   fast path): one division, no square root, no libm call, no branch,
- *   relative error a few ulp; two samples at a time in SIMD lanes, partial
- *   sums in blocks of 256. Samples farther out take the general Log (an
+ *   relative error a few ulp; four samples at a time on AVX2 and two on
+ *   the other targets (the same two addition chains on every target),
+ *   partial sums in blocks of 256. Samples farther out take the general Log (an
  *   atan2). Figures (10^6 samples in a 0.3 rad cluster, signs mixed, 3
  *   iterations, this 2-core machine, one run): 8.9x (median) to 11.6x
  *   (best) the QUAT mean of the same data (was 32x-186x).

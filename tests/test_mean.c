@@ -5,6 +5,7 @@
 #include "testutil.h"
 
 #include "internal.h"
+#include "simd/dispatch.h"
 
 #include "testutil_case.h"
 
@@ -958,6 +959,74 @@ START_TEST(test_quat_lanes_match_scalar_reference)
 }
 END_TEST
 
+/* ---- every dispatch target gives the scalar target's bits ---------------
+ * QUAT's one-pass blocks and KARCHER's iteration passes have a kernel per
+ * target (src/simd/mean_avx2.c) that promises the portable kernels' IEEE
+ * operations (simd/mean_lanes.h). Forced in turn, every available target
+ * must return the same status, the same bits of the mean and the same
+ * iteration count and final step as the scalar target, over sets that
+ * reach every part of the kernels: n from 2 to 700 (every remainder mod 4,
+ * several blocks of 256), no weights or weights with zeros, tight and wide
+ * clusters (wide ones put samples beyond pi/2 of the estimate: KARCHER's
+ * slow Log for that pair), nearly unit and far from unit samples (QUAT's
+ * exact path for that block), and a NaN or zero sample (ROT_EDOM). */
+static void mean_all_targets(rot_mean_method m, const rot_quat *q, const double *w, size_t n,
+                             int set)
+{
+    rot_quat ref = {9, 9, 9, 9};
+    rot_mean_info ref_info = {-1, -1.0};
+    ck_assert(rot_i_isa_force(ROT_I_ISA_SCALAR));
+    rot_status ref_st = rot_mean_ex(m, q, w, n, NULL, &ref, &ref_info);
+    for (int isa = 1; isa < (int)ROT_I_ISA_COUNT; isa++) {
+        if (!rot_i_isa_force((rot_i_isa_t)isa))
+            continue;
+        rot_quat got = {9, 9, 9, 9};
+        rot_mean_info info = {-1, -1.0};
+        rot_status st = rot_mean_ex(m, q, w, n, NULL, &got, &info);
+        ck_assert_msg(st == ref_st, "set %d method %d %s: status %d vs %d", set, (int)m,
+                      rot_i_isa_name((rot_i_isa_t)isa), (int)st, (int)ref_st);
+        if (memcmp(&got, &ref, sizeof got) != 0)
+            ck_abort_msg("set %d (n %zu) method %d %s: (%.17g %.17g %.17g %.17g) vs scalar "
+                         "(%.17g %.17g %.17g %.17g)",
+                         set, n, (int)m, rot_i_isa_name((rot_i_isa_t)isa), got.x, got.y, got.z,
+                         got.w, ref.x, ref.y, ref.z, ref.w);
+        ck_assert_int_eq(info.iterations, ref_info.iterations);
+        ck_assert(memcmp(&info.final_step, &ref_info.final_step, sizeof(double)) == 0);
+    }
+    rot_i_isa_reset();
+}
+
+START_TEST(test_mean_targets_same_bits)
+{
+    t_rng r = {4242};
+    enum { NMAX = 700 };
+    static rot_quat q[NMAX];
+    static double w[NMAX];
+    for (int c = 0; c < 600; c++) {
+        size_t n = 2 + (size_t)(t_rng_uniform(&r) * (c % 8 == 0 ? NMAX - 2 : 30));
+        rot_quat centre = t_rng_quat(&r);
+        double spread = c % 4 == 0 ? 0.02 : c % 4 == 1 ? 0.6 : c % 4 == 2 ? 1.2 : 1.6;
+        for (size_t k = 0; k < n; k++) {
+            q[k] = cluster_sample(&r, centre, spread);
+            double sc = c % 5 == 0 && t_rng_uniform(&r) < 0.05 ? 3.0 /* exact path */
+                                                              : 1.0 + 4e-7 * (t_rng_uniform(&r) - 0.5);
+            q[k].x *= sc, q[k].y *= sc, q[k].z *= sc, q[k].w *= sc;
+            if (t_rng_uniform(&r) < 0.5)
+                q[k] = rot_i_qneg(q[k]);
+            w[k] = t_rng_uniform(&r) < 0.2 ? 0.0 : t_rng_uniform(&r);
+        }
+        w[n / 2] = 1.0;
+        if (c % 50 == 7)
+            q[n - 1].y = NAN; /* refused: ROT_EDOM on every target */
+        if (c % 50 == 17)
+            q[0] = rot_i_quat(0, 0, 0, 0);
+        const double *wp = c % 2 ? w : NULL;
+        mean_all_targets(ROT_MEAN_QUAT, q, wp, n, c);
+        mean_all_targets(ROT_MEAN_KARCHER, q, wp, n, c);
+    }
+}
+END_TEST
+
 static Suite *mean_suite(void)
 {
     Suite *s = suite_create("mean");
@@ -986,6 +1055,7 @@ static Suite *mean_suite(void)
     ADD_CASE(s, test_method_values);
     ADD_CASE(s, test_canonical_sign_at_w0);
     ADD_CASE(s, test_quat_lanes_match_scalar_reference);
+    ADD_CASE_T(s, test_mean_targets_same_bits, 120);
     return s;
 }
 
