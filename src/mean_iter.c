@@ -117,9 +117,12 @@ static inline void karcher_log2(rot_i_d2 x, rot_i_d2 y, rot_i_d2 z, rot_i_d2 w, 
 #undef KL_K
 
 /* p += sum over k in [b, end) of w_k Log(mc q_k), *bmax = max |Log|^2 over
- * the samples of non-zero weight. Two samples at a time in lanes (two
- * partial sums, added at the end); a pair with a sample outside the
- * rational's range takes karcher_log for both. */
+ * the samples of non-zero weight. Two samples at a time in lanes; a pair
+ * with a sample outside the rational's range takes karcher_log for both.
+ * Four partial sums (simd/mean_lanes.h: sample b + j in chain j % 4, a last
+ * pair in chains 0 and 1, added (c0 + c2) + (c1 + c3)): the pairs
+ * alternate between two sets of lanes. The AVX2 kernel gives the same
+ * bits. */
 static void karcher_block(const rot_quat *q, const double *w, size_t b, size_t end,
                           rot_quat mc, rot_vec3 *out, double *bmax_out)
 {
@@ -138,6 +141,7 @@ static void karcher_block(const rot_quat *q, const double *w, size_t b, size_t e
     rot_i_d2 ax = rot_i_d2_splat(mc.x), ay = rot_i_d2_splat(mc.y);
     rot_i_d2 az = rot_i_d2_splat(mc.z), aw = rot_i_d2_splat(mc.w);
     rot_i_d2 sx = rot_i_d2_splat(0.0), sy = sx, sz = sx, tm = sx;
+    rot_i_d2 tx = sx, ty = sx, tz = sx; /* the second set: chains 2, 3 */
     const rot_i_d2 zero = sx;
     size_t k = b;
     for (; k + 2 <= end; k += 2) {
@@ -171,11 +175,20 @@ static void karcher_block(const rot_quat *q, const double *w, size_t b, size_t e
         ly = rot_i_d2_select(live, ly, zero);
         lz = rot_i_d2_select(live, lz, zero);
         t2 = rot_i_d2_select(live, t2, zero);
-        sx = rot_i_d2_add(sx, rot_i_d2_mul(wk, lx));
-        sy = rot_i_d2_add(sy, rot_i_d2_mul(wk, ly));
-        sz = rot_i_d2_add(sz, rot_i_d2_mul(wk, lz));
+        if ((k - b) & 2) {
+            tx = rot_i_d2_add(tx, rot_i_d2_mul(wk, lx));
+            ty = rot_i_d2_add(ty, rot_i_d2_mul(wk, ly));
+            tz = rot_i_d2_add(tz, rot_i_d2_mul(wk, lz));
+        } else {
+            sx = rot_i_d2_add(sx, rot_i_d2_mul(wk, lx));
+            sy = rot_i_d2_add(sy, rot_i_d2_mul(wk, ly));
+            sz = rot_i_d2_add(sz, rot_i_d2_mul(wk, lz));
+        }
         tm = rot_i_d2_select(rot_i_d2_gt(t2, tm), t2, tm);
     }
+    sx = rot_i_d2_add(sx, tx);
+    sy = rot_i_d2_add(sy, ty);
+    sz = rot_i_d2_add(sz, tz);
     rot_vec3 p = rot_i_vec3(rot_i_d2_lane0(sx) + rot_i_d2_lane1(sx),
                             rot_i_d2_lane0(sy) + rot_i_d2_lane1(sy),
                             rot_i_d2_lane0(sz) + rot_i_d2_lane1(sz));

@@ -2,8 +2,8 @@
  * simd/mean_avx2.c -- the means' block kernels on AVX2, four samples per
  * step (see simd/mean_lanes.h for what each one promises):
  *   QUAT     lane j of every accumulator is chain j of the portable kernel;
- *   KARCHER  the portable kernel's two chains (even and odd offsets), each
- *            step adding its first pair, then its second.
+ *   KARCHER  likewise (the same four chains), the logs of a chunk first,
+ *            then their sums.
  * Both give the portable kernels' bits. Compiled with -mavx2 -mfma
  * (CMake's ROTKIT_AVX2_SOURCES), called only when the dispatch chose AVX2.
  * No fused multiply-add (contraction is off and none is written).
@@ -194,92 +194,100 @@ static inline int karcher_log4(rot_quat mc, __m256d bx, __m256d by, __m256d bz, 
     return _mm256_movemask_pd(in);
 }
 
-static inline double lane_of(__m256d v, int i)
-{
-    double a[4];
-    _mm256_storeu_pd(a, v);
-    return a[i];
-}
-
-/* A pair (lanes 2j, 2j + 1) not both in range: both from slow, as the
- * portable kernel does. */
-static void karcher_fix_pair(const rot_quat *q, size_t k, int j, rot_quat mc,
-                             rot_i_karcher_log_fn slow, __m256d *lx, __m256d *ly, __m256d *lz,
-                             __m256d *t2)
-{
-    double x[4], y[4], z[4], t[4];
-    _mm256_storeu_pd(x, *lx);
-    _mm256_storeu_pd(y, *ly);
-    _mm256_storeu_pd(z, *lz);
-    _mm256_storeu_pd(t, *t2);
-    for (int i = 2 * j; i < 2 * j + 2; i++) {
-        rot_vec3 v = slow(rot_i_qmul(mc, q[k + (size_t)i]), &t[i]);
-        x[i] = v.x, y[i] = v.y, z[i] = v.z;
-    }
-    *lx = _mm256_loadu_pd(x);
-    *ly = _mm256_loadu_pd(y);
-    *lz = _mm256_loadu_pd(z);
-    *t2 = _mm256_loadu_pd(t);
-}
+/* Samples per chunk of KARCHER's pass (a multiple of 4): the logs of a
+ * chunk are computed first, into buffers on the stack (a loop without
+ * calls, with every register for the arithmetic), the rare pairs out of
+ * range replaced next, then the chunk summed in the chains' order. */
+#define KA_CHUNK 64
 
 void rot_i_karcher_block_avx2(const rot_quat *q, const double *w, size_t b, size_t end,
                               rot_quat mc, rot_i_karcher_log_fn slow, rot_vec3 *out,
                               double *bmax_out)
 {
-    const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
-    /* the portable kernel's two chains: lane 0 even offsets, lane 1 odd */
-    __m128d sx = _mm_setzero_pd(), sy = sx, sz = sx;
-    __m256d tm = zero;
+    const __m256d zero = _mm256_setzero_pd();
+    /* the portable kernel's four chains, lane j = chain j */
+    __m256d sx = zero, sy = zero, sz = zero, tm = zero;
     const double *p = &q[0].x;
-    size_t k = b;
-    while (k + 2 <= end) {
-        int four = k + 4 <= end;
-        __m256d bx, by, bz, bw, lx, ly, lz, t2, wk;
-        if (four)
+    /* the pairs [b, pend), then an odd last sample */
+    size_t pend = b + ((end - b) & ~(size_t)1);
+    double lx[KA_CHUNK + 4], ly[KA_CHUNK + 4], lz[KA_CHUNK + 4], lt[KA_CHUNK + 4];
+    int okm[KA_CHUNK / 4 + 1];
+    for (size_t c = b; c < pend; c += KA_CHUNK) {
+        size_t ce = pend - c > KA_CHUNK ? c + KA_CHUNK : pend;
+        size_t k = c;
+        int g = 0, all = 15;
+        __m256d bx, by, bz, bw, vx, vy, vz, vt;
+        for (; k + 4 <= ce; k += 4, g++) {
             load4(p + 4 * k, &bx, &by, &bz, &bw);
-        else
-            load2(p + 4 * k, &bx, &by, &bz, &bw);
-        int ok = karcher_log4(mc, bx, by, bz, bw, &lx, &ly, &lz, &t2);
-        if ((ok & 3) != 3)
-            karcher_fix_pair(q, k, 0, mc, slow, &lx, &ly, &lz, &t2);
-        if (four && (ok & 12) != 12)
-            karcher_fix_pair(q, k, 1, mc, slow, &lx, &ly, &lz, &t2);
-        if (!w)
-            wk = one;
-        else if (four)
-            wk = _mm256_loadu_pd(w + k);
-        else
-            wk = _mm256_broadcast_pd((const __m128d *)(const void *)(w + k));
-        __m256d live = _mm256_cmp_pd(wk, zero, _CMP_GT_OQ);
-        /* a zero weight adds nothing (the sums stay exact: 0 * finite) */
-        lx = _mm256_blendv_pd(zero, lx, live);
-        ly = _mm256_blendv_pd(zero, ly, live);
-        lz = _mm256_blendv_pd(zero, lz, live);
-        t2 = _mm256_blendv_pd(zero, t2, live);
-        __m256d vx = _mm256_mul_pd(wk, lx), vy = _mm256_mul_pd(wk, ly);
-        __m256d vz = _mm256_mul_pd(wk, lz);
-        sx = _mm_add_pd(sx, _mm256_castpd256_pd128(vx));
-        sy = _mm_add_pd(sy, _mm256_castpd256_pd128(vy));
-        sz = _mm_add_pd(sz, _mm256_castpd256_pd128(vz));
-        if (four) {
-            sx = _mm_add_pd(sx, _mm256_extractf128_pd(vx, 1));
-            sy = _mm_add_pd(sy, _mm256_extractf128_pd(vy, 1));
-            sz = _mm_add_pd(sz, _mm256_extractf128_pd(vz, 1));
+            okm[g] = karcher_log4(mc, bx, by, bz, bw, &vx, &vy, &vz, &vt);
+            all &= okm[g];
+            _mm256_storeu_pd(lx + (k - c), vx);
+            _mm256_storeu_pd(ly + (k - c), vy);
+            _mm256_storeu_pd(lz + (k - c), vz);
+            _mm256_storeu_pd(lt + (k - c), vt);
         }
-        /* the portable select t2 > tm ? t2 : tm (maxpd, a NaN t2 is
-         * dropped); two repeated lanes change no maximum */
-        tm = _mm256_max_pd(t2, tm);
-        k += four ? 4 : 2;
+        if (k < ce) { /* one pair (lanes 2, 3 repeat it, unused) */
+            load2(p + 4 * k, &bx, &by, &bz, &bw);
+            okm[g] = karcher_log4(mc, bx, by, bz, bw, &vx, &vy, &vz, &vt) | 12;
+            all &= okm[g];
+            _mm256_storeu_pd(lx + (k - c), vx);
+            _mm256_storeu_pd(ly + (k - c), vy);
+            _mm256_storeu_pd(lz + (k - c), vz);
+            _mm256_storeu_pd(lt + (k - c), vt);
+        }
+        if (all != 15) {
+            /* a pair not both in range: both from slow, as the portable
+             * kernel does */
+            for (size_t j = 0; c + 2 * j < ce; j++) {
+                int m = (okm[j / 2] >> (2 * (j % 2))) & 3;
+                if (m == 3)
+                    continue;
+                for (size_t i = 2 * j; i < 2 * j + 2; i++) {
+                    rot_vec3 v = slow(rot_i_qmul(mc, q[c + i]), &lt[i]);
+                    lx[i] = v.x, ly[i] = v.y, lz[i] = v.z;
+                }
+            }
+        }
+        for (k = c; k < ce; k += 4) {
+            vx = _mm256_loadu_pd(lx + (k - c));
+            vy = _mm256_loadu_pd(ly + (k - c));
+            vz = _mm256_loadu_pd(lz + (k - c));
+            vt = _mm256_loadu_pd(lt + (k - c));
+            int four = k + 4 <= ce;
+            if (w) {
+                __m256d wk = four ? _mm256_loadu_pd(w + k)
+                                  : _mm256_broadcast_pd((const __m128d *)(const void *)(w + k));
+                __m256d live = _mm256_cmp_pd(wk, zero, _CMP_GT_OQ);
+                /* a zero weight adds nothing (the sums stay exact: 0 *
+                 * finite); with no weights (all 1) the portable kernel's
+                 * product by 1 and selection change no bit */
+                vx = _mm256_mul_pd(wk, _mm256_blendv_pd(zero, vx, live));
+                vy = _mm256_mul_pd(wk, _mm256_blendv_pd(zero, vy, live));
+                vz = _mm256_mul_pd(wk, _mm256_blendv_pd(zero, vz, live));
+                vt = _mm256_blendv_pd(zero, vt, live);
+            }
+            if (four) {
+                sx = _mm256_add_pd(sx, vx);
+                sy = _mm256_add_pd(sy, vy);
+                sz = _mm256_add_pd(sz, vz);
+            } else {
+                /* the last pair into chains 0 and 1: a blend, not an
+                 * addition of 0 (which would turn a -0 chain into +0) */
+                sx = _mm256_blend_pd(sx, _mm256_add_pd(sx, vx), 3);
+                sy = _mm256_blend_pd(sy, _mm256_add_pd(sy, vy), 3);
+                sz = _mm256_blend_pd(sz, _mm256_add_pd(sz, vz), 3);
+            }
+            /* the portable select t2 > tm ? t2 : tm (maxpd, a NaN t2 is
+             * dropped); two repeated lanes change no maximum */
+            tm = _mm256_max_pd(vt, tm);
+        }
     }
-    rot_vec3 o = rot_i_vec3(_mm_cvtsd_f64(sx) + _mm_cvtsd_f64(_mm_unpackhi_pd(sx, sx)),
-                            _mm_cvtsd_f64(sy) + _mm_cvtsd_f64(_mm_unpackhi_pd(sy, sy)),
-                            _mm_cvtsd_f64(sz) + _mm_cvtsd_f64(_mm_unpackhi_pd(sz, sz)));
-    double bmax = 0.0;
-    for (int i = 0; i < 4; i++) {
-        double t = lane_of(tm, i);
-        bmax = t > bmax ? t : bmax;
-    }
-    for (; k < end; k++) {
+    rot_vec3 o = rot_i_vec3(chains_sum(sx), chains_sum(sy), chains_sum(sz));
+    double tl[4], bmax = 0.0;
+    _mm256_storeu_pd(tl, tm);
+    for (int i = 0; i < 4; i++)
+        bmax = tl[i] > bmax ? tl[i] : bmax;
+    for (size_t k = pend; k < end; k++) {
         double wk = w ? w[k] : 1.0;
         if (wk == 0.0)
             continue;

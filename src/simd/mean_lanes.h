@@ -52,9 +52,10 @@ int rot_i_quat_block_avx2(const rot_quat *q, const double *w, size_t b, size_t e
  * (0 if none). The portable kernel: pairs (k, k + 1) from b on, each Log
  * by the rational Log in lanes (rot_i_quat_log_rat's operations) when both
  * of the pair are in its range, else both by `slow` (its karcher_log); a
- * weight 0 adds an exact 0; chain 0 sums the first of each pair, chain 1
- * the second, the block's sum is c0 + c1, then an odd last sample (slow,
- * skipped at weight 0). */
+ * weight 0 adds an exact 0; the four chains and their sum as QUAT's above
+ * (sample b + j in chain j % 4, a last pair in chains 0 and 1,
+ * (c0 + c2) + (c1 + c3)), then an odd last sample (slow, skipped at
+ * weight 0). */
 typedef rot_vec3 (*rot_i_karcher_log_fn)(rot_quat p, double *t2);
 void rot_i_karcher_block_avx2(const rot_quat *q, const double *w, size_t b, size_t end,
                               rot_quat mc, rot_i_karcher_log_fn slow, rot_vec3 *out,
