@@ -1017,7 +1017,7 @@ START_TEST(test_mean_targets_same_bits)
         }
         w[n / 2] = 1.0;
         if (c % 50 == 7)
-            q[n - 1].y = NAN; /* refused: ROT_EDOM on every target */
+            q[n - 1].y = (double)NAN; /* refused: ROT_EDOM on every target */
         if (c % 50 == 17)
             q[0] = rot_i_quat(0, 0, 0, 0);
         const double *wp = c % 2 ? w : NULL;
