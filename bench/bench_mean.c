@@ -3,7 +3,8 @@
  * (what reading the memory costs). KARCHER and MEDIAN are also reported
  * per rotation per iteration (the iteration count from rot_mean_info).
  * Targets of issue 4: QUAT <= 5 ns per rotation at 10^6; KARCHER <= 40 ns
- * per rotation per iteration. */
+ * per rotation per iteration. Issue 14 (rows "mean14", at 10^6, ratios of
+ * times in the same run): QUAT <= 1.5x the plain sum, KARCHER <= 12x QUAT. */
 #include "bench.h"
 #include "rotkit.h"
 
@@ -53,13 +54,15 @@ static int cmp_d(const void *a, const void *b)
 }
 
 /* issue 14: QUAT vs the plain sum, KARCHER vs QUAT, best-of and median of
- * reps single runs each, at one n (set ROTKIT_BENCH_ONLY14 for these rows
- * alone). */
+ * R single runs each, the three interleaved, at one n (set
+ * ROTKIT_BENCH_ONLY14 for these rows alone). R = 11: on the shared 2-core
+ * machine one run in several is slowed by the others' load, the
+ * compute-bound KARCHER more than the memory-bound sums. */
 static void bench_mean_issue14(bench_ctx *ctx, rot_quat *q, size_t n)
 {
     bench_ctx one = *ctx;
     one.runs = 1;
-    enum { R = 7 };
+    enum { R = 11 };
     double t[3][R];
     mean_data d = {q, n, ROT_MEAN_QUAT, 0};
     for (int r = 0; r < R; r++) {
