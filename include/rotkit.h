@@ -1609,7 +1609,9 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  *   e (Perron-Frobenius), so one pass suffices (1/|q| by its series for
  *   nearly unit samples, sums in blocks of 256, four samples at a time on
  *   AVX2 and two on the other targets, into four addition chains in the
- *   same order on every target);
+ *   same order on every target; 10^6 samples in a 0.3 rad cluster, AVX2,
+ *   this shared 2-core machine, three runs: 1.36x-1.48x (median) and
+ *   1.38x-1.84x (best) a plain sum over the array, was 2.7x-3.5x);
  *   otherwise M is accumulated in a second pass, its eigenvector found by
  *   cyclic Jacobi rotations, and a third pass sums.
  * KARCHER: each Log(m^* q_k) within a rotation of pi/2 (and |q_k|^2 in
@@ -1621,8 +1623,9 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  *   the other targets (the same two addition chains on every target),
  *   partial sums in blocks of 256. Samples farther out take the general Log (an
  *   atan2). Figures (10^6 samples in a 0.3 rad cluster, signs mixed, 3
- *   iterations, this 2-core machine, one run): 8.9x (median) to 11.6x
- *   (best) the QUAT mean of the same data (was 32x-186x).
+ *   iterations, AVX2, this shared 2-core machine, three runs): 8.9x-9.7x
+ *   (median) and 7.4x-10.5x (best) the QUAT mean of the same data, which
+ *   itself became 1.8x-2.4x faster (before: 9.3x-10x of the slower QUAT).
  * MEDIAN: plain Weiszfeld is slow (and only sublinear toward a median at a
  *   data point), so three safeguards speed it up: a Newton step with the
  *   Riemannian Hessian sum w_k (1/2) cot(t_k/2) (I - u_k u_k^T), kept only
