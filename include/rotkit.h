@@ -1625,7 +1625,7 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  *   atan2). Figures (10^6 samples in a 0.3 rad cluster, signs mixed, 3
  *   iterations, AVX2, this shared 2-core machine, three runs): 8.9x-9.7x
  *   (median) and 7.4x-10.5x (best) the QUAT mean of the same data, which
- *   itself became 1.8x-2.4x faster (before: 9.3x-10x of the slower QUAT).
+ *   itself became 1.6x-2.4x faster (before: 9.0x-10x of the slower QUAT).
  * MEDIAN: plain Weiszfeld is slow (and only sublinear toward a median at a
  *   data point), so three safeguards speed it up: a Newton step with the
  *   Riemannian Hessian sum w_k (1/2) cot(t_k/2) (I - u_k u_k^T), kept only
