@@ -1443,6 +1443,8 @@ ROT_API rot_status rot_curve_create_f32(rot_curve_kind kind, const float *times,
  *   - The result is written with the canonical sign: w >= 0, and where
  *     w = 0 (a half turn) the first non-zero of x, y, z positive. On error
  *     out is untouched, except ROT_ENOCONV (see rot_mean_ex).
+ *   - The same bits (result, status, rot_mean_info) on every SIMD dispatch
+ *     target (see "SIMD targets" above), for every method.
  *
  * Degenerate input. Where the method's answer is not unique the functions
  * return ROT_EDEGENERATE instead of an arbitrary rotation. The rule for each
@@ -1467,19 +1469,19 @@ ROT_API rot_status rot_curve_create_f32(rot_curve_kind kind, const float *times,
  *           have several minimisers.
  *   MEDIAN  the start (Markley's eigenvector) is degenerate as for QUAT; or
  *           the samples within pi/2 - tol of the estimate carry at most half
- *           of the total weight; or the estimate is not a sample and the
- *           cost is flat along some direction (the data lie on one geodesic
- *           through it with balanced weights, e.g. two samples of equal
- *           weight: every point between them is a median). The L1 median may
- *           have up to half of the weight anywhere else (outliers), which is
- *           what it is for. These MEDIAN rules are heuristics, not a proof:
- *           the L1 cost is only known to have a single minimiser when all
- *           samples lie within pi/2 of it. With samples beyond that (e.g.
- *           {I, Rx(pi), R_(1,1,0)(pi)}, whose cost is the same at R and at
- *           R^-1) a second minimum may exist, and which one the iteration
- *           finds can then depend on the order and signs of the samples.
- *           Check rot_quat_distance from the result to the samples when
- *           your data may be spread that far.
+ *           of the total weight; or the cost is flat along some direction at
+ *           the estimate, whether or not it is a sample (the data lie on one
+ *           geodesic through it with balanced weights, e.g. two samples of
+ *           equal weight: every point between them is a median). The L1
+ *           median may have up to half of the weight anywhere else
+ *           (outliers), which is what it is for. These MEDIAN rules are
+ *           heuristics, not a proof: the L1 cost is only known to have a
+ *           single minimiser when all samples lie within pi/2 of it. With
+ *           samples beyond that (e.g. {I, Rx(pi), R_(1,1,0)(pi)}, whose cost
+ *           is the same at R and at R^-1) a second minimum may exist, and
+ *           which one the iteration finds can then depend on the order and
+ *           signs of the samples. Check rot_quat_distance from the result to
+ *           the samples when your data may be spread that far.
  */
 
 /* The values are part of the contract, and a method has the same value in
@@ -1604,8 +1606,12 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  * QUAT: when every sample lies within a rotation of pi/2 of the first
  *   sample of non-zero weight r (|q_k . r| > cos(pi/4) + 1e-12), the data
  *   are pairwise less than pi apart and the signs sign(q_k . r) are those of
- *   e (Perron-Frobenius), so one pass suffices (two samples at a time, 1/|q|
- *   by its series for nearly unit samples, sums in blocks of 256);
+ *   e (Perron-Frobenius), so one pass suffices (1/|q| by its series for
+ *   nearly unit samples, sums in blocks of 256, four samples at a time on
+ *   AVX2 and two on the other targets, into four addition chains in the
+ *   same order on every target; 10^6 samples in a 0.3 rad cluster, AVX2,
+ *   this shared 2-core machine, three runs: 1.36x-1.48x (median) and
+ *   1.38x-1.84x (best) a plain sum over the array, was 2.7x-3.5x);
  *   otherwise M is accumulated in a second pass, its eigenvector found by
  *   cyclic Jacobi rotations, and a third pass sums.
  * KARCHER: each Log(m^* q_k) within a rotation of pi/2 (and |q_k|^2 in
@@ -1613,11 +1619,13 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  *   atan(sqrt q)/sqrt q from one (6,6) rational with positive coefficients
  *   evaluated homogeneously in (|vec|^2, w^2) (the rational of the slerp
  *   fast path): one division, no square root, no libm call, no branch,
- *   relative error a few ulp; two samples at a time in SIMD lanes, partial
- *   sums in blocks of 256. Samples farther out take the general Log (an
+ *   relative error a few ulp; four samples at a time on AVX2 and two on
+ *   the other targets (the same two addition chains on every target),
+ *   partial sums in blocks of 256. Samples farther out take the general Log (an
  *   atan2). Figures (10^6 samples in a 0.3 rad cluster, signs mixed, 3
- *   iterations, this 2-core machine, one run): 8.9x (median) to 11.6x
- *   (best) the QUAT mean of the same data (was 32x-186x).
+ *   iterations, AVX2, this shared 2-core machine, three runs): 8.9x-9.7x
+ *   (median) and 7.4x-10.5x (best) the QUAT mean of the same data, which
+ *   itself became 1.6x-2.4x faster (before: 9.0x-10x of the slower QUAT).
  * MEDIAN: plain Weiszfeld is slow (and only sublinear toward a median at a
  *   data point), so three safeguards speed it up: a Newton step with the
  *   Riemannian Hessian sum w_k (1/2) cot(t_k/2) (I - u_k u_k^T), kept only
@@ -1687,7 +1695,7 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  *     rescaled kernel, if one is needed, and for QUAT their chain signs, 8
  *     bytes per slot) on the stack up to width 32 and allocates them once
  *     above. QUAT up to width 31 uses a block buffer of about 10 KB of
- *     stack instead.
+ *     stack instead, SVD up to width 31 one of about 5 KB.
  *   - QUAT fast path: samples are stored once with a sign chained to their
  *     neighbour's; a full window whose every link passes a chain test
  *     (|u_i . u_(i-1)| > 1 - 0.99 (1 - cos((pi/4 - 5e-10)/2)) / h^2) is
@@ -1702,7 +1710,13 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  *     eigenvalues sum to at most W - mu, which bounds both l2/l1 and the
  *     start's angle to e) once tan of the angle to e is below 2^-56 (one
  *     step for a window of spread ~0.02 rad); windows with l2/l1 possibly
- *     above 1/4 go to the SVD itself, which decides.
+ *     above 1/4 go to the SVD itself, which decides. M is kept as its 10
+ *     distinct entries; rot_smooth_ex up to width 31 takes neighbouring
+ *     full windows two at a time in the lanes of one vector (the same
+ *     operations per window, so the same bits as the streaming smoother).
+ *     Where W - mu is below a quarter of the smallest non-zero weight,
+ *     every sample is provably within pi/6 of the result and the window
+ *     rule's per-sample test is skipped (it would pass).
  *   - KARCHER runs the iteration of rot_mean's KARCHER kernel one window
  *     per SIMD lane (the rational Log above, Exp by its series; a lane
  *     stops when its window has converged): the streaming smoother puts a
@@ -3040,7 +3054,17 @@ typedef struct rot_bspline_fit_info {
  * 3 dt: the smoothness term then carries the spline across the gap, the
  * gap's controls are no longer free). Directions of the controls that
  * neither the samples nor the smoothness term determine (e.g. fewer samples
- * than unknowns) keep their initial value (below).
+ * than unknowns) keep their initial value (below). Controls that only the
+ * far ends of their interval reach (a gap of about 2 to 4 dt, where their
+ * basis weights at the nearest samples are small) are ill-conditioned with
+ * lambda = 0: fitting the noise, the least-squares optimum may lie many
+ * radians away, beyond where neighbouring controls are pi apart (there
+ * the spline, through the Log of their relative rotation, and so the cost,
+ * jump), and the call ends with ROT_ENOCONV. On the TUM fr1/xyz ground
+ * truth (a 110 ms gap, 100 Hz) with 0.5 degrees of noise, lambda = 0
+ * fails so at some dt between 30 and 80 ms, and every lambda >= 1e-7
+ * tried converged at every dt from 20 to 120 ms: with gaps in the data,
+ * use lambda > 0.
  *
  * Accuracy. Samples of a spline with the same knots, noiseless, give back
  * its control rotations to about 1e-12 rad times the conditioning of the

@@ -5,6 +5,7 @@
  */
 #include "mean_kernels.h"
 #include "simd/karcher_lanes.h"
+#include "simd/mean_lanes.h"
 #include "simd/quat4.h"
 #include "so3_coefs.h"
 
@@ -68,23 +69,45 @@ static inline rot_vec3 karcher_log(rot_quat p, double *t2)
 }
 
 /* p += sum over k in [b, end) of w_k Log(mc q_k), *bmax = max |Log|^2 over
- * the samples of non-zero weight. Two samples at a time in lanes (two
- * partial sums, added at the end); a pair with a sample outside the
- * rational's range takes karcher_log for both. */
+ * the samples of non-zero weight. Two samples at a time in lanes; a pair
+ * with a sample outside the rational's range takes karcher_log for both.
+ * Four partial sums (simd/mean_lanes.h: sample b + j in chain j % 4, a last
+ * pair in chains 0 and 1, added (c0 + c2) + (c1 + c3)): the pairs
+ * alternate between two sets of lanes. The AVX2 kernel gives the same
+ * bits. */
 static void karcher_block(const rot_quat *q, const double *w, size_t b, size_t end,
                           rot_quat mc, rot_vec3 *out, double *bmax_out)
 {
+    switch (rot_i_isa()) {
+    case ROT_I_ISA_AVX2:
+#if ROT_I_BUILD_AVX2
+        /* four at a time, the same bits (simd/mean_lanes.h) */
+        rot_i_karcher_block_avx2(q, w, b, end, mc, karcher_log, out, bmax_out);
+        return;
+#endif
+    case ROT_I_ISA_SSE2:
+    case ROT_I_ISA_SCALAR:
+    case ROT_I_ISA_COUNT:
+        break;
+    }
     rot_i_d2 ax = rot_i_d2_splat(mc.x), ay = rot_i_d2_splat(mc.y);
     rot_i_d2 az = rot_i_d2_splat(mc.z), aw = rot_i_d2_splat(mc.w);
     rot_i_d2 sx = rot_i_d2_splat(0.0), sy = sx, sz = sx, tm = sx;
+    rot_i_d2 tx = sx, ty = sx, tz = sx; /* the second set: chains 2, 3 */
     const rot_i_d2 zero = sx;
     size_t k = b;
     for (; k + 2 <= end; k += 2) {
         rot_i_d2 bx, by, bz, bw;
         rot_i_q4_transpose2(rot_i_q4_load(&q[k]), rot_i_q4_load(&q[k + 1]), &bx, &by, &bz, &bw);
         /* mc q_k as rot_i_qmul */
-        rot_i_d2 rx, ry, rz, rw;
-        rot_i_karcher_qmul2(ax, ay, az, aw, bx, by, bz, bw, &rx, &ry, &rz, &rw);
+        rot_i_d2 rx = rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(aw, bx), rot_i_d2_mul(ax, bw)),
+                                   rot_i_d2_sub(rot_i_d2_mul(ay, bz), rot_i_d2_mul(az, by)));
+        rot_i_d2 ry = rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(aw, by), rot_i_d2_mul(ay, bw)),
+                                   rot_i_d2_sub(rot_i_d2_mul(az, bx), rot_i_d2_mul(ax, bz)));
+        rot_i_d2 rz = rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(aw, bz), rot_i_d2_mul(az, bw)),
+                                   rot_i_d2_sub(rot_i_d2_mul(ax, by), rot_i_d2_mul(ay, bx)));
+        rot_i_d2 rw = rot_i_d2_sub(rot_i_d2_sub(rot_i_d2_mul(aw, bw), rot_i_d2_mul(ax, bx)),
+                                   rot_i_d2_add(rot_i_d2_mul(ay, by), rot_i_d2_mul(az, bz)));
         rot_i_d2 lx, ly, lz, t2;
         rot_i_m2 in;
         rot_i_karcher_log2(rx, ry, rz, rw, &lx, &ly, &lz, &t2, &in);
@@ -105,11 +128,20 @@ static void karcher_block(const rot_quat *q, const double *w, size_t b, size_t e
         ly = rot_i_d2_select(live, ly, zero);
         lz = rot_i_d2_select(live, lz, zero);
         t2 = rot_i_d2_select(live, t2, zero);
-        sx = rot_i_d2_add(sx, rot_i_d2_mul(wk, lx));
-        sy = rot_i_d2_add(sy, rot_i_d2_mul(wk, ly));
-        sz = rot_i_d2_add(sz, rot_i_d2_mul(wk, lz));
+        if ((k - b) & 2) {
+            tx = rot_i_d2_add(tx, rot_i_d2_mul(wk, lx));
+            ty = rot_i_d2_add(ty, rot_i_d2_mul(wk, ly));
+            tz = rot_i_d2_add(tz, rot_i_d2_mul(wk, lz));
+        } else {
+            sx = rot_i_d2_add(sx, rot_i_d2_mul(wk, lx));
+            sy = rot_i_d2_add(sy, rot_i_d2_mul(wk, ly));
+            sz = rot_i_d2_add(sz, rot_i_d2_mul(wk, lz));
+        }
         tm = rot_i_d2_select(rot_i_d2_gt(t2, tm), t2, tm);
     }
+    sx = rot_i_d2_add(sx, tx);
+    sy = rot_i_d2_add(sy, ty);
+    sz = rot_i_d2_add(sz, tz);
     rot_vec3 p = rot_i_vec3(rot_i_d2_lane0(sx) + rot_i_d2_lane1(sx),
                             rot_i_d2_lane0(sy) + rot_i_d2_lane1(sy),
                             rot_i_d2_lane0(sz) + rot_i_d2_lane1(sz));
@@ -278,6 +310,27 @@ static int solve_sym3(double h[4][4], rot_vec3 b, rot_vec3 *x)
     return 1;
 }
 
+/* At a sample that passes the Vardi-Zhang test (rn = |num| <= w_at): is the
+ * median still not unique? The cost's slope from the sample along a unit u
+ * is w_at - num.u, zero only along u = num/rn when rn = w_at (balance, up
+ * to rounding of the sums), and its curvature along u is u^T H u (H of the
+ * other samples), zero only when they all lie on the geodesic through the
+ * sample along u. Both at once: the cost is flat along u, every point on
+ * that arc up to the next sample is a median (e.g. two samples of equal
+ * weight), the rule of rotkit.h's degeneracy list. */
+static int median_flat_at_sample(const median_pass *mp, double rn, double h[4][4])
+{
+    if (!(rn >= (1.0 - ROT_MEAN_DEGENERATE_TOL) * mp->w_at) || !(rn > 0.0))
+        return 0;
+    rot_vec3 u = rot_i_scale(mp->num, 1.0 / rn);
+    double hu[3] = {h[0][0] * u.x + h[0][1] * u.y + h[0][2] * u.z,
+                    h[1][0] * u.x + h[1][1] * u.y + h[1][2] * u.z,
+                    h[2][0] * u.x + h[2][1] * u.y + h[2][2] * u.z};
+    double huu = u.x * hu[0] + u.y * hu[1] + u.z * hu[2];
+    double tr = h[0][0] + h[1][1] + h[2][2];
+    return !(huu > ROT_MEAN_DEGENERATE_TOL * tr);
+}
+
 /* MEDIAN: Weiszfeld steps (Hartley, Aftab, Trumpf 2011) with the Vardi-Zhang
  * step at a sample, accelerated three ways, none of which changes the fixed
  * point: (1) a safeguarded Newton step delta = H^-1 num, kept only if the
@@ -326,6 +379,13 @@ static rot_status mean_median(const rot_quat *q, const double *w, size_t n, doub
              * is the median. */
             double rn = rot_i_norm3(mp.num);
             if (rn <= mp.w_at) {
+                if (median_flat_at_sample(&mp, rn, h)) {
+                    if (info) {
+                        info->iterations = it;
+                        info->final_step = 0.0;
+                    }
+                    return ROT_EDEGENERATE;
+                }
                 on_sample = 1;
                 at = mp.nearest;
                 step = 0.0;

@@ -5,6 +5,7 @@
 #include "testutil.h"
 
 #include "internal.h"
+#include "simd/dispatch.h"
 
 #include "testutil_case.h"
 
@@ -304,6 +305,47 @@ START_TEST(test_degenerate_median_two)
     /* Four samples on one geodesic with balanced weights: flat. */
     rot_quat p[4] = {rz(0.0), rz(0.2), rz(0.5), rz(0.6)};
     ck_assert_int_eq(rot_mean(ROT_MEAN_MEDIAN, p, NULL, 4, &o), ROT_EDEGENERATE);
+}
+END_TEST
+
+/* Two samples of equal weight, the iteration stopped on one of them (a
+ * few iterations, or a sample as the start): still every point between
+ * them is a median, so ROT_EDEGENERATE whichever sample it stops on, at
+ * every scale of the samples (CI's fuzz: I and Ry(5.5e-4) with
+ * max_iterations 4 gave ROT_OK with either sample, by sign). A sample whose
+ * pull balances but from off the geodesic (two others at +-60 degrees of
+ * its direction) is the unique median: ROT_OK. */
+START_TEST(test_degenerate_median_on_sample)
+{
+    rot_mean_options opt;
+    ck_assert_int_eq(rot_mean_options_init(&opt, ROT_MEAN_OPTIONS_VERSION), ROT_OK);
+    static const double sep[5] = {5.5e-4, 1e-7, 1e-3, 0.3, 2.0};
+    for (int si = 0; si < 5; si++)
+        for (int it = 1; it <= 8; it++)
+            for (int flip = 0; flip < 4; flip++)
+                for (int start = 0; start < 3; start++) {
+                    rot_quat q[2] = {qaxis(0, 1, 0, 0.0), qaxis(0, 1, 0, sep[si])};
+                    if (flip & 1)
+                        q[0] = (rot_quat){-q[0].x, -q[0].y, -q[0].z, -q[0].w};
+                    if (flip & 2)
+                        q[1] = (rot_quat){-3e5 * q[1].x, -3e5 * q[1].y, -3e5 * q[1].z,
+                                          -3e5 * q[1].w};
+                    opt.max_iterations = it;
+                    opt.initial = start == 0 ? NULL : &q[start - 1];
+                    rot_quat o = {7, 7, 7, 7};
+                    rot_mean_info info;
+                    rot_status st = rot_mean_ex(ROT_MEAN_MEDIAN, q, NULL, 2, &opt, &o, &info);
+                    ck_assert_msg(st == ROT_EDEGENERATE,
+                                  "sep %g max_iter %d flip %d start %d: status %d", sep[si], it,
+                                  flip, start, (int)st);
+                    ck_assert_double_eq(o.x, 7.0);
+                }
+    /* balance off the geodesic: unique */
+    rot_quat c[3] = {qaxis(0, 0, 1, 0.0), qaxis(cos(1.0471975511965976), sin(1.0471975511965976), 0, 0.4),
+                     qaxis(cos(1.0471975511965976), -sin(1.0471975511965976), 0, 0.4)};
+    rot_quat o;
+    ck_assert_int_eq(rot_mean(ROT_MEAN_MEDIAN, c, NULL, 3, &o), ROT_OK);
+    ck_assert_double_le(qdist(o, c[0]), 1e-12);
 }
 END_TEST
 
@@ -958,6 +1000,74 @@ START_TEST(test_quat_lanes_match_scalar_reference)
 }
 END_TEST
 
+/* ---- every dispatch target gives the scalar target's bits ---------------
+ * QUAT's one-pass blocks and KARCHER's iteration passes have a kernel per
+ * target (src/simd/mean_avx2.c) that promises the portable kernels' IEEE
+ * operations (simd/mean_lanes.h). Forced in turn, every available target
+ * must return the same status, the same bits of the mean and the same
+ * iteration count and final step as the scalar target, over sets that
+ * reach every part of the kernels: n from 2 to 700 (every remainder mod 4,
+ * several blocks of 256), no weights or weights with zeros, tight and wide
+ * clusters (wide ones put samples beyond pi/2 of the estimate: KARCHER's
+ * slow Log for that pair), nearly unit and far from unit samples (QUAT's
+ * exact path for that block), and a NaN or zero sample (ROT_EDOM). */
+static void mean_all_targets(rot_mean_method m, const rot_quat *q, const double *w, size_t n,
+                             int set)
+{
+    rot_quat ref = {9, 9, 9, 9};
+    rot_mean_info ref_info = {-1, -1.0};
+    ck_assert(rot_i_isa_force(ROT_I_ISA_SCALAR));
+    rot_status ref_st = rot_mean_ex(m, q, w, n, NULL, &ref, &ref_info);
+    for (int isa = 1; isa < (int)ROT_I_ISA_COUNT; isa++) {
+        if (!rot_i_isa_force((rot_i_isa_t)isa))
+            continue;
+        rot_quat got = {9, 9, 9, 9};
+        rot_mean_info info = {-1, -1.0};
+        rot_status st = rot_mean_ex(m, q, w, n, NULL, &got, &info);
+        ck_assert_msg(st == ref_st, "set %d method %d %s: status %d vs %d", set, (int)m,
+                      rot_i_isa_name((rot_i_isa_t)isa), (int)st, (int)ref_st);
+        if (memcmp(&got, &ref, sizeof got) != 0)
+            ck_abort_msg("set %d (n %zu) method %d %s: (%.17g %.17g %.17g %.17g) vs scalar "
+                         "(%.17g %.17g %.17g %.17g)",
+                         set, n, (int)m, rot_i_isa_name((rot_i_isa_t)isa), got.x, got.y, got.z,
+                         got.w, ref.x, ref.y, ref.z, ref.w);
+        ck_assert_int_eq(info.iterations, ref_info.iterations);
+        ck_assert(memcmp(&info.final_step, &ref_info.final_step, sizeof(double)) == 0);
+    }
+    rot_i_isa_reset();
+}
+
+START_TEST(test_mean_targets_same_bits)
+{
+    t_rng r = {4242};
+    enum { NMAX = 700 };
+    static rot_quat q[NMAX];
+    static double w[NMAX];
+    for (int c = 0; c < 600; c++) {
+        size_t n = 2 + (size_t)(t_rng_uniform(&r) * (c % 8 == 0 ? NMAX - 2 : 30));
+        rot_quat centre = t_rng_quat(&r);
+        double spread = c % 4 == 0 ? 0.02 : c % 4 == 1 ? 0.6 : c % 4 == 2 ? 1.2 : 1.6;
+        for (size_t k = 0; k < n; k++) {
+            q[k] = cluster_sample(&r, centre, spread);
+            double sc = c % 5 == 0 && t_rng_uniform(&r) < 0.05 ? 3.0 /* exact path */
+                                                              : 1.0 + 4e-7 * (t_rng_uniform(&r) - 0.5);
+            q[k].x *= sc, q[k].y *= sc, q[k].z *= sc, q[k].w *= sc;
+            if (t_rng_uniform(&r) < 0.5)
+                q[k] = rot_i_qneg(q[k]);
+            w[k] = t_rng_uniform(&r) < 0.2 ? 0.0 : t_rng_uniform(&r);
+        }
+        w[n / 2] = 1.0;
+        if (c % 50 == 7)
+            q[n - 1].y = (double)NAN; /* refused: ROT_EDOM on every target */
+        if (c % 50 == 17)
+            q[0] = rot_i_quat(0, 0, 0, 0);
+        const double *wp = c % 2 ? w : NULL;
+        mean_all_targets(ROT_MEAN_QUAT, q, wp, n, c);
+        mean_all_targets(ROT_MEAN_KARCHER, q, wp, n, c);
+    }
+}
+END_TEST
+
 static Suite *mean_suite(void)
 {
     Suite *s = suite_create("mean");
@@ -970,6 +1080,7 @@ static Suite *mean_suite(void)
     ADD_CASE(s, test_degenerate_three_120);
     ADD_CASE(s, test_degenerate_karcher_ball);
     ADD_CASE(s, test_degenerate_median_two);
+    ADD_CASE(s, test_degenerate_median_on_sample);
     ADD_CASE(s, test_median_majority);
     ADD_CASE(s, test_median_slow_data_point);
     ADD_CASE(s, test_median_random_sets);
@@ -986,6 +1097,7 @@ static Suite *mean_suite(void)
     ADD_CASE(s, test_method_values);
     ADD_CASE(s, test_canonical_sign_at_w0);
     ADD_CASE(s, test_quat_lanes_match_scalar_reference);
+    ADD_CASE_T(s, test_mean_targets_same_bits, 120);
     return s;
 }
 
