@@ -4,7 +4,11 @@
  * key. Baselines are timed in the same run: a plain rot_quat_mul loop, and
  * where installed Eigen 3's Quaterniond::slerp (bench/eigen_slerp.cpp) and
  * cglm's glm_quat_slerp (float). Targets of issue 3 are printed next to
- * the measured ratios.
+ * the measured ratios (issue 14's: rot_slerp <= 0.75x and rot_slerp_n <=
+ * 0.35x Eigen's slerp; the SLERP curve's uniform eval_n <= 0.12x the
+ * per-sample Eigen slerp loop, SPLINE's <= 0.25x). With the environment
+ * variable ROTKIT_BENCH_ONLY14 set, only the slerp rows and the uniform
+ * resampling rows run (no random-time, memory or build rows).
  *
  * Accuracy rows: the worst error against a long-double evaluation of
  * a exp(t log(a^* b)) on the same inputs (the reference is computed in
@@ -386,10 +390,13 @@ static void bench_curve_rows(bench_ctx *ctx)
     base = bench_time(ctx, b_resample_eigen, &d, (double)ns);
     base_name = "Eigen slerp per sample";
     bench_report(g, "per-sample Eigen slerp + segment walk", base, "rot_slerp per sample", base_c,
-                 "baseline of the 10x target");
+                 "baseline of the eval_n targets");
 #endif
+    int only14 = getenv("ROTKIT_BENCH_ONLY14") != NULL;
     for (int k = 0; k < 5; k++) {
         size_t nn = k == ROT_CURVE_SPLINE_RECURSIVE ? 4 : nk;
+        if (only14 && k != ROT_CURVE_SLERP && k != ROT_CURVE_SPLINE)
+            continue;
         d.kind = (rot_curve_kind)k;
         if (rot_curve_create(d.kind, d.times, d.keys, nn, &d.c) != ROT_OK)
             continue;
@@ -404,11 +411,18 @@ static void bench_curve_rows(bench_ctx *ctx)
             char name[96], note[64];
             snprintf(name, sizeof name, "eval_n %s%s", kind_names[k], dv ? " +omega+alpha" : "");
             double ns_op = bench_time(ctx, b_eval_n, &d, (double)d.ns);
-            snprintf(note, sizeof note, "10x target (<= 0.1x): %s", ns_op <= 0.1 * base ? "MET" : "NOT met");
+            /* issue 14's targets, on the medians: SLERP <= 0.12x, SPLINE
+             * <= 0.25x the per-sample slerp loop (no target for the others) */
+            double tgt = k == ROT_CURVE_SLERP ? 0.12 : k == ROT_CURVE_SPLINE ? 0.25 : 0.0;
+            if (tgt > 0.0)
+                snprintf(note, sizeof note, "target <= %.2fx: %s", tgt,
+                         ns_op <= tgt * base ? "MET" : "NOT met");
+            else
+                snprintf(note, sizeof note, "no issue-14 target");
             bench_report(g, name, ns_op, base_name, base, dv ? NULL : note);
         }
         /* random-time evaluation: shuffle the same samples */
-        if (k == ROT_CURVE_SPLINE || k == ROT_CURVE_SLERP) {
+        if (!only14 && (k == ROT_CURVE_SPLINE || k == ROT_CURVE_SLERP)) {
             double *saved = malloc(d.ns * sizeof *saved);
             if (saved) {
                 memcpy(saved, d.ts, d.ns * sizeof *saved);
@@ -433,10 +447,12 @@ static void bench_curve_rows(bench_ctx *ctx)
                 free(saved);
             }
         }
-        char note[64];
-        snprintf(note, sizeof note, "%.1f bytes/key (target <= 128)",
-                 (double)rot_curve_memory(d.c) / (double)nn);
-        bench_report("memory", kind_names[k], 0.0, NULL, 0, note);
+        if (!only14) {
+            char note[64];
+            snprintf(note, sizeof note, "%.1f bytes/key (target <= 128)",
+                     (double)rot_curve_memory(d.c) / (double)nn);
+            bench_report("memory", kind_names[k], 0.0, NULL, 0, note);
+        }
         rot_curve_free(d.c);
         d.c = NULL;
         d.ns = ns_save;
@@ -525,5 +541,6 @@ void bench_curve(bench_ctx *ctx)
     }
     bench_antipodal_demo();
     bench_curve_rows(ctx);
-    bench_build_rows(ctx);
+    if (!getenv("ROTKIT_BENCH_ONLY14"))
+        bench_build_rows(ctx);
 }

@@ -83,8 +83,44 @@ static inline int slerp_fast_t(double t)
 
 /* The core for doubles: t in (0, 1) (both sinc arguments within pi/2)
  * and t in [-1, 2] (the double-angle sinc past pi/2). */
+/* The core's sign operations on doubles, on the bit patterns with a mask
+ * from d < 0 (all ones, else zero): no branch (compilers keep a ternary
+ * on the sign of a.b as a jump, which goes either way at random for
+ * random pairs). slerp_flip(d, x) = -x where d < 0, else x (the bits of
+ * -1.0 * x); slerp_sel(d, x, y) = x where d < 0, else y. */
+static inline uint64_t slerp_mask(double d)
+{
+    return (uint64_t)0 - (uint64_t)(d < 0.0);
+}
+
+static inline uint64_t slerp_bits(double x)
+{
+    uint64_t b;
+    memcpy(&b, &x, sizeof b);
+    return b;
+}
+
+static inline double slerp_from_bits(uint64_t b)
+{
+    double x;
+    memcpy(&x, &b, sizeof x);
+    return x;
+}
+
+static inline double slerp_flip(double d, double x)
+{
+    return slerp_from_bits(slerp_bits(x) ^ (slerp_mask(d) & UINT64_C(0x8000000000000000)));
+}
+
+static inline double slerp_sel(double d, double x, double y)
+{
+    uint64_t xb = slerp_bits(x), yb = slerp_bits(y);
+    return slerp_from_bits(yb ^ ((xb ^ yb) & slerp_mask(d)));
+}
+
 #define ROT_I_LANE double
-#define ROT_I_LANE_NEG(d) ((d) < 0.0 ? -1.0 : 1.0) /* tie at 0: keep b */
+#define ROT_I_LANE_FLIP(d, x) slerp_flip((d), (x))
+#define ROT_I_LANE_SEL(d, x, y) slerp_sel((d), (x), (y))
 #define ROT_I_LANE_PICK(u, a, r) ((u) == 0.0 ? (a) : (r))
 #define ROT_I_LANE_SINC(z) rot_i_sinc_z(z)
 #define ROT_I_SLERP_CORE slerp_core_inside
@@ -94,7 +130,8 @@ static inline int slerp_fast_t(double t)
 #define ROT_I_SLERP_CORE slerp_core_any
 #include "simd/slerp_core.h"
 #undef ROT_I_LANE
-#undef ROT_I_LANE_NEG
+#undef ROT_I_LANE_FLIP
+#undef ROT_I_LANE_SEL
 #undef ROT_I_LANE_PICK
 #undef ROT_I_LANE_SINC
 
@@ -141,7 +178,19 @@ static void slerp_impl(const rot_quat *pa, const rot_quat *pb, double t, int sho
     *out = shortest ? rot_i_slerp_arc(a, b, t) : rot_i_slerp_no_flip(a, b, t);
 }
 
-void rot_i_slerp_one(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
+/* Everything but the common case below: slerp_fast (inputs to normalise,
+ * t outside (0, 1)), else the general path. Out of line, so that the
+ * common case is one short block without calls or spills. */
+#if defined(__GNUC__) || defined(__clang__)
+#define SLERP_NOINLINE __attribute__((noinline))
+#define SLERP_INLINE static inline __attribute__((always_inline))
+#else
+#define SLERP_NOINLINE
+#define SLERP_INLINE static inline
+#endif
+
+static SLERP_NOINLINE void slerp_one_rest(const rot_quat *a, const rot_quat *b, double t,
+                                          rot_quat *out)
 {
     rot_quat o;
     if (!slerp_fast(a, b, t, &o))
@@ -149,18 +198,49 @@ void rot_i_slerp_one(const rot_quat *a, const rot_quat *b, double t, rot_quat *o
     *out = o;
 }
 
+/* One slerp, the sequence of rot_slerp. The common case (0 < t < 1, both
+ * inputs unit to within 8 eps in |q|^2, so used as given) goes straight
+ * to slerp_core_inside, inlined: exactly what slerp_fast then
+ * slerp_fast_core would do with those inputs (same checks, same core),
+ * so the same bits, without the call, the by-value copies and the second
+ * test of t. The inputs are read into locals first: out may alias a or b. */
+SLERP_INLINE void slerp_one(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
+{
+    const double tol = 8.0 * DBL_EPSILON;
+    double ax = a->x, ay = a->y, az = a->z, aw = a->w;
+    double bx = b->x, by = b->y, bz = b->z, bw = b->w;
+    /* rot_i_qdot's order, as slerp_fast_unit */
+    double ea = (ax * ax + ay * ay + az * az + aw * aw) - 1.0;
+    double eb = (bx * bx + by * by + bz * bz + bw * bw) - 1.0;
+    if (t > 0.0 && t < 1.0 && fabs(ea) <= tol && fabs(eb) <= tol) {
+        double ox, oy, oz, ow;
+        slerp_core_inside(ax, ay, az, aw, bx, by, bz, bw, t, &ox, &oy, &oz, &ow);
+        out->x = ox;
+        out->y = oy;
+        out->z = oz;
+        out->w = ow;
+        return;
+    }
+    slerp_one_rest(a, b, t, out);
+}
+
+void rot_i_slerp_one(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
+{
+    slerp_one(a, b, t, out);
+}
+
 void rot_slerp(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
 {
     if (!a || !b || !out)
         return;
-    rot_i_slerp_one(a, b, t, out);
+    slerp_one(a, b, t, out);
 }
 
 void rot_i_slerp_n_scalar(const rot_quat *a, const rot_quat *b, const double *t, size_t n,
                           rot_quat *out)
 {
     for (size_t i = 0; i < n; i++)
-        rot_i_slerp_one(&a[i], &b[i], t[i], &out[i]);
+        slerp_one(&a[i], &b[i], t[i], &out[i]);
 }
 
 void rot_slerp_no_flip(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)

@@ -3,7 +3,12 @@
  * every lane width (not installed). A "template by include": define
  *   ROT_I_LANE            the lane type: double (scalar), or a GCC/Clang
  *                         vector of 2 or 4 doubles
- *   ROT_I_LANE_NEG(d)     -1 where d < 0, else +1 (lane by lane)
+ *   ROT_I_LANE_FLIP(d, x) -x where d < 0, else x (lane by lane; the tie at
+ *                         d = 0, either zero, keeps x)
+ *   ROT_I_LANE_SEL(d, x, y)  x where d < 0, else y (lane by lane)
+ *                         Both without a branch (a branch on the sign of
+ *                         a.b goes either way at random for random pairs:
+ *                         a misprediction every other call).
  *   ROT_I_LANE_PICK(u, a, r)  a where u == 0, else r (lane by lane)
  *   ROT_I_LANE_SINC(z)    sin(sqrt z)/sqrt z for the lanes' z (z <= (pi/2)^2
  *                         when 0 < t < 1; the scalar path also instantiates
@@ -32,11 +37,20 @@
  * S(z) = sin(sqrt z)/sqrt z, and one Newton step for 1/|o| on o = w_a a +
  * w_b b' ((3 - |o|^2)/2: the norm within an ulp of 1). u = 0 (a = b' up to
  * signed zeros) gives a exactly.
+ *
+ * The order of the work (not of any rounding). The flip is not applied
+ * to b first: |b - a|^2 and |b + a|^2 are formed from b as given, at the
+ * same time as a.b, and the sign of a.b then only picks which is u and
+ * which is v (b' = -b makes b' - a = -(b + a) and b' + a = -(b - a),
+ * exactly, as rounding is symmetric: the same u and v), and flips w_b
+ * (w_b (-b) = (-w_b) b, exactly). So the long chain (u, v, the rational,
+ * the division, the sines) no longer waits for the dot product and the
+ * flip; the bits are those of flipping b first.
  */
 
 #if !defined(ROT_I_LANE) || !defined(ROT_I_SLERP_CORE) || !defined(ROT_I_LANE_SINC) || \
-    !defined(ROT_I_LANE_NEG) || !defined(ROT_I_LANE_PICK)
-#error "define ROT_I_LANE, ROT_I_LANE_NEG, ROT_I_LANE_PICK, ROT_I_LANE_SINC and ROT_I_SLERP_CORE first"
+    !defined(ROT_I_LANE_FLIP) || !defined(ROT_I_LANE_SEL) || !defined(ROT_I_LANE_PICK)
+#error "define ROT_I_LANE, ROT_I_LANE_FLIP, ROT_I_LANE_SEL, ROT_I_LANE_PICK, ROT_I_LANE_SINC and ROT_I_SLERP_CORE first"
 #endif
 
 /* The rational: numerics.h's one table and evaluation order
@@ -52,12 +66,11 @@ static inline void ROT_I_SLERP_CORE(ROT_I_LANE ax, ROT_I_LANE ay, ROT_I_LANE az,
                                     ROT_I_LANE *oz, ROT_I_LANE *ow)
 {
     ROT_I_LANE dot = ax * bx + ay * by + az * bz + aw * bw;
-    ROT_I_LANE sg = ROT_I_LANE_NEG(dot);
-    bx = sg * bx, by = sg * by, bz = sg * bz, bw = sg * bw;
     ROT_I_LANE dx = bx - ax, dy = by - ay, dz = bz - az, dw = bw - aw;
     ROT_I_LANE px = bx + ax, py = by + ay, pz = bz + az, pw = bw + aw;
-    ROT_I_LANE u = dx * dx + dy * dy + dz * dz + dw * dw;
-    ROT_I_LANE v = px * px + py * py + pz * pz + pw * pw;
+    ROT_I_LANE dd = dx * dx + dy * dy + dz * dz + dw * dw; /* |b - a|^2 */
+    ROT_I_LANE pp = px * px + py * py + pz * pz + pw * pw; /* |b + a|^2 */
+    ROT_I_LANE u = ROT_I_LANE_SEL(dot, pp, dd), v = ROT_I_LANE_SEL(dot, dd, pp);
     ROT_I_LANE uv = u * v, pt, qt;
     ROT_I_ATANC_RAT_HOM(ROT_I_LANE, u, v, pt, qt);
     ROT_I_LANE g = pt / (v * qt);               /* F/v */
@@ -65,7 +78,7 @@ static inline void ROT_I_SLERP_CORE(ROT_I_LANE ax, ROT_I_LANE ay, ROT_I_LANE az,
     ROT_I_LANE s = 1.0 - t;
     ROT_I_LANE sb = ROT_I_LANE_SINC((t * t) * om2);
     ROT_I_LANE sa = ROT_I_LANE_SINC((s * s) * om2);
-    ROT_I_LANE wb = t * sb * k, wa = s * sa * k;
+    ROT_I_LANE wb = ROT_I_LANE_FLIP(dot, t * sb * k), wa = s * sa * k; /* w_b for b' */
     ROT_I_LANE rx = wa * ax + wb * bx, ry = wa * ay + wb * by, rz = wa * az + wb * bz,
                rw = wa * aw + wb * bw;
     ROT_I_LANE h = 0.5 * (3.0 - (rx * rx + ry * ry + rz * rz + rw * rw));

@@ -14,7 +14,8 @@
 #include "simd/trig_lanes.h"
 
 #define ROT_I_LANE KV
-#define ROT_I_LANE_NEG(d) k_pick((d) < 0.0, k_splat(-1.0), k_splat(1.0))
+#define ROT_I_LANE_FLIP(d, x) k_flip((d) < 0.0, (x))
+#define ROT_I_LANE_SEL(d, x, y) k_pick((d) < 0.0, (x), (y))
 #define ROT_I_LANE_PICK(u, a, r) k_pick((u) == 0.0, (a), (r))
 #define ROT_I_LANE_SINC(z) k_sinc_z(z)
 #define ROT_I_SLERP_CORE k_slerp_core
@@ -31,6 +32,12 @@ static inline KV k_splat(double x)
 static inline KV k_pick(KM m, KV a, KV b)
 {
     return (KV)((m & (KM)a) | (~m & (KM)b));
+}
+
+/* x with its sign bit flipped where m is set (-x exactly) */
+static inline KV k_flip(KM m, KV x)
+{
+    return (KV)((KM)x ^ (m & (KM)k_splat(-0.0)));
 }
 
 /* numerics.h's rot_i_sinc_z and rot_i_cos_z, lane by lane, in the same
@@ -68,6 +75,7 @@ void K_NAME(const rot_quat *a, const rot_quat *b, const double *t, size_t n, rot
 }
 
 #undef ROT_I_LANE
-#undef ROT_I_LANE_NEG
+#undef ROT_I_LANE_FLIP
+#undef ROT_I_LANE_SEL
 #undef ROT_I_LANE_PICK
 #undef ROT_I_LANE_SINC
