@@ -94,17 +94,29 @@ void rot_i_curve_eval_n_checked(const rot_curve *curve, const double *t, size_t 
                                 rot_vec3 *omega, rot_vec3 *alpha)
 {
     const rot_i_knots *kn = &curve->k;
-    size_t nk = kn->n, seg = 0;
+    size_t nk = kn->n, seg = 0, last = nk > 1 ? nk - 2 : 0;
     rot_i_curve_run_fn run = nk > 1 ? curve->ops->run : NULL;
+    /* LOOP wraps every time before the cursor sees it: always the cursor */
+    int walk = nk > 1 && kn->extrapolate != ROT_CURVE_EXTRAPOLATE_LOOP;
     rot_i_knots_cursor cur;
     rot_i_knots_cursor_init(&cur);
     for (size_t k = 0; k < n; k++) {
         double tk = t[k];
-        if (nk > 1)
+        if (walk && tk >= cur.prev && (seg == last || tk < kn->t[seg + 1])) {
+            cur.prev = tk; /* the same segment: what the cursor would find */
+        } else if (walk && tk >= cur.prev && tk >= kn->t[seg + 1] &&
+                   (seg + 1 == last || tk < kn->t[seg + 2])) {
+            seg++; /* the next one (after a run, the common case), likewise */
+            rot_i_knots_cursor_set(&cur, seg, tk);
+        } else if (nk > 1) {
             seg = rot_i_knots_cursor_seek(kn, &cur, tk);
+        }
         if (run) {
-            /* the segment is [lo, lim): the samples that follow in it, in one go */
-            double lo = kn->t[seg], lim = rot_i_knots_seg_limit(kn, seg);
+            /* the segment is [lo, lim): the samples that follow in it, in
+             * one go (lim as rot_i_knots_seg_limit, inline but for the
+             * last segment) */
+            double lo = kn->t[seg],
+                   lim = seg < last ? kn->t[seg + 1] : rot_i_knots_seg_limit(kn, seg);
             if (tk >= lo && tk < lim) {
                 /* runs end at multiples of ROT_I_CURVE_RUN_BLOCK samples
                  * (where the batch path restarts exactly), as in

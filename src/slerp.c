@@ -107,6 +107,27 @@ static inline double slerp_from_bits(uint64_t b)
     return x;
 }
 
+#if defined(__GNUC__) || defined(__clang__)
+/* The same bit operations in the floating-point registers (a generic
+ * vector of two doubles, lane 0 used: a compare to a mask, and, or, xor),
+ * sparing the trip through the integer registers on the long chain. */
+typedef double slerp_d2 __attribute__((vector_size(16)));
+typedef int64_t slerp_m2 __attribute__((vector_size(16)));
+
+static inline double slerp_flip(double d, double x)
+{
+    slerp_d2 dv = {d, d}, xv = {x, x}, zv = {-0.0, -0.0};
+    slerp_m2 m = dv < 0.0;
+    return ((slerp_d2)((slerp_m2)xv ^ (m & (slerp_m2)zv)))[0];
+}
+
+static inline double slerp_sel(double d, double x, double y)
+{
+    slerp_d2 dv = {d, d}, xv = {x, x}, yv = {y, y};
+    slerp_m2 m = dv < 0.0;
+    return ((slerp_d2)((m & (slerp_m2)xv) | (~m & (slerp_m2)yv)))[0];
+}
+#else
 static inline double slerp_flip(double d, double x)
 {
     return slerp_from_bits(slerp_bits(x) ^ (slerp_mask(d) & UINT64_C(0x8000000000000000)));
@@ -117,6 +138,7 @@ static inline double slerp_sel(double d, double x, double y)
     uint64_t xb = slerp_bits(x), yb = slerp_bits(y);
     return slerp_from_bits(yb ^ ((xb ^ yb) & slerp_mask(d)));
 }
+#endif
 
 #define ROT_I_LANE double
 #define ROT_I_LANE_FLIP(d, x) slerp_flip((d), (x))
