@@ -83,71 +83,15 @@ static inline int slerp_fast_t(double t)
 
 /* The core for doubles: t in (0, 1) (both sinc arguments within pi/2)
  * and t in [-1, 2] (the double-angle sinc past pi/2). */
-/* The core's sign operations on doubles, on the bit patterns with a mask
- * from d < 0 (all ones, else zero): no branch (compilers keep a ternary
- * on the sign of a.b as a jump, which goes either way at random for
- * random pairs). slerp_flip(d, x) = -x where d < 0, else x (the bits of
- * -1.0 * x); slerp_sel(d, x, y) = x where d < 0, else y. */
-static inline uint64_t slerp_mask(double d)
-{
-    return (uint64_t)0 - (uint64_t)(d < 0.0);
-}
-
-static inline uint64_t slerp_bits(double x)
-{
-    uint64_t b;
-    memcpy(&b, &x, sizeof b);
-    return b;
-}
-
-static inline double slerp_from_bits(uint64_t b)
-{
-    double x;
-    memcpy(&x, &b, sizeof x);
-    return x;
-}
-
-#if defined(__GNUC__) || defined(__clang__)
-/* The same bit operations in the floating-point registers (a generic
- * vector of two doubles, lane 0 used: a compare to a mask, and, or, xor),
- * sparing the trip through the integer registers on the long chain. */
-typedef double slerp_d2 __attribute__((vector_size(16)));
-typedef int64_t slerp_m2 __attribute__((vector_size(16)));
-
-static inline double slerp_flip(double d, double x)
-{
-    slerp_d2 dv = {d, d}, xv = {x, x}, zv = {-0.0, -0.0};
-    slerp_m2 m = dv < 0.0;
-    return ((slerp_d2)((slerp_m2)xv ^ (m & (slerp_m2)zv)))[0];
-}
-
-static inline double slerp_sel(double d, double x, double y)
-{
-    slerp_d2 dv = {d, d}, xv = {x, x}, yv = {y, y};
-    slerp_m2 m = dv < 0.0;
-    return ((slerp_d2)((m & (slerp_m2)xv) | (~m & (slerp_m2)yv)))[0];
-}
-#else
-static inline double slerp_flip(double d, double x)
-{
-    return slerp_from_bits(slerp_bits(x) ^ (slerp_mask(d) & UINT64_C(0x8000000000000000)));
-}
-
-static inline double slerp_sel(double d, double x, double y)
-{
-    uint64_t xb = slerp_bits(x), yb = slerp_bits(y);
-    return slerp_from_bits(yb ^ ((xb ^ yb) & slerp_mask(d)));
-}
-#endif
+/* The common case (simd/slerp_one.h: slerp_core_inside, its sign
+ * operations and the input test), and here the core for t in [-1, 2]
+ * with the double-angle sinc past pi/2. */
+#include "simd/slerp_one.h"
 
 #define ROT_I_LANE double
-#define ROT_I_LANE_FLIP(d, x) slerp_flip((d), (x))
-#define ROT_I_LANE_SEL(d, x, y) slerp_sel((d), (x), (y))
+#define ROT_I_LANE_FLIP(d, x) rot_i_slerp1_flip((d), (x))
+#define ROT_I_LANE_SEL(d, x, y) rot_i_slerp1_sel((d), (x), (y))
 #define ROT_I_LANE_PICK(u, a, r) ((u) == 0.0 ? (a) : (r))
-#define ROT_I_LANE_SINC(z) rot_i_sinc_z(z)
-#define ROT_I_SLERP_CORE slerp_core_inside
-#include "simd/slerp_core.h"
-#undef ROT_I_LANE_SINC
 #define ROT_I_LANE_SINC(z) slerp_sinc_z2(z)
 #define ROT_I_SLERP_CORE slerp_core_any
 #include "simd/slerp_core.h"
@@ -162,8 +106,8 @@ static inline double slerp_sel(double d, double x, double y)
 static inline void slerp_fast_core(rot_quat a, rot_quat b, double t, rot_quat *out)
 {
     if (t > 0.0 && t < 1.0)
-        slerp_core_inside(a.x, a.y, a.z, a.w, b.x, b.y, b.z, b.w, t, &out->x, &out->y,
-                          &out->z, &out->w);
+        rot_i_slerp1_core_inside(a.x, a.y, a.z, a.w, b.x, b.y, b.z, b.w, t, &out->x, &out->y,
+                                 &out->z, &out->w);
     else
         slerp_core_any(a.x, a.y, a.z, a.w, b.x, b.y, b.z, b.w, t, &out->x, &out->y, &out->z,
                        &out->w);
@@ -200,19 +144,10 @@ static void slerp_impl(const rot_quat *pa, const rot_quat *pb, double t, int sho
     *out = shortest ? rot_i_slerp_arc(a, b, t) : rot_i_slerp_no_flip(a, b, t);
 }
 
-/* Everything but the common case below: slerp_fast (inputs to normalise,
- * t outside (0, 1)), else the general path. Out of line, so that the
- * common case is one short block without calls or spills. */
-#if defined(__GNUC__) || defined(__clang__)
-#define SLERP_NOINLINE __attribute__((noinline))
-#define SLERP_INLINE static inline __attribute__((always_inline))
-#else
-#define SLERP_NOINLINE
-#define SLERP_INLINE static inline
-#endif
-
-static SLERP_NOINLINE void slerp_one_rest(const rot_quat *a, const rot_quat *b, double t,
-                                          rot_quat *out)
+/* Everything but the common case of simd/slerp_one.h: slerp_fast (inputs
+ * to normalise, t outside (0, 1)), else the general path. Out of line, so
+ * that the common case is one short block without calls or spills. */
+void rot_i_slerp_one_rest(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
 {
     rot_quat o;
     if (!slerp_fast(a, b, t, &o))
@@ -220,30 +155,10 @@ static SLERP_NOINLINE void slerp_one_rest(const rot_quat *a, const rot_quat *b, 
     *out = o;
 }
 
-/* One slerp, the sequence of rot_slerp. The common case (0 < t < 1, both
- * inputs unit to within 8 eps in |q|^2, so used as given) goes straight
- * to slerp_core_inside, inlined: exactly what slerp_fast then
- * slerp_fast_core would do with those inputs (same checks, same core),
- * so the same bits, without the call, the by-value copies and the second
- * test of t. The inputs are read into locals first: out may alias a or b. */
-SLERP_INLINE void slerp_one(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
+static inline void slerp_one(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
 {
-    const double tol = 8.0 * DBL_EPSILON;
-    double ax = a->x, ay = a->y, az = a->z, aw = a->w;
-    double bx = b->x, by = b->y, bz = b->z, bw = b->w;
-    /* rot_i_qdot's order, as slerp_fast_unit */
-    double ea = (ax * ax + ay * ay + az * az + aw * aw) - 1.0;
-    double eb = (bx * bx + by * by + bz * bz + bw * bw) - 1.0;
-    if (t > 0.0 && t < 1.0 && fabs(ea) <= tol && fabs(eb) <= tol) {
-        double ox, oy, oz, ow;
-        slerp_core_inside(ax, ay, az, aw, bx, by, bz, bw, t, &ox, &oy, &oz, &ow);
-        out->x = ox;
-        out->y = oy;
-        out->z = oz;
-        out->w = ow;
-        return;
-    }
-    slerp_one_rest(a, b, t, out);
+    if (!rot_i_slerp1_try(a, b, t, out))
+        rot_i_slerp_one_rest(a, b, t, out);
 }
 
 void rot_i_slerp_one(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
@@ -251,10 +166,18 @@ void rot_i_slerp_one(const rot_quat *a, const rot_quat *b, double t, rot_quat *o
     slerp_one(a, b, t, out);
 }
 
+/* Per call, the AVX2 build of the same code where the dispatch chose it
+ * (simd/slerp_avx2.c; the same bits, see simd/slerp_one.h). */
 void rot_slerp(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
 {
     if (!a || !b || !out)
         return;
+#if ROT_I_BUILD_AVX2
+    if (rot_i_isa() == ROT_I_ISA_AVX2) {
+        rot_i_slerp_one_avx2(a, b, t, out);
+        return;
+    }
+#endif
     slerp_one(a, b, t, out);
 }
 

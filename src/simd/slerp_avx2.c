@@ -1,6 +1,8 @@
 /*
  * simd/slerp_avx2.c -- rot_slerp_n on AVX2: 4 elements per group (see
- * simd/slerp_lanes.h, simd/slerp_kernel.h). Compiled with -mavx2 -mfma
+ * simd/slerp_lanes.h, simd/slerp_kernel.h); the SLERP curve's segment
+ * kernel; and one rot_slerp per call (simd/slerp_one.h) in the VEX
+ * encoding. Compiled with -mavx2 -mfma
  * (CMake's ROTKIT_AVX2_SOURCES), called only when the dispatch chose
  * AVX2. No fused multiply-add here (contraction is off and none is
  * written): the bits are the scalar reference's, which rot_slerp_n's
@@ -57,6 +59,16 @@ typedef __typeof__((rot_i_v4d){0.0, 0.0, 0.0, 0.0} < 0.0) rot_i_v4l; /* the mask
 #define K_BITS(m) _mm256_movemask_pd((__m256d)(m))
 #define K_SEG_NAME rot_i_slerp_seg_avx2
 #include "simd/slerp_seg_kernel.h"
+
+/* One rot_slerp (per call): simd/slerp_one.h's common case in this
+ * file's encoding, the rest through src/slerp.c. */
+#include "simd/slerp_one.h"
+
+void rot_i_slerp_one_avx2(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
+{
+    if (!rot_i_slerp1_try(a, b, t, out))
+        rot_i_slerp_one_rest(a, b, t, out);
+}
 
 #else
 typedef int rot_i_slerp_avx2_unused;

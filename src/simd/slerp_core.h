@@ -74,11 +74,14 @@ static inline void ROT_I_SLERP_CORE(ROT_I_LANE ax, ROT_I_LANE ay, ROT_I_LANE az,
     ROT_I_LANE uv = u * v, pt, qt;
     ROT_I_ATANC_RAT_HOM(ROT_I_LANE, u, v, pt, qt);
     ROT_I_LANE g = pt / (v * qt);               /* F/v */
-    ROT_I_LANE k = 4.0 * g, om2 = (4.0 * uv) * (g * g); /* W/sin W, W^2 */
-    ROT_I_LANE s = 1.0 - t;
-    ROT_I_LANE sb = ROT_I_LANE_SINC((t * t) * om2);
-    ROT_I_LANE sa = ROT_I_LANE_SINC((s * s) * om2);
-    ROT_I_LANE wb = ROT_I_LANE_FLIP(dot, t * sb * k), wa = s * sa * k; /* w_b for b' */
+    /* W/sin W = 4 g; t^2 W^2 = g^2 (4 u v t^2): the factors without g
+     * are formed while the division runs, so g is two products from the
+     * sines' arguments and one from the weights */
+    ROT_I_LANE s = 1.0 - t, uv4 = 4.0 * uv, g2 = g * g;
+    ROT_I_LANE sb = ROT_I_LANE_SINC(g2 * (uv4 * (t * t)));
+    ROT_I_LANE sa = ROT_I_LANE_SINC(g2 * (uv4 * (s * s)));
+    ROT_I_LANE tk = t * (4.0 * g), sk = s * (4.0 * g);
+    ROT_I_LANE wb = ROT_I_LANE_FLIP(dot, sb * tk), wa = sa * sk; /* w_b for b' */
     ROT_I_LANE rx = wa * ax + wb * bx, ry = wa * ay + wb * by, rz = wa * az + wb * bz,
                rw = wa * aw + wb * bw;
     ROT_I_LANE h = 0.5 * (3.0 - (rx * rx + ry * ry + rz * rz + rw * rw));

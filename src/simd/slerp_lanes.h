@@ -15,8 +15,15 @@
 
 #include <stddef.h>
 
-/* rot_slerp without the NULL checks (src/slerp.c). */
+/* rot_slerp without the NULL checks (src/slerp.c), and its part after
+ * the common case of simd/slerp_one.h (inputs to normalise, t outside
+ * (0, 1), the endpoints, bad input). */
 void rot_i_slerp_one(const rot_quat *a, const rot_quat *b, double t, rot_quat *out);
+void rot_i_slerp_one_rest(const rot_quat *a, const rot_quat *b, double t, rot_quat *out);
+#if ROT_I_BUILD_AVX2
+/* rot_i_slerp_one compiled for AVX2 (simd/slerp_avx2.c): the same bits */
+void rot_i_slerp_one_avx2(const rot_quat *a, const rot_quat *b, double t, rot_quat *out);
+#endif
 
 void rot_i_slerp_n_scalar(const rot_quat *a, const rot_quat *b, const double *t, size_t n,
                           rot_quat *out);
