@@ -227,6 +227,37 @@ START_TEST(test_slerp_n_aliasing_each_target)
 }
 END_TEST
 
+/* rot_slerp per call in place (out = a, out = b) under every target (the
+ * AVX2 target runs its own build of the common case, simd/slerp_one.h):
+ * the bits of a separate output, for every class of make_pairs (the
+ * common case, which writes out after reading both inputs, and the rest). */
+START_TEST(test_slerp_aliasing_each_target)
+{
+    static rot_quat a[NP], b[NP];
+    static double t[NP];
+    make_pairs(a, b, t);
+    int tested = 0;
+    for (int isa = 0; isa < (int)ROT_I_ISA_COUNT; isa++) {
+        if (!rot_i_isa_force((rot_i_isa_t)isa))
+            continue;
+        tested++;
+        for (int i = 0; i < NP; i++) {
+            rot_quat ref, io = a[i];
+            rot_slerp(&a[i], &b[i], t[i], &ref);
+            rot_slerp(&io, &b[i], t[i], &io);
+            ck_assert_msg(memcmp(&io, &ref, sizeof io) == 0, "%s: out = a, element %d",
+                          rot_i_isa_name((rot_i_isa_t)isa), i);
+            io = b[i];
+            rot_slerp(&a[i], &io, t[i], &io);
+            ck_assert_msg(memcmp(&io, &ref, sizeof io) == 0, "%s: out = b, element %d",
+                          rot_i_isa_name((rot_i_isa_t)isa), i);
+        }
+    }
+    ck_assert_int_ge(tested, 1);
+    rot_i_isa_reset();
+}
+END_TEST
+
 /* SLERP curve eval_n under every target: the same bits as the scalar
  * target, and within the header's 4 eps of rot_curve_eval. */
 START_TEST(test_curve_eval_n_each_target)
@@ -322,6 +353,7 @@ static Suite *dispatch_suite(void)
     ADD_CASE(s, test_force_hook);
     ADD_CASE(s, test_slerp_n_each_target);
     ADD_CASE(s, test_slerp_n_aliasing_each_target);
+    ADD_CASE(s, test_slerp_aliasing_each_target);
     ADD_CASE(s, test_curve_eval_n_each_target);
     ADD_CASE(s, test_curve_eval_n_runs_each_target);
     return s;
