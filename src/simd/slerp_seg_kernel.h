@@ -25,13 +25,18 @@
 #undef ROT_I_LANE_SINC
 #undef ROT_I_LANE_COS
 
-/* The samples of t[0 .. KW-1] in [t0, lim), as lane bits */
-static inline KV k_seg_group(const rot_i_slerp_seg *s, const double *t, rot_quat *q)
+/* The samples at times tv (KW of them) into q[0 .. KW-1] */
+static inline void k_seg_group(const rot_i_slerp_seg *s, KV tv, rot_quat *q)
 {
-    KV ox, oy, oz, ow, tv = K_LOADT(t);
+    KV ox, oy, oz, ow;
     k_seg_core(s, tv, &ox, &oy, &oz, &ow);
     K_STORE4(&q->x, ox, oy, oz, ow);
-    return tv;
+}
+
+/* The lanes of times tv in [t0, lim), as bits */
+static inline int k_seg_in(KV tv, double t0, double lim)
+{
+    return K_BITS((tv >= t0) & (tv < lim));
 }
 
 size_t K_SEG_NAME(const rot_i_slerp_seg *s, const double *t, size_t m, rot_quat *q)
@@ -45,20 +50,28 @@ size_t K_SEG_NAME(const rot_i_slerp_seg *s, const double *t, size_t m, rot_quat 
         }
         return m;
     }
-    /* whole groups, each stored before its times are checked (a sample
-     * past the segment is overwritten by the caller later): the run's
-     * end is the one data-dependent exit */
+    /* whole groups, each computed and stored unless its first time is
+     * already past the segment (about one segment in KW: the run ends
+     * exactly at a group), the run's end the one data-dependent exit; a
+     * group with some samples past the segment is stored whole (the
+     * caller overwrites those later) */
+    const int all = (1 << KW) - 1;
     size_t i = 0;
     for (; i + KW <= m; i += KW) {
-        KV tv = k_seg_group(s, t + i, q + i);
-        int in = K_BITS((tv >= t0) & (tv < lim));
-        if (in != (1 << KW) - 1)
+        KV tv = K_LOADT(t + i);
+        int in = k_seg_in(tv, t0, lim);
+        if (in != all) {
+            if (in & 1)
+                k_seg_group(s, tv, q + i);
             return i + (size_t)__builtin_ctz((unsigned)~in);
+        }
+        k_seg_group(s, tv, q + i);
     }
     if (i < m) { /* the last KW samples: overlaps the done ones, same bits */
-        KV tv = k_seg_group(s, t + (m - KW), q + (m - KW));
-        int in = K_BITS((tv >= t0) & (tv < lim));
-        if (in != (1 << KW) - 1)
+        KV tv = K_LOADT(t + (m - KW));
+        int in = k_seg_in(tv, t0, lim);
+        k_seg_group(s, tv, q + (m - KW));
+        if (in != all)
             return m - KW + (size_t)__builtin_ctz((unsigned)~in);
     }
     return m;
