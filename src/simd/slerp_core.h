@@ -58,8 +58,19 @@
  * code that stood here, hence the same bits. */
 #include "numerics.h"
 
+/* The weight formula, written once (simd/slerp_weight.h). */
+#include "simd/slerp_weight.h"
+
+#define ROT_I_SLERP_WEIGHT ROT_I_SLERP_CAT(ROT_I_SLERP_CORE, _weight)
+#ifndef ROT_I_LANE_WEIGHTS2
+ROT_I_SLERP_WEIGHT_DEFINE(ROT_I_LANE, ROT_I_SLERP_WEIGHT, ROT_I_LANE_SINC)
+#endif
+
 /* a and b: unit to within 8 eps in |q|^2 (used as given); the caller has
- * checked the t range for ROT_I_LANE_SINC. */
+ * checked the t range for ROT_I_LANE_SINC. Optional:
+ *   ROT_I_LANE_WEIGHTS2(s, t, uv4, g2, g4, wa, wb)  sets wa and wb by one
+ *     call of a ROT_I_SLERP_WEIGHT_DEFINE function on a pair of lanes
+ *     (fewer instructions for one element; the same bits). */
 static inline void ROT_I_SLERP_CORE(ROT_I_LANE ax, ROT_I_LANE ay, ROT_I_LANE az, ROT_I_LANE aw,
                                     ROT_I_LANE bx, ROT_I_LANE by, ROT_I_LANE bz, ROT_I_LANE bw,
                                     ROT_I_LANE t, ROT_I_LANE *ox, ROT_I_LANE *oy,
@@ -74,14 +85,14 @@ static inline void ROT_I_SLERP_CORE(ROT_I_LANE ax, ROT_I_LANE ay, ROT_I_LANE az,
     ROT_I_LANE uv = u * v, pt, qt;
     ROT_I_ATANC_RAT_HOM(ROT_I_LANE, u, v, pt, qt);
     ROT_I_LANE g = pt / (v * qt);               /* F/v */
-    /* W/sin W = 4 g; t^2 W^2 = g^2 (4 u v t^2): the factors without g
-     * are formed while the division runs, so g is two products from the
-     * sines' arguments and one from the weights */
-    ROT_I_LANE s = 1.0 - t, uv4 = 4.0 * uv, g2 = g * g;
-    ROT_I_LANE sb = ROT_I_LANE_SINC(g2 * (uv4 * (t * t)));
-    ROT_I_LANE sa = ROT_I_LANE_SINC(g2 * (uv4 * (s * s)));
-    ROT_I_LANE tk = t * (4.0 * g), sk = s * (4.0 * g);
-    ROT_I_LANE wb = ROT_I_LANE_FLIP(dot, sb * tk), wa = sa * sk; /* w_b for b' */
+    ROT_I_LANE s = 1.0 - t, uv4 = 4.0 * uv, g2 = g * g, g4 = 4.0 * g, wa, wb;
+#ifdef ROT_I_LANE_WEIGHTS2
+    ROT_I_LANE_WEIGHTS2(s, t, uv4, g2, g4, wa, wb);
+#else
+    wa = ROT_I_SLERP_WEIGHT(s, uv4, g2, g4);
+    wb = ROT_I_SLERP_WEIGHT(t, uv4, g2, g4);
+#endif
+    wb = ROT_I_LANE_FLIP(dot, wb); /* w_b for b' */
     ROT_I_LANE rx = wa * ax + wb * bx, ry = wa * ay + wb * by, rz = wa * az + wb * bz,
                rw = wa * aw + wb * bw;
     ROT_I_LANE h = 0.5 * (3.0 - (rx * rx + ry * ry + rz * rz + rw * rw));
@@ -92,3 +103,4 @@ static inline void ROT_I_SLERP_CORE(ROT_I_LANE ax, ROT_I_LANE ay, ROT_I_LANE az,
 }
 
 #undef ROT_I_SLERP_CORE
+#undef ROT_I_SLERP_WEIGHT

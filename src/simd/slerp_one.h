@@ -13,6 +13,8 @@
 #define ROTKIT_SIMD_SLERP_ONE_H
 
 #include "internal.h"
+#include "simd/slerp_weight.h"
+#include "simd/trig_lanes.h"
 
 #if defined(__GNUC__) || defined(__clang__)
 #define ROT_I_SLERP1_INLINE static inline __attribute__((always_inline))
@@ -77,6 +79,22 @@ static inline double rot_i_slerp1_sel(double d, double x, double y)
 }
 #endif
 
+#if defined(__GNUC__) || defined(__clang__)
+/* Both weights in one pair of lanes (simd/slerp_core.h's
+ * ROT_I_LANE_WEIGHTS2): numerics.h's sinc on the pair (simd/trig_lanes.h,
+ * lane by lane the scalar bits) and the one weight formula, so the long
+ * chain after the division has half the instructions */
+ROT_I_TRIG_LANES_DEFINE(rot_i_slerp1_d2, rot_i_slerp1_sinc2, rot_i_slerp1_cos2)
+ROT_I_SLERP_WEIGHT_DEFINE(rot_i_slerp1_d2, rot_i_slerp1_weight2, rot_i_slerp1_sinc2)
+#define ROT_I_LANE_WEIGHTS2(s, t, uv4, g2, g4, wa, wb)                                   \
+    do {                                                                                 \
+        rot_i_slerp1_d2 x2_ = {(s), (t)}, uv4_ = {(uv4), (uv4)}, g2_ = {(g2), (g2)},     \
+                        g4_ = {(g4), (g4)};                                              \
+        rot_i_slerp1_d2 w2_ = rot_i_slerp1_weight2(x2_, uv4_, g2_, g4_);                 \
+        (wa) = w2_[0];                                                                   \
+        (wb) = w2_[1];                                                                   \
+    } while (0)
+#endif
 #define ROT_I_LANE double
 #define ROT_I_LANE_FLIP(d, x) rot_i_slerp1_flip((d), (x))
 #define ROT_I_LANE_SEL(d, x, y) rot_i_slerp1_sel((d), (x), (y))
@@ -89,6 +107,7 @@ static inline double rot_i_slerp1_sel(double d, double x, double y)
 #undef ROT_I_LANE_SEL
 #undef ROT_I_LANE_PICK
 #undef ROT_I_LANE_SINC
+#undef ROT_I_LANE_WEIGHTS2
 
 /* The common case: returns 1 with *out written when 0 < t < 1 and both
  * inputs are unit to within 8 eps in |q|^2 (rot_slerp's rule for using an
