@@ -689,9 +689,12 @@ ROT_API rot_status rot_slerp_n(const rot_quat *a, const rot_quat *b, const doubl
  * 4 F/v and Omega^2 = 4 (u/v) F^2, F = atan(sqrt q)/sqrt q at q = u/v from
  * a (6,6) rational with positive coefficients evaluated homogeneously in
  * (u, v) (tools/gen_slerp_rational.py: 2.5e-17 relative), the sincs from
- * polynomials, one Newton step for the norm; measured worst error 1.46 ulp
- * (test_accuracy, 10^5 cases), 1.37 ulp against a long-double formula over
- * the hard classes of tests/test_dispatch.c. Inputs that are not unit to
+ * polynomials (both weights in one pair of lanes per call), one Newton
+ * step for the norm; measured worst error 1.56 ulp (test_accuracy, 10^5
+ * cases; tests/test_dispatch.c holds every target within 2 ulp of a
+ * long-double formula over its hard classes). Where the AVX2 target is
+ * chosen, rot_slerp runs an AVX2 build of that same code (no FMA: the
+ * same bits). Inputs that are not unit to
  * 8 eps (float32 data, for one) are normalised first by a series (see the
  * notes of rot_slerp_n_f32 below for what stays on the slower path).
  * rot_slerp_n runs that same core on 2 (SSE2) or 4 (AVX2) elements at once

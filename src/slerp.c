@@ -27,9 +27,11 @@
  * The same weights without libm calls, by the shorter chain of
  * simd/slerp_core.h (no square root, one division, a (6,6) rational for
  * the angle, two sinc polynomials, one Newton step for the norm); that
- * core is written once and instantiated here for doubles and in the SIMD
- * kernels (src/simd/slerp_*.c) for lanes, so rot_slerp and rot_slerp_n
- * give the same bits on every target. */
+ * core is written once and instantiated for doubles (simd/slerp_one.h:
+ * the common case, also built for AVX2 in simd/slerp_avx2.c; below: t
+ * outside (0, 1)) and in the SIMD kernels (src/simd/slerp_*.c) for
+ * lanes, so rot_slerp and rot_slerp_n give the same bits on every
+ * target. */
 #include "simd/slerp_lanes.h"
 
 /* sin(sqrt z)/sqrt z for 0 <= z <= 4 ROT_HALF_PI_SQ (arguments up to pi,
