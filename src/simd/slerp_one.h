@@ -46,7 +46,7 @@ static inline double rot_i_slerp1_from_bits(uint64_t b)
     return x;
 }
 
-#if defined(__GNUC__) || defined(__clang__)
+#if (defined(__GNUC__) || defined(__clang__)) && !defined(ROTKIT_NO_SIMD)
 /* The same bit operations in the floating-point registers (a generic
  * vector of two doubles, lane 0 used: a compare to a mask, and, or, xor),
  * sparing the trip through the integer registers on the long chain. */
@@ -79,7 +79,7 @@ static inline double rot_i_slerp1_sel(double d, double x, double y)
 }
 #endif
 
-#if defined(__GNUC__) || defined(__clang__)
+#if (defined(__GNUC__) || defined(__clang__)) && !defined(ROTKIT_NO_SIMD)
 /* Both weights in one pair of lanes (simd/slerp_core.h's
  * ROT_I_LANE_WEIGHTS2): numerics.h's sinc on the pair (simd/trig_lanes.h,
  * lane by lane the scalar bits) and the one weight formula, so the long
