@@ -27,9 +27,11 @@
  * The same weights without libm calls, by the shorter chain of
  * simd/slerp_core.h (no square root, one division, a (6,6) rational for
  * the angle, two sinc polynomials, one Newton step for the norm); that
- * core is written once and instantiated here for doubles and in the SIMD
- * kernels (src/simd/slerp_*.c) for lanes, so rot_slerp and rot_slerp_n
- * give the same bits on every target. */
+ * core is written once and instantiated for doubles (simd/slerp_one.h:
+ * the common case, also built for AVX2 in simd/slerp_avx2.c; below: t
+ * outside (0, 1)) and in the SIMD kernels (src/simd/slerp_*.c) for
+ * lanes, so rot_slerp and rot_slerp_n give the same bits on every
+ * target. */
 #include "simd/slerp_lanes.h"
 
 /* sin(sqrt z)/sqrt z for 0 <= z <= 4 ROT_HALF_PI_SQ (arguments up to pi,
@@ -83,18 +85,21 @@ static inline int slerp_fast_t(double t)
 
 /* The core for doubles: t in (0, 1) (both sinc arguments within pi/2)
  * and t in [-1, 2] (the double-angle sinc past pi/2). */
+/* The common case (simd/slerp_one.h: slerp_core_inside, its sign
+ * operations and the input test), and here the core for t in [-1, 2]
+ * with the double-angle sinc past pi/2. */
+#include "simd/slerp_one.h"
+
 #define ROT_I_LANE double
-#define ROT_I_LANE_NEG(d) ((d) < 0.0 ? -1.0 : 1.0) /* tie at 0: keep b */
+#define ROT_I_LANE_FLIP(d, x) rot_i_slerp1_flip((d), (x))
+#define ROT_I_LANE_SEL(d, x, y) rot_i_slerp1_sel((d), (x), (y))
 #define ROT_I_LANE_PICK(u, a, r) ((u) == 0.0 ? (a) : (r))
-#define ROT_I_LANE_SINC(z) rot_i_sinc_z(z)
-#define ROT_I_SLERP_CORE slerp_core_inside
-#include "simd/slerp_core.h"
-#undef ROT_I_LANE_SINC
 #define ROT_I_LANE_SINC(z) slerp_sinc_z2(z)
 #define ROT_I_SLERP_CORE slerp_core_any
 #include "simd/slerp_core.h"
 #undef ROT_I_LANE
-#undef ROT_I_LANE_NEG
+#undef ROT_I_LANE_FLIP
+#undef ROT_I_LANE_SEL
 #undef ROT_I_LANE_PICK
 #undef ROT_I_LANE_SINC
 
@@ -103,8 +108,8 @@ static inline int slerp_fast_t(double t)
 static inline void slerp_fast_core(rot_quat a, rot_quat b, double t, rot_quat *out)
 {
     if (t > 0.0 && t < 1.0)
-        slerp_core_inside(a.x, a.y, a.z, a.w, b.x, b.y, b.z, b.w, t, &out->x, &out->y,
-                          &out->z, &out->w);
+        rot_i_slerp1_core_inside(a.x, a.y, a.z, a.w, b.x, b.y, b.z, b.w, t, &out->x, &out->y,
+                                 &out->z, &out->w);
     else
         slerp_core_any(a.x, a.y, a.z, a.w, b.x, b.y, b.z, b.w, t, &out->x, &out->y, &out->z,
                        &out->w);
@@ -141,7 +146,10 @@ static void slerp_impl(const rot_quat *pa, const rot_quat *pb, double t, int sho
     *out = shortest ? rot_i_slerp_arc(a, b, t) : rot_i_slerp_no_flip(a, b, t);
 }
 
-void rot_i_slerp_one(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
+/* Everything but the common case of simd/slerp_one.h: slerp_fast (inputs
+ * to normalise, t outside (0, 1)), else the general path. Out of line, so
+ * that the common case is one short block without calls or spills. */
+void rot_i_slerp_one_rest(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
 {
     rot_quat o;
     if (!slerp_fast(a, b, t, &o))
@@ -149,18 +157,37 @@ void rot_i_slerp_one(const rot_quat *a, const rot_quat *b, double t, rot_quat *o
     *out = o;
 }
 
+static inline void slerp_one(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
+{
+    if (!rot_i_slerp1_try(a, b, t, out))
+        rot_i_slerp_one_rest(a, b, t, out);
+}
+
+void rot_i_slerp_one(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
+{
+    slerp_one(a, b, t, out);
+}
+
+/* Per call, the AVX2 build of the same code where the dispatch chose it
+ * (simd/slerp_avx2.c; the same bits, see simd/slerp_one.h). */
 void rot_slerp(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
 {
     if (!a || !b || !out)
         return;
-    rot_i_slerp_one(a, b, t, out);
+#if ROT_I_BUILD_AVX2
+    if (rot_i_isa() == ROT_I_ISA_AVX2) {
+        rot_i_slerp_one_avx2(a, b, t, out);
+        return;
+    }
+#endif
+    slerp_one(a, b, t, out);
 }
 
 void rot_i_slerp_n_scalar(const rot_quat *a, const rot_quat *b, const double *t, size_t n,
                           rot_quat *out)
 {
     for (size_t i = 0; i < n; i++)
-        rot_i_slerp_one(&a[i], &b[i], t[i], &out[i]);
+        slerp_one(&a[i], &b[i], t[i], &out[i]);
 }
 
 void rot_slerp_no_flip(const rot_quat *a, const rot_quat *b, double t, rot_quat *out)
