@@ -7,7 +7,9 @@
  * Lane code only through simd/quat4.h.
  */
 #include "mean_kernels.h"
+#include "simd/dispatch.h"
 #include "simd/quat4.h"
+#include "simd/smooth_quat_avx2.h"
 
 /* |q . m| above COS_RULE = cos((pi/2 - tol)/2) (tol = 1e-9): q is less
  * than pi/2 - tol from m (the window rule). */
@@ -222,8 +224,8 @@ static inline void chain_run_impl(const rot_quat *win, const uint64_t *sg, const
 }
 
 /* chain_run_impl with the width as a constant for the common small ones. */
-static void chain_run(const rot_quat *win, const uint64_t *sg, const double *w, size_t m,
-                      size_t count, rot_quat *out)
+static void chain_run_lanes(const rot_quat *win, const uint64_t *sg, const double *w, size_t m,
+                            size_t count, rot_quat *out)
 {
     if (!w) {
         switch (m) {
@@ -255,6 +257,28 @@ static void chain_run(const rot_quat *win, const uint64_t *sg, const double *w, 
         chain_run_impl(win, sg, w, m, 0, count, out);
         return;
     }
+}
+
+/* A chained run: on AVX2, 4 outputs at a time (simd/smooth_quat_avx2.c:
+ * the same operations per lane, so the same bits); the groups it leaves
+ * (a sum out of the safe range or with w = 0, the last < 4) and other
+ * targets by chain_run_lanes. */
+static void chain_run(const rot_quat *win, const uint64_t *sg, const double *w, size_t m,
+                      size_t count, rot_quat *out)
+{
+#if ROT_I_BUILD_AVX2
+    if (rot_i_isa() == ROT_I_ISA_AVX2) {
+        size_t t = 0;
+        while (t < count) {
+            t += rot_i_smooth_quat_run_avx2(win + t, sg + t, w, m, count - t, out + t);
+            size_t r = count - t < 4 ? count - t : 4;
+            chain_run_lanes(win + t, sg + t, w, m, r, out + t);
+            t += r;
+        }
+        return;
+    }
+#endif
+    chain_run_lanes(win, sg, w, m, count, out);
 }
 
 /* ---- the window kernel of the QUAT row ----------------------------------- */

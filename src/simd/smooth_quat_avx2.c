@@ -1,0 +1,120 @@
+/*
+ * simd/smooth_quat_avx2.c -- the QUAT row's chained window runs on AVX2
+ * (see src/smooth_quat.c, "QUAT with chained signs"): 4 consecutive
+ * outputs at a time, each window sum in one 256-bit register (one
+ * quaternion), the 4 sums transposed so that their squared norms, square
+ * roots and divisions take one instruction each. Compiled with -mavx2
+ * -mfma (CMake's ROTKIT_AVX2_SOURCES), called only when the dispatch chose
+ * AVX2. No fused multiply-add (contraction is off and none is written):
+ * each lane does the scalar kernel's IEEE operations in its order
+ * (chain_sum, rot_i_q4_unflip, normalize_canonical's safe branch), so the
+ * outputs are the scalar reference's bits, as rot_smooth_ex == streaming
+ * needs.
+ */
+#include "internal.h"
+
+#include "simd/smooth_quat_avx2.h"
+
+#if ROT_I_BUILD_AVX2
+#include <immintrin.h>
+
+/* rows (x, y, z, w) of 4 quaternions <-> 4 lanes of x, y, z, w (its own
+ * inverse) */
+static inline void t4(__m256d r0, __m256d r1, __m256d r2, __m256d r3, __m256d *o0,
+                      __m256d *o1, __m256d *o2, __m256d *o3)
+{
+    __m256d t0 = _mm256_unpacklo_pd(r0, r1);
+    __m256d t1 = _mm256_unpackhi_pd(r0, r1);
+    __m256d t2 = _mm256_unpacklo_pd(r2, r3);
+    __m256d t3 = _mm256_unpackhi_pd(r2, r3);
+    *o0 = _mm256_permute2f128_pd(t0, t2, 0x20);
+    *o1 = _mm256_permute2f128_pd(t1, t3, 0x20);
+    *o2 = _mm256_permute2f128_pd(t0, t2, 0x31);
+    *o3 = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
+/* chain_sum (w_0 v_0, then + w_j v_j; boxed: v_0, then + v_j), then
+ * rot_i_q4_unflip with the centre's sign s */
+static inline __m256d sum1(const rot_quat *win, const __m256d *wb, size_t m, int boxed,
+                           uint64_t s)
+{
+    __m256d acc = _mm256_loadu_pd(&win[0].x);
+    if (!boxed)
+        acc = _mm256_mul_pd(wb[0], acc);
+    for (size_t j = 1; j < m; j++) {
+        __m256d a = _mm256_loadu_pd(&win[j].x);
+        acc = boxed ? _mm256_add_pd(acc, a) : _mm256_add_pd(acc, _mm256_mul_pd(wb[j], a));
+    }
+    __m256d f = _mm256_castsi256_pd(_mm256_set1_epi64x((long long)s));
+    return _mm256_add_pd(_mm256_xor_pd(acc, f), _mm256_setzero_pd());
+}
+
+static inline size_t run_impl(const rot_quat *win, const uint64_t *sg, const double *w,
+                              size_t m, int boxed, size_t count, rot_quat *out)
+{
+    __m256d wb[ROT_I_SMOOTH_QUAT_AVX2_MAXW];
+    for (size_t j = 0; j < m && !boxed; j++)
+        wb[j] = _mm256_set1_pd(w[j]);
+    const __m256d lo = _mm256_set1_pd(ROT_SAFE_SQ_MIN), hi = _mm256_set1_pd(ROT_SAFE_SQ_MAX);
+    const __m256d one = _mm256_set1_pd(1.0), sgn = _mm256_set1_pd(-0.0);
+    size_t t = 0;
+    for (; t + 4 <= count; t += 4) {
+        __m256d a0 = sum1(win + t, wb, m, boxed, sg[t]);
+        __m256d a1 = sum1(win + t + 1, wb, m, boxed, sg[t + 1]);
+        __m256d a2 = sum1(win + t + 2, wb, m, boxed, sg[t + 2]);
+        __m256d a3 = sum1(win + t + 3, wb, m, boxed, sg[t + 3]);
+        __m256d x, y, z, ww;
+        t4(a0, a1, a2, a3, &x, &y, &z, &ww);
+        /* the order of rot_i_qdot */
+        __m256d s2 = _mm256_add_pd(
+            _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y)),
+                          _mm256_mul_pd(z, z)),
+            _mm256_mul_pd(ww, ww));
+        __m256d ok = _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(s2, lo, _CMP_GT_OQ),
+                                                 _mm256_cmp_pd(s2, hi, _CMP_LT_OQ)),
+                                   _mm256_cmp_pd(ww, _mm256_setzero_pd(), _CMP_NEQ_OQ));
+        if (_mm256_movemask_pd(ok) != 15)
+            break; /* the caller's scalar kernel takes this group */
+        __m256d inv = _mm256_div_pd(one, _mm256_sqrt_pd(s2));
+        __m256d k = _mm256_xor_pd(inv, _mm256_and_pd(ww, sgn)); /* copysign(inv, w) */
+        x = _mm256_mul_pd(x, k);
+        y = _mm256_mul_pd(y, k);
+        z = _mm256_mul_pd(z, k);
+        ww = _mm256_mul_pd(ww, k);
+        t4(x, y, z, ww, &a0, &a1, &a2, &a3);
+        _mm256_storeu_pd(&out[t].x, a0);
+        _mm256_storeu_pd(&out[t + 1].x, a1);
+        _mm256_storeu_pd(&out[t + 2].x, a2);
+        _mm256_storeu_pd(&out[t + 3].x, a3);
+    }
+    return t;
+}
+
+size_t rot_i_smooth_quat_run_avx2(const rot_quat *win, const uint64_t *sg, const double *w,
+                                  size_t m, size_t count, rot_quat *out)
+{
+    if (m > ROT_I_SMOOTH_QUAT_AVX2_MAXW)
+        return 0;
+    if (!w) {
+        switch (m) {
+        case 3:
+            return run_impl(win, sg, NULL, 3, 1, count, out);
+        case 5:
+            return run_impl(win, sg, NULL, 5, 1, count, out);
+        default:
+            return run_impl(win, sg, NULL, m, 1, count, out);
+        }
+    }
+    switch (m) {
+    case 3:
+        return run_impl(win, sg, w, 3, 0, count, out);
+    case 5:
+        return run_impl(win, sg, w, 5, 0, count, out);
+    default:
+        return run_impl(win, sg, w, m, 0, count, out);
+    }
+}
+
+#else
+typedef int rot_i_smooth_quat_avx2_unused;
+#endif
