@@ -388,6 +388,20 @@ rot_status rot_i_smooth_quat_chain(const rot_quat *in, size_t n, const double *w
             len = 2 * h;
         }
         size_t i = i0;
+#if ROT_I_BUILD_AVX2
+        if (rot_i_isa() == ROT_I_ISA_AVX2) {
+            rot_i_smooth_quat_chain_state c4 = {rot_i_q4_quat(cs.up), cs.s, cs.last_bad, t_h};
+            size_t d = rot_i_smooth_quat_link_avx2(in + i, i1 - i, i, &c4, v + len, sg + len,
+                                                   lb + len);
+            if (d > 0) {
+                cs.up = rot_i_q4_load(&c4.up);
+                cs.s = c4.s;
+                cs.last_bad = c4.last_bad;
+                i += d;
+                len += d;
+            }
+        }
+#endif
         /* two samples at a time: |q|^2 - 1 and the series for 1/|q| of
          * rot_i_quat_normalize_near_unit in the lanes (the same operations
          * in the same order) */
