@@ -7,6 +7,7 @@
 #include "testutil.h"
 
 #include "internal.h"
+#include "simd/dispatch.h"
 
 #include "testutil_case.h"
 
@@ -756,6 +757,97 @@ START_TEST(test_tum_noisy_trajectory)
 END_TEST
 
 
+/* ---- QUAT: the lane kernels against the definition ----------------------
+ * rot_smooth_ex's QUAT loop takes 4 samples (first pass) and 4 outputs
+ * (chained windows) at a time on AVX2 and leaves groups it cannot take to
+ * the scalar loops: a sample with | |q|^2 - 1 | > 2^-20, a window sum with
+ * w = 0, the last < 4 of a run or block. Here such events sit at every
+ * position mod 4, on both sides of the 128-sample block boundaries, with
+ * lengths that end at every phase: under every available dispatch target
+ * the outputs are the definition's (ref_quat_window above) bit for bit,
+ * the same bits on every target, and the streaming smoother's. */
+START_TEST(test_quat_lanes_match_definition)
+{
+    enum { NMAX = 300 };
+    static const size_t ns[] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 13, 127, 128, 129, 130, 131, 259, 300};
+    static const size_t widths[] = {3, 5, 7, 9};
+    rot_quat in[NMAX], ref[NMAX], out[NMAX], first[NMAX];
+    t_rng r = {4141};
+    int zero_w_windows = 0;
+    for (int kind = 0; kind < 3; kind++) {
+        /* kind 0: non-unit samples at positions p with p % 4 == phase;
+         * kind 1: jumps of 0.7 rad (links that fail the chain test);
+         * kind 2: half turns about an axis turning in the x-y plane
+         * (w = 0 exactly, so every window sum has w = 0) */
+        rot_quat q = t_rng_quat(&r);
+        for (size_t k = 0; k < NMAX; k++) {
+            rot_vec3 v = {0.02 * t_rng_normal(&r), 0.02 * t_rng_normal(&r),
+                          0.02 * t_rng_normal(&r)};
+            if (kind == 1 && k % 37 == (size_t)(k / 37) % 4)
+                v.x += 0.7;
+            rot_quat d;
+            rot_quat_from_rotvec(&v, &d);
+            q = qmul(q, d);
+            in[k] = q;
+            if (kind == 0 && k % 29 == (size_t)(k / 29) % 4)
+                in[k].y *= 1.0 + 1e-5 * (1.0 + (double)(k % 3)); /* |q|^2 - 1 > 2^-20 */
+            if (kind == 2) {
+                double a = 0.01 * (double)k + 0.002 * t_rng_normal(&r);
+                in[k] = rot_i_quat(cos(a), sin(a), 0.0, 0.0);
+            }
+            if (t_rng_uniform(&r) < 0.5)
+                in[k] = rot_i_qneg(in[k]);
+        }
+        for (size_t ni = 0; ni < sizeof ns / sizeof ns[0]; ni++)
+            for (size_t wi = 0; wi < sizeof widths / sizeof widths[0]; wi++)
+                for (int ki = 0; ki < 2; ki++) {
+                    size_t n = ns[ni], width = widths[wi];
+                    double kern[9];
+                    const double *w = NULL;
+                    if (ki == 1) {
+                        rot_smooth_kernel_binomial(width, kern);
+                        w = kern;
+                    }
+                    size_t fail = n;
+                    for (size_t k = 0; k < n; k++)
+                        if (ref_quat_window(in, n, w, width, k, &ref[k]) != ROT_OK) {
+                            fail = k;
+                            break;
+                        }
+                    if (kind == 2 && fail == n)
+                        zero_w_windows++;
+                    int targets = 0;
+                    for (int isa = 0; isa < (int)ROT_I_ISA_COUNT; isa++) {
+                        if (!rot_i_isa_force((rot_i_isa_t)isa))
+                            continue;
+                        for (size_t k = 0; k < n; k++)
+                            out[k] = rot_i_quat(7, 7, 7, 7);
+                        rot_smooth_info info;
+                        rot_status st =
+                            rot_smooth_ex(ROT_SMOOTH_QUAT, in, n, w, width, NULL, out, &info);
+                        if ((fail == n) != (st == ROT_OK) || info.index != fail)
+                            ck_abort_msg("kind %d n %zu width %zu kernel %d isa %d: status %d "
+                                         "index %zu, expected index %zu",
+                                         kind, n, width, ki, isa, st, info.index, fail);
+                        if (memcmp(out, ref, fail * sizeof out[0]) != 0)
+                            ck_abort_msg("kind %d n %zu width %zu kernel %d isa %d: outputs "
+                                         "differ from the definition",
+                                         kind, n, width, ki, isa);
+                        if (targets++ == 0)
+                            memcpy(first, out, n * sizeof out[0]);
+                        else
+                            ck_assert(memcmp(first, out, n * sizeof out[0]) == 0);
+                        if (st == ROT_OK)
+                            stream_matches(ROT_SMOOTH_QUAT, in, n, w, width);
+                    }
+                    ck_assert_int_ge(targets, 1);
+                }
+    }
+    rot_i_isa_reset();
+    ck_assert_int_gt(zero_w_windows, 20); /* the w = 0 sums were exercised */
+}
+END_TEST
+
 /* ---- batch = stream: the README's Gaussian kernel of width 9 -------------
  * A noisy trajectory of 3000 samples (random walk, 0.02 rad noise, random
  * signs, slightly non-unit), a Gaussian kernel of width 9 (the README's
@@ -1039,6 +1131,7 @@ static Suite *smooth_suite(void)
     ADD_CASE(s, test_streaming_equals_batch);
     ADD_CASE(s, test_streaming_errors);
     ADD_CASE(s, test_quat_chain_matches_definition);
+    ADD_CASE(s, test_quat_lanes_match_definition);
     ADD_CASE_T(s, test_tum_noisy_trajectory, 120);
     ADD_CASE(s, test_stream_equals_batch_gaussian9);
     ADD_CASE(s, test_svd_pairs_match_stream_and_eigenvector);
