@@ -1693,7 +1693,11 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  *     (|u_i . u_(i-1)| > 1 - 0.99 (1 - cos((pi/4 - 5e-10)/2)) / h^2) is
  *     summed without dot products, with bit-for-bit the result of the
  *     centre alignment above; other windows are aligned to the centre.
- *     Renormalisations of rot_smooth_ex are batched 16 at a time.
+ *     Renormalisations of rot_smooth_ex are batched 16 at a time. Under
+ *     the "avx2" target rot_smooth_ex normalises and chains 4 samples and
+ *     sums and renormalises 4 such windows at a time, each lane doing the
+ *     scalar operations in their order (no FMA): the same bits on every
+ *     target, so batch = streaming holds under each.
  *   - SVD is computed, as the same rotation, as the unit quaternion e
  *     maximising tr(R(e)^T S) = e^T (4 M - W I) e, M = sum w_j q_j q_j^T,
  *     i.e. the top eigenvector of M (Davenport's q-method; Markley 1988), by
