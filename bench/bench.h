@@ -28,6 +28,27 @@ double bench_now(void);
 double bench_time(const bench_ctx *ctx, void (*fn)(void *arg, size_t iters), void *arg,
                   double ops_per_call);
 
+/* Time a (the baseline: fa(arg_a, ...), ops_a per call) and b alternately,
+ * `pairs` bench_time calls each, so that both see the same load: each
+ * side's median of medians and best run, and the median and smallest of
+ * the per-pair ratios b/a. The rows of the issue-14 targets quote these. */
+typedef struct bench_pair_result {
+    double a, b;             /* medians of the bench_time medians (ns/op) */
+    double a_best, b_best;   /* best runs (ns/op) */
+    double ratio, ratio_min; /* per-pair ratios b/a of the medians */
+} bench_pair_result;
+
+bench_pair_result bench_pair(const bench_ctx *ctx, void (*fa)(void *, size_t), void *arg_a,
+                             double ops_a, void (*fb)(void *, size_t), void *arg_b, double ops_b,
+                             int pairs);
+
+/* One row for a bench_pair: b's median against a's, and in the note the
+ * ratio of the best runs, the median and smallest pair ratios, and (target
+ * > 0) whether both the best ratio and the median pair ratio meet
+ * "<= target". */
+void bench_report_pair(const char *group, const char *name, bench_pair_result r,
+                       const char *baseline, double target, const char *extra);
+
 /* The best-of-runs time of the bench_time call (among the last few
  * hundred) that returned median_ns; 0 if none did. */
 double bench_best_of(double median_ns);

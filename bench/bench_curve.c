@@ -203,11 +203,13 @@ static void bench_slerp_rows(bench_ctx *ctx, pair_data *d)
 #ifdef ROTKIT_BENCH_EIGEN
     double eig = bench_time(ctx, b_eigen_slerp, d, PAIRS);
     bench_report(g, "Eigen Quaterniond::slerp, random pairs", eig, "rot_quat_mul", base, NULL);
-    /* issue 14's targets, on the medians */
-    bench_report(g, "rot_slerp vs Eigen slerp", ours, "Eigen slerp", eig,
-                 ours <= 0.75 * eig ? "target <= 0.75x: MET" : "target <= 0.75x: NOT met");
-    bench_report(g, "rot_slerp_n vs Eigen slerp loop", ours_n, "Eigen slerp", eig,
-                 ours_n <= 0.35 * eig ? "target <= 0.35x: MET" : "target <= 0.35x: NOT met");
+    /* issue 14's targets, timed in alternation with Eigen's loop */
+    bench_report_pair(g, "rot_slerp vs Eigen slerp",
+                      bench_pair(ctx, b_eigen_slerp, d, PAIRS, b_slerp, d, PAIRS, 7),
+                      "Eigen slerp", 0.75, NULL);
+    bench_report_pair(g, "rot_slerp_n vs Eigen slerp loop",
+                      bench_pair(ctx, b_eigen_slerp, d, PAIRS, b_slerp_n, d, PAIRS, 7),
+                      "Eigen slerp", 0.35, NULL);
 #endif
 #ifdef ROTKIT_BENCH_CGLM
     double cg = bench_time(ctx, b_cglm_slerp, d, PAIRS);
@@ -410,10 +412,20 @@ static void bench_curve_rows(bench_ctx *ctx)
             d.derivs = dv;
             char name[96], note[64];
             snprintf(name, sizeof name, "eval_n %s%s", kind_names[k], dv ? " +omega+alpha" : "");
-            double ns_op = bench_time(ctx, b_eval_n, &d, (double)d.ns);
-            /* issue 14's targets, on the medians: SLERP <= 0.12x, SPLINE
-             * <= 0.25x the per-sample slerp loop (no target for the others) */
+            /* issue 14's targets: SLERP <= 0.12x, SPLINE <= 0.25x the
+             * per-sample Eigen slerp loop, timed in alternation with it (no
+             * target for the others) */
             double tgt = k == ROT_CURVE_SLERP ? 0.12 : k == ROT_CURVE_SPLINE ? 0.25 : 0.0;
+#ifdef ROTKIT_BENCH_EIGEN
+            if (!dv && tgt > 0.0) {
+                bench_report_pair(g, name,
+                                  bench_pair(ctx, b_resample_eigen, &d, (double)d.ns, b_eval_n,
+                                             &d, (double)d.ns, 7),
+                                  base_name, tgt, NULL);
+                continue;
+            }
+#endif
+            double ns_op = bench_time(ctx, b_eval_n, &d, (double)d.ns);
             if (tgt > 0.0)
                 snprintf(note, sizeof note, "target <= %.2fx: %s", tgt,
                          ns_op <= tgt * base ? "MET" : "NOT met");

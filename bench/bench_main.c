@@ -98,6 +98,47 @@ double bench_time(const bench_ctx *ctx, void (*fn)(void *, size_t), void *arg,
     return t[runs / 2];
 }
 
+bench_pair_result bench_pair(const bench_ctx *ctx, void (*fa)(void *, size_t), void *arg_a,
+                             double ops_a, void (*fb)(void *, size_t), void *arg_b, double ops_b,
+                             int pairs)
+{
+    enum { MAXP = 15 };
+    if (pairs > MAXP)
+        pairs = MAXP;
+    if (pairs < 1 || ctx->quick)
+        pairs = 1;
+    double ta[MAXP], tb[MAXP], tr[MAXP];
+    bench_pair_result r = {0, 0, HUGE_VAL, HUGE_VAL, 0, 0};
+    for (int i = 0; i < pairs; i++) {
+        ta[i] = bench_time(ctx, fa, arg_a, ops_a);
+        r.a_best = fmin(r.a_best, bench_best_of(ta[i]));
+        tb[i] = bench_time(ctx, fb, arg_b, ops_b);
+        r.b_best = fmin(r.b_best, bench_best_of(tb[i]));
+        tr[i] = tb[i] / ta[i];
+    }
+    qsort(ta, (size_t)pairs, sizeof ta[0], cmp_double);
+    qsort(tb, (size_t)pairs, sizeof tb[0], cmp_double);
+    qsort(tr, (size_t)pairs, sizeof tr[0], cmp_double);
+    r.a = ta[pairs / 2];
+    r.b = tb[pairs / 2];
+    r.ratio = tr[pairs / 2];
+    r.ratio_min = tr[0];
+    return r;
+}
+
+void bench_report_pair(const char *group, const char *name, bench_pair_result r,
+                       const char *baseline, double target, const char *extra)
+{
+    char note[200], tgt[64] = "";
+    double rb = r.b_best / r.a_best;
+    if (target > 0)
+        snprintf(tgt, sizeof tgt, "; target <= %gx: %s", target,
+                 rb <= target && r.ratio <= target ? "MET" : "NOT met");
+    snprintf(note, sizeof note, "paired: best/best %.3fx, pair ratios median %.3fx, min %.3fx%s%s%s",
+             rb, r.ratio, r.ratio_min, tgt, extra ? "; " : "", extra ? extra : "");
+    bench_report(group, name, r.b, baseline, r.a, note);
+}
+
 void bench_report(const char *group, const char *name, double ns, const char *baseline,
                   double baseline_ns, const char *note)
 {
