@@ -1,5 +1,6 @@
 /* bench_main.c -- runs every module's benchmarks and prints one table.
- * Usage: rotkit_bench [--quick] [--runs N] [--filter NAME] */
+ * Usage: rotkit_bench [--quick] [--runs N] [--filter NAME | --filter =NAME]
+ * (NAME: the modules whose name contains it; =NAME: that module only) */
 #define _POSIX_C_SOURCE 199309L
 #include "bench.h"
 
@@ -172,7 +173,7 @@ int main(int argc, char **argv)
         } else if (!strcmp(argv[i], "--filter") && i + 1 < argc) {
             ctx.filter = argv[++i];
         } else {
-            fprintf(stderr, "usage: %s [--quick] [--runs N] [--filter MODULE]\n", argv[0]);
+            fprintf(stderr, "usage: %s [--quick] [--runs N] [--filter MODULE | --filter =MODULE]\n", argv[0]);
             return 2;
         }
     }
@@ -182,8 +183,10 @@ int main(int argc, char **argv)
     printf("| %-10s | %-44s | %10s | %10s | %-38s | %s\n", "group", "operation", "median",
            "best", "ratio: median, best, to baseline", "note");
     printf("|------------|----------------------------------------------|------------|------------|----------------------------------------|-----\n");
-#define X(m)                                           \
-    if (!ctx.filter || strstr(#m, ctx.filter))         \
+    /* --filter NAME: modules whose name contains NAME; =NAME: that one */
+#define X(m)                                                                         \
+    if (!ctx.filter || (ctx.filter[0] == '=' ? !strcmp(#m, ctx.filter + 1)          \
+                                             : strstr(#m, ctx.filter) != NULL))      \
         bench_##m(&ctx);
     BENCH_MODULES
 #undef X
