@@ -100,14 +100,8 @@ static void karcher_block(const rot_quat *q, const double *w, size_t b, size_t e
         rot_i_d2 bx, by, bz, bw;
         rot_i_q4_transpose2(rot_i_q4_load(&q[k]), rot_i_q4_load(&q[k + 1]), &bx, &by, &bz, &bw);
         /* mc q_k as rot_i_qmul */
-        rot_i_d2 rx = rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(aw, bx), rot_i_d2_mul(ax, bw)),
-                                   rot_i_d2_sub(rot_i_d2_mul(ay, bz), rot_i_d2_mul(az, by)));
-        rot_i_d2 ry = rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(aw, by), rot_i_d2_mul(ay, bw)),
-                                   rot_i_d2_sub(rot_i_d2_mul(az, bx), rot_i_d2_mul(ax, bz)));
-        rot_i_d2 rz = rot_i_d2_add(rot_i_d2_add(rot_i_d2_mul(aw, bz), rot_i_d2_mul(az, bw)),
-                                   rot_i_d2_sub(rot_i_d2_mul(ax, by), rot_i_d2_mul(ay, bx)));
-        rot_i_d2 rw = rot_i_d2_sub(rot_i_d2_sub(rot_i_d2_mul(aw, bw), rot_i_d2_mul(ax, bx)),
-                                   rot_i_d2_add(rot_i_d2_mul(ay, by), rot_i_d2_mul(az, bz)));
+        rot_i_d2 rx, ry, rz, rw;
+        rot_i_karcher_qmul2(ax, ay, az, aw, bx, by, bz, bw, &rx, &ry, &rz, &rw);
         rot_i_d2 lx, ly, lz, t2;
         rot_i_m2 in;
         rot_i_karcher_log2(rx, ry, rz, rw, &lx, &ly, &lz, &t2, &in);

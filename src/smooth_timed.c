@@ -187,20 +187,6 @@ static const double texp_tab[TEXP_N][2] = {
     {0x1.fa7c1819e90d8p+0, 0x1.7893b4d91cd9dp-56},
 };
 
-static inline uint64_t texp_bits(double x)
-{
-    uint64_t b;
-    memcpy(&b, &x, sizeof b);
-    return b;
-}
-
-static inline double texp_double(uint64_t b)
-{
-    double x;
-    memcpy(&x, &b, sizeof x);
-    return x;
-}
-
 /* s = 2^(k + e) T and t of the table row j, from the bits b of
  * x N/ln2 + SHIFT (b = bits(SHIFT) + k N + j): j = b mod N, and
  * k = floor(b / N) - bits(SHIFT) / N, whose multiple of 2^52 is added to
@@ -209,7 +195,7 @@ static inline double texp_scale(uint64_t b, uint64_t e, double *tail)
 {
     size_t j = (size_t)(b & (TEXP_N - 1));
     *tail = texp_tab[j][1];
-    return texp_double(texp_bits(texp_tab[j][0]) + (((b >> 6) + e) << 52));
+    return rot_i_from_bits(rot_i_bits(texp_tab[j][0]) + (((b >> 6) + e) << 52));
 }
 
 /* p = exp(r) - 1 by the polynomial, in the order the pair code uses */
@@ -230,10 +216,10 @@ double rot_i_timed_exp(double x)
     double r = (x - kd * TEXP_L1) - kd * TEXP_L2;
     double p = texp_poly(r), t;
     if (x >= TEXP_FAST_MIN) {
-        double s = texp_scale(texp_bits(ks), 0, &t);
+        double s = texp_scale(rot_i_bits(ks), 0, &t);
         return s + s * (t + p);
     }
-    double s = texp_scale(texp_bits(ks), 64, &t); /* 2^64 too large */
+    double s = texp_scale(rot_i_bits(ks), 64, &t); /* 2^64 too large */
     return (s + s * (t + p)) * 0x1p-64;
 }
 
@@ -253,8 +239,8 @@ static inline rot_i_d2 texp_pair(rot_i_d2 x)
     rot_i_d2 b = rot_i_d2_add(rot_i_d2_splat(TEXP_C4), rot_i_d2_mul(r, rot_i_d2_splat(TEXP_C5)));
     rot_i_d2 p = rot_i_d2_add(r, rot_i_d2_mul(r2, rot_i_d2_add(a, rot_i_d2_mul(r2, b))));
     double t0, t1;
-    double s0 = texp_scale(texp_bits(rot_i_d2_lane0(ks)), 0, &t0);
-    double s1 = texp_scale(texp_bits(rot_i_d2_lane1(ks)), 0, &t1);
+    double s0 = texp_scale(rot_i_bits(rot_i_d2_lane0(ks)), 0, &t0);
+    double s1 = texp_scale(rot_i_bits(rot_i_d2_lane1(ks)), 0, &t1);
     rot_i_d2 s = rot_i_d2_set(s0, s1);
     return rot_i_d2_add(s, rot_i_d2_mul(s, rot_i_d2_add(rot_i_d2_set(t0, t1), p)));
 }
@@ -356,7 +342,7 @@ static void gaussian_misses(const rot_i_timed_cfg *c, rot_i_timed_memo *mo, cons
         rot_i_d2 e = gauss_pair(c, rot_i_d2_set(a0, a1));
         w[j0] = rot_i_d2_lane0(e);
         w[j1] = rot_i_d2_lane1(e);
-        uint64_t b0 = texp_bits(a0), b1 = texp_bits(a1);
+        uint64_t b0 = rot_i_bits(a0), b1 = rot_i_bits(a1);
         size_t i0 = memo_slot(b0), i1 = memo_slot(b1);
         mo->key[i0] = b0;
         mo->val[i0] = w[j0];
@@ -366,7 +352,7 @@ static void gaussian_misses(const rot_i_timed_cfg *c, rot_i_timed_memo *mo, cons
     if (q < nm) {
         size_t j = miss[q];
         double a = fabs(tw[j] - tc);
-        uint64_t b = texp_bits(a);
+        uint64_t b = rot_i_bits(a);
         size_t i = memo_slot(b);
         w[j] = kernel_weight(c, a);
         mo->key[i] = b;
@@ -524,7 +510,7 @@ static void kernel_weights(const rot_i_timed_cfg *c, rot_i_timed_memo *mo, const
     if (c->kernel == ROT_TIME_KERNEL_GAUSSIAN) {
         size_t miss[GAUSS_CHUNK], nm = 0;
         for (size_t j = 0; j < m; j++) {
-            uint64_t b = texp_bits(fabs(tw[j] - tc));
+            uint64_t b = rot_i_bits(fabs(tw[j] - tc));
             size_t i = memo_slot(b);
             if (mo->key[i] == b) {
                 w[j] = mo->val[i];

@@ -11,6 +11,7 @@
 #include "internal.h"
 #include "numerics.h"
 
+#include "simd/karcher_lanes.h"
 #include "simd/mean_lanes.h"
 
 #if ROT_I_BUILD_AVX2
@@ -157,6 +158,8 @@ int rot_i_quat_block_avx2(const rot_quat *q, const double *w, size_t b, size_t e
 
 #define KA_MUL(a, b) _mm256_mul_pd(a, b)
 #define KA_ADD(a, b) _mm256_add_pd(a, b)
+#define KA_SUB(a, b) _mm256_sub_pd(a, b)
+#define KA_DIV(a, b) _mm256_div_pd(a, b)
 #define KA_K(a) _mm256_set1_pd(a)
 
 /* The logs of mc q_k for the four (or two, repeated) samples in bx..bw:
@@ -169,24 +172,13 @@ static inline int karcher_log4(rot_quat mc, __m256d bx, __m256d by, __m256d bz, 
 {
     const __m256d ax = _mm256_set1_pd(mc.x), ay = _mm256_set1_pd(mc.y);
     const __m256d az = _mm256_set1_pd(mc.z), aw = _mm256_set1_pd(mc.w);
-    __m256d x = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(aw, bx), _mm256_mul_pd(ax, bw)),
-                              _mm256_sub_pd(_mm256_mul_pd(ay, bz), _mm256_mul_pd(az, by)));
-    __m256d y = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(aw, by), _mm256_mul_pd(ay, bw)),
-                              _mm256_sub_pd(_mm256_mul_pd(az, bx), _mm256_mul_pd(ax, bz)));
-    __m256d z = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(aw, bz), _mm256_mul_pd(az, bw)),
-                              _mm256_sub_pd(_mm256_mul_pd(ax, by), _mm256_mul_pd(ay, bx)));
-    __m256d w = _mm256_sub_pd(_mm256_sub_pd(_mm256_mul_pd(aw, bw), _mm256_mul_pd(ax, bx)),
-                              _mm256_add_pd(_mm256_mul_pd(ay, by), _mm256_mul_pd(az, bz)));
-    __m256d s = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y)),
-                              _mm256_mul_pd(z, z));
-    __m256d c = _mm256_mul_pd(w, w);
+    __m256d x, y, z, w, s, c, f;
+    ROT_I_KARCHER_QMUL_OPS(KA_ADD, KA_SUB, KA_MUL, ax, ay, az, aw, bx, by, bz, bw, x, y, z, w);
+    ROT_I_KARCHER_LOGF_OPS(__m256d, KA_ADD, KA_MUL, KA_DIV, KA_K, x, y, z, w, s, c, f);
     __m256d n2 = _mm256_add_pd(s, c);
     __m256d in = _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(n2, _mm256_set1_pd(0.5), _CMP_GT_OQ),
                                              _mm256_cmp_pd(n2, _mm256_set1_pd(2.0), _CMP_LT_OQ)),
                                _mm256_cmp_pd(s, c, _CMP_LE_OQ));
-    __m256d pt, qt;
-    ROT_I_ATANC_RAT_HOM_OPS(__m256d, KA_MUL, KA_ADD, KA_K, s, c, pt, qt);
-    __m256d f = _mm256_div_pd(_mm256_mul_pd(_mm256_set1_pd(2.0), pt), _mm256_mul_pd(w, qt));
     *t2 = _mm256_mul_pd(_mm256_mul_pd(f, f), s);
     *lx = _mm256_mul_pd(x, f);
     *ly = _mm256_mul_pd(y, f);

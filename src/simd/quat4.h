@@ -28,11 +28,24 @@
 /* The sign bit of a double, as the flip operand of rot_i_q4_flip. */
 #define ROT_I_SIGN_BIT ((uint64_t)1 << 63)
 
-static inline uint64_t rot_i_sign_bit(double x)
+/* The bits of a double and back (memcpy: no aliasing questions). */
+static inline uint64_t rot_i_bits(double x)
 {
     uint64_t b;
     memcpy(&b, &x, sizeof b);
-    return b & ROT_I_SIGN_BIT;
+    return b;
+}
+
+static inline double rot_i_from_bits(uint64_t b)
+{
+    double x;
+    memcpy(&x, &b, sizeof x);
+    return x;
+}
+
+static inline uint64_t rot_i_sign_bit(double x)
+{
+    return rot_i_bits(x) & ROT_I_SIGN_BIT;
 }
 
 #if !defined(ROTKIT_NO_SIMD) && !defined(ROTKIT_NO_SSE2) && \

@@ -62,11 +62,7 @@ static inline rot_i_q4 rot_i_q4_madd(rot_i_q4 acc, double s, rot_i_q4 a)
 
 static inline double rot_i_q4_flip1_(double x, uint64_t s)
 {
-    uint64_t b;
-    memcpy(&b, &x, sizeof b);
-    b ^= s;
-    memcpy(&x, &b, sizeof x);
-    return x;
+    return rot_i_from_bits(rot_i_bits(x) ^ s);
 }
 
 /* XOR of s (0 or the sign bit) into the sign of every component: a or -a,

@@ -32,20 +32,6 @@ static inline uint64_t rot_i_slerp1_mask(double d)
     return (uint64_t)0 - (uint64_t)(d < 0.0);
 }
 
-static inline uint64_t rot_i_slerp1_bits(double x)
-{
-    uint64_t b;
-    memcpy(&b, &x, sizeof b);
-    return b;
-}
-
-static inline double rot_i_slerp1_from_bits(uint64_t b)
-{
-    double x;
-    memcpy(&x, &b, sizeof x);
-    return x;
-}
-
 #if (defined(__GNUC__) || defined(__clang__)) && !defined(ROTKIT_NO_SIMD)
 /* The same bit operations in the floating-point registers (a generic
  * vector of two doubles, lane 0 used: a compare to a mask, and, or, xor),
@@ -69,13 +55,13 @@ static inline double rot_i_slerp1_sel(double d, double x, double y)
 #else
 static inline double rot_i_slerp1_flip(double d, double x)
 {
-    return rot_i_slerp1_from_bits(rot_i_slerp1_bits(x) ^ (rot_i_slerp1_mask(d) & UINT64_C(0x8000000000000000)));
+    return rot_i_from_bits(rot_i_bits(x) ^ (rot_i_slerp1_mask(d) & UINT64_C(0x8000000000000000)));
 }
 
 static inline double rot_i_slerp1_sel(double d, double x, double y)
 {
-    uint64_t xb = rot_i_slerp1_bits(x), yb = rot_i_slerp1_bits(y);
-    return rot_i_slerp1_from_bits(yb ^ ((xb ^ yb) & rot_i_slerp1_mask(d)));
+    uint64_t xb = rot_i_bits(x), yb = rot_i_bits(y);
+    return rot_i_from_bits(yb ^ ((xb ^ yb) & rot_i_slerp1_mask(d)));
 }
 #endif
 
