@@ -149,86 +149,112 @@ static inline rot_i_d2 svd_bounds(rot_i_d2 g, rot_i_d2 tr, rot_i_d2 *rho8)
     return rot_i_d2_div(s2, rot_i_d2_sub(one, s2));                    /* >= tan^2 t, < 1/2 */
 }
 
-/* The common case for windows qa and qb at once (the same weights w, m,
- * centre and iw = 1/W): both gapped, one step enough, A^4 x0 in the safe
- * range. Then 1 with the canonical results in ra, rb and *rule = 1 when
- * g <= rule_g (= SVD_RULE_G w_min / W) for both (the window rule holds);
- * else 0 and nothing written. */
+/* The steps window lane's bound needs: the first k >= 1 with
+ * tan2 rho8^k <= SVD_TAN2_STOP (the products in this order), or
+ * SVD_MAX_STEPS + 1 when none up to SVD_MAX_STEPS. */
+static inline int svd_steps(double tan2, double rho8)
+{
+    for (int k = 1; k <= SVD_MAX_STEPS; k++) {
+        tan2 *= rho8;
+        if (tan2 <= SVD_TAN2_STOP)
+            return k;
+    }
+    return SVD_MAX_STEPS + 1;
+}
+
+/* x = y / |y| in both lanes (rot_i_quat_normalize's fast path, valid
+ * where |y|^2, returned, is in its safe range: rot_i_sq_safe) */
+static inline rot_i_d2 svd_normalize(svd_q2 y, svd_q2 *x)
+{
+    rot_i_d2 s = svd_q2_dot(y, y);
+    rot_i_d2 inv = rot_i_d2_div(rot_i_d2_splat(1.0), rot_i_d2_sqrt(s));
+    svd_q2 r = {rot_i_d2_mul(y.x, inv), rot_i_d2_mul(y.y, inv), rot_i_d2_mul(y.z, inv),
+                rot_i_d2_mul(y.w, inv)};
+    *x = r;
+    return s;
+}
+
+/* Windows qa and qb at once (the same weights w, m, centre and iw = 1/W),
+ * each lane its own window's power iteration: the steps its own bound
+ * needs (the lane that needs fewer keeps its result of that step), so a
+ * lane's bits do not depend on the other window. Then 1 with the
+ * canonical results in ra, rb and *rule = 1 when g <= rule_g (=
+ * SVD_RULE_G w_min / W) for both (the window rule holds); 0 with nothing
+ * written when a window is not gapped, needs more than SVD_MAX_STEPS
+ * steps, or a normalisation it needs leaves the safe range (that window
+ * takes the SVD path: see rot_i_window_svd). */
 static inline int svd_pair(const rot_quat *qa, const rot_quat *qb, const double *w, size_t m,
                            size_t centre, double iw, double rule_g, rot_quat *ra, rot_quat *rb,
                            int *rule)
 {
     rot_i_d2 a[10], tr, rho8;
     svd_build(qa, qb, w, m, iw, a);
-    svd_q2 y;
+    svd_q2 y, x;
     rot_i_d2 g = svd_start(a, svd_q2_set(&qa[centre], &qb[centre]), &y, &tr);
     if (!rot_i_m2_all(svd_gapped(g, tr)))
         return 0;
     rot_i_d2 tan2 = svd_bounds(g, tr, &rho8);
-    if (!rot_i_m2_all(rot_i_d2_le(rot_i_d2_mul(tan2, rho8), rot_i_d2_splat(SVD_TAN2_STOP))))
-        return 0;
     y = svd_apply(a, y);
     y = svd_apply(a, y);
     y = svd_apply(a, y);
-    /* rot_i_quat_normalize's fast path, then rot_i_quat_canonical: the
-     * factor +-1 of the canonical sign is the sign of w (when w != 0) */
-    rot_i_d2 s = svd_q2_dot(y, y);
-    if (!rot_i_m2_all(rot_i_m2_and(rot_i_d2_gt(s, rot_i_d2_splat(ROT_SAFE_SQ_MIN)),
-                                   rot_i_d2_lt(s, rot_i_d2_splat(ROT_SAFE_SQ_MAX)))))
-        return 0;
-    rot_i_d2 inv = rot_i_d2_div(rot_i_d2_splat(1.0), rot_i_d2_sqrt(s));
-    svd_q2 x = {rot_i_d2_mul(y.x, inv), rot_i_d2_mul(y.y, inv), rot_i_d2_mul(y.z, inv),
-                rot_i_d2_mul(y.w, inv)};
-    if (rot_i_d2_lane0(x.w) != 0.0 && rot_i_d2_lane1(x.w) != 0.0) {
-        svd_q2 c = {rot_i_d2_xorsign(x.x, x.w), rot_i_d2_xorsign(x.y, x.w),
-                    rot_i_d2_xorsign(x.z, x.w), rot_i_d2_abs(x.w)};
-        *ra = svd_q2_lane(c, 0);
-        *rb = svd_q2_lane(c, 1);
+    rot_i_d2 s = svd_normalize(y, &x);
+    if (rot_i_m2_all(rot_i_d2_le(rot_i_d2_mul(tan2, rho8), rot_i_d2_splat(SVD_TAN2_STOP)))) {
+        /* the common case: one step for both */
+        if (!rot_i_m2_all(rot_i_m2_and(rot_i_d2_gt(s, rot_i_d2_splat(ROT_SAFE_SQ_MIN)),
+                                       rot_i_d2_lt(s, rot_i_d2_splat(ROT_SAFE_SQ_MAX)))))
+            return 0;
+        /* rot_i_quat_canonical: the factor +-1 of the canonical sign is
+         * the sign of w (when w != 0) */
+        if (rot_i_d2_lane0(x.w) != 0.0 && rot_i_d2_lane1(x.w) != 0.0) {
+            svd_q2 c = {rot_i_d2_xorsign(x.x, x.w), rot_i_d2_xorsign(x.y, x.w),
+                        rot_i_d2_xorsign(x.z, x.w), rot_i_d2_abs(x.w)};
+            *ra = svd_q2_lane(c, 0);
+            *rb = svd_q2_lane(c, 1);
+        } else {
+            *ra = rot_i_quat_canonical(svd_q2_lane(x, 0));
+            *rb = rot_i_quat_canonical(svd_q2_lane(x, 1));
+        }
     } else {
-        *ra = rot_i_quat_canonical(svd_q2_lane(x, 0));
-        *rb = rot_i_quat_canonical(svd_q2_lane(x, 1));
+        /* each lane its own number of steps (x = A^(4k) x0 normalised
+         * after each step k) */
+        int k0 = svd_steps(rot_i_d2_lane0(tan2), rot_i_d2_lane0(rho8));
+        int k1 = svd_steps(rot_i_d2_lane1(tan2), rot_i_d2_lane1(rho8));
+        int kmax = k0 > k1 ? k0 : k1;
+        if (kmax > SVD_MAX_STEPS)
+            return 0;
+        rot_quat r0 = {0, 0, 0, 1}, r1 = {0, 0, 0, 1};
+        for (int k = 1;; k++) {
+            if ((k <= k0 && !rot_i_sq_safe(rot_i_d2_lane0(s))) ||
+                (k <= k1 && !rot_i_sq_safe(rot_i_d2_lane1(s))))
+                return 0;
+            if (k == k0)
+                r0 = svd_q2_lane(x, 0);
+            if (k == k1)
+                r1 = svd_q2_lane(x, 1);
+            if (k == kmax)
+                break;
+            y = svd_apply(a, x);
+            y = svd_apply(a, y);
+            y = svd_apply(a, y);
+            y = svd_apply(a, y);
+            s = svd_normalize(y, &x);
+        }
+        *ra = rot_i_quat_canonical(r0);
+        *rb = rot_i_quat_canonical(r1);
     }
     *rule = rot_i_m2_all(rot_i_d2_le(g, rot_i_d2_splat(rule_g)));
     return 1;
 }
 
-/* Any other window: the power iteration as above for as many steps as the
- * bound needs (both lanes the same window), else the SVD itself. */
+/* A window the power iteration does not take: the SVD itself (the SVD
+ * path of rot_mean, with its degeneracy rule). */
 static rot_status svd_general(const rot_quat *win, const double *w, size_t m,
                               const rot_i_mean_params *p, rot_quat *out)
 {
-    double iw = 1.0 / p->wsum;
-    rot_i_d2 a[10], tr, rho8;
-    svd_build(win, win, w, m, iw, a);
-    svd_q2 y;
-    rot_i_d2 g = svd_start(a, svd_q2_set(&win[p->centre], &win[p->centre]), &y, &tr);
     rot_quat r_out;
-    int ok = 0;
-    if (rot_i_m2_all(svd_gapped(g, tr))) {
-        double tan2 = rot_i_d2_lane0(svd_bounds(g, tr, &rho8));
-        double r8 = rot_i_d2_lane0(rho8);
-        for (int k = 0; k < SVD_MAX_STEPS; k++) {
-            /* y = A x is known (the first from mu) */
-            y = svd_apply(a, y);
-            y = svd_apply(a, y);
-            y = svd_apply(a, y);
-            rot_quat x;
-            if (!rot_i_quat_normalize(svd_q2_lane(y, 0), &x))
-                break;
-            tan2 *= r8;
-            if (tan2 <= SVD_TAN2_STOP) {
-                r_out = rot_i_quat_canonical(x);
-                ok = 1;
-                break;
-            }
-            y = svd_apply(a, svd_q2_set(&x, &x));
-        }
-    }
-    if (!ok) {
-        rot_status st = rot_i_mean_svd_kernel(win, w, m, p, &r_out, NULL);
-        if (st != ROT_OK)
-            return st;
-    }
+    rot_status st = rot_i_mean_svd_kernel(win, w, m, p, &r_out, NULL);
+    if (st != ROT_OK)
+        return st;
     if (!rot_i_window_rule(win, w, m, r_out))
         return ROT_EDEGENERATE;
     *out = r_out;

@@ -1025,6 +1025,65 @@ START_TEST(test_svd_pairs_match_stream_and_eigenvector)
 }
 END_TEST
 
+/* ---- SVD: neighbouring windows that need different numbers of power
+ * steps -------------------------------------------------------------------
+ * rot_smooth_ex's pair loop gives each lane the steps its own window's
+ * bound needs (src/smooth_window.c: one step for a tight window, more as
+ * the spread grows), so a pair often mixes a one-step window with a
+ * two- or three-step one. Blocks of 40 samples with noise from 0.1 to 8
+ * degrees rms (the spread, hence the step count, changes inside and across
+ * blocks) on a smooth walk: every output must equal the streaming one bit
+ * for bit and the independent long-double eigenvector (ref_svd_angle) to
+ * 1e-14 rad, for widths 3 to 15, box and binomial kernels. */
+START_TEST(test_svd_pairs_mixed_steps)
+{
+    enum { N = 480 };
+    static const double noise_deg[12] = {0.1, 0.5, 0.3, 1.0, 0.5, 2.0, 0.2, 4.0, 0.7, 8.0, 0.5, 3.0};
+    t_rng r = {4242};
+    rot_quat *in = malloc(N * sizeof *in), *a = malloc(N * sizeof *a);
+    ck_assert(in && a);
+    rot_quat q = t_rng_quat(&r);
+    for (int k = 0; k < N; k++) {
+        rot_vec3 v = {0.006 + 0.002 * t_rng_normal(&r), -0.004 + 0.002 * t_rng_normal(&r),
+                      0.005 + 0.002 * t_rng_normal(&r)};
+        rot_quat d;
+        rot_quat_from_rotvec(&v, &d);
+        q = qmul(q, d);
+        double sig = noise_deg[k / 40] * 3.141592653589793 / 180.0 / sqrt(3.0);
+        rot_vec3 e = {sig * t_rng_normal(&r), sig * t_rng_normal(&r), sig * t_rng_normal(&r)};
+        rot_quat noise;
+        rot_quat_from_rotvec(&e, &noise);
+        in[k] = qmul(q, noise);
+        if (t_rng_uniform(&r) < 0.5)
+            in[k] = rot_i_qneg(in[k]);
+    }
+    const size_t widths[5] = {3, 5, 7, 9, 15};
+    double kw[15];
+    for (int wi = 0; wi < 5; wi++) {
+        size_t width = widths[wi];
+        for (int ki = 0; ki < 2; ki++) {
+            const double *w = NULL;
+            if (ki) {
+                rot_smooth_kernel_binomial(width, kw);
+                w = kw;
+            }
+            stream_matches(ROT_SMOOTH_SVD, in, N, w, width);
+            ck_assert_int_eq(rot_smooth_ex(ROT_SMOOTH_SVD, in, N, w, width, NULL, a, NULL),
+                             ROT_OK);
+            for (size_t k = 0; k < N; k++) {
+                double err = ref_svd_angle(in, N, w, width, k, a[k]);
+                if (!(err <= 1e-14))
+                    ck_abort_msg("width %zu kernel %d k %zu: %g rad from the eigenvector",
+                                 width, ki, k, err);
+                ck_assert(a[k].w >= 0.0);
+            }
+        }
+    }
+    free(in);
+    free(a);
+}
+END_TEST
+
 static Suite *smooth_suite(void)
 {
     Suite *s = suite_create("smooth");
@@ -1042,6 +1101,7 @@ static Suite *smooth_suite(void)
     ADD_CASE_T(s, test_tum_noisy_trajectory, 120);
     ADD_CASE(s, test_stream_equals_batch_gaussian9);
     ADD_CASE(s, test_svd_pairs_match_stream_and_eigenvector);
+    ADD_CASE(s, test_svd_pairs_mixed_steps);
     ADD_CASE(s, test_options_scheme);
     ADD_CASE(s, test_method_values);
     return s;
