@@ -4,7 +4,7 @@
 # avx2 is registered only where the build machine's CPU has AVX2 and FMA
 # (a forced target the CPU lacks would silently fall back to sse2).
 set(ROTKIT_ISA_SUITES test_slerp test_contract_slerp test_accuracy test_curve test_dispatch test_mean test_contract_mean
-    test_float32 test_curve_hermite test_pose_curve)
+    test_float32 test_curve_hermite test_pose_curve test_smooth)
 set(ROTKIT_ISA_TARGETS scalar)
 if(ROTKIT_SIMD AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   list(APPEND ROTKIT_ISA_TARGETS sse2)

@@ -7,6 +7,7 @@
 #include "testutil.h"
 
 #include "internal.h"
+#include "simd/dispatch.h"
 
 #include "testutil_case.h"
 
@@ -1035,21 +1036,22 @@ END_TEST
  * blocks) on a smooth walk: every output must equal the streaming one bit
  * for bit and the independent long-double eigenvector (ref_svd_angle) to
  * 1e-14 rad, for widths 3 to 15, box and binomial kernels. */
-START_TEST(test_svd_pairs_mixed_steps)
+/* A smooth walk (about 0.01 rad per sample) with blocks of 40 samples of
+ * noise from 0.1 to 8 degrees rms (with wide = 1, the 11th block 25
+ * degrees: windows the power iteration does not take), random signs. */
+static void svd_mixed_input(rot_quat *in, size_t n, uint64_t seed, int wide)
 {
-    enum { N = 480 };
     static const double noise_deg[12] = {0.1, 0.5, 0.3, 1.0, 0.5, 2.0, 0.2, 4.0, 0.7, 8.0, 0.5, 3.0};
-    t_rng r = {4242};
-    rot_quat *in = malloc(N * sizeof *in), *a = malloc(N * sizeof *a);
-    ck_assert(in && a);
+    t_rng r = {seed};
     rot_quat q = t_rng_quat(&r);
-    for (int k = 0; k < N; k++) {
+    for (size_t k = 0; k < n; k++) {
         rot_vec3 v = {0.006 + 0.002 * t_rng_normal(&r), -0.004 + 0.002 * t_rng_normal(&r),
                       0.005 + 0.002 * t_rng_normal(&r)};
         rot_quat d;
         rot_quat_from_rotvec(&v, &d);
         q = qmul(q, d);
-        double sig = noise_deg[k / 40] * 3.141592653589793 / 180.0 / sqrt(3.0);
+        double deg = wide && (k / 40) % 12 == 10 ? 25.0 : noise_deg[(k / 40) % 12];
+        double sig = deg * 3.141592653589793 / 180.0 / sqrt(3.0);
         rot_vec3 e = {sig * t_rng_normal(&r), sig * t_rng_normal(&r), sig * t_rng_normal(&r)};
         rot_quat noise;
         rot_quat_from_rotvec(&e, &noise);
@@ -1057,6 +1059,14 @@ START_TEST(test_svd_pairs_mixed_steps)
         if (t_rng_uniform(&r) < 0.5)
             in[k] = rot_i_qneg(in[k]);
     }
+}
+
+START_TEST(test_svd_pairs_mixed_steps)
+{
+    enum { N = 480 };
+    rot_quat *in = malloc(N * sizeof *in), *a = malloc(N * sizeof *a);
+    ck_assert(in && a);
+    svd_mixed_input(in, N, 4242, 0);
     const size_t widths[5] = {3, 5, 7, 9, 15};
     double kw[15];
     for (int wi = 0; wi < 5; wi++) {
@@ -1084,6 +1094,77 @@ START_TEST(test_svd_pairs_mixed_steps)
 }
 END_TEST
 
+/* ---- SVD: every dispatch target, the same bits -------------------------
+ * Under AVX2 rot_smooth_ex takes four full SVD windows at a time
+ * (src/simd/smooth_svd_avx2.c), otherwise two (src/smooth_window.c); both
+ * promise each window the same IEEE operations. Forced in turn, every
+ * available target must give the scalar target's status, failing index and
+ * output bits, batch and streaming (stream_matches under each target),
+ * over lengths that leave every remainder mod 4 and cross the 128-sample
+ * blocks, widths 3 to 31, box and binomial kernels, noise blocks needing
+ * one to several power steps and a 25 degree block (windows that take the
+ * SVD itself, next to ones that do not), and an outlier past pi/2
+ * (ROT_EDEGENERATE at the same window). */
+START_TEST(test_svd_targets_same_bits)
+{
+    enum { N = 600 };
+    rot_quat *in = malloc(N * sizeof *in), *ref = malloc(N * sizeof *ref),
+             *got = malloc(N * sizeof *got);
+    ck_assert(in && ref && got);
+    static const size_t ns[5] = {37, 130, 261, 514, 600};
+    const size_t widths[5] = {3, 5, 9, 15, 31};
+    double kw[31];
+    for (int set = 0; set < 2; set++) {
+        svd_mixed_input(in, N, 99 + (uint64_t)set, 1);
+        if (set == 1) { /* an outlier 2.2 rad off the path */
+            rot_vec3 big = {0.0, 2.2, 0.0};
+            rot_quat bq;
+            rot_quat_from_rotvec(&big, &bq);
+            in[203] = qmul(in[203], bq);
+        }
+        for (int ni = 0; ni < 5; ni++)
+            for (int wi = 0; wi < 5; wi++)
+                for (int ki = 0; ki < 2; ki++) {
+                    size_t n = ns[ni], width = widths[wi];
+                    const double *w = NULL;
+                    if (ki) {
+                        rot_smooth_kernel_binomial(width, kw);
+                        w = kw;
+                    }
+                    for (size_t k = 0; k < n; k++)
+                        ref[k] = rot_i_quat(7, 7, 7, 7);
+                    rot_smooth_info ri = {0}, gi = {0};
+                    ck_assert(rot_i_isa_force(ROT_I_ISA_SCALAR));
+                    rot_status rs = rot_smooth_ex(ROT_SMOOTH_SVD, in, n, w, width, NULL, ref, &ri);
+                    if (set == 0 || n < 190)
+                        ck_assert_int_eq(rs, ROT_OK);
+                    else
+                        ck_assert_int_eq(rs, ROT_EDEGENERATE);
+                    for (int isa = 0; isa < (int)ROT_I_ISA_COUNT; isa++) {
+                        if (!rot_i_isa_force((rot_i_isa_t)isa))
+                            continue;
+                        for (size_t k = 0; k < n; k++)
+                            got[k] = rot_i_quat(7, 7, 7, 7);
+                        rot_status gs =
+                            rot_smooth_ex(ROT_SMOOTH_SVD, in, n, w, width, NULL, got, &gi);
+                        ck_assert_int_eq(gs, rs);
+                        ck_assert_uint_eq(gi.index, ri.index);
+                        if (memcmp(got, ref, n * sizeof *got) != 0)
+                            ck_abort_msg("set %d n %zu width %zu kernel %d %s: bits differ from "
+                                         "the scalar target",
+                                         set, n, width, ki, rot_i_isa_name((rot_i_isa_t)isa));
+                        if (rs == ROT_OK)
+                            stream_matches(ROT_SMOOTH_SVD, in, n, w, width);
+                    }
+                }
+    }
+    rot_i_isa_reset();
+    free(in);
+    free(ref);
+    free(got);
+}
+END_TEST
+
 static Suite *smooth_suite(void)
 {
     Suite *s = suite_create("smooth");
@@ -1102,6 +1183,7 @@ static Suite *smooth_suite(void)
     ADD_CASE(s, test_stream_equals_batch_gaussian9);
     ADD_CASE(s, test_svd_pairs_match_stream_and_eigenvector);
     ADD_CASE(s, test_svd_pairs_mixed_steps);
+    ADD_CASE(s, test_svd_targets_same_bits);
     ADD_CASE(s, test_options_scheme);
     ADD_CASE(s, test_method_values);
     return s;
