@@ -1712,8 +1712,11 @@ ROT_API rot_status rot_mean_ex(rot_mean_method method, const rot_quat *q,
  *     step for a window of spread ~0.02 rad); windows with l2/l1 possibly
  *     above 1/4 go to the SVD itself, which decides. M is kept as its 10
  *     distinct entries; rot_smooth_ex up to width 31 takes neighbouring
- *     full windows two at a time in the lanes of one vector (the same
- *     operations per window, so the same bits as the streaming smoother).
+ *     full windows four at a time in AVX2 lanes (when the run-time dispatch
+ *     chose AVX2), else two at a time in the lanes of one vector, each
+ *     window with the power steps its own bound needs (the same operations
+ *     per window on every target, no fused multiply-add, so the same bits
+ *     as the streaming smoother, under every target).
  *     Where W - mu is below a quarter of the smallest non-zero weight,
  *     every sample is provably within pi/6 of the result and the window
  *     rule's per-sample test is skipped (it would pass).

@@ -42,12 +42,15 @@
  * same.
  *
  * Lanes: the matrix A is kept as its 10 distinct entries (upper triangle,
- * the order of rot_i_markley_add: m_ab += (w u_a) u_b), each a rot_i_d2
- * holding the entries of two windows (simd/quat4.h: the same bits on every
- * target). rot_smooth_ex takes two neighbouring windows at once (their
- * dependent chains overlap); the streaming smoother puts one window in both
- * lanes. Either way each window gets exactly the same operations, so the
- * same bits. */
+ * the order of rot_i_markley_add: m_ab += (w u_a) u_b), each a lane
+ * vector holding the entries of several windows; the iteration is one
+ * lane-generic kernel (simd/smooth_svd_kernel.h), here with rot_i_d2 (two
+ * windows; simd/quat4.h: the same bits on every target), in
+ * simd/smooth_svd_avx2.c with four AVX2 lanes. Each lane takes the steps
+ * its own window's bound needs. rot_smooth_ex takes four neighbouring
+ * windows at once under AVX2, else two (their dependent chains overlap);
+ * the streaming smoother puts one window in both lanes. Either way each
+ * window gets exactly the same operations, so the same bits. */
 #define SV rot_i_d2
 #define SV_W 2
 #define SV_SPLAT(x) rot_i_d2_splat(x)
