@@ -75,6 +75,7 @@ set(ROTKIT_AVX2_SOURCES
   src/simd/slerp_avx2.c
   src/simd/karcher_avx2.c
   src/simd/smooth_quat_avx2.c
+  src/simd/smooth_svd_avx2.c
 )
 list(TRANSFORM ROTKIT_SOURCES PREPEND "${PROJECT_SOURCE_DIR}/")
 list(TRANSFORM ROTKIT_AVX2_SOURCES PREPEND "${PROJECT_SOURCE_DIR}/")
