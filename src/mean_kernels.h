@@ -59,16 +59,13 @@ typedef rot_status (*rot_i_mean_kernel)(const rot_quat *q, const double *w, size
                                         rot_mean_info *info);
 
 /* rot_smooth_ex for the whole sequence (samples checked, kernel scaled):
- * *index gets the failing output sample, or n. */
+ * *index gets the failing output sample, or n. An iterative row
+ * (ROT_I_MEAN_ITERATIVE) reads the options' tolerance and iteration cap
+ * and raises *max_seen to the most iterations of a window (the failing
+ * one's included); the others ignore the three. */
 typedef rot_status (*rot_i_smooth_batch)(const rot_quat *in, size_t n, const double *w,
-                                         size_t width, rot_quat *out, size_t *index);
-
-/* The same for an iterative row (ROT_I_MEAN_ITERATIVE): with the
- * options' tolerance and iteration cap; *max_seen gets the most iterations
- * of a window (the failing one's included). */
-typedef rot_status (*rot_i_smooth_batch_iter)(const rot_quat *in, size_t n, const double *w,
-                                              size_t width, double tol, int max_iter,
-                                              rot_quat *out, size_t *index, int *max_seen);
+                                         size_t width, double tol, int max_iter, rot_quat *out,
+                                         size_t *index, int *max_seen);
 
 /* flags of a row */
 #define ROT_I_MEAN_ITERATIVE 1u  /* reads tol, max_iter, opt->initial */
@@ -87,11 +84,6 @@ typedef struct rot_i_mean_method {
 } rot_i_mean_method;
 
 extern const rot_i_mean_method rot_i_mean_methods[ROT_MEAN_METHOD_COUNT];
-
-/* The batch loops of iterative rows, indexed as rot_i_mean_methods: NULL,
- * or rot_smooth_ex's loop (instead of the row's batch) for widths <= the
- * row's batch_max_width. */
-extern const rot_i_smooth_batch_iter rot_i_mean_batch_iters[ROT_MEAN_METHOD_COUNT];
 
 /* ---- shared pieces ------------------------------------------------------ */
 
@@ -161,7 +153,8 @@ rot_status rot_i_window_quat(const rot_quat *q, const double *w, size_t n,
                              const rot_i_mean_params *p, rot_quat *out, rot_mean_info *info);
 double rot_i_chain_threshold(size_t h);
 rot_status rot_i_smooth_quat_chain(const rot_quat *in, size_t n, const double *w, size_t width,
-                                   rot_quat *out, size_t *index);
+                                   double tol, int max_iter, rot_quat *out, size_t *index,
+                                   int *max_seen);
 /* rot_smooth_ex takes rot_i_smooth_quat_chain up to width 2 ROT_I_CHAIN_H + 1. */
 #define ROT_I_CHAIN_H 15
 /* src/smooth.c: the row of a smoothing method (NULL for a bad value); no
@@ -174,7 +167,9 @@ rot_status rot_i_window_svd(const rot_quat *q, const double *w, size_t n,
 /* rot_smooth_ex takes rot_i_smooth_svd_batch up to width 2 ROT_I_SVD_BATCH_H + 1. */
 #define ROT_I_SVD_BATCH_H 15
 rot_status rot_i_smooth_svd_batch(const rot_quat *in, size_t n, const double *w, size_t width,
-                                  rot_quat *out, size_t *index);
+                                  double tol, int max_iter, rot_quat *out, size_t *index,
+                                  int *max_seen);
+/* src/smooth_karcher.c (its batch loop: src/smooth_karcher.h) */
 rot_status rot_i_window_karcher(const rot_quat *q, const double *w, size_t n,
                                 const rot_i_mean_params *p, rot_quat *out,
                                 rot_mean_info *info);

@@ -15,7 +15,7 @@ _Static_assert(ROT_SMOOTH_METHOD_COUNT <= ROT_MEAN_METHOD_COUNT,
 
 const rot_i_mean_method rot_i_mean_methods[ROT_MEAN_METHOD_COUNT] = {
     [ROT_MEAN_KARCHER] = {"karcher", rot_i_mean_karcher_kernel, rot_i_window_karcher,
-                          ROT_I_MEAN_ITERATIVE | ROT_I_MEAN_SCALE_W, 0, NULL,
+                          ROT_I_MEAN_ITERATIVE | ROT_I_MEAN_SCALE_W, 0, rot_i_smooth_karcher_batch,
                           2 * ROT_I_KW_BATCH_MAX_H + 1},
     [ROT_MEAN_QUAT] = {"quat", rot_i_mean_quat_kernel, rot_i_window_quat,
                        ROT_I_MEAN_OWN_CHECK | ROT_I_MEAN_SCALE_W | ROT_I_MEAN_SIGN_CHAIN,
@@ -24,8 +24,4 @@ const rot_i_mean_method rot_i_mean_methods[ROT_MEAN_METHOD_COUNT] = {
                       rot_i_smooth_svd_batch, 2 * ROT_I_SVD_BATCH_H + 1},
     [ROT_MEAN_MEDIAN] = {"median", rot_i_mean_median_kernel, NULL,
                          ROT_I_MEAN_ITERATIVE | ROT_I_MEAN_SCALE_W, 0, NULL, 0},
-};
-
-const rot_i_smooth_batch_iter rot_i_mean_batch_iters[ROT_MEAN_METHOD_COUNT] = {
-    [ROT_MEAN_KARCHER] = rot_i_smooth_karcher_batch,
 };

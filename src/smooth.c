@@ -241,9 +241,7 @@ rot_status rot_smooth_ex(rot_smooth_method method, const rot_quat *in, size_t n,
     uint64_t stack_sig[2 * SMOOTH_STACK_WIDTH];
     double stack_kernel[SMOOTH_STACK_WIDTH];
     double *scaled = NULL;
-    /* an iterative row's batch loop takes the options (row->batch does not) */
-    rot_i_smooth_batch_iter batch_iter = rot_i_mean_batch_iters[method];
-    int batch = (row->batch || batch_iter) && width <= row->batch_max_width;
+    int batch = row->batch && width <= row->batch_max_width;
     int chained = (row->flags & ROT_I_MEAN_SIGN_CHAIN) != 0;
     s.row = row;
     s.width = width;
@@ -273,10 +271,7 @@ rot_status rot_smooth_ex(rot_smooth_method method, const rot_quat *in, size_t n,
     }
     size_t k = 0;
     if (batch) {
-        if (batch_iter)
-            st = batch_iter(in, n, s.kernel, width, s.tol, s.max_iter, out, &k, &s.max_seen);
-        else
-            st = row->batch(in, n, s.kernel, width, out, &k);
+        st = row->batch(in, n, s.kernel, width, s.tol, s.max_iter, out, &k, &s.max_seen);
     } else {
         rot_i_defer defer;
         defer.n = 0;

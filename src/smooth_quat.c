@@ -363,8 +363,10 @@ static rot_status window_chained_general(const rot_quat *win, const double *w, s
  * *index is that window's output sample and the outputs before it are
  * written. */
 rot_status rot_i_smooth_quat_chain(const rot_quat *in, size_t n, const double *w, size_t width,
-                                   rot_quat *out, size_t *index)
+                                   double tol, int max_iter, rot_quat *out, size_t *index,
+                                   int *max_seen)
 {
+    (void)tol, (void)max_iter, (void)max_seen; /* not iterative */
     enum { CAP = 2 * ROT_I_CHAIN_H + CHAIN_BLOCK };
     rot_quat v[CAP];
     uint64_t sg[CAP];

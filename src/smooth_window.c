@@ -1,7 +1,7 @@
 /*
- * smooth_window.c -- the SVD and KARCHER windows of the smoothers (the
- * window kernels of their rows; see mean_kernels.h). QUAT's is in
- * src/smooth_quat.c.
+ * smooth_window.c -- the SVD window of the smoothers (the window kernel
+ * of its row and its batch loop; see mean_kernels.h). QUAT's is in
+ * src/smooth_quat.c, KARCHER's in src/smooth_karcher.c.
  */
 #include "mean_kernels.h"
 #include "simd/dispatch.h"
@@ -131,8 +131,10 @@ rot_status rot_i_window_svd(const rot_quat *win, const double *w, size_t m,
 #define SVD_BLOCK 128
 
 rot_status rot_i_smooth_svd_batch(const rot_quat *in, size_t n, const double *w, size_t width,
-                                  rot_quat *out, size_t *index)
+                                  double tol, int max_iter, rot_quat *out, size_t *index,
+                                  int *max_seen)
 {
+    (void)tol, (void)max_iter, (void)max_seen; /* not iterative */
     enum { CAP = 2 * ROT_I_SVD_BATCH_H + SVD_BLOCK };
     rot_quat v[CAP];
     const size_t h = width / 2;
