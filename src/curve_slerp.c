@@ -5,6 +5,7 @@
  */
 #include "curve_kind.h"
 #include "simd/slerp_lanes.h"
+#include "simd/slerp_seg_setup.h"
 
 static rot_status slerp_build(rot_curve *c, const rot_curve_options *o, const rot_vec3 *phi,
                               double *work, const void *key_data)
@@ -56,28 +57,46 @@ static void slerp_eval(const rot_curve *c, size_t seg, double tau, double h, rot
  * key bit for bit. omega = phi/h and alpha = 0 are exact.
  * ==================================================================== */
 
-static size_t slerp_run(const rot_curve *c, size_t seg, double lim, const double *t, size_t m,
-                        rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha)
+/* The lanes' data of segment seg (simd/slerp_lanes.h) and its rate:
+ * simd/slerp_seg_setup.h. */
+int rot_i_slerp_seg_setup(const rot_curve *c, size_t seg, double lim, rot_i_slerp_seg *s,
+                          rot_vec3 *omega)
 {
     const double *p = rot_i_curve_seg(c, seg);
     double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
+    if (omega)
+        *omega = rot_i_scale(rot_i_vec3(p[0], p[1], p[2]), 1.0 / h);
+    if (p[0] == 0.0 && p[1] == 0.0 && p[2] == 0.0)
+        return 0; /* constant: the key itself (slerp_run) */
+    double inv_h = 1.0 / h;
+    if (!(inv_h <= DBL_MAX))
+        return -1; /* h subnormal: declined, rot_curve_eval's division per sample */
     rot_quat q0 = c->q[seg];
+    rot_quat qp = rot_i_qmul(q0, rot_i_quat(p[0], p[1], p[2], 0.0));
+    *s = (rot_i_slerp_seg){t0, inv_h, lim, 0.25 * ((p[0] * p[0] + p[1] * p[1]) + p[2] * p[2]),
+                           {q0.x, q0.y, q0.z, q0.w}, {qp.x, qp.y, qp.z, qp.w}};
+    return 1;
+}
+
+static size_t slerp_run(const rot_curve *c, size_t seg, double lim, const double *t, size_t m,
+                        rot_quat *q, rot_vec3 *omega, rot_vec3 *alpha)
+{
+    double t0 = c->k.t[seg];
+    rot_quat q0 = c->q[seg];
+    rot_i_slerp_seg s;
+    rot_vec3 w;
     size_t e;
-    if (p[0] == 0.0 && p[1] == 0.0 && p[2] == 0.0) {
+    int lanes = rot_i_slerp_seg_setup(c, seg, lim, &s, omega || alpha ? &w : NULL);
+    if (lanes < 0)
+        return 0;
+    if (lanes == 0) {
         q[0] = q0; /* t[0] is in the segment (the caller checked) */
         for (e = 1; e < m && t[e] >= t0 && t[e] < lim; e++)
             q[e] = q0;
     } else {
-        double inv_h = 1.0 / h;
-        if (!(inv_h <= DBL_MAX))
-            return 0; /* h subnormal: declined, rot_curve_eval's division per sample */
-        rot_quat qp = rot_i_qmul(q0, rot_i_quat(p[0], p[1], p[2], 0.0));
-        rot_i_slerp_seg s = {t0, inv_h, lim, 0.25 * ((p[0] * p[0] + p[1] * p[1]) + p[2] * p[2]),
-                             {q0.x, q0.y, q0.z, q0.w}, {qp.x, qp.y, qp.z, qp.w}};
         e = rot_i_slerp_seg_dispatch(&s, t, m, q);
     }
     if (omega || alpha) { /* constant on the segment: exact */
-        rot_vec3 w = rot_i_scale(rot_i_vec3(p[0], p[1], p[2]), 1.0 / h);
         for (size_t j = 0; j < e; j++) {
             if (omega)
                 omega[j] = w;

@@ -27,6 +27,7 @@
 #include "pose_curve_avx2.h"
 #include "simd/dispatch.h"
 #include "simd/quat4.h"
+#include "simd/slerp_seg_setup.h"
 
 /* Samples per run of the rotation's batch path in eval_n: the block of
  * rot_curve_eval_n (curve_kind.h), so the rotations are that function's bit
@@ -778,9 +779,43 @@ static void pc_run_tight(const rot_pose_curve *curve, size_t seg, const double *
  * of segment seg (below lim, t[0] among them): rotations and rates into
  * stack buffers, then the poses. Returns how many were evaluated (0: the
  * row declined). */
+static size_t pc_run_buffered(const rot_pose_curve *curve, rot_i_curve_run_fn run, size_t seg,
+                              double lim, const double *t, size_t m, rot_pose *pose,
+                              rot_vec3 *velocity, rot_vec3 *omega);
+
 static size_t pc_run(const rot_pose_curve *curve, rot_i_curve_run_fn run, size_t seg,
                      double lim, const double *t, size_t m, rot_pose *pose, rot_vec3 *velocity,
                      rot_vec3 *omega)
+{
+#if ROT_I_BUILD_AVX2
+    /* SLERP under AVX2, the tight case: the fused pass (the rotations
+     * kept in lanes, no buffer): the same bits as below */
+    if (curve->rotation->ops == &rot_i_curve_slerp && curve->rule != ROT_I_CUBIC_STEP &&
+        seg + 2 < curve->k->n && m >= 4 && rot_i_isa() == ROT_I_ISA_AVX2) {
+        rot_i_slerp_seg s;
+        rot_vec3 w;
+        if (rot_i_slerp_seg_setup(curve->rotation, seg, lim, &s, &w) > 0) {
+            int complete;
+            size_t e = rot_i_pose_slerp_run_avx2(
+                &s, &curve->seg[seg], curve->rule == ROT_I_CUBIC_LINEAR,
+                curve->has_body_point, curve->body_point, w, t, m, pose, velocity, &complete);
+            if (!complete) /* not reached for unit keys: the rest below */
+                e += pc_run_buffered(curve, run, seg, lim, t + e, m - e, pose + e,
+                                     velocity ? velocity + e : NULL, omega ? omega + e : NULL);
+            if (omega) /* slerp_run's rate, constant on the segment */
+                for (size_t j = 0; j < e; j++)
+                    omega[j] = w;
+            return e;
+        }
+    }
+#endif
+    return pc_run_buffered(curve, run, seg, lim, t, m, pose, velocity, omega);
+}
+
+/* pc_run through the rotation's batch path into stack buffers. */
+static size_t pc_run_buffered(const rot_pose_curve *curve, rot_i_curve_run_fn run, size_t seg,
+                              double lim, const double *t, size_t m, rot_pose *pose,
+                              rot_vec3 *velocity, rot_vec3 *omega)
 {
     rot_quat qb[PC_CHUNK];
     rot_vec3 wb[PC_CHUNK];

@@ -16,6 +16,7 @@
 
 #include "pose_curve_avx2.h"
 #include "simd/dispatch.h"
+#include "simd/trig_lanes.h"
 
 #if ROT_I_BUILD_AVX2
 
@@ -81,22 +82,16 @@ static inline pc_vec4 pc_velocity(const rot_i_cubic_knot *sk, __m256d u)
     return d;
 }
 
-/* Samples j .. j+3. Returns 0 (nothing written) when a squared norm is
- * outside the safe range and the body point needs R(q) (the rotations
- * written, nothing else). */
-static inline int pc_group(const rot_i_cubic_knot *sk, double ti, int linear, int body,
-                           const pc_vec4 *cv, const double *t, const rot_quat *q,
-                           const rot_vec3 *w, size_t j, rot_pose *pose, rot_vec3 *velocity)
+/* The poses of samples j .. j+3 from their rotations' lanes x, y, z, wq
+ * (pose[j .. j+3].q already stored) and times' offsets u = t - ti; om the
+ * rates' lanes (read with velocity and a body point only). Returns 0
+ * (positions not written) when a squared norm is outside the safe range
+ * and the body point needs R(q). */
+static inline int pc_pose_lanes(const rot_i_cubic_knot *sk, int linear, int body,
+                                const pc_vec4 *cv, __m256d u, __m256d x, __m256d y, __m256d z,
+                                __m256d wq, const pc_vec4 *om, size_t j, rot_pose *pose,
+                                rot_vec3 *velocity)
 {
-    __m256d a0 = _mm256_loadu_pd(&q[j].x), a1 = _mm256_loadu_pd(&q[j + 1].x),
-            a2 = _mm256_loadu_pd(&q[j + 2].x), a3 = _mm256_loadu_pd(&q[j + 3].x);
-    /* the rotations first (a group refused below is written again by
-     * the caller, with the same values), which frees their registers */
-    _mm256_storeu_pd(&pose[j].q.x, a0);
-    _mm256_storeu_pd(&pose[j + 1].q.x, a1);
-    _mm256_storeu_pd(&pose[j + 2].q.x, a2);
-    _mm256_storeu_pd(&pose[j + 3].q.x, a3);
-    __m256d u = _mm256_loadu_pd(t + j) - pc_splat(ti);
     pc_vec4 p = pc_value(sk, linear, u);
     pc_vec4 dp = {pc_splat(0.0), pc_splat(0.0), pc_splat(0.0)};
     if (velocity) {
@@ -109,10 +104,6 @@ static inline int pc_group(const rot_i_cubic_knot *sk, double ti, int linear, in
         }
     }
     if (body) {
-        __m256d t0 = _mm256_unpacklo_pd(a0, a1), t1 = _mm256_unpackhi_pd(a0, a1);
-        __m256d t2 = _mm256_unpacklo_pd(a2, a3), t3 = _mm256_unpackhi_pd(a2, a3);
-        __m256d x = _mm256_permute2f128_pd(t0, t2, 0x20), z = _mm256_permute2f128_pd(t0, t2, 0x31);
-        __m256d y = _mm256_permute2f128_pd(t1, t3, 0x20), wq = _mm256_permute2f128_pd(t1, t3, 0x31);
         __m256d xx = x * x, yy = y * y, zz = z * z, ww = wq * wq;
         __m256d n2 = xx + yy + zz + ww;
         __m256d safe = _mm256_and_pd(_mm256_cmp_pd(n2, pc_splat(ROT_SAFE_SQ_MIN), _CMP_GT_OQ),
@@ -130,12 +121,8 @@ static inline int pc_group(const rot_i_cubic_knot *sk, double ti, int linear, in
         p.y = p.y - PC_ROW(m10, m11, m12, *cv);
         p.z = p.z - PC_ROW(m20, m21, m22, *cv);
         if (velocity) {
-            const rot_vec3 *wj = w + j;
-            pc_vec4 om = {_mm256_setr_pd(wj[0].x, wj[1].x, wj[2].x, wj[3].x),
-                          _mm256_setr_pd(wj[0].y, wj[1].y, wj[2].y, wj[3].y),
-                          _mm256_setr_pd(wj[0].z, wj[1].z, wj[2].z, wj[3].z)};
-            pc_vec4 wc = {om.y * cv->z - om.z * cv->y, om.z * cv->x - om.x * cv->z,
-                          om.x * cv->y - om.y * cv->x};
+            pc_vec4 wc = {om->y * cv->z - om->z * cv->y, om->z * cv->x - om->x * cv->z,
+                          om->x * cv->y - om->y * cv->x};
             dp.x = dp.x - PC_ROW(m00, m01, m02, wc);
             dp.y = dp.y - PC_ROW(m10, m11, m12, wc);
             dp.z = dp.z - PC_ROW(m20, m21, m22, wc);
@@ -147,6 +134,50 @@ static inline int pc_group(const rot_i_cubic_knot *sk, double ti, int linear, in
         pc_store3(dp.x, dp.y, dp.z, &velocity[j].x, &velocity[j + 1].x, &velocity[j + 2].x,
                   &velocity[j + 3].x);
     return 1;
+}
+
+/* rows (x, y, z, w) of 4 quaternions <-> 4 lanes of x, y, z, w (the 4x4
+ * transpose, its own inverse) */
+#define PC_T4(r0, r1, r2, r3, o0, o1, o2, o3)                   \
+    do {                                                        \
+        __m256d t0_ = _mm256_unpacklo_pd(r0, r1);               \
+        __m256d t1_ = _mm256_unpackhi_pd(r0, r1);               \
+        __m256d t2_ = _mm256_unpacklo_pd(r2, r3);               \
+        __m256d t3_ = _mm256_unpackhi_pd(r2, r3);               \
+        o0 = _mm256_permute2f128_pd(t0_, t2_, 0x20);            \
+        o1 = _mm256_permute2f128_pd(t1_, t3_, 0x20);            \
+        o2 = _mm256_permute2f128_pd(t0_, t2_, 0x31);            \
+        o3 = _mm256_permute2f128_pd(t1_, t3_, 0x31);            \
+    } while (0)
+
+/* Samples j .. j+3 of a run (rotations q[j ..] given). Returns 0 (the
+ * rotations written, nothing else) when a squared norm is outside the
+ * safe range and the body point needs R(q). */
+static inline int pc_group(const rot_i_cubic_knot *sk, double ti, int linear, int body,
+                           const pc_vec4 *cv, const double *t, const rot_quat *q,
+                           const rot_vec3 *w, size_t j, rot_pose *pose, rot_vec3 *velocity)
+{
+    __m256d a0 = _mm256_loadu_pd(&q[j].x), a1 = _mm256_loadu_pd(&q[j + 1].x),
+            a2 = _mm256_loadu_pd(&q[j + 2].x), a3 = _mm256_loadu_pd(&q[j + 3].x);
+    /* the rotations first (a group refused below is written again by
+     * the caller, with the same values), which frees their registers */
+    _mm256_storeu_pd(&pose[j].q.x, a0);
+    _mm256_storeu_pd(&pose[j + 1].q.x, a1);
+    _mm256_storeu_pd(&pose[j + 2].q.x, a2);
+    _mm256_storeu_pd(&pose[j + 3].q.x, a3);
+    __m256d u = _mm256_loadu_pd(t + j) - pc_splat(ti);
+    __m256d x = pc_splat(0.0), y = x, z = x, wq = x;
+    pc_vec4 om = {x, x, x};
+    if (body) {
+        PC_T4(a0, a1, a2, a3, x, y, z, wq);
+        if (velocity) {
+            const rot_vec3 *wj = w + j;
+            om.x = _mm256_setr_pd(wj[0].x, wj[1].x, wj[2].x, wj[3].x);
+            om.y = _mm256_setr_pd(wj[0].y, wj[1].y, wj[2].y, wj[3].y);
+            om.z = _mm256_setr_pd(wj[0].z, wj[1].z, wj[2].z, wj[3].z);
+        }
+    }
+    return pc_pose_lanes(sk, linear, body, cv, u, x, y, z, wq, &om, j, pose, velocity);
 }
 
 size_t rot_i_pose_run_avx2(const rot_i_cubic_knot *sk, double ti, int linear, int body,
@@ -163,6 +194,144 @@ size_t rot_i_pose_run_avx2(const rot_i_cubic_knot *sk, double ti, int linear, in
             return g;
     }
     return e;
+}
+
+/* ---- The fused SLERP pass ---------------------------------------------
+ * The SLERP segment kernel's sample (simd/slerp_seg_core.h, the one copy,
+ * with simd/trig_lanes.h's polynomials) in this file's lanes: each lane
+ * the double instantiation's operations, so the rotations are
+ * rot_curve_eval_n's (slerp_run's) bit for bit, kept in lanes for R(q) c
+ * instead of a round trip through a buffer. */
+ROT_I_TRIG_LANES_DEFINE(__m256d, pc_sinc_z, pc_cos_z)
+#define ROT_I_LANE __m256d
+#define ROT_I_LANE_SINC(z) pc_sinc_z(z)
+#define ROT_I_LANE_COS(z) pc_cos_z(z)
+#define ROT_I_SLERP_SEG_CORE pc_seg_core
+#include "simd/slerp_seg_core.h"
+#undef ROT_I_LANE
+#undef ROT_I_LANE_SINC
+#undef ROT_I_LANE_COS
+
+typedef struct pc_q4 {
+    __m256d x, y, z, w;
+} pc_q4;
+
+/* The rotations' lanes at times tv */
+static inline pc_q4 pc_slerp_q(const rot_i_slerp_seg *s, __m256d tv)
+{
+    pc_q4 r;
+    pc_seg_core(s, tv, &r.x, &r.y, &r.z, &r.w);
+    return r;
+}
+
+/* The samples at times tv (slots j .. j+3) from their rotations' lanes r:
+ * the rotations stored, then the rest (pc_pose_lanes' return). */
+static inline int pc_slerp_store(const rot_i_slerp_seg *s, const rot_i_cubic_knot *sk,
+                                 int linear, int body, const pc_vec4 *cv, const pc_vec4 *om,
+                                 __m256d tv, const pc_q4 *r, size_t j, rot_pose *pose,
+                                 rot_vec3 *velocity)
+{
+    __m256d r0, r1, r2, r3;
+    PC_T4(r->x, r->y, r->z, r->w, r0, r1, r2, r3);
+    _mm256_storeu_pd(&pose[j].q.x, r0);
+    _mm256_storeu_pd(&pose[j + 1].q.x, r1);
+    _mm256_storeu_pd(&pose[j + 2].q.x, r2);
+    _mm256_storeu_pd(&pose[j + 3].q.x, r3);
+    return pc_pose_lanes(sk, linear, body, cv, tv - pc_splat(s->t0), r->x, r->y, r->z, r->w, om,
+                         j, pose, velocity);
+}
+
+static inline int pc_slerp_group(const rot_i_slerp_seg *s, const rot_i_cubic_knot *sk,
+                                 int linear, int body, const pc_vec4 *cv, const pc_vec4 *om,
+                                 __m256d tv, size_t j, rot_pose *pose, rot_vec3 *velocity)
+{
+    pc_q4 r = pc_slerp_q(s, tv);
+    return pc_slerp_store(s, sk, linear, body, cv, om, tv, &r, j, pose, velocity);
+}
+
+/* The lanes of times tv in [t0, lim), as bits */
+static inline int pc_in(__m256d tv, double t0, double lim)
+{
+    return _mm256_movemask_pd(_mm256_and_pd(_mm256_cmp_pd(tv, pc_splat(t0), _CMP_GE_OQ),
+                                            _mm256_cmp_pd(tv, pc_splat(lim), _CMP_LT_OQ)));
+}
+
+size_t rot_i_pose_slerp_run_avx2(const rot_i_slerp_seg *s, const rot_i_cubic_knot *sk,
+                                 int linear, int body, rot_vec3 c, rot_vec3 w, const double *t,
+                                 size_t m, rot_pose *pose, rot_vec3 *velocity, int *complete)
+{
+    *complete = 1;
+    if (m < 4) {
+        *complete = 0;
+        return 0;
+    }
+    const double t0 = s->t0, lim = s->lim;
+    const pc_vec4 cv = {pc_splat(c.x), pc_splat(c.y), pc_splat(c.z)};
+    const pc_vec4 om = {pc_splat(w.x), pc_splat(w.y), pc_splat(w.z)};
+    size_t i = 0;
+    /* software-pipelined while whole groups stay in the segment: the next
+     * group's rotations are computed before this group's poses (two
+     * independent chains in flight: one group alone waits on its
+     * polynomial, then on its division) */
+    __m256d tv = _mm256_loadu_pd(t);
+    if (pc_in(tv, t0, lim) == 0xF && m >= 8) {
+        pc_q4 r = pc_slerp_q(s, tv);
+        for (;;) {
+            __m256d tn = _mm256_loadu_pd(t + i + 4);
+            int inn = pc_in(tn, t0, lim);
+            pc_q4 rn = pc_slerp_q(s, tn); /* lanes past the segment: no meaning, not kept */
+            if (!pc_slerp_store(s, sk, linear, body, &cv, &om, tv, &r, i, pose, velocity)) {
+                *complete = 0;
+                return i;
+            }
+            i += 4;
+            if (inn != 0xF) {
+                if ((inn & 1) &&
+                    !pc_slerp_store(s, sk, linear, body, &cv, &om, tn, &rn, i, pose, velocity)) {
+                    *complete = 0;
+                    return i;
+                }
+                return i + (size_t)__builtin_ctz((unsigned)~inn);
+            }
+            if (i + 8 > m) { /* group i (all inside) stored below */
+                if (!pc_slerp_store(s, sk, linear, body, &cv, &om, tn, &rn, i, pose, velocity)) {
+                    *complete = 0;
+                    return i;
+                }
+                i += 4;
+                break;
+            }
+            tv = tn;
+            r = rn;
+        }
+    }
+    /* the loop of simd/slerp_seg_kernel.h: whole groups, the run's end the
+     * one data-dependent exit, a group with samples past the segment
+     * stored whole (the caller overwrites those later), the last group
+     * moved back to end at m (the same bits again) */
+    for (; i + 4 <= m; i += 4) {
+        tv = _mm256_loadu_pd(t + i);
+        int in = pc_in(tv, t0, lim);
+        if (in != 0xF) {
+            if ((in & 1) && !pc_slerp_group(s, sk, linear, body, &cv, &om, tv, i, pose, velocity))
+                break;
+            return i + (size_t)__builtin_ctz((unsigned)~in);
+        }
+        if (!pc_slerp_group(s, sk, linear, body, &cv, &om, tv, i, pose, velocity))
+            break;
+    }
+    if (i + 4 > m && i < m) {
+        size_t g = m - 4;
+        tv = _mm256_loadu_pd(t + g);
+        int in = pc_in(tv, t0, lim);
+        if (pc_slerp_group(s, sk, linear, body, &cv, &om, tv, g, pose, velocity))
+            return in != 0xF ? g + (size_t)__builtin_ctz((unsigned)~in) : m;
+        i = g;
+    } else if (i + 4 > m) {
+        return m;
+    }
+    *complete = 0; /* a group refused at i: the samples before it done */
+    return i;
 }
 
 #else

@@ -7,6 +7,7 @@
 #define ROTKIT_POSE_CURVE_AVX2_H
 
 #include "cubic.h"
+#include "simd/slerp_lanes.h"
 
 #include <stddef.h>
 
@@ -23,5 +24,19 @@
 size_t rot_i_pose_run_avx2(const rot_i_cubic_knot *sk, double ti, int linear, int body,
                            rot_vec3 c, const double *t, const rot_quat *q, const rot_vec3 *w,
                            size_t e, rot_pose *pose, rot_vec3 *velocity);
+
+/* The fused SLERP pass: a run of samples t[0 .. m-1] (t[0] in the
+ * segment [s->t0, s->lim), m >= 4) on a SLERP segment with lanes' data s
+ * (rot_i_slerp_seg_setup) and rate w: the rotations by the segment
+ * kernel's operations (simd/slerp_seg_core.h: rot_curve_eval_n's bits)
+ * kept in lanes, then the poses as rot_i_pose_run_avx2 (w the rate of
+ * every sample; ti = s->t0). Returns e, the run's end as the segment
+ * kernel finds it, with *complete = 1; the poses (velocities) of slots up
+ * to the last group's end may be written past e (within m). *complete = 0
+ * (m < 4, or a group with a squared norm outside rot_i_sq_safe's range
+ * and a body point): returns how many leading samples are done. */
+size_t rot_i_pose_slerp_run_avx2(const rot_i_slerp_seg *s, const rot_i_cubic_knot *sk,
+                                 int linear, int body, rot_vec3 c, rot_vec3 w, const double *t,
+                                 size_t m, rot_pose *pose, rot_vec3 *velocity, int *complete);
 
 #endif /* ROTKIT_POSE_CURVE_AVX2_H */
