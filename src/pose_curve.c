@@ -35,6 +35,15 @@
  * this many (3.5 KiB). */
 #define PC_CHUNK ROT_I_CURVE_RUN_BLOCK
 
+/* 1: SLERP runs under AVX2 through the fused pass (pose_curve_avx2.c,
+ * rot_i_pose_slerp_run_avx2; tests pass with it, the same bits); 0 (the
+ * default): off, as it measured no faster than the buffered path on the
+ * issue-14 bench (body point c 2.1x against 2.2x, body point 0 1.7x
+ * against 1.6x of the rotation eval_n, same run). */
+#ifndef PC_FUSED_SLERP
+#define PC_FUSED_SLERP 0
+#endif
+
 struct rot_pose_curve {
     const rot_i_knots *k;  /* the knots: rotation->k (DECOUPLED) or own */
     rot_pose_mode mode;
@@ -787,7 +796,7 @@ static size_t pc_run(const rot_pose_curve *curve, rot_i_curve_run_fn run, size_t
                      double lim, const double *t, size_t m, rot_pose *pose, rot_vec3 *velocity,
                      rot_vec3 *omega)
 {
-#if ROT_I_BUILD_AVX2
+#if ROT_I_BUILD_AVX2 && PC_FUSED_SLERP
     /* SLERP under AVX2, the tight case: the fused pass (the rotations
      * kept in lanes, no buffer): the same bits as below */
     if (curve->rotation->ops == &rot_i_curve_slerp && curve->rule != ROT_I_CUBIC_STEP &&
