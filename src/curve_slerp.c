@@ -64,11 +64,11 @@ int rot_i_slerp_seg_setup(const rot_curve *c, size_t seg, double lim, rot_i_sler
 {
     const double *p = rot_i_curve_seg(c, seg);
     double t0 = c->k.t[seg], h = c->k.t[seg + 1] - t0;
+    double inv_h = 1.0 / h;
     if (omega)
-        *omega = rot_i_scale(rot_i_vec3(p[0], p[1], p[2]), 1.0 / h);
+        *omega = rot_i_scale(rot_i_vec3(p[0], p[1], p[2]), inv_h);
     if (p[0] == 0.0 && p[1] == 0.0 && p[2] == 0.0)
         return 0; /* constant: the key itself (slerp_run) */
-    double inv_h = 1.0 / h;
     if (!(inv_h <= DBL_MAX))
         return -1; /* h subnormal: declined, rot_curve_eval's division per sample */
     rot_quat q0 = c->q[seg];

@@ -35,13 +35,15 @@
  * this many (3.5 KiB). */
 #define PC_CHUNK ROT_I_CURVE_RUN_BLOCK
 
-/* 1: SLERP runs under AVX2 through the fused pass (pose_curve_avx2.c,
- * rot_i_pose_slerp_run_avx2; tests pass with it, the same bits); 0 (the
- * default): off, as it measured no faster than the buffered path on the
- * issue-14 bench (body point c 2.1x against 2.2x, body point 0 1.7x
- * against 1.6x of the rotation eval_n, same run). */
+/* 1 (the default): SLERP runs with the body point at the origin go under
+ * AVX2 through the fused pass (pose_curve_avx2.c,
+ * rot_i_pose_slerp_run_avx2: the same bits as the buffered path). With a
+ * body point c the buffered path stays: the fused pass (which supports c,
+ * and passes the tests with it) measured slower there (2.4x against 2.0x
+ * of the rotation eval_n: two groups' R(q) in flight spill), while at the
+ * origin it measured 1.46x against 1.66x. */
 #ifndef PC_FUSED_SLERP
-#define PC_FUSED_SLERP 0
+#define PC_FUSED_SLERP 1
 #endif
 
 struct rot_pose_curve {
@@ -797,13 +799,17 @@ static size_t pc_run(const rot_pose_curve *curve, rot_i_curve_run_fn run, size_t
                      rot_vec3 *omega)
 {
 #if ROT_I_BUILD_AVX2 && PC_FUSED_SLERP
-    /* SLERP under AVX2, the tight case: the fused pass (the rotations
-     * kept in lanes, no buffer): the same bits as below */
-    if (curve->rotation->ops == &rot_i_curve_slerp && curve->rule != ROT_I_CUBIC_STEP &&
+    /* SLERP under AVX2, body point at the origin, the tight case: the
+     * fused pass (the rotations kept in lanes, no buffer): the same bits
+     * as below */
+    if (curve->rotation->ops == &rot_i_curve_slerp && !curve->has_body_point &&
+        curve->rule != ROT_I_CUBIC_STEP &&
         seg + 2 < curve->k->n && m >= 4 && rot_i_isa() == ROT_I_ISA_AVX2) {
         rot_i_slerp_seg s;
         rot_vec3 w;
-        if (rot_i_slerp_seg_setup(curve->rotation, seg, lim, &s, &w) > 0) {
+        w = rot_i_vec3(0.0, 0.0, 0.0); /* read only with omega, or velocity and c */
+        if (rot_i_slerp_seg_setup(curve->rotation, seg, lim, &s,
+                                  omega || (velocity && curve->has_body_point) ? &w : NULL) > 0) {
             int complete;
             size_t e = rot_i_pose_slerp_run_avx2(
                 &s, &curve->seg[seg], curve->rule == ROT_I_CUBIC_LINEAR,

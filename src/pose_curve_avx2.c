@@ -35,7 +35,7 @@ static inline __m256d pc_splat(double a)
 #define PC_ROW(a, b, c, v) ((a) * (v).x + (b) * (v).y + (c) * (v).z)
 
 /* Lane i of x, y, z to d_i[0 .. 2]. */
-static inline void pc_store3(__m256d x, __m256d y, __m256d z, double *d0, double *d1,
+static inline __attribute__((always_inline)) void pc_store3(__m256d x, __m256d y, __m256d z, double *d0, double *d1,
                              double *d2, double *d3)
 {
     __m256d u0 = _mm256_unpacklo_pd(x, y); /* x0 y0 x2 y2 */
@@ -52,7 +52,7 @@ static inline void pc_store3(__m256d x, __m256d y, __m256d z, double *d0, double
 }
 
 /* The cubic's value at the lanes' u (rot_i_cubic_value / _linear). */
-static inline pc_vec4 pc_value(const rot_i_cubic_knot *sk, int linear, __m256d u)
+static inline __attribute__((always_inline)) pc_vec4 pc_value(const rot_i_cubic_knot *sk, int linear, __m256d u)
 {
     const rot_vec3 *k = sk->c;
     pc_vec4 p;
@@ -72,7 +72,7 @@ static inline pc_vec4 pc_value(const rot_i_cubic_knot *sk, int linear, __m256d u
 }
 
 /* rot_i_cubic_velocity at the lanes' u (cubic rules only). */
-static inline pc_vec4 pc_velocity(const rot_i_cubic_knot *sk, __m256d u)
+static inline __attribute__((always_inline)) pc_vec4 pc_velocity(const rot_i_cubic_knot *sk, __m256d u)
 {
     const rot_vec3 *k = sk->c;
     pc_vec4 d;
@@ -87,7 +87,7 @@ static inline pc_vec4 pc_velocity(const rot_i_cubic_knot *sk, __m256d u)
  * rates' lanes (read with velocity and a body point only). Returns 0
  * (positions not written) when a squared norm is outside the safe range
  * and the body point needs R(q). */
-static inline int pc_pose_lanes(const rot_i_cubic_knot *sk, int linear, int body,
+static inline __attribute__((always_inline)) int pc_pose_lanes(const rot_i_cubic_knot *sk, int linear, int body,
                                 const pc_vec4 *cv, __m256d u, __m256d x, __m256d y, __m256d z,
                                 __m256d wq, const pc_vec4 *om, size_t j, rot_pose *pose,
                                 rot_vec3 *velocity)
@@ -153,7 +153,7 @@ static inline int pc_pose_lanes(const rot_i_cubic_knot *sk, int linear, int body
 /* Samples j .. j+3 of a run (rotations q[j ..] given). Returns 0 (the
  * rotations written, nothing else) when a squared norm is outside the
  * safe range and the body point needs R(q). */
-static inline int pc_group(const rot_i_cubic_knot *sk, double ti, int linear, int body,
+static inline __attribute__((always_inline)) int pc_group(const rot_i_cubic_knot *sk, double ti, int linear, int body,
                            const pc_vec4 *cv, const double *t, const rot_quat *q,
                            const rot_vec3 *w, size_t j, rot_pose *pose, rot_vec3 *velocity)
 {
@@ -217,7 +217,7 @@ typedef struct pc_q4 {
 } pc_q4;
 
 /* The rotations' lanes at times tv */
-static inline pc_q4 pc_slerp_q(const rot_i_slerp_seg *s, __m256d tv)
+static inline __attribute__((always_inline)) pc_q4 pc_slerp_q(const rot_i_slerp_seg *s, __m256d tv)
 {
     pc_q4 r;
     pc_seg_core(s, tv, &r.x, &r.y, &r.z, &r.w);
@@ -226,7 +226,7 @@ static inline pc_q4 pc_slerp_q(const rot_i_slerp_seg *s, __m256d tv)
 
 /* The samples at times tv (slots j .. j+3) from their rotations' lanes r:
  * the rotations stored, then the rest (pc_pose_lanes' return). */
-static inline int pc_slerp_store(const rot_i_slerp_seg *s, const rot_i_cubic_knot *sk,
+static inline __attribute__((always_inline)) int pc_slerp_store(const rot_i_slerp_seg *s, const rot_i_cubic_knot *sk,
                                  int linear, int body, const pc_vec4 *cv, const pc_vec4 *om,
                                  __m256d tv, const pc_q4 *r, size_t j, rot_pose *pose,
                                  rot_vec3 *velocity)
@@ -241,7 +241,7 @@ static inline int pc_slerp_store(const rot_i_slerp_seg *s, const rot_i_cubic_kno
                          j, pose, velocity);
 }
 
-static inline int pc_slerp_group(const rot_i_slerp_seg *s, const rot_i_cubic_knot *sk,
+static inline __attribute__((always_inline)) int pc_slerp_group(const rot_i_slerp_seg *s, const rot_i_cubic_knot *sk,
                                  int linear, int body, const pc_vec4 *cv, const pc_vec4 *om,
                                  __m256d tv, size_t j, rot_pose *pose, rot_vec3 *velocity)
 {
