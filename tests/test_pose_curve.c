@@ -1034,6 +1034,76 @@ END_TEST
  * knots (geometric spacing over six decades): a piecewise linear path
  * (SLERP kind, identity rotations) must equal the linear interpolation of
  * the segment found here by a plain scan. */
+/* SLERP, body point at the origin (eval_n's fused AVX2 pass there): runs
+ * of every length 1 .. 11 per segment (so runs end at every lane of a
+ * group of four, and on a group's edge), a constant segment (two equal
+ * keys), calls starting at offsets 0 .. 5 of the times: the rotations and
+ * rates are rot_curve_eval_n's of the rotation curve at the same times,
+ * the positions and velocities rot_pose_curve_eval's (the same cubic
+ * operations; the rotation not involved), bit for bit. */
+START_TEST(test_eval_n_slerp_origin_run_ends)
+{
+    enum { NK = 13, NS = 140 };
+    double times[NK], ts[NS];
+    rot_pose keys[NK];
+    rot_quat kq[NK], qb[NS];
+    rot_pose pa[NS];
+    rot_vec3 va[NS], wa[NS], wb[NS];
+    t_rng rng = {2027};
+    random_keys(&rng, NK, times, keys);
+    keys[5].q = keys[4].q; /* segment 4 constant */
+    for (int i = 0; i < NK; i++)
+        kq[i] = keys[i].q;
+    /* segment i gets 1 + (i % 11) samples, spread inside it */
+    int m = 0;
+    for (int i = 0; i + 1 < NK && m < NS; i++) {
+        int per = 1 + i % 11;
+        for (int j = 0; j < per && m < NS; j++)
+            ts[m++] = times[i] + (times[i + 1] - times[i]) * (j + 0.25) / per;
+    }
+    ts[m++] = times[NK - 1];
+    for (int tr = 0; tr < 2; tr++) {
+        rot_pose_curve_options o = ROT_POSE_CURVE_OPTIONS_INIT;
+        o.translation = tr ? ROT_POSE_TRANSLATION_SPLINE : ROT_POSE_TRANSLATION_LINEAR;
+        rot_pose_curve *pc = NULL;
+        rot_curve *rc = NULL;
+        ck_assert_int_eq(rot_pose_curve_create_ex(ROT_CURVE_SLERP, times, keys, NK, &o, &pc),
+                         ROT_OK);
+        ck_assert_int_eq(rot_curve_create_ex(ROT_CURVE_SLERP, times, kq, NK, &o.rotation, &rc),
+                         ROT_OK);
+        for (int off = 0; off < 6; off++)
+            for (int rates = 0; rates < 2; rates++) {
+                size_t cnt = (size_t)(m - off);
+                ck_assert_int_eq(rot_pose_curve_eval_n(pc, ts + off, cnt, pa, rates ? va : NULL,
+                                                       rates ? wa : NULL),
+                                 ROT_OK);
+                ck_assert_int_eq(rot_curve_eval_n(rc, ts + off, cnt, qb, rates ? wb : NULL, NULL),
+                                 ROT_OK);
+                for (size_t i = 0; i < cnt; i++) {
+                    ck_assert_msg(memcmp(&pa[i].q, &qb[i], sizeof qb[i]) == 0,
+                                  "tr %d off %d rates %d sample %zu: q differs", tr, off, rates,
+                                  i);
+                    rot_pose pe;
+                    rot_vec3 ve, we;
+                    ck_assert_int_eq(rot_pose_curve_eval(pc, ts[off + (int)i], &pe, &ve, &we),
+                                     ROT_OK);
+                    ck_assert_msg(memcmp(&pa[i].t, &pe.t, sizeof pe.t) == 0,
+                                  "tr %d off %d rates %d sample %zu: t differs by %g", tr, off,
+                                  rates, i, t_vec_diff(&pa[i].t, &pe.t));
+                    if (!rates)
+                        continue;
+                    ck_assert(memcmp(&wa[i], &wb[i], sizeof wb[i]) == 0);
+                    ck_assert_msg(memcmp(&va[i], &ve, sizeof ve) == 0,
+                                  "tr %d off %d sample %zu: velocity differs by %g", tr, off, i,
+                                  t_vec_diff(&va[i], &ve));
+                }
+            }
+        rot_pose_curve_free(pc);
+        rot_curve_free(rc);
+    }
+}
+END_TEST
+
 START_TEST(test_segment_search)
 {
     enum { NK = 300, NS = 2000 };
@@ -2127,6 +2197,7 @@ static Suite *pose_curve_suite(void)
     ADD_CASE_T(s, test_eval_n_rotations_equal_curve_eval_n, 120);
     ADD_CASE_T(s, test_eval_n_body_point_composition, 120);
     ADD_CASE_T(s, test_eval_n_body_origin_positions_equal_eval, 60);
+    ADD_CASE_T(s, test_eval_n_slerp_origin_run_ends, 60);
     ADD_CASE_T(s, test_segment_search, 120);
     ADD_CASE_T(s, test_single_key, 120);
     ADD_CASE_T(s, test_create_bad_input, 120);
