@@ -2636,7 +2636,10 @@ ROT_API void rot_pose_curve_domain(const rot_pose_curve *curve, double *t0, doub
  * R(q) c is formed once per sample for the pose and its velocity; eval_n
  * forms it (and R(q) (omega x c)) for two samples at a time in SSE2 lanes,
  * four under AVX2 (the dispatch of the slerp kernels), with the operations
- * of the per-sample path: the same bits on every target. STEP curves'
+ * of the per-sample path: the same bits on every target. Under AVX2 a
+ * SLERP curve with the body point at the origin runs the rotation's
+ * segment kernel and the positions in one pass (the rotations kept in
+ * lanes, no buffer): the same bits. STEP curves'
  * eval_n evaluates once per run of samples inside a segment and copies.
  * Translation splines: tridiagonal systems for the knot slopes (Thomas;
  * cyclic ones by Sherman-Morrison), then Hermite segments (src/cubic.c).
