@@ -3,7 +3,7 @@
  * from the same keys and evaluated at the same times in the same run (the
  * ratio is what the translation part costs; issue 14's target: eval_n at
  * most 1.3x for every kind). Each pair is timed alternately five times
- * (bench_time: the median and the best of its runs each time).
+ * (bench_pair: the median and the best of its runs each time).
  *
  * Every kind a pose curve can have (SLERP, BEZIER, SQUAD, SPLINE,
  * SPLINE_RECURSIVE, STEP; HERMITE and GLTF_CUBICSPLINE take per-key data
@@ -217,58 +217,6 @@ static const char *kind_name(rot_curve_kind k)
     return "?";
 }
 
-/* Time a (baseline) and b alternately: the medians of each side's
- * bench_time medians, the best run of each side, and the median and the
- * smallest of the per-pair ratios b/a. */
-typedef struct pair_result {
-    double a, b;             /* medians of the medians */
-    double a_best, b_best;   /* best runs */
-    double ratio, ratio_min; /* per-pair ratios of the medians */
-} pair_result;
-
-static int cmp_d(const void *x, const void *y)
-{
-    double u = *(const double *)x, v = *(const double *)y;
-    return (u > v) - (u < v);
-}
-
-static pair_result time_pair(const bench_ctx *ctx, void (*fa)(void *, size_t),
-                             void (*fb)(void *, size_t), void *arg, double ops)
-{
-    enum { MAXP = 9 };
-    int pairs = ctx->quick ? 1 : 5;
-    double ta[MAXP], tb[MAXP], tr[MAXP];
-    pair_result r = {0, 0, HUGE_VAL, HUGE_VAL, 0, 0};
-    for (int i = 0; i < pairs; i++) {
-        ta[i] = bench_time(ctx, fa, arg, ops);
-        r.a_best = fmin(r.a_best, bench_best_of(ta[i]));
-        tb[i] = bench_time(ctx, fb, arg, ops);
-        r.b_best = fmin(r.b_best, bench_best_of(tb[i]));
-        tr[i] = tb[i] / ta[i];
-    }
-    qsort(ta, (size_t)pairs, sizeof ta[0], cmp_d);
-    qsort(tb, (size_t)pairs, sizeof tb[0], cmp_d);
-    qsort(tr, (size_t)pairs, sizeof tr[0], cmp_d);
-    r.a = ta[pairs / 2];
-    r.b = tb[pairs / 2];
-    r.ratio = tr[pairs / 2];
-    r.ratio_min = tr[0];
-    return r;
-}
-
-/* One row through bench_report: the pose's median (bench_report prints the
- * best of that bench_time call beside it) against the rotation's median;
- * the overall bests and the pair ratios in the note. */
-static void report_pair(const char *g, const char *name, pair_result r, const char *base,
-                        const char *note)
-{
-    char full[160];
-    snprintf(full, sizeof full, "best %.2f/%.2f = %.3fx; pair ratios: median %.3fx, min %.3fx%s%s",
-             r.b_best, r.a_best, r.b_best / r.a_best, r.ratio, r.ratio_min, note ? "; " : "",
-             note ? note : "");
-    bench_report(g, name, r.b, base, r.a, full);
-}
-
 static void run_case(const bench_ctx *ctx, rot_curve_kind kind, rot_pose_mode mode, size_t n,
                      size_t per_seg)
 {
@@ -331,7 +279,9 @@ static void run_case(const bench_ctx *ctx, rot_curve_kind kind, rot_pose_mode mo
     snprintf(note, sizeof note, "%zu keys", n);
 
     snprintf(name, sizeof name, "%s build, per key", kind_name(kind));
-    report_pair(g, name, time_pair(ctx, b_rot_build, b_pose_build, &c, (double)n), base, note);
+    bench_report_pair(g, name,
+                      bench_pair(ctx, b_rot_build, &c, (double)n, b_pose_build, &c, (double)n, 5),
+                      base, 0, note);
 
     snprintf(note, sizeof note, "%zu samples, sorted", c.m);
     /* eval_n: the body point off the origin (c.pc), then at the origin */
@@ -350,13 +300,18 @@ static void run_case(const bench_ctx *ctx, rot_curve_kind kind, rot_pose_mode mo
         c.pc = bp ? with_c : at_origin;
         const char *what = mode == ROT_POSE_SCREW ? "" : bp ? ", body point c" : ", body point 0";
         c.rates = 0;
+        const double tgt = mode == ROT_POSE_SCREW ? 0.0 : 1.3; /* issue 14: decoupled kinds */
         snprintf(name, sizeof name, "%s eval_n%s", kind_name(kind), what);
-        report_pair(g, name, time_pair(ctx, b_rot_eval_n, b_pose_eval_n, &c, (double)c.m), base,
-                    note);
+        bench_report_pair(g, name,
+                          bench_pair(ctx, b_rot_eval_n, &c, (double)c.m, b_pose_eval_n, &c,
+                                     (double)c.m, 5),
+                          base, tgt, note);
         c.rates = 1;
         snprintf(name, sizeof name, "%s eval_n%s + rates", kind_name(kind), what);
-        report_pair(g, name, time_pair(ctx, b_rot_eval_n, b_pose_eval_n, &c, (double)c.m), base,
-                    "pose: v, omega; rot: omega");
+        bench_report_pair(g, name,
+                          bench_pair(ctx, b_rot_eval_n, &c, (double)c.m, b_pose_eval_n, &c,
+                                     (double)c.m, 5),
+                          base, tgt, "pose: v, omega; rot: omega");
     }
     c.pc = with_c;
     rot_pose_curve_free(at_origin);
@@ -365,8 +320,9 @@ static void run_case(const bench_ctx *ctx, rot_curve_kind kind, rot_pose_mode mo
     double *sorted = c.ts;
     c.ts = rnd;
     snprintf(name, sizeof name, "%s eval at random t", kind_name(kind));
-    report_pair(g, name, time_pair(ctx, b_rot_eval, b_pose_eval, &c, (double)c.m), base,
-                "one call per sample");
+    bench_report_pair(g, name,
+                      bench_pair(ctx, b_rot_eval, &c, (double)c.m, b_pose_eval, &c, (double)c.m, 5),
+                      base, 0, "one call per sample");
     c.ts = sorted;
 done:
     rot_curve_free(c.rc);
