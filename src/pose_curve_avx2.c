@@ -22,6 +22,8 @@
 
 #include <immintrin.h>
 
+#include "simd/avx2_t4.h"
+
 typedef struct pc_vec4 {
     __m256d x, y, z;
 } pc_vec4;
@@ -136,19 +138,6 @@ static inline __attribute__((always_inline)) int pc_pose_lanes(const rot_i_cubic
     return 1;
 }
 
-/* rows (x, y, z, w) of 4 quaternions <-> 4 lanes of x, y, z, w (the 4x4
- * transpose, its own inverse) */
-#define PC_T4(r0, r1, r2, r3, o0, o1, o2, o3)                   \
-    do {                                                        \
-        __m256d t0_ = _mm256_unpacklo_pd(r0, r1);               \
-        __m256d t1_ = _mm256_unpackhi_pd(r0, r1);               \
-        __m256d t2_ = _mm256_unpacklo_pd(r2, r3);               \
-        __m256d t3_ = _mm256_unpackhi_pd(r2, r3);               \
-        o0 = _mm256_permute2f128_pd(t0_, t2_, 0x20);            \
-        o1 = _mm256_permute2f128_pd(t1_, t3_, 0x20);            \
-        o2 = _mm256_permute2f128_pd(t0_, t2_, 0x31);            \
-        o3 = _mm256_permute2f128_pd(t1_, t3_, 0x31);            \
-    } while (0)
 
 /* Samples j .. j+3 of a run (rotations q[j ..] given). Returns 0 (the
  * rotations written, nothing else) when a squared norm is outside the
@@ -169,7 +158,7 @@ static inline __attribute__((always_inline)) int pc_group(const rot_i_cubic_knot
     __m256d x = pc_splat(0.0), y = x, z = x, wq = x;
     pc_vec4 om = {x, x, x};
     if (body) {
-        PC_T4(a0, a1, a2, a3, x, y, z, wq);
+        rot_i_avx2_t4(a0, a1, a2, a3, &x, &y, &z, &wq);
         if (velocity) {
             const rot_vec3 *wj = w + j;
             om.x = _mm256_setr_pd(wj[0].x, wj[1].x, wj[2].x, wj[3].x);
@@ -232,7 +221,7 @@ static inline __attribute__((always_inline)) int pc_slerp_store(const rot_i_sler
                                  rot_vec3 *velocity)
 {
     __m256d r0, r1, r2, r3;
-    PC_T4(r->x, r->y, r->z, r->w, r0, r1, r2, r3);
+    rot_i_avx2_t4(r->x, r->y, r->z, r->w, &r0, &r1, &r2, &r3);
     _mm256_storeu_pd(&pose[j].q.x, r0);
     _mm256_storeu_pd(&pose[j + 1].q.x, r1);
     _mm256_storeu_pd(&pose[j + 2].q.x, r2);

@@ -130,6 +130,22 @@ rot_status rot_i_window_svd(const rot_quat *win, const double *w, size_t m,
  * the generic loop. */
 #define SVD_BLOCK 128
 
+/* The window of output k by the generic route (rot_i_window_svd, the
+ * streaming smoother's kernel), the samples k - h .. end - 1 (clipped at
+ * 0) from v, which holds sample i at v[i - base]. */
+static rot_status svd_one_window(const rot_quat *v, size_t base, const double *w, size_t h,
+                                 size_t k, size_t end, rot_quat *out)
+{
+    size_t lo = k >= h ? k - h : 0;
+    size_t m = end - lo;
+    const double *wk = w ? w + (lo + h - k) : NULL;
+    rot_i_mean_params p = {(double)m, 0.0, 0, NULL, k - lo, 0, 0, NULL};
+    if (wk && rot_i_window_wsum(wk, m, &p.wsum) != ROT_OK)
+        return ROT_EDOM;
+    rot_mean_info info = {0, 0.0};
+    return rot_i_window_svd(v + (lo - base), wk, m, &p, out, &info);
+}
+
 rot_status rot_i_smooth_svd_batch(const rot_quat *in, size_t n, const double *w, size_t width,
                                   double tol, int max_iter, rot_quat *out, size_t *index,
                                   int *max_seen)
@@ -191,16 +207,7 @@ rot_status rot_i_smooth_svd_batch(const rot_quat *in, size_t n, const double *w,
                 continue;
             }
             /* one window by the general route */
-            size_t lo = k >= h ? k - h : 0;
-            size_t m = k + h - lo + 1;
-            const double *wk = w ? w + (lo + h - k) : NULL;
-            rot_i_mean_params p = {(double)m, 0.0, 0, NULL, k - lo, 0, 0, NULL};
-            if (wk && rot_i_window_wsum(wk, m, &p.wsum) != ROT_OK) {
-                *index = k;
-                return ROT_EDOM;
-            }
-            rot_mean_info info = {0, 0.0};
-            rot_status st = rot_i_window_svd(v + (lo - base), wk, m, &p, &out[k], &info);
+            rot_status st = svd_one_window(v, base, w, h, k, k + h + 1, &out[k]);
             if (st != ROT_OK) {
                 *index = k;
                 return st;
@@ -209,16 +216,7 @@ rot_status rot_i_smooth_svd_batch(const rot_quat *in, size_t n, const double *w,
         }
     }
     for (; k < n; k++) { /* truncated at the end */
-        size_t lo = k >= h ? k - h : 0;
-        size_t m = n - lo;
-        const double *wk = w ? w + (lo + h - k) : NULL;
-        rot_i_mean_params p = {(double)m, 0.0, 0, NULL, k - lo, 0, 0, NULL};
-        if (wk && rot_i_window_wsum(wk, m, &p.wsum) != ROT_OK) {
-            *index = k;
-            return ROT_EDOM;
-        }
-        rot_mean_info info = {0, 0.0};
-        rot_status st = rot_i_window_svd(v + (lo - base), wk, m, &p, &out[k], &info);
+        rot_status st = svd_one_window(v, base, w, h, k, n, &out[k]);
         if (st != ROT_OK) {
             *index = k;
             return st;

@@ -15,38 +15,27 @@
 #if ROT_I_BUILD_AVX2
 #include <immintrin.h>
 
+#include "simd/avx2_t4.h"
+
 typedef double rot_i_v4d __attribute__((vector_size(32)));
 typedef __typeof__((rot_i_v4d){0.0, 0.0, 0.0, 0.0} < 0.0) rot_i_v4l; /* the mask type of comparisons */
 
 #define KV rot_i_v4d
 #define KM rot_i_v4l
 #define KW 4
-/* rows (x, y, z, w) of 4 quaternions <-> 4 lanes of x, y, z, w: the 4x4
- * transpose by unpack and 128-bit permutes (its own inverse) */
-#define K_T4(r0, r1, r2, r3, o0, o1, o2, o3)                    \
-    do {                                                        \
-        __m256d t0 = _mm256_unpacklo_pd(r0, r1);                \
-        __m256d t1 = _mm256_unpackhi_pd(r0, r1);                \
-        __m256d t2 = _mm256_unpacklo_pd(r2, r3);                \
-        __m256d t3 = _mm256_unpackhi_pd(r2, r3);                \
-        o0 = _mm256_permute2f128_pd(t0, t2, 0x20);              \
-        o1 = _mm256_permute2f128_pd(t1, t3, 0x20);              \
-        o2 = _mm256_permute2f128_pd(t0, t2, 0x31);              \
-        o3 = _mm256_permute2f128_pd(t1, t3, 0x31);              \
-    } while (0)
 #define K_LOAD4(p, x, y, z, w)                                                  \
     do {                                                                        \
         __m256d q0 = _mm256_loadu_pd(p), q1 = _mm256_loadu_pd((p) + 4);         \
         __m256d q2 = _mm256_loadu_pd((p) + 8), q3 = _mm256_loadu_pd((p) + 12);  \
         __m256d c0, c1, c2, c3;                                                 \
-        K_T4(q0, q1, q2, q3, c0, c1, c2, c3);                                   \
+        rot_i_avx2_t4(q0, q1, q2, q3, &c0, &c1, &c2, &c3);                       \
         x = (KV)c0, y = (KV)c1, z = (KV)c2, w = (KV)c3;                         \
     } while (0)
 #define K_STORE4(p, x, y, z, w)                                                 \
     do {                                                                        \
         __m256d c0, c1, c2, c3;                                                 \
-        K_T4((__m256d)(x), (__m256d)(y), (__m256d)(z), (__m256d)(w), c0, c1,   \
-             c2, c3);                                                           \
+        rot_i_avx2_t4((__m256d)(x), (__m256d)(y), (__m256d)(z), (__m256d)(w), &c0, \
+                      &c1, &c2, &c3);                                           \
         _mm256_storeu_pd((p), c0);                                              \
         _mm256_storeu_pd((p) + 4, c1);                                          \
         _mm256_storeu_pd((p) + 8, c2);                                          \

@@ -18,20 +18,7 @@
 #if ROT_I_BUILD_AVX2
 #include <immintrin.h>
 
-/* rows (x, y, z, w) of 4 quaternions <-> 4 lanes of x, y, z, w (its own
- * inverse) */
-static inline void t4(__m256d r0, __m256d r1, __m256d r2, __m256d r3, __m256d *o0,
-                      __m256d *o1, __m256d *o2, __m256d *o3)
-{
-    __m256d t0 = _mm256_unpacklo_pd(r0, r1);
-    __m256d t1 = _mm256_unpackhi_pd(r0, r1);
-    __m256d t2 = _mm256_unpacklo_pd(r2, r3);
-    __m256d t3 = _mm256_unpackhi_pd(r2, r3);
-    *o0 = _mm256_permute2f128_pd(t0, t2, 0x20);
-    *o1 = _mm256_permute2f128_pd(t1, t3, 0x20);
-    *o2 = _mm256_permute2f128_pd(t0, t2, 0x31);
-    *o3 = _mm256_permute2f128_pd(t1, t3, 0x31);
-}
+#include "simd/avx2_t4.h"
 
 /* chain_sum (w_0 v_0, then + w_j v_j; boxed: v_0, then + v_j), then
  * rot_i_q4_unflip with the centre's sign s */
@@ -64,7 +51,7 @@ static inline size_t run_impl(const rot_quat *win, const uint64_t *sg, const dou
         __m256d a2 = sum1(win + t + 2, wb, m, boxed, sg[t + 2]);
         __m256d a3 = sum1(win + t + 3, wb, m, boxed, sg[t + 3]);
         __m256d x, y, z, ww;
-        t4(a0, a1, a2, a3, &x, &y, &z, &ww);
+        rot_i_avx2_t4(a0, a1, a2, a3, &x, &y, &z, &ww);
         /* the order of rot_i_qdot */
         __m256d s2 = _mm256_add_pd(
             _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y)),
@@ -81,7 +68,7 @@ static inline size_t run_impl(const rot_quat *win, const uint64_t *sg, const dou
         y = _mm256_mul_pd(y, k);
         z = _mm256_mul_pd(z, k);
         ww = _mm256_mul_pd(ww, k);
-        t4(x, y, z, ww, &a0, &a1, &a2, &a3);
+        rot_i_avx2_t4(x, y, z, ww, &a0, &a1, &a2, &a3);
         _mm256_storeu_pd(&out[t].x, a0);
         _mm256_storeu_pd(&out[t + 1].x, a1);
         _mm256_storeu_pd(&out[t + 2].x, a2);
@@ -135,7 +122,7 @@ size_t rot_i_smooth_quat_link_avx2(const rot_quat *in, size_t count, size_t i0,
     for (; t + 4 <= count; t += 4) {
         const double *p = &in[t].x;
         __m256d x, y, z, w;
-        t4(_mm256_loadu_pd(p), _mm256_loadu_pd(p + 4), _mm256_loadu_pd(p + 8),
+        rot_i_avx2_t4(_mm256_loadu_pd(p), _mm256_loadu_pd(p + 4), _mm256_loadu_pd(p + 8),
            _mm256_loadu_pd(p + 12), &x, &y, &z, &w);
         __m256d e = _mm256_sub_pd(
             _mm256_add_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y)),
@@ -174,7 +161,7 @@ size_t rot_i_smooth_quat_link_avx2(const rot_quat *in, size_t count, size_t i0,
         __m256d fm = _mm256_castsi256_pd(_mm256_set_epi64x((long long)f[3], (long long)f[2],
                                                            (long long)f[1], (long long)f[0]));
         __m256d o0, o1, o2, o3;
-        t4(_mm256_xor_pd(x, fm), _mm256_xor_pd(y, fm), _mm256_xor_pd(z, fm),
+        rot_i_avx2_t4(_mm256_xor_pd(x, fm), _mm256_xor_pd(y, fm), _mm256_xor_pd(z, fm),
            _mm256_xor_pd(w, fm), &o0, &o1, &o2, &o3);
         double *o = &v[t].x;
         _mm256_storeu_pd(o, o0);
