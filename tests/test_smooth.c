@@ -1023,6 +1023,23 @@ static double ref_svd_angle(const rot_quat *in, size_t n, const double *w, size_
     return (double)(2.0L * sqrtl(e2)); /* rotation angle ~ twice the S^3 chord */
 }
 
+/* The SVD batch loop's outputs (widths and kernels of the two tests below):
+ * the streaming smoother's bits, within 1e-14 rad of the window's top
+ * eigenvector (ref_svd_angle), canonical sign (w >= 0). */
+static void svd_stream_and_eigenvector(const rot_quat *in, size_t N, const double *w,
+                                       size_t width, int ki, rot_quat *a)
+{
+    stream_matches(ROT_SMOOTH_SVD, in, N, w, width);
+    ck_assert_int_eq(rot_smooth_ex(ROT_SMOOTH_SVD, in, N, w, width, NULL, a, NULL), ROT_OK);
+    for (size_t k = 0; k < N; k++) {
+        double err = ref_svd_angle(in, N, w, width, k, a[k]);
+        if (!(err <= 1e-14))
+            ck_abort_msg("width %zu kernel %d k %zu: %g rad from the eigenvector", width, ki, k,
+                         err);
+        ck_assert(a[k].w >= 0.0);
+    }
+}
+
 START_TEST(test_svd_pairs_match_stream_and_eigenvector)
 {
     enum { N = 700 };
@@ -1062,16 +1079,7 @@ START_TEST(test_svd_pairs_match_stream_and_eigenvector)
             }
             if (ki == 2 && width == 3)
                 continue; /* two zero ends of three leave truncated windows no weight */
-            stream_matches(ROT_SMOOTH_SVD, in, N, w, width);
-            ck_assert_int_eq(rot_smooth_ex(ROT_SMOOTH_SVD, in, N, w, width, NULL, a, NULL),
-                             ROT_OK);
-            for (size_t k = 0; k < N; k++) {
-                double err = ref_svd_angle(in, N, w, width, k, a[k]);
-                if (!(err <= 1e-14))
-                    ck_abort_msg("width %zu kernel %d k %zu: %g rad from the eigenvector",
-                                 width, ki, k, err);
-                ck_assert(a[k].w >= 0.0);
-            }
+            svd_stream_and_eigenvector(in, N, w, width, ki, a);
         }
     }
     /* an outlier 2.2 rad off the path at sample 260 */
@@ -1168,16 +1176,7 @@ START_TEST(test_svd_pairs_mixed_steps)
                 rot_smooth_kernel_binomial(width, kw);
                 w = kw;
             }
-            stream_matches(ROT_SMOOTH_SVD, in, N, w, width);
-            ck_assert_int_eq(rot_smooth_ex(ROT_SMOOTH_SVD, in, N, w, width, NULL, a, NULL),
-                             ROT_OK);
-            for (size_t k = 0; k < N; k++) {
-                double err = ref_svd_angle(in, N, w, width, k, a[k]);
-                if (!(err <= 1e-14))
-                    ck_abort_msg("width %zu kernel %d k %zu: %g rad from the eigenvector",
-                                 width, ki, k, err);
-                ck_assert(a[k].w >= 0.0);
-            }
+            svd_stream_and_eigenvector(in, N, w, width, ki, a);
         }
     }
     free(in);
